@@ -1,0 +1,90 @@
+"""Benchmarks of regensus: `make bench`. Prints each figure against its target and writes them to
+benchmarks/results.json. Timings are the median of repeated runs after a warm-up (this machine's
+timings vary from run to run); the figures are never asserted in the test suite.
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+import regensus  # noqa: E402
+from regensus.fileio import write_json  # noqa: E402
+
+RESULTS: list[dict] = []
+
+
+def timeit(fn, repeat=7, warmup=1):
+    """Median and best wall time of ``fn()`` [s] over ``repeat`` runs after ``warmup`` runs."""
+    for _ in range(warmup):
+        fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return statistics.median(times), min(times)
+
+
+def record(name, value, unit, target, better="lower", **extra):
+    ok = value <= target if better == "lower" else value >= target
+    RESULTS.append(dict(name=name, value=value, unit=unit, target=target, better=better,
+                        meets_target=bool(ok), **extra))
+    cmp = "<=" if better == "lower" else ">="
+    print(f"  {'ok ' if ok else 'MISS'} {name:58s} {value:12.4g} {unit:8s} (target {cmp} {target:g})",
+          flush=True)
+
+
+# --- issue 2: the closed form ------------------------------------------------------------------
+def bench_harmonic():
+    from regensus.verify import steady_state_ivp
+
+    p = regensus.preset()
+    f = np.linspace(0.5, 15, 1000)[:, None]
+    cs = np.linspace(50, 3000, 1000)[None, :]
+    grid = p.replace(c_s=cs)
+    med, best = timeit(lambda: regensus.harmonic_response(grid, f), repeat=9)
+    n = f.size * cs.size
+    record("harmonic: points per second (1000 f x 1000 c_s, median)", n / med / 1e6,
+           "M/s", 20.0, better="higher", best_rate=n / best / 1e6)
+    one = p.replace(c_s=400.0)
+    t_ivp, _ = timeit(lambda: steady_state_ivp(one, 1.0, 0.015, rtol=1e-8, atol=1e-12),
+                      repeat=3, warmup=0)
+    per_point = med / n
+    record("harmonic: solve_ivp steady state per point / closed form per point",
+           t_ivp / per_point, "x", 1.0, better="higher", ivp_seconds=t_ivp)
+
+
+BENCHES = {"harmonic": bench_harmonic}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("only", nargs="*", help=f"benchmarks to run: {', '.join(BENCHES)}")
+    args = ap.parse_args(argv)
+    names = args.only or list(BENCHES)
+    print(f"regensus {regensus.__version__} benchmarks on {platform.machine()}, "
+          f"Python {platform.python_version()}, NumPy {np.__version__}")
+    for name in names:
+        print(f"[{name}]", flush=True)
+        BENCHES[name]()
+    write_json(HERE / "results.json", dict(
+        machine=platform.machine(), python=platform.python_version(), numpy=np.__version__,
+        results=RESULTS))
+    missed = [r["name"] for r in RESULTS if not r["meets_target"]]
+    print(f"{len(RESULTS) - len(missed)} of {len(RESULTS)} figures meet their targets; "
+          f"written to {HERE / 'results.json'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,28 @@
+"""regensus: analysis and optimisation of hybrid energy-regenerative suspensions.
+
+A quarter car with a hydraulic damper and a linear electromagnetic motor/generator in parallel,
+after the paper "Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+energy-regenerative suspension" (see ``shared/paper``), and beyond it.
+"""
+
+from .errors import ExtrapolationWarning, RegensusInputError
+from .harmonic import HarmonicResponse, harmonic_response
+from .params import FIELDS, Params, load, preset, preset_names
+from .tire import TireFit, fit_tire_damping, tire_damping
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "FIELDS",
+    "ExtrapolationWarning",
+    "HarmonicResponse",
+    "Params",
+    "RegensusInputError",
+    "TireFit",
+    "fit_tire_damping",
+    "harmonic_response",
+    "load",
+    "preset",
+    "preset_names",
+    "tire_damping",
+]

@@ -1,0 +1,261 @@
+"""The ``regensus`` command: a thin layer over the public API.
+
+Every subcommand validates its input and, on bad input, prints one line to stderr and exits
+with status 2 (no traceback, no output file). ``--json`` prints one JSON object on stdout.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from . import params as params_mod
+from .errors import RegensusInputError
+from .fileio import to_json
+
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line and exit status 2, and no abbreviations."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
+
+    def error(self, message):  # argparse API
+        raise RegensusInputError(f"{self.prog}: {message}")
+
+
+# --- shared option parsing -------------------------------------------------------------------
+def parse_values(text: str, what: str, unit: str) -> np.ndarray:
+    """Parse ``start:stop:count`` (inclusive, evenly spaced), ``a,b,c`` or a single number."""
+    text = text.strip()
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+            values = np.linspace(start, stop, max(count, 0))
+        else:
+            values = np.array([float(v) for v in text.split(",") if v.strip() != ""])
+    except ValueError:
+        raise RegensusInputError(
+            f"{what} {text!r} [{unit}]: expected start:stop:count, a,b,c or a number"
+        ) from None
+    if ":" in text and values.size == 0:
+        raise RegensusInputError(
+            f"{what} {text!r}: count must be >= 1 (start:stop:count, [{unit}])"
+        )
+    if values.size == 0 or not np.all(np.isfinite(values)):
+        raise RegensusInputError(f"{what} {text!r} [{unit}]: values must be finite numbers")
+    return values
+
+
+def load_params(args) -> params_mod.Params:
+    """The parameter set of ``--params FILE`` (or the paper preset) with ``--set`` applied."""
+    p = params_mod.load(args.params) if getattr(args, "params", None) else params_mod.preset()
+    changes = dict(params_mod.parse_assignment(s) for s in (getattr(args, "set", None) or []))
+    if changes:
+        p = p.replace(**changes, name=f"{p.name} with " + ", ".join(
+            f"{k}={v:g}" for k, v in changes.items()))
+    return p
+
+
+def add_params_options(sp):
+    sp.add_argument("--params", metavar="FILE.toml", help="parameter set (default: the paper)")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="override one parameter, SI units (repeatable)")
+    sp.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
+                    help="tire damping law outside its fitted band (default: warn)")
+
+
+def emit(args, obj, text: str):
+    """Print ``obj`` as JSON with ``--json``, otherwise ``text``."""
+    if getattr(args, "json", False):
+        print(to_json(obj))
+    else:
+        print(text)
+
+
+def output_path(text: str, allowed: Sequence[str]) -> Path:
+    path = Path(text)
+    if path.suffix.lower() not in allowed:
+        raise RegensusInputError(
+            f"output file {text!r}: extension must be one of {', '.join(allowed)}"
+        )
+    if path.exists() and path.is_dir():
+        raise RegensusInputError(f"output file {text!r} is a directory")
+    return path
+
+
+# --- harmonic --------------------------------------------------------------------------------
+def _cmd_harmonic(args):
+    from .harmonic import harmonic_response
+
+    p = load_params(args)
+    if args.cs is not None:
+        p = p.replace(c_s=args.cs)
+    res = harmonic_response(p, args.freq, amplitude=args.amplitude, policy=args.tire_policy)
+    d = res.to_dict()
+    lines = [f"harmonic response at f = {args.freq:g} Hz, Z = {args.amplitude:g} m, "
+             f"c_s = {p.c_s:g} N·s/m ({p.name})"]
+    for k in res.KEYS:
+        if k in ("frequency", "amplitude"):
+            continue
+        lines.append(f"  {k:20s} {d[k]:14.6g}  [{res.UNITS[k]}]")
+    emit(args, d, "\n".join(lines))
+
+
+# --- sweep -----------------------------------------------------------------------------------
+def _cmd_sweep(args):
+    from .fileio import write_bytes, write_csv
+    from .harmonic import harmonic_response
+
+    p = load_params(args)
+    out = output_path(args.out, (".csv", ".npz"))
+    freq = parse_values(args.freq, "--freq", "Hz")
+    sweeps: dict[str, np.ndarray] = {}
+    for spec in args.vary or []:
+        if "=" not in spec:
+            raise RegensusInputError(f"--vary {spec!r}: expected KEY=VALUES, e.g. c_s=200:2000:10")
+        key, _, values = spec.partition("=")
+        key = key.strip()
+        if key not in params_mod.FIELD_BY_NAME:
+            raise RegensusInputError(
+                f"--vary: unknown key {key!r}; valid keys: {', '.join(params_mod.NAMES)}"
+            )
+        sweeps[key] = parse_values(values, f"--vary {key}", params_mod.FIELD_BY_NAME[key].unit)
+    if args.cs is not None:
+        sweeps["c_s"] = parse_values(args.cs, "--cs", "N·s/m")
+    axes = [freq] + list(sweeps.values())
+    grids = np.meshgrid(*axes, indexing="ij")
+    p = p.replace(**{k: g for k, g in zip(sweeps, grids[1:])})
+    res = harmonic_response(p, grids[0], amplitude=args.amplitude, policy=args.tire_policy)
+    columns = {"frequency [Hz]": grids[0].ravel()}
+    for k, g in zip(sweeps, grids[1:]):
+        columns[f"{k} [{params_mod.FIELD_BY_NAME[k].unit}]"] = g.ravel()
+    for k in res.KEYS:
+        if k == "frequency":
+            continue
+        columns[f"{k} [{res.UNITS[k]}]"] = np.broadcast_to(getattr(res, k), grids[0].shape).ravel()
+    if out.suffix.lower() == ".csv":
+        write_csv(out, columns, header_comment=[
+            f"regensus sweep over {' x '.join(['frequency'] + list(sweeps))}; "
+            f"parameter set {p.name}; amplitude {args.amplitude:g} m",
+        ])
+    else:
+        import io
+
+        buf = io.BytesIO()
+        np.savez(buf, **{k.split(" ")[0]: np.asarray(v).reshape(grids[0].shape)
+                         for k, v in columns.items()},
+                 axes=np.array(["frequency"] + list(sweeps)))
+        write_bytes(out, buf.getvalue())
+    summary = {"file": str(out), "points": int(grids[0].size),
+               "axes": {"frequency": freq.size, **{k: v.size for k, v in sweeps.items()}}}
+    emit(args, summary, f"wrote {grids[0].size} points to {out}")
+
+
+# --- params ----------------------------------------------------------------------------------
+def _cmd_params(args):
+    p = load_params(args)
+    if args.action == "show":
+        emit(args, {**p.to_dict(), "c_eq": p.c_eq}, p.table())
+    else:
+        if not args.out:
+            raise RegensusInputError("params save needs an output file: params save FILE.toml")
+        out = output_path(args.out, (".toml",))
+        p.save(out)
+        emit(args, {"file": str(out)}, f"wrote parameter set {p.name!r} to {out}")
+
+
+# --- reproduce -------------------------------------------------------------------------------
+def _cmd_reproduce(args):
+    from .reproduce import reproduce
+
+    p = load_params(args)
+    summary = reproduce(args.out, p, seed=args.seed, quiet=args.json)
+    if args.json:
+        emit(args, summary, "")
+        return
+    lines = [f"wrote {len(summary['files'])} files to {args.out} in {summary['run_time_s']:.1f} s",
+             f"{'quantity':18s} {'paper':>10s} {'computed':>12s} {'unit':>8s}"]
+    for k, v in summary["headline"].items():
+        paper = "-" if v["paper"] is None else f"{v['paper']:.4g}"
+        lines.append(f"{k:18s} {paper:>10s} {v['computed']:12.5g} {v['unit']:>8s}")
+    print("\n".join(lines))
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="regensus", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version="regensus 0.1.0")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    sp = sub.add_parser("harmonic", help="steady-state response to a sine road")
+    sp.add_argument("--freq", type=float, required=True, help="excitation frequency [Hz]")
+    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--amplitude", type=float, default=0.015, help="road amplitude [m]")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_harmonic)
+
+    sp = sub.add_parser("sweep", help="evaluate the harmonic model over a grid, write CSV/NPZ")
+    sp.add_argument("--freq", required=True, help="frequencies [Hz]: start:stop:count or a,b,c")
+    sp.add_argument("--cs", help="damper values [N·s/m]: start:stop:count or a,b,c")
+    sp.add_argument("--vary", action="append", metavar="KEY=VALUES",
+                    help="sweep any parameter, e.g. k_s=10000:20000:5 (repeatable)")
+    sp.add_argument("--amplitude", type=float, default=0.015, help="road amplitude [m]")
+    sp.add_argument("--out", required=True, help="output file, .csv or .npz")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_sweep)
+
+    sp = sub.add_parser("params", help="show or save a parameter set")
+    sp.add_argument("action", choices=("show", "save"))
+    sp.add_argument("out", nargs="?", help="with save: the TOML file to write")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_params)
+
+    sp = sub.add_parser("reproduce", help="the whole paper study, figures and report")
+    sp.add_argument("--out", default="results", help="output folder (default: results)")
+    sp.add_argument("--seed", type=int, default=0, help="seed of every random method")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_reproduce)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    parser = build_parser()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            args = parser.parse_args(argv)
+            args.func(args)
+            status = 0
+        except RegensusInputError as exc:
+            print(f"regensus: error: {exc}", file=sys.stderr)
+            status = EXIT_BAD_INPUT
+        except KeyboardInterrupt:
+            print("regensus: interrupted", file=sys.stderr)
+            status = 130
+    seen = set()
+    for w in caught:
+        msg = str(w.message).splitlines()[0]
+        if msg not in seen and issubclass(w.category, UserWarning):
+            seen.add(msg)
+            print(f"regensus: warning: {msg}", file=sys.stderr)
+    return status
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,121 @@
+"""Atomic output: every file is written to a temporary name beside it, then renamed.
+
+A run that fails part-way therefore never leaves a half-written result behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp)
+    try:
+        yield tmp
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
+
+
+def write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    return write_bytes(path, text.encode("utf-8"))
+
+
+def _jsonable(value):
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"not JSON serialisable: {type(value).__name__}")
+
+
+def to_json(obj, indent: int | None = 2) -> str:
+    """JSON text of ``obj``; NumPy arrays and scalars become lists and numbers."""
+    return json.dumps(obj, indent=indent, default=_jsonable, allow_nan=True)
+
+
+def write_json(path: str | os.PathLike, obj) -> Path:
+    """Write ``obj`` as JSON to ``path`` atomically."""
+    return write_text(path, to_json(obj) + "\n")
+
+
+def csv_text(columns: Mapping[str, Sequence], header_comment: Sequence[str] = ()) -> str:
+    """CSV text of equal-length columns; ``header_comment`` lines are prefixed with ``#``."""
+    names = list(columns)
+    data = [np.asarray(columns[n]).ravel() for n in names]
+    n = {len(d) for d in data}
+    if len(n) > 1:
+        raise ValueError(f"columns of unequal length: {dict(zip(names, map(len, data)))}")
+    buf = io.StringIO()
+    for line in header_comment:
+        buf.write(f"# {line}\n")
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(names)
+    for row in zip(*data):
+        writer.writerow([_fmt(v) for v in row])
+    return buf.getvalue()
+
+
+def _fmt(v) -> str:
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, (np.integer,)):
+        return str(int(v))
+    return str(v)
+
+
+def write_csv(path: str | os.PathLike, columns: Mapping[str, Sequence],
+              header_comment: Sequence[str] = ()) -> Path:
+    """Write equal-length ``columns`` as CSV to ``path`` atomically."""
+    return write_text(path, csv_text(columns, header_comment))
+
+
+@contextlib.contextmanager
+def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
+    """Build a directory under a temporary name and swap it in only when complete.
+
+    On failure the previous contents of ``path`` are left untouched.
+    """
+    path = Path(path).resolve()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent))
+    try:
+        yield tmp
+        old = None
+        if path.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".old", dir=path.parent))
+            old.rmdir()
+            os.replace(path, old)
+        os.replace(tmp, path)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    finally:
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)

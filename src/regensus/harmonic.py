@@ -1,0 +1,285 @@
+"""Steady-state response of the 2-DOF hybrid suspension to a harmonic road, Eq. (3.2)-(3.6).
+
+For a road ``z_g = Z sin(2 pi f t)`` the complex amplitudes of ``z_s`` and ``z_t`` follow by
+Cramer's rule (Eq. 3.3-3.4); from them the mean powers dissipated in the damper (``P_cs``),
+in the tire (``P_ct``) and taken by the motor (``P_out``), Eq. (3.5), and the energy efficiency
+``eta = P_out / (P_cs + P_ct + P_out)``, Eq. (3.6).
+
+The closed form is written in real arithmetic (real and imaginary parts separately), so that every
+output is a real-analytic function of every parameter: the complex-step derivatives of the
+sensitivity module go straight through it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .errors import check_positive
+from .params import Params
+from .tire import check_frequency, tire_damping
+
+SQRT2 = np.sqrt(2.0)
+
+
+#: outputs of :func:`_kernel`, in order (the other metrics derive from them)
+KERNEL_KEYS = (
+    "eta", "p_cs", "p_ct", "p_out", "p_in",
+    "body_acc_peak", "tire_load_peak", "tire_force_peak", "stroke_peak",
+)
+
+
+def _kernel(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
+    """Closed-form powers and metrics, Eq. (3.3)-(3.6); a tuple in the order of KERNEL_KEYS.
+
+    Plain arithmetic on scalars or broadcasting arrays, in real form (real and imaginary parts
+    apart), so that it is real-analytic in every argument (complex step goes through it) and
+    compiles unchanged with Numba for large grids. ``c = c_s + c_eq`` is the total suspension
+    damping, ``M = m_s + m_t``, and with ``D0 = R0 + j I0`` the determinant of Eq. (3.4):
+    ``x1 = z_s - z_t = Z w^2 m_s (k_t + j w c_t) / D0`` (stroke),
+    ``x2 = z_t - z_g = Z (A + j B) / D0``, ``A = w^2 (k_s M - w^2 m_s m_t)``, ``B = w^3 c M``
+    (tire deflection), and ``z_s = Z (k_t + j w c_t)(k_s + j w c) / D0``.
+    """
+    w = omega
+    w2 = w * w
+    c = c_s + c_eq
+    M = m_s + m_t
+    ct_w = c_t * w
+    R0 = k_s * k_t - w2 * (m_t * k_s + m_s * k_s + m_s * k_t + c * c_t) + w2 * w2 * (m_s * m_t)
+    I0 = w * (k_s * c_t + k_t * c - w2 * (M * c + m_s * c_t))
+    inv = 1.0 / (R0 * R0 + I0 * I0)
+    Z2 = Z * Z
+    tire_mag2 = k_t * k_t + ct_w * ct_w  # |k_t + j w c_t|^2
+    x1_sq = (Z2 * w2 * w2 * m_s * m_s) * tire_mag2 * inv  # |x1|^2
+    v1_sq_half = 0.5 * w2 * x1_sq  # mean of (dz_s - dz_t)^2
+    p_cs = c_s * v1_sq_half
+    p_out = c_eq * v1_sq_half
+    A = w2 * (k_s * M - w2 * (m_s * m_t))
+    B = (w2 * w * M) * c
+    x2_sq = Z2 * (A * A + B * B) * inv  # |x2|^2
+    p_ct = (0.5 * c_t * w2) * x2_sq
+    eta = p_out / (p_cs + p_ct + p_out)
+    # power the road delivers: 1/2 Re{F conj(j w Z)} with F = -(k_t + j w c_t) x2
+    x2_r = (A * R0 + B * I0) * inv
+    x2_i = (B * R0 - A * I0) * inv
+    p_in = (-0.5 * w * Z2) * (k_t * x2_i + ct_w * x2_r)
+    # z_s numerator (k_t + j w c_t)(k_s + j w c) = Ns_r + j Ns_i
+    Ns_r = k_s * k_t - w2 * c * c_t
+    Ns_i = w * (k_s * c_t + k_t * c)
+    body = (w2 * Z) * np.sqrt((Ns_r * Ns_r + Ns_i * Ns_i) * inv)
+    x2 = np.sqrt(x2_sq)
+    return (eta, p_cs, p_ct, p_out, p_in, body, k_t * x2, np.sqrt(tire_mag2) * x2,
+            np.sqrt(x1_sq))
+
+
+#: grids of at least this many points are evaluated by the compiled kernel, block by block
+COMPILED_MIN_SIZE = 65536
+#: points per block of the compiled path (a block's inputs and outputs stay in cache)
+BLOCK = 8192
+
+
+def _evaluate(args: tuple) -> dict:
+    """Evaluate :func:`_kernel` over broadcast ``args``; a dict keyed by KERNEL_KEYS.
+
+    Small or complex inputs go through NumPy; large real grids through the same function compiled
+    by Numba (``_compiled.kernel_block``), one block of contiguous points at a time along the
+    grid's longest axis: the benchmark (``make bench``) shows it several times faster than
+    NumPy's full-size broadcasting temporaries.
+    """
+    shape = np.broadcast_shapes(*(np.shape(v) for v in args))
+    size = int(np.prod(shape)) if shape else 1
+    if size < COMPILED_MIN_SIZE or any(np.iscomplexobj(v) for v in args):
+        return dict(zip(KERNEL_KEYS, _kernel(*args)))
+    from ._compiled import kernel_block
+
+    # block along the first axis of length > 1: each output's block is then a contiguous slab
+    axis = next(i for i, n in enumerate(shape) if n > 1)
+    step = max(1, BLOCK * shape[axis] // size)
+    inner = size // shape[axis]  # points per index of the blocked axis
+    out = np.empty((len(KERNEL_KEYS), size))
+    buffers = np.empty((len(args), step * inner))
+    for start in range(0, shape[axis], step):
+        block_shape = list(shape)
+        block_shape[axis] = min(step, shape[axis] - start)
+        n = int(np.prod(block_shape))
+        for buf, v in zip(buffers, args):
+            np.copyto(buf[:n].reshape(block_shape), _block(v, shape, axis, start, step))
+        lo = start * inner
+        kernel_block(*buffers[:, :n], *out[:, lo:lo + n])
+    out = out.reshape((len(KERNEL_KEYS),) + tuple(shape))
+    return dict(zip(KERNEL_KEYS, out))
+
+
+def _block(v, shape, axis, start, step):
+    """The part of ``v`` that lines up with ``[start:start+step]`` on ``axis`` of ``shape``."""
+    nd = np.ndim(v)
+    own = axis - (len(shape) - nd)  # the same axis, counted in v's own dimensions
+    if own < 0 or np.shape(v)[own] == 1:
+        return v
+    index = [slice(None)] * nd
+    index[own] = slice(start, start + step)
+    return v[tuple(index)]
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """Steady-state response to ``z_g = Z sin(2 pi f t)``; every field broadcasts.
+
+    Peaks are amplitudes of the harmonic; RMS values are peak / sqrt(2) (READING.md item 3)
+    and, like the split of the motor's power, are derived on access rather than stored.
+    """
+
+    frequency: Any  #: excitation frequency [Hz]
+    amplitude: Any  #: road amplitude Z [m]
+    c_t: Any  #: tire damping at this frequency [N·s/m]
+    c_eq: Any  #: equivalent motor damping [N·s/m]
+    eta: Any  #: energy efficiency P_out / (P_cs + P_ct + P_out) [1], Eq. (3.6)
+    p_cs: Any  #: mean power dissipated in the hydraulic damper [W]
+    p_ct: Any  #: mean power dissipated in the tire damping [W]
+    p_out: Any  #: mean mechanical power taken by the motor [W], Eq. (3.5)
+    p_in: Any  #: mean power the road delivers through the tire [W]
+    body_acc_peak: Any  #: body acceleration amplitude [m/s^2]
+    tire_load_peak: Any  #: tire dynamic load k_t (z_t - z_g) amplitude [N]
+    tire_force_peak: Any  #: total dynamic tire force (spring + damping) amplitude [N]
+    stroke_peak: Any  #: suspension stroke z_s - z_t amplitude [m]
+    params: Params  #: the parameter set used
+
+    #: the keys of :meth:`to_dict` (and of the CLI's JSON)
+    KEYS = (
+        "frequency", "amplitude", "eta", "p_cs", "p_ct", "p_out", "p_electric", "p_load",
+        "p_coil", "p_conversion", "p_in", "c_t", "c_eq", "body_acc_peak", "body_acc_rms",
+        "tire_load_peak", "tire_load_rms", "tire_force_peak", "tire_force_rms", "stroke_peak",
+        "stroke_rms", "stroke_velocity_rms",
+    )
+    UNITS = dict(
+        frequency="Hz", amplitude="m", eta="1", p_cs="W", p_ct="W", p_out="W",
+        p_electric="W", p_load="W", p_coil="W", p_conversion="W", p_in="W", c_t="N·s/m",
+        c_eq="N·s/m", body_acc_peak="m/s^2", body_acc_rms="m/s^2", tire_load_peak="N",
+        tire_load_rms="N", tire_force_peak="N", tire_force_rms="N", stroke_peak="m",
+        stroke_rms="m", stroke_velocity_rms="m/s",
+    )
+
+    @property
+    def omega(self):
+        """Angular frequency [rad/s]."""
+        return 2 * np.pi * np.asarray(self.frequency)
+
+    # --- derived metrics ---------------------------------------------------------------
+    @property
+    def body_acc_rms(self):
+        """Body acceleration RMS [m/s^2]."""
+        return self.body_acc_peak / SQRT2
+
+    @property
+    def tire_load_rms(self):
+        """Tire dynamic load RMS [N]."""
+        return self.tire_load_peak / SQRT2
+
+    @property
+    def tire_force_rms(self):
+        """Total dynamic tire force RMS [N]."""
+        return self.tire_force_peak / SQRT2
+
+    @property
+    def stroke_rms(self):
+        """Suspension stroke RMS [m]."""
+        return self.stroke_peak / SQRT2
+
+    @property
+    def stroke_velocity_rms(self):
+        """Relative velocity ``dz_s - dz_t`` RMS [m/s]."""
+        return self.omega * self.stroke_peak / SQRT2
+
+    # --- where the motor's power goes ----------------------------------------------------
+    @property
+    def p_electric(self):
+        """Mean electrical power generated, ``P_out k_e / k_f`` [W].
+
+        The motor's force is ``k_f i`` and its EMF ``k_e v``, so of the mechanical power
+        ``k_f i v`` it takes, ``k_e i v`` becomes electrical (all of it when ``k_e = k_f``).
+        """
+        p = self.params
+        ratio = np.divide(p.k_e, p.k_f, out=np.zeros_like(np.asarray(p.k_e, dtype=float)),
+                          where=np.asarray(p.k_f) > 0)
+        return _scalar(self.p_out * ratio)
+
+    @property
+    def p_load(self):
+        """Mean power delivered to the external load ``R_L`` [W]."""
+        return self.p_electric * self.params.load_share
+
+    @property
+    def p_coil(self):
+        """Mean Joule heat in the coil resistance ``R_m`` [W]."""
+        return self.p_electric * (1 - self.params.load_share)
+
+    @property
+    def p_conversion(self):
+        """``P_out - p_electric``: power lost in the electromechanical conversion [W]."""
+        return self.p_out - self.p_electric
+
+    def complex_amplitudes(self):
+        """Complex amplitudes ``(z_s, z_t)`` [m] relative to ``z_g = Z e^{j w t}``, Eq. (3.3)."""
+        p = self.params
+        w = self.omega
+        c = p.c_s + self.c_eq
+        jw = 1j * w
+        tire = p.k_t + jw * self.c_t
+        D0 = ((p.k_s + jw * c - w ** 2 * p.m_s) * (p.k_s + p.k_t + jw * (c + self.c_t)
+                                                  - w ** 2 * p.m_t) - (p.k_s + jw * c) ** 2)
+        z_s = self.amplitude * tire * (p.k_s + jw * c) / D0
+        z_t = self.amplitude * tire * (p.k_s + jw * c - w ** 2 * p.m_s) / D0
+        return z_s, z_t
+
+    def to_dict(self) -> dict[str, Any]:
+        """Named fields as floats (scalar case) or nested lists."""
+        out = {}
+        for k in self.KEYS:
+            v = getattr(self, k)
+            out[k] = v.tolist() if isinstance(v, np.ndarray) else float(v)
+        return out
+
+
+def _scalar(x):
+    return x[()] if isinstance(x, np.ndarray) and x.ndim == 0 else x
+
+
+def harmonic_response(params: Params, frequency, amplitude=0.015,
+                      policy: str = "warn") -> HarmonicResponse:
+    """Steady-state response of the hybrid suspension to a sine road.
+
+    Parameters
+    ----------
+    params : Params
+        Parameter set; any field may be an array (broadcast with ``frequency``).
+    frequency : numeric
+        Excitation frequency ``f`` [Hz], > 0.
+    amplitude : numeric
+        Road amplitude ``Z`` [m], > 0 (the paper uses 0.015).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy outside ``[f_min, f_max]``.
+
+    Returns
+    -------
+    HarmonicResponse
+        Energy flows, ``eta`` and the comfort/road-holding metrics, broadcast over all inputs.
+
+    Notes
+    -----
+    Eq. (3.2)-(3.6) of the paper. ``P_in = P_cs + P_ct + P_out`` holds to rounding (tested).
+    Of ``P_out`` the motor turns the share ``k_e / k_f`` into electrical power (all of it when
+    ``k_e = k_f``, the SI identity of an ideal machine); of that, ``R_L / (R_m + R_L)`` reaches
+    the load and the rest heats the coil.
+    """
+    f = check_frequency(frequency)
+    Z = check_positive(amplitude, "amplitude", "m")
+    p = params
+    c_t = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)
+    c_eq = p.c_eq
+    k = _evaluate((p.m_s, p.m_t, p.k_s, p.k_t, p.c_s, c_eq, c_t, 2 * np.pi * f, Z))
+    return HarmonicResponse(
+        frequency=_scalar(f), amplitude=_scalar(Z), c_t=_scalar(np.asarray(c_t)),
+        c_eq=_scalar(np.asarray(c_eq)), params=p, **{n: _scalar(k[n]) for n in KERNEL_KEYS},
+    )

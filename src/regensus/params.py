@@ -1,0 +1,324 @@
+"""Parameter sets of the hybrid suspension, as data.
+
+A :class:`Params` holds the paper's symbols in SI units. Every field may be a float or a NumPy
+array; the model functions broadcast over them, which is how sweeps are done. The equivalent motor
+damping ``c_eq`` is derived from ``k_e``, ``k_f``, ``R_m`` and ``R_L`` and never stored.
+
+The paper's Table 1 is the built-in preset ``"paper"``. Sets load from and save to TOML.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tomli_w
+
+from .errors import RegensusInputError
+from .fileio import write_text
+
+
+@dataclass(frozen=True)
+class Field:
+    """What one parameter means, its unit and which values are allowed."""
+
+    name: str
+    unit: str
+    description: str
+    rule: str  # "positive", "nonnegative" or "finite"
+
+
+#: The glossary of parameters, in the order they are stored and printed.
+FIELDS: tuple[Field, ...] = (
+    Field("m_s", "kg", "Sprung mass", "positive"),
+    Field("m_t", "kg", "Unsprung mass (wheel and axle)", "positive"),
+    Field("k_s", "N/m", "Suspension spring stiffness", "positive"),
+    Field("k_t", "N/m", "Tire stiffness", "positive"),
+    Field("c_s", "N·s/m", "Hydraulic damper damping coefficient", "nonnegative"),
+    Field("k_e", "V·s/m", "Linear motor back-EMF coefficient", "nonnegative"),
+    Field("k_f", "N/A", "Linear motor thrust coefficient", "nonnegative"),
+    Field("R_m", "Ω", "Motor coil (internal) resistance", "positive"),
+    Field("R_L", "Ω", "External load resistance on the coil (0: coil closed on itself)",
+          "nonnegative"),
+    Field("alpha", "N·s/m·Hz^-beta", "Tire damping law coefficient, c_t = alpha f^beta",
+          "nonnegative"),
+    Field("beta", "1", "Tire damping law exponent, c_t = alpha f^beta", "finite"),
+    Field("f_min", "Hz", "Lower edge of the band where the tire law was fitted", "positive"),
+    Field("f_max", "Hz", "Upper edge of the band where the tire law was fitted", "positive"),
+)
+FIELD_BY_NAME = {f.name: f for f in FIELDS}
+NAMES = tuple(f.name for f in FIELDS)
+_RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "finite": "finite"}
+_META_KEYS = ("name", "source", "preset")
+
+
+def _check(name: str, value: Any) -> Any:
+    """Validate one parameter value (scalar or array); return it as float or float array."""
+    field = FIELD_BY_NAME[name]
+    not_a_number = RegensusInputError(
+        f"{name} = {value!r} [{field.unit}] is not a number; "
+        f"{name} must be {_RULE_TEXT[field.rule]}"
+    )
+    if isinstance(value, (bool, str)):
+        raise not_a_number
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise not_a_number from None
+    bad = ~np.isfinite(arr)
+    if field.rule == "positive":
+        bad |= ~(arr > 0)
+    elif field.rule == "nonnegative":
+        bad |= ~(arr >= 0)
+    if np.any(bad):
+        first = arr[bad].ravel()[0] if arr.ndim else float(arr)
+        raise RegensusInputError(
+            f"{name} = {first:g} [{field.unit}] is not allowed: {field.description.lower()} "
+            f"must be {_RULE_TEXT[field.rule]}"
+        )
+    return float(arr) if arr.ndim == 0 else arr
+
+
+@dataclass(frozen=True)
+class Params:
+    """One parameter set of the quarter-car hybrid suspension (SI units).
+
+    Parameters
+    ----------
+    m_s : float or array
+        Sprung mass [kg]
+    m_t : float or array
+        Unsprung mass [kg]
+    k_s : float or array
+        Suspension spring stiffness [N/m]
+    k_t : float or array
+        Tire stiffness [N/m]
+    c_s : float or array
+        Hydraulic damper coefficient [N·s/m]
+    k_e : float or array
+        Motor back-EMF coefficient [V·s/m]
+    k_f : float or array
+        Motor thrust coefficient [N/A]
+    R_m : float or array
+        Motor coil resistance [Ω]
+    R_L : float or array
+        External load resistance [Ω]; 0 is the paper's coil closed on itself.
+    alpha, beta : float or array
+        Tire damping law ``c_t = alpha * f**beta`` with ``f`` in [Hz], ``c_t`` in [N·s/m].
+    f_min, f_max : float
+        Band in which the tire law was fitted [Hz].
+    name, source : str
+        Label of the set and where its values come from.
+    """
+
+    m_s: Any
+    m_t: Any
+    k_s: Any
+    k_t: Any
+    c_s: Any
+    k_e: Any
+    k_f: Any
+    R_m: Any
+    R_L: Any = 0.0
+    alpha: Any = 2283.0
+    beta: Any = -0.9667
+    f_min: Any = 0.5
+    f_max: Any = 15.0
+    name: str = "custom"
+    source: str = ""
+
+    def __post_init__(self):
+        for n in NAMES:
+            object.__setattr__(self, n, _check(n, getattr(self, n)))
+        if np.any(np.asarray(self.f_min) >= np.asarray(self.f_max)):
+            raise RegensusInputError(
+                f"f_min = {np.min(self.f_min):g} Hz must be below f_max = {np.max(self.f_max):g} Hz"
+            )
+
+    # --- derived quantities -------------------------------------------------------------
+    @property
+    def c_eq(self):
+        """Equivalent motor damping ``k_e k_f / (R_m + R_L)`` [N·s/m], Eq. (3.1)."""
+        return self.k_e * self.k_f / (self.R_m + self.R_L)
+
+    @property
+    def load_share(self):
+        """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
+        return self.R_L / (self.R_m + self.R_L)
+
+    # --- data handling ------------------------------------------------------------------
+    def replace(self, **changes) -> Params:
+        """Return a new set with some fields changed (any field may be given an array)."""
+        unknown = sorted(set(changes) - set(NAMES) - {"name", "source"})
+        if unknown:
+            raise RegensusInputError(
+                f"unknown parameter {unknown[0]!r}; valid keys: {', '.join(NAMES)}"
+            )
+        return dataclasses.replace(self, **changes)
+
+    def values(self) -> dict[str, Any]:
+        """The parameter values keyed by name (floats or arrays), in glossary order."""
+        return {n: getattr(self, n) for n in NAMES}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: name, source and every parameter (arrays become lists)."""
+        out: dict[str, Any] = {"name": self.name, "source": self.source}
+        for n, v in self.values().items():
+            out[n] = v.tolist() if isinstance(v, np.ndarray) else v
+        return out
+
+    def is_scalar(self) -> bool:
+        """True when no field is an array."""
+        return all(not isinstance(v, np.ndarray) for v in self.values().values())
+
+    def to_toml(self) -> str:
+        """TOML text of this set (scalar sets only)."""
+        if not self.is_scalar():
+            raise RegensusInputError("only a set of scalar parameters can be saved as TOML")
+        doc: dict[str, Any] = {"name": self.name}
+        if self.source:
+            doc["source"] = self.source
+        doc.update(self.values())
+        lines = ["# regensus parameter set; units: "
+                 + ", ".join(f"{f.name} [{f.unit}]" for f in FIELDS)]
+        return "\n".join(lines) + "\n" + tomli_w.dumps(doc)
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write this set to ``path`` as TOML, atomically."""
+        return write_text(path, self.to_toml())
+
+    def diff(self, other: Params) -> dict[str, tuple[Any, Any]]:
+        """Fields whose values differ between ``self`` and ``other``: name -> (self, other)."""
+        out = {}
+        for n in NAMES:
+            a, b = getattr(self, n), getattr(other, n)
+            if not np.array_equal(np.asarray(a), np.asarray(b)):
+                out[n] = (a, b)
+        return out
+
+    def table(self) -> str:
+        """A readable table of the set, with units and the derived ``c_eq``."""
+        rows = [f"parameter set: {self.name}"]
+        if self.source:
+            rows.append(f"source: {self.source}")
+        for f in FIELDS:
+            rows.append(f"  {f.name:6s} = {_show(getattr(self, f.name)):>14s}  [{f.unit}]  "
+                        f"{f.description}")
+        rows.append(f"  {'c_eq':6s} = {_show(self.c_eq):>14s}  [N·s/m]  "
+                    "Equivalent motor damping k_e k_f / (R_m + R_L) (derived)")
+        return "\n".join(rows)
+
+
+def _show(v) -> str:
+    if isinstance(v, np.ndarray):
+        return f"array{v.shape}"
+    return f"{v:.6g}"
+
+
+PAPER_SOURCE = (
+    "Table 1 of 'Parameter sensitivity analysis and optimization of vibration energy of a hybrid "
+    "energy-regenerative suspension'; tire law Eq. (2.1) alpha = 2283, beta = -0.9667 over "
+    "0.5-15 Hz; c_s = 1000 N·s/m is the paper's non-optimised damper (Sec. 4)"
+)
+
+_PRESETS: dict[str, dict[str, Any]] = {
+    "paper": dict(
+        m_s=250.0, m_t=45.0, k_s=16000.0, k_t=160000.0, c_s=1000.0,
+        k_e=62.6, k_f=77.9, R_m=10.16, R_L=0.0,
+        alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
+        name="paper", source=PAPER_SOURCE,
+    ),
+}
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names of the built-in parameter sets."""
+    return tuple(_PRESETS)
+
+
+def preset(name: str = "paper") -> Params:
+    """Return a built-in parameter set by name (``"paper"``: the paper's Table 1)."""
+    try:
+        return Params(**_PRESETS[name])
+    except KeyError:
+        raise RegensusInputError(
+            f"unknown preset {name!r}; available: {', '.join(_PRESETS)}"
+        ) from None
+
+
+def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
+    """Build a set from a mapping of keys to values (as read from TOML).
+
+    Every parameter key is required unless ``preset = "NAME"`` is given, in which case the
+    missing ones are taken from that preset. Unknown keys are errors that list the valid keys.
+    """
+    unknown = [k for k in doc if k not in NAMES and k not in _META_KEYS]
+    if unknown:
+        raise RegensusInputError(
+            f"{where}: unknown key {unknown[0]!r}; valid keys: {', '.join(NAMES)} "
+            f"(and name, source, preset)"
+        )
+    base: dict[str, Any] = {}
+    if "preset" in doc:
+        base = preset(str(doc["preset"])).to_dict()
+    missing = [n for n in NAMES if n not in doc and n not in base]
+    if missing:
+        raise RegensusInputError(
+            f"{where}: missing key {missing[0]!r} [{FIELD_BY_NAME[missing[0]].unit}]; "
+            f"a set needs all of {', '.join(NAMES)} (or preset = \"paper\" to fill the rest)"
+        )
+    values = {n: doc.get(n, base.get(n)) for n in NAMES}
+    for n, v in values.items():
+        if isinstance(v, (list, dict)) or isinstance(v, (bool, str)):
+            raise RegensusInputError(
+                f"{where}: {n} = {v!r} [{FIELD_BY_NAME[n].unit}] is not a number"
+            )
+    name = str(doc.get("name", base.get("name", "custom")))
+    source = str(doc.get("source", base.get("source", "")))
+    try:
+        return Params(**values, name=name, source=source)
+    except RegensusInputError as exc:
+        raise RegensusInputError(f"{where}: {exc}") from None
+
+
+def load(path: str | os.PathLike) -> Params:
+    """Load a parameter set from a TOML file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise RegensusInputError(f"parameter file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RegensusInputError(f"parameter file {str(path)!r} cannot be read: {exc}") from None
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise RegensusInputError(f"parameter file {str(path)!r} is not valid TOML: {exc}") from None
+    return from_mapping(doc, where=str(path))
+
+
+def parse_assignment(text: str) -> tuple[str, float]:
+    """Parse ``KEY=VALUE`` (as given to ``--set``) into a key and a float, validated."""
+    if "=" not in text:
+        raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE, e.g. c_s=400")
+    key, _, raw = text.partition("=")
+    key = key.strip()
+    if key not in FIELD_BY_NAME:
+        raise RegensusInputError(f"--set: unknown key {key!r}; valid keys: {', '.join(NAMES)}")
+    try:
+        value = float(raw)
+    except ValueError:
+        raise RegensusInputError(
+            f"--set {key}={raw!r}: not a number [{FIELD_BY_NAME[key].unit}]"
+        ) from None
+    if not math.isfinite(value):
+        raise RegensusInputError(
+            f"--set {key}={raw}: [{FIELD_BY_NAME[key].unit}] must be finite"
+        )
+    return key, value

@@ -1,0 +1,99 @@
+import json
+
+import numpy as np
+import pytest
+
+import regensus
+from conftest import assert_bad_input
+from regensus.cli import main
+
+
+def test_harmonic_json_keys(run_cli):
+    status, out, err = run_cli("harmonic", "--freq", 1, "--cs", 400, "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    for key in ("eta", "p_cs", "p_ct", "p_out", "p_load", "p_in", "c_t", "c_eq", "body_acc_peak",
+                "body_acc_rms", "tire_load_peak", "tire_load_rms", "stroke_peak", "stroke_rms"):
+        assert key in d
+    ref = regensus.harmonic_response(regensus.preset().replace(c_s=400.0), 1.0, 0.015)
+    assert d["eta"] == ref.eta and d["tire_load_rms"] == ref.tire_load_rms
+
+
+def test_harmonic_table_and_set(capsys):
+    assert main(["harmonic", "--freq", "10", "--set", "R_L=5", "--amplitude", "0.005"]) == 0
+    out = capsys.readouterr().out
+    assert "p_load" in out and "[W]" in out and "R_L=5" in out
+
+
+def test_extrapolation_warns_on_one_line(run_cli):
+    status, out, err = run_cli("harmonic", "--freq", 0.2)
+    assert status == 0
+    assert err.strip().startswith("regensus: warning: tire damping law extrapolated to 0.2 Hz")
+
+
+@pytest.mark.parametrize("args, fragments", [
+    (["harmonic", "--freq", "-1"], ["frequency = -1 Hz"]),
+    (["harmonic", "--freq", "abc"], ["--freq", "abc"]),
+    (["harmonic", "--freq", "1", "--cs", "-5"], ["c_s = -5 [N·s/m]"]),
+    (["harmonic", "--freq", "1", "--amplitude", "0"], ["amplitude = 0 m"]),
+    (["harmonic", "--freq", "1", "--set", "ms=3"], ["unknown key 'ms'", "valid keys"]),
+    (["harmonic", "--freq", "1", "--set", "k_t=soft"], ["k_t", "not a number"]),
+    (["harmonic", "--freq", "0.2", "--tire-policy", "error"], ["outside the tire law"]),
+    (["harmonic", "--fre", "1"], ["required: --freq"]),
+    (["harmonic", "--freq", "1", "--params", "missing.toml"], ["does not exist"]),
+    (["nosuch"], ["invalid choice"]),
+])
+def test_bad_input_one_line_exit_2(run_cli, args, fragments):
+    assert_bad_input(*run_cli(*args), *fragments)
+
+
+def test_sweep_csv_and_npz(tmp_path, run_cli):
+    out = tmp_path / "grid.csv"
+    status, _, err = run_cli("sweep", "--freq", "0.5:15:30", "--cs", "200,400,1000",
+                             "--vary", "k_s=10000:20000:3", "--out", out)
+    assert status == 0, err
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("#")
+    header = lines[1].split(",")
+    assert header[:3] == ["frequency [Hz]", "k_s [N/m]", "c_s [N·s/m]"]
+    assert "eta [1]" in header and "tire_load_rms [N]" in header
+    assert len(lines) == 2 + 30 * 3 * 3
+    row = dict(zip(header, lines[2].split(",")))
+    p = regensus.preset().replace(c_s=float(row["c_s [N·s/m]"]), k_s=float(row["k_s [N/m]"]))
+    ref = regensus.harmonic_response(p, float(row["frequency [Hz]"]))
+    assert float(row["eta [1]"]) == ref.eta
+    npz = tmp_path / "grid.npz"
+    assert run_cli("sweep", "--freq", "1,2", "--cs", "100:200:4", "--out", npz)[0] == 0
+    data = np.load(npz)
+    assert data["eta"].shape == (2, 4)
+
+
+@pytest.mark.parametrize("args, fragments", [
+    (["--freq", "1:2"], ["start:stop:count"]),
+    (["--freq", "1:2:0"], ["count must be >= 1"]),
+    (["--freq", "0:2:3"], ["frequency = 0 Hz"]),
+    (["--freq", "1", "--vary", "nope=1,2"], ["unknown key 'nope'"]),
+    (["--freq", "1", "--vary", "m_s=-1,2"], ["m_s = -1 [kg]"]),
+])
+def test_sweep_bad_input_writes_nothing(tmp_path, run_cli, args, fragments):
+    out = tmp_path / "grid.csv"
+    assert_bad_input(*run_cli("sweep", *args, "--out", out), *fragments)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_sweep_bad_extension(tmp_path, run_cli):
+    assert_bad_input(*run_cli("sweep", "--freq", "1", "--out", tmp_path / "x.txt"),
+                     "extension must be one of .csv, .npz")
+
+
+def test_params_show_save_round_trip(tmp_path, run_cli):
+    path = tmp_path / "mine.toml"
+    assert run_cli("params", "save", path, "--set", "c_s=400")[0] == 0
+    status, out, _ = run_cli("params", "show", "--params", path, "--json")
+    d = json.loads(out)
+    assert status == 0 and d["c_s"] == 400.0 and d["c_eq"] == pytest.approx(479.974, abs=1e-3)
+    status, out, _ = run_cli("params", "show")
+    assert "c_eq" in out and "Table 1" in out
+    bad = tmp_path / "bad.toml"
+    bad.write_text(path.read_text().replace("R_m = 10.16", "R_m = 0.0"))
+    assert_bad_input(*run_cli("params", "show", "--params", bad), "R_m = 0 [Ω]")

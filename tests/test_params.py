@@ -1,0 +1,86 @@
+import numpy as np
+import pytest
+
+import regensus
+from regensus.errors import RegensusInputError
+from regensus.params import NAMES, Params, from_mapping, load
+
+
+def test_paper_preset_is_table_1(paper):
+    assert (paper.m_s, paper.m_t, paper.k_s, paper.k_t) == (250, 45, 16000, 160000)
+    assert (paper.k_e, paper.k_f, paper.R_m, paper.R_L) == (62.6, 77.9, 10.16, 0.0)
+    assert (paper.alpha, paper.beta, paper.f_min, paper.f_max) == (2283, -0.9667, 0.5, 15)
+    assert paper.c_s == 1000
+    assert "Table 1" in paper.source
+    # READING.md: Table 1 gives c_eq = 479.97 N·s/m (printed to 2 decimals)
+    assert paper.c_eq == pytest.approx(479.97, abs=0.005)
+
+
+def test_c_eq_with_load_is_derived(paper):
+    p = paper.replace(R_L=10.16)
+    assert p.c_eq == pytest.approx(paper.c_eq / 2, rel=1e-15)
+    assert p.load_share == pytest.approx(0.5)
+    with pytest.raises(TypeError):
+        Params(**{k: 1.0 for k in NAMES if k not in ("f_min", "f_max")}, c_eq=3.0)
+
+
+def test_replace_accepts_arrays_and_validates(paper):
+    p = paper.replace(c_s=np.array([100.0, 200.0]))
+    assert isinstance(p.c_s, np.ndarray)
+    with pytest.raises(RegensusInputError, match=r"c_s = -1 \[N·s/m\].*>= 0"):
+        paper.replace(c_s=np.array([100.0, -1.0]))
+    with pytest.raises(RegensusInputError, match="unknown parameter 'cs'.*valid keys"):
+        paper.replace(cs=3)
+
+
+@pytest.mark.parametrize("key, value, fragment", [
+    ("m_s", 0.0, "m_s = 0 [kg]"),
+    ("k_t", -1.0, "k_t = -1 [N/m]"),
+    ("R_m", 0.0, "R_m = 0 [Ω]"),
+    ("alpha", -5.0, "alpha = -5"),
+    ("c_s", float("nan"), "c_s = nan"),
+    ("k_s", float("inf"), "k_s = inf"),
+    ("beta", "x", "not a number"),
+])
+def test_bad_values_are_named_with_unit(paper, key, value, fragment):
+    with pytest.raises(RegensusInputError) as exc:
+        paper.replace(**{key: value})
+    assert fragment in str(exc.value)
+    assert "\n" not in str(exc.value)
+
+
+def test_band_must_be_ordered(paper):
+    with pytest.raises(RegensusInputError, match="f_min = 20 Hz must be below f_max = 15 Hz"):
+        paper.replace(f_min=20.0)
+
+
+def test_toml_round_trip(tmp_path, paper):
+    path = paper.replace(c_s=400.0, R_L=5.0).save(tmp_path / "set.toml")
+    back = load(path)
+    assert back.diff(paper) == {"c_s": (400.0, 1000.0), "R_L": (5.0, 0.0)}
+    assert back.name == "paper"
+
+
+def test_toml_errors(tmp_path, paper):
+    path = tmp_path / "p.toml"
+    path.write_text(paper.to_toml().replace("m_s =", "ms ="))
+    with pytest.raises(RegensusInputError, match="unknown key 'ms'; valid keys: m_s"):
+        load(path)
+    path.write_text("m_s = 250.0\n")
+    with pytest.raises(RegensusInputError, match="missing key 'm_t' \\[kg\\]"):
+        load(path)
+    path.write_text('preset = "paper"\nm_s = "heavy"\n')
+    with pytest.raises(RegensusInputError, match="m_s = 'heavy' \\[kg\\] is not a number"):
+        load(path)
+    path.write_text("m_s = = 3")
+    with pytest.raises(RegensusInputError, match="not valid TOML"):
+        load(path)
+    with pytest.raises(RegensusInputError, match="does not exist"):
+        load(tmp_path / "nope.toml")
+
+
+def test_preset_key_fills_the_rest():
+    p = from_mapping({"preset": "paper", "c_s": 400.0, "name": "mine"})
+    assert p.c_s == 400.0 and p.m_s == 250.0 and p.name == "mine"
+    with pytest.raises(RegensusInputError, match="unknown preset 'nope'; available: paper"):
+        regensus.preset("nope")
