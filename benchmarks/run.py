@@ -40,8 +40,8 @@ def record(name, value, unit, target, better="lower", **extra):
     RESULTS.append(dict(name=name, value=value, unit=unit, target=target, better=better,
                         meets_target=bool(ok), **extra))
     cmp = "<=" if better == "lower" else ">="
-    print(f"  {'ok ' if ok else 'MISS'} {name:58s} {value:12.4g} {unit:8s} (target {cmp} {target:g})",
-          flush=True)
+    mark = "ok  " if ok else "MISS"
+    print(f"  {mark} {name:58s} {value:12.4g} {unit:8s} (target {cmp} {target:g})", flush=True)
 
 
 # --- issue 2: the closed form ------------------------------------------------------------------
@@ -64,7 +64,23 @@ def bench_harmonic():
            t_ivp / per_point, "x", 1.0, better="higher", ivp_seconds=t_ivp)
 
 
-BENCHES = {"harmonic": bench_harmonic}
+# --- issue 3: sensitivity ---------------------------------------------------------------------
+def bench_sensitivity():
+    from regensus import sensitivity as sens
+
+    p = regensus.preset()
+
+    def oat_and_local():
+        sens.one_at_a_time(p)
+        sens.local_elasticities(p)
+
+    med, _ = timeit(oat_and_local, repeat=7)
+    record("sensitivity: OAT (5 x 5 x 1000) + 10 elasticities x 1000 f", med, "s", 0.2)
+    med, _ = timeit(lambda: sens.sobol_indices(p, samples=1024, seed=0), repeat=3)
+    record("sensitivity: Sobol N=1024, 5 params, 30 f, 3 outputs, CIs", med, "s", 5.0)
+
+
+BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity}
 
 
 def main(argv=None):

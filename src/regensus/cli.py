@@ -176,6 +176,72 @@ def _cmd_params(args):
         emit(args, {"file": str(out)}, f"wrote parameter set {p.name!r} to {out}")
 
 
+# --- sensitivity -----------------------------------------------------------------------------
+def _cmd_sensitivity(args):
+    from . import sensitivity as sens
+    from .fileio import write_csv
+
+    p = load_params(args)
+    if args.samples is not None and args.samples < 8:
+        raise RegensusInputError(f"--samples {args.samples}: must be >= 8 (base samples N)")
+    ranges = sens.load_ranges(args.ranges) if args.ranges else None
+    freq = parse_values(args.freq, "--freq", "Hz") if args.freq else None
+    if freq is not None:
+        from .tire import check_frequency
+
+        check_frequency(freq, "--freq")
+    methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
+    out = Path(args.out) if args.out else None
+    result: dict = {}
+    text = []
+    oat = local = None
+    if "oat" in methods or args.method == "all":
+        oat = sens.one_at_a_time(p, freq, policy=args.tire_policy)
+        result["oat"] = oat.to_dict()
+        text.append(f"one-at-a-time: {', '.join(oat.levels)} at 5 levels, "
+                    f"{oat.frequency.size} frequencies")
+    if "local" in methods or args.method == "all":
+        local = sens.local_elasticities(p, freq, policy=args.tire_policy)
+        result["local"] = local.to_dict()
+        text.append("local elasticities of eta (mean over 0.5-2 Hz | 8-12 Hz):")
+        f = local.frequency
+        for name, v in local.elasticity["eta"].items():
+            lo = np.mean(v[(f >= 0.5) & (f <= 2)]) if np.any((f >= 0.5) & (f <= 2)) else np.nan
+            hi = np.mean(v[(f >= 8) & (f <= 12)]) if np.any((f >= 8) & (f <= 12)) else np.nan
+            text.append(f"  {name:6s} {lo:+9.4f} | {hi:+9.4f}")
+    if "sobol" in methods:
+        sob = sens.sobol_indices(p, ranges, freq, samples=args.samples or 1024, seed=args.seed,
+                                 band_average=args.band_average, policy=args.tire_policy)
+        result["sobol"] = sob.to_dict()
+        text.append(f"Sobol total indices of eta (N = {sob.samples}, seed {sob.seed}):")
+        for j, lab in enumerate(sob.labels):
+            cells = " ".join(f"{n}={sob.ST['eta'][j, i]:.3f}" for i, n in enumerate(sob.names))
+            text.append(f"  {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
+    if oat is not None and local is not None:
+        result["claims"] = sens.paper_claims(oat, local)
+        text.append("the paper's claims, as computed:")
+        for c in result["claims"]["claims"].values():
+            text.append(f"  [{'true ' if c['holds'] else 'FALSE'}] {c['claim']}")
+    if out is not None:
+        from . import plots
+
+        if oat is not None:
+            write_csv(out / "sensitivity_oat.csv", oat.columns())
+            plots.save(plots.oat_figure(oat), out / "fig3_oat.png")
+        if local is not None:
+            write_csv(out / "sensitivity_local.csv", local.columns())
+            plots.save(plots.elasticity_heatmap(local), out / "elasticity_heatmap.png")
+        if "sobol" in result:
+            write_csv(out / "sensitivity_sobol.csv", sob.columns(),
+                      header_comment=[f"seed {sob.seed}, N {sob.samples}"])
+            plots.save(plots.sobol_figure(sob), out / "sobol_indices.png")
+        text.append(f"wrote CSV and figures to {out}")
+    if args.json and len(methods) == 1:
+        result = {**result[methods[0]], **({"claims": result["claims"]} if "claims" in result
+                                           else {})}
+    emit(args, result, "\n".join(text))
+
+
 # --- reproduce -------------------------------------------------------------------------------
 def _cmd_reproduce(args):
     from .reproduce import reproduce
@@ -223,6 +289,21 @@ def build_parser() -> argparse.ArgumentParser:
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_params)
+
+    sp = sub.add_parser("sensitivity", help="sensitivity of eta: Fig. 3, local, Sobol")
+    sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"))
+    sp.add_argument("--freq", help="frequencies [Hz]: start:stop:count or a,b,c "
+                    "(default 0.5:15:1000, Sobol 0.5:15:30)")
+    sp.add_argument("--ranges", metavar="FILE.toml",
+                    help="Sobol ranges: name = [low, high] (default ±20 %% of m_s m_t k_s k_t c_s)")
+    sp.add_argument("--samples", type=int, help="Sobol base samples N (default 1024)")
+    sp.add_argument("--seed", type=int, default=0, help="Sobol seed (default 0)")
+    sp.add_argument("--band-average", action="store_true",
+                    help="Sobol indices of the band mean instead of each frequency")
+    sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_sensitivity)
 
     sp = sub.add_parser("reproduce", help="the whole paper study, figures and report")
     sp.add_argument("--out", default="results", help="output folder (default: results)")

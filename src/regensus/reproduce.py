@@ -58,7 +58,7 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
     """
     t0 = time.perf_counter()
     p = params if params is not None else preset("paper")
-    steps = [_model]
+    steps = [_model, _sensitivity]
     prog = Progress(len(steps), quiet)
     summary: dict = {"seed": seed, "parameters": p.to_dict(), "versions": _versions(),
                      "headline": {}, "claims": {}, "files": []}
@@ -94,3 +94,25 @@ def _model(p: Params, out: Path, summary: dict, seed: int):
     h["eta_10hz_cs500"] = headline("eta_10hz_cs500", 0.39, e10, "1",
                                    "Eq. (3.6), f = 10 Hz, c_s = 500 N·s/m, Z = 0.015 m, c_t from "
                                    "Eq. (2.1) (246.5 N·s/m)")
+
+
+def _sensitivity(p: Params, out: Path, summary: dict, seed: int):
+    """Sensitivity: Fig. 3 (one at a time), exact elasticities, Sobol indices, the claims."""
+    from . import sensitivity as sens
+
+    oat = sens.one_at_a_time(p)
+    local = sens.local_elasticities(p)
+    sob = sens.sobol_indices(p, samples=1024, seed=seed)
+    write_csv(out / "fig3_oat.csv", oat.columns())
+    write_csv(out / "elasticity.csv", local.columns())
+    write_csv(out / "sobol.csv", sob.columns(), header_comment=[f"seed {seed}, N {sob.samples}"])
+    plots.save(plots.oat_figure(oat), out / "fig3_oat.png")
+    plots.save(plots.elasticity_heatmap(local), out / "elasticity_heatmap.png")
+    plots.save(plots.sobol_figure(sob), out / "sobol_indices.png")
+    claims = sens.paper_claims(oat, local)
+    summary["claims"] = {k: {"claim": v["claim"], "holds": v["holds"], "evidence": v["evidence"]}
+                         for k, v in claims["claims"].items()}
+    summary["sensitivity"] = {"ranking_low": claims["ranking_low"],
+                              "ranking_high": claims["ranking_high"],
+                              "bands_hz": claims["bands_hz"],
+                              "sobol_samples": sob.samples, "sobol_seed": seed}

@@ -1,0 +1,437 @@
+"""Sensitivity of the energy efficiency (and comfort, road holding) to the parameters.
+
+Three views, Sec. 3.2 and Fig. 3 of the paper and beyond:
+
+- :func:`one_at_a_time`: ``eta(f)`` at several levels of one parameter, the others held (Fig. 3);
+- :func:`local_elasticities`: exact ``S_p(f) = (p / y) dy/dp`` by the complex-step derivative of
+  the closed form (no finite differences: exact to rounding);
+- :func:`sobol_indices`: global first-order and total Sobol indices over parameter ranges, with
+  SALib's Saltelli/Sobol sampling and bootstrap confidence intervals.
+
+:func:`paper_claims` tests the paper's statements about Fig. 3 with these numbers.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import RegensusInputError
+from .harmonic import KERNEL_KEYS, _kernel
+from .params import FIELD_BY_NAME, Params
+from .tire import check_frequency, tire_damping
+
+#: the structural parameters of Fig. 3, panels (a)-(e)
+FIG3_PARAMETERS = ("m_s", "m_t", "c_s", "k_s", "k_t")
+#: the parameters whose elasticities are computed by default
+LOCAL_PARAMETERS = ("m_s", "m_t", "k_s", "k_t", "c_s", "k_e", "k_f", "R_m", "alpha", "beta")
+#: outputs analysed, with the kernel quantity each is proportional to
+OUTPUTS = {"eta": "eta", "body_acc_rms": "body_acc_peak", "tire_load_rms": "tire_load_peak"}
+_SQRT2 = np.sqrt(2.0)
+
+
+def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:
+    """The kernel on raw parameter values (may be complex: no validation, for complex step)."""
+    c_t = tire_damping(frequency, values["alpha"], values["beta"], values["f_min"],
+                       values["f_max"], policy=policy)
+    c_eq = values["k_e"] * values["k_f"] / (values["R_m"] + values["R_L"])
+    out = _kernel(values["m_s"], values["m_t"], values["k_s"], values["k_t"], values["c_s"],
+                  c_eq, c_t, 2 * np.pi * np.asarray(frequency), amplitude)
+    res = dict(zip(KERNEL_KEYS, out))
+    return {name: (res[k] / _SQRT2 if name != "eta" else res[k]) for name, k in OUTPUTS.items()}
+
+
+# --- one at a time (Fig. 3) ---------------------------------------------------------------------
+@dataclass(frozen=True)
+class OATResult:
+    """``eta(f)`` for levels of each parameter, the others at the base set."""
+
+    frequency: np.ndarray  #: [Hz]
+    levels: dict[str, np.ndarray]  #: parameter -> its values [SI unit of the parameter]
+    eta: dict[str, np.ndarray]  #: parameter -> eta [1], shape (levels, frequencies)
+    base: Params
+
+    def to_dict(self) -> dict:
+        return {"frequency": self.frequency.tolist(),
+                "levels": {k: v.tolist() for k, v in self.levels.items()},
+                "eta": {k: v.tolist() for k, v in self.eta.items()}}
+
+    def columns(self) -> dict:
+        cols: dict[str, Any] = {"frequency [Hz]": self.frequency}
+        for k, lv in self.levels.items():
+            unit = FIELD_BY_NAME[k].unit
+            for v, row in zip(lv, self.eta[k]):
+                cols[f"eta [1] at {k}={v:g} {unit}"] = row
+        return cols
+
+
+def one_at_a_time(params: Params, frequency=None, parameters=FIG3_PARAMETERS,
+                  factors=(0.6, 0.8, 1.0, 1.2, 1.4), values: dict | None = None,
+                  amplitude=0.015, policy="warn") -> OATResult:
+    """Fig. 3: ``eta(f)`` at several levels of each parameter in turn.
+
+    Parameters
+    ----------
+    params : Params
+        Base set (scalar).
+    frequency : array_like, optional
+        Frequencies [Hz]; default 1000 points over 0.5-15 Hz.
+    parameters : sequence of str
+        Parameters varied one at a time.
+    factors : sequence of float
+        Levels as multiples of the base value (default -40 % to +40 %).
+    values : dict, optional
+        Absolute levels per parameter [its SI unit], overriding ``factors`` for those given.
+    amplitude : float
+        Road amplitude [m] (``eta`` does not depend on it: the model is linear).
+    """
+    f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
+    factors = np.asarray(factors, dtype=float)
+    if factors.size == 0 or np.any(~np.isfinite(factors) | (factors <= 0)):
+        raise RegensusInputError("OAT factors must be finite and > 0 (multiples of the base value)")
+    levels, eta = {}, {}
+    from .harmonic import harmonic_response
+
+    for name in parameters:
+        _check_name(name)
+        lv = np.asarray(values[name], float) if values and name in values else \
+            factors * float(getattr(params, name))
+        r = harmonic_response(params.replace(**{name: lv[:, None]}), f[None, :], amplitude,
+                              policy=policy)
+        levels[name], eta[name] = lv, np.asarray(r.eta)
+    return OATResult(frequency=f, levels=levels, eta=eta, base=params)
+
+
+def _check_name(name):
+    if name not in FIELD_BY_NAME or name in ("f_min", "f_max"):
+        valid = ", ".join(n for n in FIELD_BY_NAME if n not in ("f_min", "f_max"))
+        raise RegensusInputError(f"unknown parameter {name!r}; valid: {valid}")
+
+
+# --- local, exact ------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class LocalSensitivity:
+    """Elasticities ``S_p(f) = (p / y) dy/dp`` [1] of each output ``y`` to each parameter ``p``."""
+
+    frequency: np.ndarray  #: [Hz]
+    parameters: tuple[str, ...]
+    elasticity: dict[str, dict[str, np.ndarray]]  #: output -> parameter -> S_p(f) [1]
+    derivative: dict[str, dict[str, np.ndarray]]  #: output -> parameter -> dy/dp [unit y/unit p]
+    value: dict[str, np.ndarray]  #: output -> y(f)
+    base: Params
+
+    def to_dict(self) -> dict:
+        return {
+            "frequency": self.frequency.tolist(),
+            "elasticity": {p: v.tolist() for p, v in self.elasticity["eta"].items()},
+            "elasticity_body_acc_rms": {p: v.tolist()
+                                        for p, v in self.elasticity["body_acc_rms"].items()},
+            "elasticity_tire_load_rms": {p: v.tolist()
+                                         for p, v in self.elasticity["tire_load_rms"].items()},
+            "eta": self.value["eta"].tolist(),
+        }
+
+    def columns(self) -> dict:
+        cols: dict[str, Any] = {"frequency [Hz]": self.frequency}
+        for out, per in self.elasticity.items():
+            for p, v in per.items():
+                cols[f"S_{p} of {out} [1]"] = v
+        return cols
+
+
+def local_elasticities(params: Params, frequency=None, parameters=LOCAL_PARAMETERS,
+                       amplitude=0.015, policy="warn", step: float = 1e-30) -> LocalSensitivity:
+    """Exact local elasticities of ``eta``, RMS body acceleration and RMS tire load.
+
+    Parameters
+    ----------
+    params : Params
+        Base set (scalar).
+    frequency : array_like, optional
+        Frequencies [Hz]; default 1000 points over 0.5-15 Hz.
+    parameters : sequence of str
+        Parameters to differentiate by.
+    step : float
+        Relative complex step ``h / |p|`` [1].
+
+    Notes
+    -----
+    Complex step: ``dy/dp = Im y(p + i h) / h``. The closed form is written in real arithmetic
+    (:func:`regensus.harmonic._kernel`), so this is exact to rounding with no subtractive
+    cancellation, unlike finite differences. All parameters are stepped at once along a new
+    leading axis, so one vectorised evaluation gives every derivative.
+    """
+    f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
+    for name in parameters:
+        _check_name(name)
+    base = params.values()
+    n = len(parameters)
+    values: dict[str, Any] = {}
+    steps = np.empty(n)
+    for k, v in base.items():
+        values[k] = np.full((n, 1), v, dtype=complex)
+    for i, name in enumerate(parameters):
+        h = step * max(abs(base[name]), 1.0)
+        steps[i] = h
+        values[name][i, 0] += 1j * h
+    res = _evaluate_values({k: (v if k not in ("f_min", "f_max") else base[k])
+                            for k, v in values.items()}, f[None, :], amplitude, policy)
+    elasticity, derivative, value = {}, {}, {}
+    for out, y in res.items():
+        y0 = y.real[0]
+        d = y.imag / steps[:, None]
+        value[out] = y0
+        derivative[out] = {p: d[i] for i, p in enumerate(parameters)}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            elasticity[out] = {p: base[p] * d[i] / y0 for i, p in enumerate(parameters)}
+    return LocalSensitivity(frequency=f, parameters=tuple(parameters), elasticity=elasticity,
+                            derivative=derivative, value=value, base=params)
+
+
+# --- global (Sobol) ----------------------------------------------------------------------------
+@dataclass(frozen=True)
+class SobolResult:
+    """First-order and total Sobol indices per output and frequency, with confidence intervals."""
+
+    frequency: np.ndarray  #: [Hz]; with a band average, the band's frequencies
+    names: tuple[str, ...]
+    bounds: dict[str, tuple[float, float]]  #: parameter ranges [SI units]
+    S1: dict[str, np.ndarray]  #: output -> (frequencies (or 1 for a band), parameters)
+    S1_conf: dict[str, np.ndarray]
+    ST: dict[str, np.ndarray]
+    ST_conf: dict[str, np.ndarray]
+    samples: int  #: base samples N (the model ran N (D + 2) times per frequency)
+    seed: int
+    conf_level: float
+    band_average: bool = False
+    labels: list = field(default_factory=list)  #: frequency labels of the rows
+
+    def to_dict(self) -> dict:
+        def per(d):
+            return {p: d["eta"][:, i].tolist() for i, p in enumerate(self.names)}
+
+        out = {"frequency": self.labels, "names": list(self.names),
+               "bounds": {k: list(v) for k, v in self.bounds.items()},
+               "S1": per(self.S1), "S1_conf": per(self.S1_conf),
+               "ST": per(self.ST), "ST_conf": per(self.ST_conf),
+               "samples": self.samples, "seed": self.seed, "conf_level": self.conf_level,
+               "band_average": self.band_average, "outputs": {}}
+        for o in self.S1:
+            out["outputs"][o] = {
+                key: {p: getattr(self, key)[o][:, i].tolist() for i, p in enumerate(self.names)}
+                for key in ("S1", "S1_conf", "ST", "ST_conf")
+            }
+        return out
+
+    def columns(self) -> dict:
+        rows = [(lab, o, p, i, j) for j, lab in enumerate(self.labels) for o in self.S1
+                for i, p in enumerate(self.names)]
+        return {
+            "frequency [Hz]": [r[0] for r in rows],
+            "output": [r[1] for r in rows],
+            "parameter": [r[2] for r in rows],
+            "S1 [1]": [self.S1[r[1]][r[4], r[3]] for r in rows],
+            "S1_conf [1]": [self.S1_conf[r[1]][r[4], r[3]] for r in rows],
+            "ST [1]": [self.ST[r[1]][r[4], r[3]] for r in rows],
+            "ST_conf [1]": [self.ST_conf[r[1]][r[4], r[3]] for r in rows],
+        }
+
+
+def default_ranges(params: Params, names=FIG3_PARAMETERS, spread=0.2) -> dict:
+    """``±spread`` around the base set, for each of ``names`` [SI units]."""
+    return {n: (float(getattr(params, n)) * (1 - spread), float(getattr(params, n)) * (1 + spread))
+            for n in names}
+
+
+def check_ranges(ranges: dict, where: str = "ranges") -> dict:
+    """Validate ``{name: (low, high)}``: known names, low < high, physically allowed bounds."""
+    if not ranges:
+        raise RegensusInputError(f"{where}: no parameter ranges given")
+    out = {}
+    for name, pair in ranges.items():
+        _check_name(name)
+        unit = FIELD_BY_NAME[name].unit
+        try:
+            lo, hi = (float(x) for x in pair)
+        except (TypeError, ValueError):
+            raise RegensusInputError(
+                f"{where}: {name} = {pair!r} must be [low, high] in {unit}") from None
+        if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi:
+            raise RegensusInputError(
+                f"{where}: {name} range [{lo:g}, {hi:g}] {unit}: low must be below high")
+        from .params import _check
+
+        try:
+            _check(name, lo)
+            _check(name, hi)
+        except RegensusInputError as exc:
+            raise RegensusInputError(f"{where}: range of {exc}") from None
+        out[name] = (lo, hi)
+    return out
+
+
+def load_ranges(path) -> dict:
+    """Read ``name = [low, high]`` pairs (top level or under ``[ranges]``) from a TOML file."""
+    path = Path(path)
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RegensusInputError(f"ranges file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise RegensusInputError(f"ranges file {str(path)!r} cannot be read: {exc}") from None
+    return check_ranges(doc.get("ranges", doc), where=str(path))
+
+
+def sobol_sample(problem: dict, samples: int, seed: int) -> np.ndarray:
+    """Saltelli's sample for first-order and total indices (SALib ``sample.sobol``)."""
+    from SALib.sample import sobol
+
+    return sobol.sample(problem, int(samples), calc_second_order=False, seed=seed)
+
+
+def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0.95,
+                  num_resamples: int = 100):
+    """First-order and total indices of each column of ``Y`` (SALib ``analyze.sobol``).
+
+    Returns ``(S1, S1_conf, ST, ST_conf)``, each of shape ``(columns, parameters)``.
+    """
+    from SALib.analyze import sobol
+
+    Y = np.asarray(Y).reshape(len(Y), -1)
+    rows = [sobol.analyze(problem, Y[:, j], calc_second_order=False, num_resamples=num_resamples,
+                          conf_level=conf_level, seed=seed) for j in range(Y.shape[1])]
+    return tuple(np.array([r[k] for r in rows]) for k in ("S1", "S1_conf", "ST", "ST_conf"))
+
+
+def sobol_indices(params: Params, ranges: dict | None = None, frequency=None,
+                  samples: int = 1024, seed: int = 0, band_average: bool = False,
+                  amplitude: float = 0.015, conf_level: float = 0.95, num_resamples: int = 100,
+                  outputs=tuple(OUTPUTS), policy: str = "warn") -> SobolResult:
+    """Sobol first-order and total indices of ``eta`` (and RMS body acceleration, tire load).
+
+    Parameters
+    ----------
+    params : Params
+        Base set: parameters without a range stay at their base value.
+    ranges : dict, optional
+        ``{name: (low, high)}`` in SI units; default ±20 % on m_s, m_t, k_s, k_t, c_s.
+    frequency : array_like, optional
+        Frequencies [Hz]; default 30 points over 0.5-15 Hz.
+    samples : int
+        Base sample count ``N`` (a power of two for Sobol' sequences).
+    seed : int
+        Seed of the scrambled Sobol' sequence and of the bootstrap.
+    band_average : bool
+        Analyse the mean of each output over ``frequency`` instead of each frequency.
+
+    Notes
+    -----
+    SALib ``sample.sobol`` (Saltelli's scheme, no second-order terms) and ``analyze.sobol``
+    (Saltelli 2010 / Jansen estimators, bootstrap confidence intervals at ``conf_level``). The
+    model runs once, vectorised over all ``N (D + 2)`` samples and all frequencies.
+    """
+    ranges = check_ranges(default_ranges(params) if ranges is None else ranges)
+    if int(samples) != samples or samples < 8:
+        raise RegensusInputError(f"samples = {samples}: the base sample count must be >= 8")
+    f = check_frequency(np.linspace(0.5, 15, 30) if frequency is None else np.ravel(frequency))
+    names = tuple(ranges)
+    problem = {"num_vars": len(names), "names": list(names),
+               "bounds": [list(ranges[n]) for n in names]}
+    X = sobol_sample(problem, int(samples), seed)
+    values = params.values()
+    for i, n in enumerate(names):
+        values[n] = X[:, i][:, None]
+    Y = _evaluate_values(values, f[None, :], amplitude, policy)
+    labels = [float(x) for x in f]
+    if band_average:
+        Y = {k: v.mean(axis=1, keepdims=True) for k, v in Y.items()}
+        labels = [f"{f.min():g}-{f.max():g} (mean)"]
+    S1, S1c, ST, STc = {}, {}, {}, {}
+    for out in outputs:
+        S1[out], S1c[out], ST[out], STc[out] = sobol_analyze(
+            problem, Y[out], seed=seed, conf_level=conf_level, num_resamples=num_resamples)
+    return SobolResult(frequency=f, names=names, bounds=ranges, S1=S1, S1_conf=S1c, ST=ST,
+                       ST_conf=STc, samples=int(samples), seed=seed, conf_level=conf_level,
+                       band_average=band_average, labels=labels)
+
+
+# --- the paper's claims ---------------------------------------------------------------------
+LOW_BAND = (0.5, 2.0)  #: "low frequency", around the 1 Hz body resonance [Hz]
+MID_BAND = (3.0, 7.0)  #: "middle frequency" [Hz]
+HIGH_BAND = (8.0, 12.0)  #: "high frequency", around the 10 Hz wheel resonance [Hz]
+#: a change of eta below this over the ±40 % levels counts as "almost no effect" [1]
+NEGLIGIBLE_ETA_CHANGE = 0.02
+
+
+def _band(f, band):
+    return (f >= band[0]) & (f <= band[1])
+
+
+def paper_claims(oat: OATResult, local: LocalSensitivity) -> dict:
+    """The paper's statements on Fig. 3, each computed true or false with the figure behind it.
+
+    Bands: low 0.5-2 Hz, middle 3-7 Hz, high 8-12 Hz. "Almost no effect" / "barely matters":
+    the largest change of ``eta`` across the ±40 % levels stays below 0.02 (2 points). Signs and
+    steepness use the exact elasticities averaged over each band.
+    """
+    fo, fl = oat.frequency, local.frequency
+    S = local.elasticity["eta"]
+    D = local.derivative["eta"]
+
+    def spread(name, band):
+        e = oat.eta[name][:, _band(fo, band)]
+        return float(np.max(e.max(axis=0) - e.min(axis=0)))
+
+    def mean_S(name, band):
+        return float(np.mean(S[name][_band(fl, band)]))
+
+    structural = [p for p in FIG3_PARAMETERS if p in S]
+
+    def ranking(band):
+        score = {p: float(np.mean(np.abs(S[p][_band(fl, band)]))) for p in S}
+        return sorted(score.items(), key=lambda kv: -kv[1])
+
+    low_rank, high_rank = ranking(LOW_BAND), ranking(HIGH_BAND)
+    struct_low = [p for p, _ in low_rank if p in structural]
+    struct_high = [p for p, _ in high_rank if p in structural]
+    full = (0.5, 15.0)
+    claims = {}
+
+    def claim(key, text, value, evidence):
+        claims[key] = {"claim": text, "holds": bool(value), "evidence": evidence}
+
+    claim("m_s_negligible", "the sprung mass has almost no effect on eta",
+          spread("m_s", full) < NEGLIGIBLE_ETA_CHANGE,
+          {"max_eta_change_0.5_15Hz": spread("m_s", full), "threshold": NEGLIGIBLE_ETA_CHANGE})
+    claim("m_t_lowers_high_not_low",
+          "the unsprung mass lowers eta at high frequency and barely matters at low",
+          mean_S("m_t", HIGH_BAND) < 0 and spread("m_t", LOW_BAND) < NEGLIGIBLE_ETA_CHANGE,
+          {"mean_elasticity_high": mean_S("m_t", HIGH_BAND),
+           "max_eta_change_low": spread("m_t", LOW_BAND), "threshold": NEGLIGIBLE_ETA_CHANGE})
+    d_low = float(np.mean(np.abs(D["c_s"][_band(fl, LOW_BAND)])))
+    d_high = float(np.mean(np.abs(D["c_s"][_band(fl, HIGH_BAND)])))
+    claim("c_s_lowers_more_at_low", "eta falls with c_s, more steeply at low frequency",
+          bool(np.all(D["c_s"] < 0)) and d_low > d_high,
+          {"max_derivative_0.5_15Hz": float(np.max(D["c_s"])),
+           "mean_abs_derivative_low_per_Ns_m": d_low, "mean_abs_derivative_high_per_Ns_m": d_high})
+    mid_high = (MID_BAND[0], HIGH_BAND[1])
+    claim("k_s_low_down_mid_high_up",
+          "k_s lowers eta at low frequency and raises it slightly at middle/high frequency",
+          mean_S("k_s", LOW_BAND) < 0 and mean_S("k_s", mid_high) > 0,
+          {"mean_elasticity_low": mean_S("k_s", LOW_BAND),
+           "mean_elasticity_mid_high": mean_S("k_s", mid_high)})
+    claim("k_t_raises_high", "k_t raises eta at high frequency", mean_S("k_t", HIGH_BAND) > 0,
+          {"mean_elasticity_high": mean_S("k_t", HIGH_BAND)})
+    claim("c_s_most_sensitive", "the damper c_s is the most sensitive structural parameter",
+          bool(struct_low and struct_high and struct_low[0] == "c_s" and struct_high[0] == "c_s"),
+          {"structural_ranking_low": struct_low, "structural_ranking_high": struct_high})
+    return {
+        "bands_hz": {"low": LOW_BAND, "middle": MID_BAND, "high": HIGH_BAND},
+        "ranking_low": [{"parameter": p, "mean_abs_elasticity": s} for p, s in low_rank],
+        "ranking_high": [{"parameter": p, "mean_abs_elasticity": s} for p, s in high_rank],
+        "claims": claims,
+    }

@@ -1,0 +1,147 @@
+import json
+
+import numpy as np
+import pytest
+
+from conftest import assert_bad_input
+from regensus import sensitivity as sens
+from regensus.errors import RegensusInputError
+from regensus.harmonic import harmonic_response
+
+
+def test_oat_levels_and_shapes(paper):
+    oat = sens.one_at_a_time(paper)
+    assert oat.frequency.size == 1000
+    assert list(oat.levels) == ["m_s", "m_t", "c_s", "k_s", "k_t"]
+    np.testing.assert_allclose(oat.levels["c_s"], [600, 800, 1000, 1200, 1400])
+    assert oat.eta["k_t"].shape == (5, 1000)
+    # the middle level is the base set itself
+    np.testing.assert_array_equal(oat.eta["m_t"][2], harmonic_response(paper, oat.frequency).eta)
+    absolute = sens.one_at_a_time(paper, [1.0, 10.0], parameters=["c_s"],
+                                  values={"c_s": [400.0, 500.0]})
+    assert absolute.eta["c_s"][0, 0] == pytest.approx(0.527665, abs=1e-6)
+
+
+def test_local_matches_central_differences(paper):
+    f = np.linspace(0.5, 15, 40)
+    loc = sens.local_elasticities(paper, f)
+    base = paper.values()
+    for name in sens.LOCAL_PARAMETERS:
+        h = 1e-5 * abs(base[name])
+        up = sens._evaluate_values({**base, name: base[name] + h}, f, 0.015)
+        dn = sens._evaluate_values({**base, name: base[name] - h}, f, 0.015)
+        for out in sens.OUTPUTS:
+            fd = (up[out] - dn[out]) / (2 * h)
+            exact = loc.derivative[out][name]
+            scale = np.max(np.abs(exact)) + 1e-300
+            # central differences carry O(h^2) truncation and rounding ~ eps/h: 1e-6 relative
+            np.testing.assert_allclose(exact, fd, rtol=1e-6, atol=1e-6 * scale,
+                                       err_msg=f"{out} by {name}")
+
+
+def test_without_tire_damping_only_dampings_matter(paper):
+    loc = sens.local_elasticities(paper.replace(alpha=0.0), np.linspace(0.5, 15, 50))
+    for name in ("m_s", "m_t", "k_s", "k_t", "alpha", "beta"):
+        np.testing.assert_allclose(loc.elasticity["eta"][name], 0.0, atol=1e-13)
+    # eta = c_eq / (c_s + c_eq): S_cs = -c_s / (c_s + c_eq) exactly
+    c_eq = paper.c_eq
+    np.testing.assert_allclose(loc.elasticity["eta"]["c_s"], -1000 / (1000 + c_eq), rtol=1e-12)
+    # and k_e, k_f enter through c_eq alone: S_ke = S_kf = -S_Rm = c_s / (c_s + c_eq)
+    np.testing.assert_allclose(loc.elasticity["eta"]["k_e"], 1000 / (1000 + c_eq), rtol=1e-12)
+    np.testing.assert_allclose(loc.elasticity["eta"]["R_m"], -1000 / (1000 + c_eq), rtol=1e-12)
+
+
+def ishigami(X, a=7.0, b=0.1):
+    return np.sin(X[:, 0]) + a * np.sin(X[:, 1]) ** 2 + b * X[:, 2] ** 4 * np.sin(X[:, 0])
+
+
+def test_sobol_method_on_ishigami():
+    """The sampling/analysis path against the Ishigami function's analytic indices."""
+    a, b = 7.0, 0.1
+    V = a**2 / 8 + b * np.pi**4 / 5 + b**2 * np.pi**8 / 18 + 0.5
+    V1 = 0.5 * (1 + b * np.pi**4 / 5) ** 2
+    V2 = a**2 / 8
+    V13 = b**2 * np.pi**8 / 18 - b**2 * np.pi**8 / 50
+    S1 = np.array([V1, V2, 0.0]) / V
+    ST = np.array([V1 + V13, V2, V13]) / V
+    problem = {"num_vars": 3, "names": ["x1", "x2", "x3"], "bounds": [[-np.pi, np.pi]] * 3}
+    X = sens.sobol_sample(problem, 4096, seed=3)
+    s1, s1c, st, stc = sens.sobol_analyze(problem, ishigami(X), seed=3)
+    # agreement within 3 bootstrap half-widths (95 %), and never worse than 0.03 absolute
+    assert np.all(np.abs(s1[0] - S1) < np.maximum(3 * s1c[0], 0.01))
+    assert np.all(np.abs(st[0] - ST) < np.maximum(3 * stc[0], 0.01))
+    assert np.all(np.abs(s1[0] - S1) < 0.03) and np.all(np.abs(st[0] - ST) < 0.03)
+
+
+def test_sobol_on_model_is_seeded_and_sensible(paper):
+    a = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=5)
+    b = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=5)
+    c = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=6)
+    np.testing.assert_array_equal(a.ST["eta"], b.ST["eta"])
+    assert not np.array_equal(a.ST["eta"], c.ST["eta"])
+    assert a.to_dict()["seed"] == 5
+    # at 1 Hz eta is dominated by c_s (ranges +-20 %): ST(c_s) > 0.9
+    assert a.ST["eta"][0, a.names.index("c_s")] > 0.9
+    # m_s has almost no influence anywhere
+    assert np.all(a.ST["eta"][:, a.names.index("m_s")] < 0.02)
+    band = sens.sobol_indices(paper, frequency=np.linspace(8, 12, 5), samples=256, seed=5,
+                              band_average=True)
+    assert band.S1["eta"].shape == (1, 5)
+
+
+@pytest.mark.parametrize("ranges, fragment", [
+    ({"m_s": (300, 200)}, "low must be below high"),
+    ({"mass": (1, 2)}, "unknown parameter 'mass'"),
+    ({"m_t": (-5, 50)}, "m_t = -5 [kg]"),
+    ({"k_s": (1, "x")}, "must be [low, high]"),
+])
+def test_bad_ranges(paper, ranges, fragment):
+    with pytest.raises(RegensusInputError) as exc:
+        sens.check_ranges(ranges)
+    assert fragment in str(exc.value)
+
+
+def test_claims_are_computed_not_fixed(paper):
+    f = np.linspace(0.5, 15, 300)
+    claims = sens.paper_claims(sens.one_at_a_time(paper, f), sens.local_elasticities(paper, f))
+    assert set(claims["claims"]) == {"m_s_negligible", "m_t_lowers_high_not_low",
+                                     "c_s_lowers_more_at_low", "k_s_low_down_mid_high_up",
+                                     "k_t_raises_high", "c_s_most_sensitive"}
+    assert claims["claims"]["k_t_raises_high"]["holds"]
+    # a suspension with a much heavier body: m_s now matters, and the tool says so
+    heavy = paper.replace(m_s=250.0, k_s=16000.0, k_t=40000.0)
+    c2 = sens.paper_claims(sens.one_at_a_time(heavy, f, factors=(0.2, 1.0, 3.0)),
+                           sens.local_elasticities(heavy, f))
+    assert c2["claims"]["m_s_negligible"]["holds"] is False
+
+
+def test_cli_local_and_sobol_json(run_cli, tmp_path):
+    status, out, err = run_cli("sensitivity", "--method", "local", "--freq", "1,5,10", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["frequency"] == [1.0, 5.0, 10.0]
+    assert set(d["elasticity"]) == set(sens.LOCAL_PARAMETERS)
+    assert len(d["elasticity"]["c_s"]) == 3
+    ranges = tmp_path / "r.toml"
+    ranges.write_text("[ranges]\nc_s = [300.0, 1500.0]\nk_t = [120000.0, 200000.0]\n")
+    status, out, err = run_cli("sensitivity", "--method", "sobol", "--freq", "1,10",
+                               "--samples", "128", "--seed", "2", "--ranges", ranges, "--json",
+                               "--out", tmp_path / "o")
+    assert status == 0, err
+    d = json.loads(out)
+    assert set(d["S1"]) == {"c_s", "k_t"} and len(d["ST_conf"]["k_t"]) == 2 and d["seed"] == 2
+    assert (tmp_path / "o" / "sobol_indices.png").stat().st_size > 5000
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("c_s = [1500.0, 300.0]", "low must be below high"),
+    ("cs = [1.0, 2.0]", "unknown parameter 'cs'"),
+    ("k_t = [-1.0, 2.0]", "k_t = -1 [N/m]"),
+    ("c_s = [", "cannot be read"),
+])
+def test_cli_bad_ranges(run_cli, tmp_path, text, fragment):
+    ranges = tmp_path / "r.toml"
+    ranges.write_text(text)
+    assert_bad_input(*run_cli("sensitivity", "--method", "sobol", "--ranges", ranges,
+                              "--out", tmp_path / "o"), fragment)
+    assert not (tmp_path / "o").exists()
