@@ -80,7 +80,58 @@ def bench_sensitivity():
     record("sensitivity: Sobol N=1024, 5 params, 30 f, 3 outputs, CIs", med, "s", 5.0)
 
 
-BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity}
+# --- issue 4: optimisation --------------------------------------------------------------------
+def bench_optimize():
+    from regensus import optimize as opt
+    from regensus.objective import WEIGHT_PRESETS, Objective
+
+    p = regensus.preset()
+    w = WEIGHT_PRESETS["1hz"]
+    bounds = {"c_s": (50.0, 3000.0)}
+
+    def swarm():
+        obj = Objective(p, 1.0, w)
+        return opt.particle_swarm(obj, bounds, seed=0, **opt.PSO_DEFAULTS)
+
+    med, _ = timeit(swarm, repeat=9)
+    record("optimize: our swarm, 100 particles x 100 iterations", med * 1e3, "ms", 20.0)
+    obj = Objective(p, 1.0, w)
+    med_exact, _ = timeit(lambda: opt.optimize_exact(obj, bounds), repeat=15)
+    record("optimize: exact one-variable optimum", med_exact * 1e3, "ms", 2.0)
+    f = np.linspace(0.5, 15, 146)
+    med_s, _ = timeit(lambda: opt.damping_schedule(p, f), repeat=3)
+    record("optimize: damping schedule at 146 frequencies", med_s, "s", 0.5)
+    try:
+        import logging
+
+        from pyswarms.single import GlobalBestPSO
+    except ImportError:
+        print("  (pyswarms not installed: no comparison)")
+        return
+    logging.getLogger("pyswarms").setLevel(logging.ERROR)
+    obj = Objective(p, 1.0, w)
+
+    def cost(x):
+        J, v = obj(x)
+        return J + 1e9 * v  # pyswarms has no feasibility rule: a penalty
+
+    def theirs():
+        s = GlobalBestPSO(n_particles=100, dimensions=1,
+                          options={"c1": 2.0, "c2": 2.0, "w": 0.8},
+                          bounds=(np.array([50.0]), np.array([3000.0])),
+                          velocity_clamp=(-1475, 1475))
+        return s.optimize(cost, iters=100, verbose=False)
+
+    med_theirs, _ = timeit(theirs, repeat=3)
+    best_cost, best_x = theirs()
+    x_exact = opt.optimize_exact(Objective(p, 1.0, w), bounds).x_opt[0]
+    record("optimize: pyswarms GlobalBestPSO time / ours", med_theirs / med, "x", 1.0,
+           better="higher", pyswarms_ms=med_theirs * 1e3, pyswarms_c_s=float(best_x[0]),
+           exact_c_s=x_exact)
+
+
+BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
+           "optimize": bench_optimize}
 
 
 def main(argv=None):

@@ -242,6 +242,120 @@ def _cmd_sensitivity(args):
     emit(args, result, "\n".join(text))
 
 
+# --- optimize --------------------------------------------------------------------------------
+def _parse_bounds(text, name="c_s"):
+    from .objective import check_bounds
+
+    parts = text.split(":")
+    try:
+        lo, hi = (float(x) for x in parts)
+    except ValueError:
+        raise RegensusInputError(f"--bounds {text!r}: expected LO:HI in N·s/m") from None
+    return check_bounds((lo, hi), name)
+
+
+def _cmd_optimize(args):
+    from . import objective as objm
+    from . import optimize as opt
+    from .fileio import write_csv
+
+    p = load_params(args)
+    if args.weights and args.preset:
+        raise RegensusInputError("give either --weights or --preset, not both")
+    limits = objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    variables = tuple(v.strip() for v in args.vars.split(",") if v.strip())
+    bounds = {"c_s": _parse_bounds(args.bounds)} if args.bounds else None
+    out = Path(args.out) if args.out else None
+    if args.schedule:
+        from .tire import check_frequency
+
+        f = check_frequency(parse_values(args.schedule, "--schedule", "Hz"), "--schedule")
+        w = _weights(args, objm, default=(1.0, 1.0, 1.0))
+        sched = opt.damping_schedule(p, f, w, args.form, bounds,
+                                     None if args.amplitude is None else args.amplitude,
+                                     limits, policy=args.tire_policy)
+        text = [f"optimal damper by frequency (weights {w}, form {args.form}):",
+                f"{'f [Hz]':>8s} {'c_s* [N·s/m]':>13s} {'eta':>7s} {'a_rms':>8s} "
+                f"{'F_rms':>8s} feasible"]
+        step = max(1, f.size // 30)
+        for i in range(0, f.size, step):
+            text.append(f"{f[i]:8.3g} {sched.c_s_opt[i]:13.1f} {sched.eta[i]:7.3f} "
+                        f"{sched.body_acc_rms[i]:8.3f} {sched.tire_load_rms[i]:8.1f} "
+                        f"{'yes' if sched.feasible[i] else 'NO'}"
+                        f"{' (at bound)' if sched.at_bound[i] else ''}")
+        if out is not None:
+            from . import plots
+
+            write_csv(out / "damping_schedule.csv", sched.columns())
+            plots.save(plots.schedule_figure(sched), out / "damping_schedule.png")
+        emit(args, sched.to_dict(), "\n".join(text))
+        return
+    if args.freq is None:
+        raise RegensusInputError("optimize needs --freq F (or --schedule LO:HI:N)")
+    from .tire import check_frequency
+
+    f = check_frequency(parse_values(args.freq, "--freq", "Hz"), "--freq")
+    amplitude = 0.015 if args.amplitude is None else args.amplitude
+    w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
+    if args.pareto:
+        from . import pareto
+
+        if variables == ("c_s",):
+            front = pareto.pareto_front_1d(p, f, bounds["c_s"] if bounds else (50.0, 3000.0),
+                                           amplitude=amplitude, constraints=limits,
+                                           policy=args.tire_policy)
+        else:
+            front = pareto.pareto_front_nsga2(p, f, variables, bounds, seed=args.seed,
+                                              generations=args.iterations or 100,
+                                              population=args.particles or 100,
+                                              amplitude=amplitude, constraints=limits,
+                                              policy=args.tire_policy)
+        if out is not None:
+            from . import plots
+
+            write_csv(out / "pareto_front.csv", front.columns())
+            plots.save(plots.pareto_figure(front), out / "pareto_front.png")
+        emit(args, front.to_dict(),
+             f"Pareto front over {', '.join(variables)} at {args.freq} Hz: {front.eta.size} "
+             f"non-dominated designs of {front.candidates}; eta {front.eta.min():.3f}-"
+             f"{front.eta.max():.3f}" if front.eta.size else "Pareto front: no feasible design")
+        return
+    settings = {k: v for k, v in (("particles", args.particles),
+                                  ("iterations", args.iterations)) if v is not None}
+    res = opt.optimize(p, f if f.size > 1 else float(f[0]), w, args.form, args.method, bounds,
+                       args.seed, amplitude, limits, variables, args.efficiency,
+                       args.tire_policy, **settings)
+    text = [f"{res.method} optimum at {args.freq} Hz, Z = {amplitude:g} m",
+            f"  objective: {res.objective_text}",
+            "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt))]
+    if res.x_exact is not None and res.method == "pso":
+        text.append(f"  exact optimum {res.x_exact[0]:.6g}; relative gap in J {res.gap:.2e}")
+    text += [f"  eta = {res.eta:.4f}, body_acc_rms = {res.body_acc_rms:.4g} m/s^2, "
+             f"tire_load_rms = {res.tire_load_rms:.4g} N, J = {res.objective:.6g}",
+             "  feasible: " + ("yes" if res.feasible else
+                               "NO - no design in the bounds meets the constraints; least "
+                               "violation") + " "
+             f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
+             f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
+             f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+    emit(args, res.to_dict(), "\n".join(text))
+
+
+def _weights(args, objm, default):
+    if args.preset:
+        return objm.weights_for(args.preset)
+    if args.weights:
+        try:
+            values = [float(x) for x in args.weights.split(",")]
+        except ValueError:
+            raise RegensusInputError(
+                f"--weights {args.weights!r}: expected r1,r2,r3 (three numbers >= 0)") from None
+        return objm.check_weights(values)
+    return default
+
+
 # --- reproduce -------------------------------------------------------------------------------
 def _cmd_reproduce(args):
     from .reproduce import reproduce
@@ -304,6 +418,32 @@ def build_parser() -> argparse.ArgumentParser:
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_sensitivity)
+
+    sp = sub.add_parser("optimize", help="optimal damper: swarm, exact, schedule, Pareto")
+    sp.add_argument("--freq", help="excitation frequency [Hz] (a list or range: band mean)")
+    g = sp.add_mutually_exclusive_group()
+    g.add_argument("--weights", help="r1,r2,r3 (efficiency, comfort, road holding)")
+    g.add_argument("--preset", help="Table 2 weights: 1hz or 10hz (default: nearest)")
+    sp.add_argument("--form", default="ratio", help="objective form: ratio, deficit, printed")
+    sp.add_argument("--method", default="pso", help="pso (default) or exact")
+    sp.add_argument("--bounds", help="c_s bounds LO:HI [N·s/m] (default 50:3000)")
+    sp.add_argument("--seed", type=int, default=0, help="swarm / NSGA-II seed (default 0)")
+    sp.add_argument("--amplitude", type=float, help="road amplitude [m] (default 0.015; "
+                    "with --schedule the bench protocol's 15 mm / 5 mm)")
+    sp.add_argument("--vars", default="c_s", help="design variables, e.g. c_s,k_s,R_L")
+    sp.add_argument("--particles", type=int, help="swarm size (default 100)")
+    sp.add_argument("--iterations", type=int, help="swarm iterations (default 100)")
+    sp.add_argument("--max-body-acc", type=float, default=4.0,
+                    help="body acceleration peak limit [m/s^2] (0: off; default 4)")
+    sp.add_argument("--max-tire-load", type=float, default=3000.0,
+                    help="tire dynamic load peak limit [N] (0: off; default 3000)")
+    sp.add_argument("--efficiency", default="eta", help="eta (paper) or load (to R_L)")
+    sp.add_argument("--schedule", metavar="LO:HI:N", help="optimal c_s at each frequency")
+    sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_optimize)
 
     sp = sub.add_parser("reproduce", help="the whole paper study, figures and report")
     sp.add_argument("--out", default="results", help="output folder (default: results)")

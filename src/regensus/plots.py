@@ -136,3 +136,90 @@ def sobol_figure(sobol, output="eta", max_panels=12):
                  f"{int(100 * sobol.conf_level)} % intervals)")
     fig.tight_layout()
     return fig
+
+
+def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="",
+               c_opt=None, c_pso=None, paper_cs=None, paper_eta=None, title=""):
+    """One panel of Fig. 4: eta and a comfort / road-holding metric against ``c_s``."""
+    ax.plot(c_s, 100 * np.asarray(eta), color="C0", lw=2, label=r"$\eta$")
+    ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
+    ax.set_ylabel(r"energy efficiency $\eta$ [%]", color="C0")
+    ax2 = ax.twinx()
+    ax2.plot(c_s, metric, color="C1", lw=2, label=metric_label)
+    ax2.set_ylabel(metric_label, color="C1")
+    if limit_rms is not None:
+        ax2.axhline(limit_rms, color="C1", ls="--", lw=1, label=limit_label)
+    if c_opt is not None:
+        ax.axvline(c_opt, color="k", ls=":", lw=1.2, label=f"exact optimum {c_opt:.1f}")
+    if c_pso is not None:
+        ax.plot([c_pso], [100 * np.interp(c_pso, c_s, eta)], "k^", ms=7,
+                label=f"swarm {c_pso:.1f}")
+    if paper_cs is not None:
+        ax.plot([paper_cs], [100 * paper_eta], "s", color="C3", ms=7,
+                label=f"paper: {paper_cs:g} N·s/m, {100 * paper_eta:.0f} %")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
+    ax.grid(alpha=0.3)
+    ax.set_title(title)
+    return ax
+
+
+def fig4_figure(panels):
+    """Fig. 4 (a) 1 Hz and (b) 10 Hz; ``panels`` is a list of keyword dicts for fig4_panel."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.4), squeeze=False)
+    for ax, kw in zip(axes.ravel(), panels):
+        fig4_panel(ax, **kw)
+    fig.suptitle("Fig. 4 - damper coefficient against efficiency, comfort and road holding")
+    fig.tight_layout()
+    return fig
+
+
+def schedule_figure(schedule):
+    """The optimal damper ``c_s*(f)`` and eta, comfort and road holding along it."""
+    plt = _plt()
+    fig, axes = plt.subplots(2, 2, figsize=(10, 6.4), sharex=True)
+    f = schedule.frequency
+    ax = axes[0, 0]
+    ax.plot(f, schedule.c_s_opt, "k-", lw=2)
+    bad = ~schedule.feasible
+    if np.any(bad):
+        ax.plot(f[bad], schedule.c_s_opt[bad], "rx", label="infeasible (least violation)")
+        ax.legend(fontsize=8)
+    ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]")
+    axes[0, 1].plot(f, 100 * schedule.eta, color="C0")
+    axes[0, 1].set_ylabel(r"$\eta$ [%]")
+    axes[1, 0].plot(f, schedule.body_acc_rms, color="C1")
+    axes[1, 0].set_ylabel("RMS body acceleration [m/s²]")
+    axes[1, 1].plot(f, schedule.tire_load_rms, color="C2")
+    axes[1, 1].set_ylabel("RMS tire dynamic load [N]")
+    for a in axes.ravel():
+        a.grid(alpha=0.3)
+    for a in axes[1]:
+        a.set_xlabel("excitation frequency [Hz]")
+    r1, r2, r3 = schedule.weights
+    fig.suptitle(f"Damping by frequency: weights r1={r1:g}, r2={r2:g}, r3={r3:g}, "
+                 f"form '{schedule.form}', bench-protocol amplitudes")
+    fig.tight_layout()
+    return fig
+
+
+def pareto_figure(front, title=""):
+    """The Pareto front: RMS body acceleration against eta, coloured by RMS tire load."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.6, 4.6))
+    sc = ax.scatter(front.body_acc_rms, 100 * front.eta, c=front.tire_load_rms, s=10,
+                    cmap="plasma")
+    fig.colorbar(sc, ax=ax, label="RMS tire dynamic load [N]")
+    if front.variables == ("c_s",) and front.eta.size:
+        for cs in (200, 400, 1000, 2000):
+            i = int(np.argmin(np.abs(front.x[:, 0] - cs)))
+            if abs(front.x[i, 0] - cs) < 0.02 * cs:
+                ax.annotate(f"c_s={cs}", (front.body_acc_rms[i], 100 * front.eta[i]),
+                            fontsize=8, xytext=(5, 5), textcoords="offset points")
+    ax.set_xlabel("RMS body acceleration [m/s²]")
+    ax.set_ylabel(r"energy efficiency $\eta$ [%]")
+    ax.grid(alpha=0.3)
+    ax.set_title(title or f"Pareto front over {', '.join(front.variables)} ({front.method})")
+    return fig

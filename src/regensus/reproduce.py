@@ -58,7 +58,7 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
     """
     t0 = time.perf_counter()
     p = params if params is not None else preset("paper")
-    steps = [_model, _sensitivity]
+    steps = [_model, _sensitivity, _optimisation]
     prog = Progress(len(steps), quiet)
     summary: dict = {"seed": seed, "parameters": p.to_dict(), "versions": _versions(),
                      "headline": {}, "claims": {}, "files": []}
@@ -116,3 +116,70 @@ def _sensitivity(p: Params, out: Path, summary: dict, seed: int):
                               "ranking_high": claims["ranking_high"],
                               "bands_hz": claims["bands_hz"],
                               "sobol_samples": sob.samples, "sobol_seed": seed}
+
+
+def _optimisation(p: Params, out: Path, summary: dict, seed: int):
+    """Optimisation: Fig. 4 (swarm and exact optimum at 1 and 10 Hz), schedule, Pareto front."""
+    from . import optimize as opt
+    from . import pareto
+    from .objective import WEIGHT_PRESETS
+
+    cs = np.linspace(50.0, 3000.0, 600)
+    panels, results = [], {}
+    cases = ((1.0, "1hz", 0.015, "body_acc_rms", 400.0, 0.53),
+             (10.0, "10hz", 0.015, "tire_load_rms", 500.0, 0.39),
+             (10.0, "10hz", 0.005, "tire_load_rms", 500.0, 0.39))
+    for f, preset_name, amp, metric, paper_cs, paper_eta in cases:
+        key = f"{f:g}hz_{amp * 1000:g}mm"
+        pso = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "ratio", "pso", seed=seed,
+                           amplitude=amp)
+        alt = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "deficit", "exact", amplitude=amp)
+        results[key] = {"ratio_pso": pso.to_dict(), "deficit_exact": alt.to_dict()}
+        if amp == 0.005:
+            continue  # Fig. 4 is drawn at the paper's 15 mm; the 5 mm case is in the summary
+        r = harmonic_response(p.replace(c_s=cs), f, amp)
+        limit = (4.0 if metric == "body_acc_rms" else 3000.0) / np.sqrt(2)
+        label = ("RMS body acceleration [m/s²]" if metric == "body_acc_rms"
+                 else "RMS tire dynamic load [N]")
+        write_csv(out / f"fig4_{f:g}hz.csv", {"c_s [N·s/m]": cs, "eta [1]": r.eta,
+                                             f"{metric} [{r.UNITS[metric]}]": getattr(r, metric)})
+        panels.append(dict(c_s=cs, eta=r.eta, metric=getattr(r, metric), metric_label=label,
+                           limit_rms=limit, limit_label="constraint (peak limit / √2)",
+                           c_opt=pso.c_s_exact if pso.feasible else None, c_pso=pso.c_s_opt,
+                           paper_cs=paper_cs, paper_eta=paper_eta,
+                           title=f"({'a' if f == 1 else 'b'}) {f:g} Hz, Z = {amp * 1000:g} mm"
+                           + ("" if pso.feasible else " - infeasible")))
+    plots.save(plots.fig4_figure(panels), out / "fig4_damper.png")
+    sched = opt.damping_schedule(p, np.linspace(0.5, 15.0, 146), WEIGHT_PRESETS["1hz"])
+    write_csv(out / "damping_schedule.csv", sched.columns())
+    plots.save(plots.schedule_figure(sched), out / "damping_schedule.png")
+    front = pareto.pareto_front_1d(p, 1.0)
+    write_csv(out / "pareto_1hz.csv", front.columns())
+    plots.save(plots.pareto_figure(front, "Pareto front over c_s at 1 Hz (exact)"),
+               out / "pareto_1hz.png")
+    summary["optimisation"] = results
+    h = summary["headline"]
+    one = results["1hz_15mm"]["ratio_pso"]
+    ten = results["10hz_15mm"]["ratio_pso"]
+    ten5 = results["10hz_5mm"]["ratio_pso"]
+    h["c_s_opt_1hz"] = headline("c_s_opt_1hz", 400.0, one["c_s_exact"], "N·s/m",
+                                f"exact optimum of the 'ratio' form (Table 2, 1 Hz weights), "
+                                f"Z = 15 mm; the swarm found {one['c_s_opt']:.2f} "
+                                f"(gap {one['gap']:.1e}); 'deficit' form: "
+                                f"{results['1hz_15mm']['deficit_exact']['c_s_opt']:.1f}")
+    h["c_s_opt_10hz"] = headline(
+        "c_s_opt_10hz", 500.0, ten5["c_s_exact"], "N·s/m",
+        f"exact optimum of the 'ratio' form (Table 2, 10 Hz weights) at Z = 5 mm (bench "
+        f"protocol): at 15 mm no damper in 50-3000 N·s/m meets Eq. (4.2) (least violation "
+        f"{ten['violation']:.2f} at c_s = {ten['c_s_opt']:.0f}; READING.md item 4)")
+    h["eta_1hz_opt"] = headline("eta_1hz_opt", 0.53, one["eta"], "1",
+                                "eta at our 1 Hz optimum (the paper: 53 % at 400)")
+    h["eta_10hz_opt"] = headline("eta_10hz_opt", 0.39, ten5["eta"], "1",
+                                 "eta at our 10 Hz optimum, Z = 5 mm (the paper: 39 % at 500)")
+    r400 = harmonic_response(p.replace(c_s=400.0), 10.0, 0.015)
+    r500 = harmonic_response(p.replace(c_s=500.0), 10.0, 0.015)
+    h["tire_load_penalty_400_vs_500"] = headline(
+        "tire_load_penalty_400_vs_500", 0.0006,
+        float(r400.tire_load_rms / r500.tire_load_rms - 1), "1",
+        "relative rise of the RMS tire dynamic load at 10 Hz when 400 is chosen over 500 "
+        "(the paper: 0.06 %)")

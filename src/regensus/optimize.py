@@ -1,0 +1,328 @@
+"""Damper optimisation, Sec. 4: the paper's particle swarm, the exact optimum, and a schedule.
+
+- :func:`optimize_exact`: for one design variable, a dense scan then bounded refinement gives the
+  global constrained minimum to 1e-6 relative (the reference every swarm result is measured
+  against);
+- :func:`particle_swarm`: a vectorised global-best swarm at the paper's settings (population 100,
+  learning factors 2 and 2, inertia 0.8), with Deb's feasibility rule for the constraints; any
+  number of design variables;
+- :func:`optimize`: either, with the result reporting the gap to the exact optimum;
+- :func:`damping_schedule`: the optimal ``c_s*(f)`` frequency by frequency over a band.
+
+Infeasible problems (no design inside the bounds meets the constraints) are reported as such,
+with the least violation found: never a silent bound value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .errors import RegensusInputError
+from .objective import Constraints, Objective, check_bounds
+
+#: the paper's swarm settings (Sec. 4)
+PSO_DEFAULTS = dict(particles=100, iterations=100, c1=2.0, c2=2.0, inertia=0.8)
+
+
+@dataclass
+class OptimizationResult:
+    """Outcome of one optimisation (one frequency or band)."""
+
+    variables: tuple
+    x_opt: list  #: optimum found by ``method`` [SI units of the variables]
+    x_exact: list | None  #: the exact optimum (one variable) or None
+    gap: float | None  #: relative gap of the objective to the exact optimum's [1]
+    eta: float
+    body_acc_rms: float
+    tire_load_rms: float
+    body_acc_peak: float
+    tire_load_peak: float
+    objective: float
+    feasible: bool
+    violation: float  #: summed relative excess over the constraint limits [1]
+    evaluations: int
+    method: str
+    form: str
+    objective_text: str
+    weights: tuple
+    frequency: list
+    amplitude: list
+    bounds: dict
+    constraints: dict
+    seed: int | None
+    settings: dict = field(default_factory=dict)
+    reference: dict = field(default_factory=dict)
+    history: list = field(default_factory=list)  #: best objective per swarm iteration
+
+    @property
+    def c_s_opt(self):
+        return self.x_opt[self.variables.index("c_s")] if "c_s" in self.variables else None
+
+    @property
+    def c_s_exact(self):
+        if self.x_exact is None or "c_s" not in self.variables:
+            return None
+        return self.x_exact[self.variables.index("c_s")]
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["variables"] = list(self.variables)
+        d["c_s_opt"] = self.c_s_opt
+        d["c_s_exact"] = self.c_s_exact
+        return d
+
+
+def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_exact=None,
+            history=()):
+    m = obj.metrics(np.atleast_2d(x), count=False)
+    J = float(obj.value(m)[0])
+    viol = float(obj.constraints.violation(m)[0]) if np.ndim(obj.constraints.violation(m)) else \
+        float(obj.constraints.violation(m))
+    gap = None
+    if J_exact is not None:
+        gap = abs(J - J_exact) / max(abs(J_exact), 1e-300)
+    return OptimizationResult(
+        variables=obj.variables, x_opt=[float(v) for v in np.ravel(x)],
+        x_exact=None if x_exact is None else [float(v) for v in np.ravel(x_exact)], gap=gap,
+        eta=float(m["eta"][0]), body_acc_rms=float(m["body_acc_rms"][0]),
+        tire_load_rms=float(m["tire_load_rms"][0]), body_acc_peak=float(m["body_acc_peak"][0]),
+        tire_load_peak=float(m["tire_load_peak"][0]), objective=J, feasible=viol == 0.0,
+        violation=viol, evaluations=obj.evaluations, method=method, form=obj.form,
+        objective_text=obj.describe(), weights=obj.weights,
+        frequency=[float(f) for f in obj.frequency], amplitude=[float(a) for a in obj.amplitude],
+        bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
+        seed=seed, settings=settings, reference=obj.reference, history=list(history))
+
+
+def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: float = 1e-9):
+    """Global constrained minimum of a one-variable objective on ``[lo, hi]``.
+
+    A dense scan (``grid`` points, geometric when the range spans more than a decade), then
+    bounded refinement: the bracket of two grid steps around the best point is scanned again with
+    101 points, and so on until it is narrower than ``xtol`` relative. Feasible points beat
+    infeasible ones; with no feasible point the least violation is minimised instead. Each level
+    is one vectorised evaluation, and a constrained optimum on a limit converges onto the limit
+    like an interior one.
+    """
+    xs = np.geomspace(lo, hi, grid) if hi / lo > 10 else np.linspace(lo, hi, grid)
+    best = lo
+    while True:
+        J, v = obj(xs[:, None])
+        v = np.broadcast_to(v, J.shape)
+        k = int(np.lexsort((J, v))[0])
+        best = float(xs[k])
+        a, b = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
+        if b - a <= xtol * max(abs(best), 1.0):
+            return best
+        xs = np.linspace(a, b, 101)
+
+
+def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
+    """The exact constrained optimum of a one-variable objective (see :func:`_exact_1d`)."""
+    if len(obj.variables) != 1:
+        raise RegensusInputError("the exact method takes one design variable; use pso for more")
+    name = obj.variables[0]
+    lo, hi = check_bounds(bounds[name], name)
+    x = _exact_1d(obj, lo, hi)
+    J = float(obj.value(obj.metrics(np.array([[x]]), count=False))[0])
+    return _finish(obj, [x], "exact", None, {"grid": 2001, "refine": 101, "xtol": 1e-9}, bounds,
+                   [x], J)
+
+
+def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int = 100,
+                   iterations: int = 100, c1: float = 2.0, c2: float = 2.0,
+                   inertia: float = 0.8, velocity_clamp: float = 0.5):
+    """Global-best particle swarm over the design variables, vectorised over the swarm.
+
+    Parameters
+    ----------
+    obj : Objective
+    bounds : dict
+        ``{variable: (low, high)}`` [SI units].
+    seed : int
+        Seed of the initial positions and of the random coefficients.
+    particles, iterations : int
+        Swarm size and iterations (the paper: 100 particles).
+    c1, c2 : float
+        Cognitive and social learning factors (the paper: 2 and 2).
+    inertia : float
+        Inertia weight (the paper: 0.8).
+    velocity_clamp : float
+        Largest step per iteration as a fraction of each variable's range: with w = 0.8 and
+        c1 + c2 = 4 the unclamped swarm does not converge (Clerc-Kennedy), so it is clamped.
+
+    Returns
+    -------
+    (x_best, history)
+        Best position and the best objective after each iteration.
+
+    Notes
+    -----
+    Constraints by Deb's feasibility rule: a feasible point beats an infeasible one, two
+    infeasible points compare by violation, two feasible ones by ``J``. Positions leaving the
+    bounds are put back on them and their velocity is zeroed.
+    """
+    for k in ("particles", "iterations"):
+        v = locals()[k]
+        if int(v) != v or v < 1:
+            raise RegensusInputError(f"{k} = {v}: must be a whole number >= 1")
+    rng = np.random.default_rng(seed)
+    lo = np.array([check_bounds(bounds[v], v)[0] for v in obj.variables])
+    hi = np.array([check_bounds(bounds[v], v)[1] for v in obj.variables])
+    span = hi - lo
+    d = lo.size
+    x = lo + rng.random((particles, d)) * span
+    vel = (rng.random((particles, d)) - 0.5) * span * 0.1
+    J, viol = obj(x)
+    pbest, pJ, pv = x.copy(), J.copy(), np.broadcast_to(viol, J.shape).copy()
+    g = np.lexsort((pJ, pv))[0]
+    history = [float(pJ[g]) if pv[g] == 0 else float("nan")]
+    vmax = velocity_clamp * span
+    for _ in range(int(iterations)):
+        r1 = rng.random((particles, d))
+        r2 = rng.random((particles, d))
+        vel = inertia * vel + c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
+        np.clip(vel, -vmax, vmax, out=vel)
+        x = x + vel
+        out = (x < lo) | (x > hi)
+        x = np.clip(x, lo, hi)
+        vel[out] = 0.0
+        J, viol = obj(x)
+        viol = np.broadcast_to(viol, J.shape)
+        better = (viol < pv) | ((viol == pv) & (J < pJ))
+        pbest[better], pJ[better], pv[better] = x[better], J[better], viol[better]
+        g = np.lexsort((pJ, pv))[0]
+        history.append(float(pJ[g]) if pv[g] == 0 else float("nan"))
+    return pbest[g].copy(), history
+
+
+def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
+             amplitude=0.015, constraints: Constraints | None = None, variables=("c_s",),
+             efficiency="eta", policy="warn", **pso_settings) -> OptimizationResult:
+    """Optimise the damper (and, optionally, more design variables) at a frequency or band.
+
+    Parameters
+    ----------
+    params : Params
+        Base set.
+    frequency : float or array
+        Excitation frequency [Hz]; an array averages the objective over it.
+    weights : (r1, r2, r3)
+        See :mod:`regensus.objective`; Table 2's presets are ``WEIGHT_PRESETS``.
+    form : str
+        Objective form, one of ``objective.FORMS``.
+    method : {"pso", "exact"}
+        The swarm (any number of variables; the gap to the exact optimum is reported for one)
+        or the exact one-variable optimum.
+    bounds : dict, optional
+        ``{variable: (low, high)}``; default ``c_s`` 50-3000 N·s/m, ``k_s`` ±50 % of the base,
+        ``R_L`` 0-100 Ω, ``c_eq`` 50-3000 N·s/m.
+    seed : int
+        Seed of the swarm.
+    amplitude : float or array
+        Road amplitude [m].
+    constraints : Constraints, optional
+        Peak limits, default Eq. (4.2): 4 m/s² and 3000 N.
+    """
+    if method not in ("pso", "exact"):
+        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
+    obj = Objective(params, frequency, weights, form, amplitude, constraints, variables,
+                    efficiency, policy)
+    bounds = default_bounds(params, variables, bounds)
+    if method == "exact":
+        return optimize_exact(obj, bounds)
+    settings = {**PSO_DEFAULTS, **pso_settings}
+    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
+    x_exact = J_exact = None
+    if len(variables) == 1:
+        evaluations = obj.evaluations
+        x_exact = _exact_1d(obj, *check_bounds(bounds[variables[0]], variables[0]))
+        obj.evaluations = evaluations  # count the swarm's evaluations only
+        J_exact = float(obj.value(obj.metrics(np.array([[x_exact]]), count=False))[0])
+    return _finish(obj, x, "pso", seed, settings, bounds,
+                   None if x_exact is None else [x_exact], J_exact, history)
+
+
+def default_bounds(params, variables, bounds=None) -> dict:
+    base = {"c_s": (50.0, 3000.0), "k_s": (0.5 * float(np.max(params.k_s)),
+                                          1.5 * float(np.max(params.k_s))),
+            "R_L": (0.0, 100.0), "c_eq": (50.0, 3000.0)}
+    out = {}
+    for v in variables:
+        out[v] = check_bounds((bounds or {}).get(v, base[v]), v)
+    return out
+
+
+@dataclass
+class Schedule:
+    """The optimal damper frequency by frequency."""
+
+    frequency: np.ndarray  #: [Hz]
+    amplitude: np.ndarray  #: [m]
+    c_s_opt: np.ndarray  #: [N·s/m]
+    eta: np.ndarray  #: [1]
+    body_acc_rms: np.ndarray  #: [m/s^2]
+    tire_load_rms: np.ndarray  #: [N]
+    feasible: np.ndarray
+    at_bound: np.ndarray  #: True where the optimum sits on a bound of c_s
+    objective: np.ndarray
+    weights: tuple
+    form: str
+    bounds: tuple
+
+    def to_dict(self) -> dict:
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in asdict(self).items()}
+
+    def columns(self) -> dict:
+        return {"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude,
+                "c_s_opt [N·s/m]": self.c_s_opt, "eta [1]": self.eta,
+                "body_acc_rms [m/s^2]": self.body_acc_rms,
+                "tire_load_rms [N]": self.tire_load_rms,
+                "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
+                "objective [1]": self.objective}
+
+
+def protocol_amplitude(frequency):
+    """The bench protocol's road amplitude (Sec. 5): 15 mm up to 7 Hz, 5 mm from 8 Hz [m].
+
+    Between 7 and 8 Hz (not tested in the paper) the 5 mm of the upper band is used.
+    """
+    f = np.asarray(frequency, dtype=float)
+    return np.where(f <= 7.0, 0.015, 0.005)
+
+
+def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", bounds=None,
+                     amplitude=None, constraints: Constraints | None = None,
+                     policy="warn") -> Schedule:
+    """``c_s*(f)``: the exact optimum at each frequency, the abstract's "damping values under
+    different frequency bands".
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequencies [Hz].
+    weights : (r1, r2, r3)
+        The same weights at every frequency (default equal weights on the normalised terms).
+    amplitude : float or array, optional
+        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+    """
+    f = np.atleast_1d(np.asarray(frequency, dtype=float))
+    amp = protocol_amplitude(f) if amplitude is None else np.broadcast_to(amplitude, f.shape)
+    lo, hi = default_bounds(params, ("c_s",), bounds)["c_s"]
+    rows = []
+    for fi, ai in zip(f, amp):
+        obj = Objective(params, fi, weights, form, ai, constraints, ("c_s",), policy=policy)
+        x = _exact_1d(obj, lo, hi, grid=401)
+        m = obj.metrics(np.array([[x]]), count=False)
+        rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
+                     float(np.ravel(obj.constraints.violation(m))[0]) == 0.0,
+                     obj.value(m)[0]))
+    a = np.array(rows, dtype=float)
+    return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],
+                    body_acc_rms=a[:, 2], tire_load_rms=a[:, 3], feasible=a[:, 4].astype(bool),
+                    at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
+                    | np.isclose(a[:, 0], hi, rtol=1e-9),
+                    objective=a[:, 5], weights=tuple(weights), form=form, bounds=(lo, hi))

@@ -1,0 +1,133 @@
+"""Pareto fronts of (efficiency, comfort, road holding) over the design variables.
+
+Instead of guessing weights, a user picks a trade-off from the non-dominated set of
+(``eta`` high, RMS body acceleration low, RMS tire dynamic load low):
+
+- :func:`pareto_front_1d`: for ``c_s`` alone, computed exactly on a dense grid (every
+  non-dominated grid point is kept);
+- :func:`pareto_front_nsga2`: for several variables (``c_s``, ``k_s``, ``R_L`` or ``c_eq``), by
+  pymoo's NSGA-II, seeded.
+
+Constraints (peak limits) are applied in both: infeasible designs never enter the front.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .objective import Constraints, Objective
+
+OBJECTIVES = ("eta", "body_acc_rms", "tire_load_rms")
+
+
+@dataclass
+class ParetoFront:
+    """Non-dominated designs, sorted by the first variable."""
+
+    variables: tuple
+    x: np.ndarray  #: (n, variables) [SI units]
+    eta: np.ndarray  #: [1] (band mean when a band is given)
+    body_acc_rms: np.ndarray  #: [m/s^2]
+    tire_load_rms: np.ndarray  #: [N]
+    frequency: np.ndarray  #: [Hz]
+    method: str
+    seed: int | None
+    candidates: int  #: designs evaluated
+
+    def to_dict(self) -> dict:
+        return {"variables": list(self.variables),
+                "x": {v: self.x[:, i].tolist() for i, v in enumerate(self.variables)},
+                "eta": self.eta.tolist(), "body_acc_rms": self.body_acc_rms.tolist(),
+                "tire_load_rms": self.tire_load_rms.tolist(),
+                "frequency": self.frequency.tolist(), "method": self.method, "seed": self.seed,
+                "candidates": self.candidates, "size": int(self.eta.size)}
+
+    def columns(self) -> dict:
+        cols = {f"{v} [SI]": self.x[:, i] for i, v in enumerate(self.variables)}
+        cols.update({"eta [1]": self.eta, "body_acc_rms [m/s^2]": self.body_acc_rms,
+                     "tire_load_rms [N]": self.tire_load_rms})
+        return cols
+
+
+def non_dominated(costs: np.ndarray) -> np.ndarray:
+    """Mask of the rows of ``costs`` (all minimised) that no other row dominates.
+
+    pymoo's non-dominated sorting, first front only.
+    """
+    from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+    costs = np.asarray(costs, dtype=float)
+    keep = np.zeros(costs.shape[0], dtype=bool)
+    if costs.shape[0]:
+        keep[NonDominatedSorting().do(costs, only_non_dominated_front=True)] = True
+    return keep
+
+
+def _front(obj: Objective, x: np.ndarray, method, seed, candidates) -> ParetoFront:
+    m = obj.metrics(x, count=False)
+    feasible = np.broadcast_to(obj.constraints.violation(m) == 0, m["eta"].shape)
+    x, m = x[feasible], {k: v[feasible] for k, v in m.items()}
+    costs = np.column_stack([-m["eta"], m["body_acc_rms"], m["tire_load_rms"]])
+    keep = non_dominated(costs) if len(costs) else np.zeros(0, bool)
+    order = np.argsort(x[keep][:, 0])
+    return ParetoFront(variables=obj.variables, x=x[keep][order], eta=m["eta"][keep][order],
+                       body_acc_rms=m["body_acc_rms"][keep][order],
+                       tire_load_rms=m["tire_load_rms"][keep][order],
+                       frequency=obj.frequency, method=method, seed=seed, candidates=candidates)
+
+
+def pareto_front_1d(params, frequency, bounds=(50.0, 3000.0), points: int = 2001,
+                    amplitude=0.015, constraints: Constraints | None = None,
+                    policy="warn") -> ParetoFront:
+    """The exact front over ``c_s`` alone at a frequency or band (band means of each metric).
+
+    Parameters
+    ----------
+    frequency : float or array
+        Frequency [Hz], or the frequencies of a band.
+    bounds : (low, high)
+        Range of ``c_s`` [N·s/m].
+    points : int
+        Grid points; every non-dominated one is kept.
+    """
+    obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
+                    ("c_s",), policy=policy)
+    x = np.linspace(bounds[0], bounds[1], int(points))[:, None]
+    return _front(obj, x, "exact-grid", None, int(points))
+
+
+def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bounds=None,
+                       population: int = 100, generations: int = 100, seed: int = 0,
+                       amplitude=0.015, constraints: Constraints | None = None,
+                       policy="warn") -> ParetoFront:
+    """The front over several design variables by NSGA-II (pymoo), seeded.
+
+    The constraints enter NSGA-II as inequality constraints ``violation <= 0``.
+    """
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    from .optimize import default_bounds
+
+    obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
+                    variables, policy=policy)
+    b = default_bounds(params, variables, bounds)
+    xl = np.array([b[v][0] for v in variables])
+    xu = np.array([b[v][1] for v in variables])
+
+    class _Problem(Problem):
+        def __init__(self):
+            super().__init__(n_var=len(variables), n_obj=3, n_ieq_constr=1, xl=xl, xu=xu)
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            m = obj.metrics(X)
+            out["F"] = np.column_stack([-m["eta"], m["body_acc_rms"], m["tire_load_rms"]])
+            out["G"] = np.broadcast_to(obj.constraints.violation(m), m["eta"].shape)[:, None]
+
+    res = minimize(_Problem(), NSGA2(pop_size=int(population)), ("n_gen", int(generations)),
+                   seed=int(seed), verbose=False)
+    X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(variables)))
+    return _front(obj, X, "nsga2", seed, obj.evaluations)
