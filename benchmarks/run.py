@@ -130,8 +130,25 @@ def bench_optimize():
            exact_c_s=x_exact)
 
 
+# --- issue 5: time domain and bench ------------------------------------------------------------
+def bench_timedomain():
+    from regensus.bench import Protocol, run_bench
+    from regensus.reproduce import FIG5_ROAD
+    from regensus.road import parse_road
+    from regensus.timedomain import simulate_segments
+
+    p = regensus.preset().replace(c_s=400.0)
+    segs = parse_road(FIG5_ROAD)
+    med, _ = timeit(lambda: simulate_segments(p, segs, 1e-3), repeat=7)
+    record("time domain: 40 s linear simulation at 1 kHz (Fig. 5 road)", med * 1e3, "ms", 50.0)
+    t = time.perf_counter()
+    res = run_bench(regensus.preset(), Protocol())
+    record("bench: 16 frequencies x 3 dampers with the supercapacitor (10 s each)",
+           time.perf_counter() - t, "s", 60.0, energy_residual=res.energy_balance)
+
+
 BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
-           "optimize": bench_optimize}
+           "optimize": bench_optimize, "timedomain": bench_timedomain}
 
 
 def main(argv=None):

@@ -223,3 +223,83 @@ def pareto_figure(front, title=""):
     ax.grid(alpha=0.3)
     ax.set_title(title or f"Pareto front over {', '.join(front.variables)} ({front.method})")
     return fig
+
+
+def fig5_figure(sim):
+    """Fig. 5: (a) road, (b) body acceleration, (c) tire dynamic load against time."""
+    plt = _plt()
+    fig, axes = plt.subplots(3, 1, figsize=(9, 7.2), sharex=True)
+    axes[0].plot(sim.t, 1000 * sim.z_g, lw=0.8)
+    axes[0].set_ylabel("road z_g [mm]")
+    axes[1].plot(sim.t, sim.body_acc, lw=0.8, color="C1")
+    axes[1].set_ylabel("body acceleration [m/s²]")
+    axes[2].plot(sim.t, sim.tire_load, lw=0.8, color="C2")
+    axes[2].set_ylabel("tire dynamic load [N]")
+    axes[2].set_xlabel("time [s]")
+    for seg in sim.segments:
+        for ax in axes:
+            ax.axvline(seg["t_start"], color="0.6", lw=0.6, ls=":")
+        axes[0].annotate(f"{seg['frequency']:.3g} Hz", (seg["t_start"], 0),
+                         xycoords=("data", "axes fraction"), xytext=(3, 3),
+                         textcoords="offset points", fontsize=8)
+    for ax, lab in zip(axes, "abc"):
+        ax.grid(alpha=0.3)
+        ax.set_title(f"({lab})", loc="left", fontsize=9)
+    fig.suptitle(f"Fig. 5 - time-domain simulation, c_s = {sim.params.c_s:g} N·s/m")
+    fig.tight_layout()
+    return fig
+
+
+def fig7_figure(bench):
+    """Fig. 7: RMS body acceleration, tire dynamic load and capacitor voltage per damper."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    labels = (("body_acc_rms", "RMS (BA) [m/s²]"), ("tire_load_rms", "RMS (TDL) [N]"),
+              ("cap_voltage_rms", "RMS (CV) [V]"))
+    for ax, (key, lab), letter in zip(axes, labels, "abc"):
+        f, d, y = bench.array(key)
+        for j, c in enumerate(d):
+            ax.plot(f, y[:, j], "o-", ms=3, label=f"c_s = {c:g} N·s/m")
+        ax.set_xlabel("excitation frequency [Hz]")
+        ax.set_ylabel(lab)
+        ax.set_title(f"({letter})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("Fig. 7 - simulated bench test with the supercapacitor load "
+                 f"({bench.protocol.duration:g} s per point)")
+    fig.tight_layout()
+    return fig
+
+
+def fig8_figure(rows, reference_label="linear model", measured_label="bench (supercap)"):
+    """Fig. 8: one quantity per panel, the reference against the bench/measured values.
+
+    ``rows`` are dicts with ``frequency``, ``c_s`` and, per quantity ``q``, ``q`` (bench or
+    measured) and ``q_ref`` (reference).
+    """
+    plt = _plt()
+    quantities = [q for q in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
+                  if any(np.isfinite(r.get(q, np.nan)) and np.isfinite(r.get(q + "_ref", np.nan))
+                         for r in rows)]
+    labels = {"body_acc_rms": "RMS body acceleration [m/s²]",
+              "tire_load_rms": "RMS tire dynamic load [N]",
+              "cap_voltage_rms": "RMS capacitor voltage [V]"}
+    fig, axes = plt.subplots(1, len(quantities), figsize=(4.6 * len(quantities), 4.2),
+                             squeeze=False)
+    dampers = sorted({r["c_s"] for r in rows})
+    for ax, q, letter in zip(axes.ravel(), quantities, "abc"):
+        for j, c in enumerate(dampers):
+            sel = sorted((r for r in rows if r["c_s"] == c), key=lambda r: r["frequency"])
+            f = [r["frequency"] for r in sel]
+            ax.plot(f, [r[q + "_ref"] for r in sel], "-", color=f"C{j}",
+                    label=f"{reference_label}, {c:g}")
+            ax.plot(f, [r[q] for r in sel], "o", ms=3, color=f"C{j}",
+                    label=f"{measured_label}, {c:g}")
+        ax.set_xlabel("excitation frequency [Hz]")
+        ax.set_ylabel(labels[q])
+        ax.set_title(f"({letter})")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"Fig. 8 - {reference_label} against {measured_label}")
+    fig.tight_layout()
+    return fig

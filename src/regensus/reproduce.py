@@ -21,6 +21,13 @@ from .harmonic import harmonic_response
 from .params import Params, preset
 from .tire import tire_damping
 
+#: the Fig. 5 road: four 10 s sine segments with the paper's amplitudes; the frequencies (not
+#: given in the paper) are ours: the body resonance, a mid frequency in the 15 mm band, the wheel
+#: resonance and a high frequency in the 5 mm band (Sec. 5's bands)
+FIG5_ROAD = "sine:1:0.015:10,sine:4:0.015:10,sine:10:0.005:10,sine:13:0.005:10"
+#: seconds per bench point in ``reproduce`` (``regensus bench`` defaults to 10 s)
+REPRODUCE_BENCH_DURATION = 6.0
+
 
 def _versions() -> dict:
     out = {"python": platform.python_version()}
@@ -58,7 +65,7 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
     """
     t0 = time.perf_counter()
     p = params if params is not None else preset("paper")
-    steps = [_model, _sensitivity, _optimisation]
+    steps = [_model, _sensitivity, _optimisation, _time_domain, _bench]
     prog = Progress(len(steps), quiet)
     summary: dict = {"seed": seed, "parameters": p.to_dict(), "versions": _versions(),
                      "headline": {}, "claims": {}, "files": []}
@@ -183,3 +190,41 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int):
         float(r400.tire_load_rms / r500.tire_load_rms - 1), "1",
         "relative rise of the RMS tire dynamic load at 10 Hz when 400 is chosen over 500 "
         "(the paper: 0.06 %)")
+
+
+def _time_domain(p: Params, out: Path, summary: dict, seed: int):
+    """Time domain: Fig. 5, the paper's four-segment road with the optimal damper."""
+    from .road import parse_road
+    from .timedomain import simulate_segments
+
+    sim = simulate_segments(p.replace(c_s=400.0), parse_road(FIG5_ROAD), dt=1e-3)
+    step = 5  # the CSV at 200 Hz keeps the file small; the figure uses every sample
+    write_csv(out / "fig5_time_domain.csv", {
+        "t [s]": sim.t[::step], "z_g [m]": sim.z_g[::step],
+        "body_acc [m/s^2]": sim.body_acc[::step], "tire_load [N]": sim.tire_load[::step]})
+    plots.save(plots.fig5_figure(sim), out / "fig5_time_domain.png")
+    e = sim.energy_totals()
+    summary["time_domain"] = {
+        "road": FIG5_ROAD, "c_s": 400.0,
+        "segments": [{k: s[k] for k in ("frequency", "amplitude", "c_t", "body_acc_rms",
+                                        "tire_load_rms", "eta", "harmonic_body_acc_rms",
+                                        "harmonic_tire_load_rms", "harmonic_eta", "settled")}
+                     for s in sim.segments],
+        "energy": e, "energy_balance_relative": e["balance_residual"] / e["e_in"]}
+
+
+def _bench(p: Params, out: Path, summary: dict, seed: int):
+    """Bench: Fig. 7 with the supercapacitor, Fig. 8 linear model against the bench."""
+    from dataclasses import replace
+
+    from .bench import Protocol, run_bench
+
+    proto = replace(Protocol(), duration=REPRODUCE_BENCH_DURATION)
+    res = run_bench(p, proto)
+    write_csv(out / "fig7_bench.csv", res.columns())
+    plots.save(plots.fig7_figure(res), out / "fig7_bench.png")
+    rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
+             "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
+    plots.save(plots.fig8_figure(rows), out / "fig8_linear_vs_bench.png")
+    summary["bench"] = {"protocol": proto.to_dict(), "findings": res.findings(),
+                        "energy_balance": res.energy_balance}

@@ -1,0 +1,178 @@
+"""The bench test of Sec. 5 as data, simulated with the supercapacitor load (Fig. 7), and the
+linear model beside it (Fig. 8).
+
+The paper's Table 3 is lost; the protocol here follows its text: sine road at 0.5, 1, 2, ..., 15
+Hz, 15 mm amplitude up to 7 Hz and 5 mm from 8 Hz, dampers 200, 400 and 1000 N·s/m, RMS body
+acceleration, RMS tire dynamic load and RMS supercapacitor terminal voltage per point. Each point
+starts from rest with the capacitor at ``V0`` and runs ``duration`` seconds; the RMS values are
+taken over the last ``window`` fraction of it (the measurement window).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RegensusInputError
+from .harmonic import harmonic_response
+from .harvester import Supercap, simulate_supercap
+from .params import Params
+
+PAPER_FREQUENCIES = (0.5,) + tuple(float(f) for f in range(1, 16))
+PAPER_DAMPERS = (200.0, 400.0, 1000.0)
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """A sine bench-test protocol."""
+
+    frequencies: tuple = PAPER_FREQUENCIES  #: [Hz]
+    dampers: tuple = PAPER_DAMPERS  #: [N·s/m]
+    low_amplitude_up_to: float = 7.0  #: highest frequency with the large amplitude [Hz]
+    amplitude_low: float = 0.015  #: amplitude up to that frequency [m]
+    amplitude_high: float = 0.005  #: amplitude above it [m]
+    duration: float = 10.0  #: simulated time per point [s]
+    window: float = 0.5  #: measured share at the end of each point [1]
+    supercap: Supercap = field(default_factory=Supercap)
+
+    def __post_init__(self):
+        f = np.asarray(self.frequencies, dtype=float)
+        d = np.asarray(self.dampers, dtype=float)
+        if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
+            raise RegensusInputError("protocol frequencies [Hz] must be a non-empty list, > 0")
+        if np.unique(f).size != f.size:
+            raise RegensusInputError("protocol frequencies [Hz] must not repeat")
+        if d.size == 0 or np.any(~np.isfinite(d) | (d < 0)):
+            raise RegensusInputError("protocol dampers [N·s/m] must be a non-empty list, >= 0")
+        for name, unit in (("amplitude_low", "m"), ("amplitude_high", "m"),
+                           ("duration", "s"), ("low_amplitude_up_to", "Hz")):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise RegensusInputError(f"protocol {name} = {v:g} {unit} must be > 0")
+        if not 0 < self.window <= 1:
+            raise RegensusInputError(f"protocol window = {self.window:g} must be in (0, 1]")
+
+    def amplitude(self, frequency):
+        """Road amplitude at a frequency [m]."""
+        f = np.asarray(frequency, dtype=float)
+        return np.where(f <= self.low_amplitude_up_to, self.amplitude_low, self.amplitude_high)
+
+    def with_dampers(self, dampers) -> Protocol:
+        from dataclasses import replace
+
+        return replace(self, dampers=tuple(float(d) for d in dampers))
+
+    def to_dict(self):
+        d = asdict(self)
+        d["supercap"] = self.supercap.to_dict()
+        return d
+
+
+_PROTOCOL_KEYS = {"frequencies", "dampers", "low_amplitude_up_to", "amplitude_low",
+                  "amplitude_high", "duration", "window", "supercap"}
+_SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
+
+
+def load_protocol(path) -> Protocol:
+    """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table)."""
+    path = Path(path)
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RegensusInputError(f"protocol file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise RegensusInputError(f"protocol file {str(path)!r} cannot be read: {exc}") from None
+    unknown = set(doc) - _PROTOCOL_KEYS
+    if unknown:
+        raise RegensusInputError(f"{path}: unknown key {sorted(unknown)[0]!r}; valid keys: "
+                                 f"{', '.join(sorted(_PROTOCOL_KEYS))}")
+    sc = doc.pop("supercap", {})
+    bad = sorted(set(sc) - _SUPERCAP_KEYS)
+    if bad:
+        raise RegensusInputError(f"{path}: unknown supercap key {bad[0]!r}; valid: "
+                                 f"{', '.join(sorted(_SUPERCAP_KEYS))}")
+    try:
+        for k in ("frequencies", "dampers"):
+            if k in doc:
+                doc[k] = tuple(float(x) for x in doc[k])
+        return Protocol(**doc, supercap=Supercap(**sc))
+    except (TypeError, ValueError) as exc:  # includes RegensusInputError from the checks
+        raise RegensusInputError(f"{path}: {exc}") from None
+
+
+@dataclass
+class BenchResult:
+    """Fig. 7: per frequency and damper, the three RMS figures; and the linear model's."""
+
+    rows: list  #: dicts with frequency, amplitude, c_s, body_acc_rms, tire_load_rms,
+    #: cap_voltage_rms, and the linear model's body_acc_rms_linear, tire_load_rms_linear
+    protocol: Protocol
+    energy_balance: float  #: worst relative residual of the energy books over all points [1]
+    solver: dict
+
+    def array(self, key):
+        """``key`` as an array (frequencies, dampers)."""
+        f = sorted({r["frequency"] for r in self.rows})
+        d = sorted({r["c_s"] for r in self.rows})
+        out = np.full((len(f), len(d)), np.nan)
+        for r in self.rows:
+            out[f.index(r["frequency"]), d.index(r["c_s"])] = r[key]
+        return np.array(f), np.array(d), out
+
+    def columns(self):
+        keys = list(self.rows[0])
+        return {k: [r[k] for r in self.rows] for k in keys}
+
+    def findings(self) -> dict:
+        """The paper's bench findings, as computed (see module docstring for the score)."""
+        f, d, cv = self.array("cap_voltage_rms")
+        _, _, ba = self.array("body_acc_rms")
+        _, _, tl = self.array("tire_load_rms")
+        falls = np.all(np.diff(cv, axis=1) < 0, axis=1)
+        # balance: each quantity against the best damper at that frequency, averaged
+        score = (ba / ba.min(axis=1, keepdims=True) + tl / tl.min(axis=1, keepdims=True)
+                 + cv.max(axis=1, keepdims=True) / cv) / 3 - 1
+        mean_score = score.mean(axis=0)
+        best = int(np.argmin(mean_score))
+        return {
+            "cap_voltage_falls_with_damper": bool(np.all(falls)),
+            "cap_voltage_falls_share": float(np.mean(falls)),
+            "frequencies_where_it_does_not": [float(x) for x in f[~falls]],
+            "balance_score": {f"{c:g}": float(s) for c, s in zip(d, mean_score)},
+            "balanced_damper": float(d[best]),
+            "score_definition": "mean over frequencies of the mean of a/a_best, F/F_best and "
+                                "V_best/V, minus 1 (0: best in all three everywhere)",
+        }
+
+    def to_dict(self):
+        return {"rows": self.rows, "protocol": self.protocol.to_dict(),
+                "energy_balance": self.energy_balance, "solver": self.solver,
+                "findings": self.findings()}
+
+
+def run_bench(params: Params, protocol: Protocol = Protocol(), policy: str = "warn",
+              rtol: float = 1e-7, progress: bool = False) -> BenchResult:
+    """Simulate every point of the protocol with the supercapacitor load (one batch)."""
+    f = np.repeat(np.asarray(protocol.frequencies, float), len(protocol.dampers))
+    cs = np.tile(np.asarray(protocol.dampers, float), len(protocol.frequencies))
+    Z = protocol.amplitude(f)
+    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
+                            rtol=rtol, policy=policy, progress=progress)
+    ba = run.window_rms(run.body_acc, protocol.window)
+    tl = run.window_rms(run.tire_load, protocol.window)
+    cv = run.window_rms(run.cap_voltage, protocol.window)
+    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
+    rows = [dict(frequency=float(f[i]), amplitude=float(Z[i]), c_s=float(cs[i]),
+                 body_acc_rms=float(ba[i]), tire_load_rms=float(tl[i]),
+                 cap_voltage_rms=float(cv[i]),
+                 harvested_energy=float(run.energies["stored_cap"][i]),
+                 body_acc_rms_linear=float(lin.body_acc_rms[i]),
+                 tire_load_rms_linear=float(lin.tire_load_rms[i]),
+                 emf_rms_linear=float(params.k_e * lin.stroke_velocity_rms[i]))
+            for i in range(f.size)]
+    bal = run.balance()
+    worst = float(max(np.max(np.abs(v)) for v in bal.values()))
+    return BenchResult(rows=rows, protocol=protocol, energy_balance=worst, solver=run.solver)

@@ -1,0 +1,266 @@
+"""The electrical side: the motor as a circuit charging a supercapacitor through a rectifier.
+
+The Appendix's motor: EMF ``e = k_e (dz_s - dz_t)``, coil resistance ``R_m``, force ``k_f i`` on
+both masses. Here the coil feeds a full-bridge rectifier (two diodes conduct, each with a forward
+drop ``V_d``; ``V_d = 0`` is ideal) charging a supercapacitor (capacitance ``C``, series
+resistance ``ESR``, initial voltage ``V0``, optional parallel leakage and voltage limit).
+
+The bridge conducts only while ``|e| > v_c + 2 V_d``; the current is then
+``(|e| - 2 V_d - v_c) / (R_m + ESR)``. The system is nonlinear and is integrated by SciPy's
+``solve_ivp`` (explicit Runge-Kutta: the circuit has no inductance, so it is not stiff). The
+right-hand side is continuous across diode switching (the current is a ``max(0, ...)``), so the
+error control locates the switching; the energy books are kept as extra integrated states, each
+power integrated with the same error control, so they balance to the solver tolerance:
+
+``mechanical work on the motor = (k_f / k_e) x electrical energy`` and
+``electrical energy = coil loss + ESR loss + diode loss + leakage + shunt + stored in C``.
+
+Many cases (frequencies, amplitudes, dampers) are integrated together as one vectorised system.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from .errors import RegensusInputError
+from .params import Params
+from .tire import tire_damping
+
+
+@dataclass(frozen=True)
+class Supercap:
+    """Supercapacitor load behind a full-bridge rectifier."""
+
+    capacitance: float = 1.0  #: [F]
+    esr: float = 0.05  #: equivalent series resistance [Ω]
+    v0: float = 0.0  #: initial voltage [V]
+    diode_drop: float = 0.3  #: forward drop per diode [V] (0: ideal)
+    leakage: float | None = None  #: parallel leakage resistance [Ω] (None: none)
+    v_max: float | None = None  #: voltage limit [V], held by a shunt (None: none)
+
+    def __post_init__(self):
+        checks = (("capacitance", "F", False), ("esr", "Ω", True), ("v0", "V", True),
+                  ("diode_drop", "V", True), ("leakage", "Ω", False), ("v_max", "V", False))
+        for name, unit, zero_ok in checks:
+            v = getattr(self, name)
+            if v is None and name in ("leakage", "v_max"):
+                continue
+            if v is None or not np.isfinite(v) or v < 0 or (v == 0 and not zero_ok):
+                need = ">= 0" if zero_ok else "> 0"
+                raise RegensusInputError(f"supercap {name} = {v} {unit}: must be {need}")
+        if self.v_max is not None and self.v0 > self.v_max:
+            raise RegensusInputError(
+                f"supercap v0 = {self.v0:g} V is above its limit v_max = {self.v_max:g} V")
+
+    @classmethod
+    def parse(cls, text: str) -> Supercap:
+        """``C,ESR,V0[,VD]`` in F, Ω, V, V."""
+        try:
+            vals = [float(x) for x in text.split(",")]
+        except ValueError:
+            vals = []
+        if not 3 <= len(vals) <= 4:
+            raise RegensusInputError(
+                f"supercap {text!r}: expected C,ESR,V0[,VD] in F, Ω, V, V (e.g. 1,0.05,0)")
+        return cls(*vals)
+
+    def to_dict(self):
+        return asdict(self)
+
+
+_N_MECH, _N_EN = 5, 10
+_ENERGY_KEYS = ("w_motor", "e_electric", "e_coil", "e_esr", "e_diode", "e_leak", "e_shunt",
+                "e_in", "e_cs", "e_ct")
+
+
+@dataclass
+class HarvestRun:
+    """Time histories (sampled) and energy books of a batch of cases."""
+
+    t: np.ndarray  #: [s]
+    frequency: np.ndarray  #: per case [Hz]
+    amplitude: np.ndarray  #: per case [m]
+    c_s: np.ndarray  #: per case [N·s/m]
+    body_acc: np.ndarray  #: (cases, samples) [m/s^2]
+    tire_load: np.ndarray  #: (cases, samples) [N]
+    cap_voltage: np.ndarray  #: terminal voltage v_c + ESR i, (cases, samples) [V]
+    v_c: np.ndarray  #: internal capacitor voltage (cases, samples) [V]
+    current: np.ndarray  #: rectified current (cases, samples) [A]
+    energies: dict  #: per case [J], keys of _ENERGY_KEYS plus stored_cap, stored_mech
+    supercap: Supercap
+    solver: dict
+    stroke_velocity: np.ndarray = None  #: (cases, samples) [m/s]
+    motor_force: np.ndarray = None  #: (cases, samples) [N]
+    tire_velocity: np.ndarray = None  #: dz_t/dt - dz_g/dt, (cases, samples) [m/s]
+    c_t: np.ndarray = None  #: per case [N·s/m]
+    final_state: np.ndarray = None  #: (5, cases): z_s, z_t, v_s, v_t, v_c at the end
+
+    def balance(self) -> dict:
+        """Relative residuals of the two energy books, per case [1]."""
+        e = self.energies
+        electric = (e["e_coil"] + e["e_esr"] + e["e_diode"] + e["e_leak"] + e["e_shunt"]
+                    + e["stored_cap"])
+        mech = e["w_motor"] * self.ratio
+        return {"electrical": (e["e_electric"] - electric) / np.maximum(e["e_electric"], 1e-300),
+                "conversion": (mech - e["e_electric"]) / np.maximum(e["e_electric"], 1e-300),
+                "mechanical": (e["e_in"] - e["e_cs"] - e["e_ct"] - e["w_motor"]
+                               - e["stored_mech"]) / np.maximum(e["e_in"], 1e-300)}
+
+    ratio: float = 1.0  #: k_e / k_f
+
+    def window_rms(self, y, fraction=0.5):
+        """RMS of each case's ``y`` over the last ``fraction`` of the run."""
+        return np.sqrt(self.window_mean(y ** 2, fraction))
+
+    def window_mean(self, y, fraction=0.5):
+        """Time mean of each case's ``y`` over the last ``fraction`` of the run."""
+        k = int(np.floor((1 - fraction) * (self.t.size - 1)))
+        return np.trapezoid(y[:, k:], self.t[k:], axis=1) / (self.t[-1] - self.t[k])
+
+    def window_powers(self, fraction=0.5) -> dict:
+        """Mean powers over the window [W] and ``eta`` (the paper's: all of the motor's)."""
+        v1 = self.stroke_velocity
+        out = {"p_cs": self.window_mean(self.c_s[:, None] * v1 ** 2, fraction),
+               "p_out": self.window_mean(self.motor_force * v1, fraction),
+               "p_ct": self.window_mean(self.c_t[:, None] * self.tire_velocity ** 2, fraction),
+               "p_cap": self.window_mean(self.cap_voltage * self.current, fraction)}
+        out["eta"] = out["p_out"] / (out["p_cs"] + out["p_ct"] + out["p_out"])
+        return out
+
+
+def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float,
+                      supercap: Supercap = Supercap(), sample_rate: float = 400.0,
+                      rtol: float = 1e-7, policy: str = "warn",
+                      progress: bool = False, initial=None, t0: float = 0.0) -> HarvestRun:
+    """Integrate sine-road cases with the rectifier-supercapacitor load, all at once.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set (``R_L`` is ignored: the load is the rectifier and capacitor).
+    frequency, amplitude, c_s : array_like
+        Per case: road frequency [Hz], amplitude [m], damper [N·s/m] (broadcast together).
+    duration : float
+        Simulated time per case [s], from rest and ``V0``.
+    supercap : Supercap
+        The load.
+    sample_rate : float
+        Output samples per second [Hz] (at least 20 per period of the highest frequency).
+    rtol : float
+        Relative tolerance of ``solve_ivp`` (RK45) [1].
+    progress : bool
+        Show a progress bar (simulated seconds) on stderr.
+    initial : array, optional
+        Starting state ``(z_s, z_t, v_s, v_t, v_c)`` per case, shape (5,) or (5, cases)
+        (default: at rest, ``v_c = V0``): to continue a run on a new road segment.
+    t0 : float
+        Time of the start [s] (the road is ``Z sin(2 pi f (t - t0))``).
+    """
+    p = params
+    f, Z, cs = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(frequency,
+                                                                            amplitude, c_s))
+    if not (np.isfinite(duration) and duration > 0):
+        raise RegensusInputError(f"duration = {duration:g} s must be > 0")
+    if np.any(~np.isfinite(f) | (f <= 0)) or np.any(~np.isfinite(Z) | (Z <= 0)) or \
+            np.any(~np.isfinite(cs) | (cs < 0)):
+        raise RegensusInputError("cases need frequency > 0 Hz, amplitude > 0 m, c_s >= 0 N·s/m")
+    if sample_rate < 20 * f.max():
+        sample_rate = 20 * f.max()
+    n = f.size
+    ct = np.asarray(tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)) * \
+        np.ones(n)
+    w = 2 * np.pi * f
+    R = p.R_m + supercap.esr
+    vd2 = 2 * supercap.diode_drop
+    C = supercap.capacitance
+    g_leak = 0.0 if supercap.leakage is None else 1.0 / supercap.leakage
+    vmax = np.inf if supercap.v_max is None else supercap.v_max
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(duration, 3), unit="s", desc=f"supercap bench ({n} points)",
+                   leave=False, disable=None,
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
+    shown = [0.0]
+
+    def rhs(t, y):
+        if bar is not None and t - shown[0] > 0.01 * duration:
+            bar.update(round(t - shown[0], 3))
+            shown[0] = t
+        t = t - t0
+        y = y.reshape(_N_MECH + _N_EN, n)
+        zs, zt, vs, vt, vc = y[:_N_MECH]
+        zg = Z * np.sin(w * t)
+        vg = Z * w * np.cos(w * t)
+        v1 = vs - vt
+        emf = p.k_e * np.abs(v1)
+        i = np.maximum(0.0, emf - vd2 - vc) / R
+        F = p.k_f * i * np.sign(v1)  # opposes the relative motion
+        susp = p.k_s * (zs - zt) + cs * v1 + F
+        tire = p.k_t * (zt - zg) + ct * (vt - vg)
+        net = i - g_leak * vc
+        clamp = (vc >= vmax) & (net > 0)
+        dvc = np.where(clamp, 0.0, net / C)
+        dy = np.empty_like(y)
+        dy[0], dy[1] = vs, vt
+        dy[2] = -susp / p.m_s
+        dy[3] = (susp - tire) / p.m_t
+        dy[4] = dvc
+        dy[5] = F * v1  # mechanical power into the motor
+        dy[6] = emf * i  # electrical power generated
+        dy[7] = i * i * p.R_m
+        dy[8] = i * i * supercap.esr
+        dy[9] = vd2 * i
+        dy[10] = g_leak * vc * vc
+        dy[11] = np.where(clamp, vc * net, 0.0)
+        dy[12] = -tire * vg  # road power: the road pushes with -(tire force on the road)
+        dy[13] = cs * v1 * v1
+        dy[14] = ct * (vt - vg) ** 2
+        return dy.ravel()
+
+    y0 = np.zeros((_N_MECH + _N_EN, n))
+    y0[4] = supercap.v0
+    if initial is not None:
+        y0[:_N_MECH] = np.broadcast_to(np.asarray(initial, dtype=float).reshape(_N_MECH, -1),
+                                       (_N_MECH, n))
+    shown[0] = t0
+    t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
+    scale = np.concatenate([np.full((4, n), 1e-3), np.full((1, n), 1e-2),
+                            np.full((_N_EN, n), 1e-3)]).ravel()
+    sol = solve_ivp(rhs, (t0, t0 + duration), y0.ravel(), method="RK45", t_eval=t_eval,
+                    rtol=rtol, atol=rtol * scale, max_step=0.25 / f.max())
+    if bar is not None:
+        bar.close()
+    if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
+        raise RuntimeError(f"solve_ivp failed: {sol.message}")
+    Y = sol.y.reshape(_N_MECH + _N_EN, n, -1)
+    zs, zt, vs, vt, vc = Y[:_N_MECH]
+    tt = sol.t
+    zg = Z[:, None] * np.sin(w[:, None] * (tt - t0))
+    vg = Z[:, None] * w[:, None] * np.cos(w[:, None] * (tt - t0))
+    v1 = vs - vt
+    i = np.maximum(0.0, p.k_e * np.abs(v1) - vd2 - vc) / R
+    F = p.k_f * i * np.sign(v1)
+    acc = -(p.k_s * (zs - zt) + cs[:, None] * v1 + F) / p.m_s
+    energies = {k: Y[_N_MECH + j, :, -1] for j, k in enumerate(_ENERGY_KEYS)}
+    energies["stored_cap"] = 0.5 * C * (vc[:, -1] ** 2 - vc[:, 0] ** 2)
+
+    def mech_energy(k):
+        return (0.5 * p.m_s * vs[:, k] ** 2 + 0.5 * p.m_t * vt[:, k] ** 2
+                + 0.5 * p.k_s * (zs[:, k] - zt[:, k]) ** 2
+                + 0.5 * p.k_t * (zt[:, k] - zg[:, k]) ** 2)
+
+    energies["stored_mech"] = mech_energy(-1) - mech_energy(0)
+    return HarvestRun(t=tt, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
+                      tire_load=p.k_t * (zt - zg), cap_voltage=vc + supercap.esr * i, v_c=vc,
+                      current=i, energies=energies, supercap=supercap,
+                      solver={"method": "RK45", "rtol": rtol, "nfev": int(sol.nfev),
+                              "steps": int(sol.t.size)},
+                      ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
+                      motor_force=F, tire_velocity=vt - vg, c_t=ct,
+                      final_state=Y[:_N_MECH, :, -1])

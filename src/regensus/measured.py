@@ -1,0 +1,231 @@
+"""Measured bench data: import, validation, and comparison with the simulation (Fig. 8).
+
+Two file kinds, told apart by their header:
+
+- a **results table**, one row per test point, columns ``frequency_hz, amplitude_m, c_s,
+  body_acc_rms, tire_load_rms, cap_voltage_rms`` (SI: Hz, m, N·s/m, m/s², N, V). ``frequency_hz``
+  and ``c_s`` are required; ``amplitude_m`` defaults to the protocol's; any of the three measured
+  columns may be missing or empty;
+- a **raw time series** of one test point, columns ``time_s`` and any of ``body_acc``,
+  ``tire_load``, ``cap_voltage`` (SI), with the point given in comment lines
+  ``# frequency_hz = 1``, ``# amplitude_m = 0.015``, ``# c_s = 400``; its RMS values are taken over
+  the protocol's measurement window.
+
+Lines starting with ``#`` are comments. Every error names the file and the line.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RegensusInputError
+
+QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
+UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+         "tire_load_rms": "N", "cap_voltage_rms": "V"}
+TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
+SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
+                  "cap_voltage": "cap_voltage_rms"}
+#: plausibility limits that catch values written in the wrong unit
+LIMITS = {"frequency_hz": (0.0, 100.0), "amplitude_m": (0.0, 0.2), "c_s": (0.0, 1e5),
+          "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5), "cap_voltage_rms": (0.0, 1e3)}
+HINT = {"amplitude_m": " (metres: was it written in mm?)", "frequency_hz": " (Hz)",
+        "tire_load_rms": " (N: was it written in kN?)" , "c_s": " (N·s/m)",
+        "body_acc_rms": " (m/s^2: in g it would be smaller)", "cap_voltage_rms": " (V)"}
+
+
+@dataclass
+class Measurements:
+    """Measured test points; missing values are NaN."""
+
+    rows: list  #: dicts with the TABLE_COLUMNS keys (frequency as ``frequency``)
+    source: str
+    kind: str  #: "table" or "time series"
+
+    def columns(self):
+        return {k: [r[k] for r in self.rows] for k in self.rows[0]} if self.rows else {}
+
+
+def _read_lines(path: Path):
+    try:
+        return path.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        raise RegensusInputError(f"measured file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RegensusInputError(f"measured file {str(path)!r} cannot be read: {exc}") from None
+
+
+def _number(text, col, where):
+    text = text.strip()
+    if text == "" or text.lower() in ("nan", "na"):
+        return float("nan")
+    try:
+        v = float(text)
+    except ValueError:
+        raise RegensusInputError(f"{where}: {col} = {text!r} is not a number "
+                                 f"[{UNITS.get(col, 'SI')}]") from None
+    if not np.isfinite(v):
+        raise RegensusInputError(f"{where}: {col} = {text} must be finite")
+    if col in LIMITS:
+        lo, hi = LIMITS[col]
+        if not (lo < v <= hi) and not (col == "c_s" and v == 0):
+            raise RegensusInputError(
+                f"{where}: {col} = {v:g} {UNITS[col]} is outside {lo:g}-{hi:g} {UNITS[col]}"
+                f"{HINT.get(col, '')}")
+    return v
+
+
+def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurements:
+    """Read a results table or a raw time series (see module docstring)."""
+    path = Path(path)
+    lines = _read_lines(path)
+    body = [(i + 1, line) for i, line in enumerate(lines)
+            if line.strip() and not line.lstrip().startswith("#")]
+    if not body:
+        raise RegensusInputError(f"measured file {str(path)!r} has no header and no data")
+    header_no, header_line = body[0]
+    header = [h.strip() for h in next(csv.reader([header_line]))]
+    if len(set(header)) != len(header):
+        raise RegensusInputError(f"{path}:{header_no}: a column is named twice")
+    if "time_s" in header:
+        return _load_series(path, lines, body, header, window)
+    unknown = [h for h in header if h not in TABLE_COLUMNS]
+    if unknown:
+        raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
+                                 f"{', '.join(TABLE_COLUMNS)} (or time_s for a time series)")
+    for req in ("frequency_hz", "c_s"):
+        if req not in header:
+            raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
+    rows, seen = [], {}
+    for lineno, line in body[1:]:
+        where = f"{path}:{lineno}"
+        cells = next(csv.reader([line]))
+        if len(cells) != len(header):
+            raise RegensusInputError(f"{where}: {len(cells)} fields, the header has "
+                                     f"{len(header)}")
+        vals = {h: _number(c, h, where) for h, c in zip(header, cells)}
+        if np.isnan(vals["frequency_hz"]) or np.isnan(vals["c_s"]):
+            raise RegensusInputError(f"{where}: frequency_hz and c_s must be given")
+        amp = vals.get("amplitude_m", float("nan"))
+        if np.isnan(amp):
+            if default_amplitude is None:
+                raise RegensusInputError(f"{where}: amplitude_m is missing and no protocol "
+                                         "gives one")
+            amp = float(default_amplitude(vals["frequency_hz"]))
+        key = (vals["frequency_hz"], amp, vals["c_s"])
+        if key in seen:
+            raise RegensusInputError(f"{where}: duplicates line {seen[key]} (frequency "
+                                     f"{key[0]:g} Hz, amplitude {key[1]:g} m, c_s {key[2]:g})")
+        seen[key] = lineno
+        rows.append({"frequency": key[0], "amplitude": amp, "c_s": key[2],
+                     **{q: vals.get(q, float("nan")) for q in QUANTITIES}})
+    if not rows:
+        raise RegensusInputError(f"measured file {str(path)!r} has a header but no rows")
+    return Measurements(rows=rows, source=str(path), kind="table")
+
+
+def _load_series(path, lines, body, header, window):
+    meta = {}
+    for i, line in enumerate(lines):
+        s = line.strip()
+        if s.startswith("#") and "=" in s:
+            k, _, v = s[1:].partition("=")
+            k = k.strip()
+            if k in ("frequency_hz", "amplitude_m", "c_s"):
+                meta[k] = _number(v, k, f"{path}:{i + 1}")
+    for req in ("frequency_hz", "amplitude_m", "c_s"):
+        if req not in meta:
+            raise RegensusInputError(f"{path}: a time series needs a comment line "
+                                     f"'# {req} = VALUE' [{UNITS[req]}]")
+    cols = [h for h in header if h != "time_s"]
+    unknown = [h for h in cols if h not in SERIES_COLUMNS]
+    if unknown:
+        raise RegensusInputError(f"{path}:{body[0][0]}: unknown column {unknown[0]!r}; columns: "
+                                 f"time_s, {', '.join(SERIES_COLUMNS)}")
+    data = []
+    for lineno, line in body[1:]:
+        cells = next(csv.reader([line]))
+        if len(cells) != len(header):
+            raise RegensusInputError(f"{path}:{lineno}: {len(cells)} fields, the header has "
+                                     f"{len(header)}")
+        try:
+            data.append([float(c) for c in cells])
+        except ValueError:
+            raise RegensusInputError(f"{path}:{lineno}: not a number in {line.strip()!r}") \
+                from None
+    a = np.array(data)
+    if a.shape[0] < 3 or not np.all(np.isfinite(a)):
+        raise RegensusInputError(f"{path}: a time series needs at least 3 finite rows")
+    t = a[:, header.index("time_s")]
+    if np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0))
+        raise RegensusInputError(f"{path}:{body[i + 2][0]}: time_s must increase strictly")
+    k = int(np.floor((1 - window) * t.size))
+    row = {"frequency": meta["frequency_hz"], "amplitude": meta["amplitude_m"], "c_s": meta["c_s"],
+           **{q: float("nan") for q in QUANTITIES}}
+    for col, q in SERIES_COLUMNS.items():
+        if col in header:
+            y = a[k:, header.index(col)]
+            row[q] = float(np.sqrt(np.trapezoid(y ** 2, t[k:]) / (t[-1] - t[k])))
+    return Measurements(rows=[row], source=str(path), kind="time series")
+
+
+def fit_statistics(measured, simulated) -> dict:
+    """RMSE, mean relative error and R² of ``simulated`` against ``measured`` (NaNs skipped)."""
+    m = np.asarray(measured, dtype=float)
+    s = np.asarray(simulated, dtype=float)
+    ok = np.isfinite(m) & np.isfinite(s)
+    m, s = m[ok], s[ok]
+    if m.size == 0:
+        return {"n": 0, "rmse": None, "mean_relative_error": None, "r2": None}
+    ss_res = float(np.sum((s - m) ** 2))
+    ss_tot = float(np.sum((m - m.mean()) ** 2))
+    return {"n": int(m.size), "rmse": float(np.sqrt(np.mean((s - m) ** 2))),
+            "mean_relative_error": float(np.mean((s - m) / m)) if np.all(m != 0) else None,
+            "r2": 1 - ss_res / ss_tot if ss_tot > 0 else None}
+
+
+def compare(params, measurements: Measurements, protocol=None, policy="warn") -> dict:
+    """Simulate every measured point (supercapacitor bench model) and compare, per quantity."""
+    from .bench import Protocol
+    from .harmonic import harmonic_response
+    from .harvester import simulate_supercap
+
+    protocol = protocol or Protocol()
+    rows = measurements.rows
+    f = np.array([r["frequency"] for r in rows])
+    Z = np.array([r["amplitude"] for r in rows])
+    cs = np.array([r["c_s"] for r in rows])
+    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
+                            policy=policy)
+    sim = {"body_acc_rms": run.window_rms(run.body_acc, protocol.window),
+           "tire_load_rms": run.window_rms(run.tire_load, protocol.window),
+           "cap_voltage_rms": run.window_rms(run.cap_voltage, protocol.window)}
+    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
+    out_rows = []
+    for i, r in enumerate(rows):
+        out_rows.append({**r, **{f"{q}_sim": float(sim[q][i]) for q in QUANTITIES},
+                         "body_acc_rms_linear": float(lin.body_acc_rms[i]),
+                         "tire_load_rms_linear": float(lin.tire_load_rms[i])})
+    stats = {q: fit_statistics([r[q] for r in rows], sim[q]) for q in QUANTITIES}
+    return {"rows": out_rows, "statistics": stats, "source": measurements.source,
+            "kind": measurements.kind, "protocol": protocol.to_dict()}
+
+
+def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:
+    """Rows of a *synthetic* results table: the simulated bench times ``exp(N(0, noise))``.
+
+    For documentation and tests only; any file written from it says so in its name and header.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for r in bench_result.rows:
+        row = {"frequency_hz": r["frequency"], "amplitude_m": r["amplitude"], "c_s": r["c_s"]}
+        for q in QUANTITIES:
+            row[q] = float(r[q] * np.exp(rng.normal(0.0, noise)))
+        out.append(row)
+    return out
