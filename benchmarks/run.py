@@ -147,8 +147,36 @@ def bench_timedomain():
            time.perf_counter() - t, "s", 60.0, energy_residual=res.energy_balance)
 
 
+# --- issue 6: random roads ----------------------------------------------------------------------
+def bench_random_road():
+    from regensus import random_road as rr
+
+    p = regensus.preset()
+    med, _ = timeit(lambda: rr.random_road_response(p, "C", 20.0, lines=10000), repeat=21)
+    record("random road: one spectral evaluation, 10 000 lines", med * 1e3, "ms", 5.0)
+    gd0 = np.array(list(rr.CLASSES.values()))[:, None]
+    v = np.linspace(5, 40, 50)[None, :]
+    cs = np.linspace(100, 3000, 100)
+    med, _ = timeit(lambda: rr.random_road_response(p, None, v, gd0=gd0, c_s=cs), repeat=3)
+    record("random road: map of 8 classes x 50 speeds x 100 dampers", med, "s", 2.0)
+
+
+# --- issue 7: the whole study -------------------------------------------------------------------
+def bench_reproduce():
+    import tempfile
+
+    from regensus.reproduce import reproduce
+
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        reproduce(Path(tmp) / "results", quiet=True)
+        record("reproduce: the whole paper study, figures and reports", time.perf_counter() - t,
+               "s", 20.0)
+
+
 BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
-           "optimize": bench_optimize, "timedomain": bench_timedomain}
+           "optimize": bench_optimize, "timedomain": bench_timedomain,
+           "random_road": bench_random_road, "reproduce": bench_reproduce}
 
 
 def main(argv=None):

@@ -19,12 +19,18 @@ def _plt():
     return plt
 
 
-def save(fig, path: str | os.PathLike, dpi: int = 120):
-    """Write ``fig`` as PNG to ``path`` atomically and close it."""
+def save(fig, path: str | os.PathLike, dpi: int = 110):
+    """Write ``fig`` as PNG to ``path`` atomically and close it.
+
+    Figures lay themselves out (``tight_layout``); no ``bbox_inches="tight"``, which would draw
+    every figure twice.
+    """
     from .fileio import write_bytes
 
     buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    if fig.get_layout_engine() is None:
+        fig.set_layout_engine("tight")
+    fig.savefig(buf, format="png", dpi=dpi)
     _plt().close(fig)
     return write_bytes(path, buf.getvalue())
 
@@ -301,5 +307,39 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.suptitle(f"Fig. 8 - {reference_label} against {measured_label}")
+    fig.tight_layout()
+    return fig
+
+
+def power_vs_speed_figure(speed_kmh, power, classes, eta=None):
+    """Harvested (motor) power against speed for several ISO 8608 classes, log scale."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6.6, 4.4))
+    for j, c in enumerate(classes):
+        ax.plot(speed_kmh, power[j], label=f"class {c}")
+    ax.set_yscale("log")
+    ax.set_xlabel("vehicle speed [km/h]")
+    ax.set_ylabel(r"mean motor power $P_{out}$ [W]")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Random road (ISO 8608): harvested power against speed")
+    return fig
+
+
+def random_road_cs_figure(c_s, eta, power, classes, speed_kmh):
+    """``eta`` (the same for every class: the model is linear) and power against ``c_s``."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    axes[0].plot(c_s, 100 * eta, color="k")
+    axes[0].set_ylabel(r"$\eta$ [%] (every class)")
+    for j, c in enumerate(classes):
+        axes[1].plot(c_s, power[j], label=f"class {c}")
+    axes[1].set_yscale("log")
+    axes[1].set_ylabel(r"mean motor power $P_{out}$ [W]")
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"Random road at {speed_kmh:g} km/h: efficiency and power against the damper")
     fig.tight_layout()
     return fig

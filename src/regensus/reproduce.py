@@ -58,36 +58,72 @@ class Progress:
 
 
 def reproduce(out_dir: str | Path = "results", params: Params | None = None, seed: int = 0,
-              quiet: bool = False) -> dict:
+              quiet: bool = False, measured: str | Path | None = None) -> dict:
     """Run the study; write figures, CSV, ``summary.json`` and reports into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : path
+        Output folder; replaced only when the whole run has succeeded.
+    params : Params, optional
+        Parameter set (default: the paper's Table 1).
+    seed : int
+        Seed of every random method (Sobol sampling and bootstrap, the swarm).
+    quiet : bool
+        No progress lines on stderr.
+    measured : path, optional
+        Measured bench results (see :mod:`regensus.measured`) to set against the simulation
+        in Fig. 8.
 
     Returns the summary dict (also written as ``summary.json``).
     """
     t0 = time.perf_counter()
     p = params if params is not None else preset("paper")
-    steps = [_model, _sensitivity, _optimisation, _time_domain, _bench]
+    meas = None
+    if measured is not None:
+        from .bench import Protocol
+        from .measured import load_measured
+
+        meas = load_measured(measured, Protocol().amplitude)  # validated before any work
+    steps = [_model, _sensitivity, _optimisation, _time_domain, _bench, _random_road]
     prog = Progress(len(steps), quiet)
     summary: dict = {"seed": seed, "parameters": p.to_dict(), "versions": _versions(),
-                     "headline": {}, "claims": {}, "files": []}
+                     "headline": {}, "claims": {}, "readings": {}, "figures": [], "files": [],
+                     "measured": None if meas is None else meas.source}
+    from . import report
+
     with atomic_directory(out_dir) as tmp:
         for step in steps:
-            step(p, tmp, summary, seed)
+            step(p, tmp, summary, seed, meas)
             prog.step(step.__doc__.splitlines()[0])
         summary["run_time_s"] = time.perf_counter() - t0
+        report.write_reports(tmp, summary)
         summary["files"] = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*") if f.is_file())
         summary["files"].append("summary.json")
         write_json(tmp / "summary.json", summary)
     return summary
 
 
-def _model(p: Params, out: Path, summary: dict, seed: int):
+def _figure(summary, out, fig, name, caption, section):
+    """Save a figure and register it for the reports."""
+    plots.save(fig, out / name)
+    summary["figures"].append({"file": name, "caption": caption, "section": section})
+
+
+def _reading(summary, number, computed: str, values: dict | None = None):
+    """What we computed for READING.md item ``number``."""
+    summary["readings"][str(number)] = {"computed": computed, "values": values or {}}
+
+
+def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Model: tire law (Fig. 1), c_eq and the headline efficiencies."""
     f = np.linspace(p.f_min, p.f_max, 500)
     ct = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max)
     ct10 = float(tire_damping(10.0, p.alpha, p.beta, p.f_min, p.f_max))
     write_csv(out / "fig1_tire_damping.csv", {"frequency [Hz]": f, "c_t [N·s/m]": ct})
-    plots.save(plots.tire_damping_figure(f, ct, 10.0, 382.0, ct10, (p.f_min, p.f_max)),
-               out / "fig1_tire_damping.png")
+    _figure(summary, out, plots.tire_damping_figure(f, ct, 10.0, 382.0, ct10, (p.f_min, p.f_max)),
+            "fig1_tire_damping.png", "Fig. 1: tire damping c_t = alpha f^beta, Eq. (2.1), with "
+            "the law's value and the paper's 'approximately 382' at 10 Hz", "model")
     h = summary["headline"]
     h["c_eq"] = headline("c_eq", 479.97, float(p.c_eq), "N·s/m",
                          "k_e k_f / (R_m + R_L), Eq. (3.1); READING.md gives 479.97 for Table 1")
@@ -101,21 +137,59 @@ def _model(p: Params, out: Path, summary: dict, seed: int):
     h["eta_10hz_cs500"] = headline("eta_10hz_cs500", 0.39, e10, "1",
                                    "Eq. (3.6), f = 10 Hz, c_s = 500 N·s/m, Z = 0.015 m, c_t from "
                                    "Eq. (2.1) (246.5 N·s/m)")
+    e10_text = float(harmonic_response(p.replace(c_s=500.0, alpha=382.0 / 10 ** p.beta), 10.0,
+                                       0.015).eta)
+    _reading(summary, 1, f"Eq. (2.1) gives c_t(10 Hz) = {ct10:.2f} N·s/m, not 382. We use the "
+             f"equation: eta(10 Hz, c_s = 500) = {e10:.4f}; with the text's 382 it would be "
+             f"{e10_text:.4f} (the paper: 0.39).",
+             {"c_t_10hz_law": ct10, "eta_10hz_cs500_law": e10, "eta_10hz_cs500_text_ct": e10_text})
+    # Eq. (3.3)'s repeated row: we solve Eq. (3.2) by Eq. (3.4); check against a direct solve
+    fq = np.linspace(p.f_min, p.f_max, 200)
+    r = harmonic_response(p, fq)
+    zs, zt = r.complex_amplitudes()
+    w = 2 * np.pi * fq
+    c = p.c_s + p.c_eq
+    A = np.array([[p.k_s + 1j * w * c - w ** 2 * p.m_s, -p.k_s - 1j * w * c],
+                  [-p.k_s - 1j * w * c, p.k_s + p.k_t + 1j * w * (c + r.c_t) - w ** 2 * p.m_t]])
+    b = np.array([np.zeros_like(w), (1j * w * r.c_t + p.k_t) * r.amplitude])
+    z = np.linalg.solve(np.moveaxis(A, -1, 0), np.moveaxis(b, -1, 0)[..., None])[..., 0]
+    dev = float(max(np.max(np.abs(zs / z[:, 0] - 1)), np.max(np.abs(zt / z[:, 1] - 1))))
+    bal = float(np.max(np.abs(r.p_in / (r.p_cs + r.p_ct + r.p_out) - 1)))
+    _reading(summary, 5, f"The closed form (Eq. 3.4, real form) agrees with a direct complex "
+             f"solve of Eq. (3.2) to {dev:.1e} relative over {p.f_min:g}-{p.f_max:g} Hz; the "
+             f"road's power equals the three dissipations to {bal:.1e}.",
+             {"max_relative_deviation": dev, "max_power_balance_error": bal})
+    # the coil closed on itself (paper) against a matched load R_L = R_m
+    base = harmonic_response(p.replace(c_s=400.0), 1.0, 0.015)
+    matched = harmonic_response(p.replace(c_s=400.0, R_L=p.R_m), 1.0, 0.015)
+    _reading(summary, 6, f"With the paper's c_eq (R_L = 0) all of P_out = {base.p_out:.3f} W "
+             f"heats the coil (p_load = 0). With a matched load R_L = R_m = {p.R_m:g} Ω at 1 Hz, "
+             f"c_s = 400: c_eq = {matched.c_eq:.1f} N·s/m, eta = {matched.eta:.3f}, "
+             f"p_load = {matched.p_load:.3f} W of P_out = {matched.p_out:.3f} W (k_e/k_f = "
+             f"{p.k_e / p.k_f:.3f} of it is electrical).",
+             {"p_out_short": float(base.p_out), "eta_matched": float(matched.eta),
+              "p_load_matched": float(matched.p_load), "p_out_matched": float(matched.p_out)})
 
 
-def _sensitivity(p: Params, out: Path, summary: dict, seed: int):
+def _sensitivity(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Sensitivity: Fig. 3 (one at a time), exact elasticities, Sobol indices, the claims."""
     from . import sensitivity as sens
 
     oat = sens.one_at_a_time(p)
     local = sens.local_elasticities(p)
-    sob = sens.sobol_indices(p, samples=1024, seed=seed)
+    sob = sens.sobol_indices(p, samples=1024, seed=seed, outputs=("eta",))
     write_csv(out / "fig3_oat.csv", oat.columns())
     write_csv(out / "elasticity.csv", local.columns())
     write_csv(out / "sobol.csv", sob.columns(), header_comment=[f"seed {seed}, N {sob.samples}"])
-    plots.save(plots.oat_figure(oat), out / "fig3_oat.png")
-    plots.save(plots.elasticity_heatmap(local), out / "elasticity_heatmap.png")
-    plots.save(plots.sobol_figure(sob), out / "sobol_indices.png")
+    _figure(summary, out, plots.oat_figure(oat), "fig3_oat.png",
+            "Fig. 3: eta against frequency at five levels (-40 % to +40 %) of each structural "
+            "parameter", "sensitivity")
+    _figure(summary, out, plots.elasticity_heatmap(local), "elasticity_heatmap.png",
+            "Exact local elasticities (p / eta) d eta / dp of every parameter over frequency "
+            "(complex step)", "sensitivity")
+    _figure(summary, out, plots.sobol_figure(sob, max_panels=8), "sobol_indices.png",
+            f"Sobol first-order and total indices of eta, ±20 % ranges, N = {sob.samples}, "
+            f"seed {seed}, 95 % bootstrap intervals", "sensitivity")
     claims = sens.paper_claims(oat, local)
     summary["claims"] = {k: {"claim": v["claim"], "holds": v["holds"], "evidence": v["evidence"]}
                          for k, v in claims["claims"].items()}
@@ -125,7 +199,7 @@ def _sensitivity(p: Params, out: Path, summary: dict, seed: int):
                               "sobol_samples": sob.samples, "sobol_seed": seed}
 
 
-def _optimisation(p: Params, out: Path, summary: dict, seed: int):
+def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Optimisation: Fig. 4 (swarm and exact optimum at 1 and 10 Hz), schedule, Pareto front."""
     from . import optimize as opt
     from . import pareto
@@ -156,14 +230,28 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int):
                            paper_cs=paper_cs, paper_eta=paper_eta,
                            title=f"({'a' if f == 1 else 'b'}) {f:g} Hz, Z = {amp * 1000:g} mm"
                            + ("" if pso.feasible else " - infeasible")))
-    plots.save(plots.fig4_figure(panels), out / "fig4_damper.png")
+    _figure(summary, out, plots.fig4_figure(panels), "fig4_damper.png",
+            "Fig. 4: eta and RMS body acceleration (1 Hz) / RMS tire dynamic load (10 Hz) against "
+            "c_s at Z = 15 mm, with our exact and swarm optima and the paper's values",
+            "optimisation")
     sched = opt.damping_schedule(p, np.linspace(0.5, 15.0, 146), WEIGHT_PRESETS["1hz"])
     write_csv(out / "damping_schedule.csv", sched.columns())
-    plots.save(plots.schedule_figure(sched), out / "damping_schedule.png")
+    _figure(summary, out, plots.schedule_figure(sched), "damping_schedule.png",
+            "Damping by frequency: the exact optimal c_s*(f) with Table 2's 1 Hz weights, bench "
+            "amplitudes (15 mm to 7 Hz, 5 mm above)", "optimisation")
     front = pareto.pareto_front_1d(p, 1.0)
     write_csv(out / "pareto_1hz.csv", front.columns())
-    plots.save(plots.pareto_figure(front, "Pareto front over c_s at 1 Hz (exact)"),
-               out / "pareto_1hz.png")
+    _figure(summary, out, plots.pareto_figure(front, "Pareto front over c_s at 1 Hz (exact)"),
+            "pareto_1hz.png", "Pareto front of (eta, RMS body acceleration, RMS tire load) over "
+            "c_s at 1 Hz, every non-dominated grid point", "optimisation")
+    printed = opt.optimize(p, 1.0, WEIGHT_PRESETS["1hz"], "printed", "exact")
+    _reading(summary, 2, f"Minimised as printed (J = r1 eta^2 + ...), Eq. (4.1) drives eta down: "
+             f"its 1 Hz optimum is c_s = {printed.c_s_opt:.0f} N·s/m with eta = "
+             f"{printed.eta:.3f}. Our default 'ratio' form (terms normalised at c_s = 1000, high "
+             f"eta rewarded) gives {results['1hz_15mm']['ratio_pso']['c_s_exact']:.2f} N·s/m "
+             f"(eta {results['1hz_15mm']['ratio_pso']['eta']:.3f}); the 'deficit' form "
+             f"{results['1hz_15mm']['deficit_exact']['c_s_opt']:.2f}.",
+             {"printed_c_s_opt": printed.c_s_opt, "printed_eta": printed.eta})
     summary["optimisation"] = results
     h = summary["headline"]
     one = results["1hz_15mm"]["ratio_pso"]
@@ -183,6 +271,14 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int):
                                 "eta at our 1 Hz optimum (the paper: 53 % at 400)")
     h["eta_10hz_opt"] = headline("eta_10hz_opt", 0.39, ten5["eta"], "1",
                                  "eta at our 10 Hz optimum, Z = 5 mm (the paper: 39 % at 500)")
+    grid = harmonic_response(p.replace(c_s=np.linspace(50.0, 3000.0, 600)), 10.0, 0.015)
+    _reading(summary, 4, f"At 10 Hz and 15 mm the tire dynamic load amplitude is at least "
+             f"{grid.tire_load_peak.min():.0f} N (> 3000) and the body acceleration at least "
+             f"{grid.body_acc_peak.min():.2f} m/s² (> 4) for every c_s in 50-3000 N·s/m: the "
+             f"problem is reported infeasible (least violation {ten['violation']:.2f}). At the "
+             f"bench's 5 mm it is feasible: c_s* = {ten5['c_s_exact']:.1f} N·s/m.",
+             {"min_tire_load_peak_15mm": float(grid.tire_load_peak.min()),
+              "min_body_acc_peak_15mm": float(grid.body_acc_peak.min())})
     r400 = harmonic_response(p.replace(c_s=400.0), 10.0, 0.015)
     r500 = harmonic_response(p.replace(c_s=500.0), 10.0, 0.015)
     h["tire_load_penalty_400_vs_500"] = headline(
@@ -192,7 +288,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int):
         "(the paper: 0.06 %)")
 
 
-def _time_domain(p: Params, out: Path, summary: dict, seed: int):
+def _time_domain(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Time domain: Fig. 5, the paper's four-segment road with the optimal damper."""
     from .road import parse_road
     from .timedomain import simulate_segments
@@ -202,8 +298,18 @@ def _time_domain(p: Params, out: Path, summary: dict, seed: int):
     write_csv(out / "fig5_time_domain.csv", {
         "t [s]": sim.t[::step], "z_g [m]": sim.z_g[::step],
         "body_acc [m/s^2]": sim.body_acc[::step], "tire_load [N]": sim.tire_load[::step]})
-    plots.save(plots.fig5_figure(sim), out / "fig5_time_domain.png")
+    _figure(summary, out, plots.fig5_figure(sim), "fig5_time_domain.png",
+            "Fig. 5: the four-segment sine road (1, 4, 10, 13 Hz; 15, 15, 5, 5 mm; our "
+            "frequencies), body acceleration and tire dynamic load, c_s = 400 N·s/m, solved "
+            "exactly per segment", "time domain")
     e = sim.energy_totals()
+    dev = max(max(abs(s_["body_acc_rms"] / s_["harmonic_body_acc_rms"] - 1),
+                  abs(s_["tire_load_rms"] / s_["harmonic_tire_load_rms"] - 1))
+              for s_ in sim.segments)
+    _reading(summary, 3, f"Each Eq. (4.1) term is the time mean of one harmonic: RMS = amplitude "
+             f"/ sqrt 2 in closed form. The time-domain RMS over the last whole periods of each "
+             f"Fig. 5 segment matches it to {dev:.1e} relative (what is left of the transients "
+             f"after 5 s).", {"max_relative_deviation": float(dev)})
     summary["time_domain"] = {
         "road": FIG5_ROAD, "c_s": 400.0,
         "segments": [{k: s[k] for k in ("frequency", "amplitude", "c_t", "body_acc_rms",
@@ -213,7 +319,7 @@ def _time_domain(p: Params, out: Path, summary: dict, seed: int):
         "energy": e, "energy_balance_relative": e["balance_residual"] / e["e_in"]}
 
 
-def _bench(p: Params, out: Path, summary: dict, seed: int):
+def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Bench: Fig. 7 with the supercapacitor, Fig. 8 linear model against the bench."""
     from dataclasses import replace
 
@@ -222,9 +328,71 @@ def _bench(p: Params, out: Path, summary: dict, seed: int):
     proto = replace(Protocol(), duration=REPRODUCE_BENCH_DURATION)
     res = run_bench(p, proto)
     write_csv(out / "fig7_bench.csv", res.columns())
-    plots.save(plots.fig7_figure(res), out / "fig7_bench.png")
+    _figure(summary, out, plots.fig7_figure(res), "fig7_bench.png",
+            f"Fig. 7: simulated bench (supercapacitor {proto.supercap.capacitance:g} F behind a "
+            f"rectifier, {proto.duration:g} s per point): RMS body acceleration, tire dynamic "
+            "load and capacitor voltage for c_s = 200, 400, 1000 N·s/m", "bench")
     rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
              "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
-    plots.save(plots.fig8_figure(rows), out / "fig8_linear_vs_bench.png")
+    _figure(summary, out, plots.fig8_figure(rows), "fig8_linear_vs_bench.png",
+            "Fig. 8: the linear model (closed form, motor as c_eq) against the simulated bench "
+            "with the supercapacitor", "bench")
     summary["bench"] = {"protocol": proto.to_dict(), "findings": res.findings(),
                         "energy_balance": res.energy_balance}
+    if meas is not None:
+        from .measured import QUANTITIES, compare
+
+        cmp = compare(p, meas, proto)
+        write_csv(out / "fig8_measured.csv", {k: [r[k] for r in cmp["rows"]]
+                                              for k in cmp["rows"][0]})
+        plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in QUANTITIES}}
+                     for r in cmp["rows"]]
+        _figure(summary, out, plots.fig8_figure(plot_rows, "simulation", "measured"),
+                "fig8_simulation_vs_measured.png",
+                f"Fig. 8: simulation against the measured data of {meas.source}", "bench")
+        summary["bench"]["measured_comparison"] = cmp["statistics"]
+    f = res.findings()
+    freqs = ", ".join(f"{x:g}" for x in proto.frequencies)
+    _reading(summary, 8, f"Table 3 is lost: the bench runs at {freqs} Hz "
+             f"(15 mm up to 7 Hz, 5 mm from 8 Hz) and Fig. 5 at 1, 4, 10, 13 Hz. Computed: the "
+             f"capacitor voltage falls as the damper grows at "
+             f"{100 * f['cap_voltage_falls_share']:.0f} % of the frequencies; the damper that "
+             f"balances the three figures best is {f['balanced_damper']:g} N·s/m "
+             f"(the paper: 400).", {"frequencies": list(proto.frequencies), **f})
+
+
+def _random_road(p: Params, out: Path, summary: dict, seed: int, meas=None):
+    """Random roads (beyond the paper): power against speed, eta and power against c_s."""
+    from . import random_road as rr
+
+    classes = "ABCDE"
+    gd0 = np.array([rr.CLASSES[c] for c in classes])
+    speed = np.linspace(10 / 3.6, 130 / 3.6, 40)
+    m = rr.random_road_response(p.replace(c_s=400.0), None, speed[None, :], gd0=gd0[:, None])
+    write_csv(out / "random_road_power_vs_speed.csv",
+              {"speed [km/h]": np.tile(3.6 * speed, len(classes)),
+               "class": np.repeat(list(classes), speed.size),
+               "p_out [W]": m.p_out.ravel(), "body_acc_wk_rms [m/s^2]": m.body_acc_wk_rms.ravel(),
+               "tire_load_rms [N]": m.tire_load_rms.ravel()})
+    _figure(summary, out, plots.power_vs_speed_figure(3.6 * speed, m.p_out, classes),
+            "random_road_power_vs_speed.png", "Random roads (ISO 8608 A-E): mean motor power "
+            "against speed, c_s = 400 N·s/m, 0.5-15 Hz, each line with its own c_t(f)",
+            "random road")
+    cs = np.linspace(100.0, 3000.0, 120)
+    v72 = 20.0
+    c = rr.random_road_response(p, None, v72, gd0=gd0, c_s=cs)
+    write_csv(out / "random_road_vs_cs.csv", {
+        "c_s [N·s/m]": np.repeat(cs, len(classes)), "class": np.tile(list(classes), cs.size),
+        "eta [1]": c.eta.ravel(), "p_out [W]": c.p_out.ravel()})
+    _figure(summary, out, plots.random_road_cs_figure(cs, c.eta[:, 0], c.p_out.T, classes,
+                                                      3.6 * v72),
+            "random_road_vs_cs.png", "Random roads at 72 km/h: eta and mean motor power against "
+            "c_s per class", "random road")
+    ref = rr.random_road_response(p.replace(c_s=400.0), "C", v72)
+    _reading(summary, 7, f"Solved exactly in the frequency domain, line by line with c_t(f): on "
+             f"an ISO 8608 class C road at 72 km/h (0.5-15 Hz), c_s = 400: P_out = "
+             f"{ref.p_out:.2f} W, eta = {ref.eta:.3f}, W_k-weighted body acceleration "
+             f"{ref.body_acc_wk_rms:.3f} m/s², RMS tire load {ref.tire_load_rms:.0f} N.",
+             {"p_out": float(ref.p_out), "eta": float(ref.eta)})
+    summary["random_road"] = {"class_C_72kmh_cs400": ref.to_dict(),
+                              "band_hz": list(rr.DEFAULT_BAND)}

@@ -1,0 +1,368 @@
+"""Random roads (ISO 8608) solved exactly in the frequency domain, and energy over a route.
+
+The paper (Sec. 3.1) sets random excitation aside because ``c_t`` depends on frequency. In the
+frequency domain that is no obstacle (READING.md item 7): each spectral line has its own
+``c_t(f)``, and the mean response to a stationary random road is an integral over the road's
+PSD of the harmonic response per unit amplitude.
+
+Road: ISO 8608 displacement PSD ``G_d(n) = G_d(n0) (n / n0)^-w``, ``n0 = 0.1`` cycles/m,
+``w = 2``; class A has ``G_d(n0) = 16e-6 m^3`` and each class up to H four times the one before
+(the geometric mean of the class). At speed ``v`` the temporal one-sided PSD of ``z_g`` is
+``G_z(f) = G_d(f / v) / v`` [m^2/Hz].
+
+For a harmonic of amplitude ``Z``, mean powers scale with ``Z^2`` and RMS values with ``Z``; a
+band ``df`` of the PSD carries ``Z^2 / 2 = G_z df``. Hence
+``P = integral 2 G_z(f) P_1(f) df`` and ``RMS^2 = integral G_z(f) RMS_1(f)^2 2 df`` with
+``P_1``, ``RMS_1`` the response to a unit-amplitude sine (trapezoidal rule on ``lines`` points,
+geometric spacing). The default band is 0.5-15 Hz: where the tire law was fitted (outside it
+``c_t`` is extrapolated, diverging as ``f -> 0``) and the band of the paper's study; a wider band
+is the user's choice, under the tire-law policy.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RegensusInputError
+from .harmonic import _kernel
+from .params import Params
+from .tire import tire_damping
+
+N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
+CLASSES = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}  #: G_d(n0) [m^3]
+G = 9.80665  #: standard gravity [m/s^2]
+DEFAULT_BAND = (0.5, 15.0)  #: [Hz]
+
+
+def class_gd0(road_class: str) -> float:
+    """``G_d(n0)`` [m^3] of an ISO 8608 class A-H (the class's geometric mean)."""
+    try:
+        return CLASSES[str(road_class).strip().upper()]
+    except KeyError:
+        raise RegensusInputError(
+            f"road class {road_class!r} is not an ISO 8608 class; use one of A-H") from None
+
+
+def check_speed(speed) -> np.ndarray:
+    v = np.asarray(speed, dtype=float)
+    if np.any(~np.isfinite(v) | (v <= 0)):
+        bad = v[~(np.isfinite(v) & (v > 0))].ravel()[0] if v.ndim else float(v)
+        raise RegensusInputError(f"speed = {bad:g} m/s must be finite and > 0")
+    return v
+
+
+def check_band(band) -> tuple[float, float]:
+    try:
+        lo, hi = (float(b) for b in band)
+    except (TypeError, ValueError):
+        raise RegensusInputError(f"band {band!r}: expected LO:HI in Hz") from None
+    if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0 or lo >= hi:
+        raise RegensusInputError(f"band {lo:g}:{hi:g} Hz is empty or inverted: need 0 < LO < HI")
+    return lo, hi
+
+
+def road_psd(frequency, speed, gd0, waviness=2.0, n0=N0):
+    """Temporal one-sided PSD ``G_z(f) = G_d(f / v) / v`` [m^2/Hz] of an ISO 8608 road.
+
+    Parameters
+    ----------
+    frequency : numeric
+        Temporal frequency [Hz].
+    speed : numeric
+        Vehicle speed [m/s].
+    gd0 : numeric
+        ``G_d(n0)`` [m^3].
+    waviness : float
+        Exponent ``w`` [1] (ISO 8608: 2).
+    """
+    v = check_speed(speed)
+    n = np.asarray(frequency, dtype=float) / v
+    return gd0 * (n / n0) ** (-waviness) / v
+
+
+def wk_weighting(frequency):
+    """Magnitude of the ISO 2631-1 ``W_k`` frequency weighting (vertical, seated) [1].
+
+    Band limiting (0.4 and 100 Hz, Q = 1/sqrt 2), acceleration-velocity transition
+    (f3 = f4 = 12.5 Hz, Q4 = 0.63) and upward step (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz,
+    Q6 = 0.91), as in ISO 2631-1:1997 Annex A / ISO 8041.
+    """
+    s = 2j * np.pi * np.asarray(frequency, dtype=float)
+    w1, w2, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
+    hh = s ** 2 / (s ** 2 + w1 / q1 * s + w1 ** 2)
+    hl = w2 ** 2 / (s ** 2 + w2 / q1 * s + w2 ** 2)
+    ht = (1 + s / w3) / (1 + s / (q4 * w4) + (s / w4) ** 2)
+    hs = (s ** 2 + w5 / q5 * s + w5 ** 2) / (s ** 2 + w6 / q6 * s + w6 ** 2)
+    return np.abs(hh * hl * ht * hs)
+
+
+@dataclass
+class RandomRoadResponse:
+    """Stationary response to a random road; fields broadcast over speed, class and design."""
+
+    p_cs: np.ndarray  #: mean damper power [W]
+    p_ct: np.ndarray  #: mean tire damping power [W]
+    p_out: np.ndarray  #: mean motor (mechanical) power [W]
+    p_in: np.ndarray  #: mean power from the road [W]
+    p_load: np.ndarray  #: mean power to the load R_L [W]
+    eta: np.ndarray  #: P_out / (P_cs + P_ct + P_out) [1]
+    body_acc_rms: np.ndarray  #: [m/s^2]
+    body_acc_wk_rms: np.ndarray  #: W_k-weighted (ISO 2631-1) [m/s^2]
+    tire_load_rms: np.ndarray  #: [N]
+    tire_load_ratio: np.ndarray  #: RMS tire dynamic load / static wheel load (m_s + m_t) g [1]
+    stroke_rms: np.ndarray  #: [m]
+    speed: np.ndarray  #: [m/s]
+    gd0: np.ndarray  #: [m^3]
+    waviness: float
+    band: tuple
+    lines: int
+
+    KEYS = ("p_cs", "p_ct", "p_out", "p_in", "p_load", "eta", "body_acc_rms",
+            "body_acc_wk_rms", "tire_load_rms", "tire_load_ratio", "stroke_rms")
+
+    def to_dict(self) -> dict:
+        out = {}
+        for k in self.KEYS + ("speed", "gd0"):
+            v = np.asarray(getattr(self, k))
+            out[k] = v.item() if v.ndim == 0 else v.tolist()
+        out.update(waviness=self.waviness, band=list(self.band), lines=self.lines)
+        return out
+
+
+def unit_spectra(params: Params, band=DEFAULT_BAND, lines: int = 10000, policy="warn",
+                 c_s=None, frequency=None):
+    """Per-unit-amplitude responses on the frequency grid: the integrands before the PSD.
+
+    Returns ``(f, weights, spectra)``: trapezoid weights [Hz] and a dict of arrays whose last
+    axis is frequency (others broadcast from ``c_s``).
+    """
+    p = params
+    if frequency is None:
+        lo, hi = check_band(band)
+        if int(lines) != lines or lines < 10:
+            raise RegensusInputError(f"lines = {lines}: need a whole number >= 10")
+        f = np.geomspace(lo, hi, int(lines))
+    else:
+        f = np.asarray(frequency, dtype=float)
+    wts = np.zeros_like(f)
+    d = np.diff(f)
+    wts[:-1] += d / 2
+    wts[1:] += d / 2
+    cs = p.c_s if c_s is None else np.asarray(c_s, dtype=float)[..., None]
+    ct = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)
+    out = _kernel(p.m_s, p.m_t, p.k_s, p.k_t, cs, p.c_eq, ct, 2 * np.pi * f, 1.0)
+    eta, p_cs, p_ct, p_out, p_in, body, tire, _force, stroke = out
+    wk = wk_weighting(f)
+    spectra = {"p_cs": p_cs, "p_ct": p_ct, "p_out": p_out, "p_in": p_in,
+               "body_acc_sq": body ** 2 / 2, "body_acc_wk_sq": (body * wk) ** 2 / 2,
+               "tire_load_sq": tire ** 2 / 2, "stroke_sq": stroke ** 2 / 2}
+    return f, wts, spectra
+
+
+def random_road_response(params: Params, road_class: str | None = "C", speed=20.0,
+                         band=DEFAULT_BAND, lines: int = 10000, gd0=None, waviness=2.0,
+                         policy="warn", c_s=None) -> RandomRoadResponse:
+    """Mean powers, ``eta`` and RMS comfort / road-holding figures on an ISO 8608 road.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    road_class : str or None
+        ISO 8608 class A-H (ignored when ``gd0`` is given).
+    speed : numeric
+        Vehicle speed [m/s]; an array broadcasts.
+    band : (low, high)
+        Temporal frequency band of the integration [Hz].
+    lines : int
+        Spectral lines (geometric grid).
+    gd0 : numeric, optional
+        ``G_d(n0)`` [m^3], instead of a class; an array broadcasts.
+    waviness : float
+        ISO 8608 exponent ``w`` [1].
+    c_s : array, optional
+        Dampers [N·s/m] to evaluate at once (a new leading axis of the result).
+    """
+    p = params
+    if not (np.isfinite(waviness) and waviness > 0):
+        raise RegensusInputError(f"waviness w = {waviness:g} must be > 0")
+    g0 = np.asarray(class_gd0(road_class) if gd0 is None else gd0, dtype=float)
+    if np.any(~np.isfinite(g0) | (g0 <= 0)):
+        raise RegensusInputError("G_d(n0) [m^3] must be finite and > 0")
+    v = check_speed(speed)
+    f, wts, spec = unit_spectra(p, band, lines, policy, c_s)
+    # G_z(f) = G_d0 n0^w v^(w-1) f^-w: separable into a road factor and a spectral shape
+    shape = f ** (-waviness) * wts
+    factor = g0 * N0 ** waviness * v ** (waviness - 1)
+    integ = {k: np.sum(s * shape, axis=-1) for k, s in spec.items()}
+
+    def scaled(key, power=1.0):
+        return (2 * np.multiply.outer(integ[key], factor)) ** power
+
+    p_cs, p_ct, p_out, p_in = (scaled(k) for k in ("p_cs", "p_ct", "p_out", "p_in"))
+    ratio = p.k_e / p.k_f if p.k_f > 0 else 0.0
+    tire_rms = scaled("tire_load_sq", 0.5)
+    return RandomRoadResponse(
+        p_cs=p_cs, p_ct=p_ct, p_out=p_out, p_in=p_in, p_load=p_out * ratio * p.load_share,
+        eta=p_out / (p_cs + p_ct + p_out), body_acc_rms=scaled("body_acc_sq", 0.5),
+        body_acc_wk_rms=scaled("body_acc_wk_sq", 0.5), tire_load_rms=tire_rms,
+        tire_load_ratio=tire_rms / ((p.m_s + p.m_t) * G), stroke_rms=scaled("stroke_sq", 0.5),
+        speed=v, gd0=g0, waviness=float(waviness), band=tuple(check_band(band)),
+        lines=int(lines))
+
+
+def zuo_zhang_power(k_t, gd0, speed, n0=N0):
+    """Total mean dissipated power without tire damping, ``pi^2 k_t G_d(n0) n0^2 v`` [W].
+
+    Zuo & Zhang, J. Vib. Acoust. 135 (2013) 011002, for ``w = 2``: independent of ``c_s``,
+    ``m_s``, ``k_s`` and ``m_t``.
+    """
+    return np.pi ** 2 * k_t * gd0 * n0 ** 2 * speed
+
+
+@dataclass
+class Realisation:
+    """A random road as a sum of sines: lines, amplitudes and phases, and its time axis."""
+
+    frequency: np.ndarray  #: [Hz]
+    amplitude: np.ndarray  #: [m]
+    phase: np.ndarray  #: [rad]
+    t: np.ndarray  #: [s]
+    seed: int
+    random_amplitudes: bool
+
+
+def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=DEFAULT_BAND,
+            seed=0, gd0=None, waviness=2.0, random_amplitudes=False) -> Realisation:
+    """A seeded road realisation by harmonic superposition.
+
+    Lines on a uniform grid ``df = 1 / duration`` across the band (so the realisation is
+    periodic over ``duration``); amplitudes ``sqrt(2 G_z(f) df)`` (or Rayleigh-distributed with
+    that mean square when ``random_amplitudes``); phases uniform on [0, 2 pi).
+    """
+    lo, hi = check_band(band)
+    if not (np.isfinite(duration) and duration > 0):
+        raise RegensusInputError(f"duration = {duration:g} s must be > 0")
+    if not (np.isfinite(sample_rate) and sample_rate >= 20 * hi):
+        raise RegensusInputError(f"sample rate {sample_rate:g} Hz: need >= {20 * hi:g} Hz "
+                                 f"(20 samples per period at {hi:g} Hz)")
+    g0 = class_gd0(road_class) if gd0 is None else float(gd0)
+    df = 1.0 / duration
+    f = np.arange(np.ceil(lo / df), np.floor(hi / df) + 1) * df
+    if f.size == 0:
+        raise RegensusInputError(f"duration {duration:g} s is too short for the band {lo}-{hi} Hz")
+    rng = np.random.default_rng(seed)
+    Z = np.sqrt(2 * road_psd(f, speed, g0, waviness) * df)
+    if random_amplitudes:
+        Z = Z * np.sqrt(-np.log(1 - rng.random(f.size)))  # Rayleigh, E[Z^2] unchanged
+    phase = rng.uniform(0, 2 * np.pi, f.size)
+    t = np.arange(int(round(duration * sample_rate))) / sample_rate
+    return Realisation(f, Z, phase, t, seed, random_amplitudes)
+
+
+# --- routes ------------------------------------------------------------------------------------
+_SEGMENT_KEYS = {"class", "gd0", "waviness", "speed", "speed_kmh", "duration_s", "duration_h",
+                 "distance_m", "distance_km", "c_s", "name"}
+
+
+@dataclass
+class RouteSegment:
+    name: str
+    gd0: float  #: [m^3]
+    road_class: str | None
+    waviness: float
+    speed: float  #: [m/s]
+    duration: float  #: [s]
+    c_s: float | None  #: [N·s/m], None: the parameter set's
+
+
+def load_route(path) -> list[RouteSegment]:
+    """Read a route: ``[[segment]]`` tables with ``class`` (or ``gd0``), ``speed`` [m/s] or
+    ``speed_kmh``, and ``duration_s``/``duration_h`` or ``distance_m``/``distance_km``."""
+    path = Path(path)
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise RegensusInputError(f"route file {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
+        raise RegensusInputError(f"route file {str(path)!r} cannot be read: {exc}") from None
+    segs = doc.get("segment")
+    if set(doc) - {"segment", "name"} or not isinstance(segs, list) or not segs:
+        raise RegensusInputError(f"{path}: a route is a list of [[segment]] tables")
+    out = []
+    for i, s in enumerate(segs, 1):
+        where = f"{path}: segment {i}"
+        bad = sorted(set(s) - _SEGMENT_KEYS)
+        if bad:
+            raise RegensusInputError(f"{where}: unknown key {bad[0]!r}; valid: "
+                                     f"{', '.join(sorted(_SEGMENT_KEYS))}")
+        try:
+            if ("class" in s) == ("gd0" in s):
+                raise RegensusInputError("give one of class (A-H) or gd0 [m^3]")
+            gd0 = class_gd0(s["class"]) if "class" in s else float(s["gd0"])
+            if ("speed" in s) == ("speed_kmh" in s):
+                raise RegensusInputError("give one of speed [m/s] or speed_kmh [km/h]")
+            v = float(s["speed"]) if "speed" in s else float(s["speed_kmh"]) / 3.6
+            check_speed(v)
+            given = [k for k in ("duration_s", "duration_h", "distance_m", "distance_km")
+                     if k in s]
+            if len(given) != 1:
+                raise RegensusInputError(
+                    "give one of duration_s, duration_h, distance_m, distance_km")
+            k = given[0]
+            x = float(s[k])
+            if not (np.isfinite(x) and x > 0):
+                raise RegensusInputError(f"{k} = {x:g} must be > 0")
+            T = {"duration_s": x, "duration_h": 3600 * x, "distance_m": x / v,
+                 "distance_km": 1000 * x / v}[k]
+            cs = float(s["c_s"]) if "c_s" in s else None
+            if cs is not None and not (np.isfinite(cs) and cs >= 0):
+                raise RegensusInputError(f"c_s = {cs:g} N·s/m must be >= 0")
+            if not (np.isfinite(gd0) and gd0 > 0):
+                raise RegensusInputError(f"gd0 = {gd0:g} m^3 must be > 0")
+        except (TypeError, ValueError) as exc:
+            raise RegensusInputError(f"{where}: {exc}") from None
+        out.append(RouteSegment(str(s.get("name", f"segment {i}")), gd0, s.get("class"),
+                                float(s.get("waviness", 2.0)), v, T, cs))
+    return out
+
+
+def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND,
+                 lines: int = 4000, policy="warn") -> dict:
+    """Harvested energy, mean power and comfort / road holding per segment and in total."""
+    rows = []
+    for s in segments:
+        p = params if s.c_s is None else params.replace(c_s=s.c_s)
+        r = random_road_response(p, None, s.speed, band, lines, s.gd0, s.waviness, policy)
+        d = r.to_dict()
+        rows.append({"name": s.name, "class": s.road_class, "gd0": s.gd0, "speed": s.speed,
+                     "speed_kmh": s.speed * 3.6, "duration_s": s.duration,
+                     "distance_km": s.speed * s.duration / 1000, "c_s": float(p.c_s),
+                     **{k: d[k] for k in RandomRoadResponse.KEYS},
+                     "energy_motor_wh": d["p_out"] * s.duration / 3600,
+                     "energy_load_wh": d["p_load"] * s.duration / 3600})
+    T = sum(r["duration_s"] for r in rows)
+
+    def tmean(k):
+        return sum(r[k] * r["duration_s"] for r in rows) / T
+
+    def trms(k):
+        return float(np.sqrt(sum(r[k] ** 2 * r["duration_s"] for r in rows) / T))
+
+    total = {"duration_s": T, "distance_km": sum(r["distance_km"] for r in rows),
+             "energy_motor_wh": sum(r["energy_motor_wh"] for r in rows),
+             "energy_load_wh": sum(r["energy_load_wh"] for r in rows),
+             "mean_p_out": tmean("p_out"), "mean_p_load": tmean("p_load"),
+             "body_acc_rms": trms("body_acc_rms"), "body_acc_wk_rms": trms("body_acc_wk_rms"),
+             "tire_load_rms": trms("tire_load_rms")}
+    return {"segments": rows, "total": total, "band": list(check_band(band)), "lines": lines}
+
+
+def to_plain(obj):
+    """Dataclass or value to plain JSON-ready data."""
+    return asdict(obj) if hasattr(obj, "__dataclass_fields__") else obj

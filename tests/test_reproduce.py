@@ -1,0 +1,133 @@
+import json
+import struct
+from html.parser import HTMLParser
+
+import numpy as np
+import pytest
+
+import regensus
+from regensus import reproduce as rep
+from regensus.objective import WEIGHT_PRESETS
+from regensus.optimize import optimize
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro") / "results"
+    summary = rep.reproduce(out, seed=3, quiet=True)
+    return out, summary
+
+
+def png_size(path):
+    data = path.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    w, h = struct.unpack(">II", data[16:24])
+    return w, h
+
+
+def test_every_file_exists_and_pngs_are_real_images(run):
+    out, summary = run
+    on_disk = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    assert on_disk == sorted(summary["files"])
+    expected = {"fig1_tire_damping.png", "fig3_oat.png", "fig4_damper.png",
+                "fig5_time_domain.png", "fig7_bench.png", "fig8_linear_vs_bench.png",
+                "elasticity_heatmap.png", "damping_schedule.png", "pareto_1hz.png",
+                "random_road_power_vs_speed.png", "summary.json", "report.md", "report.html"}
+    assert expected <= set(on_disk)
+    for png in out.glob("*.png"):
+        w, h = png_size(png)
+        assert 400 <= w <= 3000 and 300 <= h <= 3000, (png.name, w, h)
+        assert png.stat().st_size > 15000, png.name  # not a blank canvas
+        # every figure has the CSV behind it (or is drawn from one shared with another)
+    for fig in summary["figures"]:
+        assert (out / fig["file"]).exists()
+    csvs = {p.stem for p in out.glob("*.csv")}
+    for stem in ("fig1_tire_damping", "fig3_oat", "fig5_time_domain", "fig7_bench",
+                 "damping_schedule", "pareto_1hz", "random_road_power_vs_speed"):
+        assert stem in csvs
+
+
+def test_summary_matches_the_public_api(run):
+    out, summary = run
+    disk = json.loads((out / "summary.json").read_text())
+    h = disk["headline"]
+    for key in ("c_eq", "c_t_10hz", "eta_1hz_cs400", "eta_10hz_cs500", "c_s_opt_1hz",
+                "c_s_opt_10hz"):
+        assert set(h[key]) >= {"paper", "computed", "unit", "note"}
+    p = regensus.preset()
+    assert h["c_eq"]["computed"] == p.c_eq
+    assert h["c_t_10hz"]["computed"] == regensus.tire_damping(10.0)
+    assert h["eta_1hz_cs400"]["computed"] == regensus.harmonic_response(
+        p.replace(c_s=400.0), 1.0, 0.015).eta
+    assert h["eta_10hz_cs500"]["computed"] == regensus.harmonic_response(
+        p.replace(c_s=500.0), 10.0, 0.015).eta
+    one = optimize(p, 1.0, WEIGHT_PRESETS["1hz"], method="exact")
+    assert h["c_s_opt_1hz"]["computed"] == pytest.approx(one.c_s_opt, rel=1e-9)
+    ten = optimize(p, 10.0, WEIGHT_PRESETS["10hz"], method="exact", amplitude=0.005)
+    assert h["c_s_opt_10hz"]["computed"] == pytest.approx(ten.c_s_opt, rel=1e-9)
+    assert h["c_s_opt_1hz"]["paper"] == 400.0 and h["c_s_opt_10hz"]["paper"] == 500.0
+    assert disk["seed"] == 3 and disk["parameters"]["m_s"] == 250.0
+    assert disk["versions"]["numpy"] == np.__version__
+    assert disk["run_time_s"] > 0
+    assert len(disk["claims"]) == 6
+    assert all(isinstance(c["holds"], bool) for c in disk["claims"].values())
+    assert set(disk["readings"]) == {str(i) for i in range(1, 9)}
+
+
+class _Checker(HTMLParser):
+    VOID = {"meta", "img", "br", "hr", "link", "input"}
+
+    def __init__(self):
+        super().__init__()
+        self.stack, self.images, self.errors = [], [], []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "img":
+            self.images.append(dict(attrs).get("src", ""))
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        if not self.stack or self.stack[-1] != tag:
+            self.errors.append(f"unexpected </{tag}> (open: {self.stack[-3:]})")
+        else:
+            self.stack.pop()
+
+
+def test_html_is_well_formed_and_self_contained(run):
+    out, summary = run
+    text = (out / "report.html").read_text()
+    assert text.startswith("<!DOCTYPE html>")
+    chk = _Checker()
+    chk.feed(text)
+    assert not chk.errors and not chk.stack
+    assert len(chk.images) == len(summary["figures"]) >= 10
+    assert all(src.startswith("data:image/png;base64,") for src in chk.images)
+    md = (out / "report.md").read_text()
+    assert "| c_s_opt_1hz | 400 |" in md
+    assert f"{summary['headline']['c_s_opt_1hz']['computed']:.5g}" in md
+
+
+def test_failed_run_keeps_previous_results(tmp_path, monkeypatch):
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "old.txt").write_text("previous run")
+
+    def boom(*args, **kwargs):
+        raise RuntimeError("a step failed")
+
+    monkeypatch.setattr(rep, "_time_domain", boom)
+    with pytest.raises(RuntimeError):
+        rep.reproduce(out, quiet=True)
+    assert [p.name for p in out.iterdir()] == ["old.txt"]
+    assert [p.name for p in tmp_path.iterdir()] == ["results"]  # no temporary left behind
+
+
+def test_cli_bad_measured_file(run_cli, tmp_path):
+    from conftest import assert_bad_input
+
+    bad = tmp_path / "m.csv"
+    bad.write_text("frequency_hz,c_s\n1,abc\n")
+    assert_bad_input(*run_cli("reproduce", "--out", tmp_path / "r", "--measured", bad),
+                     ":2: c_s = 'abc'")
+    assert not (tmp_path / "r").exists()
