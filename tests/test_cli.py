@@ -97,3 +97,14 @@ def test_params_show_save_round_trip(tmp_path, run_cli):
     bad = tmp_path / "bad.toml"
     bad.write_text(path.read_text().replace("R_m = 10.16", "R_m = 0.0"))
     assert_bad_input(*run_cli("params", "show", "--params", bad), "R_m = 0 [Ω]")
+
+
+def test_output_folder_keeps_other_files(run_cli, tmp_path):
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    status, _, err = run_cli("sensitivity", "--method", "local", "--freq", "1,2", "--out", out)
+    assert status == 0, err
+    assert (out / "notes.txt").read_text() == "mine"
+    assert (out / "sensitivity_local.csv").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left

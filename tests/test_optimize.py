@@ -141,6 +141,16 @@ def test_cli_optimize_json(run_cli):
     assert status == 0 and d["feasible"] is False
 
 
+def test_cli_bounds_of_several_variables(run_cli):
+    status, out, err = run_cli("optimize", "--freq", "1", "--vars", "c_s,k_s",
+                               "--bounds", "300:500", "--bounds", "k_s=15000:17000",
+                               "--iterations", "30", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["bounds"] == {"c_s": [300.0, 500.0], "k_s": [15000.0, 17000.0]}
+    assert 300 <= d["x_opt"][0] <= 500 and 15000 <= d["x_opt"][1] <= 17000
+
+
 def test_cli_schedule_and_pareto(run_cli, tmp_path):
     status, out, err = run_cli("optimize", "--schedule", "0.5:15:12", "--out", tmp_path)
     assert status == 0, err
@@ -155,6 +165,8 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--freq", "1", "--weights", "1,2"], "expected three numbers"),
     (["--freq", "1", "--bounds", "3000:50"], "need 0 < LO < HI"),
     (["--freq", "1", "--bounds", "0:50"], "need 0 < LO < HI"),
+    (["--freq", "1", "--bounds", "m_s=1:2"], "unknown design variable 'm_s'"),
+    (["--freq", "1", "--vars", "c_s,R_L", "--bounds", "R_L=-1:5"], "need 0 <= LO < HI"),
     (["--freq", "0"], "0 Hz"),
     (["--freq", "1", "--form", "guess"], "objective form 'guess'"),
     (["--freq", "1", "--method", "ga"], "method 'ga'"),

@@ -163,5 +163,5 @@ def test_cli_bad_input(run_cli, args, fragment):
 def test_cli_bad_route(run_cli, tmp_path):
     route = tmp_path / "r.toml"
     route.write_text("[[segment]\n")
-    assert_bad_input(*run_cli("route", route, "--out", tmp_path / "o"), "cannot be read")
+    assert_bad_input(*run_cli("route", route, "--out", tmp_path / "o"), "is not valid TOML")
     assert not (tmp_path / "o").exists()

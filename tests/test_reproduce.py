@@ -111,6 +111,7 @@ def test_html_is_well_formed_and_self_contained(run):
 def test_failed_run_keeps_previous_results(tmp_path, monkeypatch):
     out = tmp_path / "results"
     out.mkdir()
+    (out / "summary.json").write_text("{}")
     (out / "old.txt").write_text("previous run")
 
     def boom(*args, **kwargs):
@@ -119,7 +120,7 @@ def test_failed_run_keeps_previous_results(tmp_path, monkeypatch):
     monkeypatch.setattr(rep, "_time_domain", boom)
     with pytest.raises(RuntimeError):
         rep.reproduce(out, quiet=True)
-    assert [p.name for p in out.iterdir()] == ["old.txt"]
+    assert sorted(p.name for p in out.iterdir()) == ["old.txt", "summary.json"]
     assert [p.name for p in tmp_path.iterdir()] == ["results"]  # no temporary left behind
 
 
@@ -131,3 +132,13 @@ def test_cli_bad_measured_file(run_cli, tmp_path):
     assert_bad_input(*run_cli("reproduce", "--out", tmp_path / "r", "--measured", bad),
                      ":2: c_s = 'abc'")
     assert not (tmp_path / "r").exists()
+
+
+def test_refuses_to_replace_a_folder_that_is_not_ours(run_cli, tmp_path):
+    from conftest import assert_bad_input
+
+    mine = tmp_path / "thesis"
+    mine.mkdir()
+    (mine / "chapter1.tex").write_text("precious")
+    assert_bad_input(*run_cli("reproduce", "--out", mine), "not a regensus results folder")
+    assert (mine / "chapter1.tex").read_text() == "precious"

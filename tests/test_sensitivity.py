@@ -137,7 +137,7 @@ def test_cli_local_and_sobol_json(run_cli, tmp_path):
     ("c_s = [1500.0, 300.0]", "low must be below high"),
     ("cs = [1.0, 2.0]", "unknown parameter 'cs'"),
     ("k_t = [-1.0, 2.0]", "k_t = -1 [N/m]"),
-    ("c_s = [", "cannot be read"),
+    ("c_s = [", "is not valid TOML"),
 ])
 def test_cli_bad_ranges(run_cli, tmp_path, text, fragment):
     ranges = tmp_path / "r.toml"

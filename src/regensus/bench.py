@@ -10,13 +10,12 @@ taken over the last ``window`` fraction of it (the measurement window).
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import asdict, dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from .errors import RegensusInputError
+from .fileio import read_toml
 from .harmonic import harmonic_response
 from .harvester import Supercap, simulate_supercap
 from .params import Params
@@ -78,13 +77,7 @@ _SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
 
 def load_protocol(path) -> Protocol:
     """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table)."""
-    path = Path(path)
-    try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise RegensusInputError(f"protocol file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise RegensusInputError(f"protocol file {str(path)!r} cannot be read: {exc}") from None
+    doc = read_toml(path, "protocol file")
     unknown = set(doc) - _PROTOCOL_KEYS
     if unknown:
         raise RegensusInputError(f"{path}: unknown key {sorted(unknown)[0]!r}; valid keys: "

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import params as params_mod
 from .errors import RegensusInputError
-from .fileio import to_json
+from .fileio import staged_directory, to_json
 
 EXIT_BAD_INPUT = 2
 
@@ -223,19 +223,20 @@ def _cmd_sensitivity(args):
         for c in result["claims"]["claims"].values():
             text.append(f"  [{'true ' if c['holds'] else 'FALSE'}] {c['claim']}")
     if out is not None:
-        from . import plots
+        with staged_directory(out) as stage:
+            from . import plots
 
-        if oat is not None:
-            write_csv(out / "sensitivity_oat.csv", oat.columns())
-            plots.save(plots.oat_figure(oat), out / "fig3_oat.png")
-        if local is not None:
-            write_csv(out / "sensitivity_local.csv", local.columns())
-            plots.save(plots.elasticity_heatmap(local), out / "elasticity_heatmap.png")
-        if "sobol" in result:
-            write_csv(out / "sensitivity_sobol.csv", sob.columns(),
-                      header_comment=[f"seed {sob.seed}, N {sob.samples}"])
-            plots.save(plots.sobol_figure(sob), out / "sobol_indices.png")
-        text.append(f"wrote CSV and figures to {out}")
+            if oat is not None:
+                write_csv(stage / "sensitivity_oat.csv", oat.columns())
+                plots.save(plots.oat_figure(oat), stage / "fig3_oat.png")
+            if local is not None:
+                write_csv(stage / "sensitivity_local.csv", local.columns())
+                plots.save(plots.elasticity_heatmap(local), stage / "elasticity_heatmap.png")
+            if "sobol" in result:
+                write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
+                          header_comment=[f"seed {sob.seed}, N {sob.samples}"])
+                plots.save(plots.sobol_figure(sob), stage / "sobol_indices.png")
+            text.append(f"wrote CSV and figures to {out}")
     if args.json and len(methods) == 1:
         result = {**result[methods[0]], **({"claims": result["claims"]} if "claims" in result
                                            else {})}
@@ -243,15 +244,24 @@ def _cmd_sensitivity(args):
 
 
 # --- optimize --------------------------------------------------------------------------------
-def _parse_bounds(text, name="c_s"):
-    from .objective import check_bounds
+def _parse_bounds(texts) -> dict:
+    """``--bounds LO:HI`` (for c_s) or ``--bounds NAME=LO:HI`` (any design variable)."""
+    from .objective import DESIGN_VARIABLES, check_bounds
 
-    parts = text.split(":")
-    try:
-        lo, hi = (float(x) for x in parts)
-    except ValueError:
-        raise RegensusInputError(f"--bounds {text!r}: expected LO:HI in N·s/m") from None
-    return check_bounds((lo, hi), name)
+    out = {}
+    for text in texts:
+        name, _, rng = text.rpartition("=")
+        name = name.strip() or "c_s"
+        if name not in DESIGN_VARIABLES:
+            raise RegensusInputError(f"--bounds {text!r}: unknown design variable {name!r}; "
+                                     f"available: {', '.join(DESIGN_VARIABLES)}")
+        try:
+            lo, hi = (float(x) for x in rng.split(":"))
+        except ValueError:
+            raise RegensusInputError(f"--bounds {text!r}: expected LO:HI or NAME=LO:HI "
+                                     "(SI units)") from None
+        out[name] = check_bounds((lo, hi), name)
+    return out
 
 
 def _cmd_optimize(args):
@@ -266,7 +276,7 @@ def _cmd_optimize(args):
         body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
         tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
     variables = tuple(v.strip() for v in args.vars.split(",") if v.strip())
-    bounds = {"c_s": _parse_bounds(args.bounds)} if args.bounds else None
+    bounds = _parse_bounds(args.bounds) if args.bounds else None
     out = Path(args.out) if args.out else None
     if args.schedule:
         from .tire import check_frequency
@@ -286,10 +296,11 @@ def _cmd_optimize(args):
                         f"{'yes' if sched.feasible[i] else 'NO'}"
                         f"{' (at bound)' if sched.at_bound[i] else ''}")
         if out is not None:
-            from . import plots
+            with staged_directory(out) as stage:
+                from . import plots
 
-            write_csv(out / "damping_schedule.csv", sched.columns())
-            plots.save(plots.schedule_figure(sched), out / "damping_schedule.png")
+                write_csv(stage / "damping_schedule.csv", sched.columns())
+                plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
         emit(args, sched.to_dict(), "\n".join(text))
         return
     if args.freq is None:
@@ -303,7 +314,7 @@ def _cmd_optimize(args):
         from . import pareto
 
         if variables == ("c_s",):
-            front = pareto.pareto_front_1d(p, f, bounds["c_s"] if bounds else (50.0, 3000.0),
+            front = pareto.pareto_front_1d(p, f, (bounds or {}).get("c_s", (50.0, 3000.0)),
                                            amplitude=amplitude, constraints=limits,
                                            policy=args.tire_policy)
         else:
@@ -313,10 +324,11 @@ def _cmd_optimize(args):
                                               amplitude=amplitude, constraints=limits,
                                               policy=args.tire_policy)
         if out is not None:
-            from . import plots
+            with staged_directory(out) as stage:
+                from . import plots
 
-            write_csv(out / "pareto_front.csv", front.columns())
-            plots.save(plots.pareto_figure(front), out / "pareto_front.png")
+                write_csv(stage / "pareto_front.csv", front.columns())
+                plots.save(plots.pareto_figure(front), stage / "pareto_front.png")
         emit(args, front.to_dict(),
              f"Pareto front over {', '.join(variables)} at {args.freq} Hz: {front.eta.size} "
              f"non-dominated designs of {front.candidates}; eta {front.eta.min():.3f}-"
@@ -407,7 +419,8 @@ def _cmd_simulate(args):
         result = _simulate_supercap_segments(p, road, load, args)
         emit(args, result, _segments_text(result))
         if out is not None:
-            write_csv(out / "segments.csv", _segment_columns(result["segments"]))
+            with staged_directory(out) as stage:
+                write_csv(stage / "segments.csv", _segment_columns(result["segments"]))
         return
     if isinstance(road, list):
         sim = td.simulate_segments(p, road, args.dt, inductance, policy=args.tire_policy)
@@ -421,16 +434,17 @@ def _cmd_simulate(args):
               "energy_balance_relative": energy["balance_residual"] / energy["e_in"]
               if energy["e_in"] else None}
     if out is not None:
-        from . import plots
+        with staged_directory(out) as stage:
+            from . import plots
 
-        cols = {"t [s]": sim.t, "z_g [m]": sim.z_g, "z_s [m]": sim.z_s, "z_t [m]": sim.z_t,
-                "body_acc [m/s^2]": sim.body_acc, "tire_load [N]": sim.tire_load,
-                "stroke [m]": sim.stroke, "stroke_velocity [m/s]": sim.stroke_velocity,
-                "p_cs [W]": sim.p_cs, "p_ct [W]": sim.p_ct, "p_out [W]": sim.p_out,
-                "p_in [W]": sim.p_in}
-        write_csv(out / "time_series.csv", cols)
-        write_csv(out / "segments.csv", _segment_columns(segs))
-        plots.save(plots.fig5_figure(sim), out / "fig5_time_domain.png")
+            cols = {"t [s]": sim.t, "z_g [m]": sim.z_g, "z_s [m]": sim.z_s, "z_t [m]": sim.z_t,
+                    "body_acc [m/s^2]": sim.body_acc, "tire_load [N]": sim.tire_load,
+                    "stroke [m]": sim.stroke, "stroke_velocity [m/s]": sim.stroke_velocity,
+                    "p_cs [W]": sim.p_cs, "p_ct [W]": sim.p_ct, "p_out [W]": sim.p_out,
+                    "p_in [W]": sim.p_in}
+            write_csv(stage / "time_series.csv", cols)
+            write_csv(stage / "segments.csv", _segment_columns(segs))
+            plots.save(plots.fig5_figure(sim), stage / "fig5_time_domain.png")
     emit(args, result, _segments_text(result))
 
 
@@ -502,13 +516,14 @@ def _cmd_bench(args):
     res = bench_mod.run_bench(p, protocol, policy=args.tire_policy, progress=not args.json)
     out = Path(args.out) if args.out else None
     if out is not None:
-        from . import plots
+        with staged_directory(out) as stage:
+            from . import plots
 
-        write_csv(out / "bench.csv", res.columns())
-        plots.save(plots.fig7_figure(res), out / "fig7_bench.png")
-        rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
-                 "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
-        plots.save(plots.fig8_figure(rows), out / "fig8_linear_vs_bench.png")
+            write_csv(stage / "bench.csv", res.columns())
+            plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
+            rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
+                     "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
+            plots.save(plots.fig8_figure(rows), stage / "fig8_linear_vs_bench.png")
     if args.synthetic:
         from .measured import synthetic_measurements
 
@@ -544,14 +559,15 @@ def _cmd_compare(args):
     res = measured.compare(p, meas, protocol, policy=args.tire_policy)
     out = Path(args.out) if args.out else None
     if out is not None:
-        from . import plots
+        with staged_directory(out) as stage:
+            from . import plots
 
-        rows = res["rows"]
-        write_csv(out / "comparison.csv", {k: [r[k] for r in rows] for k in rows[0]})
-        plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
-                     for r in rows]
-        plots.save(plots.fig8_figure(plot_rows, "simulation", "measured"),
-                   out / "fig8_simulation_vs_test.png")
+            rows = res["rows"]
+            write_csv(stage / "comparison.csv", {k: [r[k] for r in rows] for k in rows[0]})
+            plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
+                         for r in rows]
+            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured"),
+                       stage / "fig8_simulation_vs_test.png")
     text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']})"]
     for q, st in res["statistics"].items():
         if st["n"]:
@@ -612,8 +628,9 @@ def _cmd_route(args):
     res = rr.route_energy(p, segs, _band(args), policy=args.tire_policy)
     out = Path(args.out) if args.out else None
     if out is not None:
-        rows = res["segments"]
-        write_csv(out / "route.csv", {k: [r[k] for r in rows] for k in rows[0]})
+        with staged_directory(out) as stage:
+            rows = res["segments"]
+            write_csv(stage / "route.csv", {k: [r[k] for r in rows] for k in rows[0]})
     t = res["total"]
     lines = [f"{'segment':14s} {'class':>5s} {'km/h':>6s} {'time [s]':>9s} {'P_out [W]':>10s} "
              f"{'E [Wh]':>8s} {'a_wk [m/s2]':>11s} {'F_rms [N]':>9s}"]
@@ -697,7 +714,9 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--preset", help="Table 2 weights: 1hz or 10hz (default: nearest)")
     sp.add_argument("--form", default="ratio", help="objective form: ratio, deficit, printed")
     sp.add_argument("--method", default="pso", help="pso (default) or exact")
-    sp.add_argument("--bounds", help="c_s bounds LO:HI [N·s/m] (default 50:3000)")
+    sp.add_argument("--bounds", action="append", metavar="[NAME=]LO:HI",
+                    help="bounds of c_s (default 50:3000 N·s/m) or of another design "
+                    "variable, e.g. k_s=8000:24000, R_L=0:50 (repeatable)")
     sp.add_argument("--seed", type=int, default=0, help="swarm / NSGA-II seed (default 0)")
     sp.add_argument("--amplitude", type=float, help="road amplitude [m] (default 0.015; "
                     "with --schedule the bench protocol's 15 mm / 5 mm)")

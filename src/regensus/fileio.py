@@ -119,3 +119,54 @@ def atomic_directory(path: str | os.PathLike) -> Iterator[Path]:
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def staged_directory(path: str | os.PathLike) -> Iterator[Path]:
+    """Write a command's several output files into a temporary folder beside ``path``, then move
+    each into ``path`` (created if needed) only when all were written.
+
+    Unlike :func:`atomic_directory` this leaves other files already in ``path`` alone.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        from .errors import RegensusInputError
+
+        raise RegensusInputError(f"output folder {str(path)!r} exists and is not a folder")
+    parent = path.resolve().parent
+    parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{path.name}.", suffix=".tmp", dir=parent))
+    try:
+        yield tmp
+        path.mkdir(parents=True, exist_ok=True)
+        for f in sorted(tmp.iterdir()):
+            os.replace(f, path / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def read_text(path: str | os.PathLike, what: str) -> str:
+    """The UTF-8 text of an input file; a missing or unreadable file is a one-line input error
+    naming ``what`` it is (e.g. "route file")."""
+    from .errors import RegensusInputError
+
+    path = Path(path)
+    try:
+        return path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise RegensusInputError(f"{what} {str(path)!r} does not exist") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RegensusInputError(f"{what} {str(path)!r} cannot be read: {exc}") from None
+
+
+def read_toml(path: str | os.PathLike, what: str) -> dict:
+    """A TOML input file as a dict (see :func:`read_text` for the errors)."""
+    import tomllib
+
+    from .errors import RegensusInputError
+
+    text = read_text(path, what)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise RegensusInputError(f"{what} {str(path)!r} is not valid TOML: {exc}") from None

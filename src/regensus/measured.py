@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import RegensusInputError
+from .fileio import read_text
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
 UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
@@ -50,15 +51,6 @@ class Measurements:
         return {k: [r[k] for r in self.rows] for k in self.rows[0]} if self.rows else {}
 
 
-def _read_lines(path: Path):
-    try:
-        return path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise RegensusInputError(f"measured file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RegensusInputError(f"measured file {str(path)!r} cannot be read: {exc}") from None
-
-
 def _number(text, col, where):
     text = text.strip()
     if text == "" or text.lower() in ("nan", "na"):
@@ -82,7 +74,7 @@ def _number(text, col, where):
 def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurements:
     """Read a results table or a raw time series (see module docstring)."""
     path = Path(path)
-    lines = _read_lines(path)
+    lines = read_text(path, "measured file").splitlines()
     body = [(i + 1, line) for i, line in enumerate(lines)
             if line.strip() and not line.lstrip().startswith("#")]
     if not body:

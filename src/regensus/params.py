@@ -12,7 +12,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,7 +20,7 @@ import numpy as np
 import tomli_w
 
 from .errors import RegensusInputError
-from .fileio import write_text
+from .fileio import read_toml, write_text
 
 
 @dataclass(frozen=True)
@@ -289,18 +288,7 @@ def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
 
 def load(path: str | os.PathLike) -> Params:
     """Load a parameter set from a TOML file."""
-    path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise RegensusInputError(f"parameter file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RegensusInputError(f"parameter file {str(path)!r} cannot be read: {exc}") from None
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise RegensusInputError(f"parameter file {str(path)!r} is not valid TOML: {exc}") from None
-    return from_mapping(doc, where=str(path))
+    return from_mapping(read_toml(path, "parameter file"), where=str(path))
 
 
 def parse_assignment(text: str) -> tuple[str, float]:

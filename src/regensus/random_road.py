@@ -21,13 +21,12 @@ is the user's choice, under the tire-law policy.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import asdict, dataclass
-from pathlib import Path
 
 import numpy as np
 
 from .errors import RegensusInputError
+from .fileio import read_toml
 from .harmonic import _kernel
 from .params import Params
 from .tire import tire_damping
@@ -284,13 +283,7 @@ class RouteSegment:
 def load_route(path) -> list[RouteSegment]:
     """Read a route: ``[[segment]]`` tables with ``class`` (or ``gd0``), ``speed`` [m/s] or
     ``speed_kmh``, and ``duration_s``/``duration_h`` or ``distance_m``/``distance_km``."""
-    path = Path(path)
-    try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise RegensusInputError(f"route file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise RegensusInputError(f"route file {str(path)!r} cannot be read: {exc}") from None
+    doc = read_toml(path, "route file")
     segs = doc.get("segment")
     if set(doc) - {"segment", "name"} or not isinstance(segs, list) or not segs:
         raise RegensusInputError(f"{path}: a route is a list of [[segment]] tables")

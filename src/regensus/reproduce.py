@@ -78,6 +78,14 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
     Returns the summary dict (also written as ``summary.json``).
     """
     t0 = time.perf_counter()
+    target = Path(out_dir)
+    if target.exists() and (not target.is_dir() or (any(target.iterdir())
+                                                   and not (target / "summary.json").exists())):
+        from .errors import RegensusInputError
+
+        raise RegensusInputError(
+            f"--out {str(target)!r} exists and is not a regensus results folder (no "
+            "summary.json): reproduce replaces its folder whole, so give a new or empty one")
     p = params if params is not None else preset("paper")
     meas = None
     if measured is not None:

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import RegensusInputError
+from .fileio import read_text
 
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
@@ -157,12 +158,7 @@ def load_road_csv(path) -> SampledRoad:
     """Read a road from CSV with columns ``time_s`` and ``z_g_m`` (a header line; ``#`` comments).
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        raise RegensusInputError(f"road file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise RegensusInputError(f"road file {str(path)!r} cannot be read: {exc}") from None
+    text = read_text(path, "road file").splitlines()
     rows = [(i + 1, line) for i, line in enumerate(text)
             if line.strip() and not line.lstrip().startswith("#")]
     if not rows:

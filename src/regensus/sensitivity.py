@@ -13,14 +13,13 @@ Three views, Sec. 3.2 and Fig. 3 of the paper and beyond:
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from .errors import RegensusInputError
+from .fileio import read_toml
 from .harmonic import KERNEL_KEYS, _kernel
 from .params import FIELD_BY_NAME, Params
 from .tire import check_frequency, tire_damping
@@ -276,13 +275,7 @@ def check_ranges(ranges: dict, where: str = "ranges") -> dict:
 
 def load_ranges(path) -> dict:
     """Read ``name = [low, high]`` pairs (top level or under ``[ranges]``) from a TOML file."""
-    path = Path(path)
-    try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise RegensusInputError(f"ranges file {str(path)!r} does not exist") from None
-    except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError) as exc:
-        raise RegensusInputError(f"ranges file {str(path)!r} cannot be read: {exc}") from None
+    doc = read_toml(path, "ranges file")
     return check_ranges(doc.get("ranges", doc), where=str(path))
 
 
@@ -300,10 +293,13 @@ def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0
     Returns ``(S1, S1_conf, ST, ST_conf)``, each of shape ``(columns, parameters)``.
     """
     from SALib.analyze import sobol
+    from tqdm import tqdm
 
     Y = np.asarray(Y).reshape(len(Y), -1)
+    columns = tqdm(range(Y.shape[1]), desc="Sobol analysis", unit="frequency", leave=False,
+                   disable=None if Y.shape[1] > 50 else True)
     rows = [sobol.analyze(problem, Y[:, j], calc_second_order=False, num_resamples=num_resamples,
-                          conf_level=conf_level, seed=seed) for j in range(Y.shape[1])]
+                          conf_level=conf_level, seed=seed) for j in columns]
     return tuple(np.array([r[k] for r in rows]) for k in ("S1", "S1_conf", "ST", "ST_conf"))
 
 
