@@ -140,3 +140,10 @@ def test_motor_power_split(paper):
 def test_bad_amplitude(paper):
     with pytest.raises(regensus.RegensusInputError, match="amplitude = -0.01 m"):
         harmonic_response(paper, 1.0, amplitude=-0.01)
+
+
+def test_motor_split_broadcasts_over_motor_constants(paper):
+    r = harmonic_response(paper.replace(k_f=np.array([0.0, 31.3, 62.6]), R_L=5.0), 2.0)
+    assert r.p_electric.shape == (3,)
+    assert r.p_electric[0] == 0.0 and r.p_out[0] == 0.0
+    assert r.p_electric[2] == pytest.approx(r.p_out[2], rel=1e-14)

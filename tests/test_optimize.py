@@ -176,3 +176,18 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
 ])
 def test_cli_optimize_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("optimize", *args), fragment)
+
+
+def test_cli_optimize_out_writes_the_curve(run_cli, tmp_path):
+    status, out, err = run_cli("optimize", "--freq", "1", "--method", "exact", "--out", tmp_path)
+    assert status == 0, err
+    saved = json.loads((tmp_path / "optimum.json").read_text())
+    assert saved["c_s_opt"] == pytest.approx(392.15, abs=0.01)
+    lines = (tmp_path / "damper_curve.csv").read_text().splitlines()
+    assert lines[0] == "c_s [N·s/m],eta [1],body_acc_rms [m/s^2]" and len(lines) == 601
+    assert (tmp_path / "damper_curve.png").stat().st_size > 10000
+
+
+def test_load_efficiency_needs_a_load(paper):
+    with pytest.raises(RegensusInputError, match="R_L = 0 Ω delivers nothing"):
+        Objective(paper, 1.0, W1, efficiency="load")

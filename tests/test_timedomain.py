@@ -213,3 +213,15 @@ def test_cli_simulate(run_cli, tmp_path):
 def test_cli_simulate_bad_input(run_cli, tmp_path, args, fragment):
     assert_bad_input(*run_cli("simulate", *args, "--out", tmp_path / "o"), fragment)
     assert not (tmp_path / "o").exists()
+
+
+def test_load_power_from_the_coil_current_matches_the_closed_form(paper):
+    """With an inductance the load power is i^2 R_L from the simulated current: it agrees with
+    the closed form's p_load = P_out (k_e / k_f) R_L / (R_m + R_L) (the k_e != k_f split)."""
+    p = paper.replace(c_s=400.0, R_L=10.0)
+    sim = simulate_segments(p, [SineSegment(3.0, 0.01, 20.0)], 2.5e-4, inductance=1e-5)
+    h = harmonic_response(p, 3.0, 0.01)
+    seg = sim.segments[0]
+    assert seg["p_load"] == pytest.approx(h.p_load, rel=1e-3)
+    assert seg["p_out"] == pytest.approx(h.p_out, rel=1e-3)
+    assert h.p_load < h.p_out * 10 / (10 + 10.16)  # less than the resistive share alone

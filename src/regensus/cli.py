@@ -195,10 +195,22 @@ def _cmd_sensitivity(args):
     result: dict = {}
     text = []
     oat = local = None
+    factors = (0.6, 0.8, 1.0, 1.2, 1.4)
+    if args.factors:
+        factors = tuple(parse_values(args.factors, "--factors", "1"))
+    levels = {}
+    for spec in args.levels or []:
+        name, sep, vals = spec.partition("=")
+        if not sep:
+            raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
+        levels[name.strip()] = parse_values(vals, f"--levels {name.strip()}", "SI")
     if "oat" in methods or args.method == "all":
-        oat = sens.one_at_a_time(p, freq, policy=args.tire_policy)
+        names = tuple(dict.fromkeys(sens.FIG3_PARAMETERS + tuple(levels)))
+        oat = sens.one_at_a_time(p, freq, parameters=names, factors=factors, values=levels,
+                                 policy=args.tire_policy)
         result["oat"] = oat.to_dict()
-        text.append(f"one-at-a-time: {', '.join(oat.levels)} at 5 levels, "
+        text.append(f"one-at-a-time: {', '.join(oat.levels)} at "
+                    f"{', '.join(str(len(v)) for v in oat.levels.values())} levels, "
                     f"{oat.frequency.size} frequencies")
     if "local" in methods or args.method == "all":
         local = sens.local_elasticities(p, freq, policy=args.tire_policy)
@@ -231,7 +243,10 @@ def _cmd_sensitivity(args):
                 plots.save(plots.oat_figure(oat), stage / "fig3_oat.png")
             if local is not None:
                 write_csv(stage / "sensitivity_local.csv", local.columns())
-                plots.save(plots.elasticity_heatmap(local), stage / "elasticity_heatmap.png")
+                for output, name in (("eta", "elasticity_heatmap.png"),
+                                     ("body_acc_rms", "elasticity_heatmap_body_acc.png"),
+                                     ("tire_load_rms", "elasticity_heatmap_tire_load.png")):
+                    plots.save(plots.elasticity_heatmap(local, output), stage / name)
             if "sobol" in result:
                 write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
                           header_comment=[f"seed {sob.seed}, N {sob.samples}"])
@@ -352,7 +367,43 @@ def _cmd_optimize(args):
              f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
              f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
              f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+    if out is not None:
+        _optimum_figure(p, f, amplitude, res, w, out, args.tire_policy)
+        text.append(f"  wrote optimum.json, damper_curve.csv and damper_curve.png to {out}")
     emit(args, res.to_dict(), "\n".join(text))
+
+
+def _optimum_figure(p, f, amplitude, res, weights, out, policy):
+    """Fig. 4 for one case: eta and the weighted comfort / road-holding metric against c_s."""
+    from . import plots
+    from .fileio import write_csv, write_json
+    from .harmonic import harmonic_response
+
+    lo, hi = res.bounds.get("c_s", (50.0, 3000.0))
+    cs = np.linspace(lo, hi, 600)
+    fixed = {v: x for v, x in zip(res.variables, res.x_opt) if v != "c_s"}
+    if "c_eq" in fixed:  # the motor damping as a design variable: the R_L that gives it
+        fixed["R_L"] = max(0.0, p.k_e * p.k_f / fixed.pop("c_eq") - p.R_m)
+    q = p.replace(**fixed)
+    r = harmonic_response(q.replace(c_s=cs[:, None]), f[None, :], amplitude, policy=policy)
+    eta = r.eta.mean(axis=1)
+    road = weights[2] > weights[1]
+    metric = (r.tire_load_rms if road else r.body_acc_rms).mean(axis=1)
+    key = "tire_load_rms" if road else "body_acc_rms"
+    limit = (res.constraints["tire_load_peak"] if road else res.constraints["body_acc_peak"])
+    label = "RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]"
+    cols = {"c_s [N·s/m]": cs, "eta [1]": eta, f"{key} [{r.UNITS[key]}]": metric}
+    with staged_directory(out) as stage:
+        write_csv(stage / "damper_curve.csv", cols)
+        write_json(stage / "optimum.json", res.to_dict())
+        fig = plots.fig4_figure([dict(
+            c_s=cs, eta=eta, metric=metric, metric_label=label,
+            limit_rms=None if limit is None else limit / np.sqrt(2),
+            limit_label="constraint (peak limit / √2)",
+            c_opt=res.c_s_exact if res.feasible else None, c_pso=res.c_s_opt,
+            title=f"{', '.join(f'{x:g}' for x in f)} Hz, Z = {amplitude:g} m, "
+                  f"{res.form} form" + ("" if res.feasible else " - infeasible"))])
+        plots.save(fig, stage / "damper_curve.png")
 
 
 def _weights(args, objm, default):
@@ -616,6 +667,24 @@ def _cmd_random_road(args):
              f"v = {d['speed']:.4g} m/s ({3.6 * d['speed']:.4g} km/h), band "
              f"{d['band'][0]:g}-{d['band'][1]:g} Hz, {d['lines']} lines, c_s = {p.c_s:g} N·s/m"]
     lines += [f"  {k:16s} {d[k]:12.5g}  [{units[k]}]" for k in units]
+    if args.out:
+        from . import plots
+        from .fileio import write_csv
+
+        sm = rr.speed_map(p, band=_band(args), policy=args.tire_policy)
+        dm = rr.damper_map(p, speed=_speed(args), band=_band(args), policy=args.tire_policy)
+        by_speed, by_cs = rr.map_columns(sm, dm)
+        with staged_directory(Path(args.out)) as stage:
+            write_csv(stage / "random_road_power_vs_speed.csv", by_speed)
+            write_csv(stage / "random_road_vs_cs.csv", by_cs)
+            plots.save(plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
+                                                   sm["classes"]),
+                       stage / "random_road_power_vs_speed.png")
+            plots.save(plots.random_road_cs_figure(dm["c_s"], dm["response"].eta[:, 0],
+                                                   dm["response"].p_out.T, dm["classes"],
+                                                   3.6 * dm["speed"]),
+                       stage / "random_road_vs_cs.png")
+        lines.append(f"wrote power against speed (classes A-E) and against c_s to {args.out}")
     emit(args, d, "\n".join(lines))
 
 
@@ -698,6 +767,10 @@ def build_parser() -> argparse.ArgumentParser:
                     "(default 0.5:15:1000, Sobol 0.5:15:30)")
     sp.add_argument("--ranges", metavar="FILE.toml",
                     help="Sobol ranges: name = [low, high] (default ±20 %% of m_s m_t k_s k_t c_s)")
+    sp.add_argument("--factors", help="OAT levels as multiples of the base value "
+                    "(default 0.6,0.8,1,1.2,1.4)")
+    sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
+                    help="OAT levels of one parameter as absolute values (repeatable)")
     sp.add_argument("--samples", type=int, help="Sobol base samples N (default 1024)")
     sp.add_argument("--seed", type=int, default=0, help="Sobol seed (default 0)")
     sp.add_argument("--band-average", action="store_true",
@@ -740,7 +813,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--road-file", metavar="FILE.csv", help="road with columns time_s, z_g_m")
     sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--load", default="short",
-                    help="short (paper) | resistor:R[:L] (Ω, H) | supercap:C,ESR,V0[,VD]")
+                    help="short (paper) | resistor:R[:L] (Ω, H) | "
+                    "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V)")
     sp.add_argument("--dt", type=float, default=1e-3, help="output step [s] (default 0.001)")
     sp.add_argument("--ct-rule", default="dominant",
                     help="c_t for sampled roads: dominant | frequency:F | value:C")
@@ -779,6 +853,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15, the tire law's)")
     sp.add_argument("--lines", type=int, default=10000, help="spectral lines (default 10000)")
     sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--out", metavar="DIR",
+                    help="also write power against speed (A-E) and against c_s, with CSV")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_random_road)

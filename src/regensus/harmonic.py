@@ -201,8 +201,8 @@ class HarmonicResponse:
         ``k_f i v`` it takes, ``k_e i v`` becomes electrical (all of it when ``k_e = k_f``).
         """
         p = self.params
-        ratio = np.divide(p.k_e, p.k_f, out=np.zeros_like(np.asarray(p.k_e, dtype=float)),
-                          where=np.asarray(p.k_f) > 0)
+        k_f = np.asarray(p.k_f, dtype=float)
+        ratio = np.where(k_f > 0, p.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
         return _scalar(self.p_out * ratio)
 
     @property

@@ -57,15 +57,17 @@ class Supercap:
 
     @classmethod
     def parse(cls, text: str) -> Supercap:
-        """``C,ESR,V0[,VD]`` in F, Ω, V, V."""
+        """``C,ESR,V0[,VD[,LEAK[,VMAX]]]`` in F, Ω, V, V, Ω, V (LEAK or VMAX 0: none)."""
         try:
             vals = [float(x) for x in text.split(",")]
         except ValueError:
             vals = []
-        if not 3 <= len(vals) <= 4:
+        if not 3 <= len(vals) <= 6:
             raise RegensusInputError(
-                f"supercap {text!r}: expected C,ESR,V0[,VD] in F, Ω, V, V (e.g. 1,0.05,0)")
-        return cls(*vals)
+                f"supercap {text!r}: expected C,ESR,V0[,VD[,LEAK[,VMAX]]] in F, Ω, V, V, Ω, V "
+                "(e.g. 1,0.05,0)")
+        extra = [None if v == 0 else v for v in vals[4:]]
+        return cls(*vals[:4], *extra)
 
     def to_dict(self):
         return asdict(self)

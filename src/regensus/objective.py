@@ -140,6 +140,10 @@ class Objective:
         self._c_t = tire_damping(self.frequency, params.alpha, params.beta, params.f_min,
                                  params.f_max, policy=policy)
         self._omega = 2 * np.pi * self.frequency
+        if efficiency == "load" and "R_L" not in self.variables and params.R_L == 0:
+            raise RegensusInputError(
+                "efficiency 'load' with R_L = 0 Ω delivers nothing to a load: set R_L > 0 or "
+                "make R_L a design variable")
         self.evaluations = 0
         ref = self.metrics(np.array([[C_S_REFERENCE if v == "c_s" else self._base(v)
                                       for v in self.variables]]), count=False)

@@ -107,8 +107,8 @@ def elasticity_heatmap(local, output="eta"):
     lim = float(np.nanmax(np.abs(data))) or 1.0
     fig, ax = plt.subplots(figsize=(8, 0.45 * len(names) + 1.6))
     f = local.frequency
-    mesh = ax.pcolormesh(f, np.arange(len(names) + 1) - 0.5, data[:, :-1] if f.size > 1 else data,
-                         cmap="RdBu_r", vmin=-lim, vmax=lim, shading="flat")
+    mesh = ax.pcolormesh(f, np.arange(len(names)), data, cmap="RdBu_r", vmin=-lim, vmax=lim,
+                         shading="nearest")
     ax.set_yticks(range(len(names)), names)
     ax.set_xlabel("excitation frequency [Hz]")
     fig.colorbar(mesh, ax=ax, label=f"elasticity (p / {output}) d{output}/dp [1]")
@@ -159,7 +159,7 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
         ax.axvline(c_opt, color="k", ls=":", lw=1.2, label=f"exact optimum {c_opt:.1f}")
     if c_pso is not None:
         ax.plot([c_pso], [100 * np.interp(c_pso, c_s, eta)], "k^", ms=7,
-                label=f"swarm {c_pso:.1f}")
+                label=f"found {c_pso:.1f}")
     if paper_cs is not None:
         ax.plot([paper_cs], [100 * paper_eta], "s", color="C3", ms=7,
                 label=f"paper: {paper_cs:g} N·s/m, {100 * paper_eta:.0f} %")

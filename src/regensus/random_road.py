@@ -215,6 +215,38 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         lines=int(lines))
 
 
+def speed_map(params: Params, classes="ABCDE", speed=None, band=DEFAULT_BAND,
+              policy="warn") -> dict:
+    """Responses for each class (rows) at each speed (columns); default 10-130 km/h."""
+    v = np.linspace(10 / 3.6, 130 / 3.6, 40) if speed is None else check_speed(speed)
+    gd0 = np.array([class_gd0(c) for c in classes])
+    r = random_road_response(params, None, v[None, :], band, gd0=gd0[:, None], policy=policy)
+    return {"classes": list(classes), "speed": v, "response": r}
+
+
+def damper_map(params: Params, classes="ABCDE", speed=20.0, c_s=None, band=DEFAULT_BAND,
+               policy="warn") -> dict:
+    """Responses for each damper (rows) and class (columns) at one speed; default 100-3000."""
+    cs = np.linspace(100.0, 3000.0, 120) if c_s is None else np.asarray(c_s, dtype=float)
+    gd0 = np.array([class_gd0(c) for c in classes])
+    r = random_road_response(params, None, speed, band, gd0=gd0, policy=policy, c_s=cs)
+    return {"classes": list(classes), "c_s": cs, "speed": float(speed), "response": r}
+
+
+def map_columns(speed_result: dict, damper_result: dict) -> tuple[dict, dict]:
+    """CSV columns of :func:`speed_map` and :func:`damper_map` results."""
+    cl, v, m = speed_result["classes"], speed_result["speed"], speed_result["response"]
+    by_speed = {"speed [km/h]": np.tile(3.6 * v, len(cl)), "class": np.repeat(cl, v.size),
+                "p_out [W]": m.p_out.ravel(), "eta [1]": np.broadcast_to(m.eta, m.p_out.shape)
+                .ravel(), "body_acc_wk_rms [m/s^2]": m.body_acc_wk_rms.ravel(),
+                "tire_load_rms [N]": m.tire_load_rms.ravel()}
+    cl, cs, c = damper_result["classes"], damper_result["c_s"], damper_result["response"]
+    by_cs = {"c_s [N·s/m]": np.repeat(cs, len(cl)), "class": np.tile(cl, cs.size),
+             "eta [1]": c.eta.ravel(), "p_out [W]": c.p_out.ravel(),
+             "body_acc_wk_rms [m/s^2]": c.body_acc_wk_rms.ravel()}
+    return by_speed, by_cs
+
+
 def zuo_zhang_power(k_t, gd0, speed, n0=N0):
     """Total mean dissipated power without tire damping, ``pi^2 k_t G_d(n0) n0^2 v`` [W].
 

@@ -373,29 +373,21 @@ def _random_road(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Random roads (beyond the paper): power against speed, eta and power against c_s."""
     from . import random_road as rr
 
-    classes = "ABCDE"
-    gd0 = np.array([rr.CLASSES[c] for c in classes])
-    speed = np.linspace(10 / 3.6, 130 / 3.6, 40)
-    m = rr.random_road_response(p.replace(c_s=400.0), None, speed[None, :], gd0=gd0[:, None])
-    write_csv(out / "random_road_power_vs_speed.csv",
-              {"speed [km/h]": np.tile(3.6 * speed, len(classes)),
-               "class": np.repeat(list(classes), speed.size),
-               "p_out [W]": m.p_out.ravel(), "body_acc_wk_rms [m/s^2]": m.body_acc_wk_rms.ravel(),
-               "tire_load_rms [N]": m.tire_load_rms.ravel()})
-    _figure(summary, out, plots.power_vs_speed_figure(3.6 * speed, m.p_out, classes),
+    sm = rr.speed_map(p.replace(c_s=400.0))
+    dm = rr.damper_map(p, speed=20.0)
+    by_speed, by_cs = rr.map_columns(sm, dm)
+    write_csv(out / "random_road_power_vs_speed.csv", by_speed)
+    write_csv(out / "random_road_vs_cs.csv", by_cs)
+    _figure(summary, out, plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
+                                                      sm["classes"]),
             "random_road_power_vs_speed.png", "Random roads (ISO 8608 A-E): mean motor power "
             "against speed, c_s = 400 N·s/m, 0.5-15 Hz, each line with its own c_t(f)",
             "random road")
-    cs = np.linspace(100.0, 3000.0, 120)
-    v72 = 20.0
-    c = rr.random_road_response(p, None, v72, gd0=gd0, c_s=cs)
-    write_csv(out / "random_road_vs_cs.csv", {
-        "c_s [N·s/m]": np.repeat(cs, len(classes)), "class": np.tile(list(classes), cs.size),
-        "eta [1]": c.eta.ravel(), "p_out [W]": c.p_out.ravel()})
-    _figure(summary, out, plots.random_road_cs_figure(cs, c.eta[:, 0], c.p_out.T, classes,
-                                                      3.6 * v72),
+    _figure(summary, out, plots.random_road_cs_figure(dm["c_s"], dm["response"].eta[:, 0],
+                                                      dm["response"].p_out.T, dm["classes"], 72.0),
             "random_road_vs_cs.png", "Random roads at 72 km/h: eta and mean motor power against "
             "c_s per class", "random road")
+    v72 = 20.0
     ref = rr.random_road_response(p.replace(c_s=400.0), "C", v72)
     _reading(summary, 7, f"Solved exactly in the frequency domain, line by line with c_t(f): on "
              f"an ISO 8608 class C road at 72 km/h (0.5-15 Hz), c_s = 400: P_out = "

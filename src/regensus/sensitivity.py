@@ -99,6 +99,8 @@ def one_at_a_time(params: Params, frequency=None, parameters=FIG3_PARAMETERS,
         _check_name(name)
         lv = np.asarray(values[name], float) if values and name in values else \
             factors * float(getattr(params, name))
+        if lv.ndim != 1 or lv.size == 0:
+            raise RegensusInputError(f"OAT levels of {name}: need a non-empty list")
         r = harmonic_response(params.replace(**{name: lv[:, None]}), f[None, :], amplitude,
                               policy=policy)
         levels[name], eta[name] = lv, np.asarray(r.eta)

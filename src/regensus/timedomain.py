@@ -228,6 +228,16 @@ def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None) -> di
         tt, yy = sim.t[inside], getattr(sim, k)[inside]
         mean[k] = float(np.trapezoid(yy, tt) / (tt[-1] - tt[0])) if tt.size > 1 else float("nan")
     total = mean["p_cs"] + mean["p_ct"] + mean["p_out"]
+    p = sim.params
+    if sim.current is not None:  # the load's share of the coil current's Joule heat
+        inside = (sim.t >= ta) & (sim.t <= tb)
+        tt = sim.t[inside]
+        mean["p_load"] = float(np.trapezoid(p.R_L * sim.current[inside] ** 2, tt)
+                               / (tt[-1] - tt[0]))
+    else:
+        ratio = p.k_e / p.k_f if p.k_f > 0 else 0.0
+        mean["p_load"] = mean["p_out"] * ratio * p.load_share
+    mean["load_recovery"] = mean["p_load"] / mean["p_in"] if mean["p_in"] > 0 else float("nan")
     return {"window_s": [float(ta), float(tb)], "settled": bool(ta - t0 >= settle),
             "body_acc_rms": rms["body_acc"], "tire_load_rms": rms["tire_load"],
             "stroke_rms": rms["stroke"], "stroke_velocity_rms": rms["stroke_velocity"],
