@@ -21,7 +21,7 @@ is the user's choice, under the tire-law policy.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -387,7 +387,3 @@ def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND
              "tire_load_rms": trms("tire_load_rms")}
     return {"segments": rows, "total": total, "band": list(check_band(band)), "lines": lines}
 
-
-def to_plain(obj):
-    """Dataclass or value to plain JSON-ready data."""
-    return asdict(obj) if hasattr(obj, "__dataclass_fields__") else obj

@@ -39,7 +39,8 @@ def _versions() -> dict:
     return out
 
 
-def headline(name, paper, computed, unit, note):
+def headline(paper, computed, unit, note):
+    """A headline number: the paper's value, ours, the difference and the reading used."""
     diff = None if paper is None or computed is None else computed - paper
     return {"paper": paper, "computed": computed, "difference": diff, "unit": unit, "note": note}
 
@@ -133,16 +134,16 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
             "fig1_tire_damping.png", "Fig. 1: tire damping c_t = alpha f^beta, Eq. (2.1), with "
             "the law's value and the paper's 'approximately 382' at 10 Hz", "model")
     h = summary["headline"]
-    h["c_eq"] = headline("c_eq", 479.97, float(p.c_eq), "N·s/m",
+    h["c_eq"] = headline(479.97, float(p.c_eq), "N·s/m",
                          "k_e k_f / (R_m + R_L), Eq. (3.1); READING.md gives 479.97 for Table 1")
-    h["c_t_10hz"] = headline("c_t_10hz", 382.0, ct10, "N·s/m",
+    h["c_t_10hz"] = headline(382.0, ct10, "N·s/m",
                              "Eq. (2.1) at 10 Hz; the paper's text says 'approximately 382' "
                              "(READING.md item 1): we use the equation")
     e1 = float(harmonic_response(p.replace(c_s=400.0), 1.0, 0.015).eta)
     e10 = float(harmonic_response(p.replace(c_s=500.0), 10.0, 0.015).eta)
-    h["eta_1hz_cs400"] = headline("eta_1hz_cs400", 0.53, e1, "1",
+    h["eta_1hz_cs400"] = headline(0.53, e1, "1",
                                   "Eq. (3.6), f = 1 Hz, c_s = 400 N·s/m, Z = 0.015 m")
-    h["eta_10hz_cs500"] = headline("eta_10hz_cs500", 0.39, e10, "1",
+    h["eta_10hz_cs500"] = headline(0.39, e10, "1",
                                    "Eq. (3.6), f = 10 Hz, c_s = 500 N·s/m, Z = 0.015 m, c_t from "
                                    "Eq. (2.1) (246.5 N·s/m)")
     e10_text = float(harmonic_response(p.replace(c_s=500.0, alpha=382.0 / 10 ** p.beta), 10.0,
@@ -265,19 +266,18 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     one = results["1hz_15mm"]["ratio_pso"]
     ten = results["10hz_15mm"]["ratio_pso"]
     ten5 = results["10hz_5mm"]["ratio_pso"]
-    h["c_s_opt_1hz"] = headline("c_s_opt_1hz", 400.0, one["c_s_exact"], "N·s/m",
+    h["c_s_opt_1hz"] = headline(400.0, one["c_s_exact"], "N·s/m",
                                 f"exact optimum of the 'ratio' form (Table 2, 1 Hz weights), "
                                 f"Z = 15 mm; the swarm found {one['c_s_opt']:.2f} "
                                 f"(gap {one['gap']:.1e}); 'deficit' form: "
                                 f"{results['1hz_15mm']['deficit_exact']['c_s_opt']:.1f}")
-    h["c_s_opt_10hz"] = headline(
-        "c_s_opt_10hz", 500.0, ten5["c_s_exact"], "N·s/m",
+    h["c_s_opt_10hz"] = headline(500.0, ten5["c_s_exact"], "N·s/m",
         f"exact optimum of the 'ratio' form (Table 2, 10 Hz weights) at Z = 5 mm (bench "
         f"protocol): at 15 mm no damper in 50-3000 N·s/m meets Eq. (4.2) (least violation "
         f"{ten['violation']:.2f} at c_s = {ten['c_s_opt']:.0f}; READING.md item 4)")
-    h["eta_1hz_opt"] = headline("eta_1hz_opt", 0.53, one["eta"], "1",
+    h["eta_1hz_opt"] = headline(0.53, one["eta"], "1",
                                 "eta at our 1 Hz optimum (the paper: 53 % at 400)")
-    h["eta_10hz_opt"] = headline("eta_10hz_opt", 0.39, ten5["eta"], "1",
+    h["eta_10hz_opt"] = headline(0.39, ten5["eta"], "1",
                                  "eta at our 10 Hz optimum, Z = 5 mm (the paper: 39 % at 500)")
     grid = harmonic_response(p.replace(c_s=np.linspace(50.0, 3000.0, 600)), 10.0, 0.015)
     _reading(summary, 4, f"At 10 Hz and 15 mm the tire dynamic load amplitude is at least "
@@ -289,8 +289,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
               "min_body_acc_peak_15mm": float(grid.body_acc_peak.min())})
     r400 = harmonic_response(p.replace(c_s=400.0), 10.0, 0.015)
     r500 = harmonic_response(p.replace(c_s=500.0), 10.0, 0.015)
-    h["tire_load_penalty_400_vs_500"] = headline(
-        "tire_load_penalty_400_vs_500", 0.0006,
+    h["tire_load_penalty_400_vs_500"] = headline(0.0006,
         float(r400.tire_load_rms / r500.tire_load_rms - 1), "1",
         "relative rise of the RMS tire dynamic load at 10 Hz when 400 is chosen over 500 "
         "(the paper: 0.06 %)")

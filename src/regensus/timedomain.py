@@ -332,9 +332,6 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
                       c_t=ct, params=p, current=cur, method=method)
 
 
-CT_RULES = ("dominant", "frequency:F", "value:C")
-
-
 def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy="warn"):
     """``c_t`` [N·s/m] for a sampled road, by the rule: ``dominant`` (the law at the signal's
     dominant frequency), ``frequency:F`` (the law at F Hz) or ``value:C`` (C N·s/m)."""
