@@ -108,3 +108,26 @@ def test_output_folder_keeps_other_files(run_cli, tmp_path):
     assert (out / "notes.txt").read_text() == "mine"
     assert (out / "sensitivity_local.csv").exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]  # no staging left
+
+
+def test_tire_fit_cli(run_cli, tmp_path):
+    f = np.array([0.5, 1, 2, 5, 10, 15.0])
+    data = tmp_path / "tire.csv"
+    data.write_text("# measured\nfrequency_hz,c_t\n" + "\n".join(
+        f"{a},{2283 * a ** -0.9667}" for a in f))
+    status, out, err = run_cli("tire-fit", data, "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["alpha"] == pytest.approx(2283, rel=1e-9) and d["beta"] == pytest.approx(-0.9667)
+    data.write_text("frequency_hz,c_t\n1,2283\n2,abc\n")
+    assert_bad_input(*run_cli("tire-fit", data), ":3: expected numbers")
+    data.write_text("f,c\n1,2\n")
+    assert_bad_input(*run_cli("tire-fit", data), "frequency_hz and c_t")
+
+
+def test_params_diff(run_cli, tmp_path):
+    other = tmp_path / "o.toml"
+    regensus.preset().replace(c_s=400.0).save(other)
+    status, out, _ = run_cli("params", "diff", other, "--json")
+    assert status == 0
+    assert json.loads(out) == {"c_s": {"this": 1000.0, "other": 400.0, "unit": "N·s/m"}}

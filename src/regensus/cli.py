@@ -168,6 +168,17 @@ def _cmd_params(args):
     p = load_params(args)
     if args.action == "show":
         emit(args, {**p.to_dict(), "c_eq": p.c_eq}, p.table())
+    elif args.action == "diff":
+        if not args.out:
+            raise RegensusInputError("params diff needs a second set: params diff OTHER.toml "
+                                     "[--params FILE.toml]")
+        other = params_mod.load(args.out)
+        d = p.diff(other)
+        units = {f.name: f.unit for f in params_mod.FIELDS}
+        lines = [f"{p.name} against {other.name}: {len(d)} parameter(s) differ"]
+        lines += [f"  {k:6s} {a:>12.6g} {b:>12.6g}  [{units[k]}]" for k, (a, b) in d.items()]
+        emit(args, {k: {"this": a, "other": b, "unit": units[k]} for k, (a, b) in d.items()},
+             "\n".join(lines))
     else:
         if not args.out:
             raise RegensusInputError("params save needs an output file: params save FILE.toml")
@@ -713,6 +724,42 @@ def _cmd_route(args):
     emit(args, res, "\n".join(lines))
 
 
+# --- tire law --------------------------------------------------------------------------------
+def _cmd_tire_fit(args):
+    import csv
+
+    from .fileio import read_text
+    from .tire import fit_tire_damping
+
+    rows = [(i + 1, line) for i, line in enumerate(read_text(args.data, "tire data file")
+                                                    .splitlines())
+            if line.strip() and not line.lstrip().startswith("#")]
+    if not rows:
+        raise RegensusInputError(f"tire data file {args.data!r} is empty")
+    header = [h.strip() for h in next(csv.reader([rows[0][1]]))]
+    if "frequency_hz" not in header or "c_t" not in header:
+        raise RegensusInputError(f"{args.data}:{rows[0][0]}: the header must name the columns "
+                                 "frequency_hz and c_t [N·s/m]")
+    i_f, i_c = header.index("frequency_hz"), header.index("c_t")
+    f, c = [], []
+    for lineno, line in rows[1:]:
+        cells = next(csv.reader([line]))
+        try:
+            f.append(float(cells[i_f]))
+            c.append(float(cells[i_c]))
+        except (ValueError, IndexError):
+            raise RegensusInputError(f"{args.data}:{lineno}: expected numbers in frequency_hz "
+                                     f"and c_t, got {line.strip()!r}") from None
+    fit = fit_tire_damping(f, c)
+    emit(args, fit.to_dict(),
+         f"c_t = alpha f^beta fitted to {fit.n} points ({fit.f_min:g}-{fit.f_max:g} Hz): "
+         f"alpha = {fit.alpha:.6g} ± {fit.alpha_stderr:.3g}, beta = {fit.beta:.5g} ± "
+         f"{fit.beta_stderr:.3g}; R² (log-log) {fit.r_squared:.5f}, RMS log error "
+         f"{fit.rms_log_error:.3g}, largest relative error {fit.max_rel_error:.3g}\n"
+         f"use: --set alpha={fit.alpha:.6g} --set beta={fit.beta:.6g} "
+         f"--set f_min={fit.f_min:g} --set f_max={fit.f_max:g}")
+
+
 # --- reproduce -------------------------------------------------------------------------------
 def _cmd_reproduce(args):
     from .reproduce import reproduce
@@ -754,12 +801,18 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_sweep)
 
-    sp = sub.add_parser("params", help="show or save a parameter set")
-    sp.add_argument("action", choices=("show", "save"))
-    sp.add_argument("out", nargs="?", help="with save: the TOML file to write")
+    sp = sub.add_parser("params", help="show, save or compare parameter sets")
+    sp.add_argument("action", choices=("show", "save", "diff"))
+    sp.add_argument("out", nargs="?", metavar="FILE.toml",
+                    help="with save: the file to write; with diff: the set to compare with")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_params)
+
+    sp = sub.add_parser("tire-fit", help="fit the tire law c_t = alpha f^beta to measurements")
+    sp.add_argument("data", metavar="FILE.csv", help="columns frequency_hz and c_t [N·s/m]")
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_tire_fit)
 
     sp = sub.add_parser("sensitivity", help="sensitivity of eta: Fig. 3, local, Sobol")
     sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"))
