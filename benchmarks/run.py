@@ -101,6 +101,7 @@ def bench_optimize():
     f = np.linspace(0.5, 15, 146)
     med_s, _ = timeit(lambda: opt.damping_schedule(p, f), repeat=3)
     record("optimize: damping schedule at 146 frequencies", med_s, "s", 0.5)
+    _bench_pymoo_pso(p, w, med)
     try:
         import logging
 
@@ -128,6 +129,41 @@ def bench_optimize():
     record("optimize: pyswarms GlobalBestPSO time / ours", med_theirs / med, "x", 1.0,
            better="higher", pyswarms_ms=med_theirs * 1e3, pyswarms_c_s=float(best_x[0]),
            exact_c_s=x_exact)
+
+
+def _bench_pymoo_pso(p, w, ours):
+    """pymoo's PSO (maintained) at the paper's settings, on the same constrained objective."""
+    import warnings
+
+    from pymoo.algorithms.soo.nonconvex.pso import PSO
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    from regensus.objective import Objective
+
+    obj = Objective(p, 1.0, w)
+
+    class _Problem(Problem):
+        def __init__(self):
+            super().__init__(n_var=1, n_obj=1, n_ieq_constr=1, xl=np.array([50.0]),
+                             xu=np.array([3000.0]))
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            J, v = obj(X)
+            out["F"] = J[:, None]
+            out["G"] = np.broadcast_to(v, J.shape)[:, None]
+
+    def theirs():
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return minimize(_Problem(), PSO(pop_size=100, w=0.8, c1=2.0, c2=2.0,
+                                            adaptive=False), ("n_gen", 100), seed=0,
+                            verbose=False)
+
+    med, _ = timeit(theirs, repeat=3)
+    res = theirs()
+    record("optimize: pymoo PSO time / ours (same settings and objective)", med / ours, "x",
+           1.0, better="higher", pymoo_ms=med * 1e3, pymoo_c_s=float(res.X[0]))
 
 
 # --- issue 5: time domain and bench ------------------------------------------------------------
