@@ -122,7 +122,7 @@ def test_tire_fit_cli(run_cli, tmp_path):
     data.write_text("frequency_hz,c_t\n1,2283\n2,abc\n")
     assert_bad_input(*run_cli("tire-fit", data), ":3: expected numbers")
     data.write_text("f,c\n1,2\n")
-    assert_bad_input(*run_cli("tire-fit", data), "frequency_hz and c_t")
+    assert_bad_input(*run_cli("tire-fit", data), "must name the columns frequency_hz, c_t")
 
 
 def test_params_diff(run_cli, tmp_path):

@@ -174,7 +174,7 @@ def test_road_csv(tmp_path, p400):
     assert sim.segments[0]["body_acc_rms"] > 0
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,z_g_m\n0,0\n0.001,abc\n")
-    with pytest.raises(RegensusInputError, match="line 3"):
+    with pytest.raises(RegensusInputError, match=":3: expected numbers in time_s, z_g_m"):
         load_road_csv(bad)
     mm = tmp_path / "mm.csv"
     mm.write_text("time_s,z_g_m\n" + "\n".join(f"{a},{15 * np.sin(a)}" for a in t[:50]))

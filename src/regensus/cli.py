@@ -726,30 +726,11 @@ def _cmd_route(args):
 
 # --- tire law --------------------------------------------------------------------------------
 def _cmd_tire_fit(args):
-    import csv
-
-    from .fileio import read_text
+    from .fileio import read_numeric_columns
     from .tire import fit_tire_damping
 
-    rows = [(i + 1, line) for i, line in enumerate(read_text(args.data, "tire data file")
-                                                    .splitlines())
-            if line.strip() and not line.lstrip().startswith("#")]
-    if not rows:
-        raise RegensusInputError(f"tire data file {args.data!r} is empty")
-    header = [h.strip() for h in next(csv.reader([rows[0][1]]))]
-    if "frequency_hz" not in header or "c_t" not in header:
-        raise RegensusInputError(f"{args.data}:{rows[0][0]}: the header must name the columns "
-                                 "frequency_hz and c_t [N·s/m]")
-    i_f, i_c = header.index("frequency_hz"), header.index("c_t")
-    f, c = [], []
-    for lineno, line in rows[1:]:
-        cells = next(csv.reader([line]))
-        try:
-            f.append(float(cells[i_f]))
-            c.append(float(cells[i_c]))
-        except (ValueError, IndexError):
-            raise RegensusInputError(f"{args.data}:{lineno}: expected numbers in frequency_hz "
-                                     f"and c_t, got {line.strip()!r}") from None
+    cols = read_numeric_columns(args.data, "tire data file", ("frequency_hz", "c_t"))
+    f, c = cols["frequency_hz"], cols["c_t"]
     fit = fit_tire_damping(f, c)
     emit(args, fit.to_dict(),
          f"c_t = alpha f^beta fitted to {fit.n} points ({fit.f_min:g}-{fit.f_max:g} Hz): "

@@ -170,3 +170,41 @@ def read_toml(path: str | os.PathLike, what: str) -> dict:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise RegensusInputError(f"{what} {str(path)!r} is not valid TOML: {exc}") from None
+
+
+def read_csv_table(path: str | os.PathLike, what: str):
+    """A CSV input file as ``(header_line_number, header, rows)``, rows as ``(line_number,
+    cells)``; blank lines and lines starting with ``#`` are skipped."""
+    from .errors import RegensusInputError
+
+    lines = read_text(path, what).splitlines()
+    body = [(i + 1, line) for i, line in enumerate(lines)
+            if line.strip() and not line.lstrip().startswith("#")]
+    if not body:
+        raise RegensusInputError(f"{what} {str(path)!r} has no header and no data")
+    header_no, header_line = body[0]
+    header = [h.strip() for h in next(csv.reader([header_line]))]
+    rows = [(no, next(csv.reader([line]))) for no, line in body[1:]]
+    return header_no, header, rows
+
+
+def read_numeric_columns(path: str | os.PathLike, what: str, columns) -> dict:
+    """The named columns of a CSV input file as float arrays; a missing column or a cell that is
+    not a number is an error naming the file and the line."""
+    from .errors import RegensusInputError
+
+    header_no, header, rows = read_csv_table(path, what)
+    missing = [c for c in columns if c not in header]
+    if missing:
+        raise RegensusInputError(f"{path}:{header_no}: the header must name the columns "
+                                 f"{', '.join(columns)} (found {', '.join(header)})")
+    index = [header.index(c) for c in columns]
+    out = {c: [] for c in columns}
+    for lineno, cells in rows:
+        try:
+            for c, i in zip(columns, index):
+                out[c].append(float(cells[i]))
+        except (ValueError, IndexError):
+            raise RegensusInputError(f"{path}:{lineno}: expected numbers in "
+                                     f"{', '.join(columns)}, got {','.join(cells)!r}") from None
+    return {c: np.array(v) for c, v in out.items()}

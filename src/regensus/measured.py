@@ -16,14 +16,13 @@ Lines starting with ``#`` are comments. Every error names the file and the line.
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .errors import RegensusInputError
-from .fileio import read_text
+from .fileio import read_csv_table, read_text
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
 UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
@@ -74,17 +73,11 @@ def _number(text, col, where):
 def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurements:
     """Read a results table or a raw time series (see module docstring)."""
     path = Path(path)
-    lines = read_text(path, "measured file").splitlines()
-    body = [(i + 1, line) for i, line in enumerate(lines)
-            if line.strip() and not line.lstrip().startswith("#")]
-    if not body:
-        raise RegensusInputError(f"measured file {str(path)!r} has no header and no data")
-    header_no, header_line = body[0]
-    header = [h.strip() for h in next(csv.reader([header_line]))]
+    header_no, header, body = read_csv_table(path, "measured file")
     if len(set(header)) != len(header):
         raise RegensusInputError(f"{path}:{header_no}: a column is named twice")
     if "time_s" in header:
-        return _load_series(path, lines, body, header, window)
+        return _load_series(path, header_no, body, header, window)
     unknown = [h for h in header if h not in TABLE_COLUMNS]
     if unknown:
         raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
@@ -93,9 +86,8 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
         if req not in header:
             raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
     rows, seen = [], {}
-    for lineno, line in body[1:]:
+    for lineno, cells in body:
         where = f"{path}:{lineno}"
-        cells = next(csv.reader([line]))
         if len(cells) != len(header):
             raise RegensusInputError(f"{where}: {len(cells)} fields, the header has "
                                      f"{len(header)}")
@@ -120,9 +112,9 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
     return Measurements(rows=rows, source=str(path), kind="table")
 
 
-def _load_series(path, lines, body, header, window):
+def _load_series(path, header_no, body, header, window):
     meta = {}
-    for i, line in enumerate(lines):
+    for i, line in enumerate(read_text(path, "measured file").splitlines()):
         s = line.strip()
         if s.startswith("#") and "=" in s:
             k, _, v = s[1:].partition("=")
@@ -136,18 +128,17 @@ def _load_series(path, lines, body, header, window):
     cols = [h for h in header if h != "time_s"]
     unknown = [h for h in cols if h not in SERIES_COLUMNS]
     if unknown:
-        raise RegensusInputError(f"{path}:{body[0][0]}: unknown column {unknown[0]!r}; columns: "
+        raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
                                  f"time_s, {', '.join(SERIES_COLUMNS)}")
     data = []
-    for lineno, line in body[1:]:
-        cells = next(csv.reader([line]))
+    for lineno, cells in body:
         if len(cells) != len(header):
             raise RegensusInputError(f"{path}:{lineno}: {len(cells)} fields, the header has "
                                      f"{len(header)}")
         try:
             data.append([float(c) for c in cells])
         except ValueError:
-            raise RegensusInputError(f"{path}:{lineno}: not a number in {line.strip()!r}") \
+            raise RegensusInputError(f"{path}:{lineno}: not a number in {','.join(cells)!r}") \
                 from None
     a = np.array(data)
     if a.shape[0] < 3 or not np.all(np.isfinite(a)):
@@ -155,7 +146,7 @@ def _load_series(path, lines, body, header, window):
     t = a[:, header.index("time_s")]
     if np.any(np.diff(t) <= 0):
         i = int(np.argmax(np.diff(t) <= 0))
-        raise RegensusInputError(f"{path}:{body[i + 2][0]}: time_s must increase strictly")
+        raise RegensusInputError(f"{path}:{body[i + 1][0]}: time_s must increase strictly")
     k = int(np.floor((1 - window) * t.size))
     row = {"frequency": meta["frequency_hz"], "amplitude": meta["amplitude_m"], "c_s": meta["c_s"],
            **{q: float("nan") for q in QUANTITIES}}

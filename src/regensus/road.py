@@ -7,14 +7,13 @@ user's CSV) solved by a first-order-hold discretisation with ``c_t`` chosen by a
 
 from __future__ import annotations
 
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .errors import RegensusInputError
-from .fileio import read_text
+from .fileio import read_numeric_columns
 
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
@@ -158,27 +157,10 @@ def load_road_csv(path) -> SampledRoad:
     """Read a road from CSV with columns ``time_s`` and ``z_g_m`` (a header line; ``#`` comments).
     """
     path = Path(path)
-    text = read_text(path, "road file").splitlines()
-    rows = [(i + 1, line) for i, line in enumerate(text)
-            if line.strip() and not line.lstrip().startswith("#")]
-    if not rows:
-        raise RegensusInputError(f"road file {str(path)!r} is empty")
-    header = [h.strip() for h in next(csv.reader([rows[0][1]]))]
-    if "time_s" not in header or "z_g_m" not in header:
-        raise RegensusInputError(f"road file {str(path)!r} line {rows[0][0]}: header must name "
-                                 f"columns time_s and z_g_m (found {', '.join(header)})")
-    it, iz = header.index("time_s"), header.index("z_g_m")
-    t, z = [], []
-    for lineno, line in rows[1:]:
-        cells = next(csv.reader([line]))
-        try:
-            t.append(float(cells[it]))
-            z.append(float(cells[iz]))
-        except (ValueError, IndexError):
-            raise RegensusInputError(
-                f"road file {str(path)!r} line {lineno}: expected numbers in time_s and z_g_m, "
-                f"got {line.strip()!r}") from None
-    z = np.array(z)
+    cols = read_numeric_columns(path, "road file", ("time_s", "z_g_m"))
+    t, z = cols["time_s"], cols["z_g_m"]
+    if z.size == 0:
+        raise RegensusInputError(f"road file {str(path)!r} has a header but no rows")
     if np.max(np.abs(z)) > 0.5:
         raise RegensusInputError(
             f"road file {str(path)!r}: |z_g| up to {np.max(np.abs(z)):g} m; the column z_g_m "
