@@ -151,7 +151,7 @@ def _bench_pymoo_pso(p, w, ours):
         def _evaluate(self, X, out, *args, **kwargs):
             J, v = obj(X)
             out["F"] = J[:, None]
-            out["G"] = np.broadcast_to(v, J.shape)[:, None]
+            out["G"] = v[:, None]
 
     def theirs():
         with warnings.catch_warnings():

@@ -77,8 +77,9 @@ class Constraints:
                 raise RegensusInputError(f"constraint {name} = {v:g} {unit} must be > 0")
 
     def violation(self, metrics: dict):
-        """Summed relative excess over the limits [1]; 0 where every limit holds."""
-        v = 0.0
+        """Summed relative excess over the limits [1], shaped like the metrics; 0 where every
+        limit holds."""
+        v = np.zeros(np.shape(metrics["eta"]))
         if self.body_acc_peak is not None:
             v = v + np.maximum(0.0, metrics["body_acc_peak"] / self.body_acc_peak - 1.0)
         if self.tire_load_peak is not None:

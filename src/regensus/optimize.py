@@ -78,8 +78,7 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
             history=()):
     m = obj.metrics(np.atleast_2d(x), count=False)
     J = float(obj.value(m)[0])
-    viol = float(obj.constraints.violation(m)[0]) if np.ndim(obj.constraints.violation(m)) else \
-        float(obj.constraints.violation(m))
+    viol = float(obj.constraints.violation(m)[0])
     gap = None
     if J_exact is not None:
         gap = abs(J - J_exact) / max(abs(J_exact), 1e-300)
@@ -110,7 +109,6 @@ def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: floa
     best = lo
     while True:
         J, v = obj(xs[:, None])
-        v = np.broadcast_to(v, J.shape)
         k = int(np.lexsort((J, v))[0])
         best = float(xs[k])
         a, b = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
@@ -176,7 +174,7 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     x = lo + rng.random((particles, d)) * span
     vel = (rng.random((particles, d)) - 0.5) * span * 0.1
     J, viol = obj(x)
-    pbest, pJ, pv = x.copy(), J.copy(), np.broadcast_to(viol, J.shape).copy()
+    pbest, pJ, pv = x.copy(), J.copy(), viol.copy()
     g = np.lexsort((pJ, pv))[0]
     history = [float(pJ[g]) if pv[g] == 0 else float("nan")]
     vmax = velocity_clamp * span
@@ -190,7 +188,6 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
         x = np.clip(x, lo, hi)
         vel[out] = 0.0
         J, viol = obj(x)
-        viol = np.broadcast_to(viol, J.shape)
         better = (viol < pv) | ((viol == pv) & (J < pJ))
         pbest[better], pJ[better], pv[better] = x[better], J[better], viol[better]
         g = np.lexsort((pJ, pv))[0]
@@ -318,7 +315,7 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
         x = _exact_1d(obj, lo, hi, grid=401)
         m = obj.metrics(np.array([[x]]), count=False)
         rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
-                     float(np.ravel(obj.constraints.violation(m))[0]) == 0.0,
+                     float(obj.constraints.violation(m)[0]) == 0.0,
                      obj.value(m)[0]))
     a = np.array(rows, dtype=float)
     return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],

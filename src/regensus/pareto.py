@@ -67,7 +67,7 @@ def non_dominated(costs: np.ndarray) -> np.ndarray:
 
 def _front(obj: Objective, x: np.ndarray, method, seed, candidates) -> ParetoFront:
     m = obj.metrics(x, count=False)
-    feasible = np.broadcast_to(obj.constraints.violation(m) == 0, m["eta"].shape)
+    feasible = obj.constraints.violation(m) == 0
     x, m = x[feasible], {k: v[feasible] for k, v in m.items()}
     costs = np.column_stack([-m["eta"], m["body_acc_rms"], m["tire_load_rms"]])
     keep = non_dominated(costs) if len(costs) else np.zeros(0, bool)
@@ -125,7 +125,7 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
         def _evaluate(self, X, out, *args, **kwargs):
             m = obj.metrics(X)
             out["F"] = np.column_stack([-m["eta"], m["body_acc_rms"], m["tire_load_rms"]])
-            out["G"] = np.broadcast_to(obj.constraints.violation(m), m["eta"].shape)[:, None]
+            out["G"] = obj.constraints.violation(m)[:, None]
 
     res = minimize(_Problem(), NSGA2(pop_size=int(population)), ("n_gen", int(generations)),
                    seed=int(seed), verbose=False)
