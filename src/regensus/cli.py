@@ -759,7 +759,8 @@ def _cmd_reproduce(args):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="regensus", description=__doc__.splitlines()[0])
+    parser = _Parser(prog="regensus", description="Analyse and optimise hybrid energy-"
+                     "regenerative suspensions (see README.md). SI units throughout.")
     parser.add_argument("--version", action="version", version="regensus 0.1.0")
     sub = parser.add_subparsers(dest="command", required=True)
 
