@@ -206,7 +206,6 @@ def test_cli_simulate(run_cli, tmp_path):
     (["--road", "sine:1:0.015:10", "--load", "resistor:-3"], "R >= 0"),
     (["--road", "sine:1:0.015:10", "--load", "supercap:1,0.05"], "C,ESR,V0"),
     (["--road", "sine:1:0.015:10", "--dt", "0.1"], "dt = 0.1 s"),
-    (["--road", "bump:0.05:0.5:10:2", "--load", "supercap:1,0.05,0"], "takes sine segments"),
     (["--road", "sine:1:0.015:10", "--road-file", "x.csv"], "give one road"),
     (["--road", "sweep:1:2:0.01:5", "--ct-rule", "frequency:-1"], "ct rule"),
 ])
@@ -225,3 +224,36 @@ def test_load_power_from_the_coil_current_matches_the_closed_form(paper):
     assert seg["p_load"] == pytest.approx(h.p_load, rel=1e-3)
     assert seg["p_out"] == pytest.approx(h.p_out, rel=1e-3)
     assert h.p_load < h.p_out * 10 / (10 + 10.16)  # less than the resistive share alone
+
+
+def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
+    from regensus.harvester import Supercap, simulate_supercap_road
+
+    t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
+    sampled = check_signal(t, 0.01 * np.sin(2 * np.pi * 2 * t))
+    cap = Supercap(capacitance=0.5)
+    a = simulate_supercap_road(paper.replace(c_s=400.0), sampled, cap, ct_rule="frequency:2")
+    b = simulate_supercap_road(paper.replace(c_s=400.0), [SineSegment(2.0, 0.01, 6.0)], cap)
+    for key in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms", "p_out"):
+        assert a["segments"][0][key] == pytest.approx(b["segments"][0][key], rel=1e-5), key
+    books = a["energy_books"]
+    assert books["e_in"] == pytest.approx(books["e_cs"] + books["e_ct"] + books["w_motor"]
+                                          + books["stored_mech"], rel=1e-6)
+    assert 0 < a["recovery_efficiency_to_capacitor"] < 1
+
+
+def test_cli_supercap_with_a_road_file(run_cli, tmp_path):
+    import json
+
+    t = np.arange(0, 3, 1e-3)
+    path = tmp_path / "road.csv"
+    path.write_text("time_s,z_g_m\n" + "\n".join(
+        f"{a},{0.01 * np.sin(2 * np.pi * 3 * a)}" for a in t))
+    status, out, err = run_cli("simulate", "--road-file", path, "--load", "supercap:0.5,0.05,0",
+                               "--json", "--out", tmp_path / "o")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["segments"][0]["frequency"] == pytest.approx(3.0, abs=0.4)
+    assert d["harvested_energy"] > 0
+    header = (tmp_path / "o" / "time_series.csv").read_text().splitlines()[0]
+    assert "cap_voltage [V]" in header

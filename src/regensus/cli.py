@@ -476,13 +476,20 @@ def _cmd_simulate(args):
         inductance = load[1]
     out = Path(args.out) if args.out else None
     if kind == "supercap":
-        if not isinstance(road, list):
-            raise RegensusInputError("the supercap load takes sine segments (--road sine:...)")
-        result = _simulate_supercap_segments(p, road, load, args)
-        emit(args, result, _segments_text(result))
+        from .harvester import simulate_supercap_road
+
+        result = simulate_supercap_road(p, road, load, args.dt, args.ct_rule, args.tire_policy,
+                                        progress=not args.json)
+        series = result.pop("series")
+        result["load"] = args.load
         if out is not None:
             with staged_directory(out) as stage:
                 write_csv(stage / "segments.csv", _segment_columns(result["segments"]))
+                write_csv(stage / "time_series.csv", {
+                    "t [s]": series["t"], "body_acc [m/s^2]": series["body_acc"],
+                    "tire_load [N]": series["tire_load"],
+                    "cap_voltage [V]": series["cap_voltage"], "current [A]": series["current"]})
+        emit(args, result, _segments_text(result))
         return
     if isinstance(road, list):
         sim = td.simulate_segments(p, road, args.dt, inductance, policy=args.tire_policy)
@@ -530,34 +537,6 @@ def _segments_text(result):
                      f"{e['e_ct']:.4g} J, motor {e['e_out']:.4g} J, residual "
                      f"{e['balance_residual']:.3g} J")
     return "\n".join(lines)
-
-
-def _simulate_supercap_segments(p, segments, cap, args):
-    from .harvester import simulate_supercap
-
-    state, t0, segs = None, 0.0, []
-    totals: dict = {}
-    for k, seg in enumerate(segments):
-        run = simulate_supercap(p, seg.frequency, seg.amplitude, p.c_s, seg.duration, cap,
-                                sample_rate=1.0 / args.dt, policy=args.tire_policy,
-                                initial=state, t0=t0, progress=not args.json)
-        pw = run.window_powers()
-        segs.append({"index": k, "frequency": seg.frequency, "amplitude": seg.amplitude,
-                     "duration": seg.duration, "t_start": t0,
-                     "body_acc_rms": float(run.window_rms(run.body_acc)[0]),
-                     "tire_load_rms": float(run.window_rms(run.tire_load)[0]),
-                     "cap_voltage_rms": float(run.window_rms(run.cap_voltage)[0]),
-                     "cap_voltage_end": float(run.v_c[0, -1]),
-                     **{k2: float(v[0]) for k2, v in pw.items()}})
-        for key, v in run.energies.items():
-            totals[key] = totals.get(key, 0.0) + float(v[0])
-        state, t0 = run.final_state[:, 0], t0 + seg.duration
-    harvested = totals["stored_cap"]
-    return {"method": "solve_ivp RK45, rectifier + supercapacitor", "c_s": p.c_s,
-            "load": args.load, "segments": segs, "energy_books": totals,
-            "harvested_energy": harvested,
-            "recovery_efficiency_to_capacitor": harvested / totals["e_in"],
-            "supercap": cap.to_dict()}
 
 
 def _cmd_bench(args):

@@ -136,7 +136,8 @@ class HarvestRun:
 def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float,
                       supercap: Supercap = Supercap(), sample_rate: float = 400.0,
                       rtol: float = 1e-7, policy: str = "warn",
-                      progress: bool = False, initial=None, t0: float = 0.0) -> HarvestRun:
+                      progress: bool = False, initial=None, t0: float = 0.0,
+                      road=None, c_t=None) -> HarvestRun:
     """Integrate sine-road cases with the rectifier-supercapacitor load, all at once.
 
     Parameters
@@ -160,6 +161,11 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         (default: at rest, ``v_c = V0``): to continue a run on a new road segment.
     t0 : float
         Time of the start [s] (the road is ``Z sin(2 pi f (t - t0))``).
+    road : SampledRoad, optional
+        A sampled road instead of the sines (one case; ``frequency`` then only labels it),
+        interpolated by a cubic spline (SciPy ``CubicSpline``) whose derivative is ``dz_g/dt``.
+    c_t : float, optional
+        Tire damping [N·s/m] for a sampled road (see ``timedomain.resolve_ct``).
     """
     p = params
     f, Z, cs = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(frequency,
@@ -169,12 +175,33 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     if np.any(~np.isfinite(f) | (f <= 0)) or np.any(~np.isfinite(Z) | (Z <= 0)) or \
             np.any(~np.isfinite(cs) | (cs < 0)):
         raise RegensusInputError("cases need frequency > 0 Hz, amplitude > 0 m, c_s >= 0 N·s/m")
-    if sample_rate < 20 * f.max():
-        sample_rate = 20 * f.max()
     n = f.size
-    ct = np.asarray(tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)) * \
-        np.ones(n)
     w = 2 * np.pi * f
+    if road is None:
+        sample_rate = max(sample_rate, 20 * f.max())
+        ct = np.asarray(tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)) * \
+            np.ones(n)
+        max_step = 0.25 / f.max()
+
+        def road_at(t):  # z_g and dz_g/dt of every case at times t (relative to t0)
+            return Z[..., None] * np.sin(w[..., None] * t), \
+                Z[..., None] * w[..., None] * np.cos(w[..., None] * t)
+    else:
+        if n != 1:
+            raise RegensusInputError("a sampled road is simulated as one case")
+        if c_t is None or not (np.isfinite(c_t) and c_t >= 0):
+            raise RegensusInputError("a sampled road needs its tire damping c_t >= 0 N·s/m")
+        from scipy.interpolate import CubicSpline
+
+        ct = np.array([float(c_t)])
+        sample_rate = 1.0 / road.dt
+        max_step = 2 * road.dt
+        spline = CubicSpline(road.t, road.z_g)  # smooth z_g and dz_g/dt for the integrator
+        velocity = spline.derivative()
+
+        def road_at(t):
+            tt = np.clip(np.asarray(t, dtype=float), road.t[0], road.t[-1])
+            return spline(tt)[None, ...], velocity(tt)[None, ...]
     R = p.R_m + supercap.esr
     vd2 = 2 * supercap.diode_drop
     C = supercap.capacitance
@@ -194,11 +221,9 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         if bar is not None and t - shown[0] > 0.01 * duration:
             bar.update(round(t - shown[0], 3))
             shown[0] = t
-        t = t - t0
         y = y.reshape(_N_MECH + _N_EN, n)
         zs, zt, vs, vt, vc = y[:_N_MECH]
-        zg = Z * np.sin(w * t)
-        vg = Z * w * np.cos(w * t)
+        zg, vg = (a[..., 0] for a in road_at(np.array([t - t0])))
         v1 = vs - vt
         emf = p.k_e * np.abs(v1)
         i = np.maximum(0.0, emf - vd2 - vc) / R
@@ -232,10 +257,12 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                                        (_N_MECH, n))
     shown[0] = t0
     t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
+    if road is not None:
+        t_eval = t0 + road.t[road.t <= duration + 1e-12]
     scale = np.concatenate([np.full((4, n), 1e-3), np.full((1, n), 1e-2),
                             np.full((_N_EN, n), 1e-3)]).ravel()
     sol = solve_ivp(rhs, (t0, t0 + duration), y0.ravel(), method="RK45", t_eval=t_eval,
-                    rtol=rtol, atol=rtol * scale, max_step=0.25 / f.max())
+                    rtol=rtol, atol=rtol * scale, max_step=max_step)
     if bar is not None:
         bar.close()
     if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
@@ -243,8 +270,7 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     Y = sol.y.reshape(_N_MECH + _N_EN, n, -1)
     zs, zt, vs, vt, vc = Y[:_N_MECH]
     tt = sol.t
-    zg = Z[:, None] * np.sin(w[:, None] * (tt - t0))
-    vg = Z[:, None] * w[:, None] * np.cos(w[:, None] * (tt - t0))
+    zg, vg = road_at(tt - t0)
     v1 = vs - vt
     i = np.maximum(0.0, p.k_e * np.abs(v1) - vd2 - vc) / R
     F = p.k_f * i * np.sign(v1)
@@ -266,3 +292,60 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
                       motor_force=F, tire_velocity=vt - vg, c_t=ct,
                       final_state=Y[:_N_MECH, :, -1])
+
+
+def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap(),
+                           dt: float = 1e-3, ct_rule: str = "dominant", policy: str = "warn",
+                           window: float = 0.5, progress: bool = False) -> dict:
+    """One vehicle with the rectifier-supercapacitor load on a road: a list of sine segments
+    (state and capacitor carried across them) or one sampled road.
+
+    Returns per-segment summaries over the last ``window`` of each (RMS body acceleration, tire
+    load and terminal voltage, mean powers, ``eta`` and the power into the capacitor), the
+    summed energy books [J], the harvested energy and the recovery efficiency to the capacitor
+    (energy stored / energy from the road), and the time series.
+    """
+    from .road import SampledRoad
+    from .timedomain import resolve_ct
+
+    p = params
+    pieces = [road] if isinstance(road, SampledRoad) else list(road)
+    state, t0, segs, runs = None, 0.0, [], []
+    totals: dict = {}
+    for k, seg in enumerate(pieces):
+        if isinstance(seg, SampledRoad):
+            ct, how = resolve_ct(p, seg, ct_rule, policy)
+            f, Z, T = seg.dominant_frequency(), float(np.max(np.abs(seg.z_g))), float(seg.t[-1])
+            run = simulate_supercap(p, max(f, 1e-9), max(Z, 1e-12), p.c_s, T, supercap,
+                                    policy=policy, initial=state, t0=t0, road=seg, c_t=ct,
+                                    progress=progress)
+        else:
+            f, Z, T, how = seg.frequency, seg.amplitude, seg.duration, "law at the segment"
+            run = simulate_supercap(p, f, Z, p.c_s, T, supercap, sample_rate=1.0 / dt,
+                                    policy=policy, initial=state, t0=t0, progress=progress)
+        pw = run.window_powers(window)
+        segs.append({"index": k, "frequency": float(f), "amplitude": float(Z), "duration": T,
+                     "t_start": t0, "c_t": float(run.c_t[0]), "ct_rule": how,
+                     "body_acc_rms": float(run.window_rms(run.body_acc, window)[0]),
+                     "tire_load_rms": float(run.window_rms(run.tire_load, window)[0]),
+                     "cap_voltage_rms": float(run.window_rms(run.cap_voltage, window)[0]),
+                     "cap_voltage_end": float(run.v_c[0, -1]),
+                     **{key: float(v[0]) for key, v in pw.items()}})
+        for key, v in run.energies.items():
+            totals[key] = totals.get(key, 0.0) + float(v[0])
+        runs.append(run)
+        state, t0 = run.final_state[:, 0], t0 + T
+    first = [slice(None)] + [slice(1, None)] * (len(runs) - 1)  # drop repeated boundary samples
+    series = {
+        "t": np.concatenate([r.t[s] for r, s in zip(runs, first)]),
+        "body_acc": np.concatenate([r.body_acc[0, s] for r, s in zip(runs, first)]),
+        "tire_load": np.concatenate([r.tire_load[0, s] for r, s in zip(runs, first)]),
+        "cap_voltage": np.concatenate([r.cap_voltage[0, s] for r, s in zip(runs, first)]),
+        "current": np.concatenate([r.current[0, s] for r, s in zip(runs, first)]),
+    }
+    harvested = totals["stored_cap"]
+    return {"method": "solve_ivp RK45, rectifier + supercapacitor", "c_s": float(p.c_s),
+            "segments": segs, "energy_books": totals, "harvested_energy": harvested,
+            "recovery_efficiency_to_capacitor": harvested / totals["e_in"]
+            if totals["e_in"] > 0 else float("nan"),
+            "supercap": supercap.to_dict(), "series": series}
