@@ -174,3 +174,30 @@ def test_cli_bench_bad_input(run_cli, tmp_path):
     assert_bad_input(*run_cli("compare", "--measured", bad, "--out", tmp_path / "o"),
                      ":2: c_s = -4")
     assert not (tmp_path / "o").exists()
+
+
+def test_coil_inductance_in_the_rectifier_model(paper):
+    cap = Supercap(capacitance=0.5, esr=0.05, diode_drop=0.3, leakage=300.0)
+    base = simulate_supercap(paper, [2.0], [0.01], [400.0], 3.0, cap)
+    small = simulate_supercap(paper, [2.0], [0.01], [400.0], 3.0, cap, inductance=1e-5)
+    big = simulate_supercap(paper, [8.0], [0.005], [400.0], 3.0, cap, inductance=5e-2)
+    # a vanishing inductance gives the resistive bridge back (the smooth bridge law costs
+    # currents of the order of 1 mA: 1e-3 relative)
+    for q in ("cap_voltage", "body_acc", "tire_load"):
+        a = base.window_rms(getattr(base, q))[0]
+        b = small.window_rms(getattr(small, q))[0]
+        assert b == pytest.approx(a, rel=1e-3), q
+    for run in (small, big):
+        for name, residual in run.balance().items():
+            assert abs(residual[0]) < 1e-3, name
+        assert "stored_magnetic" in run.energies
+    # 50 mH at 8 Hz (reactance 2.5 Ω against 10.2 Ω) lowers the harvested energy
+    ref = simulate_supercap(paper, [8.0], [0.005], [400.0], 3.0, cap)
+    assert big.energies["stored_cap"][0] < ref.energies["stored_cap"][0]
+
+
+def test_protocol_with_coil_inductance(tmp_path):
+    path = tmp_path / "p.toml"
+    path.write_text("coil_inductance = -1.0\n")
+    with pytest.raises(RegensusInputError, match="coil_inductance = -1 H"):
+        load_protocol(path)

@@ -36,6 +36,7 @@ class Protocol:
     duration: float = 10.0  #: simulated time per point [s]
     window: float = 0.5  #: measured share at the end of each point [1]
     supercap: Supercap = field(default_factory=Supercap)
+    coil_inductance: float = 0.0  #: motor coil inductance [H] (0: none)
 
     def __post_init__(self):
         f = np.asarray(self.frequencies, dtype=float)
@@ -51,6 +52,9 @@ class Protocol:
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0):
                 raise RegensusInputError(f"protocol {name} = {v:g} {unit} must be > 0")
+        if not (np.isfinite(self.coil_inductance) and self.coil_inductance >= 0):
+            raise RegensusInputError(
+                f"protocol coil_inductance = {self.coil_inductance:g} H must be >= 0")
         if not 0 < self.window <= 1:
             raise RegensusInputError(f"protocol window = {self.window:g} must be in (0, 1]")
 
@@ -71,7 +75,7 @@ class Protocol:
 
 
 _PROTOCOL_KEYS = {"frequencies", "dampers", "low_amplitude_up_to", "amplitude_low",
-                  "amplitude_high", "duration", "window", "supercap"}
+                  "amplitude_high", "duration", "window", "supercap", "coil_inductance"}
 _SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
 
 
@@ -153,7 +157,8 @@ def run_bench(params: Params, protocol: Protocol = Protocol(), policy: str = "wa
     cs = np.tile(np.asarray(protocol.dampers, float), len(protocol.frequencies))
     Z = protocol.amplitude(f)
     run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
-                            rtol=rtol, policy=policy, progress=progress)
+                            rtol=rtol, policy=policy, progress=progress,
+                            inductance=protocol.coil_inductance)
     ba = run.window_rms(run.body_acc, protocol.window)
     tl = run.window_rms(run.tire_load, protocol.window)
     cv = run.window_rms(run.cap_voltage, protocol.window)

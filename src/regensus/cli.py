@@ -432,7 +432,7 @@ def _weights(args, objm, default):
 
 # --- simulate / bench / compare ---------------------------------------------------------------
 def _parse_load(text):
-    """``short``, ``resistor:R[:L]`` (Ω, H) or ``supercap:C,ESR,V0[,VD]``."""
+    """``short``, ``resistor:R`` (Ω) or ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]``."""
     from .harvester import Supercap
 
     kind, _, rest = text.partition(":")
@@ -440,17 +440,16 @@ def _parse_load(text):
         return "short", None
     if kind == "resistor":
         try:
-            vals = [float(x) for x in rest.split(":")]
+            r = float(rest)
         except ValueError:
-            vals = []
-        if not 1 <= len(vals) <= 2 or not all(np.isfinite(vals)) or min(vals) < 0:
-            raise RegensusInputError(f"--load {text!r}: expected resistor:R[:L] with R >= 0 Ω "
-                                     "and L >= 0 H")
-        return "resistor", (vals[0], vals[1] if len(vals) > 1 else 0.0)
+            r = float("nan")
+        if not (np.isfinite(r) and r >= 0):
+            raise RegensusInputError(f"--load {text!r}: expected resistor:R with R >= 0 Ω")
+        return "resistor", r
     if kind == "supercap":
         return "supercap", Supercap.parse(rest)
-    raise RegensusInputError(f"--load {text!r}: use short, resistor:R[:L] or "
-                             "supercap:C,ESR,V0[,VD]")
+    raise RegensusInputError(f"--load {text!r}: use short, resistor:R or "
+                             "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
 
 
 def _cmd_simulate(args):
@@ -470,16 +469,17 @@ def _cmd_simulate(args):
         road = road_mod.parse_road(args.road, args.dt)
     else:
         road = road_mod.load_road_csv(args.road_file)
-    inductance = 0.0
+    inductance = args.inductance
+    if not (np.isfinite(inductance) and inductance >= 0):
+        raise RegensusInputError(f"--inductance {inductance:g} H must be >= 0")
     if kind == "resistor":
-        p = p.replace(R_L=load[0])
-        inductance = load[1]
+        p = p.replace(R_L=load)
     out = Path(args.out) if args.out else None
     if kind == "supercap":
         from .harvester import simulate_supercap_road
 
         result = simulate_supercap_road(p, road, load, args.dt, args.ct_rule, args.tire_policy,
-                                        progress=not args.json)
+                                        progress=not args.json, inductance=inductance)
         series = result.pop("series")
         result["load"] = args.load
         if out is not None:
@@ -827,8 +827,10 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--road-file", metavar="FILE.csv", help="road with columns time_s, z_g_m")
     sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--load", default="short",
-                    help="short (paper) | resistor:R[:L] (Ω, H) | "
+                    help="short (paper) | resistor:R (Ω) | "
                     "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V)")
+    sp.add_argument("--inductance", type=float, default=0.0,
+                    help="coil inductance L [H] (default 0: the motor as c_eq)")
     sp.add_argument("--dt", type=float, default=1e-3, help="output step [s] (default 0.001)")
     sp.add_argument("--ct-rule", default="dominant",
                     help="c_t for sampled roads: dominant | frequency:F | value:C")

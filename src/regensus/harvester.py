@@ -104,7 +104,7 @@ class HarvestRun:
         """Relative residuals of the two energy books, per case [1]."""
         e = self.energies
         electric = (e["e_coil"] + e["e_esr"] + e["e_diode"] + e["e_leak"] + e["e_shunt"]
-                    + e["stored_cap"])
+                    + e["stored_cap"] + e.get("stored_magnetic", 0.0))
         mech = e["w_motor"] * self.ratio
         return {"electrical": (e["e_electric"] - electric) / np.maximum(e["e_electric"], 1e-300),
                 "conversion": (mech - e["e_electric"]) / np.maximum(e["e_electric"], 1e-300),
@@ -137,7 +137,7 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       supercap: Supercap = Supercap(), sample_rate: float = 400.0,
                       rtol: float = 1e-7, policy: str = "warn",
                       progress: bool = False, initial=None, t0: float = 0.0,
-                      road=None, c_t=None) -> HarvestRun:
+                      road=None, c_t=None, inductance: float = 0.0) -> HarvestRun:
     """Integrate sine-road cases with the rectifier-supercapacitor load, all at once.
 
     Parameters
@@ -166,6 +166,10 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         interpolated by a cubic spline (SciPy ``CubicSpline``) whose derivative is ``dz_g/dt``.
     c_t : float, optional
         Tire damping [N·s/m] for a sampled road (see ``timedomain.resolve_ct``).
+    inductance : float
+        Coil inductance ``L`` [H]. With ``L > 0`` the coil current is a state,
+        ``L di/dt = e - R_m i - v_bridge(i)``, with a smooth bridge law (see ``_inductive``),
+        integrated by LSODA case by case.
     """
     p = params
     f, Z, cs = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(frequency,
@@ -252,13 +256,24 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
 
     y0 = np.zeros((_N_MECH + _N_EN, n))
     y0[4] = supercap.v0
+    i0 = np.zeros(n)
     if initial is not None:
-        y0[:_N_MECH] = np.broadcast_to(np.asarray(initial, dtype=float).reshape(_N_MECH, -1),
-                                       (_N_MECH, n))
+        init = np.asarray(initial, dtype=float)
+        init = init.reshape(init.shape[0], -1)
+        y0[:_N_MECH] = np.broadcast_to(init[:_N_MECH], (_N_MECH, n))
+        if init.shape[0] > _N_MECH:
+            i0 = np.broadcast_to(init[_N_MECH], (n,)).copy()
     shown[0] = t0
     t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
     if road is not None:
         t_eval = t0 + road.t[road.t <= duration + 1e-12]
+    if not (np.isfinite(inductance) and inductance >= 0):
+        raise RegensusInputError(f"inductance = {inductance:g} H must be >= 0")
+    if inductance > 0:
+        if bar is not None:
+            bar.close()
+        return _inductive(p, f, Z, cs, ct, road_at, supercap, inductance, y0, i0, t_eval, t0,
+                          duration, max_step, rtol)
     scale = np.concatenate([np.full((4, n), 1e-3), np.full((1, n), 1e-2),
                             np.full((_N_EN, n), 1e-3)]).ravel()
     sol = solve_ivp(rhs, (t0, t0 + duration), y0.ravel(), method="RK45", t_eval=t_eval,
@@ -287,16 +302,97 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     return HarvestRun(t=tt, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
                       tire_load=p.k_t * (zt - zg), cap_voltage=vc + supercap.esr * i, v_c=vc,
                       current=i, energies=energies, supercap=supercap,
-                      solver={"method": "RK45", "rtol": rtol, "nfev": int(sol.nfev),
+                      solver={"method": "solve_ivp RK45", "rtol": rtol, "nfev": int(sol.nfev),
                               "steps": int(sol.t.size)},
                       ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
                       motor_force=F, tire_velocity=vt - vg, c_t=ct,
                       final_state=Y[:_N_MECH, :, -1])
 
 
+#: current scale of the smooth diode-bridge law used with a coil inductance [A]
+BRIDGE_CURRENT_SCALE = 1e-3
+
+
+def _inductive(p, f, Z, cs, ct, road_at, cap, L, y0, i0, t_eval, t0, duration, max_step, rtol):
+    """The rectifier with a coil inductance, integrated case by case (see
+    :func:`simulate_supercap`).
+
+    With an inductance the bridge's switching is a jump in the coil's voltage. The bridge is
+    therefore given a smooth law: its input voltage is ``(2 V_d + v_c) tanh(i / i_s) + ESR i``
+    with ``i_s`` = :data:`BRIDGE_CURRENT_SCALE`, and the capacitor takes ``i tanh(i / i_s)``
+    (``|i|`` once ``|i| >> i_s``). While blocking, the coil carries at most about ``i_s``. The
+    law makes the system stiff, so LSODA integrates it; the energy books stay exact, because
+    every power is integrated with the same law.
+    """
+    from scipy.integrate import solve_ivp as ivp
+
+    n = f.size
+    vd2 = 2 * cap.diode_drop
+    g_leak = 0.0 if cap.leakage is None else 1.0 / cap.leakage
+    vmax = np.inf if cap.v_max is None else cap.v_max
+    i_s = BRIDGE_CURRENT_SCALE
+    out = []
+    nfev = 0
+    for j in range(n):
+
+        def rhs(t, y, j=j):
+            zs, zt, vs, vt, vc, i = y[:6]
+            zg, vg = (a[min(j, a.shape[0] - 1), 0] for a in road_at(np.array([t - t0])))
+            v1 = vs - vt
+            e = p.k_e * v1
+            th = np.tanh(i / i_s)
+            i_cap = i * th  # the rectified current, >= 0
+            di = (e - (vd2 + vc) * th - (p.R_m + cap.esr) * i) / L
+            F = p.k_f * i
+            susp = p.k_s * (zs - zt) + cs[j] * v1 + F
+            tire = p.k_t * (zt - zg) + ct[j] * (vt - vg)
+            net = i_cap - g_leak * vc
+            clamp = vc >= vmax and net > 0
+            return [vs, vt, -susp / p.m_s, (susp - tire) / p.m_t,
+                    0.0 if clamp else net / cap.capacitance, di,
+                    F * v1, e * i, i * i * p.R_m, i * i * cap.esr, vd2 * i_cap,
+                    g_leak * vc * vc, vc * net if clamp else 0.0, -tire * vg, cs[j] * v1 * v1,
+                    ct[j] * (vt - vg) ** 2]
+
+        y = np.concatenate([y0[:_N_MECH, j], [i0[j]], y0[_N_MECH:, j]])
+        scale = np.r_[np.full(4, 1e-3), 1e-2, 1e-3, np.full(_N_EN, 1e-3)]
+        sol = ivp(rhs, (t0, t0 + duration), y, method="LSODA", t_eval=t_eval, rtol=rtol,
+                  atol=rtol * scale, max_step=max_step)
+        if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
+            raise RuntimeError(f"solve_ivp failed: {sol.message}")
+        nfev += sol.nfev
+        out.append(sol.y)
+    Y = np.moveaxis(np.array(out), 0, 1)  # (states, cases, samples)
+    zs, zt, vs, vt, vc, cur = Y[:6]
+    tt = t_eval
+    zg, vg = road_at(tt - t0)
+    v1 = vs - vt
+    F = p.k_f * cur
+    acc = -(p.k_s * (zs - zt) + cs[:, None] * v1 + F) / p.m_s
+    i_cap = cur * np.tanh(cur / i_s)
+    energies = {k: Y[6 + idx, :, -1] - Y[6 + idx, :, 0] for idx, k in enumerate(_ENERGY_KEYS)}
+    energies["stored_cap"] = 0.5 * cap.capacitance * (vc[:, -1] ** 2 - vc[:, 0] ** 2)
+    energies["stored_magnetic"] = 0.5 * L * (cur[:, -1] ** 2 - cur[:, 0] ** 2)
+    energies["stored_mech"] = (
+        0.5 * p.m_s * (vs[:, -1] ** 2 - vs[:, 0] ** 2)
+        + 0.5 * p.m_t * (vt[:, -1] ** 2 - vt[:, 0] ** 2)
+        + 0.5 * p.k_s * ((zs[:, -1] - zt[:, -1]) ** 2 - (zs[:, 0] - zt[:, 0]) ** 2)
+        + 0.5 * p.k_t * ((zt[:, -1] - zg[:, -1]) ** 2 - (zt[:, 0] - zg[:, 0]) ** 2))
+    final = np.vstack([Y[:_N_MECH, :, -1], cur[None, :, -1]])
+    return HarvestRun(t=tt, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
+                      tire_load=p.k_t * (zt - zg), cap_voltage=vc + cap.esr * i_cap, v_c=vc,
+                      current=i_cap, energies=energies, supercap=cap,
+                      solver={"method": "LSODA, smooth bridge law", "rtol": rtol,
+                              "nfev": int(nfev), "steps": int(tt.size),
+                              "bridge_current_scale": i_s},
+                      ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
+                      motor_force=F, tire_velocity=vt - vg, c_t=ct, final_state=final)
+
+
 def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap(),
                            dt: float = 1e-3, ct_rule: str = "dominant", policy: str = "warn",
-                           window: float = 0.5, progress: bool = False) -> dict:
+                           window: float = 0.5, progress: bool = False,
+                           inductance: float = 0.0) -> dict:
     """One vehicle with the rectifier-supercapacitor load on a road: a list of sine segments
     (state and capacitor carried across them) or one sampled road.
 
@@ -318,11 +414,12 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
             f, Z, T = seg.dominant_frequency(), float(np.max(np.abs(seg.z_g))), float(seg.t[-1])
             run = simulate_supercap(p, max(f, 1e-9), max(Z, 1e-12), p.c_s, T, supercap,
                                     policy=policy, initial=state, t0=t0, road=seg, c_t=ct,
-                                    progress=progress)
+                                    progress=progress, inductance=inductance)
         else:
             f, Z, T, how = seg.frequency, seg.amplitude, seg.duration, "law at the segment"
             run = simulate_supercap(p, f, Z, p.c_s, T, supercap, sample_rate=1.0 / dt,
-                                    policy=policy, initial=state, t0=t0, progress=progress)
+                                    policy=policy, initial=state, t0=t0, progress=progress,
+                                    inductance=inductance)
         pw = run.window_powers(window)
         segs.append({"index": k, "frequency": float(f), "amplitude": float(Z), "duration": T,
                      "t_start": t0, "c_t": float(run.c_t[0]), "ct_rule": how,
@@ -344,7 +441,8 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
         "current": np.concatenate([r.current[0, s] for r, s in zip(runs, first)]),
     }
     harvested = totals["stored_cap"]
-    return {"method": "solve_ivp RK45, rectifier + supercapacitor", "c_s": float(p.c_s),
+    return {"method": runs[0].solver["method"] + ", rectifier + supercapacitor",
+            "inductance": float(inductance), "c_s": float(p.c_s),
             "segments": segs, "energy_books": totals, "harvested_energy": harvested,
             "recovery_efficiency_to_capacitor": harvested / totals["e_in"]
             if totals["e_in"] > 0 else float("nan"),

@@ -184,7 +184,7 @@ def compare(params, measurements: Measurements, protocol=None, policy="warn") ->
     Z = np.array([r["amplitude"] for r in rows])
     cs = np.array([r["c_s"] for r in rows])
     run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
-                            policy=policy)
+                            policy=policy, inductance=protocol.coil_inductance)
     sim = {"body_acc_rms": run.window_rms(run.body_acc, protocol.window),
            "tire_load_rms": run.window_rms(run.tire_load, protocol.window),
            "cap_voltage_rms": run.window_rms(run.cap_voltage, protocol.window)}
