@@ -173,6 +173,8 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--freq", "1", "--preset", "5hz"], "unknown weight preset"),
     (["--schedule", "0.5:15:0"], "count must be >= 1"),
     ([], "needs --freq"),
+    (["--freq", "1", "--vars", ""], "no design variable given"),
+    (["--freq", "1", "--vars", "c_s,c_s"], "more than once"),
 ])
 def test_cli_optimize_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("optimize", *args), fragment)

@@ -123,10 +123,16 @@ class Objective:
             raise RegensusInputError(f"objective form {form!r}; available: {', '.join(FORMS)}")
         if efficiency not in ("eta", "load"):
             raise RegensusInputError(f"efficiency {efficiency!r}: use 'eta' or 'load'")
+        if not variables:
+            raise RegensusInputError(
+                f"no design variable given; available: {', '.join(DESIGN_VARIABLES)}")
         for v in variables:
             if v not in DESIGN_VARIABLES:
                 raise RegensusInputError(
                     f"design variable {v!r}; available: {', '.join(DESIGN_VARIABLES)}")
+        if len(set(variables)) != len(variables):
+            raise RegensusInputError(f"design variables {', '.join(variables)}: one is given "
+                                     "more than once")
         if "R_L" in variables and "c_eq" in variables:
             raise RegensusInputError("design variables R_L and c_eq both set the motor damping")
         self.params = params
