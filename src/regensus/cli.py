@@ -19,6 +19,8 @@ from .errors import RegensusInputError
 from .fileio import staged_directory, to_json
 
 EXIT_BAD_INPUT = 2
+#: the largest grid ``regensus sweep`` writes (about 2 GB of CSV)
+MAX_SWEEP_POINTS = 10_000_000
 
 
 class _Parser(argparse.ArgumentParser):
@@ -135,6 +137,11 @@ def _cmd_sweep(args):
     if args.cs is not None:
         sweeps["c_s"] = parse_values(args.cs, "--cs", "N·s/m")
     axes = [freq] + list(sweeps.values())
+    points = int(np.prod([a.size for a in axes]))
+    if points > MAX_SWEEP_POINTS:
+        raise RegensusInputError(
+            f"sweep of {points} points is larger than {MAX_SWEEP_POINTS}: split it, or use the "
+            "Python API, which broadcasts without writing every point")
     grids = np.meshgrid(*axes, indexing="ij")
     p = p.replace(**{k: g for k, g in zip(sweeps, grids[1:])})
     res = harmonic_response(p, grids[0], amplitude=args.amplitude, policy=args.tire_policy)
