@@ -144,6 +144,13 @@ class BenchResult:
                                 "V_best/V, minus 1 (0: best in all three everywhere)",
         }
 
+    def fig8_rows(self) -> list:
+        """Rows for Fig. 8: the bench against the linear model; for the capacitor voltage the
+        linear model's RMS coil EMF, the voltage the capacitor can at most reach."""
+        return [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
+                 "tire_load_rms_ref": r["tire_load_rms_linear"],
+                 "cap_voltage_rms_ref": r["emf_rms_linear"]} for r in self.rows]
+
     def to_dict(self):
         return {"rows": self.rows, "protocol": self.protocol.to_dict(),
                 "energy_balance": self.energy_balance, "solver": self.solver,

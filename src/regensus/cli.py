@@ -569,8 +569,7 @@ def _cmd_bench(args):
 
             write_csv(stage / "bench.csv", res.columns())
             plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
-            rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
-                     "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
+            rows = res.fig8_rows()
             plots.save(plots.fig8_figure(rows), stage / "fig8_linear_vs_bench.png")
     if args.synthetic:
         from .measured import synthetic_measurements

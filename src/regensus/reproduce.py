@@ -339,11 +339,11 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
             f"Fig. 7: simulated bench (supercapacitor {proto.supercap.capacitance:g} F behind a "
             f"rectifier, {proto.duration:g} s per point): RMS body acceleration, tire dynamic "
             "load and capacitor voltage for c_s = 200, 400, 1000 N·s/m", "bench")
-    rows = [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
-             "tire_load_rms_ref": r["tire_load_rms_linear"]} for r in res.rows]
+    rows = res.fig8_rows()
     _figure(summary, out, plots.fig8_figure(rows), "fig8_linear_vs_bench.png",
             "Fig. 8: the linear model (closed form, motor as c_eq) against the simulated bench "
-            "with the supercapacitor", "bench")
+            "with the supercapacitor; (c) the capacitor voltage against the linear model's RMS "
+            "coil EMF, the most it can reach", "bench")
     summary["bench"] = {"protocol": proto.to_dict(), "findings": res.findings(),
                         "energy_balance": res.energy_balance}
     if meas is not None:
