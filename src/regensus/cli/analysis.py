@@ -1,0 +1,309 @@
+"""The analysis commands: sensitivity and optimize."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RegensusInputError
+from ..fileio import staged_directory
+from ._common import (
+    add_params_options,
+    emit,
+    load_params,
+    parse_values,
+)
+
+
+# --- sensitivity -----------------------------------------------------------------------------
+def _cmd_sensitivity(args):
+    from .. import sensitivity as sens
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    if args.samples is not None and args.samples < 8:
+        raise RegensusInputError(f"--samples {args.samples}: must be >= 8 (base samples N)")
+    ranges = sens.load_ranges(args.ranges) if args.ranges else None
+    freq = parse_values(args.freq, "--freq", "Hz") if args.freq else None
+    if freq is not None:
+        from ..tire import check_frequency
+
+        check_frequency(freq, "--freq")
+    methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
+    out = Path(args.out) if args.out else None
+    result: dict = {}
+    text = []
+    oat = local = None
+    factors = (0.6, 0.8, 1.0, 1.2, 1.4)
+    if args.factors:
+        factors = tuple(parse_values(args.factors, "--factors", "1"))
+    levels = {}
+    for spec in args.levels or []:
+        name, sep, vals = spec.partition("=")
+        if not sep:
+            raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
+        levels[name.strip()] = parse_values(vals, f"--levels {name.strip()}", "SI")
+    if "oat" in methods or args.method == "all":
+        names = tuple(dict.fromkeys(sens.FIG3_PARAMETERS + tuple(levels)))
+        oat = sens.one_at_a_time(p, freq, parameters=names, factors=factors, values=levels,
+                                 policy=args.tire_policy)
+        result["oat"] = oat.to_dict()
+        text.append(f"one-at-a-time: {', '.join(oat.levels)} at "
+                    f"{', '.join(str(len(v)) for v in oat.levels.values())} levels, "
+                    f"{oat.frequency.size} frequencies")
+    if "local" in methods or args.method == "all":
+        local = sens.local_elasticities(p, freq, policy=args.tire_policy)
+        result["local"] = local.to_dict()
+        text.append("local elasticities of eta (mean over 0.5-2 Hz | 8-12 Hz):")
+        f = local.frequency
+        for name, v in local.elasticity["eta"].items():
+            lo = np.mean(v[(f >= 0.5) & (f <= 2)]) if np.any((f >= 0.5) & (f <= 2)) else np.nan
+            hi = np.mean(v[(f >= 8) & (f <= 12)]) if np.any((f >= 8) & (f <= 12)) else np.nan
+            text.append(f"  {name:6s} {lo:+9.4f} | {hi:+9.4f}")
+    if "sobol" in methods:
+        sob = sens.sobol_indices(p, ranges, freq, samples=args.samples or 1024, seed=args.seed,
+                                 band_average=args.band_average, policy=args.tire_policy)
+        result["sobol"] = sob.to_dict()
+        text.append(f"Sobol total indices of eta (N = {sob.samples}, seed {sob.seed}):")
+        for j, lab in enumerate(sob.labels):
+            cells = " ".join(f"{n}={sob.ST['eta'][j, i]:.3f}" for i, n in enumerate(sob.names))
+            text.append(f"  {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
+    if oat is not None and local is not None:
+        result["claims"] = sens.paper_claims(oat, local)
+        text.append("the paper's claims, as computed:")
+        for c in result["claims"]["claims"].values():
+            text.append(f"  [{'true ' if c['holds'] else 'FALSE'}] {c['claim']}")
+    if out is not None:
+        with staged_directory(out) as stage:
+            from .. import plots
+
+            if oat is not None:
+                write_csv(stage / "sensitivity_oat.csv", oat.columns())
+                plots.save(plots.oat_figure(oat), stage / "fig3_oat.png")
+            if local is not None:
+                write_csv(stage / "sensitivity_local.csv", local.columns())
+                for output, name in (("eta", "elasticity_heatmap.png"),
+                                     ("body_acc_rms", "elasticity_heatmap_body_acc.png"),
+                                     ("tire_load_rms", "elasticity_heatmap_tire_load.png")):
+                    plots.save(plots.elasticity_heatmap(local, output), stage / name)
+            if "sobol" in result:
+                write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
+                          header_comment=[f"seed {sob.seed}, N {sob.samples}"])
+                plots.save(plots.sobol_figure(sob), stage / "sobol_indices.png")
+            text.append(f"wrote CSV and figures to {out}")
+    if args.json and len(methods) == 1:
+        result = {**result[methods[0]], **({"claims": result["claims"]} if "claims" in result
+                                           else {})}
+    emit(args, result, "\n".join(text))
+
+
+# --- optimize --------------------------------------------------------------------------------
+def _parse_bounds(texts) -> dict:
+    """``--bounds LO:HI`` (for c_s) or ``--bounds NAME=LO:HI`` (any design variable)."""
+    from ..objective import DESIGN_VARIABLES, check_bounds
+
+    out = {}
+    for text in texts:
+        name, _, rng = text.rpartition("=")
+        name = name.strip() or "c_s"
+        if name not in DESIGN_VARIABLES:
+            raise RegensusInputError(f"--bounds {text!r}: unknown design variable {name!r}; "
+                                     f"available: {', '.join(DESIGN_VARIABLES)}")
+        try:
+            lo, hi = (float(x) for x in rng.split(":"))
+        except ValueError:
+            raise RegensusInputError(f"--bounds {text!r}: expected LO:HI or NAME=LO:HI "
+                                     "(SI units)") from None
+        out[name] = check_bounds((lo, hi), name)
+    return out
+
+
+def _cmd_optimize(args):
+    from .. import objective as objm
+    from .. import optimize as opt
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    if args.weights and args.preset:
+        raise RegensusInputError("give either --weights or --preset, not both")
+    limits = objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    variables = tuple(v.strip() for v in args.vars.split(",") if v.strip())
+    bounds = _parse_bounds(args.bounds) if args.bounds else None
+    out = Path(args.out) if args.out else None
+    if args.schedule:
+        from ..tire import check_frequency
+
+        f = check_frequency(parse_values(args.schedule, "--schedule", "Hz"), "--schedule")
+        w = _weights(args, objm, default=(1.0, 1.0, 1.0))
+        sched = opt.damping_schedule(p, f, w, args.form, bounds,
+                                     None if args.amplitude is None else args.amplitude,
+                                     limits, policy=args.tire_policy)
+        text = [f"optimal damper by frequency (weights {w}, form {args.form}):",
+                f"{'f [Hz]':>8s} {'c_s* [N·s/m]':>13s} {'eta':>7s} {'a_rms':>8s} "
+                f"{'F_rms':>8s} feasible"]
+        step = max(1, f.size // 30)
+        for i in range(0, f.size, step):
+            text.append(f"{f[i]:8.3g} {sched.c_s_opt[i]:13.1f} {sched.eta[i]:7.3f} "
+                        f"{sched.body_acc_rms[i]:8.3f} {sched.tire_load_rms[i]:8.1f} "
+                        f"{'yes' if sched.feasible[i] else 'NO'}"
+                        f"{' (at bound)' if sched.at_bound[i] else ''}")
+        if out is not None:
+            with staged_directory(out) as stage:
+                from .. import plots
+
+                write_csv(stage / "damping_schedule.csv", sched.columns())
+                plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
+        emit(args, sched.to_dict(), "\n".join(text))
+        return
+    if args.freq is None:
+        raise RegensusInputError("optimize needs --freq F (or --schedule LO:HI:N)")
+    from ..tire import check_frequency
+
+    f = check_frequency(parse_values(args.freq, "--freq", "Hz"), "--freq")
+    amplitude = 0.015 if args.amplitude is None else args.amplitude
+    w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
+    if args.pareto:
+        from .. import pareto
+
+        if variables == ("c_s",):
+            front = pareto.pareto_front_1d(p, f, (bounds or {}).get("c_s", (50.0, 3000.0)),
+                                           amplitude=amplitude, constraints=limits,
+                                           policy=args.tire_policy)
+        else:
+            front = pareto.pareto_front_nsga2(p, f, variables, bounds, seed=args.seed,
+                                              generations=args.iterations or 100,
+                                              population=args.particles or 100,
+                                              amplitude=amplitude, constraints=limits,
+                                              policy=args.tire_policy)
+        if out is not None:
+            with staged_directory(out) as stage:
+                from .. import plots
+
+                write_csv(stage / "pareto_front.csv", front.columns())
+                plots.save(plots.pareto_figure(front), stage / "pareto_front.png")
+        emit(args, front.to_dict(),
+             f"Pareto front over {', '.join(variables)} at {args.freq} Hz: {front.eta.size} "
+             f"non-dominated designs of {front.candidates}; eta {front.eta.min():.3f}-"
+             f"{front.eta.max():.3f}" if front.eta.size else "Pareto front: no feasible design")
+        return
+    settings = {k: v for k, v in (("particles", args.particles),
+                                  ("iterations", args.iterations)) if v is not None}
+    res = opt.optimize(p, f if f.size > 1 else float(f[0]), w, args.form, args.method, bounds,
+                       args.seed, amplitude, limits, variables, args.efficiency,
+                       args.tire_policy, **settings)
+    text = [f"{res.method} optimum at {args.freq} Hz, Z = {amplitude:g} m",
+            f"  objective: {res.objective_text}",
+            "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt))]
+    if res.x_exact is not None and res.method == "pso":
+        text.append(f"  exact optimum {res.x_exact[0]:.6g}; relative gap in J {res.gap:.2e}")
+    text += [f"  eta = {res.eta:.4f}, body_acc_rms = {res.body_acc_rms:.4g} m/s^2, "
+             f"tire_load_rms = {res.tire_load_rms:.4g} N, J = {res.objective:.6g}",
+             "  feasible: " + ("yes" if res.feasible else
+                               "NO - no design in the bounds meets the constraints; least "
+                               "violation") + " "
+             f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
+             f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
+             f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+    if out is not None:
+        _optimum_figure(p, f, amplitude, res, w, out, args.tire_policy)
+        text.append(f"  wrote optimum.json, damper_curve.csv and damper_curve.png to {out}")
+    emit(args, res.to_dict(), "\n".join(text))
+
+
+def _optimum_figure(p, f, amplitude, res, weights, out, policy):
+    """Fig. 4 for one case: eta and the weighted comfort / road-holding metric against c_s."""
+    from .. import plots
+    from ..fileio import write_csv, write_json
+    from ..harmonic import harmonic_response
+
+    lo, hi = res.bounds.get("c_s", (50.0, 3000.0))
+    cs = np.linspace(lo, hi, 600)
+    fixed = {v: x for v, x in zip(res.variables, res.x_opt) if v != "c_s"}
+    if "c_eq" in fixed:  # the motor damping as a design variable: the R_L that gives it
+        fixed["R_L"] = max(0.0, p.k_e * p.k_f / fixed.pop("c_eq") - p.R_m)
+    q = p.replace(**fixed)
+    r = harmonic_response(q.replace(c_s=cs[:, None]), f[None, :], amplitude, policy=policy)
+    eta = r.eta.mean(axis=1)
+    road = weights[2] > weights[1]
+    metric = (r.tire_load_rms if road else r.body_acc_rms).mean(axis=1)
+    key = "tire_load_rms" if road else "body_acc_rms"
+    limit = (res.constraints["tire_load_peak"] if road else res.constraints["body_acc_peak"])
+    label = "RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]"
+    cols = {"c_s [N·s/m]": cs, "eta [1]": eta, f"{key} [{r.UNITS[key]}]": metric}
+    with staged_directory(out) as stage:
+        write_csv(stage / "damper_curve.csv", cols)
+        write_json(stage / "optimum.json", res.to_dict())
+        fig = plots.fig4_figure([dict(
+            c_s=cs, eta=eta, metric=metric, metric_label=label,
+            limit_rms=None if limit is None else limit / np.sqrt(2),
+            limit_label="constraint (peak limit / √2)",
+            c_opt=res.c_s_exact if res.feasible else None, c_pso=res.c_s_opt,
+            title=f"{', '.join(f'{x:g}' for x in f)} Hz, Z = {amplitude:g} m, "
+                  f"{res.form} form" + ("" if res.feasible else " - infeasible"))])
+        plots.save(fig, stage / "damper_curve.png")
+
+
+def _weights(args, objm, default):
+    if args.preset:
+        return objm.weights_for(args.preset)
+    if args.weights:
+        try:
+            values = [float(x) for x in args.weights.split(",")]
+        except ValueError:
+            raise RegensusInputError(
+                f"--weights {args.weights!r}: expected r1,r2,r3 (three numbers >= 0)") from None
+        return objm.check_weights(values)
+    return default
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("sensitivity", help="sensitivity of eta: Fig. 3, local, Sobol")
+    sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"))
+    sp.add_argument("--freq", help="frequencies [Hz]: start:stop:count or a,b,c "
+                    "(default 0.5:15:1000, Sobol 0.5:15:30)")
+    sp.add_argument("--ranges", metavar="FILE.toml",
+                    help="Sobol ranges: name = [low, high] (default ±20 %% of m_s m_t k_s k_t c_s)")
+    sp.add_argument("--factors", help="OAT levels as multiples of the base value "
+                    "(default 0.6,0.8,1,1.2,1.4)")
+    sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
+                    help="OAT levels of one parameter as absolute values (repeatable)")
+    sp.add_argument("--samples", type=int, help="Sobol base samples N (default 1024)")
+    sp.add_argument("--seed", type=int, default=0, help="Sobol seed (default 0)")
+    sp.add_argument("--band-average", action="store_true",
+                    help="Sobol indices of the band mean instead of each frequency")
+    sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_sensitivity)
+
+    sp = sub.add_parser("optimize", help="optimal damper: swarm, exact, schedule, Pareto")
+    sp.add_argument("--freq", help="excitation frequency [Hz] (a list or range: band mean)")
+    g = sp.add_mutually_exclusive_group()
+    g.add_argument("--weights", help="r1,r2,r3 (efficiency, comfort, road holding)")
+    g.add_argument("--preset", help="Table 2 weights: 1hz or 10hz (default: nearest)")
+    sp.add_argument("--form", default="ratio", help="objective form: ratio, deficit, printed")
+    sp.add_argument("--method", default="pso", help="pso (default) or exact")
+    sp.add_argument("--bounds", action="append", metavar="[NAME=]LO:HI",
+                    help="bounds of c_s (default 50:3000 N·s/m) or of another design "
+                    "variable, e.g. k_s=8000:24000, R_L=0:50 (repeatable)")
+    sp.add_argument("--seed", type=int, default=0, help="swarm / NSGA-II seed (default 0)")
+    sp.add_argument("--amplitude", type=float, help="road amplitude [m] (default 0.015; "
+                    "with --schedule the bench protocol's 15 mm / 5 mm)")
+    sp.add_argument("--vars", default="c_s", help="design variables, e.g. c_s,k_s,R_L")
+    sp.add_argument("--particles", type=int, help="swarm size (default 100)")
+    sp.add_argument("--iterations", type=int, help="swarm iterations (default 100)")
+    sp.add_argument("--max-body-acc", type=float, default=4.0,
+                    help="body acceleration peak limit [m/s^2] (0: off; default 4)")
+    sp.add_argument("--max-tire-load", type=float, default=3000.0,
+                    help="tire dynamic load peak limit [N] (0: off; default 3000)")
+    sp.add_argument("--efficiency", default="eta", help="eta (paper) or load (to R_L)")
+    sp.add_argument("--schedule", metavar="LO:HI:N", help="optimal c_s at each frequency")
+    sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_optimize)

@@ -1,0 +1,245 @@
+"""The time-domain commands: simulate, bench, compare."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import RegensusInputError
+from ..fileio import staged_directory
+from ._common import (
+    add_params_options,
+    emit,
+    load_params,
+    parse_values,
+)
+
+
+# --- simulate / bench / compare ---------------------------------------------------------------
+def _parse_load(text):
+    """``short``, ``resistor:R`` (Ω) or ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]``."""
+    from ..harvester import Supercap
+
+    kind, _, rest = text.partition(":")
+    if kind == "short" and not rest:
+        return "short", None
+    if kind == "resistor":
+        try:
+            r = float(rest)
+        except ValueError:
+            r = float("nan")
+        if not (np.isfinite(r) and r >= 0):
+            raise RegensusInputError(f"--load {text!r}: expected resistor:R with R >= 0 Ω")
+        return "resistor", r
+    if kind == "supercap":
+        return "supercap", Supercap.parse(rest)
+    raise RegensusInputError(f"--load {text!r}: use short, resistor:R or "
+                             "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
+
+
+def _cmd_simulate(args):
+    from .. import road as road_mod
+    from .. import timedomain as td
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    if args.cs is not None:
+        p = p.replace(c_s=args.cs)
+    kind, load = _parse_load(args.load)
+    if not (np.isfinite(args.dt) and args.dt > 0):
+        raise RegensusInputError(f"--dt {args.dt:g} s must be > 0")
+    if (args.road is None) == (args.road_file is None):
+        raise RegensusInputError("give one road: --road SPEC or --road-file FILE.csv")
+    if args.road:
+        road = road_mod.parse_road(args.road, args.dt)
+    else:
+        road = road_mod.load_road_csv(args.road_file)
+    inductance = args.inductance
+    if not (np.isfinite(inductance) and inductance >= 0):
+        raise RegensusInputError(f"--inductance {inductance:g} H must be >= 0")
+    if kind == "resistor":
+        p = p.replace(R_L=load)
+    out = Path(args.out) if args.out else None
+    if kind == "supercap":
+        from ..harvester import simulate_supercap_road
+
+        result = simulate_supercap_road(p, road, load, args.dt, args.ct_rule, args.tire_policy,
+                                        progress=not args.json, inductance=inductance)
+        series = result.pop("series")
+        result["load"] = args.load
+        if out is not None:
+            with staged_directory(out) as stage:
+                write_csv(stage / "segments.csv", _segment_columns(result["segments"]))
+                write_csv(stage / "time_series.csv", {
+                    "t [s]": series["t"], "body_acc [m/s^2]": series["body_acc"],
+                    "tire_load [N]": series["tire_load"],
+                    "cap_voltage [V]": series["cap_voltage"], "current [A]": series["current"]})
+        emit(args, result, _segments_text(result))
+        return
+    if isinstance(road, list):
+        sim = td.simulate_segments(p, road, args.dt, inductance, policy=args.tire_policy)
+    else:
+        sim = td.simulate_signal(p, road, args.ct_rule, inductance, policy=args.tire_policy)
+    energy = sim.energy_totals()
+    segs = [{k: v for k, v in s.items()} for s in sim.segments]
+    result = {"method": sim.method, "c_s": p.c_s, "load": args.load, "dt": float(sim.t[1] -
+                                                                                 sim.t[0]),
+              "segments": segs, "energy": energy,
+              "energy_balance_relative": energy["balance_residual"] / energy["e_in"]
+              if energy["e_in"] else None}
+    if out is not None:
+        with staged_directory(out) as stage:
+            from .. import plots
+
+            cols = {"t [s]": sim.t, "z_g [m]": sim.z_g, "z_s [m]": sim.z_s, "z_t [m]": sim.z_t,
+                    "body_acc [m/s^2]": sim.body_acc, "tire_load [N]": sim.tire_load,
+                    "stroke [m]": sim.stroke, "stroke_velocity [m/s]": sim.stroke_velocity,
+                    "p_cs [W]": sim.p_cs, "p_ct [W]": sim.p_ct, "p_out [W]": sim.p_out,
+                    "p_in [W]": sim.p_in}
+            write_csv(stage / "time_series.csv", cols)
+            write_csv(stage / "segments.csv", _segment_columns(segs))
+            plots.save(plots.fig5_figure(sim), stage / "fig5_time_domain.png")
+    emit(args, result, _segments_text(result))
+
+
+def _segment_columns(segs):
+    keys = [k for k in segs[0] if not isinstance(segs[0][k], (list, dict))]
+    return {k: [s[k] for s in segs] for k in keys}
+
+
+def _segments_text(result):
+    lines = [f"{len(result['segments'])} segment(s), {result.get('method', '')}"]
+    for s in result["segments"]:
+        extra = ""
+        if "cap_voltage_rms" in s:
+            extra = f", cap_voltage_rms {s['cap_voltage_rms']:.4g} V"
+        lines.append(f"  {s['frequency']:.4g} Hz, {1000 * s['amplitude']:.3g} mm: body_acc_rms "
+                     f"{s['body_acc_rms']:.4g} m/s^2, tire_load_rms {s['tire_load_rms']:.4g} N, "
+                     f"p_out {s['p_out']:.4g} W, eta {s['eta']:.4f}{extra}")
+    e = result.get("energy", {})
+    if "e_in" in e:
+        lines.append(f"  energy: in {e['e_in']:.4g} J, damper {e['e_cs']:.4g} J, tire "
+                     f"{e['e_ct']:.4g} J, motor {e['e_out']:.4g} J, residual "
+                     f"{e['balance_residual']:.3g} J")
+    return "\n".join(lines)
+
+
+def _cmd_bench(args):
+    from .. import bench as bench_mod
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
+    if args.dampers:
+        d = parse_values(args.dampers, "--dampers", "N·s/m")
+        if np.any(d < 0):
+            raise RegensusInputError(f"--dampers: {d.min():g} N·s/m must be >= 0")
+        protocol = protocol.with_dampers(d)
+    if args.duration is not None:
+        from dataclasses import replace
+
+        protocol = replace(protocol, duration=args.duration)
+    res = bench_mod.run_bench(p, protocol, policy=args.tire_policy, progress=not args.json)
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        with staged_directory(out) as stage:
+            from .. import plots
+
+            write_csv(stage / "bench.csv", res.columns())
+            plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
+            rows = res.fig8_rows()
+            plots.save(plots.fig8_figure(rows), stage / "fig8_linear_vs_bench.png")
+    if args.synthetic:
+        from ..measured import synthetic_measurements
+
+        syn = synthetic_measurements(res, args.seed, args.noise)
+        write_csv(args.synthetic, {k: [r[k] for r in syn] for k in syn[0]}, header_comment=[
+            f"SYNTHETIC data made by regensus {__import__('regensus').__version__}: the "
+            f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
+            "measurement"])
+    f = res.findings()
+    text = [f"bench: {len(res.rows)} points ({len(protocol.frequencies)} frequencies x "
+            f"{len(protocol.dampers)} dampers), {protocol.duration:g} s each; worst energy-book "
+            f"residual {res.energy_balance:.1e}",
+            f"{'f [Hz]':>7s} {'c_s':>6s} {'BA [m/s2]':>10s} {'TDL [N]':>9s} {'CV [V]':>8s}"]
+    for r in res.rows:
+        text.append(f"{r['frequency']:7.3g} {r['c_s']:6.0f} {r['body_acc_rms']:10.4g} "
+                    f"{r['tire_load_rms']:9.4g} {r['cap_voltage_rms']:8.4g}")
+    text.append(f"capacitor voltage falls as the damper grows: "
+                f"{'yes' if f['cap_voltage_falls_with_damper'] else 'no'} "
+                f"({100 * f['cap_voltage_falls_share']:.0f} % of frequencies)")
+    text.append(f"damper balancing the three across the band: {f['balanced_damper']:g} N·s/m "
+                f"(scores {f['balance_score']})")
+    emit(args, res.to_dict(), "\n".join(text))
+
+
+def _cmd_compare(args):
+    from .. import bench as bench_mod
+    from .. import measured
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
+    meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
+    res = measured.compare(p, meas, protocol, policy=args.tire_policy)
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        with staged_directory(out) as stage:
+            from .. import plots
+
+            rows = res["rows"]
+            write_csv(stage / "comparison.csv", {k: [r[k] for r in rows] for k in rows[0]})
+            plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
+                         for r in rows]
+            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured"),
+                       stage / "fig8_simulation_vs_test.png")
+    text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']})"]
+    for q, st in res["statistics"].items():
+        if st["n"]:
+            mre = "-" if st["mean_relative_error"] is None else f"{st['mean_relative_error']:+.3f}"
+            r2 = "-" if st["r2"] is None else f"{st['r2']:.3f}"
+            text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g}  mean rel. error "
+                        f"{mre}  R² {r2}")
+    emit(args, res, "\n".join(text))
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("simulate", help="time-domain simulation (Fig. 5) with a motor load")
+    sp.add_argument("--road", help="sine:F:Z:T[,sine:...] | sweep:F0:F1:Z:T | bump:H:L:V:T")
+    sp.add_argument("--road-file", metavar="FILE.csv", help="road with columns time_s, z_g_m")
+    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--load", default="short",
+                    help="short (paper) | resistor:R (Ω) | "
+                    "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V)")
+    sp.add_argument("--inductance", type=float, default=0.0,
+                    help="coil inductance L [H] (default 0: the motor as c_eq)")
+    sp.add_argument("--dt", type=float, default=1e-3, help="output step [s] (default 0.001)")
+    sp.add_argument("--ct-rule", default="dominant",
+                    help="c_t for sampled roads: dominant | frequency:F | value:C")
+    sp.add_argument("--out", metavar="DIR", help="write time series, segments and Fig. 5")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_simulate)
+
+    sp = sub.add_parser("bench", help="the bench test of Sec. 5 with the supercapacitor")
+    sp.add_argument("--protocol", metavar="FILE.toml", help="protocol (default: the paper's)")
+    sp.add_argument("--dampers", help="dampers [N·s/m], e.g. 200,400,1000")
+    sp.add_argument("--duration", type=float, help="simulated seconds per point")
+    sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
+    sp.add_argument("--synthetic", metavar="FILE.csv",
+                    help="also write a SYNTHETIC measured table (bench times noise)")
+    sp.add_argument("--noise", type=float, default=0.05, help="synthetic noise (log-normal)")
+    sp.add_argument("--seed", type=int, default=0, help="seed of the synthetic noise")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_bench)
+
+    sp = sub.add_parser("compare", help="measured bench data against the simulation (Fig. 8)")
+    sp.add_argument("--measured", required=True, metavar="FILE.csv")
+    sp.add_argument("--protocol", metavar="FILE.toml", help="protocol (supercap, duration)")
+    sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_compare)

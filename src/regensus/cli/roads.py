@@ -1,0 +1,123 @@
+"""The random-road commands: random-road and route."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import RegensusInputError
+from ..fileio import staged_directory
+from ._common import (
+    add_params_options,
+    emit,
+    load_params,
+)
+
+
+# --- random roads ----------------------------------------------------------------------------
+def _speed(args):
+    if (args.speed is None) == (args.speed_kmh is None):
+        raise RegensusInputError("give one of --speed V [m/s] or --speed-kmh V [km/h]")
+    return args.speed if args.speed is not None else args.speed_kmh / 3.6
+
+
+def _band(args):
+    from ..random_road import DEFAULT_BAND, check_band
+
+    if not args.band:
+        return DEFAULT_BAND
+    parts = args.band.split(":")
+    try:
+        lo, hi = (float(x) for x in parts)
+    except ValueError:
+        raise RegensusInputError(f"--band {args.band!r}: expected LO:HI in Hz") from None
+    return check_band((lo, hi))
+
+
+def _cmd_random_road(args):
+    from .. import random_road as rr
+
+    p = load_params(args)
+    if args.cs is not None:
+        p = p.replace(c_s=args.cs)
+    if args.gd0 is None and args.road_class is None:
+        raise RegensusInputError("give --class A-H or --gd0 G [m^3]")
+    res = rr.random_road_response(p, args.road_class, _speed(args), _band(args), args.lines,
+                                  args.gd0, args.waviness, policy=args.tire_policy)
+    d = res.to_dict()
+    units = {"p_cs": "W", "p_ct": "W", "p_out": "W", "p_in": "W", "p_load": "W", "eta": "1",
+             "body_acc_rms": "m/s^2", "body_acc_wk_rms": "m/s^2", "tire_load_rms": "N",
+             "tire_load_ratio": "1", "stroke_rms": "m"}
+    lines = [f"ISO 8608 road, G_d(n0) = {d['gd0']:.4g} m^3, w = {d['waviness']:g}, "
+             f"v = {d['speed']:.4g} m/s ({3.6 * d['speed']:.4g} km/h), band "
+             f"{d['band'][0]:g}-{d['band'][1]:g} Hz, {d['lines']} lines, c_s = {p.c_s:g} N·s/m"]
+    lines += [f"  {k:16s} {d[k]:12.5g}  [{units[k]}]" for k in units]
+    if args.out:
+        from .. import plots
+        from ..fileio import write_csv
+
+        sm = rr.speed_map(p, band=_band(args), policy=args.tire_policy)
+        dm = rr.damper_map(p, speed=_speed(args), band=_band(args), policy=args.tire_policy)
+        by_speed, by_cs = rr.map_columns(sm, dm)
+        with staged_directory(Path(args.out)) as stage:
+            write_csv(stage / "random_road_power_vs_speed.csv", by_speed)
+            write_csv(stage / "random_road_vs_cs.csv", by_cs)
+            plots.save(plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
+                                                   sm["classes"]),
+                       stage / "random_road_power_vs_speed.png")
+            plots.save(plots.random_road_cs_figure(dm["c_s"], dm["response"].eta[:, 0],
+                                                   dm["response"].p_out.T, dm["classes"],
+                                                   3.6 * dm["speed"]),
+                       stage / "random_road_vs_cs.png")
+        lines.append(f"wrote power against speed (classes A-E) and against c_s to {args.out}")
+    emit(args, d, "\n".join(lines))
+
+
+def _cmd_route(args):
+    from .. import random_road as rr
+    from ..fileio import write_csv
+
+    p = load_params(args)
+    segs = rr.load_route(args.route)
+    res = rr.route_energy(p, segs, _band(args), policy=args.tire_policy)
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        with staged_directory(out) as stage:
+            rows = res["segments"]
+            write_csv(stage / "route.csv", {k: [r[k] for r in rows] for k in rows[0]})
+    t = res["total"]
+    lines = [f"{'segment':14s} {'class':>5s} {'km/h':>6s} {'time [s]':>9s} {'P_out [W]':>10s} "
+             f"{'E [Wh]':>8s} {'a_wk [m/s2]':>11s} {'F_rms [N]':>9s}"]
+    for r in res["segments"]:
+        lines.append(f"{r['name'][:14]:14s} {str(r['class'] or '-'):>5s} {r['speed_kmh']:6.1f} "
+                     f"{r['duration_s']:9.0f} {r['p_out']:10.4g} {r['energy_motor_wh']:8.4g} "
+                     f"{r['body_acc_wk_rms']:11.4g} {r['tire_load_rms']:9.4g}")
+    lines.append(f"total: {t['distance_km']:.3g} km in {t['duration_s']:.0f} s, motor energy "
+                 f"{t['energy_motor_wh']:.4g} Wh (to the load {t['energy_load_wh']:.4g} Wh), "
+                 f"mean power {t['mean_p_out']:.4g} W")
+    emit(args, res, "\n".join(lines))
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("random-road", help="stationary response to an ISO 8608 random road")
+    sp.add_argument("--class", dest="road_class", help="ISO 8608 class A-H")
+    sp.add_argument("--gd0", type=float, help="G_d(n0) [m^3] instead of a class")
+    sp.add_argument("--waviness", type=float, default=2.0, help="ISO 8608 exponent w (2)")
+    sp.add_argument("--speed", type=float, help="vehicle speed [m/s]")
+    sp.add_argument("--speed-kmh", type=float, help="vehicle speed [km/h]")
+    sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15, the tire law's)")
+    sp.add_argument("--lines", type=int, default=10000, help="spectral lines (default 10000)")
+    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--out", metavar="DIR",
+                    help="also write power against speed (A-E) and against c_s, with CSV")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_random_road)
+
+    sp = sub.add_parser("route", help="harvested energy over a route of random-road segments")
+    sp.add_argument("route", metavar="FILE.toml")
+    sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15)")
+    sp.add_argument("--out", metavar="DIR", help="write route.csv")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_route)
