@@ -200,10 +200,7 @@ class HarmonicResponse:
         The motor's force is ``k_f i`` and its EMF ``k_e v``, so of the mechanical power
         ``k_f i v`` it takes, ``k_e i v`` becomes electrical (all of it when ``k_e = k_f``).
         """
-        p = self.params
-        k_f = np.asarray(p.k_f, dtype=float)
-        ratio = np.where(k_f > 0, p.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
-        return _scalar(self.p_out * ratio)
+        return _scalar(self.p_out * self.params.electric_share)
 
     @property
     def p_load(self):

@@ -304,7 +304,7 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       current=i, energies=energies, supercap=supercap,
                       solver={"method": "solve_ivp RK45", "rtol": rtol, "nfev": int(sol.nfev),
                               "steps": int(sol.t.size)},
-                      ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
+                      ratio=float(p.electric_share), stroke_velocity=v1,
                       motor_force=F, tire_velocity=vt - vg, c_t=ct,
                       final_state=Y[:_N_MECH, :, -1])
 
@@ -385,7 +385,7 @@ def _inductive(p, f, Z, cs, ct, road_at, cap, L, y0, i0, t_eval, t0, duration, m
                       solver={"method": "LSODA, smooth bridge law", "rtol": rtol,
                               "nfev": int(nfev), "steps": int(tt.size),
                               "bridge_current_scale": i_s},
-                      ratio=p.k_e / p.k_f if p.k_f > 0 else 0.0, stroke_velocity=v1,
+                      ratio=float(p.electric_share), stroke_velocity=v1,
                       motor_force=F, tire_velocity=vt - vg, c_t=ct, final_state=final)
 
 

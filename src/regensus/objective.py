@@ -183,10 +183,9 @@ class Objective:
             self.evaluations += x.shape[0]
         eta = out["eta"]
         if self.efficiency == "load":
-            ratio = p.k_e / p.k_f if p.k_f > 0 else 0.0
             if "c_eq" in self.variables:
                 raise RegensusInputError("efficiency 'load' needs R_L, not c_eq, as the variable")
-            eta = eta * ratio * vals["R_L"] / (p.R_m + vals["R_L"])
+            eta = eta * p.electric_share * vals["R_L"] / (p.R_m + vals["R_L"])
         eta = np.broadcast_to(eta, out["eta"].shape)
         return {
             "eta": eta.mean(axis=1),

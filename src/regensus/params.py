@@ -147,6 +147,14 @@ class Params:
         return self.k_e * self.k_f / (self.R_m + self.R_L)
 
     @property
+    def electric_share(self):
+        """Share of the motor's mechanical power that becomes electrical, ``k_e / k_f`` [1]
+        (1 for an ideal machine; 0 without a thrust constant)."""
+        k_f = np.asarray(self.k_f, dtype=float)
+        share = np.where(k_f > 0, self.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
+        return share[()] if share.ndim == 0 else share
+
+    @property
     def load_share(self):
         """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
         return self.R_L / (self.R_m + self.R_L)

@@ -204,10 +204,10 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         return (2 * np.multiply.outer(integ[key], factor)) ** power
 
     p_cs, p_ct, p_out, p_in = (scaled(k) for k in ("p_cs", "p_ct", "p_out", "p_in"))
-    ratio = p.k_e / p.k_f if p.k_f > 0 else 0.0
     tire_rms = scaled("tire_load_sq", 0.5)
     return RandomRoadResponse(
-        p_cs=p_cs, p_ct=p_ct, p_out=p_out, p_in=p_in, p_load=p_out * ratio * p.load_share,
+        p_cs=p_cs, p_ct=p_ct, p_out=p_out, p_in=p_in,
+        p_load=p_out * p.electric_share * p.load_share,
         eta=p_out / (p_cs + p_ct + p_out), body_acc_rms=scaled("body_acc_sq", 0.5),
         body_acc_wk_rms=scaled("body_acc_wk_sq", 0.5), tire_load_rms=tire_rms,
         tire_load_ratio=tire_rms / ((p.m_s + p.m_t) * G), stroke_rms=scaled("stroke_sq", 0.5),

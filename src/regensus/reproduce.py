@@ -175,7 +175,7 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
              f"heats the coil (p_load = 0). With a matched load R_L = R_m = {p.R_m:g} Ω at 1 Hz, "
              f"c_s = 400: c_eq = {matched.c_eq:.1f} N·s/m, eta = {matched.eta:.3f}, "
              f"p_load = {matched.p_load:.3f} W of P_out = {matched.p_out:.3f} W (k_e/k_f = "
-             f"{p.k_e / p.k_f:.3f} of it is electrical).",
+             f"{p.electric_share:.3f} of it is electrical).",
              {"p_out_short": float(base.p_out), "eta_matched": float(matched.eta),
               "p_load_matched": float(matched.p_load), "p_out_matched": float(matched.p_out)})
 

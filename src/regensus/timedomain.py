@@ -235,8 +235,7 @@ def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None) -> di
         mean["p_load"] = float(np.trapezoid(p.R_L * sim.current[inside] ** 2, tt)
                                / (tt[-1] - tt[0]))
     else:
-        ratio = p.k_e / p.k_f if p.k_f > 0 else 0.0
-        mean["p_load"] = mean["p_out"] * ratio * p.load_share
+        mean["p_load"] = mean["p_out"] * p.electric_share * p.load_share
     mean["load_recovery"] = mean["p_load"] / mean["p_in"] if mean["p_in"] > 0 else float("nan")
     return {"window_s": [float(ta), float(tb)], "settled": bool(ta - t0 >= settle),
             "body_acc_rms": rms["body_acc"], "tire_load_rms": rms["tire_load"],
