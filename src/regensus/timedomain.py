@@ -115,6 +115,7 @@ class Simulation:
     c_t: np.ndarray  #: tire damping in force at each sample [N·s/m]
     params: Params
     current: np.ndarray | None = None  #: coil current [A] (with inductance)
+    inductance: float = 0.0  #: coil inductance [H]
     segments: list = field(default_factory=list)
     method: str = ""
     #: with a first-order hold, dz_g/dt is constant within each step: its value per step [m/s]
@@ -162,8 +163,7 @@ class Simulation:
         e = (0.5 * p.m_s * self.v_s ** 2 + 0.5 * p.m_t * self.v_t ** 2
              + 0.5 * p.k_s * self.stroke ** 2 + 0.5 * p.k_t * (self.z_t - self.z_g) ** 2)
         if self.current is not None:
-            L = self.segments[0]["inductance"] if self.segments else 0.0
-            e = e + 0.5 * L * self.current ** 2
+            e = e + 0.5 * self.inductance * self.current ** 2
         return e
 
     def energy_totals(self) -> dict:
@@ -328,7 +328,8 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
     else:
         acc = (-p.k_s * (zs - zt) - (p.c_s + p.c_eq) * (vs - vt)) / p.m_s
     return Simulation(t=t, z_g=zg, z_s=zs, z_t=zt, v_s=vs, v_t=vt, v_g=vg, body_acc=acc,
-                      c_t=ct, params=p, current=cur, method=method)
+                      c_t=ct, params=p, current=cur, inductance=float(inductance),
+                      method=method)
 
 
 def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy="warn"):
