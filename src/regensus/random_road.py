@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import RegensusInputError
+from .errors import RegensusInputError, check_positive
 from .fileio import read_toml
 from .harmonic import _kernel
 from .params import Params
@@ -47,11 +47,8 @@ def class_gd0(road_class: str) -> float:
 
 
 def check_speed(speed) -> np.ndarray:
-    v = np.asarray(speed, dtype=float)
-    if np.any(~np.isfinite(v) | (v <= 0)):
-        bad = v[~(np.isfinite(v) & (v > 0))].ravel()[0] if v.ndim else float(v)
-        raise RegensusInputError(f"speed = {bad:g} m/s must be finite and > 0")
-    return v
+    """Vehicle speed [m/s] as an array, finite and > 0."""
+    return check_positive(speed, "speed", "m/s")
 
 
 def check_band(band) -> tuple[float, float]:
