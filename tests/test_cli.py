@@ -32,9 +32,9 @@ def test_extrapolation_warns_on_one_line(run_cli):
 
 
 @pytest.mark.parametrize("args, fragments", [
-    (["harmonic", "--freq", "-1"], ["frequency = -1 Hz"]),
+    (["harmonic", "--freq", "-1"], ["--freq = -1 Hz", "allowed range"]),
     (["harmonic", "--freq", "abc"], ["--freq", "abc"]),
-    (["harmonic", "--freq", "1", "--cs", "-5"], ["c_s = -5 [N·s/m]"]),
+    (["harmonic", "--freq", "1", "--cs", "-5"], ["--cs = -5 N·s/m"]),
     (["harmonic", "--freq", "1", "--amplitude", "0"], ["amplitude = 0 m"]),
     (["harmonic", "--freq", "1", "--set", "ms=3"], ["unknown key 'ms'", "valid keys"]),
     (["harmonic", "--freq", "1", "--set", "k_t=soft"], ["k_t", "not a number"]),
@@ -70,8 +70,8 @@ def test_sweep_csv_and_npz(tmp_path, run_cli):
 
 @pytest.mark.parametrize("args, fragments", [
     (["--freq", "1:2"], ["start:stop:count"]),
-    (["--freq", "1:2:0"], ["count must be >= 1"]),
-    (["--freq", "0:2:3"], ["frequency = 0 Hz"]),
+    (["--freq", "1:2:0"], ["count 0 is outside the allowed range 1.."]),
+    (["--freq", "0:2:3"], ["--freq = 0 Hz"]),
     (["--freq", "1", "--vary", "nope=1,2"], ["unknown key 'nope'"]),
     (["--freq", "1", "--vary", "m_s=-1,2"], ["m_s = -1 [kg]"]),
 ])

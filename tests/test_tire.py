@@ -38,7 +38,7 @@ def test_policies_outside_band():
 
 @pytest.mark.parametrize("f", [0.0, -1.0, np.nan])
 def test_nonpositive_frequency_is_an_error(f):
-    with pytest.raises(RegensusInputError, match="Hz is not allowed"):
+    with pytest.raises(RegensusInputError, match="Hz is outside the allowed range"):
         tire_damping(f)
 
 

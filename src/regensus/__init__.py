@@ -2,7 +2,7 @@
 
 A quarter car with a hydraulic damper and a linear electromagnetic motor/generator in parallel,
 after the paper "Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-energy-regenerative suspension" (see ``shared/paper``), and beyond it.
+energy-regenerative suspension" (the README states the model and every reading of the paper), and beyond it.
 """
 
 from .errors import ExtrapolationWarning, RegensusInputError
@@ -10,7 +10,12 @@ from .harmonic import HarmonicResponse, harmonic_response
 from .params import FIELDS, Params, load, preset, preset_names
 from .tire import TireFit, fit_tire_damping, tire_damping
 
-__version__ = "0.1.0"
+try:  # one home for the version: pyproject.toml, read from the installed metadata
+    from importlib.metadata import PackageNotFoundError, version
+
+    __version__ = version("regensus")
+except PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
+    __version__ = "0+unknown"
 
 __all__ = [
     "FIELDS",

@@ -10,11 +10,13 @@ import numba
 
 from .harmonic import KERNEL_KEYS, _kernel
 
-_point = numba.njit(inline="always", cache=True)(_kernel)
+# error_model="numpy": a division by zero gives inf/NaN as in NumPy (an undefined eta), not an
+# exception, so that both paths behave the same
+_point = numba.njit(inline="always", cache=True, error_model="numpy")(_kernel)
 assert len(KERNEL_KEYS) == 9, "kernel_block writes nine outputs"
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def kernel_block(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z,
                  o0, o1, o2, o3, o4, o5, o6, o7, o8):  # pragma: no cover - compiled
     """Evaluate the closed form on contiguous 1-D inputs into the nine 1-D outputs."""

@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import check_positive
+from .errors import RegensusInputError
+from .limits import AMPLITUDE, check_range
 from .params import Params
 from .tire import check_frequency, tire_damping
 
@@ -88,10 +89,17 @@ def _evaluate(args: tuple) -> dict:
     grid's longest axis: the benchmark (``make bench``) shows it several times faster than
     NumPy's full-size broadcasting temporaries.
     """
-    shape = np.broadcast_shapes(*(np.shape(v) for v in args))
+    try:
+        shape = np.broadcast_shapes(*(np.shape(v) for v in args))
+    except ValueError:
+        raise RegensusInputError(
+            "frequency, amplitude and the parameter arrays do not broadcast together: "
+            + ", ".join(str(np.shape(v)) for v in args)) from None
     size = int(np.prod(shape)) if shape else 1
     if size < COMPILED_MIN_SIZE or any(np.iscomplexobj(v) for v in args):
-        return dict(zip(KERNEL_KEYS, _kernel(*args)))
+        # eta = 0/0 where nothing dissipates: NaN, stated as undefined by the result
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return dict(zip(KERNEL_KEYS, _kernel(*args)))
     from ._compiled import kernel_block
 
     # block along the first axis of length > 1: each output's block is then a contiguous slab
@@ -192,6 +200,22 @@ class HarmonicResponse:
         """Relative velocity ``dz_s - dz_t`` RMS [m/s]."""
         return self.omega * self.stroke_peak / SQRT2
 
+    @property
+    def static_wheel_load(self):
+        """Static load of the wheel on the road, ``(m_s + m_t) g`` [N]."""
+        return self.params.static_wheel_load
+
+    @property
+    def lift_off(self):
+        """True where the wheel leaves the road: the peak of the dynamic tire force (spring and
+        damping, ``tire_force_peak``) reaches the static wheel load [bool]."""
+        return _scalar(np.asarray(self.tire_force_peak >= self.static_wheel_load))
+
+    @property
+    def eta_defined(self):
+        """False where ``eta`` is undefined: no element dissipates (``c_s = c_eq = c_t = 0``)."""
+        return _scalar(np.isfinite(np.asarray(self.eta)))
+
     # --- where the motor's power goes ----------------------------------------------------
     @property
     def p_electric(self):
@@ -231,12 +255,27 @@ class HarmonicResponse:
         return z_s, z_t
 
     def to_dict(self) -> dict[str, Any]:
-        """Named fields as floats (scalar case) or nested lists."""
+        """Named fields as floats (scalar case) or nested lists, the static wheel load and the
+        lift-off flag; an undefined ``eta`` (NaN) is given with its reason."""
         out = {}
         for k in self.KEYS:
             v = getattr(self, k)
             out[k] = v.tolist() if isinstance(v, np.ndarray) else float(v)
+        out["static_wheel_load"] = _plain(self.static_wheel_load)
+        lift = self.lift_off
+        out["lift_off"] = lift.tolist() if isinstance(lift, np.ndarray) else bool(lift)
+        if not np.all(self.eta_defined):
+            out["null_reasons"] = {"eta": ETA_UNDEFINED}
         return out
+
+
+#: why eta has no value where nothing dissipates
+ETA_UNDEFINED = ("eta undefined: no element dissipates power (c_s = 0, c_eq = 0 and c_t = 0), "
+                 "so P_out / (P_cs + P_ct + P_out) is 0/0")
+
+
+def _plain(x):
+    return x.tolist() if isinstance(x, np.ndarray) else float(x)
 
 
 def _scalar(x):
@@ -271,7 +310,7 @@ def harmonic_response(params: Params, frequency, amplitude=0.015,
     the load and the rest heats the coil.
     """
     f = check_frequency(frequency)
-    Z = check_positive(amplitude, "amplitude", "m")
+    Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
     p = params
     c_t = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)
     c_eq = p.c_eq

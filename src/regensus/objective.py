@@ -193,6 +193,7 @@ class Objective:
             "tire_load_rms": (out["tire_load_peak"] / _SQRT2).mean(axis=1),
             "body_acc_peak": out["body_acc_peak"].max(axis=1),
             "tire_load_peak": out["tire_load_peak"].max(axis=1),
+            "tire_force_peak": out["tire_force_peak"].max(axis=1),
         }
 
     def value(self, m: dict):

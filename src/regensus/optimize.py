@@ -52,6 +52,12 @@ class OptimizationResult:
     bounds: dict
     constraints: dict
     seed: int | None
+    #: per design variable, True where the optimum sits on a bound (the bound may bind)
+    at_bound: dict = field(default_factory=dict)
+    #: the peak dynamic tire force reaches the static wheel load: the wheel leaves the road
+    lift_off: bool = False
+    tire_force_peak: float = float("nan")  #: peak dynamic tire force (spring + damping) [N]
+    static_wheel_load: float = float("nan")  #: (m_s + m_t) g [N]
     settings: dict = field(default_factory=dict)
     reference: dict = field(default_factory=dict)
     history: list = field(default_factory=list)  #: best objective per swarm iteration
@@ -71,7 +77,22 @@ class OptimizationResult:
         d["variables"] = list(self.variables)
         d["c_s_opt"] = self.c_s_opt
         d["c_s_exact"] = self.c_s_exact
+        if any(not np.isfinite(h) for h in self.history):
+            d["null_reasons"] = {"history": "null at iterations where no particle of the swarm "
+                                            "was feasible yet"}
         return d
+
+    def bound_notes(self) -> list[str]:
+        """One line per design variable whose optimum sits on a bound."""
+        out = []
+        for v, hit in self.at_bound.items():
+            if hit:
+                lo, hi = self.bounds[v]
+                x = self.x_opt[self.variables.index(v)]
+                side = "lower" if abs(x - lo) <= abs(x - hi) else "upper"
+                out.append(f"{v} = {x:.6g} is on its {side} bound ({lo:g}:{hi:g}); the optimum "
+                           "may lie beyond it: widen --bounds")
+        return out
 
 
 def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_exact=None,
@@ -82,6 +103,9 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
     gap = None
     if J_exact is not None:
         gap = abs(J - J_exact) / max(abs(J_exact), 1e-300)
+    at_bound = {v: bool(on_bound(xv, *bounds[v])) for v, xv in zip(obj.variables, np.ravel(x))}
+    static = float(np.max(obj.params.static_wheel_load))
+    force = float(m["tire_force_peak"][0])
     return OptimizationResult(
         variables=obj.variables, x_opt=[float(v) for v in np.ravel(x)],
         x_exact=None if x_exact is None else [float(v) for v in np.ravel(x_exact)], gap=gap,
@@ -92,7 +116,15 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
         objective_text=obj.describe(), weights=obj.weights,
         frequency=[float(f) for f in obj.frequency], amplitude=[float(a) for a in obj.amplitude],
         bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
-        seed=seed, settings=settings, reference=obj.reference, history=list(history))
+        seed=seed, at_bound=at_bound, lift_off=force >= static, tire_force_peak=force,
+        static_wheel_load=static, settings=settings, reference=obj.reference,
+        history=list(history))
+
+
+def on_bound(x, lo, hi, rtol: float = 1e-6):
+    """True where ``x`` is within ``rtol`` of the range ``[lo, hi]`` from one of its ends."""
+    tol = rtol * (hi - lo)
+    return (np.abs(x - lo) <= tol) | (np.abs(x - hi) <= tol)
 
 
 def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: float = 1e-9):
@@ -162,11 +194,11 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     infeasible points compare by violation, two feasible ones by ``J``. Positions leaving the
     bounds are put back on them and their velocity is zeroed.
     """
-    for k in ("particles", "iterations"):
-        v = locals()[k]
-        if int(v) != v or v < 1:
-            raise RegensusInputError(f"{k} = {v}: must be a whole number >= 1")
-    rng = np.random.default_rng(seed)
+    from .limits import MAX_ITERATIONS, MAX_PARTICLES, check_count, check_seed
+
+    particles = check_count(particles, "particles", 1, MAX_PARTICLES)
+    iterations = check_count(iterations, "iterations", 1, MAX_ITERATIONS)
+    rng = np.random.default_rng(check_seed(seed))
     lo = np.array([check_bounds(bounds[v], v)[0] for v in obj.variables])
     hi = np.array([check_bounds(bounds[v], v)[1] for v in obj.variables])
     span = hi - lo
@@ -265,6 +297,7 @@ class Schedule:
     feasible: np.ndarray
     at_bound: np.ndarray  #: True where the optimum sits on a bound of c_s
     objective: np.ndarray
+    lift_off: np.ndarray  #: True where the optimum's peak tire force reaches the static load
     weights: tuple
     form: str
     bounds: tuple
@@ -279,7 +312,7 @@ class Schedule:
                 "body_acc_rms [m/s^2]": self.body_acc_rms,
                 "tire_load_rms [N]": self.tire_load_rms,
                 "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
-                "objective [1]": self.objective}
+                "lift_off": self.lift_off.astype(int), "objective [1]": self.objective}
 
 
 def protocol_amplitude(frequency):
@@ -306,8 +339,22 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
     amplitude : float or array, optional
         Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
     """
-    f = np.atleast_1d(np.asarray(frequency, dtype=float))
-    amp = protocol_amplitude(f) if amplitude is None else np.broadcast_to(amplitude, f.shape)
+    from .limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
+    from .tire import check_frequency
+
+    f = np.atleast_1d(check_frequency(frequency)).ravel()
+    if f.size == 0:
+        raise RegensusInputError("damping_schedule: no frequencies given [Hz]")
+    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES, "schedule frequencies")
+    if amplitude is None:
+        amp = protocol_amplitude(f)
+    else:
+        amp = check_range(amplitude, "amplitude", "m", AMPLITUDE)
+        try:
+            amp = np.broadcast_to(amp, f.shape)
+        except ValueError:
+            raise RegensusInputError(f"amplitude of shape {np.shape(amp)} does not match the "
+                                     f"{f.size} frequencies") from None
     lo, hi = default_bounds(params, ("c_s",), bounds)["c_s"]
     rows = []
     for fi, ai in zip(f, amp):
@@ -316,10 +363,11 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
         m = obj.metrics(np.array([[x]]), count=False)
         rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
                      float(obj.constraints.violation(m)[0]) == 0.0,
-                     obj.value(m)[0]))
+                     obj.value(m)[0], m["tire_force_peak"][0]))
     a = np.array(rows, dtype=float)
     return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],
                     body_acc_rms=a[:, 2], tire_load_rms=a[:, 3], feasible=a[:, 4].astype(bool),
                     at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
                     | np.isclose(a[:, 0], hi, rtol=1e-9),
+                    lift_off=a[:, 6] >= float(np.max(params.static_wheel_load)),
                     objective=a[:, 5], weights=tuple(weights), form=form, bounds=(lo, hi))

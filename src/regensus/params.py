@@ -21,6 +21,7 @@ import tomli_w
 
 from .errors import RegensusInputError
 from .fileio import read_toml, write_text
+from .limits import FREQUENCY, as_float_array
 
 
 @dataclass(frozen=True)
@@ -31,27 +32,33 @@ class Field:
     unit: str
     description: str
     rule: str  # "positive", "nonnegative" or "finite"
+    #: the documented physical range [unit]; with rule "positive" the low end is excluded
+    bounds: tuple = (0.0, 1e9)
 
 
 #: The glossary of parameters, in the order they are stored and printed.
 FIELDS: tuple[Field, ...] = (
-    Field("m_s", "kg", "Sprung mass", "positive"),
-    Field("m_t", "kg", "Unsprung mass (wheel and axle)", "positive"),
-    Field("k_s", "N/m", "Suspension spring stiffness", "positive"),
-    Field("k_t", "N/m", "Tire stiffness", "positive"),
-    Field("c_s", "N·s/m", "Hydraulic damper damping coefficient", "nonnegative"),
-    Field("k_e", "V·s/m", "Linear motor back-EMF coefficient", "nonnegative"),
-    Field("k_f", "N/A", "Linear motor thrust coefficient", "nonnegative"),
-    Field("R_m", "Ω", "Motor coil (internal) resistance", "positive"),
+    Field("m_s", "kg", "Sprung mass", "positive", (1e-3, 1e6)),
+    Field("m_t", "kg", "Unsprung mass (wheel and axle)", "positive", (1e-3, 1e6)),
+    Field("k_s", "N/m", "Suspension spring stiffness", "positive", (1e-3, 1e10)),
+    Field("k_t", "N/m", "Tire stiffness", "positive", (1e-3, 1e10)),
+    Field("c_s", "N·s/m", "Hydraulic damper damping coefficient", "nonnegative", (0.0, 1e7)),
+    Field("k_e", "V·s/m", "Linear motor back-EMF coefficient", "nonnegative", (0.0, 1e4)),
+    Field("k_f", "N/A", "Linear motor thrust coefficient", "nonnegative", (0.0, 1e4)),
+    Field("R_m", "Ω", "Motor coil (internal) resistance", "positive", (1e-6, 1e6)),
     Field("R_L", "Ω", "External load resistance on the coil (0: coil closed on itself)",
-          "nonnegative"),
+          "nonnegative", (0.0, 1e15)),
     Field("alpha", "N·s/m·Hz^-beta", "Tire damping law coefficient, c_t = alpha f^beta",
-          "nonnegative"),
-    Field("beta", "1", "Tire damping law exponent, c_t = alpha f^beta", "finite"),
-    Field("f_min", "Hz", "Lower edge of the band where the tire law was fitted", "positive"),
-    Field("f_max", "Hz", "Upper edge of the band where the tire law was fitted", "positive"),
+          "nonnegative", (0.0, 1e7)),
+    Field("beta", "1", "Tire damping law exponent, c_t = alpha f^beta", "finite", (-3.0, 3.0)),
+    Field("f_min", "Hz", "Lower edge of the band where the tire law was fitted", "positive",
+          FREQUENCY),
+    Field("f_max", "Hz", "Upper edge of the band where the tire law was fitted", "positive",
+          FREQUENCY),
 )
 FIELD_BY_NAME = {f.name: f for f in FIELDS}
+#: standard gravity [m/s^2] (the static wheel load is (m_s + m_t) G)
+G = 9.80665
 NAMES = tuple(f.name for f in FIELDS)
 _RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "finite": "finite"}
 _META_KEYS = ("name", "source", "preset")
@@ -60,16 +67,13 @@ _META_KEYS = ("name", "source", "preset")
 def _check(name: str, value: Any) -> Any:
     """Validate one parameter value (scalar or array); return it as float or float array."""
     field = FIELD_BY_NAME[name]
-    not_a_number = RegensusInputError(
-        f"{name} = {value!r} [{field.unit}] is not a number; "
-        f"{name} must be {_RULE_TEXT[field.rule]}"
-    )
-    if isinstance(value, (bool, str)):
-        raise not_a_number
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise not_a_number from None
+        arr = as_float_array(value, name, field.unit)
+    except RegensusInputError:
+        raise RegensusInputError(
+            f"{name} = {value!r} [{field.unit}] is not a number; "
+            f"{name} must be {_RULE_TEXT[field.rule]}"
+        ) from None
     bad = ~np.isfinite(arr)
     if field.rule == "positive":
         bad |= ~(arr > 0)
@@ -80,6 +84,14 @@ def _check(name: str, value: Any) -> Any:
         raise RegensusInputError(
             f"{name} = {first:g} [{field.unit}] is not allowed: {field.description.lower()} "
             f"must be {_RULE_TEXT[field.rule]}"
+        )
+    lo, hi = field.bounds
+    out = (arr < lo) | (arr > hi)
+    if np.any(out):
+        first = arr[out].ravel()[0] if arr.ndim else float(arr)
+        raise RegensusInputError(
+            f"{name} = {first:g} [{field.unit}] is outside the documented range "
+            f"[{lo:g}, {hi:g}] {field.unit} of the {field.description.lower()}"
         )
     return float(arr) if arr.ndim == 0 else arr
 
@@ -135,6 +147,13 @@ class Params:
     def __post_init__(self):
         for n in NAMES:
             object.__setattr__(self, n, _check(n, getattr(self, n)))
+        try:
+            np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in NAMES))
+        except ValueError:
+            shapes = ", ".join(f"{n} {np.shape(getattr(self, n))}" for n in NAMES
+                               if np.ndim(getattr(self, n)))
+            raise RegensusInputError(
+                f"parameter arrays do not broadcast together: {shapes}") from None
         if np.any(np.asarray(self.f_min) >= np.asarray(self.f_max)):
             raise RegensusInputError(
                 f"f_min = {np.min(self.f_min):g} Hz must be below f_max = {np.max(self.f_max):g} Hz"
@@ -153,6 +172,11 @@ class Params:
         k_f = np.asarray(self.k_f, dtype=float)
         share = np.where(k_f > 0, self.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
         return share[()] if share.ndim == 0 else share
+
+    @property
+    def static_wheel_load(self):
+        """Static load of the wheel on the road, ``(m_s + m_t) G`` [N]."""
+        return (self.m_s + self.m_t) * G
 
     @property
     def load_share(self):

@@ -92,9 +92,14 @@ def pareto_front_1d(params, frequency, bounds=(50.0, 3000.0), points: int = 2001
     points : int
         Grid points; every non-dominated one is kept.
     """
+    from .limits import MAX_VALUES, check_count
+    from .objective import check_bounds
+
+    lo, hi = check_bounds(bounds, "c_s")
+    points = check_count(points, "points", 2, MAX_VALUES // 10)
     obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
                     ("c_s",), policy=policy)
-    x = np.linspace(bounds[0], bounds[1], int(points))[:, None]
+    x = np.linspace(lo, hi, points)[:, None]
     return _front(obj, x, "exact-grid", None, int(points))
 
 
@@ -110,8 +115,21 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
 
+    from .limits import (
+        MAX_ITERATIONS,
+        MAX_OPTIMIZE_EVALUATIONS,
+        MAX_PARTICLES,
+        check_budget,
+        check_count,
+        check_seed,
+    )
     from .optimize import default_bounds
 
+    population = check_count(population, "population", 4, MAX_PARTICLES)
+    generations = check_count(generations, "generations", 1, MAX_ITERATIONS)
+    seed = check_seed(seed)
+    check_budget(float(population) * generations, MAX_OPTIMIZE_EVALUATIONS,
+                 "NSGA-II evaluations (population x generations)")
     obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
                     variables, policy=policy)
     b = default_bounds(params, variables, bounds)

@@ -33,7 +33,6 @@ from .tire import tire_damping
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}  #: G_d(n0) [m^3]
-G = 9.80665  #: standard gravity [m/s^2]
 DEFAULT_BAND = (0.5, 15.0)  #: [Hz]
 
 
@@ -207,7 +206,7 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         p_load=p_out * p.electric_share * p.load_share,
         eta=p_out / (p_cs + p_ct + p_out), body_acc_rms=scaled("body_acc_sq", 0.5),
         body_acc_wk_rms=scaled("body_acc_wk_sq", 0.5), tire_load_rms=tire_rms,
-        tire_load_ratio=tire_rms / ((p.m_s + p.m_t) * G), stroke_rms=scaled("stroke_sq", 0.5),
+        tire_load_ratio=tire_rms / p.static_wheel_load, stroke_rms=scaled("stroke_sq", 0.5),
         speed=v, gd0=g0, waviness=float(waviness), band=tuple(check_band(band)),
         lines=int(lines))
 

@@ -15,14 +15,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import ExtrapolationWarning, RegensusInputError, check_positive
+from .errors import ExtrapolationWarning, RegensusInputError
+from .limits import FREQUENCY, as_float_array, check_range
 
 POLICIES = ("error", "warn", "clamp")
 
 
 def check_frequency(frequency, name: str = "frequency"):
-    """Return ``frequency`` [Hz] as a float array after checking it is finite and > 0."""
-    return check_positive(frequency, name, "Hz")
+    """Return ``frequency`` [Hz] as a float array after checking it is finite and inside the
+    documented range ``limits.FREQUENCY``."""
+    return check_range(frequency, name, "Hz", FREQUENCY)
 
 
 def tire_damping(frequency, alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
@@ -50,7 +52,13 @@ def tire_damping(frequency, alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
     if policy not in POLICIES:
         raise RegensusInputError(f"tire law policy {policy!r} is not one of {', '.join(POLICIES)}")
     f = check_frequency(frequency)
-    lo, hi = np.asarray(f_min, dtype=float), np.asarray(f_max, dtype=float)
+    lo = check_range(f_min, "f_min", "Hz", FREQUENCY)
+    hi = check_range(f_max, "f_max", "Hz", FREQUENCY)
+    if np.any(lo >= hi):
+        raise RegensusInputError(f"tire law band f_min = {np.max(lo):g} Hz to f_max = "
+                                 f"{np.min(hi):g} Hz is empty or inverted: need f_min < f_max")
+    alpha = as_float_array(alpha, "alpha", "N·s/m·Hz^-beta", complex_ok=True)
+    beta = as_float_array(beta, "beta", "1", complex_ok=True)
     # a tolerance of a few ulps so that a band given as 0.5:15 counts as inside
     outside = (f < lo * (1 - 1e-12)) | (f > hi * (1 + 1e-12))
     if np.any(outside):
@@ -110,8 +118,8 @@ def fit_tire_damping(frequency, c_t) -> TireFit:
     """
     from scipy import stats
 
-    f = check_frequency(np.ravel(frequency))
-    c = np.asarray(c_t, dtype=float).ravel()
+    f = check_frequency(np.ravel(as_float_array(frequency, "frequency", "Hz")))
+    c = as_float_array(c_t, "c_t", "N·s/m").ravel()
     if f.shape != c.shape:
         raise RegensusInputError(
             f"fit needs as many c_t values as frequencies ({c.size} vs {f.size})"

@@ -18,7 +18,9 @@ from ._common import EXIT_BAD_INPUT, Parser
 def build_parser() -> Parser:
     parser = Parser(prog="regensus", description="Analyse and optimise hybrid energy-"
                     "regenerative suspensions (see README.md). SI units throughout.")
-    parser.add_argument("--version", action="version", version="regensus 0.1.0")
+    from .. import __version__
+
+    parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for module in (model, analysis, dynamics, roads, study):
         module.register(sub)
@@ -33,6 +35,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         try:
             args = parser.parse_args(argv)
             args.func(args)
+            sys.stdout.flush()
             status = 0
         except RegensusInputError as exc:
             print(f"regensus: error: {exc}", file=sys.stderr)
@@ -41,8 +44,16 @@ def main(argv: Sequence[str] | None = None) -> int:
             print("regensus: interrupted", file=sys.stderr)
             status = 130
         except BrokenPipeError:  # output piped into e.g. head: not an error of ours
+            _discard_stdout()
             sys.stderr.close()
             status = 0
+        except OSError as exc:  # the machine refused a read or write (disk full, /dev/full...)
+            where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
+            if where == "" and _stdout_failed():
+                where = ": standard output"
+            _discard_stdout()
+            print(f"regensus: error: {exc.strerror or exc}{where}", file=sys.stderr)
+            status = EXIT_BAD_INPUT
     seen = set()
     for w in caught:
         msg = str(w.message).splitlines()[0]
@@ -50,6 +61,25 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen.add(msg)
             print(f"regensus: warning: {msg}", file=sys.stderr)
     return status
+
+
+def _stdout_failed() -> bool:
+    try:
+        sys.stdout.flush()
+    except OSError:
+        return True
+    return False
+
+
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's last flush cannot fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # pragma: no cover - stdout replaced
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

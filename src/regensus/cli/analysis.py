@@ -2,17 +2,38 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 
 import numpy as np
 
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
+from .. import params as params_mod
+from ..limits import (
+    AMPLITUDE,
+    FREQUENCY,
+    MAX_ITERATIONS,
+    MAX_OAT_LEVELS,
+    MAX_OPTIMIZE_EVALUATIONS,
+    MAX_OPTIMIZE_FREQUENCIES,
+    MAX_PARTICLES,
+    MAX_SCHEDULE_FREQUENCIES,
+    MAX_SENSITIVITY_FREQUENCIES,
+    MAX_SOBOL_EVALUATIONS,
+    MAX_SOBOL_SAMPLES,
+    check_budget,
+)
+from ..objective import FORMS
 from ._common import (
     add_params_options,
     emit,
     load_params,
+    output_folder,
     parse_values,
+    path_type,
+    real,
+    seed_type,
+    unique,
+    whole,
 )
 
 
@@ -22,28 +43,40 @@ def _cmd_sensitivity(args):
     from ..fileio import write_csv
 
     p = load_params(args)
-    if args.samples is not None and args.samples < 8:
-        raise RegensusInputError(f"--samples {args.samples}: must be >= 8 (base samples N)")
     ranges = sens.load_ranges(args.ranges) if args.ranges else None
-    freq = parse_values(args.freq, "--freq", "Hz") if args.freq else None
-    if freq is not None:
-        from ..tire import check_frequency
-
-        check_frequency(freq, "--freq")
+    freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
     methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
-    out = Path(args.out) if args.out else None
+    if "sobol" in methods:
+        n_freq = 30 if freq is None else freq.size
+        n_par = len(ranges) if ranges else len(sens.FIG3_PARAMETERS)
+        check_budget(float(args.samples or 1024) * (n_par + 2) * (1 if args.band_average
+                                                                   else n_freq),
+                     MAX_SOBOL_EVALUATIONS, "model evaluations (N (D + 2) x frequencies)",
+                     "lower --samples or the number of frequencies, or use --band-average")
+    out = output_folder(args.out)
     result: dict = {}
     text = []
     oat = local = None
     factors = (0.6, 0.8, 1.0, 1.2, 1.4)
-    if args.factors:
-        factors = tuple(parse_values(args.factors, "--factors", "1"))
+    if args.factors is not None:
+        factors = tuple(unique(parse_values(args.factors, "--factors", "1", (1e-6, 1e6),
+                                            max_values=MAX_OAT_LEVELS), "--factors", "x"))
     levels = {}
     for spec in args.levels or []:
         name, sep, vals = spec.partition("=")
+        name = name.strip()
         if not sep:
             raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
-        levels[name.strip()] = parse_values(vals, f"--levels {name.strip()}", "SI")
+        if name not in params_mod.FIELD_BY_NAME:
+            raise RegensusInputError(f"--levels: unknown key {name!r}; valid keys: "
+                                     f"{', '.join(params_mod.NAMES)}")
+        if name in levels:
+            raise RegensusInputError(f"--levels {name} is given twice; give it once")
+        unit = params_mod.FIELD_BY_NAME[name].unit
+        levels[name] = unique(parse_values(vals, f"--levels {name}", unit,
+                                           max_values=MAX_OAT_LEVELS), f"--levels {name}", unit)
+        p.replace(**{name: levels[name]})  # each level validated before the work
     if "oat" in methods or args.method == "all":
         names = tuple(dict.fromkeys(sens.FIG3_PARAMETERS + tuple(levels)))
         oat = sens.one_at_a_time(p, freq, parameters=names, factors=factors, values=levels,
@@ -125,18 +158,30 @@ def _cmd_optimize(args):
     from ..fileio import write_csv
 
     p = load_params(args)
-    if args.weights and args.preset:
+    if args.weights is not None and args.preset is not None:
         raise RegensusInputError("give either --weights or --preset, not both")
+    if args.preset is not None:
+        objm.weights_for(args.preset)
+    if args.weights is not None:
+        _parse_weights(args.weights, objm)
     limits = objm.Constraints(
         body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
         tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
-    variables = tuple(v.strip() for v in args.vars.split(",") if v.strip())
+    variables = tuple(v.strip() for v in args.vars.split(","))
+    if not args.vars.strip():
+        raise RegensusInputError("--vars '': no design variable given; e.g. c_s or c_s,k_s")
+    if any(not v for v in variables):
+        raise RegensusInputError(f"--vars {args.vars!r}: an item of the list is empty; e.g. "
+                                 "c_s,k_s")
     bounds = _parse_bounds(args.bounds) if args.bounds else None
-    out = Path(args.out) if args.out else None
+    out = output_folder(args.out)
+    if args.freq is not None and args.schedule:
+        raise RegensusInputError("give --freq F or --schedule LO:HI:N, not both")
     if args.schedule:
-        from ..tire import check_frequency
-
-        f = check_frequency(parse_values(args.schedule, "--schedule", "Hz"), "--schedule")
+        if args.pareto:
+            raise RegensusInputError("--pareto takes --freq, not --schedule")
+        f = unique(parse_values(args.schedule, "--schedule", "Hz", FREQUENCY,
+                                max_values=MAX_SCHEDULE_FREQUENCIES), "--schedule", "Hz")
         w = _weights(args, objm, default=(1.0, 1.0, 1.0))
         sched = opt.damping_schedule(p, f, w, args.form, bounds,
                                      None if args.amplitude is None else args.amplitude,
@@ -149,7 +194,14 @@ def _cmd_optimize(args):
             text.append(f"{f[i]:8.3g} {sched.c_s_opt[i]:13.1f} {sched.eta[i]:7.3f} "
                         f"{sched.body_acc_rms[i]:8.3f} {sched.tire_load_rms[i]:8.1f} "
                         f"{'yes' if sched.feasible[i] else 'NO'}"
-                        f"{' (at bound)' if sched.at_bound[i] else ''}")
+                        f"{' (at bound)' if sched.at_bound[i] else ''}"
+                        f"{' LIFT-OFF' if sched.lift_off[i] else ''}")
+        if sched.at_bound.any():
+            text.append(f"  at bound at {int(sched.at_bound.sum())} of {f.size} frequencies "
+                        f"(bounds {sched.bounds[0]:g}:{sched.bounds[1]:g} N·s/m)")
+        if sched.lift_off.any():
+            text.append(f"  WARNING: wheel lift-off at {int(sched.lift_off.sum())} of {f.size} "
+                        "frequencies (peak tire force >= static wheel load)")
         if out is not None:
             with staged_directory(out) as stage:
                 from .. import plots
@@ -160,10 +212,14 @@ def _cmd_optimize(args):
         return
     if args.freq is None:
         raise RegensusInputError("optimize needs --freq F (or --schedule LO:HI:N)")
-    from ..tire import check_frequency
-
-    f = check_frequency(parse_values(args.freq, "--freq", "Hz"), "--freq")
+    f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                            max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
     amplitude = 0.015 if args.amplitude is None else args.amplitude
+    runs = (args.particles or 100) * (args.iterations or 100) * f.size
+    if args.method == "pso" or args.pareto:
+        check_budget(float(runs), MAX_OPTIMIZE_EVALUATIONS,
+                     "model evaluations (particles x iterations x frequencies)",
+                     "lower --particles, --iterations or the number of frequencies")
     w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
     if args.pareto:
         from .. import pareto
@@ -207,6 +263,11 @@ def _cmd_optimize(args):
              f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
              f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
              f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+    text += [f"  AT BOUND: {note}" for note in res.bound_notes()]
+    if res.lift_off:
+        text.append(f"  WARNING: wheel lift-off: the peak dynamic tire force "
+                    f"{res.tire_force_peak:.4g} N reaches the static wheel load "
+                    f"{res.static_wheel_load:.4g} N; the linear model no longer holds")
     if out is not None:
         _optimum_figure(p, f, amplitude, res, w, out, args.tire_policy)
         text.append(f"  wrote optimum.json, damper_curve.csv and damper_curve.png to {out}")
@@ -247,16 +308,23 @@ def _optimum_figure(p, f, amplitude, res, weights, out, policy):
 
 
 def _weights(args, objm, default):
-    if args.preset:
+    if args.preset is not None:
         return objm.weights_for(args.preset)
-    if args.weights:
-        try:
-            values = [float(x) for x in args.weights.split(",")]
-        except ValueError:
-            raise RegensusInputError(
-                f"--weights {args.weights!r}: expected r1,r2,r3 (three numbers >= 0)") from None
-        return objm.check_weights(values)
+    if args.weights is not None:
+        return _parse_weights(args.weights, objm)
     return default
+
+
+def _parse_weights(text, objm):
+    items = text.split(",")
+    try:
+        if any(not x.strip() for x in items):
+            raise ValueError
+        values = [float(x) for x in items]
+    except ValueError:
+        raise RegensusInputError(
+            f"--weights {text!r}: expected r1,r2,r3 (three numbers >= 0)") from None
+    return objm.check_weights(values)
 
 
 def register(sub):
@@ -265,14 +333,15 @@ def register(sub):
     sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"))
     sp.add_argument("--freq", help="frequencies [Hz]: start:stop:count or a,b,c "
                     "(default 0.5:15:1000, Sobol 0.5:15:30)")
-    sp.add_argument("--ranges", metavar="FILE.toml",
+    sp.add_argument("--ranges", metavar="FILE.toml", type=path_type,
                     help="Sobol ranges: name = [low, high] (default ±20 %% of m_s m_t k_s k_t c_s)")
     sp.add_argument("--factors", help="OAT levels as multiples of the base value "
                     "(default 0.6,0.8,1,1.2,1.4)")
     sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
                     help="OAT levels of one parameter as absolute values (repeatable)")
-    sp.add_argument("--samples", type=int, help="Sobol base samples N (default 1024)")
-    sp.add_argument("--seed", type=int, default=0, help="Sobol seed (default 0)")
+    sp.add_argument("--samples", type=whole(8, MAX_SOBOL_SAMPLES),
+                    help="Sobol base samples N (default 1024)")
+    sp.add_argument("--seed", type=seed_type, default=0, help="Sobol seed (default 0)")
     sp.add_argument("--band-average", action="store_true",
                     help="Sobol indices of the band mean instead of each frequency")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
@@ -285,22 +354,29 @@ def register(sub):
     g = sp.add_mutually_exclusive_group()
     g.add_argument("--weights", help="r1,r2,r3 (efficiency, comfort, road holding)")
     g.add_argument("--preset", help="Table 2 weights: 1hz or 10hz (default: nearest)")
-    sp.add_argument("--form", default="ratio", help="objective form: ratio, deficit, printed")
-    sp.add_argument("--method", default="pso", help="pso (default) or exact")
+    sp.add_argument("--form", default="ratio", choices=FORMS,
+                    help="objective form: ratio, deficit, printed")
+    sp.add_argument("--method", default="pso", choices=("pso", "exact"),
+                    help="pso (default) or exact")
     sp.add_argument("--bounds", action="append", metavar="[NAME=]LO:HI",
                     help="bounds of c_s (default 50:3000 N·s/m) or of another design "
                     "variable, e.g. k_s=8000:24000, R_L=0:50 (repeatable)")
-    sp.add_argument("--seed", type=int, default=0, help="swarm / NSGA-II seed (default 0)")
-    sp.add_argument("--amplitude", type=float, help="road amplitude [m] (default 0.015; "
+    sp.add_argument("--seed", type=seed_type, default=0,
+                    help="swarm / NSGA-II seed (default 0)")
+    sp.add_argument("--amplitude", type=real("m", AMPLITUDE),
+                    help="road amplitude [m] (default 0.015; "
                     "with --schedule the bench protocol's 15 mm / 5 mm)")
     sp.add_argument("--vars", default="c_s", help="design variables, e.g. c_s,k_s,R_L")
-    sp.add_argument("--particles", type=int, help="swarm size (default 100)")
-    sp.add_argument("--iterations", type=int, help="swarm iterations (default 100)")
-    sp.add_argument("--max-body-acc", type=float, default=4.0,
+    sp.add_argument("--particles", type=whole(1, MAX_PARTICLES),
+                    help="swarm size, or NSGA-II population (default 100)")
+    sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),
+                    help="swarm iterations, or NSGA-II generations (default 100)")
+    sp.add_argument("--max-body-acc", type=real("m/s^2", (0.0, 1e6)), default=4.0,
                     help="body acceleration peak limit [m/s^2] (0: off; default 4)")
-    sp.add_argument("--max-tire-load", type=float, default=3000.0,
+    sp.add_argument("--max-tire-load", type=real("N", (0.0, 1e9)), default=3000.0,
                     help="tire dynamic load peak limit [N] (0: off; default 3000)")
-    sp.add_argument("--efficiency", default="eta", help="eta (paper) or load (to R_L)")
+    sp.add_argument("--efficiency", default="eta", choices=("eta", "load"),
+                    help="eta (paper) or load (to R_L)")
     sp.add_argument("--schedule", metavar="LO:HI:N", help="optimal c_s at each frequency")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")

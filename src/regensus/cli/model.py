@@ -6,23 +6,32 @@ import numpy as np
 
 from .. import params as params_mod
 from ..errors import RegensusInputError
-from ._common import (
+from ..limits import (
+    AMPLITUDE,
+    DAMPING,
+    FREQUENCY,
     MAX_SWEEP_POINTS,
+    SWEEP_CHUNK,
+    SWEEP_CSV_BYTES_PER_POINT,
+    SWEEP_NPZ_BYTES_PER_POINT,
+    check_budget,
+)
+from ._common import (
     add_params_options,
     emit,
     load_params,
     output_path,
     parse_values,
+    path_type,
+    real,
 )
 
 
 # --- harmonic --------------------------------------------------------------------------------
 def _cmd_harmonic(args):
-    from ..harmonic import harmonic_response
+    from ..harmonic import ETA_UNDEFINED, harmonic_response
 
-    p = load_params(args)
-    if args.cs is not None:
-        p = p.replace(c_s=args.cs)
+    p = load_params(args, c_s=("--cs", args.cs))
     res = harmonic_response(p, args.freq, amplitude=args.amplitude, policy=args.tire_policy)
     d = res.to_dict()
     lines = [f"harmonic response at f = {args.freq:g} Hz, Z = {args.amplitude:g} m, "
@@ -30,19 +39,32 @@ def _cmd_harmonic(args):
     for k in res.KEYS:
         if k in ("frequency", "amplitude"):
             continue
-        lines.append(f"  {k:20s} {d[k]:14.6g}  [{res.UNITS[k]}]")
+        value = f"{d[k]:14.6g}" if np.isfinite(d[k]) else f"{'undefined':>14s}"
+        lines.append(f"  {k:20s} {value}  [{res.UNITS[k]}]")
+    if not res.eta_defined:
+        lines.append(f"  note: {ETA_UNDEFINED}")
+    if p.R_L == 0:
+        lines.append("  note: R_L = 0, the coil is closed on itself: all of p_electric heats the "
+                     "motor's own coil (p_load = 0); set R_L > 0 to harvest")
+    if res.lift_off:
+        lines.append(f"  WARNING: wheel lift-off: the dynamic tire force peak "
+                     f"{res.tire_force_peak:.4g} N reaches the static wheel load "
+                     f"{res.static_wheel_load:.4g} N; the linear model no longer holds")
     emit(args, d, "\n".join(lines))
 
 
 # --- sweep -----------------------------------------------------------------------------------
 def _cmd_sweep(args):
-    from ..fileio import write_bytes, write_csv
-    from ..harmonic import harmonic_response
+    from ..fileio import write_csv_chunks, write_npz
+    from ..harmonic import HarmonicResponse, harmonic_response
 
     p = load_params(args)
     out = output_path(args.out, (".csv", ".npz"))
-    freq = parse_values(args.freq, "--freq", "Hz")
+    freq = parse_values(args.freq, "--freq", "Hz", FREQUENCY)
     sweeps: dict[str, np.ndarray] = {}
+    fixed = set()
+    for s in args.set or []:
+        fixed.add(s.partition("=")[0].strip())
     for spec in args.vary or []:
         if "=" not in spec:
             raise RegensusInputError(f"--vary {spec!r}: expected KEY=VALUES, e.g. c_s=200:2000:10")
@@ -52,41 +74,60 @@ def _cmd_sweep(args):
             raise RegensusInputError(
                 f"--vary: unknown key {key!r}; valid keys: {', '.join(params_mod.NAMES)}"
             )
+        if key in sweeps:
+            raise RegensusInputError(f"--vary {key} is given twice; give it once")
         sweeps[key] = parse_values(values, f"--vary {key}", params_mod.FIELD_BY_NAME[key].unit)
     if args.cs is not None:
+        if "c_s" in sweeps:
+            raise RegensusInputError("--cs and --vary c_s both sweep c_s; give one")
         sweeps["c_s"] = parse_values(args.cs, "--cs", "N·s/m")
+    both = sorted(fixed & set(sweeps))
+    if both:
+        raise RegensusInputError(f"--set {both[0]} and a sweep of {both[0]} contradict; give one")
+    for k, v in sweeps.items():  # each value validated once, before the work
+        p.replace(**{k: v})
     axes = [freq] + list(sweeps.values())
-    points = int(np.prod([a.size for a in axes]))
-    if points > MAX_SWEEP_POINTS:
-        raise RegensusInputError(
-            f"sweep of {points} points is larger than {MAX_SWEEP_POINTS}: split it, or use the "
-            "Python API, which broadcasts without writing every point")
-    grids = np.meshgrid(*axes, indexing="ij")
-    p = p.replace(**{k: g for k, g in zip(sweeps, grids[1:])})
-    res = harmonic_response(p, grids[0], amplitude=args.amplitude, policy=args.tire_policy)
-    columns = {"frequency [Hz]": grids[0].ravel()}
-    for k, g in zip(sweeps, grids[1:]):
-        columns[f"{k} [{params_mod.FIELD_BY_NAME[k].unit}]"] = g.ravel()
-    for k in res.KEYS:
-        if k == "frequency":
-            continue
-        columns[f"{k} [{res.UNITS[k]}]"] = np.broadcast_to(getattr(res, k), grids[0].shape).ravel()
-    if out.suffix.lower() == ".csv":
-        write_csv(out, columns, header_comment=[
+    points = int(np.prod([float(a.size) for a in axes]))
+    is_csv = out.suffix.lower() == ".csv"
+    per_point = SWEEP_CSV_BYTES_PER_POINT if is_csv else SWEEP_NPZ_BYTES_PER_POINT
+    check_budget(points, MAX_SWEEP_POINTS, "sweep points",
+                 f"at most {MAX_SWEEP_POINTS} points (about {MAX_SWEEP_POINTS * per_point / 1e9:.1f}"
+                 f" GB of {'CSV' if is_csv else 'NPZ'}); split the sweep, or use the Python API, "
+                 "which broadcasts without writing every point")
+    shape = tuple(a.size for a in axes)
+    names = ["frequency [Hz]"] + [f"{k} [{params_mod.FIELD_BY_NAME[k].unit}]" for k in sweeps]
+    names += [f"{k} [{HarmonicResponse.UNITS[k]}]" for k in HarmonicResponse.KEYS
+              if k != "frequency"]
+
+    def chunks():
+        for lo in range(0, points, SWEEP_CHUNK):
+            idx = np.unravel_index(np.arange(lo, min(points, lo + SWEEP_CHUNK)), shape)
+            vals = [a[i] for a, i in zip(axes, idx)]
+            q = p.replace(**dict(zip(sweeps, vals[1:]))) if sweeps else p
+            r = harmonic_response(q, vals[0], amplitude=args.amplitude, policy=args.tire_policy)
+            cols = list(vals)
+            cols += [np.broadcast_to(getattr(r, k), vals[0].shape)
+                     for k in HarmonicResponse.KEYS if k != "frequency"]
+            yield cols
+
+    if is_csv:
+        write_csv_chunks(out, names, chunks(), header_comment=[
             f"regensus sweep over {' x '.join(['frequency'] + list(sweeps))}; "
             f"parameter set {p.name}; amplitude {args.amplitude:g} m",
         ])
     else:
-        import io
-
-        buf = io.BytesIO()
-        np.savez(buf, **{k.split(" ")[0]: np.asarray(v).reshape(grids[0].shape)
-                         for k, v in columns.items()},
-                 axes=np.array(["frequency"] + list(sweeps)))
-        write_bytes(out, buf.getvalue())
-    summary = {"file": str(out), "points": int(grids[0].size),
+        arrays = {n.split(" ")[0]: np.empty(points) for n in names}
+        lo = 0
+        for cols in chunks():
+            n = cols[0].size
+            for a, c in zip(arrays.values(), cols):
+                a[lo:lo + n] = c
+            lo += n
+        write_npz(out, {**{k: v.reshape(shape) for k, v in arrays.items()},
+                        "axes": np.array(["frequency"] + list(sweeps))})
+    summary = {"file": str(out), "points": points,
                "axes": {"frequency": freq.size, **{k: v.size for k, v in sweeps.items()}}}
-    emit(args, summary, f"wrote {grids[0].size} points to {out}")
+    emit(args, summary, f"wrote {points} points to {out}")
 
 
 # --- params ----------------------------------------------------------------------------------
@@ -118,7 +159,9 @@ def _cmd_tire_fit(args):
     from ..fileio import read_numeric_columns
     from ..tire import fit_tire_damping
 
-    cols = read_numeric_columns(args.data, "tire data file", ("frequency_hz", "c_t"))
+    cols = read_numeric_columns(args.data, "tire data file", ("frequency_hz", "c_t"),
+                                aliases={"frequency_hz": ("frequency [Hz]",),
+                                         "c_t": ("c_t [N·s/m]", "c_t_Ns_per_m")})
     f, c = cols["frequency_hz"], cols["c_t"]
     fit = fit_tire_damping(f, c)
     emit(args, fit.to_dict(),
@@ -133,9 +176,11 @@ def _cmd_tire_fit(args):
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("harmonic", help="steady-state response to a sine road")
-    sp.add_argument("--freq", type=float, required=True, help="excitation frequency [Hz]")
-    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
-    sp.add_argument("--amplitude", type=float, default=0.015, help="road amplitude [m]")
+    sp.add_argument("--freq", type=real("Hz", FREQUENCY), required=True,
+                    help="excitation frequency [Hz]")
+    sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
+                    help="road amplitude [m]")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_harmonic)
@@ -145,8 +190,9 @@ def register(sub):
     sp.add_argument("--cs", help="damper values [N·s/m]: start:stop:count or a,b,c")
     sp.add_argument("--vary", action="append", metavar="KEY=VALUES",
                     help="sweep any parameter, e.g. k_s=10000:20000:5 (repeatable)")
-    sp.add_argument("--amplitude", type=float, default=0.015, help="road amplitude [m]")
-    sp.add_argument("--out", required=True, help="output file, .csv or .npz")
+    sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
+                    help="road amplitude [m]")
+    sp.add_argument("--out", required=True, type=path_type, help="output file, .csv or .npz")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_sweep)
@@ -160,6 +206,7 @@ def register(sub):
     sp.set_defaults(func=_cmd_params)
 
     sp = sub.add_parser("tire-fit", help="fit the tire law c_t = alpha f^beta to measurements")
-    sp.add_argument("data", metavar="FILE.csv", help="columns frequency_hz and c_t [N·s/m]")
+    sp.add_argument("data", metavar="FILE.csv", type=path_type,
+                    help="columns frequency_hz (or 'frequency [Hz]') and c_t [N·s/m]")
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_tire_fit)
