@@ -204,7 +204,7 @@ def test_cli_simulate(run_cli, tmp_path):
 @pytest.mark.parametrize("args, fragment", [
     (["--road", "sine:1:0.015:10", "--load", "battery"], "use short, resistor"),
     (["--road", "sine:1:0.015:10", "--load", "resistor:-3"], "R >= 0"),
-    (["--road", "sine:1:0.015:10", "--inductance", "-1"], "--inductance -1 H"),
+    (["--road", "sine:1:0.015:10", "--inductance", "-1"], "--inductance = -1 H"),
     (["--road", "sine:1:0.015:10", "--load", "supercap:1,0.05"], "C,ESR,V0"),
     (["--road", "sine:1:0.015:10", "--dt", "0.1"], "dt = 0.1 s"),
     (["--road", "sine:1:0.015:10", "--road-file", "x.csv"], "give one road"),

@@ -2,7 +2,8 @@
 
 A quarter car with a hydraulic damper and a linear electromagnetic motor/generator in parallel,
 after the paper "Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-energy-regenerative suspension" (the README states the model and every reading of the paper), and beyond it.
+energy-regenerative suspension", and beyond it (the README states the model and every reading
+of the paper).
 """
 
 from .errors import ExtrapolationWarning, RegensusInputError

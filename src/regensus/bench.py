@@ -18,6 +18,21 @@ from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import harmonic_response
 from .harvester import Supercap, simulate_supercap
+from .limits import (
+    AMPLITUDE,
+    DAMPING,
+    DURATION,
+    FREQUENCY,
+    INDUCTANCE,
+    MAX_BENCH_POINTS,
+    MAX_HARVEST_SAMPLES,
+    MAX_ODE_STEPS,
+    as_float_array,
+    check_budget,
+    check_range,
+    toml_number,
+    toml_numbers,
+)
 from .params import Params
 
 PAPER_FREQUENCIES = (0.5,) + tuple(float(f) for f in range(1, 16))
@@ -39,14 +54,23 @@ class Protocol:
     coil_inductance: float = 0.0  #: motor coil inductance [H] (0: none)
 
     def __post_init__(self):
-        f = np.asarray(self.frequencies, dtype=float)
-        d = np.asarray(self.dampers, dtype=float)
+        f = as_float_array(self.frequencies, "protocol frequencies", "Hz")
+        d = as_float_array(self.dampers, "protocol dampers", "N·s/m")
         if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
             raise RegensusInputError("protocol frequencies [Hz] must be a non-empty list, > 0")
+        check_range(f, "protocol frequency", "Hz", FREQUENCY)
         if np.unique(f).size != f.size:
             raise RegensusInputError("protocol frequencies [Hz] must not repeat")
         if d.size == 0 or np.any(~np.isfinite(d) | (d < 0)):
             raise RegensusInputError("protocol dampers [N·s/m] must be a non-empty list, >= 0")
+        check_range(d, "protocol damper", "N·s/m", DAMPING)
+        if np.unique(d).size != d.size:
+            raise RegensusInputError("protocol dampers [N·s/m] must not repeat")
+        check_budget(f.size * d.size, MAX_BENCH_POINTS, "bench points (frequencies x dampers)")
+        check_range(self.duration, "protocol duration", "s", DURATION)
+        check_range(self.amplitude_low, "protocol amplitude_low", "m", AMPLITUDE)
+        check_range(self.amplitude_high, "protocol amplitude_high", "m", AMPLITUDE)
+        check_range(self.coil_inductance, "protocol coil_inductance", "H", INDUCTANCE)
         for name, unit in (("amplitude_low", "m"), ("amplitude_high", "m"),
                            ("duration", "s"), ("low_amplitude_up_to", "Hz")):
             v = getattr(self, name)
@@ -91,13 +115,41 @@ def load_protocol(path) -> Protocol:
     if bad:
         raise RegensusInputError(f"{path}: unknown supercap key {bad[0]!r}; valid: "
                                  f"{', '.join(sorted(_SUPERCAP_KEYS))}")
+    if not isinstance(sc, dict):
+        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got {sc!r}")
+    units = {"frequencies": "Hz", "dampers": "N·s/m", "low_amplitude_up_to": "Hz",
+             "amplitude_low": "m", "amplitude_high": "m", "duration": "s", "window": "1",
+             "coil_inductance": "H", "capacitance": "F", "esr": "Ω", "v0": "V",
+             "diode_drop": "V", "leakage": "Ω", "v_max": "V"}
+    for k in list(doc):
+        if k in ("frequencies", "dampers"):
+            doc[k] = toml_numbers(doc[k], f"{path}: {k}", units[k])
+        else:
+            doc[k] = toml_number(doc[k], f"{path}: {k}", units[k])
+    for k in list(sc):
+        sc[k] = toml_number(sc[k], f"{path}: supercap.{k}", units[k])
     try:
-        for k in ("frequencies", "dampers"):
-            if k in doc:
-                doc[k] = tuple(float(x) for x in doc[k])
         return Protocol(**doc, supercap=Supercap(**sc))
     except (TypeError, ValueError) as exc:  # includes RegensusInputError from the checks
         raise RegensusInputError(f"{path}: {exc}") from None
+
+
+def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn") -> None:
+    """Refuse, before any work, a protocol whose bench run would exceed the work budgets: the
+    output samples and the integration steps estimated from the stiffest point."""
+    from .harvester import estimate_steps
+
+    f = np.asarray(protocol.frequencies, float)
+    n = f.size * len(protocol.dampers)
+    check_budget(n * (protocol.duration * max(400.0, 20 * f.max()) + 1), MAX_HARVEST_SAMPLES,
+                 "output samples (points x duration x sample rate)",
+                 "fewer points or a shorter duration")
+    c_t = float(np.max(params.tire_damping(f, policy=policy)))
+    steps = estimate_steps(params, max(protocol.dampers), c_t, protocol.supercap,
+                           protocol.duration, 0.25 / f.max(), protocol.coil_inductance)
+    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
+                 "this parameter set makes the harvester's equations stiff: check the masses, "
+                 "the tire law and the capacitance, or shorten the duration")
 
 
 @dataclass

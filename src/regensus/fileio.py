@@ -19,7 +19,6 @@ from pathlib import Path
 
 import numpy as np
 
-
 #: the longest output file name [bytes]: the temporary name beside it adds up to 40 more, and
 #: most file systems stop at 255
 MAX_NAME_BYTES = 200

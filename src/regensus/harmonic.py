@@ -20,7 +20,7 @@ import numpy as np
 from .errors import RegensusInputError
 from .limits import AMPLITUDE, check_range
 from .params import Params
-from .tire import check_frequency, tire_damping
+from .tire import check_frequency
 
 SQRT2 = np.sqrt(2.0)
 
@@ -312,7 +312,7 @@ def harmonic_response(params: Params, frequency, amplitude=0.015,
     f = check_frequency(frequency)
     Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
     p = params
-    c_t = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)
+    c_t = p.tire_damping(f, policy=policy)
     c_eq = p.c_eq
     k = _evaluate((p.m_s, p.m_t, p.k_s, p.k_t, p.c_s, c_eq, c_t, 2 * np.pi * f, Z))
     return HarmonicResponse(

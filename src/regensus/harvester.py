@@ -7,10 +7,13 @@ resistance ``ESR``, initial voltage ``V0``, optional parallel leakage and voltag
 
 The bridge conducts only while ``|e| > v_c + 2 V_d``; the current is then
 ``(|e| - 2 V_d - v_c) / (R_m + ESR)``. The system is nonlinear and is integrated by SciPy's
-``solve_ivp`` (explicit Runge-Kutta: the circuit has no inductance, so it is not stiff). The
-right-hand side is continuous across diode switching (the current is a ``max(0, ...)``), so the
-error control locates the switching; the energy books are kept as extra integrated states, each
-power integrated with the same error control, so they balance to the solver tolerance:
+``solve_ivp``: without a coil inductance by explicit Runge-Kutta (RK45), which suits it as long as
+neither the mechanics nor the circuit (time constant ``C (R_m + ESR)``) is stiff, a condition
+checked before the run (:func:`estimate_steps`); with an inductance the current becomes a state,
+the bridge gets a smooth law and the stiff system is integrated by LSODA (see ``_inductive``).
+The right-hand side is continuous across diode switching (the current is a ``max(0, ...)``), so
+the error control locates the switching; the energy books are kept as extra integrated states,
+each power integrated with the same error control, so they balance to the solver tolerance:
 
 ``mechanical work on the motor = (k_f / k_e) x electrical energy`` and
 ``electrical energy = coil loss + ESR loss + diode loss + leakage + shunt + stored in C``.
@@ -26,8 +29,17 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import RegensusInputError
+from .limits import (
+    CAPACITANCE,
+    DURATION,
+    MAX_HARVEST_SAMPLES,
+    MAX_ODE_STEPS,
+    RESISTANCE,
+    VOLTAGE,
+    check_budget,
+    check_range,
+)
 from .params import Params
-from .tire import tire_damping
 
 
 @dataclass(frozen=True)
@@ -42,15 +54,19 @@ class Supercap:
     v_max: float | None = None  #: voltage limit [V], held by a shunt (None: none)
 
     def __post_init__(self):
-        checks = (("capacitance", "F", False), ("esr", "Ω", True), ("v0", "V", True),
-                  ("diode_drop", "V", True), ("leakage", "Ω", False), ("v_max", "V", False))
-        for name, unit, zero_ok in checks:
+        checks = (("capacitance", "F", CAPACITANCE, False), ("esr", "Ω", RESISTANCE, True),
+                  ("v0", "V", VOLTAGE, True), ("diode_drop", "V", VOLTAGE, True),
+                  ("leakage", "Ω", RESISTANCE, False), ("v_max", "V", VOLTAGE, False))
+        for name, unit, bounds, zero_ok in checks:
             v = getattr(self, name)
             if v is None and name in ("leakage", "v_max"):
                 continue
-            if v is None or not np.isfinite(v) or v < 0 or (v == 0 and not zero_ok):
+            if v is None or isinstance(v, (bool, str)) or not isinstance(v, (int, float)):
+                raise RegensusInputError(f"supercap {name} = {v!r} {unit}: must be a number")
+            if not np.isfinite(v) or v < 0 or (v == 0 and not zero_ok):
                 need = ">= 0" if zero_ok else "> 0"
                 raise RegensusInputError(f"supercap {name} = {v} {unit}: must be {need}")
+            check_range(v, f"supercap {name}", unit, bounds)
         if self.v_max is not None and self.v0 > self.v_max:
             raise RegensusInputError(
                 f"supercap v0 = {self.v0:g} V is above its limit v_max = {self.v_max:g} V")
@@ -137,7 +153,8 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       supercap: Supercap = Supercap(), sample_rate: float = 400.0,
                       rtol: float = 1e-7, policy: str = "warn",
                       progress: bool = False, initial=None, t0: float = 0.0,
-                      road=None, c_t=None, inductance: float = 0.0) -> HarvestRun:
+                      road=None, c_t=None, inductance: float = 0.0,
+                      phase=0.0) -> HarvestRun:
     """Integrate sine-road cases with the rectifier-supercapacitor load, all at once.
 
     Parameters
@@ -170,12 +187,16 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         Coil inductance ``L`` [H]. With ``L > 0`` the coil current is a state,
         ``L di/dt = e - R_m i - v_bridge(i)``, with a smooth bridge law (see ``_inductive``),
         integrated by LSODA case by case.
+    phase : float or array
+        Phase of each case's road at ``t0`` [rad]: ``Z sin(2 pi f (t - t0) + phase)``.
     """
+    from .tire import check_frequency
+
     p = params
-    f, Z, cs = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(frequency,
-                                                                            amplitude, c_s))
-    if not (np.isfinite(duration) and duration > 0):
-        raise RegensusInputError(f"duration = {duration:g} s must be > 0")
+    check_frequency(frequency)
+    f, Z, cs, ph = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(
+        frequency, amplitude, c_s, phase))
+    check_range(duration, "duration", "s", DURATION)
     if np.any(~np.isfinite(f) | (f <= 0)) or np.any(~np.isfinite(Z) | (Z <= 0)) or \
             np.any(~np.isfinite(cs) | (cs < 0)):
         raise RegensusInputError("cases need frequency > 0 Hz, amplitude > 0 m, c_s >= 0 N·s/m")
@@ -183,13 +204,13 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     w = 2 * np.pi * f
     if road is None:
         sample_rate = max(sample_rate, 20 * f.max())
-        ct = np.asarray(tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)) * \
+        ct = np.asarray(p.tire_damping(f, policy=policy)) * \
             np.ones(n)
         max_step = 0.25 / f.max()
 
         def road_at(t):  # z_g and dz_g/dt of every case at times t (relative to t0)
-            return Z[..., None] * np.sin(w[..., None] * t), \
-                Z[..., None] * w[..., None] * np.cos(w[..., None] * t)
+            arg = w[..., None] * t + ph[..., None]
+            return Z[..., None] * np.sin(arg), Z[..., None] * w[..., None] * np.cos(arg)
     else:
         if n != 1:
             raise RegensusInputError("a sampled road is simulated as one case")
@@ -206,6 +227,15 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         def road_at(t):
             tt = np.clip(np.asarray(t, dtype=float), road.t[0], road.t[-1])
             return spline(tt)[None, ...], velocity(tt)[None, ...]
+    check_budget(float(n) * (duration * sample_rate + 1), MAX_HARVEST_SAMPLES,
+                 "output samples (cases x duration x sample rate)",
+                 "fewer cases or a shorter duration")
+    steps = estimate_steps(p, float(np.max(cs)), float(np.max(ct)), supercap, duration,
+                           max_step, inductance)
+    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest "
+                 f"time constant, {1 / max(steps / duration, 1e-300):.2g} s, and the duration)",
+                 "this parameter set makes the harvester's equations stiff: check the masses, "
+                 "the tire law and the capacitance, or shorten the duration")
     R = p.R_m + supercap.esr
     vd2 = 2 * supercap.diode_drop
     C = supercap.capacitance
@@ -309,6 +339,52 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       final_state=Y[:_N_MECH, :, -1])
 
 
+#: stability limit of RK45 on the negative real axis, |lambda| h (Hairer-Wanner)
+RK45_STABILITY = 3.3
+
+
+def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, duration: float,
+                   max_step: float, inductance: float = 0.0) -> float:
+    """Estimated integration steps of a harvester run: the larger of the accuracy steps
+    (``duration / max_step``) and, for the explicit RK45, the stability steps
+    ``duration |lambda_max| / 3.3`` of the fastest mode of the mechanics (the motor conducting
+    into the capacitor's ESR) or of the circuit (``1 / (C (R_m + ESR))``, leakage included).
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    c_s : float
+        The largest damper of the run [N·s/m].
+    c_t : float
+        The largest tire damping of the run [N·s/m].
+    supercap : Supercap
+        The load.
+    duration : float
+        Simulated time [s].
+    max_step : float
+        The solver's largest step [s].
+    inductance : float
+        Coil inductance [H]; with one the stiff solver (LSODA) needs no stability steps.
+
+    Returns
+    -------
+    float
+        The estimated number of steps [1].
+    """
+    from .timedomain import linear_model
+
+    accuracy = duration / max_step
+    if inductance > 0:
+        return accuracy
+    q = params.replace(c_s=c_s, R_L=supercap.esr)
+    lam_mech = float(np.max(np.abs(np.linalg.eigvals(linear_model(q, c_t).A))))
+    R = params.R_m + supercap.esr
+    g_leak = 0.0 if supercap.leakage is None else 1.0 / supercap.leakage
+    lam_el = (1.0 / R + g_leak) / supercap.capacitance
+    return max(accuracy, duration * max(lam_mech, lam_el) / RK45_STABILITY)
+
+
 #: current scale of the smooth diode-bridge law used with a coil inductance [A]
 BRIDGE_CURRENT_SCALE = 1e-3
 
@@ -401,25 +477,40 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
     summed energy books [J], the harvested energy and the recovery efficiency to the capacitor
     (energy stored / energy from the road), and the time series.
     """
-    from .road import SampledRoad
+    import warnings
+
+    from .limits import AMPLITUDE, FREQUENCY
+    from .road import SampledRoad, segment_phases
     from .timedomain import resolve_ct
 
     p = params
     pieces = [road] if isinstance(road, SampledRoad) else list(road)
+    if not pieces:
+        raise RegensusInputError("no road segments to simulate")
+    phases = [(0.0, 0.0)] if isinstance(road, SampledRoad) else segment_phases(pieces)
     state, t0, segs, runs = None, 0.0, [], []
     totals: dict = {}
-    for k, seg in enumerate(pieces):
+    for k, (seg, (phase, jump)) in enumerate(zip(pieces, phases)):
         if isinstance(seg, SampledRoad):
             ct, how = resolve_ct(p, seg, ct_rule, policy)
-            f, Z, T = seg.dominant_frequency(), float(np.max(np.abs(seg.z_g))), float(seg.t[-1])
-            run = simulate_supercap(p, max(f, 1e-9), max(Z, 1e-12), p.c_s, T, supercap,
+            # the sampled road drives the run; its dominant frequency and peak only label it
+            # (a flat road has neither: the labels are then the ends of the allowed ranges)
+            f = min(max(seg.dominant_frequency(), FREQUENCY[0]), FREQUENCY[1])
+            Z = min(max(float(np.max(np.abs(seg.z_g))), AMPLITUDE[0]), AMPLITUDE[1])
+            T = float(seg.t[-1])
+            run = simulate_supercap(p, f, Z, p.c_s, T, supercap,
                                     policy=policy, initial=state, t0=t0, road=seg, c_t=ct,
                                     progress=progress, inductance=inductance)
         else:
+            if jump:
+                warnings.warn(
+                    f"the road jumps by {jump * 1000:.3g} mm at t = {t0:g} s: segment {k + 1}'s "
+                    f"amplitude {seg.amplitude * 1000:g} mm does not reach the height the road "
+                    "has there", UserWarning, stacklevel=2)
             f, Z, T, how = seg.frequency, seg.amplitude, seg.duration, "law at the segment"
             run = simulate_supercap(p, f, Z, p.c_s, T, supercap, sample_rate=1.0 / dt,
                                     policy=policy, initial=state, t0=t0, progress=progress,
-                                    inductance=inductance)
+                                    inductance=inductance, phase=phase)
         pw = run.window_powers(window)
         segs.append({"index": k, "frequency": float(f), "amplitude": float(Z), "duration": T,
                      "t_start": t0, "c_t": float(run.c_t[0]), "ct_rule": how,

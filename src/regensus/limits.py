@@ -37,8 +37,8 @@ DURATION = (1e-6, 1e5)
 TIME_STEP = (1e-6, 1.0)
 #: coil inductance [H]
 INDUCTANCE = (0.0, 10.0)
-#: supercapacitor capacitance [F]
-CAPACITANCE = (1e-6, 1e5)
+#: supercapacitor capacitance [F] (up to "infinite": the limit where the bridge is a linear motor)
+CAPACITANCE = (1e-6, 1e9)
 #: resistances of the circuit (ESR, leakage) [Ω]
 RESISTANCE = (0.0, 1e12)
 #: voltages of the circuit (initial, diode drop, limit) [V]
@@ -174,6 +174,28 @@ def check_budget(amount: float, limit: float, what: str, advice: str = "") -> No
         tail = f"; {advice}" if advice else ""
         raise RegensusInputError(
             f"this request needs {amount:.3g} {what}, more than the limit of {limit:.3g}{tail}")
+
+
+def toml_number(value, where: str, unit: str) -> float:
+    """A number read from a TOML file: an int or float, finite; a boolean, a string, a list or a
+    table, or an integer too large for a float, is refused naming ``where``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise RegensusInputError(f"{where} = {value!r} [{unit}] is not a number")
+    try:
+        v = float(value)
+    except OverflowError:
+        raise RegensusInputError(f"{where} = {str(value)[:20]}... [{unit}] is too large "
+                                 "for a number") from None
+    if not math.isfinite(v):
+        raise RegensusInputError(f"{where} = {v} [{unit}] must be finite")
+    return v
+
+
+def toml_numbers(value, where: str, unit: str) -> tuple[float, ...]:
+    """A list of numbers read from a TOML file (see :func:`toml_number`)."""
+    if not isinstance(value, list):
+        raise RegensusInputError(f"{where} = {value!r} [{unit}] must be a list of numbers")
+    return tuple(toml_number(v, f"{where}[{i}]", unit) for i, v in enumerate(value))
 
 
 def check_seed(seed, name: str = "seed") -> int:

@@ -28,7 +28,6 @@ import numpy as np
 from .errors import RegensusInputError, check_positive
 from .harmonic import KERNEL_KEYS, _kernel
 from .params import FIELD_BY_NAME, Params
-from .tire import tire_damping
 
 FORMS = ("ratio", "deficit", "printed")
 #: Table 2 of the paper: (r1, r2, r3) at the body (1 Hz) and wheel (10 Hz) resonances
@@ -144,8 +143,7 @@ class Objective:
         self.efficiency = efficiency
         self.constraints = constraints if constraints is not None else Constraints()
         self.variables = tuple(variables)
-        self._c_t = tire_damping(self.frequency, params.alpha, params.beta, params.f_min,
-                                 params.f_max, policy=policy)
+        self._c_t = params.tire_damping(self.frequency, policy=policy)
         self._omega = 2 * np.pi * self.frequency
         if efficiency == "load" and "R_L" not in self.variables and params.R_L == 0:
             raise RegensusInputError(

@@ -173,6 +173,14 @@ class Params:
         share = np.where(k_f > 0, self.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
         return share[()] if share.ndim == 0 else share
 
+    def tire_damping(self, frequency, policy: str = "warn"):
+        """The tire damping law of this set at ``frequency`` [Hz]: ``c_t = alpha f^beta``
+        [N·s/m], Eq. (2.1), under the extrapolation ``policy`` (see :mod:`regensus.tire`)."""
+        from .tire import tire_damping
+
+        return tire_damping(frequency, self.alpha, self.beta, self.f_min, self.f_max,
+                            policy=policy)
+
     @property
     def static_wheel_load(self):
         """Static load of the wheel on the road, ``(m_s + m_t) G`` [N]."""

@@ -25,11 +25,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import RegensusInputError, check_positive
+from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import _kernel
+from .limits import (
+    FREQUENCY,
+    GD0,
+    MAX_LINES,
+    MAX_ROUTE_SEGMENTS,
+    SPEED,
+    WAVINESS,
+    check_count,
+    check_range,
+    toml_number,
+)
 from .params import Params
-from .tire import tire_damping
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}  #: G_d(n0) [m^3]
@@ -46,17 +56,20 @@ def class_gd0(road_class: str) -> float:
 
 
 def check_speed(speed) -> np.ndarray:
-    """Vehicle speed [m/s] as an array, finite and > 0."""
-    return check_positive(speed, "speed", "m/s")
+    """Vehicle speed [m/s] as an array, finite and inside ``limits.SPEED``."""
+    return check_range(speed, "speed", "m/s", SPEED)
 
 
 def check_band(band) -> tuple[float, float]:
+    """A temporal frequency band ``(low, high)`` [Hz] with ``low < high``, inside the
+    documented frequency range."""
     try:
         lo, hi = (float(b) for b in band)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise RegensusInputError(f"band {band!r}: expected LO:HI in Hz") from None
     if not (np.isfinite(lo) and np.isfinite(hi)) or lo <= 0 or lo >= hi:
         raise RegensusInputError(f"band {lo:g}:{hi:g} Hz is empty or inverted: need 0 < LO < HI")
+    check_range(np.array([lo, hi]), "band edge", "Hz", FREQUENCY)
     return lo, hi
 
 
@@ -111,6 +124,10 @@ class RandomRoadResponse:
     tire_load_rms: np.ndarray  #: [N]
     tire_load_ratio: np.ndarray  #: RMS tire dynamic load / static wheel load (m_s + m_t) g [1]
     stroke_rms: np.ndarray  #: [m]
+    tire_force_rms: np.ndarray  #: RMS dynamic tire force, spring and damping [N]
+    #: probability that the dynamic tire force reaches the static wheel load, the wheel leaving
+    #: the road: ``P(F <= -W) = erfc(W / (sqrt(2) F_rms)) / 2`` for the Gaussian force [1]
+    lift_off_probability: np.ndarray
     speed: np.ndarray  #: [m/s]
     gd0: np.ndarray  #: [m^3]
     waviness: float
@@ -118,7 +135,12 @@ class RandomRoadResponse:
     lines: int
 
     KEYS = ("p_cs", "p_ct", "p_out", "p_in", "p_load", "eta", "body_acc_rms",
-            "body_acc_wk_rms", "tire_load_rms", "tire_load_ratio", "stroke_rms")
+            "body_acc_wk_rms", "tire_load_rms", "tire_load_ratio", "stroke_rms",
+            "tire_force_rms", "lift_off_probability")
+    UNITS = {"p_cs": "W", "p_ct": "W", "p_out": "W", "p_in": "W", "p_load": "W", "eta": "1",
+             "body_acc_rms": "m/s^2", "body_acc_wk_rms": "m/s^2", "tire_load_rms": "N",
+             "tire_load_ratio": "1", "stroke_rms": "m", "tire_force_rms": "N",
+             "lift_off_probability": "1", "speed": "m/s", "gd0": "m^3", "band": "Hz"}
 
     def to_dict(self) -> dict:
         out = {}
@@ -126,36 +148,92 @@ class RandomRoadResponse:
             v = np.asarray(getattr(self, k))
             out[k] = v.item() if v.ndim == 0 else v.tolist()
         out.update(waviness=self.waviness, band=list(self.band), lines=self.lines)
+        out["units"] = dict(self.UNITS)
         return out
+
+
+#: Gauss-Legendre nodes per panel of the spectral grid
+GL_NODES = 4
+#: growth of the refined panels away from a mode, as a power of 2
+REFINE_STEP = 0.5
+#: a mode is refined when its half-power width ``2 zeta f_n`` is below this many base panels
+REFINE_BELOW_PANELS = 64
+
+
+def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode_damping=()):
+    """Nodes [Hz] and weights [Hz] of the spectral integration over ``band``.
+
+    Composite Gauss-Legendre (:data:`GL_NODES` nodes a panel) on ``lines / GL_NODES`` panels
+    spaced geometrically, plus, around each lightly damped mode (natural frequency ``f_n``,
+    damping ratio ``zeta``), panel edges at ``f_n +- zeta f_n 2^(k/2)`` from a sixteenth of the
+    half-power half-width up to the base spacing: a resonance of any sharpness is resolved by the
+    same number of panels, so the integral keeps its accuracy as ``zeta -> 0``.
+
+    Parameters
+    ----------
+    band : (low, high)
+        Temporal frequency band [Hz].
+    lines : int
+        Nodes of the base grid (rounded to whole panels).
+    mode_frequency, mode_damping : array_like
+        Natural frequencies [Hz] and damping ratios [1] of the modes to resolve.
+
+    Returns
+    -------
+    (f, weights) : arrays
+        ``integral g df ~ sum(weights * g(f))``.
+    """
+    lo, hi = check_band(band)
+    lines = check_count(lines, "lines", 10, MAX_LINES)
+    panels = max(lines // GL_NODES, 2)
+    edges = [np.geomspace(lo, hi, panels + 1)]
+    ratio = (hi / lo) ** (1.0 / panels) - 1.0  # base panel width / frequency
+    for fn, z in zip(np.ravel(mode_frequency), np.ravel(mode_damping)):
+        if not (lo < fn < hi) or not np.isfinite(z) or 2 * z >= REFINE_BELOW_PANELS * ratio:
+            continue
+        half = max(z, 1e-15) * fn
+        top = np.log2(max(ratio * fn / half, 1.0)) + 1.0
+        d = half * 2.0 ** np.arange(-4.0, top + REFINE_STEP, REFINE_STEP)
+        edges.append(np.concatenate([[fn], fn - d, fn + d]))
+    e = np.unique(np.clip(np.concatenate(edges), lo, hi))
+    e = e[np.concatenate([[True], np.diff(e) > 1e-14 * e[1:]])]
+    x, w = np.polynomial.legendre.leggauss(GL_NODES)
+    mid, half = 0.5 * (e[1:] + e[:-1]), 0.5 * np.diff(e)
+    f = (mid[:, None] + half[:, None] * x).ravel()
+    weights = (half[:, None] * w).ravel()
+    return f, weights
 
 
 def unit_spectra(params: Params, band=DEFAULT_BAND, lines: int = 10000, policy="warn",
                  c_s=None, frequency=None):
     """Per-unit-amplitude responses on the frequency grid: the integrands before the PSD.
 
-    Returns ``(f, weights, spectra)``: trapezoid weights [Hz] and a dict of arrays whose last
-    axis is frequency (others broadcast from ``c_s``).
+    Returns ``(f, weights, spectra)``: quadrature weights [Hz] and a dict of arrays whose last
+    axis is frequency (others broadcast from ``c_s``). Without ``frequency`` the grid is
+    :func:`spectral_grid`, refined around the model's modes (``timedomain.modes``); with it,
+    the given grid and trapezoid weights.
     """
+    from .timedomain import modes
+
     p = params
     if frequency is None:
-        lo, hi = check_band(band)
-        if int(lines) != lines or lines < 10:
-            raise RegensusInputError(f"lines = {lines}: need a whole number >= 10")
-        f = np.geomspace(lo, hi, int(lines))
+        fn, zeta = modes(p, c_s, policy="clamp")
+        f, wts = spectral_grid(band, lines, fn, zeta)
     else:
         f = np.asarray(frequency, dtype=float)
-    wts = np.zeros_like(f)
-    d = np.diff(f)
-    wts[:-1] += d / 2
-    wts[1:] += d / 2
+        wts = np.zeros_like(f)
+        d = np.diff(f)
+        wts[:-1] += d / 2
+        wts[1:] += d / 2
     cs = p.c_s if c_s is None else np.asarray(c_s, dtype=float)[..., None]
-    ct = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)
+    ct = p.tire_damping(f, policy=policy)
     out = _kernel(p.m_s, p.m_t, p.k_s, p.k_t, cs, p.c_eq, ct, 2 * np.pi * f, 1.0)
-    eta, p_cs, p_ct, p_out, p_in, body, tire, _force, stroke = out
+    eta, p_cs, p_ct, p_out, p_in, body, tire, force, stroke = out
     wk = wk_weighting(f)
     spectra = {"p_cs": p_cs, "p_ct": p_ct, "p_out": p_out, "p_in": p_in,
                "body_acc_sq": body ** 2 / 2, "body_acc_wk_sq": (body * wk) ** 2 / 2,
-               "tire_load_sq": tire ** 2 / 2, "stroke_sq": stroke ** 2 / 2}
+               "tire_load_sq": tire ** 2 / 2, "tire_force_sq": force ** 2 / 2,
+               "stroke_sq": stroke ** 2 / 2}
     return f, wts, spectra
 
 
@@ -184,12 +262,14 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         Dampers [N·s/m] to evaluate at once (a new leading axis of the result).
     """
     p = params
-    if not (np.isfinite(waviness) and waviness > 0):
-        raise RegensusInputError(f"waviness w = {waviness:g} must be > 0")
-    g0 = np.asarray(class_gd0(road_class) if gd0 is None else gd0, dtype=float)
-    if np.any(~np.isfinite(g0) | (g0 <= 0)):
-        raise RegensusInputError("G_d(n0) [m^3] must be finite and > 0")
+    waviness = float(check_range(waviness, "waviness w", "1", WAVINESS))
+    g0 = (np.asarray(class_gd0(road_class)) if gd0 is None
+          else check_range(gd0, "G_d(n0)", "m^3", GD0))
     v = check_speed(speed)
+    if c_s is not None:
+        from .params import _check
+
+        _check("c_s", c_s)
     f, wts, spec = unit_spectra(p, band, lines, policy, c_s)
     # G_z(f) = G_d0 n0^w v^(w-1) f^-w: separable into a road factor and a spectral shape
     shape = f ** (-waviness) * wts
@@ -201,12 +281,17 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
 
     p_cs, p_ct, p_out, p_in = (scaled(k) for k in ("p_cs", "p_ct", "p_out", "p_in"))
     tire_rms = scaled("tire_load_sq", 0.5)
+    force_rms = scaled("tire_force_sq", 0.5)
+    from scipy.special import erfc
+
+    lift = 0.5 * erfc(p.static_wheel_load / (np.sqrt(2.0) * force_rms))
     return RandomRoadResponse(
         p_cs=p_cs, p_ct=p_ct, p_out=p_out, p_in=p_in,
         p_load=p_out * p.electric_share * p.load_share,
         eta=p_out / (p_cs + p_ct + p_out), body_acc_rms=scaled("body_acc_sq", 0.5),
         body_acc_wk_rms=scaled("body_acc_wk_sq", 0.5), tire_load_rms=tire_rms,
         tire_load_ratio=tire_rms / p.static_wheel_load, stroke_rms=scaled("stroke_sq", 0.5),
+        tire_force_rms=force_rms, lift_off_probability=lift,
         speed=v, gd0=g0, waviness=float(waviness), band=tuple(check_band(band)),
         lines=int(lines))
 
@@ -315,9 +400,23 @@ def load_route(path) -> list[RouteSegment]:
     segs = doc.get("segment")
     if set(doc) - {"segment", "name"} or not isinstance(segs, list) or not segs:
         raise RegensusInputError(f"{path}: a route is a list of [[segment]] tables")
+    if len(segs) > MAX_ROUTE_SEGMENTS:
+        raise RegensusInputError(f"{path}: {len(segs)} segments, more than the limit of "
+                                 f"{MAX_ROUTE_SEGMENTS}")
     out = []
+    units = {"gd0": "m^3", "waviness": "1", "speed": "m/s", "speed_kmh": "km/h",
+             "duration_s": "s", "duration_h": "h", "distance_m": "m", "distance_km": "km",
+             "c_s": "N·s/m"}
     for i, s in enumerate(segs, 1):
         where = f"{path}: segment {i}"
+        if not isinstance(s, dict):
+            raise RegensusInputError(f"{where}: a segment is a [[segment]] table, got {s!r}")
+        for k, unit in units.items():
+            if k in s:
+                toml_number(s[k], f"{where}: {k}", unit)
+        for k in ("class", "name"):
+            if k in s and not isinstance(s[k], str):
+                raise RegensusInputError(f"{where}: {k} = {s[k]!r} must be text")
         bad = sorted(set(s) - _SEGMENT_KEYS)
         if bad:
             raise RegensusInputError(f"{where}: unknown key {bad[0]!r}; valid: "
@@ -342,20 +441,29 @@ def load_route(path) -> list[RouteSegment]:
             T = {"duration_s": x, "duration_h": 3600 * x, "distance_m": x / v,
                  "distance_km": 1000 * x / v}[k]
             cs = float(s["c_s"]) if "c_s" in s else None
-            if cs is not None and not (np.isfinite(cs) and cs >= 0):
-                raise RegensusInputError(f"c_s = {cs:g} N·s/m must be >= 0")
-            if not (np.isfinite(gd0) and gd0 > 0):
-                raise RegensusInputError(f"gd0 = {gd0:g} m^3 must be > 0")
+            if cs is not None:
+                from .params import _check
+
+                _check("c_s", cs)
+            check_range(gd0, "gd0", "m^3", GD0)
+            wav = float(check_range(s.get("waviness", 2.0), "waviness", "1", WAVINESS))
+            check_range(T, "duration", "s", (1e-6, 1e9))
         except (TypeError, ValueError) as exc:
             raise RegensusInputError(f"{where}: {exc}") from None
         out.append(RouteSegment(str(s.get("name", f"segment {i}")), gd0, s.get("class"),
-                                float(s.get("waviness", 2.0)), v, T, cs))
+                                wav, v, T, cs))
     return out
 
 
 def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND,
                  lines: int = 4000, policy="warn") -> dict:
     """Harvested energy, mean power and comfort / road holding per segment and in total."""
+    segments = list(segments)
+    if not segments:
+        raise RegensusInputError("route_energy: the route has no segments")
+    if not all(isinstance(s, RouteSegment) for s in segments):
+        raise RegensusInputError("route_energy: segments must be RouteSegment objects "
+                                 "(see load_route)")
     rows = []
     for s in segments:
         p = params if s.c_s is None else params.replace(c_s=s.c_s)

@@ -19,7 +19,6 @@ from . import plots
 from .fileio import atomic_directory, write_csv, write_json
 from .harmonic import harmonic_response
 from .params import Params, preset
-from .tire import tire_damping
 
 #: the Fig. 5 road: four 10 s sine segments with the paper's amplitudes; the frequencies (not
 #: given in the paper) are ours: the body resonance, a mid frequency in the 15 mm band, the wheel
@@ -127,8 +126,8 @@ def _reading(summary, number, computed: str, values: dict | None = None):
 def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Model: tire law (Fig. 1), c_eq and the headline efficiencies."""
     f = np.linspace(p.f_min, p.f_max, 500)
-    ct = tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max)
-    ct10 = float(tire_damping(10.0, p.alpha, p.beta, p.f_min, p.f_max))
+    ct = p.tire_damping(f)
+    ct10 = float(p.tire_damping(10.0))
     write_csv(out / "fig1_tire_damping.csv", {"frequency [Hz]": f, "c_t [N·s/m]": ct})
     _figure(summary, out, plots.tire_damping_figure(f, ct, 10.0, 382.0, ct10, (p.f_min, p.f_max)),
             "fig1_tire_damping.png", "Fig. 1: tire damping c_t = alpha f^beta, Eq. (2.1), with "

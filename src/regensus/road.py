@@ -14,6 +14,16 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_numeric_columns
+from .limits import (
+    AMPLITUDE,
+    DURATION,
+    FREQUENCY,
+    MAX_SAMPLES,
+    SPEED,
+    TIME_STEP,
+    check_budget,
+    check_range,
+)
 
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
@@ -21,17 +31,46 @@ MIN_SAMPLES_PER_PERIOD = 20
 
 @dataclass(frozen=True)
 class SineSegment:
-    """``z_g = amplitude sin(2 pi frequency (t - t_start))`` for ``duration`` seconds."""
+    """``z_g = amplitude sin(2 pi frequency (t - t_start) + phase)`` for ``duration`` seconds.
+
+    In a sequence of segments each one's phase is chosen so that the road's height is
+    continuous (see :func:`segment_phases`).
+    """
 
     frequency: float  #: [Hz]
     amplitude: float  #: [m]
     duration: float  #: [s]
 
     def __post_init__(self):
-        for name, unit in (("frequency", "Hz"), ("amplitude", "m"), ("duration", "s")):
+        for name, unit, bounds in (("frequency", "Hz", FREQUENCY), ("amplitude", "m", AMPLITUDE),
+                                   ("duration", "s", DURATION)):
             v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise RegensusInputError(f"sine segment {name} = {v:g} {unit} must be > 0")
+            check_range(v, f"sine segment {name}", unit, bounds)
+
+
+def segment_phases(segments) -> list[tuple[float, float]]:
+    """The start phase [rad] of each sine segment that keeps the road's height continuous, and
+    the height jump [m] where that is impossible.
+
+    The first segment starts at phase 0 (at zero height, rising). Each next one starts at the
+    height where the previous one ended, going the same way (up or down), when its amplitude
+    reaches that height; otherwise it starts at its own crest or trough nearest to that height,
+    and the road jumps by the returned amount (its work on the tire spring is booked).
+    """
+    out = [(0.0, 0.0)]
+    for prev, seg in zip(segments[:-1], segments[1:]):
+        phase0 = out[-1][0]
+        arg = 2 * np.pi * prev.frequency * prev.duration + phase0
+        z_end = prev.amplitude * np.sin(arg)
+        rising = np.cos(arg) >= 0
+        ratio = z_end / seg.amplitude
+        if abs(ratio) <= 1.0:
+            a = float(np.arcsin(ratio))
+            out.append((a if rising else np.pi - a, 0.0))
+        else:
+            phase = float(np.sign(ratio) * np.pi / 2)
+            out.append((phase, float(seg.amplitude * np.sin(phase) - z_end)))
+    return out
 
 
 @dataclass(frozen=True)
@@ -93,6 +132,13 @@ def check_signal(t, z_g, label="road signal") -> SampledRoad:
     return road
 
 
+def _check_samples(duration, dt, what):
+    check_range(duration, f"{what} duration", "s", DURATION)
+    check_range(dt, "dt", "s", TIME_STEP)
+    check_budget(duration / dt + 1, MAX_SAMPLES, "time samples (duration / dt)",
+                 "shorten the road or take a larger --dt")
+
+
 def parse_road(spec: str, dt: float = 1e-3):
     """Parse a road spec: a list of sine segments, or one sweep or bump.
 
@@ -103,9 +149,13 @@ def parse_road(spec: str, dt: float = 1e-3):
 
     Returns a list of :class:`SineSegment` or one :class:`SampledRoad`.
     """
-    parts = [p.strip() for p in spec.split(",") if p.strip()]
-    if not parts:
+    if not isinstance(spec, str):
+        raise RegensusInputError(f"road spec {spec!r}: expected text such as sine:1:0.015:10")
+    parts = [p.strip() for p in spec.split(",")]
+    if not spec.strip():
         raise RegensusInputError("road spec is empty; e.g. sine:1:0.015:10")
+    if any(not p for p in parts):
+        raise RegensusInputError(f"road spec {spec!r}: a segment of the list is empty")
     kinds = {p.split(":")[0] for p in parts}
     if kinds == {"sine"}:
         segs = []
@@ -137,8 +187,21 @@ def _numbers(text, n, form):
     return vals
 
 
+def _check_sampled(speed=None, height=None, length=None, frequency=(), amplitude=None):
+    for f in frequency:
+        check_range(f, "sweep frequency", "Hz", FREQUENCY)
+    if amplitude is not None:
+        check_range(amplitude, "sweep amplitude", "m", AMPLITUDE)
+    if height is not None:
+        check_range(height, "bump height", "m", AMPLITUDE)
+        check_range(length, "bump length", "m", (1e-3, 1e4))
+        check_range(speed, "bump speed", "m/s", SPEED)
+
+
 def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
     """A linear chirp from ``f0`` to ``f1`` [Hz], amplitude [m], over ``duration`` [s]."""
+    _check_sampled(frequency=(f0, f1), amplitude=amplitude)
+    _check_samples(duration, dt, "sweep")
     t = np.arange(0.0, duration + 0.5 * dt, dt)
     phase = 2 * np.pi * (f0 * t + 0.5 * (f1 - f0) / duration * t ** 2)
     return check_signal(t, amplitude * np.sin(phase), f"sweep {f0:g}-{f1:g} Hz")
@@ -146,6 +209,8 @@ def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
 
 def bump(height, length, speed, duration, dt=1e-3, t0=0.5) -> SampledRoad:
     """A (1 - cos) bump of ``height`` [m] and ``length`` [m] met at ``speed`` [m/s] at ``t0``."""
+    _check_sampled(speed=speed, height=height, length=length)
+    _check_samples(duration, dt, "bump")
     t = np.arange(0.0, duration + 0.5 * dt, dt)
     x = (t - t0) * speed
     z = np.where((x >= 0) & (x <= length), 0.5 * height * (1 - np.cos(2 * np.pi * x / length)),

@@ -250,17 +250,24 @@ def default_ranges(params: Params, names=FIG3_PARAMETERS, spread=0.2) -> dict:
 
 def check_ranges(ranges: dict, where: str = "ranges") -> dict:
     """Validate ``{name: (low, high)}``: known names, low < high, physically allowed bounds."""
+    from .limits import toml_numbers
+
+    if not isinstance(ranges, dict):
+        raise RegensusInputError(f"{where}: ranges must be a table of name = [low, high], "
+                                 f"got {ranges!r}")
     if not ranges:
         raise RegensusInputError(f"{where}: no parameter ranges given")
     out = {}
     for name, pair in ranges.items():
         _check_name(name)
         unit = FIELD_BY_NAME[name].unit
+        pair = list(pair) if isinstance(pair, tuple) else pair
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise RegensusInputError(f"{where}: {name} = {pair!r} must be [low, high] in {unit}")
         try:
-            lo, hi = (float(x) for x in pair)
-        except (TypeError, ValueError):
-            raise RegensusInputError(
-                f"{where}: {name} = {pair!r} must be [low, high] in {unit}") from None
+            lo, hi = toml_numbers(pair, f"{where}: {name}", unit)
+        except RegensusInputError as exc:
+            raise RegensusInputError(f"{exc}; {name} must be [low, high] in {unit}") from None
         if not (np.isfinite(lo) and np.isfinite(hi)) or lo >= hi:
             raise RegensusInputError(
                 f"{where}: {name} range [{lo:g}, {hi:g}] {unit}: low must be below high")

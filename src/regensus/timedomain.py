@@ -21,6 +21,7 @@ The motor is the paper's equivalent damper ``c_eq`` or, with a coil inductance, 
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -30,7 +31,6 @@ from scipy.signal import lfilter
 from .errors import RegensusInputError
 from .params import Params
 from .road import MIN_SAMPLES_PER_PERIOD, SampledRoad, SineSegment
-from .tire import tire_damping
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,53 @@ def linear_model(params: Params, c_t: float, inductance: float = 0.0) -> LinearM
                       [0, 0, ke / L, -ke / L, -R / L]], dtype=float)
         B = np.array([[0, 0], [0, 0], [0, 0], [kt / mt, c_t / mt], [0, 0]], dtype=float)
     return LinearModel(A=A, B=B, params=p, c_t=float(c_t), inductance=float(inductance))
+
+
+def modes(params: Params, c_s=None, policy: str = "warn"):
+    """Natural frequencies [Hz] and damping ratios [1] of the quarter car's two modes.
+
+    Each mode's tire damping is the law at the mode's own frequency (one fixed-point step from
+    the undamped frequency). ``c_s`` [N·s/m] may be an array of dampers: the results then have
+    its shape plus a last axis of the two modes, sorted by frequency.
+
+    Returns
+    -------
+    (frequency, damping_ratio) : arrays
+        ``|lambda| / 2 pi`` and ``-Re(lambda) / |lambda|`` of each complex pair (an overdamped
+        mode, a real pair, is given at its slower rate and a ratio of 1).
+    """
+    p = params
+    cs = np.atleast_1d(np.asarray(p.c_s if c_s is None else c_s, dtype=float))
+    c = cs + p.c_eq
+    ms, mt, ks, kt = p.m_s, p.m_t, p.k_s, p.k_t
+    # undamped modes of the two masses: the roots of m_s m_t w^4 - (...) w^2 + k_s k_t = 0
+    b = ks * (ms + mt) + kt * ms
+    disc = np.sqrt(b * b - 4 * ms * mt * ks * kt)
+    f_guess = np.sqrt(np.array([(b - disc), (b + disc)]) / (2 * ms * mt)) / (2 * np.pi)
+    freq = np.empty(cs.shape + (2,))
+    zeta = np.empty(cs.shape + (2,))
+    from .limits import FREQUENCY
+
+    for j in range(2):
+        fj = np.full(cs.shape, float(np.clip(f_guess[j], *FREQUENCY)))
+        for _ in range(2):
+            ct = np.asarray(p.tire_damping(np.clip(fj, *FREQUENCY), policy=policy), float)
+            A = np.zeros(cs.shape + (4, 4))
+            A[..., 0, 2] = A[..., 1, 3] = 1.0
+            A[..., 2, 0], A[..., 2, 1] = -ks / ms, ks / ms
+            A[..., 2, 2], A[..., 2, 3] = -c / ms, c / ms
+            A[..., 3, 0], A[..., 3, 1] = ks / mt, -(ks + kt) / mt
+            A[..., 3, 2], A[..., 3, 3] = c / mt, -(c + ct) / mt
+            lam = np.linalg.eigvals(A)
+            mag = np.abs(lam)
+            order = np.argsort(mag, axis=-1)
+            lam = np.take_along_axis(lam, order, axis=-1)
+            # the j-th pair: the two eigenvalues of the j-th smallest magnitude pair
+            pick = lam[..., 2 * j + 1]
+            fj = np.abs(pick) / (2 * np.pi)
+        freq[..., j] = fj
+        zeta[..., j] = np.where(np.abs(pick.imag) > 0, -pick.real / np.abs(pick), 1.0)
+    return freq, zeta
 
 
 def slowest_decay(model: LinearModel) -> float:
@@ -120,6 +167,8 @@ class Simulation:
     method: str = ""
     #: with a first-order hold, dz_g/dt is constant within each step: its value per step [m/s]
     v_g_step: np.ndarray | None = None
+    #: the exact solution of each sine segment (empty for a sampled road)
+    exact: list = field(default_factory=list)
 
     @property
     def stroke(self):
@@ -158,89 +207,234 @@ class Simulation:
 
     @property
     def stored_energy(self):
-        """Kinetic + elastic energy (+ magnetic with an inductance) [J]."""
+        """Mechanical energy: kinetic and elastic [J] (the coil's magnetic energy is electrical:
+        :attr:`magnetic_energy`)."""
         p = self.params
-        e = (0.5 * p.m_s * self.v_s ** 2 + 0.5 * p.m_t * self.v_t ** 2
-             + 0.5 * p.k_s * self.stroke ** 2 + 0.5 * p.k_t * (self.z_t - self.z_g) ** 2)
-        if self.current is not None:
-            e = e + 0.5 * self.inductance * self.current ** 2
-        return e
+        return (0.5 * p.m_s * self.v_s ** 2 + 0.5 * p.m_t * self.v_t ** 2
+                + 0.5 * p.k_s * self.stroke ** 2 + 0.5 * p.k_t * (self.z_t - self.z_g) ** 2)
+
+    @property
+    def magnetic_energy(self):
+        """Energy in the coil's inductance, ``L i^2 / 2`` [J] (0 without one)."""
+        if self.current is None:
+            return np.zeros_like(self.t)
+        return 0.5 * self.inductance * self.current ** 2
 
     def energy_totals(self) -> dict:
-        """Energies over the run [J] (trapezoidal rule) and the balance residual.
+        """Energies over the run [J] and the residuals of the two books.
 
-        With a first-order hold the road velocity is constant within each step, so the terms
-        that contain it are integrated step by step with that value (second-order accurate).
+        - mechanical: ``e_in = e_cs + e_ct + e_out + stored_change`` (kinetic and elastic);
+        - electrical: ``(k_e / k_f) e_out = e_joule + magnetic_change`` (coil and load
+          resistance, the inductance's energy).
+
+        Sine segments are integrated exactly (:class:`ExactSegment`); a road height jump between
+        segments adds its work on the tire spring to ``e_in`` (``e_in_jumps``). A sampled road's
+        powers are integrated from the samples (trapezoidal rule; with a first-order hold the
+        road velocity is constant within each step and is used so, second-order accurate).
         """
-        def integral(y):
-            return float(np.trapezoid(y, self.t))
-
-        e = self.stored_energy
-        if self.v_g_step is None:
-            e_in, e_ct = integral(self.p_in), integral(self.p_ct)
+        p = self.params
+        if self.exact:
+            keys = ("p_in", "p_cs", "p_ct", "p_out", "p_electric", "p_joule")
+            tot = {k: sum(seg.integral(k, 0.0, seg.duration) for seg in self.exact)
+                   for k in keys}
+            jumps = sum(seg.jump_work for seg in self.exact)
+            e_in, e_ct = tot["p_in"] + jumps, tot["p_ct"]
+            e_cs, e_out = tot["p_cs"], tot["p_out"]
+            e_el, e_joule = tot["p_electric"], tot["p_joule"]
         else:
-            s = self.v_g_step
-            dt = np.diff(self.t)
-            p = self.params
-            ct = self.c_t[:-1]
+            def integral(y):
+                return float(np.trapezoid(y, self.t))
 
-            def step_mean(f):  # trapezoid of f(k) and f(k+1), both evaluated with the step's s
-                return 0.5 * (f(slice(None, -1)) + f(slice(1, None)))
+            jumps = 0.0
+            if self.v_g_step is None:
+                e_in, e_ct = integral(self.p_in), integral(self.p_ct)
+            else:
+                s = self.v_g_step
+                dt = np.diff(self.t)
+                ct = self.c_t[:-1]
 
-            force = step_mean(lambda sl: p.k_t * (self.z_g[sl] - self.z_t[sl])
-                              + ct * (s - self.v_t[sl]))
-            e_in = float(np.sum(force * s * dt))
-            e_ct = float(np.sum(ct * step_mean(lambda sl: (s - self.v_t[sl]) ** 2) * dt))
-        out = {"e_in": e_in, "e_cs": integral(self.p_cs), "e_ct": e_ct,
-               "e_out": integral(self.p_out), "stored_change": float(e[-1] - e[0])}
+                def step_mean(f):  # trapezoid of f(k) and f(k+1), both with the step's s
+                    return 0.5 * (f(slice(None, -1)) + f(slice(1, None)))
+
+                force = step_mean(lambda sl: p.k_t * (self.z_g[sl] - self.z_t[sl])
+                                  + ct * (s - self.v_t[sl]))
+                e_in = float(np.sum(force * s * dt))
+                e_ct = float(np.sum(ct * step_mean(lambda sl: (s - self.v_t[sl]) ** 2) * dt))
+            e_cs, e_out = integral(self.p_cs), integral(self.p_out)
+            if self.current is None:
+                e_el = e_joule = e_out * float(p.electric_share)
+            else:
+                e_el = integral(p.k_e * self.current * self.stroke_velocity)
+                e_joule = integral((p.R_m + p.R_L) * self.current ** 2)
+        e = self.stored_energy
+        mag = self.magnetic_energy
+        out = {"e_in": e_in, "e_in_jumps": jumps, "e_cs": e_cs, "e_ct": e_ct, "e_out": e_out,
+               "stored_change": float(e[-1] - e[0]), "e_electric": e_el, "e_joule": e_joule,
+               "e_load": e_joule * float(p.load_share),
+               "magnetic_change": float(mag[-1] - mag[0])}
         out["balance_residual"] = out["e_in"] - out["e_cs"] - out["e_ct"] - out["e_out"] - \
             out["stored_change"]
+        out["electrical_residual"] = (out["e_out"] * float(p.electric_share) - out["e_joule"]
+                                      - out["magnetic_change"])
         return out
 
 
-def _rms_window(t, y, ta, tb):
-    """RMS of ``y(t)`` over ``[ta, tb]`` by the trapezoidal rule, the window's ends interpolated."""
+def _window_integral(t, y, ta, tb):
+    """Integral of the samples ``y(t)`` over ``[ta, tb]`` by the trapezoidal rule, the window's
+    ends interpolated (so that a mean and an RMS over one window use the same points)."""
     inside = (t > ta) & (t < tb)
     tt = np.concatenate([[ta], t[inside], [tb]])
     yy = np.concatenate([[np.interp(ta, t, y)], y[inside], [np.interp(tb, t, y)]])
-    return float(np.sqrt(np.trapezoid(yy ** 2, tt) / (tb - ta)))
+    return float(np.trapezoid(yy, tt))
 
 
 SETTLE_DECAY = 12.0  #: transients are taken as gone after exp(-12) ~ 6e-6 of their size
+#: the RMS figures of a segment summary; the mean powers are the keys of ExactSegment.POWERS
+RMS_KEYS = ("body_acc", "tire_load", "stroke", "stroke_velocity")
 
 
-def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None) -> dict:
-    """Steady-state summaries of ``[t0, t1]``: RMS over whole periods after the transients."""
-    settle = SETTLE_DECAY / slowest_decay(model) if model is not None else 0.0
+def _window(t0, t1, frequency, settle):
+    """The summary window ``[ta, tb]``: whole periods after the transients, ending at ``t1``."""
     start = t0 + min(settle, 0.5 * (t1 - t0))
     if frequency:
         periods = np.floor((t1 - start) * frequency)
         if periods < 1:
-            start, periods = t0, max(1.0, np.floor((t1 - t0) * frequency))
-        ta, tb = t1 - periods / frequency, t1
-    else:
-        ta, tb = start, t1
-    rms = {k: _rms_window(sim.t, getattr(sim, k), ta, tb)
-           for k in ("body_acc", "tire_load", "stroke", "stroke_velocity")}
-    mean = {}
-    for k in ("p_cs", "p_ct", "p_out", "p_in"):
-        inside = (sim.t >= ta) & (sim.t <= tb)
-        tt, yy = sim.t[inside], getattr(sim, k)[inside]
-        mean[k] = float(np.trapezoid(yy, tt) / (tt[-1] - tt[0])) if tt.size > 1 else float("nan")
-    total = mean["p_cs"] + mean["p_ct"] + mean["p_out"]
+            periods = max(1.0, np.floor((t1 - t0) * frequency))
+        return t1 - periods / frequency, t1
+    return start, t1
+
+
+def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None, exact=None) -> dict:
+    """Steady-state summaries of ``[t0, t1]``: RMS values and mean powers over the same whole
+    periods after the transients.
+
+    With the segment's exact solution (``exact``) every figure is an exact integral over the
+    window; otherwise both come from the samples, over the same interpolated window.
+    """
+    settle = SETTLE_DECAY / slowest_decay(model) if model is not None else 0.0
+    ta, tb = _window(t0, t1, frequency, settle)
     p = sim.params
-    if sim.current is not None:  # the load's share of the coil current's Joule heat
-        inside = (sim.t >= ta) & (sim.t <= tb)
-        tt = sim.t[inside]
-        mean["p_load"] = float(np.trapezoid(p.R_L * sim.current[inside] ** 2, tt)
-                               / (tt[-1] - tt[0]))
+    span = tb - ta
+    if exact is not None:
+        a, b = ta - exact.t_start, tb - exact.t_start
+
+        def mean(key):
+            return exact.integral(key, a, b) / span
     else:
-        mean["p_load"] = mean["p_out"] * p.electric_share * p.load_share
-    mean["load_recovery"] = mean["p_load"] / mean["p_in"] if mean["p_in"] > 0 else float("nan")
+        samples = {"body_acc": sim.body_acc, "tire_load": sim.tire_load, "stroke": sim.stroke,
+                   "stroke_velocity": sim.stroke_velocity, "p_cs": sim.p_cs, "p_ct": sim.p_ct,
+                   "p_out": sim.p_out, "p_in": sim.p_in}
+        if sim.current is not None:
+            samples["p_joule"] = (p.R_m + p.R_L) * sim.current ** 2
+
+        def mean(key):
+            if key.endswith("_sq"):
+                return _window_integral(sim.t, samples[key[:-3]] ** 2, ta, tb) / span
+            if key == "p_joule" and sim.current is None:
+                return mean("p_out") * float(p.electric_share)
+            return _window_integral(sim.t, samples[key], ta, tb) / span
+    rms = {k: float(np.sqrt(max(mean(k + "_sq"), 0.0))) for k in RMS_KEYS}
+    powers = {k: float(mean(k)) for k in ("p_cs", "p_ct", "p_out", "p_in")}
+    powers["p_load"] = float(mean("p_joule")) * float(p.load_share)
+    total = powers["p_cs"] + powers["p_ct"] + powers["p_out"]
     return {"window_s": [float(ta), float(tb)], "settled": bool(ta - t0 >= settle),
-            "body_acc_rms": rms["body_acc"], "tire_load_rms": rms["tire_load"],
-            "stroke_rms": rms["stroke"], "stroke_velocity_rms": rms["stroke_velocity"],
-            **mean, "eta": mean["p_out"] / total if total > 0 else float("nan")}
+            **{f"{k}_rms": v for k, v in rms.items()}, **powers,
+            "load_recovery": powers["p_load"] / powers["p_in"] if powers["p_in"] > 0 else None,
+            "eta": powers["p_out"] / total if total > 0 else None}
+
+
+def _sym(a, b):
+    return 0.5 * (np.outer(a, b) + np.outer(b, a))
+
+
+class ExactSegment:
+    """The exact solution of one sine segment as a sum of exponentials.
+
+    The signal vector ``y = [state..., z_g, dz_g/dt]`` is ``sum_i C_i exp(s_i tau)`` on
+    ``0 <= tau <= duration``, with ``s = (j w, -j w, lambda_1..lambda_n)``: the steady harmonic
+    and the free response of each mode. Every power and every squared output is a quadratic form
+    ``y^T Q y``, so its integral over any window is the closed form
+    ``sum_ij C_i^T Q C_j (e^{(s_i+s_j) b} - e^{(s_i+s_j) a}) / (s_i + s_j)``: the energy books
+    and window means carry no quadrature error.
+    """
+
+    #: the quadratic forms: powers [W] and squared outputs
+    POWERS = ("p_in", "p_cs", "p_ct", "p_out", "p_electric", "p_joule")
+
+    def __init__(self, model: LinearModel, X, road_phasor, omega, c, V, lam, t_start,
+                 duration, jump_work=0.0):
+        n = model.A.shape[0]
+        d = n + 2
+        row = np.zeros(d, dtype=complex)
+        row[:n] = X / 2j
+        row[n] = road_phasor / 2j
+        row[n + 1] = 1j * omega * road_phasor / 2j
+        modes = np.zeros((lam.size, d), dtype=complex)
+        modes[:, :n] = (V * c).T
+        self.C = np.vstack([row, np.conj(row), modes])  # (m, d)
+        self.s = np.concatenate([[1j * omega, -1j * omega], lam])
+        self.t_start = float(t_start)
+        self.duration = float(duration)
+        self.jump_work = float(jump_work)
+        self.forms = _quadratic_forms(model)
+
+    def integral(self, key: str, a: float, b: float) -> float:
+        """``integral_a^b`` of the quantity ``key`` (a power, or an output name + ``_sq``)
+        over segment time ``tau`` in ``[a, b]`` [its unit times s]."""
+        Q = self.forms[key]
+        G = self.C @ Q @ self.C.T  # (m, m): C_i^T Q C_j
+        z = self.s[:, None] + self.s[None, :]
+        return float(np.real(np.sum(G * _exp_integral(z, a, b))))
+
+
+def _exp_integral(z, a, b):
+    """``integral_a^b exp(z tau) d tau`` for complex ``z`` (an array), exact near ``z = 0``."""
+    h = b - a
+    x = z * h
+    # expm1 of a complex argument, accurate for small |x|
+    em1 = np.expm1(x.real) * np.cos(x.imag) - 2 * np.sin(x.imag / 2) ** 2 \
+        + 1j * np.exp(x.real) * np.sin(x.imag)
+    small = np.abs(x) < 1e-12
+    safe = np.where(small, 1.0, z)
+    return np.exp(z * a) * np.where(small, h * (1 + x / 2), em1 / safe)
+
+
+def _quadratic_forms(model: LinearModel) -> dict:
+    """Every power and squared output of the model as a quadratic form of ``[x, z_g, v_g]``.
+
+    The one statement, for the time domain, of the energy terms: the damper ``c_s v^2``, the
+    tire's damping ``c_t (v_t - v_g)^2``, the road's power ``F_tire v_g``, the motor's
+    mechanical power (``c_eq v^2``, or ``k_f i v`` with an inductance), its electrical power
+    (``k_e i v``) and the Joule heat of coil and load ``(R_m + R_L) i^2``.
+    """
+    p = model.params
+    n = model.A.shape[0]
+    d = n + 2
+
+    def e(k):
+        v = np.zeros(d)
+        v[k] = 1.0
+        return v
+
+    zs, zt, vs, vt, zg, vg = e(0), e(1), e(2), e(3), e(n), e(n + 1)
+    sv, tv = vs - vt, vt - vg
+    acc = np.zeros(d)
+    acc[:n] = model.A[2]
+    tire_force = p.k_t * (zg - zt) + model.c_t * (vg - vt)  # on the wheel, from the road
+    forms = {"p_cs": p.c_s * np.outer(sv, sv), "p_ct": model.c_t * np.outer(tv, tv),
+             "p_in": _sym(tire_force, vg)}
+    if model.inductance > 0:
+        i = e(4)
+        forms["p_out"] = p.k_f * _sym(i, sv)
+        forms["p_electric"] = p.k_e * _sym(i, sv)
+        forms["p_joule"] = (p.R_m + p.R_L) * np.outer(i, i)
+    else:
+        forms["p_out"] = p.c_eq * np.outer(sv, sv)
+        forms["p_electric"] = forms["p_joule"] = forms["p_out"] * float(p.electric_share)
+    outputs = {"body_acc": acc, "tire_load": p.k_t * (zt - zg), "stroke": zs - zt,
+               "stroke_velocity": sv}
+    forms.update({f"{k}_sq": np.outer(v, v) for k, v in outputs.items()})
+    return forms
 
 
 def simulate_segments(params: Params, segments: list[SineSegment], dt: float = 1e-3,
@@ -271,43 +465,64 @@ def simulate_segments(params: Params, segments: list[SineSegment], dt: float = 1
     p = params
     n_state = 4 if inductance == 0 else 5
     x = np.zeros(n_state) if x0 is None else np.asarray(x0, dtype=float)
-    pieces, summaries, t_start = [], [], 0.0
+    from .limits import MAX_SAMPLES, check_budget
+    from .road import segment_phases
+
+    check_budget(sum(seg.duration for seg in segments) / dt + 1, MAX_SAMPLES,
+                 "time samples (duration / dt)", "shorten the road or take a larger --dt")
+    pieces, summaries, exact, t_start = [], [], [], 0.0
     from .harmonic import harmonic_response
 
-    for k, seg in enumerate(segments):
+    phases = segment_phases(segments)
+    for k, (seg, (phase, jump)) in enumerate(zip(segments, phases)):
         n = int(round(seg.duration / dt))
         if abs(n * dt - seg.duration) > 1e-9 * seg.duration:
             raise RegensusInputError(
                 f"segment {k + 1}: duration {seg.duration:g} s is not a whole number of "
                 f"steps dt = {dt:g} s")
-        c_t = float(tire_damping(seg.frequency, p.alpha, p.beta, p.f_min, p.f_max,
-                                 policy=policy))
+        if jump:
+            warnings.warn(
+                f"the road jumps by {jump * 1000:.3g} mm at t = {t_start:g} s: segment {k + 1}'s "
+                f"amplitude {seg.amplitude * 1000:g} mm does not reach the height the road has "
+                "there; the jump's work on the tire spring is booked in e_in", UserWarning,
+                stacklevel=2)
+        c_t = float(p.tire_damping(seg.frequency, policy=policy))
         model = linear_model(p, c_t, inductance)
         tau = np.arange(n + 1) * dt
         w = 2 * np.pi * seg.frequency
-        # the steady harmonic: state phasor X with x_p(t) = Im{X e^{j w t}} for z_g = Z sin(wt)
+        # the steady harmonic: state phasor X with x_p(t) = Im{X e^{j w t}} for the road
+        # z_g = Z sin(w t + phase) = Im{Zc e^{j w t}}, Zc = Z e^{j phase}
+        Zc = seg.amplitude * np.exp(1j * phase)
         M = model.A - 1j * w * np.eye(n_state)
-        X = np.linalg.solve(-M, model.B @ np.array([seg.amplitude, 1j * w * seg.amplitude]))
+        X = np.linalg.solve(-M, model.B @ np.array([Zc, 1j * w * Zc]))
         xp = (X[None, :] * np.exp(1j * w * tau)[:, None]).imag
         lam, V = np.linalg.eig(model.A)
         c = np.linalg.solve(V, x - xp[0])
         xh = ((np.exp(np.outer(tau, lam)) * c) @ V.T).real  # sum_k V[:, k] e^(lam_k t) c_k
         xs = xp + xh
-        zg = seg.amplitude * np.sin(w * tau)
-        vg = seg.amplitude * w * np.cos(w * tau)
+        zg = seg.amplitude * np.sin(w * tau + phase)
+        vg = seg.amplitude * w * np.cos(w * tau + phase)
+        jump_work = 0.0
+        if jump:  # the tire spring's energy changes at the jump, the wheel not yet moved
+            before = zg[0] - jump
+            jump_work = 0.5 * p.k_t * ((x[1] - zg[0]) ** 2 - (x[1] - before) ** 2)
+        exact.append(ExactSegment(model, X, Zc, w, c, V, lam, t_start, seg.duration,
+                                  jump_work))
         part = dict(t=t_start + tau, x=xs, z_g=zg, v_g=vg, c_t=np.full(n + 1, c_t))
         pieces.append(part if k == 0 else {key: v[1:] for key, v in part.items()})
         summaries.append(dict(index=k, frequency=seg.frequency, amplitude=seg.amplitude,
                               duration=seg.duration, t_start=t_start,
-                              t_end=t_start + seg.duration, c_t=c_t, inductance=inductance,
+                              t_end=t_start + seg.duration, phase=float(phase),
+                              height_jump=float(jump), c_t=c_t, inductance=inductance,
                               model=model))
         x = xs[-1]
         t_start += seg.duration
     sim = _assemble(p, pieces, inductance, "exact (harmonic + free response per segment)")
-    for s in summaries:
+    sim.exact = exact
+    for s, ex in zip(summaries, exact):
         model = s.pop("model")
-        s.update(summarise_segment(sim, s["t_start"], s["t_end"], s["frequency"], model))
-        harm = harmonic_response(p, s["frequency"], s["amplitude"], policy="clamp")
+        s.update(summarise_segment(sim, s["t_start"], s["t_end"], s["frequency"], model, ex))
+        harm = harmonic_response(p, s["frequency"], s["amplitude"], policy=policy)
         s["harmonic_body_acc_rms"] = float(harm.body_acc_rms)
         s["harmonic_tire_load_rms"] = float(harm.tire_load_rms)
         s["harmonic_eta"] = float(harm.eta)
@@ -332,15 +547,36 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
                       method=method)
 
 
+def check_ct_rule(rule: str) -> str:
+    """Check the form of a ``c_t`` rule (``dominant``, ``frequency:F``, ``value:C``) before it is
+    needed, so that a bad rule is refused even on a road that does not use it."""
+    if rule == "dominant":
+        return rule
+    kind, _, val = str(rule).partition(":")
+    try:
+        v = float(val)
+    except ValueError:
+        v = float("nan")
+    from .limits import DAMPING, FREQUENCY
+
+    lo, hi = FREQUENCY if kind == "frequency" else DAMPING
+    if kind in ("frequency", "value") and np.isfinite(v) and lo <= v <= hi:
+        return rule
+    raise RegensusInputError(
+        f"ct rule {rule!r}: use dominant, frequency:F (Hz, {FREQUENCY[0]:g} to "
+        f"{FREQUENCY[1]:g}) or value:C (N·s/m, {DAMPING[0]:g} to {DAMPING[1]:g})")
+
+
 def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy="warn"):
     """``c_t`` [N·s/m] for a sampled road, by the rule: ``dominant`` (the law at the signal's
     dominant frequency), ``frequency:F`` (the law at F Hz) or ``value:C`` (C N·s/m)."""
     p = params
+    check_ct_rule(rule)
     if rule == "dominant":
         f = road.dominant_frequency()
         if f <= 0:
             raise RegensusInputError("ct rule 'dominant': the road has no oscillating content")
-        return float(tire_damping(f, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)), \
+        return float(p.tire_damping(f, policy=policy)), \
             f"law at the dominant frequency {f:.4g} Hz"
     kind, _, val = rule.partition(":")
     try:
@@ -349,7 +585,7 @@ def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy
         v = float("nan")
     if kind in ("frequency", "value") and np.isfinite(v) and v >= (0 if kind == "value" else 1e-12):
         if kind == "frequency":
-            return float(tire_damping(v, p.alpha, p.beta, p.f_min, p.f_max, policy=policy)), \
+            return float(p.tire_damping(v, policy=policy)), \
                 f"law at {v:g} Hz"
         return v, f"fixed {v:g} N·s/m"
     raise RegensusInputError(

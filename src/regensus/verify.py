@@ -12,7 +12,6 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .params import Params
-from .tire import tire_damping
 
 
 @dataclass(frozen=True)
@@ -30,7 +29,8 @@ class SteadyState:
 
 def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
                      settle_periods: int | None = None, rtol: float = 1e-10,
-                     atol: float = 1e-13, method: str = "DOP853") -> SteadyState:
+                     atol: float = 1e-13, method: str = "DOP853",
+                     policy: str = "warn") -> SteadyState:
     """Integrate Eq. (2.2) from rest under ``z_g = Z sin(w t)`` until transients have died out.
 
     Parameters
@@ -46,6 +46,8 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
         ``e^-30``.
     rtol, atol : float
         Solver tolerances [1], [m or m/s].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy outside its fitted band, as for :func:`regensus.harmonic_response`.
 
     Notes
     -----
@@ -53,7 +55,7 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     time means of ``c v^2`` over it, computed on a dense output with 2048 points per period.
     """
     p = params
-    c_t = float(tire_damping(frequency, p.alpha, p.beta, p.f_min, p.f_max, policy="clamp"))
+    c_t = float(p.tire_damping(frequency, policy=policy))
     c = p.c_s + p.c_eq
     w = 2 * np.pi * frequency
     Z = amplitude

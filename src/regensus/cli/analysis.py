@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-
 import numpy as np
 
+from .. import params as params_mod
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
-from .. import params as params_mod
 from ..limits import (
     AMPLITUDE,
     FREQUENCY,

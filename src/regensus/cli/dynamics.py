@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
+from ..limits import DAMPING, DURATION, INDUCTANCE, MAX_BENCH_POINTS, TIME_STEP
 from ._common import (
     add_params_options,
     emit,
     load_params,
+    output_folder,
+    output_path,
     parse_values,
+    path_type,
+    real,
+    seed_type,
+    unique,
 )
 
 
@@ -43,24 +48,18 @@ def _cmd_simulate(args):
     from .. import timedomain as td
     from ..fileio import write_csv
 
-    p = load_params(args)
-    if args.cs is not None:
-        p = p.replace(c_s=args.cs)
     kind, load = _parse_load(args.load)
-    if not (np.isfinite(args.dt) and args.dt > 0):
-        raise RegensusInputError(f"--dt {args.dt:g} s must be > 0")
+    p = load_params(args, c_s=("--cs", args.cs),
+                    R_L=("--load resistor:R_L", load if kind == "resistor" else None))
+    td.check_ct_rule(args.ct_rule)
     if (args.road is None) == (args.road_file is None):
         raise RegensusInputError("give one road: --road SPEC or --road-file FILE.csv")
+    out = output_folder(args.out)
     if args.road:
         road = road_mod.parse_road(args.road, args.dt)
     else:
         road = road_mod.load_road_csv(args.road_file)
     inductance = args.inductance
-    if not (np.isfinite(inductance) and inductance >= 0):
-        raise RegensusInputError(f"--inductance {inductance:g} H must be >= 0")
-    if kind == "resistor":
-        p = p.replace(R_L=load)
-    out = Path(args.out) if args.out else None
     if kind == "supercap":
         from ..harvester import simulate_supercap_road
 
@@ -68,6 +67,8 @@ def _cmd_simulate(args):
                                         progress=not args.json, inductance=inductance)
         series = result.pop("series")
         result["load"] = args.load
+        result["units"] = {"energy_books": "J", "harvested_energy": "J", "c_s": "N·s/m",
+                           "inductance": "H", "recovery_efficiency_to_capacitor": "1"}
         if out is not None:
             with staged_directory(out) as stage:
                 write_csv(stage / "segments.csv", _segment_columns(result["segments"]))
@@ -83,11 +84,12 @@ def _cmd_simulate(args):
         sim = td.simulate_signal(p, road, args.ct_rule, inductance, policy=args.tire_policy)
     energy = sim.energy_totals()
     segs = [{k: v for k, v in s.items()} for s in sim.segments]
-    result = {"method": sim.method, "c_s": p.c_s, "load": args.load, "dt": float(sim.t[1] -
-                                                                                 sim.t[0]),
-              "segments": segs, "energy": energy,
+    result = {"method": sim.method, "c_s": p.c_s, "R_L": p.R_L, "load": args.load,
+              "dt": float(sim.t[1] - sim.t[0]), "segments": segs, "energy": energy,
               "energy_balance_relative": energy["balance_residual"] / energy["e_in"]
-              if energy["e_in"] else None}
+              if energy["e_in"] else None,
+              "units": {"c_s": "N·s/m", "R_L": "Ω", "dt": "s", "energy": "J",
+                        "energy_balance_relative": "1"}}
     if out is not None:
         with staged_directory(out) as stage:
             from .. import plots
@@ -103,9 +105,25 @@ def _cmd_simulate(args):
     emit(args, result, _segments_text(result))
 
 
+#: units of the per-segment summaries (CSV headers carry them)
+SEGMENT_UNITS = {"index": "", "frequency": "Hz", "amplitude": "m", "duration": "s",
+                 "t_start": "s", "t_end": "s", "phase": "rad", "height_jump": "m", "c_t": "N·s/m",
+                 "inductance": "H", "settled": "", "body_acc_rms": "m/s^2", "tire_load_rms": "N",
+                 "stroke_rms": "m", "stroke_velocity_rms": "m/s", "p_cs": "W", "p_ct": "W",
+                 "p_out": "W", "p_in": "W", "p_load": "W", "p_cap": "W", "load_recovery": "1",
+                 "eta": "1", "harmonic_body_acc_rms": "m/s^2", "harmonic_tire_load_rms": "N",
+                 "harmonic_eta": "1", "cap_voltage_rms": "V", "cap_voltage_end": "V",
+                 "ct_rule": ""}
+
+
 def _segment_columns(segs):
     keys = [k for k in segs[0] if not isinstance(segs[0][k], (list, dict))]
-    return {k: [s[k] for s in segs] for k in keys}
+
+    def head(k):
+        unit = SEGMENT_UNITS.get(k, "")
+        return f"{k} [{unit}]" if unit else k
+
+    return {head(k): ["" if s[k] is None else s[k] for s in segs] for k in keys}
 
 
 def _segments_text(result):
@@ -113,15 +131,29 @@ def _segments_text(result):
     for s in result["segments"]:
         extra = ""
         if "cap_voltage_rms" in s:
-            extra = f", cap_voltage_rms {s['cap_voltage_rms']:.4g} V"
+            extra = (f", cap_voltage_rms {s['cap_voltage_rms']:.4g} V, p_cap "
+                     f"{s['p_cap']:.4g} W")
+        eta = "undefined" if s["eta"] is None or not np.isfinite(s["eta"]) else \
+            f"{s['eta']:.4f}"
+        load = f", p_load {s['p_load']:.4g} W" if "p_load" in s else ""
         lines.append(f"  {s['frequency']:.4g} Hz, {1000 * s['amplitude']:.3g} mm: body_acc_rms "
                      f"{s['body_acc_rms']:.4g} m/s^2, tire_load_rms {s['tire_load_rms']:.4g} N, "
-                     f"p_out {s['p_out']:.4g} W, eta {s['eta']:.4f}{extra}")
+                     f"p_out {s['p_out']:.4g} W{load}, eta {eta}{extra}")
     e = result.get("energy", {})
     if "e_in" in e:
         lines.append(f"  energy: in {e['e_in']:.4g} J, damper {e['e_cs']:.4g} J, tire "
-                     f"{e['e_ct']:.4g} J, motor {e['e_out']:.4g} J, residual "
+                     f"{e['e_ct']:.4g} J, motor {e['e_out']:.4g} J (to the load "
+                     f"{e['e_load']:.4g} J = {e['e_load'] / 3600:.4g} Wh), residual "
                      f"{e['balance_residual']:.3g} J")
+        if result.get("R_L") == 0:
+            lines.append("  note: R_L = 0, the coil is closed on itself: the motor's electrical "
+                         "power heats its own coil and nothing is harvested")
+    if "harvested_energy" in result:
+        b = result["energy_books"]
+        lines.append(f"  energy: in {b['e_in']:.4g} J, motor {b['w_motor']:.4g} J, harvested "
+                     f"(stored in the capacitor) {result['harvested_energy']:.4g} J = "
+                     f"{result['harvested_energy'] / 3600:.4g} Wh; final capacitor voltage "
+                     f"{result['segments'][-1]['cap_voltage_end']:.4g} V")
     return "\n".join(lines)
 
 
@@ -131,17 +163,19 @@ def _cmd_bench(args):
 
     p = load_params(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
-    if args.dampers:
-        d = parse_values(args.dampers, "--dampers", "N·s/m")
-        if np.any(d < 0):
-            raise RegensusInputError(f"--dampers: {d.min():g} N·s/m must be >= 0")
+    if args.dampers is not None:
+        d = unique(parse_values(args.dampers, "--dampers", "N·s/m", DAMPING,
+                                max_values=MAX_BENCH_POINTS), "--dampers", "N·s/m")
         protocol = protocol.with_dampers(d)
     if args.duration is not None:
         from dataclasses import replace
 
         protocol = replace(protocol, duration=args.duration)
+    out = output_folder(args.out)
+    if args.synthetic:
+        output_path(args.synthetic, (".csv",))
+    bench_mod.check_protocol_work(p, protocol, policy=args.tire_policy)
     res = bench_mod.run_bench(p, protocol, policy=args.tire_policy, progress=not args.json)
-    out = Path(args.out) if args.out else None
     if out is not None:
         with staged_directory(out) as stage:
             from .. import plots
@@ -162,15 +196,17 @@ def _cmd_bench(args):
     text = [f"bench: {len(res.rows)} points ({len(protocol.frequencies)} frequencies x "
             f"{len(protocol.dampers)} dampers), {protocol.duration:g} s each; worst energy-book "
             f"residual {res.energy_balance:.1e}",
-            f"{'f [Hz]':>7s} {'c_s':>6s} {'BA [m/s2]':>10s} {'TDL [N]':>9s} {'CV [V]':>8s}"]
+            f"{'f [Hz]':>7s} {'c_s [N·s/m]':>12s} {'body acc RMS [m/s^2]':>21s} "
+            f"{'tire load RMS [N]':>18s} {'cap. voltage RMS [V]':>21s}"]
     for r in res.rows:
-        text.append(f"{r['frequency']:7.3g} {r['c_s']:6.0f} {r['body_acc_rms']:10.4g} "
-                    f"{r['tire_load_rms']:9.4g} {r['cap_voltage_rms']:8.4g}")
+        text.append(f"{r['frequency']:7.3g} {r['c_s']:12.0f} {r['body_acc_rms']:21.4g} "
+                    f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}")
     text.append(f"capacitor voltage falls as the damper grows: "
                 f"{'yes' if f['cap_voltage_falls_with_damper'] else 'no'} "
                 f"({100 * f['cap_voltage_falls_share']:.0f} % of frequencies)")
+    scores = ", ".join(f"{float(d):g} N·s/m: {v:.3f}" for d, v in f["balance_score"].items())
     text.append(f"damper balancing the three across the band: {f['balanced_damper']:g} N·s/m "
-                f"(scores {f['balance_score']})")
+                f"(balance scores, lower is better: {scores})")
     emit(args, res.to_dict(), "\n".join(text))
 
 
@@ -181,9 +217,9 @@ def _cmd_compare(args):
 
     p = load_params(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
+    out = output_folder(args.out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
     res = measured.compare(p, meas, protocol, policy=args.tire_policy)
-    out = Path(args.out) if args.out else None
     if out is not None:
         with staged_directory(out) as stage:
             from .. import plots
@@ -208,14 +244,16 @@ def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("simulate", help="time-domain simulation (Fig. 5) with a motor load")
     sp.add_argument("--road", help="sine:F:Z:T[,sine:...] | sweep:F0:F1:Z:T | bump:H:L:V:T")
-    sp.add_argument("--road-file", metavar="FILE.csv", help="road with columns time_s, z_g_m")
-    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--road-file", metavar="FILE.csv", type=path_type,
+                    help="road with columns time_s, z_g_m")
+    sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--load", default="short",
                     help="short (paper) | resistor:R (Ω) | "
                     "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V)")
-    sp.add_argument("--inductance", type=float, default=0.0,
+    sp.add_argument("--inductance", type=real("H", INDUCTANCE), default=0.0,
                     help="coil inductance L [H] (default 0: the motor as c_eq)")
-    sp.add_argument("--dt", type=float, default=1e-3, help="output step [s] (default 0.001)")
+    sp.add_argument("--dt", type=real("s", TIME_STEP), default=1e-3,
+                    help="output step [s] (default 0.001)")
     sp.add_argument("--ct-rule", default="dominant",
                     help="c_t for sampled roads: dominant | frequency:F | value:C")
     sp.add_argument("--out", metavar="DIR", help="write time series, segments and Fig. 5")
@@ -224,21 +262,24 @@ def register(sub):
     sp.set_defaults(func=_cmd_simulate)
 
     sp = sub.add_parser("bench", help="the bench test of Sec. 5 with the supercapacitor")
-    sp.add_argument("--protocol", metavar="FILE.toml", help="protocol (default: the paper's)")
+    sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
+                    help="protocol (default: the paper's)")
     sp.add_argument("--dampers", help="dampers [N·s/m], e.g. 200,400,1000")
-    sp.add_argument("--duration", type=float, help="simulated seconds per point")
+    sp.add_argument("--duration", type=real("s", DURATION), help="simulated seconds per point")
     sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
-    sp.add_argument("--synthetic", metavar="FILE.csv",
+    sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
                     help="also write a SYNTHETIC measured table (bench times noise)")
-    sp.add_argument("--noise", type=float, default=0.05, help="synthetic noise (log-normal)")
-    sp.add_argument("--seed", type=int, default=0, help="seed of the synthetic noise")
+    sp.add_argument("--noise", type=real("1", (0.0, 1.0)), default=0.05,
+                    help="synthetic noise, the log-normal's sigma [1] (default 0.05)")
+    sp.add_argument("--seed", type=seed_type, default=0, help="seed of the synthetic noise")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_bench)
 
     sp = sub.add_parser("compare", help="measured bench data against the simulation (Fig. 8)")
-    sp.add_argument("--measured", required=True, metavar="FILE.csv")
-    sp.add_argument("--protocol", metavar="FILE.toml", help="protocol (supercap, duration)")
+    sp.add_argument("--measured", required=True, metavar="FILE.csv", type=path_type)
+    sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
+                    help="protocol (supercap, duration)")
     sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")

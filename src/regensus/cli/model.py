@@ -90,9 +90,10 @@ def _cmd_sweep(args):
     points = int(np.prod([float(a.size) for a in axes]))
     is_csv = out.suffix.lower() == ".csv"
     per_point = SWEEP_CSV_BYTES_PER_POINT if is_csv else SWEEP_NPZ_BYTES_PER_POINT
+    size_gb = MAX_SWEEP_POINTS * per_point / 1e9
     check_budget(points, MAX_SWEEP_POINTS, "sweep points",
-                 f"at most {MAX_SWEEP_POINTS} points (about {MAX_SWEEP_POINTS * per_point / 1e9:.1f}"
-                 f" GB of {'CSV' if is_csv else 'NPZ'}); split the sweep, or use the Python API, "
+                 f"at most {MAX_SWEEP_POINTS} points (about {size_gb:.1f} GB of "
+                 f"{'CSV' if is_csv else 'NPZ'}); split the sweep, or use the Python API, "
                  "which broadcasts without writing every point")
     shape = tuple(a.size for a in axes)
     names = ["frequency [Hz]"] + [f"{k} [{params_mod.FIELD_BY_NAME[k].unit}]" for k in sweeps]

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
+from ..limits import DAMPING, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
     add_params_options,
     emit,
     load_params,
+    output_folder,
+    path_type,
+    real,
+    whole,
 )
 
 
@@ -36,11 +39,10 @@ def _band(args):
 def _cmd_random_road(args):
     from .. import random_road as rr
 
-    p = load_params(args)
-    if args.cs is not None:
-        p = p.replace(c_s=args.cs)
-    if args.gd0 is None and args.road_class is None:
-        raise RegensusInputError("give --class A-H or --gd0 G [m^3]")
+    p = load_params(args, c_s=("--cs", args.cs))
+    if (args.gd0 is None) == (args.road_class is None):
+        raise RegensusInputError("give one of --class A-H or --gd0 G [m^3], not both")
+    out = output_folder(args.out)
     res = rr.random_road_response(p, args.road_class, _speed(args), _band(args), args.lines,
                                   args.gd0, args.waviness, policy=args.tire_policy)
     d = res.to_dict()
@@ -51,18 +53,23 @@ def _cmd_random_road(args):
              f"v = {d['speed']:.4g} m/s ({3.6 * d['speed']:.4g} km/h), band "
              f"{d['band'][0]:g}-{d['band'][1]:g} Hz, {d['lines']} lines, c_s = {p.c_s:g} N·s/m"]
     lines += [f"  {k:16s} {d[k]:12.5g}  [{units[k]}]" for k in units]
-    if args.out:
+    if p.R_L == 0:
+        lines.append("  note: R_L = 0, the coil is closed on itself: p_out heats the motor's own "
+                     "coil and p_load is 0; set R_L > 0 to harvest")
+    lines.append(f"  wheel lift-off probability (Gaussian tire force): "
+                 f"{d['lift_off_probability']:.3g}")
+    if out is not None:
         from .. import plots
         from ..fileio import write_csv
 
         sm = rr.speed_map(p, band=_band(args), policy=args.tire_policy)
         dm = rr.damper_map(p, speed=_speed(args), band=_band(args), policy=args.tire_policy)
         by_speed, by_cs = rr.map_columns(sm, dm)
-        with staged_directory(Path(args.out)) as stage:
+        with staged_directory(out) as stage:
             write_csv(stage / "random_road_power_vs_speed.csv", by_speed)
             write_csv(stage / "random_road_vs_cs.csv", by_cs)
             plots.save(plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
-                                                   sm["classes"]),
+                                                   sm["classes"], shorted=p.R_L == 0),
                        stage / "random_road_power_vs_speed.png")
             plots.save(plots.random_road_cs_figure(dm["c_s"], dm["response"].eta[:, 0],
                                                    dm["response"].p_out.T, dm["classes"],
@@ -77,9 +84,9 @@ def _cmd_route(args):
     from ..fileio import write_csv
 
     p = load_params(args)
+    out = output_folder(args.out)
     segs = rr.load_route(args.route)
     res = rr.route_energy(p, segs, _band(args), policy=args.tire_policy)
-    out = Path(args.out) if args.out else None
     if out is not None:
         with staged_directory(out) as stage:
             rows = res["segments"]
@@ -101,13 +108,17 @@ def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("random-road", help="stationary response to an ISO 8608 random road")
     sp.add_argument("--class", dest="road_class", help="ISO 8608 class A-H")
-    sp.add_argument("--gd0", type=float, help="G_d(n0) [m^3] instead of a class")
-    sp.add_argument("--waviness", type=float, default=2.0, help="ISO 8608 exponent w (2)")
-    sp.add_argument("--speed", type=float, help="vehicle speed [m/s]")
-    sp.add_argument("--speed-kmh", type=float, help="vehicle speed [km/h]")
+    sp.add_argument("--gd0", type=real("m^3", GD0), help="G_d(n0) [m^3] instead of a class")
+    sp.add_argument("--waviness", type=real("1", WAVINESS), default=2.0,
+                    help="ISO 8608 exponent w (2)")
+    sp.add_argument("--speed", type=real("m/s", SPEED), help="vehicle speed [m/s]")
+    sp.add_argument("--speed-kmh", type=real("km/h", (3.6 * SPEED[0], 3.6 * SPEED[1])),
+                    help="vehicle speed [km/h]")
     sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15, the tire law's)")
-    sp.add_argument("--lines", type=int, default=10000, help="spectral lines (default 10000)")
-    sp.add_argument("--cs", type=float, help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--lines", type=whole(10, MAX_LINES), default=10000,
+                    help="spectral lines of the base grid (default 10000; lines are added "
+                    "around each mode)")
+    sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--out", metavar="DIR",
                     help="also write power against speed (A-E) and against c_s, with CSV")
     add_params_options(sp)
@@ -115,7 +126,7 @@ def register(sub):
     sp.set_defaults(func=_cmd_random_road)
 
     sp = sub.add_parser("route", help="harvested energy over a route of random-road segments")
-    sp.add_argument("route", metavar="FILE.toml")
+    sp.add_argument("route", metavar="FILE.toml", type=path_type)
     sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15)")
     sp.add_argument("--out", metavar="DIR", help="write route.csv")
     add_params_options(sp)
