@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .errors import RegensusInputError
-from .fileio import read_toml
+from .fileio import read_toml, rows_to_columns, with_units
 from .harmonic import harmonic_response
 from .harvester import Supercap, simulate_supercap
 from .limits import (
@@ -171,9 +171,15 @@ class BenchResult:
             out[f.index(r["frequency"]), d.index(r["c_s"])] = r[key]
         return np.array(f), np.array(d), out
 
+    #: units of the bench rows (CSV headers carry them)
+    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+             "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
+             "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
+             "emf_rms_linear": "V"}
+
     def columns(self):
-        keys = list(self.rows[0])
-        return {k: [r[k] for r in self.rows] for k in keys}
+        """The rows as CSV columns, each header with its unit."""
+        return with_units(rows_to_columns(self.rows), self.UNITS)
 
     def findings(self) -> dict:
         """The paper's bench findings, as computed (see module docstring for the score)."""

@@ -175,22 +175,35 @@ def _jsonable(value):
 UNDEFINED_REASON = "undefined: the quantity has no finite value here (e.g. a ratio of zeros)"
 
 
-def strict(obj, nulls: dict | None = None, where: str = ""):
+def strict(obj, nulls: dict | None = None, where: str = "", reason: str = UNDEFINED_REASON):
     """``obj`` with NumPy values as plain ones and every NaN or Inf replaced by ``None``.
 
-    Each replacement is recorded in ``nulls`` (a path such as ``segments[2].eta`` -> reason).
+    Each replacement is recorded in ``nulls`` (a path such as ``segments[2].eta`` -> reason);
+    the null elements of one list are recorded once, as ``path[]``. A dict may say why its own
+    entries can be null in a ``"null_reasons"`` entry (key -> reason): that reason is used.
     """
     if isinstance(obj, dict):
-        return {k: strict(v, nulls, f"{where}.{k}" if where else str(k)) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [strict(v, nulls, f"{where}[{i}]") for i, v in enumerate(obj)]
+        given = obj.get("null_reasons") if isinstance(obj.get("null_reasons"), dict) else {}
+        return {k: strict(v, nulls, f"{where}.{k}" if where else str(k), given.get(k, reason))
+                for k, v in obj.items()}
     if isinstance(obj, np.ndarray):
-        return strict(obj.tolist(), nulls, where)
+        obj = obj.tolist()
+    if isinstance(obj, (list, tuple)):
+        inner: dict = {}
+        out = [strict(v, inner, f"{where}[{i}]", reason) for i, v in enumerate(obj)]
+        if nulls is not None:
+            plain = [k for k in inner if k.startswith(f"{where}[") and k[len(where) + 1:-1]
+                     .isdigit()]
+            if len(plain) > 1:
+                nulls[f"{where}[]"] = f"{len(plain)} of {len(obj)} entries: {reason}"
+                inner = {k: v for k, v in inner.items() if k not in plain}
+            nulls.update(inner)
+        return out
     if isinstance(obj, np.generic):
         obj = obj.item()
     if isinstance(obj, float) and not math.isfinite(obj):
         if nulls is not None:
-            nulls[where] = UNDEFINED_REASON
+            nulls[where] = reason
         return None
     return obj
 
@@ -199,8 +212,8 @@ def to_json(obj, indent: int | None = 2) -> str:
     """Strict JSON text of ``obj`` (RFC 8259: no NaN or Infinity literals).
 
     NumPy arrays and scalars become lists and numbers. A NaN or Inf becomes ``null``; when
-    ``obj`` is a dict the paths of such values are listed, each with its reason, under
-    ``"null_reasons"`` (merged with any reasons ``obj`` already gives there).
+    ``obj`` is a dict, the paths of such values are listed with their reasons under
+    ``"null_reasons"`` (merged with the reasons ``obj`` gives there itself).
     """
     nulls: dict = {}
     clean = strict(obj, nulls)
@@ -240,6 +253,17 @@ def _fmt(v) -> str:
     if isinstance(v, (np.integer,)):
         return str(int(v))
     return str(v)
+
+
+def with_units(columns: Mapping[str, Sequence], units: Mapping[str, str]) -> dict:
+    """``columns`` with each name that ``units`` knows written as ``name [unit]`` (the form of
+    every CSV header regensus writes); a unit of ``""`` leaves the name as it is."""
+    return {(f"{k} [{units[k]}]" if units.get(k) else k): v for k, v in columns.items()}
+
+
+def rows_to_columns(rows: Sequence[Mapping]) -> dict:
+    """A list of equal-keyed dicts as columns (lists), in the first row's key order."""
+    return {k: [r[k] for r in rows] for k in rows[0]}
 
 
 def write_csv(path: str | os.PathLike, columns: Mapping[str, Sequence],

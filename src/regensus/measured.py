@@ -23,16 +23,20 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_csv_table, read_text
+from .limits import FREQUENCY, MAX_MEASURED_ROWS
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
 UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
          "tire_load_rms": "N", "cap_voltage_rms": "V"}
 TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
+#: units of a comparison row (CSV headers carry them)
+COMPARISON_UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m",
+                    **{q + s: UNITS[q] for q in QUANTITIES for s in ("", "_sim")}}
 SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
                   "cap_voltage": "cap_voltage_rms"}
 #: plausibility limits that catch values written in the wrong unit
-LIMITS = {"frequency_hz": (0.0, 100.0), "amplitude_m": (0.0, 0.2), "c_s": (0.0, 1e5),
-          "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5), "cap_voltage_rms": (0.0, 1e3)}
+LIMITS = {"frequency_hz": (FREQUENCY[0] * (1 - 1e-12), 100.0), "amplitude_m": (0.0, 0.2),
+          "c_s": (0.0, 1e5), "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5), "cap_voltage_rms": (0.0, 1e3)}
 HINT = {"amplitude_m": " (metres: was it written in mm?)", "frequency_hz": " (Hz)",
         "tire_load_rms": " (N: was it written in kN?)" , "c_s": " (N·s/m)",
         "body_acc_rms": " (m/s^2: in g it would be smaller)", "cap_voltage_rms": " (V)"}
@@ -85,6 +89,9 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
     for req in ("frequency_hz", "c_s"):
         if req not in header:
             raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
+    if len(body) > MAX_MEASURED_ROWS:
+        raise RegensusInputError(f"measured file {str(path)!r} has {len(body)} rows, more than "
+                                 f"the limit of {MAX_MEASURED_ROWS}")
     rows, seen = [], {}
     for lineno, cells in body:
         where = f"{path}:{lineno}"

@@ -45,7 +45,11 @@ class ParetoFront:
                 "candidates": self.candidates, "size": int(self.eta.size)}
 
     def columns(self) -> dict:
-        cols = {f"{v} [SI]": self.x[:, i] for i, v in enumerate(self.variables)}
+        from .params import FIELD_BY_NAME
+
+        units = {v: FIELD_BY_NAME[v].unit if v in FIELD_BY_NAME else "N·s/m"
+                 for v in self.variables}  # the one non-parameter variable is c_eq
+        cols = {f"{v} [{units[v]}]": self.x[:, i] for i, v in enumerate(self.variables)}
         cols.update({"eta [1]": self.eta, "body_acc_rms [m/s^2]": self.body_acc_rms,
                      "tire_load_rms [N]": self.tire_load_rms})
         return cols

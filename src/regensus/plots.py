@@ -134,6 +134,7 @@ def sobol_figure(sobol, output="eta", max_panels=12):
         ax.set_title(f"{lab:.3g} Hz" if isinstance(lab, float) else f"{lab} Hz", fontsize=9)
         ax.set_xticks(x, sobol.names, fontsize=8)
         ax.set_ylim(-0.05, 1.05)
+        ax.set_ylabel("Sobol index [1]", fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     axes.ravel()[0].legend(fontsize=8)
     for ax in axes.ravel()[pick.size:]:
@@ -145,8 +146,14 @@ def sobol_figure(sobol, output="eta", max_panels=12):
 
 
 def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="",
-               c_opt=None, c_pso=None, paper_cs=None, paper_eta=None, title=""):
-    """One panel of Fig. 4: eta and a comfort / road-holding metric against ``c_s``."""
+               c_opt=None, c_pso=None, paper_cs=None, paper_eta=None, title="",
+               c_headline=None, headline_label=""):
+    """One panel of Fig. 4: eta and a comfort / road-holding metric against ``c_s``.
+
+    The paper's point is an open square drawn below the swarm's filled triangle, so that both
+    stay visible where they coincide; ``c_headline`` marks another optimum (e.g. the 10 Hz
+    headline at the bench's 5 mm) with ``headline_label``.
+    """
     ax.plot(c_s, 100 * np.asarray(eta), color="C0", lw=2, label=r"$\eta$")
     ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
     ax.set_ylabel(r"energy efficiency $\eta$ [%]", color="C0")
@@ -157,12 +164,15 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
         ax2.axhline(limit_rms, color="C1", ls="--", lw=1, label=limit_label)
     if c_opt is not None:
         ax.axvline(c_opt, color="k", ls=":", lw=1.2, label=f"exact optimum {c_opt:.1f}")
-    if c_pso is not None:
-        ax.plot([c_pso], [100 * np.interp(c_pso, c_s, eta)], "k^", ms=7,
-                label=f"found {c_pso:.1f}")
+    if c_headline is not None:
+        ax.axvline(c_headline, color="C2", ls="--", lw=1.2,
+                   label=headline_label or f"optimum {c_headline:.1f}")
     if paper_cs is not None:
-        ax.plot([paper_cs], [100 * paper_eta], "s", color="C3", ms=7,
-                label=f"paper: {paper_cs:g} N·s/m, {100 * paper_eta:.0f} %")
+        ax.plot([paper_cs], [100 * paper_eta], "s", color="C3", ms=11, mfc="none", mew=1.8,
+                zorder=4, label=f"paper: {paper_cs:g} N·s/m, {100 * paper_eta:.0f} %")
+    if c_pso is not None:
+        ax.plot([c_pso], [100 * np.interp(c_pso, c_s, eta)], "k^", ms=6, zorder=5,
+                label=f"swarm found {c_pso:.1f}")
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
@@ -193,6 +203,9 @@ def schedule_figure(schedule):
     if np.any(bad):
         ax.plot(f[bad], schedule.c_s_opt[bad], "rx", label="infeasible (least violation)")
         ax.legend(fontsize=8)
+    lo, hi = schedule.bounds
+    ax.axhline(lo, color="C3", ls="--", lw=1, label=f"lower bound {lo:g} N·s/m")
+    ax.legend(fontsize=8)
     ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]")
     axes[0, 1].plot(f, 100 * schedule.eta, color="C0")
     axes[0, 1].set_ylabel(r"$\eta$ [%]")
@@ -202,6 +215,7 @@ def schedule_figure(schedule):
     axes[1, 1].set_ylabel("RMS tire dynamic load [N]")
     for a in axes.ravel():
         a.grid(alpha=0.3)
+        mark_amplitude_switch(a, schedule.amplitude, f)
     for a in axes[1]:
         a.set_xlabel("excitation frequency [Hz]")
     r1, r2, r3 = schedule.weights
@@ -260,12 +274,14 @@ def fig7_figure(bench):
     """Fig. 7: RMS body acceleration, tire dynamic load and capacitor voltage per damper."""
     plt = _plt()
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
-    labels = (("body_acc_rms", "RMS (BA) [m/s²]"), ("tire_load_rms", "RMS (TDL) [N]"),
-              ("cap_voltage_rms", "RMS (CV) [V]"))
+    labels = (("body_acc_rms", "RMS body acceleration [m/s²]"),
+              ("tire_load_rms", "RMS tire dynamic load [N]"),
+              ("cap_voltage_rms", "RMS supercapacitor voltage [V]"))
     for ax, (key, lab), letter in zip(axes, labels, "abc"):
         f, d, y = bench.array(key)
         for j, c in enumerate(d):
             ax.plot(f, y[:, j], "o-", ms=3, label=f"c_s = {c:g} N·s/m")
+        mark_amplitude_switch(ax, bench.protocol.amplitude(f), f)
         ax.set_xlabel("excitation frequency [Hz]")
         ax.set_ylabel(lab)
         ax.set_title(f"({letter})")
@@ -277,11 +293,14 @@ def fig7_figure(bench):
     return fig
 
 
-def fig8_figure(rows, reference_label="linear model", measured_label="bench (supercap)"):
+def fig8_figure(rows, reference_label="linear model", measured_label="bench (supercap)",
+                voltage_reference="RMS coil EMF of the linear model [V]"):
     """Fig. 8: one quantity per panel, the reference against the bench/measured values.
 
-    ``rows`` are dicts with ``frequency``, ``c_s`` and, per quantity ``q``, ``q`` (bench or
-    measured) and ``q_ref`` (reference).
+    ``rows`` are dicts with ``frequency``, ``c_s``, optionally ``amplitude``, and, per quantity
+    ``q``, ``q`` (bench or measured) and ``q_ref`` (reference). The capacitor-voltage panel
+    names its reference on the axis (``voltage_reference``): against the linear model it is
+    the coil's EMF, the most the capacitor could reach, not a capacitor voltage.
     """
     plt = _plt()
     quantities = [q for q in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
@@ -289,7 +308,8 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
                          for r in rows)]
     labels = {"body_acc_rms": "RMS body acceleration [m/s²]",
               "tire_load_rms": "RMS tire dynamic load [N]",
-              "cap_voltage_rms": "RMS capacitor voltage [V]"}
+              "cap_voltage_rms": "RMS capacitor voltage [V]"
+                                 + (f"\nline: {voltage_reference}" if voltage_reference else "")}
     fig, axes = plt.subplots(1, len(quantities), figsize=(4.6 * len(quantities), 4.2),
                              squeeze=False)
     dampers = sorted({r["c_s"] for r in rows})
@@ -301,6 +321,10 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
                     label=f"{reference_label}, {c:g}")
             ax.plot(f, [r[q] for r in sel], "o", ms=3, color=f"C{j}",
                     label=f"{measured_label}, {c:g}")
+        if all("amplitude" in r for r in rows):
+            order = sorted(rows, key=lambda r: r["frequency"])
+            mark_amplitude_switch(ax, [r["amplitude"] for r in order],
+                                  [r["frequency"] for r in order])
         ax.set_xlabel("excitation frequency [Hz]")
         ax.set_ylabel(labels[q])
         ax.set_title(f"({letter})")
@@ -311,8 +335,12 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
     return fig
 
 
-def power_vs_speed_figure(speed_kmh, power, classes, eta=None):
-    """Harvested (motor) power against speed for several ISO 8608 classes, log scale."""
+def power_vs_speed_figure(speed_kmh, power, classes, eta=None, shorted=True):
+    """Motor power against speed for several ISO 8608 classes, log scale.
+
+    With ``shorted`` (``R_L = 0``, the paper's coil closed on itself) the title says that the
+    motor's electrical power heats its own coil: nothing is harvested.
+    """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(6.6, 4.4))
     for j, c in enumerate(classes):
@@ -322,8 +350,26 @@ def power_vs_speed_figure(speed_kmh, power, classes, eta=None):
     ax.set_ylabel(r"mean motor power $P_{out}$ [W]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title("Random road (ISO 8608): harvested power against speed")
+    ax.set_title("Random road (ISO 8608): motor power against speed"
+                 + ("\n(R_L = 0: the coil is shorted, this power heats the motor's own coil)"
+                    if shorted else ""), fontsize=10)
     return fig
+
+
+def mark_amplitude_switch(ax, amplitude, frequency):
+    """Shade where the road amplitude changes along ``frequency`` (the bench's 15 mm to 5 mm
+    between 7 and 8 Hz) and label the two amplitudes; nothing when it does not change."""
+    a = np.asarray(amplitude, dtype=float)
+    f = np.asarray(frequency, dtype=float)
+    if a.size < 2:
+        return
+    order = np.argsort(f)
+    a, f = a[order], f[order]
+    for i in np.flatnonzero(np.diff(a) != 0):
+        ax.axvspan(f[i], f[i + 1], color="0.85", zorder=0)
+        ax.annotate(f"{1000 * a[i]:g} → {1000 * a[i + 1]:g} mm", (0.5 * (f[i] + f[i + 1]), 1.0),
+                    xycoords=("data", "axes fraction"), xytext=(0, -10),
+                    textcoords="offset points", ha="center", fontsize=7, color="0.3")
 
 
 def random_road_cs_figure(c_s, eta, power, classes, speed_kmh):

@@ -455,6 +455,12 @@ def load_route(path) -> list[RouteSegment]:
     return out
 
 
+#: units of a route row (CSV headers carry them)
+ROUTE_UNITS = {**RandomRoadResponse.UNITS, "name": "", "class": "", "speed_kmh": "km/h",
+               "duration_s": "s", "distance_km": "km", "c_s": "N·s/m", "energy_motor_wh": "Wh",
+               "energy_load_wh": "Wh"}
+
+
 def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND,
                  lines: int = 4000, policy="warn") -> dict:
     """Harvested energy, mean power and comfort / road holding per segment and in total."""

@@ -218,14 +218,17 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     cases = ((1.0, "1hz", 0.015, "body_acc_rms", 400.0, 0.53),
              (10.0, "10hz", 0.015, "tire_load_rms", 500.0, 0.39),
              (10.0, "10hz", 0.005, "tire_load_rms", 500.0, 0.39))
-    for f, preset_name, amp, metric, paper_cs, paper_eta in cases:
+    for f, preset_name, amp, _metric, _paper_cs, _paper_eta in cases:
         key = f"{f:g}hz_{amp * 1000:g}mm"
         pso = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "ratio", "pso", seed=seed,
                            amplitude=amp)
         alt = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "deficit", "exact", amplitude=amp)
-        results[key] = {"ratio_pso": pso.to_dict(), "deficit_exact": alt.to_dict()}
+        results[key] = {"ratio_pso": pso, "deficit_exact": alt}
+    ten5_opt = results["10hz_5mm"]["ratio_pso"].c_s_exact
+    for f, _preset, amp, metric, paper_cs, paper_eta in cases:
         if amp == 0.005:
-            continue  # Fig. 4 is drawn at the paper's 15 mm; the 5 mm case is in the summary
+            continue  # Fig. 4 is drawn at the paper's 15 mm; the 5 mm optimum is marked on (b)
+        pso = results[f"{f:g}hz_{amp * 1000:g}mm"]["ratio_pso"]
         r = harmonic_response(p.replace(c_s=cs), f, amp)
         limit = (4.0 if metric == "body_acc_rms" else 3000.0) / np.sqrt(2)
         label = ("RMS body acceleration [m/s²]" if metric == "body_acc_rms"
@@ -236,8 +239,11 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
                            limit_rms=limit, limit_label="constraint (peak limit / √2)",
                            c_opt=pso.c_s_exact if pso.feasible else None, c_pso=pso.c_s_opt,
                            paper_cs=paper_cs, paper_eta=paper_eta,
+                           c_headline=None if f == 1 else ten5_opt,
+                           headline_label=f"headline optimum at 5 mm: {ten5_opt:.1f}",
                            title=f"({'a' if f == 1 else 'b'}) {f:g} Hz, Z = {amp * 1000:g} mm"
                            + ("" if pso.feasible else " - infeasible")))
+    results = {k: {name: r.to_dict() for name, r in v.items()} for k, v in results.items()}
     _figure(summary, out, plots.fig4_figure(panels), "fig4_damper.png",
             "Fig. 4: eta and RMS body acceleration (1 Hz) / RMS tire dynamic load (10 Hz) against "
             "c_s at Z = 15 mm, with our exact and swarm optima and the paper's values",
@@ -353,7 +359,8 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
                                               for k in cmp["rows"][0]})
         plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in QUANTITIES}}
                      for r in cmp["rows"]]
-        _figure(summary, out, plots.fig8_figure(plot_rows, "simulation", "measured"),
+        _figure(summary, out, plots.fig8_figure(plot_rows, "simulation", "measured",
+                                              voltage_reference=None),
                 "fig8_simulation_vs_measured.png",
                 f"Fig. 8: simulation against the measured data of {meas.source}", "bench")
         summary["bench"]["measured_comparison"] = cmp["statistics"]
@@ -377,7 +384,7 @@ def _random_road(p: Params, out: Path, summary: dict, seed: int, meas=None):
     write_csv(out / "random_road_power_vs_speed.csv", by_speed)
     write_csv(out / "random_road_vs_cs.csv", by_cs)
     _figure(summary, out, plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
-                                                      sm["classes"]),
+                                                      sm["classes"], shorted=p.R_L == 0),
             "random_road_power_vs_speed.png", "Random roads (ISO 8608 A-E): mean motor power "
             "against speed, c_s = 400 N·s/m, 0.5-15 Hz, each line with its own c_t(f)",
             "random road")

@@ -21,6 +21,7 @@ import numpy as np
 from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import KERNEL_KEYS, _kernel
+from .limits import check_seed
 from .params import FIELD_BY_NAME, Params
 from .tire import check_frequency, tire_damping
 
@@ -292,7 +293,7 @@ def sobol_sample(problem: dict, samples: int, seed: int) -> np.ndarray:
     """Saltelli's sample for first-order and total indices (SALib ``sample.sobol``)."""
     from SALib.sample import sobol
 
-    return sobol.sample(problem, int(samples), calc_second_order=False, seed=seed)
+    return sobol.sample(problem, int(samples), calc_second_order=False, seed=check_seed(seed))
 
 
 def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0.95,
@@ -307,8 +308,13 @@ def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0
     Y = np.asarray(Y).reshape(len(Y), -1)
     columns = tqdm(range(Y.shape[1]), desc="Sobol analysis", unit="frequency", leave=False,
                    disable=None if Y.shape[1] > 50 else True)
+    seed = check_seed(seed)
+    # SALib seeds its bootstrap only ``if seed:``, so seed 0 would mean "unseeded" and the
+    # intervals would change from run to run: a Generator of our own is passed instead (for
+    # seed != 0 it draws the same stream as SALib's own default_rng(seed) would)
     rows = [sobol.analyze(problem, Y[:, j], calc_second_order=False, num_resamples=num_resamples,
-                          conf_level=conf_level, seed=seed) for j in columns]
+                          conf_level=conf_level, seed=np.random.default_rng(seed))
+            for j in columns]
     return tuple(np.array([r[k] for r in rows]) for k in ("S1", "S1_conf", "ST", "ST_conf"))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import RegensusInputError
-from ..fileio import staged_directory
+from ..fileio import rows_to_columns, staged_directory, with_units
 from ..limits import DAMPING, DURATION, INDUCTANCE, MAX_BENCH_POINTS, TIME_STEP
 from ._common import (
     add_params_options,
@@ -188,7 +188,7 @@ def _cmd_bench(args):
         from ..measured import synthetic_measurements
 
         syn = synthetic_measurements(res, args.seed, args.noise)
-        write_csv(args.synthetic, {k: [r[k] for r in syn] for k in syn[0]}, header_comment=[
+        write_csv(args.synthetic, rows_to_columns(syn), header_comment=[
             f"SYNTHETIC data made by regensus {__import__('regensus').__version__}: the "
             f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
             "measurement"])
@@ -225,10 +225,12 @@ def _cmd_compare(args):
             from .. import plots
 
             rows = res["rows"]
-            write_csv(stage / "comparison.csv", {k: [r[k] for r in rows] for k in rows[0]})
+            write_csv(stage / "comparison.csv",
+                      with_units(rows_to_columns(rows), measured.COMPARISON_UNITS))
             plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
                          for r in rows]
-            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured"),
+            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured",
+                                              voltage_reference=None),
                        stage / "fig8_simulation_vs_test.png")
     text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']})"]
     for q, st in res["statistics"].items():

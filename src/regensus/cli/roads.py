@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import RegensusInputError
-from ..fileio import staged_directory
+from ..fileio import rows_to_columns, staged_directory, with_units
 from ..limits import DAMPING, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
     add_params_options,
@@ -90,7 +90,7 @@ def _cmd_route(args):
     if out is not None:
         with staged_directory(out) as stage:
             rows = res["segments"]
-            write_csv(stage / "route.csv", {k: [r[k] for r in rows] for k in rows[0]})
+            write_csv(stage / "route.csv", with_units(rows_to_columns(rows), rr.ROUTE_UNITS))
     t = res["total"]
     lines = [f"{'segment':14s} {'class':>5s} {'km/h':>6s} {'time [s]':>9s} {'P_out [W]':>10s} "
              f"{'E [Wh]':>8s} {'a_wk [m/s2]':>11s} {'F_rms [N]':>9s}"]
