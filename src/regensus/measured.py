@@ -36,7 +36,8 @@ SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
                   "cap_voltage": "cap_voltage_rms"}
 #: plausibility limits that catch values written in the wrong unit
 LIMITS = {"frequency_hz": (FREQUENCY[0] * (1 - 1e-12), 100.0), "amplitude_m": (0.0, 0.2),
-          "c_s": (0.0, 1e5), "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5), "cap_voltage_rms": (0.0, 1e3)}
+          "c_s": (0.0, 1e5), "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5),
+          "cap_voltage_rms": (0.0, 1e3)}
 HINT = {"amplitude_m": " (metres: was it written in mm?)", "frequency_hz": " (Hz)",
         "tire_load_rms": " (N: was it written in kN?)" , "c_s": " (N·s/m)",
         "body_acc_rms": " (m/s^2: in g it would be smaller)", "cap_voltage_rms": " (V)"}
