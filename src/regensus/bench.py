@@ -23,12 +23,12 @@ from .limits import (
     DAMPING,
     DURATION,
     FREQUENCY,
-    INDUCTANCE,
     MAX_BENCH_POINTS,
     MAX_HARVEST_SAMPLES,
     MAX_ODE_STEPS,
     as_float_array,
     check_budget,
+    check_inductance,
     check_range,
     toml_number,
     toml_numbers,
@@ -70,7 +70,7 @@ class Protocol:
         check_range(self.duration, "protocol duration", "s", DURATION)
         check_range(self.amplitude_low, "protocol amplitude_low", "m", AMPLITUDE)
         check_range(self.amplitude_high, "protocol amplitude_high", "m", AMPLITUDE)
-        check_range(self.coil_inductance, "protocol coil_inductance", "H", INDUCTANCE)
+        check_inductance(self.coil_inductance, "protocol coil_inductance")
         for name, unit in (("amplitude_low", "m"), ("amplitude_high", "m"),
                            ("duration", "s"), ("low_amplitude_up_to", "Hz")):
             v = getattr(self, name)
@@ -111,12 +111,12 @@ def load_protocol(path) -> Protocol:
         raise RegensusInputError(f"{path}: unknown key {sorted(unknown)[0]!r}; valid keys: "
                                  f"{', '.join(sorted(_PROTOCOL_KEYS))}")
     sc = doc.pop("supercap", {})
+    if not isinstance(sc, dict):
+        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got {sc!r}")
     bad = sorted(set(sc) - _SUPERCAP_KEYS)
     if bad:
         raise RegensusInputError(f"{path}: unknown supercap key {bad[0]!r}; valid: "
                                  f"{', '.join(sorted(_SUPERCAP_KEYS))}")
-    if not isinstance(sc, dict):
-        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got {sc!r}")
     units = {"frequencies": "Hz", "dampers": "N·s/m", "low_amplitude_up_to": "Hz",
              "amplitude_low": "m", "amplitude_high": "m", "duration": "s", "window": "1",
              "coil_inductance": "H", "capacitance": "F", "esr": "Ω", "v0": "V",

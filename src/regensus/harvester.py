@@ -297,8 +297,9 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
     if road is not None:
         t_eval = t0 + road.t[road.t <= duration + 1e-12]
-    if not (np.isfinite(inductance) and inductance >= 0):
-        raise RegensusInputError(f"inductance = {inductance:g} H must be >= 0")
+    from .limits import check_inductance
+
+    inductance = check_inductance(inductance)
     if inductance > 0:
         if bar is not None:
             bar.close()

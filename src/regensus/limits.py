@@ -35,8 +35,8 @@ WAVINESS = (0.5, 4.0)
 DURATION = (1e-6, 1e5)
 #: a time step [s]
 TIME_STEP = (1e-6, 1.0)
-#: coil inductance [H]
-INDUCTANCE = (0.0, 10.0)
+#: coil inductance [H], when there is one (0 means none)
+INDUCTANCE = (1e-9, 10.0)
 #: supercapacitor capacitance [F] (up to "infinite": the limit where the bridge is a linear motor)
 CAPACITANCE = (1e-6, 1e9)
 #: resistances of the circuit (ESR, leakage) [Ω]
@@ -85,8 +85,9 @@ MAX_ROUTE_SEGMENTS = 10_000
 MAX_SAMPLES = 5_000_000
 #: samples x cases of the nonlinear harvester's output
 MAX_HARVEST_SAMPLES = 20_000_000
-#: estimated steps of an ODE integration (the harvester): beyond it the run would take minutes
-MAX_ODE_STEPS = 300_000
+#: estimated steps of an ODE integration (the harvester): at about 0.3 ms a step for the 48 bench
+#: points, this is about a minute of work; beyond it the run would take many minutes
+MAX_ODE_STEPS = 200_000
 #: rows of a measured data file
 MAX_MEASURED_ROWS = 100_000
 #: bytes of an input file (TOML or CSV)
@@ -196,6 +197,14 @@ def toml_numbers(value, where: str, unit: str) -> tuple[float, ...]:
     if not isinstance(value, list):
         raise RegensusInputError(f"{where} = {value!r} [{unit}] must be a list of numbers")
     return tuple(toml_number(v, f"{where}[{i}]", unit) for i, v in enumerate(value))
+
+
+def check_inductance(value, name: str = "inductance") -> float:
+    """A coil inductance [H]: 0 (none) or inside :data:`INDUCTANCE`."""
+    v = float(as_float_array(value, name, "H"))
+    if v != 0:
+        check_range(v, name, "H", INDUCTANCE)
+    return v
 
 
 def check_seed(seed, name: str = "seed") -> int:

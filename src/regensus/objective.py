@@ -69,11 +69,16 @@ class Constraints:
     body_acc_peak: float | None = 4.0  #: body acceleration amplitude limit [m/s^2]
     tire_load_peak: float | None = 3000.0  #: tire dynamic load amplitude limit [N]
 
+    #: the allowed range of each limit [its unit]
+    BOUNDS = {"body_acc_peak": (1e-6, 1e6), "tire_load_peak": (1e-6, 1e9)}
+
     def __post_init__(self):
+        from .limits import check_range
+
         for name, unit in (("body_acc_peak", "m/s^2"), ("tire_load_peak", "N")):
             v = getattr(self, name)
-            if v is not None and not (np.isfinite(v) and v > 0):
-                raise RegensusInputError(f"constraint {name} = {v:g} {unit} must be > 0")
+            if v is not None:
+                check_range(v, f"constraint {name}", unit, self.BOUNDS[name])
 
     def violation(self, metrics: dict):
         """Summed relative excess over the limits [1], shaped like the metrics; 0 where every

@@ -70,8 +70,10 @@ def _check(name: str, value: Any) -> Any:
     try:
         arr = as_float_array(value, name, field.unit)
     except RegensusInputError:
+        shown = repr(value)
+        shown = shown if len(shown) <= 40 else shown[:30] + f"... ({len(shown)} characters)"
         raise RegensusInputError(
-            f"{name} = {value!r} [{field.unit}] is not a number; "
+            f"{name} = {shown} [{field.unit}] is not a number; "
             f"{name} must be {_RULE_TEXT[field.rule]}"
         ) from None
     bad = ~np.isfinite(arr)
@@ -90,7 +92,7 @@ def _check(name: str, value: Any) -> Any:
     if np.any(out):
         first = arr[out].ravel()[0] if arr.ndim else float(arr)
         raise RegensusInputError(
-            f"{name} = {first:g} [{field.unit}] is outside the documented range "
+            f"{name} = {first:g} [{field.unit}] is outside the allowed range "
             f"[{lo:g}, {hi:g}] {field.unit} of the {field.description.lower()}"
         )
     return float(arr) if arr.ndim == 0 else arr

@@ -52,8 +52,9 @@ def linear_model(params: Params, c_t: float, inductance: float = 0.0) -> LinearM
     p = params
     if not p.is_scalar():
         raise RegensusInputError("the time-domain simulation takes a scalar parameter set")
-    if not (np.isfinite(inductance) and inductance >= 0):
-        raise RegensusInputError(f"inductance = {inductance:g} H must be >= 0")
+    from .limits import check_inductance
+
+    inductance = check_inductance(inductance)
     ms, mt, ks, kt = p.m_s, p.m_t, p.k_s, p.k_t
     if inductance == 0:
         c = p.c_s + p.c_eq

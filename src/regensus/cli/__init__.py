@@ -48,11 +48,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             sys.stderr.close()
             status = 0
         except OSError as exc:  # the machine refused a read or write (disk full, /dev/full...)
-            where = f": {exc.filename}" if getattr(exc, "filename", None) else ""
-            if where == "" and _stdout_failed():
-                where = ": standard output"
+            what = (f"cannot write or read {exc.filename}" if getattr(exc, "filename", None)
+                    else "cannot write the output")
             _discard_stdout()
-            print(f"regensus: error: {exc.strerror or exc}{where}", file=sys.stderr)
+            print(f"regensus: error: {what}: {exc.strerror or exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
     seen = set()
     for w in caught:
@@ -61,14 +60,6 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen.add(msg)
             print(f"regensus: warning: {msg}", file=sys.stderr)
     return status
-
-
-def _stdout_failed() -> bool:
-    try:
-        sys.stdout.flush()
-    except OSError:
-        return True
-    return False
 
 
 def _discard_stdout() -> None:

@@ -36,6 +36,7 @@ class Parser(argparse.ArgumentParser):
 def real(unit: str, bounds, *, low_open: bool = False):
     """An argparse type: a finite number [unit] inside ``bounds``."""
     lo, hi = bounds
+    shown = "" if unit == "1" else f" {unit}"  # a ratio needs no unit after each number
 
     def number(text: str) -> float:
         try:
@@ -45,8 +46,23 @@ def real(unit: str, bounds, *, low_open: bool = False):
         if not (math.isfinite(v) and v <= hi and (v > lo if low_open else v >= lo)):
             left = "(" if low_open else "["
             raise argparse.ArgumentTypeError(
-                f"= {text} {unit} is outside the allowed range {left}{lo:g}, {hi:g}] {unit}")
+                f"= {text}{shown} is outside the allowed range {left}{lo:g}, {hi:g}]{shown}")
         return v
+
+    return number
+
+
+def zero_or(unit: str, bounds):
+    """An argparse type: 0 (off, none) or a number [unit] inside ``bounds``."""
+    inside = real(unit, bounds)
+
+    def number(text: str) -> float:
+        try:
+            if float(text) == 0:
+                return 0.0
+        except ValueError:
+            pass
+        return inside(text)
 
     return number
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import objective as objm
 from .. import params as params_mod
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
@@ -33,6 +34,7 @@ from ._common import (
     seed_type,
     unique,
     whole,
+    zero_or,
 )
 
 
@@ -152,7 +154,6 @@ def _parse_bounds(texts) -> dict:
 
 
 def _cmd_optimize(args):
-    from .. import objective as objm
     from .. import optimize as opt
     from ..fileio import write_csv
 
@@ -370,9 +371,11 @@ def register(sub):
                     help="swarm size, or NSGA-II population (default 100)")
     sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),
                     help="swarm iterations, or NSGA-II generations (default 100)")
-    sp.add_argument("--max-body-acc", type=real("m/s^2", (0.0, 1e6)), default=4.0,
+    sp.add_argument("--max-body-acc", type=zero_or("m/s^2", objm.Constraints.BOUNDS[
+                    "body_acc_peak"]), default=4.0,
                     help="body acceleration peak limit [m/s^2] (0: off; default 4)")
-    sp.add_argument("--max-tire-load", type=real("N", (0.0, 1e9)), default=3000.0,
+    sp.add_argument("--max-tire-load", type=zero_or("N", objm.Constraints.BOUNDS[
+                    "tire_load_peak"]), default=3000.0,
                     help="tire dynamic load peak limit [N] (0: off; default 3000)")
     sp.add_argument("--efficiency", default="eta", choices=("eta", "load"),
                     help="eta (paper) or load (to R_L)")

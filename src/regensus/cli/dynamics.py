@@ -18,6 +18,7 @@ from ._common import (
     real,
     seed_type,
     unique,
+    zero_or,
 )
 
 
@@ -252,7 +253,7 @@ def register(sub):
     sp.add_argument("--load", default="short",
                     help="short (paper) | resistor:R (Ω) | "
                     "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V)")
-    sp.add_argument("--inductance", type=real("H", INDUCTANCE), default=0.0,
+    sp.add_argument("--inductance", type=zero_or("H", INDUCTANCE), default=0.0,
                     help="coil inductance L [H] (default 0: the motor as c_eq)")
     sp.add_argument("--dt", type=real("s", TIME_STEP), default=1e-3,
                     help="output step [s] (default 0.001)")
