@@ -401,8 +401,6 @@ def _inductive(p, f, Z, cs, ct, road_at, cap, L, y0, i0, t_eval, t0, duration, m
     law makes the system stiff, so LSODA integrates it; the energy books stay exact, because
     every power is integrated with the same law.
     """
-    from scipy.integrate import solve_ivp as ivp
-
     n = f.size
     vd2 = 2 * cap.diode_drop
     g_leak = 0.0 if cap.leakage is None else 1.0 / cap.leakage
@@ -433,7 +431,7 @@ def _inductive(p, f, Z, cs, ct, road_at, cap, L, y0, i0, t_eval, t0, duration, m
 
         y = np.concatenate([y0[:_N_MECH, j], [i0[j]], y0[_N_MECH:, j]])
         scale = np.r_[np.full(4, 1e-3), 1e-2, 1e-3, np.full(_N_EN, 1e-3)]
-        sol = ivp(rhs, (t0, t0 + duration), y, method="LSODA", t_eval=t_eval, rtol=rtol,
+        sol = solve_ivp(rhs, (t0, t0 + duration), y, method="LSODA", t_eval=t_eval, rtol=rtol,
                   atol=rtol * scale, max_step=max_step)
         if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
             raise RuntimeError(f"solve_ivp failed: {sol.message}")
