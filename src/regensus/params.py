@@ -66,7 +66,13 @@ _META_KEYS = ("name", "source", "preset")
 
 def _check(name: str, value: Any) -> Any:
     """Validate one parameter value (scalar or array); return it as float or float array."""
-    field = FIELD_BY_NAME[name]
+    return check_field(FIELD_BY_NAME[name], value)
+
+
+def check_field(field: Field, value: Any) -> Any:
+    """Validate ``value`` (scalar or array) against ``field``'s rule and documented range;
+    return it as a float or a float array."""
+    name = field.name
     try:
         arr = as_float_array(value, name, field.unit)
     except RegensusInputError:
@@ -165,15 +171,17 @@ class Params:
     @property
     def c_eq(self):
         """Equivalent motor damping ``k_e k_f / (R_m + R_L)`` [N·s/m], Eq. (3.1)."""
-        return self.k_e * self.k_f / (self.R_m + self.R_L)
+        from .model.motor import c_eq
+
+        return c_eq(self.k_e, self.k_f, self.R_m, self.R_L)
 
     @property
     def electric_share(self):
         """Share of the motor's mechanical power that becomes electrical, ``k_e / k_f`` [1]
         (1 for an ideal machine; 0 without a thrust constant)."""
-        k_f = np.asarray(self.k_f, dtype=float)
-        share = np.where(k_f > 0, self.k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
-        return share[()] if share.ndim == 0 else share
+        from .model.motor import electric_share
+
+        return electric_share(self.k_e, self.k_f)
 
     def tire_damping(self, frequency, policy: str = "warn"):
         """The tire damping law of this set at ``frequency`` [Hz]: ``c_t = alpha f^beta``
@@ -191,7 +199,9 @@ class Params:
     @property
     def load_share(self):
         """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
-        return self.R_L / (self.R_m + self.R_L)
+        from .model.motor import load_share
+
+        return load_share(self.R_m, self.R_L)
 
     # --- data handling ------------------------------------------------------------------
     def replace(self, **changes) -> Params:

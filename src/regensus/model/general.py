@@ -1,0 +1,496 @@
+"""The general harmonic solver and the multi-input random-road response of any vehicle model.
+
+For road inputs ``u_j = Re{U_j e^{j w t}}`` the steady state is the batched complex solve
+
+``(K - w^2 M + j w C(f)) X = (K_u + j w C_u(f)) U``
+
+over any broadcast grid of frequencies and parameters (NumPy's batched ``solve``). From ``X``
+each element's relative coordinate ``delta = G X - H U`` gives its mean power
+``c w^2 |delta|^2 / 2`` [W]; the road's power per wheel is computed independently from the tire
+force, and the balance ``sum P_in = sum of the dissipations`` holds to rounding (tested).
+
+A harmonic road wave of amplitude ``Z`` reaches wheel ``j`` after the delay ``tau_j`` (its
+distance behind the front axle over the speed): ``U_j = Z e^{-j w tau_j}``. A random road
+(ISO 8608, :mod:`regensus.random_road`) is a cross-spectral matrix of the inputs,
+``S_jk(f) = G_z(f) gamma_jk(f) e^{-j w (tau_j - tau_k)}``, with ``gamma`` the coherence of the
+two wheel tracks (:func:`track_coherence`); every mean power and mean square is
+``integral T S T^H df`` with ``T`` the transfer from the inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import RegensusInputError
+from ..limits import AMPLITUDE, SPEED, check_range
+from ..tire import check_frequency
+from .vehicles import VehicleModel
+
+
+@dataclass
+class GeneralResponse:
+    """Steady response of a vehicle model to a harmonic road; every array broadcasts over the
+    frequency and parameter grid.
+
+    Amplitudes are peaks; powers are means [W].
+    """
+
+    model: VehicleModel
+    frequency: np.ndarray  #: [Hz]
+    amplitude: np.ndarray  #: road amplitude Z [m]
+    X: np.ndarray  #: complex DOF amplitudes, last axis the DOFs [m or rad]
+    delta: dict  #: element name -> complex relative coordinate [m]
+    power: dict  #: element name -> mean power [W]
+    road_power: dict  #: input name -> mean power the road delivers there [W]
+    c_t: dict = field(default_factory=dict)  #: tire name -> tire damping [N·s/m]
+
+    @property
+    def omega(self):
+        return 2 * np.pi * np.asarray(self.frequency)
+
+    def displacement(self, dof: str):
+        """Amplitude of a coordinate [m or rad]."""
+        return np.abs(self.X[..., self.model.dofs.index(dof)])
+
+    def velocity(self, dof: str):
+        """Velocity amplitude [m/s or rad/s]."""
+        return self.omega * self.displacement(dof)
+
+    def acceleration(self, dof: str):
+        """Acceleration amplitude [m/s^2 or rad/s^2]."""
+        return self.omega ** 2 * self.displacement(dof)
+
+    def _kind(self, kind):
+        return [e for e in self.model.elements if e.kind == kind]
+
+    def total(self, kind: str):
+        """Summed mean power of every element of a kind [W]."""
+        parts = [self.power[e.name] for e in self._kind(kind)]
+        return sum(parts) if parts else np.zeros(np.shape(self.frequency))
+
+    @property
+    def p_motor(self):
+        """Mechanical power taken by all motors [W]."""
+        return self.total("motor")
+
+    @property
+    def p_damper(self):
+        """Power dissipated in all hydraulic dampers [W] (the seat's included)."""
+        return self.total("damper")
+
+    @property
+    def p_tire(self):
+        """Power dissipated in all tires' damping [W]."""
+        return self.total("tire")
+
+    @property
+    def p_in(self):
+        """Power the road delivers to the vehicle [W]."""
+        return sum(self.road_power.values())
+
+    @property
+    def eta(self):
+        """The vehicle's energy efficiency, motors over all dissipation [1] (Eq. 3.6)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return self.p_motor / (self.p_motor + self.p_damper + self.p_tire)
+
+    def tire_load(self, tire: str):
+        """Dynamic load amplitude of a tire's spring, ``k_t |delta|`` [N]."""
+        e = _element(self.model, tire)
+        k, _ = self.model.coefficient(e, self.frequency)
+        return np.asarray(k) * np.abs(self.delta[tire])
+
+    def tire_force(self, tire: str):
+        """Total dynamic tire force amplitude ``|k_t + j w c_t| |delta|`` [N]."""
+        e = _element(self.model, tire)
+        k = np.asarray(self.model.coefficient(e, self.frequency)[0])
+        return np.abs(k + 1j * self.omega * self.c_t[tire]) * np.abs(self.delta[tire])
+
+    def stroke(self, suspension: str = ""):
+        """Suspension stroke amplitude [m] (``""`` for the quarter car)."""
+        name = "spring" + (f"_{suspension}" if suspension else "")
+        return np.abs(self.delta[name])
+
+    def quarter_metrics(self) -> dict:
+        """For the quarter car, the closed form's outputs (``harmonic.KERNEL_KEYS``)."""
+        if self.model.name != "quarter":
+            raise RegensusInputError("quarter_metrics is for the quarter car")
+        return {"eta": self.eta, "p_cs": self.power["damper"], "p_ct": self.power["tire"],
+                "p_out": self.power["motor"], "p_in": self.p_in,
+                "body_acc_peak": self.acceleration("z_s"),
+                "tire_load_peak": self.tire_load("tire"),
+                "tire_force_peak": self.tire_force("tire"), "stroke_peak": self.stroke()}
+
+    def to_dict(self) -> dict:
+        """Named results: per element power, per DOF amplitudes, per tire loads, totals."""
+        def plain(x):
+            x = np.asarray(x)
+            return x.item() if x.ndim == 0 else x.tolist()
+
+        m = self.model
+        out = {"model": m.name, "frequency": plain(self.frequency),
+               "amplitude": plain(self.amplitude),
+               "power": {k: plain(v) for k, v in self.power.items()},
+               "road_power": {k: plain(v) for k, v in self.road_power.items()},
+               "displacement": {d: plain(self.displacement(d)) for d in m.dofs},
+               "acceleration": {d: plain(self.acceleration(d)) for d in m.dofs},
+               "tire_load": {t.name: plain(self.tire_load(t.name)) for t in m.tires()},
+               "tire_force": {t.name: plain(self.tire_force(t.name)) for t in m.tires()},
+               "stroke": {e.suspension or "": plain(self.stroke(e.suspension))
+                          for e in m.elements if e.kind == "spring" and e.suspension != "seat"},
+               "p_motor": plain(self.p_motor), "p_damper": plain(self.p_damper),
+               "p_tire": plain(self.p_tire), "p_in": plain(self.p_in), "eta": plain(self.eta),
+               "comfort_acceleration": plain(self.acceleration(m.comfort_dof))}
+        out["units"] = {"frequency": "Hz", "amplitude": "m", "power": "W", "road_power": "W",
+                        "displacement": "m or rad", "acceleration": "m/s^2 or rad/s^2",
+                        "tire_load": "N", "tire_force": "N", "stroke": "m", "p_motor": "W",
+                        "p_damper": "W", "p_tire": "W", "p_in": "W", "eta": "1",
+                        "comfort_acceleration": "m/s^2"}
+        return out
+
+
+def _element(model, name):
+    for e in model.elements:
+        if e.name == name:
+            return e
+    raise RegensusInputError(f"model {model.name!r} has no element {name!r}")
+
+
+def _solve(model: VehicleModel, f, policy):
+    """``(mats, D, B)``: the matrices, the dynamic stiffness and the input matrix at ``f``."""
+    mats = model.matrices(f, policy)
+    w = 2 * np.pi * f[..., None, None]
+    D = mats["K"] - w ** 2 * mats["M"] + 1j * w * mats["C"]
+    B = mats["K_u"] + 1j * w * mats["C_u"]
+    return mats, D, B
+
+
+def transfer(model: VehicleModel, frequency, policy: str = "warn"):
+    """DOF amplitudes per unit road input at each wheel: ``T`` with shape (..., n_dof, n_in)
+    [m/m], and the tires' damping at ``frequency``."""
+    f = np.asarray(check_frequency(frequency), dtype=float)
+    _, D, B = _solve(model, f, policy)
+    lead = np.broadcast_shapes(D.shape[:-2], B.shape[:-2])
+    return np.linalg.solve(np.broadcast_to(D, lead + D.shape[-2:]),
+                           np.broadcast_to(B, lead + B.shape[-2:]))
+
+
+def static_transfer(model: VehicleModel):
+    """Static DOF displacement per unit road height at each wheel, ``K^-1 K_u`` [m/m].
+
+    A wheel follows its own road statically (``T_jj(0) = 1``) unless the body resists: a rigid
+    body on four corners cannot warp, so lifting one wheel's road leaves part of it in that
+    tire's compression. That share draws no mean power, and on independent wheel inputs the
+    road's power is ``sum_j T_jj(0) pi^2 k_t G_d(n0) n0^2 v`` instead of Zuo and Zhang's
+    ``pi^2 k_t G_d(n0) n0^2 v`` per wheel (tested).
+    """
+    mats = model.matrices(1.0, "clamp")  # K and K_u do not depend on the frequency
+    return np.linalg.solve(mats["K"], mats["K_u"])
+
+
+def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None,
+                     policy: str = "warn") -> GeneralResponse:
+    """Steady response of any vehicle model to a harmonic road wave.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle (any parameter may be an array).
+    frequency : numeric
+        Excitation frequency [Hz], an array broadcasts with the parameters.
+    amplitude : numeric
+        Road amplitude ``Z`` [m].
+    speed : numeric, optional
+        Vehicle speed [m/s]; required when the wheels meet the road at different times (half
+        and full cars): wheel ``j`` sees ``Z e^{-j w tau_j}``.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy outside its fitted band.
+
+    Returns
+    -------
+    GeneralResponse
+        Every element's mean power, each DOF's amplitudes, each tire's load, the road power per
+        wheel and the vehicle's totals.
+
+    Notes
+    -----
+    One batched complex solve per grid point (see the module docstring). The quarter car's
+    closed form (:func:`regensus.harmonic_response`) agrees to 1e-10 (tested).
+    """
+    f = np.asarray(check_frequency(frequency), dtype=float)
+    Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
+    delays = _delays(model, speed)
+    mats, D, B = _solve(model, f, policy)
+    w = 2 * np.pi * f
+    U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
+    rhs = np.einsum("...ij,...j->...i", B, U)
+    try:
+        shape = np.broadcast_shapes(D.shape[:-1], rhs.shape)
+    except ValueError:
+        raise RegensusInputError("frequency, amplitude, speed and the parameter arrays do not "
+                                 "broadcast together") from None
+    X = np.linalg.solve(np.broadcast_to(D, shape + (shape[-1],)),
+                        np.broadcast_to(rhs, shape)[..., None])[..., 0]
+    delta, power, c_t, road = {}, {}, {}, {}
+    for e in model.elements:
+        G, H = model.connection(e)
+        d = np.einsum("...i,...i->...", G, X) - np.einsum("...j,j->...", U, H)
+        k, c = model.coefficient(e, f, policy)
+        delta[e.name] = d
+        power[e.name] = 0.5 * np.asarray(c) * w ** 2 * np.abs(d) ** 2
+        if e.kind == "tire":
+            c_t[e.name] = c
+            j = int(np.argmax(H))
+            # the road pushes the tire with -(k_t + j w c_t) delta; its power at that wheel
+            force = -(np.asarray(k) + 1j * w * np.asarray(c)) * d
+            road[model.inputs[j]] = road.get(model.inputs[j], 0.0) + \
+                0.5 * np.real(force * np.conj(1j * w * U[..., j]))
+    return GeneralResponse(model=model, frequency=f, amplitude=Z, X=X, delta=delta,
+                           power=power, road_power=road, c_t=c_t)
+
+
+def _delays(model, speed):
+    n_in = len(model.inputs)
+    if model.input_position is None or n_in == 1:
+        return np.zeros(n_in)
+    if speed is None:
+        raise RegensusInputError(f"the {model.name} car's wheels meet the road at different "
+                                 "times: give a speed [m/s] (--speed)")
+    v = check_range(speed, "speed", "m/s", SPEED)
+    return model.input_delays(v)
+
+
+def track_coherence(frequency, speed, separation, waviness=2.0, coherence="isotropic"):
+    """Coherence of the road heights of two parallel wheel tracks [1].
+
+    Parameters
+    ----------
+    frequency : numeric
+        Temporal frequency [Hz].
+    speed : numeric
+        Vehicle speed [m/s] (the spatial frequency is ``n = f / v``).
+    separation : numeric
+        Lateral distance between the tracks ``B`` [m].
+    waviness : float
+        ISO 8608 exponent ``w`` of the profile PSD ``G_d(n) ~ n^-w`` [1].
+    coherence : "isotropic" or float
+        ``"isotropic"``: the isotropic road surface of Kamash and Robson (1978), for which the
+        cross-spectrum of two tracks follows from the profile PSD alone; a number in [0, 1]:
+        that constant coherence (0: independent tracks, 1: identical).
+
+    Returns
+    -------
+    numeric
+        ``gamma(n) = 2^(1 - nu) / Gamma(nu) x^nu K_nu(x)`` with ``x = 2 pi n B`` and
+        ``nu = w / 2`` (``x K_1(x)`` for ``w = 2``); 1 at ``B = 0``.
+
+    References
+    ----------
+    K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface modelling",
+    Journal of Sound and Vibration 57(1), 89-100, 1978.
+    """
+    from scipy.special import gamma, kv
+
+    if not isinstance(coherence, str):
+        c = float(coherence)
+        if not 0.0 <= c <= 1.0:
+            raise RegensusInputError(f"coherence = {c:g}: must be in [0, 1] or 'isotropic'")
+        return np.full(np.broadcast_shapes(np.shape(frequency), np.shape(separation)), c)
+    if coherence != "isotropic":
+        raise RegensusInputError(f"coherence {coherence!r}: use 'isotropic' or a number in "
+                                 "[0, 1]")
+    nu = 0.5 * float(waviness)
+    x = 2 * np.pi * np.asarray(frequency, float) / np.asarray(speed, float) * \
+        np.asarray(separation, float)
+    with np.errstate(invalid="ignore", over="ignore"):
+        g = 2.0 ** (1 - nu) / gamma(nu) * x ** nu * kv(nu, x)
+    return np.where(x > 0, np.nan_to_num(g, nan=0.0), 1.0)
+
+
+@dataclass
+class GeneralRandomResponse:
+    """Stationary response of a vehicle model to an ISO 8608 road; per element and in total."""
+
+    model: VehicleModel
+    power: dict  #: element -> mean power [W]
+    p_in: float  #: mean power from the road [W]
+    acceleration_rms: dict  #: DOF -> RMS acceleration [m/s^2 or rad/s^2]
+    comfort_wk_rms: float  #: W_k-weighted RMS acceleration at the comfort DOF [m/s^2]
+    tire_load_rms: dict  #: tire -> RMS dynamic load [N]
+    tire_force_rms: dict  #: tire -> RMS dynamic force [N]
+    lift_off_probability: dict  #: tire -> probability the force reaches the static load [1]
+    stroke_rms: dict  #: suspension -> RMS stroke [m]
+    speed: float
+    gd0: float
+    coherence: object
+    band: tuple
+
+    @property
+    def p_motor(self):
+        return sum(v for k, v in self.power.items() if k.startswith("motor"))
+
+    @property
+    def p_damper(self):
+        return sum(v for k, v in self.power.items() if "damper" in k)
+
+    @property
+    def p_tire(self):
+        return sum(v for k, v in self.power.items() if k.startswith("tire"))
+
+    @property
+    def eta(self):
+        total = self.p_motor + self.p_damper + self.p_tire
+        return self.p_motor / total if total > 0 else float("nan")
+
+    def to_dict(self) -> dict:
+        d = {k: getattr(self, k) for k in ("power", "p_in", "acceleration_rms", "comfort_wk_rms",
+                                           "tire_load_rms", "tire_force_rms",
+                                           "lift_off_probability", "stroke_rms", "speed",
+                                           "gd0")}
+        d.update(model=self.model.name, band=list(self.band), p_motor=self.p_motor,
+                 p_damper=self.p_damper, p_tire=self.p_tire, eta=self.eta,
+                 coherence=self.coherence)
+        d["units"] = {"power": "W", "p_in": "W", "acceleration_rms": "m/s^2 or rad/s^2",
+                      "comfort_wk_rms": "m/s^2", "tire_load_rms": "N", "tire_force_rms": "N",
+                      "lift_off_probability": "1", "stroke_rms": "m", "speed": "m/s",
+                      "gd0": "m^3", "band": "Hz", "p_motor": "W", "p_damper": "W",
+                      "p_tire": "W", "eta": "1"}
+        return d
+
+
+def random_road_general(model: VehicleModel, road_class: str | None = "C", speed=20.0,
+                        band=(0.5, 15.0), lines: int = 10000, gd0=None, waviness=2.0,
+                        coherence="isotropic", policy: str = "warn") -> GeneralRandomResponse:
+    """Mean powers and RMS figures of any vehicle model on an ISO 8608 road, multi-input.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    road_class : str or None
+        ISO 8608 class A-H (or ``gd0``).
+    speed : float
+        Vehicle speed [m/s].
+    band : (low, high)
+        Temporal band [Hz].
+    lines : int
+        Nodes of the spectral grid (refined around each mode, as for the quarter car).
+    gd0 : float, optional
+        ``G_d(n0)`` [m^3].
+    waviness : float
+        ISO 8608 exponent [1].
+    coherence : "isotropic", float or "independent"
+        Coherence of the left and right tracks (:func:`track_coherence`); the front and rear
+        wheels of a track see the same road, delayed. ``"independent"`` makes every wheel's
+        input independent of every other's, the front and rear too: not a road, but the case
+        of Zuo and Zhang's result, which then holds for any vehicle (tested).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    GeneralRandomResponse
+
+    Notes
+    -----
+    ``S_jk = G_z(f) gamma_jk e^{-j w (tau_j - tau_k)}``; the response of a linear functional
+    ``y = t X - h U`` has spectral density ``(tT - h) S (tT - h)^H``. The mean power of an
+    element is ``integral c w^2 S_delta df``; of the road, independently, from the tire forces.
+    """
+    from scipy.special import erfc
+
+    from .. import random_road as rr
+
+    v = float(check_range(speed, "speed", "m/s", SPEED))
+    g0 = rr.class_gd0(road_class) if gd0 is None else float(check_range(gd0, "gd0", "m^3",
+                                                                        rr.GD0))
+    fn, zeta = model.modes()
+    f, wts = rr.spectral_grid(band, lines, fn, zeta)
+    w = 2 * np.pi * f
+    n_in = len(model.inputs)
+    tau = model.input_delays(v) if n_in > 1 else np.zeros(1)
+    lat = (np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in
+                                          model.input_lateral(model.values)]))
+           if model.input_lateral is not None else np.zeros(n_in))
+    Gz = rr.road_psd(f, v, g0, waviness)
+    # cross-spectral matrix of the inputs (n_f, n_in, n_in)
+    sep = np.abs(lat[:, None] - lat[None, :])
+    track = 0.0 if coherence == "independent" else coherence
+    coh = np.stack([track_coherence(f, v, s, waviness, track) for s in sep.ravel()],
+                   axis=-1).reshape(f.shape + sep.shape)
+    coh = np.where(sep[None] == 0, 1.0, coh)
+    if isinstance(coherence, str) and coherence == "independent":
+        coh = np.broadcast_to(np.eye(n_in), coh.shape)  # a check of theory, not a road
+    phase = np.exp(-1j * w[:, None, None] * (tau[:, None] - tau[None, :]))
+    S = Gz[:, None, None] * coh * phase
+    T = transfer(model, f, policy)  # (n_f, n_dof, n_in)
+
+    def spectrum(row_T, row_U):
+        """Spectral density of y = row_T . X - row_U . U (per unit of the row vectors)."""
+        a = np.einsum("...i,...ij->...j", row_T, T) - row_U  # (n_f, n_in)
+        return np.real(np.einsum("fi,fij,fj->f", a, S, np.conj(a)))
+
+    def integral(s):
+        return float(np.sum(wts * s))
+
+    power, tire_load, tire_force, lift, stroke = {}, {}, {}, {}, {}
+    p_in = 0.0
+    for e in model.elements:
+        G, H = model.connection(e)
+        G = np.broadcast_to(G, f.shape + G.shape[-1:])
+        Hrow = np.broadcast_to(H, f.shape + (n_in,))
+        Sd = spectrum(G, Hrow)
+        k, c = model.coefficient(e, f, policy)
+        power[e.name] = integral(np.asarray(c) * w ** 2 * Sd)
+        if e.kind == "tire":
+            kf = np.asarray(k, float)
+            tire_load[e.name] = float(np.sqrt(integral(kf ** 2 * Sd)))
+            force = float(np.sqrt(integral((kf ** 2 + (w * c) ** 2) * Sd)))
+            tire_force[e.name] = force
+            static = _static_load(model, e)
+            lift[e.name] = float(0.5 * erfc(static / (np.sqrt(2) * force)))
+            # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
+            j = int(np.argmax(H))
+            a = np.einsum("...i,...ij->...j", G, T) - Hrow
+            cross = np.einsum("fi,fi->f", a, S[:, :, j])  # E[delta conj(u_j)] density
+            p_in += integral(np.real(-(kf + 1j * w * c) * cross * np.conj(1j * w)))
+        if e.kind == "spring" and e.suspension != "seat":
+            stroke[e.suspension] = float(np.sqrt(integral(Sd)))
+    acc, comfort_wk = {}, 0.0
+    wk = rr.wk_weighting(f)
+    for i, dof in enumerate(model.dofs):
+        Sq = spectrum(_unit_row(len(model.dofs), i, f.shape), np.zeros(f.shape + (n_in,)))
+        acc[dof] = float(np.sqrt(integral(w ** 4 * Sq)))
+        if dof == model.comfort_dof:
+            comfort_wk = float(np.sqrt(integral((wk * w ** 2) ** 2 * Sq)))
+    return GeneralRandomResponse(model=model, power=power, p_in=p_in, acceleration_rms=acc,
+                                 comfort_wk_rms=comfort_wk, tire_load_rms=tire_load,
+                                 tire_force_rms=tire_force, lift_off_probability=lift,
+                                 stroke_rms=stroke, speed=v, gd0=g0, coherence=coherence,
+                                 band=tuple(rr.check_band(band)))
+
+
+def _unit_row(n, i, shape):
+    r = np.zeros(shape + (n,))
+    r[..., i] = 1.0
+    return r
+
+
+def _static_load(model: VehicleModel, tire) -> float:
+    """Static load of a wheel [N]: its own weight and its share of the body's (lever rule)."""
+    from ..params import G
+
+    v = model.values
+    wheel_dof = int(np.argmax(np.abs(model.connection(tire)[0])))
+    m_wheel = float(v[model.masses[wheel_dof]])
+    body = float(v["m_s"])
+    if model.name in ("quarter", "quarter_seat"):
+        share = body + (float(v["m_seat"]) if model.name == "quarter_seat" else 0.0)
+    else:
+        a, b = float(v["a"]), float(v["b"])
+        front = tire.suspension in ("front", "fl", "fr")
+        axle = b / (a + b) if front else a / (a + b)
+        share = body * axle * (0.5 if model.name == "full" else 1.0)
+    return (share + m_wheel) * G

@@ -1,0 +1,47 @@
+"""The linear electromagnetic motor/generator (the paper's Appendix), stated once.
+
+EMF ``e = k_e v`` across the coil, force ``k_f i`` on the suspension. Closed on its resistance
+``R_m`` and an external load ``R_L`` the current is ``i = k_e v / (R_m + R_L)``, so the motor
+acts as a viscous damper ``c_eq`` (Eq. 3.1) taking the mechanical power ``c_eq v^2``. Of it the
+share ``k_e / k_f`` becomes electrical (all of it for an ideal machine, ``k_e = k_f`` in SI
+units), and of that ``R_L / (R_m + R_L)`` reaches the load; the rest heats the coil.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def c_eq(k_e, k_f, R_m, R_L=0.0):
+    """Equivalent damping of the motor on its load, ``k_e k_f / (R_m + R_L)`` [N·s/m], Eq. (3.1).
+
+    Parameters
+    ----------
+    k_e : numeric
+        Back-EMF coefficient [V·s/m].
+    k_f : numeric
+        Thrust coefficient [N/A].
+    R_m : numeric
+        Coil resistance [Ω], > 0.
+    R_L : numeric
+        External load resistance [Ω], >= 0 (0: the coil closed on itself).
+
+    Returns
+    -------
+    numeric
+        ``c_eq`` [N·s/m], broadcast over the inputs.
+    """
+    return k_e * k_f / (R_m + R_L)
+
+
+def electric_share(k_e, k_f):
+    """Share of the motor's mechanical power that becomes electrical, ``k_e / k_f`` [1]
+    (0 without a thrust constant)."""
+    k_f = np.asarray(k_f, dtype=float)
+    share = np.where(k_f > 0, k_e / np.where(k_f > 0, k_f, 1.0), 0.0)
+    return share[()] if share.ndim == 0 else share
+
+
+def load_share(R_m, R_L):
+    """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
+    return R_L / (R_m + R_L)

@@ -1,0 +1,503 @@
+"""Linear vehicle models as data: degrees of freedom, masses and elements.
+
+A :class:`VehicleModel` has generalised coordinates ``q`` (heights [m] and angles [rad]), one mass
+or inertia each, and road inputs ``u`` (the road height under each wheel [m]). Each
+:class:`Element` acts on one relative coordinate ``delta = G q - H u``:
+
+- ``spring``: force ``k delta``;
+- ``damper`` (hydraulic): ``c_s d(delta)/dt``;
+- ``motor`` (regenerative, :mod:`regensus.model.motor`): ``c_eq d(delta)/dt`` with
+  ``c_eq = k_e k_f / (R_m + R_L)``;
+- ``tire``: ``k_t delta + c_t(f) d(delta)/dt`` with the law ``c_t = alpha f^beta`` (Eq. 2.1).
+
+So ``M q'' + C(f) q' + K q = C_u(f) u' + K_u u`` with ``K = sum k G^T G``, ``C = sum c G^T G``,
+``K_u = sum k G^T H`` and ``C_u = sum c G^T H``. The equations of motion, and every element's
+power ``c w^2 |delta|^2 / 2``, are stated here once (:meth:`VehicleModel.matrices`) for every
+model and analysis.
+
+Sign conventions: heights up; pitch ``theta`` nose up, so a point ``x`` ahead of the centre of
+mass moves by ``z + x theta``; roll ``phi`` left side up, so a point ``y`` to the left moves by
+``z + y phi``. The front axle is ``a`` ahead of the centre of mass, the rear axle ``b`` behind.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..errors import RegensusInputError
+from ..params import FIELD_BY_NAME, Field, check_field
+
+PRESET_DIR = Path(__file__).with_name("presets")
+
+#: parameters of the vehicle models that the quarter car does not have
+EXTRA_FIELDS = {f.name: f for f in (
+    Field("I_pitch", "kg·m^2", "Body pitch moment of inertia", "positive", (1e-3, 1e7)),
+    Field("I_roll", "kg·m^2", "Body roll moment of inertia", "positive", (1e-3, 1e7)),
+    Field("a", "m", "Distance from the centre of mass to the front axle", "positive",
+          (1e-3, 20.0)),
+    Field("b", "m", "Distance from the centre of mass to the rear axle", "positive",
+          (1e-3, 20.0)),
+    Field("track_front", "m", "Front track width", "positive", (1e-2, 10.0)),
+    Field("track_rear", "m", "Rear track width", "positive", (1e-2, 10.0)),
+    Field("m_seat", "kg", "Seat and occupant mass", "positive", (1e-3, 1e4)),
+    Field("k_seat", "N/m", "Seat cushion stiffness", "positive", (1e-3, 1e10)),
+    Field("c_seat", "N·s/m", "Seat cushion damping", "nonnegative", (0.0, 1e7)),
+)}
+
+
+def field_of(name: str) -> Field:
+    """The glossary entry of a model parameter: its own, or that of its base name (``c_s`` for
+    ``c_s_front`` or ``c_s_fl``)."""
+    if name in EXTRA_FIELDS:
+        return EXTRA_FIELDS[name]
+    base = name
+    for suffix in ("_front", "_rear", "_fl", "_fr", "_rl", "_rr"):
+        if name.endswith(suffix):
+            base = name[: -len(suffix)]
+            break
+    f = FIELD_BY_NAME.get(base)
+    if f is None:
+        raise KeyError(name)
+    where = name[len(base) + 1:] if base != name else ""
+    corner = {"front": "front", "rear": "rear", "fl": "front left", "fr": "front right",
+              "rl": "rear left", "rr": "rear right"}.get(where, "")
+    desc = f.description + (f", {corner}" if corner else "")
+    return Field(name, f.unit, desc, f.rule, f.bounds)
+
+
+@dataclass(frozen=True)
+class Element:
+    """One force element acting on ``delta = G q - H u`` (see the module docstring)."""
+
+    name: str  #: e.g. ``damper_front``
+    kind: str  #: ``spring``, ``damper``, ``motor`` or ``tire``
+    suspension: str  #: the suspension or wheel it belongs to (``""`` for the quarter car)
+    G: Callable[[dict], Any]  #: parameter values -> coefficients on the DOFs, (..., n_dof)
+    H: tuple  #: coefficients on the road inputs (only tires have one)
+    keys: dict  #: the parameters it uses, e.g. ``{"c": "c_s_front"}``
+
+
+@dataclass(frozen=True)
+class VehicleModel:
+    """A linear vehicle with regenerative dampers (see the module docstring).
+
+    Build one with :func:`model`; ``replace`` returns a copy with parameters changed (any may be
+    an array: every analysis broadcasts over them).
+    """
+
+    name: str  #: quarter, quarter_seat, half or full
+    title: str
+    dofs: tuple  #: names of the coordinates
+    dof_units: tuple  #: m or rad
+    masses: tuple  #: the parameter that is each coordinate's mass or inertia
+    inputs: tuple  #: names of the road inputs (one a wheel)
+    elements: tuple
+    values: dict  #: parameter values [SI]
+    comfort_dof: str  #: the coordinate whose acceleration is the comfort measure
+    input_position: Callable[[dict], Any] = None  #: distance of each wheel behind the front [m]
+    input_lateral: Callable[[dict], Any] = None  #: lateral position of each wheel, left + [m]
+    sketch: str = ""
+    preset: str = ""
+    source: str = ""
+    sources: dict = field(default_factory=dict)
+
+    # --- parameters ------------------------------------------------------------------------
+    @property
+    def parameter_names(self) -> tuple:
+        return tuple(self.values)
+
+    def fields(self) -> dict:
+        """Each parameter's glossary entry (unit, description, allowed range)."""
+        return {k: field_of(k) for k in self.values}
+
+    def replace(self, **changes) -> VehicleModel:
+        """A copy with parameters changed, each validated against its documented range."""
+        unknown = sorted(set(changes) - set(self.values))
+        if unknown:
+            raise RegensusInputError(
+                f"model {self.name!r}: unknown parameter {unknown[0]!r}; its parameters: "
+                f"{', '.join(self.values)}")
+        new = dict(self.values)
+        for k, v in changes.items():
+            new[k] = check_field(field_of(k), v)
+        _check_geometry(self.name, new)
+        return dataclasses.replace(self, values=new)
+
+    def motors(self) -> list:
+        return [e for e in self.elements if e.kind == "motor"]
+
+    def tires(self) -> list:
+        return [e for e in self.elements if e.kind == "tire"]
+
+    # --- the physics, stated once ----------------------------------------------------------
+    def coefficient(self, element: Element, frequency=None, policy: str = "warn"):
+        """The element's stiffness [N/m] and damping [N·s/m] as ``(k, c)``; a tire's damping
+        is the law at ``frequency`` [Hz] (the one place ``c_t(f)`` is evaluated)."""
+        from ..tire import tire_damping
+        from .motor import c_eq
+
+        v = self.values
+        keys = element.keys
+        if element.kind == "spring":
+            return v[keys["k"]], 0.0
+        if element.kind == "damper":
+            return 0.0, v[keys["c"]]
+        if element.kind == "motor":
+            return 0.0, c_eq(v[keys["k_e"]], v[keys["k_f"]], v[keys["R_m"]], v[keys["R_L"]])
+        ct = tire_damping(frequency, v["alpha"], v["beta"], v["f_min"], v["f_max"],
+                          policy=policy)
+        return v[keys["k"]], ct
+
+    def connection(self, element: Element):
+        """``(G, H)`` of an element: its coefficients on the DOFs (..., n_dof) and the inputs."""
+        H = np.asarray(element.H, float) if element.H else np.zeros(len(self.inputs))
+        return np.asarray(element.G(self.values), dtype=float), H
+
+    def matrices(self, frequency=None, policy: str = "warn") -> dict:
+        """``M, K, C, K_u, C_u`` [SI], broadcast over the parameters and ``frequency`` [Hz]
+        (the tires' damping depends on it), each with the last two axes the matrix."""
+        n, ni = len(self.dofs), len(self.inputs)
+        f = None if frequency is None else np.asarray(frequency, dtype=float)
+        mass = np.stack(np.broadcast_arrays(*[np.asarray(self.values[m], float)
+                                              for m in self.masses]), axis=-1)
+        M = mass[..., :, None] * np.eye(n)
+        K = np.zeros((n, n))
+        C = np.zeros((n, n))
+        Ku = np.zeros((n, ni))
+        Cu = np.zeros((n, ni))
+        for e in self.elements:
+            G, H = self.connection(e)
+            k, c = self.coefficient(e, f, policy)
+            k = np.asarray(k, dtype=float)[..., None, None]
+            c = np.asarray(c, dtype=float)[..., None, None]
+            GG = G[..., :, None] * G[..., None, :]
+            GH = G[..., :, None] * H
+            K, C = K + k * GG, C + c * GG
+            Ku, Cu = Ku + k * GH, Cu + c * GH
+        return {"M": M, "K": K, "C": C, "K_u": Ku, "C_u": Cu}
+
+    def modes(self, policy: str = "clamp"):
+        """Natural frequencies [Hz] and damping ratios [1] of the model's modes, sorted by
+        frequency; each mode's tires damp with the law at the mode's own frequency (a fixed
+        point, iterated until it holds to 1e-10). Scalar parameters only."""
+        from ..limits import FREQUENCY
+
+        n = len(self.dofs)
+        f = np.full(n, 1.0)
+        for _ in range(30):  # the fixed point converges in a few steps; stop when it has
+            previous = f
+            out_f, out_z = [], []
+            for j in range(n):
+                mats = self.matrices(float(np.clip(f[j], *FREQUENCY)), policy)
+                A = _state_matrix(mats)
+                lam = np.linalg.eigvals(A)
+                lam = lam[np.argsort(np.abs(lam))]
+                pick = lam[min(2 * j + 1, lam.size - 1)]
+                out_f.append(abs(pick) / (2 * np.pi))
+                out_z.append(-pick.real / abs(pick) if abs(pick.imag) > 0 else 1.0)
+            f = np.array(out_f)
+            if np.allclose(f, previous, rtol=1e-10, atol=0):
+                break
+        order = np.argsort(f)
+        return f[order], np.array(out_z)[order]
+
+    def input_delays(self, speed):
+        """Time each wheel meets the road after the front wheels [s] at ``speed`` [m/s]."""
+        if self.input_position is None:
+            return np.zeros(len(self.inputs))
+        pos = np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in
+                                             self.input_position(self.values)]), axis=-1)
+        return pos / np.asarray(speed, dtype=float)[..., None]
+
+    def table(self) -> str:
+        """The model's parameters with units, values and descriptions."""
+        rows = [f"model {self.name}: {self.title}"]
+        if self.preset:
+            rows.append(f"preset: {self.preset}" + (f" ({self.source})" if self.source else ""))
+        rows.append(f"coordinates: {', '.join(self.dofs)}; road inputs: "
+                    f"{', '.join(self.inputs)}; comfort at {self.comfort_dof}")
+        for k, fld in self.fields().items():
+            v = self.values[k]
+            shown = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
+            src = self.sources.get(k, "")
+            rows.append(f"  {k:14s} = {shown:>12s}  [{fld.unit}]  {fld.description}"
+                        + (f"  ({src})" if src else ""))
+        return "\n".join(rows)
+
+
+def _state_matrix(mats):
+    M, K, C = mats["M"], mats["K"], mats["C"]
+    n = M.shape[-1]
+    Minv = np.linalg.inv(M)
+    A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -Minv @ K
+    A[..., n:, n:] = -Minv @ C
+    return A
+
+
+def _row(n: int, entries: dict) -> Callable[[dict], Any]:
+    """A ``G`` function: ``entries`` maps a DOF index to a constant or to a function of the
+    parameter values (a lever arm)."""
+
+    def G(values):
+        cols = []
+        for i in range(n):
+            e = entries.get(i, 0.0)
+            cols.append(np.asarray(e(values) if callable(e) else e, dtype=float))
+        return np.stack(np.broadcast_arrays(*cols), axis=-1)
+
+    return G
+
+
+def _suspension(n, name, body: dict, wheel: int, suffix: str, with_tire_input=None):
+    """The spring, damper and motor between a body point and a wheel, and the wheel's tire."""
+    s = f"_{suffix}" if suffix else ""
+    G = _row(n, {**body, wheel: -1.0})
+    out = [
+        Element(f"spring{s}", "spring", suffix, G, (), {"k": f"k_s{s}"}),
+        Element(f"damper{s}", "damper", suffix, G, (), {"c": f"c_s{s}"}),
+        Element(f"motor{s}", "motor", suffix, G, (), {"k_e": f"k_e{s}", "k_f": f"k_f{s}",
+                                                      "R_m": f"R_m{s}", "R_L": f"R_L{s}"}),
+    ]
+    if with_tire_input is not None:
+        index, count = with_tire_input
+        H = tuple(1.0 if i == index else 0.0 for i in range(count))
+        out.append(Element(f"tire{s}", "tire", suffix, _row(n, {wheel: 1.0}), H,
+                           {"k": f"k_t{s}"}))
+    return out
+
+
+_CORNER_KEYS = ("k_s", "c_s", "k_e", "k_f", "R_m", "R_L", "m_t", "k_t")
+_TIRE_LAW = ("alpha", "beta", "f_min", "f_max")
+
+
+def _quarter(values) -> VehicleModel:
+    n = 2
+    return VehicleModel(
+        name="quarter", title="the paper's 2-DOF quarter car", dofs=("z_s", "z_t"),
+        dof_units=("m", "m"), masses=("m_s", "m_t"), inputs=("road",),
+        elements=tuple(_suspension(n, "", {0: 1.0}, 1, "", (0, 1))), values=values,
+        comfort_dof="z_s", sketch=_SKETCHES["quarter"])
+
+
+def _quarter_seat(values) -> VehicleModel:
+    n = 3  # z_seat, z_s, z_t
+    seat = _row(n, {0: 1.0, 1: -1.0})
+    elements = [Element("seat_spring", "spring", "seat", seat, (), {"k": "k_seat"}),
+                Element("seat_damper", "damper", "seat", seat, (), {"c": "c_seat"})]
+    elements += _suspension(n, "", {1: 1.0}, 2, "", (0, 1))
+    return VehicleModel(
+        name="quarter_seat", title="quarter car with a seat and occupant (3 DOF)",
+        dofs=("z_seat", "z_s", "z_t"), dof_units=("m", "m", "m"),
+        masses=("m_seat", "m_s", "m_t"), inputs=("road",), elements=tuple(elements),
+        values=values, comfort_dof="z_seat", sketch=_SKETCHES["quarter_seat"])
+
+
+def _half(values) -> VehicleModel:
+    n = 4  # z, theta, z_t_front, z_t_rear
+    elements = _suspension(n, "", {0: 1.0, 1: lambda v: v["a"]}, 2, "front", (0, 2))
+    elements += _suspension(n, "", {0: 1.0, 1: lambda v: -np.asarray(v["b"])}, 3, "rear",
+                            (1, 2))
+    return VehicleModel(
+        name="half", title="half car: bounce and pitch, front and rear wheels (4 DOF)",
+        dofs=("z", "theta", "z_t_front", "z_t_rear"), dof_units=("m", "rad", "m", "m"),
+        masses=("m_s", "I_pitch", "m_t_front", "m_t_rear"),
+        inputs=("road_front", "road_rear"), elements=tuple(elements), values=values,
+        comfort_dof="z", input_position=lambda v: (0.0, np.asarray(v["a"]) + v["b"]),
+        input_lateral=lambda v: (0.0, 0.0), sketch=_SKETCHES["half"])
+
+
+def _full(values) -> VehicleModel:
+    n = 7  # z, theta, phi, z_t_fl, z_t_fr, z_t_rl, z_t_rr
+    corners = (("fl", lambda v: v["a"], lambda v: 0.5 * np.asarray(v["track_front"])),
+               ("fr", lambda v: v["a"], lambda v: -0.5 * np.asarray(v["track_front"])),
+               ("rl", lambda v: -np.asarray(v["b"]), lambda v: 0.5 * np.asarray(v["track_rear"])),
+               ("rr", lambda v: -np.asarray(v["b"]), lambda v: -0.5 * np.asarray(v["track_rear"])))
+    elements = []
+    for i, (c, x, y) in enumerate(corners):
+        elements += _suspension(n, "", {0: 1.0, 1: x, 2: y}, 3 + i, c, (i, 4))
+    return VehicleModel(
+        name="full", title="full car: bounce, pitch, roll and four wheels (7 DOF)",
+        dofs=("z", "theta", "phi", "z_t_fl", "z_t_fr", "z_t_rl", "z_t_rr"),
+        dof_units=("m", "rad", "rad", "m", "m", "m", "m"),
+        masses=("m_s", "I_pitch", "I_roll", "m_t_fl", "m_t_fr", "m_t_rl", "m_t_rr"),
+        inputs=("road_fl", "road_fr", "road_rl", "road_rr"), elements=tuple(elements),
+        values=values, comfort_dof="z",
+        input_position=lambda v: (0.0, 0.0, np.asarray(v["a"]) + v["b"],
+                                  np.asarray(v["a"]) + v["b"]),
+        input_lateral=lambda v: (0.5 * np.asarray(v["track_front"]),
+                                 -0.5 * np.asarray(v["track_front"]),
+                                 0.5 * np.asarray(v["track_rear"]),
+                                 -0.5 * np.asarray(v["track_rear"])),
+        sketch=_SKETCHES["full"])
+
+
+#: the built-in models: name -> (builder, parameter names, default preset)
+MODELS = {
+    "quarter": (_quarter, ("m_s", "m_t", "k_s", "k_t", "c_s", "k_e", "k_f", "R_m", "R_L")
+                + _TIRE_LAW, "paper"),
+    "quarter_seat": (_quarter_seat, ("m_seat", "k_seat", "c_seat", "m_s", "m_t", "k_s", "k_t",
+                                     "c_s", "k_e", "k_f", "R_m", "R_L") + _TIRE_LAW,
+                     "quarter_seat_paper"),
+    "half": (_half, ("m_s", "I_pitch", "a", "b")
+             + tuple(f"{k}_{s}" for s in ("front", "rear") for k in _CORNER_KEYS) + _TIRE_LAW,
+             "half_midsize"),
+    "full": (_full, ("m_s", "I_pitch", "I_roll", "a", "b", "track_front", "track_rear")
+             + tuple(f"{k}_{c}" for c in ("fl", "fr", "rl", "rr") for k in _CORNER_KEYS)
+             + _TIRE_LAW, "full_midsize"),
+}
+
+
+def model_names() -> tuple:
+    """Names of the built-in vehicle models."""
+    return tuple(MODELS)
+
+
+def preset_names(name: str | None = None) -> tuple:
+    """Names of the presets (of one model, or of all)."""
+    out = []
+    for p in sorted(PRESET_DIR.glob("*.toml")):
+        doc = tomllib.loads(p.read_text(encoding="utf-8"))
+        if name is None or doc.get("model") == name:
+            out.append(p.stem)
+    return tuple(out)
+
+
+def _check_geometry(name, values):
+    for k in ("a", "b"):
+        if k in values and np.any(np.asarray(values[k]) <= 0):
+            raise RegensusInputError(f"model {name!r}: {k} must be > 0 m (a + b is the "
+                                     "wheelbase)")
+
+
+def model(name: str = "quarter", preset: str | None = None, params=None, **changes
+          ) -> VehicleModel:
+    """A built-in vehicle model with the values of a preset, a quarter car's ``Params``, and
+    ``changes``.
+
+    Parameters
+    ----------
+    name : {"quarter", "quarter_seat", "half", "full"}
+        The model.
+    preset : str, optional
+        A preset of that model (see :func:`preset_names`); default the model's own:
+        ``paper`` (quarter), ``quarter_seat_paper``, ``half_midsize``, ``full_midsize``.
+        ``paper_vehicle`` is the full car made of four Table 1 corners.
+    params : Params, optional
+        For ``quarter``: the parameter set (its values, arrays included).
+    changes :
+        Parameter values [SI] to change, validated.
+
+    Returns
+    -------
+    VehicleModel
+    """
+    if name not in MODELS:
+        raise RegensusInputError(f"unknown model {name!r}; models: {', '.join(MODELS)}")
+    builder, keys, default = MODELS[name]
+    if params is not None:
+        if name != "quarter":
+            raise RegensusInputError("a Params set describes the quarter car; for another model "
+                                     "give a preset and parameter changes")
+        values = params.values()
+        m = builder(values)
+        m = dataclasses.replace(m, preset=params.name, source=params.source)
+    else:
+        doc = load_preset(preset or default)
+        if doc["model"] != name:
+            raise RegensusInputError(f"preset {preset!r} is for the model {doc['model']!r}, not "
+                                     f"{name!r}")
+        missing = [k for k in keys if k not in doc["values"]]
+        if missing:
+            raise RegensusInputError(f"preset {preset or default!r} lacks {missing[0]!r}")
+        m = dataclasses.replace(builder({}), preset=preset or default,
+                                source=doc.get("source", ""), sources=doc.get("sources", {}))
+        m = _with_values(m, {k: doc["values"][k] for k in keys})
+    return m.replace(**changes) if changes else m
+
+
+def _with_values(m: VehicleModel, values: dict) -> VehicleModel:
+    checked = {k: check_field(field_of(k), v) for k, v in values.items()}
+    _check_geometry(m.name, checked)
+    return dataclasses.replace(m, values=checked)
+
+
+def load_preset(name: str) -> dict:
+    """A preset file as ``{"model", "name", "source", "values", "sources"}``."""
+    from ..fileio import read_toml
+
+    path = PRESET_DIR / f"{name}.toml"
+    if not path.is_file():
+        raise RegensusInputError(f"unknown model preset {name!r}; presets: "
+                                 f"{', '.join(preset_names())}")
+    doc = read_toml(path, "model preset")
+    values, sources = {}, {}
+    for k, v in doc.get("parameters", {}).items():
+        values[k] = v["value"] if isinstance(v, dict) else v
+        if isinstance(v, dict) and "source" in v:
+            sources[k] = v["source"]
+    if "from" in doc:  # a preset made of another model's preset (e.g. four quarter corners)
+        values = {**_expand(doc["from"]), **values}
+    return {"model": doc["model"], "name": name, "source": doc.get("source", ""),
+            "values": values, "sources": sources}
+
+
+def _expand(spec: dict) -> dict:
+    """Corner values of a vehicle from a quarter-car preset (``from = {quarter = "paper"}``)."""
+    q = load_preset(spec["quarter"])["values"]
+    out = {k: q[k] for k in _TIRE_LAW}
+    for c in spec.get("corners", ("fl", "fr", "rl", "rr")):
+        for k in _CORNER_KEYS:
+            out[f"{k}_{c}"] = q[k]
+    return out
+
+
+_SKETCHES = {
+    "quarter": """
+        [ m_s ]  z_s          body (a quarter of it)
+         |  |  |
+        k_s c_s motor         spring, hydraulic damper, regenerative motor
+         |  |  |
+        [ m_t ]  z_t          wheel and axle
+         |    |
+        k_t  c_t(f)           tire
+        ~~~~~~~~ z_g          road""",
+    "quarter_seat": """
+        [ m_seat ]  z_seat    seat and occupant: comfort is taken here
+          |    |
+        k_seat c_seat
+        [  m_s   ]  z_s       body
+         |  |  |
+        k_s c_s motor
+        [  m_t   ]  z_t       wheel
+         |    |
+        k_t  c_t(f)
+        ~~~~~~~~~~ z_g""",
+    "half": """
+          front  <--- a --->  CoM  <--- b --->  rear
+        [=============== m_s, I_pitch ===============]  z, theta (nose up)
+           |  |  |                        |  |  |
+          k_s c_s motor (front)          k_s c_s motor (rear)
+         [m_t_front]                      [m_t_rear]
+           |    |                           |    |
+          k_t  c_t(f)                      k_t  c_t(f)
+        ~~~~ road_front ~~~~~~~~~~~~~~~~~~~~ road_rear (delayed (a + b) / v)""",
+    "full": """
+              left               right
+        fl [m_t]--susp--+-------+--susp--[m_t] fr      front axle, a ahead of the CoM
+                        | m_s   |                      bounce z, pitch theta, roll phi
+                        | I_p   |                      track_front, track_rear wide
+                        | I_r   |
+        rl [m_t]--susp--+-------+--susp--[m_t] rr      rear axle, b behind the CoM
+        each susp: k_s, c_s, motor; each wheel: k_t, c_t(f) on its own road input;
+        the rear wheels see the front wheels' road (a + b) / v later; left and right
+        tracks are related by the road's coherence""",
+}

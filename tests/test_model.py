@@ -1,0 +1,198 @@
+"""The vehicle model layer: the general solver against the closed form, the power books of
+every model, the reductions between models, and Zuo and Zhang's random-road result."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+import regensus
+from regensus import random_road as rr
+from regensus.errors import RegensusInputError
+from regensus.harmonic import KERNEL_KEYS
+from regensus.model import harmonic_general, model, random_road_general
+from regensus.model.general import track_coherence
+
+F = np.geomspace(0.5, 15.0, 57)
+
+
+def test_general_solver_equals_the_closed_form_on_random_sets():
+    """Random Table-1-like sets, as arrays: every closed-form output to 1e-10."""
+    rng = np.random.default_rng(7)
+    n = 300
+    p = regensus.preset().replace(
+        m_s=rng.uniform(150, 600, n), m_t=rng.uniform(20, 80, n), k_s=rng.uniform(8e3, 4e4, n),
+        k_t=rng.uniform(1e5, 4e5, n), c_s=rng.uniform(0, 4000, n), k_e=rng.uniform(0, 120, n),
+        k_f=rng.uniform(1, 120, n), R_m=rng.uniform(1, 20, n), R_L=rng.uniform(0, 50, n),
+        alpha=rng.uniform(0, 4000, n), beta=rng.uniform(-1.2, 0.2, n))
+    f = rng.uniform(0.5, 15.0, n)
+    closed = regensus.harmonic_response(p, f)
+    general = harmonic_general(model("quarter", params=p), f).quarter_metrics()
+    for k in KERNEL_KEYS:
+        np.testing.assert_allclose(general[k], getattr(closed, k), rtol=1e-10, atol=0, err_msg=k)
+
+
+@pytest.mark.parametrize("name, preset", [("quarter", None), ("quarter_seat", None),
+                                          ("half", None), ("full", None),
+                                          ("full", "paper_vehicle")])
+def test_power_balance_of_every_model(name, preset):
+    m = model(name, preset=preset)
+    r = harmonic_general(m, F, 0.01, speed=15.0)
+    dissipated = r.p_motor + r.p_damper + r.p_tire
+    np.testing.assert_allclose(r.p_in, dissipated, rtol=1e-9)
+    assert np.all(r.p_motor > 0) and np.all(np.isfinite(r.eta))
+    rr_ = random_road_general(m, "C", 20.0)
+    assert rr_.p_in == pytest.approx(rr_.p_motor + rr_.p_damper + rr_.p_tire, rel=1e-9)
+
+
+@pytest.mark.parametrize("speed", [5.0, 17.0, 40.0])
+def test_half_car_with_dynamic_index_one_is_two_quarter_cars(speed):
+    h = model("half")
+    v = h.values
+    m, a, b = v["m_s"], v["a"], v["b"]
+    h = h.replace(I_pitch=m * a * b)
+    r = harmonic_general(h, F, 0.01, speed=speed)
+    for axle, share in (("front", b / (a + b)), ("rear", a / (a + b))):
+        q = regensus.preset().replace(
+            m_s=m * share, m_t=v[f"m_t_{axle}"], k_s=v[f"k_s_{axle}"], k_t=v[f"k_t_{axle}"],
+            c_s=v[f"c_s_{axle}"], k_e=v[f"k_e_{axle}"], k_f=v[f"k_f_{axle}"],
+            R_m=v[f"R_m_{axle}"], R_L=v[f"R_L_{axle}"], alpha=v["alpha"])
+        ref = regensus.harmonic_response(q, F, 0.01)
+        np.testing.assert_allclose(r.power[f"motor_{axle}"], ref.p_out, rtol=1e-9)
+        np.testing.assert_allclose(r.tire_load(f"tire_{axle}"), ref.tire_load_peak, rtol=1e-9)
+        np.testing.assert_allclose(r.stroke(axle), ref.stroke_peak, rtol=1e-9)
+
+
+def test_symmetric_full_car_with_identical_tracks_is_the_half_car():
+    full = model("full")
+    v = full.values
+    # each axle lumps its two corners: masses, springs, dampers and tires in parallel (values
+    # and the tire law's alpha doubled), the two motors' coils in series on one load (k_e,
+    # k_f, R_m and R_L doubled: the same c_eq per corner and the same electric share)
+    half = model("half", m_s=v["m_s"], I_pitch=v["I_pitch"], a=v["a"], b=v["b"],
+                 alpha=2 * v["alpha"],
+                 **{f"{k}_{axle}": 2 * v[f"{k}_{c}"] for axle, c in (("front", "fl"),
+                                                                     ("rear", "rl"))
+                    for k in ("m_t", "k_s", "c_s", "k_e", "k_f", "R_m", "R_L", "k_t")})
+    hf = harmonic_general(full, F, 0.01, speed=20.0)
+    hh = harmonic_general(half, F, 0.01, speed=20.0)
+    np.testing.assert_allclose(hf.p_motor, hh.p_motor, rtol=1e-9)
+    np.testing.assert_allclose(hf.acceleration("z"), hh.acceleration("z"), rtol=1e-9)
+    np.testing.assert_allclose(hf.acceleration("theta"), hh.acceleration("theta"), rtol=1e-9)
+    assert np.max(hf.acceleration("phi")) < 1e-9 * np.max(hf.acceleration("theta"))
+    rf = random_road_general(full, "C", 20.0, coherence=1.0)
+    rh = random_road_general(half, "C", 20.0)
+    assert rf.p_motor == pytest.approx(rh.p_motor, rel=1e-9)
+    assert rf.acceleration_rms["z"] == pytest.approx(rh.acceleration_rms["z"], rel=1e-9)
+
+
+@pytest.mark.parametrize("how", ["vanishing", "rigid"])
+def test_quarter_with_a_vanishing_or_rigid_seat_is_the_quarter_car(paper, how):
+    """The seat's effect goes as its mass (vanishing seat: ~1e-5 for 1 g) or as
+    (f / f_seat)^2 (rigid seat: up to 7e-4 at 15 Hz for k_seat = 1e9 N/m), so 1e-3; and it
+    falls tenfold when the limit is approached tenfold closer, which a wrong model would not."""
+
+    def error(scale):
+        if how == "vanishing":  # a seat of grams: the body alone carries the motion
+            seat = model("quarter_seat", m_seat=1e-2 * scale, k_seat=5e4, c_seat=800.0)
+            q = paper
+        else:  # a rigid seat: the occupant moves with the body, whose mass grows by m_seat
+            seat = model("quarter_seat", m_seat=80.0, k_seat=1e8 / scale, c_seat=0.0)
+            q = paper.replace(m_s=250.0 + 80.0)
+        g = harmonic_general(seat, F, 0.01)
+        ref = regensus.harmonic_response(q, F, 0.01)
+        return max(np.max(np.abs(g.power["motor"] / ref.p_out - 1)),
+                   np.max(np.abs(g.acceleration("z_s") / ref.body_acc_peak - 1)),
+                   np.max(np.abs(g.tire_load("tire") / ref.tire_load_peak - 1)))
+
+    near, nearer = error(1.0), error(0.1)
+    assert nearer < 1e-3
+    assert nearer < 0.2 * near  # first order in the seat's mass or compliance
+
+
+def _zz(m, v=20.0):
+    return sum(rr.zuo_zhang_power(m.values[t.keys["k"]], rr.CLASSES["C"], v) for t in m.tires())
+
+
+WIDE = dict(band=(0.01, 2000.0), lines=100000, policy="clamp")  # all but ~1e-5 (c_t = 0)
+
+
+@pytest.mark.parametrize("name, preset", [("half", None), ("full", None),
+                                          ("full", "paper_vehicle"), ("quarter_seat", None)])
+def test_zuo_zhang_with_independent_wheel_inputs(name, preset):
+    """c_t = 0 and independent inputs: the road's power is pi^2 k_t G_d(n0) n0^2 v per wheel
+    (Zuo and Zhang 2013) times the wheel's static transmissibility T_jj(0). That is 1 where the
+    wheel follows its own road statically (quarter, quarter with seat, half car), and below 1
+    for the full car, whose rigid body cannot warp (0.977 for paper_vehicle): a sum rule, the
+    integral of the driving-point admittance fixed by its high-frequency limit less its static
+    part. 1e-3: the spectral integral over 0.01-2000 Hz."""
+    from regensus.model.general import static_transfer
+
+    m = model(name, preset=preset, alpha=0.0)
+    r = random_road_general(m, "C", 20.0, coherence="independent", **WIDE)
+    T0 = static_transfer(m)
+    wheels = [int(np.argmax(np.abs(m.connection(t)[0]))) for t in m.tires()]
+    share = np.array([T0[w, j] for j, w in enumerate(wheels)])
+    zz = np.array([rr.zuo_zhang_power(m.values[t.keys["k"]], rr.CLASSES["C"], 20.0)
+                   for t in m.tires()])
+    assert r.p_in == pytest.approx(float(np.sum(share * zz)), rel=1e-3)
+    if name == "full":  # the plain result is off by the warp: 2.3 % for paper_vehicle
+        assert r.p_in < 0.985 * np.sum(zz)
+    else:
+        np.testing.assert_allclose(share, 1.0, rtol=1e-12)
+
+
+def test_zuo_zhang_with_the_front_rear_delay():
+    """The rear wheel sees the front's road later: with a pitch inertia I = m a b (dynamic
+    index 1) the axles decouple and the result holds; with a coupled body it moves (by +0.6 %
+    for half_midsize at 20 m/s)."""
+    h = model("half", alpha=0.0)
+    v = h.values
+    one = random_road_general(h.replace(I_pitch=v["m_s"] * v["a"] * v["b"]), "C", 20.0, **WIDE)
+    coupled = random_road_general(h, "C", 20.0, **WIDE)
+    assert one.p_in == pytest.approx(_zz(h), rel=1e-5)
+    change = coupled.p_in / _zz(h) - 1
+    assert 1e-3 < abs(change) < 5e-2, change
+
+
+def test_track_coherence():
+    f = np.geomspace(0.1, 30, 50)
+    g = track_coherence(f, 20.0, 1.5)
+    assert np.all((g > 0) & (g <= 1)) and np.all(np.diff(g) < 0)  # falls with frequency
+    assert track_coherence(1e-6, 20.0, 1.5) == pytest.approx(1.0, abs=1e-6)
+    from scipy.special import k1
+
+    x = 2 * np.pi * 2.0 / 20.0 * 1.5  # w = 2: x K_1(x), Kamash and Robson (1978)
+    assert track_coherence(2.0, 20.0, 1.5) == pytest.approx(x * k1(x), rel=1e-12)
+    np.testing.assert_array_equal(track_coherence(f, 20.0, 1.5, coherence=0.0), 0.0)
+
+
+@pytest.mark.parametrize("kwargs, fragment", [
+    (dict(name="bus"), "unknown model 'bus'"),
+    (dict(name="half", c_s_middle=1.0), "unknown parameter 'c_s_middle'"),
+    (dict(name="half", a=-1.0), "a = -1"),
+    (dict(name="full", I_pitch=-5.0), "I_pitch = -5"),
+    (dict(name="half", preset="paper"), "is for the model 'quarter'"),
+])
+def test_model_bad_input(kwargs, fragment):
+    with pytest.raises(RegensusInputError, match=fragment):
+        model(**kwargs)
+
+
+def test_half_car_road_needs_a_speed():
+    with pytest.raises(RegensusInputError, match="give a speed"):
+        harmonic_general(model("half"), 1.0)
+
+
+def test_modes_of_the_quarter_agree_with_the_closed_form_module(paper):
+    from regensus.timedomain import modes
+
+    f1, z1 = model("quarter").modes()
+    f2, z2 = modes(paper)
+    np.testing.assert_allclose(f1, f2.ravel(), rtol=1e-6)
+    np.testing.assert_allclose(z1, z2.ravel(), rtol=1e-5)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        model("full").modes()
