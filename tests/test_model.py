@@ -196,3 +196,97 @@ def test_modes_of_the_quarter_agree_with_the_closed_form_module(paper):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         model("full").modes()
+
+
+@pytest.mark.parametrize("name", ["quarter", "quarter_seat", "half", "full"])
+def test_python_control_frequency_response_equals_the_harmonic_solver(name):
+    """With the tire law held constant (beta = 0: c_t = alpha at every frequency), python-
+    control's frequency response of the exported state space equals the general solver's."""
+    control = pytest.importorskip("control")
+    from regensus.model.general import transfer
+    from regensus.model.statespace import to_statespace
+
+    m = model(name, beta=0.0)
+    sys_ = to_statespace(m, frequency=5.0)
+    f = np.geomspace(0.5, 15.0, 23)
+    resp = control.frequency_response(sys_, 2 * np.pi * f)
+    T = transfer(m, f)  # (n_f, n_dof, n_in)
+    w = 2 * np.pi * f
+    body = m.comfort_dof
+    i = m.dofs.index(body)
+    out = sys_.output_labels.index(f"acc_{body}")
+    for j in range(len(m.inputs)):
+        np.testing.assert_allclose(resp.complex[out, j], -(w ** 2) * T[:, i, j], rtol=1e-9)
+    tire = m.tires()[0]
+    G, H = m.connection(tire)
+    k = m.values[tire.keys["k"]]
+    out = sys_.output_labels.index(f"tire_load_{tire.suspension or 'tire'}")
+    for j in range(len(m.inputs)):
+        np.testing.assert_allclose(resp.complex[out, j], k * (T[:, :, j] @ G - H[j]), rtol=1e-9)
+    assert sys_.input_labels == list(m.inputs)
+
+
+def test_export_npz_and_mat(tmp_path):
+    from scipy.io import loadmat
+
+    from regensus.model.statespace import export, statespace_matrices
+
+    m = model("half")
+    ref = statespace_matrices(m, 5.0)
+    export(m, tmp_path / "half.npz", frequency=5.0)
+    export(m, tmp_path / "half.mat", frequency=5.0)
+    z = np.load(tmp_path / "half.npz")
+    np.testing.assert_array_equal(z["A"], ref.A)
+    assert list(z["outputs"]) == list(ref.outputs)
+    mat = loadmat(tmp_path / "half.mat")
+    np.testing.assert_allclose(mat["D"], ref.D)
+    assert mat["A"].shape == (8, 8)
+    with pytest.raises(RegensusInputError, match="use npz or mat"):
+        export(m, tmp_path / "half.txt")
+
+
+def test_cli_models(run_cli, tmp_path):
+    import json
+
+    status, out, err = run_cli("model", "show", "full", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["parameters"]["c_s_fl"]["unit"] == "N·s/m" and len(d["modes"]["frequency"]) == 7
+    status, out, err = run_cli("model", "show", "half")
+    assert status == 0 and "road_rear (delayed (a + b) / v)" in out and "[kg·m^2]" in out
+    status, out, err = run_cli("harmonic", "--model", "half", "--freq", "2", "--speed", "15",
+                               "--set", "c_s_front=2000", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    ref = harmonic_general(model("half", c_s_front=2000.0), 2.0, 0.015, speed=15.0)
+    assert d["p_motor"] == pytest.approx(float(ref.p_motor), rel=1e-12)
+    status, out, err = run_cli("harmonic", "--freq", "3", "--solver", "general", "--json")
+    closed = regensus.harmonic_response(regensus.preset(), 3.0)
+    assert status == 0 and json.loads(out)["eta"] == pytest.approx(closed.eta, rel=1e-12)
+    status, out, err = run_cli("random-road", "--model", "full", "--class", "B", "--speed", "25",
+                               "--coherence", "0.5", "--json")
+    assert status == 0, err
+    assert json.loads(out)["coherence"] == 0.5
+    status, _, err = run_cli("model", "export", "quarter_seat", "--out", tmp_path / "s.mat")
+    assert status == 0 and (tmp_path / "s.mat").stat().st_size > 0
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["harmonic", "--model", "bus", "--freq", "1"], "invalid choice: 'bus'"),
+    (["harmonic", "--model", "half", "--freq", "1", "--set", "c_s_mid=3", "--speed", "9"],
+     "unknown parameter 'c_s_mid'"),
+    (["harmonic", "--model", "half", "--freq", "1"], "give a speed"),
+    (["harmonic", "--model", "half", "--freq", "1", "--speed", "9", "--set", "a=-1"],
+     "a = -1"),
+    (["harmonic", "--model", "half", "--freq", "1", "--speed", "9", "--cs", "5"], "--cs"),
+    (["random-road", "--model", "full", "--class", "C", "--speed", "9", "--coherence", "2"],
+     "--coherence"),
+    (["model", "show"], "needs a model name"),
+    (["model", "show", "half", "--preset", "paper"], "is for the model 'quarter'"),
+    (["model", "export", "half", "--out", "x.txt"], "extension"),
+])
+def test_cli_model_bad_input(run_cli, tmp_path, args, fragment):
+    from conftest import assert_bad_input
+
+    assert_bad_input(*run_cli(*args, cwd=tmp_path), fragment)
+    assert list(tmp_path.iterdir()) == []

@@ -283,7 +283,7 @@ def _scalar(x):
 
 
 def harmonic_response(params: Params, frequency, amplitude=0.015,
-                      policy: str = "warn") -> HarmonicResponse:
+                      policy: str = "warn", solver: str = "closed") -> HarmonicResponse:
     """Steady-state response of the hybrid suspension to a sine road.
 
     Parameters
@@ -296,6 +296,9 @@ def harmonic_response(params: Params, frequency, amplitude=0.015,
         Road amplitude ``Z`` [m], > 0 (the paper uses 0.015).
     policy : {"warn", "error", "clamp"}
         Tire-law policy outside ``[f_min, f_max]``.
+    solver : {"closed", "general"}
+        The closed form (the quarter car's fast path) or the general batched solver of the
+        model layer (:func:`regensus.model.harmonic_general`), which it equals to 1e-10.
 
     Returns
     -------
@@ -314,7 +317,17 @@ def harmonic_response(params: Params, frequency, amplitude=0.015,
     p = params
     c_t = p.tire_damping(f, policy=policy)
     c_eq = p.c_eq
-    k = _evaluate((p.m_s, p.m_t, p.k_s, p.k_t, p.c_s, c_eq, c_t, 2 * np.pi * f, Z))
+    if solver == "general":
+        from .model import harmonic_general, model
+
+        g = harmonic_general(model("quarter", params=p), f, Z, policy=policy)
+        k = {n: np.broadcast_to(v, np.broadcast_shapes(*(np.shape(x) for x in
+                                                          g.quarter_metrics().values())))
+             for n, v in g.quarter_metrics().items()}
+    elif solver == "closed":
+        k = _evaluate((p.m_s, p.m_t, p.k_s, p.k_t, p.c_s, c_eq, c_t, 2 * np.pi * f, Z))
+    else:
+        raise RegensusInputError(f"solver {solver!r}: use 'closed' or 'general'")
     return HarmonicResponse(
         frequency=_scalar(f), amplitude=_scalar(Z), c_t=_scalar(np.asarray(c_t)),
         c_eq=_scalar(np.asarray(c_eq)), params=p, **{n: _scalar(k[n]) for n in KERNEL_KEYS},

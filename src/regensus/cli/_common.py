@@ -179,6 +179,49 @@ def load_params(args, **options) -> params_mod.Params:
     return p
 
 
+def load_vehicle(args, **options):
+    """The vehicle model of ``--model NAME [--preset P]`` with ``--set`` applied (keys are the
+    model's parameter names); the quarter car takes ``--params`` and ``--set`` as always."""
+    from ..model import model
+
+    name = getattr(args, "model", "quarter") or "quarter"
+    preset = getattr(args, "preset", None)
+    if name == "quarter" and preset is None:
+        return model("quarter", params=load_params(args, **options))
+    if getattr(args, "params", None):
+        raise RegensusInputError("--params is a quarter-car parameter set; for --model "
+                                 f"{name} give --preset and --set KEY=VALUE")
+    changes: dict = {}
+    for text in getattr(args, "set", None) or []:
+        key, sep, raw = text.partition("=")
+        key = key.strip()
+        try:
+            if not sep:
+                raise ValueError
+            value = float(raw)
+        except ValueError:
+            raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE with a number, e.g. "
+                                     "c_s_front=1500") from None
+        if key in changes:
+            raise RegensusInputError(f"--set {key} is given twice; give it once")
+        changes[key] = value
+    for key, (option, value) in options.items():
+        if value is not None:
+            raise RegensusInputError(f"{option} sets the quarter car's {key}; for --model "
+                                     f"{name} use --set (e.g. --set {key}_front=...)")
+    return model(name, preset=preset, **changes)
+
+
+def add_model_options(sp):
+    """``--model`` and ``--preset``: which vehicle."""
+    from ..model import model_names
+
+    sp.add_argument("--model", default="quarter", choices=model_names(),
+                    help="vehicle model (default quarter: the paper's)")
+    sp.add_argument("--preset", help="preset of the model (regensus model show NAME lists "
+                    "its parameters; default: the model's own)")
+
+
 def add_params_options(sp):
     sp.add_argument("--params", metavar="FILE.toml", type=path_type,
                     help="parameter set (default: the paper)")

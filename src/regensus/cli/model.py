@@ -11,15 +11,18 @@ from ..limits import (
     DAMPING,
     FREQUENCY,
     MAX_SWEEP_POINTS,
+    SPEED,
     SWEEP_CHUNK,
     SWEEP_CSV_BYTES_PER_POINT,
     SWEEP_NPZ_BYTES_PER_POINT,
     check_budget,
 )
 from ._common import (
+    add_model_options,
     add_params_options,
     emit,
     load_params,
+    load_vehicle,
     output_path,
     parse_values,
     path_type,
@@ -31,11 +34,15 @@ from ._common import (
 def _cmd_harmonic(args):
     from ..harmonic import ETA_UNDEFINED, harmonic_response
 
+    if args.model != "quarter" or args.preset is not None:
+        return _harmonic_vehicle(args)
     p = load_params(args, c_s=("--cs", args.cs))
-    res = harmonic_response(p, args.freq, amplitude=args.amplitude, policy=args.tire_policy)
+    res = harmonic_response(p, args.freq, amplitude=args.amplitude, policy=args.tire_policy,
+                            solver=args.solver)
     d = res.to_dict()
+    d["solver"] = args.solver
     lines = [f"harmonic response at f = {args.freq:g} Hz, Z = {args.amplitude:g} m, "
-             f"c_s = {p.c_s:g} N·s/m ({p.name})"]
+             f"c_s = {p.c_s:g} N·s/m ({p.name}; {args.solver} solver)"]
     for k in res.KEYS:
         if k in ("frequency", "amplitude"):
             continue
@@ -50,6 +57,37 @@ def _cmd_harmonic(args):
         lines.append(f"  WARNING: wheel lift-off: the dynamic tire force peak "
                      f"{res.tire_force_peak:.4g} N reaches the static wheel load "
                      f"{res.static_wheel_load:.4g} N; the linear model no longer holds")
+    emit(args, d, "\n".join(lines))
+
+
+def _harmonic_vehicle(args):
+    """``harmonic --model half|full|quarter_seat``: the general solver, per element."""
+    from ..model import harmonic_general
+    from ..model.general import static_wheel_load
+
+    m = load_vehicle(args, c_s=("--cs", args.cs))
+    r = harmonic_general(m, args.freq, args.amplitude, speed=args.speed,
+                         policy=args.tire_policy)
+    d = r.to_dict()
+    d["static_wheel_load"] = {t.name: static_wheel_load(m, t) for t in m.tires()}
+    d["lift_off"] = {t.name: bool(r.tire_force(t.name) >= d["static_wheel_load"][t.name])
+                     for t in m.tires()}
+    lines = [f"harmonic road wave at f = {args.freq:g} Hz, Z = {args.amplitude:g} m"
+             + (f", v = {args.speed:g} m/s" if args.speed else "")
+             + f": model {m.name} ({m.preset})"]
+    lines.append(f"  {'element':16s} {'mean power [W]':>15s}")
+    for e in m.elements:  # springs store energy and dissipate none: not listed
+        if e.kind != "spring":
+            lines.append(f"  {e.name:16s} {d['power'][e.name]:15.6g}")
+    lines += [f"  motors {d['p_motor']:.6g} W, hydraulic dampers {d['p_damper']:.6g} W, tires "
+              f"{d['p_tire']:.6g} W; from the road {d['p_in']:.6g} W; eta {d['eta']:.4f}",
+              f"  comfort: acceleration amplitude at {m.comfort_dof} "
+              f"{d['comfort_acceleration']:.4g} m/s^2"]
+    for t in m.tires():
+        static = d["static_wheel_load"][t.name]
+        lines.append(f"  {t.name:16s} dynamic load {d['tire_load'][t.name]:10.4g} N, "
+                     f"force {d['tire_force'][t.name]:10.4g} N of a static {static:.4g} N"
+                     + ("  LIFT-OFF" if d["lift_off"][t.name] else ""))
     emit(args, d, "\n".join(lines))
 
 
@@ -174,14 +212,74 @@ def _cmd_tire_fit(args):
          f"--set f_min={fit.f_min:g} --set f_max={fit.f_max:g}")
 
 
+# --- model -----------------------------------------------------------------------------------
+def _cmd_model(args):
+    from ..model import model_names
+    from ..model.vehicles import preset_names
+
+    if args.action == "list":
+        rows = [{"model": n, "presets": list(preset_names(n))} for n in model_names()]
+        emit(args, {"models": rows},
+             "\n".join(f"  {r['model']:13s} presets: {', '.join(r['presets'])}" for r in rows))
+        return
+    if args.name is None:
+        raise RegensusInputError(f"model {args.action} needs a model name: "
+                                 f"{', '.join(model_names())}")
+    args.model = args.name
+    m = load_vehicle(args)
+    if args.action == "show":
+        fields = m.fields()
+        d = {"model": m.name, "title": m.title, "preset": m.preset, "source": m.source,
+             "dofs": list(m.dofs), "inputs": list(m.inputs), "comfort_dof": m.comfort_dof,
+             "parameters": {k: {"value": v, "unit": fields[k].unit,
+                                "description": fields[k].description,
+                                "allowed": list(fields[k].bounds),
+                                "source": m.sources.get(k, "")} for k, v in m.values.items()}}
+        fn, zeta = m.modes()
+        d["modes"] = {"frequency": fn.tolist(), "damping_ratio": zeta.tolist(),
+                      "units": {"frequency": "Hz", "damping_ratio": "1"}}
+        text = m.table() + "\n" + m.sketch + "\n  modes: " + ", ".join(
+            f"{a:.3g} Hz (zeta {b:.2f})" for a, b in zip(fn, zeta))
+        emit(args, d, text)
+        return
+    from ..model.statespace import export
+
+    if not args.out:
+        raise RegensusInputError("model export needs --out FILE.npz or FILE.mat")
+    out = output_path(args.out, (".npz", ".mat"))
+    export(m, out, args.format, frequency=args.ct_frequency, policy=args.tire_policy)
+    emit(args, {"file": str(out), "model": m.name},
+         f"wrote the state space of {m.name} ({m.preset}; c_t held at {args.ct_frequency:g} Hz) "
+         f"to {out}")
+
+
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("model", help="the vehicle models: list, show a model, export A B C D")
+    sp.add_argument("action", choices=("list", "show", "export"))
+    sp.add_argument("name", nargs="?", help="quarter, quarter_seat, half or full")
+    sp.add_argument("--preset", help="a preset of the model (default: its own)")
+    sp.add_argument("--out", type=path_type, help="with export: FILE.npz or FILE.mat")
+    sp.add_argument("--format", choices=("npz", "mat"), help="export format (default: the "
+                    "file's extension)")
+    sp.add_argument("--ct-frequency", type=real("Hz", FREQUENCY), default=10.0,
+                    help="frequency at which the tire law is held in the state space "
+                    "[Hz] (default 10)")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true")
+    sp.set_defaults(func=_cmd_model)
+
     sp = sub.add_parser("harmonic", help="steady-state response to a sine road")
     sp.add_argument("--freq", type=real("Hz", FREQUENCY), required=True,
                     help="excitation frequency [Hz]")
     sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
                     help="road amplitude [m]")
+    sp.add_argument("--solver", default="closed", choices=("closed", "general"),
+                    help="the quarter car's closed form or the general solver (default closed)")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="vehicle speed [m/s]: the rear wheels see the road later (half, full)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_harmonic)

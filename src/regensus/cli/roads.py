@@ -6,9 +6,11 @@ from ..errors import RegensusInputError
 from ..fileio import rows_to_columns, staged_directory, with_units
 from ..limits import DAMPING, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
+    add_model_options,
     add_params_options,
     emit,
     load_params,
+    load_vehicle,
     output_folder,
     path_type,
     real,
@@ -36,9 +38,58 @@ def _band(args):
     return check_band((lo, hi))
 
 
+def _coherence(text):
+    if text in ("isotropic", "independent"):
+        return text
+    try:
+        c = float(text)
+    except ValueError:
+        c = float("nan")
+    if not 0.0 <= c <= 1.0:
+        raise RegensusInputError(f"--coherence {text!r}: use isotropic, independent or a "
+                                 "number in [0, 1]")
+    return c
+
+
+def _random_road_vehicle(args):
+    """``random-road --model half|full|quarter_seat``: the multi-input spectral solution."""
+    from ..model import random_road_general
+
+    if args.out:
+        raise RegensusInputError("--out (the speed and damper maps) is for the quarter car")
+    m = load_vehicle(args, c_s=("--cs", args.cs))
+    r = random_road_general(m, args.road_class, _speed(args), _band(args), args.lines,
+                            args.gd0, args.waviness, _coherence(args.coherence),
+                            policy=args.tire_policy)
+    d = r.to_dict()
+    lines = [f"ISO 8608 road, G_d(n0) = {d['gd0']:.4g} m^3, v = {d['speed']:.4g} m/s, "
+             f"coherence {d['coherence']}: model {m.name} ({m.preset})",
+             f"  {'element':16s} {'mean power [W]':>15s}"]
+    for e in m.elements:
+        if e.kind != "spring":
+            lines.append(f"  {e.name:16s} {d['power'][e.name]:15.6g}")
+    lines.append(f"  motors {d['p_motor']:.6g} W, hydraulic dampers {d['p_damper']:.6g} W, "
+                 f"tires {d['p_tire']:.6g} W; from the road {d['p_in']:.6g} W; "
+                 f"eta {d['eta']:.4f}")
+    lines.append(f"  comfort at {m.comfort_dof}: RMS {d['acceleration_rms'][m.comfort_dof]:.4g}"
+                 f" m/s^2, W_k-weighted {d['comfort_wk_rms']:.4g} m/s^2")
+    for dof in ("theta", "phi"):
+        if dof in d["acceleration_rms"]:
+            lines.append(f"  RMS {'pitch' if dof == 'theta' else 'roll'} acceleration "
+                         f"{d['acceleration_rms'][dof]:.4g} rad/s^2")
+    for t in m.tires():
+        lines.append(f"  {t.name:16s} RMS dynamic load {d['tire_load_rms'][t.name]:9.4g} N, "
+                     f"lift-off probability {d['lift_off_probability'][t.name]:.3g}")
+    emit(args, d, "\n".join(lines))
+
+
 def _cmd_random_road(args):
     from .. import random_road as rr
 
+    if args.model != "quarter" or args.preset is not None:
+        if (args.gd0 is None) == (args.road_class is None):
+            raise RegensusInputError("give one of --class A-H or --gd0 G [m^3], not both")
+        return _random_road_vehicle(args)
     p = load_params(args, c_s=("--cs", args.cs))
     if (args.gd0 is None) == (args.road_class is None):
         raise RegensusInputError("give one of --class A-H or --gd0 G [m^3], not both")
@@ -119,8 +170,13 @@ def register(sub):
                     help="spectral lines of the base grid (default 10000; lines are added "
                     "around each mode)")
     sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
+    sp.add_argument("--coherence", default="isotropic",
+                    help="left-right coherence of the wheel tracks (half, full): isotropic "
+                    "(Kamash and Robson 1978), a number in [0, 1], or independent (every wheel "
+                    "its own road: a check of theory)")
     sp.add_argument("--out", metavar="DIR",
                     help="also write power against speed (A-E) and against c_s, with CSV")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_random_road)

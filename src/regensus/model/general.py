@@ -449,7 +449,7 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
             tire_load[e.name] = float(np.sqrt(integral(kf ** 2 * Sd)))
             force = float(np.sqrt(integral((kf ** 2 + (w * c) ** 2) * Sd)))
             tire_force[e.name] = force
-            static = _static_load(model, e)
+            static = static_wheel_load(model, e)
             lift[e.name] = float(0.5 * erfc(static / (np.sqrt(2) * force)))
             # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
             j = int(np.argmax(H))
@@ -478,7 +478,7 @@ def _unit_row(n, i, shape):
     return r
 
 
-def _static_load(model: VehicleModel, tire) -> float:
+def static_wheel_load(model: VehicleModel, tire) -> float:
     """Static load of a wheel [N]: its own weight and its share of the body's (lever rule)."""
     from ..params import G
 

@@ -1,0 +1,168 @@
+"""State space of any vehicle model, python-control interop, and export for MATLAB and NumPy.
+
+With ``M q'' + C q' + K q = C_u u' + K_u u`` (:mod:`regensus.model.vehicles`) and the state
+``x = [q, p]``, ``p = q' - M^-1 C_u u``, the road's velocity leaves the equations:
+
+``x' = A x + B u``, ``A = [[0, I], [-M^-1 K, -M^-1 C]]``,
+``B = [[M^-1 C_u], [M^-1 (K_u - C M^-1 C_u)]]``.
+
+The inputs are the road heights under the wheels [m]. The outputs ``y = C x + D u`` are the
+accelerations of the coordinates the tires do not touch (a wheel's acceleration would need the
+road's velocity while its tire damps), every coordinate's displacement, each suspension's stroke
+and relative velocity (the motor's velocity), and each tire's dynamic load ``k_t delta``.
+
+The tire damping is held at one value, the law at ``frequency`` (a state space has no
+frequency-dependent coefficients); the harmonic solver uses each line's own ``c_t(f)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import RegensusInputError
+from ..tire import check_frequency
+from .vehicles import VehicleModel
+
+
+@dataclass(frozen=True)
+class StateSpaceMatrices:
+    """A, B, C, D [SI] and the names of the states, inputs and outputs."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    states: tuple
+    inputs: tuple
+    outputs: tuple
+    output_units: tuple
+    c_t_frequency: float  #: the frequency at which the tires' damping law is held [Hz]
+
+    def to_dict(self) -> dict:
+        return {"A": self.A, "B": self.B, "C": self.C, "D": self.D,
+                "states": list(self.states), "inputs": list(self.inputs),
+                "outputs": list(self.outputs), "output_units": list(self.output_units),
+                "c_t_frequency": self.c_t_frequency}
+
+
+def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
+                        policy: str = "warn") -> StateSpaceMatrices:
+    """The state space of ``model`` with the tires' damping held at the law at ``frequency``.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    frequency : float
+        Frequency at which the tire law ``c_t = alpha f^beta`` is evaluated and held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    StateSpaceMatrices
+    """
+    f = float(check_frequency(frequency))
+    if any(np.ndim(v) for v in model.values.values()):
+        raise RegensusInputError("a state space takes scalar parameters")
+    mats = model.matrices(f, policy)
+    M, K, Cm, Ku, Cu = (mats[k] for k in ("M", "K", "C", "K_u", "C_u"))
+    n, ni = M.shape[0], Ku.shape[1]
+    Minv = np.linalg.inv(M)
+    MCu = Minv @ Cu
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cm]])
+    B = np.vstack([MCu, Minv @ (Ku - Cm @ MCu)])
+    rows, drows, names, units = [], [], [], []
+    for i, dof in enumerate(model.dofs):
+        if np.allclose(MCu[i], 0.0):
+            rows.append(A[n + i])
+            drows.append(B[n + i])
+            names.append(f"acc_{dof}")
+            units.append(f"{model.dof_units[i]}/s^2")
+    for i, dof in enumerate(model.dofs):
+        r = np.zeros(2 * n)
+        r[i] = 1.0
+        rows.append(r)
+        drows.append(np.zeros(ni))
+        names.append(f"{dof}")
+        units.append(model.dof_units[i])
+    for e in model.elements:
+        G, H = model.connection(e)
+        if e.kind == "spring" and e.suspension != "seat":
+            tag = e.suspension or "suspension"
+            rows.append(np.concatenate([G, np.zeros(n)]))
+            drows.append(np.zeros(ni))
+            names.append(f"stroke_{tag}")
+            units.append("m")
+            rows.append(np.concatenate([np.zeros(n), G]))
+            drows.append(G @ MCu)
+            names.append(f"velocity_{tag}")
+            units.append("m/s")
+        if e.kind == "tire":
+            k = float(model.coefficient(e, f, policy)[0])
+            rows.append(np.concatenate([k * G, np.zeros(n)]))
+            drows.append(-k * H)
+            names.append(f"tire_load_{e.suspension or 'tire'}")
+            units.append("N")
+    states = tuple(model.dofs) + tuple(f"p_{d}" for d in model.dofs)
+    return StateSpaceMatrices(A=A, B=B, C=np.array(rows), D=np.array(drows), states=states,
+                              inputs=tuple(model.inputs), outputs=tuple(names),
+                              output_units=tuple(units), c_t_frequency=f)
+
+
+def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "warn"):
+    """The model as a ``control.StateSpace`` with named inputs, outputs and states.
+
+    Needs python-control (``pip install regensus[control]``).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    frequency : float
+        Frequency at which the tire damping law is held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    control.StateSpace
+    """
+    try:
+        import control
+    except ImportError:  # pragma: no cover - the extra is installed with the dev tools
+        raise RegensusInputError("to_statespace needs python-control: pip install "
+                                 "'regensus[control]'") from None
+    m = statespace_matrices(model, frequency, policy)
+    return control.ss(m.A, m.B, m.C, m.D, inputs=list(m.inputs), outputs=list(m.outputs),
+                      states=list(m.states), name=f"regensus_{model.name}")
+
+
+def export(model: VehicleModel, path, fmt: str | None = None, frequency: float = 10.0,
+           policy: str = "warn"):
+    """Write A, B, C, D and the names to ``path`` as ``.npz`` (NumPy) or ``.mat`` (MATLAB),
+    atomically; ``fmt`` defaults to the file's extension."""
+    import io
+    from pathlib import Path
+
+    from ..fileio import write_bytes
+
+    fmt = (fmt or Path(path).suffix.lstrip(".")).lower()
+    if fmt not in ("npz", "mat"):
+        raise RegensusInputError(f"export format {fmt!r}: use npz or mat")
+    m = statespace_matrices(model, frequency, policy)
+    data = {"A": m.A, "B": m.B, "C": m.C, "D": m.D, "states": np.array(m.states),
+            "inputs": np.array(m.inputs), "outputs": np.array(m.outputs),
+            "output_units": np.array(m.output_units), "c_t_frequency": m.c_t_frequency,
+            "model": model.name}
+    buf = io.BytesIO()
+    if fmt == "npz":
+        np.savez(buf, **data)
+    else:
+        from scipy.io import savemat
+
+        savemat(buf, {k: (np.array(v, dtype=object) if isinstance(v, np.ndarray)
+                          and v.dtype.kind == "U" else v) for k, v in data.items()})
+    return write_bytes(path, buf.getvalue())
