@@ -197,6 +197,22 @@ def bench_random_road():
     record("random road: map of 8 classes x 50 speeds x 100 dampers", med, "s", 2.0)
 
 
+# --- the vehicle model layer ---------------------------------------------------------------------
+def bench_model():
+    from regensus.model import harmonic_general, model, random_road_general
+
+    full = model("full")
+    f = np.geomspace(0.5, 15.0, 1000)[:, None]
+    cs = np.linspace(500.0, 3000.0, 200)
+    grid = full.replace(c_s_fl=cs, c_s_fr=cs)
+    med, _ = timeit(lambda: harmonic_general(grid, f, 0.01, speed=20.0), repeat=3)
+    record("general solver: 7-DOF full car, 1000 f x 200 c_s (points per second)",
+           f.size * cs.size / med / 1e6, "M/s", 1.0, better="higher")
+    med, _ = timeit(lambda: random_road_general(full, "C", 20.0, lines=10000), repeat=5)
+    record("full-car random road: 10 000 lines, 4 inputs, isotropic coherence", med * 1e3, "ms",
+           50.0)
+
+
 # --- issue 7: the whole study -------------------------------------------------------------------
 def bench_reproduce():
     import tempfile
@@ -212,7 +228,8 @@ def bench_reproduce():
 
 BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
-           "random_road": bench_random_road, "reproduce": bench_reproduce}
+           "random_road": bench_random_road, "model": bench_model,
+           "reproduce": bench_reproduce}
 
 
 def main(argv=None):

@@ -18,6 +18,16 @@ try:  # one home for the version: pyproject.toml, read from the installed metada
 except PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
     __version__ = "0+unknown"
 
+
+
+def to_statespace(model, frequency: float = 10.0, policy: str = "warn"):
+    """The vehicle model as a ``control.StateSpace`` with named inputs and outputs (see
+    :func:`regensus.model.statespace.to_statespace`; needs ``regensus[control]``)."""
+    from .model.statespace import to_statespace as _to_statespace
+
+    return _to_statespace(model, frequency, policy)
+
+
 __all__ = [
     "FIELDS",
     "ExtrapolationWarning",
@@ -31,4 +41,5 @@ __all__ = [
     "preset",
     "preset_names",
     "tire_damping",
+    "to_statespace",
 ]

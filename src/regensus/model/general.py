@@ -162,8 +162,16 @@ def _solve(model: VehicleModel, f, policy):
     """``(mats, D, B)``: the matrices, the dynamic stiffness and the input matrix at ``f``."""
     mats = model.matrices(f, policy)
     w = 2 * np.pi * f[..., None, None]
-    D = mats["K"] - w ** 2 * mats["M"] + 1j * w * mats["C"]
-    B = mats["K_u"] + 1j * w * mats["C_u"]
+
+    def complex_sum(real, imag_over_w):  # real + j w imag, built in place (no temporaries)
+        lead = np.broadcast_shapes(np.shape(real), np.shape(imag_over_w), w.shape[:-2] + (1, 1))
+        out = np.empty(lead, dtype=complex)
+        out.real[...] = real
+        np.multiply(w, imag_over_w, out=out.imag)
+        return out
+
+    D = complex_sum(mats["K"] - w ** 2 * mats["M"], mats["C"])
+    B = complex_sum(mats["K_u"], mats["C_u"])
     return mats, D, B
 
 
@@ -233,18 +241,22 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
                                  "broadcast together") from None
     X = np.linalg.solve(np.broadcast_to(D, shape + (shape[-1],)),
                         np.broadcast_to(rhs, shape)[..., None])[..., 0]
+    G, H = model.stacked()
+    k, c = model.coefficients(f, policy)
+    if G.ndim == 2:  # scalar geometry: one matrix product
+        d_all = X @ G.T - U @ H.T  # (..., E)
+    else:
+        d_all = np.einsum("...en,...n->...e", G, X) - U @ H.T
+    p_all = 0.5 * c * (w ** 2)[..., None] * np.abs(d_all) ** 2
     delta, power, c_t, road = {}, {}, {}, {}
-    for e in model.elements:
-        G, H = model.connection(e)
-        d = np.einsum("...i,...i->...", G, X) - np.einsum("...j,j->...", U, H)
-        k, c = model.coefficient(e, f, policy)
-        delta[e.name] = d
-        power[e.name] = 0.5 * np.asarray(c) * w ** 2 * np.abs(d) ** 2
+    for i, e in enumerate(model.elements):
+        delta[e.name] = d_all[..., i]
+        power[e.name] = p_all[..., i]
         if e.kind == "tire":
-            c_t[e.name] = c
-            j = int(np.argmax(H))
+            c_t[e.name] = c[..., i]
+            j = int(np.argmax(H[i]))
             # the road pushes the tire with -(k_t + j w c_t) delta; its power at that wheel
-            force = -(np.asarray(k) + 1j * w * np.asarray(c)) * d
+            force = -(k[..., i] + 1j * w * c[..., i]) * d_all[..., i]
             road[model.inputs[j]] = road.get(model.inputs[j], 0.0) + \
                 0.5 * np.real(force * np.conj(1j * w * U[..., j]))
     return GeneralResponse(model=model, frequency=f, amplitude=Z, X=X, delta=delta,
@@ -418,53 +430,48 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
     # cross-spectral matrix of the inputs (n_f, n_in, n_in)
     sep = np.abs(lat[:, None] - lat[None, :])
     track = 0.0 if coherence == "independent" else coherence
-    coh = np.stack([track_coherence(f, v, s, waviness, track) for s in sep.ravel()],
-                   axis=-1).reshape(f.shape + sep.shape)
-    coh = np.where(sep[None] == 0, 1.0, coh)
+    coh = np.ones(f.shape + sep.shape)
+    for s_ in np.unique(sep[sep > 0]):  # one coherence per distinct track spacing
+        coh[:, sep == s_] = track_coherence(f, v, s_, waviness, track)[:, None]
     if isinstance(coherence, str) and coherence == "independent":
         coh = np.broadcast_to(np.eye(n_in), coh.shape)  # a check of theory, not a road
     phase = np.exp(-1j * w[:, None, None] * (tau[:, None] - tau[None, :]))
-    S = Gz[:, None, None] * coh * phase
+    S = Gz[:, None, None] * coh * phase  # (n_f, n_in, n_in)
     T = transfer(model, f, policy)  # (n_f, n_dof, n_in)
+    G, H = model.stacked()
+    k, c = model.coefficients(f, policy)
+    k, c = (np.broadcast_to(x, f.shape + (len(model.elements),)) for x in (k, c))  # (n_f, E)
+    A = np.matmul(G, T) - H  # each element's delta per input (n_f, E, n_in)
+    AS = A @ S
+    S_delta = np.real(np.sum(AS * np.conj(A), axis=-1))  # (n_f, E)
+    S_q = np.real(np.sum((T @ S) * np.conj(T), axis=-1))  # each DOF's density (n_f, n_dof)
 
-    def spectrum(row_T, row_U):
-        """Spectral density of y = row_T . X - row_U . U (per unit of the row vectors)."""
-        a = np.einsum("...i,...ij->...j", row_T, T) - row_U  # (n_f, n_in)
-        return np.real(np.einsum("fi,fij,fj->f", a, S, np.conj(a)))
-
-    def integral(s):
-        return float(np.sum(wts * s))
+    def integral(x):
+        return float(np.sum(wts * x))
 
     power, tire_load, tire_force, lift, stroke = {}, {}, {}, {}, {}
     p_in = 0.0
-    for e in model.elements:
-        G, H = model.connection(e)
-        G = np.broadcast_to(G, f.shape + G.shape[-1:])
-        Hrow = np.broadcast_to(H, f.shape + (n_in,))
-        Sd = spectrum(G, Hrow)
-        k, c = model.coefficient(e, f, policy)
-        power[e.name] = integral(np.asarray(c) * w ** 2 * Sd)
+    for i, e in enumerate(model.elements):
+        Sd = S_delta[:, i]
+        power[e.name] = integral(c[:, i] * w ** 2 * Sd)
         if e.kind == "tire":
-            kf = np.asarray(k, float)
+            kf, cf = k[:, i], c[:, i]
             tire_load[e.name] = float(np.sqrt(integral(kf ** 2 * Sd)))
-            force = float(np.sqrt(integral((kf ** 2 + (w * c) ** 2) * Sd)))
+            force = float(np.sqrt(integral((kf ** 2 + (w * cf) ** 2) * Sd)))
             tire_force[e.name] = force
             static = static_wheel_load(model, e)
             lift[e.name] = float(0.5 * erfc(static / (np.sqrt(2) * force)))
             # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
-            j = int(np.argmax(H))
-            a = np.einsum("...i,...ij->...j", G, T) - Hrow
-            cross = np.einsum("fi,fi->f", a, S[:, :, j])  # E[delta conj(u_j)] density
-            p_in += integral(np.real(-(kf + 1j * w * c) * cross * np.conj(1j * w)))
+            j = int(np.argmax(H[i]))
+            p_in += integral(np.real(-(kf + 1j * w * cf) * AS[:, i, j] * np.conj(1j * w)))
         if e.kind == "spring" and e.suspension != "seat":
             stroke[e.suspension] = float(np.sqrt(integral(Sd)))
     acc, comfort_wk = {}, 0.0
     wk = rr.wk_weighting(f)
     for i, dof in enumerate(model.dofs):
-        Sq = spectrum(_unit_row(len(model.dofs), i, f.shape), np.zeros(f.shape + (n_in,)))
-        acc[dof] = float(np.sqrt(integral(w ** 4 * Sq)))
+        acc[dof] = float(np.sqrt(integral(w ** 4 * S_q[:, i])))
         if dof == model.comfort_dof:
-            comfort_wk = float(np.sqrt(integral((wk * w ** 2) ** 2 * Sq)))
+            comfort_wk = float(np.sqrt(integral((wk * w ** 2) ** 2 * S_q[:, i])))
     return GeneralRandomResponse(model=model, power=power, p_in=p_in, acceleration_rms=acc,
                                  comfort_wk_rms=comfort_wk, tire_load_rms=tire_load,
                                  tire_force_rms=tire_force, lift_off_probability=lift,

@@ -160,27 +160,50 @@ class VehicleModel:
         H = np.asarray(element.H, float) if element.H else np.zeros(len(self.inputs))
         return np.asarray(element.G(self.values), dtype=float), H
 
+    def stacked(self):
+        """Every element's ``(G, H)`` at once: ``G`` of shape (..., n_elements, n_dof) and
+        ``H`` of shape (n_elements, n_in), in the order of :attr:`elements`."""
+        rows = [np.asarray(e.G(self.values), dtype=float) for e in self.elements]
+        G = np.stack(np.broadcast_arrays(*rows), axis=-2)
+        H = np.stack([self.connection(e)[1] for e in self.elements])
+        return G, H
+
+    def coefficients(self, frequency=None, policy: str = "warn"):
+        """Every element's stiffness and damping, ``(k, c)`` each of shape (..., n_elements)."""
+        pairs = [self.coefficient(e, frequency, policy) for e in self.elements]
+        k = np.stack(np.broadcast_arrays(*[np.asarray(a, float) for a, _ in pairs]), axis=-1)
+        c = np.stack(np.broadcast_arrays(*[np.asarray(b, float) for _, b in pairs]), axis=-1)
+        return k, c
+
     def matrices(self, frequency=None, policy: str = "warn") -> dict:
         """``M, K, C, K_u, C_u`` [SI], broadcast over the parameters and ``frequency`` [Hz]
-        (the tires' damping depends on it), each with the last two axes the matrix."""
+        (the tires' damping depends on it), each with the last two axes the matrix.
+
+        ``K = sum_e k_e G_e^T G_e`` and the like, as one matrix product of the coefficients
+        with the elements' outer products when the geometry is scalar.
+        """
         n, ni = len(self.dofs), len(self.inputs)
         f = None if frequency is None else np.asarray(frequency, dtype=float)
         mass = np.stack(np.broadcast_arrays(*[np.asarray(self.values[m], float)
                                               for m in self.masses]), axis=-1)
         M = mass[..., :, None] * np.eye(n)
-        K = np.zeros((n, n))
-        C = np.zeros((n, n))
-        Ku = np.zeros((n, ni))
-        Cu = np.zeros((n, ni))
-        for e in self.elements:
-            G, H = self.connection(e)
-            k, c = self.coefficient(e, f, policy)
-            k = np.asarray(k, dtype=float)[..., None, None]
-            c = np.asarray(c, dtype=float)[..., None, None]
-            GG = G[..., :, None] * G[..., None, :]
-            GH = G[..., :, None] * H
-            K, C = K + k * GG, C + c * GG
-            Ku, Cu = Ku + k * GH, Cu + c * GH
+        G, H = self.stacked()
+        k, c = self.coefficients(f, policy)
+        if G.ndim == 2:  # scalar geometry: products with the (E, n, n) outer products
+            E = G.shape[0]
+            GG = (G[:, :, None] * G[:, None, :]).reshape(E, n * n)
+            GH = (G[:, :, None] * H[:, None, :]).reshape(E, n * ni)
+            lead = k.shape[:-1]
+            K, C = (k @ GG).reshape(lead + (n, n)), (c @ GG).reshape(c.shape[:-1] + (n, n))
+            Ku = (k @ GH).reshape(lead + (n, ni))
+            Cu = (c @ GH).reshape(c.shape[:-1] + (n, ni))
+        else:  # geometry that varies over the grid: element by element
+            K = C = Ku = Cu = 0.0
+            for i in range(G.shape[-2]):
+                g = G[..., i, :]
+                ki, ci = k[..., i, None, None], c[..., i, None, None]
+                gg, gh = g[..., :, None] * g[..., None, :], g[..., :, None] * H[i]
+                K, C, Ku, Cu = K + ki * gg, C + ci * gg, Ku + ki * gh, Cu + ci * gh
         return {"M": M, "K": K, "C": C, "K_u": Ku, "C_u": Cu}
 
     def modes(self, policy: str = "clamp"):
@@ -191,22 +214,20 @@ class VehicleModel:
 
         n = len(self.dofs)
         f = np.full(n, 1.0)
+        pick = np.zeros(n, dtype=complex)
         for _ in range(30):  # the fixed point converges in a few steps; stop when it has
-            previous = f
-            out_f, out_z = [], []
-            for j in range(n):
-                mats = self.matrices(float(np.clip(f[j], *FREQUENCY)), policy)
-                A = _state_matrix(mats)
-                lam = np.linalg.eigvals(A)
-                lam = lam[np.argsort(np.abs(lam))]
-                pick = lam[min(2 * j + 1, lam.size - 1)]
-                out_f.append(abs(pick) / (2 * np.pi))
-                out_z.append(-pick.real / abs(pick) if abs(pick.imag) > 0 else 1.0)
-            f = np.array(out_f)
-            if np.allclose(f, previous, rtol=1e-10, atol=0):
+            mats = self.matrices(np.clip(f, *FREQUENCY), policy)  # one state per mode
+            lam = np.linalg.eigvals(_state_matrix(mats))  # (n, 2n)
+            lam = np.take_along_axis(lam, np.argsort(np.abs(lam), axis=-1), axis=-1)
+            pick = lam[np.arange(n), np.minimum(2 * np.arange(n) + 1, 2 * n - 1)]
+            new = np.abs(pick) / (2 * np.pi)
+            done = np.allclose(new, f, rtol=1e-10, atol=0)
+            f = new
+            if done:
                 break
+        zeta = np.where(np.abs(pick.imag) > 0, -pick.real / np.abs(pick), 1.0)
         order = np.argsort(f)
-        return f[order], np.array(out_z)[order]
+        return f[order], zeta[order]
 
     def input_delays(self, speed):
         """Time each wheel meets the road after the front wheels [s] at ``speed`` [m/s]."""
@@ -236,7 +257,8 @@ def _state_matrix(mats):
     M, K, C = mats["M"], mats["K"], mats["C"]
     n = M.shape[-1]
     Minv = np.linalg.inv(M)
-    A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
+    lead = np.broadcast_shapes(M.shape[:-2], K.shape[:-2], C.shape[:-2])
+    A = np.zeros(lead + (2 * n, 2 * n))
     A[..., :n, n:] = np.eye(n)
     A[..., n:, :n] = -Minv @ K
     A[..., n:, n:] = -Minv @ C
