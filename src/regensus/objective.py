@@ -27,6 +27,7 @@ import numpy as np
 
 from .errors import RegensusInputError, check_positive
 from .harmonic import KERNEL_KEYS, _kernel
+from .model import motor
 from .params import FIELD_BY_NAME, Params
 
 FORMS = ("ratio", "deficit", "printed")
@@ -179,7 +180,7 @@ class Objective:
         for i, name in enumerate(self.variables):
             vals[name] = x[:, i:i + 1]
         c_eq = vals["c_eq"] if "c_eq" in self.variables else \
-            p.k_e * p.k_f / (p.R_m + vals["R_L"])
+            motor.c_eq(p.k_e, p.k_f, p.R_m, vals["R_L"])
         out = dict(zip(KERNEL_KEYS, _kernel(p.m_s, p.m_t, vals["k_s"], p.k_t, vals["c_s"],
                                             c_eq, self._c_t, self._omega, self.amplitude)))
         if count:
@@ -188,7 +189,7 @@ class Objective:
         if self.efficiency == "load":
             if "c_eq" in self.variables:
                 raise RegensusInputError("efficiency 'load' needs R_L, not c_eq, as the variable")
-            eta = eta * p.electric_share * vals["R_L"] / (p.R_m + vals["R_L"])
+            eta = eta * p.electric_share * motor.load_share(p.R_m, vals["R_L"])
         eta = np.broadcast_to(eta, out["eta"].shape)
         return {
             "eta": eta.mean(axis=1),

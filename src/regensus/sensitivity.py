@@ -22,6 +22,7 @@ from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import KERNEL_KEYS, _kernel
 from .limits import check_seed
+from .model import motor
 from .params import FIELD_BY_NAME, Params
 from .tire import check_frequency, tire_damping
 
@@ -38,7 +39,7 @@ def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:
     """The kernel on raw parameter values (may be complex: no validation, for complex step)."""
     c_t = tire_damping(frequency, values["alpha"], values["beta"], values["f_min"],
                        values["f_max"], policy=policy)
-    c_eq = values["k_e"] * values["k_f"] / (values["R_m"] + values["R_L"])
+    c_eq = motor.c_eq(values["k_e"], values["k_f"], values["R_m"], values["R_L"])
     out = _kernel(values["m_s"], values["m_t"], values["k_s"], values["k_t"], values["c_s"],
                   c_eq, c_t, 2 * np.pi * np.asarray(frequency), amplitude)
     res = dict(zip(KERNEL_KEYS, out))

@@ -22,6 +22,7 @@ from ..limits import (
     MAX_SOBOL_SAMPLES,
     check_budget,
 )
+from ..model import motor
 from ..objective import FORMS
 from ._common import (
     add_params_options,
@@ -284,7 +285,7 @@ def _optimum_figure(p, f, amplitude, res, weights, out, policy):
     cs = np.linspace(lo, hi, 600)
     fixed = {v: x for v, x in zip(res.variables, res.x_opt) if v != "c_s"}
     if "c_eq" in fixed:  # the motor damping as a design variable: the R_L that gives it
-        fixed["R_L"] = max(0.0, p.k_e * p.k_f / fixed.pop("c_eq") - p.R_m)
+        fixed["R_L"] = max(0.0, motor.load_resistance(fixed.pop("c_eq"), p.k_e, p.k_f, p.R_m))
     q = p.replace(**fixed)
     r = harmonic_response(q.replace(c_s=cs[:, None]), f[None, :], amplitude, policy=policy)
     eta = r.eta.mean(axis=1)

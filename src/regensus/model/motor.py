@@ -45,3 +45,9 @@ def electric_share(k_e, k_f):
 def load_share(R_m, R_L):
     """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
     return R_L / (R_m + R_L)
+
+
+def load_resistance(c_eq, k_e, k_f, R_m):
+    """The load ``R_L`` [Ω] that gives the motor the damping ``c_eq`` [N·s/m]: the inverse of
+    :func:`c_eq`, ``k_e k_f / c_eq - R_m`` (negative when ``c_eq`` exceeds the shorted coil's)."""
+    return k_e * k_f / c_eq - R_m
