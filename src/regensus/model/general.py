@@ -441,9 +441,14 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
     G, H = model.stacked()
     k, c = model.coefficients(f, policy)
     k, c = (np.broadcast_to(x, f.shape + (len(model.elements),)) for x in (k, c))  # (n_f, E)
-    A = np.matmul(G, T) - H  # each element's delta per input (n_f, E, n_in)
-    AS = A @ S
-    S_delta = np.real(np.sum(AS * np.conj(A), axis=-1))  # (n_f, E)
+    # the spring, damper and motor of a suspension share one relative coordinate: its
+    # spectrum is computed once per distinct (G, H) row
+    rows, which = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
+    which = np.ravel(which)
+    Au = np.matmul(rows[:, :G.shape[1]], T) - rows[:, G.shape[1]:]  # (n_f, rows, n_in)
+    ASu = Au @ S
+    S_delta = np.real(np.sum(ASu * np.conj(Au), axis=-1))[:, which]  # (n_f, E)
+    AS = ASu[:, which]
     S_q = np.real(np.sum((T @ S) * np.conj(T), axis=-1))  # each DOF's density (n_f, n_dof)
 
     def integral(x):

@@ -162,11 +162,17 @@ class VehicleModel:
 
     def stacked(self):
         """Every element's ``(G, H)`` at once: ``G`` of shape (..., n_elements, n_dof) and
-        ``H`` of shape (n_elements, n_in), in the order of :attr:`elements`."""
-        rows = [np.asarray(e.G(self.values), dtype=float) for e in self.elements]
-        G = np.stack(np.broadcast_arrays(*rows), axis=-2)
-        H = np.stack([self.connection(e)[1] for e in self.elements])
-        return G, H
+        ``H`` of shape (n_elements, n_in), in the order of :attr:`elements`. Computed once per
+        model (a model's values never change: ``replace`` makes a new one); read-only."""
+        cached = self.__dict__.get("_stacked")
+        if cached is None:
+            rows = [np.asarray(e.G(self.values), dtype=float) for e in self.elements]
+            G = np.stack(np.broadcast_arrays(*rows), axis=-2)
+            H = np.stack([self.connection(e)[1] for e in self.elements])
+            G.flags.writeable = H.flags.writeable = False
+            cached = (G, H)
+            object.__setattr__(self, "_stacked", cached)
+        return cached
 
     def coefficients(self, frequency=None, policy: str = "warn"):
         """Every element's stiffness and damping, ``(k, c)`` each of shape (..., n_elements)."""
@@ -213,7 +219,9 @@ class VehicleModel:
         from ..limits import FREQUENCY
 
         n = len(self.dofs)
-        f = np.full(n, 1.0)
+        mats = self.matrices(1.0, policy)  # start at the undamped modes, sqrt(eig(M^-1 K))
+        f = np.sort(np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"])))))
+        f = f / (2 * np.pi)
         pick = np.zeros(n, dtype=complex)
         for _ in range(30):  # the fixed point converges in a few steps; stop when it has
             mats = self.matrices(np.clip(f, *FREQUENCY), policy)  # one state per mode
