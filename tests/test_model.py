@@ -290,3 +290,35 @@ def test_cli_model_bad_input(run_cli, tmp_path, args, fragment):
 
     assert_bad_input(*run_cli(*args, cwd=tmp_path), fragment)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_time_domain_monte_carlo_agrees_with_the_spectral_half_car():
+    """Seeded ISO 8608 realisations (Rayleigh amplitudes) driven through the half car with the
+    front-rear delay, in the time domain: each realisation's mean powers over its period are
+    its lines' powers (exact superposition, 1e-6 by the trapezoidal rule on 400 samples/s),
+    and the ensemble means of the motors' power and of the pitch acceleration's mean square
+    (which the delay shapes: a wrong delay or phase sign would move it far) agree with the
+    spectral solution within three standard errors."""
+    from regensus.timedomain_vehicle import multisine_history
+
+    h = model("half")
+    speed, duration, rate = 20.0, 20.0, 400.0
+    spectral = random_road_general(h, "C", speed)
+    t = np.linspace(0.0, duration, int(duration * rate) + 1)
+    means, pitch = [], []
+    i_pitch = h.dofs.index("theta")
+    for seed in range(12):
+        real = rr.realise("C", speed, duration, rate, seed=seed, random_amplitudes=True)
+        hist = multisine_history(h, real.frequency, real.amplitude, real.phase, t, speed=speed)
+        motor = sum(v for k, v in hist.mean_power().items() if k.startswith("motor"))
+        lines = harmonic_general(h, real.frequency, 1.0, speed=speed)
+        per_line = sum(np.sum(lines.power[e.name] * real.amplitude ** 2) for e in h.motors())
+        assert motor == pytest.approx(per_line, rel=1e-6)
+        dissipated = sum(hist.mean_power().values())
+        assert hist.mean_road_power() == pytest.approx(dissipated, rel=1e-6)
+        means.append(motor)
+        pitch.append(np.trapezoid(hist.acceleration[:, i_pitch] ** 2, t) / duration)
+    for sample, ref in ((np.array(means), spectral.p_motor),
+                        (np.array(pitch), spectral.acceleration_rms["theta"] ** 2)):
+        se = sample.std(ddof=1) / np.sqrt(sample.size)
+        assert abs(sample.mean() - ref) < 3 * se, (sample.mean(), ref, se)
