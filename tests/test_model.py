@@ -322,3 +322,24 @@ def test_time_domain_monte_carlo_agrees_with_the_spectral_half_car():
                         (np.array(pitch), spectral.acceleration_rms["theta"] ** 2)):
         se = sample.std(ddof=1) / np.sqrt(sample.size)
         assert abs(sample.mean() - ref) < 3 * se, (sample.mean(), ref, se)
+
+
+def test_cli_simulate_vehicle(run_cli, tmp_path):
+    import json
+
+    from conftest import assert_bad_input
+
+    status, out, err = run_cli("simulate", "--model", "half", "--road-class", "C", "--speed",
+                               "20", "--duration", "4", "--seed", "3", "--json", "--out",
+                               tmp_path / "sim")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["seed"] == 3 and d["p_in"] == pytest.approx(sum(d["mean_power"].values()),
+                                                         rel=1e-6)
+    header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[1]
+    assert "acc_theta [rad/s^2]" in header and "road_rear [m]" in header
+    for args, fragment in [(["--road", "sine:1:0.01:1"], "ISO 8608 realisation"),
+                           (["--road-class", "C", "--speed", "20"], "--duration"),
+                           (["--road-class", "C", "--speed", "20", "--duration", "2",
+                             "--load", "resistor:3"], "--load")]:
+        assert_bad_input(*run_cli("simulate", "--model", "half", *args, cwd=tmp_path), fragment)

@@ -6,11 +6,22 @@ import numpy as np
 
 from ..errors import RegensusInputError
 from ..fileio import rows_to_columns, staged_directory, with_units
-from ..limits import DAMPING, DURATION, INDUCTANCE, MAX_BENCH_POINTS, TIME_STEP
+from ..limits import (
+    DAMPING,
+    DURATION,
+    INDUCTANCE,
+    MAX_BENCH_POINTS,
+    MAX_SAMPLES,
+    SPEED,
+    TIME_STEP,
+    check_budget,
+)
 from ._common import (
+    add_model_options,
     add_params_options,
     emit,
     load_params,
+    load_vehicle,
     output_folder,
     output_path,
     parse_values,
@@ -44,11 +55,74 @@ def _parse_load(text):
                              "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
 
 
+def _simulate_vehicle(args):
+    """``simulate --model NAME --road-class C --speed V --duration T``: a seeded ISO 8608
+    realisation through any vehicle model, exact by superposition."""
+    from .. import random_road as rr
+    from ..fileio import write_csv
+    from ..timedomain_vehicle import multisine_history
+
+    if args.road or args.road_file:
+        raise RegensusInputError("with --model, the road is an ISO 8608 realisation: give "
+                                 "--road-class C --speed V --duration T (not --road)")
+    if args.road_class is None or args.speed is None or args.duration is None:
+        raise RegensusInputError("simulate --model needs --road-class A-H, --speed [m/s] and "
+                                 "--duration [s]")
+    if args.load != "short" or args.inductance:
+        raise RegensusInputError("--load and --inductance are for the quarter car (the models "
+                                 "take each motor's R_L by --set)")
+    m = load_vehicle(args, c_s=("--cs", args.cs))
+    rate = 1.0 / args.dt
+    check_budget(args.duration * rate + 1, MAX_SAMPLES, "time samples (duration / dt)")
+    real = rr.realise(args.road_class, args.speed, args.duration, max(rate, 20 * 15.0),
+                      seed=args.seed, random_amplitudes=True)
+    t = np.linspace(0.0, args.duration, int(round(args.duration * rate)) + 1)
+    out = output_folder(args.out)
+    hist = multisine_history(m, real.frequency, real.amplitude, real.phase, t,
+                             speed=args.speed, policy=args.tire_policy)
+    mean = hist.mean_power()
+    T = args.duration
+    motors = sum(v for k, v in mean.items() if k.startswith("motor"))
+    comfort = hist.acceleration[:, m.dofs.index(m.comfort_dof)]
+    result = {"model": m.name, "preset": m.preset, "road_class": args.road_class,
+              "speed": args.speed, "duration": T, "seed": args.seed, "lines":
+              int(real.frequency.size), "mean_power": mean, "energy": {k: v * T for k, v in
+                                                                         mean.items()},
+              "p_motor": motors, "energy_motor_wh": motors * T / 3600,
+              "p_in": hist.mean_road_power(),
+              "comfort_acceleration_rms": float(np.sqrt(np.trapezoid(comfort ** 2, t) / T)),
+              "units": {"speed": "m/s", "duration": "s", "mean_power": "W", "energy": "J",
+                        "p_motor": "W", "energy_motor_wh": "Wh", "p_in": "W",
+                        "comfort_acceleration_rms": "m/s^2"}}
+    lines = [f"{m.name} ({m.preset}) on an ISO 8608 class {args.road_class} realisation "
+             f"(seed {args.seed}, {real.frequency.size} lines) at {args.speed:g} m/s for "
+             f"{T:g} s, exact by superposition"]
+    lines += [f"  {k:16s} mean {v:10.4g} W, energy {v * T:10.4g} J" for k, v in mean.items()]
+    lines.append(f"  motors {motors:.4g} W ({motors * T / 3600:.4g} Wh over the run); from the "
+                 f"road {result['p_in']:.4g} W; comfort RMS at {m.comfort_dof} "
+                 f"{result['comfort_acceleration_rms']:.4g} m/s^2")
+    if out is not None:
+        cols = {"t [s]": t}
+        for i, dof in enumerate(m.dofs):
+            cols[f"acc_{dof} [{m.dof_units[i]}/s^2]"] = hist.acceleration[:, i]
+        for j, name in enumerate(m.inputs):
+            cols[f"{name} [m]"] = hist.road[:, j]
+        cols.update({f"{k} [W]": v for k, v in hist.power.items()})
+        with staged_directory(out) as stage:
+            write_csv(stage / "time_series.csv", cols, header_comment=[
+                f"regensus simulate --model {m.name}: class {args.road_class}, "
+                f"{args.speed:g} m/s, seed {args.seed}"])
+        lines.append(f"  wrote time_series.csv to {out}")
+    emit(args, result, "\n".join(lines))
+
+
 def _cmd_simulate(args):
     from .. import road as road_mod
     from .. import timedomain as td
     from ..fileio import write_csv
 
+    if args.model != "quarter" or args.preset is not None:
+        return _simulate_vehicle(args)
     kind, load = _parse_load(args.load)
     p = load_params(args, c_s=("--cs", args.cs),
                     R_L=("--load resistor:R_L", load if kind == "resistor" else None))
@@ -260,6 +334,12 @@ def register(sub):
     sp.add_argument("--ct-rule", default="dominant",
                     help="c_t for sampled roads: dominant | frequency:F | value:C")
     sp.add_argument("--out", metavar="DIR", help="write time series, segments and Fig. 5")
+    sp.add_argument("--road-class", help="with --model: an ISO 8608 class A-H realisation")
+    sp.add_argument("--speed", type=real("m/s", SPEED), help="with --model: speed [m/s]")
+    sp.add_argument("--duration", type=real("s", DURATION), help="with --model: time [s]")
+    sp.add_argument("--seed", type=seed_type, default=0,
+                    help="with --model: seed of the road realisation (default 0)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_simulate)
