@@ -55,68 +55,41 @@ def linear_model(params: Params, c_t: float, inductance: float = 0.0) -> LinearM
     from .limits import check_inductance
 
     inductance = check_inductance(inductance)
-    ms, mt, ks, kt = p.m_s, p.m_t, p.k_s, p.k_t
-    if inductance == 0:
-        c = p.c_s + p.c_eq
-        A = np.array([[0, 0, 1, 0], [0, 0, 0, 1],
-                      [-ks / ms, ks / ms, -c / ms, c / ms],
-                      [ks / mt, -(ks + kt) / mt, c / mt, -(c + c_t) / mt]], dtype=float)
-        B = np.array([[0, 0], [0, 0], [0, 0], [kt / mt, c_t / mt]], dtype=float)
-    else:
-        c, kf, ke, R, L = p.c_s, p.k_f, p.k_e, p.R_m + p.R_L, inductance
-        A = np.array([[0, 0, 1, 0, 0], [0, 0, 0, 1, 0],
-                      [-ks / ms, ks / ms, -c / ms, c / ms, -kf / ms],
-                      [ks / mt, -(ks + kt) / mt, c / mt, -(c + c_t) / mt, kf / mt],
-                      [0, 0, ke / L, -ke / L, -R / L]], dtype=float)
-        B = np.array([[0, 0], [0, 0], [0, 0], [kt / mt, c_t / mt], [0, 0]], dtype=float)
+    from .model import model
+
+    # the model layer's matrices with the tire damping held at c_t: state [q, q'], inputs
+    # [z_g, dz_g/dt]; with an inductance the motor leaves C and its coil current is a state
+    # (force k_f i on the suspension, EMF k_e times its velocity)
+    quarter = model("quarter", params=p)
+    mats = quarter.matrices(c_t=c_t, without=("motor",) if inductance > 0 else ())
+    K, C, Ku, Cu = mats["K"], mats["C"], mats["K_u"][:, 0], mats["C_u"][:, 0]
+    Minv = np.linalg.inv(mats["M"])
+    n = 2
+    size = 2 * n + (1 if inductance > 0 else 0)
+    A = np.zeros((size, size))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -Minv @ K
+    A[n:2 * n, n:2 * n] = -Minv @ C
+    B = np.zeros((size, 2))
+    B[n:2 * n, 0] = Minv @ Ku
+    B[n:2 * n, 1] = Minv @ Cu
+    if inductance > 0:
+        motor = quarter.motors()[0]
+        g = quarter.connection(motor)[0]  # the motor's relative coordinate, z_s - z_t
+        A[n:2 * n, 2 * n] = -Minv @ g * p.k_f  # its force k_f i opposes the stroke
+        A[2 * n, n:2 * n] = p.k_e * g / inductance  # L di/dt = k_e v - (R_m + R_L) i
+        A[2 * n, 2 * n] = -(p.R_m + p.R_L) / inductance
     return LinearModel(A=A, B=B, params=p, c_t=float(c_t), inductance=float(inductance))
 
 
 def modes(params: Params, c_s=None, policy: str = "warn"):
-    """Natural frequencies [Hz] and damping ratios [1] of the quarter car's two modes.
+    """Natural frequencies [Hz] and damping ratios [1] of the quarter car's two modes, from the
+    model layer (:meth:`regensus.model.VehicleModel.modes`); ``c_s`` [N·s/m] may be an array
+    of dampers: the results then have its shape plus a last axis of the two modes."""
+    from .model import model
 
-    Each mode's tire damping is the law at the mode's own frequency (one fixed-point step from
-    the undamped frequency). ``c_s`` [N·s/m] may be an array of dampers: the results then have
-    its shape plus a last axis of the two modes, sorted by frequency.
-
-    Returns
-    -------
-    (frequency, damping_ratio) : arrays
-        ``|lambda| / 2 pi`` and ``-Re(lambda) / |lambda|`` of each complex pair (an overdamped
-        mode, a real pair, is given at its slower rate and a ratio of 1).
-    """
-    p = params
-    cs = np.atleast_1d(np.asarray(p.c_s if c_s is None else c_s, dtype=float))
-    c = cs + p.c_eq
-    ms, mt, ks, kt = p.m_s, p.m_t, p.k_s, p.k_t
-    # undamped modes of the two masses: the roots of m_s m_t w^4 - (...) w^2 + k_s k_t = 0
-    b = ks * (ms + mt) + kt * ms
-    disc = np.sqrt(b * b - 4 * ms * mt * ks * kt)
-    f_guess = np.sqrt(np.array([(b - disc), (b + disc)]) / (2 * ms * mt)) / (2 * np.pi)
-    freq = np.empty(cs.shape + (2,))
-    zeta = np.empty(cs.shape + (2,))
-    from .limits import FREQUENCY
-
-    for j in range(2):
-        fj = np.full(cs.shape, float(np.clip(f_guess[j], *FREQUENCY)))
-        for _ in range(2):
-            ct = np.asarray(p.tire_damping(np.clip(fj, *FREQUENCY), policy=policy), float)
-            A = np.zeros(cs.shape + (4, 4))
-            A[..., 0, 2] = A[..., 1, 3] = 1.0
-            A[..., 2, 0], A[..., 2, 1] = -ks / ms, ks / ms
-            A[..., 2, 2], A[..., 2, 3] = -c / ms, c / ms
-            A[..., 3, 0], A[..., 3, 1] = ks / mt, -(ks + kt) / mt
-            A[..., 3, 2], A[..., 3, 3] = c / mt, -(c + ct) / mt
-            lam = np.linalg.eigvals(A)
-            mag = np.abs(lam)
-            order = np.argsort(mag, axis=-1)
-            lam = np.take_along_axis(lam, order, axis=-1)
-            # the j-th pair: the two eigenvalues of the j-th smallest magnitude pair
-            pick = lam[..., 2 * j + 1]
-            fj = np.abs(pick) / (2 * np.pi)
-        freq[..., j] = fj
-        zeta[..., j] = np.where(np.abs(pick.imag) > 0, -pick.real / np.abs(pick), 1.0)
-    return freq, zeta
+    cs = np.atleast_1d(np.asarray(params.c_s if c_s is None else c_s, dtype=float))
+    return model("quarter", params=params.replace(c_s=cs)).modes(policy)
 
 
 def slowest_decay(model: LinearModel) -> float:

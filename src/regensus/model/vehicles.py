@@ -174,16 +174,27 @@ class VehicleModel:
             object.__setattr__(self, "_stacked", cached)
         return cached
 
-    def coefficients(self, frequency=None, policy: str = "warn"):
-        """Every element's stiffness and damping, ``(k, c)`` each of shape (..., n_elements)."""
-        pairs = [self.coefficient(e, frequency, policy) for e in self.elements]
+    def coefficients(self, frequency=None, policy: str = "warn", c_t=None, without=()):
+        """Every element's stiffness and damping, ``(k, c)`` each of shape (..., n_elements).
+
+        ``c_t`` [N·s/m] holds every tire's damping at that value instead of the law; the
+        elements of the kinds in ``without`` (e.g. ``("motor",)``) count as absent."""
+        pairs = []
+        for e in self.elements:
+            if e.kind in without:
+                pairs.append((0.0, 0.0))
+            elif e.kind == "tire" and c_t is not None:
+                pairs.append((self.values[e.keys["k"]], c_t))
+            else:
+                pairs.append(self.coefficient(e, frequency, policy))
         k = np.stack(np.broadcast_arrays(*[np.asarray(a, float) for a, _ in pairs]), axis=-1)
         c = np.stack(np.broadcast_arrays(*[np.asarray(b, float) for _, b in pairs]), axis=-1)
         return k, c
 
-    def matrices(self, frequency=None, policy: str = "warn") -> dict:
+    def matrices(self, frequency=None, policy: str = "warn", c_t=None, without=()) -> dict:
         """``M, K, C, K_u, C_u`` [SI], broadcast over the parameters and ``frequency`` [Hz]
-        (the tires' damping depends on it), each with the last two axes the matrix.
+        (the tires' damping depends on it), each with the last two axes the matrix; ``c_t``
+        and ``without`` as for :meth:`coefficients`.
 
         ``K = sum_e k_e G_e^T G_e`` and the like, as one matrix product of the coefficients
         with the elements' outer products when the geometry is scalar.
@@ -194,7 +205,7 @@ class VehicleModel:
                                               for m in self.masses]), axis=-1)
         M = mass[..., :, None] * np.eye(n)
         G, H = self.stacked()
-        k, c = self.coefficients(f, policy)
+        k, c = self.coefficients(f, policy, c_t, without)
         if G.ndim == 2:  # scalar geometry: products with the (E, n, n) outer products
             E = G.shape[0]
             GG = (G[:, :, None] * G[:, None, :]).reshape(E, n * n)
@@ -215,27 +226,32 @@ class VehicleModel:
     def modes(self, policy: str = "clamp"):
         """Natural frequencies [Hz] and damping ratios [1] of the model's modes, sorted by
         frequency; each mode's tires damp with the law at the mode's own frequency (a fixed
-        point, iterated until it holds to 1e-10). Scalar parameters only."""
+        point, iterated until it holds to 1e-10). Parameters may be arrays: the results then
+        have their broadcast shape plus a last axis of the modes."""
         from ..limits import FREQUENCY
 
         n = len(self.dofs)
-        mats = self.matrices(1.0, policy)  # start at the undamped modes, sqrt(eig(M^-1 K))
-        f = np.sort(np.sqrt(np.abs(np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"])))))
-        f = f / (2 * np.pi)
-        pick = np.zeros(n, dtype=complex)
+        # a trailing axis for the modes: each mode gets its own tire damping
+        m = dataclasses.replace(self, values={k: np.asarray(v, float)[..., None]
+                                              for k, v in self.values.items()})
+        mats = m.matrices(1.0, policy)  # start at the undamped modes, sqrt(eig(M^-1 K))
+        lam0 = np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"]))[..., 0, :]
+        f = np.sort(np.sqrt(np.abs(lam0)), axis=-1) / (2 * np.pi)  # (..., n)
+        idx = np.minimum(2 * np.arange(n) + 1, 2 * n - 1)
+        pick = np.zeros(f.shape, dtype=complex)
         for _ in range(30):  # the fixed point converges in a few steps; stop when it has
-            mats = self.matrices(np.clip(f, *FREQUENCY), policy)  # one state per mode
-            lam = np.linalg.eigvals(_state_matrix(mats))  # (n, 2n)
+            lam = np.linalg.eigvals(_state_matrix(m.matrices(np.clip(f, *FREQUENCY), policy)))
             lam = np.take_along_axis(lam, np.argsort(np.abs(lam), axis=-1), axis=-1)
-            pick = lam[np.arange(n), np.minimum(2 * np.arange(n) + 1, 2 * n - 1)]
+            where = np.broadcast_to(idx[:, None], lam.shape[:-1] + (1,))
+            pick = np.take_along_axis(lam, where, axis=-1)[..., 0]  # mode j's pair (..., n)
             new = np.abs(pick) / (2 * np.pi)
             done = np.allclose(new, f, rtol=1e-10, atol=0)
             f = new
             if done:
                 break
         zeta = np.where(np.abs(pick.imag) > 0, -pick.real / np.abs(pick), 1.0)
-        order = np.argsort(f)
-        return f[order], zeta[order]
+        order = np.argsort(f, axis=-1)
+        return np.take_along_axis(f, order, -1), np.take_along_axis(zeta, order, -1)
 
     def input_delays(self, speed):
         """Time each wheel meets the road after the front wheels [s] at ``speed`` [m/s]."""
