@@ -1,6 +1,6 @@
 """Numba-compiled form of the harmonic closed form, for large grids.
 
-The formulas are not repeated here: :func:`regensus.harmonic._kernel` is compiled as it is.
+The formulas are not repeated here: :func:`regensus.harmonic.closed_form` is compiled as it is.
 Imported only when a grid is large enough to need it (see ``harmonic.COMPILED_MIN_SIZE``).
 """
 
@@ -8,11 +8,11 @@ from __future__ import annotations
 
 import numba
 
-from .harmonic import KERNEL_KEYS, _kernel
+from .harmonic import KERNEL_KEYS, closed_form
 
 # error_model="numpy": a division by zero gives inf/NaN as in NumPy (an undefined eta), not an
 # exception, so that both paths behave the same
-_point = numba.njit(inline="always", cache=True, error_model="numpy")(_kernel)
+_point = numba.njit(inline="always", cache=True, error_model="numpy")(closed_form)
 assert len(KERNEL_KEYS) == 9, "kernel_block writes nine outputs"
 
 

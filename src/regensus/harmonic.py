@@ -25,15 +25,23 @@ from .tire import check_frequency
 SQRT2 = np.sqrt(2.0)
 
 
-#: outputs of :func:`_kernel`, in order (the other metrics derive from them)
+#: outputs of :func:`closed_form`, in order (the other metrics derive from them)
 KERNEL_KEYS = (
     "eta", "p_cs", "p_ct", "p_out", "p_in",
     "body_acc_peak", "tire_load_peak", "tire_force_peak", "stroke_peak",
 )
 
 
-def _kernel(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
-    """Closed-form powers and metrics, Eq. (3.3)-(3.6); a tuple in the order of KERNEL_KEYS.
+def closed_form(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
+    """The quarter car's closed form, Eq. (3.3)-(3.6): powers and metrics as a tuple in the
+    order of :data:`KERNEL_KEYS`.
+
+    The fast path of the model layer's quarter car (checked against the general solver,
+    :func:`regensus.model.harmonic_general`, to 1e-10), for analyses that vary the parameters
+    themselves: raw values [SI], no validation, complex values allowed (the complex-step
+    derivatives of :mod:`regensus.sensitivity`). ``omega`` is the angular frequency [rad/s],
+    ``Z`` the road amplitude [m]; the tire damping ``c_t`` [N·s/m] and the motor's ``c_eq``
+    [N·s/m] come from :meth:`regensus.Params.tire_damping` and :mod:`regensus.model.motor`.
 
     Plain arithmetic on scalars or broadcasting arrays, in real form (real and imaginary parts
     apart), so that it is real-analytic in every argument (complex step goes through it) and
@@ -82,7 +90,7 @@ BLOCK = 8192
 
 
 def _evaluate(args: tuple) -> dict:
-    """Evaluate :func:`_kernel` over broadcast ``args``; a dict keyed by KERNEL_KEYS.
+    """Evaluate :func:`closed_form` over broadcast ``args``; a dict keyed by KERNEL_KEYS.
 
     Small or complex inputs go through NumPy; large real grids through the same function compiled
     by Numba (``_compiled.kernel_block``), one block of contiguous points at a time along the
@@ -99,7 +107,7 @@ def _evaluate(args: tuple) -> dict:
     if size < COMPILED_MIN_SIZE or any(np.iscomplexobj(v) for v in args):
         # eta = 0/0 where nothing dissipates: NaN, stated as undefined by the result
         with np.errstate(divide="ignore", invalid="ignore"):
-            return dict(zip(KERNEL_KEYS, _kernel(*args)))
+            return dict(zip(KERNEL_KEYS, closed_form(*args)))
     from ._compiled import kernel_block
 
     # block along the first axis of length > 1: each output's block is then a contiguous slab

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import RegensusInputError, check_positive
-from .harmonic import KERNEL_KEYS, _kernel
+from .harmonic import KERNEL_KEYS, closed_form
 from .model import motor
 from .params import FIELD_BY_NAME, Params
 
@@ -181,7 +181,7 @@ class Objective:
             vals[name] = x[:, i:i + 1]
         c_eq = vals["c_eq"] if "c_eq" in self.variables else \
             motor.c_eq(p.k_e, p.k_f, p.R_m, vals["R_L"])
-        out = dict(zip(KERNEL_KEYS, _kernel(p.m_s, p.m_t, vals["k_s"], p.k_t, vals["c_s"],
+        out = dict(zip(KERNEL_KEYS, closed_form(p.m_s, p.m_t, vals["k_s"], p.k_t, vals["c_s"],
                                             c_eq, self._c_t, self._omega, self.amplitude)))
         if count:
             self.evaluations += x.shape[0]

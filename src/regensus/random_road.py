@@ -27,7 +27,7 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_toml
-from .harmonic import _kernel
+from .harmonic import closed_form
 from .limits import (
     FREQUENCY,
     GD0,
@@ -227,7 +227,7 @@ def unit_spectra(params: Params, band=DEFAULT_BAND, lines: int = 10000, policy="
         wts[1:] += d / 2
     cs = p.c_s if c_s is None else np.asarray(c_s, dtype=float)[..., None]
     ct = p.tire_damping(f, policy=policy)
-    out = _kernel(p.m_s, p.m_t, p.k_s, p.k_t, cs, p.c_eq, ct, 2 * np.pi * f, 1.0)
+    out = closed_form(p.m_s, p.m_t, p.k_s, p.k_t, cs, p.c_eq, ct, 2 * np.pi * f, 1.0)
     eta, p_cs, p_ct, p_out, p_in, body, tire, force, stroke = out
     wk = wk_weighting(f)
     spectra = {"p_cs": p_cs, "p_ct": p_ct, "p_out": p_out, "p_in": p_in,

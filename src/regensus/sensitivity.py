@@ -20,7 +20,7 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_toml
-from .harmonic import KERNEL_KEYS, _kernel
+from .harmonic import KERNEL_KEYS, closed_form
 from .limits import check_seed
 from .model import motor
 from .params import FIELD_BY_NAME, Params
@@ -40,7 +40,7 @@ def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:
     c_t = tire_damping(frequency, values["alpha"], values["beta"], values["f_min"],
                        values["f_max"], policy=policy)
     c_eq = motor.c_eq(values["k_e"], values["k_f"], values["R_m"], values["R_L"])
-    out = _kernel(values["m_s"], values["m_t"], values["k_s"], values["k_t"], values["c_s"],
+    out = closed_form(values["m_s"], values["m_t"], values["k_s"], values["k_t"], values["c_s"],
                   c_eq, c_t, 2 * np.pi * np.asarray(frequency), amplitude)
     res = dict(zip(KERNEL_KEYS, out))
     return {name: (res[k] / _SQRT2 if name != "eta" else res[k]) for name, k in OUTPUTS.items()}
@@ -164,7 +164,7 @@ def local_elasticities(params: Params, frequency=None, parameters=LOCAL_PARAMETE
     Notes
     -----
     Complex step: ``dy/dp = Im y(p + i h) / h``. The closed form is written in real arithmetic
-    (:func:`regensus.harmonic._kernel`), so this is exact to rounding with no subtractive
+    (:func:`regensus.harmonic.closed_form`), so this is exact to rounding with no subtractive
     cancellation, unlike finite differences. All parameters are stepped at once along a new
     leading axis, so one vectorised evaluation gives every derivative.
     """
