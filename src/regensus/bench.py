@@ -146,10 +146,11 @@ def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn"
                  "fewer points or a shorter duration")
     c_t = float(np.max(params.tire_damping(f, policy=policy)))
     steps = estimate_steps(params, max(protocol.dampers), c_t, protocol.supercap,
-                           protocol.duration, 0.25 / f.max(), protocol.coil_inductance)
+                           protocol.duration, 0.25 / f.max(), protocol.coil_inductance,
+                           frequency=float(f.max()))
     check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
-                 "this parameter set makes the harvester's equations stiff: check the masses, "
-                 "the tire law and the capacitance, or shorten the duration")
+                 "shorten the duration, or check the parameters: small masses, a steep tire law "
+                 "or a small capacitance make the harvester's equations stiff")
 
 
 @dataclass

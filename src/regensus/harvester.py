@@ -231,11 +231,12 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                  "output samples (cases x duration x sample rate)",
                  "fewer cases or a shorter duration")
     steps = estimate_steps(p, float(np.max(cs)), float(np.max(ct)), supercap, duration,
-                           max_step, inductance)
+                           max_step, inductance, frequency=float(f.max()) if road is None
+                           else road.content_frequency(), rtol=rtol)
     check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest "
                  f"time constant, {1 / max(steps / duration, 1e-300):.2g} s, and the duration)",
-                 "this parameter set makes the harvester's equations stiff: check the masses, "
-                 "the tire law and the capacitance, or shorten the duration")
+                 "shorten the duration, or check the parameters: small masses, a steep tire law "
+                 "or a small capacitance make the harvester's equations stiff")
     R = p.R_m + supercap.esr
     vd2 = 2 * supercap.diode_drop
     C = supercap.capacitance
@@ -344,10 +345,17 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
 RK45_STABILITY = 3.3
 
 
+#: RK45's steps per period of the fastest excitation at a relative tolerance rtol:
+#: ``8 rtol^(-1/5)`` (its error is fifth order); 200 at 1e-7, against ~160 measured on the bench
+STEPS_PER_PERIOD = 8.0
+
+
 def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, duration: float,
-                   max_step: float, inductance: float = 0.0) -> float:
+                   max_step: float, inductance: float = 0.0, frequency: float = 0.0,
+                   rtol: float = 1e-7) -> float:
     """Estimated integration steps of a harvester run: the larger of the accuracy steps
-    (``duration / max_step``) and, for the explicit RK45, the stability steps
+    (``duration`` times the larger of ``1 / max_step`` and ``8 rtol^(-1/5)`` steps per period
+    of the highest ``frequency``) and, for the explicit RK45, the stability steps
     ``duration |lambda_max| / 3.3`` of the fastest mode of the mechanics (the motor conducting
     into the capacitor's ESR) or of the circuit (``1 / (C (R_m + ESR))``, leakage included).
 
@@ -367,6 +375,10 @@ def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, d
         The solver's largest step [s].
     inductance : float
         Coil inductance [H]; with one the stiff solver (LSODA) needs no stability steps.
+    frequency : float
+        The highest frequency of the road [Hz].
+    rtol : float
+        The solver's relative tolerance [1].
 
     Returns
     -------
@@ -375,7 +387,8 @@ def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, d
     """
     from .timedomain import linear_model
 
-    accuracy = duration / max_step
+    accuracy = duration * max(1.0 / max_step,
+                              frequency * STEPS_PER_PERIOD * rtol ** -0.2)
     if inductance > 0:
         return accuracy
     q = params.replace(c_s=c_s, R_L=supercap.esr)
