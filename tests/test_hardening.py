@@ -62,9 +62,13 @@ def test_a1_sweep_streams_in_chunks(tmp_path, monkeypatch, capsys):
     np.testing.assert_array_equal(eta, ref.eta)
 
 
-@pytest.mark.parametrize("setting", ["m_s=1e-3", "m_t=1e-3"])
-def test_a2_stiff_integration_refused_not_hung(tmp_path, setting):
-    status, out, err = _run(["bench", "--set", setting, "--duration", "10"], tmp_path)
+@pytest.mark.parametrize("args", [["--set", "m_s=1e-3"], ["--set", "m_t=1e-3"],
+                                  ["--dampers", "400", "--duration=1_000"]])
+def test_a2_long_or_stiff_integration_refused_not_hung(tmp_path, args):
+    """A stiff parameter set, or a duration of many minutes of work (1000 s of bench, a valid
+    number that the property suite found hanging), is refused before the integration."""
+    status, out, err = _run(["bench", *args, "--duration", "10"] if "--duration=1_000" not in
+                            args else ["bench", *args], tmp_path, timeout=20)
     assert_bad_input(status, out, err, "integration steps", "stiff")
 
 
