@@ -47,6 +47,20 @@ def test_every_file_exists_and_pngs_are_real_images(run):
         assert stem in csvs
 
 
+def test_summary_is_strict_json_with_reasons(run):
+    """RFC 8259: no NaN or Infinity literals; every null has its reason."""
+    out, _ = run
+
+    def refuse(name):
+        raise ValueError(f"non-strict JSON constant {name}")
+
+    disk = json.loads((out / "summary.json").read_text(), parse_constant=refuse)
+    assert "history[]" in next(iter(disk["null_reasons"]))
+    report = (out / "report.md").read_text()
+    assert "on a bound" in report and "LIFT-OFF" in report
+    assert "nothing reaches a load" in report  # R_L = 0: the coil heats itself
+
+
 def test_summary_matches_the_public_api(run):
     out, summary = run
     disk = json.loads((out / "summary.json").read_text())

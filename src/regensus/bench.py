@@ -176,7 +176,7 @@ class BenchResult:
     UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
              "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
              "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
-             "emf_rms_linear": "V"}
+             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": ""}
 
     def columns(self):
         """The rows as CSV columns, each header with its unit."""
@@ -229,13 +229,19 @@ def run_bench(params: Params, protocol: Protocol = Protocol(), policy: str = "wa
     tl = run.window_rms(run.tire_load, protocol.window)
     cv = run.window_rms(run.cap_voltage, protocol.window)
     lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
+    start = int(np.floor((1 - protocol.window) * (run.t.size - 1)))
+    force = run.tire_load + run.c_t[:, None] * run.tire_velocity
+    force_peak = np.max(np.abs(force[:, start:]), axis=1)
+    static = float(params.static_wheel_load)
     rows = [dict(frequency=float(f[i]), amplitude=float(Z[i]), c_s=float(cs[i]),
                  body_acc_rms=float(ba[i]), tire_load_rms=float(tl[i]),
                  cap_voltage_rms=float(cv[i]),
                  harvested_energy=float(run.energies["stored_cap"][i]),
                  body_acc_rms_linear=float(lin.body_acc_rms[i]),
                  tire_load_rms_linear=float(lin.tire_load_rms[i]),
-                 emf_rms_linear=float(params.k_e * lin.stroke_velocity_rms[i]))
+                 emf_rms_linear=float(params.k_e * lin.stroke_velocity_rms[i]),
+                 tire_force_peak=float(force_peak[i]),
+                 lift_off=bool(force_peak[i] >= static))
             for i in range(f.size)]
     bal = run.balance()
     worst = float(max(np.max(np.abs(v)) for v in bal.values()))

@@ -524,7 +524,12 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
                                     policy=policy, initial=state, t0=t0, progress=progress,
                                     inductance=inductance, phase=phase)
         pw = run.window_powers(window)
-        segs.append({"index": k, "frequency": float(f), "amplitude": float(Z), "duration": T,
+        force = run.tire_load + run.c_t[:, None] * run.tire_velocity
+        start = int(np.floor((1 - window) * (run.t.size - 1)))
+        force_peak = float(np.max(np.abs(force[0, start:])))
+        segs.append({"index": k, "tire_force_peak": force_peak,
+                     "lift_off": bool(force_peak >= float(p.static_wheel_load)),
+                     "frequency": float(f), "amplitude": float(Z), "duration": T,
                      "t_start": t0, "c_t": float(run.c_t[0]), "ct_rule": how,
                      "body_acc_rms": float(run.window_rms(run.body_acc, window)[0]),
                      "tire_load_rms": float(run.window_rms(run.tire_load, window)[0]),

@@ -171,8 +171,10 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
         ax.plot([paper_cs], [100 * paper_eta], "s", color="C3", ms=11, mfc="none", mew=1.8,
                 zorder=4, label=f"paper: {paper_cs:g} N·s/m, {100 * paper_eta:.0f} %")
     if c_pso is not None:
+        lo, hi = float(np.min(c_s)), float(np.max(c_s))
+        edge = abs(c_pso - lo) <= 1e-6 * (hi - lo) or abs(c_pso - hi) <= 1e-6 * (hi - lo)
         ax.plot([c_pso], [100 * np.interp(c_pso, c_s, eta)], "k^", ms=6, zorder=5,
-                label=f"swarm found {c_pso:.1f}")
+                label=f"swarm found {c_pso:.1f}" + (" (on the bound)" if edge else ""))
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")

@@ -72,6 +72,25 @@ def blocks(summary: dict) -> list[tuple]:
                 b.append(("p", "Ranking by mean |elasticity| around 1 Hz: " + ", ".join(
                     r["parameter"] for r in sens["ranking_low"]) + "; around 10 Hz: " +
                     ", ".join(r["parameter"] for r in sens["ranking_high"]) + "."))
+        if key == "optimisation" and summary.get("optimisation"):
+            rows = []
+            for case, results in summary["optimisation"].items():
+                for method, r in results.items():
+                    on_bound = [v for v, hit in r.get("at_bound", {}).items() if hit]
+                    rows.append([case, method, _fmt(r["c_s_opt"]),
+                                 "yes" if r["feasible"] else "NO (least violation)",
+                                 ", ".join(on_bound) or "-",
+                                 "LIFT-OFF" if r.get("lift_off") else "-"])
+            b.append(("p", "Every optimum, with the variables that sit on a bound of the "
+                           "search (the optimum may lie beyond it) and wheel lift-off (the "
+                           "peak dynamic tire force reaching the static wheel load):"))
+            b.append(("table", ["case", "method", "c_s found [N·s/m]", "feasible",
+                                "on a bound", "wheel"], rows))
+        if key == "random road" and summary["parameters"].get("R_L") == 0:
+            b.append(("p", "R_L = 0: the paper's coil is closed on its own resistance, so the "
+                           "motor's electrical power heats the coil and nothing reaches a load; "
+                           "P_out below is the mechanical power the motor takes, not harvested "
+                           "power."))
         if key == "bench" and summary.get("bench"):
             f = summary["bench"]["findings"]
             b.append(("p", "Capacitor voltage falls as the damper grows: "

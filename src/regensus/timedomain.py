@@ -308,11 +308,16 @@ def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None, exact
                 return mean("p_out") * float(p.electric_share)
             return _window_integral(sim.t, samples[key], ta, tb) / span
     rms = {k: float(np.sqrt(max(mean(k + "_sq"), 0.0))) for k in RMS_KEYS}
+    inside = (sim.t >= ta) & (sim.t <= tb)
+    force = (p.k_t * (sim.z_t - sim.z_g) + sim.c_t * (sim.v_t - sim.v_g))[inside]
+    force_peak = float(np.max(np.abs(force))) if force.size else 0.0
     powers = {k: float(mean(k)) for k in ("p_cs", "p_ct", "p_out", "p_in")}
     powers["p_load"] = float(mean("p_joule")) * float(p.load_share)
     total = powers["p_cs"] + powers["p_ct"] + powers["p_out"]
     return {"window_s": [float(ta), float(tb)], "settled": bool(ta - t0 >= settle),
             **{f"{k}_rms": v for k, v in rms.items()}, **powers,
+            "tire_force_peak": force_peak,
+            "lift_off": bool(force_peak >= float(p.static_wheel_load)),
             "load_recovery": powers["p_load"] / powers["p_in"] if powers["p_in"] > 0 else None,
             "eta": powers["p_out"] / total if total > 0 else None}
 

@@ -188,7 +188,7 @@ SEGMENT_UNITS = {"index": "", "frequency": "Hz", "amplitude": "m", "duration": "
                  "p_out": "W", "p_in": "W", "p_load": "W", "p_cap": "W", "load_recovery": "1",
                  "eta": "1", "harmonic_body_acc_rms": "m/s^2", "harmonic_tire_load_rms": "N",
                  "harmonic_eta": "1", "cap_voltage_rms": "V", "cap_voltage_end": "V",
-                 "ct_rule": ""}
+                 "ct_rule": "", "tire_force_peak": "N", "lift_off": ""}
 
 
 def _segment_columns(segs):
@@ -213,7 +213,9 @@ def _segments_text(result):
         load = f", p_load {s['p_load']:.4g} W" if "p_load" in s else ""
         lines.append(f"  {s['frequency']:.4g} Hz, {1000 * s['amplitude']:.3g} mm: body_acc_rms "
                      f"{s['body_acc_rms']:.4g} m/s^2, tire_load_rms {s['tire_load_rms']:.4g} N, "
-                     f"p_out {s['p_out']:.4g} W{load}, eta {eta}{extra}")
+                     f"p_out {s['p_out']:.4g} W{load}, eta {eta}{extra}"
+                     + ("  LIFT-OFF (peak tire force at the static wheel load)"
+                        if s.get("lift_off") else ""))
     e = result.get("energy", {})
     if "e_in" in e:
         lines.append(f"  energy: in {e['e_in']:.4g} J, damper {e['e_cs']:.4g} J, tire "
@@ -275,7 +277,8 @@ def _cmd_bench(args):
             f"{'tire load RMS [N]':>18s} {'cap. voltage RMS [V]':>21s}"]
     for r in res.rows:
         text.append(f"{r['frequency']:7.3g} {r['c_s']:12.0f} {r['body_acc_rms']:21.4g} "
-                    f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}")
+                    f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}"
+                    + ("  LIFT-OFF" if r["lift_off"] else ""))
     text.append(f"capacitor voltage falls as the damper grows: "
                 f"{'yes' if f['cap_voltage_falls_with_damper'] else 'no'} "
                 f"({100 * f['cap_voltage_falls_share']:.0f} % of frequencies)")
