@@ -343,3 +343,47 @@ def test_cli_simulate_vehicle(run_cli, tmp_path):
                            (["--road-class", "C", "--speed", "20", "--duration", "2",
                              "--load", "resistor:3"], "--load")]:
         assert_bad_input(*run_cli("simulate", "--model", "half", *args, cwd=tmp_path), fragment)
+
+
+def test_vehicle_objective_is_the_quarter_objective_on_the_quarter_car(paper):
+    from regensus.objective import WEIGHT_PRESETS, Constraints, Objective, VehicleObjective
+    from regensus.optimize import optimize, optimize_vehicle
+
+    x = np.linspace(50.0, 3000.0, 41)[:, None]
+    for f, w in ((1.0, WEIGHT_PRESETS["1hz"]), ([8.0, 10.0, 12.0], WEIGHT_PRESETS["10hz"])):
+        a = Objective(paper, f, w, amplitude=0.005, constraints=Constraints())
+        b = VehicleObjective(model("quarter"), f, w, amplitude=0.005,
+                             constraints=Constraints(), variables=("c_s",))
+        Ja, va = a(x)
+        Jb, vb = b(x)
+        np.testing.assert_allclose(Jb, Ja, rtol=1e-12)
+        np.testing.assert_allclose(vb, va, rtol=1e-12, atol=1e-15)
+    ref = optimize(paper, 1.0, WEIGHT_PRESETS["1hz"], method="exact")
+    got = optimize_vehicle(model("quarter"), 1.0, WEIGHT_PRESETS["1hz"], method="exact",
+                           variables=("c_s",))
+    # J is flat at its minimum: the argmin agrees to ~sqrt(1e-15) relative
+    assert got.x_opt[0] == pytest.approx(ref.x_opt[0], rel=1e-6)
+    assert got.objective == pytest.approx(ref.objective, rel=1e-12)
+
+
+def test_cli_optimize_half_car(run_cli, tmp_path):
+    import json
+
+    from conftest import assert_bad_input
+
+    status, out, err = run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed", "20",
+                               "--vars", "c_s_front,c_s_rear", "--particles", "12",
+                               "--iterations", "8", "--weights", "1,1,1", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["model"] == "half" and d["variables"] == ["c_s_front", "c_s_rear"]
+    assert set(d["at_bound"]) == {"c_s_front", "c_s_rear"} and d["feasible"] in (True, False)
+    for args, fragment in [
+        (["--vars", "c_s_mid"], "not a parameter of the model 'half'"),
+        (["--vars", "c_s_front", "--pareto"], "quarter car"),
+        (["--vars", "c_s_front", "--bounds", "c_s=1:2"], "NAME=LO:HI"),
+        (["--vars", "c_s_front", "--bounds", "c_s_front=5:1"], "need 0 < LO < HI"),
+        (["--vars", "c_s_front", "--preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
+    ]:
+        assert_bad_input(*run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed",
+                                  "20", *args, cwd=tmp_path), fragment)

@@ -28,7 +28,7 @@ import numpy as np
 from .errors import RegensusInputError, check_positive
 from .harmonic import KERNEL_KEYS, closed_form
 from .model import motor
-from .params import FIELD_BY_NAME, Params
+from .params import Params
 
 FORMS = ("ratio", "deficit", "printed")
 #: Table 2 of the paper: (r1, r2, r3) at the body (1 Hz) and wheel (10 Hz) resonances
@@ -219,6 +219,10 @@ class Objective:
         m = self.metrics(x)
         return self.value(m), self.constraints.violation(m)
 
+    def lift_off_ratio(self, m: dict):
+        """Peak dynamic tire force over the static wheel load [1]; 1 or more: lift-off."""
+        return m["tire_force_peak"] / float(np.max(self.params.static_wheel_load))
+
     def describe(self) -> str:
         r1, r2, r3 = self.weights
         eta = "eta" if self.efficiency == "eta" else "eta_load"
@@ -232,13 +236,123 @@ class Objective:
 
 def check_bounds(bounds, name="c_s"):
     """``(low, high)`` with ``0 < low < high`` in the variable's unit."""
-    unit = FIELD_BY_NAME[name].unit if name in FIELD_BY_NAME else "N·s/m"
+    from .model.vehicles import field_of
+
+    try:
+        unit = field_of(name).unit
+    except KeyError:
+        unit = "N·s/m"  # c_eq
     try:
         lo, hi = (float(b) for b in bounds)
     except (TypeError, ValueError):
         raise RegensusInputError(f"bounds of {name} {bounds!r}: expected LO:HI in {unit}") from None
-    floor_ok = lo >= 0 if name == "R_L" else lo > 0  # a load of 0 Ω is the shorted coil
+    zero_ok = name.startswith("R_L")  # a load of 0 Ω is the shorted coil
+    floor_ok = lo >= 0 if zero_ok else lo > 0
     if not (np.isfinite(lo) and np.isfinite(hi)) or not floor_ok or lo >= hi:
-        need = "0 <= LO < HI" if name == "R_L" else "0 < LO < HI"
+        need = "0 <= LO < HI" if zero_ok else "0 < LO < HI"
         raise RegensusInputError(f"bounds of {name} {lo:g}:{hi:g} {unit}: need {need}")
     return lo, hi
+
+
+class VehicleObjective(Objective):
+    """The objective of :class:`Objective` on any vehicle model of :mod:`regensus.model`.
+
+    The terms are the vehicle's: ``eta`` of all its motors, the RMS acceleration at its
+    comfort coordinate (the seat, or the body's centre of mass) and the RMS dynamic load of its
+    worst tire; the constraints hold at every tire (each tire's peak dynamic load) and at the
+    comfort coordinate. The references are the base model's own values of the design
+    variables. Any model parameter may be a design variable (e.g. ``c_s_front``, ``c_s_rear``).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle (scalar parameters).
+    frequency : float or array
+        Excitation frequency [Hz]; an array averages each term over it.
+    weights, form, constraints
+        As for :class:`Objective`.
+    amplitude : float
+        Road amplitude [m].
+    variables : sequence of str
+        Model parameters to optimise.
+    speed : float, optional
+        Vehicle speed [m/s], for the wheels' delays (half and full cars).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    """
+
+    def __init__(self, model, frequency, weights=WEIGHT_PRESETS["1hz"], form="ratio",
+                 amplitude=0.015, constraints: Constraints | None = None, variables=(),
+                 speed=None, policy="warn"):
+        from .tire import check_frequency
+
+        if form not in FORMS:
+            raise RegensusInputError(f"objective form {form!r}; available: {', '.join(FORMS)}")
+        if not variables:
+            raise RegensusInputError(f"no design variable given; the model's parameters: "
+                                     f"{', '.join(model.values)}")
+        for v in variables:
+            if v not in model.values:
+                raise RegensusInputError(f"design variable {v!r} is not a parameter of the "
+                                         f"model {model.name!r}: {', '.join(model.values)}")
+        if len(set(variables)) != len(variables):
+            raise RegensusInputError(f"design variables {', '.join(variables)}: one is given "
+                                     "more than once")
+        self.model = model
+        self.params = model
+        self.frequency = np.atleast_1d(check_frequency(frequency))
+        self.amplitude = np.broadcast_to(check_positive(amplitude, "amplitude", "m"),
+                                         self.frequency.shape)
+        self.weights = check_weights(weights)
+        self.form = form
+        self.efficiency = "eta"
+        self.constraints = constraints if constraints is not None else Constraints()
+        self.variables = tuple(variables)
+        self.speed = speed
+        self.policy = policy
+        self.evaluations = 0
+        self._static = None
+        base = np.array([[float(model.values[v]) for v in self.variables]])
+        ref = self.metrics(base, count=False)
+        self.reference = {k: float(np.asarray(v).ravel()[0]) for k, v in ref.items()}
+
+    def metrics(self, x, count: bool = True) -> dict:
+        """Band-averaged metrics for design points ``x`` of shape ``(n, len(variables))``."""
+        from .model import harmonic_general
+        from .model.general import static_wheel_load
+
+        x = np.asarray(x, dtype=float).reshape(-1, len(self.variables))
+        m = self.model.replace(**{v: x[:, i:i + 1] for i, v in enumerate(self.variables)})
+        r = harmonic_general(m, self.frequency[None, :], self.amplitude[None, :],
+                             speed=self.speed, policy=self.policy)
+        if count:
+            self.evaluations += x.shape[0]
+        if self._static is None:
+            self._static = {t.name: static_wheel_load(self.model, t) for t in m.tires()}
+        comfort = r.acceleration(m.comfort_dof)
+        loads = np.stack([r.tire_load(t.name) for t in m.tires()])  # (tires, n, F)
+        ratio = np.stack([r.tire_force(t.name) / self._static[t.name] for t in m.tires()])
+        forces = np.stack([r.tire_force(t.name) for t in m.tires()])
+        return {
+            "eta": np.broadcast_to(r.eta, comfort.shape).mean(axis=1),
+            "body_acc_rms": (comfort / _SQRT2).mean(axis=1),
+            "tire_load_rms": (loads / _SQRT2).mean(axis=2).max(axis=0),
+            "body_acc_peak": comfort.max(axis=1),
+            "tire_load_peak": loads.max(axis=(0, 2)),
+            "tire_force_peak": forces.max(axis=(0, 2)),
+            "lift_off_ratio": ratio.max(axis=(0, 2)),
+        }
+
+    def lift_off_ratio(self, m: dict):
+        """The worst tire's peak dynamic force over its own static wheel load [1]."""
+        return m["lift_off_ratio"]
+
+    def describe(self) -> str:
+        r1, r2, r3 = self.weights
+        if self.form == "printed":
+            return (f"J = {r1:g} eta^2 + {r2:g} a_rms^2 + {r3:g} F_rms^2 (Eq. 4.1 as printed, "
+                    f"model {self.model.name})")
+        e = "(eta_ref/eta)^2" if self.form == "ratio" else "((1-eta)/(1-eta_ref))^2"
+        return (f"J = {r1:g} {e} + {r2:g} (a_rms/a_rms,ref)^2 + {r3:g} (F_rms/F_rms,ref)^2 on "
+                f"the {self.model.name} car (a at {self.model.comfort_dof}, F the worst tire's), "
+                f"references at the base model's {', '.join(self.variables)}")

@@ -104,8 +104,9 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
     if J_exact is not None:
         gap = abs(J - J_exact) / max(abs(J_exact), 1e-300)
     at_bound = {v: bool(on_bound(xv, *bounds[v])) for v, xv in zip(obj.variables, np.ravel(x))}
-    static = float(np.max(obj.params.static_wheel_load))
     force = float(m["tire_force_peak"][0])
+    ratio = float(np.ravel(obj.lift_off_ratio(m))[0])
+    static = force / ratio if ratio > 0 else float("nan")
     return OptimizationResult(
         variables=obj.variables, x_opt=[float(v) for v in np.ravel(x)],
         x_exact=None if x_exact is None else [float(v) for v in np.ravel(x_exact)], gap=gap,
@@ -116,7 +117,7 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
         objective_text=obj.describe(), weights=obj.weights,
         frequency=[float(f) for f in obj.frequency], amplitude=[float(a) for a in obj.amplitude],
         bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
-        seed=seed, at_bound=at_bound, lift_off=force >= static, tire_force_peak=force,
+        seed=seed, at_bound=at_bound, lift_off=ratio >= 1.0, tire_force_peak=force,
         static_wheel_load=static, settings=settings, reference=obj.reference,
         history=list(history))
 
@@ -275,13 +276,58 @@ def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None
 
 
 def default_bounds(params, variables, bounds=None) -> dict:
-    base = {"c_s": (50.0, 3000.0), "k_s": (0.5 * float(np.max(params.k_s)),
-                                          1.5 * float(np.max(params.k_s))),
-            "R_L": (0.0, 100.0), "c_eq": (50.0, 3000.0)}
+    """Bounds of each design variable: the given ones, else the defaults (quarter car: c_s
+    50-3000 N·s/m, k_s ±50 %, R_L 0-100 Ω, c_eq 50-3000 N·s/m; a vehicle model's parameter:
+    0.1 to 4 times its base value)."""
+    from .model import VehicleModel
+
     out = {}
     for v in variables:
-        out[v] = check_bounds((bounds or {}).get(v, base[v]), v)
+        if isinstance(params, VehicleModel):
+            b = float(params.values[v])
+            default = (0.1 * b, 4.0 * b) if b > 0 else (0.0, 1.0)
+        else:
+            default = {"c_s": (50.0, 3000.0), "k_s": (0.5 * float(np.max(params.k_s)),
+                                                      1.5 * float(np.max(params.k_s))),
+                       "R_L": (0.0, 100.0), "c_eq": (50.0, 3000.0)}[v]
+        out[v] = check_bounds((bounds or {}).get(v, default), v)
     return out
+
+
+def optimize_vehicle(model, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
+                     amplitude=0.015, constraints: Constraints | None = None, variables=(),
+                     speed=None, policy="warn", **pso_settings) -> OptimizationResult:
+    """Optimise any parameters of any vehicle model (see :class:`VehicleObjective`).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle.
+    frequency : float or array
+        Excitation frequency [Hz]; an array averages the objective over it.
+    weights, form, method, bounds, seed, amplitude, constraints
+        As for :func:`optimize`; default bounds 0.1 to 4 times each base value.
+    variables : sequence of str
+        The model parameters to optimise, e.g. ``("c_s_front", "c_s_rear")``.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    OptimizationResult
+    """
+    from .objective import VehicleObjective
+
+    if method not in ("pso", "exact"):
+        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
+    obj = VehicleObjective(model, frequency, weights, form, amplitude, constraints, variables,
+                           speed, policy)
+    bounds = default_bounds(model, variables, bounds)
+    if method == "exact":
+        return optimize_exact(obj, bounds)
+    settings = {**PSO_DEFAULTS, **pso_settings}
+    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
+    return _finish(obj, x, "pso", seed, settings, bounds, history=history)
 
 
 @dataclass

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 import numpy as np
 
 from .. import objective as objm
@@ -20,6 +22,7 @@ from ..limits import (
     MAX_SENSITIVITY_FREQUENCIES,
     MAX_SOBOL_EVALUATIONS,
     MAX_SOBOL_SAMPLES,
+    SPEED,
     check_budget,
 )
 from ..model import motor
@@ -28,6 +31,7 @@ from ._common import (
     add_params_options,
     emit,
     load_params,
+    load_vehicle,
     output_folder,
     parse_values,
     path_type,
@@ -154,10 +158,67 @@ def _parse_bounds(texts) -> dict:
     return out
 
 
+def _cmd_optimize_vehicle(args, objm, opt):
+    """``optimize --model half|full|quarter_seat --vars c_s_front,c_s_rear``."""
+    if args.schedule or args.pareto or args.efficiency != "eta":
+        raise RegensusInputError("with --model, optimize takes --freq and --vars (the schedule, "
+                                 "Pareto fronts and --efficiency load are for the quarter car)")
+    if args.freq is None:
+        raise RegensusInputError("optimize needs --freq F")
+    # here --preset is Table 2's weights; the vehicle's preset is --vehicle-preset
+    m = load_vehicle(argparse.Namespace(**{**vars(args), "preset": args.vehicle_preset}))
+    variables = tuple(v.strip() for v in args.vars.split(","))
+    if variables == ("c_s",):
+        raise RegensusInputError(f"--vars: give the model's parameters, e.g. "
+                                 f"{', '.join(k for k in m.values if k.startswith('c_s'))}")
+    bounds = {}
+    for text in args.bounds or []:
+        name, sep, rng = text.rpartition("=")
+        if not sep or name.strip() not in m.values:
+            raise RegensusInputError(f"--bounds {text!r}: expected NAME=LO:HI with NAME a "
+                                     f"parameter of the {m.name} model")
+        try:
+            lo, hi = (float(x) for x in rng.split(":"))
+        except ValueError:
+            raise RegensusInputError(f"--bounds {text!r}: expected NAME=LO:HI") from None
+        bounds[name.strip()] = objm.check_bounds((lo, hi), name.strip())
+    f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                            max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
+    w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
+    limits = objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    settings = {k: v for k, v in (("particles", args.particles),
+                                  ("iterations", args.iterations)) if v is not None}
+    amplitude = 0.015 if args.amplitude is None else args.amplitude
+    check_budget(float(args.particles or 100) * (args.iterations or 100) * f.size
+                 * len(m.elements) / 4, MAX_OPTIMIZE_EVALUATIONS / 100,
+                 "vehicle evaluations (particles x iterations x frequencies, weighted by the "
+                 "model's size)", "lower --particles or --iterations")
+    res = opt.optimize_vehicle(m, f if f.size > 1 else float(f[0]), w, args.form, args.method,
+                               bounds or None, args.seed, amplitude, limits, variables,
+                               args.speed, args.tire_policy, **settings)
+    text = [f"{res.method} optimum of the {m.name} car ({m.preset}) at {args.freq} Hz, Z = "
+            f"{amplitude:g} m" + (f", v = {args.speed:g} m/s" if args.speed else ""),
+            f"  objective: {res.objective_text}",
+            "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt)),
+            f"  eta = {res.eta:.4f}, comfort RMS = {res.body_acc_rms:.4g} m/s^2, worst tire RMS "
+            f"= {res.tire_load_rms:.4g} N, J = {res.objective:.6g}",
+            "  feasible: " + ("yes" if res.feasible else "NO - least violation")
+            + f" (violation {res.violation:.3g}); evaluations {res.evaluations}, seed {res.seed}"]
+    text += [f"  AT BOUND: {note}" for note in res.bound_notes()]
+    if res.lift_off:
+        text.append("  WARNING: wheel lift-off: a tire's peak dynamic force reaches its static "
+                    "wheel load")
+    emit(args, {**res.to_dict(), "model": m.name}, "\n".join(text))
+
+
 def _cmd_optimize(args):
     from .. import optimize as opt
     from ..fileio import write_csv
 
+    if args.model != "quarter" or args.vehicle_preset is not None:
+        return _cmd_optimize_vehicle(args, objm, opt)
     p = load_params(args)
     if args.weights is not None and args.preset is not None:
         raise RegensusInputError("give either --weights or --preset, not both")
@@ -382,6 +443,14 @@ def register(sub):
                     help="eta (paper) or load (to R_L)")
     sp.add_argument("--schedule", metavar="LO:HI:N", help="optimal c_s at each frequency")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    from ..model import model_names
+
+    sp.add_argument("--model", default="quarter", choices=model_names(),
+                    help="vehicle model (default quarter); with another, --vars names its "
+                    "parameters, e.g. c_s_front,c_s_rear")
+    sp.add_argument("--vehicle-preset", help="preset of --model (default: the model's own)")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="vehicle speed [m/s] (half and full cars: the wheels' delays)")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
