@@ -387,3 +387,41 @@ def test_cli_optimize_half_car(run_cli, tmp_path):
     ]:
         assert_bad_input(*run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed",
                                   "20", *args, cwd=tmp_path), fragment)
+
+
+def test_sobol_over_a_model_is_the_quarter_cars_on_the_quarter(paper):
+    """The same samples through the general solver: the quarter car's indices to 1e-12; and
+    on the full car the motors' power depends on the dampers, hardly on the springs."""
+    from regensus import sensitivity as sens
+
+    ranges = {"c_s": (600.0, 1400.0), "k_s": (12000.0, 20000.0), "m_s": (200.0, 300.0)}
+    a = sens.sobol_indices(paper, ranges, [1.0, 10.0], samples=64, seed=2)
+    b = sens.sobol_indices_model(model("quarter"), ranges, [1.0, 10.0], samples=64, seed=2)
+    for k in ("S1", "ST", "ST_conf"):
+        np.testing.assert_allclose(getattr(b, k)["eta"], getattr(a, k)["eta"], atol=1e-12)
+    full = sens.sobol_indices_model(model("full"), None, [1.4, 11.0], samples=64, seed=0,
+                                    speed=20.0, band_average=True)
+    st = dict(zip(full.names, full.ST["p_motor"][0]))
+    assert sum(v for k, v in st.items() if k.startswith("c_s")) > 0.8
+    assert max(v for k, v in st.items() if k.startswith("k_s")) < 0.05
+    with pytest.raises(RegensusInputError, match="not a parameter of the model"):
+        sens.sobol_indices_model(model("half"), {"c_s": (1.0, 2.0)})
+
+
+def test_cli_sensitivity_model(run_cli, tmp_path):
+    import json
+
+    from conftest import assert_bad_input
+
+    (tmp_path / "r.toml").write_text("[ranges]\nc_s_front = [1000.0, 5000.0]\n"
+                                     "k_t_rear = [3e5, 5e5]\n")
+    status, out, err = run_cli("sensitivity", "--model", "half", "--method", "sobol", "--ranges",
+                               "r.toml", "--freq", "2", "--speed", "15", "--samples", "32",
+                               "--json", cwd=tmp_path)
+    assert status == 0, err
+    assert json.loads(out)["names"] == ["c_s_front", "k_t_rear"]
+    (tmp_path / "bad.toml").write_text("[ranges]\nc_s = [1.0, 2.0]\n")
+    assert_bad_input(*run_cli("sensitivity", "--model", "half", "--method", "sobol", "--ranges",
+                              "bad.toml", "--speed", "15", cwd=tmp_path), "not a parameter")
+    assert_bad_input(*run_cli("sensitivity", "--model", "half", "--method", "oat",
+                              cwd=tmp_path), "--method sobol")

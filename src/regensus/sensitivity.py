@@ -371,6 +371,110 @@ def sobol_indices(params: Params, ranges: dict | None = None, frequency=None,
                        band_average=band_average, labels=labels)
 
 
+#: outputs of the Sobol study of a vehicle model (see :func:`sobol_indices_model`)
+MODEL_OUTPUTS = ("eta", "p_motor", "comfort_acc_rms", "tire_load_rms")
+
+
+def check_model_ranges(model, ranges: dict, where: str = "ranges") -> dict:
+    """Validate ``{name: (low, high)}`` against a vehicle model's parameters and their ranges."""
+    from .limits import toml_numbers
+    from .model.vehicles import field_of
+    from .params import check_field
+
+    if not isinstance(ranges, dict) or not ranges:
+        raise RegensusInputError(f"{where}: ranges must be a non-empty table of "
+                                 "name = [low, high]")
+    out = {}
+    for name, pair in ranges.items():
+        if name not in model.values:
+            raise RegensusInputError(f"{where}: {name!r} is not a parameter of the model "
+                                     f"{model.name!r}: {', '.join(model.values)}")
+        unit = field_of(name).unit
+        pair = list(pair) if isinstance(pair, tuple) else pair
+        if not isinstance(pair, list) or len(pair) != 2:
+            raise RegensusInputError(f"{where}: {name} = {pair!r} must be [low, high] in {unit}")
+        lo, hi = toml_numbers(pair, f"{where}: {name}", unit)
+        if not lo < hi:
+            raise RegensusInputError(f"{where}: {name} range [{lo:g}, {hi:g}] {unit}: low must "
+                                     "be below high")
+        check_field(field_of(name), np.array([lo, hi]))
+        out[name] = (lo, hi)
+    return out
+
+
+def default_model_ranges(model) -> dict:
+    """±20 % on the sprung mass and on every suspension's spring and damper."""
+    keys = [k for k in model.values if k == "m_s" or k.startswith(("k_s", "c_s"))]
+    return {k: (0.8 * float(model.values[k]), 1.2 * float(model.values[k])) for k in keys}
+
+
+def sobol_indices_model(model, ranges: dict | None = None, frequency=None, samples: int = 256,
+                        seed: int = 0, band_average: bool = False, amplitude: float = 0.015,
+                        speed=None, conf_level: float = 0.95, num_resamples: int = 100,
+                        policy: str = "warn") -> SobolResult:
+    """Sobol indices of a vehicle model's outputs over any of its parameters.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Base vehicle: parameters without a range stay at their base value.
+    ranges : dict, optional
+        ``{name: (low, high)}`` [SI]; default :func:`default_model_ranges`.
+    frequency : array_like, optional
+        Frequencies [Hz]; default 30 points over 0.5-15 Hz.
+    samples, seed, band_average, conf_level, num_resamples
+        As for :func:`sobol_indices`.
+    amplitude : float
+        Road amplitude [m].
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    SobolResult
+        Outputs :data:`MODEL_OUTPUTS`: the vehicle's ``eta``, its motors' power [W], the RMS
+        acceleration at its comfort coordinate and the RMS load of its worst tire.
+
+    Notes
+    -----
+    The same SALib sampling and analysis as :func:`sobol_indices`, with the general solver
+    (:func:`regensus.model.harmonic_general`) as the model, vectorised over all samples and
+    frequencies; on the quarter car it gives the same indices (tested).
+    """
+    from .limits import MAX_SOBOL_EVALUATIONS, check_budget, check_count
+    from .model import harmonic_general
+
+    ranges = check_model_ranges(model, default_model_ranges(model) if ranges is None
+                                else ranges)
+    samples = check_count(samples, "samples", 8, 2 ** 20)
+    f = check_frequency(np.linspace(0.5, 15, 30) if frequency is None else np.ravel(frequency))
+    names = tuple(ranges)
+    check_budget(float(samples) * (len(names) + 2) * f.size * len(model.dofs) ** 2 / 4,
+                 MAX_SOBOL_EVALUATIONS, "model evaluations (N (D + 2) x frequencies, weighted "
+                 "by the model's size)", "lower the samples or the frequencies")
+    problem = {"num_vars": len(names), "names": list(names),
+               "bounds": [list(ranges[n]) for n in names]}
+    X = sobol_sample(problem, samples, seed)
+    m = model.replace(**{n: X[:, i][:, None] for i, n in enumerate(names)})
+    r = harmonic_general(m, f[None, :], amplitude, speed=speed, policy=policy)
+    loads = np.stack([r.tire_load(t.name) for t in m.tires()])
+    Y = {"eta": np.broadcast_to(r.eta, loads.shape[1:]),
+         "p_motor": np.broadcast_to(r.p_motor, loads.shape[1:]),
+         "comfort_acc_rms": r.acceleration(m.comfort_dof) / _SQRT2,
+         "tire_load_rms": loads.max(axis=0) / _SQRT2}
+    labels = [float(x) for x in f]
+    if band_average:
+        Y = {k: v.mean(axis=1, keepdims=True) for k, v in Y.items()}
+        labels = [f"{f.min():g}-{f.max():g} (mean)"]
+    S1, S1c, ST, STc = {}, {}, {}, {}
+    for out in MODEL_OUTPUTS:
+        S1[out], S1c[out], ST[out], STc[out] = sobol_analyze(
+            problem, Y[out], seed=seed, conf_level=conf_level, num_resamples=num_resamples)
+    return SobolResult(frequency=f, names=names, bounds=ranges, S1=S1, S1_conf=S1c, ST=ST,
+                       ST_conf=STc, samples=samples, seed=seed, conf_level=conf_level,
+                       band_average=band_average, labels=labels)
+
+
 # --- the paper's claims ---------------------------------------------------------------------
 LOW_BAND = (0.5, 2.0)  #: "low frequency", around the 1 Hz body resonance [Hz]
 MID_BAND = (3.0, 7.0)  #: "middle frequency" [Hz]

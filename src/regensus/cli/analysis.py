@@ -28,6 +28,7 @@ from ..limits import (
 from ..model import motor
 from ..objective import FORMS
 from ._common import (
+    add_model_options,
     add_params_options,
     emit,
     load_params,
@@ -43,11 +44,47 @@ from ._common import (
 )
 
 
+def _sensitivity_vehicle(args):
+    """``sensitivity --model half|full|quarter_seat --method sobol``."""
+    from .. import sensitivity as sens
+    from ..fileio import read_toml, write_csv
+
+    if args.method != "sobol":
+        raise RegensusInputError("with --model, sensitivity takes --method sobol (one at a time "
+                                 "and the local elasticities are for the quarter car)")
+    m = load_vehicle(args)
+    ranges = None
+    if args.ranges:
+        doc = read_toml(args.ranges, "ranges file")
+        ranges = sens.check_model_ranges(m, doc.get("ranges", doc), where=str(args.ranges))
+    freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
+    out = output_folder(args.out)
+    sob = sens.sobol_indices_model(m, ranges, freq, samples=args.samples or 256, seed=args.seed,
+                                   band_average=args.band_average, speed=args.speed,
+                                   policy=args.tire_policy)
+    text = [f"Sobol total indices on the {m.name} car ({m.preset}), N = {sob.samples}, seed "
+            f"{sob.seed}:"]
+    for o in sens.MODEL_OUTPUTS:
+        text.append(f"  {o}:")
+        for j, lab in enumerate(sob.labels):
+            cells = " ".join(f"{n}={sob.ST[o][j, i]:.3f}" for i, n in enumerate(sob.names))
+            text.append(f"    {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
+    if out is not None:
+        with staged_directory(out) as stage:
+            write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
+                      header_comment=[f"model {m.name}, seed {sob.seed}, N {sob.samples}"])
+        text.append(f"wrote sensitivity_sobol.csv to {out}")
+    emit(args, {**sob.to_dict(), "model": m.name}, "\n".join(text))
+
+
 # --- sensitivity -----------------------------------------------------------------------------
 def _cmd_sensitivity(args):
     from .. import sensitivity as sens
     from ..fileio import write_csv
 
+    if args.model != "quarter" or args.preset is not None:
+        return _sensitivity_vehicle(args)
     p = load_params(args)
     ranges = sens.load_ranges(args.ranges) if args.ranges else None
     freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
@@ -407,6 +444,9 @@ def register(sub):
     sp.add_argument("--band-average", action="store_true",
                     help="Sobol indices of the band mean instead of each frequency")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="vehicle speed [m/s] (half and full cars: the wheels' delays)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_sensitivity)
