@@ -425,3 +425,63 @@ def test_cli_sensitivity_model(run_cli, tmp_path):
                               "bad.toml", "--speed", "15", cwd=tmp_path), "not a parameter")
     assert_bad_input(*run_cli("sensitivity", "--model", "half", "--method", "oat",
                               cwd=tmp_path), "--method sobol")
+
+
+def test_sampled_road_through_any_model():
+    """A bump through the models by the first-order hold: on the quarter car the same
+    trajectory as the quarter-car path (both exact for a piecewise-linear road, 1e-10); the
+    half car's energy books converge at second order; with I = m a b each axle is a quarter car
+    on its own, delayed, road."""
+    from regensus.road import bump
+    from regensus.timedomain import simulate_signal
+    from regensus.timedomain_vehicle import simulate_sampled
+
+    p = regensus.preset().replace(c_s=400.0)
+    road = bump(0.05, 1.0, 10.0, 2.5, 1e-3)
+    a = simulate_signal(p, road, "frequency:10")
+    b = simulate_sampled(model("quarter", params=p), road.t, road.z_g, c_t_frequency=10.0)
+    np.testing.assert_allclose(b.q[:, 0], a.z_s, rtol=0, atol=1e-10 * np.max(np.abs(a.z_s)))
+    np.testing.assert_allclose(b.q_dot[:, 1], a.v_t, rtol=0, atol=1e-10 * np.max(np.abs(a.v_t)))
+    residuals = []
+    for dt in (1e-3, 5e-4):
+        r = bump(0.05, 1.0, 10.0, 2.5, dt)
+        h = simulate_sampled(model("half"), r.t, r.z_g, speed=10.0)
+        residuals.append(abs(h.energy["residual"] / h.energy["e_in"]))
+    assert residuals[1] < 0.3 * residuals[0] and residuals[0] < 1e-3  # second order
+    h = model("half")
+    v = h.values
+    h = h.replace(I_pitch=v["m_s"] * v["a"] * v["b"])
+    sim = simulate_sampled(h, road.t, road.z_g, speed=10.0, c_t_frequency=10.0)
+    delay = (v["a"] + v["b"]) / 10.0
+    for axle, share, dof in (("front", v["b"] / (v["a"] + v["b"]), "z_t_front"),
+                             ("rear", v["a"] / (v["a"] + v["b"]), "z_t_rear")):
+        q = p.replace(m_s=v["m_s"] * share, m_t=v[f"m_t_{axle}"], k_s=v[f"k_s_{axle}"],
+                      k_t=v[f"k_t_{axle}"], c_s=v[f"c_s_{axle}"], k_e=v[f"k_e_{axle}"],
+                      k_f=v[f"k_f_{axle}"], R_m=v[f"R_m_{axle}"], R_L=v[f"R_L_{axle}"],
+                      alpha=v["alpha"])
+        z = np.interp(road.t - (delay if axle == "rear" else 0.0), road.t, road.z_g,
+                      left=0.0)
+        ref = simulate_sampled(model("quarter", params=q), road.t, z, c_t_frequency=10.0)
+        got = sim.q[:, h.dofs.index(dof)]
+        np.testing.assert_allclose(got, ref.q[:, 1], rtol=0, atol=1e-9 * np.max(np.abs(got)))
+    with pytest.raises(RegensusInputError, match="give a speed"):
+        simulate_sampled(model("full"), road.t, road.z_g)
+
+
+def test_cli_simulate_vehicle_on_a_bump(run_cli, tmp_path):
+    import json
+
+    from conftest import assert_bad_input
+
+    status, out, err = run_cli("simulate", "--model", "half", "--road", "bump:0.05:1:10:2",
+                               "--speed", "10", "--ct-rule", "frequency:10", "--json",
+                               "--out", tmp_path / "b")
+    assert status == 0, err
+    d = json.loads(out)
+    assert abs(d["energy_balance_relative"]) < 1e-3 and d["energy"]["motor_rear"] > 0
+    assert (tmp_path / "b" / "time_series.csv").exists()
+    for args, fragment in [(["--road", "sine:1:0.01:1", "--speed", "5"], "one sampled road"),
+                           (["--road", "bump:0.05:1:10:2"], "give a speed"),
+                           (["--road", "bump:0.05:1:10:2", "--speed", "5", "--ct-rule",
+                             "value:3"], "value:C is for the quarter car")]:
+        assert_bad_input(*run_cli("simulate", "--model", "half", *args, cwd=tmp_path), fragment)

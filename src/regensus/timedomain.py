@@ -97,7 +97,7 @@ def slowest_decay(model: LinearModel) -> float:
     return float(-np.max(np.linalg.eigvals(model.A).real))
 
 
-def _modal_recursion(Phi, x0, w):
+def linear_recursion(Phi, x0, w):
     """``x[k+1] = Phi x[k] + w[k]`` for all k, returned as ``x[0..n]`` (shape (n+1, d))."""
     lam, V = np.linalg.eig(Phi)
     if np.linalg.cond(V) > 1e8:  # (nearly) defective: plain loop, still exact
@@ -590,7 +590,7 @@ def simulate_signal(params: Params, road: SampledRoad, ct_rule: str = "dominant"
     s = np.diff(z) / dt
     w = np.column_stack([z[:-1], s]) @ G.T
     x_init = np.zeros(n_state) if x0 is None else np.asarray(x0, dtype=float)
-    x = _modal_recursion(Phi, x_init, w)
+    x = linear_recursion(Phi, x_init, w)
     # dz_g/dt at the samples: the slope of the step that ends there (first: of the first step)
     vg = np.concatenate([[s[0]], s])
     sim = _assemble(p, [dict(t=road.t, x=x, z_g=z, v_g=vg, c_t=np.full(z.size, c_t))],

@@ -134,3 +134,120 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
             p_road += -force[:, i] * road_vel[:, j]
     return VehicleHistory(model=model, t=t, q=q, acceleration=acc, road=road, power=power,
                           road_power=p_road)
+
+
+@dataclass
+class VehicleSimulation:
+    """A vehicle model on a sampled road: histories and exact-to-second-order energy books."""
+
+    model: VehicleModel
+    t: np.ndarray  #: [s]
+    q: np.ndarray  #: coordinates (n_t, n_dof)
+    q_dot: np.ndarray  #: their rates (n_t, n_dof)
+    road: np.ndarray  #: road height under each wheel (n_t, n_in) [m]
+    c_t: float  #: the tires' damping, held [N·s/m]
+    energy: dict  #: element -> energy dissipated [J]; e_in, stored_change, residual
+
+    def acceleration(self, dof: str):
+        """Acceleration of a coordinate [m/s^2 or rad/s^2] (finite differences of its rate)."""
+        return np.gradient(self.q_dot[:, self.model.dofs.index(dof)], self.t)
+
+
+def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency: float = 10.0,
+                     policy: str = "warn") -> VehicleSimulation:
+    """Any vehicle model on a sampled road: each wheel sees ``z_front`` at its own delay.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    t : array_like
+        Uniform sample times [s], starting at 0.
+    z_front : array_like
+        Road height under the front wheels at ``t`` [m]; before ``t = 0`` the road is flat at
+        ``z_front[0]``.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+    c_t_frequency : float
+        Frequency at which the tires' damping law is held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    VehicleSimulation
+
+    Notes
+    -----
+    The state space of :mod:`regensus.model.statespace` (state ``[q, q' - M^-1 C_u u]``) is
+    discretised exactly for road heights linear within each step (first-order hold, the
+    augmented matrix exponential), and run as one recursion per mode
+    (:func:`regensus.timedomain.linear_recursion`). The energy books take each step's road
+    velocity as constant, as the hold does: road = dampers + tires + motors + change of kinetic
+    and elastic energy, second order in the step.
+    """
+    from scipy.linalg import expm
+
+    from .model.statespace import statespace_matrices
+    from .road import check_signal
+    from .timedomain import linear_recursion
+
+    road0 = check_signal(t, z_front, "road")
+    t = road0.t
+    z = road0.z_g
+    n_in = len(model.inputs)
+    if n_in > 1:
+        if speed is None:
+            raise RegensusInputError(f"the {model.name} car's wheels meet the road at "
+                                     "different times: give a speed [m/s]")
+        tau = model.input_delays(float(check_range(speed, "speed", "m/s", SPEED)))
+    else:
+        tau = np.zeros(1)
+    u = np.stack([np.interp(t - d, t, z, left=z[0]) for d in tau], axis=1)  # (n_t, n_in)
+    ss = statespace_matrices(model, c_t_frequency, policy)
+    A, B = ss.A, ss.B
+    nx = A.shape[0]
+    dt = float(t[1] - t[0])
+    Aa = np.zeros((nx + 2 * n_in, nx + 2 * n_in))
+    Aa[:nx, :nx] = A
+    Aa[:nx, nx:nx + n_in] = B
+    Aa[nx:nx + n_in, nx + n_in:] = np.eye(n_in)
+    E = expm(Aa * dt)
+    Phi, Gam = E[:nx, :nx], E[:nx, nx:]
+    s = np.diff(u, axis=0) / dt  # the road's velocity in each step (n_t - 1, n_in)
+    x = linear_recursion(Phi, np.zeros(nx), np.hstack([u[:-1], s]) @ Gam.T)
+    mats = model.matrices(c_t_frequency, policy, c_t=None)
+    n = len(model.dofs)
+    MCu = np.linalg.solve(mats["M"], mats["C_u"])
+    q = x[:, :n]
+    q_dot = x[:, n:] + u @ MCu.T
+    G, H = model.stacked()
+    k, c = model.coefficients(c_t_frequency, policy)
+    k, c = np.broadcast_to(k, (len(model.elements),)), np.broadcast_to(c, (len(model.elements),))
+    delta = q @ G.T - u @ H.T  # (n_t, E)
+    rate_q = q_dot @ G.T  # the DOF part of each element's rate
+
+    # each step's two ends, both with that step's road velocity (as the hold has it)
+    energy, p_in = {}, 0.0
+    for i, e in enumerate(model.elements):
+        if e.kind == "spring":
+            continue
+        road_rate = s @ H[i]
+        start, end = rate_q[:-1, i] - road_rate, rate_q[1:, i] - road_rate
+        energy[e.name] = float(np.sum(0.5 * c[i] * (start ** 2 + end ** 2)) * dt)
+        if e.kind == "tire":
+            j = int(np.argmax(H[i]))
+            f_start = k[i] * delta[:-1, i] + c[i] * start
+            f_end = k[i] * delta[1:, i] + c[i] * end
+            p_in += float(np.sum(-0.5 * (f_start + f_end) * s[:, j]) * dt)
+    kinetic = 0.5 * np.einsum("ti,ij,tj->t", q_dot, mats["M"], q_dot)
+    elastic = 0.5 * np.sum(k * delta ** 2, axis=1)
+    stored = kinetic + elastic
+    energy["e_in"] = p_in
+    energy["stored_change"] = float(stored[-1] - stored[0])
+    energy["residual"] = p_in - sum(v for key, v in energy.items()
+                                    if key not in ("e_in", "stored_change")) - \
+        energy["stored_change"]
+    return VehicleSimulation(model=model, t=t, q=q, q_dot=q_dot, road=u,
+                             c_t=float(c[[e.kind for e in model.elements].index("tire")]),
+                             energy=energy)

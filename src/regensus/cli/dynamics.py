@@ -63,8 +63,7 @@ def _simulate_vehicle(args):
     from ..timedomain_vehicle import multisine_history
 
     if args.road or args.road_file:
-        raise RegensusInputError("with --model, the road is an ISO 8608 realisation: give "
-                                 "--road-class C --speed V --duration T (not --road)")
+        return _simulate_vehicle_sampled(args)
     if args.road_class is None or args.speed is None or args.duration is None:
         raise RegensusInputError("simulate --model needs --road-class A-H, --speed [m/s] and "
                                  "--duration [s]")
@@ -112,6 +111,65 @@ def _simulate_vehicle(args):
             write_csv(stage / "time_series.csv", cols, header_comment=[
                 f"regensus simulate --model {m.name}: class {args.road_class}, "
                 f"{args.speed:g} m/s, seed {args.seed}"])
+        lines.append(f"  wrote time_series.csv to {out}")
+    emit(args, result, "\n".join(lines))
+
+
+def _simulate_vehicle_sampled(args):
+    """``simulate --model NAME --road bump:...|sweep:... | --road-file F --speed V``."""
+    from .. import road as road_mod
+    from .. import timedomain as td
+    from ..fileio import write_csv
+    from ..timedomain_vehicle import simulate_sampled
+
+    if args.road_class is not None:
+        raise RegensusInputError("give one road: --road, --road-file or --road-class")
+    if args.load != "short" or args.inductance:
+        raise RegensusInputError("--load and --inductance are for the quarter car (the models "
+                                 "take each motor's R_L by --set)")
+    m = load_vehicle(args, c_s=("--cs", args.cs))
+    out = output_folder(args.out)
+    road = (road_mod.parse_road(args.road, args.dt) if args.road
+            else road_mod.load_road_csv(args.road_file))
+    if isinstance(road, list):
+        raise RegensusInputError("with --model, --road takes one sampled road (sweep or bump), "
+                                 "or use --road-class for a random road")
+    kind, _, value = args.ct_rule.partition(":")
+    if kind == "value":
+        raise RegensusInputError("--ct-rule value:C is for the quarter car; with --model use "
+                                 "dominant or frequency:F (the law held at F Hz)")
+    td.check_ct_rule(args.ct_rule)
+    ct_frequency = float(value) if kind == "frequency" else road.dominant_frequency()
+    if not ct_frequency > 0:
+        raise RegensusInputError("ct rule 'dominant': the road has no oscillating content; "
+                                 "give --ct-rule frequency:F")
+    sim = simulate_sampled(m, road.t, road.z_g, speed=args.speed, c_t_frequency=ct_frequency,
+                           policy=args.tire_policy)
+    e = sim.energy
+    comfort = sim.acceleration(m.comfort_dof)
+    result = {"model": m.name, "preset": m.preset, "road": road.label, "speed": args.speed,
+              "c_t": sim.c_t, "energy": e, "comfort_acceleration_peak":
+              float(np.max(np.abs(comfort))), "energy_balance_relative":
+              e["residual"] / e["e_in"] if e["e_in"] else None,
+              "units": {"speed": "m/s", "c_t": "N·s/m", "energy": "J",
+                        "comfort_acceleration_peak": "m/s^2", "energy_balance_relative": "1"}}
+    lines = [f"{m.name} ({m.preset}) on {road.label}, driven at {args.speed:g} m/s"
+             if args.speed else f"{m.name} ({m.preset}) on {road.label}"]
+    lines[0] += (f"; first-order hold, c_t held at {sim.c_t:.4g} N·s/m (the law at "
+                 f"{ct_frequency:.3g} Hz)")
+    lines += [f"  {k:16s} {v:12.5g} J" for k, v in e.items()
+              if k not in ("e_in", "stored_change", "residual")]
+    lines.append(f"  from the road {e['e_in']:.5g} J, stored {e['stored_change']:.3g} J, "
+                 f"residual {e['residual']:.3g} J; peak comfort acceleration at "
+                 f"{m.comfort_dof} {result['comfort_acceleration_peak']:.4g} m/s^2")
+    if out is not None:
+        cols = {"t [s]": sim.t}
+        for i, dof in enumerate(m.dofs):
+            cols[f"{dof} [{m.dof_units[i]}]"] = sim.q[:, i]
+        for j, name in enumerate(m.inputs):
+            cols[f"{name} [m]"] = sim.road[:, j]
+        with staged_directory(out) as stage:
+            write_csv(stage / "time_series.csv", cols)
         lines.append(f"  wrote time_series.csv to {out}")
     emit(args, result, "\n".join(lines))
 
