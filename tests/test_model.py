@@ -485,3 +485,32 @@ def test_cli_simulate_vehicle_on_a_bump(run_cli, tmp_path):
                            (["--road", "bump:0.05:1:10:2", "--speed", "5", "--ct-rule",
                              "value:3"], "value:C is for the quarter car")]:
         assert_bad_input(*run_cli("simulate", "--model", "half", *args, cwd=tmp_path), fragment)
+
+
+def test_harvester_on_every_motor_of_any_model(run_cli, tmp_path):
+    """A rectifier and supercapacitor on every motor: on the quarter car the harvester of the
+    quarter-car path (1e-5: two solve_ivp runs at rtol 1e-7); the books of the half car
+    balance to 1e-6, mechanical and electrical per motor; and through the CLI."""
+    import json
+
+    from regensus.harvester import Supercap, simulate_supercap_road
+    from regensus.road import swept_sine
+    from regensus.timedomain_vehicle import harvest_sampled
+
+    p = regensus.preset().replace(c_s=400.0)
+    road = swept_sine(1.0, 8.0, 0.01, 3.0, 1e-3)
+    a = simulate_supercap_road(p, road, Supercap(), ct_rule="frequency:10")
+    b = harvest_sampled(model("quarter", params=p), road.t, road.z_g, c_t_frequency=10.0)
+    assert b.harvested()["motor"] == pytest.approx(a["harvested_energy"], rel=1e-5)
+    assert b.energy["e_in"] == pytest.approx(a["energy_books"]["e_in"], rel=1e-5)
+    h = harvest_sampled(model("half"), road.t, road.z_g, speed=10.0)
+    assert abs(h.energy["residual"]) < 1e-6 * h.energy["e_in"]
+    for motor in ("motor_front", "motor_rear"):
+        assert abs(h.energy[f"{motor}.residual"]) < 1e-6 * h.energy[f"{motor}.electrical"]
+        assert h.harvested()[motor] > 0
+    status, out, err = run_cli("simulate", "--model", "half", "--road", "sweep:1:8:0.01:2",
+                               "--speed", "10", "--load", "supercap:1,0.05,0", "--ct-rule",
+                               "frequency:10", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["harvested_total"] > 0 and abs(d["energy_balance_relative"]) < 1e-6

@@ -124,9 +124,11 @@ def _simulate_vehicle_sampled(args):
 
     if args.road_class is not None:
         raise RegensusInputError("give one road: --road, --road-file or --road-class")
-    if args.load != "short" or args.inductance:
-        raise RegensusInputError("--load and --inductance are for the quarter car (the models "
-                                 "take each motor's R_L by --set)")
+    kind, cap = _parse_load(args.load)
+    if kind == "resistor" or args.inductance:
+        raise RegensusInputError("with --model, --load takes short or supercap:...; set each "
+                                 "motor's resistor by --set (e.g. R_L_front=10); --inductance "
+                                 "is for the quarter car")
     m = load_vehicle(args, c_s=("--cs", args.cs))
     out = output_folder(args.out)
     road = (road_mod.parse_road(args.road, args.dt) if args.road
@@ -134,15 +136,17 @@ def _simulate_vehicle_sampled(args):
     if isinstance(road, list):
         raise RegensusInputError("with --model, --road takes one sampled road (sweep or bump), "
                                  "or use --road-class for a random road")
-    kind, _, value = args.ct_rule.partition(":")
-    if kind == "value":
+    rule, _, value = args.ct_rule.partition(":")
+    if rule == "value":
         raise RegensusInputError("--ct-rule value:C is for the quarter car; with --model use "
                                  "dominant or frequency:F (the law held at F Hz)")
     td.check_ct_rule(args.ct_rule)
-    ct_frequency = float(value) if kind == "frequency" else road.dominant_frequency()
+    ct_frequency = float(value) if rule == "frequency" else road.dominant_frequency()
     if not ct_frequency > 0:
         raise RegensusInputError("ct rule 'dominant': the road has no oscillating content; "
                                  "give --ct-rule frequency:F")
+    if kind == "supercap":
+        return _harvest_vehicle(args, m, road, cap, ct_frequency, out)
     sim = simulate_sampled(m, road.t, road.z_g, speed=args.speed, c_t_frequency=ct_frequency,
                            policy=args.tire_policy)
     e = sim.energy
@@ -168,6 +172,41 @@ def _simulate_vehicle_sampled(args):
             cols[f"{dof} [{m.dof_units[i]}]"] = sim.q[:, i]
         for j, name in enumerate(m.inputs):
             cols[f"{name} [m]"] = sim.road[:, j]
+        with staged_directory(out) as stage:
+            write_csv(stage / "time_series.csv", cols)
+        lines.append(f"  wrote time_series.csv to {out}")
+    emit(args, result, "\n".join(lines))
+
+
+def _harvest_vehicle(args, m, road, cap, ct_frequency, out):
+    """The rectifier and supercapacitor on every motor of a vehicle model."""
+    from ..fileio import write_csv
+    from ..timedomain_vehicle import harvest_sampled
+
+    h = harvest_sampled(m, road.t, road.z_g, cap, speed=args.speed,
+                        c_t_frequency=ct_frequency, policy=args.tire_policy)
+    e = h.energy
+    harvested = h.harvested()
+    result = {"model": m.name, "preset": m.preset, "road": road.label, "speed": args.speed,
+              "supercap": cap.to_dict(), "energy": e, "harvested_energy": harvested,
+              "harvested_total": sum(harvested.values()),
+              "final_cap_voltage": dict(zip(harvested, h.cap_voltage[-1].tolist())),
+              "energy_balance_relative": e["residual"] / e["e_in"] if e["e_in"] else None,
+              "units": {"speed": "m/s", "energy": "J", "harvested_energy": "J",
+                        "harvested_total": "J", "final_cap_voltage": "V",
+                        "energy_balance_relative": "1"}}
+    lines = [f"{m.name} ({m.preset}) on {road.label}"
+             + (f", driven at {args.speed:g} m/s" if args.speed else "")
+             + f"; a rectifier and a {cap.capacitance:g} F supercapacitor on every motor"]
+    for name, v in harvested.items():
+        lines.append(f"  {name:14s} harvested {v:10.4g} J ({v / 3600:.4g} Wh), final voltage "
+                     f"{result['final_cap_voltage'][name]:.4g} V")
+    lines.append(f"  from the road {e['e_in']:.5g} J, to the motors {e['e_motors']:.5g} J; "
+                 f"books residual {e['residual']:.3g} J")
+    if out is not None:
+        cols = {"t [s]": h.t}
+        for j, name in enumerate(harvested):
+            cols[f"{name} cap_voltage [V]"] = h.cap_voltage[:, j]
         with staged_directory(out) as stage:
             write_csv(stage / "time_series.csv", cols)
         lines.append(f"  wrote time_series.csv to {out}")
