@@ -338,7 +338,7 @@ def test_cli_simulate_vehicle(run_cli, tmp_path):
                                                          rel=1e-6)
     header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[1]
     assert "acc_theta [rad/s^2]" in header and "road_rear [m]" in header
-    for args, fragment in [(["--road", "sine:1:0.01:1"], "ISO 8608 realisation"),
+    for args, fragment in [(["--road", "sine:1:0.01:1"], "one sampled road"),
                            (["--road-class", "C", "--speed", "20"], "--duration"),
                            (["--road-class", "C", "--speed", "20", "--duration", "2",
                              "--load", "resistor:3"], "--load")]:
@@ -514,3 +514,19 @@ def test_harvester_on_every_motor_of_any_model(run_cli, tmp_path):
     assert status == 0, err
     d = json.loads(out)
     assert d["harvested_total"] > 0 and abs(d["energy_balance_relative"]) < 1e-6
+
+
+def test_cli_sweep_vehicle(run_cli, tmp_path):
+    import csv
+
+    status, _, err = run_cli("sweep", "--model", "half", "--freq", "0.5:15:7", "--vary",
+                             "c_s_front=1000,3000", "--speed", "20", "--out", tmp_path / "g.csv")
+    assert status == 0, err
+    rows = list(csv.DictReader(line for line in (tmp_path / "g.csv").read_text().splitlines()
+                               if not line.startswith("#")))
+    assert len(rows) == 14
+    row = rows[3]
+    ref = harmonic_general(model("half", c_s_front=float(row["c_s_front [N·s/m]"])),
+                           float(row["frequency [Hz]"]), 0.015, speed=20.0)
+    assert float(row["p_motor [W]"]) == float(ref.p_motor)
+    assert float(row["tire_rear_load_peak [N]"]) == float(ref.tire_load("tire_rear"))

@@ -176,7 +176,7 @@ class BenchResult:
     UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
              "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
              "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
-             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": ""}
+             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool"}
 
     def columns(self):
         """The rows as CSV columns, each header with its unit."""

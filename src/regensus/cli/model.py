@@ -92,10 +92,70 @@ def _harmonic_vehicle(args):
 
 
 # --- sweep -----------------------------------------------------------------------------------
+def _sweep_vehicle(args):
+    """``sweep --model NAME``: the general solver over frequency x the model's parameters."""
+    from ..fileio import write_csv_chunks
+    from ..model import harmonic_general
+
+    m = load_vehicle(args)
+    out = output_path(args.out, (".csv",))
+    if args.cs is not None:
+        raise RegensusInputError(f"--cs sweeps the quarter car's c_s; for --model {m.name} use "
+                                 "--vary c_s_front=... (or the corner's name)")
+    freq = parse_values(args.freq, "--freq", "Hz", FREQUENCY)
+    sweeps: dict = {}
+    for spec in args.vary or []:
+        key, sep, values = spec.partition("=")
+        key = key.strip()
+        if not sep or key not in m.values:
+            raise RegensusInputError(f"--vary {spec!r}: expected KEY=VALUES with KEY a "
+                                     f"parameter of the {m.name} model: {', '.join(m.values)}")
+        if key in sweeps:
+            raise RegensusInputError(f"--vary {key} is given twice; give it once")
+        sweeps[key] = parse_values(values, f"--vary {key}", "SI")
+        m.replace(**{key: sweeps[key]})  # each value validated before the work
+    axes = [freq] + list(sweeps.values())
+    points = int(np.prod([float(a.size) for a in axes]))
+    size_gb = MAX_SWEEP_POINTS * SWEEP_CSV_BYTES_PER_POINT / 1e9
+    check_budget(points, MAX_SWEEP_POINTS / 10, "sweep points of a vehicle model",
+                 f"at most {MAX_SWEEP_POINTS // 10} (about {size_gb / 10:.1f} GB of CSV)")
+    shape = tuple(a.size for a in axes)
+    tires = [t.name for t in m.tires()]
+    dissipative = [e.name for e in m.elements if e.kind != "spring"]
+    names = (["frequency [Hz]"] + [f"{k} [{m.fields()[k].unit}]" for k in sweeps]
+             + [f"{e} [W]" for e in dissipative]
+             + ["p_motor [W]", "p_damper [W]", "p_tire [W]", "p_in [W]", "eta [1]",
+                "comfort_acc_peak [m/s^2]"] + [f"{t}_load_peak [N]" for t in tires])
+    chunk = max(1, SWEEP_CHUNK // 16)
+
+    def chunks():
+        for lo in range(0, points, chunk):
+            idx = np.unravel_index(np.arange(lo, min(points, lo + chunk)), shape)
+            vals = [a[i] for a, i in zip(axes, idx)]
+            q = m.replace(**dict(zip(sweeps, vals[1:]))) if sweeps else m
+            r = harmonic_general(q, vals[0], args.amplitude, speed=args.speed,
+                                 policy=args.tire_policy)
+            n = vals[0].shape
+            cols = list(vals) + [np.broadcast_to(r.power[e], n) for e in dissipative]
+            cols += [np.broadcast_to(x, n) for x in (r.p_motor, r.p_damper, r.p_tire, r.p_in,
+                                                     r.eta, r.acceleration(m.comfort_dof))]
+            cols += [np.broadcast_to(r.tire_load(t), n) for t in tires]
+            yield cols
+
+    write_csv_chunks(out, names, chunks(), header_comment=[
+        f"regensus sweep of the {m.name} car ({m.preset}) over "
+        f"{' x '.join(['frequency'] + list(sweeps))}; amplitude {args.amplitude:g} m"
+        + (f", speed {args.speed:g} m/s" if args.speed else "")])
+    emit(args, {"file": str(out), "points": points, "model": m.name},
+         f"wrote {points} points of the {m.name} car to {out}")
+
+
 def _cmd_sweep(args):
     from ..fileio import write_csv_chunks, write_npz
     from ..harmonic import HarmonicResponse, harmonic_response
 
+    if args.model != "quarter" or args.preset is not None:
+        return _sweep_vehicle(args)
     p = load_params(args)
     out = output_path(args.out, (".csv", ".npz"))
     freq = parse_values(args.freq, "--freq", "Hz", FREQUENCY)
@@ -292,6 +352,9 @@ def register(sub):
     sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
                     help="road amplitude [m]")
     sp.add_argument("--out", required=True, type=path_type, help="output file, .csv or .npz")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="vehicle speed [m/s] (half and full cars)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=_cmd_sweep)
