@@ -280,7 +280,8 @@ def _cmd_simulate(args):
 #: units of the per-segment summaries (CSV headers carry them)
 SEGMENT_UNITS = {"index": "", "frequency": "Hz", "amplitude": "m", "duration": "s",
                  "t_start": "s", "t_end": "s", "phase": "rad", "height_jump": "m", "c_t": "N·s/m",
-                 "inductance": "H", "settled": "bool", "body_acc_rms": "m/s^2", "tire_load_rms": "N",
+                 "inductance": "H", "settled": "bool", "body_acc_rms": "m/s^2",
+                 "tire_load_rms": "N",
                  "stroke_rms": "m", "stroke_velocity_rms": "m/s", "p_cs": "W", "p_ct": "W",
                  "p_out": "W", "p_in": "W", "p_load": "W", "p_cap": "W", "load_recovery": "1",
                  "eta": "1", "harmonic_body_acc_rms": "m/s^2", "harmonic_tire_load_rms": "N",
