@@ -530,3 +530,21 @@ def test_cli_sweep_vehicle(run_cli, tmp_path):
                            float(row["frequency [Hz]"]), 0.015, speed=20.0)
     assert float(row["p_motor [W]"]) == float(ref.p_motor)
     assert float(row["tire_rear_load_peak [N]"]) == float(ref.tire_load("tire_rear"))
+
+
+@pytest.mark.parametrize("name", ["quarter", "quarter_seat", "half", "full"])
+def test_compiled_solve_equals_numpy(name):
+    """Large grids go through the compiled point-by-point solve: the same DOF amplitudes as
+    NumPy's batched LU to 1e-10 (both pivot; only rounding differs)."""
+    from regensus.model import general
+
+    m = model(name)
+    key = next(k for k in m.values if k.startswith("c_s"))
+    f = np.geomspace(0.5, 15.0, 250)[:, None]
+    grid = m.replace(**{key: np.linspace(100.0, 5000.0, 100)})
+    assert f.size * 100 >= general.COMPILED_MIN_POINTS
+    U = 0.01 * np.exp(-1j * 2 * np.pi * f[..., None] * m.input_delays(20.0))
+    k, c = grid.coefficients(f)
+    fast = general._compiled_solve(grid, k, c, 2 * np.pi * f, U)
+    slow = general._numpy_solve(grid, f, U, "warn")
+    np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-14)

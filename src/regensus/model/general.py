@@ -230,33 +230,83 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     f = np.asarray(check_frequency(frequency), dtype=float)
     Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
     delays = _delays(model, speed)
-    mats, D, B = _solve(model, f, policy)
     w = 2 * np.pi * f
     U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
+    k, c = model.coefficients(f, policy)
+    X = _compiled_solve(model, k, c, w, U)
+    if X is None:
+        X = _numpy_solve(model, f, U, policy)
+    return _response(model, f, Z, w, U, X, k, c)
+
+
+#: grids of at least this many points are solved by the compiled kernel (model.compiled)
+COMPILED_MIN_POINTS = 20_000
+
+
+def _compiled_solve(model, k, c, w, U):
+    """The compiled point-by-point solve for a large grid with scalar geometry, else None
+    (``k``, ``c``: the elements' coefficients, :meth:`VehicleModel.coefficients`)."""
+    G, H = model.stacked()
+    if G.ndim != 2:
+        return None
+    mass = np.stack(np.broadcast_arrays(*[np.asarray(model.values[m], float)
+                                          for m in model.masses]), axis=-1)
+    try:
+        lead = np.broadcast_shapes(k.shape[:-1], c.shape[:-1], mass.shape[:-1], w.shape,
+                                   U.shape[:-1])
+    except ValueError:
+        raise RegensusInputError("frequency, amplitude, speed and the parameter arrays do not "
+                                 "broadcast together") from None
+    N = int(np.prod(lead))
+    if N < COMPILED_MIN_POINTS:
+        return None
+    from .compiled import solve_grid
+
+    def flat(x, last):
+        return np.broadcast_to(x, lead + (last,)).reshape(N, last)
+
+    E, n = G.shape
+    X = solve_grid(G, H, flat(k, E), flat(c, E), flat(mass, n),
+                   np.broadcast_to(w, lead).reshape(N), flat(U, H.shape[1]))
+    return X.reshape(lead + (n,))
+
+
+def _numpy_solve(model, f, U, policy):
+    mats, D, B = _solve(model, f, policy)
     rhs = np.einsum("...ij,...j->...i", B, U)
     try:
         shape = np.broadcast_shapes(D.shape[:-1], rhs.shape)
     except ValueError:
         raise RegensusInputError("frequency, amplitude, speed and the parameter arrays do not "
                                  "broadcast together") from None
-    X = np.linalg.solve(np.broadcast_to(D, shape + (shape[-1],)),
-                        np.broadcast_to(rhs, shape)[..., None])[..., 0]
+    return np.linalg.solve(np.broadcast_to(D, shape + (shape[-1],)),
+                           np.broadcast_to(rhs, shape)[..., None])[..., 0]
+
+
+def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
+    """Every element's relative coordinate and power, and the road's power per wheel; the
+    elements that share a connection (a suspension's spring, damper and motor) share one
+    relative coordinate, computed once."""
     G, H = model.stacked()
-    k, c = model.coefficients(f, policy)
-    if G.ndim == 2:  # scalar geometry: one matrix product
-        d_all = X @ G.T - U @ H.T  # (..., E)
+    if G.ndim == 2:  # scalar geometry: one matrix product per distinct connection
+        rows, group = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
+        group = np.ravel(group)
+        d_u = X @ rows[:, :G.shape[1]].T - U @ rows[:, G.shape[1]:].T  # (..., groups)
     else:
-        d_all = np.einsum("...en,...n->...e", G, X) - U @ H.T
-    p_all = 0.5 * c * (w ** 2)[..., None] * np.abs(d_all) ** 2
+        group = np.arange(len(model.elements))
+        d_u = np.einsum("...en,...n->...e", G, X) - U @ H.T
+    a2 = np.abs(d_u) ** 2
+    half_w2 = 0.5 * w ** 2
     delta, power, c_t, road = {}, {}, {}, {}
     for i, e in enumerate(model.elements):
-        delta[e.name] = d_all[..., i]
-        power[e.name] = p_all[..., i]
+        d = d_u[..., group[i]]
+        delta[e.name] = d
+        power[e.name] = half_w2 * c[..., i] * a2[..., group[i]]
         if e.kind == "tire":
             c_t[e.name] = c[..., i]
             j = int(np.argmax(H[i]))
             # the road pushes the tire with -(k_t + j w c_t) delta; its power at that wheel
-            force = -(k[..., i] + 1j * w * c[..., i]) * d_all[..., i]
+            force = -(k[..., i] + 1j * w * c[..., i]) * d
             road[model.inputs[j]] = road.get(model.inputs[j], 0.0) + \
                 0.5 * np.real(force * np.conj(1j * w * U[..., j]))
     return GeneralResponse(model=model, frequency=f, amplitude=Z, X=X, delta=delta,
