@@ -548,3 +548,7 @@ def test_compiled_solve_equals_numpy(name):
     fast = general._compiled_solve(grid, k, c, 2 * np.pi * f, U)
     slow = general._numpy_solve(grid, f, U, "warn")
     np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-14)
+    lines = np.geomspace(0.5, 15.0, 20_000)  # the random road's transfer, per wheel
+    np.testing.assert_allclose(general.transfer(m, lines), general._transfer_numpy(m, lines,
+                                                                                   "warn"),
+                               rtol=1e-10, atol=1e-14)

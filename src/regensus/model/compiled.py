@@ -34,20 +34,19 @@ def _solve_points(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coe
 def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef, group_of,
                  k, c, mass, w, U, X, first, last):  # pragma: no cover - compiled
     """For each point p of the block: assemble D and the right-hand side, solve D X[p] = r."""
-    E = k.shape[1]
     n = mass.shape[1]
+    R = U.shape[2]
     n_groups = row_start.shape[0] - 1
     D = np.empty((n, n), dtype=np.complex128)
-    r = np.empty(n, dtype=np.complex128)
+    r = np.empty((n, R), dtype=np.complex128)
     z = np.empty(n_groups, dtype=np.complex128)
     for p in range(first, last):
         wp = w[p]
         for g in range(n_groups):
-            z[g] = 0.0
-        for e in range(E):
-            z[group_of[e]] += k[p, e] + 1j * wp * c[p, e]
+            z[g] = k[p, g] + 1j * wp * c[p, g]
         for i in range(n):
-            r[i] = 0.0
+            for m in range(R):
+                r[i, m] = 0.0
             for j in range(n):
                 D[i, j] = 0.0
             D[i, i] = -wp * wp * mass[p, i]
@@ -55,8 +54,9 @@ def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef
             zg = z[g]
             for q in range(row_start[g], row_start[g + 1]):
                 D[rows_i[q], rows_j[q]] += zg * rows_v[q]
-            if tire_row[g] >= 0:  # the tire's road input enters the right-hand side
-                r[tire_row[g]] += zg * tire_coef[g] * U[p, tire_in[g]]
+            if tire_row[g] >= 0:  # the tire's road input enters the right-hand sides
+                for m in range(R):
+                    r[tire_row[g], m] += zg * tire_coef[g] * U[p, tire_in[g], m]
         # Gaussian elimination with partial pivoting
         for col in range(n):
             piv = col
@@ -68,23 +68,27 @@ def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef
             if piv != col:
                 for j in range(n):
                     D[col, j], D[piv, j] = D[piv, j], D[col, j]
-                r[col], r[piv] = r[piv], r[col]
+                for m in range(R):
+                    r[col, m], r[piv, m] = r[piv, m], r[col, m]
             inv = 1.0 / D[col, col]
             for i in range(col + 1, n):
                 f = D[i, col] * inv
                 if f != 0:
                     for j in range(col, n):
                         D[i, j] -= f * D[col, j]
-                    r[i] -= f * r[col]
-        for i in range(n - 1, -1, -1):
-            s = r[i]
-            for j in range(i + 1, n):
-                s -= D[i, j] * X[p, j]
-            X[p, i] = s / D[i, i]
+                    for m in range(R):
+                        r[i, m] -= f * r[col, m]
+        for m in range(R):
+            for i in range(n - 1, -1, -1):
+                s = r[i, m]
+                for j in range(i + 1, n):
+                    s -= D[i, j] * X[p, j, m]
+                X[p, i, m] = s / D[i, i]
 
 
 def solve_grid(G, H, k, c, mass, w, U):
-    """DOF amplitudes ``X`` (N, n) of N points: the compiled solve of the module docstring.
+    """DOF amplitudes ``X`` (N, n, R) of N points for R road-input vectors each: the compiled
+    solve of the module docstring.
 
     Parameters
     ----------
@@ -97,7 +101,7 @@ def solve_grid(G, H, k, c, mass, w, U):
     w : array
         Each point's angular frequency (N,) [rad/s].
     U : array
-        Each point's complex road amplitudes (N, n_in) [m].
+        Each point's complex road amplitudes (N, n_in, R) [m]: R right-hand sides.
     """
     rows = np.hstack([G, H])
     unique, group_of = np.unique(rows, axis=0, return_inverse=True)
@@ -123,7 +127,11 @@ def solve_grid(G, H, k, c, mass, w, U):
             tire_row.append(-1)
             tire_in.append(0)
             tire_coef.append(0.0)
-    X = np.empty(mass.shape, dtype=np.complex128)
+    # the elements of a connection act together: their coefficients summed (k, c per group)
+    onehot = np.zeros((G.shape[0], unique.shape[0]))
+    onehot[np.arange(G.shape[0]), group_of] = 1.0
+    k, c = np.asarray(k, float) @ onehot, np.asarray(c, float) @ onehot
+    X = np.empty(mass.shape + (U.shape[2],), dtype=np.complex128)
     _solve_points(np.array(ri, np.int64), np.array(rj, np.int64), np.array(rv, float),
                   np.array(start, np.int64), np.array(tire_row, np.int64),
                   np.array(tire_in, np.int64), np.array(tire_coef, float), group_of,

@@ -179,6 +179,30 @@ def transfer(model: VehicleModel, frequency, policy: str = "warn"):
     """DOF amplitudes per unit road input at each wheel: ``T`` with shape (..., n_dof, n_in)
     [m/m], and the tires' damping at ``frequency``."""
     f = np.asarray(check_frequency(frequency), dtype=float)
+    G, H = model.stacked()
+    if G.ndim == 2 and f.size * len(model.inputs) >= COMPILED_MIN_POINTS / 4:
+        # the compiled kernel, one right-hand side per wheel's unit road input
+        from .compiled import solve_grid
+
+        k, c = model.coefficients(f, policy)
+        E, n = G.shape
+        ni = len(model.inputs)
+        mass = np.stack(np.broadcast_arrays(*[np.asarray(model.values[m], float)
+                                              for m in model.masses]), axis=-1)
+        lead = np.broadcast_shapes(k.shape[:-1], c.shape[:-1], mass.shape[:-1], f.shape)
+        N = int(np.prod(lead))
+
+        def flat(x, last):
+            return np.broadcast_to(x, lead + (last,)).reshape(N, last)
+
+        eye = np.broadcast_to(np.eye(ni, dtype=complex), (N, ni, ni))
+        X = solve_grid(G, H, flat(k, E), flat(c, E), flat(mass, n),
+                       np.broadcast_to(2 * np.pi * f, lead).reshape(N), eye)
+        return X.reshape(lead + (n, ni))
+    return _transfer_numpy(model, f, policy)
+
+
+def _transfer_numpy(model, f, policy):
     _, D, B = _solve(model, f, policy)
     lead = np.broadcast_shapes(D.shape[:-2], B.shape[:-2])
     return np.linalg.solve(np.broadcast_to(D, lead + D.shape[-2:]),
@@ -267,8 +291,8 @@ def _compiled_solve(model, k, c, w, U):
 
     E, n = G.shape
     X = solve_grid(G, H, flat(k, E), flat(c, E), flat(mass, n),
-                   np.broadcast_to(w, lead).reshape(N), flat(U, H.shape[1]))
-    return X.reshape(lead + (n,))
+                   np.broadcast_to(w, lead).reshape(N), flat(U, H.shape[1])[..., None])
+    return X[..., 0].reshape(lead + (n,))
 
 
 def _numpy_solve(model, f, U, policy):
@@ -468,7 +492,7 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
     v = float(check_range(speed, "speed", "m/s", SPEED))
     g0 = rr.class_gd0(road_class) if gd0 is None else float(check_range(gd0, "gd0", "m^3",
                                                                         rr.GD0))
-    fn, zeta = model.modes()
+    fn, zeta = model.modes(rtol=1e-6)  # only where to refine the grid: 1e-6 is plenty
     f, wts = rr.spectral_grid(band, lines, fn, zeta)
     w = 2 * np.pi * f
     n_in = len(model.inputs)

@@ -223,10 +223,10 @@ class VehicleModel:
                 K, C, Ku, Cu = K + ki * gg, C + ci * gg, Ku + ki * gh, Cu + ci * gh
         return {"M": M, "K": K, "C": C, "K_u": Ku, "C_u": Cu}
 
-    def modes(self, policy: str = "clamp"):
+    def modes(self, policy: str = "clamp", rtol: float = 1e-10):
         """Natural frequencies [Hz] and damping ratios [1] of the model's modes, sorted by
         frequency; each mode's tires damp with the law at the mode's own frequency (a fixed
-        point, iterated until it holds to 1e-10). Parameters may be arrays: the results then
+        point, iterated until it holds to ``rtol``). Parameters may be arrays: the results then
         have their broadcast shape plus a last axis of the modes."""
         from ..limits import FREQUENCY
 
@@ -245,7 +245,7 @@ class VehicleModel:
             where = np.broadcast_to(idx[:, None], lam.shape[:-1] + (1,))
             pick = np.take_along_axis(lam, where, axis=-1)[..., 0]  # mode j's pair (..., n)
             new = np.abs(pick) / (2 * np.pi)
-            done = np.allclose(new, f, rtol=1e-10, atol=0)
+            done = np.allclose(new, f, rtol=rtol, atol=0)
             f = new
             if done:
                 break
