@@ -381,38 +381,59 @@ def _exp_integral(z, a, b):
 def _quadratic_forms(model: LinearModel) -> dict:
     """Every power and squared output of the model as a quadratic form of ``[x, z_g, v_g]``.
 
-    The one statement, for the time domain, of the energy terms: the damper ``c_s v^2``, the
-    tire's damping ``c_t (v_t - v_g)^2``, the road's power ``F_tire v_g``, the motor's
-    mechanical power (``c_eq v^2``, or ``k_f i v`` with an inductance), its electrical power
-    (``k_e i v``) and the Joule heat of coil and load ``(R_m + R_L) i^2``.
+    Built from the model layer's elements (:mod:`regensus.model.vehicles`): each element acts
+    on ``delta = G q - H u``, whose rate is ``G q' - H u'``; a damper or a motor dissipates
+    ``c (G q' - H u')^2``, a tire ``c_t`` times the same, and the road delivers
+    ``-(k_t delta + c_t delta') u'`` at the tire. With a coil inductance the motor's mechanical
+    power is ``k_f i`` times its rate, its electrical power ``k_e i`` times it, and the coil and
+    load heat as ``(R_m + R_L) i^2``; without one the motor is the damper ``c_eq`` and its
+    electrical share is ``k_e / k_f`` (:mod:`regensus.model.motor`).
     """
-    p = model.params
-    n = model.A.shape[0]
-    d = n + 2
+    from .model import model as vehicle
 
-    def e(k):
+    p = model.params
+    n = model.A.shape[0]  # the state [q, q'] (and the coil current)
+    nq = 2
+    d = n + 2
+    quarter = vehicle("quarter", params=p)
+    G, H = quarter.stacked()
+    k, c = quarter.coefficients(c_t=model.c_t)
+    names = [e.name for e in quarter.elements]
+
+    def coordinate(i):  # delta of element i over [x, u, u']
         v = np.zeros(d)
-        v[k] = 1.0
+        v[:nq] = G[i]
+        v[n] = -H[i, 0]
         return v
 
-    zs, zt, vs, vt, zg, vg = e(0), e(1), e(2), e(3), e(n), e(n + 1)
-    sv, tv = vs - vt, vt - vg
+    def rate(i):  # its rate
+        v = np.zeros(d)
+        v[nq:2 * nq] = G[i]
+        v[n + 1] = -H[i, 0]
+        return v
+
+    road_rate = np.zeros(d)
+    road_rate[n + 1] = 1.0
+    i_tire, i_damper, i_motor, i_spring = (names.index(x) for x in
+                                            ("tire", "damper", "motor", "spring"))
+    tire_force = -(k[i_tire] * coordinate(i_tire) + c[i_tire] * rate(i_tire))  # from the road
+    forms = {"p_cs": c[i_damper] * np.outer(rate(i_damper), rate(i_damper)),
+             "p_ct": c[i_tire] * np.outer(rate(i_tire), rate(i_tire)),
+             "p_in": _sym(tire_force, road_rate)}
+    if model.inductance > 0:
+        current = np.zeros(d)
+        current[2 * nq] = 1.0
+        forms["p_out"] = p.k_f * _sym(current, rate(i_motor))
+        forms["p_electric"] = p.k_e * _sym(current, rate(i_motor))
+        forms["p_joule"] = (p.R_m + p.R_L) * np.outer(current, current)
+    else:
+        forms["p_out"] = c[i_motor] * np.outer(rate(i_motor), rate(i_motor))
+        forms["p_electric"] = forms["p_joule"] = forms["p_out"] * float(p.electric_share)
     acc = np.zeros(d)
     acc[:n] = model.A[2]
-    tire_force = p.k_t * (zg - zt) + model.c_t * (vg - vt)  # on the wheel, from the road
-    forms = {"p_cs": p.c_s * np.outer(sv, sv), "p_ct": model.c_t * np.outer(tv, tv),
-             "p_in": _sym(tire_force, vg)}
-    if model.inductance > 0:
-        i = e(4)
-        forms["p_out"] = p.k_f * _sym(i, sv)
-        forms["p_electric"] = p.k_e * _sym(i, sv)
-        forms["p_joule"] = (p.R_m + p.R_L) * np.outer(i, i)
-    else:
-        forms["p_out"] = p.c_eq * np.outer(sv, sv)
-        forms["p_electric"] = forms["p_joule"] = forms["p_out"] * float(p.electric_share)
-    outputs = {"body_acc": acc, "tire_load": p.k_t * (zt - zg), "stroke": zs - zt,
-               "stroke_velocity": sv}
-    forms.update({f"{k}_sq": np.outer(v, v) for k, v in outputs.items()})
+    outputs = {"body_acc": acc, "tire_load": k[i_tire] * coordinate(i_tire),
+               "stroke": coordinate(i_spring), "stroke_velocity": rate(i_spring)}
+    forms.update({f"{key}_sq": np.outer(v, v) for key, v in outputs.items()})
     return forms
 
 
