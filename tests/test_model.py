@@ -552,3 +552,26 @@ def test_compiled_solve_equals_numpy(name):
     np.testing.assert_allclose(general.transfer(m, lines), general._transfer_numpy(m, lines,
                                                                                    "warn"),
                                rtol=1e-10, atol=1e-14)
+
+
+def test_route_through_a_vehicle_model(run_cli, tmp_path):
+    import json
+
+    from conftest import assert_bad_input
+
+    (tmp_path / "r.toml").write_text('[[segment]]\nname = "town"\nclass = "C"\nspeed_kmh = 50\n'
+                                     'distance_km = 5\n\n[[segment]]\nclass = "B"\nspeed = 30\n'
+                                     'duration_s = 600\n')
+    status, out, err = run_cli("route", "r.toml", "--model", "half", "--json", cwd=tmp_path)
+    assert status == 0, err
+    d = json.loads(out)
+    ref = random_road_general(model("half"), "C", 50 / 3.6, lines=4000)
+    first = d["segments"][0]
+    assert first["p_out"] == pytest.approx(ref.p_motor, rel=1e-12)
+    assert d["total"]["energy_motor_wh"] == pytest.approx(
+        sum(r["p_out"] * r["duration_s"] for r in d["segments"]) / 3600, rel=1e-12)
+    assert 0 < first["p_load"] < first["p_out"]  # matched loads: a share of the motor's power
+    (tmp_path / "c.toml").write_text('[[segment]]\nclass = "C"\nspeed = 20\nduration_s = 60\n'
+                                     'c_s = 800\n')
+    assert_bad_input(*run_cli("route", "c.toml", "--model", "half", cwd=tmp_path),
+                     "quarter car's damper")

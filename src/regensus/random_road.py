@@ -497,3 +497,54 @@ def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND
              "tire_load_rms": trms("tire_load_rms")}
     return {"segments": rows, "total": total, "band": list(check_band(band)), "lines": lines}
 
+
+
+def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
+                       lines: int = 4000, coherence="isotropic", policy="warn") -> dict:
+    """A route of ISO 8608 segments through any vehicle model (:mod:`regensus.model`).
+
+    Per segment and in total: the motors' mean power and energy, the energy that reaches the
+    motors' loads (each motor's mechanical power times its electric share ``k_e / k_f`` and its
+    load share ``R_L / (R_m + R_L)``), ``eta``, the W_k-weighted comfort acceleration, the worst
+    tire's RMS load and lift-off probability. A segment's ``c_s`` is the quarter car's: with
+    another model it is refused (set the model's dampers instead).
+    """
+    from .model import motor as motor_law
+    from .model import random_road_general
+
+    segments = list(segments)
+    if not segments:
+        raise RegensusInputError("route: the route has no segments")
+    rows = []
+    for s in segments:
+        if s.c_s is not None:
+            raise RegensusInputError(f"route segment {s.name!r}: c_s is the quarter car's "
+                                     f"damper; the {model.name} model's are set by --set")
+        r = random_road_general(model, None, s.speed, band, lines, s.gd0, s.waviness,
+                                coherence, policy)
+        v = model.values
+        p_load = sum(r.power[m.name] * motor_law.electric_share(v[m.keys["k_e"]],
+                                                                 v[m.keys["k_f"]])
+                     * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]])
+                     for m in model.motors())
+        rows.append({"name": s.name, "class": s.road_class, "gd0": s.gd0, "speed": s.speed,
+                     "speed_kmh": s.speed * 3.6, "duration_s": s.duration,
+                     "distance_km": s.speed * s.duration / 1000, "p_out": r.p_motor,
+                     "p_load": float(p_load), "eta": r.eta,
+                     "body_acc_wk_rms": r.comfort_wk_rms,
+                     "tire_load_rms": max(r.tire_load_rms.values()),
+                     "lift_off_probability": max(r.lift_off_probability.values()),
+                     "energy_motor_wh": r.p_motor * s.duration / 3600,
+                     "energy_load_wh": float(p_load) * s.duration / 3600})
+    T = sum(r["duration_s"] for r in rows)
+    total = {"duration_s": T, "distance_km": sum(r["distance_km"] for r in rows),
+             "energy_motor_wh": sum(r["energy_motor_wh"] for r in rows),
+             "energy_load_wh": sum(r["energy_load_wh"] for r in rows),
+             "mean_p_out": sum(r["p_out"] * r["duration_s"] for r in rows) / T,
+             "mean_p_load": sum(r["p_load"] * r["duration_s"] for r in rows) / T,
+             "body_acc_wk_rms": float(np.sqrt(sum(r["body_acc_wk_rms"] ** 2 * r["duration_s"]
+                                                  for r in rows) / T)),
+             "tire_load_rms": float(np.sqrt(sum(r["tire_load_rms"] ** 2 * r["duration_s"]
+                                                for r in rows) / T))}
+    return {"model": model.name, "segments": rows, "total": total,
+            "band": list(check_band(band)), "lines": lines, "coherence": coherence}

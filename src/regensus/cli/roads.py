@@ -134,10 +134,14 @@ def _cmd_route(args):
     from .. import random_road as rr
     from ..fileio import write_csv
 
-    p = load_params(args)
     out = output_folder(args.out)
     segs = rr.load_route(args.route)
-    res = rr.route_energy(p, segs, _band(args), policy=args.tire_policy)
+    if args.model != "quarter" or args.preset is not None:
+        m = load_vehicle(args)
+        res = rr.route_energy_model(m, segs, _band(args), coherence=_coherence(args.coherence),
+                                    policy=args.tire_policy)
+    else:
+        res = rr.route_energy(load_params(args), segs, _band(args), policy=args.tire_policy)
     if out is not None:
         with staged_directory(out) as stage:
             rows = res["segments"]
@@ -184,6 +188,9 @@ def register(sub):
     sp = sub.add_parser("route", help="harvested energy over a route of random-road segments")
     sp.add_argument("route", metavar="FILE.toml", type=path_type)
     sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15)")
+    sp.add_argument("--coherence", default="isotropic",
+                    help="left-right coherence of the tracks (full car): isotropic or [0, 1]")
+    add_model_options(sp)
     sp.add_argument("--out", metavar="DIR", help="write route.csv")
     add_params_options(sp)
     sp.add_argument("--json", action="store_true")
