@@ -64,7 +64,7 @@ def test_exact_optimum_on_an_active_constraint(paper):
 
 
 def test_infeasible_is_reported_not_hidden(paper):
-    # READING.md item 4: at 10 Hz and 15 mm no damper meets Eq. (4.2)
+    # reading 4 of docs/model.md: at 10 Hz and 15 mm no damper meets Eq. (4.2)
     res = opt.optimize(paper, 10.0, W10, method="exact", amplitude=0.015)
     assert not res.feasible and res.violation > 0
     grid = harmonic_response(paper.replace(c_s=np.linspace(50, 3000, 500)), 10.0, 0.015)

@@ -12,7 +12,7 @@ def test_paper_preset_is_table_1(paper):
     assert (paper.alpha, paper.beta, paper.f_min, paper.f_max) == (2283, -0.9667, 0.5, 15)
     assert paper.c_s == 1000
     assert "Table 1" in paper.source
-    # READING.md: Table 1 gives c_eq = 479.97 N·s/m (printed to 2 decimals)
+    # docs/model.md: Table 1 gives c_eq = 479.97 N·s/m (printed to 2 decimals)
     assert paper.c_eq == pytest.approx(479.97, abs=0.005)
 
 

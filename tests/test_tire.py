@@ -8,7 +8,8 @@ from regensus import ExtrapolationWarning, RegensusInputError, fit_tire_damping,
 
 def test_law_values():
     # Eq. (2.1) at 1 Hz is alpha itself; at 10 Hz 2283 * 10**-0.9667 = 246.49 N·s/m
-    # (READING.md item 1: the paper's text says "approximately 382": we follow the equation)
+    # (reading 1 of docs/model.md: the paper's text says "approximately 382"; we follow the
+    # equation)
     assert tire_damping(1.0) == pytest.approx(2283.0, rel=1e-15)
     assert tire_damping(10.0) == pytest.approx(246.4937497, rel=1e-9)
 

@@ -143,7 +143,7 @@ def _block(v, shape, axis, start, step):
 class HarmonicResponse:
     """Steady-state response to ``z_g = Z sin(2 pi f t)``; every field broadcasts.
 
-    Peaks are amplitudes of the harmonic; RMS values are peak / sqrt(2) (READING.md item 3)
+    Peaks are amplitudes of the harmonic; RMS values are peak / sqrt(2) (reading 3 of docs/model.md)
     and, like the split of the motor's power, are derived on access rather than stored.
     """
 

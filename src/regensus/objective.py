@@ -1,7 +1,8 @@
 """The damper optimisation's objective and constraints, Sec. 4, Eq. (4.1)-(4.2), made explicit.
 
 Eq. (4.1) as printed, ``J = r1 eta^2 + r2 a^2 + r3 F^2`` to be minimised, would *lower* the
-efficiency, and it adds terms of different units with weights of order 1e4 (READING.md item 2).
+efficiency, and it adds terms of different units with weights of order 1e4 (reading 2 of
+docs/model.md).
 The forms here therefore normalise every term by its value at the reference damper
 ``c_s = 1000 N·s/m`` (the paper's "non-optimised damping value", to which its constraints are
 related) under the same excitation, and reward high ``eta``:
@@ -14,9 +15,10 @@ related) under the same excitation, and reward high ``eta``:
     Eq. (4.1) literally, ``r1 eta^2 + r2 a_rms^2 + r3 F_rms^2`` in SI units, for comparison only:
     it is minimised by killing the efficiency.
 
-Every term is the time average of a single harmonic, computed in closed form (READING.md item 3):
-the mean square of a harmonic is its amplitude squared over two. Because the model is linear, the
-normalised forms do not depend on the road amplitude; the constraints (peaks) do.
+Every term is the time average of a single harmonic, computed in closed form (reading 3 of
+docs/model.md): the mean square of a harmonic is its amplitude squared over two. Because the
+model is linear, the normalised forms do not depend on the road amplitude; the constraints
+(peaks) do.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Random roads (ISO 8608) solved exactly in the frequency domain, and energy over a route.
 
 The paper (Sec. 3.1) sets random excitation aside because ``c_t`` depends on frequency. In the
-frequency domain that is no obstacle (READING.md item 7): each spectral line has its own
+frequency domain that is no obstacle (reading 7 of docs/model.md): each spectral line has its own
 ``c_t(f)``, and the mean response to a stationary random road is an integral over the road's
 PSD of the harmonic response per unit amplitude.
 

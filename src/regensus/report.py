@@ -115,6 +115,8 @@ def blocks(summary: dict) -> list[tuple]:
         for fig in by_section.get(key, []):
             b.append(("fig", fig["file"], fig["caption"]))
     b.append(("h", 2, "Where the paper is ambiguous or inconsistent, and what we computed"))
+    b.append(("p", "Each reading is stated in full, with what regensus does, in docs/model.md of "
+                   "the regensus repository."))
     for n in sorted(summary["readings"], key=int):
         b.append(("h", 3, f"{n}. {READING_TITLES.get(n, '')}"))
         b.append(("p", summary["readings"][n]["computed"]))

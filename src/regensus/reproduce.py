@@ -119,7 +119,7 @@ def _figure(summary, out, fig, name, caption, section):
 
 
 def _reading(summary, number, computed: str, values: dict | None = None):
-    """What we computed for READING.md item ``number``."""
+    """What we computed for docs/model.md item ``number``."""
     summary["readings"][str(number)] = {"computed": computed, "values": values or {}}
 
 
@@ -134,10 +134,10 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
             "the law's value and the paper's 'approximately 382' at 10 Hz", "model")
     h = summary["headline"]
     h["c_eq"] = headline(479.97, float(p.c_eq), "N·s/m",
-                         "k_e k_f / (R_m + R_L), Eq. (3.1); READING.md gives 479.97 for Table 1")
+                         "k_e k_f / (R_m + R_L), Eq. (3.1); Table 1 gives 479.97")
     h["c_t_10hz"] = headline(382.0, ct10, "N·s/m",
                              "Eq. (2.1) at 10 Hz; the paper's text says 'approximately 382' "
-                             "(READING.md item 1): we use the equation")
+                             "(reading 1 of docs/model.md): we use the equation")
     e1 = float(harmonic_response(p.replace(c_s=400.0), 1.0, 0.015).eta)
     e10 = float(harmonic_response(p.replace(c_s=500.0), 10.0, 0.015).eta)
     h["eta_1hz_cs400"] = headline(0.53, e1, "1",
@@ -279,7 +279,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     h["c_s_opt_10hz"] = headline(500.0, ten5["c_s_exact"], "N·s/m",
         f"exact optimum of the 'ratio' form (Table 2, 10 Hz weights) at Z = 5 mm (bench "
         f"protocol): at 15 mm no damper in 50-3000 N·s/m meets Eq. (4.2) (least violation "
-        f"{ten['violation']:.2f} at c_s = {ten['c_s_opt']:.0f}; READING.md item 4)")
+        f"{ten['violation']:.2f} at c_s = {ten['c_s_opt']:.0f}; reading 4 of docs/model.md)")
     h["eta_1hz_opt"] = headline(0.53, one["eta"], "1",
                                 "eta at our 1 Hz optimum (the paper: 53 % at 400)")
     h["eta_10hz_opt"] = headline(0.39, ten5["eta"], "1",

@@ -629,7 +629,7 @@ def multisine_response(params: Params, frequency, amplitude, phase, t, policy="w
                        chunk: int = 200000) -> dict:
     """Exact steady response to ``z_g = sum_i Z_i sin(2 pi f_i t + phi_i)``, line by line.
 
-    Each line has its own ``c_t(f_i)`` (the reason the paper set random roads aside, READING.md
+    Each line has its own ``c_t(f_i)`` (the reason the paper set random roads aside, docs/model.md
     item 7). Returns ``z_g, z_s, z_t, body_acc, tire_load, stroke, stroke_velocity`` [SI] and the
     instantaneous ``p_cs, p_ct, p_out, p_in`` [W] on the times ``t`` [s]; ``p_ct`` is the tire
     damping force (each line with its own ``c_t``) times the tire's velocity, whose time mean is
