@@ -131,3 +131,23 @@ def test_params_diff(run_cli, tmp_path):
     status, out, _ = run_cli("params", "diff", other, "--json")
     assert status == 0
     assert json.loads(out) == {"c_s": {"this": 1000.0, "other": 400.0, "unit": "N·s/m"}}
+
+
+def test_every_subcommand_help_teaches(capsys):
+    """Each subcommand's --help shows its examples and its options' defaults (once)."""
+    import pytest
+
+    from regensus.cli import EXAMPLES, build_parser
+
+    sub = next(a for a in build_parser()._actions if a.dest == "command")
+    assert set(EXAMPLES) == set(sub.choices)
+    for name in sub.choices:
+        with pytest.raises(SystemExit):
+            main([name, "--help"])
+        text = capsys.readouterr().out
+        assert "examples:" in text and EXAMPLES[name][0] in text, name
+        assert "(default: (default" not in text
+    with pytest.raises(SystemExit):
+        main(["random-road", "--help"])
+    text = " ".join(capsys.readouterr().out.split())  # argparse wraps lines
+    assert "(default: isotropic)" in text  # added by the formatter: the help text had none

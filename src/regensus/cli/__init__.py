@@ -6,6 +6,7 @@ with status 2 (no traceback, no output file). ``--json`` prints one JSON object 
 
 from __future__ import annotations
 
+import argparse
 import sys
 import warnings
 from collections.abc import Sequence
@@ -13,6 +14,51 @@ from collections.abc import Sequence
 from ..errors import RegensusInputError
 from . import analysis, dynamics, model, roads, study
 from ._common import EXIT_BAD_INPUT, Parser
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """argparse's help with each option's default, unless its help already states one."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        shows = "default" in text or "%(default)" in text
+        if (action.option_strings and not shows and action.default not in (None, False)
+                and action.default is not argparse.SUPPRESS):
+            text += " (default: %(default)s)"
+        return text
+
+
+#: two or three examples of each subcommand, shown under its --help
+EXAMPLES = {
+    "harmonic": ["regensus harmonic --freq 1 --cs 400",
+                 "regensus harmonic --freq 10 --cs 500 --json",
+                 "regensus harmonic --model half --freq 1.4 --speed 20 --set c_s_front=2000"],
+    "sweep": ["regensus sweep --freq 0.5:15:1000 --cs 200:2000:10 --out grid.csv",
+              "regensus sweep --freq 1,10 --vary k_s=10000:20000:5 --out grid.npz"],
+    "params": ["regensus params show", "regensus params save mine.toml --set c_s=400",
+               "regensus params diff mine.toml"],
+    "tire-fit": ["regensus tire-fit tire.csv   # columns frequency_hz, c_t"],
+    "model": ["regensus model list", "regensus model show half",
+              "regensus model export full --out full.mat"],
+    "sensitivity": ["regensus sensitivity --out sens/",
+                    "regensus sensitivity --method local --freq 1,10 --json",
+                    "regensus sensitivity --model full --method sobol --speed 20"],
+    "optimize": ["regensus optimize --freq 1 --preset 1hz",
+                 "regensus optimize --freq 10 --method exact --amplitude 0.005 --json",
+                 "regensus optimize --model half --freq 1.4 --speed 20 --vars c_s_front,c_s_rear"],
+    "simulate": ["regensus simulate --road sine:1:0.015:10,sine:10:0.005:5 --cs 400 --out sim/",
+                 "regensus simulate --road sine:2:0.01:20 --load supercap:1,0.05,0",
+                 "regensus simulate --model half --road bump:0.05:1:10:3 --speed 10"],
+    "bench": ["regensus bench --out bench/",
+              "regensus bench --dampers 200,400,1000 --duration 4 --json"],
+    "compare": ["regensus compare --measured examples/synthetic_bench_measurements.csv "
+                "--out cmp/"],
+    "random-road": ["regensus random-road --class C --speed 20",
+                    "regensus random-road --class D --speed-kmh 50 --json",
+                    "regensus random-road --model full --class C --speed 20"],
+    "route": ["regensus route examples/route.toml --out route/"],
+    "reproduce": ["regensus reproduce --out results --seed 0"],
+}
 
 
 def build_parser() -> Parser:
@@ -24,6 +70,10 @@ def build_parser() -> Parser:
     sub = parser.add_subparsers(dest="command", required=True)
     for module in (model, analysis, dynamics, roads, study):
         module.register(sub)
+    for name, sp in sub.choices.items():
+        sp.formatter_class = HelpFormatter
+        if name in EXAMPLES:
+            sp.epilog = "examples:\n" + "\n".join(f"  {e}" for e in EXAMPLES[name])
     return parser
 
 

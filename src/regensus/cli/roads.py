@@ -165,7 +165,7 @@ def register(sub):
     sp.add_argument("--class", dest="road_class", help="ISO 8608 class A-H")
     sp.add_argument("--gd0", type=real("m^3", GD0), help="G_d(n0) [m^3] instead of a class")
     sp.add_argument("--waviness", type=real("1", WAVINESS), default=2.0,
-                    help="ISO 8608 exponent w (2)")
+                    help="ISO 8608 exponent w [1]")
     sp.add_argument("--speed", type=real("m/s", SPEED), help="vehicle speed [m/s]")
     sp.add_argument("--speed-kmh", type=real("km/h", (3.6 * SPEED[0], 3.6 * SPEED[1])),
                     help="vehicle speed [km/h]")
