@@ -429,9 +429,9 @@ def test_cli_sensitivity_model(run_cli, tmp_path):
 
 def test_sampled_road_through_any_model():
     """A bump through the models by the first-order hold: on the quarter car the same
-    trajectory as the quarter-car path (both exact for a piecewise-linear road, 1e-10); the
-    half car's energy books converge at second order; with I = m a b each axle is a quarter car
-    on its own, delayed, road."""
+    trajectory as the quarter-car path (both exact for a piecewise-linear road, 1e-10); every
+    model's energy books balance to 1e-9 (integrated exactly for the hold); with I = m a b
+    each axle is a quarter car on its own, delayed, road."""
     from regensus.road import bump
     from regensus.timedomain import simulate_signal
     from regensus.timedomain_vehicle import simulate_sampled
@@ -442,12 +442,9 @@ def test_sampled_road_through_any_model():
     b = simulate_sampled(model("quarter", params=p), road.t, road.z_g, c_t_frequency=10.0)
     np.testing.assert_allclose(b.q[:, 0], a.z_s, rtol=0, atol=1e-10 * np.max(np.abs(a.z_s)))
     np.testing.assert_allclose(b.q_dot[:, 1], a.v_t, rtol=0, atol=1e-10 * np.max(np.abs(a.v_t)))
-    residuals = []
-    for dt in (1e-3, 5e-4):
-        r = bump(0.05, 1.0, 10.0, 2.5, dt)
-        h = simulate_sampled(model("half"), r.t, r.z_g, speed=10.0)
-        residuals.append(abs(h.energy["residual"] / h.energy["e_in"]))
-    assert residuals[1] < 0.3 * residuals[0] and residuals[0] < 1e-3  # second order
+    for name in ("quarter", "quarter_seat", "half", "full"):  # books exact for the hold
+        h = simulate_sampled(model(name), road.t, road.z_g, speed=10.0)
+        assert abs(h.energy["residual"]) < 1e-9 * h.energy["e_in"], name
     h = model("half")
     v = h.values
     h = h.replace(I_pitch=v["m_s"] * v["a"] * v["b"])

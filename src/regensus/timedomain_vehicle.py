@@ -182,9 +182,10 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
     The state space of :mod:`regensus.model.statespace` (state ``[q, q' - M^-1 C_u u]``) is
     discretised exactly for road heights linear within each step (first-order hold, the
     augmented matrix exponential), and run as one recursion per mode
-    (:func:`regensus.timedomain.linear_recursion`). The energy books take each step's road
-    velocity as constant, as the hold does: road = dampers + tires + motors + change of kinetic
-    and elastic energy, second order in the step.
+    (:func:`regensus.timedomain.linear_recursion`). The energy books are exact for the held
+    road too: each power is a quadratic form of the augmented state, integrated over every step
+    in closed form (Van Loan's block exponential), so road = dampers + tires + motors + change
+    of kinetic and elastic energy to rounding.
     """
     from scipy.linalg import expm
 
@@ -225,21 +226,51 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
     k, c = model.coefficients(c_t_frequency, policy)
     k, c = np.broadcast_to(k, (len(model.elements),)), np.broadcast_to(c, (len(model.elements),))
     delta = q @ G.T - u @ H.T  # (n_t, E)
-    rate_q = q_dot @ G.T  # the DOF part of each element's rate
 
-    # each step's two ends, both with that step's road velocity (as the hold has it)
+    # the books, exact for the hold: within a step y = [x, u, s] obeys y' = A_a y, so every
+    # quadratic form y^T Q y integrates over the step to y_k^T W y_k with
+    # W = int_0^dt e^{A_a^T t} Q e^{A_a t} dt (Van Loan: one block matrix exponential)
+    m = nx + 2 * n_in
+    Y = np.hstack([x[:-1], u[:-1], s])  # (steps, m)
+    n_dof = n
+    MCu_full = np.zeros((n_dof, m))
+    MCu_full[:, nx:nx + n_in] = MCu
+
+    def vector_rate(i):  # an element's rate G q' - H u' over y
+        v = np.zeros(m)
+        v[n_dof:nx] = G[i]  # G p
+        v += G[i] @ MCu_full  # G M^-1 C_u u
+        v[nx + n_in:] -= H[i]
+        return v
+
+    def vector_delta(i):
+        v = np.zeros(m)
+        v[:n_dof] = G[i]
+        v[nx:nx + n_in] = -H[i]
+        return v
+
+    def step_integral(Q):
+        Q = 0.5 * (Q + Q.T)
+        block = np.zeros((2 * m, 2 * m))
+        block[:m, :m] = -Aa.T
+        block[:m, m:] = Q
+        block[m:, m:] = Aa
+        F = expm(block * dt)
+        W = F[m:, m:].T @ F[:m, m:]
+        return float(np.einsum("ki,ij,kj->", Y, W, Y))
+
     energy, p_in = {}, 0.0
     for i, e in enumerate(model.elements):
         if e.kind == "spring":
             continue
-        road_rate = s @ H[i]
-        start, end = rate_q[:-1, i] - road_rate, rate_q[1:, i] - road_rate
-        energy[e.name] = float(np.sum(0.5 * c[i] * (start ** 2 + end ** 2)) * dt)
+        r = vector_rate(i)
+        energy[e.name] = step_integral(c[i] * np.outer(r, r))
         if e.kind == "tire":
             j = int(np.argmax(H[i]))
-            f_start = k[i] * delta[:-1, i] + c[i] * start
-            f_end = k[i] * delta[1:, i] + c[i] * end
-            p_in += float(np.sum(-0.5 * (f_start + f_end) * s[:, j]) * dt)
+            road_rate = np.zeros(m)
+            road_rate[nx + n_in + j] = 1.0
+            force = k[i] * vector_delta(i) + c[i] * r  # the tire's force on the wheel
+            p_in += step_integral(-np.outer(force, road_rate))
     kinetic = 0.5 * np.einsum("ti,ij,tj->t", q_dot, mats["M"], q_dot)
     elastic = 0.5 * np.sum(k * delta ** 2, axis=1)
     stored = kinetic + elastic
