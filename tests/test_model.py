@@ -380,7 +380,7 @@ def test_cli_optimize_half_car(run_cli, tmp_path):
     assert set(d["at_bound"]) == {"c_s_front", "c_s_rear"} and d["feasible"] in (True, False)
     for args, fragment in [
         (["--vars", "c_s_mid"], "not a parameter of the model 'half'"),
-        (["--vars", "c_s_front", "--pareto"], "quarter car"),
+        (["--vars", "c_s_front,c_s_rear", "--pareto"], "take one parameter"),
         (["--vars", "c_s_front", "--bounds", "c_s=1:2"], "NAME=LO:HI"),
         (["--vars", "c_s_front", "--bounds", "c_s_front=5:1"], "need 0 < LO < HI"),
         (["--vars", "c_s_front", "--preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
@@ -572,3 +572,32 @@ def test_route_through_a_vehicle_model(run_cli, tmp_path):
                                      'c_s = 800\n')
     assert_bad_input(*run_cli("route", "c.toml", "--model", "half", cwd=tmp_path),
                      "quarter car's damper")
+
+
+def test_schedule_and_front_over_a_model_parameter(paper, run_cli, tmp_path):
+    """On the quarter car they are the quarter car's schedule and front exactly; on the half
+    car they run through the CLI."""
+    import json
+
+    from regensus import optimize as opt
+    from regensus import pareto
+    from regensus.objective import WEIGHT_PRESETS
+
+    f = np.linspace(0.5, 15.0, 8)
+    a = opt.damping_schedule(paper, f, WEIGHT_PRESETS["1hz"])
+    b = opt.damping_schedule_vehicle(model("quarter"), f, "c_s", WEIGHT_PRESETS["1hz"],
+                                     bounds=(50.0, 3000.0))
+    np.testing.assert_allclose(b.c_s_opt, a.c_s_opt, rtol=1e-9)
+    np.testing.assert_array_equal(b.feasible, a.feasible)
+    fa = pareto.pareto_front_1d(paper, 1.0)
+    fb = pareto.pareto_front_vehicle(model("quarter"), 1.0, "c_s", bounds=(50.0, 3000.0))
+    np.testing.assert_allclose(fb.eta, fa.eta, rtol=1e-12)
+    status, out, err = run_cli("optimize", "--model", "half", "--vars", "c_s_rear",
+                               "--schedule", "1:12:4", "--speed", "20", "--json",
+                               "--out", tmp_path / "s")
+    assert status == 0, err
+    assert json.loads(out)["variable"] == "c_s_rear"
+    assert (tmp_path / "s" / "damping_schedule.png").exists()
+    status, out, err = run_cli("optimize", "--model", "half", "--vars", "c_s_front",
+                               "--freq", "1.4", "--pareto", "--speed", "20", "--json")
+    assert status == 0 and json.loads(out)["variables"] == ["c_s_front"]

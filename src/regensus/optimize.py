@@ -347,6 +347,7 @@ class Schedule:
     weights: tuple
     form: str
     bounds: tuple
+    variable: str = "c_s"  #: the design variable of ``c_s_opt`` (a vehicle's, e.g. c_s_front)
 
     def to_dict(self) -> dict:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
@@ -417,3 +418,63 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
                     | np.isclose(a[:, 0], hi, rtol=1e-9),
                     lift_off=a[:, 6] >= float(np.max(params.static_wheel_load)),
                     objective=a[:, 5], weights=tuple(weights), form=form, bounds=(lo, hi))
+
+
+def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0, 1.0),
+                             form="ratio", bounds=None, amplitude=None,
+                             constraints: Constraints | None = None, speed=None,
+                             policy="warn") -> Schedule:
+    """The exact optimum of one parameter of any vehicle model, frequency by frequency.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle.
+    frequency : array_like
+        Frequencies [Hz].
+    variable : str
+        The model parameter to optimise (e.g. ``c_s_front``).
+    weights, form, constraints
+        As for :func:`damping_schedule`.
+    bounds : (low, high), optional
+        Its range (default 0.1 to 4 times its base value).
+    amplitude : float or array, optional
+        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    Schedule
+        With ``variable`` naming the optimised parameter; on the quarter car with ``c_s`` the
+        quarter car's :func:`damping_schedule` (tested).
+    """
+    from .limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
+    from .objective import VehicleObjective
+    from .tire import check_frequency
+
+    f = np.atleast_1d(check_frequency(frequency)).ravel()
+    if f.size == 0:
+        raise RegensusInputError("damping_schedule_vehicle: no frequencies given [Hz]")
+    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES / 10, "schedule frequencies of a vehicle")
+    amp = (protocol_amplitude(f) if amplitude is None
+           else np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE), f.shape))
+    lo, hi = default_bounds(model, (variable,), None if bounds is None else
+                            {variable: bounds})[variable]
+    rows = []
+    for fi, ai in zip(f, amp):
+        obj = VehicleObjective(model, fi, weights, form, ai, constraints, (variable,), speed,
+                               policy)
+        x = _exact_1d(obj, lo, hi, grid=401)
+        m = obj.metrics(np.array([[x]]), count=False)
+        rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
+                     float(obj.constraints.violation(m)[0]) == 0.0, obj.value(m)[0],
+                     float(obj.lift_off_ratio(m)[0]) >= 1.0))
+    a = np.array(rows, dtype=float)
+    return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0],
+                    eta=a[:, 1], body_acc_rms=a[:, 2], tire_load_rms=a[:, 3],
+                    feasible=a[:, 4].astype(bool),
+                    at_bound=np.isclose(a[:, 0], lo, rtol=1e-9) | np.isclose(a[:, 0], hi,
+                                                                           rtol=1e-9),
+                    objective=a[:, 5], lift_off=a[:, 6].astype(bool), weights=tuple(weights),
+                    form=form, bounds=(lo, hi), variable=variable)

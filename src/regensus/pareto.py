@@ -153,3 +153,36 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
                    seed=int(seed), verbose=False)
     X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(variables)))
     return _front(obj, X, "nsga2", seed, obj.evaluations)
+
+
+def pareto_front_vehicle(model, frequency, variable: str, bounds=None, points: int = 2001,
+                         amplitude=0.015, constraints: Constraints | None = None, speed=None,
+                         policy="warn") -> ParetoFront:
+    """The exact front over one parameter of any vehicle model (band means of each metric):
+    the vehicle's ``eta``, its comfort acceleration and its worst tire's load.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle.
+    frequency : float or array
+        Frequency [Hz], or the frequencies of a band.
+    variable : str
+        The model parameter (e.g. ``c_s_rear``).
+    bounds : (low, high), optional
+        Its range (default 0.1 to 4 times its base value).
+    points : int
+        Grid points; every non-dominated one is kept.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+    """
+    from .limits import MAX_VALUES, check_count
+    from .objective import VehicleObjective
+    from .optimize import default_bounds
+
+    points = check_count(points, "points", 2, MAX_VALUES // 100)
+    lo, hi = default_bounds(model, (variable,), None if bounds is None else
+                            {variable: bounds})[variable]
+    obj = VehicleObjective(model, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
+                           (variable,), speed, policy)
+    return _front(obj, np.linspace(lo, hi, points)[:, None], "exact-grid", None, points)

@@ -208,7 +208,10 @@ def schedule_figure(schedule):
     lo, hi = schedule.bounds
     ax.axhline(lo, color="C3", ls="--", lw=1, label=f"lower bound {lo:g} N·s/m")
     ax.legend(fontsize=8)
-    ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]")
+    from .model.vehicles import field_of
+
+    ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]" if schedule.variable == "c_s"
+                  else f"optimal {schedule.variable} [{field_of(schedule.variable).unit}]")
     axes[0, 1].plot(f, 100 * schedule.eta, color="C0")
     axes[0, 1].set_ylabel(r"$\eta$ [%]")
     axes[1, 0].plot(f, schedule.body_acc_rms, color="C1")

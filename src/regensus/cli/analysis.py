@@ -197,9 +197,11 @@ def _parse_bounds(texts) -> dict:
 
 def _cmd_optimize_vehicle(args, objm, opt):
     """``optimize --model half|full|quarter_seat --vars c_s_front,c_s_rear``."""
-    if args.schedule or args.pareto or args.efficiency != "eta":
-        raise RegensusInputError("with --model, optimize takes --freq and --vars (the schedule, "
-                                 "Pareto fronts and --efficiency load are for the quarter car)")
+    if args.efficiency != "eta":
+        raise RegensusInputError("--efficiency load is for the quarter car; with --model the "
+                                 "efficiency is the vehicle's eta")
+    if args.schedule or args.pareto:
+        return _schedule_or_front_vehicle(args, objm, opt)
     if args.freq is None:
         raise RegensusInputError("optimize needs --freq F")
     # here --preset is Table 2's weights; the vehicle's preset is --vehicle-preset
@@ -248,6 +250,77 @@ def _cmd_optimize_vehicle(args, objm, opt):
         text.append("  WARNING: wheel lift-off: a tire's peak dynamic force reaches its static "
                     "wheel load")
     emit(args, {**res.to_dict(), "model": m.name}, "\n".join(text))
+
+
+def _schedule_or_front_vehicle(args, objm, opt):
+    """``optimize --model NAME --vars X --schedule LO:HI:N`` or ``--freq F --pareto``."""
+    from .. import pareto
+    from ..fileio import write_csv
+
+    m = load_vehicle(argparse.Namespace(**{**vars(args), "preset": args.vehicle_preset}))
+    variables = tuple(v.strip() for v in args.vars.split(","))
+    if len(variables) != 1 or variables == ("c_s",):
+        raise RegensusInputError("with --model, --schedule and --pareto take one parameter of "
+                                 f"the model in --vars, e.g. --vars "
+                                 f"{next(k for k in m.values if k.startswith('c_s'))}")
+    var = variables[0]
+    if var not in m.values:
+        raise RegensusInputError(f"--vars {var!r} is not a parameter of the model {m.name!r}: "
+                                 f"{', '.join(m.values)}")
+    bounds = None
+    for text in args.bounds or []:
+        name, sep, rng = text.rpartition("=")
+        if not sep or name.strip() != var:
+            raise RegensusInputError(f"--bounds {text!r}: expected {var}=LO:HI")
+        try:
+            bounds = objm.check_bounds(tuple(float(x) for x in rng.split(":")), var)
+        except ValueError:
+            raise RegensusInputError(f"--bounds {text!r}: expected {var}=LO:HI") from None
+    limits = objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    out = output_folder(args.out)
+    if args.schedule:
+        if args.pareto or args.freq is not None:
+            raise RegensusInputError("give --schedule, or --freq with --pareto")
+        f = unique(parse_values(args.schedule, "--schedule", "Hz", FREQUENCY,
+                                max_values=MAX_SCHEDULE_FREQUENCIES // 10), "--schedule", "Hz")
+        w = _weights(args, objm, default=(1.0, 1.0, 1.0))
+        sched = opt.damping_schedule_vehicle(m, f, var, w, args.form, bounds, args.amplitude,
+                                             limits, args.speed, args.tire_policy)
+        text = [f"optimal {var} of the {m.name} car by frequency (weights {w}, form "
+                f"{args.form}):", f"{'f [Hz]':>8s} {var + ' *':>14s} {'eta':>7s} feasible"]
+        for i in range(f.size):
+            text.append(f"{f[i]:8.3g} {sched.c_s_opt[i]:14.1f} {sched.eta[i]:7.3f} "
+                        f"{'yes' if sched.feasible[i] else 'NO'}"
+                        f"{' (at bound)' if sched.at_bound[i] else ''}"
+                        f"{' LIFT-OFF' if sched.lift_off[i] else ''}")
+        if out is not None:
+            from .. import plots
+
+            with staged_directory(out) as stage:
+                write_csv(stage / "damping_schedule.csv", sched.columns())
+                plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
+        emit(args, {**sched.to_dict(), "model": m.name}, "\n".join(text))
+        return
+    if args.freq is None:
+        raise RegensusInputError("optimize --pareto needs --freq F")
+    f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                            max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
+    amplitude = 0.015 if args.amplitude is None else args.amplitude
+    front = pareto.pareto_front_vehicle(m, f, var, bounds, amplitude=amplitude,
+                                        constraints=limits, speed=args.speed,
+                                        policy=args.tire_policy)
+    if out is not None:
+        from .. import plots
+
+        with staged_directory(out) as stage:
+            write_csv(stage / "pareto_front.csv", front.columns())
+            plots.save(plots.pareto_figure(front), stage / "pareto_front.png")
+    emit(args, {**front.to_dict(), "model": m.name},
+         f"Pareto front of the {m.name} car over {var} at {args.freq} Hz: {front.eta.size} "
+         f"non-dominated designs of {front.candidates}"
+         + (f"; eta {front.eta.min():.3f}-{front.eta.max():.3f}" if front.eta.size else ""))
 
 
 def _cmd_optimize(args):
