@@ -403,21 +403,29 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
             raise RegensusInputError(f"amplitude of shape {np.shape(amp)} does not match the "
                                      f"{f.size} frequencies") from None
     lo, hi = default_bounds(params, ("c_s",), bounds)["c_s"]
+    return _schedule(lambda fi, ai: Objective(params, fi, weights, form, ai, constraints,
+                                              ("c_s",), policy=policy),
+                     f, amp, lo, hi, weights, form, "c_s")
+
+
+def _schedule(objective_at, f, amp, lo, hi, weights, form, variable) -> Schedule:
+    """The exact one-variable optimum at each frequency: ``objective_at(f, Z)`` builds the
+    objective there."""
     rows = []
     for fi, ai in zip(f, amp):
-        obj = Objective(params, fi, weights, form, ai, constraints, ("c_s",), policy=policy)
+        obj = objective_at(fi, ai)
         x = _exact_1d(obj, lo, hi, grid=401)
         m = obj.metrics(np.array([[x]]), count=False)
         rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
-                     float(obj.constraints.violation(m)[0]) == 0.0,
-                     obj.value(m)[0], m["tire_force_peak"][0]))
+                     float(obj.constraints.violation(m)[0]) == 0.0, obj.value(m)[0],
+                     float(np.ravel(obj.lift_off_ratio(m))[0]) >= 1.0))
     a = np.array(rows, dtype=float)
     return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],
                     body_acc_rms=a[:, 2], tire_load_rms=a[:, 3], feasible=a[:, 4].astype(bool),
                     at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
                     | np.isclose(a[:, 0], hi, rtol=1e-9),
-                    lift_off=a[:, 6] >= float(np.max(params.static_wheel_load)),
-                    objective=a[:, 5], weights=tuple(weights), form=form, bounds=(lo, hi))
+                    objective=a[:, 5], lift_off=a[:, 6].astype(bool), weights=tuple(weights),
+                    form=form, bounds=(lo, hi), variable=variable)
 
 
 def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0, 1.0),
@@ -461,20 +469,6 @@ def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0,
            else np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE), f.shape))
     lo, hi = default_bounds(model, (variable,), None if bounds is None else
                             {variable: bounds})[variable]
-    rows = []
-    for fi, ai in zip(f, amp):
-        obj = VehicleObjective(model, fi, weights, form, ai, constraints, (variable,), speed,
-                               policy)
-        x = _exact_1d(obj, lo, hi, grid=401)
-        m = obj.metrics(np.array([[x]]), count=False)
-        rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
-                     float(obj.constraints.violation(m)[0]) == 0.0, obj.value(m)[0],
-                     float(obj.lift_off_ratio(m)[0]) >= 1.0))
-    a = np.array(rows, dtype=float)
-    return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0],
-                    eta=a[:, 1], body_acc_rms=a[:, 2], tire_load_rms=a[:, 3],
-                    feasible=a[:, 4].astype(bool),
-                    at_bound=np.isclose(a[:, 0], lo, rtol=1e-9) | np.isclose(a[:, 0], hi,
-                                                                           rtol=1e-9),
-                    objective=a[:, 5], lift_off=a[:, 6].astype(bool), weights=tuple(weights),
-                    form=form, bounds=(lo, hi), variable=variable)
+    return _schedule(lambda fi, ai: VehicleObjective(model, fi, weights, form, ai, constraints,
+                                                     (variable,), speed, policy),
+                     f, amp, lo, hi, weights, form, variable)

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import RegensusInputError
-from .limits import MAX_HARVEST_SAMPLES, SPEED, check_budget, check_range
-from .model.general import transfer
+from .limits import MAX_HARVEST_SAMPLES, check_budget
+from .model.general import transfer, wheel_delays
 from .model.vehicles import VehicleModel
 
 
@@ -80,13 +80,7 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
     n_in = len(model.inputs)
     check_budget(float(t.size) * f.size, MAX_HARVEST_SAMPLES * 10,
                  "samples x lines of a multisine history")
-    if n_in > 1:
-        if speed is None:
-            raise RegensusInputError(f"the {model.name} car's wheels meet the road at "
-                                     "different times: give a speed [m/s]")
-        tau = model.input_delays(float(check_range(speed, "speed", "m/s", SPEED)))
-    else:
-        tau = np.zeros(1)
+    tau = wheel_delays(model, speed)
     w = 2 * np.pi * f
     # each line's complex road amplitude at each wheel, relative to e^{j w t}
     U = (Z * np.exp(1j * ph) / 1j)[:, None] * np.exp(-1j * w[:, None] * tau[None, :])
@@ -136,9 +130,21 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
                           road_power=p_road)
 
 
+def _wheel_roads(model: VehicleModel, t, z_front, speed):
+    """The sampled road under each wheel: ``(road, u)`` with ``u`` (n_t, n_in) [m], each wheel
+    seeing ``z_front`` at its delay (flat at ``z_front[0]`` before the start)."""
+    from .road import check_signal
+
+    road = check_signal(t, z_front, "road")
+    tau = wheel_delays(model, speed)
+    u = np.stack([np.interp(road.t - d, road.t, road.z_g, left=road.z_g[0]) for d in tau],
+                 axis=1)
+    return road, u
+
+
 @dataclass
 class VehicleSimulation:
-    """A vehicle model on a sampled road: histories and exact-to-second-order energy books."""
+    """A vehicle model on a sampled road: histories and energy books, exact for the hold."""
 
     model: VehicleModel
     t: np.ndarray  #: [s]
@@ -190,21 +196,11 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
     from scipy.linalg import expm
 
     from .model.statespace import statespace_matrices
-    from .road import check_signal
     from .timedomain import linear_recursion
 
-    road0 = check_signal(t, z_front, "road")
+    road0, u = _wheel_roads(model, t, z_front, speed)
     t = road0.t
-    z = road0.z_g
     n_in = len(model.inputs)
-    if n_in > 1:
-        if speed is None:
-            raise RegensusInputError(f"the {model.name} car's wheels meet the road at "
-                                     "different times: give a speed [m/s]")
-        tau = model.input_delays(float(check_range(speed, "speed", "m/s", SPEED)))
-    else:
-        tau = np.zeros(1)
-    u = np.stack([np.interp(t - d, t, z, left=z[0]) for d in tau], axis=1)  # (n_t, n_in)
     ss = statespace_matrices(model, c_t_frequency, policy)
     A, B = ss.A, ss.B
     nx = A.shape[0]
@@ -341,20 +337,10 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
 
     from .harvester import Supercap
     from .limits import MAX_ODE_STEPS
-    from .road import check_signal
 
     cap = supercap or Supercap()
-    road0 = check_signal(t, z_front, "road")
-    t, z = road0.t, road0.z_g
-    n_in = len(model.inputs)
-    if n_in > 1:
-        if speed is None:
-            raise RegensusInputError(f"the {model.name} car's wheels meet the road at "
-                                     "different times: give a speed [m/s]")
-        tau = model.input_delays(float(check_range(speed, "speed", "m/s", SPEED)))
-    else:
-        tau = np.zeros(1)
-    u = np.stack([np.interp(t - d, t, z, left=z[0]) for d in tau], axis=1)
+    road0, u = _wheel_roads(model, t, z_front, speed)
+    t = road0.t
     spline = CubicSpline(t, u, axis=0)
     velocity = spline.derivative()
     mats = model.matrices(c_t_frequency, policy, without=("motor",))

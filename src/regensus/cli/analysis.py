@@ -252,6 +252,18 @@ def _cmd_optimize_vehicle(args, objm, opt):
     emit(args, {**res.to_dict(), "model": m.name}, "\n".join(text))
 
 
+def _write_schedule(out, sched):
+    """A schedule's CSV and figure into ``out`` (nothing when None)."""
+    if out is None:
+        return
+    from .. import plots
+    from ..fileio import write_csv
+
+    with staged_directory(out) as stage:
+        write_csv(stage / "damping_schedule.csv", sched.columns())
+        plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
+
+
 def _schedule_or_front_vehicle(args, objm, opt):
     """``optimize --model NAME --vars X --schedule LO:HI:N`` or ``--freq F --pareto``."""
     from .. import pareto
@@ -295,12 +307,7 @@ def _schedule_or_front_vehicle(args, objm, opt):
                         f"{'yes' if sched.feasible[i] else 'NO'}"
                         f"{' (at bound)' if sched.at_bound[i] else ''}"
                         f"{' LIFT-OFF' if sched.lift_off[i] else ''}")
-        if out is not None:
-            from .. import plots
-
-            with staged_directory(out) as stage:
-                write_csv(stage / "damping_schedule.csv", sched.columns())
-                plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
+        _write_schedule(out, sched)
         emit(args, {**sched.to_dict(), "model": m.name}, "\n".join(text))
         return
     if args.freq is None:
@@ -374,12 +381,7 @@ def _cmd_optimize(args):
         if sched.lift_off.any():
             text.append(f"  WARNING: wheel lift-off at {int(sched.lift_off.sum())} of {f.size} "
                         "frequencies (peak tire force >= static wheel load)")
-        if out is not None:
-            with staged_directory(out) as stage:
-                from .. import plots
-
-                write_csv(stage / "damping_schedule.csv", sched.columns())
-                plots.save(plots.schedule_figure(sched), stage / "damping_schedule.png")
+        _write_schedule(out, sched)
         emit(args, sched.to_dict(), "\n".join(text))
         return
     if args.freq is None:

@@ -253,7 +253,7 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     """
     f = np.asarray(check_frequency(frequency), dtype=float)
     Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
-    delays = _delays(model, speed)
+    delays = wheel_delays(model, speed)
     w = 2 * np.pi * f
     U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
     k, c = model.coefficients(f, policy)
@@ -337,7 +337,9 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
                            power=power, road_power=road, c_t=c_t)
 
 
-def _delays(model, speed):
+def wheel_delays(model, speed):
+    """Each wheel's delay behind the front wheels [s] at ``speed`` [m/s]; zeros for a model with
+    one road input; a multi-wheel model without a speed is an error."""
     n_in = len(model.inputs)
     if model.input_position is None or n_in == 1:
         return np.zeros(n_in)
