@@ -175,17 +175,20 @@ def _cmd_sensitivity(args):
 
 
 # --- optimize --------------------------------------------------------------------------------
-def _parse_bounds(texts) -> dict:
-    """``--bounds LO:HI`` (for c_s) or ``--bounds NAME=LO:HI`` (any design variable)."""
+def _parse_bounds(texts, names=None, default: str | None = "c_s",
+                  what: str = "design variable") -> dict:
+    """``--bounds LO:HI`` (for ``default``) or ``--bounds NAME=LO:HI``, NAME one of ``names``
+    (default: the quarter car's design variables)."""
     from ..objective import DESIGN_VARIABLES, check_bounds
 
+    names = DESIGN_VARIABLES if names is None else tuple(names)
     out = {}
-    for text in texts:
+    for text in texts or []:
         name, _, rng = text.rpartition("=")
-        name = name.strip() or "c_s"
-        if name not in DESIGN_VARIABLES:
-            raise RegensusInputError(f"--bounds {text!r}: unknown design variable {name!r}; "
-                                     f"available: {', '.join(DESIGN_VARIABLES)}")
+        name = name.strip() or (default or "")
+        if name not in names:
+            raise RegensusInputError(f"--bounds {text!r}: unknown {what} {name!r}; expected "
+                                     f"NAME=LO:HI with NAME one of: {', '.join(names)}")
         try:
             lo, hi = (float(x) for x in rng.split(":"))
         except ValueError:
@@ -193,6 +196,19 @@ def _parse_bounds(texts) -> dict:
                                      "(SI units)") from None
         out[name] = check_bounds((lo, hi), name)
     return out
+
+
+def _constraints(args, objm):
+    """Eq. (4.2)'s limits from ``--max-body-acc`` and ``--max-tire-load`` (0: off)."""
+    return objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+
+
+def _vehicle(args):
+    """The vehicle of ``optimize --model``: here ``--preset`` is Table 2's weights, and the
+    vehicle's preset is ``--vehicle-preset``."""
+    return load_vehicle(argparse.Namespace(**{**vars(args), "preset": args.vehicle_preset}))
 
 
 def _cmd_optimize_vehicle(args, objm, opt):
@@ -204,29 +220,16 @@ def _cmd_optimize_vehicle(args, objm, opt):
         return _schedule_or_front_vehicle(args, objm, opt)
     if args.freq is None:
         raise RegensusInputError("optimize needs --freq F")
-    # here --preset is Table 2's weights; the vehicle's preset is --vehicle-preset
-    m = load_vehicle(argparse.Namespace(**{**vars(args), "preset": args.vehicle_preset}))
+    m = _vehicle(args)
     variables = tuple(v.strip() for v in args.vars.split(","))
     if variables == ("c_s",):
         raise RegensusInputError(f"--vars: give the model's parameters, e.g. "
                                  f"{', '.join(k for k in m.values if k.startswith('c_s'))}")
-    bounds = {}
-    for text in args.bounds or []:
-        name, sep, rng = text.rpartition("=")
-        if not sep or name.strip() not in m.values:
-            raise RegensusInputError(f"--bounds {text!r}: expected NAME=LO:HI with NAME a "
-                                     f"parameter of the {m.name} model")
-        try:
-            lo, hi = (float(x) for x in rng.split(":"))
-        except ValueError:
-            raise RegensusInputError(f"--bounds {text!r}: expected NAME=LO:HI") from None
-        bounds[name.strip()] = objm.check_bounds((lo, hi), name.strip())
+    bounds = _parse_bounds(args.bounds, m.values, None, f"parameter of the {m.name} model")
     f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
                             max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
     w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
-    limits = objm.Constraints(
-        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
-        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    limits = _constraints(args, objm)
     settings = {k: v for k, v in (("particles", args.particles),
                                   ("iterations", args.iterations)) if v is not None}
     amplitude = 0.015 if args.amplitude is None else args.amplitude
@@ -269,7 +272,7 @@ def _schedule_or_front_vehicle(args, objm, opt):
     from .. import pareto
     from ..fileio import write_csv
 
-    m = load_vehicle(argparse.Namespace(**{**vars(args), "preset": args.vehicle_preset}))
+    m = _vehicle(args)
     variables = tuple(v.strip() for v in args.vars.split(","))
     if len(variables) != 1 or variables == ("c_s",):
         raise RegensusInputError("with --model, --schedule and --pareto take one parameter of "
@@ -279,18 +282,8 @@ def _schedule_or_front_vehicle(args, objm, opt):
     if var not in m.values:
         raise RegensusInputError(f"--vars {var!r} is not a parameter of the model {m.name!r}: "
                                  f"{', '.join(m.values)}")
-    bounds = None
-    for text in args.bounds or []:
-        name, sep, rng = text.rpartition("=")
-        if not sep or name.strip() != var:
-            raise RegensusInputError(f"--bounds {text!r}: expected {var}=LO:HI")
-        try:
-            bounds = objm.check_bounds(tuple(float(x) for x in rng.split(":")), var)
-        except ValueError:
-            raise RegensusInputError(f"--bounds {text!r}: expected {var}=LO:HI") from None
-    limits = objm.Constraints(
-        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
-        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    bounds = _parse_bounds(args.bounds, (var,), None, "design variable").get(var)
+    limits = _constraints(args, objm)
     out = output_folder(args.out)
     if args.schedule:
         if args.pareto or args.freq is not None:
@@ -343,9 +336,7 @@ def _cmd_optimize(args):
         objm.weights_for(args.preset)
     if args.weights is not None:
         _parse_weights(args.weights, objm)
-    limits = objm.Constraints(
-        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
-        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    limits = _constraints(args, objm)
     variables = tuple(v.strip() for v in args.vars.split(","))
     if not args.vars.strip():
         raise RegensusInputError("--vars '': no design variable given; e.g. c_s or c_s,k_s")
