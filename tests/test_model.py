@@ -542,7 +542,7 @@ def test_compiled_solve_equals_numpy(name):
     assert f.size * 100 >= general.COMPILED_MIN_POINTS
     U = 0.01 * np.exp(-1j * 2 * np.pi * f[..., None] * m.input_delays(20.0))
     k, c = grid.coefficients(f)
-    fast = general._compiled_solve(grid, k, c, 2 * np.pi * f, U)
+    fast = general._compiled_solve(grid, k, c, 2 * np.pi * f, U[..., None])[..., 0]
     slow = general._numpy_solve(grid, f, U, "warn")
     np.testing.assert_allclose(fast, slow, rtol=1e-10, atol=1e-14)
     lines = np.geomspace(0.5, 15.0, 20_000)  # the random road's transfer, per wheel

@@ -179,26 +179,13 @@ def transfer(model: VehicleModel, frequency, policy: str = "warn"):
     """DOF amplitudes per unit road input at each wheel: ``T`` with shape (..., n_dof, n_in)
     [m/m], and the tires' damping at ``frequency``."""
     f = np.asarray(check_frequency(frequency), dtype=float)
-    G, H = model.stacked()
-    if G.ndim == 2 and f.size * len(model.inputs) >= COMPILED_MIN_POINTS / 4:
-        # the compiled kernel, one right-hand side per wheel's unit road input
-        from .compiled import solve_grid
-
+    ni = len(model.inputs)
+    if f.size * ni >= COMPILED_MIN_POINTS / 4:  # one right-hand side per wheel's unit road
         k, c = model.coefficients(f, policy)
-        E, n = G.shape
-        ni = len(model.inputs)
-        mass = np.stack(np.broadcast_arrays(*[np.asarray(model.values[m], float)
-                                              for m in model.masses]), axis=-1)
-        lead = np.broadcast_shapes(k.shape[:-1], c.shape[:-1], mass.shape[:-1], f.shape)
-        N = int(np.prod(lead))
-
-        def flat(x, last):
-            return np.broadcast_to(x, lead + (last,)).reshape(N, last)
-
-        eye = np.broadcast_to(np.eye(ni, dtype=complex), (N, ni, ni))
-        X = solve_grid(G, H, flat(k, E), flat(c, E), flat(mass, n),
-                       np.broadcast_to(2 * np.pi * f, lead).reshape(N), eye)
-        return X.reshape(lead + (n, ni))
+        X = _compiled_solve(model, k, c, 2 * np.pi * f, np.eye(ni, dtype=complex),
+                            min_points=0)
+        if X is not None:
+            return X
     return _transfer_numpy(model, f, policy)
 
 
@@ -257,9 +244,8 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     w = 2 * np.pi * f
     U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
     k, c = model.coefficients(f, policy)
-    X = _compiled_solve(model, k, c, w, U)
-    if X is None:
-        X = _numpy_solve(model, f, U, policy)
+    X = _compiled_solve(model, k, c, w, U[..., None])
+    X = _numpy_solve(model, f, U, policy) if X is None else X[..., 0]
     return _response(model, f, Z, w, U, X, k, c)
 
 
@@ -267,32 +253,33 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
 COMPILED_MIN_POINTS = 20_000
 
 
-def _compiled_solve(model, k, c, w, U):
-    """The compiled point-by-point solve for a large grid with scalar geometry, else None
-    (``k``, ``c``: the elements' coefficients, :meth:`VehicleModel.coefficients`)."""
+def _compiled_solve(model, k, c, w, U, min_points: int = None):
+    """The compiled point-by-point solve (:mod:`regensus.model.compiled`) of a grid with
+    scalar geometry and at least ``min_points`` points (default ``COMPILED_MIN_POINTS``), else
+    None. ``k``, ``c``: the elements' coefficients (:meth:`VehicleModel.coefficients`); ``U``
+    (..., n_in, R): R road-input vectors. Returns the DOF amplitudes (..., n_dof, R)."""
     G, H = model.stacked()
     if G.ndim != 2:
         return None
-    mass = np.stack(np.broadcast_arrays(*[np.asarray(model.values[m], float)
-                                          for m in model.masses]), axis=-1)
+    mass = model.mass_vector()
     try:
         lead = np.broadcast_shapes(k.shape[:-1], c.shape[:-1], mass.shape[:-1], w.shape,
-                                   U.shape[:-1])
+                                   U.shape[:-2])
     except ValueError:
         raise RegensusInputError("frequency, amplitude, speed and the parameter arrays do not "
                                  "broadcast together") from None
     N = int(np.prod(lead))
-    if N < COMPILED_MIN_POINTS:
+    if N < (COMPILED_MIN_POINTS if min_points is None else min_points):
         return None
     from .compiled import solve_grid
 
-    def flat(x, last):
-        return np.broadcast_to(x, lead + (last,)).reshape(N, last)
+    def flat(x, tail):
+        return np.broadcast_to(x, lead + tail).reshape((N,) + tail)
 
     E, n = G.shape
-    X = solve_grid(G, H, flat(k, E), flat(c, E), flat(mass, n),
-                   np.broadcast_to(w, lead).reshape(N), flat(U, H.shape[1])[..., None])
-    return X[..., 0].reshape(lead + (n,))
+    X = solve_grid(G, H, flat(k, (E,)), flat(c, (E,)), flat(mass, (n,)), flat(w, ()),
+                   flat(U, U.shape[-2:]))
+    return X.reshape(lead + X.shape[1:])
 
 
 def _numpy_solve(model, f, U, policy):

@@ -191,6 +191,11 @@ class VehicleModel:
         c = np.stack(np.broadcast_arrays(*[np.asarray(b, float) for _, b in pairs]), axis=-1)
         return k, c
 
+    def mass_vector(self):
+        """Each coordinate's mass or inertia, shape (..., n_dof) [kg or kg·m^2]."""
+        return np.stack(np.broadcast_arrays(*[np.asarray(self.values[m], float)
+                                              for m in self.masses]), axis=-1)
+
     def matrices(self, frequency=None, policy: str = "warn", c_t=None, without=()) -> dict:
         """``M, K, C, K_u, C_u`` [SI], broadcast over the parameters and ``frequency`` [Hz]
         (the tires' damping depends on it), each with the last two axes the matrix; ``c_t``
@@ -201,9 +206,7 @@ class VehicleModel:
         """
         n, ni = len(self.dofs), len(self.inputs)
         f = None if frequency is None else np.asarray(frequency, dtype=float)
-        mass = np.stack(np.broadcast_arrays(*[np.asarray(self.values[m], float)
-                                              for m in self.masses]), axis=-1)
-        M = mass[..., :, None] * np.eye(n)
+        M = self.mass_vector()[..., :, None] * np.eye(n)
         G, H = self.stacked()
         k, c = self.coefficients(f, policy, c_t, without)
         if G.ndim == 2:  # scalar geometry: products with the (E, n, n) outer products
