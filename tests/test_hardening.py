@@ -458,3 +458,15 @@ def _run(args, cwd: Path, timeout: float = 60):
                           capture_output=True, text=True, timeout=timeout,
                           env={**os.environ, "MPLBACKEND": "Agg"})
     return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_e20_objective_takes_the_documented_ranges(paper):
+    """The optimisation API refuses a frequency or amplitude outside the documented ranges,
+    as the command line does."""
+    from regensus.objective import WEIGHT_PRESETS
+    from regensus.optimize import optimize
+
+    with pytest.raises(RegensusInputError, match="frequency = 1e-300 Hz is outside"):
+        optimize(paper, 1e-300, WEIGHT_PRESETS["1hz"], method="exact")
+    with pytest.raises(RegensusInputError, match="amplitude = 1e\\+300 m is outside"):
+        optimize(paper, 1.0, WEIGHT_PRESETS["1hz"], method="exact", amplitude=1e300)

@@ -14,24 +14,3 @@ class RegensusInputError(ValueError):
 
 class ExtrapolationWarning(UserWarning):
     """A model (the tire damping law) was evaluated outside the band in which it was fitted."""
-
-
-def check_positive(value, name: str, unit: str):
-    """Return ``value`` as a float array after checking every element is finite and > 0.
-
-    Raises
-    ------
-    RegensusInputError
-        Naming the first bad value, its unit and what is allowed.
-    """
-    import numpy as np
-
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise RegensusInputError(f"{name} = {value!r} [{unit}] is not a number") from None
-    bad = ~(np.isfinite(arr) & (arr > 0))
-    if np.any(bad):
-        v = arr[bad].ravel()[0] if arr.ndim else float(arr)
-        raise RegensusInputError(f"{name} = {v:g} {unit} is not allowed: it must be finite and > 0")
-    return arr

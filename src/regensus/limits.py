@@ -147,10 +147,7 @@ def as_float_array(value, name: str, unit: str, *, complex_ok: bool = False) -> 
     if arr.dtype.kind not in "iuf":
         raise RegensusInputError(
             f"{name} [{unit}] must be real numbers, got {arr.dtype} data")
-    try:
-        return arr.astype(float)
-    except OverflowError:  # pragma: no cover - int64 always converts
-        raise RegensusInputError(f"{name} [{unit}] is too large") from None
+    return arr.astype(float)
 
 
 def check_count(value, name: str, low: int, high: int, what: str = "") -> int:

@@ -27,10 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import RegensusInputError, check_positive
+from .errors import RegensusInputError
 from .harmonic import KERNEL_KEYS, closed_form
+from .limits import AMPLITUDE, check_range
 from .model import motor
 from .params import Params
+from .tire import check_frequency
 
 FORMS = ("ratio", "deficit", "printed")
 #: Table 2 of the paper: (r1, r2, r3) at the body (1 Hz) and wheel (10 Hz) resonances
@@ -143,8 +145,8 @@ class Objective:
         if "R_L" in variables and "c_eq" in variables:
             raise RegensusInputError("design variables R_L and c_eq both set the motor damping")
         self.params = params
-        self.frequency = np.atleast_1d(check_positive(frequency, "frequency", "Hz"))
-        self.amplitude = np.broadcast_to(check_positive(amplitude, "amplitude", "m"),
+        self.frequency = np.atleast_1d(check_frequency(frequency))
+        self.amplitude = np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE),
                                          self.frequency.shape)
         self.weights = check_weights(weights)
         self.form = form
@@ -286,8 +288,6 @@ class VehicleObjective(Objective):
     def __init__(self, model, frequency, weights=WEIGHT_PRESETS["1hz"], form="ratio",
                  amplitude=0.015, constraints: Constraints | None = None, variables=(),
                  speed=None, policy="warn"):
-        from .tire import check_frequency
-
         if form not in FORMS:
             raise RegensusInputError(f"objective form {form!r}; available: {', '.join(FORMS)}")
         if not variables:
@@ -303,7 +303,7 @@ class VehicleObjective(Objective):
         self.model = model
         self.params = model
         self.frequency = np.atleast_1d(check_frequency(frequency))
-        self.amplitude = np.broadcast_to(check_positive(amplitude, "amplitude", "m"),
+        self.amplitude = np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE),
                                          self.frequency.shape)
         self.weights = check_weights(weights)
         self.form = form
