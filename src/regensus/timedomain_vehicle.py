@@ -98,6 +98,7 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
     road = np.zeros((n_t, n_in))
     vel = np.zeros((n_t, len(model.elements)))
     force = np.zeros_like(vel)
+    damping = np.zeros_like(vel)  # each element's damping force c delta', line by line
     road_vel = np.zeros((n_t, n_in))
     step = max(1, chunk // max(1, f.size))
     for a in range(0, n_t, step):
@@ -108,18 +109,11 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
         road_vel[a:a + step] = (e @ (1j * w[:, None] * U)).real
         vel[a:a + step] = (e @ V).real
         force[a:a + step] = (e @ F).real
-    power = {}
-    for i, el in enumerate(model.elements):
-        if el.kind == "spring":  # stores energy: its force times its rate has zero mean
-            continue
-        if el.kind == "tire":  # the damping part only: c_t's force, line by line
-            damping = (F[:, i] - k[:, i] * D[:, i])
-            fd = np.zeros(n_t)
-            for a in range(0, n_t, step):
-                fd[a:a + step] = (np.exp(1j * np.outer(t[a:a + step], w)) @ damping).real
-            power[el.name] = fd * vel[:, i]
-        else:
-            power[el.name] = force[:, i] * vel[:, i]
+        damping[a:a + step] = (e @ (c * V)).real
+    # the power each element dissipates: its damping force times its rate (a spring stores
+    # energy and dissipates none; a tire's c_t differs line by line, hence the sum per line)
+    power = {el.name: damping[:, i] * vel[:, i] for i, el in enumerate(model.elements)
+             if el.kind != "spring"}
     # the road's power: each tire's force on the road times the road's velocity there
     p_road = np.zeros(n_t)
     for i, el in enumerate(model.elements):
