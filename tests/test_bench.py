@@ -156,7 +156,10 @@ def test_cli_bench_and_compare(run_cli, tmp_path):
     for key in ("frequency", "amplitude", "c_s", "body_acc_rms", "tire_load_rms",
                 "cap_voltage_rms"):
         assert key in d["rows"][0]
-    assert "SYNTHETIC" in syn.read_text().splitlines()[0]
+    lines = syn.read_text().splitlines()
+    assert lines[0].split(",")[-1] == "source" and "SYNTHETIC" in lines[1]
+    assert "SYNTHETIC" in (tmp_path / "synthetic_bench.csv.json").read_text()
+    assert "SYNTHETIC" in load_measured(syn).source
     assert (tmp_path / "b" / "fig7_bench.png").exists()
     status, out, err = run_cli("compare", "--measured", syn, "--protocol", proto, "--json",
                                "--out", tmp_path / "c")

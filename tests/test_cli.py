@@ -53,11 +53,13 @@ def test_sweep_csv_and_npz(tmp_path, run_cli):
                              "--vary", "k_s=10000:20000:3", "--out", out)
     assert status == 0, err
     lines = out.read_text().splitlines()
-    assert lines[0].startswith("#")
-    header = lines[1].split(",")
+    header = lines[0].split(",")
     assert header[:3] == ["frequency [Hz]", "k_s [N/m]", "c_s [N·s/m]"]
     assert "eta [1]" in header and "tire_load_rms [N]" in header
-    assert len(lines) == 2 + 30 * 3 * 3
+    assert len(lines) == 1 + 30 * 3 * 3
+    meta = json.loads((tmp_path / "grid.csv.json").read_text())
+    assert meta["units"]["eta [1]"] == "1" and meta["parameters"]["name"] == "paper"
+    assert meta["axes"] == ["frequency", "k_s", "c_s"]
     row = dict(zip(header, lines[2].split(",")))
     p = regensus.preset().replace(c_s=float(row["c_s [N·s/m]"]), k_s=float(row["k_s [N/m]"]))
     ref = regensus.harmonic_response(p, float(row["frequency [Hz]"]))
@@ -130,7 +132,9 @@ def test_params_diff(run_cli, tmp_path):
     regensus.preset().replace(c_s=400.0).save(other)
     status, out, _ = run_cli("params", "diff", other, "--json")
     assert status == 0
-    assert json.loads(out) == {"c_s": {"this": 1000.0, "other": 400.0, "unit": "N·s/m"}}
+    doc = json.loads(out)
+    assert doc.pop("units") == {"c_s": "N·s/m"}
+    assert doc == {"c_s": {"this": 1000.0, "other": 400.0, "unit": "N·s/m"}}
 
 
 def test_every_subcommand_help_teaches(capsys):

@@ -53,7 +53,7 @@ def test_a1_sweep_streams_in_chunks(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(cli_model, "SWEEP_CHUNK", 7)  # many chunks for a small grid
     out = tmp_path / "g.csv"
     assert main(["sweep", "--freq", "0.5:15:13", "--cs", "100,400,900", "--out", str(out)]) == 0
-    rows = [line.split(",") for line in out.read_text().splitlines()[2:]]
+    rows = [line.split(",") for line in out.read_text().splitlines()[1:]]
     assert len(rows) == 39
     f = np.array([float(r[0]) for r in rows])
     cs = np.array([float(r[1]) for r in rows])

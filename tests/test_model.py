@@ -336,7 +336,7 @@ def test_cli_simulate_vehicle(run_cli, tmp_path):
     d = json.loads(out)
     assert d["seed"] == 3 and d["p_in"] == pytest.approx(sum(d["mean_power"].values()),
                                                          rel=1e-6)
-    header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[1]
+    header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[0]
     assert "acc_theta [rad/s^2]" in header and "road_rear [m]" in header
     for args, fragment in [(["--road", "sine:1:0.01:1"], "one sampled road"),
                            (["--road-class", "C", "--speed", "20"], "--duration"),

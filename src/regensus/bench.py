@@ -18,6 +18,7 @@ from .errors import RegensusInputError
 from .fileio import read_toml, rows_to_columns, with_units
 from .harmonic import harmonic_response
 from .harvester import Supercap, simulate_supercap
+from .labelled import Labelled
 from .limits import (
     AMPLITUDE,
     DAMPING,
@@ -34,6 +35,15 @@ from .limits import (
     toml_numbers,
 )
 from .params import Params
+
+__all__ = [
+    "Protocol",
+    "load_protocol",
+    "run_bench",
+    "BenchResult",
+    "check_protocol_work",
+]
+
 
 PAPER_FREQUENCIES = (0.5,) + tuple(float(f) for f in range(1, 16))
 PAPER_DAMPERS = (200.0, 400.0, 1000.0)
@@ -153,8 +163,8 @@ def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn"
                  "or a small capacitance make the harvester's equations stiff")
 
 
-@dataclass
-class BenchResult:
+@dataclass(repr=False)
+class BenchResult(Labelled):
     """Fig. 7: per frequency and damper, the three RMS figures; and the linear model's."""
 
     rows: list  #: dicts with frequency, amplitude, c_s, body_acc_rms, tire_load_rms,
@@ -177,6 +187,50 @@ class BenchResult:
              "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
              "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
              "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool"}
+
+    ROWS = ("frequency", "c_s")
+
+    def to_xarray(self):
+        """The bench as an ``xarray.Dataset`` on ``(frequency, c_s)``; the amplitude is a
+        coordinate along ``frequency``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        d = ("frequency", "c_s")
+        variables = {}
+        for key, unit in self.UNITS.items():
+            if key in ("frequency", "amplitude", "c_s"):
+                continue
+            f, cs, values = self.array(key)
+            variables[key] = var(d, values.astype(bool) if unit == "bool" else values,
+                                 "1" if unit == "bool" else unit, key.replace("_", " "))
+        return dataset(variables, {
+            "frequency": var(("frequency",), f, "Hz", "excitation frequency"),
+            "c_s": var(("c_s",), cs, "N·s/m", "hydraulic damper coefficient"),
+            "amplitude": var(("frequency",), self.protocol.amplitude(f), "m",
+                             "road amplitude Z")},
+            {"title": "regensus simulated bench (supercapacitor load)",
+             "protocol": self.protocol.to_dict(), "energy_balance": self.energy_balance})
+
+    def headline(self) -> dict:
+        f = self.findings()
+        return {"points": (len(self.rows), ""), "balanced_damper": (f["balanced_damper"], "N·s/m"),
+                "energy_balance": (self.energy_balance, "1")}
+
+    def plot(self, ax=None):
+        """Fig. 7 (see :func:`regensus.plots.fig7_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import fig7_figure
+
+        return fig7_figure(self, ax=ax)
 
     def columns(self):
         """The rows as CSV columns, each header with its unit."""

@@ -11,6 +11,7 @@ import io
 import json
 import math
 import os
+import re
 import shutil
 import stat
 import tempfile
@@ -225,26 +226,55 @@ def to_json(obj, indent: int | None = 2) -> str:
                       ensure_ascii=False)
 
 
-def write_json(path: str | os.PathLike, obj) -> Path:
-    """Write ``obj`` as JSON to ``path`` atomically."""
+def write_json(path: str | os.PathLike, obj, units: bool = False) -> Path:
+    """Write ``obj`` as JSON to ``path`` atomically; with ``units``, a dict gains the
+    ``units`` map of its keys (:func:`regensus.units.units_of`)."""
+    if units and isinstance(obj, dict):
+        from .units import with_units_map
+
+        obj = with_units_map(obj)
     return write_text(path, to_json(obj) + "\n")
 
 
-def csv_text(columns: Mapping[str, Sequence], header_comment: Sequence[str] = ()) -> str:
-    """CSV text of equal-length columns; ``header_comment`` lines are prefixed with ``#``."""
+def csv_text(columns: Mapping[str, Sequence]) -> str:
+    """CSV text of equal-length columns: one header row, then the rows (no comment lines, so
+    that ``pandas.read_csv(path)`` reads it as it is)."""
     names = list(columns)
     data = [np.asarray(columns[n]).ravel() for n in names]
     n = {len(d) for d in data}
     if len(n) > 1:
         raise ValueError(f"columns of unequal length: {dict(zip(names, map(len, data)))}")
     buf = io.StringIO()
-    for line in header_comment:
-        buf.write(f"# {line}\n")
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(names)
     for row in zip(*data):
         writer.writerow([_fmt(v) for v in row])
     return buf.getvalue()
+
+
+_UNIT_IN_NAME = re.compile(r"^(?P<name>.*?) \[(?P<unit>[^\[\]]*)\]$")
+
+
+def sidecar_path(path: str | os.PathLike) -> Path:
+    """The metadata sidecar of a CSV file: ``name.csv.json`` beside it."""
+    path = Path(path)
+    return path.with_name(path.name + ".json")
+
+
+def csv_metadata(path: str | os.PathLike, names: Sequence[str], notes: Sequence[str] = (),
+                 meta: Mapping | None = None) -> dict:
+    """The sidecar document of a CSV: its columns, their units (from the ``name [unit]``
+    headers), notes, the regensus version and what the caller adds (``meta``: parameters,
+    model, seed, ...)."""
+    from . import __version__
+
+    units = {}
+    for n in names:
+        m = _UNIT_IN_NAME.match(n)
+        units[n] = m.group("unit") if m else ""
+    return {"file": Path(path).name, "format": "CSV: one header row, no comment lines",
+            "columns": list(names), "units": units, "notes": list(notes),
+            "regensus_version": __version__, **(dict(meta) if meta else {})}
 
 
 def _fmt(v) -> str:
@@ -267,9 +297,12 @@ def rows_to_columns(rows: Sequence[Mapping]) -> dict:
 
 
 def write_csv(path: str | os.PathLike, columns: Mapping[str, Sequence],
-              header_comment: Sequence[str] = ()) -> Path:
-    """Write equal-length ``columns`` as CSV to ``path`` atomically."""
-    return write_text(path, csv_text(columns, header_comment))
+              notes: Sequence[str] = (), meta: Mapping | None = None) -> Path:
+    """Write equal-length ``columns`` as CSV to ``path`` atomically, and its metadata (units,
+    ``notes``, ``meta``, version) to the JSON sidecar ``path.json``."""
+    out = write_text(path, csv_text(columns))
+    write_json(sidecar_path(path), csv_metadata(path, list(columns), notes, meta))
+    return out
 
 
 def _dir_mode() -> int:
@@ -277,17 +310,32 @@ def _dir_mode() -> int:
 
 
 def write_csv_chunks(path: str | os.PathLike, names: Sequence[str], chunks,
-                     header_comment: Sequence[str] = ()) -> Path:
+                     notes: Sequence[str] = (), meta: Mapping | None = None) -> Path:
     """Write CSV to ``path`` atomically from an iterable of column chunks (each a list of
-    equal-length arrays in the order of ``names``): memory stays that of one chunk."""
+    equal-length arrays in the order of ``names``): memory stays that of one chunk. The
+    metadata goes to the JSON sidecar ``path.json``, as with :func:`write_csv`."""
     with atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
-        for line in header_comment:
-            fh.write(f"# {line}\n")
         writer = csv.writer(fh, lineterminator="\n")
         writer.writerow(list(names))
         for cols in chunks:
             data = [np.asarray(c).ravel() for c in cols]
             writer.writerows([_fmt(v) for v in row] for row in zip(*data))
+    write_json(sidecar_path(path), csv_metadata(path, list(names), notes, meta))
+    return Path(path)
+
+
+def write_netcdf(path: str | os.PathLike, ds) -> Path:
+    """Write the ``xarray.Dataset`` ``ds`` as NetCDF-4 (h5netcdf) to ``path`` atomically."""
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+    return Path(path)
+
+
+def write_parquet(path: str | os.PathLike, frame) -> Path:
+    """Write the ``pandas.DataFrame`` ``frame`` as Parquet (pyarrow) to ``path`` atomically;
+    ``frame.attrs`` (units, metadata) are kept in the file's metadata."""
+    with atomic_path(path) as tmp:
+        frame.to_parquet(tmp, engine="pyarrow", index=False)
     return Path(path)
 
 

@@ -18,9 +18,19 @@ from typing import Any
 import numpy as np
 
 from .errors import RegensusInputError
+from .labelled import Labelled
 from .limits import AMPLITUDE, check_range
 from .params import Params
 from .tire import check_frequency
+
+__all__ = [
+    "harmonic_response",
+    "sweep",
+    "closed_form",
+    "HarmonicResponse",
+    "ETA_UNDEFINED",
+]
+
 
 SQRT2 = np.sqrt(2.0)
 
@@ -139,8 +149,8 @@ def _block(v, shape, axis, start, step):
     return v[tuple(index)]
 
 
-@dataclass(frozen=True)
-class HarmonicResponse:
+@dataclass(frozen=True, repr=False)
+class HarmonicResponse(Labelled):
     """Steady-state response to ``z_g = Z sin(2 pi f t)``; every field broadcasts.
 
     Peaks are amplitudes of the harmonic; RMS values are peak / sqrt(2) (reading 3 of docs/model.md)
@@ -176,6 +186,76 @@ class HarmonicResponse:
         tire_load_rms="N", tire_force_peak="N", tire_force_rms="N", stroke_peak="m",
         stroke_rms="m", stroke_velocity_rms="m/s",
     )
+
+    #: what each key is, for the labelled outputs
+    LONG_NAMES = dict(
+        frequency="excitation frequency", amplitude="road amplitude Z",
+        eta="energy efficiency P_out / (P_cs + P_ct + P_out)",
+        p_cs="mean power of the hydraulic damper", p_ct="mean power of the tire damping",
+        p_out="mean mechanical power of the motor", p_electric="mean electrical power",
+        p_load="mean power to the load R_L", p_coil="mean Joule heat in the coil R_m",
+        p_conversion="mean electromechanical conversion loss",
+        p_in="mean power from the road", c_t="tire damping",
+        c_eq="equivalent motor damping k_e k_f / (R_m + R_L)",
+        body_acc_peak="body acceleration amplitude", body_acc_rms="RMS body acceleration",
+        tire_load_peak="tire dynamic load amplitude", tire_load_rms="RMS tire dynamic load",
+        tire_force_peak="dynamic tire force amplitude (spring and damping)",
+        tire_force_rms="RMS dynamic tire force", stroke_peak="suspension stroke amplitude",
+        stroke_rms="RMS suspension stroke",
+        stroke_velocity_rms="RMS suspension relative velocity",
+    )
+
+    def to_xarray(self):
+        """The response as an ``xarray.Dataset``: one variable per key of :attr:`KEYS`.
+
+        The axes are named after the inputs that vary along them: ``frequency``, ``amplitude``
+        and any parameter given as an array (a sweep over ``c_s`` gives a ``c_s`` axis).
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and long names in each variable's ``attrs``; the parameter set and the
+            lift-off threshold in the dataset's ``attrs``.
+        """
+        from .labelled import broadcast_axes, dataset, var
+        from .params import FIELD_BY_NAME
+
+        values = {k: np.asarray(getattr(self, k)) for k in self.KEYS}
+        shape = np.broadcast_shapes(*(v.shape for v in values.values()))
+        inputs = {"frequency": (self.frequency, "Hz", self.LONG_NAMES["frequency"]),
+                  "amplitude": (self.amplitude, "m", self.LONG_NAMES["amplitude"])}
+        for name, v in self.params.values().items():
+            if np.ndim(v):
+                inputs[name] = (v, FIELD_BY_NAME[name].unit, FIELD_BY_NAME[name].description)
+        dims, coords = broadcast_axes(shape, inputs)
+        variables = {k: var(dims, np.broadcast_to(values[k], shape), self.UNITS[k],
+                            self.LONG_NAMES[k])
+                     for k in self.KEYS if k not in ("frequency", "amplitude")}
+        variables["lift_off"] = var(dims, np.broadcast_to(self.lift_off, shape), "1",
+                                    "the dynamic tire force reaches the static wheel load")
+        return dataset(variables, coords, {
+            "title": "regensus harmonic response of the quarter car",
+            "parameter_set": self.params.name,
+            "parameters": {k: v for k, v in self.params.to_dict().items()},
+            "static_wheel_load_N": _plain(self.static_wheel_load)})
+
+    def headline(self) -> dict:
+        return {"frequency": (np.asarray(self.frequency), "Hz"),
+                "eta": (np.asarray(self.eta), "1"), "p_out": (np.asarray(self.p_out), "W"),
+                "body_acc_rms": (np.asarray(self.body_acc_rms), "m/s^2"),
+                "tire_load_rms": (np.asarray(self.tire_load_rms), "N")}
+
+    def plot(self, ax=None):
+        """``eta`` and the motor's power against frequency (see
+        :func:`regensus.plots.harmonic_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import harmonic_figure
+
+        return harmonic_figure(self, ax=ax)
 
     @property
     def omega(self):
@@ -288,6 +368,44 @@ def _plain(x):
 
 def _scalar(x):
     return x[()] if isinstance(x, np.ndarray) and x.ndim == 0 else x
+
+
+def sweep(params: Params, frequency, *, amplitude=0.015, policy: str = "warn",
+          **values) -> HarmonicResponse:
+    """The response over the full grid of ``frequency`` and each of ``values``.
+
+    Parameters
+    ----------
+    params : Params
+        Base set (scalar).
+    frequency : array_like
+        Frequencies [Hz], the first axis of the grid.
+    amplitude : float
+        Road amplitude ``Z`` [m].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy outside ``[f_min, f_max]``.
+    **values : array_like
+        Parameter name -> its values [its SI unit]; each is a further axis, in the order given.
+
+    Returns
+    -------
+    HarmonicResponse
+        On the open grid: ``to_xarray()`` names the axes ``frequency`` and the parameters.
+
+    Examples
+    --------
+    >>> import numpy as np, regensus
+    >>> from regensus.harmonic import sweep
+    >>> r = sweep(regensus.preset(), np.linspace(1, 10, 4), c_s=[500.0, 1000.0])
+    >>> r.to_xarray()["eta"].dims
+    ('frequency', 'c_s')
+    """
+    axes = [np.atleast_1d(np.asarray(frequency, float))]
+    axes += [np.atleast_1d(np.asarray(v, float)) for v in values.values()]
+    n = len(axes)
+    grid = [a.reshape((-1,) + (1,) * (n - 1 - i)) for i, a in enumerate(axes)]
+    p = params.replace(**dict(zip(values, grid[1:]))) if values else params
+    return harmonic_response(p, grid[0], amplitude, policy=policy)
 
 
 def harmonic_response(params: Params, frequency, amplitude=0.015,

@@ -29,6 +29,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from .errors import RegensusInputError
+from .labelled import Labelled
 from .limits import (
     CAPACITANCE,
     DURATION,
@@ -40,6 +41,15 @@ from .limits import (
     check_range,
 )
 from .params import Params
+
+__all__ = [
+    "Supercap",
+    "HarvestRun",
+    "simulate_supercap",
+    "simulate_supercap_road",
+    "estimate_steps",
+]
+
 
 
 @dataclass(frozen=True)
@@ -94,8 +104,8 @@ _ENERGY_KEYS = ("w_motor", "e_electric", "e_coil", "e_esr", "e_diode", "e_leak",
                 "e_in", "e_cs", "e_ct")
 
 
-@dataclass
-class HarvestRun:
+@dataclass(repr=False)
+class HarvestRun(Labelled):
     """Time histories (sampled) and energy books of a batch of cases."""
 
     t: np.ndarray  #: [s]
@@ -115,6 +125,45 @@ class HarvestRun:
     tire_velocity: np.ndarray = None  #: dz_t/dt - dz_g/dt, (cases, samples) [m/s]
     c_t: np.ndarray = None  #: per case [N·s/m]
     final_state: np.ndarray = None  #: (5, cases): z_s, z_t, v_s, v_t, v_c at the end
+
+    ROWS = ("case", "time")
+    #: the histories of :meth:`to_xarray`: name -> (unit, long name)
+    SERIES = {"body_acc": ("m/s^2", "body acceleration"), "tire_load": ("N", "tire dynamic load"),
+              "cap_voltage": ("V", "capacitor terminal voltage v_c + ESR i"),
+              "v_c": ("V", "internal capacitor voltage"), "current": ("A", "rectified current"),
+              "stroke_velocity": ("m/s", "suspension relative velocity"),
+              "motor_force": ("N", "motor force"),
+              "tire_velocity": ("m/s", "wheel velocity relative to the road")}
+
+    def to_xarray(self):
+        """The batch as an ``xarray.Dataset`` on ``(case, time)``; the cases' frequency,
+        amplitude and damper as coordinates, the energy books per case [J].
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        d = ("case", "time")
+        variables = {k: var(d, getattr(self, k), unit, long_name)
+                     for k, (unit, long_name) in self.SERIES.items()
+                     if getattr(self, k) is not None}
+        for k, v in self.energies.items():
+            variables[f"energy[{k}]"] = var(("case",), np.broadcast_to(v, self.c_s.shape), "J",
+                                            f"energy book: {k}")
+        coords = {"case": var(("case",), np.arange(self.c_s.size)),
+                  "time": var(("time",), self.t, "s", "time"),
+                  "frequency": var(("case",), self.frequency, "Hz", "excitation frequency"),
+                  "amplitude": var(("case",), self.amplitude, "m", "road amplitude Z"),
+                  "c_s": var(("case",), self.c_s, "N·s/m", "hydraulic damper coefficient")}
+        return dataset(variables, coords, {"title": "regensus supercapacitor harvester",
+                                           "supercap": self.supercap.to_dict(),
+                                           "solver": self.solver})
+
+    def headline(self) -> dict:
+        return {"cases": (self.c_s.size, ""), "duration": (float(self.t[-1] - self.t[0]), "s"),
+                "stored_cap": (np.asarray(self.energies["stored_cap"]), "J")}
 
     def balance(self) -> dict:
         """Relative residuals of the two energy books, per case [1]."""
@@ -341,7 +390,7 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
                       final_state=Y[:_N_MECH, :, -1])
 
 
-#: stability limit of RK45 on the negative real axis, |lambda| h (Hairer-Wanner)
+#: stability limit of RK45 on the negative real axis, abs(lambda) h (Hairer-Wanner)
 RK45_STABILITY = 3.3
 
 

@@ -58,6 +58,9 @@ SWEEP_CHUNK = 131_072
 #: approximate CSV bytes per sweep point (23 columns) and NPZ bytes per point (8 B per column)
 SWEEP_CSV_BYTES_PER_POINT = 450
 SWEEP_NPZ_BYTES_PER_POINT = 8 * 23
+#: sweep points written as NetCDF or Parquet: the labelled grid is held in memory whole
+#: (about 200 MB at the limit) before it is written
+MAX_LABELLED_SWEEP_POINTS = 1_000_000
 #: frequencies of a sensitivity study
 MAX_SENSITIVITY_FREQUENCIES = 100_000
 #: OAT levels per parameter

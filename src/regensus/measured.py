@@ -23,12 +23,25 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_csv_table, read_text
+from .labelled import Labelled
 from .limits import FREQUENCY, MAX_MEASURED_ROWS
+
+__all__ = [
+    "Measurements",
+    "load_measured",
+    "compare",
+    "Comparison",
+    "fit_statistics",
+    "synthetic_measurements",
+]
+
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
 UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
          "tire_load_rms": "N", "cap_voltage_rms": "V"}
 TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
+#: an optional text column of a results table: where each row comes from (``synthetic ...``)
+SOURCE_COLUMN = "source"
 #: units of a comparison row (CSV headers carry them)
 COMPARISON_UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m",
                     **{q + s: UNITS[q] for q in QUANTITIES for s in ("", "_sim")}}
@@ -83,7 +96,7 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
         raise RegensusInputError(f"{path}:{header_no}: a column is named twice")
     if "time_s" in header:
         return _load_series(path, header_no, body, header, window)
-    unknown = [h for h in header if h not in TABLE_COLUMNS]
+    unknown = [h for h in header if h not in TABLE_COLUMNS + (SOURCE_COLUMN,)]
     if unknown:
         raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
                                  f"{', '.join(TABLE_COLUMNS)} (or time_s for a time series)")
@@ -93,13 +106,15 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
     if len(body) > MAX_MEASURED_ROWS:
         raise RegensusInputError(f"measured file {str(path)!r} has {len(body)} rows, more than "
                                  f"the limit of {MAX_MEASURED_ROWS}")
-    rows, seen = [], {}
+    rows, seen, sources = [], {}, set()
     for lineno, cells in body:
         where = f"{path}:{lineno}"
         if len(cells) != len(header):
             raise RegensusInputError(f"{where}: {len(cells)} fields, the header has "
                                      f"{len(header)}")
-        vals = {h: _number(c, h, where) for h, c in zip(header, cells)}
+        vals = {h: _number(c, h, where) for h, c in zip(header, cells) if h != SOURCE_COLUMN}
+        if SOURCE_COLUMN in header:
+            sources.add(cells[header.index(SOURCE_COLUMN)].strip())
         if np.isnan(vals["frequency_hz"]) or np.isnan(vals["c_s"]):
             raise RegensusInputError(f"{where}: frequency_hz and c_s must be given")
         amp = vals.get("amplitude_m", float("nan"))
@@ -117,7 +132,9 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
                      **{q: vals.get(q, float("nan")) for q in QUANTITIES}})
     if not rows:
         raise RegensusInputError(f"measured file {str(path)!r} has a header but no rows")
-    return Measurements(rows=rows, source=str(path), kind="table")
+    label = str(path) + (f" ({'; '.join(sorted(s for s in sources if s))})"
+                         if any(sources) else "")
+    return Measurements(rows=rows, source=label, kind="table")
 
 
 def _load_series(path, header_no, body, header, window):
@@ -180,7 +197,53 @@ def fit_statistics(measured, simulated) -> dict:
             "r2": 1 - ss_res / ss_tot if ss_tot > 0 else None}
 
 
-def compare(params, measurements: Measurements, protocol=None, policy="warn") -> dict:
+class Comparison(Labelled, dict):
+    """Measured against simulated, per point and per quantity: ``rows``, ``statistics``,
+    ``source``, ``kind``, ``protocol``. A dict, as the JSON output is, with the labelled views
+    of every result."""
+
+    ROWS = ("point",)
+    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+             "tire_load_rms": "N", "cap_voltage_rms": "V"}
+
+    def to_dict(self) -> dict:
+        """The plain dict (JSON-ready)."""
+        return dict(self)
+
+    def _unit(self, key: str) -> str:
+        for base, unit in self.UNITS.items():
+            if key == base or key.startswith(base + "_"):
+                return unit
+        return ""
+
+    def to_xarray(self):
+        """The comparison as an ``xarray.Dataset`` along ``point``; frequency, amplitude and
+        damper as coordinates, the fit statistics in the dataset's ``attrs``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        rows = self["rows"]
+        d = ("point",)
+        coords = {"point": var(d, np.arange(len(rows)))}
+        for k in ("frequency", "amplitude", "c_s"):
+            coords[k] = var(d, [r[k] for r in rows], self.UNITS[k])
+        variables = {k: var(d, np.array([np.nan if r.get(k) is None else r[k] for r in rows],
+                                        float), self._unit(k), k.replace("_", " "))
+                     for k in rows[0] if k not in coords and not isinstance(rows[0][k], str)}
+        return dataset(variables, coords, {
+            "title": "regensus measured against simulated bench", "source": self["source"],
+            "kind": self["kind"], "statistics": self["statistics"]})
+
+    def headline(self) -> dict:
+        return {"points": (len(self["rows"]), ""), "kind": (self["kind"], ""),
+                "source": (str(self["source"]), "")}
+
+
+def compare(params, measurements: Measurements, protocol=None, policy="warn") -> Comparison:
     """Simulate every measured point (supercapacitor bench model) and compare, per quantity."""
     from .bench import Protocol
     from .harmonic import harmonic_response
@@ -203,8 +266,8 @@ def compare(params, measurements: Measurements, protocol=None, policy="warn") ->
                          "body_acc_rms_linear": float(lin.body_acc_rms[i]),
                          "tire_load_rms_linear": float(lin.tire_load_rms[i])})
     stats = {q: fit_statistics([r[q] for r in rows], sim[q]) for q in QUANTITIES}
-    return {"rows": out_rows, "statistics": stats, "source": measurements.source,
-            "kind": measurements.kind, "protocol": protocol.to_dict()}
+    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
+                       "kind": measurements.kind, "protocol": protocol.to_dict()})
 
 
 def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:
@@ -214,9 +277,11 @@ def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list
     """
     rng = np.random.default_rng(seed)
     out = []
+    label = f"SYNTHETIC (simulated bench x exp(N(0, {noise:g})), seed {seed}; not a measurement)"
     for r in bench_result.rows:
         row = {"frequency_hz": r["frequency"], "amplitude_m": r["amplitude"], "c_s": r["c_s"]}
         for q in QUANTITIES:
             row[q] = float(r[q] * np.exp(rng.normal(0.0, noise)))
+        row[SOURCE_COLUMN] = label
         out.append(row)
     return out

@@ -34,6 +34,17 @@ from .model import motor
 from .params import Params
 from .tire import check_frequency
 
+__all__ = [
+    "Objective",
+    "VehicleObjective",
+    "Constraints",
+    "WEIGHT_PRESETS",
+    "weights_for",
+    "check_weights",
+    "check_bounds",
+]
+
+
 FORMS = ("ratio", "deficit", "printed")
 #: Table 2 of the paper: (r1, r2, r3) at the body (1 Hz) and wheel (10 Hz) resonances
 WEIGHT_PRESETS = {"1hz": (6.3e4, 3.4e4, 0.0), "10hz": (7.8e4, 0.0, 4.8e4)}

@@ -20,14 +20,30 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from .errors import RegensusInputError
+from .labelled import Labelled
 from .objective import Constraints, Objective, check_bounds
+
+__all__ = [
+    "optimize",
+    "optimize_exact",
+    "particle_swarm",
+    "optimize_vehicle",
+    "OptimizationResult",
+    "damping_schedule",
+    "damping_schedule_vehicle",
+    "Schedule",
+    "default_bounds",
+    "protocol_amplitude",
+    "on_bound",
+]
+
 
 #: the paper's swarm settings (Sec. 4)
 PSO_DEFAULTS = dict(particles=100, iterations=100, c1=2.0, c2=2.0, inertia=0.8)
 
 
-@dataclass
-class OptimizationResult:
+@dataclass(repr=False)
+class OptimizationResult(Labelled):
     """Outcome of one optimisation (one frequency or band)."""
 
     variables: tuple
@@ -71,6 +87,58 @@ class OptimizationResult:
         if self.x_exact is None or "c_s" not in self.variables:
             return None
         return self.x_exact[self.variables.index("c_s")]
+
+    ROWS = ()
+
+    def to_xarray(self):
+        """The optimum as an ``xarray.Dataset``: the design on a ``variable`` axis, its metrics
+        as scalars.
+
+        Returns
+        -------
+        xarray.Dataset
+            Method, form, weights, seed and bounds in the dataset's ``attrs``.
+        """
+        from .labelled import dataset, var
+
+        vs = list(self.variables)
+        coords = {"variable": var(("variable",), vs),
+                  "unit": var(("variable",), [_unit_of(v) for v in vs])}
+        exact = self.x_exact if self.x_exact is not None else [np.nan] * len(vs)
+        variables = {
+            "x_opt": var(("variable",), self.x_opt, "unit column", "optimum found"),
+            "x_exact": var(("variable",), exact, "unit column", "exact optimum (one variable)"),
+            "at_bound": var(("variable",), [bool(self.at_bound.get(v, False)) for v in vs], "1",
+                            "the optimum sits on a bound"),
+        }
+        for k, unit, long_name in (
+                ("eta", "1", "energy efficiency at the optimum"),
+                ("body_acc_rms", "m/s^2", "RMS body acceleration"),
+                ("tire_load_rms", "N", "RMS tire dynamic load"),
+                ("body_acc_peak", "m/s^2", "peak body acceleration"),
+                ("tire_load_peak", "N", "peak tire dynamic load"),
+                ("tire_force_peak", "N", "peak dynamic tire force"),
+                ("static_wheel_load", "N", "static wheel load"),
+                ("objective", "1", "objective value"),
+                ("violation", "1", "summed relative excess over the constraint limits")):
+            variables[k] = var((), getattr(self, k), unit, long_name)
+        variables["feasible"] = var((), self.feasible, "1", "the constraints hold")
+        variables["lift_off"] = var((), self.lift_off, "1", "the wheel leaves the road")
+        variables["gap"] = var((), np.nan if self.gap is None else self.gap, "1",
+                               "relative gap of the objective to the exact optimum's")
+        return dataset(variables, coords, {
+            "title": "regensus damper optimisation", "method": self.method, "form": self.form,
+            "objective": self.objective_text, "weights": list(self.weights),
+            "seed": self.seed, "evaluations": self.evaluations,
+            "frequency_Hz": list(self.frequency), "amplitude_m": list(self.amplitude),
+            "bounds": self.bounds, "constraints": self.constraints})
+
+    def headline(self) -> dict:
+        out = {v: (x, _unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
+        out.update(eta=(self.eta, "1"), body_acc_rms=(self.body_acc_rms, "m/s^2"),
+                   tire_load_rms=(self.tire_load_rms, "N"), feasible=(self.feasible, ""),
+                   method=(self.method, ""))
+        return out
 
     def to_dict(self) -> dict:
         d = asdict(self)
@@ -330,8 +398,8 @@ def optimize_vehicle(model, frequency, weights, form="ratio", method="pso", boun
     return _finish(obj, x, "pso", seed, settings, bounds, history=history)
 
 
-@dataclass
-class Schedule:
+@dataclass(repr=False)
+class Schedule(Labelled):
     """The optimal damper frequency by frequency."""
 
     frequency: np.ndarray  #: [Hz]
@@ -349,6 +417,48 @@ class Schedule:
     bounds: tuple
     variable: str = "c_s"  #: the design variable of ``c_s_opt`` (a vehicle's, e.g. c_s_front)
 
+    def to_xarray(self):
+        """The schedule as an ``xarray.Dataset`` along ``frequency``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        d = ("frequency",)
+        unit = _unit_of(self.variable)
+        return dataset({
+            "c_s_opt": var(d, self.c_s_opt, unit, f"optimal {self.variable}"),
+            "eta": var(d, self.eta, "1", "energy efficiency at the optimum"),
+            "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
+            "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
+            "objective": var(d, self.objective, "1", "objective value"),
+            "feasible": var(d, self.feasible, "1", "the constraints hold"),
+            "at_bound": var(d, self.at_bound, "1", "the optimum sits on a bound"),
+            "lift_off": var(d, self.lift_off, "1", "the wheel leaves the road"),
+        }, {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
+            "amplitude": var(d, self.amplitude, "m", "road amplitude Z")},
+            {"title": "regensus damping schedule", "variable": self.variable,
+             "weights": list(self.weights), "form": self.form, "bounds": list(self.bounds)})
+
+    def headline(self) -> dict:
+        return {"variable": (self.variable, ""),
+                "c_s_opt": (np.asarray(self.c_s_opt), _unit_of(self.variable)),
+                "frequency": (np.asarray(self.frequency), "Hz"),
+                "feasible": (f"{int(np.sum(self.feasible))} of {self.feasible.size}", "")}
+
+    def plot(self, ax=None):
+        """The schedule (see :func:`regensus.plots.schedule_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import schedule_figure
+
+        return schedule_figure(self, ax=ax)
+
     def to_dict(self) -> dict:
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
                 for k, v in asdict(self).items()}
@@ -360,6 +470,16 @@ class Schedule:
                 "tire_load_rms [N]": self.tire_load_rms,
                 "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
                 "lift_off": self.lift_off.astype(int), "objective [1]": self.objective}
+
+
+def _unit_of(variable: str) -> str:
+    """Unit of a design variable: a parameter's, a vehicle model's, or c_eq's [N·s/m]."""
+    from .model.vehicles import field_of
+
+    try:
+        return field_of(variable).unit
+    except RegensusInputError:
+        return "N·s/m"
 
 
 def protocol_amplitude(frequency):

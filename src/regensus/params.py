@@ -23,6 +23,18 @@ from .errors import RegensusInputError
 from .fileio import read_toml, write_text
 from .limits import FREQUENCY, as_float_array
 
+__all__ = [
+    "Params",
+    "Field",
+    "FIELDS",
+    "preset",
+    "preset_names",
+    "load",
+    "from_mapping",
+    "parse_assignment",
+]
+
+
 
 @dataclass(frozen=True)
 class Field:

@@ -17,13 +17,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .labelled import Labelled
 from .objective import Constraints, Objective
+
+__all__ = [
+    "pareto_front_1d",
+    "pareto_front_nsga2",
+    "pareto_front_vehicle",
+    "ParetoFront",
+    "non_dominated",
+]
+
 
 OBJECTIVES = ("eta", "body_acc_rms", "tire_load_rms")
 
 
-@dataclass
-class ParetoFront:
+@dataclass(repr=False)
+class ParetoFront(Labelled):
     """Non-dominated designs, sorted by the first variable."""
 
     variables: tuple
@@ -35,6 +45,43 @@ class ParetoFront:
     method: str
     seed: int | None
     candidates: int  #: designs evaluated
+
+    def to_xarray(self):
+        """The front as an ``xarray.Dataset`` along ``design``: the variables as
+        coordinates, the three metrics as variables.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+        from .optimize import _unit_of
+
+        d = ("design",)
+        coords = {"design": var(d, np.arange(self.eta.size))}
+        for i, v in enumerate(self.variables):
+            coords[v] = var(d, self.x[:, i], _unit_of(v), f"design variable {v}")
+        return dataset({
+            "eta": var(d, self.eta, "1", "energy efficiency"),
+            "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
+            "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
+        }, coords, {"title": "regensus Pareto front", "method": self.method, "seed": self.seed,
+                    "candidates": self.candidates, "frequency_Hz": list(self.frequency)})
+
+    def headline(self) -> dict:
+        return {"designs": (int(self.eta.size), ""), "variables": (", ".join(self.variables), ""),
+                "eta": (np.asarray(self.eta), "1"), "method": (self.method, "")}
+
+    def plot(self, ax=None):
+        """The front (see :func:`regensus.plots.pareto_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import pareto_figure
+
+        return pareto_figure(self, ax=ax)
 
     def to_dict(self) -> dict:
         return {"variables": list(self.variables),

@@ -1,5 +1,11 @@
 """Figures. Plotting is kept apart from computing: every function takes result objects or arrays
-and returns a matplotlib Figure; matplotlib is imported here only, with the Agg backend.
+and returns a matplotlib :class:`~matplotlib.figure.Figure`.
+
+Etiquette: figures are built as ``matplotlib.figure.Figure`` objects, never through pyplot's
+global state, and the backend is never switched: the user's session is untouched. Every
+function takes an optional ``ax``: one ``Axes`` for a one-panel figure, or a sequence of as
+many ``Axes`` as the figure has panels; the figure returned is then the one those axes belong
+to. matplotlib is imported here only.
 """
 
 from __future__ import annotations
@@ -9,14 +15,63 @@ import os
 
 import numpy as np
 
+__all__ = [
+    "save",
+    "harmonic_figure",
+    "tire_damping_figure",
+    "oat_figure",
+    "elasticity_heatmap",
+    "sobol_figure",
+    "fig4_panel",
+    "fig4_figure",
+    "schedule_figure",
+    "pareto_figure",
+    "fig5_figure",
+    "fig7_figure",
+    "fig8_figure",
+    "power_vs_speed_figure",
+    "random_road_cs_figure",
+    "mark_amplitude_switch",
+]
 
-def _plt():
+
+
+def _axes(ax=None, nrows: int = 1, ncols: int = 1, figsize=(6.4, 4.4), **subplot_kw):
+    """The figure and a ``(nrows, ncols)`` array of axes: new ones, or those of ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes or sequence of Axes, optional
+        Axes to draw into; at least ``nrows * ncols`` of them.
+    nrows, ncols : int
+        Panels of the figure.
+    figsize : tuple of float
+        Size of a new figure [inch].
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    axes : numpy.ndarray of Axes, shape ``(nrows, ncols)``
+    """
+    if ax is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=figsize)
+        return fig, fig.subplots(nrows, ncols, squeeze=False, **subplot_kw)
+    given = np.ravel(np.array(ax, dtype=object))
+    need = nrows * ncols
+    if given.size < need:
+        from .errors import RegensusInputError
+
+        raise RegensusInputError(f"ax: this figure has {need} panels; give {need} Axes, "
+                                 f"not {given.size}")
+    return given[0].figure, given[:need].reshape(nrows, ncols)
+
+
+def _cmap(name: str):
     import matplotlib
 
-    matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
-
-    return plt
+    return matplotlib.colormaps[name]
 
 
 def save(fig, path: str | os.PathLike, dpi: int = 110):
@@ -31,11 +86,11 @@ def save(fig, path: str | os.PathLike, dpi: int = 110):
     if fig.get_layout_engine() is None:
         fig.set_layout_engine("tight")
     fig.savefig(buf, format="png", dpi=dpi)
-    _plt().close(fig)
     return write_bytes(path, buf.getvalue())
 
 
-def tire_damping_figure(frequency, c_t, f_mark=10.0, c_paper=382.0, c_law=None, band=None):
+def tire_damping_figure(frequency, c_t, f_mark=10.0, c_paper=382.0, c_law=None, band=None,
+                        ax=None):
     """Fig. 1: tire damping against frequency, with the paper's text value and the law's marked.
 
     Parameters
@@ -48,9 +103,15 @@ def tire_damping_figure(frequency, c_t, f_mark=10.0, c_paper=382.0, c_law=None, 
         The paper's text value and the law's value at ``f_mark`` [N·s/m].
     band : tuple of float, optional
         Fitted band of the law [Hz], shaded.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, axes = _axes(ax, figsize=(6.4, 4.2))
+    ax = axes[0, 0]
     ax.plot(frequency, c_t, lw=2, label=r"Eq. (2.1): $c_t = \alpha f^\beta$")
     if band is not None:
         ax.axvspan(*band, color="0.93", zorder=0, label="fitted band")
@@ -71,18 +132,31 @@ _PANEL = {"m_s": "(a) sprung mass", "m_t": "(b) unsprung mass", "c_s": "(c) damp
           "k_s": "(d) spring stiffness", "k_t": "(e) tire stiffness"}
 
 
-def oat_figure(oat):
-    """Fig. 3: ``eta(f)`` at each level of each parameter, one panel per parameter."""
+def oat_figure(oat, ax=None):
+    """Fig. 3: ``eta(f)`` at each level of each parameter, one panel per parameter.
+
+    Parameters
+    ----------
+    oat : regensus.sensitivity.OATResult
+    ax : sequence of matplotlib.axes.Axes, optional
+        One Axes per parameter (a grid of three columns is made otherwise).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     from .params import FIELD_BY_NAME
 
-    plt = _plt()
     names = list(oat.levels)
-    ncol = 3 if len(names) > 4 else len(names)
-    nrow = int(np.ceil(len(names) / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow), squeeze=False)
+    if ax is not None:
+        fig, axes = _axes(ax, 1, len(names))
+    else:
+        ncol = 3 if len(names) > 4 else len(names)
+        nrow = int(np.ceil(len(names) / ncol))
+        fig, axes = _axes(None, nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow))
+    cmap = _cmap("viridis")
     for ax, name in zip(axes.ravel(), names):
         lv = oat.levels[name]
-        cmap = plt.get_cmap("viridis")
         for i, (v, row) in enumerate(zip(lv, oat.eta[name])):
             ax.plot(oat.frequency, 100 * row, color=cmap(i / max(1, len(lv) - 1)),
                     label=f"{v:.4g} {FIELD_BY_NAME[name].unit}")
@@ -98,14 +172,26 @@ def oat_figure(oat):
     return fig
 
 
-def elasticity_heatmap(local, output="eta"):
-    """Heat map of the exact elasticities ``S_p(f)`` (parameter x frequency)."""
-    plt = _plt()
+def elasticity_heatmap(local, output="eta", ax=None):
+    """Heat map of the exact elasticities ``S_p(f)`` (parameter x frequency).
+
+    Parameters
+    ----------
+    local : regensus.sensitivity.LocalSensitivity
+    output : str
+        The output whose elasticities are drawn.
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     S = local.elasticity[output]
     names = list(S)
     data = np.array([S[p] for p in names])
     lim = float(np.nanmax(np.abs(data))) or 1.0
-    fig, ax = plt.subplots(figsize=(8, 0.45 * len(names) + 1.6))
+    fig, axes = _axes(ax, figsize=(8, 0.45 * len(names) + 1.6))
+    ax = axes[0, 0]
     f = local.frequency
     mesh = ax.pcolormesh(f, np.arange(len(names)), data, cmap="RdBu_r", vmin=-lim, vmax=lim,
                          shading="nearest")
@@ -116,14 +202,31 @@ def elasticity_heatmap(local, output="eta"):
     return fig
 
 
-def sobol_figure(sobol, output="eta", max_panels=12):
-    """Bar charts of first-order and total Sobol indices, one panel per frequency."""
-    plt = _plt()
+def sobol_figure(sobol, output="eta", max_panels=12, ax=None):
+    """Bar charts of first-order and total Sobol indices, one panel per frequency.
+
+    Parameters
+    ----------
+    sobol : regensus.sensitivity.SobolResult
+    output : str
+        The output whose indices are drawn.
+    max_panels : int
+        At most this many frequencies, evenly picked.
+    ax : sequence of matplotlib.axes.Axes, optional
+        One Axes per panel drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     rows = len(sobol.labels)
     pick = np.unique(np.linspace(0, rows - 1, min(rows, max_panels)).round().astype(int))
-    ncol = min(4, pick.size)
-    nrow = int(np.ceil(pick.size / ncol))
-    fig, axes = plt.subplots(nrow, ncol, figsize=(3.4 * ncol, 2.8 * nrow), squeeze=False)
+    if ax is not None:
+        fig, axes = _axes(ax, 1, pick.size)
+    else:
+        ncol = min(4, pick.size)
+        nrow = int(np.ceil(pick.size / ncol))
+        fig, axes = _axes(None, nrow, ncol, figsize=(3.4 * ncol, 2.8 * nrow))
     x = np.arange(len(sobol.names))
     for ax, j in zip(axes.ravel(), pick):
         ax.bar(x - 0.2, sobol.S1[output][j], 0.4, yerr=sobol.S1_conf[output][j], label="S1",
@@ -183,10 +286,21 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
     return ax
 
 
-def fig4_figure(panels):
-    """Fig. 4 (a) 1 Hz and (b) 10 Hz; ``panels`` is a list of keyword dicts for fig4_panel."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, len(panels), figsize=(6.2 * len(panels), 4.4), squeeze=False)
+def fig4_figure(panels, ax=None):
+    """Fig. 4 (a) 1 Hz and (b) 10 Hz.
+
+    Parameters
+    ----------
+    panels : list of dict
+        Keyword arguments of :func:`fig4_panel`, one dict per panel.
+    ax : sequence of matplotlib.axes.Axes, optional
+        One Axes per panel.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, 1, len(panels), figsize=(6.2 * len(panels), 4.4))
     for ax, kw in zip(axes.ravel(), panels):
         fig4_panel(ax, **kw)
     fig.suptitle("Fig. 4 - damper coefficient against efficiency, comfort and road holding")
@@ -194,10 +308,19 @@ def fig4_figure(panels):
     return fig
 
 
-def schedule_figure(schedule):
-    """The optimal damper ``c_s*(f)`` and eta, comfort and road holding along it."""
-    plt = _plt()
-    fig, axes = plt.subplots(2, 2, figsize=(10, 6.4), sharex=True)
+def schedule_figure(schedule, ax=None):
+    """The optimal damper ``c_s*(f)`` and eta, comfort and road holding along it.
+
+    Parameters
+    ----------
+    schedule : regensus.optimize.Schedule
+    ax : sequence of four matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, 2, 2, figsize=(10, 6.4), sharex=True)
     f = schedule.frequency
     ax = axes[0, 0]
     ax.plot(f, schedule.c_s_opt, "k-", lw=2)
@@ -230,10 +353,22 @@ def schedule_figure(schedule):
     return fig
 
 
-def pareto_figure(front, title=""):
-    """The Pareto front: RMS body acceleration against eta, coloured by RMS tire load."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.6, 4.6))
+def pareto_figure(front, title="", ax=None):
+    """The Pareto front: RMS body acceleration against eta, coloured by RMS tire load.
+
+    Parameters
+    ----------
+    front : regensus.pareto.ParetoFront
+    title : str
+        Title; by default the variables and the method.
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, figsize=(6.6, 4.6))
+    ax = axes[0, 0]
     sc = ax.scatter(front.body_acc_rms, 100 * front.eta, c=front.tire_load_rms, s=10,
                     cmap="plasma")
     fig.colorbar(sc, ax=ax, label="RMS tire dynamic load [N]")
@@ -250,10 +385,20 @@ def pareto_figure(front, title=""):
     return fig
 
 
-def fig5_figure(sim):
-    """Fig. 5: (a) road, (b) body acceleration, (c) tire dynamic load against time."""
-    plt = _plt()
-    fig, axes = plt.subplots(3, 1, figsize=(9, 7.2), sharex=True)
+def fig5_figure(sim, ax=None):
+    """Fig. 5: (a) road, (b) body acceleration, (c) tire dynamic load against time.
+
+    Parameters
+    ----------
+    sim : regensus.timedomain.Simulation
+    ax : sequence of three matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, 3, 1, figsize=(9, 7.2), sharex=True)
+    axes = axes[:, 0]
     axes[0].plot(sim.t, 1000 * sim.z_g, lw=0.8)
     axes[0].set_ylabel("road z_g [mm]")
     axes[1].plot(sim.t, sim.body_acc, lw=0.8, color="C1")
@@ -275,10 +420,20 @@ def fig5_figure(sim):
     return fig
 
 
-def fig7_figure(bench):
-    """Fig. 7: RMS body acceleration, tire dynamic load and capacitor voltage per damper."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+def fig7_figure(bench, ax=None):
+    """Fig. 7: RMS body acceleration, tire dynamic load and capacitor voltage per damper.
+
+    Parameters
+    ----------
+    bench : regensus.bench.BenchResult
+    ax : sequence of three matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, 1, 3, figsize=(14, 4.2))
+    axes = axes[0]
     labels = (("body_acc_rms", "RMS body acceleration [m/s²]"),
               ("tire_load_rms", "RMS tire dynamic load [N]"),
               ("cap_voltage_rms", "RMS supercapacitor voltage [V]"))
@@ -299,15 +454,19 @@ def fig7_figure(bench):
 
 
 def fig8_figure(rows, reference_label="linear model", measured_label="bench (supercap)",
-                voltage_reference="RMS coil EMF of the linear model [V]"):
+                voltage_reference="RMS coil EMF of the linear model [V]", ax=None):
     """Fig. 8: one quantity per panel, the reference against the bench/measured values.
 
     ``rows`` are dicts with ``frequency``, ``c_s``, optionally ``amplitude``, and, per quantity
     ``q``, ``q`` (bench or measured) and ``q_ref`` (reference). The capacitor-voltage panel
     names its reference on the axis (``voltage_reference``): against the linear model it is
-    the coil's EMF, the most the capacitor could reach, not a capacitor voltage.
+    the coil's EMF, the most the capacitor could reach, not a capacitor voltage. ``ax`` is a
+    sequence of one Axes per quantity drawn.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
-    plt = _plt()
     quantities = [q for q in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
                   if any(np.isfinite(r.get(q, np.nan)) and np.isfinite(r.get(q + "_ref", np.nan))
                          for r in rows)]
@@ -315,8 +474,7 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
               "tire_load_rms": "RMS tire dynamic load [N]",
               "cap_voltage_rms": "RMS capacitor voltage [V]"
                                  + (f"\nline: {voltage_reference}" if voltage_reference else "")}
-    fig, axes = plt.subplots(1, len(quantities), figsize=(4.6 * len(quantities), 4.2),
-                             squeeze=False)
+    fig, axes = _axes(ax, 1, len(quantities), figsize=(4.6 * len(quantities), 4.2))
     dampers = sorted({r["c_s"] for r in rows})
     for ax, q, letter in zip(axes.ravel(), quantities, "abc"):
         for j, c in enumerate(dampers):
@@ -340,14 +498,18 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
     return fig
 
 
-def power_vs_speed_figure(speed_kmh, power, classes, eta=None, shorted=True):
+def power_vs_speed_figure(speed_kmh, power, classes, eta=None, shorted=True, ax=None):
     """Motor power against speed for several ISO 8608 classes, log scale.
 
     With ``shorted`` (``R_L = 0``, the paper's coil closed on itself) the title says that the
     motor's electrical power heats its own coil: nothing is harvested.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(6.6, 4.4))
+    fig, axes = _axes(ax, figsize=(6.6, 4.4))
+    ax = axes[0, 0]
     for j, c in enumerate(classes):
         ax.plot(speed_kmh, power[j], label=f"class {c}")
     ax.set_yscale("log")
@@ -377,10 +539,17 @@ def mark_amplitude_switch(ax, amplitude, frequency):
                     textcoords="offset points", ha="center", fontsize=7, color="0.3")
 
 
-def random_road_cs_figure(c_s, eta, power, classes, speed_kmh):
-    """``eta`` (the same for every class: the model is linear) and power against ``c_s``."""
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+def random_road_cs_figure(c_s, eta, power, classes, speed_kmh, ax=None):
+    """``eta`` (the same for every class: the model is linear) and power against ``c_s``.
+
+    ``ax`` is a sequence of two Axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, 1, 2, figsize=(11, 4.2))
+    axes = axes[0]
     axes[0].plot(c_s, 100 * eta, color="k")
     axes[0].set_ylabel(r"$\eta$ [%] (every class)")
     for j, c in enumerate(classes):
@@ -393,4 +562,58 @@ def random_road_cs_figure(c_s, eta, power, classes, speed_kmh):
         ax.grid(True, which="both", alpha=0.3)
     fig.suptitle(f"Random road at {speed_kmh:g} km/h: efficiency and power against the damper")
     fig.tight_layout()
+    return fig
+
+
+def harmonic_figure(response, ax=None, max_lines: int = 12):
+    """``eta`` and the motor's mean power against frequency, one line per other grid point.
+
+    Parameters
+    ----------
+    response : regensus.harmonic.HarmonicResponse or regensus.model.GeneralResponse
+        A response over frequencies (and possibly a parameter grid).
+    ax : sequence of two matplotlib.axes.Axes, optional
+    max_lines : int
+        At most this many lines per panel, evenly picked from the other grid points.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    ds = response.to_xarray()
+    power = "p_out" if "p_out" in ds else "p_motor"
+    fig, axes = _axes(ax, 1, 2, figsize=(11, 4.2))
+    axes = axes[0]
+    eta = ds["eta"]
+    if "frequency" not in eta.dims:
+        from .errors import RegensusInputError
+
+        raise RegensusInputError("plot: the response has no frequency axis; give several "
+                                 "frequencies")
+    others = [d for d in eta.dims if d != "frequency"]
+    stacked_eta = eta.transpose(*others, "frequency").values.reshape(-1, ds.sizes["frequency"])
+    stacked_p = ds[power].transpose(*others, "frequency").values.reshape(
+        -1, ds.sizes["frequency"])
+    labels = [""] * stacked_eta.shape[0]
+    if others:
+        grids = np.meshgrid(*[np.asarray(ds[d].values) for d in others], indexing="ij")
+        units = [ds[d].attrs.get("units", "") for d in others]
+        labels = [", ".join(f"{d} = {g.ravel()[i]:g} {u}".rstrip()
+                            for d, g, u in zip(others, grids, units))
+                  for i in range(stacked_eta.shape[0])]
+    pick = np.unique(np.linspace(0, stacked_eta.shape[0] - 1,
+                                 min(max_lines, stacked_eta.shape[0])).round().astype(int))
+    f = np.asarray(ds["frequency"].values)
+    for i in pick:
+        axes[0].plot(f, 100 * stacked_eta[i], label=labels[i] or None)
+        axes[1].plot(f, stacked_p[i], label=labels[i] or None)
+    axes[0].set_ylabel(r"energy efficiency $\eta$ [%]")
+    axes[1].set_ylabel(f"mean motor power {power} [W]")
+    axes[1].set_yscale("log")
+    for a in axes:
+        a.set_xlabel("excitation frequency [Hz]")
+        a.grid(True, which="both", alpha=0.3)
+        if others:
+            a.legend(fontsize=7)
+    fig.suptitle(ds.attrs.get("title", "harmonic response"))
     return fig

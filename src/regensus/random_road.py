@@ -22,12 +22,14 @@ is the user's choice, under the tire-law policy.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import closed_form
+from .labelled import Labelled
 from .limits import (
     FREQUENCY,
     GD0,
@@ -40,6 +42,29 @@ from .limits import (
     toml_number,
 )
 from .params import Params
+
+__all__ = [
+    "class_gd0",
+    "road_psd",
+    "wk_weighting",
+    "spectral_grid",
+    "unit_spectra",
+    "random_road_response",
+    "RandomRoadResponse",
+    "speed_map",
+    "damper_map",
+    "map_columns",
+    "zuo_zhang_power",
+    "realise",
+    "Realisation",
+    "load_route",
+    "RouteSegment",
+    "route_energy",
+    "route_energy_model",
+    "Route",
+    "ROUTE_UNITS",
+]
+
 
 N0 = 0.1  #: ISO 8608 reference spatial frequency [cycles/m]
 CLASSES = {c: 16e-6 * 4 ** i for i, c in enumerate("ABCDEFGH")}  #: G_d(n0) [m^3]
@@ -109,8 +134,8 @@ def wk_weighting(frequency):
     return np.abs(hh * hl * ht * hs)
 
 
-@dataclass
-class RandomRoadResponse:
+@dataclass(repr=False)
+class RandomRoadResponse(Labelled):
     """Stationary response to a random road; fields broadcast over speed, class and design."""
 
     p_cs: np.ndarray  #: mean damper power [W]
@@ -133,6 +158,7 @@ class RandomRoadResponse:
     waviness: float
     band: tuple
     lines: int
+    c_s: Any = None  #: the dampers evaluated at once, the leading axis [N·s/m]; None: the set's
 
     KEYS = ("p_cs", "p_ct", "p_out", "p_in", "p_load", "eta", "body_acc_rms",
             "body_acc_wk_rms", "tire_load_rms", "tire_load_ratio", "stroke_rms",
@@ -141,6 +167,51 @@ class RandomRoadResponse:
              "body_acc_rms": "m/s^2", "body_acc_wk_rms": "m/s^2", "tire_load_rms": "N",
              "tire_load_ratio": "1", "stroke_rms": "m", "tire_force_rms": "N",
              "lift_off_probability": "1", "speed": "m/s", "gd0": "m^3", "band": "Hz"}
+
+    LONG_NAMES = {
+        "p_cs": "mean power of the hydraulic damper", "p_ct": "mean power of the tire damping",
+        "p_out": "mean mechanical power of the motor", "p_in": "mean power from the road",
+        "p_load": "mean power to the load R_L",
+        "eta": "energy efficiency P_out / (P_cs + P_ct + P_out)",
+        "body_acc_rms": "RMS body acceleration",
+        "body_acc_wk_rms": "W_k-weighted RMS body acceleration (ISO 2631-1)",
+        "tire_load_rms": "RMS tire dynamic load",
+        "tire_load_ratio": "RMS tire dynamic load over the static wheel load",
+        "stroke_rms": "RMS suspension stroke", "tire_force_rms": "RMS dynamic tire force",
+        "lift_off_probability": "probability that the wheel leaves the road"}
+
+    def to_xarray(self):
+        """The response as an ``xarray.Dataset``, its axes named ``c_s`` (dampers evaluated at
+        once), ``speed`` and ``gd0`` where they vary.
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and long names in each variable's ``attrs``; waviness, band and spectral
+            lines in the dataset's ``attrs``.
+        """
+        from .labelled import broadcast_axes, dataset, var
+
+        shape = np.broadcast_shapes(*(np.shape(getattr(self, k)) for k in self.KEYS))
+        inputs = {}
+        lead = len(shape) - np.broadcast(self.speed, self.gd0).ndim
+        if self.c_s is not None and lead:
+            cs = np.asarray(self.c_s)
+            inputs["c_s"] = (cs.reshape(cs.shape + (1,) * (len(shape) - cs.ndim)), "N·s/m",
+                             "hydraulic damper coefficient")
+        inputs["speed"] = (self.speed, "m/s", "vehicle speed")
+        inputs["gd0"] = (self.gd0, "m^3", "road roughness G_d(n0) (ISO 8608)")
+        dims, coords = broadcast_axes(shape, inputs)
+        variables = {k: var(dims, np.broadcast_to(getattr(self, k), shape), self.UNITS[k],
+                            self.LONG_NAMES[k]) for k in self.KEYS}
+        return dataset(variables, coords, {
+            "title": "regensus random-road response of the quarter car (ISO 8608)",
+            "waviness": self.waviness, "band_Hz": list(self.band), "lines": self.lines})
+
+    def headline(self) -> dict:
+        return {"speed": (np.asarray(self.speed), "m/s"), "gd0": (np.asarray(self.gd0), "m^3"),
+                "p_out": (np.asarray(self.p_out), "W"), "eta": (np.asarray(self.eta), "1"),
+                "body_acc_wk_rms": (np.asarray(self.body_acc_wk_rms), "m/s^2")}
 
     def to_dict(self) -> dict:
         out = {}
@@ -293,7 +364,7 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         tire_load_ratio=tire_rms / p.static_wheel_load, stroke_rms=scaled("stroke_sq", 0.5),
         tire_force_rms=force_rms, lift_off_probability=lift,
         speed=v, gd0=g0, waviness=float(waviness), band=tuple(check_band(band)),
-        lines=int(lines))
+        lines=int(lines), c_s=None if c_s is None else np.asarray(c_s, float))
 
 
 def speed_map(params: Params, classes="ABCDE", speed=None, band=DEFAULT_BAND,
@@ -461,8 +532,52 @@ ROUTE_UNITS = {**RandomRoadResponse.UNITS, "name": "", "class": "", "speed_kmh":
                "energy_load_wh": "Wh"}
 
 
+class Route(Labelled, dict):
+    """A route's result: ``segments`` (one dict per segment), ``total``, ``band``, ``lines``
+    (and ``model``, ``coherence`` for a vehicle model). A dict, as the JSON output is, with the
+    labelled views of every result."""
+
+    ROWS = ("segment",)
+
+    def to_dict(self) -> dict:
+        """The plain dict (JSON-ready)."""
+        return dict(self)
+
+    def to_xarray(self):
+        """The route as an ``xarray.Dataset`` along a ``segment`` axis.
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per numeric column of the segments, units in ``attrs``; the totals
+            in the dataset's ``attrs``.
+        """
+        from .labelled import dataset, var
+
+        rows = self["segments"]
+        coords = {"segment": var(("segment",), [r["name"] for r in rows]),
+                  "class": var(("segment",), [str(r["class"]) for r in rows])}
+        variables = {}
+        for k in rows[0]:
+            if k in ("name", "class"):
+                continue
+            values = np.array([np.nan if r[k] is None else r[k] for r in rows], dtype=float)
+            variables[k] = var(("segment",), values, ROUTE_UNITS.get(k, ""), k)
+        return dataset(variables, coords, {
+            "title": "regensus route energy (ISO 8608 segments)",
+            "model": self.get("model", "quarter"), "band_Hz": self["band"],
+            "lines": self["lines"], "total": self["total"]})
+
+    def headline(self) -> dict:
+        t = self["total"]
+        return {"segments": (len(self["segments"]), ""),
+                "duration": (float(t["duration_s"]), "s"),
+                "energy_motor": (float(t["energy_motor_wh"]), "Wh"),
+                "energy_load": (float(t["energy_load_wh"]), "Wh")}
+
+
 def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND,
-                 lines: int = 4000, policy="warn") -> dict:
+                 lines: int = 4000, policy="warn") -> Route:
     """Harvested energy, mean power and comfort / road holding per segment and in total."""
     segments = list(segments)
     if not segments:
@@ -495,12 +610,13 @@ def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND
              "mean_p_out": tmean("p_out"), "mean_p_load": tmean("p_load"),
              "body_acc_rms": trms("body_acc_rms"), "body_acc_wk_rms": trms("body_acc_wk_rms"),
              "tire_load_rms": trms("tire_load_rms")}
-    return {"segments": rows, "total": total, "band": list(check_band(band)), "lines": lines}
+    return Route({"segments": rows, "total": total, "band": list(check_band(band)),
+                  "lines": lines})
 
 
 
 def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
-                       lines: int = 4000, coherence="isotropic", policy="warn") -> dict:
+                       lines: int = 4000, coherence="isotropic", policy="warn") -> Route:
     """A route of ISO 8608 segments through any vehicle model (:mod:`regensus.model`).
 
     Per segment and in total: the motors' mean power and energy, the energy that reaches the
@@ -546,5 +662,5 @@ def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
                                                   for r in rows) / T)),
              "tire_load_rms": float(np.sqrt(sum(r["tire_load_rms"] ** 2 * r["duration_s"]
                                                 for r in rows) / T))}
-    return {"model": model.name, "segments": rows, "total": total,
-            "band": list(check_band(band)), "lines": lines, "coherence": coherence}
+    return Route({"model": model.name, "segments": rows, "total": total,
+                  "band": list(check_band(band)), "lines": lines, "coherence": coherence})

@@ -20,6 +20,13 @@ from .fileio import atomic_directory, write_csv, write_json
 from .harmonic import harmonic_response
 from .params import Params, preset
 
+__all__ = [
+    "reproduce",
+    "headline",
+    "Progress",
+]
+
+
 #: the Fig. 5 road: four 10 s sine segments with the paper's amplitudes; the frequencies (not
 #: given in the paper) are ours: the body resonance, a mid frequency in the 15 mm band, the wheel
 #: resonance and a high frequency in the 5 mm band (Sec. 5's bands)
@@ -108,7 +115,7 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
         report.write_reports(tmp, summary)
         summary["files"] = sorted(str(f.relative_to(tmp)) for f in tmp.rglob("*") if f.is_file())
         summary["files"].append("summary.json")
-        write_json(tmp / "summary.json", summary)
+        write_json(tmp / "summary.json", summary, units=True)
     return summary
 
 
@@ -188,7 +195,8 @@ def _sensitivity(p: Params, out: Path, summary: dict, seed: int, meas=None):
     sob = sens.sobol_indices(p, samples=1024, seed=seed, outputs=("eta",))
     write_csv(out / "fig3_oat.csv", oat.columns())
     write_csv(out / "elasticity.csv", local.columns())
-    write_csv(out / "sobol.csv", sob.columns(), header_comment=[f"seed {seed}, N {sob.samples}"])
+    write_csv(out / "sobol.csv", sob.columns(), notes=[f"seed {seed}, N {sob.samples}"],
+              meta={"seed": seed, "samples": sob.samples})
     _figure(summary, out, plots.oat_figure(oat), "fig3_oat.png",
             "Fig. 3: eta against frequency at five levels (-40 % to +40 %) of each structural "
             "parameter", "sensitivity")

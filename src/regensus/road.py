@@ -25,6 +25,18 @@ from .limits import (
     check_range,
 )
 
+__all__ = [
+    "SineSegment",
+    "SampledRoad",
+    "parse_road",
+    "swept_sine",
+    "bump",
+    "load_road_csv",
+    "check_signal",
+    "segment_phases",
+]
+
+
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
 

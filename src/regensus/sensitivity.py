@@ -21,10 +21,30 @@ import numpy as np
 from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import KERNEL_KEYS, closed_form
+from .labelled import Labelled
 from .limits import check_seed
 from .model import motor
 from .params import FIELD_BY_NAME, Params
 from .tire import check_frequency, tire_damping
+
+__all__ = [
+    "one_at_a_time",
+    "OATResult",
+    "local_elasticities",
+    "LocalSensitivity",
+    "sobol_indices",
+    "sobol_indices_model",
+    "SobolResult",
+    "default_ranges",
+    "default_model_ranges",
+    "check_ranges",
+    "check_model_ranges",
+    "load_ranges",
+    "sobol_sample",
+    "sobol_analyze",
+    "paper_claims",
+]
+
 
 #: the structural parameters of Fig. 3, panels (a)-(e)
 FIG3_PARAMETERS = ("m_s", "m_t", "c_s", "k_s", "k_t")
@@ -32,6 +52,9 @@ FIG3_PARAMETERS = ("m_s", "m_t", "c_s", "k_s", "k_t")
 LOCAL_PARAMETERS = ("m_s", "m_t", "k_s", "k_t", "c_s", "k_e", "k_f", "R_m", "alpha", "beta")
 #: outputs analysed, with the kernel quantity each is proportional to
 OUTPUTS = {"eta": "eta", "body_acc_rms": "body_acc_peak", "tire_load_rms": "tire_load_peak"}
+#: units of the outputs analysed (those of a vehicle model's objective included)
+OUTPUT_UNITS = {"eta": "1", "body_acc_rms": "m/s^2", "tire_load_rms": "N", "p_out": "W",
+                "p_motor": "W", "comfort_rms": "m/s^2"}
 _SQRT2 = np.sqrt(2.0)
 
 
@@ -47,8 +70,8 @@ def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:
 
 
 # --- one at a time (Fig. 3) ---------------------------------------------------------------------
-@dataclass(frozen=True)
-class OATResult:
+@dataclass(frozen=True, repr=False)
+class OATResult(Labelled):
     """``eta(f)`` for levels of each parameter, the others at the base set."""
 
     frequency: np.ndarray  #: [Hz]
@@ -60,6 +83,61 @@ class OATResult:
         return {"frequency": self.frequency.tolist(),
                 "levels": {k: v.tolist() for k, v in self.levels.items()},
                 "eta": {k: v.tolist() for k, v in self.eta.items()}}
+
+    def to_xarray(self):
+        """Fig. 3 as an ``xarray.Dataset``: per parameter ``p`` a variable ``eta_vs_p`` on the
+        axes ``(p, frequency)``, the axis ``p`` holding its levels.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency")}
+        variables = {}
+        for k, lv in self.levels.items():
+            coords[k] = var((k,), lv, FIELD_BY_NAME[k].unit, FIELD_BY_NAME[k].description)
+            variables[f"eta_vs_{k}"] = var((k, "frequency"), self.eta[k], "1",
+                                           f"energy efficiency at levels of {k}")
+        return dataset(variables, coords, {"title": "regensus one-at-a-time sensitivity (Fig. 3)",
+                                           "parameter_set": self.base.name})
+
+    def to_dataframe(self):
+        """A tidy frame: one row per (parameter, level, frequency).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Columns ``parameter``, ``level``, ``unit``, ``frequency``, ``eta``; units in
+            ``attrs["units"]``.
+        """
+        import pandas as pd
+
+        parts = []
+        for k, lv in self.levels.items():
+            L, F = np.meshgrid(lv, self.frequency, indexing="ij")
+            parts.append(pd.DataFrame({"parameter": k, "level": L.ravel(),
+                                       "unit": FIELD_BY_NAME[k].unit, "frequency": F.ravel(),
+                                       "eta": np.asarray(self.eta[k]).ravel()}))
+        frame = pd.concat(parts, ignore_index=True)
+        frame.attrs["units"] = {"level": "unit column", "frequency": "Hz", "eta": "1"}
+        return frame
+
+    def headline(self) -> dict:
+        return {"parameters": (", ".join(self.levels), ""),
+                "frequency": (np.asarray(self.frequency), "Hz")}
+
+    def plot(self, ax=None):
+        """Fig. 3 (see :func:`regensus.plots.oat_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import oat_figure
+
+        return oat_figure(self, ax=ax)
 
     def columns(self) -> dict:
         cols: dict[str, Any] = {"frequency [Hz]": self.frequency}
@@ -116,8 +194,8 @@ def _check_name(name):
 
 
 # --- local, exact ------------------------------------------------------------------------------
-@dataclass(frozen=True)
-class LocalSensitivity:
+@dataclass(frozen=True, repr=False)
+class LocalSensitivity(Labelled):
     """Elasticities ``S_p(f) = (p / y) dy/dp`` [1] of each output ``y`` to each parameter ``p``."""
 
     frequency: np.ndarray  #: [Hz]
@@ -126,6 +204,52 @@ class LocalSensitivity:
     derivative: dict[str, dict[str, np.ndarray]]  #: output -> parameter -> dy/dp [unit y/unit p]
     value: dict[str, np.ndarray]  #: output -> y(f)
     base: Params
+
+    ROWS = ("frequency",)
+
+    def to_xarray(self):
+        """The elasticities as an ``xarray.Dataset`` on ``(parameter, frequency)``: per output
+        ``y``, ``elasticity_y`` [1], ``derivative_y`` and the value ``y``.
+
+        Returns
+        -------
+        xarray.Dataset
+            The unit of ``derivative_y`` is that of ``y`` over the parameter's
+            (``parameter_unit``).
+        """
+        from .labelled import dataset, var
+
+        params = list(self.parameters)
+        coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency"),
+                  "parameter": var(("parameter",), params),
+                  "parameter_unit": var(("parameter",), [FIELD_BY_NAME[p].unit for p in params])}
+        variables = {}
+        for out in self.elasticity:
+            unit = OUTPUT_UNITS.get(out, "")
+            variables[f"elasticity_{out}"] = var(
+                ("parameter", "frequency"), [self.elasticity[out][p] for p in params], "1",
+                f"elasticity (p / {out}) d{out}/dp")
+            variables[f"derivative_{out}"] = var(
+                ("parameter", "frequency"), [self.derivative[out][p] for p in params],
+                f"{unit} per parameter_unit", f"derivative d{out}/dp")
+            variables[out] = var(("frequency",), self.value[out], unit, out)
+        return dataset(variables, coords, {"title": "regensus local sensitivity (complex step)",
+                                           "parameter_set": self.base.name})
+
+    def headline(self) -> dict:
+        return {"parameters": (", ".join(self.parameters), ""),
+                "frequency": (np.asarray(self.frequency), "Hz")}
+
+    def plot(self, ax=None, output="eta"):
+        """Heat map of the elasticities (see :func:`regensus.plots.elasticity_heatmap`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import elasticity_heatmap
+
+        return elasticity_heatmap(self, output=output, ax=ax)
 
     def to_dict(self) -> dict:
         return {
@@ -196,8 +320,8 @@ def local_elasticities(params: Params, frequency=None, parameters=LOCAL_PARAMETE
 
 
 # --- global (Sobol) ----------------------------------------------------------------------------
-@dataclass(frozen=True)
-class SobolResult:
+@dataclass(frozen=True, repr=False)
+class SobolResult(Labelled):
     """First-order and total Sobol indices per output and frequency, with confidence intervals."""
 
     frequency: np.ndarray  #: [Hz]; with a band average, the band's frequencies
@@ -212,6 +336,50 @@ class SobolResult:
     conf_level: float
     band_average: bool = False
     labels: list = field(default_factory=list)  #: frequency labels of the rows
+
+    def to_xarray(self):
+        """The indices as an ``xarray.Dataset`` on ``(frequency, parameter)`` (``band`` for a
+        band average): per output ``y``, ``S1_y``, ``S1_conf_y``, ``ST_y``, ``ST_conf_y``.
+
+        Returns
+        -------
+        xarray.Dataset
+            The seed, the sample count and the confidence level in the dataset's ``attrs``.
+        """
+        from .labelled import dataset, var
+
+        row = "band" if self.band_average else "frequency"
+        labels = [str(x) for x in self.labels] if self.band_average else \
+            np.asarray(self.labels, float)
+        coords = {row: var((row,), labels, "Hz", "excitation frequency (or band)"),
+                  "parameter": var(("parameter",), list(self.names))}
+        variables = {}
+        for out in self.S1:
+            for key, long_name in (("S1", "first-order Sobol index"),
+                                   ("S1_conf", "confidence half-width of S1"),
+                                   ("ST", "total Sobol index"),
+                                   ("ST_conf", "confidence half-width of ST")):
+                variables[f"{key}_{out}"] = var((row, "parameter"), getattr(self, key)[out], "1",
+                                                f"{long_name} of {out}")
+        return dataset(variables, coords, {
+            "title": "regensus Sobol indices (SALib)", "seed": self.seed,
+            "samples": self.samples, "conf_level": self.conf_level,
+            "bounds": {k: list(v) for k, v in self.bounds.items()}})
+
+    def headline(self) -> dict:
+        return {"parameters": (", ".join(self.names), ""), "samples": (self.samples, ""),
+                "seed": (self.seed, ""), "rows": (len(self.labels), "")}
+
+    def plot(self, ax=None, output="eta"):
+        """Bar charts of the indices (see :func:`regensus.plots.sobol_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import sobol_figure
+
+        return sobol_figure(self, output=output, ax=ax)
 
     def to_dict(self) -> dict:
         def per(d):

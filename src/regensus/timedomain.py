@@ -29,8 +29,26 @@ from scipy.linalg import expm
 from scipy.signal import lfilter
 
 from .errors import RegensusInputError
+from .labelled import Labelled
 from .params import Params
 from .road import MIN_SAMPLES_PER_PERIOD, SampledRoad, SineSegment
+
+__all__ = [
+    "simulate_segments",
+    "simulate_signal",
+    "multisine_response",
+    "Simulation",
+    "ExactSegment",
+    "LinearModel",
+    "linear_model",
+    "modes",
+    "slowest_decay",
+    "linear_recursion",
+    "summarise_segment",
+    "check_ct_rule",
+    "resolve_ct",
+]
+
 
 
 @dataclass(frozen=True)
@@ -117,8 +135,8 @@ def linear_recursion(Phi, x0, w):
     return (q @ V.T).real
 
 
-@dataclass
-class Simulation:
+@dataclass(repr=False)
+class Simulation(Labelled):
     """A time history and its summaries.
 
     Arrays share the time axis ``t`` [s]. Powers are instantaneous [W]: ``p_cs`` damper,
@@ -143,6 +161,61 @@ class Simulation:
     v_g_step: np.ndarray | None = None
     #: the exact solution of each sine segment (empty for a sampled road)
     exact: list = field(default_factory=list)
+
+    ROWS = ("time",)
+    #: the time series of :meth:`to_xarray`: name -> (unit, long name)
+    SERIES = {
+        "z_g": ("m", "road height"), "z_s": ("m", "body displacement"),
+        "z_t": ("m", "wheel displacement"), "v_s": ("m/s", "body velocity"),
+        "v_t": ("m/s", "wheel velocity"), "v_g": ("m/s", "road velocity"),
+        "body_acc": ("m/s^2", "body acceleration"), "c_t": ("N·s/m", "tire damping"),
+        "stroke": ("m", "suspension stroke"), "tire_load": ("N", "tire dynamic load"),
+        "p_cs": ("W", "power of the hydraulic damper"), "p_ct": ("W", "power of the tire damping"),
+        "p_out": ("W", "mechanical power of the motor"), "p_in": ("W", "power from the road"),
+    }
+
+    def to_xarray(self):
+        """The history as an ``xarray.Dataset`` along ``time``, with the energy books.
+
+        Returns
+        -------
+        xarray.Dataset
+            The time series of :attr:`SERIES` (and the coil current with an inductance), the
+            energy totals of :meth:`energy_totals` as scalars [J].
+        """
+        from .labelled import dataset, var
+
+        d = ("time",)
+        variables = {k: var(d, np.broadcast_to(getattr(self, k), self.t.shape), unit, long_name)
+                     for k, (unit, long_name) in self.SERIES.items()}
+        if self.current is not None:
+            variables["current"] = var(d, self.current, "A", "coil current")
+        for k, v in self.energy_totals().items():
+            variables[k] = var((), v, "J", f"energy book: {k}")
+        return dataset(variables, {"time": var(d, self.t, "s", "time")}, {
+            "title": "regensus time-domain simulation of the quarter car",
+            "method": self.method, "parameter_set": self.params.name,
+            "inductance_H": float(self.inductance),
+            "segments": [{k: v for k, v in s.items() if not isinstance(v, dict)}
+                         for s in self.segments]})
+
+    def headline(self) -> dict:
+        e = self.energy_totals()
+        return {"duration": (float(self.t[-1] - self.t[0]), "s"), "samples": (self.t.size, ""),
+                "e_in": (e["e_in"], "J"), "e_out": (e["e_out"], "J"),
+                "balance_residual": (e["balance_residual"], "J")}
+
+    def plot(self, ax=None):
+        """Fig. 5: road, body acceleration and tire load (see
+        :func:`regensus.plots.fig5_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from .plots import fig5_figure
+
+        return fig5_figure(self, ax=ax)
 
     @property
     def stroke(self):

@@ -20,9 +20,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import RegensusInputError
+from .labelled import Labelled
 from .limits import MAX_HARVEST_SAMPLES, check_budget
 from .model.general import transfer, wheel_delays
 from .model.vehicles import VehicleModel
+
+__all__ = [
+    "multisine_history",
+    "VehicleHistory",
+    "simulate_sampled",
+    "VehicleSimulation",
+    "harvest_sampled",
+    "VehicleHarvest",
+]
+
 
 
 @dataclass
@@ -136,8 +147,8 @@ def _wheel_roads(model: VehicleModel, t, z_front, speed):
     return road, u
 
 
-@dataclass
-class VehicleSimulation:
+@dataclass(repr=False)
+class VehicleSimulation(Labelled):
     """A vehicle model on a sampled road: histories and energy books, exact for the hold."""
 
     model: VehicleModel
@@ -151,6 +162,24 @@ class VehicleSimulation:
     def acceleration(self, dof: str):
         """Acceleration of a coordinate [m/s^2 or rad/s^2] (finite differences of its rate)."""
         return np.gradient(self.q_dot[:, self.model.dofs.index(dof)], self.t)
+
+    ROWS = ("time",)
+
+    def to_xarray(self):
+        """The history as an ``xarray.Dataset`` on ``(time, dof)`` and ``(time, wheel)``, with
+        the energy books as scalars [J].
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        return _vehicle_dataset(self, {
+            "q_dot": (("time", "dof"), self.q_dot, "m/s or rad/s (dof_unit)", "rates"),
+            "road": (("time", "wheel"), self.road, "m", "road height under the wheel")},
+            "regensus time-domain simulation")
+
+    def headline(self) -> dict:
+        return _vehicle_headline(self)
 
 
 def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency: float = 10.0,
@@ -274,8 +303,8 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
                              energy=energy)
 
 
-@dataclass
-class VehicleHarvest:
+@dataclass(repr=False)
+class VehicleHarvest(Labelled):
     """A vehicle model with a rectifier and supercapacitor on every motor, on a sampled road."""
 
     model: VehicleModel
@@ -288,6 +317,53 @@ class VehicleHarvest:
     def harvested(self) -> dict:
         """Energy stored in each motor's capacitor [J]."""
         return {m.name: self.energy[f"{m.name}.stored"] for m in self.model.motors()}
+
+    ROWS = ("time",)
+
+    def to_xarray(self):
+        """The history as an ``xarray.Dataset`` on ``(time, dof)`` and ``(time, motor)``, with
+        the energy books as scalars [J].
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        return _vehicle_dataset(self, {
+            "cap_voltage": (("time", "motor"), self.cap_voltage, "V",
+                            "capacitor voltage of the motor")},
+            "regensus supercapacitor harvest")
+
+    def headline(self) -> dict:
+        return {**_vehicle_headline(self),
+                "harvested": (float(sum(self.harvested().values())), "J")}
+
+
+def _vehicle_dataset(sim, extra: dict, title: str):
+    """The dataset shared by the vehicle histories: ``q`` on ``(time, dof)``, ``extra``
+    variables (name -> (dims, values, unit, long name)) and the energy books."""
+    from .labelled import dataset, var
+
+    m = sim.model
+    coords = {"time": var(("time",), sim.t, "s", "time"),
+              "dof": var(("dof",), list(m.dofs)),
+              "dof_unit": var(("dof",), list(m.dof_units)),
+              "wheel": var(("wheel",), list(m.inputs)),
+              "motor": var(("motor",), [e.name for e in m.motors()])}
+    variables = {"q": var(("time", "dof"), sim.q, "m or rad (dof_unit)", "coordinates")}
+    for k, (dims, values, unit, long_name) in extra.items():
+        variables[k] = var(dims, values, unit, long_name)
+    for k, v in sim.energy.items():
+        if np.ndim(v) == 0:
+            variables[f"energy[{k}]"] = var((), float(v), "J", f"energy book: {k}")
+    used = {d for v in variables.values() for d in v[0]}
+    coords = {k: v for k, v in coords.items() if set(v[0]) <= used}
+    return dataset(variables, coords, {"title": f"{title} of the {m.name} model",
+                                       "model": m.name, "c_t_N_s_per_m": float(sim.c_t)})
+
+
+def _vehicle_headline(sim) -> dict:
+    return {"model": (sim.model.name, ""),
+            "duration": (float(sim.t[-1] - sim.t[0]), "s"), "samples": (sim.t.size, "")}
 
 
 def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,

@@ -16,7 +16,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ExtrapolationWarning, RegensusInputError
+from .labelled import Labelled
 from .limits import FREQUENCY, as_float_array, check_range
+
+__all__ = [
+    "tire_damping",
+    "fit_tire_damping",
+    "load_tire_data",
+    "check_frequency",
+    "TireFit",
+]
+
 
 POLICIES = ("error", "warn", "clamp")
 
@@ -82,20 +92,42 @@ def tire_damping(frequency, alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
     return c_t[()] if isinstance(c_t, np.ndarray) and c_t.ndim == 0 else c_t
 
 
-@dataclass(frozen=True)
-class TireFit:
+@dataclass(frozen=True, repr=False)
+class TireFit(Labelled):
     """Least-squares fit of ``c_t = alpha f^beta`` in log-log coordinates."""
 
     alpha: float  #: coefficient [N·s/m·Hz^-beta]
     beta: float  #: exponent [1]
     r_squared: float  #: coefficient of determination of the log-log fit [1]
     rms_log_error: float  #: RMS of the natural-log residuals [1] (≈ relative RMS error)
-    max_rel_error: float  #: largest |c_fit / c_measured - 1| [1]
+    max_rel_error: float  #: largest abs(c_fit / c_measured - 1) [1]
     alpha_stderr: float  #: standard error of alpha [same unit as alpha]
     beta_stderr: float  #: standard error of beta [1]
     n: int  #: number of points
     f_min: float  #: lowest fitted frequency [Hz]
     f_max: float  #: highest fitted frequency [Hz]
+
+    ROWS = ()
+
+    def to_xarray(self):
+        """The fit as an ``xarray.Dataset`` of scalars.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, var
+
+        units = {"alpha": "N·s/m·Hz^-beta", "beta": "1", "r_squared": "1",
+                 "rms_log_error": "1", "max_rel_error": "1", "alpha_stderr": "N·s/m·Hz^-beta",
+                 "beta_stderr": "1", "n": "1", "f_min": "Hz", "f_max": "Hz"}
+        return dataset({k: var((), getattr(self, k), u, k.replace("_", " "))
+                        for k, u in units.items()}, {},
+                       {"title": "regensus fit of the tire law c_t = alpha f^beta"})
+
+    def headline(self) -> dict:
+        return {"alpha": (self.alpha, "N·s/m·Hz^-beta"), "beta": (self.beta, "1"),
+                "r_squared": (self.r_squared, "1"), "n": (self.n, "")}
 
     def to_dict(self) -> dict:
         return dict(self.__dict__)
@@ -144,3 +176,26 @@ def fit_tire_damping(frequency, c_t) -> TireFit:
         f_min=float(f.min()),
         f_max=float(f.max()),
     )
+
+
+def load_tire_data(path):
+    """Read measured tire damping from CSV: columns ``frequency_hz`` (or ``frequency [Hz]``)
+    and ``c_t`` (or ``c_t [N·s/m]``), a header row, ``#`` comment lines ignored.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    frequency : numpy.ndarray
+        [Hz]
+    c_t : numpy.ndarray
+        [N·s/m]
+    """
+    from .fileio import read_numeric_columns
+
+    cols = read_numeric_columns(path, "tire data file", ("frequency_hz", "c_t"),
+                                aliases={"frequency_hz": ("frequency [Hz]",),
+                                         "c_t": ("c_t [N·s/m]", "c_t_Ns_per_m")})
+    return cols["frequency_hz"], cols["c_t"]

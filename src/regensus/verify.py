@@ -13,6 +13,12 @@ from scipy.integrate import solve_ivp
 
 from .params import Params
 
+__all__ = [
+    "steady_state_ivp",
+    "SteadyState",
+]
+
+
 
 @dataclass(frozen=True)
 class SteadyState:

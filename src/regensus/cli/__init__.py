@@ -12,7 +12,7 @@ import warnings
 from collections.abc import Sequence
 
 from ..errors import RegensusInputError
-from . import analysis, dynamics, model, roads, study
+from . import analysis, dynamics, formats, model, roads, study
 from ._common import EXIT_BAD_INPUT, Parser
 
 
@@ -58,6 +58,8 @@ EXAMPLES = {
                     "regensus random-road --model full --class C --speed 20"],
     "route": ["regensus route examples/route.toml --out route/"],
     "reproduce": ["regensus reproduce --out results --seed 0"],
+    "formats": ["regensus formats", "regensus formats protocol",
+                "regensus formats route --example > my_route.toml"],
 }
 
 
@@ -68,7 +70,7 @@ def build_parser() -> Parser:
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in (model, analysis, dynamics, roads, study):
+    for module in (model, analysis, dynamics, roads, study, formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

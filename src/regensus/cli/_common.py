@@ -232,8 +232,15 @@ def add_params_options(sp):
 
 
 def emit(args, obj, text: str):
-    """Print ``obj`` as JSON with ``--json``, otherwise ``text``."""
+    """Print ``obj`` as JSON with ``--json``, otherwise ``text``.
+
+    A JSON object gains a ``units`` map (:func:`regensus.units.units_of`): the unit of each
+    key it holds, those the result gives itself kept."""
     if getattr(args, "json", False):
+        if isinstance(obj, dict):
+            from ..units import with_units_map
+
+            obj = with_units_map(obj)
         print(to_json(obj))
     else:
         print(text)

@@ -73,7 +73,8 @@ def _sensitivity_vehicle(args):
     if out is not None:
         with staged_directory(out) as stage:
             write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
-                      header_comment=[f"model {m.name}, seed {sob.seed}, N {sob.samples}"])
+                      notes=[f"model {m.name}, seed {sob.seed}, N {sob.samples}"],
+                      meta={"model": m.name, "seed": sob.seed, "samples": sob.samples})
         text.append(f"wrote sensitivity_sobol.csv to {out}")
     emit(args, {**sob.to_dict(), "model": m.name}, "\n".join(text))
 
@@ -165,7 +166,8 @@ def _cmd_sensitivity(args):
                     plots.save(plots.elasticity_heatmap(local, output), stage / name)
             if "sobol" in result:
                 write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
-                          header_comment=[f"seed {sob.seed}, N {sob.samples}"])
+                          notes=[f"seed {sob.seed}, N {sob.samples}"],
+                          meta={"seed": sob.seed, "samples": sob.samples})
                 plots.save(plots.sobol_figure(sob), stage / "sobol_indices.png")
             text.append(f"wrote CSV and figures to {out}")
     if args.json and len(methods) == 1:
@@ -461,7 +463,7 @@ def _optimum_figure(p, f, amplitude, res, weights, out, policy):
     cols = {"c_s [N·s/m]": cs, "eta [1]": eta, f"{key} [{r.UNITS[key]}]": metric}
     with staged_directory(out) as stage:
         write_csv(stage / "damper_curve.csv", cols)
-        write_json(stage / "optimum.json", res.to_dict())
+        write_json(stage / "optimum.json", res.to_dict(), units=True)
         fig = plots.fig4_figure([dict(
             c_s=cs, eta=eta, metric=metric, metric_label=label,
             limit_rms=None if limit is None else limit / np.sqrt(2),

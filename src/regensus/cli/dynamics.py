@@ -108,9 +108,11 @@ def _simulate_vehicle(args):
             cols[f"{name} [m]"] = hist.road[:, j]
         cols.update({f"{k} [W]": v for k, v in hist.power.items()})
         with staged_directory(out) as stage:
-            write_csv(stage / "time_series.csv", cols, header_comment=[
+            write_csv(stage / "time_series.csv", cols, notes=[
                 f"regensus simulate --model {m.name}: class {args.road_class}, "
-                f"{args.speed:g} m/s, seed {args.seed}"])
+                f"{args.speed:g} m/s, seed {args.seed}"],
+                meta={"model": m.name, "seed": args.seed, "road_class": args.road_class,
+                      "speed_m_per_s": args.speed})
         lines.append(f"  wrote time_series.csv to {out}")
     emit(args, result, "\n".join(lines))
 
@@ -363,10 +365,10 @@ def _cmd_bench(args):
         from ..measured import synthetic_measurements
 
         syn = synthetic_measurements(res, args.seed, args.noise)
-        write_csv(args.synthetic, rows_to_columns(syn), header_comment=[
+        write_csv(args.synthetic, rows_to_columns(syn), notes=[
             f"SYNTHETIC data made by regensus {__import__('regensus').__version__}: the "
             f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
-            "measurement"])
+            "measurement"], meta={"synthetic": True, "seed": args.seed, "noise": args.noise})
     f = res.findings()
     text = [f"bench: {len(res.rows)} points ({len(protocol.frequencies)} frequencies x "
             f"{len(protocol.dampers)} dampers), {protocol.duration:g} s each; worst energy-book "

@@ -10,6 +10,7 @@ from ..limits import (
     AMPLITUDE,
     DAMPING,
     FREQUENCY,
+    MAX_LABELLED_SWEEP_POINTS,
     MAX_SWEEP_POINTS,
     SPEED,
     SWEEP_CHUNK,
@@ -142,10 +143,13 @@ def _sweep_vehicle(args):
             cols += [np.broadcast_to(r.tire_load(t), n) for t in tires]
             yield cols
 
-    write_csv_chunks(out, names, chunks(), header_comment=[
+    write_csv_chunks(out, names, chunks(), notes=[
         f"regensus sweep of the {m.name} car ({m.preset}) over "
         f"{' x '.join(['frequency'] + list(sweeps))}; amplitude {args.amplitude:g} m"
-        + (f", speed {args.speed:g} m/s" if args.speed else "")])
+        + (f", speed {args.speed:g} m/s" if args.speed else "")],
+        meta={"model": m.name, "preset": m.preset, "parameters": dict(m.values),
+              "amplitude_m": args.amplitude, "speed_m_per_s": args.speed,
+              "axes": ["frequency"] + list(sweeps)})
     emit(args, {"file": str(out), "points": points, "model": m.name},
          f"wrote {points} points of the {m.name} car to {out}")
 
@@ -157,7 +161,7 @@ def _cmd_sweep(args):
     if args.model != "quarter" or args.preset is not None:
         return _sweep_vehicle(args)
     p = load_params(args)
-    out = output_path(args.out, (".csv", ".npz"))
+    out = output_path(args.out, (".csv", ".npz", ".nc", ".parquet"))
     freq = parse_values(args.freq, "--freq", "Hz", FREQUENCY)
     sweeps: dict[str, np.ndarray] = {}
     fixed = set()
@@ -187,6 +191,11 @@ def _cmd_sweep(args):
     axes = [freq] + list(sweeps.values())
     points = int(np.prod([float(a.size) for a in axes]))
     is_csv = out.suffix.lower() == ".csv"
+    if out.suffix.lower() in (".nc", ".parquet"):
+        check_budget(points, MAX_LABELLED_SWEEP_POINTS, "sweep points",
+                     f"at most {MAX_LABELLED_SWEEP_POINTS} points in NetCDF or Parquet (the "
+                     "labelled grid is held in memory); use .csv, which is written in chunks")
+        return _sweep_labelled(args, p, freq, sweeps, out, points)
     per_point = SWEEP_CSV_BYTES_PER_POINT if is_csv else SWEEP_NPZ_BYTES_PER_POINT
     size_gb = MAX_SWEEP_POINTS * per_point / 1e9
     check_budget(points, MAX_SWEEP_POINTS, "sweep points",
@@ -210,10 +219,11 @@ def _cmd_sweep(args):
             yield cols
 
     if is_csv:
-        write_csv_chunks(out, names, chunks(), header_comment=[
+        write_csv_chunks(out, names, chunks(), notes=[
             f"regensus sweep over {' x '.join(['frequency'] + list(sweeps))}; "
             f"parameter set {p.name}; amplitude {args.amplitude:g} m",
-        ])
+        ], meta={"model": "quarter", "parameters": p.to_dict(), "amplitude_m": args.amplitude,
+                 "axes": ["frequency"] + list(sweeps)})
     else:
         arrays = {n.split(" ")[0]: np.empty(points) for n in names}
         lo = 0
@@ -224,6 +234,23 @@ def _cmd_sweep(args):
             lo += n
         write_npz(out, {**{k: v.reshape(shape) for k, v in arrays.items()},
                         "axes": np.array(["frequency"] + list(sweeps))})
+    summary = {"file": str(out), "points": points,
+               "axes": {"frequency": freq.size, **{k: v.size for k, v in sweeps.items()}}}
+    emit(args, summary, f"wrote {points} points to {out}")
+
+
+def _sweep_labelled(args, p, freq, sweeps, out, points):
+    """``sweep --out FILE.nc|FILE.parquet``: the labelled grid, through xarray or pandas."""
+    from ..fileio import write_netcdf, write_parquet
+    from ..harmonic import sweep
+
+    r = sweep(p, freq, amplitude=args.amplitude, policy=args.tire_policy, **sweeps)
+    ds = r.to_xarray()
+    ds.attrs["regensus_command"] = "sweep"
+    if out.suffix.lower() == ".nc":
+        write_netcdf(out, ds)
+    else:
+        write_parquet(out, r.to_dataframe())
     summary = {"file": str(out), "points": points,
                "axes": {"frequency": freq.size, **{k: v.size for k, v in sweeps.items()}}}
     emit(args, summary, f"wrote {points} points to {out}")
@@ -255,13 +282,9 @@ def _cmd_params(args):
 
 # --- tire law --------------------------------------------------------------------------------
 def _cmd_tire_fit(args):
-    from ..fileio import read_numeric_columns
-    from ..tire import fit_tire_damping
+    from ..tire import fit_tire_damping, load_tire_data
 
-    cols = read_numeric_columns(args.data, "tire data file", ("frequency_hz", "c_t"),
-                                aliases={"frequency_hz": ("frequency [Hz]",),
-                                         "c_t": ("c_t [N·s/m]", "c_t_Ns_per_m")})
-    f, c = cols["frequency_hz"], cols["c_t"]
+    f, c = load_tire_data(args.data)
     fit = fit_tire_damping(f, c)
     emit(args, fit.to_dict(),
          f"c_t = alpha f^beta fitted to {fit.n} points ({fit.f_min:g}-{fit.f_max:g} Hz): "

@@ -24,13 +24,27 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import RegensusInputError
+from ..labelled import Labelled
 from ..limits import AMPLITUDE, SPEED, check_range
 from ..tire import check_frequency
 from .vehicles import VehicleModel
 
+__all__ = [
+    "harmonic_general",
+    "GeneralResponse",
+    "transfer",
+    "static_transfer",
+    "wheel_delays",
+    "track_coherence",
+    "random_road_general",
+    "GeneralRandomResponse",
+    "static_wheel_load",
+]
 
-@dataclass
-class GeneralResponse:
+
+
+@dataclass(repr=False)
+class GeneralResponse(Labelled):
     """Steady response of a vehicle model to a harmonic road; every array broadcasts over the
     frequency and parameter grid.
 
@@ -122,6 +136,93 @@ class GeneralResponse:
                 "body_acc_peak": self.acceleration("z_s"),
                 "tire_load_peak": self.tire_load("tire"),
                 "tire_force_peak": self.tire_force("tire"), "stroke_peak": self.stroke()}
+
+    ROWS = "eta"
+
+    def to_xarray(self):
+        """The response as an ``xarray.Dataset``.
+
+        The grid's axes are named after the inputs that vary along them (``frequency``, a
+        swept parameter such as ``c_s_front``); per-element, per-DOF, per-tire and
+        per-suspension quantities add an ``element``, ``dof``, ``tire`` or ``suspension`` axis.
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and long names in each variable's ``attrs``.
+        """
+        from ..labelled import broadcast_axes, dataset, stack, var
+
+        m = self.model
+        shape = tuple(np.shape(self.X)[:-1])
+        shape = np.broadcast_shapes(shape, np.shape(self.frequency), np.shape(self.amplitude))
+        fields = m.fields()
+        inputs = {"frequency": (self.frequency, "Hz", "excitation frequency"),
+                  "amplitude": (self.amplitude, "m", "road amplitude Z")}
+        for k, v in m.values.items():
+            if np.ndim(v):
+                inputs[k] = (v, fields[k].unit, fields[k].description)
+        dims, coords = broadcast_axes(shape, inputs)
+        dofs = list(m.dofs)
+        coords["dof"] = var(("dof",), dofs)
+        coords["dof_unit"] = var(("dof",), list(m.dof_units))
+        disp = np.broadcast_to(np.abs(self.X), shape + (len(dofs),))
+        w = np.asarray(self.omega).reshape(np.shape(self.omega) + (1,))
+        variables = {
+            "displacement": var(dims + ("dof",), disp, "m or rad (dof_unit)",
+                                "displacement amplitude"),
+            "acceleration": var(dims + ("dof",), np.broadcast_to(w ** 2 * disp, disp.shape),
+                                "m/s^2 or rad/s^2 (dof_unit)", "acceleration amplitude"),
+        }
+        groups = {
+            "power": ("element", {e.name: self.power[e.name] for e in m.elements
+                                  if e.kind != "spring"}, "W", "mean power of the element"),
+            "road_power": ("wheel", self.road_power, "W", "mean power from the road"),
+            "tire_load": ("tire", {t.name: self.tire_load(t.name) for t in m.tires()}, "N",
+                          "tire dynamic load amplitude"),
+            "tire_force": ("tire", {t.name: self.tire_force(t.name) for t in m.tires()}, "N",
+                           "dynamic tire force amplitude (spring and damping)"),
+            "stroke": ("suspension", {e.suspension or "quarter": self.stroke(e.suspension)
+                                      for e in m.elements
+                                      if e.kind == "spring" and e.suspension != "seat"},
+                       "m", "suspension stroke amplitude"),
+        }
+        for name, (axis, per, unit, long_name) in groups.items():
+            labels, values = stack(per, shape)
+            coords.setdefault(axis, var((axis,), labels))
+            variables[name] = var(dims + (axis,), values, unit, long_name)
+        for name, unit, long_name in (
+                ("p_motor", "W", "mean power of all motors"),
+                ("p_damper", "W", "mean power of all hydraulic dampers"),
+                ("p_tire", "W", "mean power of all tires' damping"),
+                ("p_in", "W", "mean power from the road"),
+                ("eta", "1", "energy efficiency: motors over all dissipation")):
+            variables[name] = var(dims, np.broadcast_to(getattr(self, name), shape), unit,
+                                  long_name)
+        variables["comfort_acceleration"] = var(
+            dims, np.broadcast_to(self.acceleration(m.comfort_dof), shape), "m/s^2",
+            f"acceleration amplitude at the comfort DOF {m.comfort_dof}")
+        return dataset(variables, coords, {
+            "title": f"regensus harmonic response of the {m.name} model",
+            "model": m.name, "preset": m.preset,
+            "parameters": {k: v for k, v in m.values.items()}})
+
+    def plot(self, ax=None):
+        """``eta`` and the motors' power against frequency (see
+        :func:`regensus.plots.harmonic_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..plots import harmonic_figure
+
+        return harmonic_figure(self, ax=ax)
+
+    def headline(self) -> dict:
+        return {"model": (self.model.name, ""),
+                "frequency": (np.asarray(self.frequency), "Hz"),
+                "eta": (np.asarray(self.eta), "1"), "p_motor": (np.asarray(self.p_motor), "W")}
 
     def to_dict(self) -> dict:
         """Named results: per element power, per DOF amplitudes, per tire loads, totals."""
@@ -384,8 +485,8 @@ def track_coherence(frequency, speed, separation, waviness=2.0, coherence="isotr
     return np.where(x > 0, np.nan_to_num(g, nan=0.0), 1.0)
 
 
-@dataclass
-class GeneralRandomResponse:
+@dataclass(repr=False)
+class GeneralRandomResponse(Labelled):
     """Stationary response of a vehicle model to an ISO 8608 road; per element and in total."""
 
     model: VehicleModel
@@ -418,6 +519,55 @@ class GeneralRandomResponse:
     def eta(self):
         total = self.p_motor + self.p_damper + self.p_tire
         return self.p_motor / total if total > 0 else float("nan")
+
+    ROWS = ()
+
+    def to_xarray(self):
+        """The response as an ``xarray.Dataset`` with ``element``, ``dof``, ``tire`` and
+        ``suspension`` axes.
+
+        Returns
+        -------
+        xarray.Dataset
+            Units and long names in each variable's ``attrs``; speed, ``G_d(n0)``, band and
+            coherence in the dataset's ``attrs``.
+        """
+        from ..labelled import dataset, stack, var
+
+        coords, variables = {}, {}
+        groups = {
+            "power": ("element", self.power, "W", "mean power of the element"),
+            "acceleration_rms": ("dof", self.acceleration_rms, "m/s^2 or rad/s^2",
+                                 "RMS acceleration"),
+            "tire_load_rms": ("tire", self.tire_load_rms, "N", "RMS tire dynamic load"),
+            "tire_force_rms": ("tire", self.tire_force_rms, "N", "RMS dynamic tire force"),
+            "lift_off_probability": ("tire", self.lift_off_probability, "1",
+                                     "probability that the wheel leaves the road"),
+            "stroke_rms": ("suspension", {k or "quarter": v for k, v in self.stroke_rms.items()},
+                           "m", "RMS suspension stroke"),
+        }
+        for name, (axis, per, unit, long_name) in groups.items():
+            labels, values = stack(per, ())
+            coords.setdefault(axis, var((axis,), labels))
+            variables[name] = var((axis,), values, unit, long_name)
+        for name, unit, long_name in (
+                ("p_motor", "W", "mean power of all motors"),
+                ("p_damper", "W", "mean power of all hydraulic dampers"),
+                ("p_tire", "W", "mean power of all tires' damping"),
+                ("p_in", "W", "mean power from the road"),
+                ("eta", "1", "energy efficiency: motors over all dissipation"),
+                ("comfort_wk_rms", "m/s^2", "W_k-weighted RMS acceleration at the comfort DOF")):
+            variables[name] = var((), getattr(self, name), unit, long_name)
+        return dataset(variables, coords, {
+            "title": f"regensus random-road response of the {self.model.name} model",
+            "model": self.model.name, "speed_m_per_s": float(self.speed),
+            "gd0_m3": float(self.gd0), "band_Hz": list(self.band),
+            "coherence": str(self.coherence)})
+
+    def headline(self) -> dict:
+        return {"model": (self.model.name, ""), "speed": (float(self.speed), "m/s"),
+                "p_motor": (float(self.p_motor), "W"), "eta": (float(self.eta), "1"),
+                "comfort_wk_rms": (float(self.comfort_wk_rms), "m/s^2")}
 
     def to_dict(self) -> dict:
         d = {k: getattr(self, k) for k in ("power", "p_in", "acceleration_rms", "comfort_wk_rms",

@@ -11,6 +11,14 @@ from __future__ import annotations
 
 import numpy as np
 
+__all__ = [
+    "c_eq",
+    "electric_share",
+    "load_share",
+    "load_resistance",
+]
+
+
 
 def c_eq(k_e, k_f, R_m, R_L=0.0):
     """Equivalent damping of the motor on its load, ``k_e k_f / (R_m + R_L)`` [N·s/m], Eq. (3.1).

@@ -25,6 +25,14 @@ from ..errors import RegensusInputError
 from ..tire import check_frequency
 from .vehicles import VehicleModel
 
+__all__ = [
+    "statespace_matrices",
+    "StateSpaceMatrices",
+    "to_statespace",
+    "export",
+]
+
+
 
 @dataclass(frozen=True)
 class StateSpaceMatrices:

@@ -34,6 +34,18 @@ import numpy as np
 from ..errors import RegensusInputError
 from ..params import FIELD_BY_NAME, Field, check_field
 
+__all__ = [
+    "VehicleModel",
+    "Element",
+    "model",
+    "model_names",
+    "preset_names",
+    "load_preset",
+    "field_of",
+    "MODELS",
+]
+
+
 PRESET_DIR = Path(__file__).with_name("presets")
 
 #: parameters of the vehicle models that the quarter car does not have

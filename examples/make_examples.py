@@ -1,0 +1,45 @@
+"""Write the synthetic example inputs of examples/ (seeded: the same files every run).
+
+    .venv/bin/python examples/make_examples.py
+
+Every file it writes is labelled synthetic in its header: none is a measurement.
+"""
+
+from pathlib import Path
+
+import numpy as np
+
+import regensus
+from regensus.random_road import realise
+
+HERE = Path(__file__).parent
+SEED = 1
+
+
+def tire_csv():
+    """Tire damping at 12 frequencies: the Table 1 law times 3 % log-normal noise."""
+    rng = np.random.default_rng(SEED)
+    f = np.array([0.5, 1, 1.5, 2, 3, 4, 5, 6, 8, 10, 12, 15.0])
+    c = regensus.tire_damping(f) * np.exp(rng.normal(0.0, 0.03, f.size))
+    lines = [f"# SYNTHETIC tire data (regensus examples/make_examples.py, seed {SEED}): the "
+             "Table 1 law c_t = 2283 f^-0.9667 times 3 % log-normal noise; not a measurement",
+             "frequency_hz,c_t"]
+    lines += [f"{fi:g},{ci:.2f}" for fi, ci in zip(f, c)]
+    (HERE / "tire.csv").write_text("\n".join(lines) + "\n")
+
+
+def road_csv():
+    """A seeded ISO 8608 class C road at 20 m/s, 8 s sampled at 400 Hz."""
+    r = realise("C", speed=20.0, duration=8.0, sample_rate=400.0, seed=SEED)
+    z = np.sum(r.amplitude[:, None] * np.sin(2 * np.pi * r.frequency[:, None] * r.t
+                                            + r.phase[:, None]), axis=0)
+    lines = [f"# SYNTHETIC road (regensus examples/make_examples.py): a seeded ISO 8608 class C "
+             f"realisation at 20 m/s, band 0.5-15 Hz, seed {SEED}; not a measurement",
+             "time_s,z_g_m"]
+    lines += [f"{t:.4f},{zi:.6e}" for t, zi in zip(r.t, z)]
+    (HERE / "road.csv").write_text("\n".join(lines) + "\n")
+
+
+if __name__ == "__main__":
+    tire_csv()
+    road_csv()

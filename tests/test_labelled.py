@@ -1,0 +1,311 @@
+"""Labelled results: every result type as an xarray Dataset and a tidy pandas frame, with
+units; NetCDF and Parquet round trips; pandas.read_csv on the CSV regensus writes; plotting
+that leaves the user's matplotlib state alone; the input formats' examples."""
+
+import json
+
+import matplotlib
+import numpy as np
+import pandas as pd
+import pytest
+import xarray as xr
+
+import regensus
+from regensus import (
+    bench,
+    harvester,
+    optimize,
+    pareto,
+    random_road,
+    road,
+    sensitivity,
+    timedomain,
+    timedomain_vehicle,
+)
+from regensus.measured import compare, load_measured
+from regensus.model import harmonic_general, model, random_road_general
+from regensus.objective import WEIGHT_PRESETS
+
+P = regensus.preset("paper")
+F = np.array([1.0, 2.0, 5.0, 10.0])
+EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples"
+
+
+def _small_protocol():
+    return bench.Protocol(frequencies=(1.0, 5.0), dampers=(200.0, 1000.0), duration=2.0)
+
+
+def _sampled():
+    t = np.arange(0, 1.0, 1e-3)
+    z = 0.01 * np.sin(2 * np.pi * 2.0 * t)
+    return t, z
+
+
+#: name -> (builder, a (variable, the array it must equal) check)
+BUILDERS = {
+    "harmonic": lambda: regensus.harmonic_response(P, F),
+    "sweep": lambda: __import__("regensus.harmonic", fromlist=["sweep"]).sweep(
+        P, F, c_s=[400.0, 1000.0]),
+    "general": lambda: harmonic_general(model("half").replace(
+        c_s_front=np.array([800.0, 1600.0])[:, None]), F, speed=20.0),
+    "random_road": lambda: random_road.random_road_response(
+        P, "C", speed=np.array([10.0, 20.0]), c_s=np.array([500.0, 1000.0])),
+    "random_road_general": lambda: random_road_general(model("full"), "C", 20.0, lines=2000),
+    "route": lambda: random_road.route_energy(P, random_road.load_route(
+        EXAMPLES / "route.toml")),
+    "route_model": lambda: random_road.route_energy_model(model("half"), random_road.load_route(
+        EXAMPLES / "route.toml")[:2]),
+    "oat": lambda: sensitivity.one_at_a_time(P, F),
+    "local": lambda: sensitivity.local_elasticities(P, F),
+    "sobol": lambda: sensitivity.sobol_indices(P, frequency=F[:2], samples=32, seed=3),
+    "optimum": lambda: optimize.optimize(P, 1.0, WEIGHT_PRESETS["1hz"], method="exact"),
+    "schedule": lambda: optimize.damping_schedule(P, F),
+    "pareto": lambda: pareto.pareto_front_1d(P, 1.0, points=201),
+    "simulation": lambda: timedomain.simulate_segments(
+        P, road.parse_road("sine:1:0.015:2,sine:5:0.005:1")),
+    "vehicle_simulation": lambda: timedomain_vehicle.simulate_sampled(
+        model("half"), *_sampled(), speed=10.0),
+    "vehicle_harvest": lambda: timedomain_vehicle.harvest_sampled(
+        model("quarter"), *_sampled()),
+    "harvest": lambda: harvester.simulate_supercap(P, np.array([1.0, 5.0]),
+                                                   np.array([0.015, 0.005]),
+                                                   np.array([400.0, 1000.0]), 1.0),
+    "bench": lambda: bench.run_bench(P, _small_protocol()),
+    "comparison": lambda: compare(P, load_measured(
+        EXAMPLES / "synthetic_bench_measurements.csv"), _small_protocol()),
+    "tire_fit": lambda: regensus.fit_tire_damping(F, regensus.tire_damping(F)),
+}
+
+
+@pytest.fixture(scope="module")
+def results():
+    return {}
+
+
+def _result(results, name):
+    if name not in results:
+        results[name] = BUILDERS[name]()
+    return results[name]
+
+
+def _expected(name, r):
+    """(variable of the dataset, selection, the array of the result it must equal)."""
+    if name in ("harmonic",):
+        return "eta", {}, r.eta
+    if name == "sweep":
+        return "p_out", {}, r.p_out
+    if name == "general":
+        return "eta", {}, r.eta
+    if name == "random_road":
+        return "p_out", {}, r.p_out
+    if name == "random_road_general":
+        return "tire_load_rms", {}, np.array(list(r.tire_load_rms.values()))
+    if name in ("route", "route_model"):
+        return "energy_motor_wh", {}, [s["energy_motor_wh"] for s in r["segments"]]
+    if name == "oat":
+        return "eta_vs_c_s", {}, r.eta["c_s"]
+    if name == "local":
+        return "elasticity_eta", {"parameter": "c_s"}, r.elasticity["eta"]["c_s"]
+    if name == "sobol":
+        return "ST_eta", {}, r.ST["eta"]
+    if name == "optimum":
+        return "x_opt", {}, r.x_opt
+    if name == "schedule":
+        return "c_s_opt", {}, r.c_s_opt
+    if name == "pareto":
+        return "eta", {}, r.eta
+    if name == "simulation":
+        return "body_acc", {}, r.body_acc
+    if name == "vehicle_simulation":
+        return "q_dot", {}, r.q_dot
+    if name == "vehicle_harvest":
+        return "cap_voltage", {}, r.cap_voltage
+    if name == "harvest":
+        return "cap_voltage", {}, r.cap_voltage
+    if name == "bench":
+        return "body_acc_rms", {}, r.array("body_acc_rms")[2]
+    if name == "comparison":
+        return "body_acc_rms_sim", {}, [row["body_acc_rms_sim"] for row in r["rows"]]
+    if name == "tire_fit":
+        return "beta", {}, r.beta
+    raise KeyError(name)
+
+
+@pytest.mark.parametrize("name", list(BUILDERS))
+def test_to_xarray_values_and_units(results, name):
+    r = _result(results, name)
+    ds = r.to_xarray()
+    assert isinstance(ds, xr.Dataset) and ds.data_vars
+    for v in list(ds.data_vars) + [c for c in ds.coords if ds[c].dtype.kind in "fiub"]:
+        assert "units" in ds[v].attrs, f"{name}: {v} has no units"
+    var, sel, expected = _expected(name, r)
+    got = ds[var].sel(sel).values if sel else ds[var].values
+    np.testing.assert_array_equal(got, np.asarray(expected))  # the same numbers, not a copy
+    # the attrs are plain, so the dataset can be saved
+    for k, v in ds.attrs.items():
+        assert isinstance(v, (str, int, float, np.integer, np.floating)), (name, k)
+
+
+@pytest.mark.parametrize("name", list(BUILDERS))
+def test_to_dataframe_is_tidy_with_units(results, name):
+    r = _result(results, name)
+    frame = r.to_dataframe()
+    assert isinstance(frame, pd.DataFrame) and len(frame) > 0
+    units = frame.attrs.get("units")
+    assert units and set(units) >= {c for c in frame.columns if c not in ("parameter", "unit")}
+    assert not frame.columns.duplicated().any()
+
+
+@pytest.mark.parametrize("name", list(BUILDERS))
+def test_repr_is_short_and_html_exists(results, name):
+    r = _result(results, name)
+    text = repr(r)
+    assert text.startswith(f"<{type(r).__name__}") and len(text) < 400 and "\n" not in text
+    assert "<table>" in r._repr_html_()
+
+
+def test_sweep_frame_rows_are_the_grid(results):
+    r = _result(results, "sweep")
+    frame = r.to_dataframe()
+    assert len(frame) == F.size * 2
+    row = frame[(frame["frequency"] == 5.0) & (frame["c_s"] == 400.0)].iloc[0]
+    ref = regensus.harmonic_response(P.replace(c_s=400.0), 5.0)
+    assert row["eta"] == ref.eta and row["amplitude"] == 0.015
+
+
+def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
+    nc, pq = tmp_path / "g.nc", tmp_path / "g.parquet"
+    for out in (nc, pq):
+        status, _, err = run_cli("sweep", "--freq", "1:10:4", "--cs", "400,1000",
+                                 "--vary", "k_s=12000,16000", "--out", out)
+        assert status == 0, err
+    ref = regensus.harmonic.sweep(P, np.linspace(1, 10, 4), k_s=[12000.0, 16000.0],
+                                  c_s=[400.0, 1000.0])
+    with xr.open_dataset(nc) as ds:
+        assert ds["eta"].dims == ("frequency", "k_s", "c_s")
+        np.testing.assert_array_equal(ds["eta"].values, ref.eta)
+        assert ds["p_out"].attrs["units"] == "W" and ds["c_s"].attrs["units"] == "N·s/m"
+        assert ds["lift_off"].dtype == bool
+    frame = pd.read_parquet(pq)
+    np.testing.assert_array_equal(frame["eta"].to_numpy(), ref.eta.ravel())
+    assert frame.attrs["units"]["tire_load_rms"] == "N"
+
+
+def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):
+    status, _, err = run_cli("sweep", "--freq", "1:10:2000", "--cs", "100:3000:1000",
+                             "--out", tmp_path / "big.nc")
+    assert status == 2 and "NetCDF or Parquet" in err and not (tmp_path / "big.nc").exists()
+
+
+def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
+    """The outputs of reproduce (every figure's CSV) and of the commands that write CSV."""
+    runs = [
+        ("reproduce", "--out", tmp_path / "rep"),
+        ("sweep", "--freq", "1:10:3", "--cs", "400,1000", "--out", tmp_path / "s.csv"),
+        ("sweep", "--model", "half", "--freq", "1,2", "--speed", "20", "--out",
+         tmp_path / "h.csv"),
+        ("simulate", "--road", "sine:1:0.01:2", "--out", tmp_path / "sim"),
+        ("simulate", "--model", "half", "--road-class", "C", "--speed", "20", "--duration",
+         "2", "--out", tmp_path / "simh"),
+        ("route", str(EXAMPLES / "route.toml"), "--out", tmp_path / "route"),
+        ("optimize", "--schedule", "1:10:4", "--out", tmp_path / "opt"),
+        ("bench", "--protocol", str(EXAMPLES / "protocol.toml"), "--out", tmp_path / "b",
+         "--synthetic", tmp_path / "syn.csv"),
+    ]
+    for args in runs:
+        status, _, err = run_cli(*args)
+        assert status == 0, (args, err)
+    csvs = sorted(tmp_path.rglob("*.csv"))
+    assert len(csvs) >= 15
+    for path in csvs:
+        frame = pd.read_csv(path)
+        assert len(frame.columns) > 1 and len(frame) > 0, path
+        assert not any(str(c).startswith("#") for c in frame.columns), path
+        meta = json.loads(path.with_name(path.name + ".json").read_text())
+        assert meta["columns"] == list(frame.columns)
+        assert "regensus_version" in meta and "units" in meta
+    seeded = json.loads((tmp_path / "rep" / "sobol.csv.json").read_text())
+    assert seeded["seed"] == 0
+    assert json.loads((tmp_path / "syn.csv.json").read_text())["synthetic"] is True
+
+
+def test_json_output_has_a_units_map(run_cli):
+    status, out, _ = run_cli("harmonic", "--freq", "2", "--json")
+    assert status == 0
+    doc = json.loads(out)
+    assert doc["units"]["p_out"] == "W" and doc["units"]["eta"] == "1"
+    status, out, _ = run_cli("random-road", "--class", "C", "--speed", "20", "--json")
+    assert json.loads(out)["units"]["body_acc_wk_rms"] == "m/s^2"
+
+
+# --- plotting etiquette ------------------------------------------------------------------------
+def test_plots_leave_the_users_backend_and_pyplot_alone(results):
+    import matplotlib.pyplot as plt
+
+    from regensus import plots
+
+    before = matplotlib.get_backend()
+    matplotlib.use("svg")  # the user's choice
+    try:
+        open_before = plt.get_fignums()
+        figures = [
+            plots.tire_damping_figure(F, regensus.tire_damping(F)),
+            plots.oat_figure(_result(results, "oat")),
+            plots.elasticity_heatmap(_result(results, "local")),
+            plots.sobol_figure(_result(results, "sobol")),
+            plots.schedule_figure(_result(results, "schedule")),
+            plots.pareto_figure(_result(results, "pareto")),
+            plots.fig5_figure(_result(results, "simulation")),
+            plots.fig7_figure(_result(results, "bench")),
+            plots.fig8_figure(_result(results, "bench").fig8_rows()),
+            plots.power_vs_speed_figure(np.array([36.0, 72.0]), np.ones((2, 2)), "CD"),
+            plots.random_road_cs_figure(np.array([400.0, 1000.0]), np.array([0.3, 0.2]),
+                                        np.ones((1, 2)), "C", 72.0),
+            plots.harmonic_figure(_result(results, "sweep")),
+            plots.fig4_figure([dict(c_s=np.array([400.0, 1000.0]), eta=np.array([0.5, 0.3]),
+                                    metric=np.array([1.0, 2.0]), metric_label="a")]),
+        ]
+        assert all(isinstance(f, matplotlib.figure.Figure) for f in figures)
+        assert matplotlib.get_backend() == "svg"
+        assert plt.get_fignums() == open_before  # nothing left in pyplot's global state
+    finally:
+        matplotlib.use(before)
+
+
+def test_plot_into_the_users_axes(results):
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    ax = fig.subplots()
+    assert _result(results, "pareto").plot(ax=ax) is fig
+    fig2 = Figure()
+    axes = fig2.subplots(1, 2)
+    assert _result(results, "sweep").plot(ax=axes) is fig2
+    assert len(axes[0].lines) == 2  # one line per c_s
+    with pytest.raises(regensus.RegensusInputError, match="give 3 Axes"):
+        _result(results, "simulation").plot(ax=ax)
+
+
+@pytest.mark.parametrize("name", ["harmonic", "general", "oat", "local", "sobol", "schedule",
+                                  "pareto", "simulation", "bench"])
+def test_results_plot_themselves(results, name):
+    fig = _result(results, name).plot()
+    assert isinstance(fig, matplotlib.figure.Figure) and fig.axes
+
+
+# --- formats -----------------------------------------------------------------------------------
+def test_every_format_example_reads(run_cli, tmp_path):
+    from regensus.formats import FORMATS, check_example, read
+
+    for name, fmt in FORMATS.items():
+        assert check_example(name) is not None
+        status, out, _ = run_cli("formats", name)
+        assert status == 0 and fmt.title in out
+        status, out, _ = run_cli("formats", name, "--example")
+        path = tmp_path / f"{name}{fmt.suffix}"
+        path.write_text(out)
+        assert read(name, path) is not None
+    for shipped in ("tire.csv", "ranges.toml", "protocol.toml", "road.csv", "route.toml"):
+        assert (EXAMPLES / shipped).is_file()
+    assert read("ranges", EXAMPLES / "ranges.toml")["c_s"] == (300.0, 1500.0)
+    assert read("protocol", EXAMPLES / "protocol.toml").duration == 4.0
