@@ -114,7 +114,23 @@ _SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
 
 
 def load_protocol(path) -> Protocol:
-    """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table)."""
+    """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A protocol file (``regensus formats protocol``).
+
+    Returns
+    -------
+    Protocol
+        The validated protocol.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol; docs/model.md, reading 8).
+    """
     doc = read_toml(path, "protocol file")
     unknown = set(doc) - _PROTOCOL_KEYS
     if unknown:
@@ -146,7 +162,21 @@ def load_protocol(path) -> Protocol:
 
 def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn") -> None:
     """Refuse, before any work, a protocol whose bench run would exceed the work budgets: the
-    output samples and the integration steps estimated from the stiffest point."""
+    output samples and the integration steps estimated from the stiffest point.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    protocol : Protocol
+        The protocol.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    References
+    ----------
+    .. [1] The work budgets: :mod:`regensus.limits`.
+    """
     from .harvester import estimate_steps
 
     f = np.asarray(protocol.frequencies, float)
@@ -272,7 +302,32 @@ class BenchResult(Labelled):
 
 def run_bench(params: Params, protocol: Protocol = Protocol(), policy: str = "warn",
               rtol: float = 1e-7, progress: bool = False) -> BenchResult:
-    """Simulate every point of the protocol with the supercapacitor load (one batch)."""
+    """Simulate every point of the protocol with the supercapacitor load (one batch).
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    protocol : Protocol
+        Frequencies, dampers, amplitudes, duration and the supercapacitor.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    rtol : float
+        Relative tolerance of the integration [1].
+    progress : bool
+        Show a progress bar.
+
+    Returns
+    -------
+    BenchResult
+        Per frequency and damper, the RMS body acceleration [m/s^2], tire load [N] and
+        capacitor voltage [V], the harvested energy [J] and the linear model's figures.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 and Fig. 7-8.
+    """
     f = np.repeat(np.asarray(protocol.frequencies, float), len(protocol.dampers))
     cs = np.tile(np.asarray(protocol.dampers, float), len(protocol.frequencies))
     Z = protocol.amplitude(f)

@@ -60,6 +60,33 @@ def closed_form(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
     ``x1 = z_s - z_t = Z w^2 m_s (k_t + j w c_t) / D0`` (stroke),
     ``x2 = z_t - z_g = Z (A + j B) / D0``, ``A = w^2 (k_s M - w^2 m_s m_t)``, ``B = w^3 c M``
     (tire deflection), and ``z_s = Z (k_t + j w c_t)(k_s + j w c) / D0``.
+
+    Parameters
+    ----------
+    m_s, m_t : numeric
+        Sprung and unsprung masses [kg].
+    k_s, k_t : numeric
+        Suspension and tire stiffness [N/m].
+    c_s, c_eq, c_t : numeric
+        Hydraulic damper, motor and tire damping [N·s/m].
+    omega : numeric
+        Angular frequency [rad/s].
+    Z : numeric
+        Road amplitude [m].
+
+    Returns
+    -------
+    tuple of numeric
+        ``eta`` [1], ``p_cs``, ``p_ct``, ``p_out``, ``p_in`` [W], ``body_acc_peak`` [m/s^2],
+        ``tire_load_peak``, ``tire_force_peak`` [N], ``stroke_peak`` [m] (:data:`KERNEL_KEYS`),
+        broadcast over the inputs.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6) (see docs/model.md, reading 5).
+    .. [2] J. R. R. A. Martins, P. Sturdza and J. J. Alonso, "The complex-step derivative
+       approximation", ACM Trans. Math. Softw. 29 (2003) 245-262.
     """
     w = omega
     w2 = w * w
@@ -392,6 +419,11 @@ def sweep(params: Params, frequency, *, amplitude=0.015, policy: str = "warn",
     HarmonicResponse
         On the open grid: ``to_xarray()`` names the axes ``frequency`` and the parameters.
 
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6).
+
     Examples
     --------
     >>> import numpy as np, regensus
@@ -437,6 +469,11 @@ def harmonic_response(params: Params, frequency, amplitude=0.015,
     Of ``P_out`` the motor turns the share ``k_e / k_f`` into electrical power (all of it when
     ``k_e = k_f``, the SI identity of an ideal machine); of that, ``R_L / (R_m + R_L)`` reaches
     the load and the rest heats the coil.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.1)-(3.6) (see docs/model.md, readings 3 and 5).
     """
     f = check_frequency(frequency)
     Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)

@@ -238,6 +238,22 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         integrated by LSODA case by case.
     phase : float or array
         Phase of each case's road at ``t0`` [rad]: ``Z sin(2 pi f (t - t0) + phase)``.
+
+    Returns
+    -------
+    HarvestRun
+        The sampled histories per case and the energy books [J] of the mechanics and the
+        circuit.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench with the supercapacitor).
+    .. [2] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+       J. Comput. Appl. Math. 6 (1980) 19-26.
+    .. [3] L. Petzold, "Automatic selection of methods for solving stiff and nonstiff systems
+       of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148
+       (LSODA, with an inductance).
     """
     from .tire import check_frequency
 
@@ -433,6 +449,11 @@ def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, d
     -------
     float
         The estimated number of steps [1].
+
+    References
+    ----------
+    .. [1] E. Hairer and G. Wanner, Solving Ordinary Differential Equations II, 2nd ed.,
+       Springer (1996), sec. IV.2 (stability regions of explicit Runge-Kutta methods).
     """
     from .timedomain import linear_model
 
@@ -537,6 +558,38 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
     load and terminal voltage, mean powers, ``eta`` and the power into the capacitor), the
     summed energy books [J], the harvested energy and the recovery efficiency to the capacitor
     (energy stored / energy from the road), and the time series.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set (``R_L`` is ignored).
+    road : list of SineSegment or SampledRoad
+        The road.
+    supercap : Supercap
+        The load.
+    dt : float
+        Output sample step [s].
+    ct_rule : str
+        Tire damping of a sampled road (:func:`regensus.timedomain.resolve_ct`).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    window : float
+        Share of each segment's end over which its summaries are taken [1].
+    progress : bool
+        Show a progress bar.
+    inductance : float
+        Coil inductance [H].
+
+    Returns
+    -------
+    dict
+        ``segments`` (summaries), ``energy`` [J], ``harvested_energy`` [J],
+        ``recovery_efficiency`` [1] and the time series.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5.
     """
     import warnings
 

@@ -89,7 +89,23 @@ def _number(text, col, where):
 
 
 def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurements:
-    """Read a results table or a raw time series (see module docstring)."""
+    """Read a results table or a raw time series (see module docstring).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A measured file (``regensus formats measured``).
+    default_amplitude : callable, optional
+        Frequency [Hz] -> amplitude [m], for rows without ``amplitude_m`` (the protocol's).
+    window : float
+        Share of a time series' end over which RMS values are taken [1].
+
+    Returns
+    -------
+    Measurements
+        One row per point: frequency [Hz], amplitude [m], damper [N·s/m] and the measured RMS
+        values (NaN where not measured).
+    """
     path = Path(path)
     header_no, header, body = read_csv_table(path, "measured file")
     if len(set(header)) != len(header):
@@ -183,7 +199,18 @@ def _load_series(path, header_no, body, header, window):
 
 
 def fit_statistics(measured, simulated) -> dict:
-    """RMSE, mean relative error and R² of ``simulated`` against ``measured`` (NaNs skipped)."""
+    """RMSE, mean relative error and R² of ``simulated`` against ``measured`` (NaNs skipped).
+
+    Parameters
+    ----------
+    measured, simulated : array_like
+        The two series, point by point.
+
+    Returns
+    -------
+    dict
+        ``n``, ``rmse`` (in the quantity's unit), ``mean_rel_error`` [1] and ``r2`` [1].
+    """
     m = np.asarray(measured, dtype=float)
     s = np.asarray(simulated, dtype=float)
     ok = np.isfinite(m) & np.isfinite(s)
@@ -244,7 +271,25 @@ class Comparison(Labelled, dict):
 
 
 def compare(params, measurements: Measurements, protocol=None, policy="warn") -> Comparison:
-    """Simulate every measured point (supercapacitor bench model) and compare, per quantity."""
+    """Simulate every measured point (supercapacitor bench model) and compare, per quantity.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    measurements : Measurements
+        From :func:`load_measured`.
+    protocol : Protocol, optional
+        The bench's duration, window and supercapacitor (default: the paper's).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    Comparison
+        Per point the measured, simulated and linear-model values; per quantity the fit
+        statistics (:func:`fit_statistics`).
+    """
     from .bench import Protocol
     from .harmonic import harmonic_response
     from .harvester import simulate_supercap
@@ -274,6 +319,20 @@ def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list
     """Rows of a *synthetic* results table: the simulated bench times ``exp(N(0, noise))``.
 
     For documentation and tests only; any file written from it says so in its name and header.
+
+    Parameters
+    ----------
+    bench_result : BenchResult
+        A simulated bench.
+    seed : int
+        Seed of the noise.
+    noise : float
+        Standard deviation of the log-normal factor [1].
+
+    Returns
+    -------
+    list of dict
+        Rows with the columns of the measured format and ``source`` (``SYNTHETIC ...``).
     """
     rng = np.random.default_rng(seed)
     out = []

@@ -56,7 +56,17 @@ _SQRT2 = np.sqrt(2.0)
 
 
 def check_weights(weights) -> tuple[float, float, float]:
-    """Three finite weights >= 0, not all zero."""
+    """Three finite weights >= 0, not all zero.
+
+    Parameters
+    ----------
+    weights : sequence of float
+        ``(r1, r2, r3)``.
+
+    Returns
+    -------
+    tuple of float
+    """
     try:
         w = tuple(float(x) for x in weights)
     except (TypeError, ValueError):
@@ -71,6 +81,17 @@ def check_weights(weights) -> tuple[float, float, float]:
 
 
 def weights_for(preset: str) -> tuple[float, float, float]:
+    """The weights ``(r1, r2, r3)`` of a named preset (:data:`WEIGHT_PRESETS`).
+
+    Parameters
+    ----------
+    preset : str
+        ``"1hz"``, ``"10hz"`` or another key of :data:`WEIGHT_PRESETS`.
+
+    Returns
+    -------
+    tuple of float
+    """
     try:
         return WEIGHT_PRESETS[preset]
     except KeyError:
@@ -250,7 +271,19 @@ class Objective:
 
 
 def check_bounds(bounds, name="c_s"):
-    """``(low, high)`` with ``0 < low < high`` in the variable's unit."""
+    """``(low, high)`` with ``0 < low < high`` in the variable's unit.
+
+    Parameters
+    ----------
+    bounds : sequence of float
+        ``(low, high)``.
+    name : str
+        The variable, for its unit and range.
+
+    Returns
+    -------
+    low, high : float
+    """
     from .model.vehicles import field_of
 
     try:

@@ -191,7 +191,25 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
 
 
 def on_bound(x, lo, hi, rtol: float = 1e-6):
-    """True where ``x`` is within ``rtol`` of the range ``[lo, hi]`` from one of its ends."""
+    """True where ``x`` is within ``rtol`` of the range ``[lo, hi]`` from one of its ends.
+
+    Parameters
+    ----------
+    x : numeric
+        Values.
+    lo, hi : numeric
+        The range.
+    rtol : float
+        Tolerance relative to the range's width [1].
+
+    Returns
+    -------
+    bool or numpy.ndarray
+
+    References
+    ----------
+    .. [1] The flag of docs/model.md: an optimum on a bound may lie beyond it.
+    """
     tol = rtol * (hi - lo)
     return (np.abs(x - lo) <= tol) | (np.abs(x - hi) <= tol)
 
@@ -219,7 +237,24 @@ def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: floa
 
 
 def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
-    """The exact constrained optimum of a one-variable objective (see :func:`_exact_1d`)."""
+    """The exact constrained optimum of a one-variable objective (see :func:`_exact_1d`).
+
+    Parameters
+    ----------
+    obj : Objective
+        A one-variable objective.
+    bounds : dict
+        The variable -> ``(low, high)``.
+
+    Returns
+    -------
+    OptimizationResult
+
+    References
+    ----------
+    .. [1] R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall (1973)
+       (SciPy's bounded scalar minimisation, after a dense scan).
+    """
     if len(obj.variables) != 1:
         raise RegensusInputError("the exact method takes one design variable; use pso for more")
     name = obj.variables[0]
@@ -262,6 +297,13 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     Constraints by Deb's feasibility rule: a feasible point beats an infeasible one, two
     infeasible points compare by violation, two feasible ones by ``J``. Positions leaving the
     bounds are put back on them and their velocity is zeroed.
+
+    References
+    ----------
+    .. [1] J. Kennedy and R. Eberhart, "Particle swarm optimization", Proc. IEEE ICNN (1995)
+       1942-1948.
+    .. [2] K. Deb, "An efficient constraint handling method for genetic algorithms", Comput.
+       Methods Appl. Mech. Eng. 186 (2000) 311-338.
     """
     from .limits import MAX_ITERATIONS, MAX_PARTICLES, check_count, check_seed
 
@@ -323,6 +365,19 @@ def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None
         Road amplitude [m].
     constraints : Constraints, optional
         Peak limits, default Eq. (4.2): 4 m/s² and 3000 N.
+
+    Returns
+    -------
+    OptimizationResult
+        The optimum found, the exact one and the gap (one variable), its metrics, feasibility,
+        the variables on a bound and the settings.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4, Eq. (4.1)-(4.2) (docs/model.md, readings 2-4).
+    .. [2] J. Kennedy and R. Eberhart, "Particle swarm optimization", Proc. IEEE ICNN (1995)
+       1942-1948.
     """
     if method not in ("pso", "exact"):
         raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
@@ -346,7 +401,27 @@ def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None
 def default_bounds(params, variables, bounds=None) -> dict:
     """Bounds of each design variable: the given ones, else the defaults (quarter car: c_s
     50-3000 N·s/m, k_s ±50 %, R_L 0-100 Ω, c_eq 50-3000 N·s/m; a vehicle model's parameter:
-    0.1 to 4 times its base value)."""
+    0.1 to 4 times its base value).
+
+    Parameters
+    ----------
+    params : Params or VehicleModel
+        The base design.
+    variables : sequence of str
+        The design variables.
+    bounds : dict, optional
+        Given bounds, name -> ``(low, high)``.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4 (the damper's range).
+    """
     from .model import VehicleModel
 
     out = {}
@@ -383,6 +458,12 @@ def optimize_vehicle(model, frequency, weights, form="ratio", method="pso", boun
     Returns
     -------
     OptimizationResult
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4, generalised to a vehicle's motors, comfort
+       coordinate and tires.
     """
     from .objective import VehicleObjective
 
@@ -486,6 +567,21 @@ def protocol_amplitude(frequency):
     """The bench protocol's road amplitude (Sec. 5): 15 mm up to 7 Hz, 5 mm from 8 Hz [m].
 
     Between 7 and 8 Hz (not tested in the paper) the 5 mm of the upper band is used.
+
+    Parameters
+    ----------
+    frequency : numeric
+        Frequency [Hz].
+
+    Returns
+    -------
+    numeric
+        Amplitude [m].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (docs/model.md, reading 8).
     """
     f = np.asarray(frequency, dtype=float)
     return np.where(f <= 7.0, 0.015, 0.005)
@@ -505,6 +601,17 @@ def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", b
         The same weights at every frequency (default equal weights on the normalised terms).
     amplitude : float or array, optional
         Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+
+    Returns
+    -------
+    Schedule
+        Per frequency, the optimal ``c_s`` [N·s/m], its ``eta``, RMS metrics, feasibility and
+        bound and lift-off flags.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, abstract and Sec. 4 (damping by frequency band).
     """
     from .limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
     from .tire import check_frequency
@@ -576,6 +683,11 @@ def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0,
     Schedule
         With ``variable`` naming the optimised parameter; on the quarter car with ``c_s`` the
         quarter car's :func:`damping_schedule` (tested).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4.
     """
     from .limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
     from .objective import VehicleObjective

@@ -301,12 +301,28 @@ _PRESETS: dict[str, dict[str, Any]] = {
 
 
 def preset_names() -> tuple[str, ...]:
-    """Names of the built-in parameter sets."""
+    """Names of the built-in parameter sets.
+
+    Returns
+    -------
+    tuple of str
+    """
     return tuple(_PRESETS)
 
 
 def preset(name: str = "paper") -> Params:
-    """Return a built-in parameter set by name (``"paper"``: the paper's Table 1)."""
+    """Return a built-in parameter set by name (``"paper"``: the paper's Table 1).
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`preset_names`.
+
+    Returns
+    -------
+    Params
+        The set, with its name and source.
+    """
     try:
         return Params(**_PRESETS[name])
     except KeyError:
@@ -320,6 +336,18 @@ def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
 
     Every parameter key is required unless ``preset = "NAME"`` is given, in which case the
     missing ones are taken from that preset. Unknown keys are errors that list the valid keys.
+
+    Parameters
+    ----------
+    doc : dict
+        Key -> value, SI units; optional ``preset``, ``name``, ``source``.
+    where : str
+        How error messages name the source.
+
+    Returns
+    -------
+    Params
+        The validated set.
     """
     unknown = [k for k in doc if k not in NAMES and k not in _META_KEYS]
     if unknown:
@@ -351,12 +379,34 @@ def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
 
 
 def load(path: str | os.PathLike) -> Params:
-    """Load a parameter set from a TOML file."""
+    """Load a parameter set from a TOML file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A TOML file (``regensus formats params``).
+
+    Returns
+    -------
+    Params
+        The validated set.
+    """
     return from_mapping(read_toml(path, "parameter file"), where=str(path))
 
 
 def parse_assignment(text: str) -> tuple[str, float]:
-    """Parse ``KEY=VALUE`` (as given to ``--set``) into a key and a float, validated."""
+    """Parse ``KEY=VALUE`` (as given to ``--set``) into a key and a float, validated.
+
+    Parameters
+    ----------
+    text : str
+        ``KEY=VALUE``, the value in the key's SI unit.
+
+    Returns
+    -------
+    key : str
+    value : float
+    """
     if "=" not in text:
         raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE, e.g. c_s=400")
     key, _, raw = text.partition("=")

@@ -106,6 +106,21 @@ def non_dominated(costs: np.ndarray) -> np.ndarray:
     """Mask of the rows of ``costs`` (all minimised) that no other row dominates.
 
     pymoo's non-dominated sorting, first front only.
+
+    Parameters
+    ----------
+    costs : numpy.ndarray
+        Shape (n, objectives), every objective minimised.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        Shape (n,).
+
+    References
+    ----------
+    .. [1] K. Deb, A. Pratap, S. Agarwal and T. Meyarivan, "A fast and elitist multiobjective
+       genetic algorithm: NSGA-II", IEEE Trans. Evol. Comput. 6 (2002) 182-197.
     """
     from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
@@ -142,6 +157,17 @@ def pareto_front_1d(params, frequency, bounds=(50.0, 3000.0), points: int = 2001
         Range of ``c_s`` [N·s/m].
     points : int
         Grid points; every non-dominated one is kept.
+
+    Returns
+    -------
+    ParetoFront
+        The non-dominated dampers, with ``eta`` [1], RMS body acceleration [m/s^2] and RMS
+        tire load [N].
+
+    References
+    ----------
+    .. [1] K. Miettinen, Nonlinear Multiobjective Optimization, Kluwer (1999), ch. 2
+       (Pareto optimality).
     """
     from .limits import MAX_VALUES, check_count
     from .objective import check_bounds
@@ -161,6 +187,38 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
     """The front over several design variables by NSGA-II (pymoo), seeded.
 
     The constraints enter NSGA-II as inequality constraints ``violation <= 0``.
+
+    Parameters
+    ----------
+    params : Params
+        Base set.
+    frequency : float or array
+        Frequency [Hz] or band.
+    variables : sequence of str
+        Design variables.
+    bounds : dict, optional
+        Name -> ``(low, high)``.
+    population, generations : int
+        NSGA-II's sizes.
+    seed : int
+        Seed of the run.
+    amplitude : float or array
+        Road amplitude [m].
+    constraints : Constraints, optional
+        Limits of Eq. (4.2).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    ParetoFront
+
+    References
+    ----------
+    .. [1] K. Deb, A. Pratap, S. Agarwal and T. Meyarivan, "A fast and elitist multiobjective
+       genetic algorithm: NSGA-II", IEEE Trans. Evol. Comput. 6 (2002) 182-197.
+    .. [2] J. Blank and K. Deb, "pymoo: Multi-objective optimization in Python", IEEE Access 8
+       (2020) 89497-89509.
     """
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
@@ -222,6 +280,14 @@ def pareto_front_vehicle(model, frequency, variable: str, bounds=None, points: i
         Grid points; every non-dominated one is kept.
     speed : float, optional
         Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    ParetoFront
+
+    References
+    ----------
+    .. [1] K. Miettinen, Nonlinear Multiobjective Optimization, Kluwer (1999), ch. 2.
     """
     from .limits import MAX_VALUES, check_count
     from .objective import VehicleObjective

@@ -75,10 +75,22 @@ def _cmap(name: str):
 
 
 def save(fig, path: str | os.PathLike, dpi: int = 110):
-    """Write ``fig`` as PNG to ``path`` atomically and close it.
+    """Write ``fig`` as PNG to ``path`` atomically.
 
     Figures lay themselves out (``tight_layout``); no ``bbox_inches="tight"``, which would draw
     every figure twice.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : str or path-like
+        The PNG file.
+    dpi : int
+        Resolution [dots per inch].
+
+    Returns
+    -------
+    pathlib.Path
     """
     from .fileio import write_bytes
 
@@ -256,6 +268,30 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
     The paper's point is an open square drawn below the swarm's filled triangle, so that both
     stay visible where they coincide; ``c_headline`` marks another optimum (e.g. the 10 Hz
     headline at the bench's 5 mm) with ``headline_label``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The panel.
+    c_s, eta, metric : array_like
+        Dampers [N·s/m], ``eta`` [1] and the metric there.
+    metric_label : str
+        The metric's axis label, with its unit.
+    limit_rms : float, optional
+        A limit drawn on the metric's axis.
+    limit_label : str
+    c_opt, c_pso : float, optional
+        The exact and the swarm's optimum [N·s/m].
+    paper_cs, paper_eta : float, optional
+        The paper's point.
+    title : str
+    c_headline : float, optional
+        Another optimum to mark [N·s/m].
+    headline_label : str
+
+    Returns
+    -------
+    matplotlib.axes.Axes
     """
     ax.plot(c_s, 100 * np.asarray(eta), color="C0", lw=2, label=r"$\eta$")
     ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
@@ -463,6 +499,16 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
     the coil's EMF, the most the capacitor could reach, not a capacitor voltage. ``ax`` is a
     sequence of one Axes per quantity drawn.
 
+    Parameters
+    ----------
+    rows : list of dict
+        As above.
+    reference_label, measured_label : str
+        The legends of the lines and the points.
+    voltage_reference : str
+        What the voltage panel's reference is.
+    ax : sequence of matplotlib.axes.Axes, optional
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -504,6 +550,20 @@ def power_vs_speed_figure(speed_kmh, power, classes, eta=None, shorted=True, ax=
     With ``shorted`` (``R_L = 0``, the paper's coil closed on itself) the title says that the
     motor's electrical power heats its own coil: nothing is harvested.
 
+    Parameters
+    ----------
+    speed_kmh : array_like
+        Speeds [km/h].
+    power : array_like
+        Mean motor power [W], shape (classes, speeds).
+    classes : sequence of str
+        ISO 8608 classes.
+    eta : array_like, optional
+        Unused: ``eta`` does not depend on the road (the model is linear).
+    shorted : bool
+        ``R_L = 0``: say that the power heats the coil.
+    ax : matplotlib.axes.Axes, optional
+
     Returns
     -------
     matplotlib.figure.Figure
@@ -525,7 +585,17 @@ def power_vs_speed_figure(speed_kmh, power, classes, eta=None, shorted=True, ax=
 
 def mark_amplitude_switch(ax, amplitude, frequency):
     """Shade where the road amplitude changes along ``frequency`` (the bench's 15 mm to 5 mm
-    between 7 and 8 Hz) and label the two amplitudes; nothing when it does not change."""
+    between 7 and 8 Hz) and label the two amplitudes; nothing when it does not change.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The panel.
+    amplitude : array_like
+        Road amplitude [m] at each frequency.
+    frequency : array_like
+        Frequencies [Hz].
+    """
     a = np.asarray(amplitude, dtype=float)
     f = np.asarray(frequency, dtype=float)
     if a.size < 2:
@@ -543,6 +613,20 @@ def random_road_cs_figure(c_s, eta, power, classes, speed_kmh, ax=None):
     """``eta`` (the same for every class: the model is linear) and power against ``c_s``.
 
     ``ax`` is a sequence of two Axes.
+
+    Parameters
+    ----------
+    c_s : array_like
+        Dampers [N·s/m].
+    eta : array_like
+        ``eta`` [1] at each damper.
+    power : array_like
+        Mean motor power [W], shape (classes, dampers).
+    classes : sequence of str
+        ISO 8608 classes.
+    speed_kmh : float
+        The speed [km/h], for the title.
+    ax : sequence of two matplotlib.axes.Axes, optional
 
     Returns
     -------

@@ -72,7 +72,23 @@ DEFAULT_BAND = (0.5, 15.0)  #: [Hz]
 
 
 def class_gd0(road_class: str) -> float:
-    """``G_d(n0)`` [m^3] of an ISO 8608 class A-H (the class's geometric mean)."""
+    """``G_d(n0)`` [m^3] of an ISO 8608 class A-H (the class's geometric mean).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class, ``"A"`` to ``"H"``.
+
+    Returns
+    -------
+    float
+        ``G_d(n0)`` at ``n0 = 0.1`` cycles/m [m^3]: ``16e-6 * 4^k`` for the k-th class.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data, Table 1.
+    """
     try:
         return CLASSES[str(road_class).strip().upper()]
     except KeyError:
@@ -111,6 +127,16 @@ def road_psd(frequency, speed, gd0, waviness=2.0, n0=N0):
         ``G_d(n0)`` [m^3].
     waviness : float
         Exponent ``w`` [1] (ISO 8608: 2).
+
+    Returns
+    -------
+    numeric
+        ``G_z(f)`` [m^2/Hz], broadcast over the inputs.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data: ``G_d(n) = G_d(n0) (n / n0)^-w``.
     """
     v = check_speed(speed)
     n = np.asarray(frequency, dtype=float) / v
@@ -123,6 +149,22 @@ def wk_weighting(frequency):
     Band limiting (0.4 and 100 Hz, Q = 1/sqrt 2), acceleration-velocity transition
     (f3 = f4 = 12.5 Hz, Q4 = 0.63) and upward step (f5 = 2.37 Hz, Q5 = 0.91, f6 = 3.35 Hz,
     Q6 = 0.91), as in ISO 2631-1:1997 Annex A / ISO 8041.
+
+    Parameters
+    ----------
+    frequency : numeric
+        Frequency [Hz].
+
+    Returns
+    -------
+    numeric
+        ``|W_k(j 2 pi f)|`` [1].
+
+    References
+    ----------
+    .. [1] ISO 2631-1:1997, Mechanical vibration and shock - Evaluation of human exposure to
+       whole-body vibration - Part 1: General requirements, Annex A.
+    .. [2] ISO 8041:2005, Human response to vibration - Measuring instrumentation.
     """
     s = 2j * np.pi * np.asarray(frequency, dtype=float)
     w1, w2, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
@@ -253,6 +295,11 @@ def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode
     -------
     (f, weights) : arrays
         ``integral g df ~ sum(weights * g(f))``.
+
+    References
+    ----------
+    .. [1] P. J. Davis and P. Rabinowitz, Methods of Numerical Integration, 2nd ed., Academic
+       Press (1984): composite Gauss-Legendre rules.
     """
     lo, hi = check_band(band)
     lines = check_count(lines, "lines", 10, MAX_LINES)
@@ -283,6 +330,35 @@ def unit_spectra(params: Params, band=DEFAULT_BAND, lines: int = 10000, policy="
     axis is frequency (others broadcast from ``c_s``). Without ``frequency`` the grid is
     :func:`spectral_grid`, refined around the model's modes (``timedomain.modes``); with it,
     the given grid and trapezoid weights.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    band : (low, high)
+        Temporal band [Hz].
+    lines : int
+        Nodes of the spectral grid.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    c_s : array_like, optional
+        Dampers [N·s/m] evaluated at once (a leading axis).
+    frequency : array_like, optional
+        A grid of one's own [Hz] instead of :func:`spectral_grid`.
+
+    Returns
+    -------
+    f : numpy.ndarray
+        Frequencies [Hz].
+    weights : numpy.ndarray
+        Quadrature weights [Hz].
+    spectra : dict
+        Per-unit-amplitude squared responses and powers, frequency on the last axis.
+
+    References
+    ----------
+    .. [1] D. E. Newland, An Introduction to Random Vibrations, Spectral and Wavelet
+       Analysis, 3rd ed., Longman (1993), ch. 7.
     """
     from .timedomain import modes
 
@@ -331,6 +407,22 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
         ISO 8608 exponent ``w`` [1].
     c_s : array, optional
         Dampers [N·s/m] to evaluate at once (a new leading axis of the result).
+
+    Returns
+    -------
+    RandomRoadResponse
+        Mean powers [W], ``eta`` [1], RMS and ``W_k``-weighted body acceleration [m/s^2], RMS
+        tire load [N] and its ratio to the static load, RMS stroke [m] and the lift-off
+        probability, broadcast over ``c_s``, speed and ``G_d(n0)``.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    .. [2] ISO 2631-1:1997, Mechanical vibration and shock - Evaluation of human exposure to
+       whole-body vibration - Part 1, Annex A (``W_k``).
+    .. [3] L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of
+       regenerative vehicle suspensions", J. Vib. Acoust. 135 (2013) 011002.
     """
     p = params
     waviness = float(check_range(waviness, "waviness w", "1", WAVINESS))
@@ -369,7 +461,32 @@ def random_road_response(params: Params, road_class: str | None = "C", speed=20.
 
 def speed_map(params: Params, classes="ABCDE", speed=None, band=DEFAULT_BAND,
               policy="warn") -> dict:
-    """Responses for each class (rows) at each speed (columns); default 10-130 km/h."""
+    """Responses for each class (rows) at each speed (columns); default 10-130 km/h.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    classes : str or sequence of str
+        ISO 8608 classes, one row each.
+    speed : array_like, optional
+        Speeds [m/s]; default 10 to 130 km/h.
+    band : (low, high)
+        Temporal band [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    dict
+        ``classes``, ``speed`` [m/s] and ``response`` (a :class:`RandomRoadResponse` of shape
+        (classes, speeds)).
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    """
     v = np.linspace(10 / 3.6, 130 / 3.6, 40) if speed is None else check_speed(speed)
     gd0 = np.array([class_gd0(c) for c in classes])
     r = random_road_response(params, None, v[None, :], band, gd0=gd0[:, None], policy=policy)
@@ -378,7 +495,34 @@ def speed_map(params: Params, classes="ABCDE", speed=None, band=DEFAULT_BAND,
 
 def damper_map(params: Params, classes="ABCDE", speed=20.0, c_s=None, band=DEFAULT_BAND,
                policy="warn") -> dict:
-    """Responses for each damper (rows) and class (columns) at one speed; default 100-3000."""
+    """Responses for each damper (rows) and class (columns) at one speed; default 100-3000.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    classes : str or sequence of str
+        ISO 8608 classes, one column each.
+    speed : float
+        Speed [m/s].
+    c_s : array_like, optional
+        Dampers [N·s/m]; default 100 to 3000.
+    band : (low, high)
+        Temporal band [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    dict
+        ``classes``, ``c_s`` [N·s/m], ``speed`` [m/s] and ``response`` (a
+        :class:`RandomRoadResponse` of shape (dampers, classes)).
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    """
     cs = np.linspace(100.0, 3000.0, 120) if c_s is None else np.asarray(c_s, dtype=float)
     gd0 = np.array([class_gd0(c) for c in classes])
     r = random_road_response(params, None, speed, band, gd0=gd0, policy=policy, c_s=cs)
@@ -386,7 +530,22 @@ def damper_map(params: Params, classes="ABCDE", speed=20.0, c_s=None, band=DEFAU
 
 
 def map_columns(speed_result: dict, damper_result: dict) -> tuple[dict, dict]:
-    """CSV columns of :func:`speed_map` and :func:`damper_map` results."""
+    """CSV columns of :func:`speed_map` and :func:`damper_map` results.
+
+    Parameters
+    ----------
+    speed_result, damper_result : dict
+        Results of :func:`speed_map` and :func:`damper_map`.
+
+    Returns
+    -------
+    by_speed, by_cs : dict
+        CSV columns, each header with its unit.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016 (the classes of the rows).
+    """
     cl, v, m = speed_result["classes"], speed_result["speed"], speed_result["response"]
     by_speed = {"speed [km/h]": np.tile(3.6 * v, len(cl)), "class": np.repeat(cl, v.size),
                 "p_out [W]": m.p_out.ravel(), "eta [1]": np.broadcast_to(m.eta, m.p_out.shape)
@@ -404,6 +563,27 @@ def zuo_zhang_power(k_t, gd0, speed, n0=N0):
 
     Zuo & Zhang, J. Vib. Acoust. 135 (2013) 011002, for ``w = 2``: independent of ``c_s``,
     ``m_s``, ``k_s`` and ``m_t``.
+
+    Parameters
+    ----------
+    k_t : numeric
+        Tire stiffness [N/m].
+    gd0 : numeric
+        ``G_d(n0)`` [m^3].
+    speed : numeric
+        Vehicle speed [m/s].
+    n0 : float
+        Reference spatial frequency [cycles/m].
+
+    Returns
+    -------
+    numeric
+        Mean power the road delivers [W].
+
+    References
+    ----------
+    .. [1] L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of
+       regenerative vehicle suspensions", J. Vib. Acoust. 135 (2013) 011002.
     """
     return np.pi ** 2 * k_t * gd0 * n0 ** 2 * speed
 
@@ -427,6 +607,39 @@ def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=D
     Lines on a uniform grid ``df = 1 / duration`` across the band (so the realisation is
     periodic over ``duration``); amplitudes ``sqrt(2 G_z(f) df)`` (or Rayleigh-distributed with
     that mean square when ``random_amplitudes``); phases uniform on [0, 2 pi).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class (ignored when ``gd0`` is given).
+    speed : float
+        Vehicle speed [m/s].
+    duration : float
+        Length of the realisation [s].
+    sample_rate : float
+        Samples per second [Hz], at least 20 per period of the band's top.
+    band : (low, high)
+        Temporal band of the lines [Hz].
+    seed : int
+        Seed of the phases (and amplitudes).
+    gd0 : float, optional
+        ``G_d(n0)`` [m^3].
+    waviness : float
+        ISO 8608 exponent [1].
+    random_amplitudes : bool
+        Rayleigh-distributed amplitudes instead of deterministic ones.
+
+    Returns
+    -------
+    Realisation
+        Lines [Hz], amplitudes [m], phases [rad], the time axis [s] and the seed.
+
+    References
+    ----------
+    .. [1] M. Shinozuka and C.-M. Jan, "Digital simulation of random processes and its
+       applications", J. Sound Vib. 25 (1972) 111-128.
+    .. [2] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
     """
     lo, hi = check_band(band)
     if not (np.isfinite(duration) and duration > 0):
@@ -466,7 +679,22 @@ class RouteSegment:
 
 def load_route(path) -> list[RouteSegment]:
     """Read a route: ``[[segment]]`` tables with ``class`` (or ``gd0``), ``speed`` [m/s] or
-    ``speed_kmh``, and ``duration_s``/``duration_h`` or ``distance_m``/``distance_km``."""
+    ``speed_kmh``, and ``duration_s``/``duration_h`` or ``distance_m``/``distance_km``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A route file (``regensus formats route``).
+
+    Returns
+    -------
+    list of RouteSegment
+        The validated segments.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016 (the road classes of the segments).
+    """
     doc = read_toml(path, "route file")
     segs = doc.get("segment")
     if set(doc) - {"segment", "name"} or not isinstance(segs, list) or not segs:
@@ -578,7 +806,32 @@ class Route(Labelled, dict):
 
 def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND,
                  lines: int = 4000, policy="warn") -> Route:
-    """Harvested energy, mean power and comfort / road holding per segment and in total."""
+    """Harvested energy, mean power and comfort / road holding per segment and in total.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    segments : list of RouteSegment
+        The route (:func:`load_route`).
+    band : (low, high)
+        Temporal band [Hz].
+    lines : int
+        Nodes of the spectral grid.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    Route
+        ``segments`` (one dict each: mean powers [W], energies [Wh], RMS figures), ``total``,
+        ``band`` and ``lines``.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    """
     segments = list(segments)
     if not segments:
         raise RegensusInputError("route_energy: the route has no segments")
@@ -624,6 +877,33 @@ def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
     load share ``R_L / (R_m + R_L)``), ``eta``, the W_k-weighted comfort acceleration, the worst
     tire's RMS load and lift-off probability. A segment's ``c_s`` is the quarter car's: with
     another model it is refused (set the model's dampers instead).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    segments : list of RouteSegment
+        The route (:func:`load_route`); no segment may set ``c_s``.
+    band : (low, high)
+        Temporal band [Hz].
+    lines : int
+        Nodes of the spectral grid.
+    coherence : "isotropic", float or "independent"
+        Coherence of the left and right tracks.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    Route
+        Per segment and in total, as :func:`route_energy`, plus ``model`` and ``coherence``.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    .. [2] K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface
+       modelling", J. Sound Vib. 57 (1978) 89-100.
     """
     from .model import motor as motor_law
     from .model import random_road_general

@@ -46,7 +46,23 @@ def _versions() -> dict:
 
 
 def headline(paper, computed, unit, note):
-    """A headline number: the paper's value, ours, the difference and the reading used."""
+    """A headline number: the paper's value, ours, the difference and the reading used.
+
+    Parameters
+    ----------
+    paper : float or None
+        The paper's number.
+    computed : float
+        Ours.
+    unit : str
+        Their unit.
+    note : str
+        The reading used.
+
+    Returns
+    -------
+    dict
+    """
     diff = None if paper is None or computed is None else computed - paper
     return {"paper": paper, "computed": computed, "difference": diff, "unit": unit, "note": note}
 
@@ -83,6 +99,11 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
         in Fig. 8.
 
     Returns the summary dict (also written as ``summary.json``).
+
+    Returns
+    -------
+    dict
+        The summary (also written as ``summary.json``).
     """
     t0 = time.perf_counter()
     target = Path(out_dir)

@@ -68,6 +68,16 @@ def segment_phases(segments) -> list[tuple[float, float]]:
     height where the previous one ended, going the same way (up or down), when its amplitude
     reaches that height; otherwise it starts at its own crest or trough nearest to that height,
     and the road jumps by the returned amount (its work on the tire spring is booked).
+
+    Parameters
+    ----------
+    segments : list of SineSegment
+        The road.
+
+    Returns
+    -------
+    list of (float, float)
+        Per segment, its start phase [rad] and the height jump at its start [m].
     """
     out = [(0.0, 0.0)]
     for prev, seg in zip(segments[:-1], segments[1:]):
@@ -117,7 +127,22 @@ class SampledRoad:
 
 
 def check_signal(t, z_g, label="road signal") -> SampledRoad:
-    """Validate a sampled road: finite, strictly increasing, uniform time, adequate rate."""
+    """Validate a sampled road: finite, strictly increasing, uniform time, adequate rate.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times [s].
+    z_g : array_like
+        Road heights [m].
+    label : str
+        How error messages name the signal.
+
+    Returns
+    -------
+    SampledRoad
+        Time shifted to start at 0.
+    """
     t = np.asarray(t, dtype=float)
     z = np.asarray(z_g, dtype=float)
     if t.ndim != 1 or t.shape != z.shape or t.size < 3:
@@ -160,6 +185,17 @@ def parse_road(spec: str, dt: float = 1e-3):
       V [m/s], at t = 0.5 s, simulated for T [s].
 
     Returns a list of :class:`SineSegment` or one :class:`SampledRoad`.
+
+    Parameters
+    ----------
+    spec : str
+        The road, as above.
+    dt : float
+        Sample step of a sweep or bump [s].
+
+    Returns
+    -------
+    list of SineSegment or SampledRoad
     """
     if not isinstance(spec, str):
         raise RegensusInputError(f"road spec {spec!r}: expected text such as sine:1:0.015:10")
@@ -211,7 +247,23 @@ def _check_sampled(speed=None, height=None, length=None, frequency=(), amplitude
 
 
 def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
-    """A linear chirp from ``f0`` to ``f1`` [Hz], amplitude [m], over ``duration`` [s]."""
+    """A linear chirp from ``f0`` to ``f1`` [Hz], amplitude [m], over ``duration`` [s].
+
+    Parameters
+    ----------
+    f0, f1 : float
+        Start and end frequency [Hz].
+    amplitude : float
+        Amplitude [m].
+    duration : float
+        Length [s].
+    dt : float
+        Sample step [s].
+
+    Returns
+    -------
+    SampledRoad
+    """
     _check_sampled(frequency=(f0, f1), amplitude=amplitude)
     _check_samples(duration, dt, "sweep")
     t = np.arange(0.0, duration + 0.5 * dt, dt)
@@ -220,7 +272,25 @@ def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
 
 
 def bump(height, length, speed, duration, dt=1e-3, t0=0.5) -> SampledRoad:
-    """A (1 - cos) bump of ``height`` [m] and ``length`` [m] met at ``speed`` [m/s] at ``t0``."""
+    """A (1 - cos) bump of ``height`` [m] and ``length`` [m] met at ``speed`` [m/s] at ``t0``.
+
+    Parameters
+    ----------
+    height, length : float
+        Bump height and length [m].
+    speed : float
+        Vehicle speed [m/s].
+    duration : float
+        Simulated time [s].
+    dt : float
+        Sample step [s].
+    t0 : float
+        When the wheel meets the bump [s].
+
+    Returns
+    -------
+    SampledRoad
+    """
     _check_sampled(speed=speed, height=height, length=length)
     _check_samples(duration, dt, "bump")
     t = np.arange(0.0, duration + 0.5 * dt, dt)
@@ -232,6 +302,15 @@ def bump(height, length, speed, duration, dt=1e-3, t0=0.5) -> SampledRoad:
 
 def load_road_csv(path) -> SampledRoad:
     """Read a road from CSV with columns ``time_s`` and ``z_g_m`` (a header line; ``#`` comments).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A road file (``regensus formats road``).
+
+    Returns
+    -------
+    SampledRoad
     """
     path = Path(path)
     cols = read_numeric_columns(path, "road file", ("time_s", "z_g_m"))

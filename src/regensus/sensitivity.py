@@ -167,6 +167,16 @@ def one_at_a_time(params: Params, frequency=None, parameters=FIG3_PARAMETERS,
         Absolute levels per parameter [its SI unit], overriding ``factors`` for those given.
     amplitude : float
         Road amplitude [m] (``eta`` does not depend on it: the model is linear).
+
+    Returns
+    -------
+    OATResult
+        Per parameter, its levels [its SI unit] and ``eta`` [1] of shape (levels, frequencies).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3.2 and Fig. 3.
     """
     f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
     factors = np.asarray(factors, dtype=float)
@@ -285,12 +295,22 @@ def local_elasticities(params: Params, frequency=None, parameters=LOCAL_PARAMETE
     step : float
         Relative complex step ``h / |p|`` [1].
 
+    Returns
+    -------
+    LocalSensitivity
+        Per output and parameter, the elasticity [1] and the derivative over frequency.
+
     Notes
     -----
     Complex step: ``dy/dp = Im y(p + i h) / h``. The closed form is written in real arithmetic
     (:func:`regensus.harmonic.closed_form`), so this is exact to rounding with no subtractive
     cancellation, unlike finite differences. All parameters are stepped at once along a new
     leading axis, so one vectorised evaluation gives every derivative.
+
+    References
+    ----------
+    .. [1] J. R. R. A. Martins, P. Sturdza and J. J. Alonso, "The complex-step derivative
+       approximation", ACM Trans. Math. Softw. 29 (2003) 245-262.
     """
     f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
     for name in parameters:
@@ -413,13 +433,50 @@ class SobolResult(Labelled):
 
 
 def default_ranges(params: Params, names=FIG3_PARAMETERS, spread=0.2) -> dict:
-    """``±spread`` around the base set, for each of ``names`` [SI units]."""
+    """``±spread`` around the base set, for each of ``names`` [SI units].
+
+    Parameters
+    ----------
+    params : Params
+        Base set.
+    names : sequence of str
+        Parameters to vary.
+    spread : float
+        Relative half-width [1].
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3.2 (the parameters of Fig. 3).
+    """
     return {n: (float(getattr(params, n)) * (1 - spread), float(getattr(params, n)) * (1 + spread))
             for n in names}
 
 
 def check_ranges(ranges: dict, where: str = "ranges") -> dict:
-    """Validate ``{name: (low, high)}``: known names, low < high, physically allowed bounds."""
+    """Validate ``{name: (low, high)}``: known names, low < high, physically allowed bounds.
+
+    Parameters
+    ----------
+    ranges : dict
+        Name -> ``[low, high]`` [SI units].
+    where : str
+        How error messages name the source.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` as floats.
+
+    References
+    ----------
+    .. [1] The documented ranges of the parameters: :mod:`regensus.limits`.
+    """
     from .limits import toml_numbers
 
     if not isinstance(ranges, dict):
@@ -453,13 +510,48 @@ def check_ranges(ranges: dict, where: str = "ranges") -> dict:
 
 
 def load_ranges(path) -> dict:
-    """Read ``name = [low, high]`` pairs (top level or under ``[ranges]``) from a TOML file."""
+    """Read ``name = [low, high]`` pairs (top level or under ``[ranges]``) from a TOML file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A ranges file (``regensus formats ranges``).
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] The ``ranges`` file format: ``regensus formats ranges``.
+    """
     doc = read_toml(path, "ranges file")
     return check_ranges(doc.get("ranges", doc), where=str(path))
 
 
 def sobol_sample(problem: dict, samples: int, seed: int) -> np.ndarray:
-    """Saltelli's sample for first-order and total indices (SALib ``sample.sobol``)."""
+    """Saltelli's sample for first-order and total indices (SALib ``sample.sobol``).
+
+    Parameters
+    ----------
+    problem : dict
+        SALib's problem: ``num_vars``, ``names``, ``bounds``.
+    samples : int
+        Base samples ``N`` (a power of two).
+    seed : int
+        Seed of the scrambled Sobol sequence.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``N (D + 2)`` rows of parameter values.
+
+    References
+    ----------
+    .. [1] A. Saltelli, "Making best use of model evaluations to compute sensitivity indices",
+       Comput. Phys. Commun. 145 (2002) 280-297.
+    """
     from SALib.sample import sobol
 
     return sobol.sample(problem, int(samples), calc_second_order=False, seed=check_seed(seed))
@@ -470,6 +562,30 @@ def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0
     """First-order and total indices of each column of ``Y`` (SALib ``analyze.sobol``).
 
     Returns ``(S1, S1_conf, ST, ST_conf)``, each of shape ``(columns, parameters)``.
+
+    Parameters
+    ----------
+    problem : dict
+        SALib's problem.
+    Y : numpy.ndarray
+        Model outputs, one column per output (or frequency).
+    seed : int
+        Seed of the bootstrap.
+    conf_level : float
+        Confidence level of the intervals [1].
+    num_resamples : int
+        Bootstrap resamples.
+
+    Returns
+    -------
+    S1, S1_conf, ST, ST_conf : numpy.ndarray
+        Each of shape ``(columns, parameters)``.
+
+    References
+    ----------
+    .. [1] A. Saltelli et al., "Variance based sensitivity analysis of model output. Design
+       and estimator for the total sensitivity index", Comput. Phys. Commun. 181 (2010)
+       259-270.
     """
     from SALib.analyze import sobol
     from tqdm import tqdm
@@ -508,11 +624,25 @@ def sobol_indices(params: Params, ranges: dict | None = None, frequency=None,
     band_average : bool
         Analyse the mean of each output over ``frequency`` instead of each frequency.
 
+    Returns
+    -------
+    SobolResult
+        Per output, first-order and total indices with their confidence intervals, by
+        frequency (or for the band), and the seed.
+
     Notes
     -----
     SALib ``sample.sobol`` (Saltelli's scheme, no second-order terms) and ``analyze.sobol``
     (Saltelli 2010 / Jansen estimators, bootstrap confidence intervals at ``conf_level``). The
     model runs once, vectorised over all ``N (D + 2)`` samples and all frequencies.
+
+    References
+    ----------
+    .. [1] A. Saltelli et al., "Variance based sensitivity analysis of model output. Design
+       and estimator for the total sensitivity index", Comput. Phys. Commun. 181 (2010)
+       259-270.
+    .. [2] J. Herman and W. Usher, "SALib: an open-source Python library for sensitivity
+       analysis", J. Open Source Softw. 2 (2017) 97.
     """
     ranges = check_ranges(default_ranges(params) if ranges is None else ranges)
     if int(samples) != samples or samples < 8:
@@ -544,7 +674,26 @@ MODEL_OUTPUTS = ("eta", "p_motor", "comfort_acc_rms", "tire_load_rms")
 
 
 def check_model_ranges(model, ranges: dict, where: str = "ranges") -> dict:
-    """Validate ``{name: (low, high)}`` against a vehicle model's parameters and their ranges."""
+    """Validate ``{name: (low, high)}`` against a vehicle model's parameters and their ranges.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The model whose parameters are named.
+    ranges : dict
+        Name -> ``[low, high]`` [SI units].
+    where : str
+        How error messages name the source.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` as floats.
+
+    References
+    ----------
+    .. [1] The documented ranges of the parameters: :mod:`regensus.limits`.
+    """
     from .limits import toml_numbers
     from .model.vehicles import field_of
     from .params import check_field
@@ -571,7 +720,23 @@ def check_model_ranges(model, ranges: dict, where: str = "ranges") -> dict:
 
 
 def default_model_ranges(model) -> dict:
-    """±20 % on the sprung mass and on every suspension's spring and damper."""
+    """±20 % on the sprung mass and on every suspension's spring and damper.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Base model.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] A. Saltelli et al., Global Sensitivity Analysis: The Primer, Wiley (2008), ch. 1
+       (factor ranges).
+    """
     keys = [k for k in model.values if k == "m_s" or k.startswith(("k_s", "c_s"))]
     return {k: (0.8 * float(model.values[k]), 1.2 * float(model.values[k])) for k in keys}
 
@@ -608,6 +773,14 @@ def sobol_indices_model(model, ranges: dict | None = None, frequency=None, sampl
     The same SALib sampling and analysis as :func:`sobol_indices`, with the general solver
     (:func:`regensus.model.harmonic_general`) as the model, vectorised over all samples and
     frequencies; on the quarter car it gives the same indices (tested).
+
+    References
+    ----------
+    .. [1] A. Saltelli et al., "Variance based sensitivity analysis of model output. Design
+       and estimator for the total sensitivity index", Comput. Phys. Commun. 181 (2010)
+       259-270.
+    .. [2] J. Herman and W. Usher, "SALib: an open-source Python library for sensitivity
+       analysis", J. Open Source Softw. 2 (2017) 97.
     """
     from .limits import MAX_SOBOL_EVALUATIONS, check_budget, check_count
     from .model import harmonic_general
@@ -661,6 +834,23 @@ def paper_claims(oat: OATResult, local: LocalSensitivity) -> dict:
     Bands: low 0.5-2 Hz, middle 3-7 Hz, high 8-12 Hz. "Almost no effect" / "barely matters":
     the largest change of ``eta`` across the ±40 % levels stays below 0.02 (2 points). Signs and
     steepness use the exact elasticities averaged over each band.
+
+    Parameters
+    ----------
+    oat : OATResult
+        Fig. 3's sweeps.
+    local : LocalSensitivity
+        The exact elasticities on the same frequencies.
+
+    Returns
+    -------
+    dict
+        ``claims`` (key -> claim, holds, evidence), the bands and the rankings.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3.2.
     """
     fo, fl = oat.frequency, local.frequency
     S = local.elasticity["eta"]

@@ -66,7 +66,27 @@ class LinearModel:
 
 
 def linear_model(params: Params, c_t: float, inductance: float = 0.0) -> LinearModel:
-    """Build the state space for a scalar parameter set and a tire damping ``c_t`` [N·s/m]."""
+    """Build the state space for a scalar parameter set and a tire damping ``c_t`` [N·s/m].
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    c_t : float
+        Tire damping, held [N·s/m].
+    inductance : float
+        Coil inductance [H]; with one the coil current is a third state.
+
+    Returns
+    -------
+    LinearModel
+        ``A``, ``B`` (road height and velocity) and the state's names.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.2).
+    """
     p = params
     if not p.is_scalar():
         raise RegensusInputError("the time-domain simulation takes a scalar parameter set")
@@ -103,7 +123,28 @@ def linear_model(params: Params, c_t: float, inductance: float = 0.0) -> LinearM
 def modes(params: Params, c_s=None, policy: str = "warn"):
     """Natural frequencies [Hz] and damping ratios [1] of the quarter car's two modes, from the
     model layer (:meth:`regensus.model.VehicleModel.modes`); ``c_s`` [N·s/m] may be an array
-    of dampers: the results then have its shape plus a last axis of the two modes."""
+    of dampers: the results then have its shape plus a last axis of the two modes.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    c_s : array_like, optional
+        Dampers [N·s/m] instead of the set's.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    frequency : numpy.ndarray
+        Natural frequencies [Hz], last axis the two modes.
+    damping : numpy.ndarray
+        Damping ratios [1].
+
+    References
+    ----------
+    .. [1] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 5.
+    """
     from .model import model
 
     cs = np.atleast_1d(np.asarray(params.c_s if c_s is None else c_s, dtype=float))
@@ -111,12 +152,48 @@ def modes(params: Params, c_s=None, policy: str = "warn"):
 
 
 def slowest_decay(model: LinearModel) -> float:
-    """Decay rate of the slowest mode, ``-max Re(lambda)`` [1/s]."""
+    """Decay rate of the slowest mode, ``-max Re(lambda)`` [1/s].
+
+    Parameters
+    ----------
+    model : LinearModel
+        The state space.
+
+    Returns
+    -------
+    float
+        ``-max Re(lambda)`` [1/s].
+
+    References
+    ----------
+    .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
+       Systems, Pearson: modes of a state space.
+    """
     return float(-np.max(np.linalg.eigvals(model.A).real))
 
 
 def linear_recursion(Phi, x0, w):
-    """``x[k+1] = Phi x[k] + w[k]`` for all k, returned as ``x[0..n]`` (shape (n+1, d))."""
+    """``x[k+1] = Phi x[k] + w[k]`` for all k, returned as ``x[0..n]`` (shape (n+1, d)).
+
+    Parameters
+    ----------
+    Phi : numpy.ndarray
+        Transition matrix, shape (d, d).
+    x0 : numpy.ndarray
+        Initial state, shape (d,).
+    w : numpy.ndarray
+        Inputs per step, shape (n, d).
+
+    Returns
+    -------
+    numpy.ndarray
+        The states, shape (n + 1, d).
+
+    References
+    ----------
+    .. [1] G. F. Franklin, J. D. Powell and M. L. Workman, Digital Control of Dynamic Systems,
+       3rd ed., Addison-Wesley (1998), ch. 6; run mode by mode (``scipy.signal.lfilter``).
+    """
     lam, V = np.linalg.eig(Phi)
     if np.linalg.cond(V) > 1e8:  # (nearly) defective: plain loop, still exact
         x = np.empty((w.shape[0] + 1, Phi.shape[0]))
@@ -357,6 +434,31 @@ def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None, exact
 
     With the segment's exact solution (``exact``) every figure is an exact integral over the
     window; otherwise both come from the samples, over the same interpolated window.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The history.
+    t0, t1 : float
+        The segment [s].
+    frequency : float, optional
+        Its frequency [Hz]: the window is then whole periods.
+    model : LinearModel, optional
+        The state space: the transients' decay sets where the window starts.
+    exact : ExactSegment, optional
+        The segment's exact solution.
+
+    Returns
+    -------
+    dict
+        The window [s], whether it settled, RMS body acceleration [m/s^2], tire load [N],
+        stroke [m] and stroke velocity [m/s], mean powers [W], the peak tire force [N], the
+        lift-off flag, ``eta`` and the load's share of the road's power.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (4.1) (a time mean; docs/model.md, reading 3).
     """
     settle = SETTLE_DECAY / slowest_decay(model) if model is not None else 0.0
     ta, tb = _window(t0, t1, frequency, settle)
@@ -527,6 +629,18 @@ def simulate_segments(params: Params, segments: list[SineSegment], dt: float = 1
         Coil inductance [H] (0: the paper's motor as the damper ``c_eq``).
     x0 : array, optional
         Initial state (default: at rest).
+
+    Returns
+    -------
+    Simulation
+        The time history, the exact solution of each segment and its steady summary.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.2) and Fig. 5 (see docs/model.md, reading 3).
+    .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
     """
     if not segments:
         raise RegensusInputError("no road segments to simulate")
@@ -622,7 +736,23 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
 
 def check_ct_rule(rule: str) -> str:
     """Check the form of a ``c_t`` rule (``dominant``, ``frequency:F``, ``value:C``) before it is
-    needed, so that a bad rule is refused even on a road that does not use it."""
+    needed, so that a bad rule is refused even on a road that does not use it.
+
+    Parameters
+    ----------
+    rule : str
+        ``dominant``, ``frequency:F`` [Hz] or ``value:C`` [N·s/m].
+
+    Returns
+    -------
+    str
+        The rule, checked.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.1): ``c_t`` depends on the frequency.
+    """
     if rule == "dominant":
         return rule
     kind, _, val = str(rule).partition(":")
@@ -642,7 +772,29 @@ def check_ct_rule(rule: str) -> str:
 
 def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy="warn"):
     """``c_t`` [N·s/m] for a sampled road, by the rule: ``dominant`` (the law at the signal's
-    dominant frequency), ``frequency:F`` (the law at F Hz) or ``value:C`` (C N·s/m)."""
+    dominant frequency), ``frequency:F`` (the law at F Hz) or ``value:C`` (C N·s/m).
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    road : SampledRoad
+        The road.
+    rule : str
+        The rule (:func:`check_ct_rule`).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    float
+        ``c_t`` [N·s/m].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.1).
+    """
     p = params
     check_ct_rule(rule)
     if rule == "dominant":
@@ -667,7 +819,34 @@ def resolve_ct(params: Params, road: SampledRoad, rule: str = "dominant", policy
 
 def simulate_signal(params: Params, road: SampledRoad, ct_rule: str = "dominant",
                     inductance: float = 0.0, policy: str = "warn", x0=None) -> Simulation:
-    """Response to a sampled road by first-order-hold discretisation (see module docstring)."""
+    """Response to a sampled road by first-order-hold discretisation (see module docstring).
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    road : SampledRoad
+        The road, uniformly sampled.
+    ct_rule : str
+        How the tire damping is chosen (:func:`resolve_ct`).
+    inductance : float
+        Coil inductance [H] (0: the motor as the damper ``c_eq``).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    x0 : array, optional
+        Initial state (default: at rest).
+
+    Returns
+    -------
+    Simulation
+
+    References
+    ----------
+    .. [1] G. F. Franklin, J. D. Powell and M. L. Workman, Digital Control of Dynamic Systems,
+       3rd ed., Addison-Wesley (1998), sec. 6.3 (the triangle-hold equivalent).
+    .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    """
     p = params
     c_t, how = resolve_ct(p, road, ct_rule, policy)
     model = linear_model(p, c_t, inductance)
@@ -707,6 +886,29 @@ def multisine_response(params: Params, frequency, amplitude, phase, t, policy="w
     instantaneous ``p_cs, p_ct, p_out, p_in`` [W] on the times ``t`` [s]; ``p_ct`` is the tire
     damping force (each line with its own ``c_t``) times the tire's velocity, whose time mean is
     the sum of the lines' dissipations.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    frequency, amplitude, phase : array_like
+        The road's lines [Hz], [m], [rad].
+    t : array_like
+        Sample times [s].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    chunk : int
+        Samples x lines evaluated at once (memory).
+
+    Returns
+    -------
+    dict
+        The histories named above, on ``t``.
+
+    References
+    ----------
+    .. [1] M. Shinozuka and C.-M. Jan, "Digital simulation of random processes and its
+       applications", J. Sound Vib. 25 (1972) 111-128.
     """
     from .harmonic import harmonic_response
 

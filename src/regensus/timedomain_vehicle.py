@@ -81,6 +81,13 @@ def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed
     Returns
     -------
     VehicleHistory
+
+    References
+    ----------
+    .. [1] M. Shinozuka and C.-M. Jan, "Digital simulation of random processes and its
+       applications", J. Sound Vib. 25 (1972) 111-128.
+    .. [2] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
     """
     f = np.atleast_1d(np.asarray(frequency, dtype=float))
     Z = np.broadcast_to(np.asarray(amplitude, dtype=float), f.shape)
@@ -215,6 +222,13 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
     road too: each power is a quadratic form of the augmented state, integrated over every step
     in closed form (Van Loan's block exponential), so road = dampers + tires + motors + change
     of kinetic and elastic energy to rounding.
+
+    References
+    ----------
+    .. [1] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    .. [2] G. F. Franklin, J. D. Powell and M. L. Workman, Digital Control of Dynamic Systems,
+       3rd ed., Addison-Wesley (1998), sec. 6.3.
     """
     from scipy.linalg import expm
 
@@ -401,6 +415,13 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
     energy books are integrated states: road = dampers + tires + motors + change of kinetic and
     elastic energy; per motor ``(k_e / k_f)`` x mechanical = coil + ESR + diodes + leakage +
     shunt + stored.
+
+    References
+    ----------
+    .. [1] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+       J. Comput. Appl. Math. 6 (1980) 19-26 (SciPy ``solve_ivp``, RK45).
+    .. [2] L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of
+       regenerative vehicle suspensions", J. Vib. Acoust. 135 (2013) 011002.
     """
     from scipy.integrate import solve_ivp
     from scipy.interpolate import CubicSpline

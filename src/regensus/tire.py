@@ -33,7 +33,24 @@ POLICIES = ("error", "warn", "clamp")
 
 def check_frequency(frequency, name: str = "frequency"):
     """Return ``frequency`` [Hz] as a float array after checking it is finite and inside the
-    documented range ``limits.FREQUENCY``."""
+    documented range ``limits.FREQUENCY``.
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequencies [Hz].
+    name : str
+        How the error message names the value.
+
+    Returns
+    -------
+    numpy.ndarray or float
+        The frequencies [Hz] as floats (a float for a scalar).
+
+    References
+    ----------
+    .. [1] The documented ranges: :mod:`regensus.limits` (``FREQUENCY``, 1 mHz to 10 kHz).
+    """
     return check_range(frequency, name, "Hz", FREQUENCY)
 
 
@@ -58,6 +75,11 @@ def tire_damping(frequency, alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
     -------
     numeric
         ``c_t`` [N·s/m], broadcast over all inputs; a float for scalar inputs.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.1) (see docs/model.md, reading 1).
     """
     if policy not in POLICIES:
         raise RegensusInputError(f"tire law policy {policy!r} is not one of {', '.join(POLICIES)}")
@@ -143,10 +165,21 @@ def fit_tire_damping(frequency, c_t) -> TireFit:
     c_t : array_like
         Measured tire damping [N·s/m], > 0.
 
+    Returns
+    -------
+    TireFit
+        ``alpha`` [N·s/m·Hz^-beta], ``beta`` [1], their standard errors, R² of the log-log fit,
+        RMS log error, largest relative error, the number of points and the fitted band [Hz].
+
     Notes
     -----
     Ordinary least squares of ``ln c_t = ln alpha + beta ln f`` (SciPy ``linregress``);
     ``alpha_stderr`` follows from the intercept's standard error by the delta method.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.1): the law and its fit over 0.5-15 Hz.
     """
     from scipy import stats
 
@@ -192,6 +225,10 @@ def load_tire_data(path):
         [Hz]
     c_t : numpy.ndarray
         [N·s/m]
+
+    References
+    ----------
+    .. [1] The ``tire`` file format: ``regensus formats tire``.
     """
     from .fileio import read_numeric_columns
 

@@ -55,10 +55,20 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     policy : {"warn", "error", "clamp"}
         Tire-law policy outside its fitted band, as for :func:`regensus.harmonic_response`.
 
+    Returns
+    -------
+    SteadyState
+        Amplitudes [m] and mean powers [W] of the settled response.
+
     Notes
     -----
     The amplitudes are the Fourier projections over the last whole period; the powers are
     time means of ``c v^2`` over it, computed on a dense output with 2048 points per period.
+
+    References
+    ----------
+    .. [1] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+       J. Comput. Appl. Math. 6 (1980) 19-26 (DOP853 in SciPy ``solve_ivp``).
     """
     p = params
     c_t = float(p.tire_damping(frequency, policy=policy))

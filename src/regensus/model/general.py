@@ -278,7 +278,29 @@ def _solve(model: VehicleModel, f, policy):
 
 def transfer(model: VehicleModel, frequency, policy: str = "warn"):
     """DOF amplitudes per unit road input at each wheel: ``T`` with shape (..., n_dof, n_in)
-    [m/m], and the tires' damping at ``frequency``."""
+    [m/m], and the tires' damping at ``frequency``.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+    frequency : numeric
+        Frequencies [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    T : numpy.ndarray
+        Complex DOF amplitudes per unit road height, shape (..., n_dof, n_in) [m/m or rad/m].
+    c_t : dict
+        Tire name -> its damping at ``frequency`` [N·s/m].
+
+    References
+    ----------
+    .. [1] D. E. Newland, An Introduction to Random Vibrations, Spectral and Wavelet
+       Analysis, 3rd ed., Longman (1993), ch. 7 (multi-input systems).
+    """
     f = np.asarray(check_frequency(frequency), dtype=float)
     ni = len(model.inputs)
     if f.size * ni >= COMPILED_MIN_POINTS / 4:  # one right-hand side per wheel's unit road
@@ -305,6 +327,21 @@ def static_transfer(model: VehicleModel):
     tire's compression. That share draws no mean power, and on independent wheel inputs the
     road's power is ``sum_j T_jj(0) pi^2 k_t G_d(n0) n0^2 v`` instead of Zuo and Zhang's
     ``pi^2 k_t G_d(n0) n0^2 v`` per wheel (tested).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``K^-1 K_u``, shape (n_dof, n_in) [m/m or rad/m].
+
+    References
+    ----------
+    .. [1] L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of
+       regenerative vehicle suspensions", J. Vib. Acoust. 135 (2013) 011002.
     """
     mats = model.matrices(1.0, "clamp")  # K and K_u do not depend on the frequency
     return np.linalg.solve(mats["K"], mats["K_u"])
@@ -338,6 +375,12 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     -----
     One batched complex solve per grid point (see the module docstring). The quarter car's
     closed form (:func:`regensus.harmonic_response`) agrees to 1e-10 (tested).
+
+    References
+    ----------
+    .. [1] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 5 (ride).
+    .. [2] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.5)-(3.6), generalised to every element.
     """
     f = np.asarray(check_frequency(frequency), dtype=float)
     Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
@@ -427,7 +470,25 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
 
 def wheel_delays(model, speed):
     """Each wheel's delay behind the front wheels [s] at ``speed`` [m/s]; zeros for a model with
-    one road input; a multi-wheel model without a speed is an error."""
+    one road input; a multi-wheel model without a speed is an error.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+    speed : numeric or None
+        Vehicle speed [m/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        One delay per road input [s].
+
+    References
+    ----------
+    .. [1] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 5 (wheelbase
+       filtering).
+    """
     n_in = len(model.inputs)
     if model.input_position is None or n_in == 1:
         return np.zeros(n_in)
@@ -623,6 +684,15 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
     ``S_jk = G_z(f) gamma_jk e^{-j w (tau_j - tau_k)}``; the response of a linear functional
     ``y = t X - h U`` has spectral density ``(tT - h) S (tT - h)^H``. The mean power of an
     element is ``integral c w^2 S_delta df``; of the road, independently, from the tire forces.
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
+       data.
+    .. [2] K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface
+       modelling", J. Sound Vib. 57 (1978) 89-100.
+    .. [3] D. E. Newland, An Introduction to Random Vibrations, Spectral and Wavelet
+       Analysis, 3rd ed., Longman (1993), ch. 7.
     """
     from scipy.special import erfc
 
@@ -704,7 +774,25 @@ def _unit_row(n, i, shape):
 
 
 def static_wheel_load(model: VehicleModel, tire) -> float:
-    """Static load of a wheel [N]: its own weight and its share of the body's (lever rule)."""
+    """Static load of a wheel [N]: its own weight and its share of the body's (lever rule).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+    tire : Element or str
+        The tire (or its name).
+
+    Returns
+    -------
+    float
+        The wheel's static load [N].
+
+    References
+    ----------
+    .. [1] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 2 (static
+       loads on the axles).
+    """
     from ..params import G
 
     v = model.values

@@ -71,6 +71,11 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     Returns
     -------
     StateSpaceMatrices
+
+    References
+    ----------
+    .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
+       Systems, Pearson: the state space of second-order systems.
     """
     f = float(check_frequency(frequency))
     if any(np.ndim(v) for v in model.values.values()):
@@ -137,6 +142,10 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
     Returns
     -------
     control.StateSpace
+
+    References
+    ----------
+    .. [1] python-control, https://python-control.readthedocs.io (``control.StateSpace``).
     """
     try:
         import control
@@ -151,7 +160,30 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
 def export(model: VehicleModel, path, fmt: str | None = None, frequency: float = 10.0,
            policy: str = "warn"):
     """Write A, B, C, D and the names to ``path`` as ``.npz`` (NumPy) or ``.mat`` (MATLAB),
-    atomically; ``fmt`` defaults to the file's extension."""
+    atomically; ``fmt`` defaults to the file's extension.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    path : str or path-like
+        Output file, ``.npz`` or ``.mat``.
+    fmt : {"npz", "mat"}, optional
+        The format; by default the extension's.
+    frequency : float
+        Frequency at which the tire damping law is held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    References
+    ----------
+    .. [1] SciPy ``scipy.io.savemat`` (MATLAB 5 format) and NumPy ``savez``.
+    """
     import io
     from pathlib import Path
 

@@ -66,7 +66,18 @@ EXTRA_FIELDS = {f.name: f for f in (
 
 def field_of(name: str) -> Field:
     """The glossary entry of a model parameter: its own, or that of its base name (``c_s`` for
-    ``c_s_front`` or ``c_s_fl``)."""
+    ``c_s_front`` or ``c_s_fl``).
+
+    Parameters
+    ----------
+    name : str
+        A parameter of a vehicle model.
+
+    Returns
+    -------
+    regensus.params.Field
+        Its unit, description and allowed range.
+    """
     if name in EXTRA_FIELDS:
         return EXTRA_FIELDS[name]
     base = name
@@ -418,12 +429,27 @@ MODELS = {
 
 
 def model_names() -> tuple:
-    """Names of the built-in vehicle models."""
+    """Names of the built-in vehicle models.
+
+    Returns
+    -------
+    tuple of str
+    """
     return tuple(MODELS)
 
 
 def preset_names(name: str | None = None) -> tuple:
-    """Names of the presets (of one model, or of all)."""
+    """Names of the presets (of one model, or of all).
+
+    Parameters
+    ----------
+    name : str, optional
+        A model's name; all presets when omitted.
+
+    Returns
+    -------
+    tuple of str
+    """
     out = []
     for p in sorted(PRESET_DIR.glob("*.toml")):
         doc = tomllib.loads(p.read_text(encoding="utf-8"))
@@ -492,7 +518,19 @@ def _with_values(m: VehicleModel, values: dict) -> VehicleModel:
 
 
 def load_preset(name: str) -> dict:
-    """A preset file as ``{"model", "name", "source", "values", "sources"}``."""
+    """A preset file as ``{"model", "name", "source", "values", "sources"}``.
+
+    Parameters
+    ----------
+    name : str
+        A preset's name (:func:`preset_names`).
+
+    Returns
+    -------
+    dict
+        ``model``, ``name``, ``source``, ``values`` (name -> SI value) and ``sources`` (name ->
+        where the value comes from).
+    """
     from ..fileio import read_toml
 
     path = PRESET_DIR / f"{name}.toml"
