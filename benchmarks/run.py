@@ -226,7 +226,35 @@ def bench_reproduce():
                "s", 20.0)
 
 
-BENCHES = {"harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
+def bench_import():
+    """``import regensus`` in a fresh interpreter (pandas and xarray stay lazy), and the
+    labelled views of a 100 x 100 sweep."""
+    import subprocess
+
+    code = ("import time, sys; t = time.perf_counter(); import regensus; "
+            "print(time.perf_counter() - t); "
+            "print(int(any(m in sys.modules for m in ('pandas', 'xarray', 'matplotlib'))))")
+
+    def once():
+        out = subprocess.run([sys.executable, "-X", "frozen_modules=on", "-c", code],
+                             capture_output=True, text=True, check=True).stdout.split()
+        return float(out[0]), int(out[1])
+
+    runs = [once() for _ in range(7)]
+    heavy = max(r[1] for r in runs)
+    record("import regensus (fresh interpreter; pandas, xarray, matplotlib not imported: "
+           f"{'no' if heavy else 'yes'})", statistics.median(r[0] for r in runs), "s", 0.2)
+    from regensus.harmonic import sweep
+
+    grid = sweep(regensus.preset(), np.linspace(0.5, 15, 100), c_s=np.linspace(100, 3000, 100))
+    grid.to_xarray()  # first call imports xarray
+    med, _ = timeit(lambda: grid.to_xarray())
+    record("to_xarray of a 100 x 100 sweep (22 variables)", 1e3 * med, "ms", 50.0)
+    med, _ = timeit(lambda: grid.to_dataframe())
+    record("to_dataframe of a 100 x 100 sweep", 1e3 * med, "ms", 100.0)
+
+
+BENCHES = {"import": bench_import, "harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model,
            "reproduce": bench_reproduce}

@@ -198,9 +198,8 @@ def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):
 
 
 def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
-    """The outputs of reproduce (every figure's CSV) and of the commands that write CSV."""
+    """The outputs of the commands that write CSV (reproduce's: tests/test_reproduce.py)."""
     runs = [
-        ("reproduce", "--out", tmp_path / "rep"),
         ("sweep", "--freq", "1:10:3", "--cs", "400,1000", "--out", tmp_path / "s.csv"),
         ("sweep", "--model", "half", "--freq", "1,2", "--speed", "20", "--out",
          tmp_path / "h.csv"),
@@ -216,7 +215,7 @@ def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
         status, _, err = run_cli(*args)
         assert status == 0, (args, err)
     csvs = sorted(tmp_path.rglob("*.csv"))
-    assert len(csvs) >= 15
+    assert len(csvs) >= 8
     for path in csvs:
         frame = pd.read_csv(path)
         assert len(frame.columns) > 1 and len(frame) > 0, path
@@ -224,8 +223,6 @@ def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
         meta = json.loads(path.with_name(path.name + ".json").read_text())
         assert meta["columns"] == list(frame.columns)
         assert "regensus_version" in meta and "units" in meta
-    seeded = json.loads((tmp_path / "rep" / "sobol.csv.json").read_text())
-    assert seeded["seed"] == 0
     assert json.loads((tmp_path / "syn.csv.json").read_text())["synthetic"] is True
 
 

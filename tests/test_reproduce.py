@@ -18,6 +18,21 @@ def run(tmp_path_factory):
     return out, summary
 
 
+def test_every_csv_reads_with_plain_pandas_and_has_a_sidecar(run):
+    import pandas as pd
+
+    out, _ = run
+    csvs = sorted(out.glob("*.csv"))
+    assert len(csvs) >= 10
+    for path in csvs:
+        frame = pd.read_csv(path)
+        assert len(frame.columns) > 1 and len(frame) > 0, path
+        meta = json.loads(path.with_name(path.name + ".json").read_text())
+        assert meta["columns"] == list(frame.columns) and "regensus_version" in meta
+    assert json.loads((out / "sobol.csv.json").read_text())["seed"] == 3
+    assert json.loads((out / "summary.json").read_text())["units"]
+
+
 def png_size(path):
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", path
