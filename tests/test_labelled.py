@@ -65,6 +65,9 @@ BUILDERS = {
         P, road.parse_road("sine:1:0.015:2,sine:5:0.005:1")),
     "vehicle_simulation": lambda: timedomain_vehicle.simulate_sampled(
         model("half"), *_sampled(), speed=10.0),
+    "vehicle_history": lambda: timedomain_vehicle.multisine_history(
+        model("half"), [1.0, 3.0], [0.01, 0.005], [0.0, 1.0], np.linspace(0, 2, 401),
+        speed=15.0),
     "vehicle_harvest": lambda: timedomain_vehicle.harvest_sampled(
         model("quarter"), *_sampled()),
     "harvest": lambda: harvester.simulate_supercap(P, np.array([1.0, 5.0]),
@@ -118,6 +121,8 @@ def _expected(name, r):
         return "body_acc", {}, r.body_acc
     if name == "vehicle_simulation":
         return "q_dot", {}, r.q_dot
+    if name == "vehicle_history":
+        return "acceleration", {}, r.acceleration
     if name == "vehicle_harvest":
         return "cap_voltage", {}, r.cap_voltage
     if name == "harvest":
@@ -189,6 +194,22 @@ def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
     frame = pd.read_parquet(pq)
     np.testing.assert_array_equal(frame["eta"].to_numpy(), ref.eta.ravel())
     assert frame.attrs["units"]["tire_load_rms"] == "N"
+
+
+def test_vehicle_sweep_to_netcdf_and_parquet(tmp_path, run_cli):
+    nc, pq = tmp_path / "h.nc", tmp_path / "h.parquet"
+    for out in (nc, pq):
+        status, _, err = run_cli("sweep", "--model", "half", "--freq", "1:5:3", "--speed", "20",
+                                 "--vary", "c_s_front=1000,2000", "--out", out)
+        assert status == 0, err
+    ref = harmonic_general(model("half").replace(c_s_front=np.array([1000.0, 2000.0])),
+                           np.linspace(1, 5, 3)[:, None], speed=20.0)
+    with xr.open_dataset(nc) as ds:
+        assert ds["eta"].dims == ("frequency", "c_s_front")
+        np.testing.assert_allclose(ds["eta"].values, ref.eta, rtol=1e-12)
+        assert ds["power"].sel(element="motor_rear").attrs["units"] == "W"
+    frame = pd.read_parquet(pq)
+    assert len(frame) == 6 and "power[motor_front]" in frame.columns
 
 
 def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):

@@ -36,8 +36,8 @@ __all__ = [
 
 
 
-@dataclass
-class VehicleHistory:
+@dataclass(repr=False)
+class VehicleHistory(Labelled):
     """Time histories of a vehicle model [SI]; arrays share the time axis ``t``."""
 
     model: VehicleModel
@@ -56,6 +56,42 @@ class VehicleHistory:
     def mean_road_power(self) -> float:
         """Time mean of the road's power [W]."""
         return float(np.trapezoid(self.road_power, self.t) / (self.t[-1] - self.t[0]))
+
+    ROWS = ("time",)
+
+    def to_xarray(self):
+        """The histories as an ``xarray.Dataset`` on ``(time, dof)``, ``(time, wheel)`` and
+        ``(time, element)``, with each element's mean power.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from .labelled import dataset, stack, var
+
+        m = self.model
+        names, power = stack(self.power, self.t.shape)
+        coords = {"time": var(("time",), self.t, "s", "time"),
+                  "dof": var(("dof",), list(m.dofs)),
+                  "dof_unit": var(("dof",), list(m.dof_units)),
+                  "wheel": var(("wheel",), list(m.inputs)),
+                  "element": var(("element",), names)}
+        mean = self.mean_power()
+        return dataset({
+            "q": var(("time", "dof"), self.q, "m or rad (dof_unit)", "coordinates"),
+            "acceleration": var(("time", "dof"), self.acceleration,
+                                "m/s^2 or rad/s^2 (dof_unit)", "accelerations"),
+            "road": var(("time", "wheel"), self.road, "m", "road height under the wheel"),
+            "power": var(("time", "element"), power, "W", "instantaneous power of the element"),
+            "road_power": var(("time",), self.road_power, "W", "power from the road"),
+            "mean_power": var(("element",), [mean[k] for k in names], "W",
+                              "time mean of the element's power"),
+        }, coords, {"title": f"regensus multisine history of the {m.name} model",
+                    "model": m.name})
+
+    def headline(self) -> dict:
+        return {**_vehicle_headline(self),
+                "mean_road_power": (self.mean_road_power(), "W")}
 
 
 def multisine_history(model: VehicleModel, frequency, amplitude, phase, t, speed=None,

@@ -16,6 +16,8 @@ from ..errors import RegensusInputError
 from ..fileio import check_output, to_json
 
 EXIT_BAD_INPUT = 2
+#: the help of every command's --json flag
+JSON_HELP = "print one strict JSON object, with a units map, instead of the table"
 
 
 class Parser(argparse.ArgumentParser):

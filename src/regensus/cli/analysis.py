@@ -28,6 +28,7 @@ from ..limits import (
 from ..model import motor
 from ..objective import FORMS
 from ._common import (
+    JSON_HELP,
     add_model_options,
     add_params_options,
     emit,
@@ -497,7 +498,9 @@ def _parse_weights(text, objm):
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("sensitivity", help="sensitivity of eta: Fig. 3, local, Sobol")
-    sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"))
+    sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"),
+                    help="one-at-a-time (Fig. 3), exact local elasticities, Sobol indices, "
+                         "or all three")
     sp.add_argument("--freq", help="frequencies [Hz]: start:stop:count or a,b,c "
                     "(default 0.5:15:1000, Sobol 0.5:15:30)")
     sp.add_argument("--ranges", metavar="FILE.toml", type=path_type,
@@ -505,7 +508,8 @@ def register(sub):
     sp.add_argument("--factors", help="OAT levels as multiples of the base value "
                     "(default 0.6,0.8,1,1.2,1.4)")
     sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
-                    help="OAT levels of one parameter as absolute values (repeatable)")
+                    help="OAT levels of one parameter as absolute values [its SI unit], "
+                         "e.g. c_s=200,400,1000 (repeatable)")
     sp.add_argument("--samples", type=whole(8, MAX_SOBOL_SAMPLES),
                     help="Sobol base samples N (default 1024)")
     sp.add_argument("--seed", type=seed_type, default=0, help="Sobol seed (default 0)")
@@ -516,7 +520,7 @@ def register(sub):
                     help="vehicle speed [m/s] (half and full cars: the wheels' delays)")
     add_model_options(sp)
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_sensitivity)
 
     sp = sub.add_parser("optimize", help="optimal damper: swarm, exact, schedule, Pareto")
@@ -549,7 +553,8 @@ def register(sub):
                     help="tire dynamic load peak limit [N] (0: off; default 3000)")
     sp.add_argument("--efficiency", default="eta", choices=("eta", "load"),
                     help="eta (paper) or load (to R_L)")
-    sp.add_argument("--schedule", metavar="LO:HI:N", help="optimal c_s at each frequency")
+    sp.add_argument("--schedule", metavar="LO:HI:N",
+                    help="the optimal c_s [N·s/m] at each of N frequencies from LO to HI [Hz]")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
     from ..model import model_names
 
@@ -561,5 +566,5 @@ def register(sub):
                     help="vehicle speed [m/s] (half and full cars: the wheels' delays)")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_optimize)

@@ -17,6 +17,7 @@ from ..limits import (
     check_budget,
 )
 from ._common import (
+    JSON_HELP,
     add_model_options,
     add_params_options,
     emit,
@@ -425,7 +426,7 @@ def register(sub):
     sp = sub.add_parser("simulate", help="time-domain simulation (Fig. 5) with a motor load")
     sp.add_argument("--road", help="sine:F:Z:T[,sine:...] | sweep:F0:F1:Z:T | bump:H:L:V:T")
     sp.add_argument("--road-file", metavar="FILE.csv", type=path_type,
-                    help="road with columns time_s, z_g_m")
+                    help="road with columns time_s [s], z_g_m [m] (regensus formats road)")
     sp.add_argument("--cs", type=real("N·s/m", DAMPING), help="damper coefficient c_s [N·s/m]")
     sp.add_argument("--load", default="short",
                     help="short (paper) | resistor:R (Ω) | "
@@ -444,14 +445,15 @@ def register(sub):
                     help="with --model: seed of the road realisation (default 0)")
     add_model_options(sp)
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_simulate)
 
     sp = sub.add_parser("bench", help="the bench test of Sec. 5 with the supercapacitor")
     sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
-                    help="protocol (default: the paper's)")
+                    help="protocol TOML (regensus formats protocol; default: the paper's Sec. 5)")
     sp.add_argument("--dampers", help="dampers [N·s/m], e.g. 200,400,1000")
-    sp.add_argument("--duration", type=real("s", DURATION), help="simulated seconds per point")
+    sp.add_argument("--duration", type=real("s", DURATION),
+                    help="simulated time per point [s] (default: the protocol's, 10 s)")
     sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
     sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
                     help="also write a SYNTHETIC measured table (bench times noise)")
@@ -459,14 +461,15 @@ def register(sub):
                     help="synthetic noise, the log-normal's sigma [1] (default 0.05)")
     sp.add_argument("--seed", type=seed_type, default=0, help="seed of the synthetic noise")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_bench)
 
     sp = sub.add_parser("compare", help="measured bench data against the simulation (Fig. 8)")
-    sp.add_argument("--measured", required=True, metavar="FILE.csv", type=path_type)
+    sp.add_argument("--measured", required=True, metavar="FILE.csv", type=path_type,
+                    help="measured bench results or a time series (regensus formats measured)")
     sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
                     help="protocol (supercap, duration)")
     sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_compare)

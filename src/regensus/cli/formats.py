@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..errors import RegensusInputError
-from ._common import emit
+from ._common import JSON_HELP, emit
 
 
 def _cmd_formats(args):
@@ -39,5 +39,5 @@ def register(sub):
                     help="the format to describe (all, listed, when omitted)")
     sp.add_argument("--example", action="store_true",
                     help="print only the minimal example, e.g. to start a file from it")
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_formats)

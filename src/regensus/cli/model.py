@@ -19,6 +19,7 @@ from ..limits import (
     check_budget,
 )
 from ._common import (
+    JSON_HELP,
     add_model_options,
     add_params_options,
     emit,
@@ -99,7 +100,7 @@ def _sweep_vehicle(args):
     from ..model import harmonic_general
 
     m = load_vehicle(args)
-    out = output_path(args.out, (".csv",))
+    out = output_path(args.out, (".csv", ".nc", ".parquet"))
     if args.cs is not None:
         raise RegensusInputError(f"--cs sweeps the quarter car's c_s; for --model {m.name} use "
                                  "--vary c_s_front=... (or the corner's name)")
@@ -120,6 +121,18 @@ def _sweep_vehicle(args):
     size_gb = MAX_SWEEP_POINTS * SWEEP_CSV_BYTES_PER_POINT / 1e9
     check_budget(points, MAX_SWEEP_POINTS / 10, "sweep points of a vehicle model",
                  f"at most {MAX_SWEEP_POINTS // 10} (about {size_gb / 10:.1f} GB of CSV)")
+    if out.suffix.lower() in (".nc", ".parquet"):
+        limit = MAX_LABELLED_SWEEP_POINTS // 10
+        check_budget(points, limit, "sweep points of a vehicle model",
+                     f"at most {limit} points in NetCDF or Parquet (the labelled grid, every "
+                     "element and DOF, is held in memory); use .csv, which is written in chunks")
+        n = len(axes)
+        grid = [a.reshape((-1,) + (1,) * (n - 1 - i)) for i, a in enumerate(axes)]
+        q = m.replace(**dict(zip(sweeps, grid[1:]))) if sweeps else m
+        r = harmonic_general(q, grid[0], args.amplitude, speed=args.speed,
+                             policy=args.tire_policy)
+        return _write_labelled(args, r, out, points, {"frequency": freq.size,
+                                                      **{k: v.size for k, v in sweeps.items()}})
     shape = tuple(a.size for a in axes)
     tires = [t.name for t in m.tires()]
     dissipative = [e.name for e in m.elements if e.kind != "spring"]
@@ -241,19 +254,25 @@ def _cmd_sweep(args):
 
 def _sweep_labelled(args, p, freq, sweeps, out, points):
     """``sweep --out FILE.nc|FILE.parquet``: the labelled grid, through xarray or pandas."""
-    from ..fileio import write_netcdf, write_parquet
     from ..harmonic import sweep
 
     r = sweep(p, freq, amplitude=args.amplitude, policy=args.tire_policy, **sweeps)
-    ds = r.to_xarray()
-    ds.attrs["regensus_command"] = "sweep"
+    _write_labelled(args, r, out, points, {"frequency": freq.size,
+                                           **{k: v.size for k, v in sweeps.items()}})
+
+
+def _write_labelled(args, result, out, points, axes):
+    """Write a labelled result as NetCDF (its dataset) or Parquet (its tidy frame)."""
+    from ..fileio import write_netcdf, write_parquet
+
     if out.suffix.lower() == ".nc":
+        ds = result.to_xarray()
+        ds.attrs["regensus_command"] = "sweep"
         write_netcdf(out, ds)
     else:
-        write_parquet(out, r.to_dataframe())
-    summary = {"file": str(out), "points": points,
-               "axes": {"frequency": freq.size, **{k: v.size for k, v in sweeps.items()}}}
-    emit(args, summary, f"wrote {points} points to {out}")
+        write_parquet(out, result.to_dataframe())
+    emit(args, {"file": str(out), "points": points, "axes": axes},
+         f"wrote {points} points to {out}")
 
 
 # --- params ----------------------------------------------------------------------------------
@@ -349,7 +368,7 @@ def register(sub):
                     help="frequency at which the tire law is held in the state space "
                     "[Hz] (default 10)")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_model)
 
     sp = sub.add_parser("harmonic", help="steady-state response to a sine road")
@@ -364,22 +383,25 @@ def register(sub):
                     help="vehicle speed [m/s]: the rear wheels see the road later (half, full)")
     add_model_options(sp)
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_harmonic)
 
     sp = sub.add_parser("sweep", help="evaluate the harmonic model over a grid, write CSV/NPZ")
     sp.add_argument("--freq", required=True, help="frequencies [Hz]: start:stop:count or a,b,c")
     sp.add_argument("--cs", help="damper values [N·s/m]: start:stop:count or a,b,c")
     sp.add_argument("--vary", action="append", metavar="KEY=VALUES",
-                    help="sweep any parameter, e.g. k_s=10000:20000:5 (repeatable)")
+                    help="sweep any parameter over values in its SI unit, e.g. k_s=10000:20000:5 "
+                         "[N/m] (repeatable)")
     sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
                     help="road amplitude [m]")
-    sp.add_argument("--out", required=True, type=path_type, help="output file, .csv or .npz")
+    sp.add_argument("--out", required=True, type=path_type,
+                    help="output file: .csv (with a .csv.json sidecar), .npz, .nc (NetCDF) "
+                         "or .parquet")
     sp.add_argument("--speed", type=real("m/s", SPEED),
                     help="vehicle speed [m/s] (half and full cars)")
     add_model_options(sp)
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_sweep)
 
     sp = sub.add_parser("params", help="show, save or compare parameter sets")
@@ -387,11 +409,11 @@ def register(sub):
     sp.add_argument("out", nargs="?", metavar="FILE.toml",
                     help="with save: the file to write; with diff: the set to compare with")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_params)
 
     sp = sub.add_parser("tire-fit", help="fit the tire law c_t = alpha f^beta to measurements")
     sp.add_argument("data", metavar="FILE.csv", type=path_type,
                     help="columns frequency_hz (or 'frequency [Hz]') and c_t [N·s/m]")
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_tire_fit)

@@ -6,6 +6,7 @@ from ..errors import RegensusInputError
 from ..fileio import rows_to_columns, staged_directory, with_units
 from ..limits import DAMPING, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
+    JSON_HELP,
     add_model_options,
     add_params_options,
     emit,
@@ -182,7 +183,7 @@ def register(sub):
                     help="also write power against speed (A-E) and against c_s, with CSV")
     add_model_options(sp)
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_random_road)
 
     sp = sub.add_parser("route", help="harvested energy over a route of random-road segments")
@@ -193,5 +194,5 @@ def register(sub):
     add_model_options(sp)
     sp.add_argument("--out", metavar="DIR", help="write route.csv")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_route)

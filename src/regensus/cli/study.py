@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ._common import (
+    JSON_HELP,
     add_params_options,
     emit,
     load_params,
@@ -43,5 +44,5 @@ def register(sub):
     sp.add_argument("--measured", metavar="FILE.csv", type=path_type,
                     help="measured bench results to compare in Fig. 8")
     add_params_options(sp)
-    sp.add_argument("--json", action="store_true")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_reproduce)
