@@ -455,6 +455,29 @@ def check_output(path: str | os.PathLike, kind: str = "file") -> Path:
     return p
 
 
+def check_input_file(path: str | os.PathLike, what: str) -> Path:
+    """``path`` as an input file that exists, is a regular file (not a FIFO or a device) and
+    is within the size limit; otherwise a one-line input error naming ``what`` it is."""
+    from .errors import RegensusInputError
+    from .limits import MAX_INPUT_BYTES
+
+    path = Path(path)
+    try:
+        st = path.stat()
+    except FileNotFoundError:
+        raise RegensusInputError(f"{what} {str(path)!r} does not exist") from None
+    except OSError as exc:
+        raise RegensusInputError(f"{what} {str(path)!r} cannot be read: "
+                                 f"{exc.strerror or exc}") from None
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
+        raise RegensusInputError(f"{what} {str(path)!r} is {kind}; a regular file is needed")
+    if st.st_size > MAX_INPUT_BYTES:
+        raise RegensusInputError(f"{what} {str(path)!r} is {st.st_size} bytes; input files "
+                                 f"are limited to {MAX_INPUT_BYTES} bytes")
+    return path
+
+
 def read_text(path: str | os.PathLike, what: str) -> str:
     """The UTF-8 text of an input file; a missing, unreadable, oversized or special file (a
     FIFO, a device) is a one-line input error naming ``what`` it is (e.g. "route file")."""

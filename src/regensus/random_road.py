@@ -166,14 +166,9 @@ def wk_weighting(frequency):
        whole-body vibration - Part 1: General requirements, Annex A.
     .. [2] ISO 8041:2005, Human response to vibration - Measuring instrumentation.
     """
-    s = 2j * np.pi * np.asarray(frequency, dtype=float)
-    w1, w2, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
-    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
-    hh = s ** 2 / (s ** 2 + w1 / q1 * s + w1 ** 2)
-    hl = w2 ** 2 / (s ** 2 + w2 / q1 * s + w2 ** 2)
-    ht = (1 + s / w3) / (1 + s / (q4 * w4) + (s / w4) ** 2)
-    hs = (s ** 2 + w5 / q5 * s + w5 ** 2) / (s ** 2 + w6 / q6 * s + w6 ** 2)
-    return np.abs(hh * hl * ht * hs)
+    from .iso2631 import wk_response
+
+    return np.abs(wk_response(frequency))
 
 
 @dataclass(repr=False)

@@ -29,6 +29,7 @@ __all__ = [
     "multisine_history",
     "VehicleHistory",
     "simulate_sampled",
+    "simulate_inputs",
     "VehicleSimulation",
     "harvest_sampled",
     "VehicleHarvest",
@@ -266,14 +267,56 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
     .. [2] G. F. Franklin, J. D. Powell and M. L. Workman, Digital Control of Dynamic Systems,
        3rd ed., Addison-Wesley (1998), sec. 6.3.
     """
+    road0, u = _wheel_roads(model, t, z_front, speed)
+    return simulate_inputs(model, road0.t, u, c_t_frequency, policy)
+
+
+def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
+                    policy: str = "warn") -> VehicleSimulation:
+    """Any vehicle model under given road heights at each wheel (first-order hold).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    t : array_like
+        Uniform sample times [s], starting at 0.
+    u : array_like
+        Road height under each wheel, shape (n_t, n_inputs) [m], in the order of
+        ``model.inputs``.
+    c_t_frequency : float
+        Frequency at which the tires' damping law is held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    VehicleSimulation
+
+    Notes
+    -----
+    The exact discretisation and energy books of :func:`simulate_sampled`, which delays one
+    road to every wheel; here each wheel's road is given (a speed that varies, two tracks).
+
+    References
+    ----------
+    .. [1] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    """
     from scipy.linalg import expm
 
     from .model.statespace import statespace_matrices
+    from .road import check_signal
     from .timedomain import linear_recursion
 
-    road0, u = _wheel_roads(model, t, z_front, speed)
-    t = road0.t
+    t = np.asarray(t, dtype=float)
+    u = np.asarray(u, dtype=float)
     n_in = len(model.inputs)
+    if u.ndim != 2 or u.shape != (t.size, n_in):
+        raise RegensusInputError(f"road inputs: need shape ({t.size}, {n_in}) for the "
+                                 f"{model.name} model's {', '.join(model.inputs)}, got {u.shape}")
+    for j in range(n_in):  # uniform, finite, resolved
+        t = check_signal(t, u[:, j], f"road under {model.inputs[j]}").t
     ss = statespace_matrices(model, c_t_frequency, policy)
     A, B = ss.A, ss.B
     nx = A.shape[0]
