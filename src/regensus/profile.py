@@ -39,6 +39,10 @@ __all__ = [
 CRG_FORMATS = ("KRBI", "KDBI", "LRFI", "LDFI")
 #: allowed sample spacing of a profile [m]
 SPACING = (1e-4, 10.0)
+#: width of the road written beyond the outer tracks of a profile [m]
+CRG_MARGIN = 0.5
+#: longest comment line of an OpenCRG header (the format's 72 characters)
+CRG_LINE = 72
 #: samples of one track of a profile
 MAX_PROFILE_SAMPLES = 5_000_000
 #: largest height of a profile about its reference [m]
@@ -287,10 +291,12 @@ def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
     with rs:
         u0, u1 = (float(x) for x in rs.u_range())
         v0, v1 = (float(x) for x in rs.v_range())
-        for v in lateral:
-            if not v0 <= v <= v1:
-                raise RegensusInputError(f"OpenCRG file {path.name}: a wheel path at v = {v:g} m "
-                                         f"is off the road, which spans v = {v0:g} to {v1:g} m")
+        off = [v for v in lateral if not v0 <= v <= v1]
+        if off:
+            warnings.warn(f"OpenCRG file {path.name}: wheel paths at v = "
+                          f"{', '.join(f'{v:g}' for v in off)} m are off the surface (v = "
+                          f"{v0:g} to {v1:g} m); OpenCRG's border mode gives their heights",
+                          UserWarning, stacklevel=2)
         h = float(rs.header.road.get("reference_line_increment", 0.0)) if spacing is None \
             else float(spacing)
         check_range(h, "profile spacing", "m", SPACING)
@@ -336,13 +342,21 @@ def write_crg(profile: RoadProfile, path, fmt: str = "KRBI", comment=()) -> Path
     order = np.argsort(profile.lateral)  # OpenCRG's long sections run right to left
     v = np.asarray(profile.lateral, float)[order]
     z = profile.z[:, order]
-    if v.size == 1:  # one track: a narrow road around it
-        v = np.array([v[0] - 0.5, v[0] + 0.5])
-        z = np.repeat(z, 2, axis=1)
+    # a margin beyond the outer tracks, at their heights, so that wheels a little wider apart
+    # than the tracks stay on the surface
+    v = np.concatenate([[v[0] - CRG_MARGIN], v, [v[-1] + CRG_MARGIN]])
+    z = np.concatenate([z[:, :1], z, z[:, -1:]], axis=1)
+    import textwrap
+
     lines = [comment] if isinstance(comment, str) else list(comment)
     lines += [f"regensus profile: {profile.source}"] + list(profile.notes)
+    wrapped = [w for line in lines for w in (textwrap.wrap(line, CRG_LINE) or [""])]
     with atomic_path(path) as tmp:
-        _pycrg().write(str(tmp), z, profile.spacing, v, fmt=fmt, comment=lines, mods={})
+        try:
+            _pycrg().write(str(tmp), z, profile.spacing, v, fmt=fmt, comment=wrapped, mods={})
+        except ValueError as exc:
+            raise RegensusInputError(f"OpenCRG file {str(path)!r} cannot be written: "
+                                     f"{exc}") from None
     return Path(path)
 
 
@@ -415,9 +429,8 @@ def realise_profile(road_class: str | None = "C", length: float = 500.0, spacing
     .. [2] K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface
        modelling", J. Sound Vib. 57 (1978) 89-100.
     """
-    from .limits import check_seed
+    from .limits import GD0, WAVINESS, check_seed
     from .model.general import track_coherence
-    from .limits import GD0, WAVINESS
     from .random_road import class_gd0, road_psd
 
     check_range(spacing, "profile spacing", "m", SPACING)

@@ -272,7 +272,7 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
 
 
 def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
-                    policy: str = "warn") -> VehicleSimulation:
+                    policy: str = "warn", piecewise_linear: bool = False) -> VehicleSimulation:
     """Any vehicle model under given road heights at each wheel (first-order hold).
 
     Parameters
@@ -288,6 +288,10 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
         Frequency at which the tires' damping law is held [Hz].
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    piecewise_linear : bool
+        The inputs are linear between the samples (a road profile sampled at its knots):
+        the first-order hold is then exact whatever their spectral content, and the check
+        that the samples resolve it is skipped.
 
     Returns
     -------
@@ -315,8 +319,13 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
     if u.ndim != 2 or u.shape != (t.size, n_in):
         raise RegensusInputError(f"road inputs: need shape ({t.size}, {n_in}) for the "
                                  f"{model.name} model's {', '.join(model.inputs)}, got {u.shape}")
-    for j in range(n_in):  # uniform, finite, resolved
-        t = check_signal(t, u[:, j], f"road under {model.inputs[j]}").t
+    if piecewise_linear:
+        t = check_signal(t, np.zeros_like(t), "road").t  # uniform and increasing
+        if not np.all(np.isfinite(u)):
+            raise RegensusInputError("road inputs: every height must be finite [m]")
+    else:
+        for j in range(n_in):  # uniform, finite, resolved
+            t = check_signal(t, u[:, j], f"road under {model.inputs[j]}").t
     ss = statespace_matrices(model, c_t_frequency, policy)
     A, B = ss.A, ss.B
     nx = A.shape[0]

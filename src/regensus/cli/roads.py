@@ -1,10 +1,10 @@
-"""The random-road commands: random-road and route."""
+"""The road commands: random-road, route, road (classify, realise) and drive."""
 
 from __future__ import annotations
 
 from ..errors import RegensusInputError
 from ..fileio import rows_to_columns, staged_directory, with_units
-from ..limits import DAMPING, GD0, MAX_LINES, SPEED, WAVINESS
+from ..limits import DAMPING, FREQUENCY, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -15,6 +15,7 @@ from ._common import (
     output_folder,
     path_type,
     real,
+    seed_type,
     whole,
 )
 
@@ -160,6 +161,182 @@ def _cmd_route(args):
     emit(args, res, "\n".join(lines))
 
 
+# --- measured roads ----------------------------------------------------------------------------
+def _pair(text, what, unit):
+    parts = (text or "").split(":")
+    try:
+        lo, hi = (float(x) for x in parts)
+    except ValueError:
+        raise RegensusInputError(f"{what} {text!r}: expected LO:HI [{unit}]") from None
+    return lo, hi
+
+
+def _load_road(path, m=None, track_width=1.5):
+    """A profile from ``--road FILE.crg|FILE.csv``: a CRG surface is sampled along the
+    model's wheel paths (the centre line for one-track models)."""
+    import numpy as np
+
+    from ..profile import load_profile
+
+    lateral = None
+    if m is not None and str(path).lower().endswith(".crg"):
+        lat = (0.0,) if m.input_lateral is None else tuple(
+            float(np.asarray(v)) for v in m.input_lateral(m.values))
+        lateral = tuple(sorted(set(lat), reverse=True))
+    return load_profile(path, lateral=lateral, track_width=track_width)
+
+
+def _ct_at(text):
+    import argparse
+
+    from ..trip import CT_RULES
+
+    if text in CT_RULES:
+        return text
+    try:
+        return real("Hz", FREQUENCY)(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"{text!r}: use {', '.join(CT_RULES)} or a frequency "
+                                         f"in [{FREQUENCY[0]:g}, {FREQUENCY[1]:g}] Hz") from None
+
+
+def _cmd_road(args):
+    if args.action == "classify":
+        return _road_classify(args)
+    return _road_realise(args)
+
+
+def _road_classify(args):
+    from ..classify import ISO_BAND, classify
+
+    if args.file is None:
+        raise RegensusInputError("road classify needs a road file: regensus road classify "
+                                 "FILE.crg|FILE.csv")
+    out = output_folder(args.out)
+    band = _pair(args.band, "--band", "cycles/m") if args.band else ISO_BAND
+    prof = _load_road(args.file, track_width=args.track_width)
+    res = classify(prof, band=band, smoothing=args.smoothing, track=args.track)
+    d = res.to_dict()
+    lo, hi = res.gd0_ci
+    lines = [f"{prof.source}: {prof.length:g} m at {prof.spacing:g} m, "
+             f"track(s) {', '.join(res.tracks)}",
+             f"  ISO 8608 class {res.road_class}: G_d(n0) = {res.gd0:.4g} m^3 "
+             f"({int(100 * res.conf_level)} % interval {lo:.4g} to {hi:.4g}), "
+             f"waviness w = {res.waviness:.3f} ({res.waviness_ci[0]:.3f} to "
+             f"{res.waviness_ci[1]:.3f})",
+             f"  with w fixed at 2: G_d(n0) = {res.gd0_w2:.4g} m^3, class {d['class_w2']}",
+             f"  fit over {band[0]:g}-{band[1]:g} cycles/m, {res.band_n.size} "
+             f"{res.smoothing} bands, Welch segments of {res.segment} samples"]
+    lines += [f"  note: {n}" for n in prof.notes]
+    if out is not None:
+        from .. import plots
+        from ..fileio import write_csv, write_json
+
+        with staged_directory(out) as stage:
+            write_json(stage / "classification.json", d)
+            write_csv(stage / "psd.csv", {"n [cycles/m]": res.n, "G_d [m^3]": res.psd},
+                      meta={"source": prof.source})
+            plots.save(res.plot(), stage / "psd.png")
+        lines.append(f"  wrote classification.json, psd.csv and psd.png to {out}")
+    emit(args, d, "\n".join(lines))
+
+
+def _road_realise(args):
+    from pathlib import Path
+
+    from ..profile import CRG_FORMATS, realise_profile, write_crg, write_profile_csv
+
+    if args.file is None:
+        raise RegensusInputError("road realise needs an output file: regensus road realise "
+                                 "OUT.crg|OUT.csv --class C")
+    path = Path(args.file)
+    suffix = path.suffix.lower()
+    if suffix not in (".crg", ".csv"):
+        raise RegensusInputError(f"road realise {args.file!r}: write a .crg or a .csv")
+    if args.format not in CRG_FORMATS:
+        raise RegensusInputError(f"--format {args.format!r}: one of {', '.join(CRG_FORMATS)}")
+    from ..fileio import check_output
+
+    check_output(path, "file")
+    if not path.name.lower().startswith("synthetic"):
+        raise RegensusInputError(f"{path.name}: a realisation is synthetic; name the file "
+                                 "synthetic_... so that it says so")
+    prof = realise_profile(args.road_class if args.gd0 is None else None, args.length,
+                           args.spacing, args.seed, args.gd0, args.waviness, args.tracks,
+                           args.track_width)
+    comment = [f"SYNTHETIC road: {prof.source}; made by regensus road realise; "
+               "not a measurement"]
+    if suffix == ".crg":
+        write_crg(prof, path, fmt=args.format, comment=comment)
+    else:
+        write_profile_csv(prof, path, notes=comment)
+    emit(args, {"file": str(path), "length": prof.length, "spacing": prof.spacing,
+                "tracks": list(prof.tracks), "source": prof.source, "seed": args.seed},
+         f"wrote {prof.source} ({prof.length:g} m at {prof.spacing:g} m, "
+         f"{len(prof.tracks)} track(s)) to {path}")
+
+
+def _cmd_drive(args):
+    from ..events import parse_event
+    from ..trip import drive, load_speed_trace
+
+    out = output_folder(args.out)
+    if (args.speed is None) == (args.speed_trace is None):
+        raise RegensusInputError("give one of --speed V [m/s] or --speed-trace FILE.csv")
+    events = [parse_event(b) for b in args.bump or []]
+    m = load_vehicle(args)
+    prof = _load_road(args.road, m)
+    trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
+    trip = drive(m, prof, speed=args.speed, speed_trace=trace, events=events,
+                 c_t_at=args.ct_at, policy=args.tire_policy)
+    s = trip.summary()
+    lines = [f"{m.name} car on {prof.source}: {s['distance']:.1f} m in {s['duration']:.2f} s "
+             f"(mean {s['mean_speed']:.2f} m/s); tires' damping held at {s['c_t']:.1f} N·s/m "
+             f"(the law at {s['c_t_frequency']:.3g} Hz)",
+             f"  motors: {s['energy_motor']:.4g} J ({s['energy_motor_wh']:.4g} Wh), mean "
+             f"{s['mean_motor_power']:.4g} W, peak {s['peak_motor_power']:.4g} W; to the loads "
+             f"{s['energy_load']:.4g} J ({s['energy_load_wh']:.4g} Wh)",
+             f"  comfort at {s['comfort_dof']}: RMS {s['comfort_rms']:.4g} m/s^2, W_k-weighted "
+             f"{s['comfort_wk_rms']:.4g} m/s^2, VDV {s['vdv']:.4g} m/s^1.75, crest factor "
+             f"{s['crest_factor']:.3g}"
+             + ("  (above 9: report the VDV, ISO 2631-1)" if s["vdv_recommended"] else "")]
+    for name, tt in s["tires"].items():
+        lines.append(f"  {name:10s} load {tt['load_min']:9.4g} to {tt['load_max']:9.4g} N, "
+                     f"force up to {tt['force_max']:.4g} N of a static {tt['static_load']:.4g} N"
+                     + (f"  LIFT-OFF for {tt['lift_off_time']:.3g} s" if tt["lift_off"] else ""))
+    for name, st in s["strokes"].items():
+        lines.append(f"  stroke {name:8s} {1000 * st['min']:8.2f} to {1000 * st['max']:8.2f} mm")
+    lines.append(f"  energy books: residual {s['energy_balance']:.1e} of the road's input")
+    if m.name == "quarter" and all(v == 0 for v in s["harvested"].values()):
+        lines.append("  note: R_L = 0, the coil is closed on itself: the motor's electrical "
+                     "power heats its own coil; set R_L > 0 to harvest")
+    lines += [f"  note: {n}" for n in s["notes"]]
+    if out is not None:
+        from .. import plots
+        from ..fileio import write_csv, write_json
+
+        cols = {"time [s]": trip.t, "position [m]": trip.position, "speed [m/s]": trip.speed}
+        for j, w in enumerate(m.inputs):
+            cols[f"{w} [m]"] = trip.road[:, j]
+        cols["motor_power [W]"] = trip.motor_power()
+        cols["load_power [W]"] = trip.harvested_power()
+        cols[f"acc_{m.comfort_dof} [m/s^2]"] = trip.comfort
+        cols[f"acc_{m.comfort_dof}_wk [m/s^2]"] = trip.comfort_weighted
+        for k, v in trip.power.items():
+            cols[f"{k} [W]"] = v
+        for k, v in trip.tire_force.items():
+            cols[f"{k}_force [N]"] = v
+        with staged_directory(out) as stage:
+            write_csv(stage / "trip.csv", cols, notes=[lines[0]],
+                      meta={"model": m.name, "road": str(args.road),
+                            "bumps": [e.describe() for e in events]})
+            write_json(stage / "summary.json", s)
+            plots.save(plots.profile_figure(trip.profile), stage / "road.png")
+            plots.save(trip.plot(), stage / "trip.png")
+        lines.append(f"  wrote trip.csv, summary.json, road.png and trip.png to {out}")
+    emit(args, s, "\n".join(lines))
+
+
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("random-road", help="stationary response to an ISO 8608 random road")
@@ -196,3 +373,60 @@ def register(sub):
     add_params_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_route)
+
+    from ..classify import SMOOTHING
+    from ..profile import SPACING
+
+    sp = sub.add_parser("road", help="measured roads: ISO 8608 classification, synthetic "
+                        "profiles")
+    sp.add_argument("action", choices=("classify", "realise"),
+                    help="classify FILE (.crg or .csv), or realise OUT.crg|OUT.csv")
+    sp.add_argument("file", nargs="?", type=path_type,
+                    help="the road file to classify, or the file to write")
+    sp.add_argument("--band", help="fit band LO:HI [cycles/m] (default 0.011:2.83, ISO 8608)")
+    sp.add_argument("--smoothing", default="third-octave", choices=tuple(SMOOTHING),
+                    help="band averaging of the PSD before the fit")
+    sp.add_argument("--track", help="classify one track (left, right, centre); default all, "
+                    "their PSDs averaged")
+    sp.add_argument("--track-width", type=real("m", (0.1, 5.0)), default=1.5,
+                    help="distance of the two tracks [m]: CRG wheel paths at ±half of it")
+    sp.add_argument("--class", dest="road_class", default="C",
+                    help="realise: ISO 8608 class A-H")
+    sp.add_argument("--gd0", type=real("m^3", GD0), help="realise: G_d(n0) [m^3] instead")
+    sp.add_argument("--waviness", type=real("1", WAVINESS), default=2.0,
+                    help="realise: ISO 8608 exponent w [1]")
+    sp.add_argument("--length", type=real("m", (1.0, 1e6)), default=500.0,
+                    help="realise: length [m]")
+    sp.add_argument("--spacing", type=real("m", SPACING), default=0.05,
+                    help="realise: sample spacing [m]")
+    sp.add_argument("--tracks", type=whole(1, 2), default=1,
+                    help="realise: 1 track, or 2 (left and right, isotropic coherence)")
+    sp.add_argument("--seed", type=seed_type, default=0, help="realise: seed of the phases")
+    sp.add_argument("--format", default="KRBI",
+                    help="realise: OpenCRG data format KRBI, KDBI, LRFI or LDFI")
+    sp.add_argument("--out", metavar="DIR", help="classify: write the fit, the PSD and "
+                    "its figure here")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_road)
+
+    sp = sub.add_parser("drive", help="a vehicle along a measured road: trip energy, "
+                        "comfort (VDV), tire loads")
+    sp.add_argument("--road", required=True, type=path_type, metavar="FILE.crg|FILE.csv",
+                    help="the road: an OpenCRG file or a CSV profile (regensus formats "
+                    "profile)")
+    sp.add_argument("--speed", type=real("m/s", SPEED), help="constant speed [m/s]")
+    sp.add_argument("--speed-trace", type=path_type, metavar="FILE.csv",
+                    help="speed trace, columns time_s, speed_mps (regensus formats "
+                    "speed-trace)")
+    sp.add_argument("--bump", action="append", metavar="SHAPE:H:L[:P]@X",
+                    help="a bump (round, flat, sine; negative H: a pothole), height, length, "
+                    "plateau and position [m], e.g. round:0.08:0.5@120 (repeatable)")
+    sp.add_argument("--ct-at", default="wheel-hop", type=_ct_at,
+                    help="hold the tires' damping law c_t = alpha f^beta at: wheel-hop (the "
+                    "model's highest mode), dominant (the road's dominant frequency, a sine "
+                    "profile's own) or a frequency F [Hz]")
+    add_model_options(sp)
+    sp.add_argument("--out", metavar="DIR", help="write trip.csv, summary.json and figures")
+    add_params_options(sp)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_drive)
