@@ -40,6 +40,33 @@ def road_csv():
     (HERE / "road.csv").write_text("\n".join(lines) + "\n")
 
 
+def profiles():
+    """A seeded ISO 8608 class C road, two tracks 1.5 m apart, 300 m at 0.05 m: as an
+    OpenCRG file (pycrg's writer) and, its first 100 m on one track, as a CSV profile."""
+    from regensus.profile import realise_profile, write_crg, write_profile_csv
+
+    road = realise_profile("C", length=300.0, spacing=0.05, seed=SEED, tracks=2)
+    note = (f"SYNTHETIC road (regensus examples/make_examples.py): a seeded ISO 8608 class C "
+            f"realisation, seed {SEED}; not a measurement")
+    write_crg(road, HERE / "synthetic_class_c.crg", comment=note)
+    short = road.with_heights(road.z, "first 100 m, left track")
+    n = int(round(100.0 / road.spacing)) + 1
+    from regensus.profile import RoadProfile
+
+    one = RoadProfile(short.distance[:n], short.z[:n, :1], ("centre",), (0.0,), road.source,
+                      short.notes)
+    path = write_profile_csv(one, HERE / "synthetic_profile.csv", notes=[note])
+    path.write_text(f"# {note}\n" + path.read_text())  # labelled in the file itself too
+
+
+def speed_trace():
+    """A short drive: away from 5 m/s to 15 m/s in 10 s, then 15 m/s."""
+    lines = ["time_s,speed_mps"] + [f"{t:g},{min(15.0, 5.0 + t):g}" for t in range(0, 21)]
+    (HERE / "speed_trace.csv").write_text("\n".join(lines) + "\n")
+
+
 if __name__ == "__main__":
     tire_csv()
     road_csv()
+    profiles()
+    speed_trace()

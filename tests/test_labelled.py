@@ -77,6 +77,13 @@ BUILDERS = {
     "comparison": lambda: compare(P, load_measured(
         EXAMPLES / "synthetic_bench_measurements.csv"), _small_protocol()),
     "tire_fit": lambda: regensus.fit_tire_damping(F, regensus.tire_damping(F)),
+    "profile": lambda: __import__("regensus.profile", fromlist=["x"]).realise_profile(
+        "C", 100.0, 0.05, seed=1, tracks=2),
+    "classification": lambda: __import__("regensus.classify", fromlist=["x"]).classify(
+        __import__("regensus.profile", fromlist=["x"]).realise_profile("C", 500.0, 0.1)),
+    "trip": lambda: __import__("regensus.trip", fromlist=["x"]).drive(
+        model("half"), __import__("regensus.profile", fromlist=["x"]).realise_profile(
+            "C", 40.0, 0.05, seed=2), speed=10.0),
 }
 
 
@@ -133,6 +140,12 @@ def _expected(name, r):
         return "body_acc_rms_sim", {}, [row["body_acc_rms_sim"] for row in r["rows"]]
     if name == "tire_fit":
         return "beta", {}, r.beta
+    if name == "profile":
+        return "z", {}, r.z
+    if name == "classification":
+        return "psd", {}, r.psd
+    if name == "trip":
+        return "motor_power", {}, r.motor_power()
     raise KeyError(name)
 
 
@@ -305,7 +318,8 @@ def test_plot_into_the_users_axes(results):
 
 
 @pytest.mark.parametrize("name", ["harmonic", "general", "oat", "local", "sobol", "schedule",
-                                  "pareto", "simulation", "bench"])
+                                  "pareto", "simulation", "bench", "profile", "classification",
+                                  "trip"])
 def test_results_plot_themselves(results, name):
     fig = _result(results, name).plot()
     assert isinstance(fig, matplotlib.figure.Figure) and fig.axes

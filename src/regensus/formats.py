@@ -59,7 +59,9 @@ A list of [[segment]] tables (at most 10 000) and an optional top-level name. Ea
 the road: class = "A".."H" or gd0 = G_d(n0) [m^3] (optional waviness w [1], default 2); the
 speed: speed [m/s] or speed_kmh [km/h]; the length: duration_s [s], duration_h [h],
 distance_m [m] or distance_km [km]; optionally name and c_s [N·s/m] (the quarter car's
-damper on that segment).""",
+damper on that segment). A segment on a measured road gives profile = "FILE.csv|FILE.crg"
+(relative to the route file) and the speed instead of the road and the length: it is driven
+in the time domain (regensus drive), its length the profile's.""",
         example="""
 [[segment]]
 name = "city"
@@ -130,6 +132,40 @@ time_s,z_g_m
 0.02,0.002
 0.03,0.003
 """, shipped="examples/road.csv (synthetic)"),
+    Format(
+        name="profile", title="a measured road profile along the distance (CSV)",
+        suffix=".csv",
+        used_by="regensus drive --road FILE.csv; regensus road classify FILE.csv",
+        description="""
+One header row with the columns distance_m [m] and z_m [m] (one track), or distance_m,
+z_left_m and z_right_m [m] (the left and right wheel tracks, --track-width apart), then the
+samples; lines starting with # are ignored. Distances must increase strictly; unevenly
+spaced ones are resampled linearly onto the median spacing, with a warning. Heights are in
+metres about a reference (a linear trend, a grade, is allowed). An OpenCRG file (.crg, any of
+the KRBI, KDBI, LRFI and LDFI data formats) is read instead through pycrg, sampled along each
+wheel path with the file's modifiers applied.""",
+        example="""
+distance_m,z_m
+0.00,0.0000
+0.05,0.0004
+0.10,0.0009
+0.15,0.0011
+0.20,0.0010
+""", shipped="examples/synthetic_profile.csv and examples/synthetic_class_c.crg (synthetic)"),
+    Format(
+        name="speed-trace", title="a speed trace of a drive (CSV)", suffix=".csv",
+        used_by="regensus drive --speed-trace FILE.csv",
+        description="""
+One header row with the columns time_s [s] and speed_mps [m/s], then the samples: times
+strictly increasing, speeds >= 0 (not all 0); lines starting with # are ignored. The vehicle
+starts at the beginning of the road; the drive ends when the trace ends or the front wheels
+reach the end of the road.""",
+        example="""
+time_s,speed_mps
+0.0,5.0
+10.0,15.0
+20.0,15.0
+""", shipped="examples/speed_trace.csv"),
     Format(
         name="tire", title="measured tire damping against frequency (CSV)", suffix=".csv",
         used_by="regensus tire-fit FILE.csv",
@@ -216,4 +252,12 @@ def read(name: str, path: str | os.PathLike):
         from .tire import load_tire_data
 
         return load_tire_data(path)
+    if name == "profile":
+        from .profile import load_profile
+
+        return load_profile(path)
+    if name == "speed-trace":
+        from .trip import load_speed_trace
+
+        return load_speed_trace(path)
     raise KeyError(name)

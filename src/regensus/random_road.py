@@ -22,6 +22,7 @@ is the user's choice, under the tire-law policy.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -658,7 +659,7 @@ def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=D
 
 # --- routes ------------------------------------------------------------------------------------
 _SEGMENT_KEYS = {"class", "gd0", "waviness", "speed", "speed_kmh", "duration_s", "duration_h",
-                 "distance_m", "distance_km", "c_s", "name"}
+                 "distance_m", "distance_km", "c_s", "name", "profile"}
 
 
 @dataclass
@@ -670,6 +671,7 @@ class RouteSegment:
     speed: float  #: [m/s]
     duration: float  #: [s]
     c_s: float | None  #: [N·s/m], None: the parameter set's
+    profile: str | None = None  #: a measured road (.crg or .csv) driven in the time domain
 
 
 def load_route(path) -> list[RouteSegment]:
@@ -708,9 +710,12 @@ def load_route(path) -> list[RouteSegment]:
         for k, unit in units.items():
             if k in s:
                 toml_number(s[k], f"{where}: {k}", unit)
-        for k in ("class", "name"):
+        for k in ("class", "name", "profile"):
             if k in s and not isinstance(s[k], str):
                 raise RegensusInputError(f"{where}: {k} = {s[k]!r} must be text")
+        if "profile" in s:
+            out.append(_measured_segment(s, where, Path(path).parent, i))
+            continue
         bad = sorted(set(s) - _SEGMENT_KEYS)
         if bad:
             raise RegensusInputError(f"{where}: unknown key {bad[0]!r}; valid: "
@@ -747,6 +752,71 @@ def load_route(path) -> list[RouteSegment]:
         out.append(RouteSegment(str(s.get("name", f"segment {i}")), gd0, s.get("class"),
                                 wav, v, T, cs))
     return out
+
+
+def _measured_segment(s, where, folder, i) -> RouteSegment:
+    """A route segment on a measured road: ``profile`` (relative to the route file) and a
+    speed; its length is the profile's."""
+    from .profile import load_profile
+
+    extra = sorted(set(s) & {"class", "gd0", "waviness", "duration_s", "duration_h",
+                             "distance_m", "distance_km"})
+    if extra:
+        raise RegensusInputError(f"{where}: {extra[0]} does not go with profile: a measured "
+                                 "segment's road and length are its profile's")
+    try:
+        if ("speed" in s) == ("speed_kmh" in s):
+            raise RegensusInputError("give one of speed [m/s] or speed_kmh [km/h]")
+        v = float(s["speed"]) if "speed" in s else float(s["speed_kmh"]) / 3.6
+        check_speed(v)
+        if v <= 0:
+            raise RegensusInputError("the speed must be > 0 m/s")
+        cs = float(s["c_s"]) if "c_s" in s else None
+        if cs is not None:
+            from .params import _check
+
+            _check("c_s", cs)
+    except (TypeError, ValueError) as exc:
+        raise RegensusInputError(f"{where}: {exc}") from None
+    file = Path(s["profile"])
+    file = file if file.is_absolute() else folder / file
+    prof = load_profile(file)  # read once here: a bad file is refused before any work
+    return RouteSegment(str(s.get("name", f"segment {i}")), float("nan"), None, float("nan"),
+                        v, prof.length / v, cs, str(file))
+
+
+def _measured_row(model, s: RouteSegment, policy) -> dict:
+    """A measured segment's row: the trip's energies as mean powers over its duration."""
+    from .model import motor as motor_law
+    from .profile import load_profile
+    from .trip import drive
+
+    trip = drive(model, load_profile(s.profile), speed=s.speed, policy=policy)
+    sm = trip.summary()
+    T = sm["duration"]
+    e = trip.energy
+    kinds = {el.name: el.kind for el in model.elements}
+
+    def total(kind):
+        return sum(v for k, v in e.items() if kinds.get(k) == kind)
+
+    e_motor, e_damper, e_tire = total("motor"), total("damper"), total("tire")
+    v = model.values
+    p_load = sum(e[m.name] * float(motor_law.electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]])
+                                   * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]))
+                 for m in model.motors()) / T
+    tire_rms = max(float(np.sqrt(np.mean(x ** 2))) for x in trip.tire_load.values())
+    off = max(t["lift_off_time"] for t in sm["tires"].values()) / T
+    return {"p_cs": e_damper / T, "p_ct": e_tire / T, "p_out": e_motor / T,
+            "p_in": e["e_in"] / T, "p_load": p_load,
+            "eta": e_motor / (e_motor + e_damper + e_tire),
+            "body_acc_rms": sm["comfort_rms"], "body_acc_wk_rms": sm["comfort_wk_rms"],
+            "tire_load_rms": tire_rms,
+            "tire_load_ratio": tire_rms / min(sm["tires"][t]["static_load"] for t in sm["tires"]),
+            "stroke_rms": max(float(np.sqrt(np.mean(x ** 2))) for x in trip.stroke.values()),
+            "tire_force_rms": max(float(np.sqrt(np.mean(x ** 2)))
+                                  for x in trip.tire_force.values()),
+            "lift_off_probability": off, "vdv": sm["vdv"]}
 
 
 #: units of a route row (CSV headers carry them)
@@ -836,9 +906,15 @@ def route_energy(params: Params, segments: list[RouteSegment], band=DEFAULT_BAND
     rows = []
     for s in segments:
         p = params if s.c_s is None else params.replace(c_s=s.c_s)
-        r = random_road_response(p, None, s.speed, band, lines, s.gd0, s.waviness, policy)
-        d = r.to_dict()
-        rows.append({"name": s.name, "class": s.road_class, "gd0": s.gd0, "speed": s.speed,
+        if s.profile is not None:
+            from .model import model as vehicle
+
+            d = _measured_row(vehicle("quarter", params=p), s, policy)
+        else:
+            r = random_road_response(p, None, s.speed, band, lines, s.gd0, s.waviness, policy)
+            d = r.to_dict()
+        rows.append({"name": s.name, "class": s.road_class or "measured", "gd0": s.gd0,
+                     "speed": s.speed,
                      "speed_kmh": s.speed * 3.6, "duration_s": s.duration,
                      "distance_km": s.speed * s.duration / 1000, "c_s": float(p.c_s),
                      **{k: d[k] for k in RandomRoadResponse.KEYS},
@@ -911,6 +987,18 @@ def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
         if s.c_s is not None:
             raise RegensusInputError(f"route segment {s.name!r}: c_s is the quarter car's "
                                      f"damper; the {model.name} model's are set by --set")
+        if s.profile is not None:
+            d = _measured_row(model, s, policy)
+            rows.append({"name": s.name, "class": "measured", "gd0": s.gd0, "speed": s.speed,
+                         "speed_kmh": s.speed * 3.6, "duration_s": s.duration,
+                         "distance_km": s.speed * s.duration / 1000, "p_out": d["p_out"],
+                         "p_load": d["p_load"], "eta": d["eta"],
+                         "body_acc_wk_rms": d["body_acc_wk_rms"],
+                         "tire_load_rms": d["tire_load_rms"],
+                         "lift_off_probability": d["lift_off_probability"],
+                         "energy_motor_wh": d["p_out"] * s.duration / 3600,
+                         "energy_load_wh": d["p_load"] * s.duration / 3600})
+            continue
         r = random_road_general(model, None, s.speed, band, lines, s.gd0, s.waviness,
                                 coherence, policy)
         v = model.values

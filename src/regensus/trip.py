@@ -43,6 +43,10 @@ def load_speed_trace(path):
         Strictly increasing times [s], from 0.
     speed : numpy.ndarray
         Speeds [m/s], >= 0.
+
+    References
+    ----------
+    .. [1] The ``speed-trace`` file format: ``regensus formats speed-trace``.
     """
     from .fileio import read_numeric_columns
 
@@ -290,8 +294,8 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
     The time step is the profile spacing over ``SAMPLES_PER_SPACING`` times the highest
     speed (at most ``MAX_STEP``): the road under the wheels is the profile's linear
     interpolation, so the first-order hold follows it (exactly, at a constant speed, for the
-    front wheels), whatever the profile's roughness. Before the start the road is flat at its first height; a wheel behind the front
-    meets it later.
+    front wheels), whatever the profile's roughness. Before the start the road is flat at its
+    first height; a wheel behind the front meets it later.
 
     References
     ----------

@@ -58,6 +58,12 @@ EXAMPLES = {
                     "regensus random-road --model full --class C --speed 20"],
     "route": ["regensus route examples/route.toml --out route/"],
     "reproduce": ["regensus reproduce --out results --seed 0"],
+    "road": ["regensus road classify examples/synthetic_class_c.crg --out cls/",
+             "regensus road realise synthetic_d.crg --class D --length 500 --tracks 2 --seed 3"],
+    "drive": ["regensus drive --road examples/synthetic_class_c.crg --speed 15 --model full "
+              "--out trip/",
+              "regensus drive --road examples/synthetic_profile.csv --speed-trace "
+              "examples/speed_trace.csv --bump round:0.08:0.5@60"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],
 }
