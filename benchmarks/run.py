@@ -254,7 +254,27 @@ def bench_import():
     record("to_dataframe of a 100 x 100 sweep", 1e3 * med, "ms", 100.0)
 
 
-BENCHES = {"import": bench_import, "harmonic": bench_harmonic, "sensitivity": bench_sensitivity,
+def bench_roads():
+    """Trips over 1 km of profile at 10 mm spacing (quarter and full car, 20 m/s) and the ISO
+    8608 classification of a 10 km profile."""
+    from regensus.classify import classify
+    from regensus.model import model
+    from regensus.profile import realise_profile
+    from regensus.trip import drive
+
+    road1 = realise_profile("C", 1000.0, 0.01, seed=1, tracks=2)
+    q, full = model("quarter"), model("full")
+    med, _ = timeit(lambda: drive(q, road1, speed=20.0), repeat=5)
+    record("drive the quarter car over 1 km at 10 mm spacing (20 m/s)", med, "s", 0.2)
+    med, _ = timeit(lambda: drive(full, road1, speed=20.0), repeat=3)
+    record("drive the full car over 1 km at 10 mm spacing (20 m/s)", med, "s", 1.0)
+    road10 = realise_profile("C", 10000.0, 0.05, seed=2)
+    med, _ = timeit(lambda: classify(road10), repeat=5)
+    record("classify a 10 km profile (ISO 8608, 0.05 m spacing)", med, "s", 1.0)
+
+
+BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
+           "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model,
            "reproduce": bench_reproduce}

@@ -76,7 +76,7 @@ def weighted_acceleration(acceleration, sample_rate: float):
     Notes
     -----
     The analog filter applied in the frequency domain (its exact response on the FFT grid of
-    the signal, zero-padded to twice its length so that the filter's response to the end
+    the signal, zero-padded to at least twice its length so that the filter's response to the end
     does not wrap round onto the start): the weighting's gain and phase, with no bilinear
     warping.
 
@@ -89,10 +89,11 @@ def weighted_acceleration(acceleration, sample_rate: float):
         raise RegensusInputError("weighted acceleration: need a 1-D signal of >= 2 samples")
     if not (np.isfinite(sample_rate) and sample_rate > 0):
         raise RegensusInputError(f"sample rate {sample_rate!r} Hz must be > 0")
-    n = 2 * a.size
-    spectrum = np.fft.rfft(a, n)
-    f = np.fft.rfftfreq(n, 1.0 / sample_rate)
-    return np.fft.irfft(spectrum * wk_response(f), n)[:a.size]
+    from scipy.fft import irfft, next_fast_len, rfft, rfftfreq
+
+    n = next_fast_len(2 * a.size, real=True)
+    f = rfftfreq(n, 1.0 / sample_rate)
+    return irfft(rfft(a, n) * wk_response(f), n)[:a.size]
 
 
 def vdv(weighted, sample_rate: float) -> float:

@@ -320,9 +320,12 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
         raise RegensusInputError(f"road inputs: need shape ({t.size}, {n_in}) for the "
                                  f"{model.name} model's {', '.join(model.inputs)}, got {u.shape}")
     if piecewise_linear:
-        t = check_signal(t, np.zeros_like(t), "road").t  # uniform and increasing
-        if not np.all(np.isfinite(u)):
-            raise RegensusInputError("road inputs: every height must be finite [m]")
+        step = np.diff(t)
+        if t.size < 3 or not (np.all(np.isfinite(t)) and np.all(np.isfinite(u))) or \
+                np.any(step <= 0) or np.ptp(step) > 1e-6 * step.mean():
+            raise RegensusInputError("road inputs: need >= 3 uniform, increasing, finite "
+                                     "times [s] and finite heights [m]")
+        t = t - t[0]
     else:
         for j in range(n_in):  # uniform, finite, resolved
             t = check_signal(t, u[:, j], f"road under {model.inputs[j]}").t
@@ -353,6 +356,9 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
     # W = int_0^dt e^{A_a^T t} Q e^{A_a t} dt (Van Loan: one block matrix exponential)
     m = nx + 2 * n_in
     Y = np.hstack([x[:-1], u[:-1], s])  # (steps, m)
+    # sum_k y_k^T W y_k = sum(W * S) with S = sum_k y_k y_k^T: one product over the steps,
+    # shared by every element's book
+    S = Y.T @ Y
     n_dof = n
     MCu_full = np.zeros((n_dof, m))
     MCu_full[:, nx:nx + n_in] = MCu
@@ -378,7 +384,7 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
         block[m:, m:] = Aa
         F = expm(block * dt)
         W = F[m:, m:].T @ F[:m, m:]
-        return float(np.einsum("ki,ij,kj->", Y, W, Y))
+        return float(np.sum(W * S))
 
     energy, p_in = {}, 0.0
     for i, e in enumerate(model.elements):

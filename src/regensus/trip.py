@@ -23,8 +23,9 @@ __all__ = ["Trip", "drive", "load_speed_trace", "SAMPLES_PER_SPACING", "CT_RULES
 
 #: time samples per profile sample at the highest speed: at a constant speed the front
 #: wheels' road is then linear between the samples, as the profile is, and the first-order
-#: hold exact
-SAMPLES_PER_SPACING = 2
+#: hold exact (a wheel behind meets the knots between samples: its road is the profile's
+#: linear interpolation sampled again, within the profile's own resolution)
+SAMPLES_PER_SPACING = 1
 #: the longest time step [s]: the W_k weighting reaches 100 Hz
 MAX_STEP = 1.0 / 400
 
