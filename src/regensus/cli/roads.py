@@ -171,18 +171,22 @@ def _pair(text, what, unit):
     return lo, hi
 
 
-def _load_road(path, m=None, track_width=1.5):
+def _load_road(path, m=None, track_width=1.5, path_v=None):
     """A profile from ``--road FILE.crg|FILE.csv``: a CRG surface is sampled along the
-    model's wheel paths (the centre line for one-track models)."""
+    model's wheel paths; a one-track model (quarter, half car) follows the wheel path at
+    ``path_v`` (default the left one, half a track width left of the reference line)."""
     import numpy as np
 
     from ..profile import load_profile
 
     lateral = None
     if m is not None and str(path).lower().endswith(".crg"):
-        lat = (0.0,) if m.input_lateral is None else tuple(
-            float(np.asarray(v)) for v in m.input_lateral(m.values))
-        lateral = tuple(sorted(set(lat), reverse=True))
+        lat = tuple(float(np.asarray(v)) for v in m.input_lateral(m.values)) \
+            if m.input_lateral is not None else (0.0,)
+        if all(v == 0 for v in lat):
+            lateral = (track_width / 2 if path_v is None else path_v,)
+        else:
+            lateral = tuple(sorted(set(lat), reverse=True))
     return load_profile(path, lateral=lateral, track_width=track_width)
 
 
@@ -285,7 +289,7 @@ def _cmd_drive(args):
         raise RegensusInputError("give one of --speed V [m/s] or --speed-trace FILE.csv")
     events = [parse_event(b) for b in args.bump or []]
     m = load_vehicle(args)
-    prof = _load_road(args.road, m)
+    prof = _load_road(args.road, m, path_v=args.path_v)
     trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
     trip = drive(m, prof, speed=args.speed, speed_trace=trace, events=events,
                  c_t_at=args.ct_at, policy=args.tire_policy)
@@ -425,6 +429,10 @@ def register(sub):
                     help="hold the tires' damping law c_t = alpha f^beta at: wheel-hop (the "
                     "model's highest mode), dominant (the road's dominant frequency, a sine "
                     "profile's own) or a frequency F [Hz]")
+    sp.add_argument("--path-v", type=real("m", (-20.0, 20.0)),
+                    help="OpenCRG road: the lateral position v of the wheel path a one-track "
+                    "model (quarter, half car) follows [m], + left (default 0.75, the left "
+                    "wheel path); the full car's wheels follow their own tracks")
     add_model_options(sp)
     sp.add_argument("--out", metavar="DIR", help="write trip.csv, summary.json and figures")
     add_params_options(sp)
