@@ -273,10 +273,60 @@ def bench_roads():
     record("classify a 10 km profile (ISO 8608, 0.05 m spacing)", med, "s", 1.0)
 
 
+def bench_explore():
+    """The supercapacitor-harvester exploration (examples/explore_supercap.toml's analysis,
+    24 points at the default chunk) on a local cluster of 1 and of 2 worker processes; the
+    clusters are started before the clock."""
+    import tempfile
+
+    from distributed import Client, LocalCluster
+
+    from regensus.explore import explore, spec_from_dict
+
+    spec = spec_from_dict({  # the analysis of examples/explore_supercap.toml
+        "model": {"name": "quarter"}, "space": {"c_s": [200.0, 2000.0], "R_m": [5.0, 20.0]},
+        "sampling": {"method": "lhs", "samples": 24, "seed": 1},
+        "analysis": {"kind": "timedomain", "load": "supercap",
+                     "road": "sine:2:0.015:2,sine:8:0.005:2"},
+        "outputs": {"keep": ["harvested_energy", "body_acc_rms"]}})
+    runs = {}
+    for workers in (1, 2):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=":0")
+        client = Client(cluster)
+        try:
+            from regensus.explore import run_chunk
+
+            client.run(run_chunk, spec, 0, spec.points()[:1])  # warm: imports, first calls
+            with tempfile.TemporaryDirectory() as tmp:
+                t = time.perf_counter()
+                r = explore(spec, Path(tmp) / "s.zarr", client=client, workers=2)
+                runs[workers] = (time.perf_counter() - t, r)
+        finally:
+            client.close()
+            cluster.close()
+    (t1, r1), (t2, _) = runs[1], runs[2]
+    record("explore, supercap harvester: speed-up of 2 workers over 1", t1 / t2, "x", 1.7,
+           better="higher")
+    # the tasks' part of the run (after the store is made): its excess over the work itself
+    overhead = r1["seconds"] / r1["task_seconds"] - 1
+    record(f"explore: per-task overhead at the default chunk ({r1['chunk']} points, "
+           f"{r1['task_seconds'] / r1['chunks']:.2f} s a task)", 100 * overhead, "%", 5.0)
+    record("explore: single-worker rate, supercap harvester", r1["points"] / t1, "points/s",
+           1.0, better="higher")
+    from regensus.explore import evaluate_points, load_spec
+
+    quarter = load_spec(HERE.parent / "examples" / "explore_quarter.toml")
+    pts = quarter.points()
+    med, _ = timeit(lambda: evaluate_points(quarter, pts), repeat=5)
+    record("explore: harmonic metrics at 2 frequencies, one core, inside a task",
+           pts.shape[0] / med, "points/s", 1e5, better="higher")
+
+
 BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
            "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
-           "random_road": bench_random_road, "model": bench_model,
+           "random_road": bench_random_road, "model": bench_model, "explore": bench_explore,
            "reproduce": bench_reproduce}
 
 

@@ -18,7 +18,9 @@ from numpydoc.docscrape import NumpyDocString
 MODULES = ("tire", "params", "harmonic", "model.motor", "model.vehicles", "model.general",
            "model.statespace", "random_road", "road", "timedomain", "timedomain_vehicle",
            "harvester", "bench", "measured", "sensitivity", "objective", "optimize", "pareto",
-           "verify", "reproduce", "plots", "profile", "classify", "events", "trip", "iso2631")
+           "verify", "reproduce", "plots", "profile", "classify", "events", "trip", "iso2631",
+           "explore", "explore.spec", "explore.analyses", "explore.store", "explore.runner",
+           "explore.summary")
 #: modules that implement the model and the analyses: their functions cite their sources
 #: (the paper's equations, ISO 8608, ISO 2631-1, the methods' papers) under References
 REFERENCED = {"tire", "harmonic", "model.motor", "model.general", "model.statespace",

@@ -41,12 +41,13 @@ def _argv(line: str) -> list[str]:
 
 
 def _chains(lines):
-    """Commands grouped by the file or folder they share (``mine.toml``, an ``--out``): each
+    """Commands grouped by the file or folder they share (``mine.toml``, a store, an
+    ``--out``): each
     group runs in order, the groups two at a time (this machine has two cores)."""
     chains: dict = {}
     for line in lines:
         args = shlex.split(line)
-        key = next((a for a in args if a.endswith("mine.toml")), None)
+        key = next((a.rstrip("/") for a in args if a.endswith(("mine.toml", ".zarr"))), None)
         if key is None and "--out" in args:
             key = args[args.index("--out") + 1].rstrip("/")
         chains.setdefault(key or line, []).append(line)

@@ -167,6 +167,42 @@ time_s,speed_mps
 20.0,15.0
 """, shipped="examples/speed_trace.csv"),
     Format(
+        name="explore", title="a design-space exploration spec (TOML)", suffix=".toml",
+        used_by="regensus explore SPEC.toml --out STORE.zarr",
+        description="""
+Tables: [model] name (quarter, quarter_seat, half, full), optional preset and a [model.set]
+table of changes (SI units); [space] one design parameter per key, a range [low, high] or a
+list {values = [...]} in the parameter's SI unit; [sampling] method (grid: every range at
+samples levels, times every list; lhs: samples points of a seeded Latin hypercube; sobol: N =
+samples, a power of two, gives N (D + 2) points of Saltelli's scheme on a seeded Sobol
+sequence, so that explore summarise gives Sobol indices), seed; [analysis] kind and its
+settings: harmonic (frequency [Hz] list, amplitude [m], speed [m/s] for half and full cars),
+random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (quarter car:
+load supercap or resistor, road as sine segments "sine:F:Z:T,...", supercap table,
+inductance [H], dt [s]), bench (quarter car: protocol file), trip (profile file, speed
+[m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
+name is refused with the list); optional [run] chunk (points per task). Paths are relative to
+the spec file.""",
+        example="""
+[model]
+name = "quarter"
+
+[space]
+c_s = [200.0, 3000.0]
+
+[sampling]
+method = "lhs"
+samples = 16
+seed = 1
+
+[analysis]
+kind = "harmonic"
+frequency = [1.0, 10.0]
+
+[outputs]
+keep = ["eta", "body_acc_rms"]
+""", shipped="examples/explore_quarter.toml, examples/explore_supercap.toml"),
+    Format(
         name="tire", title="measured tire damping against frequency (CSV)", suffix=".csv",
         used_by="regensus tire-fit FILE.csv",
         description="""
@@ -260,4 +296,8 @@ def read(name: str, path: str | os.PathLike):
         from .trip import load_speed_trace
 
         return load_speed_trace(path)
+    if name == "explore":
+        from .explore import load_spec
+
+        return load_spec(path)
     raise KeyError(name)

@@ -21,6 +21,7 @@ __all__ = [
     "profile_figure",
     "classification_figure",
     "trip_figure",
+    "main_effects_figure",
     "tire_damping_figure",
     "oat_figure",
     "elasticity_heatmap",
@@ -811,4 +812,41 @@ def trip_figure(trip, ax=None):
     fig.suptitle(f"{trip.model.name} car, {s['distance']:.0f} m in {s['duration']:.1f} s: "
                  f"{s['energy_load']:.3g} J to the loads, VDV {s['vdv']:.3g} m/s^1.75",
                  fontsize=10)
+    return fig
+
+
+def main_effects_figure(summary, ax=None, max_outputs: int = 4):
+    """Main effects of an exploration: each output's mean over bins of each parameter, the
+    points behind it faint.
+
+    Parameters
+    ----------
+    summary : regensus.explore.Summary
+    ax : sequence of matplotlib.axes.Axes, optional
+        One per (output, parameter) panel, row by row.
+    max_outputs : int
+        At most this many outputs (rows).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    outputs = list(summary.outputs)[:max_outputs]
+    names = list(summary.names)
+    fig, axes = _axes(ax, len(outputs), len(names),
+                      figsize=(3.0 * len(names) + 0.5, 2.4 * len(outputs) + 0.6), sharex="col")
+    for i, o in enumerate(outputs):
+        y = summary.values[o]
+        for j, p in enumerate(names):
+            a = axes[i, j]
+            a.plot(summary.design[:, j], y, ".", ms=2, color="0.75")
+            c, m = summary.effects[p][o]
+            a.plot(c, m, "o-", color="C0", ms=3)
+            if j == 0:
+                a.set_ylabel(f"{o} [{summary.units.get(o, '')}]", fontsize=8)
+            if i == len(outputs) - 1:
+                a.set_xlabel(f"{p} [{summary.units.get(p, '')}]", fontsize=8)
+            a.grid(alpha=0.3)
+            a.tick_params(labelsize=7)
+    fig.suptitle(f"Main effects over {summary.points} design points", fontsize=10)
     return fig

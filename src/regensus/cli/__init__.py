@@ -12,7 +12,7 @@ import warnings
 from collections.abc import Sequence
 
 from ..errors import RegensusInputError
-from . import analysis, dynamics, formats, model, roads, study
+from . import analysis, dynamics, explore, formats, model, roads, study
 from ._common import EXIT_BAD_INPUT, Parser
 
 
@@ -64,6 +64,9 @@ EXAMPLES = {
               "--out trip/",
               "regensus drive --road examples/synthetic_profile.csv --speed-trace "
               "examples/speed_trace.csv --bump round:0.08:0.5@60"],
+    "explore": ["regensus explore examples/explore_quarter.toml --out study.zarr --workers 2",
+                "regensus explore summarise study.zarr --objective eta@1:max "
+                "--constraint body_acc_rms@1<=2 --pareto eta@10:max,body_acc_rms@10:min"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],
 }
@@ -76,7 +79,7 @@ def build_parser() -> Parser:
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in (model, analysis, dynamics, roads, study, formats):
+    for module in (model, analysis, dynamics, roads, study, explore, formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

@@ -1,0 +1,117 @@
+"""The explore command: design-space exploration on Dask into a Zarr store, and its summary."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..errors import RegensusInputError
+from ._common import JSON_HELP, emit, output_folder, path_type, whole
+
+
+def _cmd_explore(args):
+    words = list(args.target)
+    if words[0] in ("summarise", "summarize"):
+        if len(words) != 2:
+            raise RegensusInputError("explore summarise STORE.zarr: one store")
+        return _summarise(args, Path(words[1]))
+    if len(words) != 1:
+        raise RegensusInputError("explore SPEC.toml --out STORE.zarr, or explore summarise "
+                                 "STORE.zarr")
+    return _run(args, Path(words[0]))
+
+
+def _run(args, spec_path):
+    from ..explore import explore, load_spec
+
+    if args.out is None:
+        raise RegensusInputError("explore SPEC.toml needs --out STORE.zarr")
+    out = Path(args.out)
+    if out.suffix != ".zarr":
+        raise RegensusInputError(f"--out {args.out!r}: a Zarr store, NAME.zarr")
+    if out.exists() and not out.is_dir():
+        raise RegensusInputError(f"--out {args.out!r} is a file; a store is a folder")
+    spec = load_spec(spec_path)
+    r = explore(spec, out, scheduler=args.scheduler, workers=args.workers, chunk=args.chunk,
+                progress=not args.json)
+    lines = [f"{spec.analysis} of the {spec.model} model over {', '.join(spec.names)}: "
+             f"{r['points']} points in {r['chunks']} chunks of {r['chunk']}"]
+    if r["dashboard"]:
+        lines.append(f"  dashboard: {r['dashboard']}")
+    if r["computed"] == 0:
+        lines.append(f"  the store {out} is complete: nothing to compute")
+    else:
+        rate = r["computed"] * r["chunk"] / r["seconds"] if r["seconds"] else float("nan")
+        lines.append(f"  computed {r['computed']} chunks ({r['skipped']} already in the store) "
+                     f"in {r['seconds']:.1f} s, about {rate:.3g} points/s")
+    if r["errors"]:
+        from ..explore.store import errors_path
+
+        lines.append(f"  {r['errors']} points failed: NaN in the store, their errors in "
+                     f"{errors_path(out)}")
+    lines.append(f"  store: {out} (regensus explore summarise {out})")
+    emit(args, {**r, "store": str(out), "spec_hash": spec.digest()}, "\n".join(lines))
+
+
+def _summarise(args, store):
+    from ..explore import summarise
+
+    pareto = [p for p in args.pareto.split(",")] if args.pareto else None
+    s = summarise(store, objective=args.objective, constraints=args.constraint or [],
+                  pareto=pareto, top=args.top)
+    out = output_folder(args.out_summary) if args.out_summary else None
+    name, sense = s.objective
+    lines = [f"{store}: {s.points} design points"
+             + ("" if s.complete else " (INCOMPLETE: rerun explore to finish)")
+             + (f", {len(s.failed)} failed" if s.failed else "")]
+    cons = " and ".join(f"{n} {op} {lim:g}" for n, op, lim in s.constraints)
+    lines.append(f"  best by {name} ({sense})" + (f" with {cons}" if cons else "") + ":")
+    for b in s.best:
+        design = ", ".join(f"{p} = {b[p]:.5g}" for p in s.names)
+        lines.append(f"    #{b['point']:<6d} {design}: {name} = {b[name]:.5g}")
+    if not s.best:
+        lines.append("    no design meets the constraints")
+    if s.pareto_outputs:
+        lines.append(f"  Pareto set of {', '.join(f'{n} ({d})' for n, d in s.pareto_outputs)}: "
+                     f"{len(s.pareto)} designs")
+    for o, per in s.sobol.items():
+        cells = ", ".join(f"{p} {v['ST']:.2f}" for p, v in per.items())
+        lines.append(f"  Sobol total indices of {o}: {cells}")
+    if out is not None:
+        from .. import plots
+        from ..fileio import staged_directory, write_json
+
+        with staged_directory(out) as stage:
+            write_json(stage / "summary.json", s.to_dict())
+            plots.save(s.plot(), stage / "main_effects.png")
+        lines.append(f"  wrote summary.json and main_effects.png to {out}")
+    emit(args, s.to_dict(), "\n".join(lines))
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("explore", help="design-space exploration on Dask into a Zarr store; "
+                        "explore summarise STORE")
+    sp.add_argument("target", nargs="+", metavar="SPEC.toml | summarise STORE.zarr",
+                    help="an exploration spec (regensus formats explore), or summarise and a "
+                    "store")
+    sp.add_argument("--out", type=path_type, metavar="STORE.zarr",
+                    help="the Zarr store (resumed if it holds the same spec)")
+    sp.add_argument("--scheduler", metavar="tcp://HOST:8786",
+                    help="an existing dask.distributed scheduler (default "
+                    "DASK_SCHEDULER_ADDRESS, else a local cluster)")
+    sp.add_argument("--workers", type=whole(1, 1024),
+                    help="worker processes of the local cluster (default: the CPUs)")
+    sp.add_argument("--chunk", type=whole(1, 1_000_000),
+                    help="points per task (default: by the analysis, about 0.2 s of work)")
+    sp.add_argument("--objective", help="summarise: NAME:max or NAME:min (NAME@F: at "
+                    "frequency F [Hz]), e.g. eta@1:max")
+    sp.add_argument("--constraint", action="append", metavar="NAME<=LIMIT",
+                    help="summarise: a constraint, e.g. body_acc_rms@1<=2 (repeatable)")
+    sp.add_argument("--pareto", metavar="A:max,B:min[,C:min]",
+                    help="summarise: the Pareto set of two or three outputs")
+    sp.add_argument("--top", type=whole(1, 10000), default=10,
+                    help="summarise: how many best designs")
+    sp.add_argument("--summary-out", dest="out_summary", metavar="DIR",
+                    help="summarise: write summary.json and the main-effects figure here")
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_explore)

@@ -1,0 +1,250 @@
+"""Design-space exploration on Dask: equal to the serial evaluation, resumable, fault
+tolerant, failures recorded, mismatched specs and bad input refused."""
+
+import json
+import os
+import signal
+import time
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from conftest import assert_bad_input
+from regensus.errors import RegensusInputError
+from regensus.explore import evaluate_points, explore, spec_from_dict, summarise
+from regensus.explore.store import read_store
+
+EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples"
+
+
+def harmonic_spec(seed=1, samples=48, chunk=6):
+    return spec_from_dict({
+        "model": {"name": "quarter"},
+        "space": {"c_s": [200.0, 3000.0], "k_s": [12000.0, 20000.0], "R_L": [0.0, 20.0]},
+        "sampling": {"method": "lhs", "samples": samples, "seed": seed},
+        "analysis": {"kind": "harmonic", "frequency": [1.0, 10.0]},
+        "outputs": {"keep": ["eta", "p_load", "body_acc_rms", "tire_load_rms"]},
+        "run": {"chunk": chunk}})
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from distributed import Client, LocalCluster
+
+    c = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                     dashboard_address=":0")
+    client = Client(c)
+    yield client
+    client.close()
+    c.close()
+
+
+def _values(store):
+    ds, manifest, errors = read_store(store)
+    return ds, manifest, errors
+
+
+def test_a_small_exploration_equals_the_serial_evaluation(cluster, tmp_path):
+    spec = harmonic_spec()
+    r = explore(spec, tmp_path / "s.zarr", client=cluster)
+    assert r["computed"] == 8 and r["skipped"] == 0 and r["errors"] == 0
+    ds, manifest, _ = _values(tmp_path / "s.zarr")
+    points = spec.points()
+    np.testing.assert_array_equal(ds["c_s"].values, points[:, 0])
+    for i in range(points.shape[0]):  # point by point, serially
+        ref, errors = evaluate_points(spec, points[i:i + 1])
+        assert not errors
+        for k in spec.outputs:
+            np.testing.assert_allclose(ds[k].values[i], ref[k][0], rtol=1e-12, atol=0)
+    assert manifest["done"] == list(range(8))
+    assert ds.attrs["spec_hash"] == spec.digest() and ds.attrs["seed"] == 1
+    assert ds["eta"].attrs["units"] == "1" and ds["c_s"].attrs["units"] == "N·s/m"
+    assert ds["eta"].dims == ("point", "frequency")
+
+
+def test_resume_computes_only_the_missing_chunks(cluster, tmp_path):
+    spec = harmonic_spec(seed=2)
+    whole = tmp_path / "whole.zarr"
+    explore(spec, whole, client=cluster)
+    part = tmp_path / "part.zarr"
+    first = explore(spec, part, client=cluster, stop_after=3)
+    assert first["computed"] == 3
+    _, manifest, _ = _values(part)
+    assert len(manifest["done"]) == 3
+    second = explore(spec, part, client=cluster)
+    assert second["skipped"] == 3 and second["computed"] == 5
+    a, _, _ = _values(whole)
+    b, m, _ = _values(part)
+    assert sorted(m["done"]) == list(range(8))
+    for k in spec.outputs:
+        np.testing.assert_array_equal(a[k].values, b[k].values)
+    third = explore(spec, part, client=cluster)
+    assert third["computed"] == 0 and third["skipped"] == 8
+
+
+def test_a_killed_worker_loses_no_point(tmp_path):
+    """A worker process killed (SIGKILL) while the run goes on: Dask recomputes its tasks,
+    the nanny restarts it; every point is in the store exactly once and equals the serial
+    value."""
+    from distributed import Client, LocalCluster
+
+    spec = spec_from_dict({
+        "model": {"name": "quarter"},
+        "space": {"c_s": [300.0, 2000.0]},
+        "sampling": {"method": "lhs", "samples": 12, "seed": 5},
+        "analysis": {"kind": "random_road", "class": "C", "speed": 20.0, "lines": 20000},
+        "outputs": {"keep": ["p_out", "eta"]}, "run": {"chunk": 1}})
+    cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                           dashboard_address=":0")
+    client = Client(cluster)
+    killed = []
+
+    def kill_one(report):
+        if not killed:
+            pids = list(client.run(os.getpid).values())
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+
+    try:
+        r = explore(spec, tmp_path / "k.zarr", client=client, on_chunk=kill_one)
+    finally:
+        client.close()
+        cluster.close()
+    assert killed and r["errors"] == 0
+    ds, manifest, errors = _values(tmp_path / "k.zarr")
+    assert manifest["done"] == list(range(12)) and not errors
+    assert np.array_equal(ds["point"].values, np.arange(12))
+    ref, _ = evaluate_points(spec, spec.points())
+    np.testing.assert_allclose(ds["p_out"].values, ref["p_out"], rtol=1e-12)
+
+
+def test_a_failing_point_is_recorded_not_fatal(tmp_path, monkeypatch):
+    """Points whose analysis raises are NaN, with their error in errors.json; the rest are
+    computed (an in-process cluster, so that the failing analysis can be patched in)."""
+    from distributed import Client, LocalCluster
+
+    from regensus.explore import analyses
+
+    real = analyses.ANALYSES["harmonic"]
+
+    def flaky(model, values, settings):
+        if np.any(values["c_s"] > 2500.0):
+            raise RegensusInputError("this damper is refused by the test")
+        return real.evaluate(model, values, settings)
+
+    monkeypatch.setitem(analyses.ANALYSES, "harmonic",
+                        analyses.Analysis(real.settings, flaky, real.units, True))
+    spec = harmonic_spec(seed=3, samples=24, chunk=6)
+    cluster = LocalCluster(n_workers=1, processes=False, dashboard_address=":0")
+    client = Client(cluster)
+    try:
+        r = explore(spec, tmp_path / "f.zarr", client=client)
+    finally:
+        client.close()
+        cluster.close()
+    ds, manifest, errors = _values(tmp_path / "f.zarr")
+    bad = ds["c_s"].values > 2500.0
+    assert bad.any() and (~bad).any()
+    assert r["errors"] == int(bad.sum()) == len(errors)
+    assert np.all(np.isnan(ds["eta"].values[bad])) and np.all(np.isfinite(ds["eta"].values[~bad]))
+    assert all("refused by the test" in e for e in errors.values())
+    assert manifest["done"] == list(range(4))
+
+
+def test_another_spec_against_the_store_is_refused(cluster, tmp_path, run_cli):
+    store = tmp_path / "s.zarr"
+    explore(harmonic_spec(seed=4), store, client=cluster)
+    from regensus.explore.store import manifest_path
+
+    before = manifest_path(store).read_text()
+    with pytest.raises(RegensusInputError, match="belongs to another spec"):
+        explore(harmonic_spec(seed=5), store, client=cluster)
+    spec_file = tmp_path / "other.toml"
+    spec_file.write_text((EXAMPLES / "explore_quarter.toml").read_text())
+    assert_bad_input(*run_cli("explore", spec_file, "--out", store, "--workers", "1"),
+                     "belongs to another spec")
+    assert manifest_path(store).read_text() == before
+
+
+def test_summarise_best_pareto_effects(cluster, tmp_path):
+    spec = harmonic_spec(seed=6, samples=96, chunk=48)
+    explore(spec, tmp_path / "s.zarr", client=cluster)
+    s = summarise(tmp_path / "s.zarr", objective="eta@1:max",
+                  constraints=["body_acc_rms@1<=2"], pareto=["eta@10:max", "tire_load_rms@10:min"])
+    ds, _, _ = _values(tmp_path / "s.zarr")
+    eta1 = ds["eta"].sel(frequency=1.0).values
+    ok = ds["body_acc_rms"].sel(frequency=1.0).values <= 2
+    assert s.best[0]["eta@1"] == pytest.approx(eta1[ok].max())
+    front = s.pareto
+    assert front and all(not any(o["eta@10"] >= p["eta@10"] and
+                                 o["tire_load_rms@10"] <= p["tire_load_rms@10"] and o != p and
+                                 (o["eta@10"] > p["eta@10"] or
+                                  o["tire_load_rms@10"] < p["tire_load_rms@10"])
+                                 for o in front) for p in front)
+    centres, means = s.effects["c_s"]["eta"]
+    assert means[0] > means[-1]  # eta falls with the damper
+    assert s.plot().axes
+
+
+def test_sobol_sampling_gives_sobol_indices(cluster, tmp_path):
+    spec = spec_from_dict({
+        "model": {"name": "quarter"}, "space": {"c_s": [200.0, 3000.0], "k_s": [12000.0, 20000.0]},
+        "sampling": {"method": "sobol", "samples": 64, "seed": 1},
+        "analysis": {"kind": "harmonic", "frequency": [1.0]}, "outputs": {"keep": ["eta"]}})
+    assert spec.points().shape == (64 * 4, 2)
+    explore(spec, tmp_path / "s.zarr", client=cluster)
+    s = summarise(tmp_path / "s.zarr")
+    st = s.sobol["eta"]
+    assert st["c_s"]["ST"] > 0.9 and st["k_s"]["ST"] < 0.1  # eta is about the damper
+
+
+@pytest.mark.parametrize("change, fragment", [
+    ({"analysis": {"kind": "fourier"}}, "kind = 'fourier'"),
+    ({"space": {"c_x": [1.0, 2.0]}}, "unknown parameter 'c_x'"),
+    ({"outputs": {"keep": ["joy"]}}, "unknown output 'joy'"),
+    ({"space": {"c_s": [500.0, 500.0]}}, "is empty"),
+    ({"space": {"c_s": {"values": []}}}, "empty"),
+    ({"sampling": {"method": "sobol", "samples": 100}}, "power of two"),
+    ({"sampling": {"method": "magic"}}, "method = 'magic'"),
+    ({"space": {"c_s": [200.0, 1e9]}}, "c_s"),
+])
+def test_bad_specs(tmp_path, run_cli, change, fragment):
+    import tomli_w
+
+    doc = {"model": {"name": "quarter"}, "space": {"c_s": [200.0, 3000.0]},
+           "sampling": {"method": "lhs", "samples": 8},
+           "analysis": {"kind": "harmonic", "frequency": [1.0]},
+           "outputs": {"keep": ["eta"]}}
+    doc.update(change)
+    spec = tmp_path / "spec.toml"
+    spec.write_text(tomli_w.dumps(doc))
+    assert_bad_input(*run_cli("explore", spec, "--out", tmp_path / "s.zarr"), fragment)
+    assert not (tmp_path / "s.zarr").exists()
+
+
+def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_cli):
+    start = time.monotonic()
+    assert_bad_input(*run_cli("explore", EXAMPLES / "explore_quarter.toml", "--out",
+                              tmp_path / "s.zarr", "--scheduler", "tcp://127.0.0.1:9"),
+                     "cannot be reached")
+    assert time.monotonic() - start < 40
+
+
+def test_cli_explore_and_summarise(tmp_path, run_cli):
+    store = tmp_path / "study.zarr"
+    status, out, err = run_cli("explore", EXAMPLES / "explore_quarter.toml", "--out", store,
+                               "--workers", "2", "--json")
+    assert status == 0, err
+    r = json.loads(out)
+    assert r["points"] == 2000 and r["computed"] == r["chunks"]
+    with xr.open_zarr(store, consolidated=False) as ds:
+        assert set(ds.data_vars) == {"eta", "p_out", "p_load", "body_acc_rms",
+                                     "tire_load_rms", "lift_off"}
+    status, out, err = run_cli("explore", "summarise", store, "--objective", "p_load@10:max",
+                               "--constraint", "tire_load_rms@10<=2500", "--pareto",
+                               "eta@1:max,body_acc_rms@1:min", "--summary-out",
+                               tmp_path / "sum")
+    assert status == 0, err
+    assert "best by p_load@10 (max)" in out and "Pareto set" in out
+    assert (tmp_path / "sum" / "main_effects.png").is_file()
