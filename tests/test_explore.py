@@ -248,3 +248,15 @@ def test_cli_explore_and_summarise(tmp_path, run_cli):
     assert status == 0, err
     assert "best by p_load@10 (max)" in out and "Pareto set" in out
     assert (tmp_path / "sum" / "main_effects.png").is_file()
+
+
+@pytest.mark.parametrize("load", ["supercap", "resistor"])
+def test_timedomain_on_a_sampled_road(load):
+    spec = spec_from_dict({
+        "model": {"name": "quarter", "set": {"R_L": 10.0}},
+        "space": {"c_s": [300.0, 1500.0]}, "sampling": {"method": "grid", "samples": 2},
+        "analysis": {"kind": "timedomain", "load": load, "road": "road.csv"},
+        "outputs": {"keep": ["harvested_energy", "body_acc_rms"]}}, folder=str(EXAMPLES))
+    out, errors = evaluate_points(spec, spec.points())
+    assert not errors and np.all(out["harvested_energy"] > 0)
+    assert out["harvested_energy"][0] > out["harvested_energy"][1]  # less damper, more energy

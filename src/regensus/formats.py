@@ -178,7 +178,8 @@ samples, a power of two, gives N (D + 2) points of Saltelli's scheme on a seeded
 sequence, so that explore summarise gives Sobol indices), seed; [analysis] kind and its
 settings: harmonic (frequency [Hz] list, amplitude [m], speed [m/s] for half and full cars),
 random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (quarter car:
-load supercap or resistor, road as sine segments "sine:F:Z:T,...", supercap table,
+load supercap or resistor, road as sine segments "sine:F:Z:T,..." or a road file
+FILE.csv (time_s, z_g_m), supercap table,
 inductance [H], dt [s]), bench (quarter car: protocol file), trip (profile file, speed
 [m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
 name is refused with the list); optional [run] chunk (points per task). Paths are relative to

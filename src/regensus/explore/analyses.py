@@ -157,7 +157,12 @@ def _timedomain(model, values, s):
 
     n = len(next(iter(values.values())))
     out = {k: np.full(n, np.nan) for k in TIME_OUTPUTS[s["load"]]}
-    road = parse_road(s["road"])
+    if s["road"].lower().endswith(".csv"):
+        from ..road import load_road_csv
+
+        road = load_road_csv(s["road"])
+    else:
+        road = parse_road(s["road"])
     for i in range(n):
         p = _params(_one(model, values, i))
         if s["load"] == "supercap":
@@ -168,8 +173,13 @@ def _timedomain(model, values, s):
             out["recovery_efficiency"][i] = r["recovery_efficiency_to_capacitor"]
             out["cap_voltage_end"][i] = segs[-1]["cap_voltage_end"]
         else:
-            sim = simulate_segments(p, road, dt=s["dt"], inductance=s["inductance"],
-                                    policy=s["policy"])
+            if isinstance(road, list):
+                sim = simulate_segments(p, road, dt=s["dt"], inductance=s["inductance"],
+                                        policy=s["policy"])
+            else:
+                from ..timedomain import simulate_signal
+
+                sim = simulate_signal(p, road, inductance=s["inductance"], policy=s["policy"])
             e = sim.energy_totals()
             segs = sim.segments
             out["harvested_energy"][i] = e["e_load"]
@@ -202,10 +212,18 @@ def _time_settings(a, model, folder):
     if load not in TIME_OUTPUTS:
         raise RegensusInputError(f"spec [analysis] load = {load!r}: supercap or resistor")
     road = a.get("road", "sine:2:0.01:5")
-    segs = parse_road(road) if isinstance(road, str) else None
-    if not isinstance(segs, list):
+    if not isinstance(road, str):
         raise RegensusInputError("spec [analysis] road: sine segments, e.g. "
-                                 "\"sine:1:0.015:5,sine:10:0.005:3\"")
+                                 "\"sine:1:0.015:5,sine:10:0.005:3\", or a road file FILE.csv")
+    if road.lower().endswith(".csv"):
+        from ..road import load_road_csv
+
+        road = str(_path(road, folder))
+        load_road_csv(road)  # refused now if bad, not at every point
+    elif not isinstance(parse_road(road), list):
+        raise RegensusInputError("spec [analysis] road: sine segments (sine:F:Z:T,...) or a "
+                                 "road file FILE.csv (time_s, z_g_m); a sweep or bump is a "
+                                 "sampled road: write it as a CSV")
     cap = a.get("supercap", {})
     if not isinstance(cap, dict):
         raise RegensusInputError("spec [analysis] supercap: a table of capacitance, esr, v0, ...")
