@@ -229,6 +229,7 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_c
                               tmp_path / "s.zarr", "--scheduler", "tcp://127.0.0.1:9"),
                      "cannot be reached")
     assert time.monotonic() - start < 40
+    assert not (tmp_path / "s.zarr").exists()  # nothing written
 
 
 def test_cli_explore_and_summarise(tmp_path, run_cli):

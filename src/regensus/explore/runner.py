@@ -186,24 +186,24 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
     if chunk is None and os.path.exists(store):
         chunk = open_manifest(store).get("chunk")
     chunk = int(chunk or spec.chunk or default_chunk(spec, n, workers))
-    done = create_store(store, spec, points, chunk)
-    n_chunks = -(-n // chunk)
-    todo = [i for i in range(n_chunks) if i not in done]
-    report = {"points": n, "chunks": n_chunks, "chunk": chunk, "computed": 0,
-              "skipped": n_chunks - len(todo), "errors": 0, "seconds": 0.0,
-              "task_seconds": 0.0, "dashboard": None}
-    if not todo:
-        report["errors"] = len(_errors(store))
-        return report
-    from .analyses import ANALYSES
-
-    per_frequency = ANALYSES[spec.analysis].per_frequency
-    start = time.perf_counter()
     own = None
-    if client is None:
+    if client is None:  # reach the cluster first: an unreachable one leaves no store behind
         client, own = _client(scheduler, workers)
     bar = None
     try:
+        done = create_store(store, spec, points, chunk)
+        n_chunks = -(-n // chunk)
+        todo = [i for i in range(n_chunks) if i not in done]
+        report = {"points": n, "chunks": n_chunks, "chunk": chunk, "computed": 0,
+                  "skipped": n_chunks - len(todo), "errors": 0, "seconds": 0.0,
+                  "task_seconds": 0.0, "dashboard": None}
+        if not todo:
+            report["errors"] = len(_errors(store))
+            return report
+        from .analyses import ANALYSES
+
+        per_frequency = ANALYSES[spec.analysis].per_frequency
+        start = time.perf_counter()
         if scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS"):
             report["dashboard"] = client.dashboard_link
         from distributed import as_completed
