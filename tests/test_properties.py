@@ -97,6 +97,9 @@ def check_outcome(args, cwd: Path, inputs: set):
 
 # --- strategies ----------------------------------------------------------------------------------
 #: number-like text that breaks parsers or arithmetic
+#: a small shipped road profile for the road and drive commands
+PROFILE = Path(__file__).resolve().parents[1] / "examples" / "synthetic_profile.csv"
+
 bad_numbers = st.sampled_from([
     "", " ", "nan", "NaN", "inf", "-inf", "1e400", "-1e400", "1e-400", "1e-320", "0", "-0",
     "-1", "1" + "0" * 400, "abc", "1,,2", ",", "1:2", "1:2:0", "1:2:-3", "0x10", "1_000",
@@ -135,6 +138,11 @@ NUMBER_OPTIONS = [
     (["sensitivity", "--method", "oat"], "--factors"),
     (["sensitivity", "--method", "sobol", "--freq", "1"], "--samples"),
     (["reproduce"], "--seed"),
+    (["drive", "--road", str(PROFILE)], "--speed"),
+    (["drive", "--road", str(PROFILE), "--speed", "10"], "--ct-at"),
+    (["road", "realise", "synthetic_x.csv"], "--length"),
+    (["road", "realise", "synthetic_x.csv"], "--spacing"),
+    (["road", "classify", str(PROFILE)], "--band"),
 ]
 RANGE_OPTIONS = [
     (["sweep", "--out", "g.csv"], "--freq"), (["sweep", "--freq", "1", "--out", "g.csv"], "--cs"),
@@ -191,6 +199,8 @@ TOML_CASES = {
     "ranges": (["sensitivity", "--method", "sobol", "--freq", "1", "--samples", "8",
                 "--ranges"], ["ranges", "c_s", "m_s", "k_s"]),
     "route": (["route"], ["segment", "name"]),
+    "explore": (["explore", "--workers", "1", "--out", "s.zarr"],
+                ["model", "space", "sampling", "analysis", "outputs", "run"]),
 }
 
 
@@ -223,6 +233,9 @@ CSV_CASES = {
     "road": (["simulate", "--road-file"], ["time_s", "z_g_m"]),
     "measured": (["compare", "--protocol", "proto.toml", "--measured"],
                  ["frequency_hz", "amplitude_m", "c_s", "body_acc_rms"]),
+    "profile": (["road", "classify"], ["distance_m", "z_m", "z_left_m", "z_right_m"]),
+    "speed-trace": (["drive", "--road", str(PROFILE), "--speed-trace"],
+                    ["time_s", "speed_mps"]),
 }
 
 
