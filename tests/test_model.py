@@ -3,6 +3,7 @@ every model, the reductions between models, and Zuo and Zhang's random-road resu
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import numpy as np
@@ -601,3 +602,36 @@ def test_schedule_and_front_over_a_model_parameter(paper, run_cli, tmp_path):
     status, out, err = run_cli("optimize", "--model", "half", "--vars", "c_s_front",
                                "--freq", "1.4", "--pareto", "--speed", "20", "--json")
     assert status == 0 and json.loads(out)["variables"] == ["c_s_front"]
+
+
+def test_nsga2_over_a_models_parameters():
+    """NSGA-II on any model: on the quarter car it is the quarter-car front (same seed, same
+    bounds: the objectives agree to 1e-12, so the runs coincide); on the half car every design
+    of the front is feasible, inside the bounds and non-dominated."""
+    from regensus.pareto import non_dominated, pareto_front_nsga2
+
+    bd = {"c_s": (50.0, 3000.0), "k_s": (8000.0, 24000.0)}
+    a = pareto_front_nsga2(regensus.preset(), 1.0, ("c_s", "k_s"), bd, population=30,
+                           generations=15, seed=3)
+    b = pareto_front_nsga2(model("quarter"), 1.0, ("c_s", "k_s"), bd, population=30,
+                           generations=15, seed=3)
+    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_allclose(b.eta, a.eta, rtol=1e-12)
+    half = model("half")
+    f = pareto_front_nsga2(half, 1.4, ("c_s_front", "c_s_rear"), population=30,
+                           generations=15, seed=1, speed=20.0)
+    assert f.eta.size >= 5 and f.variables == ("c_s_front", "c_s_rear")
+    lo = 0.1 * np.array([half.values["c_s_front"], half.values["c_s_rear"]])
+    assert np.all(f.x >= lo - 1e-9) and np.all(f.x <= 40 * lo + 1e-9)
+    costs = np.column_stack([-f.eta, f.body_acc_rms, f.tire_load_rms])
+    assert non_dominated(costs).all()
+
+
+def test_cli_pareto_over_two_parameters_of_a_model(run_cli, tmp_path):
+    status, out, err = run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed", "20",
+                               "--pareto", "--vars", "c_s_front,c_s_rear", "--particles", "20",
+                               "--iterations", "10", "--json", "--out", tmp_path / "p")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["method"] == "nsga2" and set(d["x"]) == {"c_s_front", "c_s_rear"}
+    assert (tmp_path / "p" / "pareto_front.png").is_file()

@@ -183,19 +183,21 @@ def pareto_front_1d(params, frequency, bounds=(50.0, 3000.0), points: int = 2001
 def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bounds=None,
                        population: int = 100, generations: int = 100, seed: int = 0,
                        amplitude=0.015, constraints: Constraints | None = None,
-                       policy="warn") -> ParetoFront:
-    """The front over several design variables by NSGA-II (pymoo), seeded.
+                       policy="warn", speed=None) -> ParetoFront:
+    """The front over several design variables by NSGA-II (pymoo), seeded; of the quarter car
+    (a ``Params``) or of any vehicle model (a ``VehicleModel``: its ``eta``, comfort
+    acceleration and worst tire's load, as :func:`pareto_front_vehicle`).
 
     The constraints enter NSGA-II as inequality constraints ``violation <= 0``.
 
     Parameters
     ----------
-    params : Params
-        Base set.
+    params : Params or VehicleModel
+        Base set, or base model.
     frequency : float or array
         Frequency [Hz] or band.
     variables : sequence of str
-        Design variables.
+        Design variables (a vehicle model's parameter names, e.g. ``c_s_front``).
     bounds : dict, optional
         Name -> ``(low, high)``.
     population, generations : int
@@ -208,6 +210,8 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
         Limits of Eq. (4.2).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    speed : float, optional
+        Vehicle speed [m/s] (a half or full car's wheels meet the road at different times).
 
     Returns
     -------
@@ -239,8 +243,16 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
     seed = check_seed(seed)
     check_budget(float(population) * generations, MAX_OPTIMIZE_EVALUATIONS,
                  "NSGA-II evaluations (population x generations)")
-    obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
-                    variables, policy=policy)
+    from .model import VehicleModel
+
+    if isinstance(params, VehicleModel):
+        from .objective import VehicleObjective
+
+        obj = VehicleObjective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude,
+                               constraints, tuple(variables), speed=speed, policy=policy)
+    else:
+        obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
+                        variables, policy=policy)
     b = default_bounds(params, variables, bounds)
     xl = np.array([b[v][0] for v in variables])
     xu = np.array([b[v][1] for v in variables])

@@ -277,15 +277,19 @@ def _schedule_or_front_vehicle(args, objm, opt):
 
     m = _vehicle(args)
     variables = tuple(v.strip() for v in args.vars.split(","))
-    if len(variables) != 1 or variables == ("c_s",):
-        raise RegensusInputError("with --model, --schedule and --pareto take one parameter of "
-                                 f"the model in --vars, e.g. --vars "
-                                 f"{next(k for k in m.values if k.startswith('c_s'))}")
+    example = next(k for k in m.values if k.startswith("c_s"))
+    if variables == ("c_s",) or (len(variables) != 1 and not args.pareto):
+        raise RegensusInputError("with --model, --schedule takes one parameter of the model "
+                                 f"in --vars (e.g. --vars {example}); --pareto one or more")
+    for v in variables:
+        if v not in m.values:
+            raise RegensusInputError(f"--vars {v!r} is not a parameter of the model "
+                                     f"{m.name!r}: {', '.join(m.values)}")
+    if len(set(variables)) != len(variables):
+        raise RegensusInputError("--vars: a variable is named twice")
     var = variables[0]
-    if var not in m.values:
-        raise RegensusInputError(f"--vars {var!r} is not a parameter of the model {m.name!r}: "
-                                 f"{', '.join(m.values)}")
-    bounds = _parse_bounds(args.bounds, (var,), None, "design variable").get(var)
+    all_bounds = _parse_bounds(args.bounds, variables, None, "design variable")
+    bounds = all_bounds.get(var)
     limits = _constraints(args, objm)
     out = output_folder(args.out)
     if args.schedule:
@@ -311,9 +315,17 @@ def _schedule_or_front_vehicle(args, objm, opt):
     f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
                             max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
     amplitude = 0.015 if args.amplitude is None else args.amplitude
-    front = pareto.pareto_front_vehicle(m, f, var, bounds, amplitude=amplitude,
-                                        constraints=limits, speed=args.speed,
-                                        policy=args.tire_policy)
+    if len(variables) > 1:  # NSGA-II over the model's parameters
+        front = pareto.pareto_front_nsga2(m, f, variables, all_bounds or None, seed=args.seed,
+                                          population=args.particles,
+                                          generations=args.iterations, amplitude=amplitude,
+                                          constraints=limits, policy=args.tire_policy,
+                                          speed=args.speed)
+        var = ", ".join(variables)
+    else:
+        front = pareto.pareto_front_vehicle(m, f, var, bounds, amplitude=amplitude,
+                                            constraints=limits, speed=args.speed,
+                                            policy=args.tire_policy)
     if out is not None:
         from .. import plots
 
