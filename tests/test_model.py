@@ -381,7 +381,7 @@ def test_cli_optimize_half_car(run_cli, tmp_path):
     assert set(d["at_bound"]) == {"c_s_front", "c_s_rear"} and d["feasible"] in (True, False)
     for args, fragment in [
         (["--vars", "c_s_mid"], "not a parameter of the model 'half'"),
-        (["--vars", "c_s_front,c_s_rear", "--pareto"], "take one parameter"),
+        (["--vars", "c_s_front,c_s_rear", "--schedule", "1:2:3"], "--schedule takes one parameter"),
         (["--vars", "c_s_front", "--bounds", "c_s=1:2"], "NAME=LO:HI"),
         (["--vars", "c_s_front", "--bounds", "c_s_front=5:1"], "need 0 < LO < HI"),
         (["--vars", "c_s_front", "--preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
@@ -635,3 +635,53 @@ def test_cli_pareto_over_two_parameters_of_a_model(run_cli, tmp_path):
     d = json.loads(out)
     assert d["method"] == "nsga2" and set(d["x"]) == {"c_s_front", "c_s_rear"}
     assert (tmp_path / "p" / "pareto_front.png").is_file()
+
+
+@pytest.mark.parametrize("how", ["vanishing", "rigid"])
+def test_half_car_with_a_vanishing_or_rigid_seat_is_the_half_car(how):
+    """As for the quarter car: a seat of grams leaves the half car; a rigid seat adds its mass
+    to the body at x_seat (mass, the CoM moved and the pitch inertia about the new CoM by the
+    parallel-axis rule). First order in the limit, 1e-3 at the nearer point."""
+    half = model("half")
+    v = half.values
+
+    def error(scale):
+        if how == "vanishing":
+            seat = model("half_seat", m_seat=1e-2 * scale, k_seat=5e4, c_seat=800.0,
+                         x_seat=0.3)
+            ref = half
+        else:
+            m, x = 80.0, 0.3
+            seat = model("half_seat", m_seat=m, k_seat=1e9 / scale, c_seat=0.0, x_seat=x)
+            M = v["m_s"] + m
+            shift = m * x / M  # the CoM moves forward by this much
+            ref = half.replace(m_s=M, a=v["a"] - shift, b=v["b"] + shift,
+                               I_pitch=v["I_pitch"] + v["m_s"] * shift ** 2
+                               + m * (x - shift) ** 2)
+        f = np.linspace(0.5, 15, 60)
+        g = harmonic_general(seat, f, 0.01, speed=20.0)
+        r = harmonic_general(ref, f, 0.01, speed=20.0)
+        return max(np.max(np.abs(g.p_motor / r.p_motor - 1)),
+                   np.max(np.abs(g.tire_load("tire_front") / r.tire_load("tire_front") - 1)),
+                   np.max(np.abs(g.tire_load("tire_rear") / r.tire_load("tire_rear") - 1)))
+
+    near, nearer = error(1.0), error(0.1)
+    assert nearer < 1e-3
+    assert nearer < 0.2 * near
+
+
+def test_half_seat_books_and_static_loads():
+    m = model("half_seat")
+    r = harmonic_general(m, np.linspace(0.5, 15, 40), 0.01, speed=15.0)
+    dissipated = r.p_motor + r.p_damper + r.p_tire
+    np.testing.assert_allclose(r.p_in, dissipated, rtol=1e-9)
+    assert "seat_damper" in r.power and r.power["seat_damper"].max() > 0
+    from regensus.model.general import static_wheel_load
+    from regensus.params import G
+
+    v = m.values
+    total = sum(static_wheel_load(m, t) for t in m.tires())
+    weight = (v["m_s"] + v["m_seat"] + v["m_t_front"] + v["m_t_rear"]) * G
+    assert total == pytest.approx(weight, rel=1e-12)
+    rr_ = random_road_general(m, "C", 20.0, lines=4000)
+    assert rr_.comfort_wk_rms > 0 and set(rr_.acceleration_rms) >= {"z_seat", "theta"}

@@ -806,4 +806,7 @@ def static_wheel_load(model: VehicleModel, tire) -> float:
         front = tire.suspension in ("front", "fl", "fr")
         axle = b / (a + b) if front else a / (a + b)
         share = body * axle * (0.5 if model.name == "full" else 1.0)
+        if model.name == "half_seat":  # the seat's weight by the lever rule about its place
+            x = float(v["x_seat"])
+            share += float(v["m_seat"]) * ((b + x) if front else (a - x)) / (a + b)
     return (share + m_wheel) * G

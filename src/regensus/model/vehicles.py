@@ -61,6 +61,8 @@ EXTRA_FIELDS = {f.name: f for f in (
     Field("m_seat", "kg", "Seat and occupant mass", "positive", (1e-3, 1e4)),
     Field("k_seat", "N/m", "Seat cushion stiffness", "positive", (1e-3, 1e10)),
     Field("c_seat", "N·s/m", "Seat cushion damping", "nonnegative", (0.0, 1e7)),
+    Field("x_seat", "m", "Seat position ahead of the centre of mass (behind: negative)",
+          "finite", (-10.0, 10.0)),
 )}
 
 
@@ -387,6 +389,25 @@ def _half(values) -> VehicleModel:
         input_lateral=lambda v: (0.0, 0.0), sketch=_SKETCHES["half"])
 
 
+def _half_seat(values) -> VehicleModel:
+    n = 5  # z_seat, z, theta, z_t_front, z_t_rear
+    seat = _row(n, {0: 1.0, 1: -1.0, 2: lambda v: -np.asarray(v["x_seat"])})
+    elements = [Element("seat_spring", "spring", "seat", seat, (), {"k": "k_seat"}),
+                Element("seat_damper", "damper", "seat", seat, (), {"c": "c_seat"})]
+    elements += _suspension(n, "", {1: 1.0, 2: lambda v: v["a"]}, 3, "front", (0, 2))
+    elements += _suspension(n, "", {1: 1.0, 2: lambda v: -np.asarray(v["b"])}, 4, "rear",
+                            (1, 2))
+    return VehicleModel(
+        name="half_seat", title="half car with a seat and occupant x_seat ahead of the centre "
+        "of mass (5 DOF)",
+        dofs=("z_seat", "z", "theta", "z_t_front", "z_t_rear"),
+        dof_units=("m", "m", "rad", "m", "m"),
+        masses=("m_seat", "m_s", "I_pitch", "m_t_front", "m_t_rear"),
+        inputs=("road_front", "road_rear"), elements=tuple(elements), values=values,
+        comfort_dof="z_seat", input_position=lambda v: (0.0, np.asarray(v["a"]) + v["b"]),
+        input_lateral=lambda v: (0.0, 0.0), sketch=_SKETCHES["half_seat"])
+
+
 def _full(values) -> VehicleModel:
     n = 7  # z, theta, phi, z_t_fl, z_t_fr, z_t_rl, z_t_rr
     corners = (("fl", lambda v: v["a"], lambda v: 0.5 * np.asarray(v["track_front"])),
@@ -422,6 +443,10 @@ MODELS = {
     "half": (_half, ("m_s", "I_pitch", "a", "b")
              + tuple(f"{k}_{s}" for s in ("front", "rear") for k in _CORNER_KEYS) + _TIRE_LAW,
              "half_midsize"),
+    "half_seat": (_half_seat, ("m_seat", "k_seat", "c_seat", "x_seat", "m_s", "I_pitch", "a",
+                               "b")
+                  + tuple(f"{k}_{s}" for s in ("front", "rear") for k in _CORNER_KEYS)
+                  + _TIRE_LAW, "half_seat_midsize"),
     "full": (_full, ("m_s", "I_pitch", "I_roll", "a", "b", "track_front", "track_rear")
              + tuple(f"{k}_{c}" for c in ("fl", "fr", "rl", "rr") for k in _CORNER_KEYS)
              + _TIRE_LAW, "full_midsize"),
@@ -581,6 +606,17 @@ _SKETCHES = {
         k_t  c_t(f)
         ~~~~~~~~~~ z_g""",
     "half": """
+          front  <--- a --->  CoM  <--- b --->  rear
+        [=============== m_s, I_pitch ===============]  z, theta (nose up)
+           |  |  |                        |  |  |
+          k_s c_s motor (front)          k_s c_s motor (rear)
+         [m_t_front]                      [m_t_rear]
+           |    |                           |    |
+          k_t  c_t(f)                      k_t  c_t(f)
+        ~~~~ road_front ~~~~~~~~~~~~~~~~~~~~ road_rear (delayed (a + b) / v)""",
+    "half_seat": """
+                     [ m_seat ] z_seat   seat and occupant, x_seat ahead of the CoM
+                       k_seat c_seat
           front  <--- a --->  CoM  <--- b --->  rear
         [=============== m_s, I_pitch ===============]  z, theta (nose up)
            |  |  |                        |  |  |
