@@ -339,7 +339,7 @@ def test_cli_simulate_vehicle(run_cli, tmp_path):
                                                          rel=1e-6)
     header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[0]
     assert "acc_theta [rad/s^2]" in header and "road_rear [m]" in header
-    for args, fragment in [(["--road", "sine:1:0.01:1"], "one sampled road"),
+    for args, fragment in [(["--road", "sine:1:0.01:1"], "give a speed"),
                            (["--road-class", "C", "--speed", "20"], "--duration"),
                            (["--road-class", "C", "--speed", "20", "--duration", "2",
                              "--load", "resistor:3"], "--load")]:
@@ -478,7 +478,8 @@ def test_cli_simulate_vehicle_on_a_bump(run_cli, tmp_path):
     d = json.loads(out)
     assert abs(d["energy_balance_relative"]) < 1e-3 and d["energy"]["motor_rear"] > 0
     assert (tmp_path / "b" / "time_series.csv").exists()
-    for args, fragment in [(["--road", "sine:1:0.01:1", "--speed", "5"], "one sampled road"),
+    for args, fragment in [(["--road", "sine:1:0.01:1", "--speed", "5", "--load",
+                             "supercap:1,0.05,0"], "takes a sampled road"),
                            (["--road", "bump:0.05:1:10:2"], "give a speed"),
                            (["--road", "bump:0.05:1:10:2", "--speed", "5", "--ct-rule",
                              "value:3"], "value:C is for the quarter car")]:
@@ -685,3 +686,36 @@ def test_half_seat_books_and_static_loads():
     assert total == pytest.approx(weight, rel=1e-12)
     rr_ = random_road_general(m, "C", 20.0, lines=4000)
     assert rr_.comfort_wk_rms > 0 and set(rr_.acceleration_rms) >= {"z_seat", "theta"}
+
+
+def test_sine_segments_through_a_vehicle_model():
+    """Sine segments through the half car: the steady motor power of a long segment is the
+    harmonic solver's (first-order hold at 1 ms: (2 pi f dt)^2 / 12 ~ 7e-6 at 1.4 Hz, plus the
+    window: 1e-3); two segments balance their books and carry the state across the join."""
+    from regensus.road import parse_road
+    from regensus.timedomain_vehicle import simulate_segments_vehicle
+
+    m = model("half")
+    sim = simulate_segments_vehicle(m, parse_road("sine:1.4:0.01:30"), speed=20.0)
+    G, H = m.stacked()
+    _, c = m.coefficients(1.4)
+    rate = sim.q_dot @ G.T - np.gradient(sim.road, sim.t, axis=0) @ H.T
+    i = [e.name for e in m.elements].index("motor_rear")
+    last = sim.t >= 20.0
+    ref = harmonic_general(m, 1.4, 0.01, speed=20.0)
+    assert np.mean(c[i] * rate[last, i] ** 2) == pytest.approx(ref.power["motor_rear"],
+                                                                rel=1e-3)
+    two = simulate_segments_vehicle(m, parse_road("sine:1:0.015:5,sine:10:0.005:3"),
+                                    speed=20.0)
+    e = two.energy
+    assert abs(e["residual"]) < 1e-10 * e["e_in"]
+    assert two.t[-1] == pytest.approx(8.0) and np.all(np.isfinite(two.q))
+    assert np.max(np.abs(np.diff(two.q_dot[:, 0]))) < 0.05  # no jump of the body's rate
+
+
+def test_cli_simulate_a_vehicle_on_sine_segments(run_cli):
+    status, out, err = run_cli("simulate", "--model", "half", "--road",
+                               "sine:1:0.015:3,sine:10:0.005:2", "--speed", "20", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert abs(d["energy_balance_relative"]) < 1e-10 and "sine segments" in d["road"]

@@ -30,6 +30,7 @@ __all__ = [
     "VehicleHistory",
     "simulate_sampled",
     "simulate_inputs",
+    "simulate_segments_vehicle",
     "VehicleSimulation",
     "harvest_sampled",
     "VehicleHarvest",
@@ -272,7 +273,8 @@ def simulate_sampled(model: VehicleModel, t, z_front, speed=None, c_t_frequency:
 
 
 def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
-                    policy: str = "warn", piecewise_linear: bool = False) -> VehicleSimulation:
+                    policy: str = "warn", piecewise_linear: bool = False,
+                    initial=None) -> VehicleSimulation:
     """Any vehicle model under given road heights at each wheel (first-order hold).
 
     Parameters
@@ -292,6 +294,9 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
         The inputs are linear between the samples (a road profile sampled at its knots):
         the first-order hold is then exact whatever their spectral content, and the check
         that the samples resolve it is skipped.
+    initial : (q, q_dot), optional
+        The coordinates and their rates at ``t[0]`` (default: at rest), e.g. the end of a
+        previous segment.
 
     Returns
     -------
@@ -340,10 +345,14 @@ def simulate_inputs(model: VehicleModel, t, u, c_t_frequency: float = 10.0,
     E = expm(Aa * dt)
     Phi, Gam = E[:nx, :nx], E[:nx, nx:]
     s = np.diff(u, axis=0) / dt  # the road's velocity in each step (n_t - 1, n_in)
-    x = linear_recursion(Phi, np.zeros(nx), np.hstack([u[:-1], s]) @ Gam.T)
     mats = model.matrices(c_t_frequency, policy, c_t=None)
     n = len(model.dofs)
     MCu = np.linalg.solve(mats["M"], mats["C_u"])
+    x0 = np.zeros(nx)
+    if initial is not None:  # the state [q, q' - M^-1 C_u u] of the given q, q'
+        q0, v0 = (np.asarray(a, float) for a in initial)
+        x0 = np.concatenate([q0, v0 - MCu @ u[0]])
+    x = linear_recursion(Phi, x0, np.hstack([u[:-1], s]) @ Gam.T)
     q = x[:, :n]
     q_dot = x[:, n:] + u @ MCu.T
     G, H = model.stacked()
@@ -444,6 +453,86 @@ class VehicleHarvest(Labelled):
     def headline(self) -> dict:
         return {**_vehicle_headline(self),
                 "harvested": (float(sum(self.harvested().values())), "J")}
+
+
+def simulate_segments_vehicle(model: VehicleModel, segments, speed=None, dt: float = 1e-3,
+                              policy: str = "warn") -> VehicleSimulation:
+    """Sine segments through any vehicle model, each with the tire law at its own frequency.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    segments : list of SineSegment
+        The road under the front wheels (its height continuous at the joins, as
+        :func:`regensus.road.segment_phases` makes it); each wheel sees it at its delay.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+    dt : float
+        Sample step [s].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    VehicleSimulation
+        The whole run; ``energy`` summed over the segments (each book exact for the held
+        road), ``c_t`` the first segment's (the others in ``notes``).
+
+    Notes
+    -----
+    While the front wheels are on a segment the tires' damping is the law at its frequency
+    (as the quarter car's segments have it); the state is carried across the joins. The road
+    is sampled at ``dt`` and held linear between the samples (first-order hold): against the
+    exact sine the error is of order ``(2 pi f dt)^2 / 12``.
+
+    References
+    ----------
+    .. [1] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    """
+    from .limits import MAX_SAMPLES, TIME_STEP, check_budget, check_range
+    from .road import segment_phases
+
+    check_range(dt, "dt", "s", TIME_STEP)
+    segments = list(segments)
+    if not segments:
+        raise RegensusInputError("no road segments")
+    for s in segments:
+        if s.frequency * dt > 1 / 20:
+            raise RegensusInputError(f"dt = {dt:g} s is too coarse for {s.frequency:g} Hz "
+                                     f"(at most {1 / (20 * s.frequency):.3g} s: 20 samples a "
+                                     "period)")
+    edges = np.concatenate([[0], np.cumsum([int(round(s.duration / dt)) for s in segments])])
+    check_budget(int(edges[-1]) + 1, MAX_SAMPLES, "time samples")
+    t = dt * np.arange(edges[-1] + 1)
+    phases = [p for p, _ in segment_phases(segments)]
+    starts = t[edges[:-1]]
+
+    def front(times):
+        z = np.zeros_like(times)
+        which = np.clip(np.searchsorted(starts, times, side="right") - 1, 0, len(segments) - 1)
+        for i, s in enumerate(segments):
+            sel = (which == i) & (times >= 0)
+            z[sel] = s.amplitude * np.sin(2 * np.pi * s.frequency * (times[sel] - starts[i])
+                                          + phases[i])
+        return z
+
+    tau = wheel_delays(model, speed)
+    u = np.stack([front(t - d) for d in tau], axis=1)
+    parts, initial, energy = [], None, {}
+    for i, s in enumerate(segments):
+        lo, hi = int(edges[i]), int(edges[i + 1])
+        sim = simulate_inputs(model, t[lo:hi + 1] - t[lo], u[lo:hi + 1], s.frequency, policy,
+                              initial=initial)
+        initial = (sim.q[-1], sim.q_dot[-1])
+        parts.append(sim)
+        for k, v in sim.energy.items():
+            energy[k] = energy.get(k, 0.0) + v
+    q = np.concatenate([p.q[:-1] for p in parts[:-1]] + [parts[-1].q])
+    q_dot = np.concatenate([p.q_dot[:-1] for p in parts[:-1]] + [parts[-1].q_dot])
+    return VehicleSimulation(model=model, t=t, q=q, q_dot=q_dot, road=u, c_t=parts[0].c_t,
+                             energy=energy)
 
 
 def _vehicle_dataset(sim, extra: dict, title: str):

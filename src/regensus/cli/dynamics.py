@@ -122,7 +122,6 @@ def _simulate_vehicle_sampled(args):
     """``simulate --model NAME --road bump:...|sweep:... | --road-file F --speed V``."""
     from .. import road as road_mod
     from .. import timedomain as td
-    from ..fileio import write_csv
     from ..timedomain_vehicle import simulate_sampled
 
     if args.road_class is not None:
@@ -136,9 +135,24 @@ def _simulate_vehicle_sampled(args):
     out = output_folder(args.out)
     road = (road_mod.parse_road(args.road, args.dt) if args.road
             else road_mod.load_road_csv(args.road_file))
-    if isinstance(road, list):
-        raise RegensusInputError("with --model, --road takes one sampled road (sweep or bump), "
-                                 "or use --road-class for a random road")
+    segments = road if isinstance(road, list) else None
+    if segments is not None:
+        if kind == "supercap":
+            raise RegensusInputError("with --model, --load supercap takes a sampled road "
+                                     "(sweep, bump or --road-file); sine segments run with "
+                                     "each motor on its own R_L")
+        if args.ct_rule != "dominant":
+            raise RegensusInputError("sine segments hold the tire law at each segment's own "
+                                     "frequency: --ct-rule is for sampled roads")
+        from ..timedomain_vehicle import simulate_segments_vehicle
+
+        sim = simulate_segments_vehicle(m, segments, speed=args.speed, dt=args.dt,
+                                        policy=args.tire_policy)
+        label = ", ".join(f"{s.frequency:g} Hz {1000 * s.amplitude:g} mm {s.duration:g} s"
+                          for s in segments)
+        return _vehicle_result(args, m, sim, f"sine segments ({label})",
+                               "first-order hold, c_t the law at each segment's frequency",
+                               out)
     rule, _, value = args.ct_rule.partition(":")
     if rule == "value":
         raise RegensusInputError("--ct-rule value:C is for the quarter car; with --model use "
@@ -152,18 +166,25 @@ def _simulate_vehicle_sampled(args):
         return _harvest_vehicle(args, m, road, cap, ct_frequency, out)
     sim = simulate_sampled(m, road.t, road.z_g, speed=args.speed, c_t_frequency=ct_frequency,
                            policy=args.tire_policy)
+    _vehicle_result(args, m, sim, road.label, f"first-order hold, c_t held at {sim.c_t:.4g} "
+                    f"N·s/m (the law at {ct_frequency:.3g} Hz)", out)
+
+
+def _vehicle_result(args, m, sim, label, how, out):
+    """Report a vehicle model's simulation: energy per element, books, comfort; CSV."""
+    from ..fileio import write_csv
+
     e = sim.energy
     comfort = sim.acceleration(m.comfort_dof)
-    result = {"model": m.name, "preset": m.preset, "road": road.label, "speed": args.speed,
+    result = {"model": m.name, "preset": m.preset, "road": label, "speed": args.speed,
               "c_t": sim.c_t, "energy": e, "comfort_acceleration_peak":
               float(np.max(np.abs(comfort))), "energy_balance_relative":
               e["residual"] / e["e_in"] if e["e_in"] else None,
               "units": {"speed": "m/s", "c_t": "N·s/m", "energy": "J",
                         "comfort_acceleration_peak": "m/s^2", "energy_balance_relative": "1"}}
-    lines = [f"{m.name} ({m.preset}) on {road.label}, driven at {args.speed:g} m/s"
-             if args.speed else f"{m.name} ({m.preset}) on {road.label}"]
-    lines[0] += (f"; first-order hold, c_t held at {sim.c_t:.4g} N·s/m (the law at "
-                 f"{ct_frequency:.3g} Hz)")
+    lines = [f"{m.name} ({m.preset}) on {label}, driven at {args.speed:g} m/s"
+             if args.speed else f"{m.name} ({m.preset}) on {label}"]
+    lines[0] += f"; {how}"
     lines += [f"  {k:16s} {v:12.5g} J" for k, v in e.items()
               if k not in ("e_in", "stored_change", "residual")]
     lines.append(f"  from the road {e['e_in']:.5g} J, stored {e['stored_change']:.3g} J, "
