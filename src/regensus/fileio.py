@@ -484,20 +484,7 @@ def read_text(path: str | os.PathLike, what: str) -> str:
     from .errors import RegensusInputError
     from .limits import MAX_INPUT_BYTES
 
-    path = Path(path)
-    try:
-        st = path.stat()
-    except FileNotFoundError:
-        raise RegensusInputError(f"{what} {str(path)!r} does not exist") from None
-    except OSError as exc:
-        raise RegensusInputError(f"{what} {str(path)!r} cannot be read: "
-                                 f"{exc.strerror or exc}") from None
-    if not stat.S_ISREG(st.st_mode):
-        kind = "a folder" if stat.S_ISDIR(st.st_mode) else "not a regular file"
-        raise RegensusInputError(f"{what} {str(path)!r} is {kind}; a regular file is needed")
-    if st.st_size > MAX_INPUT_BYTES:
-        raise RegensusInputError(f"{what} {str(path)!r} is {st.st_size} bytes; input files "
-                                 f"are limited to {MAX_INPUT_BYTES} bytes")
+    path = check_input_file(path, what)
     try:
         with open(path, "rb") as fh:
             data = fh.read(MAX_INPUT_BYTES + 1)

@@ -787,7 +787,6 @@ def _measured_segment(s, where, folder, i) -> RouteSegment:
 
 def _measured_row(model, s: RouteSegment, policy) -> dict:
     """A measured segment's row: the trip's energies as mean powers over its duration."""
-    from .model import motor as motor_law
     from .profile import load_profile
     from .trip import drive
 
@@ -801,10 +800,7 @@ def _measured_row(model, s: RouteSegment, policy) -> dict:
         return sum(v for k, v in e.items() if kinds.get(k) == kind)
 
     e_motor, e_damper, e_tire = total("motor"), total("damper"), total("tire")
-    v = model.values
-    p_load = sum(e[m.name] * float(motor_law.electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]])
-                                   * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]))
-                 for m in model.motors()) / T
+    p_load = sum(e[k] * float(share) for k, share in model.load_shares().items()) / T
     tire_rms = max(float(np.sqrt(np.mean(x ** 2))) for x in trip.tire_load.values())
     off = max(t["lift_off_time"] for t in sm["tires"].values()) / T
     return {"p_cs": e_damper / T, "p_ct": e_tire / T, "p_out": e_motor / T,
@@ -976,7 +972,6 @@ def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
     .. [2] K. M. A. Kamash and J. D. Robson, "The application of isotropy in road surface
        modelling", J. Sound Vib. 57 (1978) 89-100.
     """
-    from .model import motor as motor_law
     from .model import random_road_general
 
     segments = list(segments)
@@ -1001,11 +996,7 @@ def route_energy_model(model, segments: list[RouteSegment], band=DEFAULT_BAND,
             continue
         r = random_road_general(model, None, s.speed, band, lines, s.gd0, s.waviness,
                                 coherence, policy)
-        v = model.values
-        p_load = sum(r.power[m.name] * motor_law.electric_share(v[m.keys["k_e"]],
-                                                                 v[m.keys["k_f"]])
-                     * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]])
-                     for m in model.motors())
+        p_load = sum(r.power[k] * share for k, share in model.load_shares().items())
         rows.append({"name": s.name, "class": s.road_class, "gd0": s.gd0, "speed": s.speed,
                      "speed_kmh": s.speed * 3.6, "duration_s": s.duration,
                      "distance_km": s.speed * s.duration / 1000, "p_out": r.p_motor,

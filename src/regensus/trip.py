@@ -114,14 +114,9 @@ class Trip(Labelled):
 
     def harvested_power(self) -> np.ndarray:
         """Instantaneous power to all motors' loads [W]."""
-        from .model import motor as motor_law
-
-        v = self.model.values
         out = np.zeros_like(self.t)
-        for m in self.model.motors():
-            out += self.power[m.name] * float(
-                motor_law.electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]])
-                * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]))
+        for name, share in self.model.load_shares().items():
+            out += self.power[name] * float(share)
         return out
 
     def summary(self) -> dict:
@@ -308,7 +303,6 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
     from .events import place_events
     from .iso2631 import weighted_acceleration
     from .limits import MAX_SAMPLES, SPEED, check_budget, check_range
-    from .model import motor as motor_law
     from .model.general import static_wheel_load
     from .timedomain_vehicle import simulate_inputs
 
@@ -376,11 +370,7 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
             tire_force[e.name] = k[i] * delta[:, i] + c[i] * rate[:, i]
         if e.kind == "spring" and e.suspension != "seat":
             stroke[e.suspension or "quarter"] = delta[:, i]
-    harvested = {}
-    for m in model.motors():
-        share = float(motor_law.electric_share(vals[m.keys["k_e"]], vals[m.keys["k_f"]])
-                      * motor_law.load_share(vals[m.keys["R_m"]], vals[m.keys["R_L"]]))
-        harvested[m.name] = sim.energy[m.name] * share
+    harvested = {k: sim.energy[k] * float(share) for k, share in model.load_shares().items()}
     comfort = sim.acceleration(model.comfort_dof)
     return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, comfort=comfort,
                 comfort_weighted=weighted_acceleration(comfort, 1.0 / dt),

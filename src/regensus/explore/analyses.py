@@ -20,14 +20,6 @@ from ..errors import RegensusInputError
 __all__ = ["ANALYSES", "Analysis", "check_settings"]
 
 
-def _shares(model, values=None):
-    """Each motor's share of its mechanical power that reaches its load (``k_e/k_f`` times
-    ``R_L/(R_m+R_L)``), broadcast over the values."""
-    from ..model import motor as motor_law
-
-    v = model.values if values is None else values
-    return {m.name: motor_law.electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]])
-            * motor_law.load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]) for m in model.motors()}
 
 
 def _one(model, values, i):
@@ -58,8 +50,7 @@ def _harmonic(model, values, s):
     r = harmonic_general(m, f[None, :], s["amplitude"], speed=s.get("speed"),
                          policy=s["policy"])
     shape = np.broadcast_shapes(np.shape(r.eta), (len(next(iter(values.values()))), f.size))
-    shares = _shares(m, m.values)
-    p_load = sum(r.power[k] * np.asarray(sh) for k, sh in shares.items())
+    p_load = sum(r.power[k] * np.asarray(sh) for k, sh in m.load_shares().items())
     from ..model.general import static_wheel_load
 
     tires = [t.name for t in model.tires()]
@@ -109,9 +100,8 @@ def _random_road(model, values, s):
         m = _one(model, values, i)
         r = random_road_general(m, s.get("class"), s["speed"], lines=s["lines"],
                                 gd0=s.get("gd0"), coherence=s["coherence"], policy=s["policy"])
-        shares = _shares(m)
         out["p_out"][i] = r.p_motor
-        out["p_load"][i] = sum(r.power[k] * float(sh) for k, sh in shares.items())
+        out["p_load"][i] = sum(r.power[k] * float(sh) for k, sh in m.load_shares().items())
         out["eta"][i] = r.eta
         out["comfort_wk_rms"][i] = r.comfort_wk_rms
         out["tire_load_rms"][i] = max(r.tire_load_rms.values())

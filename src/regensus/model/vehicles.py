@@ -158,6 +158,16 @@ class VehicleModel:
     def motors(self) -> list:
         return [e for e in self.elements if e.kind == "motor"]
 
+    def load_shares(self) -> dict:
+        """Each motor's share of its mechanical power that reaches its load R_L [1]: the
+        electric share ``k_e / k_f`` times the load share ``R_L / (R_m + R_L)``
+        (:mod:`regensus.model.motor`), broadcast over array-valued parameters."""
+        from .motor import electric_share, load_share
+
+        v = self.values
+        return {m.name: electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]])
+                * load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]) for m in self.motors()}
+
     def tires(self) -> list:
         return [e for e in self.elements if e.kind == "tire"]
 
