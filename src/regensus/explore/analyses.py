@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import RegensusInputError
+from .spec import only_keys
 
 __all__ = ["ANALYSES", "Analysis", "check_settings"]
 
@@ -68,10 +69,7 @@ def _harmonic(model, values, s):
 def _harmonic_settings(a, model, folder):
     from ..limits import AMPLITUDE, FREQUENCY, SPEED, check_range
 
-    bad = sorted(set(a) - {"frequency", "amplitude", "speed", "policy"})
-    if bad:
-        raise RegensusInputError(f"spec [analysis] harmonic: unknown key {bad[0]!r}; keys: "
-                                 "frequency, amplitude, speed, policy")
+    only_keys(a, ("frequency", "amplitude", "speed", "policy"), "spec [analysis] harmonic")
     f = a.get("frequency", [1.0, 10.0])
     f = [f] if isinstance(f, (int, float)) and not isinstance(f, bool) else f
     if not isinstance(f, list) or not f:
@@ -117,10 +115,8 @@ def _random_settings(a, model, folder):
     from ..limits import GD0, MAX_LINES, SPEED, check_range
     from ..random_road import class_gd0
 
-    bad = sorted(set(a) - {"class", "gd0", "speed", "lines", "coherence", "policy"})
-    if bad:
-        raise RegensusInputError(f"spec [analysis] random_road: unknown key {bad[0]!r}; keys: "
-                                 "class, gd0, speed, lines, coherence, policy")
+    only_keys(a, ("class", "gd0", "speed", "lines", "coherence", "policy"),
+              "spec [analysis] random_road")
     out = {"policy": _policy(a), "coherence": a.get("coherence", "isotropic")}
     if ("class" in a) == ("gd0" in a):
         raise RegensusInputError("spec [analysis] random_road: give one of class or gd0")
@@ -194,10 +190,8 @@ def _time_settings(a, model, folder):
     from ..road import parse_road
 
     _quarter_only(model, "timedomain")
-    bad = sorted(set(a) - {"load", "road", "supercap", "inductance", "dt", "policy"})
-    if bad:
-        raise RegensusInputError(f"spec [analysis] timedomain: unknown key {bad[0]!r}; keys: "
-                                 "load, road, supercap, inductance, dt, policy")
+    only_keys(a, ("load", "road", "supercap", "inductance", "dt", "policy"),
+              "spec [analysis] timedomain")
     load = a.get("load", "supercap")
     if load not in TIME_OUTPUTS:
         raise RegensusInputError(f"spec [analysis] load = {load!r}: supercap or resistor")
@@ -252,10 +246,7 @@ def _bench_settings(a, model, folder):
     from ..bench import load_protocol
 
     _quarter_only(model, "bench")
-    bad = sorted(set(a) - {"protocol", "policy"})
-    if bad:
-        raise RegensusInputError(f"spec [analysis] bench: unknown key {bad[0]!r}; keys: "
-                                 "protocol, policy")
+    only_keys(a, ("protocol", "policy"), "spec [analysis] bench")
     if "protocol" not in a or not isinstance(a["protocol"], str):
         raise RegensusInputError("spec [analysis] bench: protocol = \"FILE.toml\"")
     path = _path(a["protocol"], folder)
@@ -291,10 +282,7 @@ def _trip_settings(a, model, folder):
     from ..limits import SPEED, check_range
     from ..profile import load_profile
 
-    bad = sorted(set(a) - {"profile", "speed", "policy"})
-    if bad:
-        raise RegensusInputError(f"spec [analysis] trip: unknown key {bad[0]!r}; keys: "
-                                 "profile, speed, policy")
+    only_keys(a, ("profile", "speed", "policy"), "spec [analysis] trip")
     if "profile" not in a or not isinstance(a["profile"], str):
         raise RegensusInputError("spec [analysis] trip: profile = \"FILE.csv|FILE.crg\"")
     path = _path(a["profile"], folder)

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..errors import RegensusInputError
 
-__all__ = ["Spec", "load_spec", "spec_from_dict", "SAMPLING", "MAX_POINTS"]
+__all__ = ["Spec", "load_spec", "spec_from_dict", "only_keys", "SAMPLING", "MAX_POINTS"]
 
 #: the sampling methods
 SAMPLING = ("grid", "lhs", "sobol")
@@ -122,6 +122,21 @@ class Spec:
                                seed=np.random.default_rng(self.seed))
 
 
+def only_keys(table: dict, allowed, where: str) -> None:
+    """Refuse a key of ``table`` that is not ``allowed``, naming the allowed ones.
+
+    Parameters
+    ----------
+    table : dict
+    allowed : sequence of str
+    where : str
+        How the error names the table.
+    """
+    bad = sorted(set(table) - set(allowed))
+    if bad:
+        raise RegensusInputError(f"{where}: unknown key {bad[0]!r}; keys: {', '.join(allowed)}")
+
+
 def _number(value, where, unit):
     from ..limits import toml_number
 
@@ -158,9 +173,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     m = doc.get("model", {}) or {}
     if not isinstance(m, dict):
         raise RegensusInputError("spec: [model] is a table")
-    bad = sorted(set(m) - {"name", "preset", "set"})
-    if bad:
-        raise RegensusInputError(f"spec [model]: unknown key {bad[0]!r}; keys: name, preset, set")
+    only_keys(m, ("name", "preset", "set"), "spec [model]")
     name = m.get("name", "quarter")
     if name not in model_names():
         raise RegensusInputError(f"spec [model] name = {name!r}: one of "
@@ -205,10 +218,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
         else:
             raise RegensusInputError(f"{where}: give [low, high] or {{values = [...]}} [{unit}]")
     s = doc["sampling"]
-    bad = sorted(set(s) - {"method", "samples", "seed"})
-    if bad:
-        raise RegensusInputError(f"spec [sampling]: unknown key {bad[0]!r}; keys: method, "
-                                 "samples, seed")
+    only_keys(s, ("method", "samples", "seed"), "spec [sampling]")
     method = s.get("method", "lhs")
     if method not in SAMPLING:
         raise RegensusInputError(f"spec [sampling] method = {method!r}: one of "
@@ -242,9 +252,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     if len(set(keep)) != len(keep):
         raise RegensusInputError("spec [outputs]: an output is named twice")
     r = doc.get("run", {}) or {}
-    bad = sorted(set(r) - {"chunk"})
-    if bad:
-        raise RegensusInputError(f"spec [run]: unknown key {bad[0]!r}; keys: chunk")
+    only_keys(r, ("chunk",), "spec [run]")
     chunk = r.get("chunk")
     if chunk is not None:
         if isinstance(chunk, bool) or not isinstance(chunk, int):
