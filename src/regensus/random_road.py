@@ -724,10 +724,7 @@ def load_route(path) -> list[RouteSegment]:
             if ("class" in s) == ("gd0" in s):
                 raise RegensusInputError("give one of class (A-H) or gd0 [m^3]")
             gd0 = class_gd0(s["class"]) if "class" in s else float(s["gd0"])
-            if ("speed" in s) == ("speed_kmh" in s):
-                raise RegensusInputError("give one of speed [m/s] or speed_kmh [km/h]")
-            v = float(s["speed"]) if "speed" in s else float(s["speed_kmh"]) / 3.6
-            check_speed(v)
+            v, cs = _speed_and_damper(s)
             given = [k for k in ("duration_s", "duration_h", "distance_m", "distance_km")
                      if k in s]
             if len(given) != 1:
@@ -739,11 +736,6 @@ def load_route(path) -> list[RouteSegment]:
                 raise RegensusInputError(f"{k} = {x:g} must be > 0")
             T = {"duration_s": x, "duration_h": 3600 * x, "distance_m": x / v,
                  "distance_km": 1000 * x / v}[k]
-            cs = float(s["c_s"]) if "c_s" in s else None
-            if cs is not None:
-                from .params import _check
-
-                _check("c_s", cs)
             check_range(gd0, "gd0", "m^3", GD0)
             wav = float(check_range(s.get("waviness", 2.0), "waviness", "1", WAVINESS))
             check_range(T, "duration", "s", (1e-6, 1e9))
@@ -752,6 +744,21 @@ def load_route(path) -> list[RouteSegment]:
         out.append(RouteSegment(str(s.get("name", f"segment {i}")), gd0, s.get("class"),
                                 wav, v, T, cs))
     return out
+
+
+def _speed_and_damper(s):
+    """A route segment's speed [m/s] (``speed`` or ``speed_kmh``) and its damper [N·s/m] or
+    None, checked."""
+    if ("speed" in s) == ("speed_kmh" in s):
+        raise RegensusInputError("give one of speed [m/s] or speed_kmh [km/h]")
+    v = float(s["speed"]) if "speed" in s else float(s["speed_kmh"]) / 3.6
+    check_speed(v)
+    cs = float(s["c_s"]) if "c_s" in s else None
+    if cs is not None:
+        from .params import _check
+
+        _check("c_s", cs)
+    return v, cs
 
 
 def _measured_segment(s, where, folder, i) -> RouteSegment:
@@ -765,17 +772,7 @@ def _measured_segment(s, where, folder, i) -> RouteSegment:
         raise RegensusInputError(f"{where}: {extra[0]} does not go with profile: a measured "
                                  "segment's road and length are its profile's")
     try:
-        if ("speed" in s) == ("speed_kmh" in s):
-            raise RegensusInputError("give one of speed [m/s] or speed_kmh [km/h]")
-        v = float(s["speed"]) if "speed" in s else float(s["speed_kmh"]) / 3.6
-        check_speed(v)
-        if v <= 0:
-            raise RegensusInputError("the speed must be > 0 m/s")
-        cs = float(s["c_s"]) if "c_s" in s else None
-        if cs is not None:
-            from .params import _check
-
-            _check("c_s", cs)
+        v, cs = _speed_and_damper(s)
     except (TypeError, ValueError) as exc:
         raise RegensusInputError(f"{where}: {exc}") from None
     file = Path(s["profile"])
