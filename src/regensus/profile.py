@@ -305,8 +305,9 @@ def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
         u = u0 + h * np.arange(n)
         z = np.stack([np.asarray(rs.uv_to_z_many(u, np.full(n, v)), float) for v in lateral],
                      axis=1)
-        comment = rs.header.comment or ""
-    notes = (f"OpenCRG {rs.header.data_format if hasattr(rs.header, 'data_format') else ''}: "
+        header = rs.header
+    comment = header.comment or ""
+    notes = (f"OpenCRG {getattr(header, 'data_format', '')}: "
              f"u {u0:g} to {u1:g} m at {h:g} m, v = {', '.join(f'{v:g}' for v in lateral)} m"
              + (f"; comment: {comment.splitlines()[0]}" if comment else ""),)
     return _profile(u, z, tracks, lateral, str(path), notes)

@@ -32,12 +32,7 @@ def _band(args):
 
     if not args.band:
         return DEFAULT_BAND
-    parts = args.band.split(":")
-    try:
-        lo, hi = (float(x) for x in parts)
-    except ValueError:
-        raise RegensusInputError(f"--band {args.band!r}: expected LO:HI in Hz") from None
-    return check_band((lo, hi))
+    return check_band(_pair(args.band, "--band", "Hz"))
 
 
 def _coherence(text):
@@ -167,7 +162,7 @@ def _pair(text, what, unit):
     try:
         lo, hi = (float(x) for x in parts)
     except ValueError:
-        raise RegensusInputError(f"{what} {text!r}: expected LO:HI [{unit}]") from None
+        raise RegensusInputError(f"{what} {text!r}: expected LO:HI in {unit}") from None
     return lo, hi
 
 
