@@ -261,3 +261,20 @@ def test_timedomain_on_a_sampled_road(load):
     out, errors = evaluate_points(spec, spec.points())
     assert not errors and np.all(out["harvested_energy"] > 0)
     assert out["harvested_energy"][0] > out["harvested_energy"][1]  # less damper, more energy
+
+
+def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
+    """Killed between making the store and its manifest: the store is adopted (its spec hash
+    read from its attributes) and every chunk computed again; a foreign folder is refused."""
+    from regensus.explore.store import manifest_path
+
+    spec = harmonic_spec(seed=7)
+    store = tmp_path / "s.zarr"
+    explore(spec, store, client=cluster)
+    manifest_path(store).unlink()
+    again = explore(spec, store, client=cluster)
+    assert again["computed"] == again["chunks"] == 8
+    other = tmp_path / "other.zarr"
+    other.mkdir()
+    with pytest.raises(RegensusInputError, match="not a regensus exploration store"):
+        explore(spec, other, client=cluster)

@@ -178,12 +178,12 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
        https://dask.org; ``distributed.Client.submit`` and ``as_completed``.
     .. [2] Zarr, https://zarr.dev; written through ``xarray.Dataset.to_zarr(region=...)``.
     """
-    from .store import create_store, open_manifest, write_chunk
+    from .store import create_store, manifest_path, open_manifest, write_chunk
 
     points = spec.points()
     n = points.shape[0]
     workers = int(workers or os.cpu_count() or 1)
-    if chunk is None and os.path.exists(store):
+    if chunk is None and manifest_path(store).exists():  # a resumed store keeps its chunk
         chunk = open_manifest(store).get("chunk")
     chunk = int(chunk or spec.chunk or default_chunk(spec, n, workers))
     own = None
