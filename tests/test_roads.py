@@ -321,3 +321,11 @@ def test_a_measured_segment_takes_no_road_class(tmp_path):
                      'speed = 10\nclass = "C"\n')
     with pytest.raises(regensus.RegensusInputError, match="does not go with profile"):
         load_route(route)
+
+
+def test_events_on_a_long_road_are_refused_before_the_fine_grid_is_made():
+    """A short bump resamples the road at a twentieth of its length: on a long road that grid
+    is counted and refused before it is allocated."""
+    prof = realise_profile("A", 30000.0, 0.5, seed=0)
+    with pytest.raises(regensus.RegensusInputError, match="profile samples at the events'"):
+        drive(model("quarter"), prof, speed=10.0, events=[parse_event("sine:0.05:0.01@100")])

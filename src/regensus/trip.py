@@ -313,7 +313,12 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
     if events:
         shortest = min(e.length for e in events)
         if profile.spacing > shortest / 20:
+            from .limits import check_count
+            from .profile import MAX_PROFILE_SAMPLES
+
             h = shortest / 20
+            check_count(int(profile.length / h) + 1, "profile samples at the events' "
+                        f"resolution ({h:g} m)", 3, MAX_PROFILE_SAMPLES)
             grid = np.arange(0.0, profile.length + 0.5 * h, h)
             z = np.stack([np.interp(grid, profile.distance, profile.z[:, j])
                           for j in range(profile.z.shape[1])], axis=1)
