@@ -204,3 +204,113 @@ def test_protocol_with_coil_inductance(tmp_path):
     path.write_text("coil_inductance = -1.0\n")
     with pytest.raises(RegensusInputError, match="coil_inductance = -1 H"):
         load_protocol(path)
+
+
+def test_bench_on_the_quarter_model_is_the_quarter_bench(paper):
+    """The rig of any model, on the model layer's quarter car, is the one-wheel bench: the same
+    mechanics and circuit, so the same integration (1e-9, the same solve_ivp run in another
+    summation order) and the same linear model (1e-12)."""
+    from regensus.bench import run_bench
+    from regensus.model import model
+
+    proto = Protocol(frequencies=(2.0, 9.0), dampers=(300.0, 900.0), duration=2.0)
+    a = run_bench(paper, proto)
+    b = run_bench(model("quarter", params=paper), proto)
+    assert b.model == "quarter"
+    for ra, rb in zip(a.rows, b.rows):
+        for key in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms", "harvested_energy",
+                    "tire_force_peak"):
+            assert rb[key] == pytest.approx(ra[key], rel=1e-9), key
+        for key in ("body_acc_rms_linear", "tire_load_rms_linear", "emf_rms_linear"):
+            assert rb[key] == pytest.approx(ra[key], rel=1e-12), key
+        assert rb["tire_load_rms.tire"] == rb["tire_load_rms"]
+
+
+@pytest.fixture(scope="module")
+def half_bench():
+    from regensus.bench import run_bench
+    from regensus.model import model
+
+    proto = Protocol(frequencies=(1.5, 8.0, 12.0), dampers=(300.0, 1200.0), duration=2.0)
+    return run_bench(model("half"), proto)
+
+
+def test_bench_on_the_half_car(half_bench):
+    """Both suspensions on the rig: books balance (1e-5: RK45 at rtol 1e-7 over the run); each
+    tire's and motor's own figures, the row's the most loaded tire and the motors' mean and
+    sum; the linear model beside it; the labelled views carry the per-corner columns."""
+    res = half_bench
+    assert res.model == "half" and len(res.rows) == 6 and res.energy_balance < 1e-5
+    for r in res.rows:
+        tires = [r["tire_load_rms.tire_front"], r["tire_load_rms.tire_rear"]]
+        volts = [r["cap_voltage_rms.motor_front"], r["cap_voltage_rms.motor_rear"]]
+        assert r["tire_load_rms"] == max(tires)
+        assert r["cap_voltage_rms"] == pytest.approx(np.mean(volts), rel=1e-14)
+        assert r["harvested_energy"] == pytest.approx(
+            r["harvested_energy.motor_front"] + r["harvested_energy.motor_rear"], rel=1e-14)
+        assert r["harvested_energy"] > 0 and min(volts) > 0
+    # a stiffer damper: the nonlinear bench and the linear model agree on the direction
+    f, d, cv = res.array("cap_voltage_rms")
+    assert np.all(cv[:, 0] > cv[:, 1])
+    ds = res.to_xarray()
+    assert ds["tire_load_rms.tire_rear"].attrs["units"] == "N" and ds.attrs["model"] == "half"
+    assert "tire_load_rms.tire_front [N]" in res.columns()
+
+
+def test_bench_half_car_driven_as_a_road(paper):
+    """With a speed the rear wheel follows the front one by (a + b) / v: at a frequency where
+    that delay is half a period, pitch is excited and bounce is not, so the comfort
+    acceleration (the body's centre of mass) is far below the in-phase rig's (linear model)."""
+    from regensus.bench import bench_points
+    from regensus.model import model
+
+    m = model("half")
+    wb = m.values["a"] + m.values["b"]
+    speed = 10.0
+    f = speed / (2 * wb)  # delay = half a period
+    proto = Protocol(duration=2.0)
+    in_phase = bench_points(m, f, 0.01, 1000.0, proto)
+    road = bench_points(m, f, 0.01, 1000.0, proto, speed=speed)
+    assert road["body_acc_rms_linear"][0] < 0.3 * in_phase["body_acc_rms_linear"][0]
+    assert road["body_acc_rms"][0] < 0.5 * in_phase["body_acc_rms"][0]
+    assert road["energy_balance"] < 1e-5
+
+
+def test_compare_on_a_vehicle_model_recovers_its_own_bench(tmp_path, half_bench):
+    """Noise-free synthetic data from the half car's rig, compared on the same model: R^2 = 1
+    and RMSE ~ 0 (1e-9 of the largest value, the CSV's 17 digits)."""
+    from regensus.fileio import write_csv
+    from regensus.model import model
+
+    rows = synthetic_measurements(half_bench, seed=1, noise=0.0)
+    path = tmp_path / "half.csv"
+    write_csv(path, {k: [r[k] for r in rows] for k in rows[0]}, ["SYNTHETIC test data"])
+    res = compare(model("half"), load_measured(path), half_bench.protocol)
+    assert res["model"] == "half"
+    for q, st in res["statistics"].items():
+        assert st["n"] == 6 and st["r2"] >= 1 - 1e-9, (q, st)
+        assert st["rmse"] < 1e-9 * np.max([r[q] for r in rows]) + 1e-12
+
+
+def test_cli_bench_and_compare_on_a_model(run_cli, tmp_path):
+    import json
+
+    syn = tmp_path / "syn.csv"
+    status, out, err = run_cli("bench", "--model", "half", "--dampers", "400,1000",
+                               "--duration", "1", "--json", "--out", tmp_path / "b",
+                               "--synthetic", syn)
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["model"] == "half" and len(d["rows"]) == 32
+    assert "tire_load_rms.tire_rear [N]" in (tmp_path / "b" / "bench.csv").read_text()
+    status, out, err = run_cli("compare", "--measured", syn, "--model", "half", "--json")
+    assert status == 0, err
+    assert json.loads(out)["model"] == "half"
+    for args, fragment in [
+            (("bench", "--speed", "10"), "--speed 10 m/s is for a vehicle model"),
+            (("compare", "--measured", syn, "--speed", "10"), "--speed 10 m/s is for a vehicle"),
+            (("bench", "--model", "half", "--speed", "500"), "--speed = 500 m/s"),
+            (("bench", "--model", "half", "--set", "c_s=1"), "unknown parameter 'c_s'"),
+            (("bench", "--model", "half", "--params", "x.toml"), "--params")]:
+        status, out, err = run_cli(*args, cwd=tmp_path)
+        assert status == 2 and fragment in err and "Traceback" not in err, (args, err)

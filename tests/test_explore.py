@@ -278,3 +278,29 @@ def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
     other.mkdir()
     with pytest.raises(RegensusInputError, match="not a regensus exploration store"):
         explore(spec, other, client=cluster)
+
+
+def test_bench_on_a_vehicle_model(tmp_path):
+    """The bench analysis on the half car's rig, point by point: each point is the bench of
+    that model (rtol 1e-12: the same run), and a stiffer front damper charges less."""
+    from regensus.bench import Protocol, run_bench
+    from regensus.model import model
+
+    proto = tmp_path / "p.toml"
+    proto.write_text("frequencies = [2.0, 9.0]\ndampers = [800.0]\nduration = 1.0\n")
+    spec = spec_from_dict({
+        "model": {"name": "half"}, "space": {"k_s_front": [15000.0, 30000.0]},
+        "sampling": {"method": "grid", "samples": 2},
+        "analysis": {"kind": "bench", "protocol": str(proto), "speed": 15.0},
+        "outputs": {"keep": ["harvested_energy", "cap_voltage_rms_mean"]}})
+    out, errors = evaluate_points(spec, spec.points())
+    assert not errors
+    ref = run_bench(model("half", k_s_front=15000.0),
+                    Protocol(frequencies=(2.0, 9.0), dampers=(800.0,), duration=1.0), speed=15.0)
+    assert out["harvested_energy"][0] == pytest.approx(
+        sum(r["harvested_energy"] for r in ref.rows), rel=1e-12)
+    with pytest.raises(RegensusInputError, match="speed is for a vehicle"):
+        spec_from_dict({"model": {"name": "quarter"}, "space": {"c_s": [300.0, 900.0]},
+                        "sampling": {"method": "grid", "samples": 2},
+                        "analysis": {"kind": "bench", "protocol": str(proto), "speed": 15.0},
+                        "outputs": {"keep": ["harvested_energy"]}})

@@ -515,6 +515,66 @@ def test_harvester_on_every_motor_of_any_model(run_cli, tmp_path):
     assert d["harvested_total"] > 0 and abs(d["energy_balance_relative"]) < 1e-6
 
 
+@pytest.mark.parametrize("name", ["quarter", "quarter_seat", "half", "full"])
+def test_loaded_mechanics_are_the_model_equations(name):
+    """The harvester's mechanics (the model with its motors as force sources) with each motor's
+    force set to ``c_eq v`` are the linear model's ``M q'' + C q' + K q = K_u u + C_u u'``
+    (1e-12: the same sums in another order); and their stored energy is the quadratic form of
+    M and the springs."""
+    from regensus.model.loaded import loaded_mechanics
+
+    m = model(name)
+    rng = np.random.default_rng(3)
+    mech = loaded_mechanics(m, frequency=4.0)
+    n, ni = len(m.dofs), len(m.inputs)
+    q, qd = rng.normal(size=(1, n)) * 1e-2, rng.normal(size=(1, n)) * 0.1
+    u, ud = rng.normal(size=(1, ni)) * 1e-2, rng.normal(size=(1, ni)) * 0.1
+    k, c = m.coefficients(4.0)
+    ceq = np.array([[c[i] for i, e in enumerate(m.elements) if e.kind == "motor"]])
+    acc = mech.acceleration(q, qd, u, ud, ceq * mech.stroke_velocity(qd))
+    mats = m.matrices(4.0)
+    want = np.linalg.solve(mats["M"], mats["K_u"] @ u[0] + mats["C_u"] @ ud[0]
+                           - mats["K"] @ q[0] - mats["C"] @ qd[0])
+    np.testing.assert_allclose(acc[0], want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    fast = mech.dynamics(q, qd, u, ud, ceq * mech.stroke_velocity(qd))  # the integrators' path
+    np.testing.assert_allclose(fast[0], acc, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
+    np.testing.assert_allclose(fast[1:], mech.powers(q, qd, u, ud), rtol=1e-12)
+    G, H = m.stacked()
+    delta = G @ q[0] - H @ u[0]
+    stored = 0.5 * qd[0] @ mats["M"] @ qd[0] + 0.5 * np.sum(k * delta ** 2)
+    assert mech.stored(q, qd, u)[0] == pytest.approx(stored, rel=1e-12)
+
+
+def test_harvester_with_a_coil_inductance_on_any_model(run_cli):
+    """The coil inductance through the one circuit of every model: on the quarter car the
+    quarter-car path's run (1e-5: two LSODA runs at rtol 1e-7), on the half car books that
+    balance per motor to 1e-6 with the magnetic energy counted; and through the CLI."""
+    from regensus.harvester import Supercap, simulate_supercap_road
+    from regensus.road import swept_sine
+    from regensus.timedomain_vehicle import harvest_sampled
+
+    p = regensus.preset().replace(c_s=400.0)
+    road = swept_sine(2.0, 6.0, 0.01, 1.5, 1e-3)
+    a = simulate_supercap_road(p, road, Supercap(), ct_rule="frequency:10", inductance=5e-3)
+    b = harvest_sampled(model("quarter", params=p), road.t, road.z_g, c_t_frequency=10.0,
+                        inductance=5e-3)
+    assert b.harvested()["motor"] == pytest.approx(a["harvested_energy"], rel=1e-5)
+    h = harvest_sampled(model("half"), road.t, road.z_g, speed=10.0, inductance=5e-3)
+    assert abs(h.energy["residual"]) < 1e-6 * h.energy["e_in"]
+    for motor in ("motor_front", "motor_rear"):
+        assert abs(h.energy[f"{motor}.residual"]) < 1e-6 * h.energy[f"{motor}.electrical"]
+        assert h.energy[f"{motor}.stored_magnetic"] != 0.0
+    status, out, err = run_cli("simulate", "--model", "half", "--road", "sweep:2:6:0.01:1",
+                               "--speed", "10", "--load", "supercap:1,0.05,0", "--inductance",
+                               "5e-3", "--ct-rule", "frequency:10", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["inductance"] == 5e-3 and abs(d["energy_balance_relative"]) < 1e-6
+    status, out, err = run_cli("simulate", "--model", "half", "--road", "sweep:2:6:0.01:1",
+                               "--speed", "10", "--inductance", "5e-3")
+    assert status == 2 and "--inductance 0.005 H" in err
+
+
 def test_cli_sweep_vehicle(run_cli, tmp_path):
     import csv
 

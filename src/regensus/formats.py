@@ -180,7 +180,8 @@ settings: harmonic (frequency [Hz] list, amplitude [m], speed [m/s] for half and
 random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (quarter car:
 load supercap or resistor, road as sine segments "sine:F:Z:T,..." or a road file
 FILE.csv (time_s, z_g_m), supercap table,
-inductance [H], dt [s]), bench (quarter car: protocol file), trip (profile file, speed
+inductance [H], dt [s]), bench (any model's rig: protocol file; speed [m/s] to drive a
+vehicle's wheels as a sine road), trip (profile file, speed
 [m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
 name is refused with the list); optional [run] chunk (points per task). Paths are relative to
 the spec file.""",

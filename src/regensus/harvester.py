@@ -1,15 +1,16 @@
 """The electrical side: the motor as a circuit charging a supercapacitor through a rectifier.
 
-The Appendix's motor: EMF ``e = k_e (dz_s - dz_t)``, coil resistance ``R_m``, force ``k_f i`` on
-both masses. Here the coil feeds a full-bridge rectifier (two diodes conduct, each with a forward
-drop ``V_d``; ``V_d = 0`` is ideal) charging a supercapacitor (capacitance ``C``, series
-resistance ``ESR``, initial voltage ``V0``, optional parallel leakage and voltage limit).
+The Appendix's motor: EMF ``e = k_e v`` of its stroke velocity ``v`` (``dz_s - dz_t`` in the
+quarter car), coil resistance ``R_m``, force ``k_f i`` on both ends. Here every motor's coil
+feeds a full-bridge rectifier (two diodes conduct, each with a forward drop ``V_d``; ``V_d = 0``
+is ideal) charging a supercapacitor (capacitance ``C``, series resistance ``ESR``, initial
+voltage ``V0``, optional parallel leakage and voltage limit).
 
 The bridge conducts only while ``|e| > v_c + 2 V_d``; the current is then
 ``(|e| - 2 V_d - v_c) / (R_m + ESR)``. The system is nonlinear and is integrated by SciPy's
 ``solve_ivp``: without a coil inductance by explicit Runge-Kutta (RK45), which suits it as long as
 neither the mechanics nor the circuit (time constant ``C (R_m + ESR)``) is stiff, a condition
-checked before the run (:func:`estimate_steps`); with an inductance the current becomes a state,
+checked before the run (:func:`bridge_steps`); with an inductance the current becomes a state,
 the bridge gets a smooth law and the stiff system is integrated by LSODA (see ``_inductive``).
 The right-hand side is continuous across diode switching (the current is a ``max(0, ...)``), so
 the error control locates the switching; the energy books are kept as extra integrated states,
@@ -17,6 +18,12 @@ each power integrated with the same error control, so they balance to the solver
 
 ``mechanical work on the motor = (k_f / k_e) x electrical energy`` and
 ``electrical energy = coil loss + ESR loss + diode loss + leakage + shunt + stored in C``.
+
+The mechanics are not stated here: they are the model layer's equations with the motors as force
+sources (:mod:`regensus.model.loaded`), so the same circuit runs on every vehicle model
+(:func:`integrate_bridge`); :func:`simulate_supercap` is the quarter car's batch of sine or
+sampled-road cases, :func:`regensus.timedomain_vehicle.harvest_sampled` any model on a road. The
+mechanical book is ``road = dampers + tires + motors + change of kinetic and elastic energy``.
 
 Many cases (frequencies, amplitudes, dampers) are integrated together as one vectorised system.
 """
@@ -40,11 +47,15 @@ from .limits import (
     check_budget,
     check_range,
 )
+from .model.loaded import LoadedMechanics
 from .params import Params
 
 __all__ = [
     "Supercap",
     "HarvestRun",
+    "BridgeSolution",
+    "integrate_bridge",
+    "bridge_steps",
     "simulate_supercap",
     "simulate_supercap_road",
     "estimate_steps",
@@ -99,7 +110,6 @@ class Supercap:
         return asdict(self)
 
 
-_N_MECH, _N_EN = 5, 10
 _ENERGY_KEYS = ("w_motor", "e_electric", "e_coil", "e_esr", "e_diode", "e_leak", "e_shunt",
                 "e_in", "e_cs", "e_ct")
 
@@ -123,6 +133,9 @@ class HarvestRun(Labelled):
     stroke_velocity: np.ndarray = None  #: (cases, samples) [m/s]
     motor_force: np.ndarray = None  #: (cases, samples) [N]
     tire_velocity: np.ndarray = None  #: dz_t/dt - dz_g/dt, (cases, samples) [m/s]
+    tire_force: np.ndarray = None  #: k_t delta + c_t delta', (cases, samples) [N]
+    p_damper: np.ndarray = None  #: power into the hydraulic damper (cases, samples) [W]
+    p_tire: np.ndarray = None  #: power into the tire's damping (cases, samples) [W]
     c_t: np.ndarray = None  #: per case [N·s/m]
     final_state: np.ndarray = None  #: (5, cases): z_s, z_t, v_s, v_t, v_c at the end
 
@@ -133,7 +146,10 @@ class HarvestRun(Labelled):
               "v_c": ("V", "internal capacitor voltage"), "current": ("A", "rectified current"),
               "stroke_velocity": ("m/s", "suspension relative velocity"),
               "motor_force": ("N", "motor force"),
-              "tire_velocity": ("m/s", "wheel velocity relative to the road")}
+              "tire_velocity": ("m/s", "wheel velocity relative to the road"),
+              "tire_force": ("N", "tire dynamic force"),
+              "p_damper": ("W", "power into the hydraulic damper"),
+              "p_tire": ("W", "power into the tire's damping")}
 
     def to_xarray(self):
         """The batch as an ``xarray.Dataset`` on ``(case, time)``; the cases' frequency,
@@ -184,18 +200,245 @@ class HarvestRun(Labelled):
 
     def window_mean(self, y, fraction=0.5):
         """Time mean of each case's ``y`` over the last ``fraction`` of the run."""
-        k = int(np.floor((1 - fraction) * (self.t.size - 1)))
-        return np.trapezoid(y[:, k:], self.t[k:], axis=1) / (self.t[-1] - self.t[k])
+        return window_mean(self.t, y, fraction)
 
     def window_powers(self, fraction=0.5) -> dict:
         """Mean powers over the window [W] and ``eta`` (the paper's: all of the motor's)."""
-        v1 = self.stroke_velocity
-        out = {"p_cs": self.window_mean(self.c_s[:, None] * v1 ** 2, fraction),
-               "p_out": self.window_mean(self.motor_force * v1, fraction),
-               "p_ct": self.window_mean(self.c_t[:, None] * self.tire_velocity ** 2, fraction),
+        out = {"p_cs": self.window_mean(self.p_damper, fraction),
+               "p_out": self.window_mean(self.motor_force * self.stroke_velocity, fraction),
+               "p_ct": self.window_mean(self.p_tire, fraction),
                "p_cap": self.window_mean(self.cap_voltage * self.current, fraction)}
         out["eta"] = out["p_out"] / (out["p_cs"] + out["p_ct"] + out["p_out"])
         return out
+
+
+def window_mean(t, y, fraction=0.5):
+    """Time mean (trapezoidal) of each case's ``y`` (cases, samples, ...) over the last
+    ``fraction`` of the samples ``t`` [s]: the bench's measurement window."""
+    k = int(np.floor((1 - fraction) * (t.size - 1)))
+    return np.trapezoid(y[:, k:], t[k:], axis=1) / (t[-1] - t[k])
+
+
+#: each motor's circuit books, in the order they are integrated (per motor)
+MOTOR_BOOKS = ("mechanical", "electrical", "coil", "esr", "diodes", "leakage", "shunt")
+#: the vehicle's mechanical books: from the road, into the hydraulic dampers, into the tires
+VEHICLE_BOOKS = ("e_in", "e_dampers", "e_tires")
+
+
+@dataclass
+class BridgeSolution:
+    """The integrated histories of :func:`integrate_bridge`, batched over cases."""
+
+    t: np.ndarray  #: sample times [s]
+    q: np.ndarray  #: coordinates (cases, samples, n_dof) [m, rad]
+    qd: np.ndarray  #: their rates (cases, samples, n_dof) [m/s, rad/s]
+    u: np.ndarray  #: road heights under the wheels (cases, samples, n_in) [m]
+    ud: np.ndarray  #: their rates (cases, samples, n_in) [m/s]
+    v_c: np.ndarray  #: each motor's internal capacitor voltage (cases, samples, n_motor) [V]
+    current: np.ndarray  #: each motor's rectified current (cases, samples, n_motor) [A]
+    force: np.ndarray  #: each motor's force along its stroke (cases, samples, n_motor) [N]
+    books: dict  #: MOTOR_BOOKS (cases, n_motor) and VEHICLE_BOOKS (cases,) [J]
+    final_state: np.ndarray  #: q, q', v_c (and coil currents) at the end, (states, cases)
+    solver: dict
+
+
+def _bridge_parts(mech: LoadedMechanics, cap: Supercap):
+    R = mech.R_m + cap.esr
+    g_leak = 0.0 if cap.leakage is None else 1.0 / cap.leakage
+    vmax = np.inf if cap.v_max is None else cap.v_max
+    return R, 2 * cap.diode_drop, g_leak, vmax
+
+
+def integrate_bridge(mech: LoadedMechanics, road_at, cap: Supercap, t0: float,
+                     duration: float, t_eval, initial=None, rtol: float = 1e-7,
+                     max_step: float = np.inf, inductance: float = 0.0,
+                     bar=None) -> BridgeSolution:
+    """Integrate a model whose every motor feeds a full-bridge rectifier and supercapacitor.
+
+    The mechanics are the model layer's (:mod:`regensus.model.loaded`); here only the circuit
+    is stated. Without an inductance each motor's current is
+    ``max(0, k_e |v| - 2 V_d - v_c) / (R_m + ESR)`` and its force ``k_f i`` opposes the stroke
+    velocity ``v``; all cases are one system for RK45. With one the coil current is a state
+    with the smooth bridge law of :data:`BRIDGE_CURRENT_SCALE`, integrated case by case by
+    LSODA. The books are integrated states (see the module docstring).
+
+    Parameters
+    ----------
+    mech : LoadedMechanics
+        The model's equations with the motors as force sources, batched over cases.
+    road_at : callable
+        ``road_at(t)`` for an array of times [s]: the road heights and velocities under the
+        wheels, each (cases, len(t), n_in) [m, m/s].
+    cap : Supercap
+        Every motor's load.
+    t0, duration : float
+        Start [s] and length [s] of the run.
+    t_eval : array_like
+        Output sample times [s].
+    initial : array, optional
+        Starting ``(q, q', v_c[, i])`` per case, shape (states,) or (states, cases) (default: at
+        rest, ``v_c = V0``, no current).
+    rtol : float
+        Relative tolerance of ``solve_ivp`` [1].
+    max_step : float
+        Largest step [s].
+    inductance : float
+        Coil inductance ``L`` [H] of every motor (0: none).
+    bar : tqdm, optional
+        Progress bar in simulated seconds.
+
+    Returns
+    -------
+    BridgeSolution
+
+    References
+    ----------
+    .. [1] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+       J. Comput. Appl. Math. 6 (1980) 19-26.
+    .. [2] L. Petzold, "Automatic selection of methods for solving stiff and nonstiff systems
+       of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148.
+    """
+    n, nm, nc = mech.n_dof, mech.n_motor, mech.cases
+    R, vd2, g_leak, vmax = _bridge_parts(mech, cap)
+    nb = len(MOTOR_BOOKS) * nm + len(VEHICLE_BOOKS)
+    ns = 2 * n + nm  # q, q', v_c
+    y0 = np.zeros((ns + nb, nc))
+    y0[2 * n:ns] = cap.v0
+    i0 = np.zeros((nm, nc))
+    if initial is not None:
+        init = np.asarray(initial, dtype=float)
+        init = init.reshape(init.shape[0], -1)
+        y0[:ns] = np.broadcast_to(init[:ns], (ns, nc))
+        if init.shape[0] > ns:
+            i0 = np.broadcast_to(init[ns:ns + nm], (nm, nc)).copy()
+    t_eval = np.asarray(t_eval, dtype=float)
+    shown = [t0]
+
+    def tick(t):
+        if bar is not None and t - shown[0] > 0.01 * duration:
+            bar.update(round(t - shown[0], 3))
+            shown[0] = t
+
+    if inductance > 0:
+        Y, nfev = _inductive(mech, road_at, cap, inductance, y0, i0, t0, duration, t_eval,
+                             max_step, rtol, tick)
+        method = {"method": "LSODA, smooth bridge law", "bridge_current_scale":
+                  BRIDGE_CURRENT_SCALE}
+        cur_raw = Y[ns:ns + nm]  # (nm, cases, samples)
+        books_at = ns + nm
+    else:
+        def rhs(t, y):
+            tick(t)
+            Yt = y.reshape(ns + nb, nc)
+            q, qd, vc = Yt[:n].T, Yt[n:2 * n].T, Yt[2 * n:ns].T
+            u, ud = (a[:, 0] for a in road_at(np.array([t])))
+            v = mech.stroke_velocity(qd)
+            emf = mech.k_e * np.abs(v)
+            i = np.maximum(0.0, emf - vd2 - vc) / R
+            F = mech.k_f * i * np.sign(v)
+            net = i - g_leak * vc
+            clamp = (vc >= vmax) & (net > 0)
+            acc, p_road, p_damp, p_tire = mech.dynamics(q, qd, u, ud, F)
+            return np.concatenate([
+                qd.T, acc.T,
+                np.where(clamp, 0.0, net / cap.capacitance).T,
+                (F * v).T, (emf * i).T, (i * i * mech.R_m).T, (i * i * cap.esr).T,
+                (vd2 * i).T, (g_leak * vc * vc).T, np.where(clamp, vc * net, 0.0).T,
+                p_road[None], p_damp[None], p_tire[None]]).ravel()
+
+        scale = np.concatenate([np.full((2 * n, nc), 1e-3), np.full((nm, nc), 1e-2),
+                                np.full((nb, nc), 1e-3)]).ravel()
+        sol = solve_ivp(rhs, (t0, t0 + duration), y0.ravel(), method="RK45", t_eval=t_eval,
+                        rtol=rtol, atol=rtol * scale, max_step=max_step)
+        if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
+            raise RuntimeError(f"solve_ivp failed: {sol.message}")
+        Y, nfev = sol.y.reshape(ns + nb, nc, -1), int(sol.nfev)
+        method = {"method": "solve_ivp RK45"}
+        cur_raw, books_at = None, ns
+    tt = t_eval
+    q, qd = (np.moveaxis(Y[a:a + n], 0, -1) for a in (0, n))  # (cases, samples, n)
+    vc = np.moveaxis(Y[2 * n:ns], 0, -1)
+    u, ud = road_at(tt)
+    v = mech.stroke_velocity(qd)
+    if cur_raw is None:
+        current = np.maximum(0.0, mech.k_e[:, None] * np.abs(v) - vd2 - vc) / R[:, None]
+        force = mech.k_f[:, None] * current * np.sign(v)
+    else:
+        cur = np.moveaxis(cur_raw, 0, -1)
+        current = cur * np.tanh(cur / BRIDGE_CURRENT_SCALE)
+        force = mech.k_f[:, None] * cur
+    end = Y[books_at:, :, -1] - Y[books_at:, :, 0]
+    books = {k: end[j * nm:(j + 1) * nm].T for j, k in enumerate(MOTOR_BOOKS)}
+    books.update({k: end[len(MOTOR_BOOKS) * nm + j] for j, k in enumerate(VEHICLE_BOOKS)})
+    books["stored"] = 0.5 * cap.capacitance * (vc[:, -1] ** 2 - vc[:, 0] ** 2)
+    if cur_raw is not None:
+        books["stored_magnetic"] = 0.5 * inductance * (cur[:, -1] ** 2 - cur[:, 0] ** 2)
+    books["stored_mechanical"] = mech.stored(q[:, -1], qd[:, -1], u[:, -1]) - \
+        mech.stored(q[:, 0], qd[:, 0], u[:, 0])
+    final = Y[:books_at, :, -1]
+    return BridgeSolution(t=tt, q=q, qd=qd, u=u, ud=ud, v_c=vc, current=current, force=force,
+                          books=books, final_state=final,
+                          solver={**method, "rtol": rtol, "nfev": nfev, "steps": int(tt.size)})
+
+
+#: current scale of the smooth diode-bridge law used with a coil inductance [A]
+BRIDGE_CURRENT_SCALE = 1e-3
+
+
+def _inductive(mech, road_at, cap, L, y0, i0, t0, duration, t_eval, max_step, rtol, tick):
+    """The bridge with a coil inductance, integrated case by case (see
+    :func:`integrate_bridge`).
+
+    With an inductance the bridge's switching is a jump in the coil's voltage. The bridge is
+    therefore given a smooth law: its input voltage is ``(2 V_d + v_c) tanh(i / i_s) + ESR i``
+    with ``i_s`` = :data:`BRIDGE_CURRENT_SCALE`, and the capacitor takes ``i tanh(i / i_s)``
+    (``|i|`` once ``|i| >> i_s``). While blocking, the coil carries at most about ``i_s``. The
+    law makes the system stiff, so LSODA integrates it; the energy books stay exact, because
+    every power is integrated with the same law.
+    """
+    n, nm, nc = mech.n_dof, mech.n_motor, mech.cases
+    _, vd2, g_leak, vmax = _bridge_parts(mech, cap)
+    ns = 2 * n + nm
+    nb = y0.shape[0] - ns
+    i_s = BRIDGE_CURRENT_SCALE
+    out, nfev = [], 0
+    for j in range(nc):
+        mj = mech.case(j)
+
+        def road_j(t, j=j):
+            u, ud = road_at(t)
+            return u[min(j, u.shape[0] - 1):][:1], ud[min(j, ud.shape[0] - 1):][:1]
+
+        def rhs(t, y, mj=mj, road_j=road_j):
+            tick(t)
+            q, qd, vc, i = y[None, :n], y[None, n:2 * n], y[None, 2 * n:ns], y[None, ns:ns + nm]
+            u, ud = (a[:, 0] for a in road_j(np.array([t])))
+            v = mj.stroke_velocity(qd)
+            e = mj.k_e * v
+            th = np.tanh(i / i_s)
+            i_cap = i * th  # the rectified current, >= 0
+            F = mj.k_f * i
+            net = i_cap - g_leak * vc
+            clamp = (vc >= vmax) & (net > 0)
+            acc, p_road, p_damp, p_tire = mj.dynamics(q, qd, u, ud, F)
+            return np.concatenate([
+                qd[0], acc[0],
+                np.where(clamp, 0.0, net / cap.capacitance)[0],
+                ((e - (vd2 + vc) * th - (mj.R_m + cap.esr) * i) / L)[0],
+                (F * v)[0], (e * i)[0], (i * i * mj.R_m)[0], (i * i * cap.esr)[0],
+                (vd2 * i_cap)[0], (g_leak * vc * vc)[0], np.where(clamp, vc * net, 0.0)[0],
+                p_road, p_damp, p_tire])
+
+        y = np.concatenate([y0[:ns, j], i0[:, j], y0[ns:, j]])
+        scale = np.r_[np.full(2 * n, 1e-3), np.full(nm, 1e-2), np.full(nm, 1e-3),
+                      np.full(nb, 1e-3)]
+        sol = solve_ivp(rhs, (t0, t0 + duration), y, method="LSODA", t_eval=t_eval, rtol=rtol,
+                        atol=rtol * scale, max_step=max_step)
+        if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
+            raise RuntimeError(f"solve_ivp failed: {sol.message}")
+        nfev += sol.nfev
+        out.append(sol.y)
+    return np.moveaxis(np.array(out), 0, 1), int(nfev)  # (states, cases, samples)
 
 
 def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float,
@@ -255,6 +498,8 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
        of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148
        (LSODA, with an inductance).
     """
+    from .model import model
+    from .model.loaded import loaded_mechanics
     from .tire import check_frequency
 
     p = params
@@ -269,13 +514,13 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
     w = 2 * np.pi * f
     if road is None:
         sample_rate = max(sample_rate, 20 * f.max())
-        ct = np.asarray(p.tire_damping(f, policy=policy)) * \
-            np.ones(n)
+        ct = np.asarray(p.tire_damping(f, policy=policy)) * np.ones(n)
         max_step = 0.25 / f.max()
 
-        def road_at(t):  # z_g and dz_g/dt of every case at times t (relative to t0)
-            arg = w[..., None] * t + ph[..., None]
-            return Z[..., None] * np.sin(arg), Z[..., None] * w[..., None] * np.cos(arg)
+        def road_at(t):  # z_g and dz_g/dt of every case at times t, (cases, times, 1)
+            arg = w[:, None] * (t - t0) + ph[:, None]
+            return (Z[:, None] * np.sin(arg))[..., None], \
+                (Z[:, None] * w[:, None] * np.cos(arg))[..., None]
     else:
         if n != 1:
             raise RegensusInputError("a sampled road is simulated as one case")
@@ -290,24 +535,24 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         velocity = spline.derivative()
 
         def road_at(t):
-            tt = np.clip(np.asarray(t, dtype=float), road.t[0], road.t[-1])
-            return spline(tt)[None, ...], velocity(tt)[None, ...]
+            tt = np.clip(np.asarray(t, dtype=float) - t0, road.t[0], road.t[-1])
+            return spline(tt)[None, :, None], velocity(tt)[None, :, None]
     check_budget(float(n) * (duration * sample_rate + 1), MAX_HARVEST_SAMPLES,
                  "output samples (cases x duration x sample rate)",
                  "fewer cases or a shorter duration")
-    steps = estimate_steps(p, float(np.max(cs)), float(np.max(ct)), supercap, duration,
-                           max_step, inductance, frequency=float(f.max()) if road is None
-                           else road.content_frequency(), rtol=rtol)
+    from .limits import check_inductance
+
+    inductance = check_inductance(inductance)
+    # the quarter car of the model layer, one case per (frequency, amplitude, damper)
+    mech = loaded_mechanics(model("quarter", params=p.replace(c_s=cs)), c_t=ct, cases=n,
+                            policy=policy)
+    steps = bridge_steps(mech, supercap, duration, max_step, inductance,
+                         frequency=float(f.max()) if road is None
+                         else road.content_frequency(), rtol=rtol)
     check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest "
                  f"time constant, {1 / max(steps / duration, 1e-300):.2g} s, and the duration)",
                  "shorten the duration, or check the parameters: small masses, a steep tire law "
                  "or a small capacitance make the harvester's equations stiff")
-    R = p.R_m + supercap.esr
-    vd2 = 2 * supercap.diode_drop
-    C = supercap.capacitance
-    g_leak = 0.0 if supercap.leakage is None else 1.0 / supercap.leakage
-    vmax = np.inf if supercap.v_max is None else supercap.v_max
-
     bar = None
     if progress:
         from tqdm import tqdm
@@ -315,95 +560,38 @@ def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float
         bar = tqdm(total=round(duration, 3), unit="s", desc=f"supercap bench ({n} points)",
                    leave=False, disable=None,
                    bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
-    shown = [0.0]
-
-    def rhs(t, y):
-        if bar is not None and t - shown[0] > 0.01 * duration:
-            bar.update(round(t - shown[0], 3))
-            shown[0] = t
-        y = y.reshape(_N_MECH + _N_EN, n)
-        zs, zt, vs, vt, vc = y[:_N_MECH]
-        zg, vg = (a[..., 0] for a in road_at(np.array([t - t0])))
-        v1 = vs - vt
-        emf = p.k_e * np.abs(v1)
-        i = np.maximum(0.0, emf - vd2 - vc) / R
-        F = p.k_f * i * np.sign(v1)  # opposes the relative motion
-        susp = p.k_s * (zs - zt) + cs * v1 + F
-        tire = p.k_t * (zt - zg) + ct * (vt - vg)
-        net = i - g_leak * vc
-        clamp = (vc >= vmax) & (net > 0)
-        dvc = np.where(clamp, 0.0, net / C)
-        dy = np.empty_like(y)
-        dy[0], dy[1] = vs, vt
-        dy[2] = -susp / p.m_s
-        dy[3] = (susp - tire) / p.m_t
-        dy[4] = dvc
-        dy[5] = F * v1  # mechanical power into the motor
-        dy[6] = emf * i  # electrical power generated
-        dy[7] = i * i * p.R_m
-        dy[8] = i * i * supercap.esr
-        dy[9] = vd2 * i
-        dy[10] = g_leak * vc * vc
-        dy[11] = np.where(clamp, vc * net, 0.0)
-        dy[12] = -tire * vg  # road power: the road pushes with -(tire force on the road)
-        dy[13] = cs * v1 * v1
-        dy[14] = ct * (vt - vg) ** 2
-        return dy.ravel()
-
-    y0 = np.zeros((_N_MECH + _N_EN, n))
-    y0[4] = supercap.v0
-    i0 = np.zeros(n)
-    if initial is not None:
-        init = np.asarray(initial, dtype=float)
-        init = init.reshape(init.shape[0], -1)
-        y0[:_N_MECH] = np.broadcast_to(init[:_N_MECH], (_N_MECH, n))
-        if init.shape[0] > _N_MECH:
-            i0 = np.broadcast_to(init[_N_MECH], (n,)).copy()
-    shown[0] = t0
     t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
     if road is not None:
         t_eval = t0 + road.t[road.t <= duration + 1e-12]
-    from .limits import check_inductance
-
-    inductance = check_inductance(inductance)
-    if inductance > 0:
+    try:
+        sol = integrate_bridge(mech, road_at, supercap, t0, duration, t_eval, initial, rtol,
+                               max_step, inductance, bar)
+    finally:
         if bar is not None:
             bar.close()
-        return _inductive(p, f, Z, cs, ct, road_at, supercap, inductance, y0, i0, t_eval, t0,
-                          duration, max_step, rtol)
-    scale = np.concatenate([np.full((4, n), 1e-3), np.full((1, n), 1e-2),
-                            np.full((_N_EN, n), 1e-3)]).ravel()
-    sol = solve_ivp(rhs, (t0, t0 + duration), y0.ravel(), method="RK45", t_eval=t_eval,
-                    rtol=rtol, atol=rtol * scale, max_step=max_step)
-    if bar is not None:
-        bar.close()
-    if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
-        raise RuntimeError(f"solve_ivp failed: {sol.message}")
-    Y = sol.y.reshape(_N_MECH + _N_EN, n, -1)
-    zs, zt, vs, vt, vc = Y[:_N_MECH]
-    tt = sol.t
-    zg, vg = road_at(tt - t0)
-    v1 = vs - vt
-    i = np.maximum(0.0, p.k_e * np.abs(v1) - vd2 - vc) / R
-    F = p.k_f * i * np.sign(v1)
-    acc = -(p.k_s * (zs - zt) + cs[:, None] * v1 + F) / p.m_s
-    energies = {k: Y[_N_MECH + j, :, -1] for j, k in enumerate(_ENERGY_KEYS)}
-    energies["stored_cap"] = 0.5 * C * (vc[:, -1] ** 2 - vc[:, 0] ** 2)
-
-    def mech_energy(k):
-        return (0.5 * p.m_s * vs[:, k] ** 2 + 0.5 * p.m_t * vt[:, k] ** 2
-                + 0.5 * p.k_s * (zs[:, k] - zt[:, k]) ** 2
-                + 0.5 * p.k_t * (zt[:, k] - zg[:, k]) ** 2)
-
-    energies["stored_mech"] = mech_energy(-1) - mech_energy(0)
-    return HarvestRun(t=tt, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
-                      tire_load=p.k_t * (zt - zg), cap_voltage=vc + supercap.esr * i, v_c=vc,
-                      current=i, energies=energies, supercap=supercap,
-                      solver={"method": "solve_ivp RK45", "rtol": rtol, "nfev": int(sol.nfev),
-                              "steps": int(sol.t.size)},
-                      ratio=float(p.electric_share), stroke_velocity=v1,
-                      motor_force=F, tire_velocity=vt - vg, c_t=ct,
-                      final_state=Y[:_N_MECH, :, -1])
+    b = sol.books
+    energies = {"w_motor": b["mechanical"][:, 0], "e_electric": b["electrical"][:, 0],
+                "e_coil": b["coil"][:, 0], "e_esr": b["esr"][:, 0],
+                "e_diode": b["diodes"][:, 0], "e_leak": b["leakage"][:, 0],
+                "e_shunt": b["shunt"][:, 0], "e_in": b["e_in"], "e_cs": b["e_dampers"],
+                "e_ct": b["e_tires"], "stored_cap": b["stored"][:, 0],
+                "stored_mech": b["stored_mechanical"]}
+    if "stored_magnetic" in b:
+        energies["stored_magnetic"] = b["stored_magnetic"][:, 0]
+    body = mech.model.dofs.index(mech.model.comfort_dof)  # z_s
+    acc = mech.acceleration(sol.q, sol.qd, sol.u, sol.ud, sol.force)[..., body]
+    tire_velocity = mech.rate(sol.qd, sol.ud)[..., mech.indices("tire")[0]]
+    _, p_damper, p_tire = mech.powers(sol.q, sol.qd, sol.u, sol.ud)
+    return HarvestRun(t=sol.t, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
+                      tire_load=mech.tire_load(sol.q, sol.u)[..., 0],
+                      cap_voltage=sol.v_c[..., 0] + supercap.esr * sol.current[..., 0],
+                      v_c=sol.v_c[..., 0], current=sol.current[..., 0], energies=energies,
+                      supercap=supercap, solver=sol.solver, ratio=float(p.electric_share),
+                      stroke_velocity=mech.stroke_velocity(sol.qd)[..., 0],
+                      motor_force=sol.force[..., 0], tire_velocity=tire_velocity, c_t=ct,
+                      tire_force=mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[..., 0],
+                      p_damper=p_damper, p_tire=p_tire,
+                      final_state=sol.final_state)
 
 
 #: stability limit of RK45 on the negative real axis, abs(lambda) h (Hairer-Wanner)
@@ -415,23 +603,19 @@ RK45_STABILITY = 3.3
 STEPS_PER_PERIOD = 8.0
 
 
-def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, duration: float,
-                   max_step: float, inductance: float = 0.0, frequency: float = 0.0,
-                   rtol: float = 1e-7) -> float:
-    """Estimated integration steps of a harvester run: the larger of the accuracy steps
-    (``duration`` times the larger of ``1 / max_step`` and ``8 rtol^(-1/5)`` steps per period
-    of the highest ``frequency``) and, for the explicit RK45, the stability steps
-    ``duration |lambda_max| / 3.3`` of the fastest mode of the mechanics (the motor conducting
-    into the capacitor's ESR) or of the circuit (``1 / (C (R_m + ESR))``, leakage included).
+def bridge_steps(mech: LoadedMechanics, supercap: Supercap, duration: float, max_step: float,
+                 inductance: float = 0.0, frequency: float = 0.0, rtol: float = 1e-7) -> float:
+    """Estimated integration steps of :func:`integrate_bridge`: the larger of the accuracy
+    steps (``duration`` times the larger of ``1 / max_step`` and ``8 rtol^(-1/5)`` steps per
+    period of the highest ``frequency``) and, for the explicit RK45, the stability steps
+    ``duration |lambda_max| / 3.3`` of the fastest mode of the mechanics (every motor
+    conducting into its capacitor's ESR) or of a circuit (``1 / (C (R_m + ESR))``, leakage
+    included).
 
     Parameters
     ----------
-    params : Params
-        Scalar set.
-    c_s : float
-        The largest damper of the run [N·s/m].
-    c_t : float
-        The largest tire damping of the run [N·s/m].
+    mech : LoadedMechanics
+        The model's mechanics, batched over the run's cases.
     supercap : Supercap
         The load.
     duration : float
@@ -455,96 +639,59 @@ def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, d
     .. [1] E. Hairer and G. Wanner, Solving Ordinary Differential Equations II, 2nd ed.,
        Springer (1996), sec. IV.2 (stability regions of explicit Runge-Kutta methods).
     """
-    from .timedomain import linear_model
-
     accuracy = duration * max(1.0 / max_step,
                               frequency * STEPS_PER_PERIOD * rtol ** -0.2)
     if inductance > 0:
         return accuracy
-    q = params.replace(c_s=c_s, R_L=supercap.esr)
-    lam_mech = float(np.max(np.abs(np.linalg.eigvals(linear_model(q, c_t).A))))
-    R = params.R_m + supercap.esr
-    g_leak = 0.0 if supercap.leakage is None else 1.0 / supercap.leakage
-    lam_el = (1.0 / R + g_leak) / supercap.capacitance
+    R, _, g_leak, _ = _bridge_parts(mech, supercap)
+    lam_mech = mech.fastest_rate(R)
+    lam_el = float(np.max((1.0 / R + g_leak) / supercap.capacitance))
     return max(accuracy, duration * max(lam_mech, lam_el) / RK45_STABILITY)
 
 
-#: current scale of the smooth diode-bridge law used with a coil inductance [A]
-BRIDGE_CURRENT_SCALE = 1e-3
+def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, duration: float,
+                   max_step: float, inductance: float = 0.0, frequency: float = 0.0,
+                   rtol: float = 1e-7) -> float:
+    """Estimated integration steps of a quarter-car harvester run (:func:`bridge_steps` of the
+    quarter car with damper ``c_s`` and tire damping ``c_t``).
 
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    c_s : float
+        The largest damper of the run [N·s/m].
+    c_t : float
+        The largest tire damping of the run [N·s/m].
+    supercap : Supercap
+        The load.
+    duration : float
+        Simulated time [s].
+    max_step : float
+        The solver's largest step [s].
+    inductance : float
+        Coil inductance [H].
+    frequency : float
+        The highest frequency of the road [Hz].
+    rtol : float
+        The solver's relative tolerance [1].
 
-def _inductive(p, f, Z, cs, ct, road_at, cap, L, y0, i0, t_eval, t0, duration, max_step, rtol):
-    """The rectifier with a coil inductance, integrated case by case (see
-    :func:`simulate_supercap`).
+    Returns
+    -------
+    float
+        The estimated number of steps [1].
 
-    With an inductance the bridge's switching is a jump in the coil's voltage. The bridge is
-    therefore given a smooth law: its input voltage is ``(2 V_d + v_c) tanh(i / i_s) + ESR i``
-    with ``i_s`` = :data:`BRIDGE_CURRENT_SCALE`, and the capacitor takes ``i tanh(i / i_s)``
-    (``|i|`` once ``|i| >> i_s``). While blocking, the coil carries at most about ``i_s``. The
-    law makes the system stiff, so LSODA integrates it; the energy books stay exact, because
-    every power is integrated with the same law.
+    References
+    ----------
+    .. [1] E. Hairer and G. Wanner, Solving Ordinary Differential Equations II, 2nd ed.,
+       Springer (1996), sec. IV.2.
     """
-    n = f.size
-    vd2 = 2 * cap.diode_drop
-    g_leak = 0.0 if cap.leakage is None else 1.0 / cap.leakage
-    vmax = np.inf if cap.v_max is None else cap.v_max
-    i_s = BRIDGE_CURRENT_SCALE
-    out = []
-    nfev = 0
-    for j in range(n):
+    from .model import model
+    from .model.loaded import loaded_mechanics
 
-        def rhs(t, y, j=j):
-            zs, zt, vs, vt, vc, i = y[:6]
-            zg, vg = (a[min(j, a.shape[0] - 1), 0] for a in road_at(np.array([t - t0])))
-            v1 = vs - vt
-            e = p.k_e * v1
-            th = np.tanh(i / i_s)
-            i_cap = i * th  # the rectified current, >= 0
-            di = (e - (vd2 + vc) * th - (p.R_m + cap.esr) * i) / L
-            F = p.k_f * i
-            susp = p.k_s * (zs - zt) + cs[j] * v1 + F
-            tire = p.k_t * (zt - zg) + ct[j] * (vt - vg)
-            net = i_cap - g_leak * vc
-            clamp = vc >= vmax and net > 0
-            return [vs, vt, -susp / p.m_s, (susp - tire) / p.m_t,
-                    0.0 if clamp else net / cap.capacitance, di,
-                    F * v1, e * i, i * i * p.R_m, i * i * cap.esr, vd2 * i_cap,
-                    g_leak * vc * vc, vc * net if clamp else 0.0, -tire * vg, cs[j] * v1 * v1,
-                    ct[j] * (vt - vg) ** 2]
+    mech = loaded_mechanics(model("quarter", params=params.replace(c_s=c_s)), c_t=c_t)
+    return bridge_steps(mech, supercap, duration, max_step, inductance, frequency, rtol)
 
-        y = np.concatenate([y0[:_N_MECH, j], [i0[j]], y0[_N_MECH:, j]])
-        scale = np.r_[np.full(4, 1e-3), 1e-2, 1e-3, np.full(_N_EN, 1e-3)]
-        sol = solve_ivp(rhs, (t0, t0 + duration), y, method="LSODA", t_eval=t_eval, rtol=rtol,
-                  atol=rtol * scale, max_step=max_step)
-        if not sol.success:  # pragma: no cover - solver failure is reported, not hidden
-            raise RuntimeError(f"solve_ivp failed: {sol.message}")
-        nfev += sol.nfev
-        out.append(sol.y)
-    Y = np.moveaxis(np.array(out), 0, 1)  # (states, cases, samples)
-    zs, zt, vs, vt, vc, cur = Y[:6]
-    tt = t_eval
-    zg, vg = road_at(tt - t0)
-    v1 = vs - vt
-    F = p.k_f * cur
-    acc = -(p.k_s * (zs - zt) + cs[:, None] * v1 + F) / p.m_s
-    i_cap = cur * np.tanh(cur / i_s)
-    energies = {k: Y[6 + idx, :, -1] - Y[6 + idx, :, 0] for idx, k in enumerate(_ENERGY_KEYS)}
-    energies["stored_cap"] = 0.5 * cap.capacitance * (vc[:, -1] ** 2 - vc[:, 0] ** 2)
-    energies["stored_magnetic"] = 0.5 * L * (cur[:, -1] ** 2 - cur[:, 0] ** 2)
-    energies["stored_mech"] = (
-        0.5 * p.m_s * (vs[:, -1] ** 2 - vs[:, 0] ** 2)
-        + 0.5 * p.m_t * (vt[:, -1] ** 2 - vt[:, 0] ** 2)
-        + 0.5 * p.k_s * ((zs[:, -1] - zt[:, -1]) ** 2 - (zs[:, 0] - zt[:, 0]) ** 2)
-        + 0.5 * p.k_t * ((zt[:, -1] - zg[:, -1]) ** 2 - (zt[:, 0] - zg[:, 0]) ** 2))
-    final = np.vstack([Y[:_N_MECH, :, -1], cur[None, :, -1]])
-    return HarvestRun(t=tt, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
-                      tire_load=p.k_t * (zt - zg), cap_voltage=vc + cap.esr * i_cap, v_c=vc,
-                      current=i_cap, energies=energies, supercap=cap,
-                      solver={"method": "LSODA, smooth bridge law", "rtol": rtol,
-                              "nfev": int(nfev), "steps": int(tt.size),
-                              "bridge_current_scale": i_s},
-                      ratio=float(p.electric_share), stroke_velocity=v1,
-                      motor_force=F, tire_velocity=vt - vg, c_t=ct, final_state=final)
 
 
 def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap(),
@@ -626,7 +773,7 @@ def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap()
                                     policy=policy, initial=state, t0=t0, progress=progress,
                                     inductance=inductance, phase=phase)
         pw = run.window_powers(window)
-        force = run.tire_load + run.c_t[:, None] * run.tire_velocity
+        force = run.tire_force
         start = int(np.floor((1 - window) * (run.t.size - 1)))
         force_peak = float(np.max(np.abs(force[0, start:])))
         segs.append({"index": k, "tire_force_peak": force_peak,

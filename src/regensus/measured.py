@@ -270,35 +270,52 @@ class Comparison(Labelled, dict):
                 "source": (str(self["source"]), "")}
 
 
-def compare(params, measurements: Measurements, protocol=None, policy="warn") -> Comparison:
+def compare(params, measurements: Measurements, protocol=None, policy="warn",
+            speed=None) -> Comparison:
     """Simulate every measured point (supercapacitor bench model) and compare, per quantity.
 
     Parameters
     ----------
-    params : Params
-        Scalar set.
+    params : Params or VehicleModel
+        The quarter car's scalar set, or a vehicle model on a rig that shakes every wheel
+        (:func:`regensus.bench.bench_points`; its figures are the comfort coordinate's
+        acceleration, the most loaded tire and the mean over the motors, see
+        :func:`regensus.bench.vehicle_figures`).
     measurements : Measurements
         From :func:`load_measured`.
     protocol : Protocol, optional
         The bench's duration, window and supercapacitor (default: the paper's).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    speed : float, optional
+        With a vehicle model: the rig driven as a sine road at this speed [m/s].
 
     Returns
     -------
     Comparison
         Per point the measured, simulated and linear-model values; per quantity the fit
         statistics (:func:`fit_statistics`).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 and Fig. 8 (test against simulation).
     """
     from .bench import Protocol
     from .harmonic import harmonic_response
     from .harvester import simulate_supercap
+    from .model import VehicleModel
 
     protocol = protocol or Protocol()
     rows = measurements.rows
     f = np.array([r["frequency"] for r in rows])
     Z = np.array([r["amplitude"] for r in rows])
     cs = np.array([r["c_s"] for r in rows])
+    if isinstance(params, VehicleModel):
+        return _compare_vehicle(params, measurements, protocol, policy, speed, f, Z, cs)
+    if speed is not None:
+        raise RegensusInputError("a bench speed is for the vehicle models (the quarter car's "
+                                 "rig has one wheel)")
     run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
                             policy=policy, inductance=protocol.coil_inductance)
     sim = {"body_acc_rms": run.window_rms(run.body_acc, protocol.window),
@@ -313,6 +330,24 @@ def compare(params, measurements: Measurements, protocol=None, policy="warn") ->
     stats = {q: fit_statistics([r[q] for r in rows], sim[q]) for q in QUANTITIES}
     return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
                        "kind": measurements.kind, "protocol": protocol.to_dict()})
+
+
+def _compare_vehicle(model, measurements, protocol, policy, speed, f, Z, cs) -> Comparison:
+    """:func:`compare` on a vehicle model's rig."""
+    from .bench import bench_points, vehicle_figures
+
+    pts = bench_points(model, f, Z, cs, protocol, policy=policy, speed=speed)
+    figs = [vehicle_figures(pts, i) for i in range(f.size)]
+    rows = measurements.rows
+    out_rows = [{**r, **{f"{q}_sim": fig[q] for q in QUANTITIES},
+                 "body_acc_rms_linear": fig["body_acc_rms_linear"],
+                 "tire_load_rms_linear": fig["tire_load_rms_linear"]}
+                for r, fig in zip(rows, figs)]
+    stats = {q: fit_statistics([r[q] for r in rows], np.array([fig[q] for fig in figs]))
+             for q in QUANTITIES}
+    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
+                       "kind": measurements.kind, "protocol": protocol.to_dict(),
+                       "model": model.name, "speed": speed})
 
 
 def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:

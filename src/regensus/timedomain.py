@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.linalg import expm
@@ -304,38 +305,67 @@ class Simulation(Labelled):
         """``dz_s/dt - dz_t/dt`` [m/s]."""
         return self.v_s - self.v_t
 
+    @cached_property
+    def mechanics(self):
+        """The model layer's quarter car with the tire damping of each sample, one case per
+        sample (:func:`regensus.model.loaded.loaded_mechanics`): the energy terms below are its
+        element powers."""
+        from .model import model
+        from .model.loaded import loaded_mechanics
+
+        c_t = np.broadcast_to(np.asarray(self.c_t, float), self.t.shape)
+        return loaded_mechanics(model("quarter", params=self.params), c_t=c_t,
+                                cases=self.t.size)
+
+    def _state(self, sl=slice(None)):
+        """``(q, q', u, u')`` of the samples ``sl``, each (samples, n)."""
+        return (np.stack([self.z_s[sl], self.z_t[sl]], axis=-1),
+                np.stack([self.v_s[sl], self.v_t[sl]], axis=-1),
+                np.broadcast_to(self.z_g, self.t.shape)[sl, None],
+                np.broadcast_to(self.v_g, self.t.shape)[sl, None])
+
+    @cached_property
+    def _powers(self):
+        return self.mechanics.powers(*self._state())
+
     @property
     def tire_load(self):
         """Tire dynamic load ``k_t (z_t - z_g)`` [N]."""
-        return self.params.k_t * (self.z_t - self.z_g)
+        q, _, u, _ = self._state()
+        return self.mechanics.tire_load(q, u)[:, 0]
 
     @property
     def p_cs(self):
-        return self.params.c_s * self.stroke_velocity ** 2
+        return self._powers[1]
+
+    @property
+    def motor_force(self):
+        """The motor's force along the stroke [N]: ``k_f i`` with a coil inductance, the
+        model's ``c_eq`` times the stroke velocity without."""
+        if self.current is not None:
+            return self.params.k_f * self.current
+        from .model import model
+
+        quarter = model("quarter", params=self.params)
+        return quarter.coefficient(quarter.motors()[0])[1] * self.stroke_velocity
 
     @property
     def p_out(self):
-        if self.current is not None:
-            return self.params.k_f * self.current * self.stroke_velocity
-        return self.params.c_eq * self.stroke_velocity ** 2
+        return self.motor_force * self.stroke_velocity
 
     @property
     def p_ct(self):
-        return self.c_t * (self.v_t - self.v_g) ** 2
+        return self._powers[2]
 
     @property
     def p_in(self):
-        p = self.params
-        force = p.k_t * (self.z_g - self.z_t) + self.c_t * (self.v_g - self.v_t)
-        return force * self.v_g
+        return self._powers[0]
 
     @property
     def stored_energy(self):
         """Mechanical energy: kinetic and elastic [J] (the coil's magnetic energy is electrical:
         :attr:`magnetic_energy`)."""
-        p = self.params
-        return (0.5 * p.m_s * self.v_s ** 2 + 0.5 * p.m_t * self.v_t ** 2
-                + 0.5 * p.k_s * self.stroke ** 2 + 0.5 * p.k_t * (self.z_t - self.z_g) ** 2)
+        return self.mechanics.stored(*self._state()[:3])
 
     @property
     def magnetic_energy(self):
@@ -373,17 +403,14 @@ class Simulation(Labelled):
             if self.v_g_step is None:
                 e_in, e_ct = integral(self.p_in), integral(self.p_ct)
             else:
-                s = self.v_g_step
+                # the road velocity is the step's s at both ends of each step
+                s = self.v_g_step[:, None]
                 dt = np.diff(self.t)
-                ct = self.c_t[:-1]
-
-                def step_mean(f):  # trapezoid of f(k) and f(k+1), both with the step's s
-                    return 0.5 * (f(slice(None, -1)) + f(slice(1, None)))
-
-                force = step_mean(lambda sl: p.k_t * (self.z_g[sl] - self.z_t[sl])
-                                  + ct * (s - self.v_t[sl]))
-                e_in = float(np.sum(force * s * dt))
-                e_ct = float(np.sum(ct * step_mean(lambda sl: (s - self.v_t[sl]) ** 2) * dt))
+                mech = self.mechanics.case(slice(None, -1))  # the step's tire damping
+                ends = [mech.powers(*self._state(sl)[:3], s)
+                        for sl in (slice(None, -1), slice(1, None))]
+                e_in = float(np.sum(0.5 * (ends[0][0] + ends[1][0]) * dt))
+                e_ct = float(np.sum(0.5 * (ends[0][2] + ends[1][2]) * dt))
             e_cs, e_out = integral(self.p_cs), integral(self.p_out)
             if self.current is None:
                 e_el = e_joule = e_out * float(p.electric_share)

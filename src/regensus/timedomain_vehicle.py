@@ -565,7 +565,7 @@ def _vehicle_headline(sim) -> dict:
 
 def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
                     c_t_frequency: float = 10.0, rtol: float = 1e-7,
-                    policy: str = "warn") -> VehicleHarvest:
+                    policy: str = "warn", inductance: float = 0.0) -> VehicleHarvest:
     """Any vehicle model with a full-bridge rectifier and supercapacitor on every motor.
 
     Parameters
@@ -585,6 +585,9 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
         Relative tolerance of ``solve_ivp`` (RK45) [1].
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    inductance : float
+        Every motor's coil inductance [H] (0: none); with one the coil currents are states and
+        the bridge has the smooth law of :func:`regensus.harvester.integrate_bridge`.
 
     Returns
     -------
@@ -592,8 +595,9 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
 
     Notes
     -----
-    The mechanics are the model's matrices without the motors; each motor acts through its own
-    relative coordinate with the bridge law of :mod:`regensus.harvester` (current
+    The mechanics are the model layer's (:mod:`regensus.model.loaded`, the model without its
+    motors); each motor acts through its own relative coordinate with the bridge law of
+    :func:`regensus.harvester.integrate_bridge` (current
     ``max(0, k_e |v| - 2 V_d - v_c) / (R_m + ESR)``, force ``k_f i`` against the motion). The
     energy books are integrated states: road = dampers + tires + motors + change of kinetic and
     elastic energy; per motor ``(k_e / k_f)`` x mechanical = coil + ESR + diodes + leakage +
@@ -606,98 +610,47 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
     .. [2] L. Zuo and P.-S. Zhang, "Energy harvesting, ride comfort, and road handling of
        regenerative vehicle suspensions", J. Vib. Acoust. 135 (2013) 011002.
     """
-    from scipy.integrate import solve_ivp
     from scipy.interpolate import CubicSpline
 
-    from .harvester import Supercap
-    from .limits import MAX_ODE_STEPS
+    from .harvester import MOTOR_BOOKS, Supercap, bridge_steps, integrate_bridge
+    from .limits import MAX_ODE_STEPS, check_inductance
+    from .model.loaded import loaded_mechanics
 
     cap = supercap or Supercap()
+    inductance = check_inductance(inductance)
     road0, u = _wheel_roads(model, t, z_front, speed)
     t = road0.t
     spline = CubicSpline(t, u, axis=0)
     velocity = spline.derivative()
-    mats = model.matrices(c_t_frequency, policy, without=("motor",))
-    M, K, C, Ku, Cu = (mats[k] for k in ("M", "K", "C", "K_u", "C_u"))
-    Minv = np.linalg.inv(M)
-    n = len(model.dofs)
-    motors = model.motors()
-    nm = len(motors)
-    Gm = np.stack([model.connection(e)[0] for e in motors])  # (nm, n)
-    ke = np.array([model.values[e.keys["k_e"]] for e in motors])
-    kf = np.array([model.values[e.keys["k_f"]] for e in motors])
-    Rm = np.array([model.values[e.keys["R_m"]] for e in motors])
-    G, H = model.stacked()
-    k, c = model.coefficients(c_t_frequency, policy, without=("motor",))
-    k, c = np.broadcast_to(k, (len(model.elements),)), np.broadcast_to(c, (len(model.elements),))
-    dampers = [i for i, e in enumerate(model.elements) if e.kind == "damper"]
-    tires = [i for i, e in enumerate(model.elements) if e.kind == "tire"]
-    R = Rm + cap.esr
-    vd2 = 2 * cap.diode_drop
-    g_leak = 0.0 if cap.leakage is None else 1.0 / cap.leakage
-    vmax = np.inf if cap.v_max is None else cap.v_max
+
+    def road_at(times):  # (1 case, times, inputs)
+        return spline(times)[None], velocity(times)[None]
+
+    mech = loaded_mechanics(model, frequency=c_t_frequency, policy=policy)
     duration = float(t[-1])
-    # steps: the fastest mechanical mode (the motors conducting into their capacitors' ESR) or
-    # circuit (1 / (C (R_m + ESR)), leakage included) for RK45's stability, or the road's steps
-    A_lin = np.block([[np.zeros((n, n)), np.eye(n)],
-                      [-Minv @ K, -Minv @ (C + Gm.T @ np.diag(ke * kf / R) @ Gm)]])
-    lam = max(float(np.max(np.abs(np.linalg.eigvals(A_lin)))),
-              float(np.max((1.0 / R + g_leak) / cap.capacitance)))
-    check_budget(duration * max(lam / 3.3, 1.0 / (2 * road0.dt)), MAX_ODE_STEPS,
-                 "integration steps (estimated from the fastest time constant and the "
-                 "duration)", "shorten the road, or check the parameters")
-    # state: q, q', v_c per motor, then books: per motor (w, e_el, coil, esr, diode, leak,
-    # shunt), road, dampers, tires
-    nb = 7 * nm + 3
-
-    def rhs(time, y):
-        q, qd, vc = y[:n], y[n:2 * n], y[2 * n:2 * n + nm]
-        ut, vt = spline(time), velocity(time)
-        v = Gm @ qd
-        emf = ke * np.abs(v)
-        i = np.maximum(0.0, emf - vd2 - vc) / R
-        F = kf * i * np.sign(v)
-        acc = Minv @ (-K @ q - C @ qd + Ku @ ut + Cu @ vt - Gm.T @ F)
-        net = i - g_leak * vc
-        clamp = (vc >= vmax) & (net > 0)
-        dvc = np.where(clamp, 0.0, net / cap.capacitance)
-        rate = G @ qd - H @ vt
-        delta = G @ q - H @ ut
-        books = np.concatenate([F * v, emf * i, i * i * Rm, i * i * cap.esr, vd2 * i,
-                                g_leak * vc * vc, np.where(clamp, vc * net, 0.0)])
-        p_road = -sum((k[j] * delta[j] + c[j] * rate[j]) * vt[int(np.argmax(H[j]))]
-                      for j in tires)
-        p_damp = sum(c[j] * rate[j] ** 2 for j in dampers)
-        p_tire = sum(c[j] * rate[j] ** 2 for j in tires)
-        return np.concatenate([qd, acc, dvc, books, [p_road, p_damp, p_tire]])
-
-    y0 = np.zeros(2 * n + nm + nb)
-    y0[2 * n:2 * n + nm] = cap.v0
-    scale = np.concatenate([np.full(2 * n, 1e-3), np.full(nm, 1e-2), np.full(nb, 1e-3)])
-    sol = solve_ivp(rhs, (0.0, duration), y0, method="RK45", t_eval=t, rtol=rtol,
-                    atol=rtol * scale, max_step=2 * road0.dt)
-    if not sol.success:  # pragma: no cover - reported, not hidden
-        raise RuntimeError(f"solve_ivp failed: {sol.message}")
-    Y = sol.y.T
-    q, qd, vc = Y[:, :n], Y[:, n:2 * n], Y[:, 2 * n:2 * n + nm]
-    b = Y[-1, 2 * n + nm:]
+    steps = bridge_steps(mech, cap, duration, 2 * road0.dt, inductance,
+                         frequency=road0.content_frequency(), rtol=rtol)
+    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest time "
+                 "constant and the duration)", "shorten the road, or check the parameters")
+    sol = integrate_bridge(mech, road_at, cap, 0.0, duration, t, rtol=rtol,
+                           max_step=2 * road0.dt, inductance=inductance)
+    b = sol.books
     energy = {}
-    for j, e in enumerate(motors):
-        w, el, coil, esr, diode, leak, shunt = b[j::nm][:7]
-        stored = 0.5 * cap.capacitance * (vc[-1, j] ** 2 - vc[0, j] ** 2)
-        energy.update({f"{e.name}.mechanical": w, f"{e.name}.electrical": el,
-                       f"{e.name}.coil": coil, f"{e.name}.esr": esr, f"{e.name}.diodes": diode,
-                       f"{e.name}.leakage": leak, f"{e.name}.shunt": shunt,
-                       f"{e.name}.stored": stored,
-                       f"{e.name}.residual": el - coil - esr - diode - leak - shunt - stored})
-    e_in, e_damp, e_tire = b[7 * nm:]
-    delta_end = np.array([G @ q[-1] - H @ u[-1], G @ q[0] - H @ u[0]])
-    stored_mech = (0.5 * qd[-1] @ M @ qd[-1] + 0.5 * np.sum(k * delta_end[0] ** 2)) - \
-        (0.5 * qd[0] @ M @ qd[0] + 0.5 * np.sum(k * delta_end[1] ** 2))
-    w_total = sum(energy[f"{e.name}.mechanical"] for e in motors)
+    for j, e in enumerate(model.motors()):
+        book = {name: float(b[name][0, j]) for name in MOTOR_BOOKS}
+        book["stored"] = float(b["stored"][0, j])
+        magnetic = float(b["stored_magnetic"][0, j]) if "stored_magnetic" in b else 0.0
+        if "stored_magnetic" in b:
+            book["stored_magnetic"] = magnetic
+        book["residual"] = book["electrical"] - sum(
+            book[k] for k in ("coil", "esr", "diodes", "leakage", "shunt", "stored")) - magnetic
+        energy.update({f"{e.name}.{k}": v for k, v in book.items()})
+    w_total = float(np.sum(b["mechanical"][0]))
+    e_in, e_damp, e_tire = (float(b[k][0]) for k in ("e_in", "e_dampers", "e_tires"))
+    stored_mech = float(b["stored_mechanical"][0])
     energy.update({"e_in": e_in, "e_dampers": e_damp, "e_tires": e_tire,
                    "e_motors": w_total, "stored_mechanical": stored_mech,
                    "residual": e_in - e_damp - e_tire - w_total - stored_mech})
-    current = np.maximum(0.0, ke * np.abs(qd @ Gm.T) - vd2 - vc) / R
-    return VehicleHarvest(model=model, t=t, q=q, cap_voltage=vc + cap.esr * current,
-                          energy=energy, c_t=float(c[tires[0]]))
+    return VehicleHarvest(model=model, t=t, q=sol.q[0],
+                          cap_voltage=sol.v_c[0] + cap.esr * sol.current[0], energy=energy,
+                          c_t=float(mech.c[0, mech.indices("tire")[0]]))

@@ -69,8 +69,9 @@ def _simulate_vehicle(args):
         raise RegensusInputError("simulate --model needs --road-class A-H, --speed [m/s] and "
                                  "--duration [s]")
     if args.load != "short" or args.inductance:
-        raise RegensusInputError("--load and --inductance are for the quarter car (the models "
-                                 "take each motor's R_L by --set)")
+        raise RegensusInputError("with --model on a random road, --load and --inductance are "
+                                 "for sampled roads (--road sweep:...|bump:..., --road-file); "
+                                 "here each motor works into its R_L (set by --set)")
     m = load_vehicle(args, c_s=("--cs", args.cs))
     rate = 1.0 / args.dt
     check_budget(args.duration * rate + 1, MAX_SAMPLES, "time samples (duration / dt)")
@@ -127,10 +128,13 @@ def _simulate_vehicle_sampled(args):
     if args.road_class is not None:
         raise RegensusInputError("give one road: --road, --road-file or --road-class")
     kind, cap = _parse_load(args.load)
-    if kind == "resistor" or args.inductance:
+    if kind == "resistor":
         raise RegensusInputError("with --model, --load takes short or supercap:...; set each "
-                                 "motor's resistor by --set (e.g. R_L_front=10); --inductance "
-                                 "is for the quarter car")
+                                 "motor's resistor by --set (e.g. R_L_front=10)")
+    if args.inductance and kind != "supercap":
+        raise RegensusInputError(f"--inductance {args.inductance:g} H: with --model the coil "
+                                 "inductance is for --load supercap:... (the linear models "
+                                 "take each motor as c_eq)")
     m = load_vehicle(args, c_s=("--cs", args.cs))
     out = output_folder(args.out)
     road = (road_mod.parse_road(args.road, args.dt) if args.road
@@ -208,16 +212,18 @@ def _harvest_vehicle(args, m, road, cap, ct_frequency, out):
     from ..timedomain_vehicle import harvest_sampled
 
     h = harvest_sampled(m, road.t, road.z_g, cap, speed=args.speed,
-                        c_t_frequency=ct_frequency, policy=args.tire_policy)
+                        c_t_frequency=ct_frequency, policy=args.tire_policy,
+                        inductance=args.inductance)
     e = h.energy
     harvested = h.harvested()
     result = {"model": m.name, "preset": m.preset, "road": road.label, "speed": args.speed,
-              "supercap": cap.to_dict(), "energy": e, "harvested_energy": harvested,
+              "supercap": cap.to_dict(), "inductance": args.inductance, "energy": e,
+              "harvested_energy": harvested,
               "harvested_total": sum(harvested.values()),
               "final_cap_voltage": dict(zip(harvested, h.cap_voltage[-1].tolist())),
               "energy_balance_relative": e["residual"] / e["e_in"] if e["e_in"] else None,
-              "units": {"speed": "m/s", "energy": "J", "harvested_energy": "J",
-                        "harvested_total": "J", "final_cap_voltage": "V",
+              "units": {"speed": "m/s", "inductance": "H", "energy": "J",
+                        "harvested_energy": "J", "harvested_total": "J", "final_cap_voltage": "V",
                         "energy_balance_relative": "1"}}
     lines = [f"{m.name} ({m.preset}) on {road.label}"
              + (f", driven at {args.speed:g} m/s" if args.speed else "")
@@ -360,7 +366,15 @@ def _cmd_bench(args):
     from .. import bench as bench_mod
     from ..fileio import write_csv
 
-    p = load_params(args)
+    vehicle = args.model != "quarter" or args.preset is not None
+    if vehicle:
+        p = load_vehicle(args)
+    else:
+        if args.speed is not None:
+            raise RegensusInputError(f"--speed {args.speed:g} m/s is for a vehicle model's rig "
+                                     "(--model half|full|...); the quarter car's rig has one "
+                                     "wheel")
+        p = load_params(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
     if args.dampers is not None:
         d = unique(parse_values(args.dampers, "--dampers", "N·s/m", DAMPING,
@@ -373,8 +387,17 @@ def _cmd_bench(args):
     out = output_folder(args.out)
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
-    bench_mod.check_protocol_work(p, protocol, policy=args.tire_policy)
-    res = bench_mod.run_bench(p, protocol, policy=args.tire_policy, progress=not args.json)
+    if vehicle:
+        from ..model.general import wheel_delays
+
+        if args.speed is not None:
+            wheel_delays(p, args.speed)  # the speed's range, before any work
+        bench_mod.check_bench_vehicle(p, *bench_mod.grid(protocol), protocol,
+                                      policy=args.tire_policy)
+    else:
+        bench_mod.check_protocol_work(p, protocol, policy=args.tire_policy)
+    res = bench_mod.run_bench(p, protocol, policy=args.tire_policy, progress=not args.json,
+                              speed=args.speed)
     if out is not None:
         with staged_directory(out) as stage:
             from .. import plots
@@ -394,9 +417,15 @@ def _cmd_bench(args):
     f = res.findings()
     text = [f"bench: {len(res.rows)} points ({len(protocol.frequencies)} frequencies x "
             f"{len(protocol.dampers)} dampers), {protocol.duration:g} s each; worst energy-book "
-            f"residual {res.energy_balance:.1e}",
-            f"{'f [Hz]':>7s} {'c_s [N·s/m]':>12s} {'body acc RMS [m/s^2]':>21s} "
-            f"{'tire load RMS [N]':>18s} {'cap. voltage RMS [V]':>21s}"]
+            f"residual {res.energy_balance:.1e}"]
+    if vehicle:
+        drive = ("every wheel in phase" if args.speed is None
+                 else f"driven as a sine road at {args.speed:g} m/s")
+        text.append(f"model {p.name} ({p.preset}) on a rig shaking every wheel, {drive}; c_s "
+                    f"is every suspension damper; acceleration at {p.comfort_dof}, the most "
+                    "loaded tire, the motors' mean capacitor voltage")
+    text.append(f"{'f [Hz]':>7s} {'c_s [N·s/m]':>12s} {'body acc RMS [m/s^2]':>21s} "
+                f"{'tire load RMS [N]':>18s} {'cap. voltage RMS [V]':>21s}")
     for r in res.rows:
         text.append(f"{r['frequency']:7.3g} {r['c_s']:12.0f} {r['body_acc_rms']:21.4g} "
                     f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}"
@@ -415,11 +444,27 @@ def _cmd_compare(args):
     from .. import measured
     from ..fileio import write_csv
 
-    p = load_params(args)
+    vehicle = args.model != "quarter" or args.preset is not None
+    if vehicle:
+        p = load_vehicle(args)
+    else:
+        if args.speed is not None:
+            raise RegensusInputError(f"--speed {args.speed:g} m/s is for a vehicle model's rig "
+                                     "(--model half|full|...); the quarter car's rig has one "
+                                     "wheel")
+        p = load_params(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
     out = output_folder(args.out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
-    res = measured.compare(p, meas, protocol, policy=args.tire_policy)
+    if vehicle:
+        from ..model.general import wheel_delays
+
+        if args.speed is not None:
+            wheel_delays(p, args.speed)
+        f = [r["frequency"] for r in meas.rows]
+        bench_mod.check_bench_vehicle(p, f, [r["c_s"] for r in meas.rows], protocol,
+                                      policy=args.tire_policy)
+    res = measured.compare(p, meas, protocol, policy=args.tire_policy, speed=args.speed)
     if out is not None:
         with staged_directory(out) as stage:
             from .. import plots
@@ -481,6 +526,10 @@ def register(sub):
     sp.add_argument("--noise", type=real("1", (0.0, 1.0)), default=0.05,
                     help="synthetic noise, the log-normal's sigma [1] (default 0.05)")
     sp.add_argument("--seed", type=seed_type, default=0, help="seed of the synthetic noise")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="with --model: drive the rig as a sine road at this speed [m/s] "
+                         "(default: every wheel in phase)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_bench)
@@ -491,6 +540,10 @@ def register(sub):
     sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
                     help="protocol (supercap, duration)")
     sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
+    sp.add_argument("--speed", type=real("m/s", SPEED),
+                    help="with --model: the rig driven as a sine road at this speed [m/s] "
+                         "(default: every wheel in phase)")
+    add_model_options(sp)
     add_params_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_compare)

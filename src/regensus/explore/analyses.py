@@ -38,8 +38,8 @@ def _params(model):
 def _quarter_only(model, kind):
     if model.name != "quarter":
         raise RegensusInputError(f"the {kind} analysis is for the quarter car (its harvester "
-                                 f"and bench); for --model {model.name} use harmonic, "
-                                 "random_road or trip")
+                                 f"runs); for --model {model.name} use harmonic, "
+                                 "random_road, bench or trip")
 
 
 # --- harmonic ----------------------------------------------------------------------------------
@@ -222,7 +222,7 @@ def _time_settings(a, model, folder):
             "dt": dt, "policy": _policy(a)}
 
 
-# --- bench (quarter car) -----------------------------------------------------------------------
+# --- bench (any model's rig) -------------------------------------------------------------------
 def _bench(model, values, s):
     from ..bench import load_protocol, run_bench
 
@@ -230,7 +230,11 @@ def _bench(model, values, s):
     n = len(next(iter(values.values())))
     out = {k: np.full(n, np.nan) for k in BENCH_OUTPUTS}
     for i in range(n):
-        r = run_bench(_params(_one(model, values, i)), protocol, policy=s["policy"])
+        point = _one(model, values, i)
+        if model.name == "quarter":  # the one-wheel bench of the paper, on its Params
+            r = run_bench(_params(point), protocol, policy=s["policy"])
+        else:
+            r = run_bench(point, protocol, policy=s["policy"], speed=s.get("speed"))
         rows = r.rows
         for q in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms"):
             out[f"{q}_mean"][i] = float(np.mean([row[q] for row in rows]))
@@ -245,13 +249,23 @@ BENCH_OUTPUTS = ("body_acc_rms_mean", "tire_load_rms_mean", "cap_voltage_rms_mea
 def _bench_settings(a, model, folder):
     from ..bench import load_protocol
 
-    _quarter_only(model, "bench")
-    only_keys(a, ("protocol", "policy"), "spec [analysis] bench")
+    only_keys(a, ("protocol", "policy", "speed"), "spec [analysis] bench")
     if "protocol" not in a or not isinstance(a["protocol"], str):
         raise RegensusInputError("spec [analysis] bench: protocol = \"FILE.toml\"")
     path = _path(a["protocol"], folder)
     load_protocol(path)
-    return {"protocol": str(path), "policy": _policy(a)}
+    out = {"protocol": str(path), "policy": _policy(a)}
+    if "speed" in a:
+        if model.name == "quarter":
+            raise RegensusInputError("spec [analysis] bench: speed is for a vehicle model's "
+                                     "rig (the quarter car's has one wheel)")
+        from ..limits import SPEED, check_range
+        from ..model.general import wheel_delays
+
+        out["speed"] = float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s",
+                                         SPEED))
+        wheel_delays(model, out["speed"])
+    return out
 
 
 # --- trip --------------------------------------------------------------------------------------

@@ -348,7 +348,7 @@ def static_transfer(model: VehicleModel):
 
 
 def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None,
-                     policy: str = "warn") -> GeneralResponse:
+                     policy: str = "warn", delays=None) -> GeneralResponse:
     """Steady response of any vehicle model to a harmonic road wave.
 
     Parameters
@@ -364,6 +364,9 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
         and full cars): wheel ``j`` sees ``Z e^{-j w tau_j}``.
     policy : {"warn", "error", "clamp"}
         Tire-law policy outside its fitted band.
+    delays : array_like, optional
+        Each road input's delay [s] in place of the speed's, e.g. zeros for a shaker rig that
+        drives every wheel in phase.
 
     Returns
     -------
@@ -384,7 +387,7 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     """
     f = np.asarray(check_frequency(frequency), dtype=float)
     Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
-    delays = wheel_delays(model, speed)
+    delays = wheel_delays(model, speed) if delays is None else np.asarray(delays, float)
     w = 2 * np.pi * f
     U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
     k, c = model.coefficients(f, policy)
