@@ -396,6 +396,11 @@ def suspension_dampers(model) -> list:
     Returns
     -------
     list of Element
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
     """
     return [e for e in model.elements if e.kind == "damper" and e.suspension != "seat"]
 
@@ -411,6 +416,11 @@ def grid(protocol: Protocol):
     -------
     tuple of numpy.ndarray
         ``(frequency, c_s)``, one entry per point.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
     """
     fr = np.asarray(protocol.frequencies, float)
     return (np.repeat(fr, len(protocol.dampers)),
@@ -436,6 +446,11 @@ def check_bench_vehicle(model, frequency, c_s, protocol: Protocol, policy: str =
     -------
     LoadedMechanics
         The mechanics of every point, for :func:`bench_points`.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
     """
     from .harvester import bridge_steps
     from .model.loaded import loaded_mechanics
@@ -593,6 +608,11 @@ def vehicle_figures(points: dict, i: int) -> dict:
     Returns
     -------
     dict
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
     """
     p = points
     row = {"frequency": float(p["frequency"][i]), "amplitude": float(p["amplitude"][i]),

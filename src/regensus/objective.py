@@ -29,6 +29,7 @@ import numpy as np
 
 from .errors import RegensusInputError
 from .harmonic import KERNEL_KEYS, closed_form
+from .harmonic import SQRT2 as _SQRT2  # peak to RMS of a sine
 from .limits import AMPLITUDE, check_range
 from .model import motor
 from .params import Params
@@ -52,7 +53,6 @@ WEIGHT_PRESETS = {"1hz": (6.3e4, 3.4e4, 0.0), "10hz": (7.8e4, 0.0, 4.8e4)}
 C_S_REFERENCE = 1000.0
 #: design variables the optimiser may change, with their role
 DESIGN_VARIABLES = ("c_s", "k_s", "R_L", "c_eq")
-_SQRT2 = np.sqrt(2.0)
 
 
 def check_weights(weights) -> tuple[float, float, float]:

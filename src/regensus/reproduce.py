@@ -17,7 +17,7 @@ import numpy as np
 
 from . import plots
 from .fileio import atomic_directory, write_csv, write_json
-from .harmonic import harmonic_response
+from .harmonic import SQRT2, harmonic_response
 from .params import Params, preset
 
 __all__ = [
@@ -240,7 +240,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Optimisation: Fig. 4 (swarm and exact optimum at 1 and 10 Hz), schedule, Pareto front."""
     from . import optimize as opt
     from . import pareto
-    from .objective import WEIGHT_PRESETS
+    from .objective import WEIGHT_PRESETS, Constraints
 
     cs = np.linspace(50.0, 3000.0, 600)
     panels, results = [], {}
@@ -259,7 +259,9 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
             continue  # Fig. 4 is drawn at the paper's 15 mm; the 5 mm optimum is marked on (b)
         pso = results[f"{f:g}hz_{amp * 1000:g}mm"]["ratio_pso"]
         r = harmonic_response(p.replace(c_s=cs), f, amp)
-        limit = (4.0 if metric == "body_acc_rms" else 3000.0) / np.sqrt(2)
+        paper = Constraints()  # Eq. (4.2)'s limits, peaks: their RMS on the plot
+        limit = (paper.body_acc_peak if metric == "body_acc_rms"
+                 else paper.tire_load_peak) / SQRT2
         label = ("RMS body acceleration [m/s²]" if metric == "body_acc_rms"
                  else "RMS tire dynamic load [N]")
         write_csv(out / f"fig4_{f:g}hz.csv", {"c_s [N·s/m]": cs, "eta [1]": r.eta,

@@ -21,6 +21,7 @@ import numpy as np
 from .errors import RegensusInputError
 from .fileio import read_toml
 from .harmonic import KERNEL_KEYS, closed_form
+from .harmonic import SQRT2 as _SQRT2  # peak to RMS of a sine
 from .labelled import Labelled
 from .limits import check_seed
 from .model import motor
@@ -55,7 +56,6 @@ OUTPUTS = {"eta": "eta", "body_acc_rms": "body_acc_peak", "tire_load_rms": "tire
 #: units of the outputs analysed (those of a vehicle model's objective included)
 OUTPUT_UNITS = {"eta": "1", "body_acc_rms": "m/s^2", "tire_load_rms": "N", "p_out": "W",
                 "p_motor": "W", "comfort_rms": "m/s^2"}
-_SQRT2 = np.sqrt(2.0)
 
 
 def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:

@@ -335,6 +335,11 @@ class Simulation(Labelled):
         return self.mechanics.tire_load(q, u)[:, 0]
 
     @property
+    def tire_force(self):
+        """Tire dynamic force ``k_t delta + c_t delta'`` [N]."""
+        return self.mechanics.tire_force(*self._state())[:, 0]
+
+    @property
     def p_cs(self):
         return self._powers[1]
 
@@ -511,7 +516,7 @@ def summarise_segment(sim: Simulation, t0, t1, frequency=None, model=None, exact
             return _window_integral(sim.t, samples[key], ta, tb) / span
     rms = {k: float(np.sqrt(max(mean(k + "_sq"), 0.0))) for k in RMS_KEYS}
     inside = (sim.t >= ta) & (sim.t <= tb)
-    force = (p.k_t * (sim.z_t - sim.z_g) + sim.c_t * (sim.v_t - sim.v_g))[inside]
+    force = sim.tire_force[inside]
     force_peak = float(np.max(np.abs(force))) if force.size else 0.0
     powers = {k: float(mean(k)) for k in ("p_cs", "p_ct", "p_out", "p_in")}
     powers["p_load"] = float(mean("p_joule")) * float(p.load_share)
@@ -718,8 +723,13 @@ def simulate_segments(params: Params, segments: list[SineSegment], dt: float = 1
         vg = seg.amplitude * w * np.cos(w * tau + phase)
         jump_work = 0.0
         if jump:  # the tire spring's energy changes at the jump, the wheel not yet moved
-            before = zg[0] - jump
-            jump_work = 0.5 * p.k_t * ((x[1] - zg[0]) ** 2 - (x[1] - before) ** 2)
+            from .model import model as vehicle
+            from .model.loaded import loaded_mechanics
+
+            mech = loaded_mechanics(vehicle("quarter", params=p), c_t=c_t)
+            q, qd = x[None, :2], x[None, 2:4]
+            jump_work = float(mech.stored(q, qd, np.array([[zg[0]]]))[0]
+                              - mech.stored(q, qd, np.array([[zg[0] - jump]]))[0])
         exact.append(ExactSegment(model, X, Zc, w, c, V, lam, t_start, seg.duration,
                                   jump_work))
         part = dict(t=t_start + tau, x=xs, z_g=zg, v_g=vg, c_t=np.full(n + 1, c_t))
@@ -752,13 +762,12 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
     ct = np.concatenate([q["c_t"] for q in pieces])
     zs, zt, vs, vt = x[:, 0], x[:, 1], x[:, 2], x[:, 3]
     cur = x[:, 4] if inductance > 0 else None
-    if inductance > 0:
-        acc = (-p.k_s * (zs - zt) - p.c_s * (vs - vt) - p.k_f * cur) / p.m_s
-    else:
-        acc = (-p.k_s * (zs - zt) - (p.c_s + p.c_eq) * (vs - vt)) / p.m_s
-    return Simulation(t=t, z_g=zg, z_s=zs, z_t=zt, v_s=vs, v_t=vt, v_g=vg, body_acc=acc,
-                      c_t=ct, params=p, current=cur, inductance=float(inductance),
-                      method=method)
+    sim = Simulation(t=t, z_g=zg, z_s=zs, z_t=zt, v_s=vs, v_t=vt, v_g=vg, body_acc=None,
+                     c_t=ct, params=p, current=cur, inductance=float(inductance),
+                     method=method)
+    # the model layer's equations, the motor's force k_f i or c_eq v along the stroke
+    sim.body_acc = sim.mechanics.acceleration(*sim._state(), sim.motor_force[:, None])[:, 0]
+    return sim
 
 
 def check_ct_rule(rule: str) -> str:
@@ -965,16 +974,28 @@ def multisine_response(params: Params, frequency, amplitude, phase, t, policy="w
     rel = ct * (per_line["v_g"] - per_line["v_t"])
     for a in range(0, t.size, step):
         ct_force[a:a + step] = (np.exp(1j * np.outer(t[a:a + step], w)) @ rel).real
-    p = params
-    stroke_v = series["v_s"] - series["v_t"]
-    tire_force = p.k_t * (series["z_g"] - series["z_t"]) + ct_force
+    from .model import model as vehicle
+    from .model.loaded import loaded_mechanics
+
+    # the model layer's elements on the superposed histories; the tire's damping force is the
+    # sum over the lines (each its own c_t), so its power and the road's use that sum
+    quarter = vehicle("quarter", params=params)
+    mech = loaded_mechanics(quarter, c_t=0.0)
+    q = np.stack([series["z_s"], series["z_t"]], axis=-1)[None]
+    qd = np.stack([series["v_s"], series["v_t"]], axis=-1)[None]
+    u, ud = series["z_g"][None, :, None], series["v_g"][None, :, None]
+    stroke_v = mech.stroke_velocity(qd)[0, :, 0]
+    _, p_cs, _ = mech.powers(q, qd, u, ud)
+    tire_load = mech.tire_load(q, u)[0, :, 0]
+    c_eq = quarter.coefficient(quarter.motors()[0])[1]
     return {
         "t": t, "z_g": series["z_g"], "z_s": series["z_s"], "z_t": series["z_t"],
-        "body_acc": acc, "tire_load": p.k_t * (series["z_t"] - series["z_g"]),
-        "stroke": series["z_s"] - series["z_t"], "stroke_velocity": stroke_v,
-        "p_cs": p.c_s * stroke_v ** 2, "p_out": p.c_eq * stroke_v ** 2,
+        "body_acc": acc, "tire_load": tire_load,
+        "stroke": mech.delta(q, u)[0, :, quarter.elements.index(
+            next(e for e in quarter.elements if e.kind == "spring"))],
+        "stroke_velocity": stroke_v, "p_cs": p_cs[0], "p_out": c_eq * stroke_v ** 2,
         # the frequency-dependent tire damper's force times its velocity: exact in the mean
         "p_ct": ct_force * (series["v_g"] - series["v_t"]),
-        "p_in": tire_force * series["v_g"],
+        "p_in": (ct_force - tire_load) * series["v_g"],
         "tire_damping_force": ct_force,
     }

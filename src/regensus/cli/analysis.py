@@ -10,6 +10,7 @@ from .. import objective as objm
 from .. import params as params_mod
 from ..errors import RegensusInputError
 from ..fileio import staged_directory
+from ..harmonic import SQRT2
 from ..limits import (
     AMPLITUDE,
     FREQUENCY,
@@ -479,7 +480,7 @@ def _optimum_figure(p, f, amplitude, res, weights, out, policy):
         write_json(stage / "optimum.json", res.to_dict(), units=True)
         fig = plots.fig4_figure([dict(
             c_s=cs, eta=eta, metric=metric, metric_label=label,
-            limit_rms=None if limit is None else limit / np.sqrt(2),
+            limit_rms=None if limit is None else limit / SQRT2,
             limit_label="constraint (peak limit / √2)",
             c_opt=res.c_s_exact if res.feasible else None, c_pso=res.c_s_opt,
             title=f"{', '.join(f'{x:g}' for x in f)} Hz, Z = {amplitude:g} m, "

@@ -44,6 +44,7 @@ def _quarter_only(model, kind):
 
 # --- harmonic ----------------------------------------------------------------------------------
 def _harmonic(model, values, s):
+    from ..harmonic import SQRT2
     from ..model import harmonic_general
 
     f = np.asarray(s["frequency"], float)
@@ -62,7 +63,7 @@ def _harmonic(model, values, s):
             static_wheel_load(m, t))
     acc = r.acceleration(model.comfort_dof)
     return {"eta": r.eta, "p_out": r.p_motor, "p_load": p_load,
-            "body_acc_rms": acc / np.sqrt(2), "tire_load_rms": load / np.sqrt(2),
+            "body_acc_rms": acc / SQRT2, "tire_load_rms": load / SQRT2,
             "lift_off": off.astype(float)}
 
 
