@@ -57,12 +57,13 @@ def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef
             if tire_row[g] >= 0:  # the tire's road input enters the right-hand sides
                 for m in range(R):
                     r[tire_row[g], m] += zg * tire_coef[g] * U[p, tire_in[g], m]
-        # Gaussian elimination with partial pivoting
+        # Gaussian elimination with partial pivoting (the pivot by |re| + |im|, which orders
+        # the candidates as the modulus does to within a factor sqrt(2), without a sqrt)
         for col in range(n):
             piv = col
-            best = abs(D[col, col])
+            best = abs(D[col, col].real) + abs(D[col, col].imag)
             for i in range(col + 1, n):
-                a = abs(D[i, col])
+                a = abs(D[i, col].real) + abs(D[i, col].imag)
                 if a > best:
                     best, piv = a, i
             if piv != col:
@@ -71,10 +72,11 @@ def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef
                 for m in range(R):
                     r[col, m], r[piv, m] = r[piv, m], r[col, m]
             inv = 1.0 / D[col, col]
+            D[col, col] = inv  # kept for the back substitution
             for i in range(col + 1, n):
                 f = D[i, col] * inv
                 if f != 0:
-                    for j in range(col, n):
+                    for j in range(col + 1, n):  # column col below the pivot is not used again
                         D[i, j] -= f * D[col, j]
                     for m in range(R):
                         r[i, m] -= f * r[col, m]
@@ -83,7 +85,7 @@ def _solve_block(rows_i, rows_j, rows_v, row_start, tire_row, tire_in, tire_coef
                 s = r[i, m]
                 for j in range(i + 1, n):
                     s -= D[i, j] * X[p, j, m]
-                X[p, i, m] = s / D[i, i]
+                X[p, i, m] = s * D[i, i]
 
 
 def solve_grid(G, H, k, c, mass, w, U):
@@ -95,7 +97,8 @@ def solve_grid(G, H, k, c, mass, w, U):
     G, H : arrays
         The model's connections (E, n) and (E, n_in), scalar geometry.
     k, c : arrays
-        Each point's element coefficients (N, E) [N/m], [N·s/m].
+        Each point's element coefficients (N, E), or (E,) when the same at every point
+        [N/m], [N·s/m].
     mass : array
         Each point's masses (N, n) [kg or kg·m^2].
     w : array
@@ -130,7 +133,9 @@ def solve_grid(G, H, k, c, mass, w, U):
     # the elements of a connection act together: their coefficients summed (k, c per group)
     onehot = np.zeros((G.shape[0], unique.shape[0]))
     onehot[np.arange(G.shape[0]), group_of] = 1.0
-    k, c = np.asarray(k, float) @ onehot, np.asarray(c, float) @ onehot
+    N = w.shape[0]
+    k, c = (np.broadcast_to(np.asarray(x, float) @ onehot, (N, unique.shape[0]))
+            for x in (k, c))
     X = np.empty(mass.shape + (U.shape[2],), dtype=np.complex128)
     _solve_points(np.array(ri, np.int64), np.array(rj, np.int64), np.array(rv, float),
                   np.array(start, np.int64), np.array(tire_row, np.int64),

@@ -424,7 +424,11 @@ def _compiled_solve(model, k, c, w, U, min_points: int = None):
         return np.broadcast_to(x, lead + tail).reshape((N,) + tail)
 
     E, n = G.shape
-    X = solve_grid(G, H, flat(k, (E,)), flat(c, (E,)), flat(mass, (n,)), flat(w, ()),
+
+    def coefficients(x):  # per point, or once when the same at every point (solve_grid groups)
+        return x if x.ndim == 1 else flat(x, (E,))
+
+    X = solve_grid(G, H, coefficients(k), coefficients(c), flat(mass, (n,)), flat(w, ()),
                    flat(U, U.shape[-2:]))
     return X.reshape(lead + X.shape[1:])
 
@@ -449,24 +453,29 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
     if G.ndim == 2:  # scalar geometry: one matrix product per distinct connection
         rows, group = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
         group = np.ravel(group)
-        d_u = X @ rows[:, :G.shape[1]].T - U @ rows[:, G.shape[1]:].T  # (..., groups)
+        n = G.shape[1]  # one 2-D product (a batched one is slower), (..., groups)
+        d_u = (X.reshape(-1, n) @ rows[:, :n].T).reshape(X.shape[:-1] + (rows.shape[0],)) \
+            - U @ rows[:, n:].T
     else:
         group = np.arange(len(model.elements))
         d_u = np.einsum("...en,...n->...e", G, X) - U @ H.T
-    a2 = np.abs(d_u) ** 2
-    half_w2 = 0.5 * w ** 2
+    a2 = d_u.real ** 2 + d_u.imag ** 2  # |delta|^2, without np.abs's square root
+    a2 *= 0.5 * w[..., None] ** 2
+    # every element's c w^2 |delta|^2 / 2 in one product (each element a view of it)
+    P = c * np.take(a2, group, axis=-1) if c.shape[-1] == len(group) else None
     delta, power, c_t, road = {}, {}, {}, {}
     for i, e in enumerate(model.elements):
         d = d_u[..., group[i]]
         delta[e.name] = d
-        power[e.name] = half_w2 * c[..., i] * a2[..., group[i]]
+        power[e.name] = P[..., i] if P is not None else c[..., i] * a2[..., group[i]]
         if e.kind == "tire":
             c_t[e.name] = c[..., i]
             j = int(np.argmax(H[i]))
-            # the road pushes the tire with -(k_t + j w c_t) delta; its power at that wheel
-            force = -(k[..., i] + 1j * w * c[..., i]) * d
-            road[model.inputs[j]] = road.get(model.inputs[j], 0.0) + \
-                0.5 * np.real(force * np.conj(1j * w * U[..., j]))
+            # the road pushes the tire with -(k_t + j w c_t) delta; its mean power at that
+            # wheel, Re(force conj(j w U)) / 2 = -w (k_t Im s + w c_t Re s) / 2, s = delta U*
+            s_ = d * np.conj(U[..., j])
+            road[model.inputs[j]] = road.get(model.inputs[j], 0.0) - 0.5 * w * (
+                k[..., i] * s_.imag + w * c[..., i] * s_.real)
     return GeneralResponse(model=model, frequency=f, amplitude=Z, X=X, delta=delta,
                            power=power, road_power=road, c_t=c_t)
 
