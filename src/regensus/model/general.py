@@ -740,11 +740,14 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
     # spectrum is computed once per distinct (G, H) row
     rows, which = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
     which = np.ravel(which)
-    Au = np.matmul(rows[:, :G.shape[1]], T) - rows[:, G.shape[1]:]  # (n_f, rows, n_in)
+    nd = G.shape[1]  # rows T as one 2-D product (a broadcast batched one is slower)
+    Tt = np.ascontiguousarray(np.swapaxes(T, 0, 1)).reshape(nd, -1)
+    Au = np.swapaxes((rows[:, :nd] @ Tt).reshape(rows.shape[0], f.size, n_in), 0, 1) \
+        - rows[:, nd:]  # (n_f, rows, n_in)
     ASu = Au @ S
-    S_delta = np.real(np.sum(ASu * np.conj(Au), axis=-1))[:, which]  # (n_f, E)
+    S_delta = np.einsum("fri,fri->fr", ASu, np.conj(Au)).real[:, which]  # (n_f, E)
     AS = ASu[:, which]
-    S_q = np.real(np.sum((T @ S) * np.conj(T), axis=-1))  # each DOF's density (n_f, n_dof)
+    S_q = np.einsum("fdi,fdi->fd", T @ S, np.conj(T)).real  # each DOF's density (n_f, n_dof)
 
     def integral(x):
         return float(np.sum(wts * x))
