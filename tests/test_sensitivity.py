@@ -145,3 +145,58 @@ def test_cli_bad_ranges(run_cli, tmp_path, text, fragment):
     assert_bad_input(*run_cli("sensitivity", "--method", "sobol", "--ranges", ranges,
                               "--out", tmp_path / "o"), fragment)
     assert not (tmp_path / "o").exists()
+
+
+def test_local_and_oat_on_the_quarter_model_are_the_quarter_cars(paper):
+    """On the model layer's quarter car, the general solver's central differences give the
+    complex step's elasticities (1e-7 of max(|S|, 1e-3): the difference's truncation and
+    rounding, ~1e-10, with margin), and the one-at-a-time curves are the closed form's
+    (1e-12: the two solvers agree to 1e-10 relative)."""
+    from regensus import sensitivity as sens
+    from regensus.model import model
+
+    f = np.array([0.8, 1.4, 5.0, 10.0, 14.0])
+    names = ("m_s", "m_t", "k_s", "k_t", "c_s", "k_e", "R_m", "alpha", "beta")
+    a = sens.local_elasticities(paper, f, parameters=names)
+    b = sens.local_elasticities_model(model("quarter", params=paper), f, parameters=names)
+    assert b.method.startswith("central differences")
+    for out in a.elasticity:
+        for n in names:
+            x, y = a.elasticity[out][n], b.elasticity[out][n]
+            assert np.all(np.abs(x - y) <= 1e-7 * np.maximum(np.abs(x), 1e-3)), (out, n)
+    o1 = sens.one_at_a_time(paper, f, parameters=("m_s", "c_s"))
+    o2 = sens.one_at_a_time_model(model("quarter", params=paper), f, parameters=("m_s", "c_s"))
+    for k in o1.eta:
+        np.testing.assert_allclose(o2.eta[k], o1.eta[k], rtol=1e-12, atol=1e-14)
+
+
+def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
+    """All three methods on the half car, the figures written; the front damper's local
+    elasticity of eta is the derivative of the one-at-a-time curve at the base (a 1 %
+    step's secant, to 1e-3); bad input refused."""
+    import json
+
+    from regensus import sensitivity as sens
+    from regensus.model import model
+
+    status, out, err = run_cli("sensitivity", "--model", "half", "--speed", "20", "--freq",
+                               "1.4,10", "--samples", "64", "--out", tmp_path / "s", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["model"] == "half" and {"oat", "local", "sobol"} <= set(d)
+    assert (tmp_path / "s" / "fig3_oat.png").is_file()
+    assert (tmp_path / "s" / "elasticity_heatmap.png").is_file()
+    m = model("half")
+    c = m.values["c_s_front"]
+    oat = sens.one_at_a_time_model(m, [1.4, 10.0], parameters=("c_s_front",),
+                                   factors=(0.99, 1.0, 1.01), speed=20.0)
+    secant = (np.log(oat.eta["c_s_front"][2]) - np.log(oat.eta["c_s_front"][0])) / \
+        (np.log(1.01 * c) - np.log(0.99 * c))
+    np.testing.assert_allclose(d["local"]["elasticity"]["c_s_front"], secant, rtol=1e-3)
+    for args, fragment in [
+            (("--model", "half", "--method", "local"), "give a speed"),
+            (("--model", "half", "--speed", "20", "--levels", "c_s=1,2"), "no parameter 'c_s'"),
+            (("--model", "half", "--speed", "20", "--method", "oat", "--levels",
+              "c_s_front=-5"), "c_s_front")]:
+        status, out, err = run_cli("sensitivity", *args, cwd=tmp_path)
+        assert status == 2 and fragment in err and "Traceback" not in err, (args, err)

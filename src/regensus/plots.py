@@ -161,7 +161,7 @@ def oat_figure(oat, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from .params import FIELD_BY_NAME
+    from .model.vehicles import field_of
 
     names = list(oat.levels)
     if ax is not None:
@@ -175,7 +175,7 @@ def oat_figure(oat, ax=None):
         lv = oat.levels[name]
         for i, (v, row) in enumerate(zip(lv, oat.eta[name])):
             ax.plot(oat.frequency, 100 * row, color=cmap(i / max(1, len(lv) - 1)),
-                    label=f"{v:.4g} {FIELD_BY_NAME[name].unit}")
+                    label=f"{v:.4g} {field_of(name).unit}")
         ax.set_title(_PANEL.get(name, name))
         ax.set_xlabel("excitation frequency [Hz]")
         ax.set_ylabel(r"energy efficiency $\eta$ [%]")
@@ -189,7 +189,7 @@ def oat_figure(oat, ax=None):
 
 
 def elasticity_heatmap(local, output="eta", ax=None):
-    """Heat map of the exact elasticities ``S_p(f)`` (parameter x frequency).
+    """Heat map of the elasticities ``S_p(f)`` (parameter x frequency).
 
     Parameters
     ----------
@@ -214,7 +214,9 @@ def elasticity_heatmap(local, output="eta", ax=None):
     ax.set_yticks(range(len(names)), names)
     ax.set_xlabel("excitation frequency [Hz]")
     fig.colorbar(mesh, ax=ax, label=f"elasticity (p / {output}) d{output}/dp [1]")
-    ax.set_title(f"Local sensitivity of {output} (exact, complex step)")
+    how = getattr(local, "method", "complex step")
+    ax.set_title(f"Local sensitivity of {output} ("
+                 + ("exact, complex step" if how == "complex step" else how) + ")")
     return fig
 
 

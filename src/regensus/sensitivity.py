@@ -35,6 +35,9 @@ __all__ = [
     "LocalSensitivity",
     "sobol_indices",
     "sobol_indices_model",
+    "one_at_a_time_model",
+    "local_elasticities_model",
+    "default_model_parameters",
     "SobolResult",
     "default_ranges",
     "default_model_ranges",
@@ -58,6 +61,13 @@ OUTPUT_UNITS = {"eta": "1", "body_acc_rms": "m/s^2", "tire_load_rms": "N", "p_ou
                 "p_motor": "W", "comfort_rms": "m/s^2"}
 
 
+def _field(name):
+    """The glossary entry of a quarter-car or vehicle-model parameter."""
+    from .model.vehicles import field_of
+
+    return field_of(name)
+
+
 def _evaluate_values(values: dict, frequency, amplitude, policy="warn") -> dict:
     """The kernel on raw parameter values (may be complex: no validation, for complex step)."""
     c_t = tire_damping(frequency, values["alpha"], values["beta"], values["f_min"],
@@ -77,7 +87,7 @@ class OATResult(Labelled):
     frequency: np.ndarray  #: [Hz]
     levels: dict[str, np.ndarray]  #: parameter -> its values [SI unit of the parameter]
     eta: dict[str, np.ndarray]  #: parameter -> eta [1], shape (levels, frequencies)
-    base: Params
+    base: Params  #: or the VehicleModel
 
     def to_dict(self) -> dict:
         return {"frequency": self.frequency.tolist(),
@@ -97,7 +107,7 @@ class OATResult(Labelled):
         coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency")}
         variables = {}
         for k, lv in self.levels.items():
-            coords[k] = var((k,), lv, FIELD_BY_NAME[k].unit, FIELD_BY_NAME[k].description)
+            coords[k] = var((k,), lv, _field(k).unit, _field(k).description)
             variables[f"eta_vs_{k}"] = var((k, "frequency"), self.eta[k], "1",
                                            f"energy efficiency at levels of {k}")
         return dataset(variables, coords, {"title": "regensus one-at-a-time sensitivity (Fig. 3)",
@@ -118,7 +128,7 @@ class OATResult(Labelled):
         for k, lv in self.levels.items():
             L, F = np.meshgrid(lv, self.frequency, indexing="ij")
             parts.append(pd.DataFrame({"parameter": k, "level": L.ravel(),
-                                       "unit": FIELD_BY_NAME[k].unit, "frequency": F.ravel(),
+                                       "unit": _field(k).unit, "frequency": F.ravel(),
                                        "eta": np.asarray(self.eta[k]).ravel()}))
         frame = pd.concat(parts, ignore_index=True)
         frame.attrs["units"] = {"level": "unit column", "frequency": "Hz", "eta": "1"}
@@ -142,7 +152,7 @@ class OATResult(Labelled):
     def columns(self) -> dict:
         cols: dict[str, Any] = {"frequency [Hz]": self.frequency}
         for k, lv in self.levels.items():
-            unit = FIELD_BY_NAME[k].unit
+            unit = _field(k).unit
             for v, row in zip(lv, self.eta[k]):
                 cols[f"eta [1] at {k}={v:g} {unit}"] = row
         return cols
@@ -213,7 +223,8 @@ class LocalSensitivity(Labelled):
     elasticity: dict[str, dict[str, np.ndarray]]  #: output -> parameter -> S_p(f) [1]
     derivative: dict[str, dict[str, np.ndarray]]  #: output -> parameter -> dy/dp [unit y/unit p]
     value: dict[str, np.ndarray]  #: output -> y(f)
-    base: Params
+    base: Params  #: or the VehicleModel
+    method: str = "complex step"  #: how the derivatives were computed
 
     ROWS = ("frequency",)
 
@@ -232,7 +243,7 @@ class LocalSensitivity(Labelled):
         params = list(self.parameters)
         coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency"),
                   "parameter": var(("parameter",), params),
-                  "parameter_unit": var(("parameter",), [FIELD_BY_NAME[p].unit for p in params])}
+                  "parameter_unit": var(("parameter",), [_field(p).unit for p in params])}
         variables = {}
         for out in self.elasticity:
             unit = OUTPUT_UNITS.get(out, "")
@@ -243,7 +254,7 @@ class LocalSensitivity(Labelled):
                 ("parameter", "frequency"), [self.derivative[out][p] for p in params],
                 f"{unit} per parameter_unit", f"derivative d{out}/dp")
             variables[out] = var(("frequency",), self.value[out], unit, out)
-        return dataset(variables, coords, {"title": "regensus local sensitivity (complex step)",
+        return dataset(variables, coords, {"title": f"regensus local sensitivity ({self.method})",
                                            "parameter_set": self.base.name})
 
     def headline(self) -> dict:
@@ -814,6 +825,180 @@ def sobol_indices_model(model, ranges: dict | None = None, frequency=None, sampl
     return SobolResult(frequency=f, names=names, bounds=ranges, S1=S1, S1_conf=S1c, ST=ST,
                        ST_conf=STc, samples=samples, seed=seed, conf_level=conf_level,
                        band_average=band_average, labels=labels)
+
+
+# --- one at a time and local, on any vehicle model ----------------------------------------------
+def default_model_parameters(model) -> tuple:
+    """The parameters a vehicle model's one-at-a-time and local studies vary by default: the
+    sprung mass and every suspension spring and damper (those of :func:`default_model_ranges`).
+
+    Parameters
+    ----------
+    model : VehicleModel
+
+    Returns
+    -------
+    tuple of str
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3.2 (the quarter car's choice, per suspension).
+    """
+    return tuple(default_model_ranges(model))
+
+
+def _model_names(model, parameters):
+    names = default_model_parameters(model) if parameters is None else tuple(parameters)
+    for name in names:
+        if name not in model.values or name in ("f_min", "f_max"):
+            valid = ", ".join(k for k in model.values if k not in ("f_min", "f_max"))
+            raise RegensusInputError(f"model {model.name!r}: unknown parameter {name!r}; its "
+                                     f"parameters: {valid}")
+    return names
+
+
+def _model_outputs(r, m) -> dict:
+    """The quarter car's three outputs on a vehicle: the vehicle's ``eta``, the RMS
+    acceleration at its comfort coordinate and the RMS load of its most loaded tire."""
+    loads = np.stack([r.tire_load(t.name) for t in m.tires()])
+    shape = loads.shape[1:]
+    return {"eta": np.broadcast_to(r.eta, shape),
+            "body_acc_rms": np.broadcast_to(r.acceleration(m.comfort_dof), shape) / _SQRT2,
+            "tire_load_rms": loads.max(axis=0) / _SQRT2}
+
+
+def one_at_a_time_model(model, frequency=None, parameters=None,
+                        factors=(0.6, 0.8, 1.0, 1.2, 1.4), values: dict | None = None,
+                        amplitude=0.015, speed=None, policy="warn") -> OATResult:
+    """Fig. 3 on any vehicle model: the vehicle's ``eta(f)`` (all its motors over all its
+    dissipation) at several levels of each parameter in turn.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Base model (scalar parameters).
+    frequency : array_like, optional
+        Frequencies [Hz]; default 1000 points over 0.5-15 Hz.
+    parameters : sequence of str, optional
+        The model's parameters varied one at a time (default
+        :func:`default_model_parameters`).
+    factors : sequence of float
+        Levels as multiples of the base value.
+    values : dict, optional
+        Absolute levels per parameter [its SI unit], overriding ``factors`` for those given.
+    amplitude : float
+        Road amplitude [m].
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars: the wheels' delays).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    OATResult
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3.2 and Fig. 3, generalised by the model layer.
+    """
+    from .model import harmonic_general
+
+    f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
+    factors = np.asarray(factors, dtype=float)
+    if factors.size == 0 or np.any(~np.isfinite(factors) | (factors <= 0)):
+        raise RegensusInputError("OAT factors must be finite and > 0 (multiples of the base value)")
+    levels, eta = {}, {}
+    for name in _model_names(model, parameters):
+        lv = np.asarray(values[name], float) if values and name in values else \
+            factors * float(model.values[name])
+        if lv.ndim != 1 or lv.size == 0:
+            raise RegensusInputError(f"OAT levels of {name}: need a non-empty list")
+        r = harmonic_general(model.replace(**{name: lv[:, None]}), f[None, :], amplitude,
+                             speed=speed, policy=policy)
+        levels[name] = lv
+        eta[name] = np.broadcast_to(r.eta, (lv.size, f.size)).copy()
+    return OATResult(frequency=f, levels=levels, eta=eta, base=model)
+
+
+#: relative step of the central differences of :func:`local_elasticities_model` [1]
+CENTRAL_STEP = 1e-5
+
+
+def local_elasticities_model(model, frequency=None, parameters=None, amplitude=0.015,
+                             speed=None, policy="warn",
+                             step: float = CENTRAL_STEP) -> LocalSensitivity:
+    """Local elasticities of a vehicle model's ``eta``, comfort acceleration and worst tire
+    load to each of its parameters, by central differences of the general solver.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Base model (scalar parameters).
+    frequency : array_like, optional
+        Frequencies [Hz]; default 1000 points over 0.5-15 Hz.
+    parameters : sequence of str, optional
+        The model's parameters (default :func:`default_model_parameters`).
+    amplitude : float
+        Road amplitude [m].
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    step : float
+        Relative step ``h / |p|`` [1] (``h / 1`` for a parameter at 0).
+
+    Returns
+    -------
+    LocalSensitivity
+        Outputs ``eta``, ``body_acc_rms`` (at the comfort coordinate) and ``tire_load_rms``
+        (the most loaded tire, whose elasticity is that tire's where another one does not
+        tie with it).
+
+    Notes
+    -----
+    The general solver is complex arithmetic, so the complex step of
+    :func:`local_elasticities` does not apply; ``(y(p + h) - y(p - h)) / 2 h`` has a
+    truncation error of order ``h^2`` and a rounding error of order ``eps / h``: about 1e-10
+    relative at the default step, checked against the complex step on the quarter car
+    (tested). Every parameter is stepped at once along a leading axis: one solve.
+
+    References
+    ----------
+    .. [1] J. R. R. A. Martins, P. Sturdza and J. J. Alonso, "The complex-step derivative
+       approximation", ACM Trans. Math. Softw. 29 (2003) 245-262 (its comparison with
+       central differences).
+    """
+    from .model import harmonic_general
+
+    f = check_frequency(np.linspace(0.5, 15, 1000) if frequency is None else frequency)
+    names = _model_names(model, parameters)
+    if not (np.isfinite(step) and 1e-8 <= step <= 1e-2):
+        raise RegensusInputError(f"step = {step!r}: the relative step must be in [1e-8, 1e-2]")
+    n = len(names)
+    base = {k: float(model.values[k]) for k in names}
+    h = np.array([step * max(abs(base[k]), 1.0) if base[k] == 0 else step * abs(base[k])
+                  for k in names])
+    changes = {}
+    for i, k in enumerate(names):  # rows: base, then +h and -h of each parameter
+        col = np.full(2 * n + 1, base[k])
+        col[2 * i + 1] += h[i]
+        col[2 * i + 2] -= h[i]
+        changes[k] = col[:, None]
+    r = harmonic_general(model.replace(**changes), f[None, :], amplitude, speed=speed,
+                         policy=policy)
+    elasticity, derivative, value = {}, {}, {}
+    for out, y in _model_outputs(r, model).items():
+        y0 = y[0]
+        d = (y[1::2] - y[2::2]) / (2 * h[:, None])
+        value[out] = np.array(y0)
+        derivative[out] = {p: d[i] for i, p in enumerate(names)}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            elasticity[out] = {p: base[p] * d[i] / y0 for i, p in enumerate(names)}
+    return LocalSensitivity(frequency=f, parameters=names, elasticity=elasticity,
+                            derivative=derivative, value=value, base=model,
+                            method=f"central differences, relative step {step:g}")
 
 
 # --- the paper's claims ---------------------------------------------------------------------

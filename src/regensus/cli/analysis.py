@@ -47,13 +47,12 @@ from ._common import (
 
 
 def _sensitivity_vehicle(args):
-    """``sensitivity --model half|full|quarter_seat --method sobol``."""
+    """``sensitivity --model NAME [--method oat|local|sobol|all]``: the quarter car's three
+    methods on the vehicle's terms."""
     from .. import sensitivity as sens
     from ..fileio import read_toml, write_csv
+    from ..model.vehicles import field_of
 
-    if args.method != "sobol":
-        raise RegensusInputError("with --model, sensitivity takes --method sobol (one at a time "
-                                 "and the local elasticities are for the quarter car)")
     m = load_vehicle(args)
     ranges = None
     if args.ranges:
@@ -61,24 +60,90 @@ def _sensitivity_vehicle(args):
         ranges = sens.check_model_ranges(m, doc.get("ranges", doc), where=str(args.ranges))
     freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
                          max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
+    methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
+    factors = (0.6, 0.8, 1.0, 1.2, 1.4)
+    if args.factors is not None:
+        factors = tuple(unique(parse_values(args.factors, "--factors", "1", (1e-6, 1e6),
+                                            max_values=MAX_OAT_LEVELS), "--factors", "x"))
+    levels = {}
+    for spec in args.levels or []:
+        name, sep, vals = spec.partition("=")
+        name = name.strip()
+        if not sep:
+            raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
+        if name not in m.values:
+            raise RegensusInputError(f"--levels: model {m.name!r} has no parameter {name!r}; "
+                                     f"its parameters: {', '.join(m.values)}")
+        if name in levels:
+            raise RegensusInputError(f"--levels {name} is given twice; give it once")
+        unit = field_of(name).unit
+        levels[name] = unique(parse_values(vals, f"--levels {name}", unit,
+                                           max_values=MAX_OAT_LEVELS), f"--levels {name}", unit)
+        m.replace(**{name: levels[name]})  # each level validated before the work
+    if m.input_position is not None and len(m.inputs) > 1 and args.speed is None:
+        from ..model.general import wheel_delays
+
+        wheel_delays(m, None)  # the one-line error: the wheels need a speed
     out = output_folder(args.out)
-    sob = sens.sobol_indices_model(m, ranges, freq, samples=args.samples or 256, seed=args.seed,
-                                   band_average=args.band_average, speed=args.speed,
-                                   policy=args.tire_policy)
-    text = [f"Sobol total indices on the {m.name} car ({m.preset}), N = {sob.samples}, seed "
-            f"{sob.seed}:"]
-    for o in sens.MODEL_OUTPUTS:
-        text.append(f"  {o}:")
-        for j, lab in enumerate(sob.labels):
-            cells = " ".join(f"{n}={sob.ST[o][j, i]:.3f}" for i, n in enumerate(sob.names))
-            text.append(f"    {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
+    result: dict = {}
+    text = [f"sensitivity of the {m.name} car ({m.preset})"
+            + (f" at {args.speed:g} m/s" if args.speed else "")]
+    oat = local = sob = None
+    if "oat" in methods:
+        names = tuple(dict.fromkeys(sens.default_model_parameters(m) + tuple(levels)))
+        oat = sens.one_at_a_time_model(m, freq, parameters=names, factors=factors,
+                                       values=levels, speed=args.speed,
+                                       policy=args.tire_policy)
+        result["oat"] = oat.to_dict()
+        text.append(f"one-at-a-time: {', '.join(oat.levels)} at "
+                    f"{', '.join(str(len(v)) for v in oat.levels.values())} levels, "
+                    f"{oat.frequency.size} frequencies")
+    if "local" in methods:
+        local = sens.local_elasticities_model(m, freq, speed=args.speed,
+                                              policy=args.tire_policy)
+        result["local"] = {**local.to_dict(), "method": local.method}
+        text.append(f"local elasticities of eta ({local.method}; mean over 0.5-2 Hz | "
+                    "8-12 Hz):")
+        f = local.frequency
+        for name, v in local.elasticity["eta"].items():
+            lo = np.mean(v[(f >= 0.5) & (f <= 2)]) if np.any((f >= 0.5) & (f <= 2)) else np.nan
+            hi = np.mean(v[(f >= 8) & (f <= 12)]) if np.any((f >= 8) & (f <= 12)) else np.nan
+            text.append(f"  {name:12s} {lo:+9.4f} | {hi:+9.4f}")
+    if "sobol" in methods:
+        sob = sens.sobol_indices_model(m, ranges, freq, samples=args.samples or 256,
+                                       seed=args.seed, band_average=args.band_average,
+                                       speed=args.speed, policy=args.tire_policy)
+        result["sobol"] = sob.to_dict()
+        text.append(f"Sobol total indices, N = {sob.samples}, seed {sob.seed}:")
+        for o in sens.MODEL_OUTPUTS:
+            text.append(f"  {o}:")
+            for j, lab in enumerate(sob.labels):
+                cells = " ".join(f"{n}={sob.ST[o][j, i]:.3f}" for i, n in enumerate(sob.names))
+                text.append(f"    {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
     if out is not None:
         with staged_directory(out) as stage:
-            write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
-                      notes=[f"model {m.name}, seed {sob.seed}, N {sob.samples}"],
-                      meta={"model": m.name, "seed": sob.seed, "samples": sob.samples})
-        text.append(f"wrote sensitivity_sobol.csv to {out}")
-    emit(args, {**sob.to_dict(), "model": m.name}, "\n".join(text))
+            from .. import plots
+
+            if oat is not None:
+                write_csv(stage / "sensitivity_oat.csv", oat.columns(),
+                          meta={"model": m.name})
+                plots.save(plots.oat_figure(oat), stage / "fig3_oat.png")
+            if local is not None:
+                write_csv(stage / "sensitivity_local.csv", local.columns(),
+                          notes=[f"model {m.name}, {local.method}"], meta={"model": m.name})
+                for output, name in (("eta", "elasticity_heatmap.png"),
+                                     ("body_acc_rms", "elasticity_heatmap_body_acc.png"),
+                                     ("tire_load_rms", "elasticity_heatmap_tire_load.png")):
+                    plots.save(plots.elasticity_heatmap(local, output), stage / name)
+            if sob is not None:
+                write_csv(stage / "sensitivity_sobol.csv", sob.columns(),
+                          notes=[f"model {m.name}, seed {sob.seed}, N {sob.samples}"],
+                          meta={"model": m.name, "seed": sob.seed, "samples": sob.samples})
+                plots.save(plots.sobol_figure(sob), stage / "sobol_indices.png")
+        text.append(f"wrote CSV and figures to {out}")
+    if len(methods) == 1:
+        result = result[methods[0]]
+    emit(args, {**result, "model": m.name}, "\n".join(text))
 
 
 # --- sensitivity -----------------------------------------------------------------------------
