@@ -425,7 +425,7 @@ def test_cli_sensitivity_model(run_cli, tmp_path):
     assert_bad_input(*run_cli("sensitivity", "--model", "half", "--method", "sobol", "--ranges",
                               "bad.toml", "--speed", "15", cwd=tmp_path), "not a parameter")
     assert_bad_input(*run_cli("sensitivity", "--model", "half", "--method", "oat",
-                              cwd=tmp_path), "--method sobol")
+                              cwd=tmp_path), "give a speed")
 
 
 def test_sampled_road_through_any_model():
