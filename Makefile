@@ -25,6 +25,7 @@ test: $(STAMP)
 
 # the documentation site, warnings as errors (part of make test)
 docs: $(STAMP)
+	rm -rf docs/api  # autosummary's pages, regenerated: none left from a module since moved
 	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
 
 bench: $(STAMP)

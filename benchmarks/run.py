@@ -18,7 +18,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 import regensus  # noqa: E402
-from regensus.fileio import write_json  # noqa: E402
+from regensus.io.fileio import write_json  # noqa: E402
 
 RESULTS: list[dict] = []
 
@@ -46,7 +46,7 @@ def record(name, value, unit, target, better="lower", **extra):
 
 # --- issue 2: the closed form ------------------------------------------------------------------
 def bench_harmonic():
-    from regensus.verify import steady_state_ivp
+    from regensus.output.verify import steady_state_ivp
 
     p = regensus.preset()
     f = np.linspace(0.5, 15, 1000)[:, None]
@@ -66,7 +66,7 @@ def bench_harmonic():
 
 # --- issue 3: sensitivity ---------------------------------------------------------------------
 def bench_sensitivity():
-    from regensus import sensitivity as sens
+    from regensus.design import sensitivity as sens
 
     p = regensus.preset()
 
@@ -82,8 +82,8 @@ def bench_sensitivity():
 
 # --- issue 4: optimisation --------------------------------------------------------------------
 def bench_optimize():
-    from regensus import optimize as opt
-    from regensus.objective import WEIGHT_PRESETS, Objective
+    from regensus.design import optimize as opt
+    from regensus.design.objective import WEIGHT_PRESETS, Objective
 
     p = regensus.preset()
     w = WEIGHT_PRESETS["1hz"]
@@ -139,7 +139,7 @@ def _bench_pymoo_pso(p, w, ours):
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
 
-    from regensus.objective import Objective
+    from regensus.design.objective import Objective
 
     obj = Objective(p, 1.0, w)
 
@@ -168,10 +168,10 @@ def _bench_pymoo_pso(p, w, ours):
 
 # --- issue 5: time domain and bench ------------------------------------------------------------
 def bench_timedomain():
-    from regensus.bench import Protocol, run_bench
-    from regensus.reproduce import FIG5_ROAD
-    from regensus.road import parse_road
-    from regensus.timedomain import simulate_segments
+    from regensus.output.reproduce import FIG5_ROAD
+    from regensus.response.bench import Protocol, run_bench
+    from regensus.response.timedomain import simulate_segments
+    from regensus.roads.signals import parse_road
 
     p = regensus.preset().replace(c_s=400.0)
     segs = parse_road(FIG5_ROAD)
@@ -185,7 +185,7 @@ def bench_timedomain():
 
 # --- issue 6: random roads ----------------------------------------------------------------------
 def bench_random_road():
-    from regensus import random_road as rr
+    from regensus.response import random_road as rr
 
     p = regensus.preset()
     med, _ = timeit(lambda: rr.random_road_response(p, "C", 20.0, lines=10000), repeat=21)
@@ -217,7 +217,7 @@ def bench_model():
 def bench_reproduce():
     import tempfile
 
-    from regensus.reproduce import reproduce
+    from regensus.output.reproduce import reproduce
 
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
@@ -244,7 +244,7 @@ def bench_import():
     heavy = max(r[1] for r in runs)
     record("import regensus (fresh interpreter; pandas, xarray, matplotlib not imported: "
            f"{'no' if heavy else 'yes'})", statistics.median(r[0] for r in runs), "s", 0.2)
-    from regensus.harmonic import sweep
+    from regensus.response.harmonic import sweep
 
     grid = sweep(regensus.preset(), np.linspace(0.5, 15, 100), c_s=np.linspace(100, 3000, 100))
     grid.to_xarray()  # first call imports xarray
@@ -257,10 +257,10 @@ def bench_import():
 def bench_roads():
     """Trips over 1 km of profile at 10 mm spacing (quarter and full car, 20 m/s) and the ISO
     8608 classification of a 10 km profile."""
-    from regensus.classify import classify
     from regensus.model import model
-    from regensus.profile import realise_profile
-    from regensus.trip import drive
+    from regensus.response.trip import drive
+    from regensus.roads.classify import classify
+    from regensus.roads.profiles import realise_profile
 
     road1 = realise_profile("C", 1000.0, 0.01, seed=1, tracks=2)
     q, full = model("quarter"), model("full")
@@ -281,7 +281,7 @@ def bench_explore():
 
     from distributed import Client, LocalCluster
 
-    from regensus.explore import explore, spec_from_dict
+    from regensus.design.explore import explore, spec_from_dict
 
     spec = spec_from_dict({  # the analysis of examples/explore_supercap.toml
         "model": {"name": "quarter"}, "space": {"c_s": [200.0, 2000.0], "R_m": [5.0, 20.0]},
@@ -295,7 +295,7 @@ def bench_explore():
                                dashboard_address=":0")
         client = Client(cluster)
         try:
-            from regensus.explore import run_chunk
+            from regensus.design.explore import run_chunk
 
             client.run(run_chunk, spec, 0, spec.points()[:1])  # warm: imports, first calls
             with tempfile.TemporaryDirectory() as tmp:
@@ -314,7 +314,7 @@ def bench_explore():
            f"{r1['task_seconds'] / r1['chunks']:.2f} s a task)", 100 * overhead, "%", 5.0)
     record("explore: single-worker rate, supercap harvester", r1["points"] / t1, "points/s",
            1.0, better="higher")
-    from regensus.explore import evaluate_points, load_spec
+    from regensus.design.explore import evaluate_points, load_spec
 
     quarter = load_spec(HERE.parent / "examples" / "explore_quarter.toml")
     pts = quarter.points()

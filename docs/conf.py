@@ -59,7 +59,7 @@ sphinx_gallery_conf = {
 def _write_generated(app):
     """The CLI reference and the file formats, generated from the code that defines them."""
     from regensus.cli import build_parser
-    from regensus.formats import FORMATS
+    from regensus.output.formats import FORMATS
 
     out = HERE / "_generated"
     out.mkdir(exist_ok=True)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 import regensus
-from regensus.random_road import realise
+from regensus.response.random_road import realise
 
 HERE = Path(__file__).parent
 SEED = 1
@@ -43,7 +43,7 @@ def road_csv():
 def profiles():
     """A seeded ISO 8608 class C road, two tracks 1.5 m apart, 300 m at 0.05 m: as an
     OpenCRG file (pycrg's writer) and, its first 100 m on one track, as a CSV profile."""
-    from regensus.profile import realise_profile, write_crg, write_profile_csv
+    from regensus.roads.profiles import realise_profile, write_crg, write_profile_csv
 
     road = realise_profile("C", length=300.0, spacing=0.05, seed=SEED, tracks=2)
     note = (f"SYNTHETIC road (regensus examples/make_examples.py): a seeded ISO 8608 class C "
@@ -51,7 +51,7 @@ def profiles():
     write_crg(road, HERE / "synthetic_class_c.crg", comment=note)
     short = road.with_heights(road.z, "first 100 m, left track")
     n = int(round(100.0 / road.spacing)) + 1
-    from regensus.profile import RoadProfile
+    from regensus.roads.profiles import RoadProfile
 
     one = RoadProfile(short.distance[:n], short.z[:n, :1], ("centre",), (0.0,), road.source,
                       short.notes)

@@ -5,10 +5,15 @@ import pytest
 
 from conftest import assert_bad_input
 from regensus import harmonic_response
-from regensus.bench import Protocol, load_protocol, run_bench
-from regensus.errors import RegensusInputError
-from regensus.harvester import Supercap, simulate_supercap
-from regensus.measured import compare, fit_statistics, load_measured, synthetic_measurements
+from regensus.io.errors import RegensusInputError
+from regensus.response.bench import Protocol, load_protocol, run_bench
+from regensus.response.harvester import Supercap, simulate_supercap
+from regensus.response.measured import (
+    compare,
+    fit_statistics,
+    load_measured,
+    synthetic_measurements,
+)
 
 
 def test_energy_books_balance(paper):
@@ -91,7 +96,7 @@ def test_bench_rows_and_findings(small_bench):
 
 def test_compare_recovers_perfect_and_noisy_data(tmp_path, small_bench):
     import regensus
-    from regensus.fileio import write_csv
+    from regensus.io.fileio import write_csv
 
     proto = small_bench.protocol
     for noise, r2_min in ((0.0, 1 - 1e-9), (0.05, 0.9)):
@@ -210,8 +215,8 @@ def test_bench_on_the_quarter_model_is_the_quarter_bench(paper):
     """The rig of any model, on the model layer's quarter car, is the one-wheel bench: the same
     mechanics and circuit, so the same integration (1e-9, the same solve_ivp run in another
     summation order) and the same linear model (1e-12)."""
-    from regensus.bench import run_bench
     from regensus.model import model
+    from regensus.response.bench import run_bench
 
     proto = Protocol(frequencies=(2.0, 9.0), dampers=(300.0, 900.0), duration=2.0)
     a = run_bench(paper, proto)
@@ -228,8 +233,8 @@ def test_bench_on_the_quarter_model_is_the_quarter_bench(paper):
 
 @pytest.fixture(scope="module")
 def half_bench():
-    from regensus.bench import run_bench
     from regensus.model import model
+    from regensus.response.bench import run_bench
 
     proto = Protocol(frequencies=(1.5, 8.0, 12.0), dampers=(300.0, 1200.0), duration=2.0)
     return run_bench(model("half"), proto)
@@ -261,8 +266,8 @@ def test_bench_half_car_driven_as_a_road(paper):
     """With a speed the rear wheel follows the front one by (a + b) / v: at a frequency where
     that delay is half a period, pitch is excited and bounce is not, so the comfort
     acceleration (the body's centre of mass) is far below the in-phase rig's (linear model)."""
-    from regensus.bench import bench_points
     from regensus.model import model
+    from regensus.response.bench import bench_points
 
     m = model("half")
     wb = m.values["a"] + m.values["b"]
@@ -279,7 +284,7 @@ def test_bench_half_car_driven_as_a_road(paper):
 def test_compare_on_a_vehicle_model_recovers_its_own_bench(tmp_path, half_bench):
     """Noise-free synthetic data from the half car's rig, compared on the same model: R^2 = 1
     and RMSE ~ 0 (1e-9 of the largest value, the CSV's 17 digits)."""
-    from regensus.fileio import write_csv
+    from regensus.io.fileio import write_csv
     from regensus.model import model
 
     rows = synthetic_measurements(half_bench, seed=1, noise=0.0)

@@ -14,18 +14,25 @@ import warnings
 import pytest
 from numpydoc.docscrape import NumpyDocString
 
-#: the modules of the public API
-MODULES = ("tire", "params", "harmonic", "model.motor", "model.vehicles", "model.general",
-           "model.statespace", "random_road", "road", "timedomain", "timedomain_vehicle",
-           "harvester", "bench", "measured", "sensitivity", "objective", "optimize", "pareto",
-           "verify", "reproduce", "plots", "profile", "classify", "events", "trip", "iso2631",
-           "explore", "explore.spec", "explore.analyses", "explore.store", "explore.runner",
-           "explore.summary")
+#: the modules of the public API, floor by floor
+MODULES = ("model.params", "model.tire", "model.motor", "model.vehicles", "model.general",
+           "model.closed_form", "model.loaded", "model.statespace",
+           "roads.iso8608", "roads.signals", "roads.profiles", "roads.classify", "roads.events",
+           "response.harmonic", "response.random_road", "response.random_road_vehicle",
+           "response.timedomain", "response.timedomain_vehicle", "response.harvester",
+           "response.bench", "response.measured", "response.trip", "response.iso2631",
+           "design.sensitivity", "design.objective", "design.optimize", "design.pareto",
+           "design.explore", "design.explore.spec", "design.explore.analyses",
+           "design.explore.store", "design.explore.runner", "design.explore.summary",
+           "output.verify", "output.reproduce", "output.plots")
 #: modules that implement the model and the analyses: their functions cite their sources
 #: (the paper's equations, ISO 8608, ISO 2631-1, the methods' papers) under References
-REFERENCED = {"tire", "harmonic", "model.motor", "model.general", "model.statespace",
-              "random_road", "timedomain", "timedomain_vehicle", "harvester", "bench",
-              "sensitivity", "optimize", "pareto", "verify", "classify", "trip", "iso2631"}
+REFERENCED = {"model.tire", "model.motor", "model.general", "model.closed_form", "model.loaded",
+              "model.statespace", "roads.iso8608", "roads.classify", "response.harmonic",
+              "response.random_road", "response.random_road_vehicle", "response.timedomain",
+              "response.timedomain_vehicle", "response.harvester", "response.bench",
+              "response.trip", "response.iso2631", "design.sensitivity", "design.optimize",
+              "design.pareto", "output.verify"}
 
 
 def public_functions():

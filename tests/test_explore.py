@@ -11,9 +11,9 @@ import pytest
 import xarray as xr
 
 from conftest import assert_bad_input
-from regensus.errors import RegensusInputError
-from regensus.explore import evaluate_points, explore, spec_from_dict, summarise
-from regensus.explore.store import read_store
+from regensus.design.explore import evaluate_points, explore, spec_from_dict, summarise
+from regensus.design.explore.store import read_store
+from regensus.io.errors import RegensusInputError
 
 EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples"
 
@@ -124,7 +124,7 @@ def test_a_failing_point_is_recorded_not_fatal(tmp_path, monkeypatch):
     computed (an in-process cluster, so that the failing analysis can be patched in)."""
     from distributed import Client, LocalCluster
 
-    from regensus.explore import analyses
+    from regensus.design.explore import analyses
 
     real = analyses.ANALYSES["harmonic"]
 
@@ -155,7 +155,7 @@ def test_a_failing_point_is_recorded_not_fatal(tmp_path, monkeypatch):
 def test_another_spec_against_the_store_is_refused(cluster, tmp_path, run_cli):
     store = tmp_path / "s.zarr"
     explore(harmonic_spec(seed=4), store, client=cluster)
-    from regensus.explore.store import manifest_path
+    from regensus.design.explore.store import manifest_path
 
     before = manifest_path(store).read_text()
     with pytest.raises(RegensusInputError, match="belongs to another spec"):
@@ -266,7 +266,7 @@ def test_timedomain_on_a_sampled_road(load):
 def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
     """Killed between making the store and its manifest: the store is adopted (its spec hash
     read from its attributes) and every chunk computed again; a foreign folder is refused."""
-    from regensus.explore.store import manifest_path
+    from regensus.design.explore.store import manifest_path
 
     spec = harmonic_spec(seed=7)
     store = tmp_path / "s.zarr"
@@ -283,8 +283,8 @@ def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
 def test_bench_on_a_vehicle_model(tmp_path):
     """The bench analysis on the half car's rig, point by point: each point is the bench of
     that model (rtol 1e-12: the same run), and a stiffer front damper charges less."""
-    from regensus.bench import Protocol, run_bench
     from regensus.model import model
+    from regensus.response.bench import Protocol, run_bench
 
     proto = tmp_path / "p.toml"
     proto.write_text("frequencies = [2.0, 9.0]\ndampers = [800.0]\nduration = 1.0\n")

@@ -15,9 +15,9 @@ import pytest
 
 import regensus
 from conftest import assert_bad_input
-from regensus import limits
 from regensus.cli import main
-from regensus.errors import RegensusInputError
+from regensus.io import limits
+from regensus.io.errors import RegensusInputError
 
 
 def strict_json(text):
@@ -73,7 +73,7 @@ def test_a2_long_or_stiff_integration_refused_not_hung(tmp_path, args):
 
 
 def test_a2_estimate_matches_a_stiff_run(paper):
-    from regensus.harvester import Supercap, estimate_steps, simulate_supercap
+    from regensus.response.harvester import Supercap, estimate_steps, simulate_supercap
 
     q = paper.replace(alpha=3e5)  # c_t ~ 6e5 N·s/m at 0.5 Hz: a fast wheel mode
     cap = Supercap()
@@ -139,7 +139,7 @@ def test_a4_undefined_eta_is_nan_on_both_paths(paper, points):
         r = regensus.harmonic_response(p, f)
     assert np.all(np.isnan(r.eta)) and not np.any(r.eta_defined)
     assert np.all(r.p_cs == 0) and np.all(r.p_out == 0)
-    d = strict_json(regensus.fileio.to_json(regensus.harmonic_response(p, 3.0).to_dict()))
+    d = strict_json(regensus.io.fileio.to_json(regensus.harmonic_response(p, 3.0).to_dict()))
     assert d["eta"] is None and "no element dissipates" in d["null_reasons"]["eta"]
 
 
@@ -162,7 +162,7 @@ def test_a5_input_files_that_never_end(tmp_path):
 
 
 def test_a5_oversized_input_refused(tmp_path, monkeypatch):
-    from regensus.fileio import read_text
+    from regensus.io.fileio import read_text
 
     monkeypatch.setattr(limits, "MAX_INPUT_BYTES", 100)
     (tmp_path / "big.csv").write_text("x" * 101)
@@ -209,7 +209,7 @@ def _dead_pid() -> int:
 
 
 def test_b7_killed_runs_are_cleaned_and_swaps_restored(tmp_path):
-    from regensus.fileio import atomic_directory, write_text
+    from regensus.io.fileio import atomic_directory, write_text
 
     pid = _dead_pid()
     stale_file = tmp_path / f".g.csv.{pid}.abc.tmp"
@@ -223,7 +223,7 @@ def test_b7_killed_runs_are_cleaned_and_swaps_restored(tmp_path):
     old = tmp_path / f".res.{pid}.def.old"
     old.mkdir()
     (old / "summary.json").write_text("{}")
-    from regensus.fileio import clean_leftovers
+    from regensus.io.fileio import clean_leftovers
 
     notes = clean_leftovers(tmp_path / "res")
     assert any("restored" in n for n in notes) and any("removed" in n for n in notes)
@@ -274,7 +274,7 @@ def test_b9_strict_json(capsys):
 
 
 def test_b10_sobol_seed_zero_repeats(paper):
-    from regensus.sensitivity import sobol_indices
+    from regensus.design.sensitivity import sobol_indices
 
     a = sobol_indices(paper, frequency=[1.0, 10.0], samples=64, seed=0)
     b = sobol_indices(paper, frequency=[1.0, 10.0], samples=64, seed=0)
@@ -322,8 +322,8 @@ def test_c13_random_road_resolves_light_damping(paper):
     (the refined grid gives ~4e-9; the tolerance leaves room for the reference's own error)."""
     from scipy import integrate
 
-    from regensus import random_road as rr
-    from regensus.timedomain import modes
+    from regensus.response import random_road as rr
+    from regensus.response.timedomain import modes
 
     p = paper.replace(alpha=0.01, c_s=0.02, k_e=0.005)
     fn, zeta = modes(p)
@@ -345,8 +345,8 @@ def test_c13_random_road_resolves_light_damping(paper):
 
 
 def test_c14_books_with_inductance_and_joins(paper):
-    from regensus.road import SineSegment, parse_road, segment_phases
-    from regensus.timedomain import simulate_segments
+    from regensus.response.timedomain import simulate_segments
+    from regensus.roads.signals import SineSegment, parse_road, segment_phases
 
     p = paper.replace(c_s=400.0, R_L=5.0)
     sim = simulate_segments(p, [SineSegment(6.0, 0.01, 5.0)], 2.5e-4, inductance=2e-3)
@@ -376,8 +376,8 @@ def test_c14_books_with_inductance_and_joins(paper):
 
 
 def test_c15_reference_uses_the_callers_tire_policy(paper):
-    from regensus.road import SineSegment
-    from regensus.timedomain import simulate_segments
+    from regensus.response.timedomain import simulate_segments
+    from regensus.roads.signals import SineSegment
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -399,7 +399,7 @@ def test_d16_csv_headers_have_units_and_tire_fit_reads_sweep_names(tmp_path, cap
                  str(tmp_path / "sim")]) == 0
     header = (tmp_path / "sim" / "segments.csv").read_text().splitlines()[0].split(",")
     assert "frequency [Hz]" in header and "p_out [W]" in header and "eta [1]" in header
-    from regensus.pareto import pareto_front_nsga2
+    from regensus.design.pareto import pareto_front_nsga2
 
     front = pareto_front_nsga2(regensus.preset(), 1.0, ("c_s", "k_s"), population=8,
                                generations=2)
@@ -429,8 +429,10 @@ def test_d19_version_has_one_home():
 
 # --- E. the Python API ---------------------------------------------------------------------------
 def test_e20_api_refuses_with_one_error(paper):
-    from regensus import optimize, pareto, random_road, road
-    from regensus.tire import fit_tire_damping, tire_damping
+    from regensus.design import optimize, pareto
+    from regensus.model.tire import fit_tire_damping, tire_damping
+    from regensus.response import random_road
+    from regensus.roads import signals as road
 
     cases = [
         lambda: paper.replace(m_s=np.ones(3), k_s=np.ones(4) * 1e4),
@@ -463,8 +465,8 @@ def _run(args, cwd: Path, timeout: float = 60):
 def test_e20_objective_takes_the_documented_ranges(paper):
     """The optimisation API refuses a frequency or amplitude outside the documented ranges,
     as the command line does."""
-    from regensus.objective import WEIGHT_PRESETS
-    from regensus.optimize import optimize
+    from regensus.design.objective import WEIGHT_PRESETS
+    from regensus.design.optimize import optimize
 
     with pytest.raises(RegensusInputError, match="frequency = 1e-300 Hz is outside"):
         optimize(paper, 1e-300, WEIGHT_PRESETS["1hz"], method="exact")

@@ -2,9 +2,8 @@ import numpy as np
 import pytest
 
 import regensus
-from regensus import harmonic as H
 from regensus import harmonic_response
-from regensus.verify import steady_state_ivp
+from regensus.output.verify import steady_state_ivp
 
 
 def random_sets(n, seed=0):
@@ -116,9 +115,11 @@ def test_compiled_path_equals_numpy_path(paper, monkeypatch):
     f = np.linspace(0.5, 15, 300)[:, None]
     p = paper.replace(c_s=np.linspace(50, 3000, 250)[None, :], m_t=np.full((1, 250), 40.0))
     fast = harmonic_response(p, f)  # 75 000 points: the compiled, blocked path
-    monkeypatch.setattr(H, "COMPILED_MIN_SIZE", 10**12)
+    from regensus.model import closed_form as CF
+
+    monkeypatch.setattr(CF, "COMPILED_MIN_SIZE", 10**12)
     slow = harmonic_response(p, f)
-    for k in H.KERNEL_KEYS:
+    for k in CF.KERNEL_KEYS:
         np.testing.assert_allclose(getattr(fast, k), getattr(slow, k), rtol=1e-13, atol=0)
 
 

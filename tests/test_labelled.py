@@ -11,20 +11,12 @@ import pytest
 import xarray as xr
 
 import regensus
-from regensus import (
-    bench,
-    harvester,
-    optimize,
-    pareto,
-    random_road,
-    road,
-    sensitivity,
-    timedomain,
-    timedomain_vehicle,
-)
-from regensus.measured import compare, load_measured
+from regensus.design import optimize, pareto, sensitivity
+from regensus.design.objective import WEIGHT_PRESETS
 from regensus.model import harmonic_general, model, random_road_general
-from regensus.objective import WEIGHT_PRESETS
+from regensus.response import bench, harvester, random_road, timedomain, timedomain_vehicle
+from regensus.response.measured import compare, load_measured
+from regensus.roads import signals as road
 
 P = regensus.preset("paper")
 F = np.array([1.0, 2.0, 5.0, 10.0])
@@ -44,7 +36,7 @@ def _sampled():
 #: name -> (builder, a (variable, the array it must equal) check)
 BUILDERS = {
     "harmonic": lambda: regensus.harmonic_response(P, F),
-    "sweep": lambda: __import__("regensus.harmonic", fromlist=["sweep"]).sweep(
+    "sweep": lambda: __import__("regensus.response.harmonic", fromlist=["sweep"]).sweep(
         P, F, c_s=[400.0, 1000.0]),
     "general": lambda: harmonic_general(model("half").replace(
         c_s_front=np.array([800.0, 1600.0])[:, None]), F, speed=20.0),
@@ -77,12 +69,12 @@ BUILDERS = {
     "comparison": lambda: compare(P, load_measured(
         EXAMPLES / "synthetic_bench_measurements.csv"), _small_protocol()),
     "tire_fit": lambda: regensus.fit_tire_damping(F, regensus.tire_damping(F)),
-    "profile": lambda: __import__("regensus.profile", fromlist=["x"]).realise_profile(
+    "profile": lambda: __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile(
         "C", 100.0, 0.05, seed=1, tracks=2),
-    "classification": lambda: __import__("regensus.classify", fromlist=["x"]).classify(
-        __import__("regensus.profile", fromlist=["x"]).realise_profile("C", 500.0, 0.1)),
-    "trip": lambda: __import__("regensus.trip", fromlist=["x"]).drive(
-        model("half"), __import__("regensus.profile", fromlist=["x"]).realise_profile(
+    "classification": lambda: __import__("regensus.roads.classify", fromlist=["x"]).classify(
+        __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile("C", 500.0, 0.1)),
+    "trip": lambda: __import__("regensus.response.trip", fromlist=["x"]).drive(
+        model("half"), __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile(
             "C", 40.0, 0.05, seed=2), speed=10.0),
 }
 
@@ -197,7 +189,7 @@ def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
         status, _, err = run_cli("sweep", "--freq", "1:10:4", "--cs", "400,1000",
                                  "--vary", "k_s=12000,16000", "--out", out)
         assert status == 0, err
-    ref = regensus.harmonic.sweep(P, np.linspace(1, 10, 4), k_s=[12000.0, 16000.0],
+    ref = regensus.response.harmonic.sweep(P, np.linspace(1, 10, 4), k_s=[12000.0, 16000.0],
                                   c_s=[400.0, 1000.0])
     with xr.open_dataset(nc) as ds:
         assert ds["eta"].dims == ("frequency", "k_s", "c_s")
@@ -273,7 +265,7 @@ def test_json_output_has_a_units_map(run_cli):
 def test_plots_leave_the_users_backend_and_pyplot_alone(results):
     import matplotlib.pyplot as plt
 
-    from regensus import plots
+    from regensus.output import plots
 
     before = matplotlib.get_backend()
     matplotlib.use("svg")  # the user's choice
@@ -327,7 +319,7 @@ def test_results_plot_themselves(results, name):
 
 # --- formats -----------------------------------------------------------------------------------
 def test_every_format_example_reads(run_cli, tmp_path):
-    from regensus.formats import FORMATS, check_example, read
+    from regensus.output.formats import FORMATS, check_example, read
 
     for name, fmt in FORMATS.items():
         assert check_example(name) is not None

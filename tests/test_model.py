@@ -10,11 +10,11 @@ import numpy as np
 import pytest
 
 import regensus
-from regensus import random_road as rr
-from regensus.errors import RegensusInputError
-from regensus.harmonic import KERNEL_KEYS
+from regensus.io.errors import RegensusInputError
 from regensus.model import harmonic_general, model, random_road_general
-from regensus.model.general import track_coherence
+from regensus.model.closed_form import KERNEL_KEYS
+from regensus.response import random_road as rr
+from regensus.roads.iso8608 import track_coherence
 
 F = np.geomspace(0.5, 15.0, 57)
 
@@ -188,7 +188,7 @@ def test_half_car_road_needs_a_speed():
 
 
 def test_modes_of_the_quarter_agree_with_the_closed_form_module(paper):
-    from regensus.timedomain import modes
+    from regensus.response.timedomain import modes
 
     f1, z1 = model("quarter").modes()
     f2, z2 = modes(paper)
@@ -300,7 +300,7 @@ def test_time_domain_monte_carlo_agrees_with_the_spectral_half_car():
     and the ensemble means of the motors' power and of the pitch acceleration's mean square
     (which the delay shapes: a wrong delay or phase sign would move it far) agree with the
     spectral solution within three standard errors."""
-    from regensus.timedomain_vehicle import multisine_history
+    from regensus.response.timedomain_vehicle import multisine_history
 
     h = model("half")
     speed, duration, rate = 20.0, 20.0, 400.0
@@ -347,8 +347,8 @@ def test_cli_simulate_vehicle(run_cli, tmp_path):
 
 
 def test_vehicle_objective_is_the_quarter_objective_on_the_quarter_car(paper):
-    from regensus.objective import WEIGHT_PRESETS, Constraints, Objective, VehicleObjective
-    from regensus.optimize import optimize, optimize_vehicle
+    from regensus.design.objective import WEIGHT_PRESETS, Constraints, Objective, VehicleObjective
+    from regensus.design.optimize import optimize, optimize_vehicle
 
     x = np.linspace(50.0, 3000.0, 41)[:, None]
     for f, w in ((1.0, WEIGHT_PRESETS["1hz"]), ([8.0, 10.0, 12.0], WEIGHT_PRESETS["10hz"])):
@@ -393,7 +393,7 @@ def test_cli_optimize_half_car(run_cli, tmp_path):
 def test_sobol_over_a_model_is_the_quarter_cars_on_the_quarter(paper):
     """The same samples through the general solver: the quarter car's indices to 1e-12; and
     on the full car the motors' power depends on the dampers, hardly on the springs."""
-    from regensus import sensitivity as sens
+    from regensus.design import sensitivity as sens
 
     ranges = {"c_s": (600.0, 1400.0), "k_s": (12000.0, 20000.0), "m_s": (200.0, 300.0)}
     a = sens.sobol_indices(paper, ranges, [1.0, 10.0], samples=64, seed=2)
@@ -433,9 +433,9 @@ def test_sampled_road_through_any_model():
     trajectory as the quarter-car path (both exact for a piecewise-linear road, 1e-10); every
     model's energy books balance to 1e-9 (integrated exactly for the hold); with I = m a b
     each axle is a quarter car on its own, delayed, road."""
-    from regensus.road import bump
-    from regensus.timedomain import simulate_signal
-    from regensus.timedomain_vehicle import simulate_sampled
+    from regensus.response.timedomain import simulate_signal
+    from regensus.response.timedomain_vehicle import simulate_sampled
+    from regensus.roads.signals import bump
 
     p = regensus.preset().replace(c_s=400.0)
     road = bump(0.05, 1.0, 10.0, 2.5, 1e-3)
@@ -492,9 +492,9 @@ def test_harvester_on_every_motor_of_any_model(run_cli, tmp_path):
     balance to 1e-6, mechanical and electrical per motor; and through the CLI."""
     import json
 
-    from regensus.harvester import Supercap, simulate_supercap_road
-    from regensus.road import swept_sine
-    from regensus.timedomain_vehicle import harvest_sampled
+    from regensus.response.harvester import Supercap, simulate_supercap_road
+    from regensus.response.timedomain_vehicle import harvest_sampled
+    from regensus.roads.signals import swept_sine
 
     p = regensus.preset().replace(c_s=400.0)
     road = swept_sine(1.0, 8.0, 0.01, 3.0, 1e-3)
@@ -549,9 +549,9 @@ def test_harvester_with_a_coil_inductance_on_any_model(run_cli):
     """The coil inductance through the one circuit of every model: on the quarter car the
     quarter-car path's run (1e-5: two LSODA runs at rtol 1e-7), on the half car books that
     balance per motor to 1e-6 with the magnetic energy counted; and through the CLI."""
-    from regensus.harvester import Supercap, simulate_supercap_road
-    from regensus.road import swept_sine
-    from regensus.timedomain_vehicle import harvest_sampled
+    from regensus.response.harvester import Supercap, simulate_supercap_road
+    from regensus.response.timedomain_vehicle import harvest_sampled
+    from regensus.roads.signals import swept_sine
 
     p = regensus.preset().replace(c_s=400.0)
     road = swept_sine(2.0, 6.0, 0.01, 1.5, 1e-3)
@@ -641,9 +641,9 @@ def test_schedule_and_front_over_a_model_parameter(paper, run_cli, tmp_path):
     car they run through the CLI."""
     import json
 
-    from regensus import optimize as opt
-    from regensus import pareto
-    from regensus.objective import WEIGHT_PRESETS
+    from regensus.design import optimize as opt
+    from regensus.design import pareto
+    from regensus.design.objective import WEIGHT_PRESETS
 
     f = np.linspace(0.5, 15.0, 8)
     a = opt.damping_schedule(paper, f, WEIGHT_PRESETS["1hz"])
@@ -669,7 +669,7 @@ def test_nsga2_over_a_models_parameters():
     """NSGA-II on any model: on the quarter car it is the quarter-car front (same seed, same
     bounds: the objectives agree to 1e-12, so the runs coincide); on the half car every design
     of the front is feasible, inside the bounds and non-dominated."""
-    from regensus.pareto import non_dominated, pareto_front_nsga2
+    from regensus.design.pareto import non_dominated, pareto_front_nsga2
 
     bd = {"c_s": (50.0, 3000.0), "k_s": (8000.0, 24000.0)}
     a = pareto_front_nsga2(regensus.preset(), 1.0, ("c_s", "k_s"), bd, population=30,
@@ -738,7 +738,7 @@ def test_half_seat_books_and_static_loads():
     np.testing.assert_allclose(r.p_in, dissipated, rtol=1e-9)
     assert "seat_damper" in r.power and r.power["seat_damper"].max() > 0
     from regensus.model.general import static_wheel_load
-    from regensus.params import G
+    from regensus.model.params import G
 
     v = m.values
     total = sum(static_wheel_load(m, t) for t in m.tires())
@@ -752,8 +752,8 @@ def test_sine_segments_through_a_vehicle_model():
     """Sine segments through the half car: the steady motor power of a long segment is the
     harmonic solver's (first-order hold at 1 ms: (2 pi f dt)^2 / 12 ~ 7e-6 at 1.4 Hz, plus the
     window: 1e-3); two segments balance their books and carry the state across the join."""
-    from regensus.road import parse_road
-    from regensus.timedomain_vehicle import simulate_segments_vehicle
+    from regensus.response.timedomain_vehicle import simulate_segments_vehicle
+    from regensus.roads.signals import parse_road
 
     m = model("half")
     sim = simulate_segments_vehicle(m, parse_road("sine:1.4:0.01:30"), speed=20.0)

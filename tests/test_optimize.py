@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 
 from conftest import assert_bad_input
-from regensus import harmonic_response, pareto
-from regensus import optimize as opt
-from regensus.errors import RegensusInputError
-from regensus.objective import WEIGHT_PRESETS, Constraints, Objective, check_weights
+from regensus import harmonic_response
+from regensus.design import optimize as opt
+from regensus.design import pareto
+from regensus.design.objective import WEIGHT_PRESETS, Constraints, Objective, check_weights
+from regensus.io.errors import RegensusInputError
 
 W1, W10 = WEIGHT_PRESETS["1hz"], WEIGHT_PRESETS["10hz"]
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 import regensus
-from regensus.errors import RegensusInputError
-from regensus.params import NAMES, Params, from_mapping, load
+from regensus.io.errors import RegensusInputError
+from regensus.model.params import NAMES, Params, from_mapping, load
 
 
 def test_paper_preset_is_table_1(paper):
@@ -84,3 +84,27 @@ def test_preset_key_fills_the_rest():
     assert p.c_s == 400.0 and p.m_s == 250.0 and p.name == "mine"
     with pytest.raises(RegensusInputError, match="unknown preset 'nope'; available: paper"):
         regensus.preset("nope")
+
+
+def test_the_flat_module_names_of_earlier_releases_are_the_moved_modules():
+    """``regensus.harmonic`` and the other flat names import as the modules themselves (the
+    same objects, so monkeypatching one patches the other), submodules included."""
+    import importlib
+
+    from regensus._aliases import MOVED
+
+    for old, new in MOVED.items():
+        assert importlib.import_module(f"regensus.{old}") is \
+            importlib.import_module(f"regensus.{new}"), old
+    from regensus import bench as flat
+    from regensus.response import bench
+
+    assert flat is bench
+    import regensus.explore.spec as flat_spec
+
+    import regensus.design.explore.spec as spec
+
+    assert flat_spec is spec
+    import regensus.timedomain as flat_td  # a module imported by its old name keeps its spec
+
+    assert flat_td.__spec__.name == "regensus.response.timedomain"

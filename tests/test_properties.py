@@ -28,7 +28,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import regensus
-from regensus.errors import RegensusInputError
+from regensus.io.errors import RegensusInputError
 
 #: seconds one generated command may take; longer counts as a hang
 TIMEOUT = 30
@@ -115,7 +115,7 @@ ranges = st.one_of(
     st.tuples(numbers, numbers, numbers).map(":".join),
     st.lists(numbers, min_size=1, max_size=4).map(",".join),
 )
-keys = st.sampled_from(list(regensus.params.NAMES) + ["nope", "", "c_eq", "m_s "])
+keys = st.sampled_from(list(regensus.model.params.NAMES) + ["nope", "", "c_eq", "m_s "])
 
 #: (command, option) pairs whose value is a number, a range or a list
 NUMBER_OPTIONS = [
@@ -191,7 +191,7 @@ toml_values = st.recursive(
     max_leaves=6)
 
 TOML_CASES = {
-    "params": (["harmonic", "--freq", "1", "--params"], list(regensus.params.NAMES)
+    "params": (["harmonic", "--freq", "1", "--params"], list(regensus.model.params.NAMES)
                + ["preset", "name"]),
     "protocol": (["bench", "--dampers", "400", "--duration", "0.2", "--protocol"],
                  ["frequencies", "dampers", "duration", "window", "supercap", "amplitude_low",
@@ -294,7 +294,7 @@ api_values = st.one_of(
 
 
 @settings(max_examples=150, deadline=None, derandomize=True)
-@given(key=st.sampled_from(list(regensus.params.NAMES)), value=api_values,
+@given(key=st.sampled_from(list(regensus.model.params.NAMES)), value=api_values,
        frequency=api_values, amplitude=api_values)
 def test_api_harmonic_refuses_or_serves(key, value, frequency, amplitude):
     """``Params`` and ``harmonic_response``: a RegensusInputError, or finite results."""

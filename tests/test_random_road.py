@@ -5,9 +5,9 @@ import pytest
 
 from conftest import assert_bad_input
 from regensus import harmonic_response
-from regensus import random_road as rr
-from regensus.errors import RegensusInputError
-from regensus.timedomain import multisine_response
+from regensus.io.errors import RegensusInputError
+from regensus.response import random_road as rr
+from regensus.response.timedomain import multisine_response
 
 
 def test_classes_and_psd():

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import regensus
-from regensus import reproduce as rep
-from regensus.objective import WEIGHT_PRESETS
-from regensus.optimize import optimize
+from regensus.design.objective import WEIGHT_PRESETS
+from regensus.design.optimize import optimize
+from regensus.output import reproduce as rep
 
 
 @pytest.fixture(scope="module")

@@ -7,11 +7,13 @@ import pytest
 
 import regensus
 from conftest import assert_bad_input
-from regensus.classify import class_limits, classify
-from regensus.events import Bump, parse_event, place_events
-from regensus.iso2631 import crest_factor, vdv, weighted_acceleration, wk_response
 from regensus.model import model
-from regensus.profile import (
+from regensus.response.iso2631 import crest_factor, vdv, weighted_acceleration, wk_response
+from regensus.response.trip import drive, load_speed_trace
+from regensus.roads.classify import class_limits, classify
+from regensus.roads.events import Bump, parse_event, place_events
+from regensus.roads.iso8608 import class_gd0
+from regensus.roads.profiles import (
     CRG_FORMATS,
     RoadProfile,
     load_profile,
@@ -20,8 +22,6 @@ from regensus.profile import (
     realise_profile,
     write_crg,
 )
-from regensus.random_road import class_gd0
-from regensus.trip import drive, load_speed_trace
 
 EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples"
 
@@ -296,7 +296,7 @@ def test_shipped_examples_are_labelled_synthetic():
 
 
 def test_a_route_mixes_spectral_and_measured_segments():
-    from regensus.random_road import load_route, route_energy, route_energy_model
+    from regensus.response.random_road import load_route, route_energy, route_energy_model
 
     segs = load_route(EXAMPLES / "route_mixed.toml")
     assert [s.profile is not None for s in segs] == [False, True, False]
@@ -314,7 +314,7 @@ def test_a_route_mixes_spectral_and_measured_segments():
 
 
 def test_a_measured_segment_takes_no_road_class(tmp_path):
-    from regensus.random_road import load_route
+    from regensus.response.random_road import load_route
 
     route = tmp_path / "r.toml"
     route.write_text(f'[[segment]]\nprofile = "{EXAMPLES / "synthetic_profile.csv"}"\n'

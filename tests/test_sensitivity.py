@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from conftest import assert_bad_input
-from regensus import sensitivity as sens
-from regensus.errors import RegensusInputError
-from regensus.harmonic import harmonic_response
+from regensus.design import sensitivity as sens
+from regensus.io.errors import RegensusInputError
+from regensus.response.harmonic import harmonic_response
 
 
 def test_oat_levels_and_shapes(paper):
@@ -152,7 +152,7 @@ def test_local_and_oat_on_the_quarter_model_are_the_quarter_cars(paper):
     complex step's elasticities (1e-7 of max(|S|, 1e-3): the difference's truncation and
     rounding, ~1e-10, with margin), and the one-at-a-time curves are the closed form's
     (1e-12: the two solvers agree to 1e-10 relative)."""
-    from regensus import sensitivity as sens
+    from regensus.design import sensitivity as sens
     from regensus.model import model
 
     f = np.array([0.8, 1.4, 5.0, 10.0, 14.0])
@@ -176,7 +176,7 @@ def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     step's secant, to 1e-3); bad input refused."""
     import json
 
-    from regensus import sensitivity as sens
+    from regensus.design import sensitivity as sens
     from regensus.model import model
 
     status, out, err = run_cli("sensitivity", "--model", "half", "--speed", "20", "--freq",

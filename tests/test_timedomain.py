@@ -3,10 +3,10 @@ import pytest
 
 from conftest import assert_bad_input
 from regensus import harmonic_response
-from regensus.errors import RegensusInputError
-from regensus.road import SineSegment, check_signal, load_road_csv, parse_road
-from regensus.timedomain import multisine_response, simulate_segments, simulate_signal
-from regensus.verify import steady_state_ivp
+from regensus.io.errors import RegensusInputError
+from regensus.output.verify import steady_state_ivp
+from regensus.response.timedomain import multisine_response, simulate_segments, simulate_signal
+from regensus.roads.signals import SineSegment, check_signal, load_road_csv, parse_road
 
 
 @pytest.fixture
@@ -33,7 +33,7 @@ def test_state_carries_across_segments_and_matches_an_ode_solver(p400):
                             dt=1e-3)
     from scipy.integrate import solve_ivp
 
-    from regensus.timedomain import linear_model
+    from regensus.response.timedomain import linear_model
     c_t = [s["c_t"] for s in sim.segments]
     models = [linear_model(p400, c) for c in c_t]
 
@@ -228,7 +228,7 @@ def test_load_power_from_the_coil_current_matches_the_closed_form(paper):
 
 
 def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
-    from regensus.harvester import Supercap, simulate_supercap_road
+    from regensus.response.harvester import Supercap, simulate_supercap_road
 
     t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
     sampled = check_signal(t, 0.01 * np.sin(2 * np.pi * 2 * t))

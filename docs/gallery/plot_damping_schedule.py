@@ -10,7 +10,7 @@ along it.
 import numpy as np
 
 import regensus
-from regensus.optimize import damping_schedule
+from regensus.design.optimize import damping_schedule
 
 schedule = damping_schedule(regensus.preset("paper"), np.linspace(0.5, 15, 60))
 fig = schedule.plot()

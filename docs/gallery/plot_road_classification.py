@@ -10,8 +10,8 @@ line ``G_d(n0) (n / n0)^-w`` and the class limits.
 import tempfile
 from pathlib import Path
 
-from regensus.classify import classify
-from regensus.profile import read_crg, realise_profile, write_crg
+from regensus.roads.classify import classify
+from regensus.roads.profiles import read_crg, realise_profile, write_crg
 
 road = realise_profile("C", length=1000.0, spacing=0.1, seed=1, tracks=2)
 with tempfile.TemporaryDirectory() as tmp:

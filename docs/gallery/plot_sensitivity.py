@@ -9,7 +9,7 @@ Table 1, and the exact elasticities of ``eta`` to all ten parameters.
 import numpy as np
 
 import regensus
-from regensus import sensitivity
+from regensus.design import sensitivity
 
 p = regensus.preset("paper")
 f = np.linspace(0.5, 15, 300)

@@ -10,10 +10,10 @@ motors' power and the cumulative energy.
 from pathlib import Path
 
 import regensus
-from regensus.events import parse_event
+from regensus.roads.events import parse_event
 from regensus.model import model
-from regensus.profile import load_profile
-from regensus.trip import drive
+from regensus.roads.profiles import load_profile
+from regensus.response.trip import drive
 
 root = Path(regensus.__file__).resolve().parents[2]
 car = model("full")

@@ -11,7 +11,7 @@ import sys
 import warnings
 from collections.abc import Sequence
 
-from ..errors import RegensusInputError
+from ..io.errors import RegensusInputError
 from . import analysis, dynamics, explore, formats, model, roads, study
 from ._common import EXIT_BAD_INPUT, Parser
 

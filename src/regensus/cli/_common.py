@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import limits
-from .. import params as params_mod
-from ..errors import RegensusInputError
-from ..fileio import check_output, to_json
+from ..io import limits
+from ..io.errors import RegensusInputError
+from ..io.fileio import check_output, to_json
+from ..model import params as params_mod
 
 EXIT_BAD_INPUT = 2
 #: the help of every command's --json flag
@@ -236,11 +236,11 @@ def add_params_options(sp):
 def emit(args, obj, text: str):
     """Print ``obj`` as JSON with ``--json``, otherwise ``text``.
 
-    A JSON object gains a ``units`` map (:func:`regensus.units.units_of`): the unit of each
+    A JSON object gains a ``units`` map (:func:`regensus.output.units.units_of`): the unit of each
     key it holds, those the result gives itself kept."""
     if getattr(args, "json", False):
         if isinstance(obj, dict):
-            from ..units import with_units_map
+            from ..output.units import with_units_map
 
             obj = with_units_map(obj)
         print(to_json(obj))
@@ -250,7 +250,7 @@ def emit(args, obj, text: str):
 
 def output_path(text: str, allowed: Sequence[str]) -> Path:
     """An output file path with one of the ``allowed`` extensions, checked writable before any
-    work (see :func:`regensus.fileio.check_output`)."""
+    work (see :func:`regensus.io.fileio.check_output`)."""
     path = Path(text)
     if path.suffix.lower() not in allowed:
         raise RegensusInputError(

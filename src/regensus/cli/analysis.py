@@ -6,12 +6,11 @@ import argparse
 
 import numpy as np
 
-from .. import objective as objm
-from .. import params as params_mod
-from ..errors import RegensusInputError
-from ..fileio import staged_directory
-from ..harmonic import SQRT2
-from ..limits import (
+from ..design import objective as objm
+from ..design.objective import FORMS
+from ..io.errors import RegensusInputError
+from ..io.fileio import staged_directory
+from ..io.limits import (
     AMPLITUDE,
     FREQUENCY,
     MAX_ITERATIONS,
@@ -27,7 +26,8 @@ from ..limits import (
     check_budget,
 )
 from ..model import motor
-from ..objective import FORMS
+from ..model import params as params_mod
+from ..model.closed_form import SQRT2
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -46,21 +46,12 @@ from ._common import (
 )
 
 
-def _sensitivity_vehicle(args):
-    """``sensitivity --model NAME [--method oat|local|sobol|all]``: the quarter car's three
-    methods on the vehicle's terms."""
-    from .. import sensitivity as sens
-    from ..fileio import read_toml, write_csv
+def _oat_levels(args, names, replace, unknown: str):
+    """``--factors`` (multiples of the base) and ``--levels NAME=v1,v2,...`` (SI values) of a
+    one-at-a-time study over the parameters ``names``; each level is checked by ``replace``
+    (the parameter set's or the model's) before any work."""
     from ..model.vehicles import field_of
 
-    m = load_vehicle(args)
-    ranges = None
-    if args.ranges:
-        doc = read_toml(args.ranges, "ranges file")
-        ranges = sens.check_model_ranges(m, doc.get("ranges", doc), where=str(args.ranges))
-    freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
-                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
-    methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
     factors = (0.6, 0.8, 1.0, 1.2, 1.4)
     if args.factors is not None:
         factors = tuple(unique(parse_values(args.factors, "--factors", "1", (1e-6, 1e6),
@@ -71,15 +62,34 @@ def _sensitivity_vehicle(args):
         name = name.strip()
         if not sep:
             raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
-        if name not in m.values:
-            raise RegensusInputError(f"--levels: model {m.name!r} has no parameter {name!r}; "
-                                     f"its parameters: {', '.join(m.values)}")
+        if name not in names:
+            raise RegensusInputError(f"--levels: {unknown} {name!r}; valid keys: "
+                                     f"{', '.join(names)}")
         if name in levels:
             raise RegensusInputError(f"--levels {name} is given twice; give it once")
         unit = field_of(name).unit
         levels[name] = unique(parse_values(vals, f"--levels {name}", unit,
                                            max_values=MAX_OAT_LEVELS), f"--levels {name}", unit)
-        m.replace(**{name: levels[name]})  # each level validated before the work
+        replace(**{name: levels[name]})  # each level validated before the work
+    return factors, levels
+
+
+def _sensitivity_vehicle(args):
+    """``sensitivity --model NAME [--method oat|local|sobol|all]``: the quarter car's three
+    methods on the vehicle's terms."""
+    from ..design import sensitivity as sens
+    from ..io.fileio import read_toml, write_csv
+
+    m = load_vehicle(args)
+    ranges = None
+    if args.ranges:
+        doc = read_toml(args.ranges, "ranges file")
+        ranges = sens.check_model_ranges(m, doc.get("ranges", doc), where=str(args.ranges))
+    freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
+    methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
+    factors, levels = _oat_levels(args, m.values, m.replace,
+                                  f"model {m.name!r} has no parameter")
     if m.input_position is not None and len(m.inputs) > 1 and args.speed is None:
         from ..model.general import wheel_delays
 
@@ -122,7 +132,7 @@ def _sensitivity_vehicle(args):
                 text.append(f"    {lab if isinstance(lab, str) else f'{lab:.3g} Hz'}: {cells}")
     if out is not None:
         with staged_directory(out) as stage:
-            from .. import plots
+            from ..output import plots
 
             if oat is not None:
                 write_csv(stage / "sensitivity_oat.csv", oat.columns(),
@@ -148,8 +158,8 @@ def _sensitivity_vehicle(args):
 
 # --- sensitivity -----------------------------------------------------------------------------
 def _cmd_sensitivity(args):
-    from .. import sensitivity as sens
-    from ..fileio import write_csv
+    from ..design import sensitivity as sens
+    from ..io.fileio import write_csv
 
     if args.model != "quarter" or args.preset is not None:
         return _sensitivity_vehicle(args)
@@ -169,25 +179,7 @@ def _cmd_sensitivity(args):
     result: dict = {}
     text = []
     oat = local = None
-    factors = (0.6, 0.8, 1.0, 1.2, 1.4)
-    if args.factors is not None:
-        factors = tuple(unique(parse_values(args.factors, "--factors", "1", (1e-6, 1e6),
-                                            max_values=MAX_OAT_LEVELS), "--factors", "x"))
-    levels = {}
-    for spec in args.levels or []:
-        name, sep, vals = spec.partition("=")
-        name = name.strip()
-        if not sep:
-            raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
-        if name not in params_mod.FIELD_BY_NAME:
-            raise RegensusInputError(f"--levels: unknown key {name!r}; valid keys: "
-                                     f"{', '.join(params_mod.NAMES)}")
-        if name in levels:
-            raise RegensusInputError(f"--levels {name} is given twice; give it once")
-        unit = params_mod.FIELD_BY_NAME[name].unit
-        levels[name] = unique(parse_values(vals, f"--levels {name}", unit,
-                                           max_values=MAX_OAT_LEVELS), f"--levels {name}", unit)
-        p.replace(**{name: levels[name]})  # each level validated before the work
+    factors, levels = _oat_levels(args, params_mod.NAMES, p.replace, "unknown key")
     if "oat" in methods or args.method == "all":
         names = tuple(dict.fromkeys(sens.FIG3_PARAMETERS + tuple(levels)))
         oat = sens.one_at_a_time(p, freq, parameters=names, factors=factors, values=levels,
@@ -220,7 +212,7 @@ def _cmd_sensitivity(args):
             text.append(f"  [{'true ' if c['holds'] else 'FALSE'}] {c['claim']}")
     if out is not None:
         with staged_directory(out) as stage:
-            from .. import plots
+            from ..output import plots
 
             if oat is not None:
                 write_csv(stage / "sensitivity_oat.csv", oat.columns())
@@ -248,7 +240,7 @@ def _parse_bounds(texts, names=None, default: str | None = "c_s",
                   what: str = "design variable") -> dict:
     """``--bounds LO:HI`` (for ``default``) or ``--bounds NAME=LO:HI``, NAME one of ``names``
     (default: the quarter car's design variables)."""
-    from ..objective import DESIGN_VARIABLES, check_bounds
+    from ..design.objective import DESIGN_VARIABLES, check_bounds
 
     names = DESIGN_VARIABLES if names is None else tuple(names)
     out = {}
@@ -328,8 +320,8 @@ def _write_schedule(out, sched):
     """A schedule's CSV and figure into ``out`` (nothing when None)."""
     if out is None:
         return
-    from .. import plots
-    from ..fileio import write_csv
+    from ..io.fileio import write_csv
+    from ..output import plots
 
     with staged_directory(out) as stage:
         write_csv(stage / "damping_schedule.csv", sched.columns())
@@ -338,8 +330,8 @@ def _write_schedule(out, sched):
 
 def _schedule_or_front_vehicle(args, objm, opt):
     """``optimize --model NAME --vars X --schedule LO:HI:N`` or ``--freq F --pareto``."""
-    from .. import pareto
-    from ..fileio import write_csv
+    from ..design import pareto
+    from ..io.fileio import write_csv
 
     m = _vehicle(args)
     variables = tuple(v.strip() for v in args.vars.split(","))
@@ -393,7 +385,7 @@ def _schedule_or_front_vehicle(args, objm, opt):
                                             constraints=limits, speed=args.speed,
                                             policy=args.tire_policy)
     if out is not None:
-        from .. import plots
+        from ..output import plots
 
         with staged_directory(out) as stage:
             write_csv(stage / "pareto_front.csv", front.columns())
@@ -405,8 +397,8 @@ def _schedule_or_front_vehicle(args, objm, opt):
 
 
 def _cmd_optimize(args):
-    from .. import optimize as opt
-    from ..fileio import write_csv
+    from ..design import optimize as opt
+    from ..io.fileio import write_csv
 
     if args.model != "quarter" or args.vehicle_preset is not None:
         return _cmd_optimize_vehicle(args, objm, opt)
@@ -468,7 +460,7 @@ def _cmd_optimize(args):
                      "lower --particles, --iterations or the number of frequencies")
     w = _weights(args, objm, default=objm.WEIGHT_PRESETS["1hz" if f.mean() < 5.5 else "10hz"])
     if args.pareto:
-        from .. import pareto
+        from ..design import pareto
 
         if variables == ("c_s",):
             front = pareto.pareto_front_1d(p, f, (bounds or {}).get("c_s", (50.0, 3000.0)),
@@ -482,7 +474,7 @@ def _cmd_optimize(args):
                                               policy=args.tire_policy)
         if out is not None:
             with staged_directory(out) as stage:
-                from .. import plots
+                from ..output import plots
 
                 write_csv(stage / "pareto_front.csv", front.columns())
                 plots.save(plots.pareto_figure(front), stage / "pareto_front.png")
@@ -522,9 +514,10 @@ def _cmd_optimize(args):
 
 def _optimum_figure(p, f, amplitude, res, weights, out, policy):
     """Fig. 4 for one case: eta and the weighted comfort / road-holding metric against c_s."""
-    from .. import plots
-    from ..fileio import write_csv, write_json
-    from ..harmonic import harmonic_response
+    from ..io.fileio import write_csv, write_json
+    from ..output import plots
+    from ..output.units import with_units_map
+    from ..response.harmonic import harmonic_response
 
     lo, hi = res.bounds.get("c_s", (50.0, 3000.0))
     cs = np.linspace(lo, hi, 600)
@@ -542,7 +535,7 @@ def _optimum_figure(p, f, amplitude, res, weights, out, policy):
     cols = {"c_s [N·s/m]": cs, "eta [1]": eta, f"{key} [{r.UNITS[key]}]": metric}
     with staged_directory(out) as stage:
         write_csv(stage / "damper_curve.csv", cols)
-        write_json(stage / "optimum.json", res.to_dict(), units=True)
+        write_json(stage / "optimum.json", with_units_map(res.to_dict()))
         fig = plots.fig4_figure([dict(
             c_s=cs, eta=eta, metric=metric, metric_label=label,
             limit_rms=None if limit is None else limit / SQRT2,

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import RegensusInputError
-from ..fileio import rows_to_columns, staged_directory, with_units
-from ..limits import (
+from ..io.errors import RegensusInputError
+from ..io.fileio import rows_to_columns, staged_directory, with_units
+from ..io.limits import (
     DAMPING,
     DURATION,
     INDUCTANCE,
@@ -37,7 +37,7 @@ from ._common import (
 # --- simulate / bench / compare ---------------------------------------------------------------
 def _parse_load(text):
     """``short``, ``resistor:R`` (Ω) or ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]``."""
-    from ..harvester import Supercap
+    from ..response.harvester import Supercap
 
     kind, _, rest = text.partition(":")
     if kind == "short" and not rest:
@@ -59,9 +59,9 @@ def _parse_load(text):
 def _simulate_vehicle(args):
     """``simulate --model NAME --road-class C --speed V --duration T``: a seeded ISO 8608
     realisation through any vehicle model, exact by superposition."""
-    from .. import random_road as rr
-    from ..fileio import write_csv
-    from ..timedomain_vehicle import multisine_history
+    from ..io.fileio import write_csv
+    from ..response import random_road as rr
+    from ..response.timedomain_vehicle import multisine_history
 
     if args.road or args.road_file:
         return _simulate_vehicle_sampled(args)
@@ -121,9 +121,9 @@ def _simulate_vehicle(args):
 
 def _simulate_vehicle_sampled(args):
     """``simulate --model NAME --road bump:...|sweep:... | --road-file F --speed V``."""
-    from .. import road as road_mod
-    from .. import timedomain as td
-    from ..timedomain_vehicle import simulate_sampled
+    from ..response import timedomain as td
+    from ..response.timedomain_vehicle import simulate_sampled
+    from ..roads import signals as road_mod
 
     if args.road_class is not None:
         raise RegensusInputError("give one road: --road, --road-file or --road-class")
@@ -148,7 +148,7 @@ def _simulate_vehicle_sampled(args):
         if args.ct_rule != "dominant":
             raise RegensusInputError("sine segments hold the tire law at each segment's own "
                                      "frequency: --ct-rule is for sampled roads")
-        from ..timedomain_vehicle import simulate_segments_vehicle
+        from ..response.timedomain_vehicle import simulate_segments_vehicle
 
         sim = simulate_segments_vehicle(m, segments, speed=args.speed, dt=args.dt,
                                         policy=args.tire_policy)
@@ -176,7 +176,7 @@ def _simulate_vehicle_sampled(args):
 
 def _vehicle_result(args, m, sim, label, how, out):
     """Report a vehicle model's simulation: energy per element, books, comfort; CSV."""
-    from ..fileio import write_csv
+    from ..io.fileio import write_csv
 
     e = sim.energy
     comfort = sim.acceleration(m.comfort_dof)
@@ -208,8 +208,8 @@ def _vehicle_result(args, m, sim, label, how, out):
 
 def _harvest_vehicle(args, m, road, cap, ct_frequency, out):
     """The rectifier and supercapacitor on every motor of a vehicle model."""
-    from ..fileio import write_csv
-    from ..timedomain_vehicle import harvest_sampled
+    from ..io.fileio import write_csv
+    from ..response.timedomain_vehicle import harvest_sampled
 
     h = harvest_sampled(m, road.t, road.z_g, cap, speed=args.speed,
                         c_t_frequency=ct_frequency, policy=args.tire_policy,
@@ -244,9 +244,9 @@ def _harvest_vehicle(args, m, road, cap, ct_frequency, out):
 
 
 def _cmd_simulate(args):
-    from .. import road as road_mod
-    from .. import timedomain as td
-    from ..fileio import write_csv
+    from ..io.fileio import write_csv
+    from ..response import timedomain as td
+    from ..roads import signals as road_mod
 
     if args.model != "quarter" or args.preset is not None:
         return _simulate_vehicle(args)
@@ -263,7 +263,7 @@ def _cmd_simulate(args):
         road = road_mod.load_road_csv(args.road_file)
     inductance = args.inductance
     if kind == "supercap":
-        from ..harvester import simulate_supercap_road
+        from ..response.harvester import simulate_supercap_road
 
         result = simulate_supercap_road(p, road, load, args.dt, args.ct_rule, args.tire_policy,
                                         progress=not args.json, inductance=inductance)
@@ -294,7 +294,7 @@ def _cmd_simulate(args):
                         "energy_balance_relative": "1"}}
     if out is not None:
         with staged_directory(out) as stage:
-            from .. import plots
+            from ..output import plots
 
             cols = {"t [s]": sim.t, "z_g [m]": sim.z_g, "z_s [m]": sim.z_s, "z_t [m]": sim.z_t,
                     "body_acc [m/s^2]": sim.body_acc, "tire_load [N]": sim.tire_load,
@@ -362,19 +362,27 @@ def _segments_text(result):
     return "\n".join(lines)
 
 
-def _cmd_bench(args):
-    from .. import bench as bench_mod
-    from ..fileio import write_csv
-
-    vehicle = args.model != "quarter" or args.preset is not None
-    if vehicle:
-        p = load_vehicle(args)
-    else:
+def _rig(args):
+    """What stands on the rig: ``(True, model)`` for ``--model NAME`` (every wheel shaken, a
+    speed checked against its range), ``(False, Params)`` for the quarter car's one wheel."""
+    if args.model != "quarter" or args.preset is not None:
+        m = load_vehicle(args)
         if args.speed is not None:
-            raise RegensusInputError(f"--speed {args.speed:g} m/s is for a vehicle model's rig "
-                                     "(--model half|full|...); the quarter car's rig has one "
-                                     "wheel")
-        p = load_params(args)
+            from ..model.general import wheel_delays
+
+            wheel_delays(m, args.speed)  # the speed's range, before any work
+        return True, m
+    if args.speed is not None:
+        raise RegensusInputError(f"--speed {args.speed:g} m/s is for a vehicle model's rig "
+                                 "(--model half|full|...); the quarter car's rig has one wheel")
+    return False, load_params(args)
+
+
+def _cmd_bench(args):
+    from ..io.fileio import write_csv
+    from ..response import bench as bench_mod
+
+    vehicle, p = _rig(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
     if args.dampers is not None:
         d = unique(parse_values(args.dampers, "--dampers", "N·s/m", DAMPING,
@@ -388,10 +396,6 @@ def _cmd_bench(args):
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
     if vehicle:
-        from ..model.general import wheel_delays
-
-        if args.speed is not None:
-            wheel_delays(p, args.speed)  # the speed's range, before any work
         bench_mod.check_bench_vehicle(p, *bench_mod.grid(protocol), protocol,
                                       policy=args.tire_policy)
     else:
@@ -400,14 +404,14 @@ def _cmd_bench(args):
                               speed=args.speed)
     if out is not None:
         with staged_directory(out) as stage:
-            from .. import plots
+            from ..output import plots
 
             write_csv(stage / "bench.csv", res.columns())
             plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
             rows = res.fig8_rows()
             plots.save(plots.fig8_figure(rows), stage / "fig8_linear_vs_bench.png")
     if args.synthetic:
-        from ..measured import synthetic_measurements
+        from ..response.measured import synthetic_measurements
 
         syn = synthetic_measurements(res, args.seed, args.noise)
         write_csv(args.synthetic, rows_to_columns(syn), notes=[
@@ -440,34 +444,22 @@ def _cmd_bench(args):
 
 
 def _cmd_compare(args):
-    from .. import bench as bench_mod
-    from .. import measured
-    from ..fileio import write_csv
+    from ..io.fileio import write_csv
+    from ..response import bench as bench_mod
+    from ..response import measured
 
-    vehicle = args.model != "quarter" or args.preset is not None
-    if vehicle:
-        p = load_vehicle(args)
-    else:
-        if args.speed is not None:
-            raise RegensusInputError(f"--speed {args.speed:g} m/s is for a vehicle model's rig "
-                                     "(--model half|full|...); the quarter car's rig has one "
-                                     "wheel")
-        p = load_params(args)
+    vehicle, p = _rig(args)
     protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
     out = output_folder(args.out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
     if vehicle:
-        from ..model.general import wheel_delays
-
-        if args.speed is not None:
-            wheel_delays(p, args.speed)
         f = [r["frequency"] for r in meas.rows]
         bench_mod.check_bench_vehicle(p, f, [r["c_s"] for r in meas.rows], protocol,
                                       policy=args.tire_policy)
     res = measured.compare(p, meas, protocol, policy=args.tire_policy, speed=args.speed)
     if out is not None:
         with staged_directory(out) as stage:
-            from .. import plots
+            from ..output import plots
 
             rows = res["rows"]
             write_csv(stage / "comparison.csv",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..errors import RegensusInputError
+from ..io.errors import RegensusInputError
 from ._common import JSON_HELP, emit, output_folder, path_type, whole
 
 
@@ -21,7 +21,7 @@ def _cmd_explore(args):
 
 
 def _run(args, spec_path):
-    from ..explore import explore, load_spec
+    from ..design.explore import explore, load_spec
 
     if args.out is None:
         raise RegensusInputError("explore SPEC.toml needs --out STORE.zarr")
@@ -44,7 +44,7 @@ def _run(args, spec_path):
         lines.append(f"  computed {r['computed']} chunks ({r['skipped']} already in the store) "
                      f"in {r['seconds']:.1f} s, about {rate:.3g} points/s")
     if r["errors"]:
-        from ..explore.store import errors_path
+        from ..design.explore.store import errors_path
 
         lines.append(f"  {r['errors']} points failed: NaN in the store, their errors in "
                      f"{errors_path(out)}")
@@ -53,7 +53,7 @@ def _run(args, spec_path):
 
 
 def _summarise(args, store):
-    from ..explore import summarise
+    from ..design.explore import summarise
 
     pareto = [p for p in args.pareto.split(",")] if args.pareto else None
     s = summarise(store, objective=args.objective, constraints=args.constraint or [],
@@ -77,8 +77,8 @@ def _summarise(args, store):
         cells = ", ".join(f"{p} {v['ST']:.2f}" for p, v in per.items())
         lines.append(f"  Sobol total indices of {o}: {cells}")
     if out is not None:
-        from .. import plots
-        from ..fileio import staged_directory, write_json
+        from ..io.fileio import staged_directory, write_json
+        from ..output import plots
 
         with staged_directory(out) as stage:
             write_json(stage / "summary.json", s.to_dict())

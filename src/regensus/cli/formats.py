@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-from ..errors import RegensusInputError
+from ..io.errors import RegensusInputError
 from ._common import JSON_HELP, emit
 
 
 def _cmd_formats(args):
-    from ..formats import FORMATS
+    from ..output.formats import FORMATS
 
     if args.name is None:
         if args.example:
@@ -32,7 +32,7 @@ def _cmd_formats(args):
 
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
-    from ..formats import FORMATS
+    from ..output.formats import FORMATS
 
     sp = sub.add_parser("formats", help="the input file formats, each with a minimal example")
     sp.add_argument("name", nargs="?", choices=list(FORMATS),

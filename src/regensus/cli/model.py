@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import params as params_mod
-from ..errors import RegensusInputError
-from ..limits import (
+from ..io.errors import RegensusInputError
+from ..io.limits import (
     AMPLITUDE,
     DAMPING,
     FREQUENCY,
@@ -18,6 +17,7 @@ from ..limits import (
     SWEEP_NPZ_BYTES_PER_POINT,
     check_budget,
 )
+from ..model import params as params_mod
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -34,7 +34,7 @@ from ._common import (
 
 # --- harmonic --------------------------------------------------------------------------------
 def _cmd_harmonic(args):
-    from ..harmonic import ETA_UNDEFINED, harmonic_response
+    from ..response.harmonic import ETA_UNDEFINED, harmonic_response
 
     if args.model != "quarter" or args.preset is not None:
         return _harmonic_vehicle(args)
@@ -96,7 +96,7 @@ def _harmonic_vehicle(args):
 # --- sweep -----------------------------------------------------------------------------------
 def _sweep_vehicle(args):
     """``sweep --model NAME``: the general solver over frequency x the model's parameters."""
-    from ..fileio import write_csv_chunks
+    from ..io.fileio import write_csv_chunks
     from ..model import harmonic_general
 
     m = load_vehicle(args)
@@ -168,8 +168,8 @@ def _sweep_vehicle(args):
 
 
 def _cmd_sweep(args):
-    from ..fileio import write_csv_chunks, write_npz
-    from ..harmonic import HarmonicResponse, harmonic_response
+    from ..io.fileio import write_csv_chunks, write_npz
+    from ..response.harmonic import HarmonicResponse, harmonic_response
 
     if args.model != "quarter" or args.preset is not None:
         return _sweep_vehicle(args)
@@ -254,7 +254,7 @@ def _cmd_sweep(args):
 
 def _sweep_labelled(args, p, freq, sweeps, out, points):
     """``sweep --out FILE.nc|FILE.parquet``: the labelled grid, through xarray or pandas."""
-    from ..harmonic import sweep
+    from ..response.harmonic import sweep
 
     r = sweep(p, freq, amplitude=args.amplitude, policy=args.tire_policy, **sweeps)
     _write_labelled(args, r, out, points, {"frequency": freq.size,
@@ -263,7 +263,7 @@ def _sweep_labelled(args, p, freq, sweeps, out, points):
 
 def _write_labelled(args, result, out, points, axes):
     """Write a labelled result as NetCDF (its dataset) or Parquet (its tidy frame)."""
-    from ..fileio import write_netcdf, write_parquet
+    from ..io.fileio import write_netcdf, write_parquet
 
     if out.suffix.lower() == ".nc":
         ds = result.to_xarray()
@@ -301,7 +301,7 @@ def _cmd_params(args):
 
 # --- tire law --------------------------------------------------------------------------------
 def _cmd_tire_fit(args):
-    from ..tire import fit_tire_damping, load_tire_data
+    from ..model.tire import fit_tire_damping, load_tire_data
 
     f, c = load_tire_data(args.data)
     fit = fit_tire_damping(f, c)

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from ..errors import RegensusInputError
-from ..fileio import rows_to_columns, staged_directory, with_units
-from ..limits import DAMPING, FREQUENCY, GD0, MAX_LINES, SPEED, WAVINESS
+from ..io.errors import RegensusInputError
+from ..io.fileio import rows_to_columns, staged_directory, with_units
+from ..io.limits import DAMPING, FREQUENCY, GD0, MAX_LINES, SPEED, WAVINESS
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -28,7 +28,7 @@ def _speed(args):
 
 
 def _band(args):
-    from ..random_road import DEFAULT_BAND, check_band
+    from ..roads.iso8608 import DEFAULT_BAND, check_band
 
     if not args.band:
         return DEFAULT_BAND
@@ -81,7 +81,7 @@ def _random_road_vehicle(args):
 
 
 def _cmd_random_road(args):
-    from .. import random_road as rr
+    from ..response import random_road as rr
 
     if args.model != "quarter" or args.preset is not None:
         if (args.gd0 is None) == (args.road_class is None):
@@ -107,8 +107,8 @@ def _cmd_random_road(args):
     lines.append(f"  wheel lift-off probability (Gaussian tire force): "
                  f"{d['lift_off_probability']:.3g}")
     if out is not None:
-        from .. import plots
-        from ..fileio import write_csv
+        from ..io.fileio import write_csv
+        from ..output import plots
 
         sm = rr.speed_map(p, band=_band(args), policy=args.tire_policy)
         dm = rr.damper_map(p, speed=_speed(args), band=_band(args), policy=args.tire_policy)
@@ -128,8 +128,8 @@ def _cmd_random_road(args):
 
 
 def _cmd_route(args):
-    from .. import random_road as rr
-    from ..fileio import write_csv
+    from ..io.fileio import write_csv
+    from ..response import random_road as rr
 
     out = output_folder(args.out)
     segs = rr.load_route(args.route)
@@ -172,7 +172,7 @@ def _load_road(path, m=None, track_width=1.5, path_v=None):
     ``path_v`` (default the left one, half a track width left of the reference line)."""
     import numpy as np
 
-    from ..profile import load_profile
+    from ..roads.profiles import load_profile
 
     lateral = None
     if m is not None and str(path).lower().endswith(".crg"):
@@ -188,7 +188,7 @@ def _load_road(path, m=None, track_width=1.5, path_v=None):
 def _ct_at(text):
     import argparse
 
-    from ..trip import CT_RULES
+    from ..response.trip import CT_RULES
 
     if text in CT_RULES:
         return text
@@ -206,7 +206,7 @@ def _cmd_road(args):
 
 
 def _road_classify(args):
-    from ..classify import ISO_BAND, classify
+    from ..roads.classify import ISO_BAND, classify
 
     if args.file is None:
         raise RegensusInputError("road classify needs a road file: regensus road classify "
@@ -228,8 +228,8 @@ def _road_classify(args):
              f"{res.smoothing} bands, Welch segments of {res.segment} samples"]
     lines += [f"  note: {n}" for n in prof.notes]
     if out is not None:
-        from .. import plots
-        from ..fileio import write_csv, write_json
+        from ..io.fileio import write_csv, write_json
+        from ..output import plots
 
         with staged_directory(out) as stage:
             write_json(stage / "classification.json", d)
@@ -243,7 +243,7 @@ def _road_classify(args):
 def _road_realise(args):
     from pathlib import Path
 
-    from ..profile import CRG_FORMATS, realise_profile, write_crg, write_profile_csv
+    from ..roads.profiles import CRG_FORMATS, realise_profile, write_crg, write_profile_csv
 
     if args.file is None:
         raise RegensusInputError("road realise needs an output file: regensus road realise "
@@ -254,7 +254,7 @@ def _road_realise(args):
         raise RegensusInputError(f"road realise {args.file!r}: write a .crg or a .csv")
     if args.format not in CRG_FORMATS:
         raise RegensusInputError(f"--format {args.format!r}: one of {', '.join(CRG_FORMATS)}")
-    from ..fileio import check_output
+    from ..io.fileio import check_output
 
     check_output(path, "file")
     if not path.name.lower().startswith("synthetic"):
@@ -276,8 +276,8 @@ def _road_realise(args):
 
 
 def _cmd_drive(args):
-    from ..events import parse_event
-    from ..trip import drive, load_speed_trace
+    from ..response.trip import drive, load_speed_trace
+    from ..roads.events import parse_event
 
     out = output_folder(args.out)
     if (args.speed is None) == (args.speed_trace is None):
@@ -311,8 +311,8 @@ def _cmd_drive(args):
                      "power heats its own coil; set R_L > 0 to harvest")
     lines += [f"  note: {n}" for n in s["notes"]]
     if out is not None:
-        from .. import plots
-        from ..fileio import write_csv, write_json
+        from ..io.fileio import write_csv, write_json
+        from ..output import plots
 
         cols = {"time [s]": trip.t, "position [m]": trip.position, "speed [m/s]": trip.speed}
         for j, w in enumerate(m.inputs):
@@ -373,8 +373,8 @@ def register(sub):
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_route)
 
-    from ..classify import SMOOTHING
-    from ..profile import SPACING
+    from ..roads.classify import SMOOTHING
+    from ..roads.profiles import SPACING
 
     sp = sub.add_parser("road", help="measured roads: ISO 8608 classification, synthetic "
                         "profiles")

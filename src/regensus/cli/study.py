@@ -15,7 +15,7 @@ from ._common import (
 
 # --- reproduce -------------------------------------------------------------------------------
 def _cmd_reproduce(args):
-    from ..reproduce import reproduce
+    from ..output.reproduce import reproduce
 
     p = load_params(args)
     output_folder(args.out)

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import RegensusInputError
-from ..tire import check_frequency
+from ..io.errors import RegensusInputError
+from .tire import check_frequency
 from .vehicles import VehicleModel
 
 __all__ = [
@@ -187,7 +187,7 @@ def export(model: VehicleModel, path, fmt: str | None = None, frequency: float =
     import io
     from pathlib import Path
 
-    from ..fileio import write_bytes
+    from ..io.fileio import write_bytes
 
     fmt = (fmt or Path(path).suffix.lstrip(".")).lower()
     if fmt not in ("npz", "mat"):

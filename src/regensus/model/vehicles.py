@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import RegensusInputError
-from ..params import FIELD_BY_NAME, Field, check_field
+from ..io.errors import RegensusInputError
+from .params import FIELD_BY_NAME, Field, check_field
 
 __all__ = [
     "VehicleModel",
@@ -77,7 +77,7 @@ def field_of(name: str) -> Field:
 
     Returns
     -------
-    regensus.params.Field
+    regensus.model.params.Field
         Its unit, description and allowed range.
     """
     if name in EXTRA_FIELDS:
@@ -175,8 +175,8 @@ class VehicleModel:
     def coefficient(self, element: Element, frequency=None, policy: str = "warn"):
         """The element's stiffness [N/m] and damping [N·s/m] as ``(k, c)``; a tire's damping
         is the law at ``frequency`` [Hz] (the one place ``c_t(f)`` is evaluated)."""
-        from ..tire import tire_damping
         from .motor import c_eq
+        from .tire import tire_damping
 
         v = self.values
         keys = element.keys
@@ -266,7 +266,7 @@ class VehicleModel:
         frequency; each mode's tires damp with the law at the mode's own frequency (a fixed
         point, iterated until it holds to ``rtol``). Parameters may be arrays: the results then
         have their broadcast shape plus a last axis of the modes."""
-        from ..limits import FREQUENCY
+        from ..io.limits import FREQUENCY
 
         n = len(self.dofs)
         # a trailing axis for the modes: each mode gets its own tire damping
@@ -566,7 +566,7 @@ def load_preset(name: str) -> dict:
         ``model``, ``name``, ``source``, ``values`` (name -> SI value) and ``sources`` (name ->
         where the value comes from).
     """
-    from ..fileio import read_toml
+    from ..io.fileio import read_toml
 
     path = PRESET_DIR / f"{name}.toml"
     if not path.is_file():

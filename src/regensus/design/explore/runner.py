@@ -1,0 +1,251 @@
+"""Running an exploration on Dask: chunks of design points as tasks, streamed into the store.
+
+The points are split into chunks; each chunk is one task (:func:`run_chunk`) on a
+``dask.distributed`` cluster: a local one of worker processes by default, or an existing one
+given by its address. The process that submitted the tasks writes each finished chunk into
+the Zarr store and records it in the manifest, so the workers need no access to the store and
+a rerun computes only the chunks the manifest lacks. A worker that dies has its tasks
+recomputed by Dask; a point whose analysis raises is NaN in the store with its error in
+``errors.json``.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+from ...io.errors import RegensusInputError
+
+__all__ = ["explore", "run_chunk", "evaluate_points", "default_chunk", "CONNECT_TIMEOUT"]
+
+#: how long to wait for a scheduler [s]
+CONNECT_TIMEOUT = 10.0
+#: points per task by analysis: about 0.2 s of work or more, so that Dask's per-task cost
+#: (a few ms) stays under 5 % of it
+CHUNK = {"harmonic": 65536, "random_road": 8, "timedomain": 2, "bench": 1, "trip": 1}
+
+
+def default_chunk(spec, points: int, workers: int) -> int:
+    """Points per task: the analysis's (:data:`CHUNK`), fewer when that would leave fewer
+    than two tasks per worker.
+
+    Parameters
+    ----------
+    spec : Spec
+    points : int
+    workers : int
+
+    Returns
+    -------
+    int
+    """
+    return int(max(1, min(CHUNK[spec.analysis], -(-points // (2 * max(1, workers))))))
+
+
+def evaluate_points(spec, points, offset: int = 0):
+    """The spec's analysis at ``points``, point by point where a vectorised call fails.
+
+    Parameters
+    ----------
+    spec : Spec
+    points : numpy.ndarray
+        Shape (n, parameters) [SI units].
+    offset : int
+        Index of the first point (for the error table).
+
+    Returns
+    -------
+    outputs : dict
+        Output -> array over the points (NaN where a point failed).
+    errors : dict
+        Point index -> ``"ErrorType: message"``.
+    """
+    from .analyses import ANALYSES
+
+    analysis = ANALYSES[spec.analysis]
+    model = spec.base_model()
+    n = points.shape[0]
+    nf = len(spec.settings["frequency"]) if analysis.per_frequency else None
+    shape = (n, nf) if nf else (n,)
+
+    def one_call(rows):
+        values = {k: points[rows, j] for j, k in enumerate(spec.names)}
+        out = analysis.evaluate(model, values, spec.settings)
+        m = len(rows)
+        return {k: np.broadcast_to(np.asarray(out[k], float), (m, nf) if nf else (m,))
+                for k in spec.outputs}
+
+    errors = {}
+    try:
+        return one_call(np.arange(n)), errors
+    except Exception:  # noqa: BLE001 - isolate the failing points, keep the others
+        pass
+    result = {k: np.full(shape, np.nan) for k in spec.outputs}
+    for i in range(n):
+        try:
+            got = one_call(np.array([i]))
+        except Exception as exc:  # noqa: BLE001 - every failure is recorded, none is fatal
+            text = str(exc).splitlines()[0] if str(exc) else ""
+            errors[offset + i] = f"{type(exc).__name__}: {text}"
+            continue
+        for k in spec.outputs:
+            result[k][i] = got[k][0]
+    return result, errors
+
+
+def run_chunk(spec, index: int, points):
+    """One task: evaluate a chunk of design points.
+
+    Parameters
+    ----------
+    spec : Spec
+    index : int
+        The chunk's number.
+    points : numpy.ndarray
+        The chunk's points, shape (n, parameters).
+
+    Returns
+    -------
+    tuple
+        ``(index, outputs, errors, seconds)``.
+    """
+    import warnings
+
+    start = time.perf_counter()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the tire policy's notes, once per point: not news
+        outputs, errors = evaluate_points(spec, points, offset=index * points.shape[0])
+    return index, outputs, errors, time.perf_counter() - start
+
+
+def _client(scheduler, workers):
+    """A ``distributed.Client``: of an existing cluster, or of a new local one."""
+    from distributed import Client, LocalCluster
+
+    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if address:
+        try:
+            return Client(address, timeout=CONNECT_TIMEOUT), None
+        except (OSError, TimeoutError) as exc:
+            raise RegensusInputError(f"scheduler {address!r} cannot be reached within "
+                                     f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}); start it, "
+                                     "or omit --scheduler for a local cluster") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=":0")
+    return Client(cluster), cluster
+
+
+def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int | None = None,
+            progress: bool = False, stop_after: int | None = None, client=None,
+            on_chunk=None) -> dict:
+    """Run an exploration into a Zarr store, resuming where an earlier run stopped.
+
+    Parameters
+    ----------
+    spec : Spec
+        From :func:`regensus.design.explore.load_spec`.
+    store : str or path-like
+        The ``.zarr`` folder: created, or resumed if it holds the same spec.
+    scheduler : str, optional
+        Address of an existing ``dask.distributed`` scheduler (``tcp://HOST:8786``); default
+        ``DASK_SCHEDULER_ADDRESS``, else a local cluster.
+    workers : int, optional
+        Worker processes of the local cluster (default: the CPUs).
+    chunk : int, optional
+        Points per task (default :func:`default_chunk`; a resumed store keeps its own).
+    progress : bool
+        A progress bar: chunks done, points per second, time left.
+    stop_after : int, optional
+        Stop after this many chunks (to test resuming).
+    client : distributed.Client, optional
+        A client to use instead of making one.
+    on_chunk : callable, optional
+        Called with the running report after each chunk is written (tests use it to kill a
+        worker mid-run).
+
+    Returns
+    -------
+    dict
+        ``points``, ``chunks``, ``computed`` (chunks run now), ``skipped`` (already done),
+        ``errors`` (failed points so far), ``seconds``, ``task_seconds`` (summed work of the
+        tasks) and the ``dashboard`` address of a distributed scheduler.
+
+    References
+    ----------
+    .. [1] Dask Development Team, Dask: Library for dynamic task scheduling (2016),
+       https://dask.org; ``distributed.Client.submit`` and ``as_completed``.
+    .. [2] Zarr, https://zarr.dev; written through ``xarray.Dataset.to_zarr(region=...)``.
+    """
+    from .store import create_store, manifest_path, open_manifest, write_chunk
+
+    points = spec.points()
+    n = points.shape[0]
+    workers = int(workers or os.cpu_count() or 1)
+    if chunk is None and manifest_path(store).exists():  # a resumed store keeps its chunk
+        chunk = open_manifest(store).get("chunk")
+    chunk = int(chunk or spec.chunk or default_chunk(spec, n, workers))
+    own = None
+    if client is None:  # reach the cluster first: an unreachable one leaves no store behind
+        client, own = _client(scheduler, workers)
+    bar = None
+    try:
+        done = create_store(store, spec, points, chunk)
+        n_chunks = -(-n // chunk)
+        todo = [i for i in range(n_chunks) if i not in done]
+        report = {"points": n, "chunks": n_chunks, "chunk": chunk, "computed": 0,
+                  "skipped": n_chunks - len(todo), "errors": 0, "seconds": 0.0,
+                  "task_seconds": 0.0, "dashboard": None}
+        if not todo:
+            report["errors"] = len(_errors(store))
+            return report
+        from .analyses import ANALYSES
+
+        per_frequency = ANALYSES[spec.analysis].per_frequency
+        start = time.perf_counter()
+        if scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS"):
+            report["dashboard"] = client.dashboard_link
+        from distributed import as_completed
+
+        futures = [client.submit(run_chunk, spec, i, points[i * chunk:(i + 1) * chunk],
+                                 key=f"regensus-{spec.digest()}-{i}", retries=1)
+                   for i in todo]
+        if progress:
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(todo), unit="chunk", desc="explore", dynamic_ncols=True,
+                       disable=None)  # on a terminal only
+        for fut in as_completed(futures):
+            index, outputs, errors, secs = fut.result()
+            write_chunk(store, index, chunk, outputs, errors, per_frequency)
+            report["computed"] += 1
+            report["errors"] += len(errors)
+            report["task_seconds"] += secs
+            if bar is not None:
+                rate = report["computed"] * chunk / (time.perf_counter() - start)
+                bar.set_postfix_str(f"{rate:.3g} points/s")
+                bar.update(1)
+            if on_chunk is not None:
+                on_chunk(report)
+            if stop_after is not None and report["computed"] >= stop_after:
+                for f in futures:
+                    f.cancel()
+                break
+    finally:
+        if bar is not None:
+            bar.close()
+        if own is not None:
+            client.close()
+            own.close()
+    report["seconds"] = time.perf_counter() - start
+    report["errors"] = len(_errors(store))
+    return report
+
+
+def _errors(store):
+    import json
+
+    from .store import errors_path
+
+    return json.loads(errors_path(store).read_text())

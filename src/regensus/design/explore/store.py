@@ -1,0 +1,255 @@
+"""The exploration's Zarr store: one variable per output on the ``point`` axis (and
+``frequency`` for the harmonic analysis), the design parameters as coordinates, units in
+``attrs``; the spec, its hash, the seed and the version in the store's attributes; and, beside
+the store (so that the store itself stays pure Zarr for every reader), a manifest of the
+completed chunks (``NAME.zarr.manifest.json``) and the errors of failed points
+(``NAME.zarr.errors.json``), both written atomically by the process that writes the store.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ...io.errors import RegensusInputError
+
+__all__ = ["create_store", "open_manifest", "write_chunk", "read_store", "manifest_path",
+           "errors_path", "MANIFEST", "ERRORS"]
+
+MANIFEST = "manifest.json"
+ERRORS = "errors.json"
+
+
+def manifest_path(store) -> Path:
+    """The manifest of ``store``: ``NAME.zarr.manifest.json`` beside it.
+
+    Parameters
+    ----------
+    store : str or path-like
+        The ``.zarr`` folder.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    store = Path(store)
+    return store.with_name(f"{store.name}.{MANIFEST}")
+
+
+def errors_path(store) -> Path:
+    """The errors of ``store``: ``NAME.zarr.errors.json`` beside it.
+
+    Parameters
+    ----------
+    store : str or path-like
+        The ``.zarr`` folder.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    store = Path(store)
+    return store.with_name(f"{store.name}.{ERRORS}")
+
+
+def _quiet():
+    """Zarr notes that the store's manifest and errors files are not Zarr arrays: they are
+    ours, and that is as it should be."""
+    import contextlib
+    import warnings
+
+    @contextlib.contextmanager
+    def ctx():
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message=".*not recognized as a component of a "
+                                    "Zarr hierarchy")
+            warnings.filterwarnings("ignore", message=".*[Cc]onsolidated metadata")
+            yield
+
+    return ctx()
+
+
+def _template(spec, points, chunk):
+    from ... import __version__
+    from ...io.labelled import dataset, var
+    from ...model.vehicles import field_of
+    from .analyses import ANALYSES
+
+    analysis = ANALYSES[spec.analysis]
+    units = analysis.outputs(spec.base_model(), spec.settings)
+    n = points.shape[0]
+    coords = {"point": var(("point",), np.arange(n), "1", "design point")}
+    for j, name in enumerate(spec.names):
+        f = field_of(name)
+        coords[name] = var(("point",), points[:, j], f.unit, f.description)
+    variables = {}
+    if analysis.per_frequency:
+        f = np.asarray(spec.settings["frequency"], float)
+        coords["frequency"] = var(("frequency",), f, "Hz", "excitation frequency")
+        for k in spec.outputs:
+            variables[k] = var(("point", "frequency"), np.full((n, f.size), np.nan), units[k], k)
+    else:
+        for k in spec.outputs:
+            variables[k] = var(("point",), np.full(n, np.nan), units[k], k)
+    ds = dataset(variables, coords, {
+        "title": f"regensus exploration: {spec.analysis} of the {spec.model} model",
+        "spec": spec.raw, "spec_hash": spec.digest(), "seed": spec.seed,
+        "sampling": spec.method, "regensus_version": __version__, "chunk": chunk})
+    for k in list(ds.data_vars) + list(spec.names):
+        ds[k].encoding["chunks"] = (chunk,) + ds[k].shape[1:]
+    return ds
+
+
+def create_store(path, spec, points, chunk: int):
+    """Create the store (or check the one there belongs to ``spec``).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The ``.zarr`` folder.
+    spec : Spec
+    points : numpy.ndarray
+        The design points, shape (points, parameters).
+    chunk : int
+        Points per chunk (and per Zarr chunk: each task writes whole chunks).
+
+    Returns
+    -------
+    set of int
+        The chunks already complete (empty for a new store).
+    """
+    path = Path(path)
+    if path.exists():
+        if not manifest_path(path).exists():  # made, then killed before its manifest
+            _adopt(path, spec, points, chunk)
+        manifest = open_manifest(path)
+        if manifest.get("spec_hash") != spec.digest():
+            raise RegensusInputError(f"store {str(path)!r} belongs to another spec (hash "
+                                     f"{manifest.get('spec_hash')}, this spec's is "
+                                     f"{spec.digest()}); give a new --out or the same spec")
+        if manifest.get("chunk") != chunk or manifest.get("points") != points.shape[0]:
+            raise RegensusInputError(f"store {str(path)!r} was written in chunks of "
+                                     f"{manifest.get('chunk')} points; rerun with --chunk "
+                                     f"{manifest.get('chunk')}")
+        return set(manifest.get("done", []))
+    from ...io.fileio import atomic_directory
+
+    with atomic_directory(path) as tmp:
+        with _quiet():
+            _template(spec, points, chunk).to_zarr(tmp, mode="w", consolidated=False)
+    _write_json(errors_path(path), {})
+    _write_json(manifest_path(path), {"spec_hash": spec.digest(), "chunk": chunk,
+                                      "points": int(points.shape[0]), "done": []})
+    return set()
+
+
+def _adopt(path, spec, points, chunk):
+    """A store whose manifest is missing: if it is a regensus store, start its manifest
+    afresh (no chunk counted as done: they are recomputed); otherwise refuse it."""
+    import xarray as xr
+
+    try:
+        with _quiet():
+            attrs = xr.open_zarr(path, consolidated=False).attrs
+    except Exception:  # noqa: BLE001 - whatever is there, it is not our store
+        attrs = {}
+    if "spec_hash" not in attrs:
+        raise RegensusInputError(f"{str(path)!r} exists and is not a regensus exploration "
+                                 "store; give a new --out")
+    _write_json(errors_path(path), {})
+    _write_json(manifest_path(path), {"spec_hash": attrs["spec_hash"],
+                                      "chunk": int(attrs.get("chunk", chunk)),
+                                      "points": int(points.shape[0]), "done": []})
+
+
+def open_manifest(path) -> dict:
+    """The manifest of a store.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    dict
+        ``spec_hash``, ``chunk``, ``points`` and ``done`` (the completed chunks).
+    """
+    path = Path(path)
+    file = manifest_path(path)
+    if not file.is_file():
+        raise RegensusInputError(f"{str(path)!r} is not a regensus exploration store (no "
+                                 f"{file.name} beside it)")
+    try:
+        return json.loads(file.read_text())
+    except ValueError as exc:
+        raise RegensusInputError(f"{file}: not valid JSON ({exc})") from None
+
+
+def _write_json(path, doc):
+    from ...io.fileio import write_json
+
+    write_json(path, doc)
+
+
+def write_chunk(path, index: int, chunk: int, outputs: dict, errors: dict, per_frequency):
+    """Write one completed chunk into the store, then record it in the manifest.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The store.
+    index : int
+        The chunk's number.
+    chunk : int
+        Points per chunk.
+    outputs : dict
+        Output -> array over the chunk's points.
+    errors : dict
+        Point -> error message of the points that failed.
+    per_frequency : bool
+        The outputs have a frequency axis.
+    """
+    import xarray as xr
+
+    path = Path(path)
+    n = next(iter(outputs.values())).shape[0]
+    lo = index * chunk
+    dims = ("point", "frequency") if per_frequency else ("point",)
+    ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, v in outputs.items()})
+    with _quiet():
+        ds.to_zarr(path, region={"point": slice(lo, lo + n)}, mode="r+", consolidated=False)
+    manifest = open_manifest(path)
+    done = set(manifest["done"])
+    done.add(int(index))
+    manifest["done"] = sorted(done)
+    if errors:
+        errs = json.loads(errors_path(path).read_text())
+        errs.update({str(k): v for k, v in errors.items()})
+        _write_json(errors_path(path), errs)
+    _write_json(manifest_path(path), manifest)
+
+
+def read_store(path):
+    """Open a store as an ``xarray.Dataset`` (loaded), with its manifest and errors.
+
+    Parameters
+    ----------
+    path : str or path-like
+
+    Returns
+    -------
+    ds : xarray.Dataset
+    manifest : dict
+    errors : dict
+        Point -> error message.
+    """
+    import xarray as xr
+
+    path = Path(path)
+    manifest = open_manifest(path)
+    with _quiet():
+        ds = xr.open_zarr(path, consolidated=False).load()
+    errors = json.loads(errors_path(path).read_text()) if errors_path(path).exists() else {}
+    return ds, manifest, errors

@@ -1,0 +1,706 @@
+"""Damper optimisation, Sec. 4: the paper's particle swarm, the exact optimum, and a schedule.
+
+- :func:`optimize_exact`: for one design variable, a dense scan then bounded refinement gives the
+  global constrained minimum to 1e-6 relative (the reference every swarm result is measured
+  against);
+- :func:`particle_swarm`: a vectorised global-best swarm at the paper's settings (population 100,
+  learning factors 2 and 2, inertia 0.8), with Deb's feasibility rule for the constraints; any
+  number of design variables;
+- :func:`optimize`: either, with the result reporting the gap to the exact optimum;
+- :func:`damping_schedule`: the optimal ``c_s*(f)`` frequency by frequency over a band.
+
+Infeasible problems (no design inside the bounds meets the constraints) are reported as such,
+with the least violation found: never a silent bound value.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+from ..io.labelled import Labelled
+from .objective import Constraints, Objective, check_bounds
+
+__all__ = [
+    "optimize",
+    "optimize_exact",
+    "particle_swarm",
+    "optimize_vehicle",
+    "OptimizationResult",
+    "damping_schedule",
+    "damping_schedule_vehicle",
+    "Schedule",
+    "default_bounds",
+    "protocol_amplitude",
+    "on_bound",
+]
+
+
+#: the paper's swarm settings (Sec. 4)
+PSO_DEFAULTS = dict(particles=100, iterations=100, c1=2.0, c2=2.0, inertia=0.8)
+
+
+@dataclass(repr=False)
+class OptimizationResult(Labelled):
+    """Outcome of one optimisation (one frequency or band)."""
+
+    variables: tuple
+    x_opt: list  #: optimum found by ``method`` [SI units of the variables]
+    x_exact: list | None  #: the exact optimum (one variable) or None
+    gap: float | None  #: relative gap of the objective to the exact optimum's [1]
+    eta: float
+    body_acc_rms: float
+    tire_load_rms: float
+    body_acc_peak: float
+    tire_load_peak: float
+    objective: float
+    feasible: bool
+    violation: float  #: summed relative excess over the constraint limits [1]
+    evaluations: int
+    method: str
+    form: str
+    objective_text: str
+    weights: tuple
+    frequency: list
+    amplitude: list
+    bounds: dict
+    constraints: dict
+    seed: int | None
+    #: per design variable, True where the optimum sits on a bound (the bound may bind)
+    at_bound: dict = field(default_factory=dict)
+    #: the peak dynamic tire force reaches the static wheel load: the wheel leaves the road
+    lift_off: bool = False
+    tire_force_peak: float = float("nan")  #: peak dynamic tire force (spring + damping) [N]
+    static_wheel_load: float = float("nan")  #: (m_s + m_t) g [N]
+    settings: dict = field(default_factory=dict)
+    reference: dict = field(default_factory=dict)
+    history: list = field(default_factory=list)  #: best objective per swarm iteration
+
+    @property
+    def c_s_opt(self):
+        return self.x_opt[self.variables.index("c_s")] if "c_s" in self.variables else None
+
+    @property
+    def c_s_exact(self):
+        if self.x_exact is None or "c_s" not in self.variables:
+            return None
+        return self.x_exact[self.variables.index("c_s")]
+
+    ROWS = ()
+
+    def to_xarray(self):
+        """The optimum as an ``xarray.Dataset``: the design on a ``variable`` axis, its metrics
+        as scalars.
+
+        Returns
+        -------
+        xarray.Dataset
+            Method, form, weights, seed and bounds in the dataset's ``attrs``.
+        """
+        from ..io.labelled import dataset, var
+
+        vs = list(self.variables)
+        coords = {"variable": var(("variable",), vs),
+                  "unit": var(("variable",), [_unit_of(v) for v in vs])}
+        exact = self.x_exact if self.x_exact is not None else [np.nan] * len(vs)
+        variables = {
+            "x_opt": var(("variable",), self.x_opt, "unit column", "optimum found"),
+            "x_exact": var(("variable",), exact, "unit column", "exact optimum (one variable)"),
+            "at_bound": var(("variable",), [bool(self.at_bound.get(v, False)) for v in vs], "1",
+                            "the optimum sits on a bound"),
+        }
+        for k, unit, long_name in (
+                ("eta", "1", "energy efficiency at the optimum"),
+                ("body_acc_rms", "m/s^2", "RMS body acceleration"),
+                ("tire_load_rms", "N", "RMS tire dynamic load"),
+                ("body_acc_peak", "m/s^2", "peak body acceleration"),
+                ("tire_load_peak", "N", "peak tire dynamic load"),
+                ("tire_force_peak", "N", "peak dynamic tire force"),
+                ("static_wheel_load", "N", "static wheel load"),
+                ("objective", "1", "objective value"),
+                ("violation", "1", "summed relative excess over the constraint limits")):
+            variables[k] = var((), getattr(self, k), unit, long_name)
+        variables["feasible"] = var((), self.feasible, "1", "the constraints hold")
+        variables["lift_off"] = var((), self.lift_off, "1", "the wheel leaves the road")
+        variables["gap"] = var((), np.nan if self.gap is None else self.gap, "1",
+                               "relative gap of the objective to the exact optimum's")
+        return dataset(variables, coords, {
+            "title": "regensus damper optimisation", "method": self.method, "form": self.form,
+            "objective": self.objective_text, "weights": list(self.weights),
+            "seed": self.seed, "evaluations": self.evaluations,
+            "frequency_Hz": list(self.frequency), "amplitude_m": list(self.amplitude),
+            "bounds": self.bounds, "constraints": self.constraints})
+
+    def headline(self) -> dict:
+        out = {v: (x, _unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
+        out.update(eta=(self.eta, "1"), body_acc_rms=(self.body_acc_rms, "m/s^2"),
+                   tire_load_rms=(self.tire_load_rms, "N"), feasible=(self.feasible, ""),
+                   method=(self.method, ""))
+        return out
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["variables"] = list(self.variables)
+        d["c_s_opt"] = self.c_s_opt
+        d["c_s_exact"] = self.c_s_exact
+        if any(not np.isfinite(h) for h in self.history):
+            d["null_reasons"] = {"history": "null at iterations where no particle of the swarm "
+                                            "was feasible yet"}
+        return d
+
+    def bound_notes(self) -> list[str]:
+        """One line per design variable whose optimum sits on a bound."""
+        out = []
+        for v, hit in self.at_bound.items():
+            if hit:
+                lo, hi = self.bounds[v]
+                x = self.x_opt[self.variables.index(v)]
+                side = "lower" if abs(x - lo) <= abs(x - hi) else "upper"
+                out.append(f"{v} = {x:.6g} is on its {side} bound ({lo:g}:{hi:g}); the optimum "
+                           "may lie beyond it: widen --bounds")
+        return out
+
+
+def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_exact=None,
+            history=()):
+    m = obj.metrics(np.atleast_2d(x), count=False)
+    J = float(obj.value(m)[0])
+    viol = float(obj.constraints.violation(m)[0])
+    gap = None
+    if J_exact is not None:
+        gap = abs(J - J_exact) / max(abs(J_exact), 1e-300)
+    at_bound = {v: bool(on_bound(xv, *bounds[v])) for v, xv in zip(obj.variables, np.ravel(x))}
+    force = float(m["tire_force_peak"][0])
+    ratio = float(np.ravel(obj.lift_off_ratio(m))[0])
+    static = force / ratio if ratio > 0 else float("nan")
+    return OptimizationResult(
+        variables=obj.variables, x_opt=[float(v) for v in np.ravel(x)],
+        x_exact=None if x_exact is None else [float(v) for v in np.ravel(x_exact)], gap=gap,
+        eta=float(m["eta"][0]), body_acc_rms=float(m["body_acc_rms"][0]),
+        tire_load_rms=float(m["tire_load_rms"][0]), body_acc_peak=float(m["body_acc_peak"][0]),
+        tire_load_peak=float(m["tire_load_peak"][0]), objective=J, feasible=viol == 0.0,
+        violation=viol, evaluations=obj.evaluations, method=method, form=obj.form,
+        objective_text=obj.describe(), weights=obj.weights,
+        frequency=[float(f) for f in obj.frequency], amplitude=[float(a) for a in obj.amplitude],
+        bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
+        seed=seed, at_bound=at_bound, lift_off=ratio >= 1.0, tire_force_peak=force,
+        static_wheel_load=static, settings=settings, reference=obj.reference,
+        history=list(history))
+
+
+def on_bound(x, lo, hi, rtol: float = 1e-6):
+    """True where ``x`` is within ``rtol`` of the range ``[lo, hi]`` from one of its ends.
+
+    Parameters
+    ----------
+    x : numeric
+        Values.
+    lo, hi : numeric
+        The range.
+    rtol : float
+        Tolerance relative to the range's width [1].
+
+    Returns
+    -------
+    bool or numpy.ndarray
+
+    References
+    ----------
+    .. [1] The flag of docs/model.md: an optimum on a bound may lie beyond it.
+    """
+    tol = rtol * (hi - lo)
+    return (np.abs(x - lo) <= tol) | (np.abs(x - hi) <= tol)
+
+
+def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: float = 1e-9):
+    """Global constrained minimum of a one-variable objective on ``[lo, hi]``.
+
+    A dense scan (``grid`` points, geometric when the range spans more than a decade), then
+    bounded refinement: the bracket of two grid steps around the best point is scanned again with
+    101 points, and so on until it is narrower than ``xtol`` relative. Feasible points beat
+    infeasible ones; with no feasible point the least violation is minimised instead. Each level
+    is one vectorised evaluation, and a constrained optimum on a limit converges onto the limit
+    like an interior one.
+    """
+    xs = np.geomspace(lo, hi, grid) if hi / lo > 10 else np.linspace(lo, hi, grid)
+    best = lo
+    while True:
+        J, v = obj(xs[:, None])
+        k = int(np.lexsort((J, v))[0])
+        best = float(xs[k])
+        a, b = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
+        if b - a <= xtol * max(abs(best), 1.0):
+            return best
+        xs = np.linspace(a, b, 101)
+
+
+def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
+    """The exact constrained optimum of a one-variable objective (see :func:`_exact_1d`).
+
+    Parameters
+    ----------
+    obj : Objective
+        A one-variable objective.
+    bounds : dict
+        The variable -> ``(low, high)``.
+
+    Returns
+    -------
+    OptimizationResult
+
+    References
+    ----------
+    .. [1] R. P. Brent, Algorithms for Minimization without Derivatives, Prentice-Hall (1973)
+       (SciPy's bounded scalar minimisation, after a dense scan).
+    """
+    if len(obj.variables) != 1:
+        raise RegensusInputError("the exact method takes one design variable; use pso for more")
+    name = obj.variables[0]
+    lo, hi = check_bounds(bounds[name], name)
+    x = _exact_1d(obj, lo, hi)
+    J = float(obj.value(obj.metrics(np.array([[x]]), count=False))[0])
+    return _finish(obj, [x], "exact", None, {"grid": 2001, "refine": 101, "xtol": 1e-9}, bounds,
+                   [x], J)
+
+
+def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int = 100,
+                   iterations: int = 100, c1: float = 2.0, c2: float = 2.0,
+                   inertia: float = 0.8, velocity_clamp: float = 0.5):
+    """Global-best particle swarm over the design variables, vectorised over the swarm.
+
+    Parameters
+    ----------
+    obj : Objective
+    bounds : dict
+        ``{variable: (low, high)}`` [SI units].
+    seed : int
+        Seed of the initial positions and of the random coefficients.
+    particles, iterations : int
+        Swarm size and iterations (the paper: 100 particles).
+    c1, c2 : float
+        Cognitive and social learning factors (the paper: 2 and 2).
+    inertia : float
+        Inertia weight (the paper: 0.8).
+    velocity_clamp : float
+        Largest step per iteration as a fraction of each variable's range: with w = 0.8 and
+        c1 + c2 = 4 the unclamped swarm does not converge (Clerc-Kennedy), so it is clamped.
+
+    Returns
+    -------
+    (x_best, history)
+        Best position and the best objective after each iteration.
+
+    Notes
+    -----
+    Constraints by Deb's feasibility rule: a feasible point beats an infeasible one, two
+    infeasible points compare by violation, two feasible ones by ``J``. Positions leaving the
+    bounds are put back on them and their velocity is zeroed.
+
+    References
+    ----------
+    .. [1] J. Kennedy and R. Eberhart, "Particle swarm optimization", Proc. IEEE ICNN (1995)
+       1942-1948.
+    .. [2] K. Deb, "An efficient constraint handling method for genetic algorithms", Comput.
+       Methods Appl. Mech. Eng. 186 (2000) 311-338.
+    """
+    from ..io.limits import MAX_ITERATIONS, MAX_PARTICLES, check_count, check_seed
+
+    particles = check_count(particles, "particles", 1, MAX_PARTICLES)
+    iterations = check_count(iterations, "iterations", 1, MAX_ITERATIONS)
+    rng = np.random.default_rng(check_seed(seed))
+    lo = np.array([check_bounds(bounds[v], v)[0] for v in obj.variables])
+    hi = np.array([check_bounds(bounds[v], v)[1] for v in obj.variables])
+    span = hi - lo
+    d = lo.size
+    x = lo + rng.random((particles, d)) * span
+    vel = (rng.random((particles, d)) - 0.5) * span * 0.1
+    J, viol = obj(x)
+    pbest, pJ, pv = x.copy(), J.copy(), viol.copy()
+    g = np.lexsort((pJ, pv))[0]
+    history = [float(pJ[g]) if pv[g] == 0 else float("nan")]
+    vmax = velocity_clamp * span
+    for _ in range(int(iterations)):
+        r1 = rng.random((particles, d))
+        r2 = rng.random((particles, d))
+        vel = inertia * vel + c1 * r1 * (pbest - x) + c2 * r2 * (pbest[g] - x)
+        np.clip(vel, -vmax, vmax, out=vel)
+        x = x + vel
+        out = (x < lo) | (x > hi)
+        x = np.clip(x, lo, hi)
+        vel[out] = 0.0
+        J, viol = obj(x)
+        better = (viol < pv) | ((viol == pv) & (J < pJ))
+        pbest[better], pJ[better], pv[better] = x[better], J[better], viol[better]
+        g = np.lexsort((pJ, pv))[0]
+        history.append(float(pJ[g]) if pv[g] == 0 else float("nan"))
+    return pbest[g].copy(), history
+
+
+def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
+             amplitude=0.015, constraints: Constraints | None = None, variables=("c_s",),
+             efficiency="eta", policy="warn", **pso_settings) -> OptimizationResult:
+    """Optimise the damper (and, optionally, more design variables) at a frequency or band.
+
+    Parameters
+    ----------
+    params : Params
+        Base set.
+    frequency : float or array
+        Excitation frequency [Hz]; an array averages the objective over it.
+    weights : (r1, r2, r3)
+        See :mod:`regensus.design.objective`; Table 2's presets are ``WEIGHT_PRESETS``.
+    form : str
+        Objective form, one of ``objective.FORMS``.
+    method : {"pso", "exact"}
+        The swarm (any number of variables; the gap to the exact optimum is reported for one)
+        or the exact one-variable optimum.
+    bounds : dict, optional
+        ``{variable: (low, high)}``; default ``c_s`` 50-3000 N·s/m, ``k_s`` ±50 % of the base,
+        ``R_L`` 0-100 Ω, ``c_eq`` 50-3000 N·s/m.
+    seed : int
+        Seed of the swarm.
+    amplitude : float or array
+        Road amplitude [m].
+    constraints : Constraints, optional
+        Peak limits, default Eq. (4.2): 4 m/s² and 3000 N.
+
+    Returns
+    -------
+    OptimizationResult
+        The optimum found, the exact one and the gap (one variable), its metrics, feasibility,
+        the variables on a bound and the settings.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4, Eq. (4.1)-(4.2) (docs/model.md, readings 2-4).
+    .. [2] J. Kennedy and R. Eberhart, "Particle swarm optimization", Proc. IEEE ICNN (1995)
+       1942-1948.
+    """
+    if method not in ("pso", "exact"):
+        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
+    obj = Objective(params, frequency, weights, form, amplitude, constraints, variables,
+                    efficiency, policy)
+    bounds = default_bounds(params, variables, bounds)
+    if method == "exact":
+        return optimize_exact(obj, bounds)
+    settings = {**PSO_DEFAULTS, **pso_settings}
+    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
+    x_exact = J_exact = None
+    if len(variables) == 1:
+        evaluations = obj.evaluations
+        x_exact = _exact_1d(obj, *check_bounds(bounds[variables[0]], variables[0]))
+        obj.evaluations = evaluations  # count the swarm's evaluations only
+        J_exact = float(obj.value(obj.metrics(np.array([[x_exact]]), count=False))[0])
+    return _finish(obj, x, "pso", seed, settings, bounds,
+                   None if x_exact is None else [x_exact], J_exact, history)
+
+
+def default_bounds(params, variables, bounds=None) -> dict:
+    """Bounds of each design variable: the given ones, else the defaults (quarter car: c_s
+    50-3000 N·s/m, k_s ±50 %, R_L 0-100 Ω, c_eq 50-3000 N·s/m; a vehicle model's parameter:
+    0.1 to 4 times its base value).
+
+    Parameters
+    ----------
+    params : Params or VehicleModel
+        The base design.
+    variables : sequence of str
+        The design variables.
+    bounds : dict, optional
+        Given bounds, name -> ``(low, high)``.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4 (the damper's range).
+    """
+    from ..model import VehicleModel
+
+    out = {}
+    for v in variables:
+        if isinstance(params, VehicleModel):
+            b = float(params.values[v])
+            default = (0.1 * b, 4.0 * b) if b > 0 else (0.0, 1.0)
+        else:
+            default = {"c_s": (50.0, 3000.0), "k_s": (0.5 * float(np.max(params.k_s)),
+                                                      1.5 * float(np.max(params.k_s))),
+                       "R_L": (0.0, 100.0), "c_eq": (50.0, 3000.0)}[v]
+        out[v] = check_bounds((bounds or {}).get(v, default), v)
+    return out
+
+
+def optimize_vehicle(model, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
+                     amplitude=0.015, constraints: Constraints | None = None, variables=(),
+                     speed=None, policy="warn", **pso_settings) -> OptimizationResult:
+    """Optimise any parameters of any vehicle model (see :class:`VehicleObjective`).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle.
+    frequency : float or array
+        Excitation frequency [Hz]; an array averages the objective over it.
+    weights, form, method, bounds, seed, amplitude, constraints
+        As for :func:`optimize`; default bounds 0.1 to 4 times each base value.
+    variables : sequence of str
+        The model parameters to optimise, e.g. ``("c_s_front", "c_s_rear")``.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    OptimizationResult
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4, generalised to a vehicle's motors, comfort
+       coordinate and tires.
+    """
+    from .objective import VehicleObjective
+
+    if method not in ("pso", "exact"):
+        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
+    obj = VehicleObjective(model, frequency, weights, form, amplitude, constraints, variables,
+                           speed, policy)
+    bounds = default_bounds(model, variables, bounds)
+    if method == "exact":
+        return optimize_exact(obj, bounds)
+    settings = {**PSO_DEFAULTS, **pso_settings}
+    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
+    return _finish(obj, x, "pso", seed, settings, bounds, history=history)
+
+
+@dataclass(repr=False)
+class Schedule(Labelled):
+    """The optimal damper frequency by frequency."""
+
+    frequency: np.ndarray  #: [Hz]
+    amplitude: np.ndarray  #: [m]
+    c_s_opt: np.ndarray  #: [N·s/m]
+    eta: np.ndarray  #: [1]
+    body_acc_rms: np.ndarray  #: [m/s^2]
+    tire_load_rms: np.ndarray  #: [N]
+    feasible: np.ndarray
+    at_bound: np.ndarray  #: True where the optimum sits on a bound of c_s
+    objective: np.ndarray
+    lift_off: np.ndarray  #: True where the optimum's peak tire force reaches the static load
+    weights: tuple
+    form: str
+    bounds: tuple
+    variable: str = "c_s"  #: the design variable of ``c_s_opt`` (a vehicle's, e.g. c_s_front)
+
+    def to_xarray(self):
+        """The schedule as an ``xarray.Dataset`` along ``frequency``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from ..io.labelled import dataset, var
+
+        d = ("frequency",)
+        unit = _unit_of(self.variable)
+        return dataset({
+            "c_s_opt": var(d, self.c_s_opt, unit, f"optimal {self.variable}"),
+            "eta": var(d, self.eta, "1", "energy efficiency at the optimum"),
+            "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
+            "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
+            "objective": var(d, self.objective, "1", "objective value"),
+            "feasible": var(d, self.feasible, "1", "the constraints hold"),
+            "at_bound": var(d, self.at_bound, "1", "the optimum sits on a bound"),
+            "lift_off": var(d, self.lift_off, "1", "the wheel leaves the road"),
+        }, {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
+            "amplitude": var(d, self.amplitude, "m", "road amplitude Z")},
+            {"title": "regensus damping schedule", "variable": self.variable,
+             "weights": list(self.weights), "form": self.form, "bounds": list(self.bounds)})
+
+    def headline(self) -> dict:
+        return {"variable": (self.variable, ""),
+                "c_s_opt": (np.asarray(self.c_s_opt), _unit_of(self.variable)),
+                "frequency": (np.asarray(self.frequency), "Hz"),
+                "feasible": (f"{int(np.sum(self.feasible))} of {self.feasible.size}", "")}
+
+    def plot(self, ax=None):
+        """The schedule (see :func:`regensus.output.plots.schedule_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import schedule_figure
+
+        return schedule_figure(self, ax=ax)
+
+    def to_dict(self) -> dict:
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v)
+                for k, v in asdict(self).items()}
+
+    def columns(self) -> dict:
+        return {"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude,
+                "c_s_opt [N·s/m]": self.c_s_opt, "eta [1]": self.eta,
+                "body_acc_rms [m/s^2]": self.body_acc_rms,
+                "tire_load_rms [N]": self.tire_load_rms,
+                "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
+                "lift_off": self.lift_off.astype(int), "objective [1]": self.objective}
+
+
+def _unit_of(variable: str) -> str:
+    """Unit of a design variable: a parameter's, a vehicle model's, or c_eq's [N·s/m]."""
+    from ..model.vehicles import field_of
+
+    try:
+        return field_of(variable).unit
+    except RegensusInputError:
+        return "N·s/m"
+
+
+def protocol_amplitude(frequency):
+    """The bench protocol's road amplitude (Sec. 5): 15 mm up to 7 Hz, 5 mm from 8 Hz [m].
+
+    Between 7 and 8 Hz (not tested in the paper) the 5 mm of the upper band is used.
+
+    Parameters
+    ----------
+    frequency : numeric
+        Frequency [Hz].
+
+    Returns
+    -------
+    numeric
+        Amplitude [m].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (docs/model.md, reading 8).
+    """
+    f = np.asarray(frequency, dtype=float)
+    return np.where(f <= 7.0, 0.015, 0.005)
+
+
+def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", bounds=None,
+                     amplitude=None, constraints: Constraints | None = None,
+                     policy="warn") -> Schedule:
+    """``c_s*(f)``: the exact optimum at each frequency, the abstract's "damping values under
+    different frequency bands".
+
+    Parameters
+    ----------
+    frequency : array_like
+        Frequencies [Hz].
+    weights : (r1, r2, r3)
+        The same weights at every frequency (default equal weights on the normalised terms).
+    amplitude : float or array, optional
+        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+
+    Returns
+    -------
+    Schedule
+        Per frequency, the optimal ``c_s`` [N·s/m], its ``eta``, RMS metrics, feasibility and
+        bound and lift-off flags.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, abstract and Sec. 4 (damping by frequency band).
+    """
+    from ..io.limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
+    from ..model.tire import check_frequency
+
+    f = np.atleast_1d(check_frequency(frequency)).ravel()
+    if f.size == 0:
+        raise RegensusInputError("damping_schedule: no frequencies given [Hz]")
+    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES, "schedule frequencies")
+    if amplitude is None:
+        amp = protocol_amplitude(f)
+    else:
+        amp = check_range(amplitude, "amplitude", "m", AMPLITUDE)
+        try:
+            amp = np.broadcast_to(amp, f.shape)
+        except ValueError:
+            raise RegensusInputError(f"amplitude of shape {np.shape(amp)} does not match the "
+                                     f"{f.size} frequencies") from None
+    lo, hi = default_bounds(params, ("c_s",), bounds)["c_s"]
+    return _schedule(lambda fi, ai: Objective(params, fi, weights, form, ai, constraints,
+                                              ("c_s",), policy=policy),
+                     f, amp, lo, hi, weights, form, "c_s")
+
+
+def _schedule(objective_at, f, amp, lo, hi, weights, form, variable) -> Schedule:
+    """The exact one-variable optimum at each frequency: ``objective_at(f, Z)`` builds the
+    objective there."""
+    rows = []
+    for fi, ai in zip(f, amp):
+        obj = objective_at(fi, ai)
+        x = _exact_1d(obj, lo, hi, grid=401)
+        m = obj.metrics(np.array([[x]]), count=False)
+        rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
+                     float(obj.constraints.violation(m)[0]) == 0.0, obj.value(m)[0],
+                     float(np.ravel(obj.lift_off_ratio(m))[0]) >= 1.0))
+    a = np.array(rows, dtype=float)
+    return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],
+                    body_acc_rms=a[:, 2], tire_load_rms=a[:, 3], feasible=a[:, 4].astype(bool),
+                    at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
+                    | np.isclose(a[:, 0], hi, rtol=1e-9),
+                    objective=a[:, 5], lift_off=a[:, 6].astype(bool), weights=tuple(weights),
+                    form=form, bounds=(lo, hi), variable=variable)
+
+
+def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0, 1.0),
+                             form="ratio", bounds=None, amplitude=None,
+                             constraints: Constraints | None = None, speed=None,
+                             policy="warn") -> Schedule:
+    """The exact optimum of one parameter of any vehicle model, frequency by frequency.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The base vehicle.
+    frequency : array_like
+        Frequencies [Hz].
+    variable : str
+        The model parameter to optimise (e.g. ``c_s_front``).
+    weights, form, constraints
+        As for :func:`damping_schedule`.
+    bounds : (low, high), optional
+        Its range (default 0.1 to 4 times its base value).
+    amplitude : float or array, optional
+        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars).
+
+    Returns
+    -------
+    Schedule
+        With ``variable`` naming the optimised parameter; on the quarter car with ``c_s`` the
+        quarter car's :func:`damping_schedule` (tested).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4.
+    """
+    from ..io.limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
+    from ..model.tire import check_frequency
+    from .objective import VehicleObjective
+
+    f = np.atleast_1d(check_frequency(frequency)).ravel()
+    if f.size == 0:
+        raise RegensusInputError("damping_schedule_vehicle: no frequencies given [Hz]")
+    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES / 10, "schedule frequencies of a vehicle")
+    amp = (protocol_amplitude(f) if amplitude is None
+           else np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE), f.shape))
+    lo, hi = default_bounds(model, (variable,), None if bounds is None else
+                            {variable: bounds})[variable]
+    return _schedule(lambda fi, ai: VehicleObjective(model, fi, weights, form, ai, constraints,
+                                                     (variable,), speed, policy),
+                     f, amp, lo, hi, weights, form, variable)

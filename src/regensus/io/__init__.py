@@ -1,0 +1,7 @@
+"""The floor below everything else: input, output and their limits.
+
+- :mod:`~regensus.io.errors`: the one error type of bad input, and the tire-law warning;
+- :mod:`~regensus.io.limits`: each input's allowed range and the work budgets;
+- :mod:`~regensus.io.fileio`: atomic writes, bounded reads, path checks, CSV with sidecars;
+- :mod:`~regensus.io.labelled`: the labelled result base (``to_xarray``, ``to_dataframe``).
+"""

@@ -1,0 +1,182 @@
+"""The quarter car's closed form, Eq. (3.2)-(3.6): the model layer's fast path.
+
+For a road ``z_g = Z sin(2 pi f t)`` the complex amplitudes of ``z_s`` and ``z_t`` follow by
+Cramer's rule (Eq. 3.3-3.4); from them the mean powers dissipated in the damper (``P_cs``),
+in the tire (``P_ct``) and taken by the motor (``P_out``), Eq. (3.5), and the energy efficiency
+``eta = P_out / (P_cs + P_ct + P_out)``, Eq. (3.6). It agrees with the general solver
+(:func:`regensus.model.harmonic_general`) to 1e-10 on any parameter set (tested).
+
+The closed form is written in real arithmetic (real and imaginary parts separately), so that every
+output is a real-analytic function of every parameter: the complex-step derivatives of the
+sensitivity module go straight through it. Large grids go through the same function compiled by
+Numba (:mod:`regensus.model.closed_form_compiled`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+
+__all__ = ["closed_form", "evaluate", "KERNEL_KEYS", "SQRT2"]
+
+
+#: the ratio of a sine's amplitude to its RMS [1]
+SQRT2 = np.sqrt(2.0)
+
+
+#: outputs of :func:`closed_form`, in order (the other metrics derive from them)
+KERNEL_KEYS = (
+    "eta", "p_cs", "p_ct", "p_out", "p_in",
+    "body_acc_peak", "tire_load_peak", "tire_force_peak", "stroke_peak",
+)
+
+
+def closed_form(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
+    """The quarter car's closed form, Eq. (3.3)-(3.6): powers and metrics as a tuple in the
+    order of :data:`KERNEL_KEYS`.
+
+    The fast path of the model layer's quarter car (checked against the general solver,
+    :func:`regensus.model.harmonic_general`, to 1e-10), for analyses that vary the parameters
+    themselves: raw values [SI], no validation, complex values allowed (the complex-step
+    derivatives of :mod:`regensus.design.sensitivity`). ``omega`` is the angular frequency [rad/s],
+    ``Z`` the road amplitude [m]; the tire damping ``c_t`` [N·s/m] and the motor's ``c_eq``
+    [N·s/m] come from :meth:`regensus.Params.tire_damping` and :mod:`regensus.model.motor`.
+
+    Plain arithmetic on scalars or broadcasting arrays, in real form (real and imaginary parts
+    apart), so that it is real-analytic in every argument (complex step goes through it) and
+    compiles unchanged with Numba for large grids. ``c = c_s + c_eq`` is the total suspension
+    damping, ``M = m_s + m_t``, and with ``D0 = R0 + j I0`` the determinant of Eq. (3.4):
+    ``x1 = z_s - z_t = Z w^2 m_s (k_t + j w c_t) / D0`` (stroke),
+    ``x2 = z_t - z_g = Z (A + j B) / D0``, ``A = w^2 (k_s M - w^2 m_s m_t)``, ``B = w^3 c M``
+    (tire deflection), and ``z_s = Z (k_t + j w c_t)(k_s + j w c) / D0``.
+
+    Parameters
+    ----------
+    m_s, m_t : numeric
+        Sprung and unsprung masses [kg].
+    k_s, k_t : numeric
+        Suspension and tire stiffness [N/m].
+    c_s, c_eq, c_t : numeric
+        Hydraulic damper, motor and tire damping [N·s/m].
+    omega : numeric
+        Angular frequency [rad/s].
+    Z : numeric
+        Road amplitude [m].
+
+    Returns
+    -------
+    tuple of numeric
+        ``eta`` [1], ``p_cs``, ``p_ct``, ``p_out``, ``p_in`` [W], ``body_acc_peak`` [m/s^2],
+        ``tire_load_peak``, ``tire_force_peak`` [N], ``stroke_peak`` [m] (:data:`KERNEL_KEYS`),
+        broadcast over the inputs.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6) (see docs/model.md, reading 5).
+    .. [2] J. R. R. A. Martins, P. Sturdza and J. J. Alonso, "The complex-step derivative
+       approximation", ACM Trans. Math. Softw. 29 (2003) 245-262.
+    """
+    w = omega
+    w2 = w * w
+    c = c_s + c_eq
+    M = m_s + m_t
+    ct_w = c_t * w
+    R0 = k_s * k_t - w2 * (m_t * k_s + m_s * k_s + m_s * k_t + c * c_t) + w2 * w2 * (m_s * m_t)
+    I0 = w * (k_s * c_t + k_t * c - w2 * (M * c + m_s * c_t))
+    inv = 1.0 / (R0 * R0 + I0 * I0)
+    Z2 = Z * Z
+    tire_mag2 = k_t * k_t + ct_w * ct_w  # |k_t + j w c_t|^2
+    x1_sq = (Z2 * w2 * w2 * m_s * m_s) * tire_mag2 * inv  # |x1|^2
+    v1_sq_half = 0.5 * w2 * x1_sq  # mean of (dz_s - dz_t)^2
+    p_cs = c_s * v1_sq_half
+    p_out = c_eq * v1_sq_half
+    A = w2 * (k_s * M - w2 * (m_s * m_t))
+    B = (w2 * w * M) * c
+    x2_sq = Z2 * (A * A + B * B) * inv  # |x2|^2
+    p_ct = (0.5 * c_t * w2) * x2_sq
+    eta = p_out / (p_cs + p_ct + p_out)
+    # power the road delivers: 1/2 Re{F conj(j w Z)} with F = -(k_t + j w c_t) x2
+    x2_r = (A * R0 + B * I0) * inv
+    x2_i = (B * R0 - A * I0) * inv
+    p_in = (-0.5 * w * Z2) * (k_t * x2_i + ct_w * x2_r)
+    # z_s numerator (k_t + j w c_t)(k_s + j w c) = Ns_r + j Ns_i
+    Ns_r = k_s * k_t - w2 * c * c_t
+    Ns_i = w * (k_s * c_t + k_t * c)
+    body = (w2 * Z) * np.sqrt((Ns_r * Ns_r + Ns_i * Ns_i) * inv)
+    x2 = np.sqrt(x2_sq)
+    return (eta, p_cs, p_ct, p_out, p_in, body, k_t * x2, np.sqrt(tire_mag2) * x2,
+            np.sqrt(x1_sq))
+
+
+#: grids of at least this many points are evaluated by the compiled kernel, block by block
+COMPILED_MIN_SIZE = 65536
+#: points per block of the compiled path (a block's inputs and outputs stay in cache)
+BLOCK = 8192
+
+
+def evaluate(args: tuple) -> dict:
+    """Evaluate :func:`closed_form` over broadcast ``args``; a dict keyed by KERNEL_KEYS.
+
+    Small or complex inputs go through NumPy; large real grids through the same function compiled
+    by Numba (:mod:`regensus.model.closed_form_compiled`), one block of contiguous points at a
+    time along the grid's longest axis: the benchmark (``make bench``) shows it several times
+    faster than NumPy's full-size broadcasting temporaries.
+
+    Parameters
+    ----------
+    args : tuple
+        The arguments of :func:`closed_form`, ``(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega,
+        Z)`` [SI], arrays that broadcast.
+
+    Returns
+    -------
+    dict
+        Each of :data:`KERNEL_KEYS` over the broadcast shape.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.3)-(3.6).
+    """
+    try:
+        shape = np.broadcast_shapes(*(np.shape(v) for v in args))
+    except ValueError:
+        raise RegensusInputError(
+            "frequency, amplitude and the parameter arrays do not broadcast together: "
+            + ", ".join(str(np.shape(v)) for v in args)) from None
+    size = int(np.prod(shape)) if shape else 1
+    if size < COMPILED_MIN_SIZE or any(np.iscomplexobj(v) for v in args):
+        # eta = 0/0 where nothing dissipates: NaN, stated as undefined by the result
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return dict(zip(KERNEL_KEYS, closed_form(*args)))
+    from .closed_form_compiled import kernel_block
+
+    # block along the first axis of length > 1: each output's block is then a contiguous slab
+    axis = next(i for i, n in enumerate(shape) if n > 1)
+    step = max(1, BLOCK * shape[axis] // size)
+    inner = size // shape[axis]  # points per index of the blocked axis
+    out = np.empty((len(KERNEL_KEYS), size))
+    buffers = np.empty((len(args), step * inner))
+    for start in range(0, shape[axis], step):
+        block_shape = list(shape)
+        block_shape[axis] = min(step, shape[axis] - start)
+        n = int(np.prod(block_shape))
+        for buf, v in zip(buffers, args):
+            np.copyto(buf[:n].reshape(block_shape), _block(v, shape, axis, start, step))
+        lo = start * inner
+        kernel_block(*buffers[:, :n], *out[:, lo:lo + n])
+    out = out.reshape((len(KERNEL_KEYS),) + tuple(shape))
+    return dict(zip(KERNEL_KEYS, out))
+
+
+def _block(v, shape, axis, start, step):
+    """The part of ``v`` that lines up with ``[start:start+step]`` on ``axis`` of ``shape``."""
+    nd = np.ndim(v)
+    own = axis - (len(shape) - nd)  # the same axis, counted in v's own dimensions
+    if own < 0 or np.shape(v)[own] == 1:
+        return v
+    index = [slice(None)] * nd
+    index[own] = slice(start, start + step)
+    return v[tuple(index)]

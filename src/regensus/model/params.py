@@ -1,0 +1,426 @@
+"""Parameter sets of the hybrid suspension, as data.
+
+A :class:`Params` holds the paper's symbols in SI units. Every field may be a float or a NumPy
+array; the model functions broadcast over them, which is how sweeps are done. The equivalent motor
+damping ``c_eq`` is derived from ``k_e``, ``k_f``, ``R_m`` and ``R_L`` and never stored.
+
+The paper's Table 1 is the built-in preset ``"paper"``. Sets load from and save to TOML.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tomli_w
+
+from ..io.errors import RegensusInputError
+from ..io.fileio import read_toml, write_text
+from ..io.limits import FREQUENCY, as_float_array
+
+__all__ = [
+    "Params",
+    "Field",
+    "FIELDS",
+    "preset",
+    "preset_names",
+    "load",
+    "from_mapping",
+    "parse_assignment",
+]
+
+
+
+@dataclass(frozen=True)
+class Field:
+    """What one parameter means, its unit and which values are allowed."""
+
+    name: str
+    unit: str
+    description: str
+    rule: str  # "positive", "nonnegative" or "finite"
+    #: the documented physical range [unit]; with rule "positive" the low end is excluded
+    bounds: tuple = (0.0, 1e9)
+
+
+#: The glossary of parameters, in the order they are stored and printed.
+FIELDS: tuple[Field, ...] = (
+    Field("m_s", "kg", "Sprung mass", "positive", (1e-3, 1e6)),
+    Field("m_t", "kg", "Unsprung mass (wheel and axle)", "positive", (1e-3, 1e6)),
+    Field("k_s", "N/m", "Suspension spring stiffness", "positive", (1e-3, 1e10)),
+    Field("k_t", "N/m", "Tire stiffness", "positive", (1e-3, 1e10)),
+    Field("c_s", "N·s/m", "Hydraulic damper damping coefficient", "nonnegative", (0.0, 1e7)),
+    Field("k_e", "V·s/m", "Linear motor back-EMF coefficient", "nonnegative", (0.0, 1e4)),
+    Field("k_f", "N/A", "Linear motor thrust coefficient", "nonnegative", (0.0, 1e4)),
+    Field("R_m", "Ω", "Motor coil (internal) resistance", "positive", (1e-6, 1e6)),
+    Field("R_L", "Ω", "External load resistance on the coil (0: coil closed on itself)",
+          "nonnegative", (0.0, 1e15)),
+    Field("alpha", "N·s/m·Hz^-beta", "Tire damping law coefficient, c_t = alpha f^beta",
+          "nonnegative", (0.0, 1e7)),
+    Field("beta", "1", "Tire damping law exponent, c_t = alpha f^beta", "finite", (-3.0, 3.0)),
+    Field("f_min", "Hz", "Lower edge of the band where the tire law was fitted", "positive",
+          FREQUENCY),
+    Field("f_max", "Hz", "Upper edge of the band where the tire law was fitted", "positive",
+          FREQUENCY),
+)
+FIELD_BY_NAME = {f.name: f for f in FIELDS}
+#: standard gravity [m/s^2] (the static wheel load is (m_s + m_t) G)
+G = 9.80665
+NAMES = tuple(f.name for f in FIELDS)
+_RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "finite": "finite"}
+_META_KEYS = ("name", "source", "preset")
+
+
+def _check(name: str, value: Any) -> Any:
+    """Validate one parameter value (scalar or array); return it as float or float array."""
+    return check_field(FIELD_BY_NAME[name], value)
+
+
+def check_field(field: Field, value: Any) -> Any:
+    """Validate ``value`` (scalar or array) against ``field``'s rule and documented range;
+    return it as a float or a float array."""
+    name = field.name
+    try:
+        arr = as_float_array(value, name, field.unit)
+    except RegensusInputError:
+        shown = repr(value)
+        shown = shown if len(shown) <= 40 else shown[:30] + f"... ({len(shown)} characters)"
+        raise RegensusInputError(
+            f"{name} = {shown} [{field.unit}] is not a number; "
+            f"{name} must be {_RULE_TEXT[field.rule]}"
+        ) from None
+    bad = ~np.isfinite(arr)
+    if field.rule == "positive":
+        bad |= ~(arr > 0)
+    elif field.rule == "nonnegative":
+        bad |= ~(arr >= 0)
+    if np.any(bad):
+        first = arr[bad].ravel()[0] if arr.ndim else float(arr)
+        raise RegensusInputError(
+            f"{name} = {first:g} [{field.unit}] is not allowed: {field.description.lower()} "
+            f"must be {_RULE_TEXT[field.rule]}"
+        )
+    lo, hi = field.bounds
+    out = (arr < lo) | (arr > hi)
+    if np.any(out):
+        first = arr[out].ravel()[0] if arr.ndim else float(arr)
+        raise RegensusInputError(
+            f"{name} = {first:g} [{field.unit}] is outside the allowed range "
+            f"[{lo:g}, {hi:g}] {field.unit} of the {field.description.lower()}"
+        )
+    return float(arr) if arr.ndim == 0 else arr
+
+
+@dataclass(frozen=True)
+class Params:
+    """One parameter set of the quarter-car hybrid suspension (SI units).
+
+    Parameters
+    ----------
+    m_s : float or array
+        Sprung mass [kg]
+    m_t : float or array
+        Unsprung mass [kg]
+    k_s : float or array
+        Suspension spring stiffness [N/m]
+    k_t : float or array
+        Tire stiffness [N/m]
+    c_s : float or array
+        Hydraulic damper coefficient [N·s/m]
+    k_e : float or array
+        Motor back-EMF coefficient [V·s/m]
+    k_f : float or array
+        Motor thrust coefficient [N/A]
+    R_m : float or array
+        Motor coil resistance [Ω]
+    R_L : float or array
+        External load resistance [Ω]; 0 is the paper's coil closed on itself.
+    alpha, beta : float or array
+        Tire damping law ``c_t = alpha * f**beta`` with ``f`` in [Hz], ``c_t`` in [N·s/m].
+    f_min, f_max : float
+        Band in which the tire law was fitted [Hz].
+    name, source : str
+        Label of the set and where its values come from.
+    """
+
+    m_s: Any
+    m_t: Any
+    k_s: Any
+    k_t: Any
+    c_s: Any
+    k_e: Any
+    k_f: Any
+    R_m: Any
+    R_L: Any = 0.0
+    alpha: Any = 2283.0
+    beta: Any = -0.9667
+    f_min: Any = 0.5
+    f_max: Any = 15.0
+    name: str = "custom"
+    source: str = ""
+
+    def __post_init__(self):
+        for n in NAMES:
+            object.__setattr__(self, n, _check(n, getattr(self, n)))
+        try:
+            np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in NAMES))
+        except ValueError:
+            shapes = ", ".join(f"{n} {np.shape(getattr(self, n))}" for n in NAMES
+                               if np.ndim(getattr(self, n)))
+            raise RegensusInputError(
+                f"parameter arrays do not broadcast together: {shapes}") from None
+        if np.any(np.asarray(self.f_min) >= np.asarray(self.f_max)):
+            raise RegensusInputError(
+                f"f_min = {np.min(self.f_min):g} Hz must be below f_max = {np.max(self.f_max):g} Hz"
+            )
+
+    # --- derived quantities -------------------------------------------------------------
+    @property
+    def c_eq(self):
+        """Equivalent motor damping ``k_e k_f / (R_m + R_L)`` [N·s/m], Eq. (3.1)."""
+        from .motor import c_eq
+
+        return c_eq(self.k_e, self.k_f, self.R_m, self.R_L)
+
+    @property
+    def electric_share(self):
+        """Share of the motor's mechanical power that becomes electrical, ``k_e / k_f`` [1]
+        (1 for an ideal machine; 0 without a thrust constant)."""
+        from .motor import electric_share
+
+        return electric_share(self.k_e, self.k_f)
+
+    def tire_damping(self, frequency, policy: str = "warn"):
+        """The tire damping law of this set at ``frequency`` [Hz]: ``c_t = alpha f^beta``
+        [N·s/m], Eq. (2.1), under the extrapolation ``policy`` (see :mod:`regensus.model.tire`)."""
+        from .tire import tire_damping
+
+        return tire_damping(frequency, self.alpha, self.beta, self.f_min, self.f_max,
+                            policy=policy)
+
+    @property
+    def static_wheel_load(self):
+        """Static load of the wheel on the road, ``(m_s + m_t) G`` [N]."""
+        return (self.m_s + self.m_t) * G
+
+    @property
+    def load_share(self):
+        """Share of the coil's electrical power that reaches the load, ``R_L / (R_m + R_L)`` [1]."""
+        from .motor import load_share
+
+        return load_share(self.R_m, self.R_L)
+
+    # --- data handling ------------------------------------------------------------------
+    def replace(self, **changes) -> Params:
+        """Return a new set with some fields changed (any field may be given an array)."""
+        unknown = sorted(set(changes) - set(NAMES) - {"name", "source"})
+        if unknown:
+            raise RegensusInputError(
+                f"unknown parameter {unknown[0]!r}; valid keys: {', '.join(NAMES)}"
+            )
+        return dataclasses.replace(self, **changes)
+
+    def values(self) -> dict[str, Any]:
+        """The parameter values keyed by name (floats or arrays), in glossary order."""
+        return {n: getattr(self, n) for n in NAMES}
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: name, source and every parameter (arrays become lists)."""
+        out: dict[str, Any] = {"name": self.name, "source": self.source}
+        for n, v in self.values().items():
+            out[n] = v.tolist() if isinstance(v, np.ndarray) else v
+        return out
+
+    def is_scalar(self) -> bool:
+        """True when no field is an array."""
+        return all(not isinstance(v, np.ndarray) for v in self.values().values())
+
+    def to_toml(self) -> str:
+        """TOML text of this set (scalar sets only)."""
+        if not self.is_scalar():
+            raise RegensusInputError("only a set of scalar parameters can be saved as TOML")
+        doc: dict[str, Any] = {"name": self.name}
+        if self.source:
+            doc["source"] = self.source
+        doc.update(self.values())
+        lines = ["# regensus parameter set; units: "
+                 + ", ".join(f"{f.name} [{f.unit}]" for f in FIELDS)]
+        return "\n".join(lines) + "\n" + tomli_w.dumps(doc)
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write this set to ``path`` as TOML, atomically."""
+        return write_text(path, self.to_toml())
+
+    def diff(self, other: Params) -> dict[str, tuple[Any, Any]]:
+        """Fields whose values differ between ``self`` and ``other``: name -> (self, other)."""
+        out = {}
+        for n in NAMES:
+            a, b = getattr(self, n), getattr(other, n)
+            if not np.array_equal(np.asarray(a), np.asarray(b)):
+                out[n] = (a, b)
+        return out
+
+    def table(self) -> str:
+        """A readable table of the set, with units and the derived ``c_eq``."""
+        rows = [f"parameter set: {self.name}"]
+        if self.source:
+            rows.append(f"source: {self.source}")
+        for f in FIELDS:
+            rows.append(f"  {f.name:6s} = {_show(getattr(self, f.name)):>14s}  [{f.unit}]  "
+                        f"{f.description}")
+        rows.append(f"  {'c_eq':6s} = {_show(self.c_eq):>14s}  [N·s/m]  "
+                    "Equivalent motor damping k_e k_f / (R_m + R_L) (derived)")
+        return "\n".join(rows)
+
+
+def _show(v) -> str:
+    if isinstance(v, np.ndarray):
+        return f"array{v.shape}"
+    return f"{v:.6g}"
+
+
+PAPER_SOURCE = (
+    "Table 1 of 'Parameter sensitivity analysis and optimization of vibration energy of a hybrid "
+    "energy-regenerative suspension'; tire law Eq. (2.1) alpha = 2283, beta = -0.9667 over "
+    "0.5-15 Hz; c_s = 1000 N·s/m is the paper's non-optimised damper (Sec. 4)"
+)
+
+_PRESETS: dict[str, dict[str, Any]] = {
+    "paper": dict(
+        m_s=250.0, m_t=45.0, k_s=16000.0, k_t=160000.0, c_s=1000.0,
+        k_e=62.6, k_f=77.9, R_m=10.16, R_L=0.0,
+        alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
+        name="paper", source=PAPER_SOURCE,
+    ),
+}
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names of the built-in parameter sets.
+
+    Returns
+    -------
+    tuple of str
+    """
+    return tuple(_PRESETS)
+
+
+def preset(name: str = "paper") -> Params:
+    """Return a built-in parameter set by name (``"paper"``: the paper's Table 1).
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`preset_names`.
+
+    Returns
+    -------
+    Params
+        The set, with its name and source.
+    """
+    try:
+        return Params(**_PRESETS[name])
+    except KeyError:
+        raise RegensusInputError(
+            f"unknown preset {name!r}; available: {', '.join(_PRESETS)}"
+        ) from None
+
+
+def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
+    """Build a set from a mapping of keys to values (as read from TOML).
+
+    Every parameter key is required unless ``preset = "NAME"`` is given, in which case the
+    missing ones are taken from that preset. Unknown keys are errors that list the valid keys.
+
+    Parameters
+    ----------
+    doc : dict
+        Key -> value, SI units; optional ``preset``, ``name``, ``source``.
+    where : str
+        How error messages name the source.
+
+    Returns
+    -------
+    Params
+        The validated set.
+    """
+    unknown = [k for k in doc if k not in NAMES and k not in _META_KEYS]
+    if unknown:
+        raise RegensusInputError(
+            f"{where}: unknown key {unknown[0]!r}; valid keys: {', '.join(NAMES)} "
+            f"(and name, source, preset)"
+        )
+    base: dict[str, Any] = {}
+    if "preset" in doc:
+        base = preset(str(doc["preset"])).to_dict()
+    missing = [n for n in NAMES if n not in doc and n not in base]
+    if missing:
+        raise RegensusInputError(
+            f"{where}: missing key {missing[0]!r} [{FIELD_BY_NAME[missing[0]].unit}]; "
+            f"a set needs all of {', '.join(NAMES)} (or preset = \"paper\" to fill the rest)"
+        )
+    values = {n: doc.get(n, base.get(n)) for n in NAMES}
+    for n, v in values.items():
+        if isinstance(v, (list, dict)) or isinstance(v, (bool, str)):
+            raise RegensusInputError(
+                f"{where}: {n} = {v!r} [{FIELD_BY_NAME[n].unit}] is not a number"
+            )
+    name = str(doc.get("name", base.get("name", "custom")))
+    source = str(doc.get("source", base.get("source", "")))
+    try:
+        return Params(**values, name=name, source=source)
+    except RegensusInputError as exc:
+        raise RegensusInputError(f"{where}: {exc}") from None
+
+
+def load(path: str | os.PathLike) -> Params:
+    """Load a parameter set from a TOML file.
+
+    Parameters
+    ----------
+    path : str or path-like
+        A TOML file (``regensus formats params``).
+
+    Returns
+    -------
+    Params
+        The validated set.
+    """
+    return from_mapping(read_toml(path, "parameter file"), where=str(path))
+
+
+def parse_assignment(text: str) -> tuple[str, float]:
+    """Parse ``KEY=VALUE`` (as given to ``--set``) into a key and a float, validated.
+
+    Parameters
+    ----------
+    text : str
+        ``KEY=VALUE``, the value in the key's SI unit.
+
+    Returns
+    -------
+    key : str
+    value : float
+    """
+    if "=" not in text:
+        raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE, e.g. c_s=400")
+    key, _, raw = text.partition("=")
+    key = key.strip()
+    if key not in FIELD_BY_NAME:
+        raise RegensusInputError(f"--set: unknown key {key!r}; valid keys: {', '.join(NAMES)}")
+    try:
+        value = float(raw)
+    except ValueError:
+        raise RegensusInputError(
+            f"--set {key}={raw!r}: not a number [{FIELD_BY_NAME[key].unit}]"
+        ) from None
+    if not math.isfinite(value):
+        raise RegensusInputError(
+            f"--set {key}={raw}: [{FIELD_BY_NAME[key].unit}] must be finite"
+        )
+    return key, value

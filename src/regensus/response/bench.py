@@ -1,0 +1,669 @@
+"""The bench test of Sec. 5 as data, simulated with the supercapacitor load (Fig. 7), and the
+linear model beside it (Fig. 8).
+
+The paper's Table 3 is lost; the protocol here follows its text: sine road at 0.5, 1, 2, ..., 15
+Hz, 15 mm amplitude up to 7 Hz and 5 mm from 8 Hz, dampers 200, 400 and 1000 N·s/m, RMS body
+acceleration, RMS tire dynamic load and RMS supercapacitor terminal voltage per point. Each point
+starts from rest with the capacitor at ``V0`` and runs ``duration`` seconds; the RMS values are
+taken over the last ``window`` fraction of it (the measurement window).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+from ..io.fileio import read_toml, rows_to_columns, with_units
+from ..io.labelled import Labelled
+from ..io.limits import (
+    AMPLITUDE,
+    DAMPING,
+    DURATION,
+    FREQUENCY,
+    MAX_BENCH_POINTS,
+    MAX_HARVEST_SAMPLES,
+    MAX_ODE_STEPS,
+    as_float_array,
+    check_budget,
+    check_inductance,
+    check_range,
+    toml_number,
+    toml_numbers,
+)
+from ..model.params import Params
+from .harmonic import harmonic_response
+from .harvester import Supercap, simulate_supercap
+
+__all__ = [
+    "Protocol",
+    "load_protocol",
+    "run_bench",
+    "run_bench_vehicle",
+    "bench_points",
+    "vehicle_figures",
+    "grid",
+    "check_bench_vehicle",
+    "suspension_dampers",
+    "BenchResult",
+    "check_protocol_work",
+]
+
+
+PAPER_FREQUENCIES = (0.5,) + tuple(float(f) for f in range(1, 16))
+PAPER_DAMPERS = (200.0, 400.0, 1000.0)
+
+
+@dataclass(frozen=True)
+class Protocol:
+    """A sine bench-test protocol."""
+
+    frequencies: tuple = PAPER_FREQUENCIES  #: [Hz]
+    dampers: tuple = PAPER_DAMPERS  #: [N·s/m]
+    low_amplitude_up_to: float = 7.0  #: highest frequency with the large amplitude [Hz]
+    amplitude_low: float = 0.015  #: amplitude up to that frequency [m]
+    amplitude_high: float = 0.005  #: amplitude above it [m]
+    duration: float = 10.0  #: simulated time per point [s]
+    window: float = 0.5  #: measured share at the end of each point [1]
+    supercap: Supercap = field(default_factory=Supercap)
+    coil_inductance: float = 0.0  #: motor coil inductance [H] (0: none)
+
+    def __post_init__(self):
+        f = as_float_array(self.frequencies, "protocol frequencies", "Hz")
+        d = as_float_array(self.dampers, "protocol dampers", "N·s/m")
+        if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
+            raise RegensusInputError("protocol frequencies [Hz] must be a non-empty list, > 0")
+        check_range(f, "protocol frequency", "Hz", FREQUENCY)
+        if np.unique(f).size != f.size:
+            raise RegensusInputError("protocol frequencies [Hz] must not repeat")
+        if d.size == 0 or np.any(~np.isfinite(d) | (d < 0)):
+            raise RegensusInputError("protocol dampers [N·s/m] must be a non-empty list, >= 0")
+        check_range(d, "protocol damper", "N·s/m", DAMPING)
+        if np.unique(d).size != d.size:
+            raise RegensusInputError("protocol dampers [N·s/m] must not repeat")
+        check_budget(f.size * d.size, MAX_BENCH_POINTS, "bench points (frequencies x dampers)")
+        check_range(self.duration, "protocol duration", "s", DURATION)
+        check_range(self.amplitude_low, "protocol amplitude_low", "m", AMPLITUDE)
+        check_range(self.amplitude_high, "protocol amplitude_high", "m", AMPLITUDE)
+        check_inductance(self.coil_inductance, "protocol coil_inductance")
+        for name, unit in (("amplitude_low", "m"), ("amplitude_high", "m"),
+                           ("duration", "s"), ("low_amplitude_up_to", "Hz")):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0):
+                raise RegensusInputError(f"protocol {name} = {v:g} {unit} must be > 0")
+        if not (np.isfinite(self.coil_inductance) and self.coil_inductance >= 0):
+            raise RegensusInputError(
+                f"protocol coil_inductance = {self.coil_inductance:g} H must be >= 0")
+        if not 0 < self.window <= 1:
+            raise RegensusInputError(f"protocol window = {self.window:g} must be in (0, 1]")
+
+    def amplitude(self, frequency):
+        """Road amplitude at a frequency [m]."""
+        f = np.asarray(frequency, dtype=float)
+        return np.where(f <= self.low_amplitude_up_to, self.amplitude_low, self.amplitude_high)
+
+    def with_dampers(self, dampers) -> Protocol:
+        from dataclasses import replace
+
+        return replace(self, dampers=tuple(float(d) for d in dampers))
+
+    def to_dict(self):
+        d = asdict(self)
+        d["supercap"] = self.supercap.to_dict()
+        return d
+
+
+_PROTOCOL_KEYS = {"frequencies", "dampers", "low_amplitude_up_to", "amplitude_low",
+                  "amplitude_high", "duration", "window", "supercap", "coil_inductance"}
+_SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
+
+
+def load_protocol(path) -> Protocol:
+    """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A protocol file (``regensus formats protocol``).
+
+    Returns
+    -------
+    Protocol
+        The validated protocol.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol; docs/model.md, reading 8).
+    """
+    doc = read_toml(path, "protocol file")
+    unknown = set(doc) - _PROTOCOL_KEYS
+    if unknown:
+        raise RegensusInputError(f"{path}: unknown key {sorted(unknown)[0]!r}; valid keys: "
+                                 f"{', '.join(sorted(_PROTOCOL_KEYS))}")
+    sc = doc.pop("supercap", {})
+    if not isinstance(sc, dict):
+        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got {sc!r}")
+    bad = sorted(set(sc) - _SUPERCAP_KEYS)
+    if bad:
+        raise RegensusInputError(f"{path}: unknown supercap key {bad[0]!r}; valid: "
+                                 f"{', '.join(sorted(_SUPERCAP_KEYS))}")
+    units = {"frequencies": "Hz", "dampers": "N·s/m", "low_amplitude_up_to": "Hz",
+             "amplitude_low": "m", "amplitude_high": "m", "duration": "s", "window": "1",
+             "coil_inductance": "H", "capacitance": "F", "esr": "Ω", "v0": "V",
+             "diode_drop": "V", "leakage": "Ω", "v_max": "V"}
+    for k in list(doc):
+        if k in ("frequencies", "dampers"):
+            doc[k] = toml_numbers(doc[k], f"{path}: {k}", units[k])
+        else:
+            doc[k] = toml_number(doc[k], f"{path}: {k}", units[k])
+    for k in list(sc):
+        sc[k] = toml_number(sc[k], f"{path}: supercap.{k}", units[k])
+    try:
+        return Protocol(**doc, supercap=Supercap(**sc))
+    except (TypeError, ValueError) as exc:  # includes RegensusInputError from the checks
+        raise RegensusInputError(f"{path}: {exc}") from None
+
+
+def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn") -> None:
+    """Refuse, before any work, a protocol whose bench run would exceed the work budgets: the
+    output samples and the integration steps estimated from the stiffest point.
+
+    Parameters
+    ----------
+    params : Params
+        Scalar set.
+    protocol : Protocol
+        The protocol.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    References
+    ----------
+    .. [1] The work budgets: :mod:`regensus.io.limits`.
+    """
+    from .harvester import estimate_steps
+
+    f = np.asarray(protocol.frequencies, float)
+    n = f.size * len(protocol.dampers)
+    check_budget(n * (protocol.duration * max(400.0, 20 * f.max()) + 1), MAX_HARVEST_SAMPLES,
+                 "output samples (points x duration x sample rate)",
+                 "fewer points or a shorter duration")
+    c_t = float(np.max(params.tire_damping(f, policy=policy)))
+    steps = estimate_steps(params, max(protocol.dampers), c_t, protocol.supercap,
+                           protocol.duration, 0.25 / f.max(), protocol.coil_inductance,
+                           frequency=float(f.max()))
+    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
+                 "shorten the duration, or check the parameters: small masses, a steep tire law "
+                 "or a small capacitance make the harvester's equations stiff")
+
+
+@dataclass(repr=False)
+class BenchResult(Labelled):
+    """Fig. 7: per frequency and damper, the three RMS figures; and the linear model's."""
+
+    rows: list  #: dicts with frequency, amplitude, c_s, body_acc_rms, tire_load_rms,
+    #: cap_voltage_rms, and the linear model's body_acc_rms_linear, tire_load_rms_linear
+    protocol: Protocol
+    energy_balance: float  #: worst relative residual of the energy books over all points [1]
+    solver: dict
+    model: str = "quarter"  #: the vehicle model on the rig
+    speed: float | None = None  #: with a vehicle model: the rig driven as a road at [m/s]
+
+    def array(self, key):
+        """``key`` as an array (frequencies, dampers)."""
+        f = sorted({r["frequency"] for r in self.rows})
+        d = sorted({r["c_s"] for r in self.rows})
+        out = np.full((len(f), len(d)), np.nan)
+        for r in self.rows:
+            out[f.index(r["frequency"]), d.index(r["c_s"])] = r[key]
+        return np.array(f), np.array(d), out
+
+    #: units of the bench rows (CSV headers carry them)
+    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+             "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
+             "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
+             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool"}
+
+    ROWS = ("frequency", "c_s")
+
+    def to_xarray(self):
+        """The bench as an ``xarray.Dataset`` on ``(frequency, c_s)``; the amplitude is a
+        coordinate along ``frequency``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from ..io.labelled import dataset, var
+
+        d = ("frequency", "c_s")
+        variables = {}
+        for key, unit in self.units().items():
+            if key in ("frequency", "amplitude", "c_s"):
+                continue
+            f, cs, values = self.array(key)
+            variables[key] = var(d, values.astype(bool) if unit == "bool" else values,
+                                 "1" if unit == "bool" else unit, key.replace("_", " "))
+        return dataset(variables, {
+            "frequency": var(("frequency",), f, "Hz", "excitation frequency"),
+            "c_s": var(("c_s",), cs, "N·s/m", "hydraulic damper coefficient"),
+            "amplitude": var(("frequency",), self.protocol.amplitude(f), "m",
+                             "road amplitude Z")},
+            {"title": "regensus simulated bench (supercapacitor load)", "model": self.model,
+             "protocol": self.protocol.to_dict(), "energy_balance": self.energy_balance,
+             **({} if self.speed is None else {"speed": self.speed})})
+
+    def headline(self) -> dict:
+        f = self.findings()
+        return {"points": (len(self.rows), ""), "balanced_damper": (f["balanced_damper"], "N·s/m"),
+                "energy_balance": (self.energy_balance, "1")}
+
+    def plot(self, ax=None):
+        """Fig. 7 (see :func:`regensus.output.plots.fig7_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import fig7_figure
+
+        return fig7_figure(self, ax=ax)
+
+    def units(self) -> dict:
+        """The unit of every key of the rows: :attr:`UNITS`, and for a vehicle's per-tire and
+        per-motor keys (``tire_load_rms.tire_front``) that of the figure before the dot."""
+        return {k: self.UNITS[k.split(".")[0]] for k in self.rows[0]}
+
+    def columns(self):
+        """The rows as CSV columns, each header with its unit."""
+        return with_units(rows_to_columns(self.rows), self.units())
+
+    def findings(self) -> dict:
+        """The paper's bench findings, as computed (see module docstring for the score)."""
+        f, d, cv = self.array("cap_voltage_rms")
+        _, _, ba = self.array("body_acc_rms")
+        _, _, tl = self.array("tire_load_rms")
+        falls = np.all(np.diff(cv, axis=1) < 0, axis=1)
+        # balance: each quantity against the best damper at that frequency, averaged
+        score = (ba / ba.min(axis=1, keepdims=True) + tl / tl.min(axis=1, keepdims=True)
+                 + cv.max(axis=1, keepdims=True) / cv) / 3 - 1
+        mean_score = score.mean(axis=0)
+        best = int(np.argmin(mean_score))
+        return {
+            "cap_voltage_falls_with_damper": bool(np.all(falls)),
+            "cap_voltage_falls_share": float(np.mean(falls)),
+            "frequencies_where_it_does_not": [float(x) for x in f[~falls]],
+            "balance_score": {f"{c:g}": float(s) for c, s in zip(d, mean_score)},
+            "balanced_damper": float(d[best]),
+            "score_definition": "mean over frequencies of the mean of a/a_best, F/F_best and "
+                                "V_best/V, minus 1 (0: best in all three everywhere)",
+        }
+
+    def fig8_rows(self) -> list:
+        """Rows for Fig. 8: the bench against the linear model; for the capacitor voltage the
+        linear model's RMS coil EMF, the voltage the capacitor can at most reach."""
+        return [{**r, "body_acc_rms_ref": r["body_acc_rms_linear"],
+                 "tire_load_rms_ref": r["tire_load_rms_linear"],
+                 "cap_voltage_rms_ref": r["emf_rms_linear"]} for r in self.rows]
+
+    def to_dict(self):
+        return {"model": self.model, "speed": self.speed, "rows": self.rows,
+                "protocol": self.protocol.to_dict(),
+                "energy_balance": self.energy_balance, "solver": self.solver,
+                "findings": self.findings()}
+
+
+def run_bench(params, protocol: Protocol = Protocol(), policy: str = "warn",
+              rtol: float = 1e-7, progress: bool = False, speed=None) -> BenchResult:
+    """Simulate every point of the protocol with the supercapacitor load (one batch).
+
+    Parameters
+    ----------
+    params : Params or VehicleModel
+        The quarter car's scalar set, or any vehicle model (scalar parameters) on a rig that
+        shakes every wheel (see :func:`run_bench_vehicle`).
+    protocol : Protocol
+        Frequencies, dampers, amplitudes, duration and the supercapacitor.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    rtol : float
+        Relative tolerance of the integration [1].
+    progress : bool
+        Show a progress bar.
+    speed : float, optional
+        For a vehicle model: drive the rig as a road at this speed [m/s] (each wheel at its
+        delay); default every wheel in phase.
+
+    Returns
+    -------
+    BenchResult
+        Per frequency and damper, the RMS body acceleration [m/s^2], tire load [N] and
+        capacitor voltage [V], the harvested energy [J] and the linear model's figures.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 and Fig. 7-8.
+    """
+    from ..model import VehicleModel
+
+    if isinstance(params, VehicleModel):
+        return run_bench_vehicle(params, protocol, policy=policy, rtol=rtol, progress=progress,
+                                 speed=speed)
+    if speed is not None:
+        raise RegensusInputError("a bench speed is for the vehicle models (the quarter car's "
+                                 "rig has one wheel)")
+    f = np.repeat(np.asarray(protocol.frequencies, float), len(protocol.dampers))
+    cs = np.tile(np.asarray(protocol.dampers, float), len(protocol.frequencies))
+    Z = protocol.amplitude(f)
+    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
+                            rtol=rtol, policy=policy, progress=progress,
+                            inductance=protocol.coil_inductance)
+    ba = run.window_rms(run.body_acc, protocol.window)
+    tl = run.window_rms(run.tire_load, protocol.window)
+    cv = run.window_rms(run.cap_voltage, protocol.window)
+    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
+    start = int(np.floor((1 - protocol.window) * (run.t.size - 1)))
+    force = run.tire_force
+    force_peak = np.max(np.abs(force[:, start:]), axis=1)
+    static = float(params.static_wheel_load)
+    rows = [dict(frequency=float(f[i]), amplitude=float(Z[i]), c_s=float(cs[i]),
+                 body_acc_rms=float(ba[i]), tire_load_rms=float(tl[i]),
+                 cap_voltage_rms=float(cv[i]),
+                 harvested_energy=float(run.energies["stored_cap"][i]),
+                 body_acc_rms_linear=float(lin.body_acc_rms[i]),
+                 tire_load_rms_linear=float(lin.tire_load_rms[i]),
+                 emf_rms_linear=float(params.k_e * lin.stroke_velocity_rms[i]),
+                 tire_force_peak=float(force_peak[i]),
+                 lift_off=bool(force_peak[i] >= static))
+            for i in range(f.size)]
+    bal = run.balance()
+    worst = float(max(np.max(np.abs(v)) for v in bal.values()))
+    return BenchResult(rows=rows, protocol=protocol, energy_balance=worst, solver=run.solver)
+
+
+def suspension_dampers(model) -> list:
+    """The hydraulic dampers a bench protocol sets: every damper of a suspension (a seat's
+    cushion damper keeps its own value).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle.
+
+    Returns
+    -------
+    list of Element
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
+    """
+    return [e for e in model.elements if e.kind == "damper" and e.suspension != "seat"]
+
+
+def grid(protocol: Protocol):
+    """The protocol's points: frequencies [Hz] repeated over the dampers [N·s/m].
+
+    Parameters
+    ----------
+    protocol : Protocol
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(frequency, c_s)``, one entry per point.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
+    """
+    fr = np.asarray(protocol.frequencies, float)
+    return (np.repeat(fr, len(protocol.dampers)),
+            np.tile(np.asarray(protocol.dampers, float), fr.size))
+
+
+def check_bench_vehicle(model, frequency, c_s, protocol: Protocol, policy: str = "warn"):
+    """Refuse, before any work, a vehicle bench run over the work budgets (output samples and
+    integration steps, from the stiffest point).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    frequency, c_s : array_like
+        Each point's frequency [Hz] and suspension damper [N·s/m].
+    protocol : Protocol
+        The duration, window and supercapacitor.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    LoadedMechanics
+        The mechanics of every point, for :func:`bench_points`.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
+    """
+    from ..model.loaded import loaded_mechanics
+    from .harvester import bridge_steps
+
+    f, cs = (np.atleast_1d(np.asarray(x, float)) for x in np.broadcast_arrays(frequency, c_s))
+    check_budget(f.size * max(len(model.motors()), 1)
+                 * (protocol.duration * max(400.0, 20 * f.max()) + 1), MAX_HARVEST_SAMPLES,
+                 "output samples (points x motors x duration x sample rate)",
+                 "fewer points or a shorter duration")
+    dampers = suspension_dampers(model)
+    if not dampers:
+        raise RegensusInputError(f"model {model.name!r} has no suspension damper to set")
+    if not model.motors():
+        raise RegensusInputError(f"model {model.name!r} has no motor to harvest with")
+    points = model.replace(**{e.keys["c"]: cs for e in dampers})
+    mech = loaded_mechanics(points, frequency=f, cases=f.size, policy=policy)
+    steps = bridge_steps(mech, protocol.supercap, protocol.duration, 0.25 / f.max(),
+                         protocol.coil_inductance, frequency=float(f.max()))
+    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
+                 "shorten the duration, or check the parameters")
+    return mech
+
+
+def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol(),
+                 policy: str = "warn", rtol: float = 1e-7, progress: bool = False,
+                 speed=None) -> dict:
+    """Bench points on any vehicle model: a rig that shakes every wheel, each motor charging
+    its own supercapacitor through a rectifier; one batch.
+
+    Each point sets every suspension damper (:func:`suspension_dampers`) to its ``c_s`` and
+    drives every wheel with the sine ``Z sin(2 pi f t)``, in phase (a multi-poster rig) or,
+    with ``speed``, each at its delay behind the front wheels (a sine road). The figures are
+    taken over the protocol's window at the end of each run.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters; each motor's ``R_L`` is ignored by the rig (its load is the
+        bridge) but used by the linear model.
+    frequency, amplitude, c_s : array_like
+        Each point's frequency [Hz], amplitude [m] and suspension damper [N·s/m].
+    protocol : Protocol
+        The duration, window, supercapacitor and coil inductance.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    rtol : float
+        Relative tolerance of the integration [1].
+    progress : bool
+        Show a progress bar.
+    speed : float, optional
+        Drive the wheels as a sine road at this speed [m/s] (default: in phase).
+
+    Returns
+    -------
+    dict
+        Per point: ``body_acc_rms`` at the comfort coordinate [m/s^2]; ``tire_load_rms`` [N]
+        and ``tire_force_peak`` [N] per tire (points, tires); ``cap_voltage_rms`` [V] and
+        ``harvested_energy`` [J] per motor (points, motors); ``lift_off`` per tire; the linear
+        model's ``body_acc_rms_linear``, ``tire_load_rms_linear`` (per tire) and
+        ``emf_rms_linear`` (per motor), with every motor on its ``R_L``; ``tires`` and
+        ``motors`` (names); ``energy_balance``, the worst relative residual of the books [1];
+        ``solver``.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the one-wheel bench this generalises).
+    .. [2] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 5 (ride rigs
+       and wheelbase filtering).
+    """
+    from ..model.closed_form import SQRT2
+    from ..model.general import harmonic_general, static_wheel_load, wheel_delays
+    from .harvester import MOTOR_BOOKS, integrate_bridge, window_mean
+
+    f, Z, cs = (np.atleast_1d(np.asarray(x, float))
+                for x in np.broadcast_arrays(frequency, amplitude, c_s))
+    check_range(Z, "bench amplitude", "m", AMPLITUDE)
+    mech = check_bench_vehicle(model, f, cs, protocol, policy)
+    w = 2 * np.pi * f
+    ni = len(model.inputs)
+    delays = np.zeros(ni) if speed is None else np.asarray(wheel_delays(model, speed), float)
+
+    def road_at(t):  # every wheel's height and velocity, (points, times, inputs)
+        arg = w[:, None, None] * (np.asarray(t, float)[None, :, None] - delays)
+        return Z[:, None, None] * np.sin(arg), (Z * w)[:, None, None] * np.cos(arg)
+
+    T = protocol.duration
+    t_eval = np.linspace(0.0, T, int(round(T * max(400.0, 20 * f.max()))) + 1)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(T, 3), unit="s", desc=f"{model.name} bench ({f.size} points)",
+                   leave=False, disable=None,
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
+    try:
+        sol = integrate_bridge(mech, road_at, protocol.supercap, 0.0, T, t_eval, rtol=rtol,
+                               max_step=0.25 / f.max(), inductance=protocol.coil_inductance,
+                               bar=bar)
+    finally:
+        if bar is not None:
+            bar.close()
+    window = protocol.window
+
+    def rms(y):
+        return np.sqrt(window_mean(sol.t, y ** 2, window))
+
+    comfort = model.dofs.index(model.comfort_dof)
+    acc = mech.acceleration(sol.q, sol.qd, sol.u, sol.ud, sol.force)[..., comfort]
+    tires, motors = model.tires(), model.motors()
+    start = int(np.floor((1 - window) * (sol.t.size - 1)))
+    force_peak = np.max(np.abs(mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[:, start:]),
+                        axis=1)
+    static = np.array([static_wheel_load(model, e) for e in tires])
+    points = model.replace(**{e.keys["c"]: cs for e in suspension_dampers(model)})
+    lin = harmonic_general(points, f, Z, policy=policy, delays=delays)
+    ke = np.array([model.values[e.keys["k_e"]] for e in motors])
+    b = sol.books
+    # the books: mechanical (road = dampers + tires + motors + stored), per motor conversion
+    # ((k_e / k_f) mechanical = electrical) and electrical (= losses + stored)
+    mech_res = (b["e_in"] - b["e_dampers"] - b["e_tires"] - b["mechanical"].sum(axis=1)
+                - b["stored_mechanical"]) / np.maximum(b["e_in"], 1e-300)
+    el = np.maximum(b["electrical"], 1e-300)
+    losses = sum(b[k] for k in MOTOR_BOOKS[2:]) + b["stored"] + b.get("stored_magnetic", 0.0)
+    worst = max(np.max(np.abs(mech_res)), np.max(np.abs((b["electrical"] - losses) / el)),
+                np.max(np.abs((b["mechanical"] * mech.k_e / mech.k_f - b["electrical"]) / el)))
+    return {
+        "frequency": f, "amplitude": Z, "c_s": cs,
+        "tires": [e.name for e in tires], "motors": [e.name for e in motors],
+        "body_acc_rms": rms(acc), "tire_load_rms": rms(mech.tire_load(sol.q, sol.u)),
+        "cap_voltage_rms": rms(sol.v_c + protocol.supercap.esr * sol.current),
+        "harvested_energy": b["stored"], "tire_force_peak": force_peak,
+        "lift_off": force_peak >= static,
+        "body_acc_rms_linear": lin.acceleration(model.comfort_dof) / SQRT2,
+        "tire_load_rms_linear": np.stack([lin.tire_load(e.name) for e in tires], -1) / SQRT2,
+        "emf_rms_linear": np.stack([ke[j] * lin.omega * np.abs(lin.delta[e.name])
+                                    for j, e in enumerate(motors)], axis=-1) / SQRT2,
+        "energy_balance": float(worst), "solver": sol.solver}
+
+
+def vehicle_figures(points: dict, i: int) -> dict:
+    """Point ``i`` of :func:`bench_points` as one row of the one-wheel bench's figures:
+    ``tire_load_rms``, ``tire_load_rms_linear`` and ``tire_force_peak`` of the most loaded tire,
+    ``cap_voltage_rms`` and ``emf_rms_linear`` the mean over the motors, ``harvested_energy``
+    the sum, ``lift_off`` if any tire lifts; then each tire's and motor's own, as
+    ``tire_load_rms.<tire>``, ``cap_voltage_rms.<motor>`` and ``harvested_energy.<motor>``.
+
+    Parameters
+    ----------
+    points : dict
+        From :func:`bench_points`.
+    i : int
+        The point.
+
+    Returns
+    -------
+    dict
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 (the bench protocol).
+    """
+    p = points
+    row = {"frequency": float(p["frequency"][i]), "amplitude": float(p["amplitude"][i]),
+           "c_s": float(p["c_s"][i]), "body_acc_rms": float(p["body_acc_rms"][i]),
+           "tire_load_rms": float(p["tire_load_rms"][i].max()),
+           "cap_voltage_rms": float(p["cap_voltage_rms"][i].mean()),
+           "harvested_energy": float(p["harvested_energy"][i].sum()),
+           "body_acc_rms_linear": float(p["body_acc_rms_linear"][i]),
+           "tire_load_rms_linear": float(p["tire_load_rms_linear"][i].max()),
+           "emf_rms_linear": float(p["emf_rms_linear"][i].mean()),
+           "tire_force_peak": float(p["tire_force_peak"][i].max()),
+           "lift_off": bool(np.any(p["lift_off"][i]))}
+    for key, names in (("tire_load_rms", "tires"), ("cap_voltage_rms", "motors"),
+                       ("harvested_energy", "motors")):
+        row.update({f"{key}.{name}": float(p[key][i, j]) for j, name in enumerate(p[names])})
+    return row
+
+
+def run_bench_vehicle(model, protocol: Protocol = Protocol(), policy: str = "warn",
+                      rtol: float = 1e-7, progress: bool = False, speed=None) -> BenchResult:
+    """The bench protocol on any vehicle model (:func:`bench_points` over the protocol's
+    frequencies and dampers), in the rows of the one-wheel bench (:func:`vehicle_figures`).
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    protocol : Protocol
+        Frequencies, dampers, amplitudes, duration and the supercapacitor.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    rtol : float
+        Relative tolerance of the integration [1].
+    progress : bool
+        Show a progress bar.
+    speed : float, optional
+        Drive the wheels as a sine road at this speed [m/s] (default: in phase).
+
+    Returns
+    -------
+    BenchResult
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 and Fig. 7-8.
+    """
+    f, cs = grid(protocol)
+    pts = bench_points(model, f, protocol.amplitude(f), cs, protocol, policy=policy,
+                       rtol=rtol, progress=progress, speed=speed)
+    return BenchResult(rows=[vehicle_figures(pts, i) for i in range(f.size)],
+                       protocol=protocol, energy_balance=pts["energy_balance"],
+                       solver=pts["solver"], model=model.name,
+                       speed=None if speed is None else float(speed))

@@ -1,0 +1,381 @@
+"""Measured bench data: import, validation, and comparison with the simulation (Fig. 8).
+
+Two file kinds, told apart by their header:
+
+- a **results table**, one row per test point, columns ``frequency_hz, amplitude_m, c_s,
+  body_acc_rms, tire_load_rms, cap_voltage_rms`` (SI: Hz, m, N·s/m, m/s², N, V). ``frequency_hz``
+  and ``c_s`` are required; ``amplitude_m`` defaults to the protocol's; any of the three measured
+  columns may be missing or empty;
+- a **raw time series** of one test point, columns ``time_s`` and any of ``body_acc``,
+  ``tire_load``, ``cap_voltage`` (SI), with the point given in comment lines
+  ``# frequency_hz = 1``, ``# amplitude_m = 0.015``, ``# c_s = 400``; its RMS values are taken over
+  the protocol's measurement window.
+
+Lines starting with ``#`` are comments. Every error names the file and the line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+from ..io.fileio import read_csv_table, read_text
+from ..io.labelled import Labelled
+from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
+
+__all__ = [
+    "Measurements",
+    "load_measured",
+    "compare",
+    "Comparison",
+    "fit_statistics",
+    "synthetic_measurements",
+]
+
+
+QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
+UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+         "tire_load_rms": "N", "cap_voltage_rms": "V"}
+TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
+#: an optional text column of a results table: where each row comes from (``synthetic ...``)
+SOURCE_COLUMN = "source"
+#: units of a comparison row (CSV headers carry them)
+COMPARISON_UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m",
+                    **{q + s: UNITS[q] for q in QUANTITIES for s in ("", "_sim")}}
+SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
+                  "cap_voltage": "cap_voltage_rms"}
+#: plausibility limits that catch values written in the wrong unit
+LIMITS = {"frequency_hz": (FREQUENCY[0] * (1 - 1e-12), 100.0), "amplitude_m": (0.0, 0.2),
+          "c_s": (0.0, 1e5), "body_acc_rms": (0.0, 200.0), "tire_load_rms": (0.0, 1e5),
+          "cap_voltage_rms": (0.0, 1e3)}
+HINT = {"amplitude_m": " (metres: was it written in mm?)", "frequency_hz": " (Hz)",
+        "tire_load_rms": " (N: was it written in kN?)" , "c_s": " (N·s/m)",
+        "body_acc_rms": " (m/s^2: in g it would be smaller)", "cap_voltage_rms": " (V)"}
+
+
+@dataclass
+class Measurements:
+    """Measured test points; missing values are NaN."""
+
+    rows: list  #: dicts with the TABLE_COLUMNS keys (frequency as ``frequency``)
+    source: str
+    kind: str  #: "table" or "time series"
+
+    def columns(self):
+        return {k: [r[k] for r in self.rows] for k in self.rows[0]} if self.rows else {}
+
+
+def _number(text, col, where):
+    text = text.strip()
+    if text == "" or text.lower() in ("nan", "na"):
+        return float("nan")
+    try:
+        v = float(text)
+    except ValueError:
+        raise RegensusInputError(f"{where}: {col} = {text!r} is not a number "
+                                 f"[{UNITS.get(col, 'SI')}]") from None
+    if not np.isfinite(v):
+        raise RegensusInputError(f"{where}: {col} = {text} must be finite")
+    if col in LIMITS:
+        lo, hi = LIMITS[col]
+        if not (lo < v <= hi) and not (col == "c_s" and v == 0):
+            raise RegensusInputError(
+                f"{where}: {col} = {v:g} {UNITS[col]} is outside {lo:g}-{hi:g} {UNITS[col]}"
+                f"{HINT.get(col, '')}")
+    return v
+
+
+def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurements:
+    """Read a results table or a raw time series (see module docstring).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A measured file (``regensus formats measured``).
+    default_amplitude : callable, optional
+        Frequency [Hz] -> amplitude [m], for rows without ``amplitude_m`` (the protocol's).
+    window : float
+        Share of a time series' end over which RMS values are taken [1].
+
+    Returns
+    -------
+    Measurements
+        One row per point: frequency [Hz], amplitude [m], damper [N·s/m] and the measured RMS
+        values (NaN where not measured).
+    """
+    path = Path(path)
+    header_no, header, body = read_csv_table(path, "measured file")
+    if len(set(header)) != len(header):
+        raise RegensusInputError(f"{path}:{header_no}: a column is named twice")
+    if "time_s" in header:
+        return _load_series(path, header_no, body, header, window)
+    unknown = [h for h in header if h not in TABLE_COLUMNS + (SOURCE_COLUMN,)]
+    if unknown:
+        raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
+                                 f"{', '.join(TABLE_COLUMNS)} (or time_s for a time series)")
+    for req in ("frequency_hz", "c_s"):
+        if req not in header:
+            raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
+    if len(body) > MAX_MEASURED_ROWS:
+        raise RegensusInputError(f"measured file {str(path)!r} has {len(body)} rows, more than "
+                                 f"the limit of {MAX_MEASURED_ROWS}")
+    rows, seen, sources = [], {}, set()
+    for lineno, cells in body:
+        where = f"{path}:{lineno}"
+        if len(cells) != len(header):
+            raise RegensusInputError(f"{where}: {len(cells)} fields, the header has "
+                                     f"{len(header)}")
+        vals = {h: _number(c, h, where) for h, c in zip(header, cells) if h != SOURCE_COLUMN}
+        if SOURCE_COLUMN in header:
+            sources.add(cells[header.index(SOURCE_COLUMN)].strip())
+        if np.isnan(vals["frequency_hz"]) or np.isnan(vals["c_s"]):
+            raise RegensusInputError(f"{where}: frequency_hz and c_s must be given")
+        amp = vals.get("amplitude_m", float("nan"))
+        if np.isnan(amp):
+            if default_amplitude is None:
+                raise RegensusInputError(f"{where}: amplitude_m is missing and no protocol "
+                                         "gives one")
+            amp = float(default_amplitude(vals["frequency_hz"]))
+        key = (vals["frequency_hz"], amp, vals["c_s"])
+        if key in seen:
+            raise RegensusInputError(f"{where}: duplicates line {seen[key]} (frequency "
+                                     f"{key[0]:g} Hz, amplitude {key[1]:g} m, c_s {key[2]:g})")
+        seen[key] = lineno
+        rows.append({"frequency": key[0], "amplitude": amp, "c_s": key[2],
+                     **{q: vals.get(q, float("nan")) for q in QUANTITIES}})
+    if not rows:
+        raise RegensusInputError(f"measured file {str(path)!r} has a header but no rows")
+    label = str(path) + (f" ({'; '.join(sorted(s for s in sources if s))})"
+                         if any(sources) else "")
+    return Measurements(rows=rows, source=label, kind="table")
+
+
+def _load_series(path, header_no, body, header, window):
+    meta = {}
+    for i, line in enumerate(read_text(path, "measured file").splitlines()):
+        s = line.strip()
+        if s.startswith("#") and "=" in s:
+            k, _, v = s[1:].partition("=")
+            k = k.strip()
+            if k in ("frequency_hz", "amplitude_m", "c_s"):
+                meta[k] = _number(v, k, f"{path}:{i + 1}")
+    for req in ("frequency_hz", "amplitude_m", "c_s"):
+        if req not in meta:
+            raise RegensusInputError(f"{path}: a time series needs a comment line "
+                                     f"'# {req} = VALUE' [{UNITS[req]}]")
+    cols = [h for h in header if h != "time_s"]
+    unknown = [h for h in cols if h not in SERIES_COLUMNS]
+    if unknown:
+        raise RegensusInputError(f"{path}:{header_no}: unknown column {unknown[0]!r}; columns: "
+                                 f"time_s, {', '.join(SERIES_COLUMNS)}")
+    data = []
+    for lineno, cells in body:
+        if len(cells) != len(header):
+            raise RegensusInputError(f"{path}:{lineno}: {len(cells)} fields, the header has "
+                                     f"{len(header)}")
+        try:
+            data.append([float(c) for c in cells])
+        except ValueError:
+            raise RegensusInputError(f"{path}:{lineno}: not a number in {','.join(cells)!r}") \
+                from None
+    a = np.array(data)
+    if a.shape[0] < 3 or not np.all(np.isfinite(a)):
+        raise RegensusInputError(f"{path}: a time series needs at least 3 finite rows")
+    t = a[:, header.index("time_s")]
+    if np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0))
+        raise RegensusInputError(f"{path}:{body[i + 1][0]}: time_s must increase strictly")
+    k = int(np.floor((1 - window) * t.size))
+    row = {"frequency": meta["frequency_hz"], "amplitude": meta["amplitude_m"], "c_s": meta["c_s"],
+           **{q: float("nan") for q in QUANTITIES}}
+    for col, q in SERIES_COLUMNS.items():
+        if col in header:
+            y = a[k:, header.index(col)]
+            row[q] = float(np.sqrt(np.trapezoid(y ** 2, t[k:]) / (t[-1] - t[k])))
+    return Measurements(rows=[row], source=str(path), kind="time series")
+
+
+def fit_statistics(measured, simulated) -> dict:
+    """RMSE, mean relative error and R² of ``simulated`` against ``measured`` (NaNs skipped).
+
+    Parameters
+    ----------
+    measured, simulated : array_like
+        The two series, point by point.
+
+    Returns
+    -------
+    dict
+        ``n``, ``rmse`` (in the quantity's unit), ``mean_rel_error`` [1] and ``r2`` [1].
+    """
+    m = np.asarray(measured, dtype=float)
+    s = np.asarray(simulated, dtype=float)
+    ok = np.isfinite(m) & np.isfinite(s)
+    m, s = m[ok], s[ok]
+    if m.size == 0:
+        return {"n": 0, "rmse": None, "mean_relative_error": None, "r2": None}
+    ss_res = float(np.sum((s - m) ** 2))
+    ss_tot = float(np.sum((m - m.mean()) ** 2))
+    return {"n": int(m.size), "rmse": float(np.sqrt(np.mean((s - m) ** 2))),
+            "mean_relative_error": float(np.mean((s - m) / m)) if np.all(m != 0) else None,
+            "r2": 1 - ss_res / ss_tot if ss_tot > 0 else None}
+
+
+class Comparison(Labelled, dict):
+    """Measured against simulated, per point and per quantity: ``rows``, ``statistics``,
+    ``source``, ``kind``, ``protocol``. A dict, as the JSON output is, with the labelled views
+    of every result."""
+
+    ROWS = ("point",)
+    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
+             "tire_load_rms": "N", "cap_voltage_rms": "V"}
+
+    def to_dict(self) -> dict:
+        """The plain dict (JSON-ready)."""
+        return dict(self)
+
+    def _unit(self, key: str) -> str:
+        for base, unit in self.UNITS.items():
+            if key == base or key.startswith(base + "_"):
+                return unit
+        return ""
+
+    def to_xarray(self):
+        """The comparison as an ``xarray.Dataset`` along ``point``; frequency, amplitude and
+        damper as coordinates, the fit statistics in the dataset's ``attrs``.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from ..io.labelled import dataset, var
+
+        rows = self["rows"]
+        d = ("point",)
+        coords = {"point": var(d, np.arange(len(rows)))}
+        for k in ("frequency", "amplitude", "c_s"):
+            coords[k] = var(d, [r[k] for r in rows], self.UNITS[k])
+        variables = {k: var(d, np.array([np.nan if r.get(k) is None else r[k] for r in rows],
+                                        float), self._unit(k), k.replace("_", " "))
+                     for k in rows[0] if k not in coords and not isinstance(rows[0][k], str)}
+        return dataset(variables, coords, {
+            "title": "regensus measured against simulated bench", "source": self["source"],
+            "kind": self["kind"], "statistics": self["statistics"]})
+
+    def headline(self) -> dict:
+        return {"points": (len(self["rows"]), ""), "kind": (self["kind"], ""),
+                "source": (str(self["source"]), "")}
+
+
+def compare(params, measurements: Measurements, protocol=None, policy="warn",
+            speed=None) -> Comparison:
+    """Simulate every measured point (supercapacitor bench model) and compare, per quantity.
+
+    Parameters
+    ----------
+    params : Params or VehicleModel
+        The quarter car's scalar set, or a vehicle model on a rig that shakes every wheel
+        (:func:`regensus.response.bench.bench_points`; its figures are the comfort coordinate's
+        acceleration, the most loaded tire and the mean over the motors, see
+        :func:`regensus.response.bench.vehicle_figures`).
+    measurements : Measurements
+        From :func:`load_measured`.
+    protocol : Protocol, optional
+        The bench's duration, window and supercapacitor (default: the paper's).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    speed : float, optional
+        With a vehicle model: the rig driven as a sine road at this speed [m/s].
+
+    Returns
+    -------
+    Comparison
+        Per point the measured, simulated and linear-model values; per quantity the fit
+        statistics (:func:`fit_statistics`).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 5 and Fig. 8 (test against simulation).
+    """
+    from ..model import VehicleModel
+    from .bench import Protocol
+    from .harmonic import harmonic_response
+    from .harvester import simulate_supercap
+
+    protocol = protocol or Protocol()
+    rows = measurements.rows
+    f = np.array([r["frequency"] for r in rows])
+    Z = np.array([r["amplitude"] for r in rows])
+    cs = np.array([r["c_s"] for r in rows])
+    if isinstance(params, VehicleModel):
+        return _compare_vehicle(params, measurements, protocol, policy, speed, f, Z, cs)
+    if speed is not None:
+        raise RegensusInputError("a bench speed is for the vehicle models (the quarter car's "
+                                 "rig has one wheel)")
+    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
+                            policy=policy, inductance=protocol.coil_inductance)
+    sim = {"body_acc_rms": run.window_rms(run.body_acc, protocol.window),
+           "tire_load_rms": run.window_rms(run.tire_load, protocol.window),
+           "cap_voltage_rms": run.window_rms(run.cap_voltage, protocol.window)}
+    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
+    out_rows = []
+    for i, r in enumerate(rows):
+        out_rows.append({**r, **{f"{q}_sim": float(sim[q][i]) for q in QUANTITIES},
+                         "body_acc_rms_linear": float(lin.body_acc_rms[i]),
+                         "tire_load_rms_linear": float(lin.tire_load_rms[i])})
+    stats = {q: fit_statistics([r[q] for r in rows], sim[q]) for q in QUANTITIES}
+    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
+                       "kind": measurements.kind, "protocol": protocol.to_dict()})
+
+
+def _compare_vehicle(model, measurements, protocol, policy, speed, f, Z, cs) -> Comparison:
+    """:func:`compare` on a vehicle model's rig."""
+    from .bench import bench_points, vehicle_figures
+
+    pts = bench_points(model, f, Z, cs, protocol, policy=policy, speed=speed)
+    figs = [vehicle_figures(pts, i) for i in range(f.size)]
+    rows = measurements.rows
+    out_rows = [{**r, **{f"{q}_sim": fig[q] for q in QUANTITIES},
+                 "body_acc_rms_linear": fig["body_acc_rms_linear"],
+                 "tire_load_rms_linear": fig["tire_load_rms_linear"]}
+                for r, fig in zip(rows, figs)]
+    stats = {q: fit_statistics([r[q] for r in rows], np.array([fig[q] for fig in figs]))
+             for q in QUANTITIES}
+    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
+                       "kind": measurements.kind, "protocol": protocol.to_dict(),
+                       "model": model.name, "speed": speed})
+
+
+def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:
+    """Rows of a *synthetic* results table: the simulated bench times ``exp(N(0, noise))``.
+
+    For documentation and tests only; any file written from it says so in its name and header.
+
+    Parameters
+    ----------
+    bench_result : BenchResult
+        A simulated bench.
+    seed : int
+        Seed of the noise.
+    noise : float
+        Standard deviation of the log-normal factor [1].
+
+    Returns
+    -------
+    list of dict
+        Rows with the columns of the measured format and ``source`` (``SYNTHETIC ...``).
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    label = f"SYNTHETIC (simulated bench x exp(N(0, {noise:g})), seed {seed}; not a measurement)"
+    for r in bench_result.rows:
+        row = {"frequency_hz": r["frequency"], "amplitude_m": r["amplitude"], "c_s": r["c_s"]}
+        for q in QUANTITIES:
+            row[q] = float(r[q] * np.exp(rng.normal(0.0, noise)))
+        row[SOURCE_COLUMN] = label
+        out.append(row)
+    return out

@@ -1,0 +1,387 @@
+"""A vehicle driven along a road profile: at a constant speed or along a speed trace.
+
+Each wheel sees the profile at its own position (the front-rear delay of the half and full
+cars) and on its own track (the left and right tracks of the full car). The vehicle model's
+state space is discretised exactly for road heights linear within each step
+(:func:`regensus.response.timedomain_vehicle.simulate_inputs`, with energy books exact for the held
+road), and the trip's figures follow: energy per element and harvested, mean and peak motor
+power, RMS and ``W_k``-weighted comfort acceleration, VDV and crest factor (ISO 2631-1),
+tire-load extremes and the time the wheels are off the road, stroke extremes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+from ..io.labelled import Labelled
+
+__all__ = ["Trip", "drive", "load_speed_trace", "SAMPLES_PER_SPACING", "CT_RULES"]
+
+#: time samples per profile sample at the highest speed: at a constant speed the front
+#: wheels' road is then linear between the samples, as the profile is, and the first-order
+#: hold exact (a wheel behind meets the knots between samples: its road is the profile's
+#: linear interpolation sampled again, within the profile's own resolution)
+SAMPLES_PER_SPACING = 1
+#: the longest time step [s]: the W_k weighting reaches 100 Hz
+MAX_STEP = 1.0 / 400
+
+
+def load_speed_trace(path):
+    """Read a speed trace: CSV columns ``time_s`` [s] and ``speed_mps`` [m/s].
+
+    Parameters
+    ----------
+    path : str or path-like
+        A speed-trace file (``regensus formats speed-trace``).
+
+    Returns
+    -------
+    time : numpy.ndarray
+        Strictly increasing times [s], from 0.
+    speed : numpy.ndarray
+        Speeds [m/s], >= 0.
+
+    References
+    ----------
+    .. [1] The ``speed-trace`` file format: ``regensus formats speed-trace``.
+    """
+    from ..io.fileio import read_numeric_columns
+
+    cols = read_numeric_columns(path, "speed trace", ("time_s", "speed_mps"))
+    return _check_trace(cols["time_s"], cols["speed_mps"], f"speed trace {Path(path).name}")
+
+
+def _check_trace(time, speed, label):
+    from ..io.limits import SPEED
+
+    t = np.asarray(time, dtype=float)
+    v = np.asarray(speed, dtype=float)
+    if t.ndim != 1 or t.shape != v.shape or t.size < 2:
+        raise RegensusInputError(f"{label}: needs at least 2 samples of time [s] and speed [m/s]")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
+        raise RegensusInputError(f"{label}: times [s] and speeds [m/s] must be finite")
+    if np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0))
+        raise RegensusInputError(f"{label}: time must increase strictly; sample {i + 2} "
+                                 f"(t = {t[i + 1]:g} s) does not follow {t[i]:g} s")
+    if np.any(v < 0) or np.any(v > SPEED[1]):
+        bad = float(v[(v < 0) | (v > SPEED[1])][0])
+        raise RegensusInputError(f"{label}: speed {bad:g} m/s is outside 0..{SPEED[1]:g} m/s")
+    if np.max(v) <= 0:
+        raise RegensusInputError(f"{label}: the vehicle never moves (every speed is 0 m/s)")
+    return t - t[0], v
+
+
+@dataclass(repr=False)
+class Trip(Labelled):
+    """A vehicle's drive along a road profile: histories and the trip's figures."""
+
+    model: object  #: the VehicleModel
+    t: np.ndarray  #: [s]
+    position: np.ndarray  #: distance of the front wheels along the road [m]
+    speed: np.ndarray  #: [m/s]
+    road: np.ndarray  #: road height under each wheel (n_t, n_inputs) [m]
+    power: dict  #: element -> instantaneous power (n_t,) [W]
+    comfort: np.ndarray  #: acceleration at the comfort DOF [m/s^2]
+    comfort_weighted: np.ndarray  #: its W_k-weighted value [m/s^2]
+    tire_load: dict  #: tire -> spring load k_t (z_t - z_g) (n_t,) [N]
+    tire_force: dict  #: tire -> dynamic force, spring and damping (n_t,) [N]
+    stroke: dict  #: suspension -> stroke (n_t,) [m]
+    energy: dict  #: element -> energy [J]; e_in, stored_change, residual (exact books)
+    harvested: dict  #: motor -> energy to its load R_L [J]
+    static_load: dict  #: tire -> static wheel load [N]
+    c_t: float  #: the tires' damping, held [N·s/m]
+    c_t_frequency: float  #: the frequency of the law it was held at [Hz]
+    source: str = ""
+    notes: tuple = field(default_factory=tuple)
+    profile: object = None  #: the RoadProfile driven, events included
+
+    ROWS = ("time",)
+
+    @property
+    def duration(self) -> float:
+        """[s]"""
+        return float(self.t[-1] - self.t[0])
+
+    def motor_power(self) -> np.ndarray:
+        """Instantaneous mechanical power of all motors [W]."""
+        parts = [self.power[m.name] for m in self.model.motors()]
+        return np.sum(parts, axis=0) if parts else np.zeros_like(self.t)
+
+    def harvested_power(self) -> np.ndarray:
+        """Instantaneous power to all motors' loads [W]."""
+        out = np.zeros_like(self.t)
+        for name, share in self.model.load_shares().items():
+            out += self.power[name] * float(share)
+        return out
+
+    def summary(self) -> dict:
+        """The trip's figures, JSON-ready, with units.
+
+        Returns
+        -------
+        dict
+        """
+        from .iso2631 import CREST_FACTOR_VDV, crest_factor, vdv
+
+        fs = 1.0 / float(self.t[1] - self.t[0])
+        pm = self.motor_power()
+        e_motor = sum(self.energy[m.name] for m in self.model.motors())
+        e_load = float(sum(self.harvested.values()))
+        cf = crest_factor(self.comfort_weighted)
+        dt = float(self.t[1] - self.t[0])
+        tires = {}
+        for name, force in self.tire_force.items():
+            static = self.static_load[name]
+            off = force >= static
+            tires[name] = {"load_min": float(self.tire_load[name].min()),
+                           "load_max": float(self.tire_load[name].max()),
+                           "force_max": float(force.max()), "static_load": static,
+                           "lift_off_time": float(np.sum(off) * dt),
+                           "lift_off": bool(off.any())}
+        balance = self.energy["residual"] / max(abs(self.energy["e_in"]), 1e-300)
+        return {
+            "model": self.model.name, "source": self.source, "notes": list(self.notes),
+            "duration": self.duration, "distance": float(self.position[-1] - self.position[0]),
+            "mean_speed": float(np.mean(self.speed)),
+            "energy": {k: float(v) for k, v in self.energy.items()},
+            "energy_motor": float(e_motor), "energy_motor_wh": float(e_motor) / 3600,
+            "harvested": {k: float(v) for k, v in self.harvested.items()},
+            "energy_load": e_load, "energy_load_wh": e_load / 3600,
+            "mean_motor_power": float(e_motor) / self.duration,
+            "peak_motor_power": float(pm.max()),
+            "mean_load_power": e_load / self.duration,
+            "comfort_dof": self.model.comfort_dof,
+            "comfort_rms": float(np.sqrt(np.mean(self.comfort ** 2))),
+            "comfort_wk_rms": float(np.sqrt(np.mean(self.comfort_weighted ** 2))),
+            "vdv": vdv(self.comfort_weighted, fs), "crest_factor": cf,
+            "vdv_recommended": bool(np.isfinite(cf) and cf > CREST_FACTOR_VDV),
+            "tires": tires,
+            "strokes": {k: {"min": float(v.min()), "max": float(v.max())}
+                        for k, v in self.stroke.items()},
+            "c_t": self.c_t, "c_t_frequency": self.c_t_frequency,
+            "energy_balance": float(balance),
+            "units": {"duration": "s", "distance": "m", "mean_speed": "m/s", "energy": "J",
+                      "energy_motor": "J", "energy_motor_wh": "Wh", "harvested": "J",
+                      "energy_load": "J", "energy_load_wh": "Wh", "mean_motor_power": "W",
+                      "peak_motor_power": "W", "mean_load_power": "W",
+                      "comfort_rms": "m/s^2", "comfort_wk_rms": "m/s^2", "vdv": "m/s^1.75",
+                      "crest_factor": "1", "load_min": "N", "load_max": "N",
+                      "force_max": "N", "static_load": "N", "lift_off_time": "s",
+                      "strokes": "m", "c_t": "N·s/m", "c_t_frequency": "Hz",
+                      "energy_balance": "1"},
+        }
+
+    def to_dict(self) -> dict:
+        """The trip's figures (:meth:`summary`)."""
+        return self.summary()
+
+    def to_xarray(self):
+        """The trip's histories as an ``xarray.Dataset`` along ``time``.
+
+        Returns
+        -------
+        xarray.Dataset
+            The figures of :meth:`summary` in the dataset's ``attrs``.
+        """
+        from ..io.labelled import dataset, stack, var
+
+        m = self.model
+        d = ("time",)
+        elems, power = stack(self.power, self.t.shape)
+        tires, load = stack(self.tire_load, self.t.shape)
+        _, force = stack(self.tire_force, self.t.shape)
+        susp, stroke = stack(self.stroke, self.t.shape)
+        s = self.summary()
+        return dataset({
+            "position": var(d, self.position, "m", "distance of the front wheels"),
+            "speed": var(d, self.speed, "m/s", "vehicle speed"),
+            "road": var(d + ("wheel",), self.road, "m", "road height under the wheel"),
+            "power": var(d + ("element",), power, "W", "instantaneous power of the element"),
+            "motor_power": var(d, self.motor_power(), "W", "power of all motors"),
+            "harvested_power": var(d, self.harvested_power(), "W", "power to the loads"),
+            "comfort_acceleration": var(d, self.comfort, "m/s^2",
+                                        f"acceleration at {m.comfort_dof}"),
+            "comfort_weighted": var(d, self.comfort_weighted, "m/s^2",
+                                    "W_k-weighted acceleration (ISO 2631-1)"),
+            "tire_load": var(d + ("tire",), load, "N", "tire spring load"),
+            "tire_force": var(d + ("tire",), force, "N", "dynamic tire force"),
+            "stroke": var(d + ("suspension",), stroke, "m", "suspension stroke"),
+        }, {"time": var(d, self.t, "s", "time"), "wheel": var(("wheel",), list(m.inputs)),
+            "element": var(("element",), elems), "tire": var(("tire",), tires),
+            "suspension": var(("suspension",), susp)},
+            {"title": f"regensus trip of the {m.name} model", "model": m.name,
+             "source": self.source, "summary": {k: v for k, v in s.items() if k != "units"}})
+
+    def headline(self) -> dict:
+        s = self.summary()
+        return {"model": (self.model.name, ""), "distance": (s["distance"], "m"),
+                "duration": (s["duration"], "s"), "energy_load": (s["energy_load"], "J"),
+                "energy_motor": (s["energy_motor"], "J"), "vdv": (s["vdv"], "m/s^1.75")}
+
+    def plot(self, ax=None):
+        """Road, power over time and cumulative energy (see
+        :func:`regensus.output.plots.trip_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import trip_figure
+
+        return trip_figure(self, ax=ax)
+
+
+#: the rules of :func:`drive`'s ``c_t_at``
+CT_RULES = ("wheel-hop", "dominant")
+
+
+def _ct_frequency(model, rule, t, z_front, policy):
+    """The frequency [Hz] at which the tire law is held for a trip."""
+    from ..io.limits import FREQUENCY, check_range
+    from ..roads.signals import SampledRoad
+
+    if rule == "wheel-hop":
+        f, _ = model.modes(policy="clamp")
+        return float(np.max(f))
+    if rule == "dominant":
+        return SampledRoad(t, z_front, "road").dominant_frequency() or 1.0
+    if isinstance(rule, str):
+        raise RegensusInputError(f"c_t at {rule!r}: use {', '.join(CT_RULES)} or a frequency "
+                                 "[Hz]")
+    return float(check_range(rule, "c_t frequency", "Hz", FREQUENCY))
+
+
+def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel-hop",
+          policy: str = "warn") -> Trip:
+    """Drive a vehicle model along a road profile.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters (``regensus.model.model("quarter")`` for the paper's car).
+    profile : RoadProfile
+        The road; each wheel is on the track nearest its lateral position.
+    speed : float, optional
+        Constant speed [m/s].
+    speed_trace : (time, speed), optional
+        Times [s] and speeds [m/s] (:func:`load_speed_trace`), instead of ``speed``; the
+        trip ends when the trace ends or the front wheels reach the end of the road.
+    events : sequence of Bump
+        Bumps and potholes placed on the road (:mod:`regensus.roads.events`).
+    c_t_at : "wheel-hop", "dominant" or float
+        Where the tires' damping law ``c_t = alpha f^beta`` is held: at the model's wheel-hop
+        frequency (its highest mode, where the tires' relative motion and dissipation
+        concentrate on a rough road; the default), at the dominant frequency of the road
+        under the front wheels (a sine profile's own frequency), or at a frequency [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    Trip
+
+    Notes
+    -----
+    The time step is the profile spacing over ``SAMPLES_PER_SPACING`` times the highest
+    speed (at most ``MAX_STEP``): the road under the wheels is the profile's linear
+    interpolation, so the first-order hold follows it (exactly, at a constant speed, for the
+    front wheels), whatever the profile's roughness. Before the start the road is flat at its
+    first height; a wheel behind the front meets it later.
+
+    References
+    ----------
+    .. [1] ISO 2631-1:1997, Mechanical vibration and shock - Evaluation of human exposure to
+       whole-body vibration - Part 1 (``W_k``, VDV, crest factor).
+    .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    """
+    from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_range
+    from ..model.general import static_wheel_load
+    from ..roads.events import place_events
+    from .iso2631 import weighted_acceleration
+    from .timedomain_vehicle import simulate_inputs
+
+    if (speed is None) == (speed_trace is None):
+        raise RegensusInputError("drive: give a constant speed or a speed trace, one of them")
+    notes = list(profile.notes)
+    events = list(events)
+    if events:
+        shortest = min(e.length for e in events)
+        if profile.spacing > shortest / 20:
+            from ..io.limits import check_count
+            from ..roads.profiles import MAX_PROFILE_SAMPLES
+
+            h = shortest / 20
+            check_count(int(profile.length / h) + 1, "profile samples at the events' "
+                        f"resolution ({h:g} m)", 3, MAX_PROFILE_SAMPLES)
+            grid = np.arange(0.0, profile.length + 0.5 * h, h)
+            z = np.stack([np.interp(grid, profile.distance, profile.z[:, j])
+                          for j in range(profile.z.shape[1])], axis=1)
+            from ..roads.profiles import RoadProfile
+
+            profile = RoadProfile(grid, z, profile.tracks, profile.lateral, profile.source,
+                                  profile.notes + (f"resampled to {h:g} m for the events",))
+        profile = place_events(profile, events)
+        notes = list(profile.notes)
+    if speed is not None:
+        v = float(check_range(speed, "speed", "m/s", SPEED))
+        if v <= 0:
+            raise RegensusInputError("speed 0 m/s: the vehicle must move")
+        trace_t, trace_v = np.array([0.0, profile.length / v]), np.array([v, v])
+    else:
+        trace_t, trace_v = _check_trace(*speed_trace, "speed trace")
+    v_max = float(np.max(trace_v))
+    dt = min(profile.spacing / (SAMPLES_PER_SPACING * v_max), MAX_STEP)
+    # the front wheels' distance along the trace, and when they reach the end of the road
+    seg = np.diff(trace_t) * 0.5 * (trace_v[1:] + trace_v[:-1])
+    x_trace = np.concatenate([[0.0], np.cumsum(seg)])
+    t_end = float(trace_t[-1])
+    if x_trace[-1] > profile.length:
+        t_end = float(np.interp(profile.length, x_trace, trace_t))
+    n = int(np.floor(t_end / dt + 1e-9)) + 1
+    check_budget(n, MAX_SAMPLES, "time samples of the trip",
+                 f"at most {MAX_SAMPLES} (time step {dt:.3g} s from the road's "
+                 f"{profile.spacing:g} m spacing at {v_max:g} m/s); resample the road "
+                 "coarser or drive a shorter part")
+    t = dt * np.arange(n)
+    v_t = np.interp(t, trace_t, trace_v)
+    x = np.interp(t, trace_t, x_trace)
+    vals = model.values
+    behind = np.zeros(len(model.inputs)) if model.input_position is None else \
+        np.array([float(np.asarray(p)) for p in model.input_position(vals)])
+    lateral = np.zeros(len(model.inputs)) if model.input_lateral is None else \
+        np.array([float(np.asarray(p)) for p in model.input_lateral(vals)])
+    u = np.stack([profile.height(x - b, lat) for b, lat in zip(behind, lateral)], axis=1)
+    c_t_frequency = _ct_frequency(model, c_t_at, t, u[:, 0], policy)
+    sim = simulate_inputs(model, t, u, c_t_frequency, policy, piecewise_linear=True)
+    G, H = model.stacked()
+    k, c = model.coefficients(c_t_frequency, policy)
+    k = np.broadcast_to(k, (len(model.elements),))
+    c = np.broadcast_to(c, (len(model.elements),))
+    u_dot = np.gradient(u, t, axis=0)
+    delta = sim.q @ G.T - u @ H.T
+    rate = sim.q_dot @ G.T - u_dot @ H.T
+    power, tire_load, tire_force, stroke = {}, {}, {}, {}
+    for i, e in enumerate(model.elements):
+        if e.kind != "spring":
+            power[e.name] = c[i] * rate[:, i] ** 2
+        if e.kind == "tire":
+            tire_load[e.name] = k[i] * delta[:, i]
+            tire_force[e.name] = k[i] * delta[:, i] + c[i] * rate[:, i]
+        if e.kind == "spring" and e.suspension != "seat":
+            stroke[e.suspension or "quarter"] = delta[:, i]
+    harvested = {k: sim.energy[k] * float(share) for k, share in model.load_shares().items()}
+    comfort = sim.acceleration(model.comfort_dof)
+    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, comfort=comfort,
+                comfort_weighted=weighted_acceleration(comfort, 1.0 / dt),
+                tire_load=tire_load, tire_force=tire_force, stroke=stroke,
+                energy=sim.energy, harvested=harvested,
+                static_load={tn.name: float(static_wheel_load(model, tn))
+                             for tn in model.tires()},
+                c_t=sim.c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
+                notes=tuple(notes), profile=profile)
