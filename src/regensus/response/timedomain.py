@@ -305,17 +305,17 @@ class Simulation(Labelled):
         """``dz_s/dt - dz_t/dt`` [m/s]."""
         return self.v_s - self.v_t
 
-    @cached_property
-    def mechanics(self):
-        """The model layer's quarter car with the tire damping of each sample, one case per
-        sample (:func:`regensus.model.loaded.loaded_mechanics`): the energy terms below are its
-        element powers."""
-        from ..model import model
-        from ..model.loaded import loaded_mechanics
+    def mechanics(self, c_t: float):
+        """The model layer's quarter car with the tire damping held at ``c_t`` [N·s/m]
+        (:func:`regensus.model.loaded.loaded_mechanics`): the energy terms below are its
+        element powers. One per distinct ``c_t`` of the run (a segment's), kept."""
+        cache = self.__dict__.setdefault("_mechanics", {})
+        if c_t not in cache:
+            from ..model import model
+            from ..model.loaded import loaded_mechanics
 
-        c_t = np.broadcast_to(np.asarray(self.c_t, float), self.t.shape)
-        return loaded_mechanics(model("quarter", params=self.params), c_t=c_t,
-                                cases=self.t.size)
+            cache[c_t] = loaded_mechanics(model("quarter", params=self.params), c_t=c_t)
+        return cache[c_t]
 
     def _state(self, sl=slice(None)):
         """``(q, q', u, u')`` of the samples ``sl``, each (samples, n)."""
@@ -324,20 +324,42 @@ class Simulation(Labelled):
                 np.broadcast_to(self.z_g, self.t.shape)[sl, None],
                 np.broadcast_to(self.v_g, self.t.shape)[sl, None])
 
+    def by_tire_damping(self, fn, sl=slice(None), ct_sl=None, road_velocity=None, extra=()):
+        """``fn(mechanics, q, q', u, u', *extra)`` over the samples ``sl``, each group of
+        samples with one tire damping through its own mechanics (a batch of one case, the
+        samples along it); the results put back in sample order. ``ct_sl`` picks the tire
+        damping of each sample (default ``sl``); ``road_velocity`` replaces ``u'`` (a held
+        road's step); ``extra`` are further per-sample arrays (samples, k)."""
+        ct = np.broadcast_to(np.asarray(self.c_t, float), self.t.shape)[
+            sl if ct_sl is None else ct_sl]
+        q, qd, u, ud = self._state(sl)
+        if road_velocity is not None:
+            ud = road_velocity
+        out = None
+        for value in np.unique(ct):
+            idx = np.flatnonzero(ct == value)
+            res = fn(self.mechanics(float(value)), q[None, idx], qd[None, idx], u[None, idx],
+                     ud[None, idx], *(x[None, idx] for x in extra))
+            res = res if isinstance(res, tuple) else (res,)
+            if out is None:
+                out = [np.empty(ct.shape + np.shape(r)[2:]) for r in res]
+            for o, r in zip(out, res):
+                o[idx] = r[0]
+        return tuple(out) if len(out) > 1 else out[0]
+
     @cached_property
     def _powers(self):
-        return self.mechanics.powers(*self._state())
+        return self.by_tire_damping(lambda m, q, qd, u, ud: m.powers(q, qd, u, ud))
 
-    @property
+    @cached_property
     def tire_load(self):
         """Tire dynamic load ``k_t (z_t - z_g)`` [N]."""
-        q, _, u, _ = self._state()
-        return self.mechanics.tire_load(q, u)[:, 0]
+        return self.by_tire_damping(lambda m, q, qd, u, ud: m.tire_load(q, u))[:, 0]
 
-    @property
+    @cached_property
     def tire_force(self):
         """Tire dynamic force ``k_t delta + c_t delta'`` [N]."""
-        return self.mechanics.tire_force(*self._state())[:, 0]
+        return self.by_tire_damping(lambda m, q, qd, u, ud: m.tire_force(q, qd, u, ud))[:, 0]
 
     @property
     def p_cs(self):
@@ -370,7 +392,7 @@ class Simulation(Labelled):
     def stored_energy(self):
         """Mechanical energy: kinetic and elastic [J] (the coil's magnetic energy is electrical:
         :attr:`magnetic_energy`)."""
-        return self.mechanics.stored(*self._state()[:3])
+        return self.by_tire_damping(lambda m, q, qd, u, ud: m.stored(q, qd, u))
 
     @property
     def magnetic_energy(self):
@@ -411,8 +433,9 @@ class Simulation(Labelled):
                 # the road velocity is the step's s at both ends of each step
                 s = self.v_g_step[:, None]
                 dt = np.diff(self.t)
-                mech = self.mechanics.case(slice(None, -1))  # the step's tire damping
-                ends = [mech.powers(*self._state(sl)[:3], s)
+                # both ends of a step with the step's tire damping (that of its start)
+                ends = [self.by_tire_damping(lambda m, q, qd, u, ud: m.powers(q, qd, u, ud),
+                                             sl, ct_sl=slice(None, -1), road_velocity=s)
                         for sl in (slice(None, -1), slice(1, None))]
                 e_in = float(np.sum(0.5 * (ends[0][0] + ends[1][0]) * dt))
                 e_ct = float(np.sum(0.5 * (ends[0][2] + ends[1][2]) * dt))
@@ -766,7 +789,9 @@ def _assemble(p, pieces, inductance, method) -> Simulation:
                      c_t=ct, params=p, current=cur, inductance=float(inductance),
                      method=method)
     # the model layer's equations, the motor's force k_f i or c_eq v along the stroke
-    sim.body_acc = sim.mechanics.acceleration(*sim._state(), sim.motor_force[:, None])[:, 0]
+    sim.body_acc = sim.by_tire_damping(
+        lambda m, q, qd, u, ud, F: m.acceleration(q, qd, u, ud, F),
+        extra=(sim.motor_force[:, None],))[:, 0]
     return sim
 
 
