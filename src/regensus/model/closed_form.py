@@ -18,7 +18,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 
-__all__ = ["closed_form", "evaluate", "KERNEL_KEYS", "SQRT2"]
+__all__ = ["closed_form", "complex_amplitudes", "evaluate", "KERNEL_KEYS", "SQRT2"]
 
 
 #: the ratio of a sine's amplitude to its RMS [1]
@@ -108,6 +108,39 @@ def closed_form(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
     x2 = np.sqrt(x2_sq)
     return (eta, p_cs, p_ct, p_out, p_in, body, k_t * x2, np.sqrt(tire_mag2) * x2,
             np.sqrt(x1_sq))
+
+
+def complex_amplitudes(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
+    """Complex amplitudes ``(z_s, z_t)`` [m] of the body and the wheel relative to the road
+    ``z_g = Z e^{j w t}``, Eq. (3.3) by Cramer's rule, in complex arithmetic.
+
+    Parameters
+    ----------
+    m_s, m_t, k_s, k_t, c_s, c_eq, c_t : numeric
+        The quarter car's masses [kg], stiffnesses [N/m] and dampings [N·s/m] (``c_eq`` the
+        motor's, ``c_t`` the tire's at this frequency), broadcasting.
+    omega : numeric
+        Angular frequency [rad/s].
+    Z : numeric
+        Road amplitude [m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(z_s, z_t)`` [m], complex.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.4).
+    """
+    w = np.asarray(omega, dtype=float)
+    c = c_s + c_eq
+    jw = 1j * w
+    tire = k_t + jw * c_t
+    D0 = ((k_s + jw * c - w ** 2 * m_s) * (k_s + k_t + jw * (c + c_t) - w ** 2 * m_t)
+          - (k_s + jw * c) ** 2)
+    return Z * tire * (k_s + jw * c) / D0, Z * tire * (k_s + jw * c - w ** 2 * m_s) / D0
 
 
 #: grids of at least this many points are evaluated by the compiled kernel, block by block

@@ -181,20 +181,19 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
              f"equation: eta(10 Hz, c_s = 500) = {e10:.4f}; with the text's 382 it would be "
              f"{e10_text:.4f} (the paper: 0.39).",
              {"c_t_10hz_law": ct10, "eta_10hz_cs500_law": e10, "eta_10hz_cs500_text_ct": e10_text})
-    # Eq. (3.3)'s repeated row: we solve Eq. (3.2) by Eq. (3.4); check against a direct solve
+    # Eq. (3.3)'s repeated row: we solve Eq. (3.2) by Eq. (3.4); check against the model
+    # layer's general solve, which assembles Eq. (3.2) from the quarter car's elements
+    from ..model import harmonic_general, model
+
     fq = np.linspace(p.f_min, p.f_max, 200)
     r = harmonic_response(p, fq)
     zs, zt = r.complex_amplitudes()
-    w = 2 * np.pi * fq
-    c = p.c_s + p.c_eq
-    A = np.array([[p.k_s + 1j * w * c - w ** 2 * p.m_s, -p.k_s - 1j * w * c],
-                  [-p.k_s - 1j * w * c, p.k_s + p.k_t + 1j * w * (c + r.c_t) - w ** 2 * p.m_t]])
-    b = np.array([np.zeros_like(w), (1j * w * r.c_t + p.k_t) * r.amplitude])
-    z = np.linalg.solve(np.moveaxis(A, -1, 0), np.moveaxis(b, -1, 0)[..., None])[..., 0]
+    z = harmonic_general(model("quarter", params=p), fq, r.amplitude).X
     dev = float(max(np.max(np.abs(zs / z[:, 0] - 1)), np.max(np.abs(zt / z[:, 1] - 1))))
     bal = float(np.max(np.abs(r.p_in / (r.p_cs + r.p_ct + r.p_out) - 1)))
     _reading(summary, 5, f"The closed form (Eq. 3.4, real form) agrees with a direct complex "
-             f"solve of Eq. (3.2) to {dev:.1e} relative over {p.f_min:g}-{p.f_max:g} Hz; the "
+             f"solve of Eq. (3.2), assembled from the model's elements, to {dev:.1e} relative "
+             f"over {p.f_min:g}-{p.f_max:g} Hz; the "
              f"road's power equals the three dissipations to {bal:.1e}.",
              {"max_relative_deviation": dev, "max_power_balance_error": bal})
     # the coil closed on itself (paper) against a matched load R_L = R_m

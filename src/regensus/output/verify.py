@@ -1,7 +1,10 @@
 """Independent checks of the closed form: Eq. (2.2) integrated in time by a generic ODE solver.
 
-This is deliberately slow and general (SciPy ``solve_ivp``); it shares no formula with
-:mod:`regensus.response.harmonic` beyond the equations of motion, so agreement is a real check.
+This is deliberately slow and general (SciPy ``solve_ivp``). The equations of motion and the
+element powers are the model layer's (:meth:`regensus.model.VehicleModel.matrices`, one
+statement for every analysis); the method shares nothing with the closed form
+(:mod:`regensus.model.closed_form`): a time integration to the steady state against Cramer's
+rule in the frequency domain, so agreement is a real check.
 """
 
 from __future__ import annotations
@@ -70,28 +73,29 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     .. [1] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
        J. Comput. Appl. Math. 6 (1980) 19-26 (DOP853 in SciPy ``solve_ivp``).
     """
+    from ..model import model
+
     p = params
     c_t = float(p.tire_damping(frequency, policy=policy))
-    c = p.c_s + p.c_eq
     w = 2 * np.pi * frequency
     Z = amplitude
-    Mm = np.diag([p.m_s, p.m_t])
-    C = np.array([[c, -c], [-c, c + c_t]])
-    K = np.array([[p.k_s, -p.k_s], [-p.k_s, p.k_s + p.k_t]])
+    quarter = model("quarter", params=p)
+    mats = quarter.matrices(c_t=c_t)
+    M, K, C = mats["M"], mats["K"], mats["C"]
+    Ku, Cu = mats["K_u"][:, 0], mats["C_u"][:, 0]
     A = np.block([[np.zeros((2, 2)), np.eye(2)],
-                  [-np.linalg.solve(Mm, K), -np.linalg.solve(Mm, C)]])
+                  [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])
     if settle_periods is None:
         decay = -np.max(np.linalg.eigvals(A).real)
         settle_periods = int(np.ceil(30.0 / decay * frequency)) + 1
     T = 1.0 / frequency
+    Minv = np.linalg.inv(M)
 
     def rhs(t, y):
         zg = Z * np.sin(w * t)
         vg = Z * w * np.cos(w * t)
-        zs, zt, vs, vt = y
-        f_susp = p.k_s * (zs - zt) + c * (vs - vt)
-        f_tire = p.k_t * (zt - zg) + c_t * (vt - vg)
-        return [vs, vt, -f_susp / p.m_s, (f_susp - f_tire) / p.m_t]
+        q, qd = y[:2], y[2:]
+        return np.concatenate([qd, Minv @ (Ku * zg + Cu * vg - K @ q - C @ qd)])
 
     t_end = (settle_periods + 1) * T
     sol = solve_ivp(rhs, (0.0, t_end), [0.0, 0.0, 0.0, 0.0], method=method, rtol=rtol,
@@ -102,10 +106,13 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     # z = Re{X e^{jwt}} with the road Re{-jZ e^{jwt}}; express relative to Z e^{jwt}
     Xs = 2 * np.mean(zs * e) / (-1j)
     Xt = 2 * np.mean(zt * e) / (-1j)
-    v1 = vs - vt
     vg = Z * w * np.cos(w * t)
-    p_cs = float(np.mean(p.c_s * v1 ** 2))
-    p_out = float(np.mean(p.c_eq * v1 ** 2))
-    p_ct = float(np.mean(c_t * (vt - vg) ** 2))
+    # each element's mean power c (G q' - H u')^2 over the period
+    G, H = quarter.stacked()
+    _, c = quarter.coefficients(c_t=c_t)
+    rate = G @ np.vstack([vs, vt]) - H @ vg[None, :]
+    power = {e.kind: float(np.mean(c[i] * rate[i] ** 2))
+             for i, e in enumerate(quarter.elements) if e.kind != "spring"}
+    p_cs, p_out, p_ct = power["damper"], power["motor"], power["tire"]
     return SteadyState(z_s=complex(Xs), z_t=complex(Xt), p_cs=p_cs, p_ct=p_ct, p_out=p_out,
                        eta=p_out / (p_cs + p_ct + p_out), n_steps=int(sol.t.size))

@@ -21,7 +21,13 @@ from ..io.labelled import Labelled
 from ..io.limits import AMPLITUDE, check_range
 
 # the closed form's names, also reachable here as in earlier releases
-from ..model.closed_form import KERNEL_KEYS, SQRT2, closed_form, evaluate  # noqa: F401
+from ..model.closed_form import (  # noqa: F401
+    KERNEL_KEYS,
+    SQRT2,
+    closed_form,
+    complex_amplitudes,
+    evaluate,
+)
 from ..model.params import Params
 from ..model.tire import check_frequency
 
@@ -214,17 +220,11 @@ class HarmonicResponse(Labelled):
         return self.p_out - self.p_electric
 
     def complex_amplitudes(self):
-        """Complex amplitudes ``(z_s, z_t)`` [m] relative to ``z_g = Z e^{j w t}``, Eq. (3.3)."""
+        """Complex amplitudes ``(z_s, z_t)`` [m] relative to ``z_g = Z e^{j w t}``, Eq. (3.3)
+        (:func:`regensus.model.closed_form.complex_amplitudes`)."""
         p = self.params
-        w = self.omega
-        c = p.c_s + self.c_eq
-        jw = 1j * w
-        tire = p.k_t + jw * self.c_t
-        D0 = ((p.k_s + jw * c - w ** 2 * p.m_s) * (p.k_s + p.k_t + jw * (c + self.c_t)
-                                                  - w ** 2 * p.m_t) - (p.k_s + jw * c) ** 2)
-        z_s = self.amplitude * tire * (p.k_s + jw * c) / D0
-        z_t = self.amplitude * tire * (p.k_s + jw * c - w ** 2 * p.m_s) / D0
-        return z_s, z_t
+        return complex_amplitudes(p.m_s, p.m_t, p.k_s, p.k_t, p.c_s, self.c_eq, self.c_t,
+                                  self.omega, self.amplitude)
 
     def to_dict(self) -> dict[str, Any]:
         """Named fields as floats (scalar case) or nested lists, the static wheel load and the
