@@ -9,10 +9,10 @@ With the motors taken out of the damping matrix, the model's equations
 where ``F`` holds each motor's force along its relative coordinate ``G_m q`` (the stroke). The
 circuit behind each motor decides ``F`` from the stroke velocity ``v = G_m q'``; the mechanics
 here are the same for every circuit. The energy terms follow from the elements as everywhere in
-the model layer: element ``e`` with force ``f_e = k_e delta_e + c_e delta_e'`` takes
-``f_e delta_e'`` and the road puts in ``-sum_e f_e H_e u'``, so
+the model layer: element ``i`` with force ``f_i = k_i delta_i + c_i delta_i'`` takes
+``f_i delta_i'`` and the road puts in ``-sum_i f_i H_i u'``, so
 
-``road = dampers + tires + motors + d/dt (q'^T M q' / 2 + sum_e k_e delta_e^2 / 2)``.
+``road = dampers + tires + motors + d/dt (q'^T M q' / 2 + sum_i k_i delta_i^2 / 2)``.
 
 Every array is batched over a leading axis of cases (parameter sets), so that many cases are
 integrated as one system.
@@ -35,7 +35,9 @@ class LoadedMechanics:
     """The batched equations of motion of a model whose motors are force sources.
 
     Arrays have a leading axis of ``cases``; ``q`` and ``q'`` are passed as (cases, n_dof), the
-    road heights and velocities as (cases, n_in), motor forces as (cases, n_motor).
+    road heights and velocities as (cases, n_in), motor forces as (cases, n_motor), each with
+    any sample axes between the cases and the last axis, (cases, samples, n_dof) and so on
+    (:meth:`dynamics`, the integrators' right-hand side, takes none).
     """
 
     model: VehicleModel
