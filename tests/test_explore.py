@@ -304,3 +304,44 @@ def test_bench_on_a_vehicle_model(tmp_path):
                         "sampling": {"method": "grid", "samples": 2},
                         "analysis": {"kind": "bench", "protocol": str(proto), "speed": 15.0},
                         "outputs": {"keep": ["harvested_energy"]}})
+
+
+def test_timedomain_on_a_vehicle_model():
+    """The time-domain analysis on the half car: a point is the direct run's (rtol 1e-12: the
+    same computation), the motors' energy to their loads on R_L, and the supercapacitor on a
+    road file; what the vehicle paths do not take is refused."""
+    from regensus.model import model
+    from regensus.response.timedomain_vehicle import run_summary, simulate_segments_vehicle
+    from regensus.roads.signals import parse_road
+
+    road = "sine:2:0.01:2,sine:9:0.005:2"
+    spec = spec_from_dict({
+        "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
+        "sampling": {"method": "grid", "samples": 2},
+        "analysis": {"kind": "timedomain", "load": "resistor", "road": road, "speed": 15.0},
+        "outputs": {"keep": ["harvested_energy", "body_acc_rms", "tire_load_rms"]}})
+    out, errors = evaluate_points(spec, spec.points())
+    assert not errors
+    m = model("half", c_s_front=800.0)
+    run = simulate_segments_vehicle(m, parse_road(road), speed=15.0)
+    ref = sum(run.energy[k] * float(v) for k, v in m.load_shares().items())
+    assert out["harvested_energy"][0] == pytest.approx(ref, rel=1e-12)
+    assert out["tire_load_rms"][0] == pytest.approx(run_summary(run)["tire_load_rms"], rel=1e-12)
+    cap = spec_from_dict({
+        "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
+        "sampling": {"method": "grid", "samples": 2},
+        "analysis": {"kind": "timedomain", "load": "supercap", "road": "road.csv",
+                     "speed": 15.0},
+        "outputs": {"keep": ["harvested_energy", "cap_voltage_end"]}}, folder=str(EXAMPLES))
+    out, errors = evaluate_points(cap, cap.points()[:1])
+    assert not errors and out["harvested_energy"][0] > 0 and out["cap_voltage_end"][0] > 0
+    for analysis, fragment in [
+            ({"load": "supercap", "road": road, "speed": 15.0}, "road file"),
+            ({"load": "resistor", "road": road, "speed": 15.0, "inductance": 1e-3},
+             "inductance is for load"),
+            ({"load": "resistor", "road": road}, "give a speed")]:
+        with pytest.raises(RegensusInputError, match=fragment):
+            spec_from_dict({"model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
+                            "sampling": {"method": "grid", "samples": 2},
+                            "analysis": {"kind": "timedomain", **analysis},
+                            "outputs": {"keep": ["harvested_energy"]}})

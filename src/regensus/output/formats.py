@@ -177,10 +177,11 @@ samples levels, times every list; lhs: samples points of a seeded Latin hypercub
 samples, a power of two, gives N (D + 2) points of Saltelli's scheme on a seeded Sobol
 sequence, so that explore summarise gives Sobol indices), seed; [analysis] kind and its
 settings: harmonic (frequency [Hz] list, amplitude [m], speed [m/s] for half and full cars),
-random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (quarter car:
-load supercap or resistor, road as sine segments "sine:F:Z:T,..." or a road file
-FILE.csv (time_s, z_g_m), supercap table,
-inductance [H], dt [s]), bench (any model's rig: protocol file; speed [m/s] to drive a
+random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (load supercap
+or resistor, road as sine segments "sine:F:Z:T,..." or a road file FILE.csv (time_s,
+z_g_m), supercap table, inductance [H], dt [s]; a vehicle model also takes speed [m/s] and
+ct_frequency [Hz], runs the supercapacitor on a road file only, and gives its figures over the
+whole run), bench (any model's rig: protocol file; speed [m/s] to drive a
 vehicle's wheels as a sine road), trip (profile file, speed
 [m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
 name is refused with the list); optional [run] chunk (points per task). Paths are relative to

@@ -33,6 +33,7 @@ __all__ = [
     "simulate_segments_vehicle",
     "VehicleSimulation",
     "harvest_sampled",
+    "run_summary",
     "VehicleHarvest",
 ]
 
@@ -427,9 +428,16 @@ class VehicleHarvest(Labelled):
     model: VehicleModel
     t: np.ndarray  #: [s]
     q: np.ndarray  #: coordinates (n_t, n_dof)
-    cap_voltage: np.ndarray  #: each motor's capacitor voltage (n_t, n_motors) [V]
+    cap_voltage: np.ndarray  #: each motor's capacitor terminal voltage (n_t, n_motors) [V]
     energy: dict  #: books [J]: per motor (mechanical, electrical, stored), road, dampers, tires
     c_t: float  #: the tires' damping, held [N·s/m]
+    q_dot: np.ndarray = None  #: rates of the coordinates (n_t, n_dof)
+    road: np.ndarray = None  #: road height under each wheel (n_t, n_in) [m]
+    v_c: np.ndarray = None  #: each motor's internal capacitor voltage (n_t, n_motors) [V]
+
+    def acceleration(self, dof: str):
+        """Acceleration of a coordinate [m/s^2 or rad/s^2] (finite differences of its rate)."""
+        return np.gradient(self.q_dot[:, self.model.dofs.index(dof)], self.t)
 
     def harvested(self) -> dict:
         """Energy stored in each motor's capacitor [J]."""
@@ -653,4 +661,35 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
                    "residual": e_in - e_damp - e_tire - w_total - stored_mech})
     return VehicleHarvest(model=model, t=t, q=sol.q[0],
                           cap_voltage=sol.v_c[0] + cap.esr * sol.current[0], energy=energy,
-                          c_t=float(mech.c[0, mech.indices("tire")[0]]))
+                          c_t=float(mech.c[0, mech.indices("tire")[0]]), q_dot=sol.qd[0],
+                          road=sol.u[0], v_c=sol.v_c[0])
+
+
+def run_summary(sim) -> dict:
+    """A vehicle's run in the quarter car's time-domain figures: the RMS acceleration at the
+    comfort coordinate [m/s^2] and the RMS dynamic load of the most loaded tire [N], over the
+    whole run (a :class:`VehicleSimulation` or :class:`VehicleHarvest`).
+
+    Parameters
+    ----------
+    sim : VehicleSimulation or VehicleHarvest
+
+    Returns
+    -------
+    dict
+        ``body_acc_rms`` [m/s^2] and ``tire_load_rms`` [N].
+
+    References
+    ----------
+    .. [1] ISO 2631-1:1997, sec. 6.1 (the RMS of an acceleration over the run).
+    """
+    from ..model.loaded import loaded_mechanics
+
+    def rms(y, t):  # over the run, by the trapezoidal rule
+        return np.sqrt(np.trapezoid(y ** 2, t) / (t[-1] - t[0]))
+
+    m = sim.model
+    mech = loaded_mechanics(m, c_t=sim.c_t)
+    loads = mech.tire_load(sim.q[None], sim.road[None])[0]  # (n_t, tires)
+    return {"body_acc_rms": float(rms(sim.acceleration(m.comfort_dof), sim.t)),
+            "tire_load_rms": float(max(rms(loads[:, j], sim.t) for j in range(loads.shape[1])))}

@@ -35,13 +35,6 @@ def _params(model):
     return Params(**{k: model.values[k] for k in NAMES}, name="explore")
 
 
-def _quarter_only(model, kind):
-    if model.name != "quarter":
-        raise RegensusInputError(f"the {kind} analysis is for the quarter car (its harvester "
-                                 f"runs); for --model {model.name} use harmonic, "
-                                 "random_road, bench or trip")
-
-
 # --- harmonic ----------------------------------------------------------------------------------
 def _harmonic(model, values, s):
     from ...model import harmonic_general
@@ -136,20 +129,23 @@ def _random_settings(a, model, folder):
     return out
 
 
-# --- time domain (quarter car: resistor or supercapacitor) ---------------------------------------
+# --- time domain (resistor or supercapacitor; any model) ------------------------------------------
+def _time_road(s):
+    from ...roads.signals import load_road_csv, parse_road
+
+    return load_road_csv(s["road"]) if s["road"].lower().endswith(".csv") else \
+        parse_road(s["road"])
+
+
 def _timedomain(model, values, s):
     from ...response.harvester import Supercap, simulate_supercap_road
     from ...response.timedomain import simulate_segments
-    from ...roads.signals import parse_road
 
+    if model.name != "quarter":
+        return _timedomain_vehicle(model, values, s)
     n = len(next(iter(values.values())))
     out = {k: np.full(n, np.nan) for k in TIME_OUTPUTS[s["load"]]}
-    if s["road"].lower().endswith(".csv"):
-        from ...roads.signals import load_road_csv
-
-        road = load_road_csv(s["road"])
-    else:
-        road = parse_road(s["road"])
+    road = _time_road(s)
     for i in range(n):
         p = _params(_one(model, values, i))
         if s["load"] == "supercap":
@@ -178,6 +174,47 @@ def _timedomain(model, values, s):
     return out
 
 
+def _timedomain_vehicle(model, values, s):
+    """The time domain of a vehicle model: every motor on its R_L (sine segments or a road
+    file) or on its own rectifier and supercapacitor (a road file); the figures over the whole
+    run (:func:`regensus.response.timedomain_vehicle.run_summary`)."""
+    from ...response.harvester import Supercap
+    from ...response.timedomain_vehicle import (
+        harvest_sampled,
+        run_summary,
+        simulate_sampled,
+        simulate_segments_vehicle,
+    )
+
+    n = len(next(iter(values.values())))
+    out = {k: np.full(n, np.nan) for k in TIME_OUTPUTS[s["load"]]}
+    road = _time_road(s)
+    for i in range(n):
+        m = _one(model, values, i)
+        if s["load"] == "supercap":
+            h = harvest_sampled(m, road.t, road.z_g, Supercap(**s["supercap"]),
+                                speed=s.get("speed"), c_t_frequency=s["ct_frequency"],
+                                policy=s["policy"], inductance=s["inductance"])
+            harvested, e_in, run = sum(h.harvested().values()), h.energy["e_in"], h
+            out["cap_voltage_end"][i] = float(np.mean(h.v_c[-1]))
+        else:
+            if isinstance(road, list):
+                run = simulate_segments_vehicle(m, road, speed=s.get("speed"), dt=s["dt"],
+                                                policy=s["policy"])
+            else:
+                run = simulate_sampled(m, road.t, road.z_g, speed=s.get("speed"),
+                                       c_t_frequency=s["ct_frequency"], policy=s["policy"])
+            shares = m.load_shares()
+            harvested = sum(run.energy[k] * float(v) for k, v in shares.items())
+            e_in = run.energy["e_in"]
+        out["harvested_energy"][i] = harvested
+        out["recovery_efficiency"][i] = harvested / e_in if e_in > 0 else np.nan
+        summary = run_summary(run)
+        out["body_acc_rms"][i] = summary["body_acc_rms"]
+        out["tire_load_rms"][i] = summary["tire_load_rms"]
+    return out
+
+
 TIME_OUTPUTS = {
     "supercap": ("harvested_energy", "recovery_efficiency", "cap_voltage_end", "body_acc_rms",
                  "tire_load_rms"),
@@ -190,9 +227,10 @@ def _time_settings(a, model, folder):
     from ...response.harvester import Supercap
     from ...roads.signals import parse_road
 
-    _quarter_only(model, "timedomain")
-    only_keys(a, ("load", "road", "supercap", "inductance", "dt", "policy"),
-              "spec [analysis] timedomain")
+    vehicle = model.name != "quarter"
+    keys = ("load", "road", "supercap", "inductance", "dt", "policy")
+    only_keys(a, keys + (("speed", "ct_frequency") if vehicle else ()),
+              "spec [analysis] timedomain" + (f" (model {model.name})" if vehicle else ""))
     load = a.get("load", "supercap")
     if load not in TIME_OUTPUTS:
         raise RegensusInputError(f"spec [analysis] load = {load!r}: supercap or resistor")
@@ -219,8 +257,49 @@ def _time_settings(a, model, folder):
     inductance = check_inductance(_num(a.get("inductance", 0.0), "inductance", "H"),
                                   "spec [analysis] inductance")
     dt = float(check_range(_num(a.get("dt", 1e-3), "dt", "s"), "dt", "s", TIME_STEP))
-    return {"load": load, "road": road, "supercap": dict(cap), "inductance": float(inductance),
-            "dt": dt, "policy": _policy(a)}
+    out = {"load": load, "road": road, "supercap": dict(cap), "inductance": float(inductance),
+           "dt": dt, "policy": _policy(a)}
+    if vehicle:
+        out.update(_vehicle_time_settings(a, model, out))
+    return out
+
+
+def _vehicle_time_settings(a, model, settings) -> dict:
+    """A vehicle's time domain: its speed (multi-wheel models), the frequency at which the
+    tire law is held on a road file (default the road's dominant one), and the loads the
+    vehicle paths take."""
+    from ...io.limits import FREQUENCY, SPEED, check_range
+    from ...model.general import wheel_delays
+
+    out = {}
+    if "speed" in a:
+        out["speed"] = float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s",
+                                         SPEED))
+    wheel_delays(model, out.get("speed"))  # a multi-wheel model needs one
+    sampled = settings["road"].lower().endswith(".csv")
+    if settings["load"] == "supercap" and not sampled:
+        raise RegensusInputError(f"spec [analysis] timedomain (model {model.name}): the "
+                                 "supercapacitor runs on a road file (road = \"FILE.csv\"); "
+                                 "sine segments take every motor on its R_L (load = "
+                                 "\"resistor\")")
+    if settings["inductance"] and settings["load"] != "supercap":
+        raise RegensusInputError(f"spec [analysis] timedomain (model {model.name}): the coil "
+                                 "inductance is for load = \"supercap\" (the linear vehicle "
+                                 "paths take each motor as c_eq)")
+    if "ct_frequency" in a:
+        out["ct_frequency"] = float(check_range(_num(a["ct_frequency"], "ct_frequency", "Hz"),
+                                                "ct_frequency", "Hz", FREQUENCY))
+    elif sampled:
+        from ...roads.signals import load_road_csv
+
+        f = load_road_csv(settings["road"]).dominant_frequency()
+        if not f > 0:
+            raise RegensusInputError("spec [analysis] timedomain: the road has no oscillating "
+                                     "content; give ct_frequency [Hz]")
+        out["ct_frequency"] = float(min(max(f, FREQUENCY[0]), FREQUENCY[1]))
+    else:
+        out["ct_frequency"] = None
+    return out
 
 
 # --- bench (any model's rig) -------------------------------------------------------------------
