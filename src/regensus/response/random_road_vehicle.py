@@ -195,7 +195,8 @@ def random_road_general(model: VehicleModel, road_class: str | None = "C", speed
         coh[:, sep == s_] = track_coherence(f, v, s_, waviness, track)[:, None]
     if isinstance(coherence, str) and coherence == "independent":
         coh = np.broadcast_to(np.eye(n_in), coh.shape)  # a check of theory, not a road
-    phase = np.exp(-1j * w[:, None, None] * (tau[:, None] - tau[None, :]))
+    e = np.exp(-1j * w[:, None] * tau)  # each wheel's delay, then every pair's from it
+    phase = e[:, :, None] * np.conj(e[:, None, :])
     S = Gz[:, None, None] * coh * phase  # (n_f, n_in, n_in)
     T = transfer(model, f, policy)  # (n_f, n_dof, n_in)
     G, H = model.stacked()
