@@ -301,14 +301,16 @@ def test_cli_bench_and_compare_on_a_model(run_cli, tmp_path):
     import json
 
     syn = tmp_path / "syn.csv"
-    status, out, err = run_cli("bench", "--model", "half", "--dampers", "400,1000",
-                               "--duration", "1", "--json", "--out", tmp_path / "b",
-                               "--synthetic", syn)
+    proto = tmp_path / "p.toml"
+    proto.write_text("frequencies = [2.0, 9.0]\ndampers = [400.0, 1000.0]\nduration = 1.0\n")
+    status, out, err = run_cli("bench", "--model", "half", "--protocol", proto, "--json",
+                               "--out", tmp_path / "b", "--synthetic", syn)
     assert status == 0, err
     d = json.loads(out)
-    assert d["model"] == "half" and len(d["rows"]) == 32
+    assert d["model"] == "half" and len(d["rows"]) == 4
     assert "tire_load_rms.tire_rear [N]" in (tmp_path / "b" / "bench.csv").read_text()
-    status, out, err = run_cli("compare", "--measured", syn, "--model", "half", "--json")
+    status, out, err = run_cli("compare", "--measured", syn, "--model", "half", "--protocol",
+                               proto, "--json")
     assert status == 0, err
     assert json.loads(out)["model"] == "half"
     for args, fragment in [

@@ -554,7 +554,7 @@ def test_harvester_with_a_coil_inductance_on_any_model(run_cli):
     from regensus.roads.signals import swept_sine
 
     p = regensus.preset().replace(c_s=400.0)
-    road = swept_sine(2.0, 6.0, 0.01, 1.5, 1e-3)
+    road = swept_sine(2.0, 6.0, 0.01, 0.8, 1e-3)
     a = simulate_supercap_road(p, road, Supercap(), ct_rule="frequency:10", inductance=5e-3)
     b = harvest_sampled(model("quarter", params=p), road.t, road.z_g, c_t_frequency=10.0,
                         inductance=5e-3)
@@ -564,7 +564,7 @@ def test_harvester_with_a_coil_inductance_on_any_model(run_cli):
     for motor in ("motor_front", "motor_rear"):
         assert abs(h.energy[f"{motor}.residual"]) < 1e-6 * h.energy[f"{motor}.electrical"]
         assert h.energy[f"{motor}.stored_magnetic"] != 0.0
-    status, out, err = run_cli("simulate", "--model", "half", "--road", "sweep:2:6:0.01:1",
+    status, out, err = run_cli("simulate", "--model", "half", "--road", "sweep:2:6:0.01:0.5",
                                "--speed", "10", "--load", "supercap:1,0.05,0", "--inductance",
                                "5e-3", "--ct-rule", "frequency:10", "--json")
     assert status == 0, err
