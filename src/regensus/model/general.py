@@ -458,12 +458,12 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
     a2 = d_u.real ** 2 + d_u.imag ** 2  # |delta|^2, without np.abs's square root
     a2 *= 0.5 * w[..., None] ** 2
     # every element's c w^2 |delta|^2 / 2 in one product (each element a view of it)
-    P = c * np.take(a2, group, axis=-1) if c.shape[-1] == len(group) else None
+    P = c * np.take(a2, group, axis=-1)
     delta, power, c_t, road = {}, {}, {}, {}
     for i, e in enumerate(model.elements):
         d = d_u[..., group[i]]
         delta[e.name] = d
-        power[e.name] = P[..., i] if P is not None else c[..., i] * a2[..., group[i]]
+        power[e.name] = P[..., i]
         if e.kind == "tire":
             c_t[e.name] = c[..., i]
             j = int(np.argmax(H[i]))

@@ -523,7 +523,7 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     """
     from ..model.closed_form import SQRT2
     from ..model.general import harmonic_general, static_wheel_load, wheel_delays
-    from .harvester import MOTOR_BOOKS, integrate_bridge, window_mean
+    from .harvester import integrate_bridge, window_mean
 
     f, Z, cs = (np.atleast_1d(np.asarray(x, float))
                 for x in np.broadcast_arrays(frequency, amplitude, c_s))
@@ -568,15 +568,11 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     points = model.replace(**{e.keys["c"]: cs for e in suspension_dampers(model)})
     lin = harmonic_general(points, f, Z, policy=policy, delays=delays)
     ke = np.array([model.values[e.keys["k_e"]] for e in motors])
-    b = sol.books
-    # the books: mechanical (road = dampers + tires + motors + stored), per motor conversion
-    # ((k_e / k_f) mechanical = electrical) and electrical (= losses + stored)
-    mech_res = (b["e_in"] - b["e_dampers"] - b["e_tires"] - b["mechanical"].sum(axis=1)
-                - b["stored_mechanical"]) / np.maximum(b["e_in"], 1e-300)
+    b, res = sol.books, sol.residuals
+    # the books relative to what they book: the road's energy, each motor's electrical
     el = np.maximum(b["electrical"], 1e-300)
-    losses = sum(b[k] for k in MOTOR_BOOKS[2:]) + b["stored"] + b.get("stored_magnetic", 0.0)
-    worst = max(np.max(np.abs(mech_res)), np.max(np.abs((b["electrical"] - losses) / el)),
-                np.max(np.abs((b["mechanical"] * mech.k_e / mech.k_f - b["electrical"]) / el)))
+    worst = max(np.max(np.abs(res["mechanical"] / np.maximum(b["e_in"], 1e-300))),
+                np.max(np.abs(res["electrical"] / el)), np.max(np.abs(res["conversion"] / el)))
     return {
         "frequency": f, "amplitude": Z, "c_s": cs,
         "tires": [e.name for e in tires], "motors": [e.name for e in motors],

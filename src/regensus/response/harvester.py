@@ -239,6 +239,10 @@ class BridgeSolution:
     current: np.ndarray  #: each motor's rectified current (cases, samples, n_motor) [A]
     force: np.ndarray  #: each motor's force along its stroke (cases, samples, n_motor) [N]
     books: dict  #: MOTOR_BOOKS (cases, n_motor) and VEHICLE_BOOKS (cases,) [J]
+    #: what each book leaves over [J]: ``mechanical`` (cases,), road - dampers - tires -
+    #: motors - stored; per motor ``electrical`` (cases, n_motor), electrical - losses -
+    #: stored, and ``conversion``, (k_e / k_f) mechanical - electrical
+    residuals: dict
     final_state: np.ndarray  #: q, q', v_c (and coil currents) at the end, (states, cases)
     solver: dict
 
@@ -376,9 +380,16 @@ def integrate_bridge(mech: LoadedMechanics, road_at, cap: Supercap, t0: float,
         books["stored_magnetic"] = 0.5 * inductance * (cur[:, -1] ** 2 - cur[:, 0] ** 2)
     books["stored_mechanical"] = mech.stored(q[:, -1], qd[:, -1], u[:, -1]) - \
         mech.stored(q[:, 0], qd[:, 0], u[:, 0])
+    b = books
+    residuals = {
+        "mechanical": b["e_in"] - b["e_dampers"] - b["e_tires"] - b["mechanical"].sum(axis=1)
+        - b["stored_mechanical"],
+        "electrical": b["electrical"] - sum(b[k] for k in MOTOR_BOOKS[2:]) - b["stored"]
+        - b.get("stored_magnetic", 0.0),
+        "conversion": b["mechanical"] * mech.k_e / mech.k_f - b["electrical"]}
     final = Y[:books_at, :, -1]
     return BridgeSolution(t=tt, q=q, qd=qd, u=u, ud=ud, v_c=vc, current=current, force=force,
-                          books=books, final_state=final,
+                          books=books, residuals=residuals, final_state=final,
                           solver={**method, "rtol": rtol, "nfev": nfev, "steps": int(tt.size)})
 
 

@@ -642,23 +642,19 @@ def harvest_sampled(model: VehicleModel, t, z_front, supercap=None, speed=None,
                  "constant and the duration)", "shorten the road, or check the parameters")
     sol = integrate_bridge(mech, road_at, cap, 0.0, duration, t, rtol=rtol,
                            max_step=2 * road0.dt, inductance=inductance)
-    b = sol.books
+    b, res = sol.books, sol.residuals
     energy = {}
     for j, e in enumerate(model.motors()):
         book = {name: float(b[name][0, j]) for name in MOTOR_BOOKS}
         book["stored"] = float(b["stored"][0, j])
-        magnetic = float(b["stored_magnetic"][0, j]) if "stored_magnetic" in b else 0.0
         if "stored_magnetic" in b:
-            book["stored_magnetic"] = magnetic
-        book["residual"] = book["electrical"] - sum(
-            book[k] for k in ("coil", "esr", "diodes", "leakage", "shunt", "stored")) - magnetic
+            book["stored_magnetic"] = float(b["stored_magnetic"][0, j])
+        book["residual"] = float(res["electrical"][0, j])
         energy.update({f"{e.name}.{k}": v for k, v in book.items()})
-    w_total = float(np.sum(b["mechanical"][0]))
-    e_in, e_damp, e_tire = (float(b[k][0]) for k in ("e_in", "e_dampers", "e_tires"))
-    stored_mech = float(b["stored_mechanical"][0])
-    energy.update({"e_in": e_in, "e_dampers": e_damp, "e_tires": e_tire,
-                   "e_motors": w_total, "stored_mechanical": stored_mech,
-                   "residual": e_in - e_damp - e_tire - w_total - stored_mech})
+    energy.update({"e_in": float(b["e_in"][0]), "e_dampers": float(b["e_dampers"][0]),
+                   "e_tires": float(b["e_tires"][0]), "e_motors": float(np.sum(b["mechanical"][0])),
+                   "stored_mechanical": float(b["stored_mechanical"][0]),
+                   "residual": float(res["mechanical"][0])})
     return VehicleHarvest(model=model, t=t, q=sol.q[0],
                           cap_voltage=sol.v_c[0] + cap.esr * sol.current[0], energy=energy,
                           c_t=float(mech.c[0, mech.indices("tire")[0]]), q_dot=sol.qd[0],

@@ -238,11 +238,12 @@ def _time_settings(a, model, folder):
     if not isinstance(road, str):
         raise RegensusInputError("spec [analysis] road: sine segments, e.g. "
                                  "\"sine:1:0.015:5,sine:10:0.005:3\", or a road file FILE.csv")
+    sampled = None  # the road file, read once here
     if road.lower().endswith(".csv"):
         from ...roads.signals import load_road_csv
 
         road = str(_path(road, folder))
-        load_road_csv(road)  # refused now if bad, not at every point
+        sampled = load_road_csv(road)  # refused now if bad, not at every point
     elif not isinstance(parse_road(road), list):
         raise RegensusInputError("spec [analysis] road: sine segments (sine:F:Z:T,...) or a "
                                  "road file FILE.csv (time_s, z_g_m); a sweep or bump is a "
@@ -260,14 +261,14 @@ def _time_settings(a, model, folder):
     out = {"load": load, "road": road, "supercap": dict(cap), "inductance": float(inductance),
            "dt": dt, "policy": _policy(a)}
     if vehicle:
-        out.update(_vehicle_time_settings(a, model, out))
+        out.update(_vehicle_time_settings(a, model, out, sampled))
     return out
 
 
-def _vehicle_time_settings(a, model, settings) -> dict:
+def _vehicle_time_settings(a, model, settings, sampled) -> dict:
     """A vehicle's time domain: its speed (multi-wheel models), the frequency at which the
-    tire law is held on a road file (default the road's dominant one), and the loads the
-    vehicle paths take."""
+    tire law is held on the road file ``sampled`` (default the road's dominant one; None for
+    sine segments), and the loads the vehicle paths take."""
     from ...io.limits import FREQUENCY, SPEED, check_range
     from ...model.general import wheel_delays
 
@@ -276,8 +277,7 @@ def _vehicle_time_settings(a, model, settings) -> dict:
         out["speed"] = float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s",
                                          SPEED))
     wheel_delays(model, out.get("speed"))  # a multi-wheel model needs one
-    sampled = settings["road"].lower().endswith(".csv")
-    if settings["load"] == "supercap" and not sampled:
+    if settings["load"] == "supercap" and sampled is None:
         raise RegensusInputError(f"spec [analysis] timedomain (model {model.name}): the "
                                  "supercapacitor runs on a road file (road = \"FILE.csv\"); "
                                  "sine segments take every motor on its R_L (load = "
@@ -289,10 +289,8 @@ def _vehicle_time_settings(a, model, settings) -> dict:
     if "ct_frequency" in a:
         out["ct_frequency"] = float(check_range(_num(a["ct_frequency"], "ct_frequency", "Hz"),
                                                 "ct_frequency", "Hz", FREQUENCY))
-    elif sampled:
-        from ...roads.signals import load_road_csv
-
-        f = load_road_csv(settings["road"]).dominant_frequency()
+    elif sampled is not None:
+        f = sampled.dominant_frequency()
         if not f > 0:
             raise RegensusInputError("spec [analysis] timedomain: the road has no oscillating "
                                      "content; give ct_frequency [Hz]")
