@@ -16,7 +16,7 @@ from regensus.roads.iso8608 import class_gd0
 from regensus.roads.profiles import (
     CRG_FORMATS,
     RoadProfile,
-    load_profile,
+    read_road,
     read_crg,
     read_profile_csv,
     realise_profile,
@@ -290,7 +290,7 @@ def test_cli_bad_speed_trace(tmp_path, run_cli):
 
 def test_shipped_examples_are_labelled_synthetic():
     assert "SYNTHETIC" in (EXAMPLES / "synthetic_profile.csv").read_text().splitlines()[0]
-    prof = load_profile(EXAMPLES / "synthetic_class_c.crg")
+    prof = read_road(EXAMPLES / "synthetic_class_c.crg")
     assert "SYNTHETIC" in prof.notes[0]
     assert classify(prof).road_class == "C"
 
@@ -302,7 +302,7 @@ def test_a_route_mixes_spectral_and_measured_segments():
     assert [s.profile is not None for s in segs] == [False, True, False]
     r = route_energy(regensus.preset(), segs)
     measured = r["segments"][1]
-    trip = drive(model("quarter"), load_profile(EXAMPLES / "synthetic_profile.csv"),
+    trip = drive(model("quarter"), read_road(EXAMPLES / "synthetic_profile.csv"),
                  speed=10.0)
     assert measured["class"] == "measured"
     assert measured["energy_motor_wh"] == pytest.approx(trip.energy["motor"] / 3600, rel=1e-12)

@@ -1,23 +1,39 @@
-"""regensus: analysis and optimisation of hybrid energy-regenerative suspensions.
+"""regensus: hybrid energy-regenerative vehicle suspensions, analysed and optimised.
 
-A quarter car with a hydraulic damper and a linear electromagnetic motor/generator in parallel,
-after the paper "Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-energy-regenerative suspension", and beyond it (the README states the model and every reading
-of the paper).
+A hydraulic damper and a linear electromagnetic motor/generator in parallel, in a quarter car
+(the paper's) and in whole vehicles (a seat, a half car, a full car), on harmonic, ISO 8608 and
+measured roads. Every analysis is one function of a model and an excitation, with its options
+keyword-only, named as the command line's::
 
-The package is built in floors, each importing only from those below it: ``io`` (errors, work
-limits, files, the labelled result base), ``model`` (parameters, the tire law, the motor, the
-vehicle models and their solvers), ``roads``, ``response`` (what a model does under an
-excitation), ``design`` (sensitivity, optimisation, exploration), ``output`` (figures, reports,
-the paper's study) and ``cli``. The flat names of earlier releases (``regensus.harmonic``, ...)
-still import, as the moved modules themselves (:mod:`regensus._aliases`).
+    import regensus
+
+    car = regensus.model("full", c_s=1800.0)            # a model, a name or a Params set
+    r = regensus.random_road(car, "C", speed=22.0)       # any model, any analysis
+    r.p_load, r.eta, r.body_acc_wk_rms
+
+The model chooses its fast path (the quarter car's closed form); ``solver="general"`` forces
+the general solve. The package is built in floors, each importing only from those below:
+``io``, ``model`` and ``roads``, ``response``, ``design``, ``output``, ``cli``.
 """
 
-from . import _aliases
+from .design.objective import Constraints
+from .design.optimize import optimize, schedule
+from .design.pareto import pareto_front
+from .design.sensitivity import elasticities, one_at_a_time, sobol
 from .io.errors import ExtrapolationWarning, RegensusInputError
 from .model.params import FIELDS, Params, load, preset, preset_names
 from .model.tire import TireFit, fit_tire_damping, tire_damping
-from .response.harmonic import HarmonicResponse, harmonic_response
+from .model.vehicles import VehicleModel, as_model, load_model, model, model_names
+from .response.bench import Protocol, bench
+from .response.harmonic import HarmonicResponse, harmonic, sweep
+from .response.harvester import Supercap
+from .response.measured import compare
+from .response.random_road import RandomRoadResponse, random_road
+from .response.route import load_route, route
+from .response.timedomain import Simulation, simulate
+from .response.trip import drive
+from .roads.classify import classify
+from .roads.profiles import read_road
 
 try:  # one home for the version: pyproject.toml, read from the installed metadata
     from importlib.metadata import PackageNotFoundError, version
@@ -26,30 +42,91 @@ try:  # one home for the version: pyproject.toml, read from the installed metada
 except PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
     __version__ = "0+unknown"
 
-_aliases.install()
+
+def explore(spec, store, **options):
+    """Explore a design space on Dask into a Zarr store (``regensus explore``): see
+    :func:`regensus.design.explore.explore`.
+
+    Parameters
+    ----------
+    spec : Spec, dict or path
+        The study (``regensus formats explore``).
+    store : path
+        The Zarr store, created or resumed.
+    **options
+        ``scheduler``, ``workers``, ``chunk``, ``progress`` (keyword-only).
+
+    Returns
+    -------
+    dict
+        What was computed and where.
+    """
+    from .design.explore import explore as run
+
+    return run(spec, store, **options)
 
 
-
-def to_statespace(model, frequency: float = 10.0, policy: str = "warn"):
+def to_statespace(model, frequency: float = 10.0, *, policy: str = "warn"):
     """The vehicle model as a ``control.StateSpace`` with named inputs and outputs (see
-    :func:`regensus.model.statespace.to_statespace`; needs ``regensus[control]``)."""
-    from .model.statespace import to_statespace as _to_statespace
+    :func:`regensus.model.statespace.to_statespace`; needs ``regensus[control]``).
 
-    return _to_statespace(model, frequency, policy)
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+        The vehicle.
+    frequency : float
+        Frequency at which the tires' damping law is held [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    control.StateSpace
+    """
+    from .model.statespace import to_statespace as convert
+
+    return convert(as_model(model), frequency, policy)
 
 
 __all__ = [
     "FIELDS",
+    "Constraints",
     "ExtrapolationWarning",
     "HarmonicResponse",
     "Params",
+    "Protocol",
+    "RandomRoadResponse",
     "RegensusInputError",
+    "Simulation",
+    "Supercap",
     "TireFit",
+    "VehicleModel",
+    "as_model",
+    "bench",
+    "classify",
+    "compare",
+    "drive",
+    "elasticities",
+    "explore",
     "fit_tire_damping",
-    "harmonic_response",
+    "harmonic",
     "load",
+    "load_model",
+    "load_route",
+    "model",
+    "model_names",
+    "one_at_a_time",
+    "optimize",
+    "pareto_front",
     "preset",
     "preset_names",
+    "random_road",
+    "read_road",
+    "route",
+    "schedule",
+    "simulate",
+    "sobol",
+    "sweep",
     "tire_damping",
     "to_statespace",
 ]

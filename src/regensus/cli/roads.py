@@ -172,7 +172,7 @@ def _load_road(path, m=None, track_width=1.5, path_v=None):
     ``path_v`` (default the left one, half a track width left of the reference line)."""
     import numpy as np
 
-    from ..roads.profiles import load_profile
+    from ..roads.profiles import read_road
 
     lateral = None
     if m is not None and str(path).lower().endswith(".crg"):
@@ -182,7 +182,7 @@ def _load_road(path, m=None, track_width=1.5, path_v=None):
             lateral = (track_width / 2 if path_v is None else path_v,)
         else:
             lateral = tuple(sorted(set(lat), reverse=True))
-    return load_profile(path, lateral=lateral, track_width=track_width)
+    return read_road(path, lateral=lateral, track_width=track_width)
 
 
 def _ct_at(text):

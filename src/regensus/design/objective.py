@@ -1,11 +1,11 @@
-"""The damper optimisation's objective and constraints, Sec. 4, Eq. (4.1)-(4.2), made explicit.
+"""The design objective and its constraints, Sec. 4, Eq. (4.1)-(4.2), made explicit, on every
+model and excitation.
 
 Eq. (4.1) as printed, ``J = r1 eta^2 + r2 a^2 + r3 F^2`` to be minimised, would *lower* the
 efficiency, and it adds terms of different units with weights of order 1e4 (reading 2 of
-docs/model.md).
-The forms here therefore normalise every term by its value at the reference damper
-``c_s = 1000 N·s/m`` (the paper's "non-optimised damping value", to which its constraints are
-related) under the same excitation, and reward high ``eta``:
+docs/model.md). The forms here therefore normalise every term by its value for the base design
+(the model as given: the paper's base set has its "non-optimised" damper ``c_s = 1000 N·s/m``,
+to which its constraints are related) under the same excitation, and reward a high efficiency:
 
 ``ratio`` (default)
     ``J = r1 (eta_ref / eta)^2 + r2 (a_rms / a_rms,ref)^2 + r3 (F_rms / F_rms,ref)^2``
@@ -15,10 +15,12 @@ related) under the same excitation, and reward high ``eta``:
     Eq. (4.1) literally, ``r1 eta^2 + r2 a_rms^2 + r3 F_rms^2`` in SI units, for comparison only:
     it is minimised by killing the efficiency.
 
-Every term is the time average of a single harmonic, computed in closed form (reading 3 of
-docs/model.md): the mean square of a harmonic is its amplitude squared over two. Because the
-model is linear, the normalised forms do not depend on the road amplitude; the constraints
-(peaks) do.
+The terms are the glossary's, the same on every model: the efficiency ``eta`` (or ``eta_load``,
+the share reaching the motors' loads), ``body_acc_rms`` at the comfort coordinate and
+``tire_load_rms`` of the worst tire. The excitation is a harmonic road (a frequency, or a band
+whose terms are averaged) or an ISO 8608 road at a speed (:func:`excitation`). The constraints
+(Eq. 4.2) limit the peaks: of a harmonic, its amplitude; of a random road, sqrt(2) times the
+RMS (the peak of a sine of the same RMS).
 """
 
 from __future__ import annotations
@@ -28,31 +30,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import AMPLITUDE, check_range
-from ..model import motor
-from ..model.closed_form import KERNEL_KEYS, closed_form
-from ..model.closed_form import SQRT2 as _SQRT2  # peak to RMS of a sine
-from ..model.params import Params
+from ..io.limits import AMPLITUDE, MAX_OPTIMIZE_FREQUENCIES, check_budget, check_range
+from ..model import quarter
+from ..model.closed_form import SQRT2, closed_form
+from ..model.motor import c_eq, electric_share, load_share
+from ..model.solve import static_wheel_load
 from ..model.tire import check_frequency
+from ..model.vehicles import as_model, field_of
 
-__all__ = [
-    "Objective",
-    "VehicleObjective",
-    "Constraints",
-    "WEIGHT_PRESETS",
-    "weights_for",
-    "check_weights",
-    "check_bounds",
-]
+__all__ = ["Objective", "Constraints", "Excitation", "excitation", "WEIGHT_PRESETS",
+           "weights_for", "check_weights", "check_bounds", "default_bounds", "FORMS"]
 
 
 FORMS = ("ratio", "deficit", "printed")
 #: Table 2 of the paper: (r1, r2, r3) at the body (1 Hz) and wheel (10 Hz) resonances
 WEIGHT_PRESETS = {"1hz": (6.3e4, 3.4e4, 0.0), "10hz": (7.8e4, 0.0, 4.8e4)}
-#: the paper's reference (non-optimised) damper [N·s/m]
-C_S_REFERENCE = 1000.0
-#: design variables the optimiser may change, with their role
-DESIGN_VARIABLES = ("c_s", "k_s", "R_L", "c_eq")
+#: the terms of the objective, in the order of the weights
+TERMS = ("eta", "body_acc_rms", "tire_load_rms")
 
 
 def check_weights(weights) -> tuple[float, float, float]:
@@ -70,9 +64,10 @@ def check_weights(weights) -> tuple[float, float, float]:
     try:
         w = tuple(float(x) for x in weights)
     except (TypeError, ValueError):
-        raise RegensusInputError(f"weights {weights!r}: expected three numbers r1,r2,r3") from None
+        raise RegensusInputError(f"weights {weights!r:.60}: expected three numbers r1,r2,r3"
+                                 ) from None
     if len(w) != 3:
-        raise RegensusInputError(f"weights {weights!r}: expected three numbers r1,r2,r3")
+        raise RegensusInputError(f"weights {weights!r:.60}: expected three numbers r1,r2,r3")
     if not all(np.isfinite(w)) or min(w) < 0:
         raise RegensusInputError(f"weights {w}: each of r1, r2, r3 must be finite and >= 0")
     if max(w) == 0:
@@ -92,26 +87,24 @@ def weights_for(preset: str) -> tuple[float, float, float]:
     -------
     tuple of float
     """
-    try:
-        return WEIGHT_PRESETS[preset]
-    except KeyError:
-        raise RegensusInputError(
-            f"unknown weight preset {preset!r}; available: {', '.join(WEIGHT_PRESETS)}") from None
+    from ..io.limits import unknown
+
+    if preset not in WEIGHT_PRESETS:
+        raise unknown("weight preset", preset, WEIGHT_PRESETS)
+    return WEIGHT_PRESETS[preset]
 
 
 @dataclass(frozen=True)
 class Constraints:
     """Eq. (4.2): peak limits under the same excitation; ``None`` switches a limit off."""
 
-    body_acc_peak: float | None = 4.0  #: body acceleration amplitude limit [m/s^2]
-    tire_load_peak: float | None = 3000.0  #: tire dynamic load amplitude limit [N]
+    body_acc_peak: float | None = 4.0  #: comfort acceleration amplitude limit [m/s^2]
+    tire_load_peak: float | None = 3000.0  #: worst tire's dynamic load amplitude limit [N]
 
     #: the allowed range of each limit [its unit]
     BOUNDS = {"body_acc_peak": (1e-6, 1e6), "tire_load_peak": (1e-6, 1e9)}
 
     def __post_init__(self):
-        from ..io.limits import check_range
-
         for name, unit in (("body_acc_peak", "m/s^2"), ("tire_load_peak", "N")):
             v = getattr(self, name)
             if v is not None:
@@ -131,110 +124,367 @@ class Constraints:
         return {"body_acc_peak": self.body_acc_peak, "tire_load_peak": self.tire_load_peak}
 
 
-class Objective:
-    """``J`` and the constraint violation as functions of design variables, vectorised.
+@dataclass(frozen=True)
+class Excitation:
+    """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged)
+    or an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``."""
+
+    kind: str  #: "harmonic" or "random road"
+    frequency: np.ndarray | None = None  #: [Hz]
+    amplitude: np.ndarray | None = None  #: [m]
+    speed: float | None = None  #: [m/s]
+    road_class: str | None = None
+    gd0: float | None = None  #: [m^3]
+    lines: int = 2000
+
+    def describe(self) -> str:
+        if self.kind == "harmonic":
+            f = self.frequency
+            band = f"{f[0]:g} Hz" if f.size == 1 else f"{f.min():g}-{f.max():g} Hz ({f.size})"
+            return f"harmonic road at {band}" + (f", {self.speed:g} m/s" if self.speed else "")
+        road = f"class {self.road_class}" if self.road_class else f"G_d(n0) {self.gd0:g} m^3"
+        return f"ISO 8608 road, {road}, at {self.speed:g} m/s"
+
+    def to_dict(self) -> dict:
+        out = {"kind": self.kind, "speed": self.speed}
+        if self.kind == "harmonic":
+            out.update(frequency=self.frequency.tolist(), amplitude=self.amplitude.tolist())
+        else:
+            out.update(road_class=self.road_class, gd0=self.gd0, lines=self.lines)
+        return out
+
+
+def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 2000
+               ) -> Excitation:
+    """The excitation of a design verb from its second argument: a frequency or band [Hz]
+    (harmonic, at ``amplitude`` [m]), an ISO 8608 class ``"A"``-``"H"`` (or None with
+    ``gd0`` [m^3]) at ``speed`` [m/s], or an :class:`Excitation` as it is.
 
     Parameters
     ----------
-    params : Params
-        Base set (scalar).
-    frequency : float or array
-        Excitation frequency [Hz]; an array (shape ``(F,)``) averages each term over it.
+    excite : float, array, str, None or Excitation
+        The road.
+    amplitude : float or array
+        Road amplitude of a harmonic road [m], broadcast with the frequencies.
+    speed : float, optional
+        Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars), the
+        speed on an ISO road (required there).
+    gd0 : float, optional
+        ``G_d(n0)`` [m^3] of an ISO road instead of its class.
+    lines : int
+        Spectral lines of an ISO road.
+
+    Returns
+    -------
+    Excitation
+    """
+    from ..io.limits import SPEED
+
+    if isinstance(excite, Excitation):
+        return excite
+    v = None if speed is None else float(check_range(speed, "speed", "m/s", SPEED))
+    if isinstance(excite, str) or (excite is None and gd0 is not None):
+        from ..roads.iso8608 import class_gd0
+
+        if v is None:
+            raise RegensusInputError("a design on an ISO 8608 road needs the speed [m/s] "
+                                     "(--speed)")
+        g = class_gd0(excite) if gd0 is None else float(check_range(gd0, "gd0", "m^3",
+                                                                    (1e-9, 1e2)))
+        return Excitation("random road", speed=v, road_class=None if gd0 is not None
+                          else str(excite).upper(), gd0=g, lines=int(lines))
+    if excite is None:
+        raise RegensusInputError("give the excitation: a frequency [Hz] or band, or an ISO "
+                                 "8608 class (A-H) with a speed")
+    f = np.atleast_1d(check_frequency(excite)).ravel()
+    if f.size == 0:
+        raise RegensusInputError("no frequency given [Hz]")
+    check_budget(f.size, MAX_OPTIMIZE_FREQUENCIES, "frequencies of a design's band")
+    Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
+    try:
+        Z = np.broadcast_to(Z, f.shape).astype(float)
+    except ValueError:
+        raise RegensusInputError(f"amplitude of shape {np.shape(Z)} does not match the "
+                                 f"{f.size} frequencies") from None
+    return Excitation("harmonic", frequency=f, amplitude=Z, speed=v)
+
+
+def check_bounds(bounds, name="c_s"):
+    """``(low, high)`` with ``0 < low < high`` in the variable's unit (``0 <= low`` for a load
+    resistance, where 0 is the shorted coil).
+
+    Parameters
+    ----------
+    bounds : sequence of float
+        ``(low, high)``.
+    name : str
+        The variable, for its unit and range.
+
+    Returns
+    -------
+    low, high : float
+    """
+    unit = _unit(name)
+    try:
+        lo, hi = (float(b) for b in bounds)
+    except (TypeError, ValueError):
+        raise RegensusInputError(f"bounds of {name} {bounds!r:.40}: expected LO:HI in {unit}"
+                                 ) from None
+    zero_ok = name.startswith("R_L")
+    floor_ok = lo >= 0 if zero_ok else lo > 0
+    if not (np.isfinite(lo) and np.isfinite(hi)) or not floor_ok or lo >= hi:
+        need = "0 <= LO < HI" if zero_ok else "0 < LO < HI"
+        raise RegensusInputError(f"bounds of {name} {lo:g}:{hi:g} {unit}: need {need}")
+    return lo, hi
+
+
+def _unit(name: str) -> str:
+    try:
+        return field_of(name.split(".")[0]).unit
+    except KeyError:
+        base = name.rsplit("_", 1)[0]
+        try:
+            return field_of(base).unit
+        except KeyError:
+            return "SI"
+
+
+def _base_value(model, name) -> float:
+    """A design variable's base value: its parameter's, or, for a shorthand that sets several
+    (``c_s`` on a vehicle), the largest of theirs."""
+    return float(max(model.values[k] for k in model.keys_of(name)))
+
+
+def _kind(model, name) -> str:
+    """The kind of parameter a design variable is: its base name (``c_s`` for ``c_s_fl``)."""
+    key = model.keys_of(name)[0]
+    for kind in ("c_seat", "k_seat", "c_s", "k_s", "R_L"):
+        if key == kind or key.startswith(kind + "_"):
+            return kind
+    return key
+
+
+def default_bounds(model, variables, bounds=None) -> dict:
+    """Bounds of each design variable: the given ones, else one rule for every model, by the
+    kind of parameter: a damper 0.05 to 3 times its base value (the paper's 50-3000 N·s/m
+    about its 1000), a spring ±50 %, a load resistance 0-100 Ω, anything else 0.1 to 4 times
+    its base value.
+
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+        The base design.
+    variables : sequence of str
+        The design variables (the model's parameters or their shorthands, e.g. ``c_s``).
+    bounds : dict, optional
+        Given bounds, name -> ``(low, high)``.
+
+    Returns
+    -------
+    dict
+        Name -> ``(low, high)`` [SI units].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 4 (the damper's range).
+    """
+    m = as_model(model)
+    given = dict(bounds or {})
+    for k in given:
+        if k not in variables:
+            raise RegensusInputError(f"bounds of {k!r}: not a design variable "
+                                     f"({', '.join(variables)})")
+    out = {}
+    for v in variables:
+        if v in given:
+            out[v] = check_bounds(given[v], v)
+            continue
+        b, kind = _base_value(m, v), _kind(m, v)
+        if kind == "R_L":
+            default = (0.0, 100.0)
+        elif b <= 0:
+            default = (1e-3, 1.0)
+        elif kind in ("c_s", "c_seat"):
+            default = (0.05 * b, 3.0 * b)
+        elif kind in ("k_s", "k_seat"):
+            default = (0.5 * b, 1.5 * b)
+        else:
+            default = (0.1 * b, 4.0 * b)
+        out[v] = check_bounds(default, v)
+    return out
+
+
+class Objective:
+    """``J`` and the constraint violation as functions of design variables, vectorised over
+    design points, on any model and excitation.
+
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+        The base design (scalar parameters); the terms are normalised by its own.
+    excite : float, array, str or Excitation
+        A frequency or band [Hz], or an ISO 8608 class at ``speed`` (see :func:`excitation`).
     weights : (r1, r2, r3)
-        Weights of efficiency, comfort (RMS body acceleration) and road holding (RMS tire load).
+        Weights of efficiency, comfort (RMS acceleration at the comfort coordinate) and road
+        holding (RMS dynamic load of the worst tire).
     form : str
         One of :data:`FORMS`.
     amplitude : float or array
-        Road amplitude [m], broadcast with ``frequency``.
+        Road amplitude of a harmonic road [m], broadcast with the frequencies.
     constraints : Constraints
-        Peak limits (on every frequency given).
+        Peak limits (Eq. 4.2).
     variables : sequence of str
-        Design variables, from :data:`DESIGN_VARIABLES` (``c_eq`` replaces the motor's damping
-        directly; ``R_L`` sets it through ``k_e k_f / (R_m + R_L)``).
+        Design variables: the model's parameters, or a shorthand for several (``c_s`` sets
+        every suspension damper of a vehicle).
     efficiency : {"eta", "load"}
-        ``eta`` (the paper's, all of ``P_out``) or the share of the input reaching the load
-        ``p_load / (P_cs + P_ct + P_out)``; with ``load`` and ``R_L`` as a variable, the
-        reference design uses the base ``R_L``, or the matched load ``R_m`` when that is 0.
+        ``eta`` (the paper's, all of ``p_out``) or the share of the dissipation reaching the
+        loads ``p_load / (p_cs + p_ct + p_out)``; with ``load`` a base load ``R_L = 0``
+        (nothing reaches it) is taken at the matched load ``R_m`` for the reference.
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars; an ISO road).
+    solver : {"auto", "general"}
+        The model's fast path (the quarter car's closed form) or the general solve.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
     """
 
-    def __init__(self, params: Params, frequency, weights=WEIGHT_PRESETS["1hz"], form="ratio",
-                 amplitude=0.015, constraints: Constraints | None = None,
-                 variables=("c_s",), efficiency="eta", policy="warn"):
+    def __init__(self, model, excite, weights=WEIGHT_PRESETS["1hz"], form="ratio",
+                 amplitude=0.015, constraints: Constraints | None = None, variables=("c_s",),
+                 efficiency="eta", speed=None, solver="auto", policy="warn"):
+        self.model = as_model(model)
+        if any(np.ndim(v) for v in self.model.values.values()):
+            raise RegensusInputError("the base design of an objective has scalar parameters")
         if form not in FORMS:
-            raise RegensusInputError(f"objective form {form!r}; available: {', '.join(FORMS)}")
+            raise RegensusInputError(f"objective form {form!r:.40}; available: "
+                                     f"{', '.join(FORMS)}")
         if efficiency not in ("eta", "load"):
-            raise RegensusInputError(f"efficiency {efficiency!r}: use 'eta' or 'load'")
+            raise RegensusInputError(f"efficiency {efficiency!r:.40}: use 'eta' or 'load'")
+        variables = tuple(variables)
         if not variables:
-            raise RegensusInputError(
-                f"no design variable given; available: {', '.join(DESIGN_VARIABLES)}")
-        for v in variables:
-            if v not in DESIGN_VARIABLES:
-                raise RegensusInputError(
-                    f"design variable {v!r}; available: {', '.join(DESIGN_VARIABLES)}")
+            raise RegensusInputError(f"no design variable given; the {self.model.name} "
+                                     f"model's parameters: {', '.join(self.model.values)}")
         if len(set(variables)) != len(variables):
             raise RegensusInputError(f"design variables {', '.join(variables)}: one is given "
                                      "more than once")
-        if "R_L" in variables and "c_eq" in variables:
-            raise RegensusInputError("design variables R_L and c_eq both set the motor damping")
-        self.params = params
-        self.frequency = np.atleast_1d(check_frequency(frequency))
-        self.amplitude = np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE),
-                                         self.frequency.shape)
+        for v in variables:
+            if v in ("f_min", "f_max"):
+                raise RegensusInputError(f"{v} is the tire law's fitted band, not a design "
+                                         "variable")
+            self.model.keys_of(v)  # a parameter of the model (or a shorthand), or refused
+        self.excitation = excitation(excite, amplitude=amplitude, speed=speed)
+        self.frequency = self.excitation.frequency  # None on an ISO road
+        self.amplitude = self.excitation.amplitude
         self.weights = check_weights(weights)
         self.form = form
         self.efficiency = efficiency
         self.constraints = constraints if constraints is not None else Constraints()
-        self.variables = tuple(variables)
-        self._c_t = params.tire_damping(self.frequency, policy=policy)
-        self._omega = 2 * np.pi * self.frequency
-        if efficiency == "load" and "R_L" not in self.variables and params.R_L == 0:
-            raise RegensusInputError(
-                "efficiency 'load' with R_L = 0 Ω delivers nothing to a load: set R_L > 0 or "
-                "make R_L a design variable")
+        if not isinstance(self.constraints, Constraints):
+            raise RegensusInputError("constraints: a regensus.Constraints")
+        self.variables = variables
+        self.speed = self.excitation.speed
+        self.solver = quarter.check_solver(solver)
+        self.policy = policy
         self.evaluations = 0
-        ref = self.metrics(np.array([[C_S_REFERENCE if v == "c_s" else self._base(v)
-                                      for v in self.variables]]), count=False)
+        self._static = {t.name: static_wheel_load(self.model, t) for t in self.model.tires()}
+        if efficiency == "load":
+            shorted = [m for m in self.model.motors() if self.model.values[m.keys["R_L"]] == 0]
+            if shorted and not any(v.startswith("R_L") for v in variables):
+                raise RegensusInputError(
+                    "efficiency 'load' with R_L = 0 Ω delivers nothing to a load: set R_L > 0 "
+                    "or make R_L a design variable")
+            self._reference_model = self.model.replace(
+                **{m.keys["R_L"]: self.model.values[m.keys["R_m"]] for m in shorted})
+        else:
+            self._reference_model = self.model
+        self._fast = (self.excitation.kind == "harmonic"
+                      and quarter.fast(self.model, self.solver))
+        if self._fast:  # the closed form with everything that does not vary computed once
+            self._args = quarter.kernel_args(self.model.values, self.frequency[None, :],
+                                             self.amplitude[None, :], policy)
+        ref = self._evaluate(self._reference_model, {})
         self.reference = {k: float(np.asarray(v).ravel()[0]) for k, v in ref.items()}
 
-    def _base(self, name):
-        if name == "c_eq":
-            return float(self.params.c_eq)
-        if name == "R_L" and self.efficiency == "load" and self.params.R_L == 0:
-            # a shorted coil delivers nothing to a load: the reference is the matched load
-            return float(self.params.R_m)
-        return float(getattr(self.params, name))
-
     def metrics(self, x, count: bool = True) -> dict:
-        """Band-averaged metrics for design points ``x`` of shape ``(n, len(variables))``.
-
-        Returns eta, body_acc_rms, tire_load_rms (means over the frequencies), and the largest
-        body_acc_peak and tire_load_peak over them, each of shape ``(n,)``.
-        """
+        """The terms and peaks for design points ``x`` of shape ``(n, len(variables))``, each
+        of shape ``(n,)``: ``eta`` (or the load's share), ``body_acc_rms``, ``tire_load_rms``
+        (band means on a harmonic road), ``body_acc_peak``, ``tire_load_peak``,
+        ``tire_force_peak`` and ``lift_off_ratio`` (the worst tire's peak force over its
+        static load)."""
         x = np.asarray(x, dtype=float).reshape(-1, len(self.variables))
-        p = self.params
-        vals = {"c_s": p.c_s, "k_s": p.k_s, "R_L": p.R_L}
-        for i, name in enumerate(self.variables):
-            vals[name] = x[:, i:i + 1]
-        c_eq = vals["c_eq"] if "c_eq" in self.variables else \
-            motor.c_eq(p.k_e, p.k_f, p.R_m, vals["R_L"])
-        out = dict(zip(KERNEL_KEYS, closed_form(p.m_s, p.m_t, vals["k_s"], p.k_t, vals["c_s"],
-                                            c_eq, self._c_t, self._omega, self.amplitude)))
         if count:
             self.evaluations += x.shape[0]
-        eta = out["eta"]
+        return self._evaluate(self.model, {v: x[:, i:i + 1] for i, v in
+                                           enumerate(self.variables)})
+
+    def _evaluate(self, base, changes) -> dict:
+        if self._fast:
+            return self._closed_form(base, changes)
+        if self.excitation.kind == "harmonic":
+            return self._harmonic(base.replace(**changes))
+        return self._random(base.replace(**{k: np.ravel(v) for k, v in changes.items()}))
+
+    def _closed_form(self, base, changes) -> dict:
+        v = {**base.values, **changes}
+        if any(k in ("alpha", "beta") for k in changes):
+            args = quarter.kernel_args(v, self.frequency[None, :], self.amplitude[None, :],
+                                       self.policy)
+        else:  # the tire damping of the band, computed once
+            args = (v["m_s"], v["m_t"], v["k_s"], v["k_t"], v["c_s"],
+                    c_eq(v["k_e"], v["k_f"], v["R_m"], v["R_L"]), *self._args[6:])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            eta, p_cs, p_ct, p_out, _, body, load, force, _ = closed_form(*args)
         if self.efficiency == "load":
-            if "c_eq" in self.variables:
-                raise RegensusInputError("efficiency 'load' needs R_L, not c_eq, as the variable")
-            eta = eta * p.electric_share * motor.load_share(p.R_m, vals["R_L"])
-        eta = np.broadcast_to(eta, out["eta"].shape)
-        return {
-            "eta": eta.mean(axis=1),
-            "body_acc_rms": (out["body_acc_peak"] / _SQRT2).mean(axis=1),
-            "tire_load_rms": (out["tire_load_peak"] / _SQRT2).mean(axis=1),
-            "body_acc_peak": out["body_acc_peak"].max(axis=1),
-            "tire_load_peak": out["tire_load_peak"].max(axis=1),
-            "tire_force_peak": out["tire_force_peak"].max(axis=1),
-        }
+            eta = eta * electric_share(v["k_e"], v["k_f"]) * load_share(v["R_m"], v["R_L"])
+        eta = np.broadcast_to(eta, np.broadcast_shapes(np.shape(eta), np.shape(body)))
+        static = self._static["tire"]
+        return {"eta": eta.mean(axis=1), "body_acc_rms": (body / SQRT2).mean(axis=1),
+                "tire_load_rms": (load / SQRT2).mean(axis=1),
+                "body_acc_peak": body.max(axis=1), "tire_load_peak": load.max(axis=1),
+                "tire_force_peak": force.max(axis=1),
+                "lift_off_ratio": force.max(axis=1) / static}
+
+    def _harmonic(self, m) -> dict:
+        from ..response.harmonic import harmonic
+
+        r = harmonic(m, self.frequency[None, :], amplitude=self.amplitude[None, :],
+                     speed=self.speed, solver=self.solver, policy=self.policy)
+        comfort = np.atleast_2d(r.body_acc_peak)
+        shape = np.broadcast_shapes(comfort.shape, (1, self.frequency.size))
+        comfort = np.broadcast_to(comfort, shape)
+        tires = m.tires()
+        loads = np.stack([np.broadcast_to(r.tire_load(t.name), shape) for t in tires])
+        forces = np.stack([np.broadcast_to(r.tire_force(t.name), shape) for t in tires])
+        ratio = np.stack([forces[i] / self._static[t.name] for i, t in enumerate(tires)])
+        eta = r.eta if self.efficiency == "eta" else r.eta_load
+        return {"eta": np.broadcast_to(eta, shape).mean(axis=1),
+                "body_acc_rms": (comfort / SQRT2).mean(axis=1),
+                "tire_load_rms": (loads / SQRT2).mean(axis=2).max(axis=0),
+                "body_acc_peak": comfort.max(axis=1),
+                "tire_load_peak": loads.max(axis=(0, 2)),
+                "tire_force_peak": forces.max(axis=(0, 2)),
+                "lift_off_ratio": ratio.max(axis=(0, 2))}
+
+    def _random(self, m) -> dict:
+        from ..response.random_road import random_road
+
+        e = self.excitation
+        r = random_road(m, None, speed=e.speed, gd0=e.gd0, lines=e.lines, solver=self.solver,
+                        policy=self.policy)
+        n = max(1, int(np.prod(np.shape(r.p_out))))
+        tires = m.tires()
+
+        def per(x):
+            return np.broadcast_to(np.asarray(x, float).ravel(), (n,))
+
+        force = np.max([per(r.tire_force_rms_of(t.name)) * SQRT2 / self._static[t.name]
+                        for t in tires], axis=0)
+        eta = r.eta if self.efficiency == "eta" else r.eta_load
+        return {"eta": per(eta), "body_acc_rms": per(r.body_acc_rms),
+                "tire_load_rms": per(r.tire_load_rms),
+                "body_acc_peak": per(r.body_acc_rms) * SQRT2,
+                "tire_load_peak": per(r.tire_load_rms) * SQRT2,
+                "tire_force_peak": per(r.tire_force_rms) * SQRT2, "lift_off_ratio": force}
 
     def value(self, m: dict):
         """``J`` of the metrics ``m`` (see the module docstring for the forms)."""
@@ -256,149 +506,18 @@ class Objective:
         return self.value(m), self.constraints.violation(m)
 
     def lift_off_ratio(self, m: dict):
-        """Peak dynamic tire force over the static wheel load [1]; 1 or more: lift-off."""
-        return m["tire_force_peak"] / float(np.max(self.params.static_wheel_load))
-
-    def describe(self) -> str:
-        r1, r2, r3 = self.weights
-        eta = "eta" if self.efficiency == "eta" else "eta_load"
-        if self.form == "printed":
-            return (f"J = {r1:g} {eta}^2 + {r2:g} a_rms^2 + {r3:g} F_rms^2 "
-                    "(Eq. 4.1 as printed, SI units; minimising it lowers eta)")
-        e = f"({eta}_ref/{eta})^2" if self.form == "ratio" else f"((1-{eta})/(1-{eta}_ref))^2"
-        return (f"J = {r1:g} {e} + {r2:g} (a_rms/a_rms,ref)^2 + {r3:g} (F_rms/F_rms,ref)^2, "
-                f"references at c_s = {C_S_REFERENCE:g} N·s/m")
-
-
-def check_bounds(bounds, name="c_s"):
-    """``(low, high)`` with ``0 < low < high`` in the variable's unit.
-
-    Parameters
-    ----------
-    bounds : sequence of float
-        ``(low, high)``.
-    name : str
-        The variable, for its unit and range.
-
-    Returns
-    -------
-    low, high : float
-    """
-    from ..model.vehicles import field_of
-
-    try:
-        unit = field_of(name).unit
-    except KeyError:
-        unit = "N·s/m"  # c_eq
-    try:
-        lo, hi = (float(b) for b in bounds)
-    except (TypeError, ValueError):
-        raise RegensusInputError(f"bounds of {name} {bounds!r}: expected LO:HI in {unit}") from None
-    zero_ok = name.startswith("R_L")  # a load of 0 Ω is the shorted coil
-    floor_ok = lo >= 0 if zero_ok else lo > 0
-    if not (np.isfinite(lo) and np.isfinite(hi)) or not floor_ok or lo >= hi:
-        need = "0 <= LO < HI" if zero_ok else "0 < LO < HI"
-        raise RegensusInputError(f"bounds of {name} {lo:g}:{hi:g} {unit}: need {need}")
-    return lo, hi
-
-
-class VehicleObjective(Objective):
-    """The objective of :class:`Objective` on any vehicle model of :mod:`regensus.model`.
-
-    The terms are the vehicle's: ``eta`` of all its motors, the RMS acceleration at its
-    comfort coordinate (the seat, or the body's centre of mass) and the RMS dynamic load of its
-    worst tire; the constraints hold at every tire (each tire's peak dynamic load) and at the
-    comfort coordinate. The references are the base model's own values of the design
-    variables. Any model parameter may be a design variable (e.g. ``c_s_front``, ``c_s_rear``).
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The base vehicle (scalar parameters).
-    frequency : float or array
-        Excitation frequency [Hz]; an array averages each term over it.
-    weights, form, constraints
-        As for :class:`Objective`.
-    amplitude : float
-        Road amplitude [m].
-    variables : sequence of str
-        Model parameters to optimise.
-    speed : float, optional
-        Vehicle speed [m/s], for the wheels' delays (half and full cars).
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
-    """
-
-    def __init__(self, model, frequency, weights=WEIGHT_PRESETS["1hz"], form="ratio",
-                 amplitude=0.015, constraints: Constraints | None = None, variables=(),
-                 speed=None, policy="warn"):
-        if form not in FORMS:
-            raise RegensusInputError(f"objective form {form!r}; available: {', '.join(FORMS)}")
-        if not variables:
-            raise RegensusInputError(f"no design variable given; the model's parameters: "
-                                     f"{', '.join(model.values)}")
-        for v in variables:
-            if v not in model.values:
-                raise RegensusInputError(f"design variable {v!r} is not a parameter of the "
-                                         f"model {model.name!r}: {', '.join(model.values)}")
-        if len(set(variables)) != len(variables):
-            raise RegensusInputError(f"design variables {', '.join(variables)}: one is given "
-                                     "more than once")
-        self.model = model
-        self.params = model
-        self.frequency = np.atleast_1d(check_frequency(frequency))
-        self.amplitude = np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE),
-                                         self.frequency.shape)
-        self.weights = check_weights(weights)
-        self.form = form
-        self.efficiency = "eta"
-        self.constraints = constraints if constraints is not None else Constraints()
-        self.variables = tuple(variables)
-        self.speed = speed
-        self.policy = policy
-        self.evaluations = 0
-        self._static = None
-        base = np.array([[float(model.values[v]) for v in self.variables]])
-        ref = self.metrics(base, count=False)
-        self.reference = {k: float(np.asarray(v).ravel()[0]) for k, v in ref.items()}
-
-    def metrics(self, x, count: bool = True) -> dict:
-        """Band-averaged metrics for design points ``x`` of shape ``(n, len(variables))``."""
-        from ..model import harmonic_general
-        from ..model.general import static_wheel_load
-
-        x = np.asarray(x, dtype=float).reshape(-1, len(self.variables))
-        m = self.model.replace(**{v: x[:, i:i + 1] for i, v in enumerate(self.variables)})
-        r = harmonic_general(m, self.frequency[None, :], self.amplitude[None, :],
-                             speed=self.speed, policy=self.policy)
-        if count:
-            self.evaluations += x.shape[0]
-        if self._static is None:
-            self._static = {t.name: static_wheel_load(self.model, t) for t in m.tires()}
-        comfort = r.acceleration(m.comfort_dof)
-        loads = np.stack([r.tire_load(t.name) for t in m.tires()])  # (tires, n, F)
-        ratio = np.stack([r.tire_force(t.name) / self._static[t.name] for t in m.tires()])
-        forces = np.stack([r.tire_force(t.name) for t in m.tires()])
-        return {
-            "eta": np.broadcast_to(r.eta, comfort.shape).mean(axis=1),
-            "body_acc_rms": (comfort / _SQRT2).mean(axis=1),
-            "tire_load_rms": (loads / _SQRT2).mean(axis=2).max(axis=0),
-            "body_acc_peak": comfort.max(axis=1),
-            "tire_load_peak": loads.max(axis=(0, 2)),
-            "tire_force_peak": forces.max(axis=(0, 2)),
-            "lift_off_ratio": ratio.max(axis=(0, 2)),
-        }
-
-    def lift_off_ratio(self, m: dict):
-        """The worst tire's peak dynamic force over its own static wheel load [1]."""
+        """The worst tire's peak dynamic force over its own static wheel load [1]; 1 or more:
+        the wheel leaves the road."""
         return m["lift_off_ratio"]
 
     def describe(self) -> str:
         r1, r2, r3 = self.weights
+        eta = "eta" if self.efficiency == "eta" else "eta_load"
+        on = f"{self.excitation.describe()}, the {self.model.name} model"
         if self.form == "printed":
-            return (f"J = {r1:g} eta^2 + {r2:g} a_rms^2 + {r3:g} F_rms^2 (Eq. 4.1 as printed, "
-                    f"model {self.model.name})")
-        e = "(eta_ref/eta)^2" if self.form == "ratio" else "((1-eta)/(1-eta_ref))^2"
+            return (f"J = {r1:g} {eta}^2 + {r2:g} a_rms^2 + {r3:g} F_rms^2 (Eq. 4.1 as "
+                    f"printed, SI units; minimising it lowers eta) on the {on}")
+        e = f"({eta}_ref/{eta})^2" if self.form == "ratio" else f"((1-{eta})/(1-{eta}_ref))^2"
         return (f"J = {r1:g} {e} + {r2:g} (a_rms/a_rms,ref)^2 + {r3:g} (F_rms/F_rms,ref)^2 on "
-                f"the {self.model.name} car (a at {self.model.comfort_dof}, F the worst tire's), "
-                f"references at the base model's {', '.join(self.variables)}")
+                f"the {on} (a at {self.model.comfort_dof}, F the worst tire's), references at "
+                "the base design")

@@ -1,4 +1,5 @@
-"""Damper optimisation, Sec. 4: the paper's particle swarm, the exact optimum, and a schedule.
+"""Design optimisation, Sec. 4, on any model and excitation: the paper's particle swarm, the
+exact optimum, and a schedule.
 
 - :func:`optimize_exact`: for one design variable, a dense scan then bounded refinement gives the
   global constrained minimum to 1e-6 relative (the reference every swarm result is measured
@@ -7,7 +8,8 @@
   learning factors 2 and 2, inertia 0.8), with Deb's feasibility rule for the constraints; any
   number of design variables;
 - :func:`optimize`: either, with the result reporting the gap to the exact optimum;
-- :func:`damping_schedule`: the optimal ``c_s*(f)`` frequency by frequency over a band.
+- :func:`schedule`: the optimum frequency by frequency over a band (the paper's "damping values
+  under different frequency bands"), or speed by speed, or class by class on ISO roads.
 
 Infeasible problems (no design inside the bounds meets the constraints) are reported as such,
 with the least violation found: never a silent bound value.
@@ -21,18 +23,15 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from .objective import Constraints, Objective, check_bounds
+from .objective import Constraints, Objective, check_bounds, default_bounds, excitation
 
 __all__ = [
     "optimize",
     "optimize_exact",
     "particle_swarm",
-    "optimize_vehicle",
     "OptimizationResult",
-    "damping_schedule",
-    "damping_schedule_vehicle",
+    "schedule",
     "Schedule",
-    "default_bounds",
     "protocol_amplitude",
     "on_bound",
 ]
@@ -63,8 +62,8 @@ class OptimizationResult(Labelled):
     form: str
     objective_text: str
     weights: tuple
-    frequency: list
-    amplitude: list
+    frequency: list | None  #: the harmonic road's frequencies [Hz] (None on an ISO road)
+    amplitude: list | None  #: [m]
     bounds: dict
     constraints: dict
     seed: int | None
@@ -77,6 +76,8 @@ class OptimizationResult(Labelled):
     settings: dict = field(default_factory=dict)
     reference: dict = field(default_factory=dict)
     history: list = field(default_factory=list)  #: best objective per swarm iteration
+    model: str = "quarter"
+    excitation: dict = field(default_factory=dict)  #: the road the design was judged on
 
     @property
     def c_s_opt(self):
@@ -130,8 +131,8 @@ class OptimizationResult(Labelled):
             "title": "regensus damper optimisation", "method": self.method, "form": self.form,
             "objective": self.objective_text, "weights": list(self.weights),
             "seed": self.seed, "evaluations": self.evaluations,
-            "frequency_Hz": list(self.frequency), "amplitude_m": list(self.amplitude),
-            "bounds": self.bounds, "constraints": self.constraints})
+            "model": self.model, "excitation": self.excitation, "bounds": self.bounds,
+            "constraints": self.constraints})
 
     def headline(self) -> dict:
         out = {v: (x, _unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
@@ -183,11 +184,12 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
         tire_load_peak=float(m["tire_load_peak"][0]), objective=J, feasible=viol == 0.0,
         violation=viol, evaluations=obj.evaluations, method=method, form=obj.form,
         objective_text=obj.describe(), weights=obj.weights,
-        frequency=[float(f) for f in obj.frequency], amplitude=[float(a) for a in obj.amplitude],
+        frequency=None if obj.frequency is None else [float(f) for f in obj.frequency],
+        amplitude=None if obj.amplitude is None else [float(a) for a in obj.amplitude],
         bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
         seed=seed, at_bound=at_bound, lift_off=ratio >= 1.0, tire_force_peak=force,
         static_wheel_load=static, settings=settings, reference=obj.reference,
-        history=list(history))
+        history=list(history), model=obj.model.name, excitation=obj.excitation.to_dict())
 
 
 def on_bound(x, lo, hi, rtol: float = 1e-6):
@@ -338,33 +340,55 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     return pbest[g].copy(), history
 
 
-def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
-             amplitude=0.015, constraints: Constraints | None = None, variables=("c_s",),
-             efficiency="eta", policy="warn", **pso_settings) -> OptimizationResult:
-    """Optimise the damper (and, optionally, more design variables) at a frequency or band.
+def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form="ratio",
+             efficiency="eta", constraints: Constraints | None = None, bounds=None,
+             amplitude=0.015, speed=None, gd0=None, lines: int = 2000, method="pso", seed=0,
+             solver="auto", policy="warn", **pso_settings) -> OptimizationResult:
+    """Optimise design variables of any model under a harmonic road (a frequency or band) or
+    an ISO 8608 road at a speed.
 
     Parameters
     ----------
-    params : Params
-        Base set.
-    frequency : float or array
-        Excitation frequency [Hz]; an array averages the objective over it.
+    model : VehicleModel, str or Params
+        The base design (a ``Params`` set is the quarter car).
+    excite : float, array or str
+        A frequency [Hz] or the frequencies of a band (their terms averaged), or an ISO 8608
+        class ``"A"``-``"H"`` driven at ``speed``.
+    variables : sequence of str
+        The model's parameters to optimise, or shorthands (``c_s`` sets every suspension
+        damper of a vehicle; ``c_s.front`` an axle's).
     weights : (r1, r2, r3)
-        See :mod:`regensus.design.objective`; Table 2's presets are ``WEIGHT_PRESETS``.
+        See :mod:`regensus.design.objective`; Table 2's presets are ``WEIGHT_PRESETS``
+        (default equal weights on the normalised terms).
     form : str
         Objective form, one of ``objective.FORMS``.
+    efficiency : {"eta", "load"}
+        The efficiency term: ``eta`` or the share reaching the motors' loads.
+    constraints : Constraints, optional
+        Peak limits, default Eq. (4.2): 4 m/s² and 3000 N.
+    bounds : dict, optional
+        ``{variable: (low, high)}``; default :func:`~regensus.design.objective.default_bounds`
+        (``c_s`` 50-3000 N·s/m on the paper's set).
+    amplitude : float or array
+        Road amplitude of a harmonic road [m].
+    speed : float, optional
+        Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars); the
+        speed on an ISO road.
+    gd0 : float, optional
+        ``G_d(n0)`` [m^3] of an ISO road instead of its class (``excite`` None).
+    lines : int
+        Spectral lines of an ISO road.
     method : {"pso", "exact"}
         The swarm (any number of variables; the gap to the exact optimum is reported for one)
         or the exact one-variable optimum.
-    bounds : dict, optional
-        ``{variable: (low, high)}``; default ``c_s`` 50-3000 N·s/m, ``k_s`` ±50 % of the base,
-        ``R_L`` 0-100 Ω, ``c_eq`` 50-3000 N·s/m.
     seed : int
         Seed of the swarm.
-    amplitude : float or array
-        Road amplitude [m].
-    constraints : Constraints, optional
-        Peak limits, default Eq. (4.2): 4 m/s² and 3000 N.
+    solver : {"auto", "general"}
+        The model's fast path, or the general solve.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    **pso_settings
+        ``particles``, ``iterations``, ``c1``, ``c2``, ``inertia``, ``velocity_clamp``.
 
     Returns
     -------
@@ -378,113 +402,47 @@ def optimize(params, frequency, weights, form="ratio", method="pso", bounds=None
        energy-regenerative suspension, Sec. 4, Eq. (4.1)-(4.2) (docs/model.md, readings 2-4).
     .. [2] J. Kennedy and R. Eberhart, "Particle swarm optimization", Proc. IEEE ICNN (1995)
        1942-1948.
+
+    Examples
+    --------
+    >>> import regensus
+    >>> best = regensus.optimize("quarter", 1.0, weights=(6.3e4, 3.4e4, 0.0), method="exact")
+    >>> best.feasible
+    True
     """
     if method not in ("pso", "exact"):
-        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
-    obj = Objective(params, frequency, weights, form, amplitude, constraints, variables,
-                    efficiency, policy)
-    bounds = default_bounds(params, variables, bounds)
+        raise RegensusInputError(f"method {method!r:.40}: use 'pso' or 'exact'")
+    unknown_settings = sorted(set(pso_settings) - set(PSO_DEFAULTS) - {"velocity_clamp"})
+    if unknown_settings:
+        from ..io.limits import unknown
+
+        raise unknown("swarm setting", unknown_settings[0],
+                      list(PSO_DEFAULTS) + ["velocity_clamp"])
+    e = excitation(excite, amplitude=amplitude, speed=speed, gd0=gd0, lines=lines)
+    obj = Objective(model, e, weights, form, amplitude, constraints, variables, efficiency,
+                    speed, solver, policy)
+    bounds = default_bounds(obj.model, obj.variables, bounds)
     if method == "exact":
         return optimize_exact(obj, bounds)
     settings = {**PSO_DEFAULTS, **pso_settings}
     x, history = particle_swarm(obj, bounds, seed=seed, **settings)
     x_exact = J_exact = None
-    if len(variables) == 1:
+    if len(obj.variables) == 1:
         evaluations = obj.evaluations
-        x_exact = _exact_1d(obj, *check_bounds(bounds[variables[0]], variables[0]))
+        x_exact = _exact_1d(obj, *check_bounds(bounds[obj.variables[0]], obj.variables[0]))
         obj.evaluations = evaluations  # count the swarm's evaluations only
         J_exact = float(obj.value(obj.metrics(np.array([[x_exact]]), count=False))[0])
     return _finish(obj, x, "pso", seed, settings, bounds,
                    None if x_exact is None else [x_exact], J_exact, history)
 
 
-def default_bounds(params, variables, bounds=None) -> dict:
-    """Bounds of each design variable: the given ones, else the defaults (quarter car: c_s
-    50-3000 N·s/m, k_s ±50 %, R_L 0-100 Ω, c_eq 50-3000 N·s/m; a vehicle model's parameter:
-    0.1 to 4 times its base value).
-
-    Parameters
-    ----------
-    params : Params or VehicleModel
-        The base design.
-    variables : sequence of str
-        The design variables.
-    bounds : dict, optional
-        Given bounds, name -> ``(low, high)``.
-
-    Returns
-    -------
-    dict
-        Name -> ``(low, high)`` [SI units].
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 4 (the damper's range).
-    """
-    from ..model import VehicleModel
-
-    out = {}
-    for v in variables:
-        if isinstance(params, VehicleModel):
-            b = float(params.values[v])
-            default = (0.1 * b, 4.0 * b) if b > 0 else (0.0, 1.0)
-        else:
-            default = {"c_s": (50.0, 3000.0), "k_s": (0.5 * float(np.max(params.k_s)),
-                                                      1.5 * float(np.max(params.k_s))),
-                       "R_L": (0.0, 100.0), "c_eq": (50.0, 3000.0)}[v]
-        out[v] = check_bounds((bounds or {}).get(v, default), v)
-    return out
-
-
-def optimize_vehicle(model, frequency, weights, form="ratio", method="pso", bounds=None, seed=0,
-                     amplitude=0.015, constraints: Constraints | None = None, variables=(),
-                     speed=None, policy="warn", **pso_settings) -> OptimizationResult:
-    """Optimise any parameters of any vehicle model (see :class:`VehicleObjective`).
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The base vehicle.
-    frequency : float or array
-        Excitation frequency [Hz]; an array averages the objective over it.
-    weights, form, method, bounds, seed, amplitude, constraints
-        As for :func:`optimize`; default bounds 0.1 to 4 times each base value.
-    variables : sequence of str
-        The model parameters to optimise, e.g. ``("c_s_front", "c_s_rear")``.
-    speed : float, optional
-        Vehicle speed [m/s] (half and full cars).
-
-    Returns
-    -------
-    OptimizationResult
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 4, generalised to a vehicle's motors, comfort
-       coordinate and tires.
-    """
-    from .objective import VehicleObjective
-
-    if method not in ("pso", "exact"):
-        raise RegensusInputError(f"method {method!r}: use 'pso' or 'exact'")
-    obj = VehicleObjective(model, frequency, weights, form, amplitude, constraints, variables,
-                           speed, policy)
-    bounds = default_bounds(model, variables, bounds)
-    if method == "exact":
-        return optimize_exact(obj, bounds)
-    settings = {**PSO_DEFAULTS, **pso_settings}
-    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
-    return _finish(obj, x, "pso", seed, settings, bounds, history=history)
-
-
 @dataclass(repr=False)
 class Schedule(Labelled):
-    """The optimal damper frequency by frequency."""
+    """The optimum of one design variable excitation by excitation: frequency by frequency on
+    a harmonic road, or speed by speed, or class by class, on ISO roads."""
 
-    frequency: np.ndarray  #: [Hz]
-    amplitude: np.ndarray  #: [m]
+    frequency: np.ndarray  #: [Hz] (NaN on ISO roads)
+    amplitude: np.ndarray  #: [m] (NaN on ISO roads)
     c_s_opt: np.ndarray  #: [N·s/m]
     eta: np.ndarray  #: [1]
     body_acc_rms: np.ndarray  #: [m/s^2]
@@ -497,6 +455,9 @@ class Schedule(Labelled):
     form: str
     bounds: tuple
     variable: str = "c_s"  #: the design variable of ``c_s_opt`` (a vehicle's, e.g. c_s_front)
+    over: str = "frequency"  #: what varies along the schedule: frequency, speed or road_class
+    values: list = field(default_factory=list)  #: its values (Hz, m/s or class letters)
+    model: str = "quarter"
 
     def to_xarray(self):
         """The schedule as an ``xarray.Dataset`` along ``frequency``.
@@ -509,6 +470,13 @@ class Schedule(Labelled):
 
         d = ("frequency",)
         unit = _unit_of(self.variable)
+        axis = {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
+                "amplitude": var(d, self.amplitude, "m", "road amplitude Z")}
+        if self.over != "frequency":
+            d = (self.over,)
+            axis = {self.over: var(d, self.values, {"speed": "m/s"}.get(self.over, ""),
+                                   {"speed": "vehicle speed", "road_class": "ISO 8608 class"}
+                                   [self.over])}
         return dataset({
             "c_s_opt": var(d, self.c_s_opt, unit, f"optimal {self.variable}"),
             "eta": var(d, self.eta, "1", "energy efficiency at the optimum"),
@@ -518,15 +486,16 @@ class Schedule(Labelled):
             "feasible": var(d, self.feasible, "1", "the constraints hold"),
             "at_bound": var(d, self.at_bound, "1", "the optimum sits on a bound"),
             "lift_off": var(d, self.lift_off, "1", "the wheel leaves the road"),
-        }, {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
-            "amplitude": var(d, self.amplitude, "m", "road amplitude Z")},
-            {"title": "regensus damping schedule", "variable": self.variable,
-             "weights": list(self.weights), "form": self.form, "bounds": list(self.bounds)})
+        }, axis, {"title": "regensus schedule", "variable": self.variable, "over": self.over,
+                  "model": self.model, "weights": list(self.weights), "form": self.form,
+                  "bounds": list(self.bounds)})
 
     def headline(self) -> dict:
+        unit = {"frequency": "Hz", "speed": "m/s"}.get(self.over, "")
         return {"variable": (self.variable, ""),
                 "c_s_opt": (np.asarray(self.c_s_opt), _unit_of(self.variable)),
-                "frequency": (np.asarray(self.frequency), "Hz"),
+                self.over: (np.asarray(self.values) if self.over != "road_class"
+                            else "".join(self.values), unit),
                 "feasible": (f"{int(np.sum(self.feasible))} of {self.feasible.size}", "")}
 
     def plot(self, ax=None):
@@ -545,8 +514,11 @@ class Schedule(Labelled):
                 for k, v in asdict(self).items()}
 
     def columns(self) -> dict:
-        return {"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude,
-                "c_s_opt [N·s/m]": self.c_s_opt, "eta [1]": self.eta,
+        head = ({"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude}
+                if self.over == "frequency" else
+                {f"{self.over} [{'m/s' if self.over == 'speed' else ''}]": self.values})
+        return {**head, f"{self.variable}_opt [{_unit_of(self.variable)}]": self.c_s_opt,
+                "eta [1]": self.eta,
                 "body_acc_rms [m/s^2]": self.body_acc_rms,
                 "tire_load_rms [N]": self.tire_load_rms,
                 "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
@@ -554,13 +526,10 @@ class Schedule(Labelled):
 
 
 def _unit_of(variable: str) -> str:
-    """Unit of a design variable: a parameter's, a vehicle model's, or c_eq's [N·s/m]."""
-    from ..model.vehicles import field_of
+    """Unit of a design variable (a parameter's, or its shorthand's)."""
+    from .objective import _unit
 
-    try:
-        return field_of(variable).unit
-    except RegensusInputError:
-        return "N·s/m"
+    return _unit(variable)
 
 
 def protocol_amplitude(frequency):
@@ -587,120 +556,105 @@ def protocol_amplitude(frequency):
     return np.where(f <= 7.0, 0.015, 0.005)
 
 
-def damping_schedule(params, frequency, weights=(1.0, 1.0, 1.0), form="ratio", bounds=None,
-                     amplitude=None, constraints: Constraints | None = None,
-                     policy="warn") -> Schedule:
-    """``c_s*(f)``: the exact optimum at each frequency, the abstract's "damping values under
-    different frequency bands".
+def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), form="ratio",
+             efficiency="eta", constraints: Constraints | None = None, bounds=None,
+             amplitude=None, speed=None, lines: int = 2000, solver="auto",
+             policy="warn") -> Schedule:
+    """The exact optimum of one design variable excitation by excitation: the abstract's
+    "damping values under different frequency bands", on any model.
 
     Parameters
     ----------
-    frequency : array_like
-        Frequencies [Hz].
-    weights : (r1, r2, r3)
-        The same weights at every frequency (default equal weights on the normalised terms).
+    model : VehicleModel, str or Params
+        The base design.
+    excite : array_like, str or sequence of str
+        Frequencies [Hz] (one optimum each); an ISO 8608 class with an array of speeds (one
+        optimum per speed); or several classes (one optimum each) at one speed.
+    variable : str
+        The design variable (default ``c_s``: every suspension damper of a vehicle).
+    weights, form, efficiency, constraints
+        As for :func:`optimize` (default equal weights on the normalised terms).
+    bounds : (low, high), optional
+        The variable's range (default :func:`~regensus.design.objective.default_bounds`).
     amplitude : float or array, optional
-        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
+        Road amplitude of a harmonic road [m]; default the bench protocol's
+        (:func:`protocol_amplitude`).
+    speed : float or array, optional
+        Vehicle speed [m/s] (an array: the schedule over speeds on one ISO class).
+    lines : int
+        Spectral lines of an ISO road.
+    solver : {"auto", "general"}
+        The model's fast path, or the general solve.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
 
     Returns
     -------
     Schedule
-        Per frequency, the optimal ``c_s`` [N·s/m], its ``eta``, RMS metrics, feasibility and
-        bound and lift-off flags.
+        Per excitation, the optimal value, its ``eta``, RMS metrics, feasibility and bound and
+        lift-off flags.
 
     References
     ----------
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, abstract and Sec. 4 (damping by frequency band).
     """
-    from ..io.limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
-    from ..model.tire import check_frequency
+    from ..io.limits import MAX_SCHEDULE_FREQUENCIES, check_budget
+    from ..model.vehicles import as_model
+    from ..roads.iso8608 import class_gd0
 
-    f = np.atleast_1d(check_frequency(frequency)).ravel()
-    if f.size == 0:
-        raise RegensusInputError("damping_schedule: no frequencies given [Hz]")
-    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES, "schedule frequencies")
-    if amplitude is None:
-        amp = protocol_amplitude(f)
+    m = as_model(model)
+    speeds = None if speed is None else np.atleast_1d(np.asarray(speed, float)).ravel()
+    if isinstance(excite, str) or (isinstance(excite, (list, tuple)) and excite
+                                   and all(isinstance(c, str) for c in excite)):
+        classes = [excite] if isinstance(excite, str) else list(excite)
+        for c in classes:
+            class_gd0(c)
+        if speeds is None:
+            raise RegensusInputError("a schedule on ISO 8608 roads needs the speed [m/s]")
+        if len(classes) > 1 and speeds.size > 1:
+            raise RegensusInputError("a schedule runs over classes at one speed, or over "
+                                     "speeds on one class")
+        over, values = (("road_class", [c.upper() for c in classes]) if len(classes) > 1
+                        else ("speed", [float(v) for v in speeds]))
+        cases = [excitation(c, speed=v, lines=lines) for c in classes for v in speeds]
+        f = amp = np.full(len(cases), np.nan)
     else:
-        amp = check_range(amplitude, "amplitude", "m", AMPLITUDE)
-        try:
-            amp = np.broadcast_to(amp, f.shape)
-        except ValueError:
-            raise RegensusInputError(f"amplitude of shape {np.shape(amp)} does not match the "
-                                     f"{f.size} frequencies") from None
-    lo, hi = default_bounds(params, ("c_s",), bounds)["c_s"]
-    return _schedule(lambda fi, ai: Objective(params, fi, weights, form, ai, constraints,
-                                              ("c_s",), policy=policy),
-                     f, amp, lo, hi, weights, form, "c_s")
+        from ..model.tire import check_frequency
 
+        f = np.atleast_1d(check_frequency(excite)).ravel()
+        if f.size == 0:
+            raise RegensusInputError("schedule: no frequencies given [Hz]")
+        amp = protocol_amplitude(f) if amplitude is None else amplitude
+        amp = excitation(f, amplitude=amp).amplitude
+        one = None if speeds is None else float(speeds[0])
+        cases = [excitation(fi, amplitude=ai, speed=one) for fi, ai in zip(f, amp)]
+        over, values = "frequency", [float(x) for x in f]
+    # a point is an exact one-variable optimum (about 1 ms on the quarter car's closed form;
+    # a general solve costs about ten times that, an ISO road a hundred)
+    from ..model import quarter
 
-def _schedule(objective_at, f, amp, lo, hi, weights, form, variable) -> Schedule:
-    """The exact one-variable optimum at each frequency: ``objective_at(f, Z)`` builds the
-    objective there."""
+    weight = 1 if (over == "frequency" and quarter.fast(m, solver)) else \
+        10 if over == "frequency" else 100
+    check_budget(len(cases) * weight, MAX_SCHEDULE_FREQUENCIES,
+                 "schedule points (weighted by their cost)")
+    lo, hi = default_bounds(m, (variable,), None if bounds is None else
+                            {variable: bounds})[variable]
     rows = []
-    for fi, ai in zip(f, amp):
-        obj = objective_at(fi, ai)
+    for e in cases:
+        obj = Objective(m, e, weights, form, 0.015, constraints, (variable,), efficiency,
+                        e.speed, solver, policy)
         x = _exact_1d(obj, lo, hi, grid=401)
-        m = obj.metrics(np.array([[x]]), count=False)
-        rows.append((x, m["eta"][0], m["body_acc_rms"][0], m["tire_load_rms"][0],
-                     float(obj.constraints.violation(m)[0]) == 0.0, obj.value(m)[0],
-                     float(np.ravel(obj.lift_off_ratio(m))[0]) >= 1.0))
+        mm = obj.metrics(np.array([[x]]), count=False)
+        rows.append((x, mm["eta"][0], mm["body_acc_rms"][0], mm["tire_load_rms"][0],
+                     float(obj.constraints.violation(mm)[0]) == 0.0, obj.value(mm)[0],
+                     float(np.ravel(obj.lift_off_ratio(mm))[0]) >= 1.0))
     a = np.array(rows, dtype=float)
-    return Schedule(frequency=f, amplitude=np.asarray(amp, float), c_s_opt=a[:, 0], eta=a[:, 1],
-                    body_acc_rms=a[:, 2], tire_load_rms=a[:, 3], feasible=a[:, 4].astype(bool),
+    return Schedule(frequency=np.asarray(f, float), amplitude=np.asarray(amp, float),
+                    c_s_opt=a[:, 0], eta=a[:, 1], body_acc_rms=a[:, 2], tire_load_rms=a[:, 3],
+                    feasible=a[:, 4].astype(bool),
                     at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
                     | np.isclose(a[:, 0], hi, rtol=1e-9),
                     objective=a[:, 5], lift_off=a[:, 6].astype(bool), weights=tuple(weights),
-                    form=form, bounds=(lo, hi), variable=variable)
-
-
-def damping_schedule_vehicle(model, frequency, variable: str, weights=(1.0, 1.0, 1.0),
-                             form="ratio", bounds=None, amplitude=None,
-                             constraints: Constraints | None = None, speed=None,
-                             policy="warn") -> Schedule:
-    """The exact optimum of one parameter of any vehicle model, frequency by frequency.
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The base vehicle.
-    frequency : array_like
-        Frequencies [Hz].
-    variable : str
-        The model parameter to optimise (e.g. ``c_s_front``).
-    weights, form, constraints
-        As for :func:`damping_schedule`.
-    bounds : (low, high), optional
-        Its range (default 0.1 to 4 times its base value).
-    amplitude : float or array, optional
-        Road amplitude [m]; default the bench protocol's (:func:`protocol_amplitude`).
-    speed : float, optional
-        Vehicle speed [m/s] (half and full cars).
-
-    Returns
-    -------
-    Schedule
-        With ``variable`` naming the optimised parameter; on the quarter car with ``c_s`` the
-        quarter car's :func:`damping_schedule` (tested).
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 4.
-    """
-    from ..io.limits import AMPLITUDE, MAX_SCHEDULE_FREQUENCIES, check_budget, check_range
-    from ..model.tire import check_frequency
-    from .objective import VehicleObjective
-
-    f = np.atleast_1d(check_frequency(frequency)).ravel()
-    if f.size == 0:
-        raise RegensusInputError("damping_schedule_vehicle: no frequencies given [Hz]")
-    check_budget(f.size, MAX_SCHEDULE_FREQUENCIES / 10, "schedule frequencies of a vehicle")
-    amp = (protocol_amplitude(f) if amplitude is None
-           else np.broadcast_to(check_range(amplitude, "amplitude", "m", AMPLITUDE), f.shape))
-    lo, hi = default_bounds(model, (variable,), None if bounds is None else
-                            {variable: bounds})[variable]
-    return _schedule(lambda fi, ai: VehicleObjective(model, fi, weights, form, ai, constraints,
-                                                     (variable,), speed, policy),
-                     f, amp, lo, hi, weights, form, variable)
+                    form=form, bounds=(lo, hi), variable=variable, over=over, values=values,
+                    model=m.name)

@@ -3,10 +3,12 @@
 Instead of guessing weights, a user picks a trade-off from the non-dominated set of
 (``eta`` high, RMS body acceleration low, RMS tire dynamic load low):
 
-- :func:`pareto_front_1d`: for ``c_s`` alone, computed exactly on a dense grid (every
-  non-dominated grid point is kept);
-- :func:`pareto_front_nsga2`: for several variables (``c_s``, ``k_s``, ``R_L`` or ``c_eq``), by
-  pymoo's NSGA-II, seeded.
+- one design variable: computed exactly on a dense grid (every non-dominated grid point is
+  kept);
+- several (``c_s``, ``k_s``, ``R_L``, any of a model's parameters): by pymoo's NSGA-II, seeded.
+
+On any model and excitation (a harmonic road or an ISO 8608 road at a speed), with the terms of
+the objective (:mod:`regensus.design.objective`).
 
 Constraints (peak limits) are applied in both: infeasible designs never enter the front.
 """
@@ -17,16 +19,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from .objective import Constraints, Objective
+from .objective import Constraints, Objective, default_bounds, excitation
 
-__all__ = [
-    "pareto_front_1d",
-    "pareto_front_nsga2",
-    "pareto_front_vehicle",
-    "ParetoFront",
-    "non_dominated",
-]
+__all__ = ["pareto_front", "ParetoFront", "non_dominated"]
 
 
 OBJECTIVES = ("eta", "body_acc_rms", "tire_load_rms")
@@ -41,10 +38,12 @@ class ParetoFront(Labelled):
     eta: np.ndarray  #: [1] (band mean when a band is given)
     body_acc_rms: np.ndarray  #: [m/s^2]
     tire_load_rms: np.ndarray  #: [N]
-    frequency: np.ndarray  #: [Hz]
+    frequency: np.ndarray | None  #: [Hz] (None on an ISO road)
     method: str
     seed: int | None
     candidates: int  #: designs evaluated
+    model: str = "quarter"
+    excitation: dict = None  #: the road the designs were judged on
 
     def to_xarray(self):
         """The front as an ``xarray.Dataset`` along ``design``: the variables as
@@ -66,7 +65,8 @@ class ParetoFront(Labelled):
             "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
             "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
         }, coords, {"title": "regensus Pareto front", "method": self.method, "seed": self.seed,
-                    "candidates": self.candidates, "frequency_Hz": list(self.frequency)})
+                    "candidates": self.candidates, "model": self.model,
+                    "excitation": self.excitation})
 
     def headline(self) -> dict:
         return {"designs": (int(self.eta.size), ""), "variables": (", ".join(self.variables), ""),
@@ -88,14 +88,13 @@ class ParetoFront(Labelled):
                 "x": {v: self.x[:, i].tolist() for i, v in enumerate(self.variables)},
                 "eta": self.eta.tolist(), "body_acc_rms": self.body_acc_rms.tolist(),
                 "tire_load_rms": self.tire_load_rms.tolist(),
-                "frequency": self.frequency.tolist(), "method": self.method, "seed": self.seed,
-                "candidates": self.candidates, "size": int(self.eta.size)}
+                "model": self.model, "excitation": self.excitation, "method": self.method,
+                "seed": self.seed, "candidates": self.candidates, "size": int(self.eta.size)}
 
     def columns(self) -> dict:
-        from ..model.params import FIELD_BY_NAME
+        from .optimize import _unit_of
 
-        units = {v: FIELD_BY_NAME[v].unit if v in FIELD_BY_NAME else "N·s/m"
-                 for v in self.variables}  # the one non-parameter variable is c_eq
+        units = {v: _unit_of(v) for v in self.variables}
         cols = {f"{v} [{units[v]}]": self.x[:, i] for i, v in enumerate(self.variables)}
         cols.update({"eta [1]": self.eta, "body_acc_rms [m/s^2]": self.body_acc_rms,
                      "tire_load_rms [N]": self.tire_load_rms})
@@ -141,125 +140,106 @@ def _front(obj: Objective, x: np.ndarray, method, seed, candidates) -> ParetoFro
     return ParetoFront(variables=obj.variables, x=x[keep][order], eta=m["eta"][keep][order],
                        body_acc_rms=m["body_acc_rms"][keep][order],
                        tire_load_rms=m["tire_load_rms"][keep][order],
-                       frequency=obj.frequency, method=method, seed=seed, candidates=candidates)
+                       frequency=obj.frequency, method=method, seed=seed, candidates=candidates,
+                       model=obj.model.name, excitation=obj.excitation.to_dict())
 
 
-def pareto_front_1d(params, frequency, bounds=(50.0, 3000.0), points: int = 2001,
-                    amplitude=0.015, constraints: Constraints | None = None,
-                    policy="warn") -> ParetoFront:
-    """The exact front over ``c_s`` alone at a frequency or band (band means of each metric).
+def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints | None = None,
+                 bounds=None, amplitude=0.015, speed=None, gd0=None, lines: int = 2000,
+                 method: str = "auto", points: int = 2001, population: int = 100,
+                 generations: int = 100, seed: int = 0, solver="auto",
+                 policy="warn") -> ParetoFront:
+    """The designs no other design beats in all of (``eta`` high, RMS comfort acceleration
+    low, RMS load of the worst tire low), on any model and excitation.
 
     Parameters
     ----------
-    frequency : float or array
-        Frequency [Hz], or the frequencies of a band.
-    bounds : (low, high)
-        Range of ``c_s`` [N·s/m].
+    model : VehicleModel, str or Params
+        The base design.
+    excite : float, array or str
+        A frequency [Hz] or band (band means of each term), or an ISO 8608 class at ``speed``.
+    variables : sequence of str
+        The design variables (the model's parameters or their shorthands).
+    constraints : Constraints, optional
+        Peak limits of Eq. (4.2): infeasible designs never enter the front.
+    bounds : dict, optional
+        Name -> ``(low, high)`` (default :func:`~regensus.design.objective.default_bounds`).
+    amplitude : float or array
+        Road amplitude of a harmonic road [m].
+    speed : float, optional
+        Vehicle speed [m/s] (half and full cars; an ISO road).
+    gd0 : float, optional
+        ``G_d(n0)`` [m^3] of an ISO road instead of its class.
+    lines : int
+        Spectral lines of an ISO road.
+    method : {"auto", "grid", "nsga2"}
+        ``grid``: every non-dominated point of a dense grid of one variable (exact);
+        ``nsga2``: pymoo's NSGA-II, seeded, for any number; ``auto``: the grid for one
+        variable, NSGA-II for more.
     points : int
-        Grid points; every non-dominated one is kept.
+        Grid points of ``grid``.
+    population, generations : int
+        NSGA-II's sizes.
+    seed : int
+        Seed of NSGA-II.
+    solver : {"auto", "general"}
+        The model's fast path, or the general solve.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
 
     Returns
     -------
     ParetoFront
-        The non-dominated dampers, with ``eta`` [1], RMS body acceleration [m/s^2] and RMS
-        tire load [N].
 
     References
     ----------
     .. [1] K. Miettinen, Nonlinear Multiobjective Optimization, Kluwer (1999), ch. 2
        (Pareto optimality).
-    """
-    from ..io.limits import MAX_VALUES, check_count
-    from .objective import check_bounds
-
-    lo, hi = check_bounds(bounds, "c_s")
-    points = check_count(points, "points", 2, MAX_VALUES // 10)
-    obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
-                    ("c_s",), policy=policy)
-    x = np.linspace(lo, hi, points)[:, None]
-    return _front(obj, x, "exact-grid", None, int(points))
-
-
-def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bounds=None,
-                       population: int = 100, generations: int = 100, seed: int = 0,
-                       amplitude=0.015, constraints: Constraints | None = None,
-                       policy="warn", speed=None) -> ParetoFront:
-    """The front over several design variables by NSGA-II (pymoo), seeded; of the quarter car
-    (a ``Params``) or of any vehicle model (a ``VehicleModel``: its ``eta``, comfort
-    acceleration and worst tire's load, as :func:`pareto_front_vehicle`).
-
-    The constraints enter NSGA-II as inequality constraints ``violation <= 0``.
-
-    Parameters
-    ----------
-    params : Params or VehicleModel
-        Base set, or base model.
-    frequency : float or array
-        Frequency [Hz] or band.
-    variables : sequence of str
-        Design variables (a vehicle model's parameter names, e.g. ``c_s_front``).
-    bounds : dict, optional
-        Name -> ``(low, high)``.
-    population, generations : int
-        NSGA-II's sizes.
-    seed : int
-        Seed of the run.
-    amplitude : float or array
-        Road amplitude [m].
-    constraints : Constraints, optional
-        Limits of Eq. (4.2).
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
-    speed : float, optional
-        Vehicle speed [m/s] (a half or full car's wheels meet the road at different times).
-
-    Returns
-    -------
-    ParetoFront
-
-    References
-    ----------
-    .. [1] K. Deb, A. Pratap, S. Agarwal and T. Meyarivan, "A fast and elitist multiobjective
+    .. [2] K. Deb, A. Pratap, S. Agarwal and T. Meyarivan, "A fast and elitist multiobjective
        genetic algorithm: NSGA-II", IEEE Trans. Evol. Comput. 6 (2002) 182-197.
-    .. [2] J. Blank and K. Deb, "pymoo: Multi-objective optimization in Python", IEEE Access 8
+    .. [3] J. Blank and K. Deb, "pymoo: Multi-objective optimization in Python", IEEE Access 8
        (2020) 89497-89509.
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.problem import Problem
-    from pymoo.optimize import minimize
-
     from ..io.limits import (
         MAX_ITERATIONS,
         MAX_OPTIMIZE_EVALUATIONS,
         MAX_PARTICLES,
+        MAX_VALUES,
         check_budget,
         check_count,
         check_seed,
     )
-    from .optimize import default_bounds
+
+    if method not in ("auto", "grid", "nsga2"):
+        raise RegensusInputError(f"method {method!r:.40}: use 'auto', 'grid' or 'nsga2'")
+    e = excitation(excite, amplitude=amplitude, speed=speed, gd0=gd0, lines=lines)
+    obj = Objective(model, e, (1.0, 1.0, 1.0), "ratio", amplitude, constraints, variables,
+                    "eta", speed, solver, policy)
+    b = default_bounds(obj.model, obj.variables, bounds)
+    if method == "auto":
+        method = "grid" if len(obj.variables) == 1 else "nsga2"
+    if method == "grid":
+        if len(obj.variables) != 1:
+            raise RegensusInputError("the grid front takes one design variable; use nsga2 "
+                                     "for more")
+        points = check_count(points, "points", 2, MAX_VALUES // 10)
+        lo, hi = b[obj.variables[0]]
+        return _front(obj, np.linspace(lo, hi, points)[:, None], "exact-grid", None, points)
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
 
     population = check_count(population, "population", 4, MAX_PARTICLES)
     generations = check_count(generations, "generations", 1, MAX_ITERATIONS)
     seed = check_seed(seed)
     check_budget(float(population) * generations, MAX_OPTIMIZE_EVALUATIONS,
                  "NSGA-II evaluations (population x generations)")
-    from ..model import VehicleModel
-
-    if isinstance(params, VehicleModel):
-        from .objective import VehicleObjective
-
-        obj = VehicleObjective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude,
-                               constraints, tuple(variables), speed=speed, policy=policy)
-    else:
-        obj = Objective(params, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
-                        variables, policy=policy)
-    b = default_bounds(params, variables, bounds)
-    xl = np.array([b[v][0] for v in variables])
-    xu = np.array([b[v][1] for v in variables])
+    xl = np.array([b[v][0] for v in obj.variables])
+    xu = np.array([b[v][1] for v in obj.variables])
 
     class _Problem(Problem):
         def __init__(self):
-            super().__init__(n_var=len(variables), n_obj=3, n_ieq_constr=1, xl=xl, xu=xu)
+            super().__init__(n_var=len(xl), n_obj=3, n_ieq_constr=1, xl=xl, xu=xu)
 
         def _evaluate(self, X, out, *args, **kwargs):
             m = obj.metrics(X)
@@ -268,46 +248,5 @@ def pareto_front_nsga2(params, frequency, variables=("c_s", "k_s", "R_L"), bound
 
     res = minimize(_Problem(), NSGA2(pop_size=int(population)), ("n_gen", int(generations)),
                    seed=int(seed), verbose=False)
-    X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(variables)))
+    X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(xl)))
     return _front(obj, X, "nsga2", seed, obj.evaluations)
-
-
-def pareto_front_vehicle(model, frequency, variable: str, bounds=None, points: int = 2001,
-                         amplitude=0.015, constraints: Constraints | None = None, speed=None,
-                         policy="warn") -> ParetoFront:
-    """The exact front over one parameter of any vehicle model (band means of each metric):
-    the vehicle's ``eta``, its comfort acceleration and its worst tire's load.
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The base vehicle.
-    frequency : float or array
-        Frequency [Hz], or the frequencies of a band.
-    variable : str
-        The model parameter (e.g. ``c_s_rear``).
-    bounds : (low, high), optional
-        Its range (default 0.1 to 4 times its base value).
-    points : int
-        Grid points; every non-dominated one is kept.
-    speed : float, optional
-        Vehicle speed [m/s] (half and full cars).
-
-    Returns
-    -------
-    ParetoFront
-
-    References
-    ----------
-    .. [1] K. Miettinen, Nonlinear Multiobjective Optimization, Kluwer (1999), ch. 2.
-    """
-    from ..io.limits import MAX_VALUES, check_count
-    from .objective import VehicleObjective
-    from .optimize import default_bounds
-
-    points = check_count(points, "points", 2, MAX_VALUES // 100)
-    lo, hi = default_bounds(model, (variable,), None if bounds is None else
-                            {variable: bounds})[variable]
-    obj = VehicleObjective(model, frequency, (1.0, 1.0, 1.0), "ratio", amplitude, constraints,
-                           (variable,), speed, policy)
-    return _front(obj, np.linspace(lo, hi, points)[:, None], "exact-grid", None, points)

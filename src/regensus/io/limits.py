@@ -51,6 +51,9 @@ SEED = (0, 2 ** 32 - 1)
 # --- work budgets ------------------------------------------------------------------------------
 #: values of one start:stop:count range or list
 MAX_VALUES = 10_000_000
+#: points of one harmonic solve (frequencies x parameter values; a model of n DOFs counts
+#: (n / 2)^2 per point): about 1.5 GB of outputs at the limit
+MAX_HARMONIC_POINTS = 10_000_000
 #: points of a harmonic sweep (frequency x every swept parameter); computed and written in chunks
 MAX_SWEEP_POINTS = 10_000_000
 #: points per chunk of a sweep (about 25 MB of outputs)
@@ -210,3 +213,68 @@ def check_inductance(value, name: str = "inductance") -> float:
 def check_seed(seed, name: str = "seed") -> int:
     """A seed of the random methods: a whole number in ``[0, 2^32 - 1]``."""
     return check_count(seed, name, SEED[0], SEED[1])
+
+
+def did_you_mean(name: str, choices) -> str:
+    """``"; did you mean 'x'?"`` for the closest of ``choices`` to a mistyped ``name`` (by
+    :func:`difflib.get_close_matches`), or ``""`` when none is close."""
+    import difflib
+
+    close = difflib.get_close_matches(str(name), [str(c) for c in choices], n=1, cutoff=0.6)
+    return f"; did you mean {close[0]!r}?" if close else ""
+
+
+def unknown(what: str, name, choices, where: str = "") -> RegensusInputError:
+    """The one error of an unknown name: ``[where: ]unknown WHAT 'name'[; did you mean ...]; the
+    CHOICES: a, b, c`` (to raise)."""
+    shown = repr(name) if isinstance(name, str) else f"{name!r}"
+    head = f"{where}: " if where else ""
+    return RegensusInputError(f"{head}unknown {what} {shown[:60]}{did_you_mean(name, choices)}; "
+                              f"valid: {', '.join(str(c) for c in choices)}")
+
+
+def check_keys(table, allowed, where: str, what: str = "key") -> dict:
+    """``table`` after checking that it is a table whose every key is ``allowed`` (the one
+    unknown-key check of every input file and API mapping).
+
+    Parameters
+    ----------
+    table : dict
+        A table read from a file, or a mapping given to the API.
+    allowed : sequence of str
+        The keys it may have.
+    where : str
+        How the error names the table (e.g. ``"spec [analysis] harmonic"``).
+    what : str
+        What a key is, for the message (``"key"``, ``"parameter"``).
+
+    Returns
+    -------
+    dict
+        ``table`` itself.
+    """
+    if not isinstance(table, dict):
+        raise RegensusInputError(f"{where}: expected a table of {what}s, got {table!r:.60}")
+    allowed = list(allowed)
+    for key in table:
+        if key not in allowed:
+            raise unknown(what, key, allowed, where)
+    return table
+
+
+#: a number as users write one: decimal digits, an optional point and exponent (no Python
+#: underscores, no hex, no "inf" or "nan")
+_NUMBER = __import__("re").compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+
+
+def parse_number(text, name: str, unit: str) -> float:
+    """A finite number from text (an option's or a file's value): ``1``, ``-2.5``, ``3e-4``;
+    ``1_0``, ``0x10``, ``inf`` and ``nan`` are refused naming ``name`` and its ``unit``."""
+    s = str(text).strip()
+    if len(s) > 40 or not _NUMBER.fullmatch(s):
+        shown = s if len(s) <= 40 else s[:30] + f"... ({len(s)} characters)"
+        raise RegensusInputError(f"{name} = {shown!r} is not a number [{unit}]")
+    v = float(s)
+    if not math.isfinite(v):
+        raise RegensusInputError(f"{name} = {s} [{unit}] is too large for a number")
+    return v

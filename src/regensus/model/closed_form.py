@@ -4,21 +4,20 @@ For a road ``z_g = Z sin(2 pi f t)`` the complex amplitudes of ``z_s`` and ``z_t
 Cramer's rule (Eq. 3.3-3.4); from them the mean powers dissipated in the damper (``P_cs``),
 in the tire (``P_ct``) and taken by the motor (``P_out``), Eq. (3.5), and the energy efficiency
 ``eta = P_out / (P_cs + P_ct + P_out)``, Eq. (3.6). It agrees with the general solver
-(:func:`regensus.model.harmonic_general`) to 1e-10 on any parameter set (tested).
+(:mod:`regensus.model.solve`) to 1e-10 on any parameter set (tested).
 
 The closed form is written in real arithmetic (real and imaginary parts separately), so that every
 output is a real-analytic function of every parameter: the complex-step derivatives of the
 sensitivity module go straight through it. Large grids go through the same function compiled by
-Numba (:mod:`regensus.model.closed_form_compiled`).
+Numba (:mod:`regensus.model.closed_form_compiled`); :mod:`regensus.model.quarter` evaluates it
+over grids and is where the model layer chooses it.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
-
-__all__ = ["closed_form", "complex_amplitudes", "evaluate", "KERNEL_KEYS", "SQRT2"]
+__all__ = ["closed_form", "complex_amplitudes", "KERNEL_KEYS", "SQRT2"]
 
 
 #: the ratio of a sine's amplitude to its RMS [1]
@@ -37,7 +36,7 @@ def closed_form(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
     order of :data:`KERNEL_KEYS`.
 
     The fast path of the model layer's quarter car (checked against the general solver,
-    :func:`regensus.model.harmonic_general`, to 1e-10), for analyses that vary the parameters
+    :mod:`regensus.model.solve`, to 1e-10), for analyses that vary the parameters
     themselves: raw values [SI], no validation, complex values allowed (the complex-step
     derivatives of :mod:`regensus.design.sensitivity`). ``omega`` is the angular frequency [rad/s],
     ``Z`` the road amplitude [m]; the tire damping ``c_t`` [N·s/m] and the motor's ``c_eq``
@@ -141,75 +140,3 @@ def complex_amplitudes(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega, Z):
     D0 = ((k_s + jw * c - w ** 2 * m_s) * (k_s + k_t + jw * (c + c_t) - w ** 2 * m_t)
           - (k_s + jw * c) ** 2)
     return Z * tire * (k_s + jw * c) / D0, Z * tire * (k_s + jw * c - w ** 2 * m_s) / D0
-
-
-#: grids of at least this many points are evaluated by the compiled kernel, block by block
-COMPILED_MIN_SIZE = 65536
-#: points per block of the compiled path (a block's inputs and outputs stay in cache)
-BLOCK = 8192
-
-
-def evaluate(args: tuple) -> dict:
-    """Evaluate :func:`closed_form` over broadcast ``args``; a dict keyed by KERNEL_KEYS.
-
-    Small or complex inputs go through NumPy; large real grids through the same function compiled
-    by Numba (:mod:`regensus.model.closed_form_compiled`), one block of contiguous points at a
-    time along the grid's longest axis: the benchmark (``make bench``) shows it several times
-    faster than NumPy's full-size broadcasting temporaries.
-
-    Parameters
-    ----------
-    args : tuple
-        The arguments of :func:`closed_form`, ``(m_s, m_t, k_s, k_t, c_s, c_eq, c_t, omega,
-        Z)`` [SI], arrays that broadcast.
-
-    Returns
-    -------
-    dict
-        Each of :data:`KERNEL_KEYS` over the broadcast shape.
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Eq. (3.3)-(3.6).
-    """
-    try:
-        shape = np.broadcast_shapes(*(np.shape(v) for v in args))
-    except ValueError:
-        raise RegensusInputError(
-            "frequency, amplitude and the parameter arrays do not broadcast together: "
-            + ", ".join(str(np.shape(v)) for v in args)) from None
-    size = int(np.prod(shape)) if shape else 1
-    if size < COMPILED_MIN_SIZE or any(np.iscomplexobj(v) for v in args):
-        # eta = 0/0 where nothing dissipates: NaN, stated as undefined by the result
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return dict(zip(KERNEL_KEYS, closed_form(*args)))
-    from .closed_form_compiled import kernel_block
-
-    # block along the first axis of length > 1: each output's block is then a contiguous slab
-    axis = next(i for i, n in enumerate(shape) if n > 1)
-    step = max(1, BLOCK * shape[axis] // size)
-    inner = size // shape[axis]  # points per index of the blocked axis
-    out = np.empty((len(KERNEL_KEYS), size))
-    buffers = np.empty((len(args), step * inner))
-    for start in range(0, shape[axis], step):
-        block_shape = list(shape)
-        block_shape[axis] = min(step, shape[axis] - start)
-        n = int(np.prod(block_shape))
-        for buf, v in zip(buffers, args):
-            np.copyto(buf[:n].reshape(block_shape), _block(v, shape, axis, start, step))
-        lo = start * inner
-        kernel_block(*buffers[:, :n], *out[:, lo:lo + n])
-    out = out.reshape((len(KERNEL_KEYS),) + tuple(shape))
-    return dict(zip(KERNEL_KEYS, out))
-
-
-def _block(v, shape, axis, start, step):
-    """The part of ``v`` that lines up with ``[start:start+step]`` on ``axis`` of ``shape``."""
-    nd = np.ndim(v)
-    own = axis - (len(shape) - nd)  # the same axis, counted in v's own dimensions
-    if own < 0 or np.shape(v)[own] == 1:
-        return v
-    index = [slice(None)] * nd
-    index[own] = slice(start, start + step)
-    return v[tuple(index)]

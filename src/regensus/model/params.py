@@ -73,7 +73,6 @@ FIELD_BY_NAME = {f.name: f for f in FIELDS}
 G = 9.80665
 NAMES = tuple(f.name for f in FIELDS)
 _RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "finite": "finite"}
-_META_KEYS = ("name", "source", "preset")
 
 
 def _check(name: str, value: Any) -> Any:
@@ -284,34 +283,21 @@ def _show(v) -> str:
     return f"{v:.6g}"
 
 
-PAPER_SOURCE = (
-    "Table 1 of 'Parameter sensitivity analysis and optimization of vibration energy of a hybrid "
-    "energy-regenerative suspension'; tire law Eq. (2.1) alpha = 2283, beta = -0.9667 over "
-    "0.5-15 Hz; c_s = 1000 N·s/m is the paper's non-optimised damper (Sec. 4)"
-)
-
-_PRESETS: dict[str, dict[str, Any]] = {
-    "paper": dict(
-        m_s=250.0, m_t=45.0, k_s=16000.0, k_t=160000.0, c_s=1000.0,
-        k_e=62.6, k_f=77.9, R_m=10.16, R_L=0.0,
-        alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
-        name="paper", source=PAPER_SOURCE,
-    ),
-}
-
-
 def preset_names() -> tuple[str, ...]:
-    """Names of the built-in parameter sets.
+    """Names of the quarter car's presets (package presets of the ``quarter`` model).
 
     Returns
     -------
     tuple of str
     """
-    return tuple(_PRESETS)
+    from .presets import preset_names as names
+
+    return names("quarter")
 
 
 def preset(name: str = "paper") -> Params:
-    """Return a built-in parameter set by name (``"paper"``: the paper's Table 1).
+    """A quarter car's preset as a parameter set (``"paper"``: the paper's Table 1, read from
+    the package's ``presets/paper.toml``).
 
     Parameters
     ----------
@@ -323,55 +309,46 @@ def preset(name: str = "paper") -> Params:
     Params
         The set, with its name and source.
     """
-    try:
-        return Params(**_PRESETS[name])
-    except KeyError:
-        raise RegensusInputError(
-            f"unknown preset {name!r}; available: {', '.join(_PRESETS)}"
-        ) from None
+    from .presets import load_preset
+
+    doc = load_preset(name)
+    if doc["model"] != "quarter":
+        raise RegensusInputError(f"preset {name!r} is the {doc['model']} model's; a Params set "
+                                 "is the quarter car's (regensus.model(...) takes any model)")
+    return from_mapping(doc["values"], where=f"preset {name!r}", name=name,
+                        source=doc["source"])
 
 
-def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
-    """Build a set from a mapping of keys to values (as read from TOML).
+def from_mapping(doc: dict[str, Any], where: str = "parameter set", name: str = "custom",
+                 source: str = "") -> Params:
+    """Build a set from a mapping of parameter names to values (as read from TOML).
 
-    Every parameter key is required unless ``preset = "NAME"`` is given, in which case the
-    missing ones are taken from that preset. Unknown keys are errors that list the valid keys.
+    Every parameter is required. Unknown keys are errors that name the valid ones.
 
     Parameters
     ----------
     doc : dict
-        Key -> value, SI units; optional ``preset``, ``name``, ``source``.
+        Parameter -> value [SI].
     where : str
         How error messages name the source.
+    name, source : str
+        The set's label and where its values come from.
 
     Returns
     -------
     Params
         The validated set.
     """
-    unknown = [k for k in doc if k not in NAMES and k not in _META_KEYS]
-    if unknown:
-        raise RegensusInputError(
-            f"{where}: unknown key {unknown[0]!r}; valid keys: {', '.join(NAMES)} "
-            f"(and name, source, preset)"
-        )
-    base: dict[str, Any] = {}
-    if "preset" in doc:
-        base = preset(str(doc["preset"])).to_dict()
-    missing = [n for n in NAMES if n not in doc and n not in base]
+    from ..io.limits import check_keys, toml_number
+
+    check_keys(doc, NAMES, where, "parameter")
+    missing = [n for n in NAMES if n not in doc]
     if missing:
         raise RegensusInputError(
-            f"{where}: missing key {missing[0]!r} [{FIELD_BY_NAME[missing[0]].unit}]; "
-            f"a set needs all of {', '.join(NAMES)} (or preset = \"paper\" to fill the rest)"
-        )
-    values = {n: doc.get(n, base.get(n)) for n in NAMES}
-    for n, v in values.items():
-        if isinstance(v, (list, dict)) or isinstance(v, (bool, str)):
-            raise RegensusInputError(
-                f"{where}: {n} = {v!r} [{FIELD_BY_NAME[n].unit}] is not a number"
-            )
-    name = str(doc.get("name", base.get("name", "custom")))
-    source = str(doc.get("source", base.get("source", "")))
+            f"{where}: missing {missing[0]!r} [{FIELD_BY_NAME[missing[0]].unit}]; a set needs "
+            f"all of {', '.join(NAMES)} (or preset = \"paper\" to fill the rest)")
+    values = {n: toml_number(doc[n], f"{where}: {n}", FIELD_BY_NAME[n].unit)
+              if not isinstance(doc[n], np.ndarray) else doc[n] for n in NAMES}
     try:
         return Params(**values, name=name, source=source)
     except RegensusInputError as exc:
@@ -379,23 +356,36 @@ def from_mapping(doc: dict[str, Any], where: str = "parameter set") -> Params:
 
 
 def load(path: str | os.PathLike) -> Params:
-    """Load a parameter set from a TOML file.
+    """A quarter car's parameter set from a TOML file (``regensus formats params``): every
+    parameter, or ``preset = "paper"`` and the ones that differ.
 
     Parameters
     ----------
     path : str or path-like
-        A TOML file (``regensus formats params``).
+        A TOML file.
 
     Returns
     -------
     Params
         The validated set.
     """
-    return from_mapping(read_toml(path, "parameter file"), where=str(path))
+    from .presets import load_preset, read_vehicle_file
+
+    doc = read_vehicle_file(path)
+    base = load_preset(doc["preset"]) if doc["preset"] else {"model": "quarter", "values": {},
+                                                                 "source": ""}
+    model = doc["model"] or base["model"]
+    if model != "quarter" or base["model"] != "quarter":
+        raise RegensusInputError(f"{path}: a Params set is the quarter car's; this file is the "
+                                 f"{model if model != 'quarter' else base['model']} model's "
+                                 "(regensus.load_model reads any model)")
+    return from_mapping({**base["values"], **doc["values"]}, where=str(path),
+                        name=doc.get("name", "custom"),
+                        source=doc["source"] or base.get("source", ""))
 
 
 def parse_assignment(text: str) -> tuple[str, float]:
-    """Parse ``KEY=VALUE`` (as given to ``--set``) into a key and a float, validated.
+    """Parse ``KEY=VALUE`` (as given to ``--set``) into a quarter-car key and a float.
 
     Parameters
     ----------
@@ -407,20 +397,10 @@ def parse_assignment(text: str) -> tuple[str, float]:
     key : str
     value : float
     """
-    if "=" not in text:
-        raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE, e.g. c_s=400")
-    key, _, raw = text.partition("=")
-    key = key.strip()
+    from ..io.limits import unknown
+    from .presets import parse_set
+
+    key, value = parse_set(text)
     if key not in FIELD_BY_NAME:
-        raise RegensusInputError(f"--set: unknown key {key!r}; valid keys: {', '.join(NAMES)}")
-    try:
-        value = float(raw)
-    except ValueError:
-        raise RegensusInputError(
-            f"--set {key}={raw!r}: not a number [{FIELD_BY_NAME[key].unit}]"
-        ) from None
-    if not math.isfinite(value):
-        raise RegensusInputError(
-            f"--set {key}={raw}: [{FIELD_BY_NAME[key].unit}] must be finite"
-        )
+        raise unknown("parameter", key, NAMES, "--set")
     return key, value

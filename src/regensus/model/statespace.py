@@ -13,6 +13,10 @@ and relative velocity (the motor's velocity), and each tire's dynamic load ``k_t
 
 The tire damping is held at one value, the law at ``frequency`` (a state space has no
 frequency-dependent coefficients); the harmonic solver uses each line's own ``c_t(f)``.
+
+With a coil inductance ``L`` every motor's current ``i`` is a state: the motors leave the
+damping matrix, each pushes with ``k_f i`` along its stroke ``G_m q`` and its coil obeys
+``L di/dt = k_e G_m q' - (R_m + R_L) i``.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from .vehicles import VehicleModel
 
 __all__ = [
     "statespace_matrices",
+    "velocity_form",
     "StateSpaceMatrices",
     "to_statespace",
     "export",
@@ -47,16 +52,20 @@ class StateSpaceMatrices:
     outputs: tuple
     output_units: tuple
     c_t_frequency: float  #: the frequency at which the tires' damping law is held [Hz]
+    c_t: float = float("nan")  #: the tires' damping, held [N·s/m]
+    inductance: float = 0.0  #: every motor's coil inductance [H] (0: the motors as dampers)
 
     def to_dict(self) -> dict:
         return {"A": self.A, "B": self.B, "C": self.C, "D": self.D,
                 "states": list(self.states), "inputs": list(self.inputs),
                 "outputs": list(self.outputs), "output_units": list(self.output_units),
-                "c_t_frequency": self.c_t_frequency}
+                "c_t_frequency": self.c_t_frequency, "c_t": self.c_t,
+                "inductance": self.inductance}
 
 
 def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
-                        policy: str = "warn") -> StateSpaceMatrices:
+                        policy: str = "warn", c_t=None,
+                        inductance: float = 0.0) -> StateSpaceMatrices:
     """The state space of ``model`` with the tires' damping held at the law at ``frequency``.
 
     Parameters
@@ -67,6 +76,10 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
         Frequency at which the tire law ``c_t = alpha f^beta`` is evaluated and held [Hz].
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    c_t : float, optional
+        The tires' damping [N·s/m] instead of the law at ``frequency``.
+    inductance : float
+        Every motor's coil inductance [H]; with one each motor's current is a state.
 
     Returns
     -------
@@ -77,16 +90,31 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
        Systems, Pearson: the state space of second-order systems.
     """
+    from ..io.limits import check_inductance
+
     f = float(check_frequency(frequency))
+    L = check_inductance(inductance)
     if any(np.ndim(v) for v in model.values.values()):
         raise RegensusInputError("a state space takes scalar parameters")
-    mats = model.matrices(f, policy)
+    mats = model.matrices(f, policy, c_t=c_t, without=("motor",) if L > 0 else ())
     M, K, Cm, Ku, Cu = (mats[k] for k in ("M", "K", "C", "K_u", "C_u"))
     n, ni = M.shape[0], Ku.shape[1]
     Minv = np.linalg.inv(M)
     MCu = Minv @ Cu
     A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ Cm]])
     B = np.vstack([MCu, Minv @ (Ku - Cm @ MCu)])
+    motors = model.motors()
+    if L > 0:  # the coil currents as states: k_f i on the strokes, L i' = k_e v - R i
+        v = model.values
+        Gm = np.array([model.connection(e)[0] for e in motors])  # (n_motor, n)
+        kf = np.array([v[e.keys["k_f"]] for e in motors], float)
+        ke = np.array([v[e.keys["k_e"]] for e in motors], float)
+        R = np.array([v[e.keys["R_m"]] + v[e.keys["R_L"]] for e in motors], float)
+        nm = len(motors)
+        A = np.block([[A, np.zeros((2 * n, nm))],
+                      [np.zeros((nm, n)), ke[:, None] * Gm / L, -np.diag(R) / L]])
+        A[n:2 * n, 2 * n:] = -Minv @ Gm.T * kf
+        B = np.vstack([B, ke[:, None] * (Gm @ MCu) / L])
     rows, drows, names, units = [], [], [], []
     for i, dof in enumerate(model.dofs):
         if np.allclose(MCu[i], 0.0):
@@ -94,8 +122,9 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
             drows.append(B[n + i])
             names.append(f"acc_{dof}")
             units.append(f"{model.dof_units[i]}/s^2")
+    nx = A.shape[0]
     for i, dof in enumerate(model.dofs):
-        r = np.zeros(2 * n)
+        r = np.zeros(nx)
         r[i] = 1.0
         rows.append(r)
         drows.append(np.zeros(ni))
@@ -105,24 +134,80 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
         G, H = model.connection(e)
         if e.kind == "spring" and e.suspension != "seat":
             tag = e.suspension or "suspension"
-            rows.append(np.concatenate([G, np.zeros(n)]))
+            rows.append(np.concatenate([G, np.zeros(nx - n)]))
             drows.append(np.zeros(ni))
             names.append(f"stroke_{tag}")
             units.append("m")
-            rows.append(np.concatenate([np.zeros(n), G]))
+            rows.append(np.concatenate([np.zeros(n), G, np.zeros(nx - 2 * n)]))
             drows.append(G @ MCu)
             names.append(f"velocity_{tag}")
             units.append("m/s")
         if e.kind == "tire":
             k = float(model.coefficient(e, f, policy)[0])
-            rows.append(np.concatenate([k * G, np.zeros(n)]))
+            rows.append(np.concatenate([k * G, np.zeros(nx - n)]))
             drows.append(-k * H)
             names.append(f"tire_load_{e.suspension or 'tire'}")
             units.append("N")
     states = tuple(model.dofs) + tuple(f"p_{d}" for d in model.dofs)
+    if L > 0:
+        states += tuple(f"i_{e.name}" for e in motors)
+    tires = [i for i, e in enumerate(model.elements) if e.kind == "tire"]
+    ct = float(np.ravel(model.coefficients(f, policy, c_t=c_t)[1])[tires[0]]) if tires \
+        else float("nan")
     return StateSpaceMatrices(A=A, B=B, C=np.array(rows), D=np.array(drows), states=states,
                               inputs=tuple(model.inputs), outputs=tuple(names),
-                              output_units=tuple(units), c_t_frequency=f)
+                              output_units=tuple(units), c_t_frequency=f, c_t=ct,
+                              inductance=L)
+
+
+def velocity_form(model: VehicleModel, c_t: float, inductance: float = 0.0):
+    """``x' = A x + B [u, u']`` with the state ``x = [q, q']`` (and each motor's coil current
+    with an inductance) and the road's heights and velocities as inputs: the form in which a
+    road of known velocity (a sine) is solved exactly.
+
+    Parameters
+    ----------
+    model : VehicleModel
+        Scalar parameters.
+    c_t : float
+        The tires' damping, held [N·s/m].
+    inductance : float
+        Every motor's coil inductance [H] (0: the motors as their ``c_eq``).
+
+    Returns
+    -------
+    A, B : numpy.ndarray
+        ``(nx, nx)`` and ``(nx, 2 n_in)``.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.2) (the quarter car's).
+    """
+    from ..io.limits import check_inductance
+
+    L = check_inductance(inductance)
+    mats = model.matrices(c_t=c_t, without=("motor",) if L > 0 else ())
+    M, K, C, Ku, Cu = (mats[k] for k in ("M", "K", "C", "K_u", "C_u"))
+    Minv = np.linalg.inv(M)
+    n, ni = M.shape[0], Ku.shape[1]
+    motors = model.motors() if L > 0 else []
+    nm = len(motors)
+    A = np.zeros((2 * n + nm, 2 * n + nm))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -Minv @ K
+    A[n:2 * n, n:2 * n] = -Minv @ C
+    B = np.zeros((2 * n + nm, 2 * ni))
+    B[n:2 * n, :ni] = Minv @ Ku
+    B[n:2 * n, ni:] = Minv @ Cu
+    if nm:  # the force k_f i opposes each stroke; L di/dt = k_e v - (R_m + R_L) i
+        v = model.values
+        for j, e in enumerate(motors):
+            g = model.connection(e)[0]
+            A[n:2 * n, 2 * n + j] = -Minv @ g * v[e.keys["k_f"]]
+            A[2 * n + j, n:2 * n] = v[e.keys["k_e"]] * g / L
+            A[2 * n + j, 2 * n + j] = -(v[e.keys["R_m"]] + v[e.keys["R_L"]]) / L
+    return A, B
 
 
 def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "warn"):

@@ -23,7 +23,6 @@ mass moves by ``z + x theta``; roll ``phi`` left side up, so a point ``y`` to th
 from __future__ import annotations
 
 import dataclasses
-import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,20 +32,19 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from .params import FIELD_BY_NAME, Field, check_field
+from .presets import CORNER_KEYS, TIRE_LAW
 
 __all__ = [
     "VehicleModel",
     "Element",
     "model",
+    "as_model",
+    "load_model",
     "model_names",
-    "preset_names",
-    "load_preset",
     "field_of",
     "MODELS",
 ]
 
-
-PRESET_DIR = Path(__file__).with_name("presets")
 
 #: parameters of the vehicle models that the quarter car does not have
 EXTRA_FIELDS = {f.name: f for f in (
@@ -143,17 +141,27 @@ class VehicleModel:
         return {k: field_of(k) for k in self.values}
 
     def replace(self, **changes) -> VehicleModel:
-        """A copy with parameters changed, each validated against its documented range."""
-        unknown = sorted(set(changes) - set(self.values))
-        if unknown:
-            raise RegensusInputError(
-                f"model {self.name!r}: unknown parameter {unknown[0]!r}; its parameters: "
-                f"{', '.join(self.values)}")
+        """A copy with parameters changed, each validated against its documented range (any
+        may be an array: every analysis broadcasts over them).
+
+        A corner parameter's base name sets every corner (``c_s=1500`` on the full car sets
+        ``c_s_fl`` ... ``c_s_rr``); ``c_s.front`` or, where the model has no such parameter,
+        ``c_s_front`` sets the front suspension(s), ``c_s.rear`` the rear.
+        """
+        if not changes:
+            return self
         new = dict(self.values)
-        for k, v in changes.items():
+        for k, v in _expand(self.name, tuple(self.values), changes, f"model {self.name!r}"
+                            ).items():
             new[k] = check_field(field_of(k), v)
         _check_geometry(self.name, new)
         return dataclasses.replace(self, values=new)
+
+    def keys_of(self, name: str) -> list:
+        """The parameters a name sets: itself, or those of a shorthand (``c_s`` on the full
+        car: ``c_s_fl``, ``c_s_fr``, ``c_s_rl``, ``c_s_rr``; see :meth:`replace`)."""
+        return list(_expand(self.name, tuple(self.values), {name: None},
+                            f"model {self.name!r}"))
 
     def motors(self) -> list:
         return [e for e in self.elements if e.kind == "motor"]
@@ -170,6 +178,11 @@ class VehicleModel:
 
     def tires(self) -> list:
         return [e for e in self.elements if e.kind == "tire"]
+
+    def suspension_dampers(self) -> list:
+        """The hydraulic dampers of the suspensions: what a bench protocol's damper, a route
+        segment's ``c_s`` and the ``c_s`` shorthand set (a seat's cushion keeps its own)."""
+        return [e for e in self.elements if e.kind == "damper" and e.suspension != "seat"]
 
     # --- the physics, stated once ----------------------------------------------------------
     def coefficient(self, element: Element, frequency=None, policy: str = "warn"):
@@ -268,17 +281,33 @@ class VehicleModel:
         have their broadcast shape plus a last axis of the modes."""
         from ..io.limits import FREQUENCY
 
+        from .tire import tire_damping
+
         n = len(self.dofs)
+        # C(f) = C_0 + c_t(f) C_tires: the tires' damping enters linearly, all by one law
+        base = self.matrices(policy=policy, c_t=0.0)
+        G, _ = self.stacked()
+        Gt = G[..., [i for i, e in enumerate(self.elements) if e.kind == "tire"], :]
+        Minv = np.linalg.inv(base["M"])
         # a trailing axis for the modes: each mode gets its own tire damping
-        m = dataclasses.replace(self, values={k: np.asarray(v, float)[..., None]
-                                              for k, v in self.values.items()})
-        mats = m.matrices(1.0, policy)  # start at the undamped modes, sqrt(eig(M^-1 K))
-        lam0 = np.linalg.eigvals(np.linalg.solve(mats["M"], mats["K"]))[..., 0, :]
+        MK = (Minv @ base["K"])[..., None, :, :]
+        MC0 = (Minv @ base["C"])[..., None, :, :]
+        MCt = (Minv @ np.einsum("...ti,...tj->...ij", Gt, Gt))[..., None, :, :]
+        v = {k: np.asarray(self.values[k], float)[..., None] for k in _TIRE_LAW}
+        lam0 = np.linalg.eigvals(MK)[..., 0, :]  # start at the undamped modes
         f = np.sort(np.sqrt(np.abs(lam0)), axis=-1) / (2 * np.pi)  # (..., n)
         idx = np.minimum(2 * np.arange(n) + 1, 2 * n - 1)
         pick = np.zeros(f.shape, dtype=complex)
+        lead = np.broadcast_shapes(MK.shape[:-2], MC0.shape[:-2], MCt.shape[:-2],
+                                   f.shape[:-1] + (n,))
+        A = np.zeros(lead + (2 * n, 2 * n))
+        A[..., :n, n:] = np.eye(n)
+        A[..., n:, :n] = -MK
         for _ in range(30):  # the fixed point converges in a few steps; stop when it has
-            lam = np.linalg.eigvals(_state_matrix(m.matrices(np.clip(f, *FREQUENCY), policy)))
+            ct = tire_damping(np.clip(f, *FREQUENCY), v["alpha"], v["beta"], v["f_min"],
+                              v["f_max"], policy=policy)
+            A[..., n:, n:] = -(MC0 + np.asarray(ct)[..., None, None] * MCt)
+            lam = np.linalg.eigvals(A)
             lam = np.take_along_axis(lam, np.argsort(np.abs(lam), axis=-1), axis=-1)
             where = np.broadcast_to(idx[:, None], lam.shape[:-1] + (1,))
             pick = np.take_along_axis(lam, where, axis=-1)[..., 0]  # mode j's pair (..., n)
@@ -315,18 +344,6 @@ class VehicleModel:
         return "\n".join(rows)
 
 
-def _state_matrix(mats):
-    M, K, C = mats["M"], mats["K"], mats["C"]
-    n = M.shape[-1]
-    Minv = np.linalg.inv(M)
-    lead = np.broadcast_shapes(M.shape[:-2], K.shape[:-2], C.shape[:-2])
-    A = np.zeros(lead + (2 * n, 2 * n))
-    A[..., :n, n:] = np.eye(n)
-    A[..., n:, :n] = -Minv @ K
-    A[..., n:, n:] = -Minv @ C
-    return A
-
-
 def _row(n: int, entries: dict) -> Callable[[dict], Any]:
     """A ``G`` function: ``entries`` maps a DOF index to a constant or to a function of the
     parameter values (a lever arm)."""
@@ -359,8 +376,8 @@ def _suspension(n, name, body: dict, wheel: int, suffix: str, with_tire_input=No
     return out
 
 
-_CORNER_KEYS = ("k_s", "c_s", "k_e", "k_f", "R_m", "R_L", "m_t", "k_t")
-_TIRE_LAW = ("alpha", "beta", "f_min", "f_max")
+_CORNER_KEYS = CORNER_KEYS
+_TIRE_LAW = TIRE_LAW
 
 
 def _quarter(values) -> VehicleModel:
@@ -473,26 +490,6 @@ def model_names() -> tuple:
     return tuple(MODELS)
 
 
-def preset_names(name: str | None = None) -> tuple:
-    """Names of the presets (of one model, or of all).
-
-    Parameters
-    ----------
-    name : str, optional
-        A model's name; all presets when omitted.
-
-    Returns
-    -------
-    tuple of str
-    """
-    out = []
-    for p in sorted(PRESET_DIR.glob("*.toml")):
-        doc = tomllib.loads(p.read_text(encoding="utf-8"))
-        if name is None or doc.get("model") == name:
-            out.append(p.stem)
-    return tuple(out)
-
-
 def _check_geometry(name, values):
     for k in ("a", "b"):
         if k in values and np.any(np.asarray(values[k]) <= 0):
@@ -500,98 +497,187 @@ def _check_geometry(name, values):
                                      "wheelbase)")
 
 
-def model(name: str = "quarter", preset: str | None = None, params=None, **changes
-          ) -> VehicleModel:
-    """A built-in vehicle model with the values of a preset, a quarter car's ``Params``, and
-    ``changes``.
+def _check_name(name) -> str:
+    from ..io.limits import unknown
+
+    if not isinstance(name, str):
+        raise RegensusInputError(f"model {name!r:.60}: give a model's name "
+                                 f"({', '.join(MODELS)}), a VehicleModel or a Params set")
+    if name not in MODELS:
+        raise unknown("model", name, MODELS)
+    return name
+
+
+def model(name: str = "quarter", preset: str | None = None, **values) -> VehicleModel:
+    """A built-in vehicle model with the values of a preset and ``values`` changed.
 
     Parameters
     ----------
-    name : {"quarter", "quarter_seat", "half", "full"}
+    name : {"quarter", "quarter_seat", "half", "half_seat", "full"}
         The model.
     preset : str, optional
-        A preset of that model (see :func:`preset_names`); default the model's own:
-        ``paper`` (quarter), ``quarter_seat_paper``, ``half_midsize``, ``full_midsize``.
-        ``paper_vehicle`` is the full car made of four Table 1 corners.
-    params : Params, optional
-        For ``quarter``: the parameter set (its values, arrays included).
-    changes :
-        Parameter values [SI] to change, validated.
+        A preset of that model (``regensus model list``); default the model's own:
+        ``paper`` (quarter, Table 1), ``quarter_seat_paper``, ``half_midsize``,
+        ``half_seat_midsize``, ``full_midsize``. ``paper_vehicle`` is the full car made of four
+        Table 1 corners.
+    **values :
+        Parameters [SI] to change, validated; a corner parameter's base name sets every corner
+        (``c_s=1500``), and ``c_s_front`` / ``c_s_rear`` an axle of the full car (see
+        :meth:`VehicleModel.replace`).
+
+    Returns
+    -------
+    VehicleModel
+
+    Examples
+    --------
+    >>> import regensus
+    >>> car = regensus.model("full", c_s=1800.0)
+    >>> car.values["c_s_rl"]
+    1800.0
+    """
+    from .presets import load_preset
+
+    name = _check_name(name)
+    builder, keys, default = MODELS[name]
+    chosen = default if preset is None else preset
+    doc = load_preset(chosen)
+    if doc["model"] != name:
+        raise RegensusInputError(f"preset {chosen!r} is for the model {doc['model']!r}, not "
+                                 f"{name!r}; presets of {name}: "
+                                 f"{', '.join(_presets_of(name))}")
+    return _build(name, doc, chosen, keys).replace(**values)
+
+
+def _presets_of(name):
+    from .presets import preset_names
+
+    return preset_names(name)
+
+
+def _build(name, doc, preset_name, keys, where=None) -> VehicleModel:
+    """The model ``name`` with every one of its ``keys`` from ``doc["values"]``."""
+    from ..io.limits import unknown
+
+    where = where or f"preset {preset_name!r}"
+    for k in doc["values"]:
+        if k not in keys:
+            raise unknown("parameter", k, keys, where)
+    missing = [k for k in keys if k not in doc["values"]]
+    if missing:
+        raise RegensusInputError(f"{where} lacks {missing[0]!r}")
+    builder = MODELS[name][0]
+    m = dataclasses.replace(builder({}), preset=preset_name, source=doc.get("source", ""),
+                            sources=dict(doc.get("sources", {})))
+    try:
+        return _with_values(m, {k: doc["values"][k] for k in keys})
+    except RegensusInputError as exc:
+        raise RegensusInputError(f"{where}: {exc}") from None
+
+
+def load_model(path) -> VehicleModel:
+    """A vehicle from a user's file (``--params FILE``): its model, a preset to start from and
+    the values that differ (``regensus formats params``; ``regensus model save`` writes one).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A TOML file.
 
     Returns
     -------
     VehicleModel
     """
-    if name not in MODELS:
-        raise RegensusInputError(f"unknown model {name!r}; models: {', '.join(MODELS)}")
-    builder, keys, default = MODELS[name]
-    if params is not None:
-        if name != "quarter":
-            raise RegensusInputError("a Params set describes the quarter car; for another model "
-                                     "give a preset and parameter changes")
-        values = params.values()
-        m = builder(values)
-        m = dataclasses.replace(m, preset=params.name, source=params.source)
+    from .presets import load_preset, read_vehicle_file
+
+    doc = read_vehicle_file(path)
+    name = doc["model"]
+    if doc["preset"] is None:  # the values the file leaves out are its model's own preset's
+        base = MODELS[_check_name(name or "quarter")][2]
     else:
-        doc = load_preset(preset or default)
-        if doc["model"] != name:
-            raise RegensusInputError(f"preset {preset!r} is for the model {doc['model']!r}, not "
-                                     f"{name!r}")
-        missing = [k for k in keys if k not in doc["values"]]
-        if missing:
-            raise RegensusInputError(f"preset {preset or default!r} lacks {missing[0]!r}")
-        m = dataclasses.replace(builder({}), preset=preset or default,
-                                source=doc.get("source", ""), sources=doc.get("sources", {}))
-        m = _with_values(m, {k: doc["values"][k] for k in keys})
-    return m.replace(**changes) if changes else m
+        base = doc["preset"]
+    start = load_preset(base)
+    name = _check_name(name or start["model"])
+    if start["model"] != name:
+        raise RegensusInputError(f"{path}: preset {base!r} is for the {start['model']} model, "
+                                 f"not {name}")
+    keys = MODELS[name][1]
+    given = _expand(name, keys, doc["values"], str(path))
+    merged = {"values": {**start["values"], **given},
+              "sources": {**start.get("sources", {}), **doc["sources"]},
+              "source": doc["source"] or start.get("source", "")}
+    m = _build(name, merged, base, keys, where=str(path))
+    return dataclasses.replace(m, preset=doc.get("name") or base)
+
+
+_AXLES = {"front": ("front", "fl", "fr"), "rear": ("rear", "rl", "rr")}
+_PLACES = ("front", "rear", "fl", "fr", "rl", "rr")
+
+
+def _expand(name: str, keys, changes: dict, where: str) -> dict:
+    """``changes`` with the shorthands of corner parameters made explicit: a corner
+    parameter's base name sets every corner (``c_s`` -> ``c_s_fl``, ..., ``c_s_rr``), and
+    ``c_s.front`` (or ``c_s_front`` where the model has no such parameter) the front
+    suspension(s), ``c_s.rear`` the rear."""
+    from ..io.limits import unknown
+
+    out: dict = {}
+    for key, v in changes.items():
+        if key in keys:
+            targets = [key]
+        else:
+            base, part = key, None
+            if "." in key:
+                base, _, part = key.partition(".")
+            elif key.endswith(("_front", "_rear")):
+                base, _, part = key.rpartition("_")
+            places = _PLACES if part is None else _AXLES.get(part, ())
+            targets = [f"{base}_{p}" for p in places if f"{base}_{p}" in keys]
+            if not targets:
+                shorthands = sorted({k.rsplit("_", 1)[0] for k in keys
+                                     if k.endswith(tuple(f"_{p}" for p in _PLACES))})
+                raise unknown("parameter", key, list(keys) + shorthands, where)
+        for k in targets:
+            if k in out:
+                raise RegensusInputError(f"{where}: {k} is set twice (by {key} and another "
+                                         "key); give it once")
+            out[k] = v
+    return out
+
+
+def as_model(model, where: str = "model") -> VehicleModel:
+    """What every analysis takes as its model: a :class:`VehicleModel` as it is, a model's
+    name (its default preset), or a quarter car's :class:`~regensus.Params` set.
+
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+        The vehicle.
+    where : str
+        How an error names the argument.
+
+    Returns
+    -------
+    VehicleModel
+    """
+    from .params import Params
+
+    if isinstance(model, VehicleModel):
+        return model
+    if isinstance(model, Params):
+        m = dataclasses.replace(_quarter(model.values()), preset=model.name,
+                                source=model.source)
+        return m
+    if isinstance(model, str):
+        return globals()["model"](model)
+    raise RegensusInputError(f"{where} = {model!r:.60}: give a VehicleModel (regensus.model), "
+                             f"a model's name ({', '.join(MODELS)}) or a Params set")
 
 
 def _with_values(m: VehicleModel, values: dict) -> VehicleModel:
     checked = {k: check_field(field_of(k), v) for k, v in values.items()}
     _check_geometry(m.name, checked)
     return dataclasses.replace(m, values=checked)
-
-
-def load_preset(name: str) -> dict:
-    """A preset file as ``{"model", "name", "source", "values", "sources"}``.
-
-    Parameters
-    ----------
-    name : str
-        A preset's name (:func:`preset_names`).
-
-    Returns
-    -------
-    dict
-        ``model``, ``name``, ``source``, ``values`` (name -> SI value) and ``sources`` (name ->
-        where the value comes from).
-    """
-    from ..io.fileio import read_toml
-
-    path = PRESET_DIR / f"{name}.toml"
-    if not path.is_file():
-        raise RegensusInputError(f"unknown model preset {name!r}; presets: "
-                                 f"{', '.join(preset_names())}")
-    doc = read_toml(path, "model preset")
-    values, sources = {}, {}
-    for k, v in doc.get("parameters", {}).items():
-        values[k] = v["value"] if isinstance(v, dict) else v
-        if isinstance(v, dict) and "source" in v:
-            sources[k] = v["source"]
-    if "from" in doc:  # a preset made of another model's preset (e.g. four quarter corners)
-        values = {**_expand(doc["from"]), **values}
-    return {"model": doc["model"], "name": name, "source": doc.get("source", ""),
-            "values": values, "sources": sources}
-
-
-def _expand(spec: dict) -> dict:
-    """Corner values of a vehicle from a quarter-car preset (``from = {quarter = "paper"}``)."""
-    q = load_preset(spec["quarter"])["values"]
-    out = {k: q[k] for k in _TIRE_LAW}
-    for c in spec.get("corners", ("fl", "fr", "rl", "rr")):
-        for k in _CORNER_KEYS:
-            out[f"{k}_{c}"] = q[k]
-    return out
 
 
 _SKETCHES = {

@@ -292,9 +292,9 @@ def read(name: str, path: str | os.PathLike):
 
         return load_tire_data(path)
     if name == "profile":
-        from ..roads.profiles import load_profile
+        from ..roads.profiles import read_road
 
-        return load_profile(path)
+        return read_road(path)
     if name == "speed-trace":
         from ..response.trip import load_speed_trace
 

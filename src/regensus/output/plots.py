@@ -445,7 +445,11 @@ def fig5_figure(sim, ax=None):
     axes[0].set_ylabel("road z_g [mm]")
     axes[1].plot(sim.t, sim.body_acc, lw=0.8, color="C1")
     axes[1].set_ylabel("body acceleration [m/s²]")
-    axes[2].plot(sim.t, sim.tire_load, lw=0.8, color="C2")
+    for j, tire in enumerate(sim.tires):
+        axes[2].plot(sim.t, sim.tire_load[:, j], lw=0.8, color=f"C{2 + j}",
+                     label=tire if len(sim.tires) > 1 else None)
+    if len(sim.tires) > 1:
+        axes[2].legend(fontsize=7)
     axes[2].set_ylabel("tire dynamic load [N]")
     axes[2].set_xlabel("time [s]")
     for seg in sim.segments:
@@ -457,7 +461,9 @@ def fig5_figure(sim, ax=None):
     for ax, lab in zip(axes, "abc"):
         ax.grid(alpha=0.3)
         ax.set_title(f"({lab})", loc="left", fontsize=9)
-    fig.suptitle(f"Fig. 5 - time-domain simulation, c_s = {sim.params.c_s:g} N·s/m")
+    damper = sim.model.suspension_dampers()[0]
+    fig.suptitle(f"Fig. 5 - time-domain simulation of the {sim.model.name} model, "
+                 f"{damper.keys['c']} = {sim.model.values[damper.keys['c']]:g} N·s/m")
     fig.tight_layout()
     return fig
 
@@ -660,7 +666,7 @@ def harmonic_figure(response, ax=None, max_lines: int = 12):
 
     Parameters
     ----------
-    response : regensus.response.harmonic.HarmonicResponse or regensus.model.GeneralResponse
+    response : regensus.response.harmonic.HarmonicResponse
         A response over frequencies (and possibly a parameter grid).
     ax : sequence of two matplotlib.axes.Axes, optional
     max_lines : int
@@ -671,7 +677,7 @@ def harmonic_figure(response, ax=None, max_lines: int = 12):
     matplotlib.figure.Figure
     """
     ds = response.to_xarray()
-    power = "p_out" if "p_out" in ds else "p_motor"
+    power = "p_out"
     fig, axes = _axes(ax, 1, 2, figsize=(11, 4.2))
     axes = axes[0]
     eta = ds["eta"]

@@ -16,9 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from ..io.fileio import atomic_directory, write_csv, write_json
+from ..io.glossary import unit
 from ..model.closed_form import SQRT2
 from ..model.params import Params, preset
-from ..response.harmonic import harmonic_response
+from ..response.harmonic import harmonic
 from . import plots
 from .units import with_units_map
 
@@ -35,6 +36,10 @@ __all__ = [
 FIG5_ROAD = "sine:1:0.015:10,sine:4:0.015:10,sine:10:0.005:10,sine:13:0.005:10"
 #: seconds per bench point in ``reproduce`` (``regensus bench`` defaults to 10 s)
 REPRODUCE_BENCH_DURATION = 6.0
+#: the time domain's books in the summary
+ENERGY_BOOKS = ("e_in", "e_in_jumps", "e_cs", "e_ct", "e_out", "stored_change", "e_electric",
+                "e_joule", "e_load", "magnetic_change", "balance_residual",
+                "electrical_residual")
 
 
 def _versions() -> dict:
@@ -168,27 +173,25 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
     h["c_t_10hz"] = headline(382.0, ct10, "N·s/m",
                              "Eq. (2.1) at 10 Hz; the paper's text says 'approximately 382' "
                              "(reading 1 of docs/model.md): we use the equation")
-    e1 = float(harmonic_response(p.replace(c_s=400.0), 1.0, 0.015).eta)
-    e10 = float(harmonic_response(p.replace(c_s=500.0), 10.0, 0.015).eta)
+    e1 = float(harmonic(p.replace(c_s=400.0), 1.0, amplitude=0.015).eta)
+    e10 = float(harmonic(p.replace(c_s=500.0), 10.0, amplitude=0.015).eta)
     h["eta_1hz_cs400"] = headline(0.53, e1, "1",
                                   "Eq. (3.6), f = 1 Hz, c_s = 400 N·s/m, Z = 0.015 m")
     h["eta_10hz_cs500"] = headline(0.39, e10, "1",
                                    "Eq. (3.6), f = 10 Hz, c_s = 500 N·s/m, Z = 0.015 m, c_t from "
                                    "Eq. (2.1) (246.5 N·s/m)")
-    e10_text = float(harmonic_response(p.replace(c_s=500.0, alpha=382.0 / 10 ** p.beta), 10.0,
-                                       0.015).eta)
+    e10_text = float(harmonic(p.replace(c_s=500.0, alpha=382.0 / 10 ** p.beta), 10.0,
+                              amplitude=0.015).eta)
     _reading(summary, 1, f"Eq. (2.1) gives c_t(10 Hz) = {ct10:.2f} N·s/m, not 382. We use the "
              f"equation: eta(10 Hz, c_s = 500) = {e10:.4f}; with the text's 382 it would be "
              f"{e10_text:.4f} (the paper: 0.39).",
              {"c_t_10hz_law": ct10, "eta_10hz_cs500_law": e10, "eta_10hz_cs500_text_ct": e10_text})
     # Eq. (3.3)'s repeated row: we solve Eq. (3.2) by Eq. (3.4); check against the model
     # layer's general solve, which assembles Eq. (3.2) from the quarter car's elements
-    from ..model import harmonic_general, model
-
     fq = np.linspace(p.f_min, p.f_max, 200)
-    r = harmonic_response(p, fq)
-    zs, zt = r.complex_amplitudes()
-    z = harmonic_general(model("quarter", params=p), fq, r.amplitude).X
+    r = harmonic(p, fq)
+    zs, zt = r.X[:, 0], r.X[:, 1]  # the closed form's Eq. (3.3) amplitudes
+    z = harmonic(p, fq, amplitude=r.amplitude, solver="general").X
     dev = float(max(np.max(np.abs(zs / z[:, 0] - 1)), np.max(np.abs(zt / z[:, 1] - 1))))
     bal = float(np.max(np.abs(r.p_in / (r.p_cs + r.p_ct + r.p_out) - 1)))
     _reading(summary, 5, f"The closed form (Eq. 3.4, real form) agrees with a direct complex "
@@ -197,11 +200,11 @@ def _model(p: Params, out: Path, summary: dict, seed: int, meas=None):
              f"road's power equals the three dissipations to {bal:.1e}.",
              {"max_relative_deviation": dev, "max_power_balance_error": bal})
     # the coil closed on itself (paper) against a matched load R_L = R_m
-    base = harmonic_response(p.replace(c_s=400.0), 1.0, 0.015)
-    matched = harmonic_response(p.replace(c_s=400.0, R_L=p.R_m), 1.0, 0.015)
+    base = harmonic(p.replace(c_s=400.0), 1.0, amplitude=0.015)
+    matched = harmonic(p.replace(c_s=400.0, R_L=p.R_m), 1.0, amplitude=0.015)
     _reading(summary, 6, f"With the paper's c_eq (R_L = 0) all of P_out = {base.p_out:.3f} W "
              f"heats the coil (p_load = 0). With a matched load R_L = R_m = {p.R_m:g} Ω at 1 Hz, "
-             f"c_s = 400: c_eq = {matched.c_eq:.1f} N·s/m, eta = {matched.eta:.3f}, "
+             f"c_s = 400: c_eq = {matched.c_eq['motor']:.1f} N·s/m, eta = {matched.eta:.3f}, "
              f"p_load = {matched.p_load:.3f} W of P_out = {matched.p_out:.3f} W (k_e/k_f = "
              f"{p.electric_share:.3f} of it is electrical).",
              {"p_out_short": float(base.p_out), "eta_matched": float(matched.eta),
@@ -213,8 +216,8 @@ def _sensitivity(p: Params, out: Path, summary: dict, seed: int, meas=None):
     from ..design import sensitivity as sens
 
     oat = sens.one_at_a_time(p)
-    local = sens.local_elasticities(p)
-    sob = sens.sobol_indices(p, samples=1024, seed=seed, outputs=("eta",))
+    local = sens.elasticities(p)
+    sob = sens.sobol(p, samples=1024, seed=seed, outputs=("eta",))
     write_csv(out / "fig3_oat.csv", oat.columns())
     write_csv(out / "elasticity.csv", local.columns())
     write_csv(out / "sobol.csv", sob.columns(), notes=[f"seed {seed}, N {sob.samples}"],
@@ -250,23 +253,24 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
              (10.0, "10hz", 0.005, "tire_load_rms", 500.0, 0.39))
     for f, preset_name, amp, _metric, _paper_cs, _paper_eta in cases:
         key = f"{f:g}hz_{amp * 1000:g}mm"
-        pso = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "ratio", "pso", seed=seed,
-                           amplitude=amp)
-        alt = opt.optimize(p, f, WEIGHT_PRESETS[preset_name], "deficit", "exact", amplitude=amp)
+        pso = opt.optimize(p, f, weights=WEIGHT_PRESETS[preset_name], form="ratio",
+                           method="pso", seed=seed, amplitude=amp)
+        alt = opt.optimize(p, f, weights=WEIGHT_PRESETS[preset_name], form="deficit",
+                           method="exact", amplitude=amp)
         results[key] = {"ratio_pso": pso, "deficit_exact": alt}
     ten5_opt = results["10hz_5mm"]["ratio_pso"].c_s_exact
     for f, _preset, amp, metric, paper_cs, paper_eta in cases:
         if amp == 0.005:
             continue  # Fig. 4 is drawn at the paper's 15 mm; the 5 mm optimum is marked on (b)
         pso = results[f"{f:g}hz_{amp * 1000:g}mm"]["ratio_pso"]
-        r = harmonic_response(p.replace(c_s=cs), f, amp)
+        r = harmonic(p.replace(c_s=cs), f, amplitude=amp)
         paper = Constraints()  # Eq. (4.2)'s limits, peaks: their RMS on the plot
         limit = (paper.body_acc_peak if metric == "body_acc_rms"
                  else paper.tire_load_peak) / SQRT2
         label = ("RMS body acceleration [m/s²]" if metric == "body_acc_rms"
                  else "RMS tire dynamic load [N]")
         write_csv(out / f"fig4_{f:g}hz.csv", {"c_s [N·s/m]": cs, "eta [1]": r.eta,
-                                             f"{metric} [{r.UNITS[metric]}]": getattr(r, metric)})
+                                             f"{metric} [{unit(metric)}]": getattr(r, metric)})
         panels.append(dict(c_s=cs, eta=r.eta, metric=getattr(r, metric), metric_label=label,
                            limit_rms=limit, limit_label="constraint (peak limit / √2)",
                            c_opt=pso.c_s_exact if pso.feasible else None, c_pso=pso.c_s_opt,
@@ -280,17 +284,18 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
             "Fig. 4: eta and RMS body acceleration (1 Hz) / RMS tire dynamic load (10 Hz) against "
             "c_s at Z = 15 mm, with our exact and swarm optima and the paper's values",
             "optimisation")
-    sched = opt.damping_schedule(p, np.linspace(0.5, 15.0, 146), WEIGHT_PRESETS["1hz"])
+    sched = opt.schedule(p, np.linspace(0.5, 15.0, 146), weights=WEIGHT_PRESETS["1hz"])
     write_csv(out / "damping_schedule.csv", sched.columns())
     _figure(summary, out, plots.schedule_figure(sched), "damping_schedule.png",
             "Damping by frequency: the exact optimal c_s*(f) with Table 2's 1 Hz weights, bench "
             "amplitudes (15 mm to 7 Hz, 5 mm above)", "optimisation")
-    front = pareto.pareto_front_1d(p, 1.0)
+    front = pareto.pareto_front(p, 1.0)
     write_csv(out / "pareto_1hz.csv", front.columns())
     _figure(summary, out, plots.pareto_figure(front, "Pareto front over c_s at 1 Hz (exact)"),
             "pareto_1hz.png", "Pareto front of (eta, RMS body acceleration, RMS tire load) over "
             "c_s at 1 Hz, every non-dominated grid point", "optimisation")
-    printed = opt.optimize(p, 1.0, WEIGHT_PRESETS["1hz"], "printed", "exact")
+    printed = opt.optimize(p, 1.0, weights=WEIGHT_PRESETS["1hz"], form="printed",
+                           method="exact")
     _reading(summary, 2, f"Minimised as printed (J = r1 eta^2 + ...), Eq. (4.1) drives eta down: "
              f"its 1 Hz optimum is c_s = {printed.c_s_opt:.0f} N·s/m with eta = "
              f"{printed.eta:.3f}. Our default 'ratio' form (terms normalised at c_s = 1000, high "
@@ -316,7 +321,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
                                 "eta at our 1 Hz optimum (the paper: 53 % at 400)")
     h["eta_10hz_opt"] = headline(0.39, ten5["eta"], "1",
                                  "eta at our 10 Hz optimum, Z = 5 mm (the paper: 39 % at 500)")
-    grid = harmonic_response(p.replace(c_s=np.linspace(50.0, 3000.0, 600)), 10.0, 0.015)
+    grid = harmonic(p.replace(c_s=np.linspace(50.0, 3000.0, 600)), 10.0, amplitude=0.015)
     _reading(summary, 4, f"At 10 Hz and 15 mm the tire dynamic load amplitude is at least "
              f"{grid.tire_load_peak.min():.0f} N (> 3000) and the body acceleration at least "
              f"{grid.body_acc_peak.min():.2f} m/s² (> 4) for every c_s in 50-3000 N·s/m: the "
@@ -324,8 +329,8 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
              f"bench's 5 mm it is feasible: c_s* = {ten5['c_s_exact']:.1f} N·s/m.",
              {"min_tire_load_peak_15mm": float(grid.tire_load_peak.min()),
               "min_body_acc_peak_15mm": float(grid.body_acc_peak.min())})
-    r400 = harmonic_response(p.replace(c_s=400.0), 10.0, 0.015)
-    r500 = harmonic_response(p.replace(c_s=500.0), 10.0, 0.015)
+    r400 = harmonic(p.replace(c_s=400.0), 10.0, amplitude=0.015)
+    r500 = harmonic(p.replace(c_s=500.0), 10.0, amplitude=0.015)
     h["tire_load_penalty_400_vs_500"] = headline(0.0006,
         float(r400.tire_load_rms / r500.tire_load_rms - 1), "1",
         "relative rise of the RMS tire dynamic load at 10 Hz when 400 is chosen over 500 "
@@ -334,19 +339,18 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
 
 def _time_domain(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Time domain: Fig. 5, the paper's four-segment road with the optimal damper."""
-    from ..response.timedomain import simulate_segments
-    from ..roads.signals import parse_road
+    from ..response.timedomain import simulate
 
-    sim = simulate_segments(p.replace(c_s=400.0), parse_road(FIG5_ROAD), dt=1e-3)
+    sim = simulate(p.replace(c_s=400.0), FIG5_ROAD, dt=1e-3)
     step = 5  # the CSV at 200 Hz keeps the file small; the figure uses every sample
     write_csv(out / "fig5_time_domain.csv", {
         "t [s]": sim.t[::step], "z_g [m]": sim.z_g[::step],
-        "body_acc [m/s^2]": sim.body_acc[::step], "tire_load [N]": sim.tire_load[::step]})
+        "body_acc [m/s^2]": sim.body_acc[::step], "tire_load [N]": sim.tire_load[::step, 0]})
     _figure(summary, out, plots.fig5_figure(sim), "fig5_time_domain.png",
             "Fig. 5: the four-segment sine road (1, 4, 10, 13 Hz; 15, 15, 5, 5 mm; our "
             "frequencies), body acceleration and tire dynamic load, c_s = 400 N·s/m, solved "
             "exactly per segment", "time domain")
-    e = sim.energy_totals()
+    e = {k: sim.energy[k] for k in ENERGY_BOOKS}
     dev = max(max(abs(s_["body_acc_rms"] / s_["harmonic_body_acc_rms"] - 1),
                   abs(s_["tire_load_rms"] / s_["harmonic_tire_load_rms"] - 1))
               for s_ in sim.segments)
@@ -367,10 +371,10 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Bench: Fig. 7 with the supercapacitor, Fig. 8 linear model against the bench."""
     from dataclasses import replace
 
-    from ..response.bench import Protocol, run_bench
+    from ..response.bench import Protocol, bench
 
     proto = replace(Protocol(), duration=REPRODUCE_BENCH_DURATION)
-    res = run_bench(p, proto)
+    res = bench(p, proto)
     write_csv(out / "fig7_bench.csv", res.columns())
     _figure(summary, out, plots.fig7_figure(res), "fig7_bench.png",
             f"Fig. 7: simulated bench (supercapacitor {proto.supercap.capacitance:g} F behind a "
@@ -386,7 +390,7 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
     if meas is not None:
         from ..response.measured import QUANTITIES, compare
 
-        cmp = compare(p, meas, proto)
+        cmp = compare(p, meas, protocol=proto)
         write_csv(out / "fig8_measured.csv", {k: [r[k] for r in cmp["rows"]]
                                               for k in cmp["rows"][0]})
         plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in QUANTITIES}}
@@ -408,28 +412,39 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
 
 def _random_road(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Random roads (beyond the paper): power against speed, eta and power against c_s."""
-    from ..response import random_road as rr
+    from ..response.random_road import random_road
+    from ..roads.iso8608 import CLASSES, DEFAULT_BAND
 
-    sm = rr.speed_map(p.replace(c_s=400.0))
-    dm = rr.damper_map(p, speed=20.0)
-    by_speed, by_cs = rr.map_columns(sm, dm)
-    write_csv(out / "random_road_power_vs_speed.csv", by_speed)
-    write_csv(out / "random_road_vs_cs.csv", by_cs)
-    _figure(summary, out, plots.power_vs_speed_figure(3.6 * sm["speed"], sm["response"].p_out,
-                                                      sm["classes"], shorted=p.R_L == 0),
+    classes = list("ABCDE")
+    gd0 = np.array([CLASSES[c] for c in classes])
+    speed = np.linspace(10 / 3.6, 130 / 3.6, 40)
+    by_speed = random_road(p.replace(c_s=400.0), None, speed=speed[None, :], gd0=gd0[:, None])
+    cs = np.linspace(100.0, 3000.0, 120)
+    by_cs = random_road(p.replace(c_s=cs), None, speed=20.0, gd0=gd0)  # (dampers, classes)
+    write_csv(out / "random_road_power_vs_speed.csv", {
+        "speed [km/h]": np.tile(3.6 * speed, len(classes)),
+        "class": np.repeat(classes, speed.size), "p_out [W]": by_speed.p_out.ravel(),
+        "eta [1]": np.broadcast_to(by_speed.eta, by_speed.p_out.shape).ravel(),
+        "body_acc_wk_rms [m/s^2]": by_speed.body_acc_wk_rms.ravel(),
+        "tire_load_rms [N]": by_speed.tire_load_rms.ravel()})
+    write_csv(out / "random_road_vs_cs.csv", {
+        "c_s [N·s/m]": np.repeat(cs, len(classes)), "class": np.tile(classes, cs.size),
+        "eta [1]": by_cs.eta.ravel(), "p_out [W]": by_cs.p_out.ravel(),
+        "body_acc_wk_rms [m/s^2]": by_cs.body_acc_wk_rms.ravel()})
+    _figure(summary, out, plots.power_vs_speed_figure(3.6 * speed, by_speed.p_out, classes,
+                                                      shorted=p.R_L == 0),
             "random_road_power_vs_speed.png", "Random roads (ISO 8608 A-E): mean motor power "
             "against speed, c_s = 400 N·s/m, 0.5-15 Hz, each line with its own c_t(f)",
             "random road")
-    _figure(summary, out, plots.random_road_cs_figure(dm["c_s"], dm["response"].eta[:, 0],
-                                                      dm["response"].p_out.T, dm["classes"], 72.0),
+    _figure(summary, out, plots.random_road_cs_figure(cs, by_cs.eta[:, 0], by_cs.p_out.T,
+                                                      classes, 72.0),
             "random_road_vs_cs.png", "Random roads at 72 km/h: eta and mean motor power against "
             "c_s per class", "random road")
-    v72 = 20.0
-    ref = rr.random_road_response(p.replace(c_s=400.0), "C", v72)
+    ref = random_road(p.replace(c_s=400.0), "C", speed=20.0)
     _reading(summary, 7, f"Solved exactly in the frequency domain, line by line with c_t(f): on "
              f"an ISO 8608 class C road at 72 km/h (0.5-15 Hz), c_s = 400: P_out = "
              f"{ref.p_out:.2f} W, eta = {ref.eta:.3f}, W_k-weighted body acceleration "
              f"{ref.body_acc_wk_rms:.3f} m/s², RMS tire load {ref.tire_load_rms:.0f} N.",
              {"p_out": float(ref.p_out), "eta": float(ref.eta)})
     summary["random_road"] = {"class_C_72kmh_cs400": ref.to_dict(),
-                              "band_hz": list(rr.DEFAULT_BAND)}
+                              "band_hz": list(DEFAULT_BAND)}

@@ -1,8 +1,8 @@
-"""The units of the quantities regensus reports, gathered in one glossary for labelled outputs.
+"""The units of the quantities regensus reports, for the ``units`` map of a JSON document.
 
-The units themselves live with the quantities (the parameter fields, the result classes'
-``UNITS``); :func:`glossary` merges them, and :func:`units_of` gives the ``units`` map of a
-JSON document: every key of the document that the glossary knows, with its unit.
+The output names and their units are the one glossary's (:mod:`regensus.io.glossary`), the
+parameters' their fields'; :func:`units_of` gives the ``units`` map of a JSON document: every
+key of the document that they know, with its unit.
 """
 
 from __future__ import annotations
@@ -10,36 +10,28 @@ from __future__ import annotations
 #: units by the ending of a key, for keys no result class lists (``duration_s``, ...)
 SUFFIX_UNITS = (("_wh", "Wh"), ("_kmh", "km/h"), ("_km", "km"), ("_hz", "Hz"), ("_s", "s"),
                 ("_m", "m"), ("_j", "J"), ("_w", "W"), ("_n", "N"), ("_v", "V"))
-#: quantities that appear in several outputs and in no result class's map
+#: keys of the reports that are not outputs of an analysis
 EXTRA_UNITS = {
-    "eta": "1", "p_motor": "W", "p_damper": "W", "p_tire": "W", "power": "W",
-    "road_power": "W", "static_wheel_load": "N", "tire_force_peak": "N", "speed": "m/s",
-    "comfort_acceleration": "m/s^2", "comfort_wk_rms": "m/s^2", "c_s_opt": "N·s/m",
-    "c_s_exact": "N·s/m", "mean_p_out": "W", "mean_p_load": "W", "energy_balance": "1",
-    "violation": "1", "gap": "1", "objective": "1", "x_opt": "SI unit of each variable",
-    "body_acc_peak": "m/s^2", "tire_load_peak": "N", "band": "Hz", "lift_off": "bool",
-    "lift_off_probability": "1", "e_in": "J", "e_out": "J", "e_cs": "J", "e_ct": "J",
-    "harvested_energy": "J", "cap_voltage_rms": "V", "gd0": "m^3", "waviness": "1",
+    "c_s_opt": "N·s/m", "c_s_exact": "N·s/m", "mean_p_out": "W", "mean_p_load": "W",
+    "x_opt": "SI unit of each variable", "energy_motor_wh": "Wh", "energy_load_wh": "Wh",
+    "duration_s": "s", "distance_km": "km", "speed_kmh": "km/h",
 }
 
 
 def glossary() -> dict:
-    """Quantity name -> unit, from every place that defines one.
+    """Quantity name -> unit: the glossary's outputs, the parameters and the reports' keys.
 
     Returns
     -------
     dict
         Name -> unit string (``"1"`` for a ratio).
     """
+    from ..io.glossary import OUTPUTS
     from ..model.params import FIELDS
-    from ..response.bench import BenchResult
-    from ..response.harmonic import HarmonicResponse
-    from ..response.random_road import ROUTE_UNITS, RandomRoadResponse
 
     out = {f.name: f.unit for f in FIELDS}
-    for table in (HarmonicResponse.UNITS, RandomRoadResponse.UNITS, ROUTE_UNITS,
-                  BenchResult.UNITS, EXTRA_UNITS):
-        out.update({k: v for k, v in table.items() if v})
+    out.update({k: v[0] for k, v in OUTPUTS.items() if v[0]})
+    out.update(EXTRA_UNITS)
     return out
 
 

@@ -56,7 +56,7 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     rtol, atol : float
         Solver tolerances [1], [m or m/s].
     policy : {"warn", "error", "clamp"}
-        Tire-law policy outside its fitted band, as for :func:`regensus.harmonic_response`.
+        Tire-law policy outside its fitted band, as for :func:`regensus.harmonic`.
 
     Returns
     -------
@@ -73,13 +73,13 @@ def steady_state_ivp(params: Params, frequency: float, amplitude: float = 0.015,
     .. [1] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
        J. Comput. Appl. Math. 6 (1980) 19-26 (DOP853 in SciPy ``solve_ivp``).
     """
-    from ..model import model
+    from ..model import as_model
 
     p = params
     c_t = float(p.tire_damping(frequency, policy=policy))
     w = 2 * np.pi * frequency
     Z = amplitude
-    quarter = model("quarter", params=p)
+    quarter = as_model(p)
     mats = quarter.matrices(c_t=c_t)
     M, K, C = mats["M"], mats["K"], mats["C"]
     Ku, Cu = mats["K_u"][:, 0], mats["C_u"][:, 0]

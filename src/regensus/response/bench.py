@@ -32,22 +32,18 @@ from ..io.limits import (
     toml_number,
     toml_numbers,
 )
-from ..model.params import Params
-from .harmonic import harmonic_response
-from .harvester import Supercap, simulate_supercap
+from ..model.vehicles import as_model
+from .harvester import Supercap
 
 __all__ = [
     "Protocol",
     "load_protocol",
-    "run_bench",
-    "run_bench_vehicle",
+    "bench",
     "bench_points",
-    "vehicle_figures",
+    "point_figures",
     "grid",
-    "check_bench_vehicle",
-    "suspension_dampers",
+    "check_bench",
     "BenchResult",
-    "check_protocol_work",
 ]
 
 
@@ -137,18 +133,15 @@ def load_protocol(path) -> Protocol:
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Sec. 5 (the bench protocol; docs/model.md, reading 8).
     """
+    from ..io.limits import check_keys
+
     doc = read_toml(path, "protocol file")
-    unknown = set(doc) - _PROTOCOL_KEYS
-    if unknown:
-        raise RegensusInputError(f"{path}: unknown key {sorted(unknown)[0]!r}; valid keys: "
-                                 f"{', '.join(sorted(_PROTOCOL_KEYS))}")
+    check_keys(doc, sorted(_PROTOCOL_KEYS), str(path))
     sc = doc.pop("supercap", {})
     if not isinstance(sc, dict):
-        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got {sc!r}")
-    bad = sorted(set(sc) - _SUPERCAP_KEYS)
-    if bad:
-        raise RegensusInputError(f"{path}: unknown supercap key {bad[0]!r}; valid: "
-                                 f"{', '.join(sorted(_SUPERCAP_KEYS))}")
+        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got "
+                                 f"{sc!r:.40}")
+    check_keys(sc, sorted(_SUPERCAP_KEYS), f"{path}: [supercap]")
     units = {"frequencies": "Hz", "dampers": "N·s/m", "low_amplitude_up_to": "Hz",
              "amplitude_low": "m", "amplitude_high": "m", "duration": "s", "window": "1",
              "coil_inductance": "H", "capacitance": "F", "esr": "Ω", "v0": "V",
@@ -164,39 +157,6 @@ def load_protocol(path) -> Protocol:
         return Protocol(**doc, supercap=Supercap(**sc))
     except (TypeError, ValueError) as exc:  # includes RegensusInputError from the checks
         raise RegensusInputError(f"{path}: {exc}") from None
-
-
-def check_protocol_work(params: Params, protocol: Protocol, policy: str = "warn") -> None:
-    """Refuse, before any work, a protocol whose bench run would exceed the work budgets: the
-    output samples and the integration steps estimated from the stiffest point.
-
-    Parameters
-    ----------
-    params : Params
-        Scalar set.
-    protocol : Protocol
-        The protocol.
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
-
-    References
-    ----------
-    .. [1] The work budgets: :mod:`regensus.io.limits`.
-    """
-    from .harvester import estimate_steps
-
-    f = np.asarray(protocol.frequencies, float)
-    n = f.size * len(protocol.dampers)
-    check_budget(n * (protocol.duration * max(400.0, 20 * f.max()) + 1), MAX_HARVEST_SAMPLES,
-                 "output samples (points x duration x sample rate)",
-                 "fewer points or a shorter duration")
-    c_t = float(np.max(params.tire_damping(f, policy=policy)))
-    steps = estimate_steps(params, max(protocol.dampers), c_t, protocol.supercap,
-                           protocol.duration, 0.25 / f.max(), protocol.coil_inductance,
-                           frequency=float(f.max()))
-    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
-                 "shorten the duration, or check the parameters: small masses, a steep tire law "
-                 "or a small capacitance make the harvester's equations stiff")
 
 
 @dataclass(repr=False)
@@ -315,96 +275,6 @@ class BenchResult(Labelled):
                 "findings": self.findings()}
 
 
-def run_bench(params, protocol: Protocol = Protocol(), policy: str = "warn",
-              rtol: float = 1e-7, progress: bool = False, speed=None) -> BenchResult:
-    """Simulate every point of the protocol with the supercapacitor load (one batch).
-
-    Parameters
-    ----------
-    params : Params or VehicleModel
-        The quarter car's scalar set, or any vehicle model (scalar parameters) on a rig that
-        shakes every wheel (see :func:`run_bench_vehicle`).
-    protocol : Protocol
-        Frequencies, dampers, amplitudes, duration and the supercapacitor.
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
-    rtol : float
-        Relative tolerance of the integration [1].
-    progress : bool
-        Show a progress bar.
-    speed : float, optional
-        For a vehicle model: drive the rig as a road at this speed [m/s] (each wheel at its
-        delay); default every wheel in phase.
-
-    Returns
-    -------
-    BenchResult
-        Per frequency and damper, the RMS body acceleration [m/s^2], tire load [N] and
-        capacitor voltage [V], the harvested energy [J] and the linear model's figures.
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 5 and Fig. 7-8.
-    """
-    from ..model import VehicleModel
-
-    if isinstance(params, VehicleModel):
-        return run_bench_vehicle(params, protocol, policy=policy, rtol=rtol, progress=progress,
-                                 speed=speed)
-    if speed is not None:
-        raise RegensusInputError("a bench speed is for the vehicle models (the quarter car's "
-                                 "rig has one wheel)")
-    f = np.repeat(np.asarray(protocol.frequencies, float), len(protocol.dampers))
-    cs = np.tile(np.asarray(protocol.dampers, float), len(protocol.frequencies))
-    Z = protocol.amplitude(f)
-    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
-                            rtol=rtol, policy=policy, progress=progress,
-                            inductance=protocol.coil_inductance)
-    ba = run.window_rms(run.body_acc, protocol.window)
-    tl = run.window_rms(run.tire_load, protocol.window)
-    cv = run.window_rms(run.cap_voltage, protocol.window)
-    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
-    start = int(np.floor((1 - protocol.window) * (run.t.size - 1)))
-    force = run.tire_force
-    force_peak = np.max(np.abs(force[:, start:]), axis=1)
-    static = float(params.static_wheel_load)
-    rows = [dict(frequency=float(f[i]), amplitude=float(Z[i]), c_s=float(cs[i]),
-                 body_acc_rms=float(ba[i]), tire_load_rms=float(tl[i]),
-                 cap_voltage_rms=float(cv[i]),
-                 harvested_energy=float(run.energies["stored_cap"][i]),
-                 body_acc_rms_linear=float(lin.body_acc_rms[i]),
-                 tire_load_rms_linear=float(lin.tire_load_rms[i]),
-                 emf_rms_linear=float(params.k_e * lin.stroke_velocity_rms[i]),
-                 tire_force_peak=float(force_peak[i]),
-                 lift_off=bool(force_peak[i] >= static))
-            for i in range(f.size)]
-    bal = run.balance()
-    worst = float(max(np.max(np.abs(v)) for v in bal.values()))
-    return BenchResult(rows=rows, protocol=protocol, energy_balance=worst, solver=run.solver)
-
-
-def suspension_dampers(model) -> list:
-    """The hydraulic dampers a bench protocol sets: every damper of a suspension (a seat's
-    cushion damper keeps its own value).
-
-    Parameters
-    ----------
-    model : VehicleModel
-        The vehicle.
-
-    Returns
-    -------
-    list of Element
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 5 (the bench protocol).
-    """
-    return [e for e in model.elements if e.kind == "damper" and e.suspension != "seat"]
-
-
 def grid(protocol: Protocol):
     """The protocol's points: frequencies [Hz] repeated over the dampers [N·s/m].
 
@@ -427,7 +297,7 @@ def grid(protocol: Protocol):
             np.tile(np.asarray(protocol.dampers, float), fr.size))
 
 
-def check_bench_vehicle(model, frequency, c_s, protocol: Protocol, policy: str = "warn"):
+def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn"):
     """Refuse, before any work, a vehicle bench run over the work budgets (output samples and
     integration steps, from the stiffest point).
 
@@ -460,7 +330,7 @@ def check_bench_vehicle(model, frequency, c_s, protocol: Protocol, policy: str =
                  * (protocol.duration * max(400.0, 20 * f.max()) + 1), MAX_HARVEST_SAMPLES,
                  "output samples (points x motors x duration x sample rate)",
                  "fewer points or a shorter duration")
-    dampers = suspension_dampers(model)
+    dampers = model.suspension_dampers()
     if not dampers:
         raise RegensusInputError(f"model {model.name!r} has no suspension damper to set")
     if not model.motors():
@@ -522,13 +392,14 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
        and wheelbase filtering).
     """
     from ..model.closed_form import SQRT2
-    from ..model.general import harmonic_general, static_wheel_load, wheel_delays
+    from ..model.solve import static_wheel_load, wheel_delays
+    from .harmonic import harmonic
     from .harvester import integrate_bridge, window_mean
 
     f, Z, cs = (np.atleast_1d(np.asarray(x, float))
                 for x in np.broadcast_arrays(frequency, amplitude, c_s))
     check_range(Z, "bench amplitude", "m", AMPLITUDE)
-    mech = check_bench_vehicle(model, f, cs, protocol, policy)
+    mech = check_bench(model, f, cs, protocol, policy)
     w = 2 * np.pi * f
     ni = len(model.inputs)
     delays = np.zeros(ni) if speed is None else np.asarray(wheel_delays(model, speed), float)
@@ -565,8 +436,8 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     force_peak = np.max(np.abs(mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[:, start:]),
                         axis=1)
     static = np.array([static_wheel_load(model, e) for e in tires])
-    points = model.replace(**{e.keys["c"]: cs for e in suspension_dampers(model)})
-    lin = harmonic_general(points, f, Z, policy=policy, delays=delays)
+    points = model.replace(**{e.keys["c"]: cs for e in model.suspension_dampers()})
+    lin = harmonic(points, f, amplitude=Z, delays=delays, policy=policy)
     ke = np.array([model.values[e.keys["k_e"]] for e in motors])
     b, res = sol.books, sol.residuals
     # the books relative to what they book: the road's energy, each motor's electrical
@@ -580,19 +451,20 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
         "cap_voltage_rms": rms(sol.v_c + protocol.supercap.esr * sol.current),
         "harvested_energy": b["stored"], "tire_force_peak": force_peak,
         "lift_off": force_peak >= static,
-        "body_acc_rms_linear": lin.acceleration(model.comfort_dof) / SQRT2,
+        "body_acc_rms_linear": lin.body_acc_rms,
         "tire_load_rms_linear": np.stack([lin.tire_load(e.name) for e in tires], -1) / SQRT2,
-        "emf_rms_linear": np.stack([ke[j] * lin.omega * np.abs(lin.delta[e.name])
+        "emf_rms_linear": np.stack([ke[j] * lin.omega * np.abs(lin.delta(e.name))
                                     for j, e in enumerate(motors)], axis=-1) / SQRT2,
         "energy_balance": float(worst), "solver": sol.solver}
 
 
-def vehicle_figures(points: dict, i: int) -> dict:
-    """Point ``i`` of :func:`bench_points` as one row of the one-wheel bench's figures:
+def point_figures(points: dict, i: int) -> dict:
+    """Point ``i`` of :func:`bench_points` as one row of the bench's figures:
     ``tire_load_rms``, ``tire_load_rms_linear`` and ``tire_force_peak`` of the most loaded tire,
     ``cap_voltage_rms`` and ``emf_rms_linear`` the mean over the motors, ``harvested_energy``
-    the sum, ``lift_off`` if any tire lifts; then each tire's and motor's own, as
-    ``tire_load_rms.<tire>``, ``cap_voltage_rms.<motor>`` and ``harvested_energy.<motor>``.
+    the sum, ``lift_off`` if any tire lifts; then, where there are several, each tire's and
+    motor's own, as ``tire_load_rms.<tire>``, ``cap_voltage_rms.<motor>`` and
+    ``harvested_energy.<motor>``.
 
     Parameters
     ----------
@@ -623,43 +495,54 @@ def vehicle_figures(points: dict, i: int) -> dict:
            "lift_off": bool(np.any(p["lift_off"][i]))}
     for key, names in (("tire_load_rms", "tires"), ("cap_voltage_rms", "motors"),
                        ("harvested_energy", "motors")):
-        row.update({f"{key}.{name}": float(p[key][i, j]) for j, name in enumerate(p[names])})
+        if len(p[names]) > 1:
+            row.update({f"{key}.{name}": float(p[key][i, j])
+                        for j, name in enumerate(p[names])})
     return row
 
 
-def run_bench_vehicle(model, protocol: Protocol = Protocol(), policy: str = "warn",
-                      rtol: float = 1e-7, progress: bool = False, speed=None) -> BenchResult:
-    """The bench protocol on any vehicle model (:func:`bench_points` over the protocol's
-    frequencies and dampers), in the rows of the one-wheel bench (:func:`vehicle_figures`).
+def bench(model, protocol: Protocol | None = None, *, speed=None, rtol: float = 1e-7,
+          policy: str = "warn", progress: bool = False) -> BenchResult:
+    """The bench protocol on any model's rig: every point of the protocol, each motor charging
+    its own supercapacitor through a rectifier, in one batch.
 
     Parameters
     ----------
-    model : VehicleModel
-        Scalar parameters.
-    protocol : Protocol
-        Frequencies, dampers, amplitudes, duration and the supercapacitor.
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
+    model : VehicleModel, str or Params
+        The vehicle (scalar parameters; a ``Params`` set is the paper's one-wheel bench).
+    protocol : Protocol, optional
+        Frequencies, dampers, amplitudes, duration and the supercapacitor (default: the
+        paper's, :class:`Protocol`).
+    speed : float, optional
+        Drive the wheels as a sine road at this speed [m/s] (default: in phase, a multi-poster
+        rig).
     rtol : float
         Relative tolerance of the integration [1].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
     progress : bool
         Show a progress bar.
-    speed : float, optional
-        Drive the wheels as a sine road at this speed [m/s] (default: in phase).
 
     Returns
     -------
     BenchResult
+        Per frequency and damper, the RMS comfort acceleration [m/s^2], the worst tire's load
+        [N] and the capacitor voltage [V], the harvested energy [J] and the linear model's
+        figures.
 
     References
     ----------
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Sec. 5 and Fig. 7-8.
     """
+    m = as_model(model)
+    protocol = Protocol() if protocol is None else protocol
+    if not isinstance(protocol, Protocol):
+        raise RegensusInputError("protocol: a regensus.Protocol (or load_protocol(FILE))")
     f, cs = grid(protocol)
-    pts = bench_points(model, f, protocol.amplitude(f), cs, protocol, policy=policy,
-                       rtol=rtol, progress=progress, speed=speed)
-    return BenchResult(rows=[vehicle_figures(pts, i) for i in range(f.size)],
+    pts = bench_points(m, f, protocol.amplitude(f), cs, protocol, policy=policy, rtol=rtol,
+                       progress=progress, speed=speed)
+    return BenchResult(rows=[point_figures(pts, i) for i in range(f.size)],
                        protocol=protocol, energy_balance=pts["energy_balance"],
-                       solver=pts["solver"], model=model.name,
+                       solver=pts["solver"], model=m.name,
                        speed=None if speed is None else float(speed))

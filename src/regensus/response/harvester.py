@@ -21,9 +21,9 @@ each power integrated with the same error control, so they balance to the solver
 
 The mechanics are not stated here: they are the model layer's equations with the motors as force
 sources (:mod:`regensus.model.loaded`), so the same circuit runs on every vehicle model
-(:func:`integrate_bridge`); :func:`simulate_supercap` is the quarter car's batch of sine or
-sampled-road cases, :func:`regensus.response.timedomain_vehicle.harvest_sampled` any model on
-a road. The mechanical book is
+(:func:`integrate_bridge`): :func:`harvest` is any model on a road
+(``regensus.simulate(..., load=Supercap(...))``), :func:`regensus.response.bench.bench` any
+model on the bench's rig. The mechanical book is
 ``road = dampers + tires + motors + change of kinetic and elastic energy``.
 
 Many cases (frequencies, amplitudes, dampers) are integrated together as one vectorised system.
@@ -49,17 +49,14 @@ from ..io.limits import (
     check_range,
 )
 from ..model.loaded import LoadedMechanics
-from ..model.params import Params
 
 __all__ = [
     "Supercap",
-    "HarvestRun",
     "BridgeSolution",
     "integrate_bridge",
     "bridge_steps",
-    "simulate_supercap",
-    "simulate_supercap_road",
-    "estimate_steps",
+    "harvest",
+    "window_mean",
 ]
 
 
@@ -109,108 +106,6 @@ class Supercap:
 
     def to_dict(self):
         return asdict(self)
-
-
-_ENERGY_KEYS = ("w_motor", "e_electric", "e_coil", "e_esr", "e_diode", "e_leak", "e_shunt",
-                "e_in", "e_cs", "e_ct")
-
-
-@dataclass(repr=False)
-class HarvestRun(Labelled):
-    """Time histories (sampled) and energy books of a batch of cases."""
-
-    t: np.ndarray  #: [s]
-    frequency: np.ndarray  #: per case [Hz]
-    amplitude: np.ndarray  #: per case [m]
-    c_s: np.ndarray  #: per case [N·s/m]
-    body_acc: np.ndarray  #: (cases, samples) [m/s^2]
-    tire_load: np.ndarray  #: (cases, samples) [N]
-    cap_voltage: np.ndarray  #: terminal voltage v_c + ESR i, (cases, samples) [V]
-    v_c: np.ndarray  #: internal capacitor voltage (cases, samples) [V]
-    current: np.ndarray  #: rectified current (cases, samples) [A]
-    energies: dict  #: per case [J], keys of _ENERGY_KEYS plus stored_cap, stored_mech
-    supercap: Supercap
-    solver: dict
-    stroke_velocity: np.ndarray = None  #: (cases, samples) [m/s]
-    motor_force: np.ndarray = None  #: (cases, samples) [N]
-    tire_velocity: np.ndarray = None  #: dz_t/dt - dz_g/dt, (cases, samples) [m/s]
-    tire_force: np.ndarray = None  #: k_t delta + c_t delta', (cases, samples) [N]
-    p_damper: np.ndarray = None  #: power into the hydraulic damper (cases, samples) [W]
-    p_tire: np.ndarray = None  #: power into the tire's damping (cases, samples) [W]
-    c_t: np.ndarray = None  #: per case [N·s/m]
-    final_state: np.ndarray = None  #: (5, cases): z_s, z_t, v_s, v_t, v_c at the end
-
-    ROWS = ("case", "time")
-    #: the histories of :meth:`to_xarray`: name -> (unit, long name)
-    SERIES = {"body_acc": ("m/s^2", "body acceleration"), "tire_load": ("N", "tire dynamic load"),
-              "cap_voltage": ("V", "capacitor terminal voltage v_c + ESR i"),
-              "v_c": ("V", "internal capacitor voltage"), "current": ("A", "rectified current"),
-              "stroke_velocity": ("m/s", "suspension relative velocity"),
-              "motor_force": ("N", "motor force"),
-              "tire_velocity": ("m/s", "wheel velocity relative to the road"),
-              "tire_force": ("N", "tire dynamic force"),
-              "p_damper": ("W", "power into the hydraulic damper"),
-              "p_tire": ("W", "power into the tire's damping")}
-
-    def to_xarray(self):
-        """The batch as an ``xarray.Dataset`` on ``(case, time)``; the cases' frequency,
-        amplitude and damper as coordinates, the energy books per case [J].
-
-        Returns
-        -------
-        xarray.Dataset
-        """
-        from ..io.labelled import dataset, var
-
-        d = ("case", "time")
-        variables = {k: var(d, getattr(self, k), unit, long_name)
-                     for k, (unit, long_name) in self.SERIES.items()
-                     if getattr(self, k) is not None}
-        for k, v in self.energies.items():
-            variables[f"energy[{k}]"] = var(("case",), np.broadcast_to(v, self.c_s.shape), "J",
-                                            f"energy book: {k}")
-        coords = {"case": var(("case",), np.arange(self.c_s.size)),
-                  "time": var(("time",), self.t, "s", "time"),
-                  "frequency": var(("case",), self.frequency, "Hz", "excitation frequency"),
-                  "amplitude": var(("case",), self.amplitude, "m", "road amplitude Z"),
-                  "c_s": var(("case",), self.c_s, "N·s/m", "hydraulic damper coefficient")}
-        return dataset(variables, coords, {"title": "regensus supercapacitor harvester",
-                                           "supercap": self.supercap.to_dict(),
-                                           "solver": self.solver})
-
-    def headline(self) -> dict:
-        return {"cases": (self.c_s.size, ""), "duration": (float(self.t[-1] - self.t[0]), "s"),
-                "stored_cap": (np.asarray(self.energies["stored_cap"]), "J")}
-
-    def balance(self) -> dict:
-        """Relative residuals of the two energy books, per case [1]."""
-        e = self.energies
-        electric = (e["e_coil"] + e["e_esr"] + e["e_diode"] + e["e_leak"] + e["e_shunt"]
-                    + e["stored_cap"] + e.get("stored_magnetic", 0.0))
-        mech = e["w_motor"] * self.ratio
-        return {"electrical": (e["e_electric"] - electric) / np.maximum(e["e_electric"], 1e-300),
-                "conversion": (mech - e["e_electric"]) / np.maximum(e["e_electric"], 1e-300),
-                "mechanical": (e["e_in"] - e["e_cs"] - e["e_ct"] - e["w_motor"]
-                               - e["stored_mech"]) / np.maximum(e["e_in"], 1e-300)}
-
-    ratio: float = 1.0  #: k_e / k_f
-
-    def window_rms(self, y, fraction=0.5):
-        """RMS of each case's ``y`` over the last ``fraction`` of the run."""
-        return np.sqrt(self.window_mean(y ** 2, fraction))
-
-    def window_mean(self, y, fraction=0.5):
-        """Time mean of each case's ``y`` over the last ``fraction`` of the run."""
-        return window_mean(self.t, y, fraction)
-
-    def window_powers(self, fraction=0.5) -> dict:
-        """Mean powers over the window [W] and ``eta`` (the paper's: all of the motor's)."""
-        out = {"p_cs": self.window_mean(self.p_damper, fraction),
-               "p_out": self.window_mean(self.motor_force * self.stroke_velocity, fraction),
-               "p_ct": self.window_mean(self.p_tire, fraction),
-               "p_cap": self.window_mean(self.cap_voltage * self.current, fraction)}
-        out["eta"] = out["p_out"] / (out["p_cs"] + out["p_ct"] + out["p_out"])
-        return out
 
 
 def window_mean(t, y, fraction=0.5):
@@ -453,159 +348,6 @@ def _inductive(mech, road_at, cap, L, y0, i0, t0, duration, t_eval, max_step, rt
     return np.moveaxis(np.array(out), 0, 1), int(nfev)  # (states, cases, samples)
 
 
-def simulate_supercap(params: Params, frequency, amplitude, c_s, duration: float,
-                      supercap: Supercap = Supercap(), sample_rate: float = 400.0,
-                      rtol: float = 1e-7, policy: str = "warn",
-                      progress: bool = False, initial=None, t0: float = 0.0,
-                      road=None, c_t=None, inductance: float = 0.0,
-                      phase=0.0) -> HarvestRun:
-    """Integrate sine-road cases with the rectifier-supercapacitor load, all at once.
-
-    Parameters
-    ----------
-    params : Params
-        Scalar set (``R_L`` is ignored: the load is the rectifier and capacitor).
-    frequency, amplitude, c_s : array_like
-        Per case: road frequency [Hz], amplitude [m], damper [N·s/m] (broadcast together).
-    duration : float
-        Simulated time per case [s], from rest and ``V0``.
-    supercap : Supercap
-        The load.
-    sample_rate : float
-        Output samples per second [Hz] (at least 20 per period of the highest frequency).
-    rtol : float
-        Relative tolerance of ``solve_ivp`` (RK45) [1].
-    progress : bool
-        Show a progress bar (simulated seconds) on stderr.
-    initial : array, optional
-        Starting state ``(z_s, z_t, v_s, v_t, v_c)`` per case, shape (5,) or (5, cases)
-        (default: at rest, ``v_c = V0``): to continue a run on a new road segment.
-    t0 : float
-        Time of the start [s] (the road is ``Z sin(2 pi f (t - t0))``).
-    road : SampledRoad, optional
-        A sampled road instead of the sines (one case; ``frequency`` then only labels it),
-        interpolated by a cubic spline (SciPy ``CubicSpline``) whose derivative is ``dz_g/dt``.
-    c_t : float, optional
-        Tire damping [N·s/m] for a sampled road (see ``timedomain.resolve_ct``).
-    inductance : float
-        Coil inductance ``L`` [H]. With ``L > 0`` the coil current is a state,
-        ``L di/dt = e - R_m i - v_bridge(i)``, with a smooth bridge law (see ``_inductive``),
-        integrated by LSODA case by case.
-    phase : float or array
-        Phase of each case's road at ``t0`` [rad]: ``Z sin(2 pi f (t - t0) + phase)``.
-
-    Returns
-    -------
-    HarvestRun
-        The sampled histories per case and the energy books [J] of the mechanics and the
-        circuit.
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 5 (the bench with the supercapacitor).
-    .. [2] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
-       J. Comput. Appl. Math. 6 (1980) 19-26.
-    .. [3] L. Petzold, "Automatic selection of methods for solving stiff and nonstiff systems
-       of ordinary differential equations", SIAM J. Sci. Stat. Comput. 4 (1983) 136-148
-       (LSODA, with an inductance).
-    """
-    from ..model import model
-    from ..model.loaded import loaded_mechanics
-    from ..model.tire import check_frequency
-
-    p = params
-    check_frequency(frequency)
-    f, Z, cs, ph = (np.atleast_1d(a).astype(float) for a in np.broadcast_arrays(
-        frequency, amplitude, c_s, phase))
-    check_range(duration, "duration", "s", DURATION)
-    if np.any(~np.isfinite(f) | (f <= 0)) or np.any(~np.isfinite(Z) | (Z <= 0)) or \
-            np.any(~np.isfinite(cs) | (cs < 0)):
-        raise RegensusInputError("cases need frequency > 0 Hz, amplitude > 0 m, c_s >= 0 N·s/m")
-    n = f.size
-    w = 2 * np.pi * f
-    if road is None:
-        sample_rate = max(sample_rate, 20 * f.max())
-        ct = np.asarray(p.tire_damping(f, policy=policy)) * np.ones(n)
-        max_step = 0.25 / f.max()
-
-        def road_at(t):  # z_g and dz_g/dt of every case at times t, (cases, times, 1)
-            arg = w[:, None] * (t - t0) + ph[:, None]
-            return (Z[:, None] * np.sin(arg))[..., None], \
-                (Z[:, None] * w[:, None] * np.cos(arg))[..., None]
-    else:
-        if n != 1:
-            raise RegensusInputError("a sampled road is simulated as one case")
-        if c_t is None or not (np.isfinite(c_t) and c_t >= 0):
-            raise RegensusInputError("a sampled road needs its tire damping c_t >= 0 N·s/m")
-        from scipy.interpolate import CubicSpline
-
-        ct = np.array([float(c_t)])
-        sample_rate = 1.0 / road.dt
-        max_step = 2 * road.dt
-        spline = CubicSpline(road.t, road.z_g)  # smooth z_g and dz_g/dt for the integrator
-        velocity = spline.derivative()
-
-        def road_at(t):
-            tt = np.clip(np.asarray(t, dtype=float) - t0, road.t[0], road.t[-1])
-            return spline(tt)[None, :, None], velocity(tt)[None, :, None]
-    check_budget(float(n) * (duration * sample_rate + 1), MAX_HARVEST_SAMPLES,
-                 "output samples (cases x duration x sample rate)",
-                 "fewer cases or a shorter duration")
-    from ..io.limits import check_inductance
-
-    inductance = check_inductance(inductance)
-    # the quarter car of the model layer, one case per (frequency, amplitude, damper)
-    mech = loaded_mechanics(model("quarter", params=p.replace(c_s=cs)), c_t=ct, cases=n,
-                            policy=policy)
-    steps = bridge_steps(mech, supercap, duration, max_step, inductance,
-                         frequency=float(f.max()) if road is None
-                         else road.content_frequency(), rtol=rtol)
-    check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest "
-                 f"time constant, {1 / max(steps / duration, 1e-300):.2g} s, and the duration)",
-                 "shorten the duration, or check the parameters: small masses, a steep tire law "
-                 "or a small capacitance make the harvester's equations stiff")
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=round(duration, 3), unit="s", desc=f"supercap bench ({n} points)",
-                   leave=False, disable=None,
-                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
-    t_eval = t0 + np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    if road is not None:
-        t_eval = t0 + road.t[road.t <= duration + 1e-12]
-    try:
-        sol = integrate_bridge(mech, road_at, supercap, t0, duration, t_eval, initial, rtol,
-                               max_step, inductance, bar)
-    finally:
-        if bar is not None:
-            bar.close()
-    b = sol.books
-    energies = {"w_motor": b["mechanical"][:, 0], "e_electric": b["electrical"][:, 0],
-                "e_coil": b["coil"][:, 0], "e_esr": b["esr"][:, 0],
-                "e_diode": b["diodes"][:, 0], "e_leak": b["leakage"][:, 0],
-                "e_shunt": b["shunt"][:, 0], "e_in": b["e_in"], "e_cs": b["e_dampers"],
-                "e_ct": b["e_tires"], "stored_cap": b["stored"][:, 0],
-                "stored_mech": b["stored_mechanical"]}
-    if "stored_magnetic" in b:
-        energies["stored_magnetic"] = b["stored_magnetic"][:, 0]
-    body = mech.model.dofs.index(mech.model.comfort_dof)  # z_s
-    acc = mech.acceleration(sol.q, sol.qd, sol.u, sol.ud, sol.force)[..., body]
-    tire_velocity = mech.rate(sol.qd, sol.ud)[..., mech.indices("tire")[0]]
-    _, p_damper, p_tire = mech.powers(sol.q, sol.qd, sol.u, sol.ud)
-    return HarvestRun(t=sol.t, frequency=f, amplitude=Z, c_s=cs, body_acc=acc,
-                      tire_load=mech.tire_load(sol.q, sol.u)[..., 0],
-                      cap_voltage=sol.v_c[..., 0] + supercap.esr * sol.current[..., 0],
-                      v_c=sol.v_c[..., 0], current=sol.current[..., 0], energies=energies,
-                      supercap=supercap, solver=sol.solver, ratio=float(p.electric_share),
-                      stroke_velocity=mech.stroke_velocity(sol.qd)[..., 0],
-                      motor_force=sol.force[..., 0], tire_velocity=tire_velocity, c_t=ct,
-                      tire_force=mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[..., 0],
-                      p_damper=p_damper, p_tire=p_tire,
-                      final_state=sol.final_state)
-
-
 #: stability limit of RK45 on the negative real axis, abs(lambda) h (Hairer-Wanner)
 RK45_STABILITY = 3.3
 
@@ -661,158 +403,165 @@ def bridge_steps(mech: LoadedMechanics, supercap: Supercap, duration: float, max
     return max(accuracy, duration * max(lam_mech, lam_el) / RK45_STABILITY)
 
 
-def estimate_steps(params: Params, c_s: float, c_t: float, supercap: Supercap, duration: float,
-                   max_step: float, inductance: float = 0.0, frequency: float = 0.0,
-                   rtol: float = 1e-7) -> float:
-    """Estimated integration steps of a quarter-car harvester run (:func:`bridge_steps` of the
-    quarter car with damper ``c_s`` and tire damping ``c_t``).
+def harvest(model, roads, cap: Supercap, *, inductance: float = 0.0, ct_at="dominant",
+            window: float = 0.5, rtol: float = 1e-7, policy: str = "warn",
+            progress: bool = False):
+    """Any model with a rectifier and supercapacitor behind every motor, on a road
+    (``regensus.simulate(model, road, load=Supercap(...))``).
+
+    Each sine segment holds the tire law at its own frequency and is integrated from the state
+    the previous one left (the capacitors' charge included); a sampled road holds the law by the
+    rule ``ct_at`` and reaches the integrator through a cubic spline of each wheel's samples
+    (SciPy ``CubicSpline``), whose derivative is the road's velocity.
 
     Parameters
     ----------
-    params : Params
-        Scalar set.
-    c_s : float
-        The largest damper of the run [N·s/m].
-    c_t : float
-        The largest tire damping of the run [N·s/m].
-    supercap : Supercap
-        The load.
-    duration : float
-        Simulated time [s].
-    max_step : float
-        The solver's largest step [s].
+    model : VehicleModel
+        Scalar parameters; each motor's ``R_L`` is ignored (its load is the bridge).
+    roads : regensus.response.timedomain.roads.WheelRoads
+        The road under every wheel.
+    cap : Supercap
+        Each motor's capacitor.
     inductance : float
-        Coil inductance [H].
-    frequency : float
-        The highest frequency of the road [Hz].
+        Every motor's coil inductance [H] (0: none); with one the coil currents are states and
+        the bridge has the smooth law of :func:`integrate_bridge`.
+    ct_at : str or float
+        The tires' damping on a sampled road
+        (:func:`regensus.response.timedomain.roads.check_ct_rule`).
+    window : float
+        Share of each segment's end its figures are taken over [1].
     rtol : float
-        The solver's relative tolerance [1].
-
-    Returns
-    -------
-    float
-        The estimated number of steps [1].
-
-    References
-    ----------
-    .. [1] E. Hairer and G. Wanner, Solving Ordinary Differential Equations II, 2nd ed.,
-       Springer (1996), sec. IV.2.
-    """
-    from ..model import model
-    from ..model.loaded import loaded_mechanics
-
-    mech = loaded_mechanics(model("quarter", params=params.replace(c_s=c_s)), c_t=c_t)
-    return bridge_steps(mech, supercap, duration, max_step, inductance, frequency, rtol)
-
-
-
-def simulate_supercap_road(params: Params, road, supercap: Supercap = Supercap(),
-                           dt: float = 1e-3, ct_rule: str = "dominant", policy: str = "warn",
-                           window: float = 0.5, progress: bool = False,
-                           inductance: float = 0.0) -> dict:
-    """One vehicle with the rectifier-supercapacitor load on a road: a list of sine segments
-    (state and capacitor carried across them) or one sampled road.
-
-    Returns per-segment summaries over the last ``window`` of each (RMS body acceleration, tire
-    load and terminal voltage, mean powers, ``eta`` and the power into the capacitor), the
-    summed energy books [J], the harvested energy and the recovery efficiency to the capacitor
-    (energy stored / energy from the road), and the time series.
-
-    Parameters
-    ----------
-    params : Params
-        Scalar set (``R_L`` is ignored).
-    road : list of SineSegment or SampledRoad
-        The road.
-    supercap : Supercap
-        The load.
-    dt : float
-        Output sample step [s].
-    ct_rule : str
-        Tire damping of a sampled road (:func:`regensus.response.timedomain.resolve_ct`).
+        Relative tolerance of ``solve_ivp`` [1].
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
-    window : float
-        Share of each segment's end over which its summaries are taken [1].
     progress : bool
-        Show a progress bar.
-    inductance : float
-        Coil inductance [H].
+        A progress bar (simulated seconds) on stderr.
 
     Returns
     -------
-    dict
-        ``segments`` (summaries), ``energy`` [J], ``harvested_energy`` [J],
-        ``recovery_efficiency`` [1] and the time series.
+    regensus.response.timedomain.Simulation
+        With the capacitors' voltages, the rectified currents and the motors' forces; the books
+        (``energy``): the road's ``e_in``, the dampers' ``e_cs``, the tires' ``e_ct``, the
+        motors' ``e_out`` (each motor's own under its name), ``stored_change`` (kinetic and
+        elastic), and per circuit ``e_electric`` = ``e_coil`` + ``e_esr`` + ``e_diode`` +
+        ``e_leak`` + ``e_shunt`` + ``stored_cap`` (+ ``stored_magnetic``), with the residuals.
 
     References
     ----------
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 5.
+       energy-regenerative suspension, Sec. 5 (the bench with the supercapacitor).
+    .. [2] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+       J. Comput. Appl. Math. 6 (1980) 19-26.
     """
-    import warnings
+    from ..io.limits import MAX_ODE_STEPS
+    from ..model.loaded import loaded_mechanics
+    from .timedomain.result import Simulation
+    from .timedomain.roads import ct_rule
+    from .timedomain.summary import segment_figures
 
-    from ..io.limits import AMPLITUDE, FREQUENCY
-    from ..roads.signals import SampledRoad, segment_phases
-    from .timedomain import resolve_ct
+    motors = model.motors()
+    if not motors:
+        raise RegensusInputError(f"model {model.name!r} has no motor to harvest with")
+    check_budget(float(roads.t.size) * len(motors), MAX_HARVEST_SAMPLES,
+                 "output samples (samples x motors)", "a shorter road or a larger dt")
+    if roads.kind == "sampled":
+        from scipy.interpolate import CubicSpline
 
-    p = params
-    pieces = [road] if isinstance(road, SampledRoad) else list(road)
-    if not pieces:
-        raise RegensusInputError("no road segments to simulate")
-    phases = [(0.0, 0.0)] if isinstance(road, SampledRoad) else segment_phases(pieces)
-    state, t0, segs, runs = None, 0.0, [], []
-    totals: dict = {}
-    for k, (seg, (phase, jump)) in enumerate(zip(pieces, phases)):
-        if isinstance(seg, SampledRoad):
-            ct, how = resolve_ct(p, seg, ct_rule, policy)
-            # the sampled road drives the run; its dominant frequency and peak only label it
-            # (a flat road has neither: the labels are then the ends of the allowed ranges)
-            f = min(max(seg.dominant_frequency(), FREQUENCY[0]), FREQUENCY[1])
-            Z = min(max(float(np.max(np.abs(seg.z_g))), AMPLITUDE[0]), AMPLITUDE[1])
-            T = float(seg.t[-1])
-            run = simulate_supercap(p, f, Z, p.c_s, T, supercap,
-                                    policy=policy, initial=state, t0=t0, road=seg, c_t=ct,
-                                    progress=progress, inductance=inductance)
+        f, c_t, how = ct_rule(model, roads, ct_at, policy)
+        spline = CubicSpline(roads.t, roads.u, axis=0)
+        velocity = spline.derivative()
+
+        def road_at(times):  # (1 case, times, inputs)
+            return spline(times)[None], velocity(times)[None]
+
+        spans = [(0, roads.t.size - 1, f, c_t, how, 2 * roads.dt, roads.content_frequency())]
+    else:
+        def road_at(times):
+            u, ud = roads.at(times)
+            return u[None], ud[None]
+
+        spans = [(int(roads.edges[i]), int(roads.edges[i + 1]), s.frequency, None,
+                  "law at the segment", 0.25 / s.frequency, s.frequency)
+                 for i, s in enumerate(roads.segments)]
+    mechs = [loaded_mechanics(model, frequency=f if c_t is None else None, c_t=c_t,
+                              policy=policy) for _, _, f, c_t, *_ in spans]
+    for mech, (lo, hi, _, _, _, max_step, content) in zip(mechs, spans):
+        steps = bridge_steps(mech, cap, float(roads.t[hi] - roads.t[lo]), max_step,
+                             inductance, frequency=content, rtol=rtol)
+        check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the fastest "
+                     "time constant and the duration)",
+                     "shorten the road, or check the parameters: small masses, a steep tire "
+                     "law or a small capacitance make the harvester's equations stiff")
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(roads.duration, 3), unit="s", leave=False, disable=None,
+                   desc=f"{model.name} with supercapacitors",
+                   bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
+    sols, state = [], None
+    try:
+        for mech, (lo, hi, _, _, _, max_step, _) in zip(mechs, spans):
+            t0, t1 = float(roads.t[lo]), float(roads.t[hi])
+            sol = integrate_bridge(mech, road_at, cap, t0, t1 - t0, roads.t[lo:hi + 1],
+                                   state, rtol, max_step, inductance, bar)
+            sols.append(sol)
+            state = sol.final_state[:, 0]
+    finally:
+        if bar is not None:
+            bar.close()
+
+    def joined(attr):
+        parts = [getattr(s, attr)[0] for s in sols]
+        return np.concatenate([a[:-1] for a in parts[:-1]] + [parts[-1]])
+
+    energy = _harvest_books(model, sols)
+    ct = np.concatenate([np.full(hi - lo + (1 if i == len(spans) - 1 else 0),
+                                 float(mech.c[0, mech.indices("tire")[0]]))
+                         for i, (mech, (lo, hi, *_)) in enumerate(zip(mechs, spans))])
+    current, v_c = joined("current"), joined("v_c")
+    sim = Simulation(model=model, t=roads.t, q=joined("q"), q_dot=joined("qd"), u=joined("u"),
+                     u_dot=joined("ud"), c_t=ct, energy=energy,
+                     method=sols[0].solver["method"] + ", rectifier + supercapacitor",
+                     current=current, inductance=float(inductance),
+                     motor_force=joined("force"), load=cap, v_c=v_c,
+                     cap_voltage=v_c + cap.esr * current, speed=roads.speed,
+                     solver={**sols[0].solver, "nfev": sum(s.solver["nfev"] for s in sols)})
+    segs = []
+    for i, (lo, hi, f, _, how, _, _) in enumerate(spans):
+        t0, t1 = float(roads.t[lo]), float(roads.t[hi])
+        s = {"index": i, "t_start": t0, "t_end": t1, "duration": t1 - t0,
+             "c_t": float(ct[lo]), "ct_rule": how, "inductance": float(inductance)}
+        if roads.kind == "segments":
+            s.update(frequency=roads.segments[i].frequency,
+                     amplitude=roads.segments[i].amplitude)
         else:
-            if jump:
-                warnings.warn(
-                    f"the road jumps by {jump * 1000:.3g} mm at t = {t0:g} s: segment {k + 1}'s "
-                    f"amplitude {seg.amplitude * 1000:g} mm does not reach the height the road "
-                    "has there", UserWarning, stacklevel=2)
-            f, Z, T, how = seg.frequency, seg.amplitude, seg.duration, "law at the segment"
-            run = simulate_supercap(p, f, Z, p.c_s, T, supercap, sample_rate=1.0 / dt,
-                                    policy=policy, initial=state, t0=t0, progress=progress,
-                                    inductance=inductance, phase=phase)
-        pw = run.window_powers(window)
-        force = run.tire_force
-        start = int(np.floor((1 - window) * (run.t.size - 1)))
-        force_peak = float(np.max(np.abs(force[0, start:])))
-        segs.append({"index": k, "tire_force_peak": force_peak,
-                     "lift_off": bool(force_peak >= float(p.static_wheel_load)),
-                     "frequency": float(f), "amplitude": float(Z), "duration": T,
-                     "t_start": t0, "c_t": float(run.c_t[0]), "ct_rule": how,
-                     "body_acc_rms": float(run.window_rms(run.body_acc, window)[0]),
-                     "tire_load_rms": float(run.window_rms(run.tire_load, window)[0]),
-                     "cap_voltage_rms": float(run.window_rms(run.cap_voltage, window)[0]),
-                     "cap_voltage_end": float(run.v_c[0, -1]),
-                     **{key: float(v[0]) for key, v in pw.items()}})
-        for key, v in run.energies.items():
-            totals[key] = totals.get(key, 0.0) + float(v[0])
-        runs.append(run)
-        state, t0 = run.final_state[:, 0], t0 + T
-    first = [slice(None)] + [slice(1, None)] * (len(runs) - 1)  # drop repeated boundary samples
-    series = {
-        "t": np.concatenate([r.t[s] for r, s in zip(runs, first)]),
-        "body_acc": np.concatenate([r.body_acc[0, s] for r, s in zip(runs, first)]),
-        "tire_load": np.concatenate([r.tire_load[0, s] for r, s in zip(runs, first)]),
-        "cap_voltage": np.concatenate([r.cap_voltage[0, s] for r, s in zip(runs, first)]),
-        "current": np.concatenate([r.current[0, s] for r, s in zip(runs, first)]),
-    }
-    harvested = totals["stored_cap"]
-    return {"method": runs[0].solver["method"] + ", rectifier + supercapacitor",
-            "inductance": float(inductance), "c_s": float(p.c_s),
-            "segments": segs, "energy_books": totals, "harvested_energy": harvested,
-            "recovery_efficiency_to_capacitor": harvested / totals["e_in"]
-            if totals["e_in"] > 0 else float("nan"),
-            "supercap": supercap.to_dict(), "series": series}
+            s.update(frequency=roads.dominant_frequency(),
+                     amplitude=float(np.max(np.abs(roads.u[:, 0]))))
+        s.update(segment_figures(sim, t0, t1, fraction=window))
+        segs.append(s)
+    sim.segments = segs
+    return sim
+
+
+def _harvest_books(model, sols) -> dict:
+    """The books of the runs of :func:`harvest`, summed over its segments."""
+    def total(book, j=None):
+        return float(sum(np.sum(s.books[book][0] if j is None else s.books[book][0, j])
+                         for s in sols))
+
+    def residual(book):
+        return float(sum(np.sum(s.residuals[book][0]) for s in sols))
+
+    energy = {e.name: total("mechanical", j) for j, e in enumerate(model.motors())}
+    energy.update(e_in=total("e_in"), e_cs=total("e_dampers"), e_ct=total("e_tires"),
+                  e_out=total("mechanical"), stored_change=total("stored_mechanical"),
+                  e_electric=total("electrical"), e_coil=total("coil"), e_esr=total("esr"),
+                  e_diode=total("diodes"), e_leak=total("leakage"), e_shunt=total("shunt"),
+                  stored_cap=total("stored"))
+    if "stored_magnetic" in sols[0].books:
+        energy["stored_magnetic"] = total("stored_magnetic")
+    energy["balance_residual"] = residual("mechanical")
+    energy["electrical_residual"] = residual("electrical")
+    energy["conversion_residual"] = residual("conversion")
+    return energy

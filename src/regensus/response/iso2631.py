@@ -165,4 +165,17 @@ def wk_weighting(frequency):
        whole-body vibration - Part 1: General requirements, Annex A.
     .. [2] ISO 8041:2005, Human response to vibration - Measuring instrumentation.
     """
-    return np.abs(wk_response(frequency))
+    # the magnitude of each factor of wk_response in real arithmetic (the spectral analyses
+    # take it on every line): |a + j b|^2 = a^2 + b^2 at s = j w
+    w = 2 * np.pi * np.asarray(frequency, dtype=float)
+    w2 = w * w
+    w1, w2_, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
+
+    def quad(wn, q):  # |s^2 + (wn / q) s + wn^2|^2
+        return (wn * wn - w2) ** 2 + (wn / q) ** 2 * w2
+
+    num = w2 * w2 * w2_ ** 4 * (1 + w2 / w3 ** 2) * quad(w5, q5)
+    den = quad(w1, q1) * quad(w2_, q1) * ((1 - w2 / w4 ** 2) ** 2 + w2 / (q4 * w4) ** 2) \
+        * quad(w6, q6)
+    return np.sqrt(num / den)

@@ -270,25 +270,25 @@ class Comparison(Labelled, dict):
                 "source": (str(self["source"]), "")}
 
 
-def compare(params, measurements: Measurements, protocol=None, policy="warn",
-            speed=None) -> Comparison:
-    """Simulate every measured point (supercapacitor bench model) and compare, per quantity.
+def compare(model, measured, *, protocol=None, speed=None, policy="warn") -> Comparison:
+    """Simulate every measured point on the model's bench rig (supercapacitor load) and compare,
+    per quantity.
 
     Parameters
     ----------
-    params : Params or VehicleModel
-        The quarter car's scalar set, or a vehicle model on a rig that shakes every wheel
-        (:func:`regensus.response.bench.bench_points`; its figures are the comfort coordinate's
-        acceleration, the most loaded tire and the mean over the motors, see
-        :func:`regensus.response.bench.vehicle_figures`).
-    measurements : Measurements
-        From :func:`load_measured`.
+    model : VehicleModel, str or Params
+        The vehicle on the rig (a ``Params`` set: the paper's one-wheel bench); its figures are
+        the comfort coordinate's acceleration, the worst tire and the mean over the motors
+        (:func:`regensus.response.bench.point_figures`).
+    measured : Measurements or path
+        From :func:`load_measured`, or its file.
     protocol : Protocol, optional
         The bench's duration, window and supercapacitor (default: the paper's).
+    speed : float, optional
+        The rig driven as a sine road at this speed [m/s] (a multi-wheel model's wheels
+        otherwise move in phase).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
-    speed : float, optional
-        With a vehicle model: the rig driven as a sine road at this speed [m/s].
 
     Returns
     -------
@@ -301,53 +301,28 @@ def compare(params, measurements: Measurements, protocol=None, policy="warn",
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Sec. 5 and Fig. 8 (test against simulation).
     """
-    from ..model import VehicleModel
-    from .bench import Protocol
-    from .harmonic import harmonic_response
-    from .harvester import simulate_supercap
+    from ..model.vehicles import as_model
+    from .bench import Protocol, bench_points, point_figures
 
+    m = as_model(model)
     protocol = protocol or Protocol()
-    rows = measurements.rows
+    if not isinstance(measured, Measurements):
+        measured = load_measured(measured, protocol.amplitude)
+    rows = measured.rows
     f = np.array([r["frequency"] for r in rows])
     Z = np.array([r["amplitude"] for r in rows])
     cs = np.array([r["c_s"] for r in rows])
-    if isinstance(params, VehicleModel):
-        return _compare_vehicle(params, measurements, protocol, policy, speed, f, Z, cs)
-    if speed is not None:
-        raise RegensusInputError("a bench speed is for the vehicle models (the quarter car's "
-                                 "rig has one wheel)")
-    run = simulate_supercap(params, f, Z, cs, protocol.duration, protocol.supercap,
-                            policy=policy, inductance=protocol.coil_inductance)
-    sim = {"body_acc_rms": run.window_rms(run.body_acc, protocol.window),
-           "tire_load_rms": run.window_rms(run.tire_load, protocol.window),
-           "cap_voltage_rms": run.window_rms(run.cap_voltage, protocol.window)}
-    lin = harmonic_response(params.replace(c_s=cs), f, Z, policy=policy)
-    out_rows = []
-    for i, r in enumerate(rows):
-        out_rows.append({**r, **{f"{q}_sim": float(sim[q][i]) for q in QUANTITIES},
-                         "body_acc_rms_linear": float(lin.body_acc_rms[i]),
-                         "tire_load_rms_linear": float(lin.tire_load_rms[i])})
-    stats = {q: fit_statistics([r[q] for r in rows], sim[q]) for q in QUANTITIES}
-    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
-                       "kind": measurements.kind, "protocol": protocol.to_dict()})
-
-
-def _compare_vehicle(model, measurements, protocol, policy, speed, f, Z, cs) -> Comparison:
-    """:func:`compare` on a vehicle model's rig."""
-    from .bench import bench_points, vehicle_figures
-
-    pts = bench_points(model, f, Z, cs, protocol, policy=policy, speed=speed)
-    figs = [vehicle_figures(pts, i) for i in range(f.size)]
-    rows = measurements.rows
+    pts = bench_points(m, f, Z, cs, protocol, policy=policy, speed=speed)
+    figs = [point_figures(pts, i) for i in range(f.size)]
     out_rows = [{**r, **{f"{q}_sim": fig[q] for q in QUANTITIES},
                  "body_acc_rms_linear": fig["body_acc_rms_linear"],
                  "tire_load_rms_linear": fig["tire_load_rms_linear"]}
                 for r, fig in zip(rows, figs)]
     stats = {q: fit_statistics([r[q] for r in rows], np.array([fig[q] for fig in figs]))
              for q in QUANTITIES}
-    return Comparison({"rows": out_rows, "statistics": stats, "source": measurements.source,
-                       "kind": measurements.kind, "protocol": protocol.to_dict(),
-                       "model": model.name, "speed": speed})
+    return Comparison({"rows": out_rows, "statistics": stats, "source": measured.source,
+                       "kind": measured.kind, "protocol": protocol.to_dict(),
+                       "model": m.name, "speed": speed})
 
 
 def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:

@@ -3,8 +3,8 @@
 Each wheel sees the profile at its own position (the front-rear delay of the half and full
 cars) and on its own track (the left and right tracks of the full car). The vehicle model's
 state space is discretised exactly for road heights linear within each step
-(:func:`regensus.response.timedomain_vehicle.simulate_inputs`, with energy books exact for the held
-road), and the trip's figures follow: energy per element and harvested, mean and peak motor
+(:func:`regensus.response.timedomain.hold.hold`, with energy books exact for the held road), and
+the trip's figures follow: energy per element and harvested, mean and peak motor
 power, RMS and ``W_k``-weighted comfort acceleration, VDV and crest factor (ISO 2631-1),
 tire-load extremes and the time the wheels are off the road, stroke extremes.
 """
@@ -86,7 +86,7 @@ class Trip(Labelled):
     speed: np.ndarray  #: [m/s]
     road: np.ndarray  #: road height under each wheel (n_t, n_inputs) [m]
     power: dict  #: element -> instantaneous power (n_t,) [W]
-    comfort: np.ndarray  #: acceleration at the comfort DOF [m/s^2]
+    comfort: np.ndarray  #: acceleration at the comfort DOF (equations of motion) [m/s^2]
     comfort_weighted: np.ndarray  #: its W_k-weighted value [m/s^2]
     tire_load: dict  #: tire -> spring load k_t (z_t - z_g) (n_t,) [N]
     tire_force: dict  #: tire -> dynamic force, spring and damping (n_t,) [N]
@@ -143,7 +143,7 @@ class Trip(Labelled):
                            "force_max": float(force.max()), "static_load": static,
                            "lift_off_time": float(np.sum(off) * dt),
                            "lift_off": bool(off.any())}
-        balance = self.energy["residual"] / max(abs(self.energy["e_in"]), 1e-300)
+        balance = self.energy["balance_residual"] / max(abs(self.energy["e_in"]), 1e-300)
         return {
             "model": self.model.name, "source": self.source, "notes": list(self.notes),
             "duration": self.duration, "distance": float(self.position[-1] - self.position[0]),
@@ -156,8 +156,8 @@ class Trip(Labelled):
             "peak_motor_power": float(pm.max()),
             "mean_load_power": e_load / self.duration,
             "comfort_dof": self.model.comfort_dof,
-            "comfort_rms": float(np.sqrt(np.mean(self.comfort ** 2))),
-            "comfort_wk_rms": float(np.sqrt(np.mean(self.comfort_weighted ** 2))),
+            "body_acc_rms": float(np.sqrt(np.mean(self.comfort ** 2))),
+            "body_acc_wk_rms": float(np.sqrt(np.mean(self.comfort_weighted ** 2))),
             "vdv": vdv(self.comfort_weighted, fs), "crest_factor": cf,
             "vdv_recommended": bool(np.isfinite(cf) and cf > CREST_FACTOR_VDV),
             "tires": tires,
@@ -169,7 +169,7 @@ class Trip(Labelled):
                       "energy_motor": "J", "energy_motor_wh": "Wh", "harvested": "J",
                       "energy_load": "J", "energy_load_wh": "Wh", "mean_motor_power": "W",
                       "peak_motor_power": "W", "mean_load_power": "W",
-                      "comfort_rms": "m/s^2", "comfort_wk_rms": "m/s^2", "vdv": "m/s^1.75",
+                      "body_acc_rms": "m/s^2", "body_acc_wk_rms": "m/s^2", "vdv": "m/s^1.75",
                       "crest_factor": "1", "load_min": "N", "load_max": "N",
                       "force_max": "N", "static_load": "N", "lift_off_time": "s",
                       "strokes": "m", "c_t": "N·s/m", "c_t_frequency": "Hz",
@@ -179,6 +179,45 @@ class Trip(Labelled):
     def to_dict(self) -> dict:
         """The trip's figures (:meth:`summary`)."""
         return self.summary()
+
+    def means(self) -> dict:
+        """The trip in a random road's figures (the glossary's names): the mean powers over it
+        [W] (the totals of the paper's symbols), ``eta``, the RMS and W_k-weighted comfort
+        acceleration [m/s^2], the worst tire's RMS load and force [N] and their ratio to its
+        static load, the share of the time a wheel is off the road (as
+        ``lift_off_probability``), the largest RMS stroke [m] and the VDV [m/s^1.75].
+
+        Returns
+        -------
+        dict
+        """
+        from ..model.motor import electric_share, load_share
+
+        T = self.duration
+        e = self.energy
+        v = self.model.values
+
+        def rms(y):
+            return float(np.sqrt(np.mean(np.asarray(y) ** 2)))
+
+        motors = self.model.motors()
+        el = [e[m.name] * float(electric_share(v[m.keys["k_e"]], v[m.keys["k_f"]]))
+              for m in motors]
+        ld = [x * float(load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]))
+              for x, m in zip(el, motors)]
+        s = self.summary()
+        total = e["e_cs"] + e["e_ct"] + e["e_out"]
+        return {"p_cs": e["e_cs"] / T, "p_ct": e["e_ct"] / T, "p_out": e["e_out"] / T,
+                "p_electric": sum(el) / T, "p_load": sum(ld) / T,
+                "p_coil": (sum(el) - sum(ld)) / T, "p_in": e["e_in"] / T,
+                "eta": e["e_out"] / total if total > 0 else float("nan"),
+                "body_acc_rms": s["body_acc_rms"], "body_acc_wk_rms": s["body_acc_wk_rms"],
+                "tire_load_rms": max(rms(x) for x in self.tire_load.values()),
+                "tire_load_ratio": max(rms(x) / self.static_load[k]
+                                       for k, x in self.tire_load.items()),
+                "tire_force_rms": max(rms(x) for x in self.tire_force.values()),
+                "lift_off_probability": max(t["lift_off_time"] for t in s["tires"].values()) / T,
+                "stroke_rms": max(rms(x) for x in self.stroke.values()), "vdv": s["vdv"]}
 
     def to_xarray(self):
         """The trip's histories as an ``xarray.Dataset`` along ``time``.
@@ -236,7 +275,7 @@ class Trip(Labelled):
         return trip_figure(self, ax=ax)
 
 
-#: the rules of :func:`drive`'s ``c_t_at``
+#: the rules of :func:`drive`'s ``ct_at``
 CT_RULES = ("wheel-hop", "dominant")
 
 
@@ -256,16 +295,17 @@ def _ct_frequency(model, rule, t, z_front, policy):
     return float(check_range(rule, "c_t frequency", "Hz", FREQUENCY))
 
 
-def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel-hop",
+def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="wheel-hop",
           policy: str = "warn") -> Trip:
     """Drive a vehicle model along a road profile.
 
     Parameters
     ----------
-    model : VehicleModel
-        Scalar parameters (``regensus.model.model("quarter")`` for the paper's car).
-    profile : RoadProfile
-        The road; each wheel is on the track nearest its lateral position.
+    model : VehicleModel, str or Params
+        The vehicle (scalar parameters).
+    profile : RoadProfile or path
+        The road (or its OpenCRG or CSV file, :func:`regensus.roads.profiles.read_road`); each
+        wheel is on the track nearest its lateral position.
     speed : float, optional
         Constant speed [m/s].
     speed_trace : (time, speed), optional
@@ -273,7 +313,7 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
         trip ends when the trace ends or the front wheels reach the end of the road.
     events : sequence of Bump
         Bumps and potholes placed on the road (:mod:`regensus.roads.events`).
-    c_t_at : "wheel-hop", "dominant" or float
+    ct_at : "wheel-hop", "dominant" or float
         Where the tires' damping law ``c_t = alpha f^beta`` is held: at the model's wheel-hop
         frequency (its highest mode, where the tires' relative motion and dissipation
         concentrate on a rough road; the default), at the dominant frequency of the road
@@ -301,11 +341,17 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
        Autom. Control 23 (1978) 395-404.
     """
     from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_range
-    from ..model.general import static_wheel_load
+    from ..model.loaded import loaded_mechanics
+    from ..model.solve import static_wheel_load
+    from ..model.vehicles import as_model
     from ..roads.events import place_events
+    from ..roads.profiles import RoadProfile, read_road
     from .iso2631 import weighted_acceleration
-    from .timedomain_vehicle import simulate_inputs
+    from .timedomain.hold import hold
 
+    model = as_model(model)
+    if not isinstance(profile, RoadProfile):
+        profile = read_road(profile)
     if (speed is None) == (speed_trace is None):
         raise RegensusInputError("drive: give a constant speed or a speed trace, one of them")
     notes = list(profile.notes)
@@ -357,13 +403,13 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
     lateral = np.zeros(len(model.inputs)) if model.input_lateral is None else \
         np.array([float(np.asarray(p)) for p in model.input_lateral(vals)])
     u = np.stack([profile.height(x - b, lat) for b, lat in zip(behind, lateral)], axis=1)
-    c_t_frequency = _ct_frequency(model, c_t_at, t, u[:, 0], policy)
-    sim = simulate_inputs(model, t, u, c_t_frequency, policy, piecewise_linear=True)
+    c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)
+    sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
     G, H = model.stacked()
     k, c = model.coefficients(c_t_frequency, policy)
     k = np.broadcast_to(k, (len(model.elements),))
     c = np.broadcast_to(c, (len(model.elements),))
-    u_dot = np.gradient(u, t, axis=0)
+    u_dot = sim.u_dot
     delta = sim.q @ G.T - u @ H.T
     rate = sim.q_dot @ G.T - u_dot @ H.T
     power, tire_load, tire_force, stroke = {}, {}, {}, {}
@@ -376,7 +422,13 @@ def drive(model, profile, speed=None, speed_trace=None, events=(), c_t_at="wheel
         if e.kind == "spring" and e.suspension != "seat":
             stroke[e.suspension or "quarter"] = delta[:, i]
     harvested = {k: sim.energy[k] * float(share) for k, share in model.load_shares().items()}
-    comfort = sim.acceleration(model.comfort_dof)
+    # the comfort acceleration from the equations of motion, the motors as their c_eq
+    mech = loaded_mechanics(model, frequency=c_t_frequency, policy=policy)
+    v_m = np.einsum("mn,tn->tm", mech.G_m[0], sim.q_dot)
+    ceq = np.array([model.coefficient(e)[1] for e in model.motors()], float)
+    acc = mech.acceleration(sim.q[None], sim.q_dot[None], u[None], u_dot[None],
+                            (v_m * ceq)[None])[0]
+    comfort = acc[:, model.dofs.index(model.comfort_dof)]
     return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, comfort=comfort,
                 comfort_weighted=weighted_acceleration(comfort, 1.0 / dt),
                 tire_load=tire_load, tire_force=tire_force, stroke=stroke,

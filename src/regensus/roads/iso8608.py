@@ -195,6 +195,7 @@ class Realisation:
     t: np.ndarray  #: [s]
     seed: int
     random_amplitudes: bool
+    speed: float | None = None  #: the speed it was realised at [m/s]
 
 
 def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=DEFAULT_BAND,
@@ -255,4 +256,4 @@ def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=D
         Z = Z * np.sqrt(-np.log(1 - rng.random(f.size)))  # Rayleigh, E[Z^2] unchanged
     phase = rng.uniform(0, 2 * np.pi, f.size)
     t = np.arange(int(round(duration * sample_rate))) / sample_rate
-    return Realisation(f, Z, phase, t, seed, random_amplitudes)
+    return Realisation(f, Z, phase, t, seed, random_amplitudes, float(speed))

@@ -24,7 +24,7 @@ from ..io.limits import check_count, check_range
 
 __all__ = [
     "RoadProfile",
-    "load_profile",
+    "read_road",
     "read_crg",
     "read_profile_csv",
     "write_crg",
@@ -361,12 +361,13 @@ def write_crg(profile: RoadProfile, path, fmt: str = "KRBI", comment=()) -> Path
     return Path(path)
 
 
-def load_profile(path, lateral=None, track_width: float = 1.5) -> RoadProfile:
-    """A road profile from a ``.crg`` or ``.csv`` file.
+def read_road(path, *, lateral=None, track_width: float = 1.5) -> RoadProfile:
+    """A road profile from a ``.crg`` (OpenCRG, through pycrg) or ``.csv`` file.
 
     Parameters
     ----------
     path : str or path-like
+        The file (``regensus formats profile``).
     lateral : sequence of float, optional
         Wheel-path offsets for a CRG file [m] (default: ``±track_width/2``).
     track_width : float
@@ -375,6 +376,10 @@ def load_profile(path, lateral=None, track_width: float = 1.5) -> RoadProfile:
     Returns
     -------
     RoadProfile
+
+    References
+    ----------
+    .. [1] ASAM OpenCRG 1.2: Curved Regular Grid road surface description.
     """
     suffix = Path(path).suffix.lower()
     if suffix == ".crg":

@@ -38,8 +38,9 @@ from pathlib import Path
 import numpy as np
 
 from ...io.errors import RegensusInputError
+from ...io.limits import check_keys
 
-__all__ = ["Spec", "load_spec", "spec_from_dict", "only_keys", "SAMPLING", "MAX_POINTS"]
+__all__ = ["Spec", "load_spec", "spec_from_dict", "SAMPLING", "MAX_POINTS"]
 
 #: the sampling methods
 SAMPLING = ("grid", "lhs", "sobol")
@@ -122,21 +123,6 @@ class Spec:
                                seed=np.random.default_rng(self.seed))
 
 
-def only_keys(table: dict, allowed, where: str) -> None:
-    """Refuse a key of ``table`` that is not ``allowed``, naming the allowed ones.
-
-    Parameters
-    ----------
-    table : dict
-    allowed : sequence of str
-    where : str
-        How the error names the table.
-    """
-    bad = sorted(set(table) - set(allowed))
-    if bad:
-        raise RegensusInputError(f"{where}: unknown key {bad[0]!r}; keys: {', '.join(allowed)}")
-
-
 def _number(value, where, unit):
     from ...io.limits import toml_number
 
@@ -173,27 +159,35 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     m = doc.get("model", {}) or {}
     if not isinstance(m, dict):
         raise RegensusInputError("spec: [model] is a table")
-    only_keys(m, ("name", "preset", "set"), "spec [model]")
+    check_keys(m, ("name", "preset", "set"), "spec [model]")
     name = m.get("name", "quarter")
     if name not in model_names():
         raise RegensusInputError(f"spec [model] name = {name!r}: one of "
                                  f"{', '.join(model_names())}")
-    changes = {}
-    for k, v in (m.get("set") or {}).items():
-        changes[k] = _number(v, f"spec [model.set] {k}", field_of(k).unit)
-    try:
-        from ...model import model
+    from ...model import model
 
-        base = model(name, preset=m.get("preset"), **changes)
-    except TypeError as exc:
-        raise RegensusInputError(f"spec [model]: {exc}") from None
+    if m.get("preset") is not None and not isinstance(m.get("preset"), str):
+        raise RegensusInputError("spec [model] preset = \"NAME\": a preset's name")
+    base = model(name, preset=m.get("preset"))
+    sets = m.get("set") or {}
+    if not isinstance(sets, dict):
+        raise RegensusInputError("spec [model.set]: a table of parameter = value")
+    changes = {}
+    for k, v in sets.items():
+        keys = base.keys_of(k)  # a parameter of the model (or a shorthand), or refused
+        changes[k] = _number(v, f"spec [model.set] {k}", field_of(keys[0]).unit)
+    base = base.replace(**changes)
     space = {}
     if not doc["space"]:
         raise RegensusInputError("spec [space]: no design parameter")
     for k, v in doc["space"].items():
         if k not in base.values:
-            raise RegensusInputError(f"spec [space]: unknown parameter {k!r} of the {name} "
-                                     f"model; parameters: {', '.join(base.values)}")
+            from ...io.limits import unknown
+
+            raise unknown("parameter", k, list(base.values), f"spec [space] ({name} model)")
+        if k in changes:
+            raise RegensusInputError(f"spec: {k} is both set ([model.set]) and explored "
+                                     "([space]); give it in one of them")
         unit = base.fields()[k].unit
         where = f"spec [space] {k}"
         if isinstance(v, dict):
@@ -218,7 +212,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
         else:
             raise RegensusInputError(f"{where}: give [low, high] or {{values = [...]}} [{unit}]")
     s = doc["sampling"]
-    only_keys(s, ("method", "samples", "seed"), "spec [sampling]")
+    check_keys(s, ("method", "samples", "seed"), "spec [sampling]")
     method = s.get("method", "lhs")
     if method not in SAMPLING:
         raise RegensusInputError(f"spec [sampling] method = {method!r}: one of "
@@ -252,7 +246,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     if len(set(keep)) != len(keep):
         raise RegensusInputError("spec [outputs]: an output is named twice")
     r = doc.get("run", {}) or {}
-    only_keys(r, ("chunk",), "spec [run]")
+    check_keys(r, ("chunk",), "spec [run]")
     chunk = r.get("chunk")
     if chunk is not None:
         if isinstance(chunk, bool) or not isinstance(chunk, int):

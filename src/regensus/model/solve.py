@@ -1,4 +1,5 @@
-"""The general harmonic solver of any vehicle model.
+"""The general harmonic solver of any vehicle model (the quarter car's fast path, its closed
+form, is :mod:`regensus.model.quarter`'s, which chooses between the two).
 
 For road inputs ``u_j = Re{U_j e^{j w t}}`` the steady state is the batched complex solve
 
@@ -18,19 +19,21 @@ distance behind the front axle over the speed): ``U_j = Z e^{-j w tau_j}``. The 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.labelled import Labelled
-from ..io.limits import AMPLITUDE, SPEED, check_range
+from ..io.limits import SPEED, check_range
 from .tire import check_frequency
 from .vehicles import VehicleModel
 
 __all__ = [
-    "harmonic_general",
-    "GeneralResponse",
+    "general_harmonic",
+    "HarmonicSolution",
     "transfer",
     "static_transfer",
     "wheel_delays",
@@ -39,219 +42,87 @@ __all__ = [
 
 
 
-@dataclass(repr=False)
-class GeneralResponse(Labelled):
-    """Steady response of a vehicle model to a harmonic road; every array broadcasts over the
-    frequency and parameter grid.
+@dataclass(eq=False)
+class HarmonicSolution:
+    """A harmonic solve of a vehicle model over a grid, before the response floor names its
+    outputs (:class:`regensus.response.harmonic.HarmonicResponse`); every array broadcasts
+    over the grid of frequencies and parameters.
 
-    Amplitudes are peaks; powers are means [W].
+    Amplitudes are peaks [SI]; powers are means [W]. What a path computes directly sits in
+    ``known`` (the closed form's tire load, say); the rest follows on demand from the complex
+    DOF amplitudes ``X``, themselves computed on demand by ``solve_dofs`` where the path did
+    not need them.
     """
 
     model: VehicleModel
     frequency: np.ndarray  #: [Hz]
     amplitude: np.ndarray  #: road amplitude Z [m]
-    X: np.ndarray  #: complex DOF amplitudes, last axis the DOFs [m or rad]
-    delta: dict  #: element name -> complex relative coordinate [m]
-    power: dict  #: element name -> mean power [W]
-    road_power: dict  #: input name -> mean power the road delivers there [W]
-    c_t: dict = field(default_factory=dict)  #: tire name -> tire damping [N·s/m]
+    U: np.ndarray  #: complex road amplitude at each input (..., n_in) [m]
+    power: dict  #: dissipative element -> mean power [W]
+    road_power: dict  #: input -> mean power the road delivers there [W]
+    c_t: dict  #: tire -> tire damping [N·s/m]
+    method: str  #: "closed form" or "general"
+    solve_dofs: Callable = None  #: () -> X, the complex DOF amplitudes (..., n_dof)
+    known: dict = field(default_factory=dict)  #: (quantity, label) -> amplitude
+    eta: Any = None  #: the path's own eta [1], or None (computed from the powers)
 
     @property
     def omega(self):
         return 2 * np.pi * np.asarray(self.frequency)
 
+    @cached_property
+    def X(self):
+        """Complex DOF amplitudes, last axis the DOFs [m or rad]."""
+        return self.solve_dofs()
+
+    def delta(self, name: str):
+        """Complex relative coordinate of an element, ``G X - H U`` [m]."""
+        cache = self.__dict__.setdefault("_delta", {})
+        if name not in cache:
+            i = _index(self.model, name)
+            G, H = self.model.stacked()
+            g = G[..., i, :]
+            cache[name] = np.einsum("...n,...n->...", g, self.X) - self.U @ H[i]
+        return cache[name]
+
+    def _get(self, quantity, label, compute):
+        key = (quantity, label)
+        if key not in self.known:
+            self.known[key] = compute()
+        return self.known[key]
+
     def displacement(self, dof: str):
         """Amplitude of a coordinate [m or rad]."""
-        return np.abs(self.X[..., self.model.dofs.index(dof)])
-
-    def velocity(self, dof: str):
-        """Velocity amplitude [m/s or rad/s]."""
-        return self.omega * self.displacement(dof)
+        return self._get("displacement", dof, lambda: np.abs(
+            self.X[..., self.model.dofs.index(dof)]))
 
     def acceleration(self, dof: str):
-        """Acceleration amplitude [m/s^2 or rad/s^2]."""
-        return self.omega ** 2 * self.displacement(dof)
-
-    def _kind(self, kind):
-        return [e for e in self.model.elements if e.kind == kind]
-
-    def total(self, kind: str):
-        """Summed mean power of every element of a kind [W]."""
-        parts = [self.power[e.name] for e in self._kind(kind)]
-        return sum(parts) if parts else np.zeros(np.shape(self.frequency))
-
-    @property
-    def p_motor(self):
-        """Mechanical power taken by all motors [W]."""
-        return self.total("motor")
-
-    @property
-    def p_damper(self):
-        """Power dissipated in all hydraulic dampers [W] (the seat's included)."""
-        return self.total("damper")
-
-    @property
-    def p_tire(self):
-        """Power dissipated in all tires' damping [W]."""
-        return self.total("tire")
-
-    @property
-    def p_in(self):
-        """Power the road delivers to the vehicle [W]."""
-        return sum(self.road_power.values())
-
-    @property
-    def eta(self):
-        """The vehicle's energy efficiency, motors over all dissipation [1] (Eq. 3.6)."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return self.p_motor / (self.p_motor + self.p_damper + self.p_tire)
+        """Acceleration amplitude of a coordinate [m/s^2 or rad/s^2]."""
+        return self._get("acceleration", dof, lambda: self.omega ** 2 * self.displacement(dof))
 
     def tire_load(self, tire: str):
         """Dynamic load amplitude of a tire's spring, ``k_t |delta|`` [N]."""
-        e = _element(self.model, tire)
-        k, _ = self.model.coefficient(e, self.frequency)
-        return np.asarray(k) * np.abs(self.delta[tire])
+        e = self.model.elements[_index(self.model, tire)]
+        return self._get("tire_load", tire, lambda: np.asarray(
+            self.model.values[e.keys["k"]]) * np.abs(self.delta(tire)))
 
     def tire_force(self, tire: str):
-        """Total dynamic tire force amplitude ``|k_t + j w c_t| |delta|`` [N]."""
-        e = _element(self.model, tire)
-        k = np.asarray(self.model.coefficient(e, self.frequency)[0])
-        return np.abs(k + 1j * self.omega * self.c_t[tire]) * np.abs(self.delta[tire])
+        """Dynamic tire force amplitude ``|k_t + j w c_t| |delta|`` [N]."""
+        e = self.model.elements[_index(self.model, tire)]
+        return self._get("tire_force", tire, lambda: np.abs(
+            np.asarray(self.model.values[e.keys["k"]]) + 1j * self.omega * self.c_t[tire])
+            * np.abs(self.delta(tire)))
 
     def stroke(self, suspension: str = ""):
-        """Suspension stroke amplitude [m] (``""`` for the quarter car)."""
+        """Suspension stroke amplitude [m] (``""``: the quarter car's)."""
         name = "spring" + (f"_{suspension}" if suspension else "")
-        return np.abs(self.delta[name])
-
-    def quarter_metrics(self) -> dict:
-        """For the quarter car, the closed form's outputs (``harmonic.KERNEL_KEYS``)."""
-        if self.model.name != "quarter":
-            raise RegensusInputError("quarter_metrics is for the quarter car")
-        return {"eta": self.eta, "p_cs": self.power["damper"], "p_ct": self.power["tire"],
-                "p_out": self.power["motor"], "p_in": self.p_in,
-                "body_acc_peak": self.acceleration("z_s"),
-                "tire_load_peak": self.tire_load("tire"),
-                "tire_force_peak": self.tire_force("tire"), "stroke_peak": self.stroke()}
-
-    ROWS = "eta"
-
-    def to_xarray(self):
-        """The response as an ``xarray.Dataset``.
-
-        The grid's axes are named after the inputs that vary along them (``frequency``, a
-        swept parameter such as ``c_s_front``); per-element, per-DOF, per-tire and
-        per-suspension quantities add an ``element``, ``dof``, ``tire`` or ``suspension`` axis.
-
-        Returns
-        -------
-        xarray.Dataset
-            Units and long names in each variable's ``attrs``.
-        """
-        from ..io.labelled import broadcast_axes, dataset, stack, var
-
-        m = self.model
-        shape = tuple(np.shape(self.X)[:-1])
-        shape = np.broadcast_shapes(shape, np.shape(self.frequency), np.shape(self.amplitude))
-        fields = m.fields()
-        inputs = {"frequency": (self.frequency, "Hz", "excitation frequency"),
-                  "amplitude": (self.amplitude, "m", "road amplitude Z")}
-        for k, v in m.values.items():
-            if np.ndim(v):
-                inputs[k] = (v, fields[k].unit, fields[k].description)
-        dims, coords = broadcast_axes(shape, inputs)
-        dofs = list(m.dofs)
-        coords["dof"] = var(("dof",), dofs)
-        coords["dof_unit"] = var(("dof",), list(m.dof_units))
-        disp = np.broadcast_to(np.abs(self.X), shape + (len(dofs),))
-        w = np.asarray(self.omega).reshape(np.shape(self.omega) + (1,))
-        variables = {
-            "displacement": var(dims + ("dof",), disp, "m or rad (dof_unit)",
-                                "displacement amplitude"),
-            "acceleration": var(dims + ("dof",), np.broadcast_to(w ** 2 * disp, disp.shape),
-                                "m/s^2 or rad/s^2 (dof_unit)", "acceleration amplitude"),
-        }
-        groups = {
-            "power": ("element", {e.name: self.power[e.name] for e in m.elements
-                                  if e.kind != "spring"}, "W", "mean power of the element"),
-            "road_power": ("wheel", self.road_power, "W", "mean power from the road"),
-            "tire_load": ("tire", {t.name: self.tire_load(t.name) for t in m.tires()}, "N",
-                          "tire dynamic load amplitude"),
-            "tire_force": ("tire", {t.name: self.tire_force(t.name) for t in m.tires()}, "N",
-                           "dynamic tire force amplitude (spring and damping)"),
-            "stroke": ("suspension", {e.suspension or "quarter": self.stroke(e.suspension)
-                                      for e in m.elements
-                                      if e.kind == "spring" and e.suspension != "seat"},
-                       "m", "suspension stroke amplitude"),
-        }
-        for name, (axis, per, unit, long_name) in groups.items():
-            labels, values = stack(per, shape)
-            coords.setdefault(axis, var((axis,), labels))
-            variables[name] = var(dims + (axis,), values, unit, long_name)
-        for name, unit, long_name in (
-                ("p_motor", "W", "mean power of all motors"),
-                ("p_damper", "W", "mean power of all hydraulic dampers"),
-                ("p_tire", "W", "mean power of all tires' damping"),
-                ("p_in", "W", "mean power from the road"),
-                ("eta", "1", "energy efficiency: motors over all dissipation")):
-            variables[name] = var(dims, np.broadcast_to(getattr(self, name), shape), unit,
-                                  long_name)
-        variables["comfort_acceleration"] = var(
-            dims, np.broadcast_to(self.acceleration(m.comfort_dof), shape), "m/s^2",
-            f"acceleration amplitude at the comfort DOF {m.comfort_dof}")
-        return dataset(variables, coords, {
-            "title": f"regensus harmonic response of the {m.name} model",
-            "model": m.name, "preset": m.preset,
-            "parameters": {k: v for k, v in m.values.items()}})
-
-    def plot(self, ax=None):
-        """``eta`` and the motors' power against frequency (see
-        :func:`regensus.output.plots.harmonic_figure`).
-
-        Returns
-        -------
-        matplotlib.figure.Figure
-        """
-        from ..output.plots import harmonic_figure
-
-        return harmonic_figure(self, ax=ax)
-
-    def headline(self) -> dict:
-        return {"model": (self.model.name, ""),
-                "frequency": (np.asarray(self.frequency), "Hz"),
-                "eta": (np.asarray(self.eta), "1"), "p_motor": (np.asarray(self.p_motor), "W")}
-
-    def to_dict(self) -> dict:
-        """Named results: per element power, per DOF amplitudes, per tire loads, totals."""
-        def plain(x):
-            x = np.asarray(x)
-            return x.item() if x.ndim == 0 else x.tolist()
-
-        m = self.model
-        out = {"model": m.name, "frequency": plain(self.frequency),
-               "amplitude": plain(self.amplitude),
-               "power": {k: plain(v) for k, v in self.power.items()},
-               "road_power": {k: plain(v) for k, v in self.road_power.items()},
-               "displacement": {d: plain(self.displacement(d)) for d in m.dofs},
-               "acceleration": {d: plain(self.acceleration(d)) for d in m.dofs},
-               "tire_load": {t.name: plain(self.tire_load(t.name)) for t in m.tires()},
-               "tire_force": {t.name: plain(self.tire_force(t.name)) for t in m.tires()},
-               "stroke": {e.suspension or "": plain(self.stroke(e.suspension))
-                          for e in m.elements if e.kind == "spring" and e.suspension != "seat"},
-               "p_motor": plain(self.p_motor), "p_damper": plain(self.p_damper),
-               "p_tire": plain(self.p_tire), "p_in": plain(self.p_in), "eta": plain(self.eta),
-               "comfort_acceleration": plain(self.acceleration(m.comfort_dof))}
-        out["units"] = {"frequency": "Hz", "amplitude": "m", "power": "W", "road_power": "W",
-                        "displacement": "m or rad", "acceleration": "m/s^2 or rad/s^2",
-                        "tire_load": "N", "tire_force": "N", "stroke": "m", "p_motor": "W",
-                        "p_damper": "W", "p_tire": "W", "p_in": "W", "eta": "1",
-                        "comfort_acceleration": "m/s^2"}
-        return out
+        return self._get("stroke", suspension, lambda: np.abs(self.delta(name)))
 
 
-def _element(model, name):
-    for e in model.elements:
+def _index(model, name):
+    for i, e in enumerate(model.elements):
         if e.name == name:
-            return e
+            return i
     raise RegensusInputError(f"model {model.name!r} has no element {name!r}")
 
 
@@ -343,37 +214,32 @@ def static_transfer(model: VehicleModel):
     return np.linalg.solve(mats["K"], mats["K_u"])
 
 
-def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None,
-                     policy: str = "warn", delays=None) -> GeneralResponse:
-    """Steady response of any vehicle model to a harmonic road wave.
+def general_harmonic(model: VehicleModel, frequency, amplitude, delays,
+                     policy: str = "warn") -> HarmonicSolution:
+    """Steady response of any vehicle model to a harmonic road wave, by the general solve.
 
     Parameters
     ----------
     model : VehicleModel
         The vehicle (any parameter may be an array).
     frequency : numeric
-        Excitation frequency [Hz], an array broadcasts with the parameters.
+        Excitation frequency [Hz], checked; an array broadcasts with the parameters.
     amplitude : numeric
-        Road amplitude ``Z`` [m].
-    speed : numeric, optional
-        Vehicle speed [m/s]; required when the wheels meet the road at different times (half
-        and full cars): wheel ``j`` sees ``Z e^{-j w tau_j}``.
+        Road amplitude ``Z`` [m], checked.
+    delays : array_like
+        Each road input's delay [s] (:func:`wheel_delays`).
     policy : {"warn", "error", "clamp"}
         Tire-law policy outside its fitted band.
-    delays : array_like, optional
-        Each road input's delay [s] in place of the speed's, e.g. zeros for a shaker rig that
-        drives every wheel in phase.
 
     Returns
     -------
-    GeneralResponse
-        Every element's mean power, each DOF's amplitudes, each tire's load, the road power per
-        wheel and the vehicle's totals.
+    HarmonicSolution
+        Every element's mean power, the road power per wheel and the DOF amplitudes.
 
     Notes
     -----
-    One batched complex solve per grid point (see the module docstring). The quarter car's
-    closed form (:func:`regensus.harmonic_response`) agrees to 1e-10 (tested).
+    One batched complex solve per grid point (see the module docstring): ``U_j = Z e^{-j w
+    tau_j}``, ``(K - w^2 M + j w C(f)) X = (K_u + j w C_u(f)) U``.
 
     References
     ----------
@@ -381,11 +247,10 @@ def harmonic_general(model: VehicleModel, frequency, amplitude=0.015, speed=None
     .. [2] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Eq. (3.5)-(3.6), generalised to every element.
     """
-    f = np.asarray(check_frequency(frequency), dtype=float)
-    Z = np.asarray(check_range(amplitude, "amplitude", "m", AMPLITUDE), dtype=float)
-    delays = wheel_delays(model, speed) if delays is None else np.asarray(delays, float)
+    f = np.asarray(frequency, dtype=float)
+    Z = np.asarray(amplitude, dtype=float)
     w = 2 * np.pi * f
-    U = Z[..., None] * np.exp(-1j * w[..., None] * delays)  # (..., n_in)
+    U = Z[..., None] * np.exp(-1j * w[..., None] * np.asarray(delays, float))  # (..., n_in)
     k, c = model.coefficients(f, policy)
     X = _compiled_solve(model, k, c, w, U[..., None])
     X = _numpy_solve(model, f, U, policy) if X is None else X[..., 0]
@@ -441,10 +306,10 @@ def _numpy_solve(model, f, U, policy):
                            np.broadcast_to(rhs, shape)[..., None])[..., 0]
 
 
-def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
-    """Every element's relative coordinate and power, and the road's power per wheel; the
-    elements that share a connection (a suspension's spring, damper and motor) share one
-    relative coordinate, computed once."""
+def _response(model, f, Z, w, U, X, k, c) -> HarmonicSolution:
+    """Every dissipative element's power, and the road's power per wheel; the elements that
+    share a connection (a suspension's spring, damper and motor) share one relative
+    coordinate, computed once."""
     G, H = model.stacked()
     if G.ndim == 2:  # scalar geometry: one matrix product per distinct connection
         rows, group = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
@@ -463,7 +328,8 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
     for i, e in enumerate(model.elements):
         d = d_u[..., group[i]]
         delta[e.name] = d
-        power[e.name] = P[..., i]
+        if e.kind != "spring":  # a spring stores energy and dissipates none
+            power[e.name] = P[..., i]
         if e.kind == "tire":
             c_t[e.name] = c[..., i]
             j = int(np.argmax(H[i]))
@@ -472,8 +338,10 @@ def _response(model, f, Z, w, U, X, k, c) -> GeneralResponse:
             s_ = d * np.conj(U[..., j])
             road[model.inputs[j]] = road.get(model.inputs[j], 0.0) - 0.5 * w * (
                 k[..., i] * s_.imag + w * c[..., i] * s_.real)
-    return GeneralResponse(model=model, frequency=f, amplitude=Z, X=X, delta=delta,
-                           power=power, road_power=road, c_t=c_t)
+    sol = HarmonicSolution(model=model, frequency=f, amplitude=Z, U=U, power=power,
+                           road_power=road, c_t=c_t, method="general", solve_dofs=lambda: X)
+    sol.__dict__["_delta"] = delta
+    return sol
 
 
 def wheel_delays(model, speed):

@@ -1,0 +1,255 @@
+"""Time histories of any model on a road: ``simulate``.
+
+- **Sine segments** (``sine:F:Z:T,...``): each with the tire law at its own frequency, the
+  state carried across the joins. A model with one road input (the quarter car, with or
+  without a seat) solves them exactly: steady harmonic plus free response, no discretisation
+  at all (:mod:`~regensus.response.timedomain.exact`, the model's fast path); the others, or
+  ``solver="general"``, by the first-order hold of the sampled road, whose error against the
+  sine is of order ``(2 pi f dt)^2 / 12``.
+- **A sampled road** (a sweep, a bump, a CSV): the first-order hold, exact for the road linear
+  between its samples (:mod:`~regensus.response.timedomain.hold`), the tires' damping held by a
+  stated rule.
+- **A road made of sines** (an ISO 8608 realisation): every line's steady response summed
+  (:mod:`~regensus.response.timedomain.multisine`), exact at every sample.
+- **A supercapacitor** behind every motor's rectifier: the nonlinear circuit integrated with
+  the model's mechanics (:mod:`regensus.response.harvester`).
+
+The motors work into their loads ``R_L`` (as their ``c_eq``, or through their coil currents
+with an inductance). Each wheel meets the road after its delay at the vehicle's speed. Every
+run keeps energy books: exact for the linear paths, to the solver's tolerance for the
+supercapacitor's.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ...io.errors import RegensusInputError
+from ...io.limits import check_inductance, check_range
+from ...model.vehicles import as_model
+from ...roads.iso8608 import Realisation
+from ...roads.signals import SampledRoad, SineSegment, load_road_csv, parse_road
+from .result import Simulation
+from .roads import WheelRoads, check_ct_rule, ct_rule
+from .summary import segment_figures
+
+__all__ = ["simulate", "Simulation", "check_ct_rule"]
+
+
+def _road(road, dt):
+    if isinstance(road, (SampledRoad, Realisation)):
+        return road
+    if isinstance(road, Path):
+        return load_road_csv(road)
+    if isinstance(road, str):
+        return parse_road(road, dt)
+    if isinstance(road, SineSegment):
+        return [road]
+    if isinstance(road, (list, tuple)) and road and all(isinstance(s, SineSegment)
+                                                         for s in road):
+        return list(road)
+    raise RegensusInputError(f"road {road!r:.60}: give a road spec (sine:F:Z:T,...), a list "
+                             "of SineSegment, a SampledRoad, a Realisation or a CSV Path")
+
+
+def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
+             dt: float = 1e-3, ct_at="dominant", window: float = 0.5, rtol: float = 1e-7,
+             solver: str = "auto", policy: str = "warn", progress: bool = False) -> Simulation:
+    """A model's time history on a road, with exact energy books.
+
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+        The vehicle (scalar parameters).
+    road : str, list of SineSegment, SampledRoad, Realisation or Path
+        The road under the front wheels: a spec (``sine:F:Z:T,...``, ``sweep:F0:F1:Z:T``,
+        ``bump:H:L:V:T``; :func:`regensus.roads.signals.parse_road`), segments, a sampled
+        road, an ISO 8608 realisation (:func:`regensus.roads.iso8608.realise`) or a CSV file
+        (``regensus formats road``).
+    load : Supercap, optional
+        A rectifier and supercapacitor behind every motor (default: the motors work into their
+        ``R_L``).
+    inductance : float
+        Every motor's coil inductance [H] (0: the motor as its ``c_eq``).
+    speed : float, optional
+        Vehicle speed [m/s]: each wheel's delay (half and full cars).
+    dt : float
+        Sample step of sine segments, sweeps and bumps [s].
+    ct_at : str or float
+        The tires' damping held on a sampled road: ``dominant`` (the law at the road's
+        dominant frequency), ``wheel-hop``, a frequency [Hz] (``frequency:F``) or
+        ``value:C`` [N·s/m]. Sine segments hold the law at each one's frequency.
+    window : float
+        With a supercapacitor, the share of each segment's end its figures are taken over
+        [1].
+    rtol : float
+        Relative tolerance of the supercapacitor's integration [1].
+    solver : {"auto", "general"}
+        The model's fast path (the exact sine segments of a one-input model), or the
+        first-order hold for every road.
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+    progress : bool
+        A progress bar of a supercapacitor's run on stderr.
+
+    Returns
+    -------
+    Simulation
+        The histories, the books (``energy``) and each segment's steady figures.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.2) and Fig. 5 (see docs/model.md, reading 3).
+    .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+
+    Examples
+    --------
+    >>> import regensus
+    >>> sim = regensus.simulate("quarter", "sine:1:0.015:10")
+    >>> abs(sim.energy["balance_residual"]) < 1e-9 * sim.energy["e_in"]
+    True
+    """
+    from ...model import quarter
+
+    m = as_model(model)
+    if any(np.ndim(v) for v in m.values.values()):
+        raise RegensusInputError("a time-domain simulation takes scalar parameters")
+    quarter.check_solver(solver)
+    L = check_inductance(inductance)
+    check_ct_rule(ct_at)
+    check_range(window, "window", "1", (1e-3, 1.0))
+    road = _road(road, dt)
+    if isinstance(road, Realisation):
+        if load is not None or L > 0:
+            raise RegensusInputError("a road made of sines is solved as its lines' steady "
+                                     "responses: with the motors into their R_L, no "
+                                     "supercapacitor and no coil inductance")
+        from .multisine import multisine
+
+        return multisine(m, road, speed=speed, policy=policy)
+    roads = WheelRoads(m, road, speed, dt)
+    if load is not None:
+        from ..harvester import Supercap, harvest
+
+        if not isinstance(load, Supercap):
+            raise RegensusInputError("load: a Supercap (or None: the motors' R_L)")
+        return harvest(m, roads, load, inductance=L, ct_at=ct_at, window=window, rtol=rtol,
+                       policy=policy, progress=progress)
+    if roads.kind == "segments" and len(m.inputs) == 1 and solver == "auto":
+        return _exact(m, roads, L, policy)
+    return _hold(m, roads, L, ct_at, policy)
+
+
+def _exact(m, roads, L, policy) -> Simulation:
+    from .exact import exact_segments
+
+    t, x, u, ud, ct, exact, info = exact_segments(m, roads.segments, roads.dt, L, policy)
+    n = len(m.dofs)
+    sim = Simulation(model=m, t=t, q=x[:, :n], q_dot=x[:, n:2 * n], u=u, u_dot=ud, c_t=ct,
+                     energy={}, method="exact (harmonic + free response per segment)",
+                     current=x[:, 2 * n:] if L > 0 else None, inductance=L,
+                     speed=roads.speed, exact=exact)
+    sim.energy = _exact_books(sim)
+    sim.segments = [_with_harmonic(m, {**s, "inductance": L, **segment_figures(
+        sim, s["t_start"], s["t_end"], s["frequency"], s.pop("decay"), ex)}, None, policy)
+        for s, ex in zip(info, exact)]
+    return sim
+
+
+def _exact_books(sim) -> dict:
+    """The books of a run of exact segments: every element's energy, each an exact integral
+    of its power (a height jump between segments adds its work on the tire spring to ``e_in``,
+    booked in ``e_in_jumps``); the stored energies from the states at the ends."""
+    from ...model.loaded import loaded_mechanics
+    from .hold import finish_books
+
+    exact, m = sim.exact, sim.model
+
+    def total(key):
+        return sum(seg.integral(key, 0.0, seg.duration) for seg in exact)
+
+    energy = {e.name: total(f"power:{e.name}") for e in m.elements if e.kind != "spring"}
+    jumps = sum(seg.jump_work for seg in exact)
+    energy["e_in"] = total("p_in") + jumps
+    energy["e_in_jumps"] = jumps
+    mech = loaded_mechanics(m, c_t=0.0)  # the stored energy: masses and springs only
+    ends = [0, -1]
+    stored = mech.stored(sim.q[None, ends], sim.q_dot[None, ends], sim.u[None, ends])[0]
+    energy["stored_change"] = float(stored[1] - stored[0])
+    energy["magnetic_change"] = 0.0 if sim.current is None else 0.5 * sim.inductance * float(
+        np.sum(sim.current[-1] ** 2) - np.sum(sim.current[0] ** 2))
+    coils = {e.name: (total(f"electric:{e.name}"), total(f"joule:{e.name}"))
+             for e in m.motors()}
+    finish_books(energy, m, coils)
+    return energy
+
+
+def _with_harmonic(m, s, speed, policy) -> dict:
+    """A sine segment's figures beside the harmonic response's at its frequency and
+    amplitude."""
+    from ..harmonic import harmonic
+
+    h = harmonic(m, s["frequency"], amplitude=s["amplitude"], speed=speed, policy=policy)
+    s["harmonic_body_acc_rms"] = float(h.body_acc_rms)
+    s["harmonic_tire_load_rms"] = float(h.tire_load_rms)
+    s["harmonic_eta"] = float(h.eta)
+    return s
+
+
+def _hold(m, roads, L, ct_at, policy) -> Simulation:
+    from ...model.statespace import statespace_matrices
+    from .hold import finish_books, hold
+
+    pieces, energy, coils_init = [], {}, None
+    if roads.kind == "sampled":
+        f, c_t, how = ct_rule(m, roads, ct_at, policy)
+        spans = [(0, roads.t.size - 1, f, c_t, how)]
+    else:
+        spans = [(int(roads.edges[i]), int(roads.edges[i + 1]), s.frequency, None,
+                  "law at the segment") for i, s in enumerate(roads.segments)]
+    state = None
+    for lo, hi, f, c_t, how in spans:
+        run = hold(m, roads.t[lo:hi + 1] - roads.t[lo], roads.u[lo:hi + 1], ct_frequency=f,
+                   c_t=c_t, inductance=L, initial=state, policy=policy)
+        state = (run.q[-1], run.q_dot[-1], None if run.current is None else run.current[-1])
+        pieces.append((lo, hi, f, how, run))
+        for k, v in run.energy.items():
+            energy[k] = energy.get(k, 0.0) + v
+    del coils_init
+
+    def joined(attr):
+        parts = [getattr(p[4], attr) for p in pieces]
+        return np.concatenate([a[:-1] for a in parts[:-1]] + [parts[-1]])
+
+    ct = np.concatenate([np.full(p[1] - p[0] + (1 if i == len(pieces) - 1 else 0), p[4].c_t)
+                         for i, p in enumerate(pieces)])
+    sim = Simulation(model=m, t=roads.t, q=joined("q"), q_dot=joined("q_dot"), u=roads.u,
+                     u_dot=joined("u_dot"), c_t=ct, energy=energy,
+                     method="first-order hold" + (f", c_t {pieces[0][3]}" if roads.kind ==
+                                                  "sampled" else ", c_t per segment"),
+                     current=joined("current") if L > 0 else None, inductance=L,
+                     speed=roads.speed)
+    segs = []
+    for i, (lo, hi, f, how, run) in enumerate(pieces):
+        ss = statespace_matrices(m, f, policy, c_t=run.c_t if roads.kind == "sampled" else None,
+                                 inductance=L)
+        decay = float(-np.max(np.linalg.eigvals(ss.A).real))
+        t0, t1 = float(roads.t[lo]), float(roads.t[hi])
+        s = {"index": i, "t_start": t0, "t_end": t1, "duration": t1 - t0, "c_t": run.c_t,
+             "inductance": L, "ct_rule": how}
+        if roads.kind == "segments":
+            seg = roads.segments[i]
+            s.update(frequency=seg.frequency, amplitude=seg.amplitude)
+            s.update(segment_figures(sim, t0, t1, seg.frequency, decay))
+            segs.append(_with_harmonic(m, s, roads.speed, policy))
+        else:
+            s.update(frequency=roads.dominant_frequency(),
+                     amplitude=float(np.max(np.abs(roads.u[:, 0]))))
+            s.update(segment_figures(sim, t0, t1, None, decay))
+            segs.append(s)
+    sim.segments = segs
+    return sim
