@@ -12,7 +12,7 @@ import warnings
 from collections.abc import Sequence
 
 from ..io.errors import RegensusInputError
-from . import analysis, dynamics, explore, formats, model, roads, study
+from . import explore, formats, harmonic, model, optimize, roads, sensitivity, simulate, study
 from ._common import EXIT_BAD_INPUT, Parser
 
 
@@ -28,27 +28,28 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
         return text
 
 
-#: two or three examples of each subcommand, shown under its --help
+#: two or three examples of each subcommand, shown under its --help (each pastes into bash)
 EXAMPLES = {
     "harmonic": ["regensus harmonic --freq 1 --cs 400",
                  "regensus harmonic --freq 10 --cs 500 --json",
-                 "regensus harmonic --model half --freq 1.4 --speed 20 --set c_s_front=2000"],
+                 "regensus harmonic --model half --freq 1.4 --speed 20 --set c_s.front=2000"],
     "sweep": ["regensus sweep --freq 0.5:15:1000 --cs 200:2000:10 --out grid.csv",
-              "regensus sweep --freq 1,10 --vary k_s=10000:20000:5 --out grid.npz"],
-    "params": ["regensus params show", "regensus params save mine.toml --set c_s=400",
-               "regensus params diff mine.toml"],
-    "tire-fit": ["regensus tire-fit tire.csv   # columns frequency_hz, c_t"],
+              "regensus sweep --model full --freq 1,10 --vary k_s=10000:20000:5 --speed 20 "
+              "--out grid.nc"],
     "model": ["regensus model list", "regensus model show half",
+              "regensus model save full mycar.toml --set c_s=1800",
               "regensus model export full --out full.mat"],
+    "tire-fit": ["regensus tire-fit tire.csv   # columns frequency_hz, c_t"],
     "sensitivity": ["regensus sensitivity --out sens/",
                     "regensus sensitivity --method local --freq 1,10 --json",
                     "regensus sensitivity --model full --method sobol --speed 20"],
-    "optimize": ["regensus optimize --freq 1 --preset 1hz",
+    "optimize": ["regensus optimize --freq 1 --weights-preset 1hz",
                  "regensus optimize --freq 10 --method exact --amplitude 0.005 --json",
-                 "regensus optimize --model half --freq 1.4 --speed 20 --vars c_s_front,c_s_rear"],
+                 "regensus optimize --model full --road-class C --speed 22 --method exact",
+                 "regensus optimize --model half --freq 1.4 --speed 20 --vars c_s.front,c_s.rear"],
     "simulate": ["regensus simulate --road sine:1:0.015:10,sine:10:0.005:5 --cs 400 --out sim/",
                  "regensus simulate --road sine:2:0.01:20 --load supercap:1,0.05,0",
-                 "regensus simulate --model half --road bump:0.05:1:10:3 --speed 10"],
+                 "regensus simulate --model half --road bump:round:0.05:1@5 --speed 10"],
     "bench": ["regensus bench --out bench/",
               "regensus bench --dampers 200,400,1000 --duration 4 --json"],
     "compare": ["regensus compare --measured examples/synthetic_bench_measurements.csv "
@@ -64,9 +65,10 @@ EXAMPLES = {
               "--out trip/",
               "regensus drive --road examples/synthetic_profile.csv --speed-trace "
               "examples/speed_trace.csv --bump round:0.08:0.5@60"],
-    "explore": ["regensus explore examples/explore_quarter.toml --out study.zarr --workers 2",
+    "explore": ["regensus explore run examples/explore_quarter.toml --out study.zarr "
+                "--workers 2",
                 "regensus explore summarise study.zarr --objective eta@1:max "
-                "--constraint body_acc_rms@1<=2 --pareto eta@10:max,body_acc_rms@10:min"],
+                "--constraint 'body_acc_rms@1<=2' --pareto eta@10:max,body_acc_rms@10:min"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],
 }
@@ -79,7 +81,8 @@ def build_parser() -> Parser:
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in (model, analysis, dynamics, roads, study, explore, formats):
+    for module in (model, harmonic, sensitivity, optimize, simulate, roads, study, explore,
+                   formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

@@ -1,4 +1,5 @@
-"""Shared pieces of the command line: the parser class, option parsing and output."""
+"""Shared pieces of the command line: the parser class, option types, the model options and
+output."""
 
 from __future__ import annotations
 
@@ -13,11 +14,12 @@ import numpy as np
 from ..io import limits
 from ..io.errors import RegensusInputError
 from ..io.fileio import check_output, to_json
-from ..model import params as params_mod
 
 EXIT_BAD_INPUT = 2
 #: the help of every command's --json flag
 JSON_HELP = "print one strict JSON object, with a units map, instead of the table"
+#: a speed above this is more than a road vehicle reaches [m/s] (250 km/h): warned of
+ROAD_VEHICLE_SPEED = 250 / 3.6
 
 
 class Parser(argparse.ArgumentParser):
@@ -28,24 +30,26 @@ class Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def error(self, message):  # argparse API
-        prefix = "" if self.prog == "regensus" else f"{self.prog}: "
         # the option types say "= VALUE UNIT ...": name the option in front, "--freq = -1 Hz ..."
         message = re.sub(r"^argument ([^:]+): = ", r"\1 = ", message)
-        raise RegensusInputError(f"{prefix}{message}")
+        message = re.sub(r"^argument ([^:]+): ", r"\1: ", message)
+        raise RegensusInputError(f"{self.prog.removeprefix('regensus ')}: {message}"
+                                 if self.prog != "regensus" else message)
 
 
 # --- option types: every option is validated when parsed, whether it is used or not -----------
 def real(unit: str, bounds, *, low_open: bool = False):
-    """An argparse type: a finite number [unit] inside ``bounds``."""
+    """An argparse type: a finite number [unit] inside ``bounds`` (``1_0``, ``inf`` and the
+    like are not numbers here)."""
     lo, hi = bounds
     shown = "" if unit == "1" else f" {unit}"  # a ratio needs no unit after each number
 
     def number(text: str) -> float:
         try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a number [{unit}]") from None
-        if not (math.isfinite(v) and v <= hi and (v > lo if low_open else v >= lo)):
+            v = limits.parse_number(text, "value", unit)
+        except RegensusInputError:
+            raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a number [{unit}]") from None
+        if not (v <= hi and (v > lo if low_open else v >= lo)):
             left = "(" if low_open else "["
             raise argparse.ArgumentTypeError(
                 f"= {text}{shown} is outside the allowed range {left}{lo:g}, {hi:g}]{shown}")
@@ -60,9 +64,9 @@ def zero_or(unit: str, bounds):
 
     def number(text: str) -> float:
         try:
-            if float(text) == 0:
+            if limits.parse_number(text, "value", unit) == 0:
                 return 0.0
-        except ValueError:
+        except RegensusInputError:
             pass
         return inside(text)
 
@@ -73,10 +77,9 @@ def whole(low: int, high: int):
     """An argparse type: a whole number in ``[low, high]``."""
 
     def count(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+        if not re.fullmatch(r"[+-]?\d{1,12}", text.strip()):
+            raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a whole number")
+        v = int(text)
         if not low <= v <= high:
             raise argparse.ArgumentTypeError(f"= {v} is outside the allowed range {low}..{high}")
         return v
@@ -101,6 +104,35 @@ def text_type(what: str):
 path_type = text_type("a file path")
 
 
+def speed_type(text: str) -> float:
+    """A vehicle speed [m/s] in :data:`regensus.io.limits.SPEED`; above what a road vehicle
+    reaches, a warning that the unit is m/s (``--speed-kmh`` takes km/h)."""
+    import warnings
+
+    v = real("m/s", limits.SPEED)(text)
+    if v > ROAD_VEHICLE_SPEED:
+        warnings.warn(f"--speed {text} m/s is {3.6 * v:.0f} km/h, more than a road vehicle "
+                      "reaches; the unit is m/s (give km/h with --speed-kmh)", UserWarning,
+                      stacklevel=2)
+    return v
+
+
+def add_speed(sp, required_for: str = "half and full cars: the wheels' delays"):
+    """``--speed`` [m/s] and ``--speed-kmh`` [km/h], one of them."""
+    g = sp.add_mutually_exclusive_group()
+    g.add_argument("--speed", type=speed_type, help=f"vehicle speed [m/s] ({required_for})")
+    g.add_argument("--speed-kmh", type=real("km/h", (3.6 * limits.SPEED[0],
+                                                      3.6 * limits.SPEED[1])),
+                   help="vehicle speed [km/h], instead of --speed")
+
+
+def speed_of(args):
+    """The speed [m/s] of ``--speed`` or ``--speed-kmh``, or None."""
+    if getattr(args, "speed_kmh", None) is not None:
+        return args.speed_kmh / 3.6
+    return getattr(args, "speed", None)
+
+
 # --- shared option parsing -------------------------------------------------------------------
 def parse_values(text: str, what: str, unit: str, bounds=None,
                  max_values: int = limits.MAX_VALUES) -> np.ndarray:
@@ -115,17 +147,14 @@ def parse_values(text: str, what: str, unit: str, bounds=None,
         raise RegensusInputError(f"{what} is empty: {form}")
     if ":" in text:
         parts = text.split(":")
-        try:
-            if len(parts) != 3:
-                raise ValueError
-            start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-        except ValueError:
-            raise RegensusInputError(f"{what} {text!r}: {form}") from None
+        if len(parts) != 3 or not re.fullmatch(r"\d{1,12}", parts[2].strip()):
+            raise RegensusInputError(f"{what} {text[:60]!r}: {form}")
+        start = limits.parse_number(parts[0], what, unit)
+        stop = limits.parse_number(parts[1], what, unit)
+        count = int(parts[2])
         if not 1 <= count <= max_values:
-            raise RegensusInputError(
-                f"{what} {text!r}: count {count} is outside the allowed range 1..{max_values}")
-        if not (math.isfinite(start) and math.isfinite(stop)):
-            raise RegensusInputError(f"{what} {text!r} [{unit}]: values must be finite numbers")
+            raise RegensusInputError(f"{what} {text!r}: count {count} is outside the allowed "
+                                     f"range 1..{max_values}")
         values = np.linspace(start, stop, count)
     else:
         items = text.split(",")
@@ -133,13 +162,9 @@ def parse_values(text: str, what: str, unit: str, bounds=None,
             raise RegensusInputError(
                 f"{what}: {len(items)} values, more than the limit of {max_values}")
         if any(not v.strip() for v in items):
-            raise RegensusInputError(f"{what} {text!r}: an item of the list is empty; {form}")
-        try:
-            values = np.array([float(v) for v in items])
-        except ValueError:
-            raise RegensusInputError(f"{what} {text!r}: {form}") from None
-    if not np.all(np.isfinite(values)):
-        raise RegensusInputError(f"{what} {text!r} [{unit}]: values must be finite numbers")
+            raise RegensusInputError(f"{what} {text[:60]!r}: an item of the list is empty; "
+                                     f"{form}")
+        values = np.array([limits.parse_number(v, what, unit) for v in items])
     if bounds is not None:
         limits.check_range(values, what, unit, bounds)
     return values
@@ -153,84 +178,62 @@ def unique(values: np.ndarray, what: str, unit: str) -> np.ndarray:
     return values
 
 
-def load_params(args, **options) -> params_mod.Params:
-    """The parameter set of ``--params FILE`` (or the paper preset) with ``--set`` applied.
+def add_model_options(sp, policy: bool = True):
+    """``--model``, ``--preset``, ``--params FILE`` and ``--set KEY=VALUE``: which vehicle, for
+    every command (``--tire-policy`` too, unless ``policy`` is False)."""
+    from ..model import model_names
 
-    ``options`` are the command's own options that set a parameter, as
-    ``key=(option_name, value)`` (``value`` None when not given): giving one of them and a
-    ``--set`` of the same key, or the same key twice in ``--set``, is a contradiction and an error.
+    sp.add_argument("--model", choices=model_names(),
+                    help="vehicle model (default quarter, the paper's; or the --params "
+                    "file's)")
+    sp.add_argument("--preset", help="preset of the model (regensus model list; default: the "
+                    "model's own, for the quarter car Table 1)")
+    sp.add_argument("--params", metavar="FILE.toml", type=path_type,
+                    help="your vehicle: a model, a preset and the values that differ "
+                    "(regensus formats params; regensus model save writes one)")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="change one parameter [its SI unit] (repeatable; regensus model show "
+                    "lists the keys; c_s sets every corner's, c_s.front an axle's)")
+    if policy:
+        sp.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
+                        help="tire damping law outside its fitted band (default: warn)")
+
+
+def load_model(args, **options):
+    """The vehicle of ``--params FILE`` / ``--model NAME [--preset P]`` with ``--set`` applied.
+
+    ``options`` are the command's own options that set a parameter, as ``key=(option_name,
+    value)`` (``value`` None when not given): giving one of them and a ``--set`` of the same
+    key, or the same key twice, is a contradiction and an error.
     """
-    p = params_mod.load(args.params) if getattr(args, "params", None) else params_mod.preset()
-    changes: dict = {}
-    for s in getattr(args, "set", None) or []:
-        k, v = params_mod.parse_assignment(s)
-        if k in changes:
-            raise RegensusInputError(f"--set {k} is given twice ({changes[k]:g} and {v:g}); "
-                                     "give it once")
-        changes[k] = v
-    for key, (option, value) in options.items():
-        if value is None:
-            continue
-        if key in changes:
-            raise RegensusInputError(
-                f"{option} {value:g} and --set {key}={changes[key]:g} both set {key}; give one")
-        changes[key] = value
-    if changes:
-        p = p.replace(**changes, name=f"{p.name} with " + ", ".join(
-            f"{k}={v:g}" for k, v in changes.items()))
-    return p
+    from ..model.presets import parse_set
+    from ..model.vehicles import load_model as read
+    from ..model.vehicles import model
 
-
-def load_vehicle(args, **options):
-    """The vehicle model of ``--model NAME [--preset P]`` with ``--set`` applied (keys are the
-    model's parameter names); the quarter car takes ``--params`` and ``--set`` as always."""
-    from ..model import model
-
-    name = getattr(args, "model", "quarter") or "quarter"
-    preset = getattr(args, "preset", None)
-    if name == "quarter" and preset is None:
-        return model("quarter", params=load_params(args, **options))
+    name, preset = getattr(args, "model", None), getattr(args, "preset", None)
     if getattr(args, "params", None):
-        raise RegensusInputError("--params is a quarter-car parameter set; for --model "
-                                 f"{name} give --preset and --set KEY=VALUE")
+        if preset is not None:
+            raise RegensusInputError("give --params FILE or --preset NAME: the file names its "
+                                     "own preset")
+        m = read(args.params)
+        if name is not None and name != m.name:
+            raise RegensusInputError(f"--model {name}: {args.params} is a {m.name} model")
+    else:
+        m = model(name or "quarter", preset=preset)
     changes: dict = {}
     for text in getattr(args, "set", None) or []:
-        key, sep, raw = text.partition("=")
-        key = key.strip()
-        try:
-            if not sep:
-                raise ValueError
-            value = float(raw)
-        except ValueError:
-            raise RegensusInputError(f"--set {text!r}: expected KEY=VALUE with a number, e.g. "
-                                     "c_s_front=1500") from None
+        key, value = parse_set(text)
         if key in changes:
             raise RegensusInputError(f"--set {key} is given twice; give it once")
         changes[key] = value
     for key, (option, value) in options.items():
-        if value is not None:
-            raise RegensusInputError(f"{option} sets the quarter car's {key}; for --model "
-                                     f"{name} use --set (e.g. --set {key}_front=...)")
-    return model(name, preset=preset, **changes)
-
-
-def add_model_options(sp):
-    """``--model`` and ``--preset``: which vehicle."""
-    from ..model import model_names
-
-    sp.add_argument("--model", default="quarter", choices=model_names(),
-                    help="vehicle model (default quarter: the paper's)")
-    sp.add_argument("--preset", help="preset of the model (regensus model show NAME lists "
-                    "its parameters; default: the model's own)")
-
-
-def add_params_options(sp):
-    sp.add_argument("--params", metavar="FILE.toml", type=path_type,
-                    help="parameter set (default: the paper)")
-    sp.add_argument("--set", action="append", metavar="KEY=VALUE",
-                    help="override one parameter, SI units (repeatable)")
-    sp.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
-                    help="tire damping law outside its fitted band (default: warn)")
+        if value is None:
+            continue
+        if key in changes:
+            raise RegensusInputError(f"{option} {value:g} and --set {key}={changes[key]:g} "
+                                     f"both set {key}; give one")
+        changes[key] = value
+    return m.replace(**changes) if changes else m
 
 
 def emit(args, obj, text: str):
@@ -252,10 +255,9 @@ def output_path(text: str, allowed: Sequence[str]) -> Path:
     """An output file path with one of the ``allowed`` extensions, checked writable before any
     work (see :func:`regensus.io.fileio.check_output`)."""
     path = Path(text)
-    if path.suffix.lower() not in allowed:
+    if text.endswith(("/", "\\")) or path.suffix.lower() not in allowed:
         raise RegensusInputError(
-            f"output file {text!r}: extension must be one of {', '.join(allowed)}"
-        )
+            f"output file {text!r}: a file name ending in {', '.join(allowed)}")
     check_output(path, "file")
     return path
 
@@ -265,3 +267,14 @@ def output_folder(text: str | None) -> Path | None:
     if text is None:
         return None
     return check_output(text, "folder")
+
+
+def number(value) -> float:
+    """``value`` as a float, NaN for None (for the text tables)."""
+    return float("nan") if value is None else float(value)
+
+
+def fmt(value, spec: str = ".4g") -> str:
+    """A number for a text table; ``undefined`` where it has no value."""
+    v = number(value)
+    return format(v, spec) if math.isfinite(v) else "undefined"

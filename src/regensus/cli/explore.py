@@ -8,23 +8,10 @@ from ..io.errors import RegensusInputError
 from ._common import JSON_HELP, emit, output_folder, path_type, whole
 
 
-def _cmd_explore(args):
-    words = list(args.target)
-    if words[0] in ("summarise", "summarize"):
-        if len(words) != 2:
-            raise RegensusInputError("explore summarise STORE.zarr: one store")
-        return _summarise(args, Path(words[1]))
-    if len(words) != 1:
-        raise RegensusInputError("explore SPEC.toml --out STORE.zarr, or explore summarise "
-                                 "STORE.zarr")
-    return _run(args, Path(words[0]))
-
-
-def _run(args, spec_path):
+def _run(args):
     from ..design.explore import explore, load_spec
 
-    if args.out is None:
-        raise RegensusInputError("explore SPEC.toml needs --out STORE.zarr")
+    spec_path = Path(args.spec)
     out = Path(args.out)
     if out.suffix != ".zarr":
         raise RegensusInputError(f"--out {args.out!r}: a Zarr store, NAME.zarr")
@@ -52,9 +39,10 @@ def _run(args, spec_path):
     emit(args, {**r, "store": str(out), "spec_hash": spec.digest()}, "\n".join(lines))
 
 
-def _summarise(args, store):
+def _summarise(args):
     from ..design.explore import summarise
 
+    store = Path(args.store)
     pareto = [p for p in args.pareto.split(",")] if args.pareto else None
     s = summarise(store, objective=args.objective, constraints=args.constraint or [],
                   pareto=pareto, top=args.top)
@@ -89,29 +77,38 @@ def _summarise(args, store):
 
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
-    sp = sub.add_parser("explore", help="design-space exploration on Dask into a Zarr store; "
-                        "explore summarise STORE")
-    sp.add_argument("target", nargs="+", metavar="SPEC.toml | summarise STORE.zarr",
-                    help="an exploration spec (regensus formats explore), or summarise and a "
-                    "store")
-    sp.add_argument("--out", type=path_type, metavar="STORE.zarr",
-                    help="the Zarr store (resumed if it holds the same spec)")
-    sp.add_argument("--scheduler", metavar="tcp://HOST:8786",
-                    help="an existing dask.distributed scheduler (default "
-                    "DASK_SCHEDULER_ADDRESS, else a local cluster)")
-    sp.add_argument("--workers", type=whole(1, 1024),
-                    help="worker processes of the local cluster (default: the CPUs)")
-    sp.add_argument("--chunk", type=whole(1, 1_000_000),
-                    help="points per task (default: by the analysis, about 0.2 s of work)")
-    sp.add_argument("--objective", help="summarise: NAME:max or NAME:min (NAME@F: at "
-                    "frequency F [Hz]), e.g. eta@1:max")
-    sp.add_argument("--constraint", action="append", metavar="NAME<=LIMIT",
-                    help="summarise: a constraint, e.g. body_acc_rms@1<=2 (repeatable)")
-    sp.add_argument("--pareto", metavar="A:max,B:min[,C:min]",
-                    help="summarise: the Pareto set of two or three outputs")
-    sp.add_argument("--top", type=whole(1, 10000), default=10,
-                    help="summarise: how many best designs")
-    sp.add_argument("--summary-out", dest="out_summary", metavar="DIR",
-                    help="summarise: write summary.json and the main-effects figure here")
-    sp.add_argument("--json", action="store_true", help=JSON_HELP)
-    sp.set_defaults(func=_cmd_explore)
+    sp = sub.add_parser("explore", help="design-space exploration on Dask into a Zarr store, "
+                        "and its summary")
+    actions = sp.add_subparsers(dest="action", required=True, metavar="ACTION")
+    a = actions.add_parser("run", help="explore a spec into a store (resumed if it holds the "
+                           "same spec)")
+    a.add_argument("spec", metavar="SPEC.toml", type=path_type,
+                   help="an exploration spec (regensus formats explore)")
+    a.add_argument("--out", required=True, type=path_type, metavar="STORE.zarr",
+                   help="the Zarr store")
+    a.add_argument("--scheduler", type=path_type, metavar="tcp://HOST:8786",
+                   help="an existing dask.distributed scheduler (default "
+                   "DASK_SCHEDULER_ADDRESS, else a local cluster)")
+    a.add_argument("--workers", type=whole(1, 1024),
+                   help="worker processes of the local cluster (default and at most: the "
+                   "machine's cores)")
+    a.add_argument("--chunk", type=whole(1, 1_000_000),
+                   help="points per task (default: by the analysis, about 0.2 s of work)")
+    a.add_argument("--json", action="store_true", help=JSON_HELP)
+    a.set_defaults(func=_run)
+    a = actions.add_parser("summarise", aliases=["summarize"],
+                           help="the best designs, the Pareto set, main effects and Sobol "
+                           "indices of a store")
+    a.add_argument("store", metavar="STORE.zarr", type=path_type)
+    a.add_argument("--objective", help="NAME:max or NAME:min (NAME@F: at frequency F [Hz]), "
+                   "e.g. eta@1:max")
+    a.add_argument("--constraint", action="append", metavar="'NAME<=LIMIT'",
+                   help="a constraint, e.g. 'body_acc_rms@1<=2' (quoted: < and > are the "
+                   "shell's) (repeatable)")
+    a.add_argument("--pareto", metavar="A:max,B:min[,C:min]",
+                   help="the Pareto set of two or three outputs")
+    a.add_argument("--top", type=whole(1, 10000), default=10, help="how many best designs")
+    a.add_argument("--summary-out", dest="out_summary", metavar="DIR",
+                   help="write summary.json and the figures here")
+    a.add_argument("--json", action="store_true", help=JSON_HELP)
+    a.set_defaults(func=_summarise)

@@ -2,22 +2,15 @@
 
 from __future__ import annotations
 
-from ._common import (
-    JSON_HELP,
-    add_params_options,
-    emit,
-    load_params,
-    output_folder,
-    path_type,
-    seed_type,
-)
+from ..io.errors import RegensusInputError
+from ._common import JSON_HELP, emit, output_folder, path_type, seed_type
 
 
 # --- reproduce -------------------------------------------------------------------------------
 def _cmd_reproduce(args):
     from ..output.reproduce import reproduce
 
-    p = load_params(args)
+    p = _paper_set(args)
     output_folder(args.out)
     summary = reproduce(args.out, p, seed=args.seed, quiet=args.json, measured=args.measured)
     if args.json:
@@ -35,6 +28,24 @@ def _cmd_reproduce(args):
     print("\n".join(lines))
 
 
+def _paper_set(args):
+    """The study's quarter car: the paper's Table 1, or ``--params FILE`` (a quarter car's),
+    with ``--set`` applied."""
+    from ..model import params as params_mod
+
+    p = params_mod.load(args.params) if args.params else params_mod.preset()
+    changes = {}
+    for text in args.set or []:
+        k, v = params_mod.parse_assignment(text)
+        if k in changes:
+            raise RegensusInputError(f"--set {k} is given twice; give it once")
+        changes[k] = v
+    if changes:
+        p = p.replace(**changes, name=f"{p.name} with " + ", ".join(
+            f"{k}={v:g}" for k, v in changes.items()))
+    return p
+
+
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("reproduce", help="the whole paper study, figures and report")
@@ -43,6 +54,10 @@ def register(sub):
     sp.add_argument("--seed", type=seed_type, default=0, help="seed of every random method")
     sp.add_argument("--measured", metavar="FILE.csv", type=path_type,
                     help="measured bench results to compare in Fig. 8")
-    add_params_options(sp)
+    sp.add_argument("--params", metavar="FILE.toml", type=path_type,
+                    help="the quarter car to study (regensus formats params; default: the "
+                    "paper's Table 1)")
+    sp.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="change one of its parameters [SI] (repeatable)")
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_reproduce)

@@ -10,7 +10,6 @@ The paper's Table 1 is the built-in preset ``"paper"``. Sets load from and save 
 from __future__ import annotations
 
 import dataclasses
-import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +19,7 @@ import numpy as np
 import tomli_w
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_toml, write_text
+from ..io.fileio import write_text
 from ..io.limits import FREQUENCY, as_float_array
 
 __all__ = [

@@ -25,7 +25,6 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -280,7 +279,6 @@ class VehicleModel:
         point, iterated until it holds to ``rtol``). Parameters may be arrays: the results then
         have their broadcast shape plus a last axis of the modes."""
         from ..io.limits import FREQUENCY
-
         from .tire import tire_damping
 
         n = len(self.dofs)
@@ -732,3 +730,42 @@ _SKETCHES = {
         the rear wheels see the front wheels' road (a + b) / v later; left and right
         tracks are related by the road's coherence""",
 }
+
+
+def vehicle_file_text(m: VehicleModel) -> str:
+    """A vehicle file of ``m`` (read back by :func:`load_model`): its model, the preset it
+    starts from, and every value that differs from that preset's, each with its unit and what
+    it is in a comment.
+
+    Parameters
+    ----------
+    m : VehicleModel
+        Scalar parameters.
+
+    Returns
+    -------
+    str
+        TOML text.
+    """
+    from .presets import load_preset, preset_names
+
+    if any(np.ndim(v) for v in m.values.values()):
+        raise RegensusInputError("a vehicle file holds scalar parameters")
+    base = m.preset if m.preset in preset_names(m.name) else MODELS[m.name][2]
+    ref = _build(m.name, load_preset(base), base, MODELS[m.name][1]).values
+    lines = [f"# regensus vehicle file: the {m.name} model ({m.title})",
+             f'model = "{m.name}"', f'preset = "{base}"']
+    if m.source:
+        lines.append("source = " + _toml_string(m.source))
+    lines += ["", "# the values that differ from the preset (SI units)", "[parameters]"]
+    for k, v in m.values.items():
+        if v != ref[k]:
+            f = field_of(k)
+            lines.append(f"{k} = {float(v)!r}  # [{f.unit}] {f.description}")
+    return "\n".join(lines) + "\n"
+
+
+def _toml_string(text: str) -> str:
+    import json
+
+    return json.dumps(text, ensure_ascii=False)

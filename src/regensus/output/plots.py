@@ -268,7 +268,7 @@ def sobol_figure(sobol, output="eta", max_panels=12, ax=None):
 
 def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="",
                c_opt=None, c_pso=None, paper_cs=None, paper_eta=None, title="",
-               c_headline=None, headline_label=""):
+               c_headline=None, headline_label="", variable="c_s"):
     """One panel of Fig. 4: eta and a comfort / road-holding metric against ``c_s``.
 
     The paper's point is an open square drawn below the swarm's filled triangle, so that both
@@ -294,13 +294,20 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
     c_headline : float, optional
         Another optimum to mark [N·s/m].
     headline_label : str
+    variable : str
+        The design variable along the axis (``c_s``, or another; its unit from the glossary).
 
     Returns
     -------
     matplotlib.axes.Axes
     """
     ax.plot(c_s, 100 * np.asarray(eta), color="C0", lw=2, label=r"$\eta$")
-    ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
+    if variable == "c_s":
+        ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
+    else:
+        from ..design.optimize import _unit_of
+
+        ax.set_xlabel(f"{variable} [{_unit_of(variable)}]")
     ax.set_ylabel(r"energy efficiency $\eta$ [%]", color="C0")
     ax2 = ax.twinx()
     ax2.plot(c_s, metric, color="C1", lw=2, label=metric_label)

@@ -22,7 +22,8 @@ from ..model.closed_form import SQRT2
 from ..model.solve import HarmonicSolution, static_wheel_load, wheel_delays
 from ..model.tire import check_frequency
 from ..model.vehicles import VehicleModel, as_model
-from .books import PowerBooks, scalar as _scalar
+from .books import PowerBooks
+from .books import scalar as _scalar
 
 __all__ = ["harmonic", "sweep", "HarmonicResponse", "ETA_UNDEFINED"]
 

@@ -37,10 +37,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ..io.errors import RegensusInputError
-from ..io.labelled import Labelled
 from ..io.limits import (
     CAPACITANCE,
-    DURATION,
     MAX_HARVEST_SAMPLES,
     MAX_ODE_STEPS,
     RESISTANCE,
@@ -453,7 +451,6 @@ def harvest(model, roads, cap: Supercap, *, inductance: float = 0.0, ct_at="domi
     .. [2] J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
        J. Comput. Appl. Math. 6 (1980) 19-26.
     """
-    from ..io.limits import MAX_ODE_STEPS
     from ..model.loaded import loaded_mechanics
     from .timedomain.result import Simulation
     from .timedomain.roads import ct_rule
@@ -528,7 +525,7 @@ def harvest(model, roads, cap: Supercap, *, inductance: float = 0.0, ct_at="domi
                      cap_voltage=v_c + cap.esr * current, speed=roads.speed,
                      solver={**sols[0].solver, "nfev": sum(s.solver["nfev"] for s in sols)})
     segs = []
-    for i, (lo, hi, f, _, how, _, _) in enumerate(spans):
+    for i, (lo, hi, _, _, how, _, _) in enumerate(spans):
         t0, t1 = float(roads.t[lo]), float(roads.t[hi])
         s = {"index": i, "t_start": t0, "t_end": t1, "duration": t1 - t0,
              "c_t": float(ct[lo]), "ct_rule": how, "inductance": float(inductance)}

@@ -30,7 +30,6 @@ __all__ = [
     "SampledRoad",
     "parse_road",
     "swept_sine",
-    "bump",
     "load_road_csv",
     "check_signal",
     "segment_phases",
@@ -39,6 +38,8 @@ __all__ = [
 
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
+#: fewest samples across a bump of a road spec
+BUMP_SAMPLES = 200
 
 
 @dataclass(frozen=True)
@@ -176,13 +177,15 @@ def _check_samples(duration, dt, what):
                  "shorten the road or take a larger --dt")
 
 
-def parse_road(spec: str, dt: float = 1e-3):
+def parse_road(spec: str, dt: float = 1e-3, speed=None, duration=None):
     """Parse a road spec: a list of sine segments, or one sweep or bump.
 
     - ``sine:F:Z:T[,sine:F:Z:T...]``: frequency [Hz], amplitude [m], duration [s];
     - ``sweep:F0:F1:Z:T``: a linear swept sine from F0 to F1 [Hz] of amplitude Z [m] over T [s];
-    - ``bump:H:L:V:T``: a (1 - cos) bump of height H [m] and length L [m] driven over at
-      V [m/s], at t = 0.5 s, simulated for T [s].
+    - ``bump:SHAPE:H:L[:P]@X``: a bump (or, with H < 0, a pothole) of the shape ``round``,
+      ``flat`` or ``sine``, height H, length L and plateau P [m], X [m] down the road: the
+      syntax of ``regensus drive --bump`` (:func:`regensus.roads.events.parse_event`), driven
+      over at ``speed`` for ``duration`` (default: until 3 s after it).
 
     Returns a list of :class:`SineSegment` or one :class:`SampledRoad`.
 
@@ -192,6 +195,10 @@ def parse_road(spec: str, dt: float = 1e-3):
         The road, as above.
     dt : float
         Sample step of a sweep or bump [s].
+    speed : float, optional
+        The speed a bump is driven over at [m/s] (required for a bump).
+    duration : float, optional
+        How long a bump road lasts [s].
 
     Returns
     -------
@@ -219,8 +226,21 @@ def parse_road(spec: str, dt: float = 1e-3):
         f0, f1, Z, T = _numbers(parts[0], 4, "sweep:F0:F1:Z:T (Hz, Hz, m, s)")
         return swept_sine(f0, f1, Z, T, dt)
     if kind == "bump":
-        H, L, V, T = _numbers(parts[0], 4, "bump:H:L:V:T (m, m, m/s, s)")
-        return bump(H, L, V, T, dt)
+        from .events import parse_event
+
+        if speed is None:
+            raise RegensusInputError(f"road {spec!r}: a bump is driven over at a speed: give "
+                                     "it (--speed V [m/s])")
+        event = parse_event(parts[0].partition(":")[2])
+        v = float(check_range(speed, "speed", "m/s", SPEED))
+        T = (event.at + event.length) / v + 3.0 if duration is None else duration
+        # at least BUMP_SAMPLES samples across the bump: the hold's linear interpolation of
+        # its shape then errs by about (pi / BUMP_SAMPLES)^2 / 8 of its height, 3e-5 (its
+        # ends' kinks, of a round or flat bump, are met exactly: they fall between samples)
+        step = min(dt, event.length / (BUMP_SAMPLES * v))
+        _check_samples(T, step, "bump")
+        t = np.arange(0.0, T + 0.5 * step, step)
+        return SampledRoad(t, event.height_at(v * t), f"{event.describe()} at {v:g} m/s")
     raise RegensusInputError(f"road kind {kind!r}: use sine, sweep or bump (or --road-file)")
 
 
@@ -235,15 +255,11 @@ def _numbers(text, n, form):
     return vals
 
 
-def _check_sampled(speed=None, height=None, length=None, frequency=(), amplitude=None):
+def _check_sampled(frequency=(), amplitude=None):
     for f in frequency:
         check_range(f, "sweep frequency", "Hz", FREQUENCY)
     if amplitude is not None:
         check_range(amplitude, "sweep amplitude", "m", AMPLITUDE)
-    if height is not None:
-        check_range(height, "bump height", "m", AMPLITUDE)
-        check_range(length, "bump length", "m", (1e-3, 1e4))
-        check_range(speed, "bump speed", "m/s", SPEED)
 
 
 def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
@@ -269,35 +285,6 @@ def swept_sine(f0, f1, amplitude, duration, dt=1e-3) -> SampledRoad:
     t = np.arange(0.0, duration + 0.5 * dt, dt)
     phase = 2 * np.pi * (f0 * t + 0.5 * (f1 - f0) / duration * t ** 2)
     return check_signal(t, amplitude * np.sin(phase), f"sweep {f0:g}-{f1:g} Hz")
-
-
-def bump(height, length, speed, duration, dt=1e-3, t0=0.5) -> SampledRoad:
-    """A (1 - cos) bump of ``height`` [m] and ``length`` [m] met at ``speed`` [m/s] at ``t0``.
-
-    Parameters
-    ----------
-    height, length : float
-        Bump height and length [m].
-    speed : float
-        Vehicle speed [m/s].
-    duration : float
-        Simulated time [s].
-    dt : float
-        Sample step [s].
-    t0 : float
-        When the wheel meets the bump [s].
-
-    Returns
-    -------
-    SampledRoad
-    """
-    _check_sampled(speed=speed, height=height, length=length)
-    _check_samples(duration, dt, "bump")
-    t = np.arange(0.0, duration + 0.5 * dt, dt)
-    x = (t - t0) * speed
-    z = np.where((x >= 0) & (x <= length), 0.5 * height * (1 - np.cos(2 * np.pi * x / length)),
-                 0.0)
-    return check_signal(t, z, f"bump {height:g} m x {length:g} m at {speed:g} m/s")
 
 
 def load_road_csv(path) -> SampledRoad:

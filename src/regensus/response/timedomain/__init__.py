@@ -38,13 +38,13 @@ from .summary import segment_figures
 __all__ = ["simulate", "Simulation", "check_ct_rule"]
 
 
-def _road(road, dt):
+def _road(road, dt, speed, duration):
     if isinstance(road, (SampledRoad, Realisation)):
         return road
     if isinstance(road, Path):
         return load_road_csv(road)
     if isinstance(road, str):
-        return parse_road(road, dt)
+        return parse_road(road, dt, speed=speed, duration=duration)
     if isinstance(road, SineSegment):
         return [road]
     if isinstance(road, (list, tuple)) and road and all(isinstance(s, SineSegment)
@@ -55,8 +55,9 @@ def _road(road, dt):
 
 
 def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
-             dt: float = 1e-3, ct_at="dominant", window: float = 0.5, rtol: float = 1e-7,
-             solver: str = "auto", policy: str = "warn", progress: bool = False) -> Simulation:
+             duration=None, dt: float = 1e-3, ct_at="dominant", window: float = 0.5,
+             rtol: float = 1e-7, solver: str = "auto", policy: str = "warn",
+             progress: bool = False) -> Simulation:
     """A model's time history on a road, with exact energy books.
 
     Parameters
@@ -65,16 +66,19 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
         The vehicle (scalar parameters).
     road : str, list of SineSegment, SampledRoad, Realisation or Path
         The road under the front wheels: a spec (``sine:F:Z:T,...``, ``sweep:F0:F1:Z:T``,
-        ``bump:H:L:V:T``; :func:`regensus.roads.signals.parse_road`), segments, a sampled
-        road, an ISO 8608 realisation (:func:`regensus.roads.iso8608.realise`) or a CSV file
-        (``regensus formats road``).
+        ``bump:SHAPE:H:L[:P]@X``; :func:`regensus.roads.signals.parse_road`), segments, a
+        sampled road, an ISO 8608 realisation (:func:`regensus.roads.iso8608.realise`) or a
+        CSV file (``regensus formats road``).
     load : Supercap, optional
         A rectifier and supercapacitor behind every motor (default: the motors work into their
         ``R_L``).
     inductance : float
         Every motor's coil inductance [H] (0: the motor as its ``c_eq``).
     speed : float, optional
-        Vehicle speed [m/s]: each wheel's delay (half and full cars).
+        Vehicle speed [m/s]: each wheel's delay (half and full cars), and the speed a bump is
+        driven over at.
+    duration : float, optional
+        How long a bump road lasts [s] (default: until 3 s after the bump).
     dt : float
         Sample step of sine segments, sweeps and bumps [s].
     ct_at : str or float
@@ -122,7 +126,7 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     L = check_inductance(inductance)
     check_ct_rule(ct_at)
     check_range(window, "window", "1", (1e-3, 1.0))
-    road = _road(road, dt)
+    road = _road(road, dt, speed, duration)
     if isinstance(road, Realisation):
         if load is not None or L > 0:
             raise RegensusInputError("a road made of sines is solved as its lines' steady "
@@ -202,9 +206,9 @@ def _with_harmonic(m, s, speed, policy) -> dict:
 
 def _hold(m, roads, L, ct_at, policy) -> Simulation:
     from ...model.statespace import statespace_matrices
-    from .hold import finish_books, hold
+    from .hold import hold
 
-    pieces, energy, coils_init = [], {}, None
+    pieces, energy = [], {}
     if roads.kind == "sampled":
         f, c_t, how = ct_rule(m, roads, ct_at, policy)
         spans = [(0, roads.t.size - 1, f, c_t, how)]
@@ -219,7 +223,6 @@ def _hold(m, roads, L, ct_at, policy) -> Simulation:
         pieces.append((lo, hi, f, how, run))
         for k, v in run.energy.items():
             energy[k] = energy.get(k, 0.0) + v
-    del coils_init
 
     def joined(attr):
         parts = [getattr(p[4], attr) for p in pieces]

@@ -44,8 +44,9 @@ def quadratic_forms(model: VehicleModel, A, B, c_t: float, inductance: float) ->
     -------
     dict
         ``p_in``, ``p_cs``, ``p_ct``, ``p_out``, ``p_electric``, ``p_joule``, ``p_load``,
-        ``power:<element>``, ``electric:<motor>``, ``joule:<motor>`` and the squares ``body_acc_sq``, ``tire_load_sq:<tire>``,
-        ``stroke_sq:<suspension>``, ``stroke_velocity_sq:<suspension>`` [SI].
+        ``power:<element>``, ``electric:<motor>``, ``joule:<motor>`` and the squares
+        ``body_acc_sq``, ``tire_load_sq:<tire>``, ``stroke_sq:<suspension>``,
+        ``stroke_velocity_sq:<suspension>`` [SI].
     """
     from ...model.motor import electric_share, load_share
 

@@ -83,15 +83,29 @@ class HoldRun:
 
 def _block_integral(Aa, dt, Q, S):
     """``sum_k int_0^dt y_k^T e^{A^T t} Q e^{A t} y_k dt`` as ``sum(W * S)`` with ``S = sum_k
-    y_k y_k^T`` and ``W`` from one block exponential (Van Loan)."""
+    y_k y_k^T``.
+
+    ``W = int_0^dt e^{A^T t} Q e^{A t} dt`` comes from Van Loan's block exponential over a
+    step ``h = dt / 2^s`` short enough that every mode has ``|lambda| h <= 1`` (over a whole
+    step a stiff mode, a coil's ``R / L`` say, would make the block's ``e^{-A^T dt}`` grow as
+    ``e^{|lambda| dt}`` and cancel the integral away), then doubled ``s`` times:
+    ``W_2h = W_h + Phi_h^T W_h Phi_h``, ``Phi_2h = Phi_h^2``."""
     m = Aa.shape[0]
     Q = 0.5 * (Q + Q.T)
+    fastest = float(np.max(np.abs(np.linalg.eigvals(Aa)))) * dt
+    doublings = max(0, int(np.ceil(np.log2(max(fastest, 1.0)))))
+    h = dt / 2 ** doublings
     block = np.zeros((2 * m, 2 * m))
     block[:m, :m] = -Aa.T
     block[:m, m:] = Q
     block[m:, m:] = Aa
-    F = expm(block * dt)
-    return float(np.sum((F[m:, m:].T @ F[:m, m:]) * S))
+    F = expm(block * h)
+    Phi = F[m:, m:]
+    W = Phi.T @ F[:m, m:]
+    for _ in range(doublings):
+        W = W + Phi.T @ W @ Phi
+        Phi = Phi @ Phi
+    return float(np.sum(W * S))
 
 
 def hold(model: VehicleModel, t, u, *, ct_frequency: float = 10.0, c_t=None,

@@ -86,8 +86,6 @@ def multisine(model, realisation, speed=None, policy: str = "warn",
         for key, amp in series.items():
             out[key][a:a + step] = (e @ amp).real
     tires = [i for i, el in enumerate(model.elements) if el.kind == "tire"]
-    springs = [i for i, el in enumerate(model.elements)
-               if el.kind == "spring" and el.suspension != "seat"]
     # the power each element dissipates: its damping force times its rate; the road's: each
     # tire's force on the road times the road's velocity there
     power = {el.name: out["damping"][:, i] * out["rate"][:, i]

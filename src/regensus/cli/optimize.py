@@ -1,0 +1,328 @@
+"""The ``optimize`` command: the optimum (swarm or exact), a schedule, or the Pareto front, of
+any model, on a harmonic road or an ISO 8608 road at a speed."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..design import objective as objm
+from ..io.errors import RegensusInputError
+from ..io.fileio import staged_directory
+from ..io.limits import (
+    AMPLITUDE,
+    FREQUENCY,
+    MAX_ITERATIONS,
+    MAX_OPTIMIZE_EVALUATIONS,
+    MAX_OPTIMIZE_FREQUENCIES,
+    MAX_PARTICLES,
+    MAX_SCHEDULE_FREQUENCIES,
+    SPEED,
+    check_budget,
+)
+from ._common import (
+    JSON_HELP,
+    add_model_options,
+    add_speed,
+    emit,
+    fmt,
+    load_model,
+    output_folder,
+    parse_values,
+    real,
+    seed_type,
+    speed_of,
+    unique,
+    whole,
+    zero_or,
+)
+
+
+def _parse_bounds(texts, variables) -> dict:
+    """``--bounds LO:HI`` (of the one variable) or ``--bounds NAME=LO:HI``."""
+    out = {}
+    for text in texts or []:
+        name, sep, rng = text.rpartition("=")
+        name = name.strip() if sep else (variables[0] if len(variables) == 1 else "")
+        if name not in variables:
+            raise RegensusInputError(f"--bounds {text!r}: expected NAME=LO:HI with NAME one of "
+                                     f"the design variables {', '.join(variables)}")
+        parts = rng.split(":")
+        if len(parts) != 2:
+            raise RegensusInputError(f"--bounds {text!r}: expected LO:HI or NAME=LO:HI (SI "
+                                     "units)")
+        from ..io.limits import parse_number
+
+        lo, hi = (parse_number(x, f"--bounds {name}", "SI") for x in parts)
+        out[name] = objm.check_bounds((lo, hi), name)
+    return out
+
+
+def _weights(args, f_mean):
+    if args.weights_preset is not None:
+        return objm.weights_for(args.weights_preset)
+    if args.weights is not None:
+        from ..io.limits import parse_number
+
+        items = args.weights.split(",")
+        if len(items) != 3 or any(not x.strip() for x in items):
+            raise RegensusInputError(f"--weights {args.weights!r}: expected r1,r2,r3 (three "
+                                     "numbers >= 0)")
+        return objm.check_weights([parse_number(x, "--weights", "1") for x in items])
+    if f_mean is None:  # an ISO road: equal weights on the normalised terms
+        return (1.0, 1.0, 1.0)
+    return objm.WEIGHT_PRESETS["1hz" if f_mean < 5.5 else "10hz"]
+
+
+def _excitation(args, m):
+    """``(excite, description, f_mean)``: the frequencies of ``--freq``, or the ISO class of
+    ``--road-class`` at ``--speed``."""
+    speed = speed_of(args)
+    if (args.freq is None) == (args.road_class is None):
+        raise RegensusInputError("give the road: --freq F (a harmonic road; a list or range: "
+                                 "its band mean) or --road-class A-H with --speed")
+    if args.freq is not None:
+        f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
+                                max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
+        return (f if f.size > 1 else float(f[0])), f"{args.freq} Hz", float(f.mean())
+    from ..roads.iso8608 import class_gd0
+
+    class_gd0(args.road_class)
+    if speed is None:
+        raise RegensusInputError("--road-class needs the speed: --speed V [m/s] or --speed-kmh")
+    return args.road_class, f"an ISO 8608 class {args.road_class} road at {speed:g} m/s", None
+
+
+def _cmd_optimize(args):
+    from ..design import optimize as opt
+
+    m = load_model(args)
+    variables = tuple(v.strip() for v in args.vars.split(","))
+    if not args.vars.strip() or any(not v for v in variables):
+        raise RegensusInputError(f"--vars {args.vars!r}: give the design variables, e.g. c_s "
+                                 "or c_s,k_s (the model's parameters; c_s sets every corner's)")
+    for v in variables:
+        m.keys_of(v)
+    bounds = _parse_bounds(args.bounds, variables) or None
+    limits = objm.Constraints(
+        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
+        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    out = output_folder(args.out)
+    speed = speed_of(args)
+    schedules = [x for x in (args.schedule, args.schedule_speed, args.schedule_class) if x]
+    if len(schedules) > 1:
+        raise RegensusInputError("give one of --schedule, --schedule-speed, --schedule-class")
+    if schedules:
+        return _schedule(args, m, variables, bounds, limits, out, speed)
+    excite, where, f_mean = _excitation(args, m)
+    w = _weights(args, f_mean)
+    n_f = np.size(excite) if f_mean is not None else 1
+    check_budget(float(args.particles or 100) * (args.iterations or 100) * n_f,
+                 MAX_OPTIMIZE_EVALUATIONS, "model evaluations (particles x iterations x "
+                 "frequencies)", "lower --particles, --iterations or the number of frequencies")
+    amplitude = 0.015 if args.amplitude is None else args.amplitude
+    common = dict(constraints=limits, bounds=bounds, amplitude=amplitude, speed=speed,
+                  solver=args.solver, policy=args.tire_policy)
+    if args.pareto:
+        from ..design.pareto import pareto_front
+
+        front = pareto_front(m, excite, variables=variables, seed=args.seed,
+                             generations=args.iterations or 100,
+                             population=args.particles or 100, **common)
+        if out is not None:
+            from ..io.fileio import write_csv
+            from ..output import plots
+
+            with staged_directory(out) as stage:
+                write_csv(stage / "pareto_front.csv", front.columns())
+                plots.save(plots.pareto_figure(front), stage / "pareto_front.png")
+        emit(args, front.to_dict(),
+             f"Pareto front of the {m.name} model over {', '.join(variables)} on {where}: "
+             f"{front.eta.size} non-dominated designs of {front.candidates}"
+             + (f"; eta {front.eta.min():.3f}-{front.eta.max():.3f}" if front.eta.size
+                else "; no feasible design"))
+        return
+    settings = {k: v for k, v in (("particles", args.particles),
+                                  ("iterations", args.iterations)) if v is not None}
+    res = opt.optimize(m, excite, variables=variables, weights=w, form=args.form,
+                       efficiency=args.efficiency, method=args.method, seed=args.seed,
+                       **common, **settings)
+    text = [f"{res.method} optimum of the {m.name} model on {where}"
+            + (f", Z = {amplitude:g} m" if f_mean is not None else ""),
+            f"  objective: {res.objective_text}",
+            "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt))]
+    if res.x_exact is not None and res.method == "pso":
+        text.append(f"  exact optimum {res.x_exact[0]:.6g}; relative gap in J {res.gap:.2e}")
+    text += [f"  eta = {res.eta:.4f}, body_acc_rms = {res.body_acc_rms:.4g} m/s^2, "
+             f"tire_load_rms = {res.tire_load_rms:.4g} N, J = {res.objective:.6g}",
+             "  feasible: " + ("yes" if res.feasible else
+                               "NO - no design in the bounds meets the constraints; least "
+                               "violation") + " "
+             f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
+             f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
+             f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+    text += [f"  AT BOUND: {note}" for note in res.bound_notes()]
+    if res.lift_off:
+        text.append(f"  WARNING: wheel lift-off: the peak dynamic tire force "
+                    f"{res.tire_force_peak:.4g} N reaches the static wheel load "
+                    f"{res.static_wheel_load:.4g} N; the linear model no longer holds")
+    if out is not None:
+        _optimum_figure(m, excite, res, w, out, common)
+        text.append(f"  wrote optimum.json, design_curve.csv and design_curve.png to {out}")
+    emit(args, res.to_dict(), "\n".join(text))
+
+
+def _schedule(args, m, variables, bounds, limits, out, speed):
+    from ..design import optimize as opt
+
+    if args.pareto:
+        raise RegensusInputError("--pareto takes --freq or --road-class, not a schedule")
+    if len(variables) != 1:
+        raise RegensusInputError("a schedule optimises one design variable (--vars NAME)")
+    if args.freq is not None:
+        raise RegensusInputError("give --freq F or a schedule, not both")
+    v = variables[0]
+    if args.schedule:
+        if args.road_class is not None:
+            raise RegensusInputError("--schedule is over frequencies; on an ISO road use "
+                                     "--schedule-speed or --schedule-class")
+        excite = unique(parse_values(args.schedule, "--schedule", "Hz", FREQUENCY,
+                                     max_values=MAX_SCHEDULE_FREQUENCIES), "--schedule", "Hz")
+        kw = {"amplitude": args.amplitude, "speed": speed}
+        over = "f [Hz]"
+    elif args.schedule_speed:
+        if args.road_class is None:
+            raise RegensusInputError("--schedule-speed needs --road-class A-H")
+        excite = args.road_class
+        kw = {"speed": unique(parse_values(args.schedule_speed, "--schedule-speed", "m/s",
+                                           SPEED, max_values=1000), "--schedule-speed", "m/s")}
+        over = "v [m/s]"
+    else:
+        excite = [c.strip() for c in args.schedule_class.split(",")]
+        if speed is None:
+            raise RegensusInputError("--schedule-class needs the speed: --speed V [m/s]")
+        kw = {"speed": speed}
+        over = "class"
+    w = _weights(args, None)  # equal weights on the normalised terms unless given
+    sched = opt.schedule(m, excite, variable=v, weights=w, form=args.form,
+                         efficiency=args.efficiency, constraints=limits,
+                         bounds=None if bounds is None else bounds[v], solver=args.solver,
+                         policy=args.tire_policy, **kw)
+    text = [f"the optimal {v} of the {m.name} model, {sched.over} by {sched.over} (weights "
+            f"{w}, form {args.form}):",
+            f"{over:>8s} {v + '*':>13s} {'eta':>7s} {'a_rms':>8s} {'F_rms':>8s} feasible"]
+    step = max(1, len(sched.values) // 30)
+    for i in range(0, len(sched.values), step):
+        x = sched.values[i]
+        text.append(f"{x if isinstance(x, str) else f'{x:8.3g}':>8s} {sched.c_s_opt[i]:13.1f} "
+                    f"{fmt(sched.eta[i], '7.3f'):>7s} {sched.body_acc_rms[i]:8.3f} "
+                    f"{sched.tire_load_rms[i]:8.1f} {'yes' if sched.feasible[i] else 'NO'}"
+                    f"{' (at bound)' if sched.at_bound[i] else ''}"
+                    f"{' LIFT-OFF' if sched.lift_off[i] else ''}")
+    if sched.at_bound.any():
+        from ..design.optimize import _unit_of
+
+        text.append(f"  at a bound at {int(sched.at_bound.sum())} of {len(sched.values)} "
+                    f"points (bounds {sched.bounds[0]:g}:{sched.bounds[1]:g} {_unit_of(v)}): "
+                    "the optimum may lie beyond it")
+    if sched.lift_off.any():
+        text.append(f"  WARNING: wheel lift-off at {int(sched.lift_off.sum())} of "
+                    f"{len(sched.values)} points (peak tire force >= static wheel load)")
+    if out is not None:
+        from ..io.fileio import write_csv
+        from ..output import plots
+
+        with staged_directory(out) as stage:
+            write_csv(stage / "schedule.csv", sched.columns())
+            plots.save(plots.schedule_figure(sched), stage / "schedule.png")
+        text.append(f"  wrote schedule.csv and schedule.png to {out}")
+    emit(args, sched.to_dict(), "\n".join(text))
+
+
+def _optimum_figure(m, excite, res, weights, out, common):
+    """Fig. 4 for one case: eta and the weighted comfort or road-holding term against the
+    first design variable, the others at their optimum."""
+    from ..design.objective import Objective
+    from ..io.fileio import write_csv, write_json
+    from ..model.closed_form import SQRT2
+    from ..output import plots
+    from ..output.units import with_units_map
+
+    v = res.variables[0]
+    lo, hi = res.bounds[v]
+    xs = np.linspace(lo, hi, 400)
+    others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
+    obj = Objective(m.replace(**others), excite, weights, res.form, common["amplitude"],
+                    common["constraints"], (v,), speed=common["speed"],
+                    solver=common["solver"], policy=common["policy"])
+    mm = obj.metrics(xs[:, None], count=False)
+    road = weights[2] > weights[1]
+    key = "tire_load_rms" if road else "body_acc_rms"
+    limit = res.constraints["tire_load_peak"] if road else res.constraints["body_acc_peak"]
+    label = "RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]"
+    from ..design.optimize import _unit_of
+
+    cols = {f"{v} [{_unit_of(v)}]": xs, "eta [1]": mm["eta"],
+            f"{key} [{'N' if road else 'm/s^2'}]": mm[key]}
+    with staged_directory(out) as stage:
+        write_csv(stage / "design_curve.csv", cols)
+        write_json(stage / "optimum.json", with_units_map(res.to_dict()))
+        fig = plots.fig4_figure([dict(
+            c_s=xs, eta=mm["eta"], metric=mm[key], metric_label=label,
+            limit_rms=None if limit is None else limit / SQRT2,
+            limit_label="constraint (peak limit / √2)",
+            c_opt=res.x_exact[0] if res.x_exact and res.feasible else None,
+            c_pso=res.x_opt[0], variable=v,
+            title=f"{obj.excitation.describe()}, {res.form} form"
+                  + ("" if res.feasible else " - infeasible"))])
+        plots.save(fig, stage / "design_curve.png")
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("optimize", help="optimal design: swarm, exact, schedule, Pareto front")
+    sp.add_argument("--freq", help="excitation frequency [Hz] (a list or range: band mean)")
+    sp.add_argument("--road-class", help="an ISO 8608 class A-H at --speed, instead of --freq")
+    sp.add_argument("--vars", default="c_s", help="design variables: the model's parameters, "
+                    "e.g. c_s (every corner's), c_s.front,c_s.rear, k_s, R_L")
+    g = sp.add_mutually_exclusive_group()
+    g.add_argument("--weights", help="r1,r2,r3 (efficiency, comfort, road holding)")
+    g.add_argument("--weights-preset", choices=tuple(objm.WEIGHT_PRESETS),
+                   help="Table 2's weights (default: the nearest to --freq; equal weights on "
+                   "an ISO road)")
+    sp.add_argument("--form", default="ratio", choices=objm.FORMS,
+                    help="objective form: ratio, deficit, printed")
+    sp.add_argument("--efficiency", default="eta", choices=("eta", "load"),
+                    help="eta (the paper's, all of the motors' power) or load (the share "
+                    "reaching R_L)")
+    sp.add_argument("--method", default="pso", choices=("pso", "exact"), help="pso or exact")
+    sp.add_argument("--bounds", action="append", metavar="[NAME=]LO:HI",
+                    help="bounds of a design variable [SI] (default: a damper 0.05-3x its base, "
+                    "the paper's 50:3000 N·s/m; a spring ±50 %%; R_L 0:100 Ω) (repeatable)")
+    sp.add_argument("--seed", type=seed_type, default=0, help="swarm / NSGA-II seed")
+    sp.add_argument("--amplitude", type=real("m", AMPLITUDE),
+                    help="road amplitude of a harmonic road [m] (default 0.015; with "
+                    "--schedule the bench protocol's 15 mm / 5 mm)")
+    add_speed(sp, "half and full cars: the wheels' delays; an ISO road's speed")
+    sp.add_argument("--particles", type=whole(1, MAX_PARTICLES),
+                    help="swarm size, or NSGA-II population (default 100)")
+    sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),
+                    help="swarm iterations, or NSGA-II generations (default 100)")
+    sp.add_argument("--max-body-acc", type=zero_or("m/s^2", objm.Constraints.BOUNDS[
+                    "body_acc_peak"]), default=4.0,
+                    help="comfort acceleration peak limit [m/s^2] (0: off)")
+    sp.add_argument("--max-tire-load", type=zero_or("N", objm.Constraints.BOUNDS[
+                    "tire_load_peak"]), default=3000.0,
+                    help="worst tire's dynamic load peak limit [N] (0: off)")
+    sp.add_argument("--schedule", metavar="FREQUENCIES",
+                    help="the optimum at each frequency [Hz]: LO:HI:N or a,b,c")
+    sp.add_argument("--schedule-speed", metavar="SPEEDS",
+                    help="the optimum at each speed [m/s] on --road-class: LO:HI:N or a,b,c")
+    sp.add_argument("--schedule-class", metavar="A,B,...",
+                    help="the optimum on each ISO 8608 class at --speed")
+    sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    sp.add_argument("--solver", default="auto", choices=("auto", "general"),
+                    help="the model's fast path or the general solve")
+    sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
+    add_model_options(sp)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_optimize)

@@ -1,0 +1,365 @@
+"""The time-domain commands: ``simulate``, ``bench`` and ``compare``, on any model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+from ..io.fileio import rows_to_columns, staged_directory, with_units
+from ..io.limits import (
+    DAMPING,
+    DURATION,
+    INDUCTANCE,
+    MAX_BENCH_POINTS,
+    MAX_SAMPLES,
+    TIME_STEP,
+    check_budget,
+)
+from ._common import (
+    JSON_HELP,
+    add_model_options,
+    add_speed,
+    emit,
+    fmt,
+    load_model,
+    output_folder,
+    output_path,
+    parse_values,
+    path_type,
+    real,
+    seed_type,
+    speed_of,
+    unique,
+    zero_or,
+)
+
+
+def _parse_load(text):
+    """``None`` (every motor into the model's own R_L), ``short`` (R_L = 0, the coil closed on
+    itself), ``resistor:R`` [Ω] (every motor's R_L) or ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]``:
+    ``(R_L or None, Supercap or None)``."""
+    from ..io.limits import parse_number
+    from ..response.harvester import Supercap
+
+    if text is None:
+        return None, None
+    kind, _, rest = text.partition(":")
+    if kind == "short" and not rest:
+        return 0.0, None
+    if kind == "resistor":
+        r = parse_number(rest, "--load resistor", "Ω")
+        if r < 0:
+            raise RegensusInputError(f"--load {text!r}: expected resistor:R with R >= 0 Ω")
+        return r, None
+    if kind == "supercap":
+        return None, Supercap.parse(rest)
+    raise RegensusInputError(f"--load {text!r}: use short, resistor:R or "
+                             "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
+
+
+def _road(args, speed):
+    """The road of ``--road``, ``--road-file`` or ``--road-class`` (a seeded realisation)."""
+    from ..roads.iso8608 import realise
+    from ..roads.signals import load_road_csv, parse_road
+
+    given = [x for x in (args.road, args.road_file, args.road_class) if x is not None]
+    if len(given) != 1:
+        raise RegensusInputError("give one road: --road SPEC, --road-file FILE.csv or "
+                                 "--road-class A-H (a seeded ISO 8608 realisation)")
+    if args.road is not None:
+        return parse_road(args.road, args.dt, speed=speed, duration=args.duration)
+    if args.road_file is not None:
+        return load_road_csv(args.road_file)
+    if speed is None or args.duration is None:
+        raise RegensusInputError("--road-class needs --speed [m/s] and --duration [s]")
+    rate = 1.0 / args.dt
+    check_budget(args.duration * rate + 1, MAX_SAMPLES, "time samples (duration / dt)")
+    return realise(args.road_class, speed, args.duration, max(rate, 20 * 15.0),
+                   seed=args.seed, random_amplitudes=True)
+
+
+def _cmd_simulate(args):
+    from ..io.fileio import write_csv
+    from ..response.timedomain import check_ct_rule, simulate
+
+    r_l, cap = _parse_load(args.load)
+    m = load_model(args, c_s=("--cs", args.cs), R_L=("--load", r_l))
+    check_ct_rule(args.ct_at)
+    speed = speed_of(args)
+    out = output_folder(args.out)
+    road = _road(args, speed)
+    sim = simulate(m, road, load=cap, inductance=args.inductance, speed=speed, dt=args.dt,
+                   ct_at=args.ct_at, window=args.window, solver=args.solver,
+                   policy=args.tire_policy, progress=not args.json)
+    s = sim.summary()
+    s["load"] = args.load or "R_L"
+    if args.road_class is not None:
+        s["road"] = {"class": args.road_class, "seed": args.seed, "duration": args.duration,
+                     "lines": int(road.frequency.size)}
+    e = sim.energy
+    lines = [f"the {m.name} model ({m.preset}) on {_describe(args)}"
+             + (f" at {speed:g} m/s" if speed else "") + f"; {sim.method}"]
+    for g in sim.segments:
+        extra = ""
+        if "cap_voltage_rms" in g:
+            extra = f", cap_voltage_rms {g['cap_voltage_rms']:.4g} V, p_cap {g['p_cap']:.4g} W"
+        lines.append(f"  {g['frequency']:.4g} Hz, {1000 * g['amplitude']:.3g} mm: body_acc_rms "
+                     f"{g['body_acc_rms']:.4g} m/s^2, tire_load_rms {g['tire_load_rms']:.4g} N, "
+                     f"p_out {g['p_out']:.4g} W, p_load {g['p_load']:.4g} W, eta "
+                     f"{fmt(g['eta'])}{extra}"
+                     + ("  LIFT-OFF (peak tire force at the static wheel load)"
+                        if g.get("lift_off") else ""))
+    lines.append(f"  over the run: body_acc_rms {s['body_acc_rms']:.4g} m/s^2, worst tire's "
+                 f"tire_load_rms {s['tire_load_rms']:.4g} N")
+    if cap is None:
+        lines.append(f"  energy: from the road {e['e_in']:.4g} J, dampers {e['e_cs']:.4g} J, "
+                     f"tires {e['e_ct']:.4g} J, motors {e['e_out']:.4g} J (to the loads "
+                     f"{e['e_load']:.4g} J = {e['e_load'] / 3600:.4g} Wh), stored "
+                     f"{e['stored_change']:.3g} J; residual {e['balance_residual']:.3g} J")
+        if e["e_load"] == 0:
+            lines.append("  note: R_L = 0, the coils are closed on themselves: the motors' "
+                         "electrical power heats their own coils and nothing is harvested")
+    else:
+        lines.append(f"  energy: from the road {e['e_in']:.4g} J, motors {e['e_out']:.4g} J, "
+                     f"stored in the capacitors {e['stored_cap']:.4g} J = "
+                     f"{e['stored_cap'] / 3600:.4g} Wh; final capacitor voltage "
+                     f"{float(np.mean(sim.v_c[-1])):.4g} V; residual "
+                     f"{e['balance_residual']:.3g} J")
+    if out is not None:
+        from ..output import plots
+
+        with staged_directory(out) as stage:
+            write_csv(stage / "time_series.csv", _series(sim),
+                      notes=[lines[0]], meta={"model": m.name, "load": args.load or "R_L"})
+            if sim.segments:
+                write_csv(stage / "segments.csv", _segment_columns(sim.segments))
+            plots.save(plots.fig5_figure(sim), stage / "fig5_time_domain.png")
+        lines.append(f"  wrote time_series.csv, segments.csv and fig5_time_domain.png to {out}")
+    emit(args, s, "\n".join(lines))
+
+
+def _describe(args):
+    if args.road is not None:
+        return args.road
+    if args.road_file is not None:
+        return str(args.road_file)
+    return f"an ISO 8608 class {args.road_class} realisation (seed {args.seed})"
+
+
+def _series(sim) -> dict:
+    """The time series of a run as CSV columns, each header with its unit."""
+    m = sim.model
+    cols = {"t [s]": sim.t}
+    for j, w in enumerate(m.inputs):
+        cols[f"{w} [m]"] = sim.u[:, j]
+    for i, dof in enumerate(m.dofs):
+        cols[f"{dof} [{m.dof_units[i]}]"] = sim.q[:, i]
+    cols["body_acc [m/s^2]"] = sim.body_acc
+    for j, t in enumerate(sim.tires):
+        cols[f"tire_load.{t} [N]"] = sim.tire_load[:, j]
+    for j, s in enumerate(sim.suspensions):
+        cols[f"stroke.{s or 'quarter'} [m]"] = sim.stroke[:, j]
+    for k, v in sim.power.items():
+        cols[f"power.{k} [W]"] = v
+    cols["p_in [W]"] = sim.p_in
+    for j, e in enumerate(m.motors()):
+        if sim.current is not None:
+            cols[f"current.{e.name} [A]"] = sim.current[:, j]
+        if sim.cap_voltage is not None:
+            cols[f"cap_voltage.{e.name} [V]"] = sim.cap_voltage[:, j]
+    return cols
+
+
+#: units of the per-segment summaries (CSV headers carry them)
+SEGMENT_UNITS = {"index": "", "frequency": "Hz", "amplitude": "m", "duration": "s",
+                 "t_start": "s", "t_end": "s", "phase": "rad", "height_jump": "m", "c_t": "N·s/m",
+                 "inductance": "H", "settled": "bool", "body_acc_rms": "m/s^2",
+                 "tire_load_rms": "N", "stroke_rms": "m", "stroke_velocity_rms": "m/s",
+                 "p_cs": "W", "p_ct": "W", "p_out": "W", "p_in": "W", "p_load": "W",
+                 "p_cap": "W", "load_recovery": "1", "eta": "1",
+                 "harmonic_body_acc_rms": "m/s^2", "harmonic_tire_load_rms": "N",
+                 "harmonic_eta": "1", "cap_voltage_rms": "V", "cap_voltage_end": "V",
+                 "ct_rule": "", "tire_force_peak": "N", "lift_off": "bool"}
+
+
+def _segment_columns(segs):
+    keys = [k for k in segs[0] if not isinstance(segs[0][k], (list, dict))]
+
+    def head(k):
+        unit = SEGMENT_UNITS.get(k, "")
+        return f"{k} [{unit}]" if unit else k
+
+    return {head(k): ["" if s[k] is None else s[k] for s in segs] for k in keys}
+
+
+def _protocol(args):
+    from dataclasses import replace
+
+    from ..response import bench as bench_mod
+
+    protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
+    if getattr(args, "dampers", None) is not None:
+        d = unique(parse_values(args.dampers, "--dampers", "N·s/m", DAMPING,
+                                max_values=MAX_BENCH_POINTS), "--dampers", "N·s/m")
+        protocol = protocol.with_dampers(d)
+    if getattr(args, "duration", None) is not None:
+        protocol = replace(protocol, duration=args.duration)
+    return protocol
+
+
+def _cmd_bench(args):
+    from ..io.fileio import write_csv
+    from ..response import bench as bench_mod
+
+    m = load_model(args)
+    speed = speed_of(args)
+    protocol = _protocol(args)
+    out = output_folder(args.out)
+    if args.synthetic:
+        output_path(args.synthetic, (".csv",))
+    bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.tire_policy)
+    res = bench_mod.bench(m, protocol, speed=speed, policy=args.tire_policy,
+                          progress=not args.json)
+    if out is not None:
+        from ..output import plots
+
+        with staged_directory(out) as stage:
+            write_csv(stage / "bench.csv", res.columns())
+            plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
+            plots.save(plots.fig8_figure(res.fig8_rows()), stage / "fig8_linear_vs_bench.png")
+    if args.synthetic:
+        from ..response.measured import synthetic_measurements
+
+        syn = synthetic_measurements(res, args.seed, args.noise)
+        write_csv(args.synthetic, rows_to_columns(syn), notes=[
+            f"SYNTHETIC data made by regensus {__import__('regensus').__version__}: the "
+            f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
+            "measurement"], meta={"synthetic": True, "seed": args.seed, "noise": args.noise})
+    f = res.findings()
+    drive = ("every wheel in phase" if speed is None
+             else f"driven as a sine road at {speed:g} m/s")
+    text = [f"bench of the {m.name} model ({m.preset}): {len(res.rows)} points "
+            f"({len(protocol.frequencies)} frequencies x {len(protocol.dampers)} dampers), "
+            f"{protocol.duration:g} s each; worst energy-book residual "
+            f"{res.energy_balance:.1e}"]
+    if len(m.inputs) > 1:
+        text.append(f"a rig shaking every wheel, {drive}; c_s is every suspension damper; "
+                    f"acceleration at {m.comfort_dof}, the most loaded tire, the motors' mean "
+                    "capacitor voltage")
+    text.append(f"{'f [Hz]':>7s} {'c_s [N·s/m]':>12s} {'body acc RMS [m/s^2]':>21s} "
+                f"{'tire load RMS [N]':>18s} {'cap. voltage RMS [V]':>21s}")
+    for r in res.rows:
+        text.append(f"{r['frequency']:7.3g} {r['c_s']:12.0f} {r['body_acc_rms']:21.4g} "
+                    f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}"
+                    + ("  LIFT-OFF" if r["lift_off"] else ""))
+    text.append(f"capacitor voltage falls as the damper grows: "
+                f"{'yes' if f['cap_voltage_falls_with_damper'] else 'no'} "
+                f"({100 * f['cap_voltage_falls_share']:.0f} % of frequencies)")
+    scores = ", ".join(f"{float(d):g} N·s/m: {v:.3f}" for d, v in f["balance_score"].items())
+    text.append(f"damper balancing the three across the band: {f['balanced_damper']:g} N·s/m "
+                f"(balance scores, lower is better: {scores})")
+    emit(args, res.to_dict(), "\n".join(text))
+
+
+def _cmd_compare(args):
+    from ..io.fileio import write_csv
+    from ..response import bench as bench_mod
+    from ..response import measured
+
+    m = load_model(args)
+    speed = speed_of(args)
+    protocol = _protocol(args)
+    out = output_folder(args.out)
+    meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
+    bench_mod.check_bench(m, [r["frequency"] for r in meas.rows],
+                          [r["c_s"] for r in meas.rows], protocol, policy=args.tire_policy)
+    res = measured.compare(m, meas, protocol=protocol, speed=speed, policy=args.tire_policy)
+    if out is not None:
+        from ..output import plots
+
+        with staged_directory(out) as stage:
+            rows = res["rows"]
+            write_csv(stage / "comparison.csv",
+                      with_units(rows_to_columns(rows), measured.COMPARISON_UNITS))
+            plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
+                         for r in rows]
+            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured",
+                                         voltage_reference=None),
+                       stage / "fig8_simulation_vs_test.png")
+    text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']}) against "
+            f"the {m.name} model's rig"]
+    for q, st in res["statistics"].items():
+        if st["n"]:
+            mre = "-" if st["mean_relative_error"] is None else f"{st['mean_relative_error']:+.3f}"
+            r2 = "-" if st["r2"] is None else f"{st['r2']:.3f}"
+            text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g}  mean rel. error "
+                        f"{mre}  R² {r2}")
+    emit(args, res, "\n".join(text))
+
+
+def register(sub):
+    """Add this module's subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("simulate", help="a time history (Fig. 5) with the motors' load, on "
+                        "any model")
+    sp.add_argument("--road", help="sine:F:Z:T[,sine:...] | sweep:F0:F1:Z:T | "
+                    "bump:SHAPE:H:L[:P]@X (with --speed; regensus drive --bump's syntax)")
+    sp.add_argument("--road-file", metavar="FILE.csv", type=path_type,
+                    help="road with columns time_s [s], z_g_m [m] (regensus formats road)")
+    sp.add_argument("--road-class", help="a seeded ISO 8608 realisation of class A-H (with "
+                    "--speed and --duration), solved by superposition")
+    sp.add_argument("--cs", type=real("N·s/m", DAMPING),
+                    help="damper coefficient c_s [N·s/m] (every suspension's)")
+    sp.add_argument("--load",
+                    help="every motor's load: short (R_L = 0) | resistor:R (Ω) | "
+                    "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]] (F, Ω, V, V, Ω, V) (default: the "
+                    "model's R_L; the paper's is 0)")
+    sp.add_argument("--inductance", type=zero_or("H", INDUCTANCE), default=0.0,
+                    help="every motor's coil inductance L [H] (0: the motor as c_eq)")
+    add_speed(sp, "the wheels' delays, a bump's speed, a realisation's")
+    sp.add_argument("--duration", type=real("s", DURATION),
+                    help="how long a bump road or a realisation lasts [s]")
+    sp.add_argument("--seed", type=seed_type, default=0, help="seed of a realisation")
+    sp.add_argument("--dt", type=real("s", TIME_STEP), default=1e-3,
+                    help="sample step of sine segments, sweeps and bumps [s]")
+    sp.add_argument("--ct-at", default="dominant",
+                    help="the tires' damping on a sampled road: dominant | wheel-hop | "
+                    "frequency:F | value:C (sine segments hold the law at each one's own)")
+    sp.add_argument("--window", type=real("1", (1e-3, 1.0)), default=0.5,
+                    help="with a supercapacitor: the share of each segment's end its figures "
+                    "are taken over [1]")
+    sp.add_argument("--solver", default="auto", choices=("auto", "general"),
+                    help="auto: exact sine segments on a one-input model; general: the "
+                    "first-order hold for every road")
+    sp.add_argument("--out", metavar="DIR", help="write time series, segments and Fig. 5")
+    add_model_options(sp)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_simulate)
+
+    sp = sub.add_parser("bench", help="the bench test of Sec. 5 with the supercapacitor, on "
+                        "any model's rig")
+    sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
+                    help="protocol TOML (regensus formats protocol; default: the paper's Sec. 5)")
+    sp.add_argument("--dampers", help="dampers [N·s/m], e.g. 200,400,1000")
+    sp.add_argument("--duration", type=real("s", DURATION),
+                    help="simulated time per point [s] (default: the protocol's, 10 s)")
+    add_speed(sp, "a multi-wheel rig driven as a sine road; default every wheel in phase")
+    sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
+    sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
+                    help="also write a SYNTHETIC measured table (bench times noise)")
+    sp.add_argument("--noise", type=real("1", (0.0, 1.0)), default=0.05,
+                    help="synthetic noise, the log-normal's sigma [1]")
+    sp.add_argument("--seed", type=seed_type, default=0, help="seed of the synthetic noise")
+    add_model_options(sp)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_bench)
+
+    sp = sub.add_parser("compare", help="measured bench data against the simulation (Fig. 8)")
+    sp.add_argument("--measured", required=True, metavar="FILE.csv", type=path_type,
+                    help="measured bench results or a time series (regensus formats measured)")
+    sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
+                    help="protocol (supercap, duration)")
+    add_speed(sp, "a multi-wheel rig driven as a sine road; default every wheel in phase")
+    sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
+    add_model_options(sp)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_compare)
