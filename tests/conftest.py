@@ -1,6 +1,9 @@
+import contextlib
+import io
 import os
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import pytest
@@ -16,13 +19,44 @@ def paper():
     return regensus.preset("paper")
 
 
+def _in_process(args, cwd=None):
+    """``regensus ARGS`` through ``main(argv)`` in this process: (status, stdout, stderr)."""
+    from regensus.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    here = os.getcwd()
+    try:
+        if cwd is not None:
+            os.chdir(cwd)
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), \
+                warnings.catch_warnings():
+            try:
+                status = main([str(a) for a in args])
+            except SystemExit as exc:  # argparse's own exits: --help, --version, usage errors
+                status = exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 2)
+    finally:
+        os.chdir(here)
+    return status, out.getvalue(), err.getvalue()
+
+
 @pytest.fixture
 def run_cli():
-    """Run ``regensus ARGS`` in a subprocess: (status, stdout, stderr)."""
+    """Run ``regensus ARGS`` in-process via ``main(argv)``: (status, stdout, stderr)."""
 
     def run(*args, cwd=None):
+        return _in_process(args, cwd=cwd)
+
+    return run
+
+
+@pytest.fixture
+def run_cli_process():
+    """Run ``regensus ARGS`` in a subprocess, for the tests whose subject is the exit status
+    or the process itself (signals, broken pipes, the console script)."""
+
+    def run(*args, cwd=None, timeout=120):
         proc = subprocess.run([sys.executable, "-m", "regensus", *map(str, args)],
-                              capture_output=True, text=True, cwd=cwd,
+                              capture_output=True, text=True, cwd=cwd, timeout=timeout,
                               env={**os.environ, "PYTHONWARNINGS": "default"})
         return proc.returncode, proc.stdout, proc.stderr
 

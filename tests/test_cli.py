@@ -15,14 +15,15 @@ def test_harmonic_json_keys(run_cli):
     for key in ("eta", "p_cs", "p_ct", "p_out", "p_load", "p_in", "c_t", "c_eq", "body_acc_peak",
                 "body_acc_rms", "tire_load_peak", "tire_load_rms", "stroke_peak", "stroke_rms"):
         assert key in d
-    ref = regensus.harmonic_response(regensus.preset().replace(c_s=400.0), 1.0, 0.015)
+    ref = regensus.harmonic(regensus.preset().replace(c_s=400.0), 1.0, amplitude=0.015)
     assert d["eta"] == ref.eta and d["tire_load_rms"] == ref.tire_load_rms
+    assert d["model"] == "quarter" and d["method"] == "closed form"
 
 
 def test_harmonic_table_and_set(capsys):
     assert main(["harmonic", "--freq", "10", "--set", "R_L=5", "--amplitude", "0.005"]) == 0
     out = capsys.readouterr().out
-    assert "p_load" in out and "[W]" in out and "R_L=5" in out
+    assert "p_load" in out and "[W]" in out and "(paper, R_L=5; closed form)" in out
 
 
 def test_extrapolation_warns_on_one_line(run_cli):
@@ -36,7 +37,8 @@ def test_extrapolation_warns_on_one_line(run_cli):
     (["harmonic", "--freq", "abc"], ["--freq", "abc"]),
     (["harmonic", "--freq", "1", "--cs", "-5"], ["--cs = -5 N·s/m"]),
     (["harmonic", "--freq", "1", "--amplitude", "0"], ["amplitude = 0 m"]),
-    (["harmonic", "--freq", "1", "--set", "ms=3"], ["unknown key 'ms'", "valid keys"]),
+    (["harmonic", "--freq", "1", "--set", "ms=3"],
+     ["unknown parameter 'ms'", "did you mean 'm_s'", "valid: m_s"]),
     (["harmonic", "--freq", "1", "--set", "k_t=soft"], ["k_t", "not a number"]),
     (["harmonic", "--freq", "0.2", "--tire-policy", "error"], ["outside the tire law"]),
     (["harmonic", "--fre", "1"], ["required: --freq"]),
@@ -54,15 +56,15 @@ def test_sweep_csv_and_npz(tmp_path, run_cli):
     assert status == 0, err
     lines = out.read_text().splitlines()
     header = lines[0].split(",")
-    assert header[:3] == ["frequency [Hz]", "k_s [N/m]", "c_s [N·s/m]"]
+    assert header[:3] == ["frequency [Hz]", "c_s [N·s/m]", "k_s [N/m]"]
     assert "eta [1]" in header and "tire_load_rms [N]" in header
     assert len(lines) == 1 + 30 * 3 * 3
     meta = json.loads((tmp_path / "grid.csv.json").read_text())
-    assert meta["units"]["eta [1]"] == "1" and meta["parameters"]["name"] == "paper"
-    assert meta["axes"] == ["frequency", "k_s", "c_s"]
+    assert meta["units"]["eta [1]"] == "1" and meta["preset"] == "paper"
+    assert meta["axes"] == ["frequency", "c_s", "k_s"]
     row = dict(zip(header, lines[2].split(",")))
     p = regensus.preset().replace(c_s=float(row["c_s [N·s/m]"]), k_s=float(row["k_s [N/m]"]))
-    ref = regensus.harmonic_response(p, float(row["frequency [Hz]"]))
+    ref = regensus.harmonic(p, float(row["frequency [Hz]"]))
     assert float(row["eta [1]"]) == ref.eta
     npz = tmp_path / "grid.npz"
     assert run_cli("sweep", "--freq", "1,2", "--cs", "100:200:4", "--out", npz)[0] == 0
@@ -74,7 +76,7 @@ def test_sweep_csv_and_npz(tmp_path, run_cli):
     (["--freq", "1:2"], ["start:stop:count"]),
     (["--freq", "1:2:0"], ["count 0 is outside the allowed range 1.."]),
     (["--freq", "0:2:3"], ["--freq = 0 Hz"]),
-    (["--freq", "1", "--vary", "nope=1,2"], ["unknown key 'nope'"]),
+    (["--freq", "1", "--vary", "nope=1,2"], ["unknown parameter 'nope'"]),
     (["--freq", "1", "--vary", "m_s=-1,2"], ["m_s = -1 [kg]"]),
 ])
 def test_sweep_bad_input_writes_nothing(tmp_path, run_cli, args, fragments):
@@ -85,20 +87,22 @@ def test_sweep_bad_input_writes_nothing(tmp_path, run_cli, args, fragments):
 
 def test_sweep_bad_extension(tmp_path, run_cli):
     assert_bad_input(*run_cli("sweep", "--freq", "1", "--out", tmp_path / "x.txt"),
-                     "extension must be one of .csv, .npz")
+                     "a file name ending in .csv, .npz, .nc, .parquet")
 
 
-def test_params_show_save_round_trip(tmp_path, run_cli):
+def test_model_show_save_round_trip(tmp_path, run_cli):
     path = tmp_path / "mine.toml"
-    assert run_cli("params", "save", path, "--set", "c_s=400")[0] == 0
-    status, out, _ = run_cli("params", "show", "--params", path, "--json")
+    assert run_cli("model", "save", "quarter", path, "--set", "c_s=400")[0] == 0
+    status, out, _ = run_cli("model", "show", "--params", path, "--json")
     d = json.loads(out)
-    assert status == 0 and d["c_s"] == 400.0 and d["c_eq"] == pytest.approx(479.974, abs=1e-3)
-    status, out, _ = run_cli("params", "show")
-    assert "c_eq" in out and "Table 1" in out
+    assert status == 0 and d["parameters"]["c_s"]["value"] == 400.0 and d["vehicle"] == "mine"
+    assert d["motors"]["motor"]["c_eq"] == pytest.approx(62.6 * 77.9 / 10.16, rel=1e-12)
+    status, out, _ = run_cli("model", "show", "--params", path)
+    assert "c_eq = k_e k_f / (R_m + R_L) = 479.974" in out and "Table 1" in out
+    assert "* c_s" in out and "differs from the preset 'paper'" in out
     bad = tmp_path / "bad.toml"
-    bad.write_text(path.read_text().replace("R_m = 10.16", "R_m = 0.0"))
-    assert_bad_input(*run_cli("params", "show", "--params", bad), "R_m = 0 [Ω]")
+    bad.write_text(path.read_text() + "R_m = 0.0\n")
+    assert_bad_input(*run_cli("model", "show", "--params", bad), "R_m = 0 [Ω]")
 
 
 def test_output_folder_keeps_other_files(run_cli, tmp_path):
@@ -127,10 +131,11 @@ def test_tire_fit_cli(run_cli, tmp_path):
     assert_bad_input(*run_cli("tire-fit", data), "must name the columns frequency_hz, c_t")
 
 
-def test_params_diff(run_cli, tmp_path):
-    other = tmp_path / "o.toml"
-    regensus.preset().replace(c_s=400.0).save(other)
-    status, out, _ = run_cli("params", "diff", other, "--json")
+def test_model_diff(run_cli, tmp_path):
+    one, other = tmp_path / "a.toml", tmp_path / "o.toml"
+    assert run_cli("model", "save", "quarter", one)[0] == 0
+    assert run_cli("model", "save", "quarter", other, "--set", "c_s=400")[0] == 0
+    status, out, _ = run_cli("model", "diff", one, other, "--json")
     assert status == 0
     doc = json.loads(out)
     assert doc.pop("units") == {"c_s": "N·s/m"}

@@ -15,23 +15,29 @@ import pytest
 from numpydoc.docscrape import NumpyDocString
 
 #: the modules of the public API, floor by floor
-MODULES = ("model.params", "model.tire", "model.motor", "model.vehicles", "model.general",
-           "model.closed_form", "model.loaded", "model.statespace",
+MODULES = ("model.params", "model.presets", "model.tire", "model.motor", "model.vehicles",
+           "model.solve", "model.quarter", "model.closed_form", "model.loaded",
+           "model.statespace",
            "roads.iso8608", "roads.signals", "roads.profiles", "roads.classify", "roads.events",
-           "response.harmonic", "response.random_road", "response.random_road_vehicle",
-           "response.timedomain", "response.timedomain_vehicle", "response.harvester",
+           "response.books", "response.harmonic", "response.random_road", "response.route",
+           "response.timedomain", "response.timedomain.exact", "response.timedomain.hold",
+           "response.timedomain.multisine", "response.timedomain.result",
+           "response.timedomain.roads", "response.timedomain.summary", "response.harvester",
            "response.bench", "response.measured", "response.trip", "response.iso2631",
-           "design.sensitivity", "design.objective", "design.optimize", "design.pareto",
+           "design.sensitivity", "design.sensitivity.oat", "design.sensitivity.local",
+           "design.sensitivity.sobol", "design.objective", "design.optimize", "design.pareto",
            "design.explore", "design.explore.spec", "design.explore.analyses",
            "design.explore.store", "design.explore.runner", "design.explore.summary",
            "output.verify", "output.reproduce", "output.plots")
 #: modules that implement the model and the analyses: their functions cite their sources
 #: (the paper's equations, ISO 8608, ISO 2631-1, the methods' papers) under References
-REFERENCED = {"model.tire", "model.motor", "model.general", "model.closed_form", "model.loaded",
-              "model.statespace", "roads.iso8608", "roads.classify", "response.harmonic",
-              "response.random_road", "response.random_road_vehicle", "response.timedomain",
-              "response.timedomain_vehicle", "response.harvester", "response.bench",
-              "response.trip", "response.iso2631", "design.sensitivity", "design.optimize",
+REFERENCED = {"model.tire", "model.motor", "model.solve", "model.quarter", "model.closed_form",
+              "model.loaded", "model.statespace", "roads.iso8608", "roads.classify",
+              "response.harmonic", "response.random_road", "response.timedomain",
+              "response.timedomain.exact", "response.timedomain.hold",
+              "response.timedomain.multisine", "response.harvester", "response.bench",
+              "response.trip", "response.iso2631", "design.sensitivity.oat",
+              "design.sensitivity.local", "design.sensitivity.sobol", "design.optimize",
               "design.pareto", "output.verify"}
 
 

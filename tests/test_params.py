@@ -29,7 +29,7 @@ def test_replace_accepts_arrays_and_validates(paper):
     assert isinstance(p.c_s, np.ndarray)
     with pytest.raises(RegensusInputError, match=r"c_s = -1 \[N·s/m\].*>= 0"):
         paper.replace(c_s=np.array([100.0, -1.0]))
-    with pytest.raises(RegensusInputError, match="unknown parameter 'cs'.*valid keys"):
+    with pytest.raises(RegensusInputError, match="unknown parameter 'cs'; did you mean 'c_s'"):
         paper.replace(cs=3)
 
 
@@ -64,10 +64,10 @@ def test_toml_round_trip(tmp_path, paper):
 def test_toml_errors(tmp_path, paper):
     path = tmp_path / "p.toml"
     path.write_text(paper.to_toml().replace("m_s =", "ms ="))
-    with pytest.raises(RegensusInputError, match="unknown key 'ms'; valid keys: m_s"):
+    with pytest.raises(RegensusInputError, match="unknown parameter 'ms'; did you mean 'm_s'"):
         load(path)
     path.write_text("m_s = 250.0\n")
-    with pytest.raises(RegensusInputError, match="missing key 'm_t' \\[kg\\]"):
+    with pytest.raises(RegensusInputError, match="missing 'm_t' \\[kg\\]; a set needs all"):
         load(path)
     path.write_text('preset = "paper"\nm_s = "heavy"\n')
     with pytest.raises(RegensusInputError, match="m_s = 'heavy' \\[kg\\] is not a number"):
@@ -79,32 +79,21 @@ def test_toml_errors(tmp_path, paper):
         load(tmp_path / "nope.toml")
 
 
-def test_preset_key_fills_the_rest():
-    p = from_mapping({"preset": "paper", "c_s": 400.0, "name": "mine"})
+def test_preset_key_fills_the_rest(tmp_path):
+    path = tmp_path / "mine.toml"
+    path.write_text('preset = "paper"\nc_s = 400.0\n')
+    p = load(path)
     assert p.c_s == 400.0 and p.m_s == 250.0 and p.name == "mine"
-    with pytest.raises(RegensusInputError, match="unknown preset 'nope'; available: paper"):
+    path.write_text('model = "quarter"\npreset = "paper"\nname = "rig"\n[parameters]\nc_s = 300\n')
+    p = load(path)
+    assert p.c_s == 300.0 and p.name == "rig"
+    path.write_text('model = "half"\n')
+    with pytest.raises(RegensusInputError, match="a Params set is the quarter car's"):
+        load(path)
+    with pytest.raises(RegensusInputError, match="unknown preset 'nope'.*paper"):
         regensus.preset("nope")
+    assert from_mapping(paper_values(), name="x").name == "x"
 
 
-def test_the_flat_module_names_of_earlier_releases_are_the_moved_modules():
-    """``regensus.harmonic`` and the other flat names import as the modules themselves (the
-    same objects, so monkeypatching one patches the other), submodules included."""
-    import importlib
-
-    from regensus._aliases import MOVED
-
-    for old, new in MOVED.items():
-        assert importlib.import_module(f"regensus.{old}") is \
-            importlib.import_module(f"regensus.{new}"), old
-    from regensus import bench as flat
-    from regensus.response import bench
-
-    assert flat is bench
-    import regensus.explore.spec as flat_spec
-
-    import regensus.design.explore.spec as spec
-
-    assert flat_spec is spec
-    import regensus.timedomain as flat_td  # a module imported by its old name keeps its spec
-
-    assert flat_td.__spec__.name == "regensus.response.timedomain"
+def paper_values():
+    return regensus.preset().values()

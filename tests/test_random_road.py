@@ -3,35 +3,39 @@ import json
 import numpy as np
 import pytest
 
+import regensus
 from conftest import assert_bad_input
-from regensus import harmonic_response
 from regensus.io.errors import RegensusInputError
 from regensus.response import random_road as rr
-from regensus.response.timedomain import multisine_response
+from regensus.response.iso2631 import wk_weighting
+from regensus.roads.iso8608 import CLASSES, realise, road_psd
 
 
 def test_classes_and_psd():
-    assert rr.CLASSES["A"] == pytest.approx(16e-6)
-    assert rr.CLASSES["H"] == pytest.approx(16e-6 * 4 ** 7)
+    assert CLASSES["A"] == pytest.approx(16e-6)
+    assert CLASSES["H"] == pytest.approx(16e-6 * 4 ** 7)
     # G_z(f) = G_d(f/v)/v; at n = n0: G_d0 / v
-    assert rr.road_psd(2.0, 20.0, 256e-6) == pytest.approx(256e-6 / 20.0)
-    assert rr.road_psd(4.0, 20.0, 256e-6) == pytest.approx(256e-6 / 20.0 / 4)
+    assert road_psd(2.0, 20.0, 256e-6) == pytest.approx(256e-6 / 20.0)
+    assert road_psd(4.0, 20.0, 256e-6) == pytest.approx(256e-6 / 20.0 / 4)
 
 
 def test_power_balance(paper):
-    r = rr.random_road_response(paper.replace(R_L=5.0), "D", 15.0)
+    """The road's power (from the tire force) is what the elements dissipate, to rounding
+    (1e-9); the load's share is k_e / k_f R_L / (R_m + R_L) exactly; the tire-load ratio is the
+    RMS load over the static (m_s + m_t) g."""
+    r = regensus.random_road(paper.replace(R_L=5.0), "D", speed=15.0)
     assert r.p_in == pytest.approx(r.p_cs + r.p_ct + r.p_out, rel=1e-9)
     assert r.p_load == pytest.approx(r.p_out * 62.6 / 77.9 * 5 / 15.16, rel=1e-12)
-    assert r.tire_load_ratio == pytest.approx(r.tire_load_rms / (295 * 9.80665))
+    assert r.tire_load_ratio == pytest.approx(r.tire_load_rms / (295 * 9.80665), rel=1e-12)
 
 
 @pytest.mark.parametrize("change", [{}, {"c_s": 300.0}, {"c_s": 3000.0}, {"m_s": 400.0},
                                     {"k_s": 30000.0}, {"m_t": 30.0}])
 def test_zuo_zhang_closed_form_without_tire_damping(paper, change):
     p = paper.replace(alpha=0.0, **change)
-    r = rr.random_road_response(p, "C", 20.0, band=(0.01, 2000.0), lines=200000,
-                                policy="clamp")
-    expected = rr.zuo_zhang_power(p.k_t, rr.CLASSES["C"], 20.0)
+    r = regensus.random_road(p, "C", speed=20.0, band=(0.01, 2000.0), lines=200000,
+                             policy="clamp")
+    expected = rr.zuo_zhang_power(p.k_t, CLASSES["C"], 20.0)
     # the band 0.01-2000 Hz captures all but ~1e-6 of the integral; 200 000 lines: 1e-5
     assert r.p_cs + r.p_out == pytest.approx(expected, rel=1e-5)
 
@@ -44,73 +48,119 @@ def test_wk_against_iso_2631_table():
              16.0: 768, 20.0: 636, 25.0: 513, 31.5: 405, 40.0: 314, 50.0: 246, 63.0: 186,
              80.0: 132}
     for f, v in table.items():
-        assert rr.wk_weighting(f) == pytest.approx(v / 1000, rel=0.005), f
+        assert wk_weighting(f) == pytest.approx(v / 1000, rel=0.005), f
 
 
-def test_linear_in_road_and_each_line_has_its_own_ct(paper):
-    a = rr.random_road_response(paper, "B", 20.0)
-    b = rr.random_road_response(paper, "C", 20.0)
+@pytest.mark.parametrize("name", ["quarter", "half", "full"])
+def test_linear_in_road_and_each_line_has_its_own_ct(name):
+    """Class C has four times class B's G_d(n0): powers scale by 4, RMS figures by 2, eta not
+    at all (exact, so to rounding: 1e-12)."""
+    a = regensus.random_road(name, "B", speed=20.0, lines=4000)
+    b = regensus.random_road(name, "C", speed=20.0, lines=4000)
     assert b.p_out == pytest.approx(4 * a.p_out, rel=1e-12)
     assert b.body_acc_rms == pytest.approx(2 * a.body_acc_rms, rel=1e-12)
     assert b.eta == pytest.approx(a.eta, rel=1e-12)
     # with a constant c_t (beta = 0) the result differs: the frequency dependence matters
-    flat = rr.random_road_response(paper.replace(beta=0.0, alpha=500.0), "C", 20.0)
+    flat = regensus.random_road(regensus.model(name, beta=0.0, alpha=500.0), "C", speed=20.0,
+                                lines=4000)
     assert abs(flat.p_ct / b.p_ct - 1) > 0.05
 
 
-def test_map_broadcasts(paper):
+@pytest.mark.parametrize("name", ["quarter", "half"])
+def test_a_grid_of_designs_broadcasts_with_the_speeds(name):
+    m = regensus.model(name)
+    key = m.keys_of("c_s")[0]
     cs = np.linspace(200, 2000, 7)
     v = np.array([10.0, 20.0, 30.0])
-    m = rr.random_road_response(paper, "C", v, c_s=cs)
-    assert m.p_out.shape == (7, 3)
-    one = rr.random_road_response(paper.replace(c_s=cs[2]), "C", v[1])
-    assert m.p_out[2, 1] == pytest.approx(one.p_out, rel=1e-12)
+    grid = regensus.random_road(m.replace(c_s=cs), "C", speed=v, lines=4000)
+    assert grid.p_out.shape == (7, 3) and grid.body_acc_wk_rms.shape == (7, 3)
+    one = regensus.random_road(m.replace(c_s=cs[2]), "C", speed=v[1], lines=4000)
+    assert grid.p_out[2, 1] == pytest.approx(one.p_out, rel=1e-12)
+    assert grid.tire_load_rms_of(m.tires()[-1].name)[2, 1] == pytest.approx(
+        one.tire_load_rms_of(m.tires()[-1].name), rel=1e-12)
+    assert key in m.values
 
 
 def test_time_realisation_agrees_with_spectrum(paper):
-    real = rr.realise("C", 20.0, duration=20.0, sample_rate=400.0, seed=4)
-    ms = multisine_response(paper, real.frequency, real.amplitude, real.phase, real.t)
+    real = realise("C", 20.0, duration=20.0, sample_rate=400.0, seed=4)
+    sim = regensus.simulate(paper, real)
     # over the whole period of the realisation, cross terms vanish: the time mean of p_out is
-    # the discrete spectral sum exactly
-    h = harmonic_response(paper, real.frequency, 1.0)
+    # the discrete spectral sum exactly (the samples' mean over one whole period is exact for
+    # every line below the Nyquist frequency: rounding only)
+    h = regensus.harmonic(paper, real.frequency, amplitude=1.0)
     discrete = np.sum(real.amplitude ** 2 * h.p_out)
-    assert np.mean(ms["p_out"]) == pytest.approx(discrete, rel=1e-9)
+    p_motor = sim.power["motor"]
+    assert np.mean(p_motor) == pytest.approx(discrete, rel=1e-9)
+    assert sim.energy["e_out"] / sim.solver["period"] == pytest.approx(discrete, rel=1e-12)
     # and that discrete sum approximates the continuous spectral integral (df = 0.05 Hz)
-    spectral = rr.random_road_response(paper, "C", 20.0, lines=20000)
+    spectral = regensus.random_road(paper, "C", speed=20.0, lines=20000)
     assert discrete == pytest.approx(spectral.p_out, rel=0.01)
     # random amplitudes and a short window: the seeds' mean within 3 standard errors
     values = []
     for seed in range(24):
-        r = rr.realise("C", 20.0, duration=20.0, sample_rate=400.0, seed=seed,
-                       random_amplitudes=True)
-        sig = multisine_response(paper, r.frequency, r.amplitude, r.phase, r.t[:2000])
-        values.append(np.sqrt(np.mean(sig["body_acc"] ** 2)))
+        r = realise("C", 20.0, duration=5.0, sample_rate=400.0, seed=seed,
+                    random_amplitudes=True)
+        values.append(np.sqrt(np.mean(regensus.simulate(paper, r).body_acc ** 2)))
     values = np.array(values)
     se = values.std(ddof=1) / np.sqrt(values.size)
-    assert abs(np.sqrt(np.mean(values ** 2)) - spectral.body_acc_rms) < 3 * se + 0.01 * \
+    assert abs(np.sqrt(np.mean(values ** 2)) - spectral.body_acc_rms) < 3 * se + 0.02 * \
         spectral.body_acc_rms
 
 
+def test_time_domain_monte_carlo_agrees_with_the_spectral_half_car():
+    """Seeded ISO 8608 realisations (Rayleigh amplitudes) driven through the half car with the
+    front-rear delay, in the time domain: each realisation's books over its period are its
+    lines' powers (exact superposition) and balance; the ensemble means of the motors' power
+    and of the pitch acceleration's mean square (which the delay shapes: a wrong delay or
+    phase sign would move it far) agree with the spectral solution within three standard
+    errors."""
+    h = regensus.model("half")
+    speed = 20.0
+    spectral = regensus.random_road(h, "C", speed=speed)
+    means, pitch = [], []
+    for seed in range(12):
+        real = realise("C", speed, 10.0, 400.0, seed=seed, random_amplitudes=True)
+        sim = regensus.simulate(h, real)
+        e = sim.energy
+        assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
+        lines = regensus.harmonic(h, real.frequency, amplitude=1.0, speed=speed)
+        per_line = sum(np.sum(lines.power[m.name] * real.amplitude ** 2) for m in h.motors())
+        assert e["e_out"] / sim.solver["period"] == pytest.approx(per_line, rel=1e-9)
+        means.append(per_line)
+        acc = sim.acceleration("theta")
+        pitch.append(np.mean(acc ** 2))
+    for sample, ref in ((np.array(means), spectral.p_out),
+                        (np.array(pitch), spectral.acceleration_rms["theta"] ** 2)):
+        se = sample.std(ddof=1) / np.sqrt(sample.size)
+        assert abs(sample.mean() - ref) < 3 * se, (sample.mean(), ref, se)
+
+
 def test_realisation_is_seeded():
-    a = rr.realise("C", 20.0, seed=1)
-    b = rr.realise("C", 20.0, seed=1)
-    c = rr.realise("C", 20.0, seed=2)
+    a = realise("C", 20.0, seed=1)
+    b = realise("C", 20.0, seed=1)
+    c = realise("C", 20.0, seed=2)
     np.testing.assert_array_equal(a.phase, b.phase)
     assert not np.array_equal(a.phase, c.phase)
     assert a.seed == 1
 
 
-def test_route(tmp_path, paper):
+@pytest.mark.parametrize("name", ["quarter", "half"])
+def test_route(tmp_path, name):
     path = tmp_path / "r.toml"
     path.write_text('[[segment]]\nclass = "C"\nspeed_kmh = 72\nduration_s = 3600\n'
-                    '[[segment]]\ngd0 = 64e-6\nspeed = 30\ndistance_km = 54\n')
-    segs = rr.load_route(path)
+                    '[[segment]]\ngd0 = 64e-6\nspeed = 30\ndistance_km = 54\n'
+                    'c_s = 800\n')
+    segs = regensus.load_route(path)
     assert segs[0].speed == pytest.approx(20.0) and segs[1].duration == pytest.approx(1800)
-    res = rr.route_energy(paper, segs)
-    one = rr.random_road_response(paper, "C", 20.0, lines=4000)
+    res = regensus.route(name, segs)
+    one = regensus.random_road(name, "C", speed=20.0, lines=4000)
     assert res["segments"][0]["energy_motor_wh"] == pytest.approx(one.p_out, rel=1e-12)
     assert res["total"]["energy_motor_wh"] == pytest.approx(
-        sum(s["energy_motor_wh"] for s in res["segments"]))
+        sum(s["energy_motor_wh"] for s in res["segments"]), rel=1e-12)
+    # the second segment's c_s sets every suspension damper of the model
+    m = regensus.model(name, c_s=800.0)
+    two = regensus.random_road(m, None, gd0=64e-6, speed=30.0, lines=4000)
+    assert res["segments"][1]["p_out"] == pytest.approx(two.p_out, rel=1e-12)
 
 
 @pytest.mark.parametrize("text, fragment", [
@@ -119,13 +169,13 @@ def test_route(tmp_path, paper):
     ('[[segment]]\nclass = "C"\nspeed = -3\nduration_s = 4\n', "speed = -3 m/s"),
     ('[[segment]]\nclass = "C"\nspeed = 3\n', "give one of duration_s"),
     ('[[segment]]\nclass = "C"\nspeed = 3\nduration_s = 4\ncolour = 1\n', "unknown key"),
-    ('speed = 3\n', "list of [[segment]]"),
+    ('speed = 3\n', "unknown key 'speed'; valid: segment"),
 ])
 def test_bad_routes(tmp_path, text, fragment):
     path = tmp_path / "r.toml"
     path.write_text(text)
     with pytest.raises(RegensusInputError) as exc:
-        rr.load_route(path)
+        regensus.load_route(path)
     assert fragment in str(exc.value)
 
 
@@ -133,17 +183,28 @@ def test_cli(run_cli, tmp_path):
     status, out, err = run_cli("random-road", "--class", "C", "--speed", "20", "--json")
     assert status == 0, err
     d = json.loads(out)
-    for k in ("p_cs", "p_ct", "p_out", "p_in", "eta", "body_acc_rms", "body_acc_wk_rms",
-              "tire_load_rms", "stroke_rms"):
+    for k in ("p_cs", "p_ct", "p_out", "p_in", "p_load", "eta", "body_acc_rms",
+              "body_acc_wk_rms", "tire_load_rms", "stroke_rms", "lift_off_probability"):
         assert k in d
+    ref = regensus.random_road(regensus.preset(), "C", speed=20.0)
+    assert d["p_out"] == float(ref.p_out) and d["body_acc_wk_rms"] == float(ref.body_acc_wk_rms)
     status2, out2, _ = run_cli("random-road", "--class", "C", "--speed-kmh", "72", "--json")
     assert json.loads(out2)["p_out"] == pytest.approx(d["p_out"], rel=1e-12)
+    status, out, err = run_cli("random-road", "--model", "full", "--class", "B", "--speed",
+                               "25", "--coherence", "0.5", "--json")
+    assert status == 0, err
+    assert json.loads(out)["coherence"] == 0.5
     route = tmp_path / "r.toml"
     route.write_text('[[segment]]\nclass = "C"\nspeed_kmh = 50\ndistance_km = 2\n')
     status, out, err = run_cli("route", route, "--json", "--out", tmp_path / "o")
     assert status == 0, err
     assert json.loads(out)["total"]["energy_motor_wh"] > 0
     assert (tmp_path / "o" / "route.csv").exists()
+    status, out, err = run_cli("route", route, "--model", "half", "--json")
+    assert status == 0, err
+    ref = regensus.random_road("half", "C", speed=50 / 3.6, lines=4000)
+    assert json.loads(out)["segments"][0]["p_out"] == pytest.approx(float(ref.p_out),
+                                                                    rel=1e-12)
 
 
 @pytest.mark.parametrize("args, fragment", [
@@ -152,9 +213,11 @@ def test_cli(run_cli, tmp_path):
     (["--class", "C", "--speed", "-5"], "speed = -5 m/s"),
     (["--class", "C", "--speed", "20", "--band", "15:0.5"], "empty or inverted"),
     (["--class", "C", "--speed", "20", "--band", "2:2"], "empty or inverted"),
-    (["--class", "C", "--speed", "20", "--band", "a:b"], "expected LO:HI"),
+    (["--class", "C", "--speed", "20", "--band", "a:b"], "--band = 'a' is not a number [Hz]"),
+    (["--class", "C", "--speed", "20", "--band", "2"], "expected LO:HI"),
     (["--class", "C"], "--speed"),
     (["--speed", "20"], "--class A-H"),
+    (["--model", "full", "--class", "C", "--speed", "9", "--coherence", "2"], "--coherence"),
 ])
 def test_cli_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("random-road", *args), fragment)

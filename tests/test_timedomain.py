@@ -1,11 +1,13 @@
+import json
+
 import numpy as np
 import pytest
 
+import regensus
 from conftest import assert_bad_input
-from regensus import harmonic_response
 from regensus.io.errors import RegensusInputError
 from regensus.output.verify import steady_state_ivp
-from regensus.response.timedomain import multisine_response, simulate_segments, simulate_signal
+from regensus.roads.iso8608 import Realisation
 from regensus.roads.signals import SineSegment, check_signal, load_road_csv, parse_road
 
 
@@ -14,13 +16,16 @@ def p400(paper):
     return paper.replace(c_s=400.0)
 
 
-def test_segments_steady_rms_match_harmonic(p400):
+def test_segments_steady_figures_match_harmonic(p400):
+    """Exact sine segments: a segment's window figures are the harmonic solution's once its
+    transient has decayed (e^-30 of the slowest mode by 10 s: 1e-4 covers the window's edge)."""
     segs = [SineSegment(1.0, 0.015, 20), SineSegment(4.0, 0.015, 20),
             SineSegment(10.0, 0.005, 20), SineSegment(13.0, 0.005, 20)]
-    sim = simulate_segments(p400, segs, dt=1e-3)
+    sim = regensus.simulate(p400, segs)
+    assert sim.method.startswith("exact")
     for s in sim.segments:
         assert s["settled"]
-        h = harmonic_response(p400, s["frequency"], s["amplitude"])
+        h = regensus.harmonic(p400, s["frequency"], amplitude=s["amplitude"])
         assert s["body_acc_rms"] == pytest.approx(h.body_acc_rms, rel=1e-4)
         assert s["tire_load_rms"] == pytest.approx(h.tire_load_rms, rel=1e-4)
         assert s["stroke_rms"] == pytest.approx(h.stroke_rms, rel=1e-4)
@@ -28,124 +33,170 @@ def test_segments_steady_rms_match_harmonic(p400):
         assert s["c_t"] == pytest.approx(h.c_t, rel=1e-12)
 
 
+@pytest.mark.parametrize("name", ["half", "full", "quarter_seat"])
+def test_sine_segments_through_a_vehicle_model(name):
+    """Sine segments through any model: the steady motor power of a long segment is the
+    harmonic solver's (exact segments for one input; the first-order hold at 1 ms for the
+    delayed wheels: (2 pi f dt)^2 / 12 ~ 7e-6 at 1.4 Hz, plus the window: 1e-3); two segments
+    balance their books and carry the state across the join."""
+    m = regensus.model(name)
+    sim = regensus.simulate(m, "sine:1.4:0.01:30", speed=20.0)
+    motor = m.motors()[-1].name
+    last = sim.t >= 20.0
+    ref = regensus.harmonic(m, 1.4, amplitude=0.01, speed=20.0)
+    assert np.mean(sim.power[motor][last]) == pytest.approx(float(ref.power[motor]), rel=1e-3)
+    two = regensus.simulate(m, "sine:1:0.015:5,sine:10:0.005:3", speed=20.0)
+    e = two.energy
+    assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
+    assert two.t[-1] == pytest.approx(8.0) and np.all(np.isfinite(two.q))
+    assert np.max(np.abs(np.diff(two.q_dot[:, 0]))) < 0.05  # no jump of the body's rate
+
+
 def test_state_carries_across_segments_and_matches_an_ode_solver(p400):
-    sim = simulate_segments(p400, [SineSegment(1.0, 0.015, 3.0), SineSegment(5.0, 0.01, 2.0)],
-                            dt=1e-3)
+    """The exact segments against DOP853 at rtol 1e-11 on the same state space: 1e-8 m (the
+    integrator's error ~1e-11 relative, the position ~1e-2 m) and the transient after the join
+    reported as unsettled."""
     from scipy.integrate import solve_ivp
 
-    from regensus.response.timedomain import linear_model
-    c_t = [s["c_t"] for s in sim.segments]
-    models = [linear_model(p400, c) for c in c_t]
+    from regensus.model.statespace import statespace_matrices
+
+    m = regensus.as_model(p400)
+    sim = regensus.simulate(m, [SineSegment(1.0, 0.015, 3.0), SineSegment(5.0, 0.01, 2.0)])
+    ss = [statespace_matrices(m, c_t=s["c_t"]) for s in sim.segments]
 
     def rhs(t, x):  # the same road, piece by piece, integrated by a generic solver
         if t < 3.0:
-            m, f, Z, tau = models[0], 1.0, 0.015, t
+            s, f, Z, tau = ss[0], 1.0, 0.015, t
         else:
-            m, f, Z, tau = models[1], 5.0, 0.01, t - 3.0
-        w = 2 * np.pi * f
-        return m.A @ x + m.B @ np.array([Z * np.sin(w * tau), Z * w * np.cos(w * tau)])
+            s, f, Z, tau = ss[1], 5.0, 0.01, t - 3.0
+        return s.A @ x + s.B @ np.array([Z * np.sin(2 * np.pi * f * tau)])
 
     first = solve_ivp(rhs, (0, 3.0), np.zeros(4), rtol=1e-11, atol=1e-14, method="DOP853")
-    second = solve_ivp(rhs, (3.0, 5.0), first.y[:, -1], rtol=1e-11, atol=1e-14,
-                       method="DOP853", dense_output=True)
+    x3 = first.y[:, -1].copy()
+    # the velocity-form state p = q' - M^-1 C_u u jumps with the road's height at the join
+    # (here 0: both sines start at zero), so it carries over as it is
+    second = solve_ivp(rhs, (3.0, 5.0), x3, rtol=1e-11, atol=1e-14, method="DOP853",
+                       dense_output=True)
     k = int(round(3.0 / 1e-3))
-    np.testing.assert_allclose([sim.z_s[k], sim.z_t[k], sim.v_s[k], sim.v_t[k]],
-                               first.y[:, -1], rtol=1e-6, atol=1e-10)
-    t2 = sim.t[k:]
-    ref = second.sol(t2)
-    np.testing.assert_allclose(sim.z_s[k:], ref[0], rtol=0, atol=1e-8)
-    np.testing.assert_allclose(sim.v_t[k:], ref[3], rtol=0, atol=1e-6)
-    # the transient at the start of the second segment is real and reported as unsettled
+    np.testing.assert_allclose(sim.q[k], x3[:2], rtol=0, atol=1e-8)
+    ref = second.sol(sim.t[k:])
+    np.testing.assert_allclose(sim.q[k:, 0], ref[0], rtol=0, atol=1e-8)
+    np.testing.assert_allclose(sim.q[k:, 1], ref[1], rtol=0, atol=1e-8)
     assert sim.segments[1]["settled"] is False
 
 
 def test_first_order_hold_converges_at_second_order(p400):
+    """The hold against the exact segments on the same sine: halving dt divides the error by
+    4 (order 2), within 10 %."""
     errors = []
     for dt in (2e-3, 1e-3, 5e-4):
         t = np.arange(0.0, 8.0 + dt / 2, dt)
         road = check_signal(t, 0.01 * np.sin(2 * np.pi * 3 * t))
-        foh = simulate_signal(p400, road, "frequency:3")
-        exact = simulate_segments(p400, [SineSegment(3.0, 0.01, 8.0)], dt)
-        errors.append(np.max(np.abs(foh.z_s - exact.z_s)) / np.max(np.abs(exact.z_s)))
+        held = regensus.simulate(p400, road, ct_at="frequency:3")
+        exact = regensus.simulate(p400, [SineSegment(3.0, 0.01, 8.0)], dt=dt)
+        assert held.method.startswith("first-order hold")
+        errors.append(np.max(np.abs(held.q[:, 0] - exact.q[:, 0]))
+                      / np.max(np.abs(exact.q[:, 0])))
     rates = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
-    # halving dt divides the error by 4 (order 2), within 10 %
     np.testing.assert_allclose(rates, 2.0, atol=0.1)
 
 
-@pytest.mark.parametrize("kind", ["exact", "foh", "inductance"])
-def test_energy_balance(p400, kind):
-    if kind == "foh":
-        sim = simulate_signal(p400, parse_road("sweep:0.5:12:0.01:10", 5e-4), "dominant")
-        tol = 2e-4  # second-order quadrature of the step-wise powers at 0.5 ms
+@pytest.mark.parametrize("kind", ["exact", "hold", "inductance", "general"])
+def test_energy_books_balance(p400, kind):
+    """The books are exact integrals of the road as solved (Van Loan for the hold, the closed
+    forms for the segments): residuals at rounding, 1e-9 of the road's energy."""
+    if kind == "hold":
+        sim = regensus.simulate(p400, "sweep:0.5:12:0.01:10", dt=5e-4)
     elif kind == "exact":
-        sim = simulate_segments(p400, parse_road("sine:2:0.015:5,sine:9:0.005:5"), 5e-4)
-        tol = 2e-5
+        sim = regensus.simulate(p400, "sine:2:0.015:5,sine:9:0.005:5", dt=5e-4)
+    elif kind == "general":  # the same segments by the hold: the quarter car off its path
+        sim = regensus.simulate(p400, "sine:2:0.015:5,sine:9:0.005:5", dt=5e-4,
+                                solver="general")
+        assert sim.method.startswith("first-order hold")
     else:
-        sim = simulate_segments(p400.replace(R_L=5.0), [SineSegment(6.0, 0.01, 5.0)], 2.5e-4,
-                                inductance=2e-3)
-        tol = 2e-5
-    e = sim.energy_totals()
-    assert abs(e["balance_residual"]) < tol * e["e_in"]
+        sim = regensus.simulate(p400.replace(R_L=5.0), [SineSegment(6.0, 0.01, 5.0)],
+                                dt=2.5e-4, inductance=2e-3)
+    e = sim.energy
+    assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
+    assert abs(e["electrical_residual"]) < 1e-9 * e["e_in"]
+    assert e["e_load"] <= e["e_joule"] + 1e-12 * e["e_in"]
 
 
 def test_small_inductance_tends_to_the_damper_model(paper):
     p = paper.replace(c_s=400.0, R_L=10.0)
-    a = simulate_segments(p, [SineSegment(3.0, 0.01, 20.0)], 5e-4)
-    b = simulate_segments(p, [SineSegment(3.0, 0.01, 20.0)], 5e-4, inductance=1e-6)
+    a = regensus.simulate(p, [SineSegment(3.0, 0.01, 20.0)], dt=5e-4)
+    b = regensus.simulate(p, [SineSegment(3.0, 0.01, 20.0)], dt=5e-4, inductance=1e-6)
+    # L / R = 5e-8 s: the current lags the EMF by w L / R ~ 1e-6 rad, so 1e-4
     assert b.segments[0]["body_acc_rms"] == pytest.approx(a.segments[0]["body_acc_rms"],
                                                           rel=1e-4)
     # a real inductance (20 mH, L/R = 1 ms) lowers the motor's force at 10 Hz
-    c = simulate_segments(p, [SineSegment(10.0, 0.005, 20.0)], 2.5e-4, inductance=2e-2)
-    d = simulate_segments(p, [SineSegment(10.0, 0.005, 20.0)], 2.5e-4)
+    c = regensus.simulate(p, [SineSegment(10.0, 0.005, 20.0)], dt=2.5e-4, inductance=2e-2)
+    d = regensus.simulate(p, [SineSegment(10.0, 0.005, 20.0)], dt=2.5e-4)
     assert c.segments[0]["p_out"] < d.segments[0]["p_out"]
 
 
-def test_multisine_superposition(p400):
+def test_load_power_from_the_coil_current_matches_the_closed_form(paper):
+    """With an inductance the load power is i^2 R_L from the simulated current: it agrees with
+    the closed form's p_load = P_out (k_e / k_f) R_L / (R_m + R_L) (the k_e != k_f split)."""
+    p = paper.replace(c_s=400.0, R_L=10.0)
+    sim = regensus.simulate(p, [SineSegment(3.0, 0.01, 20.0)], dt=2.5e-4, inductance=1e-5)
+    h = regensus.harmonic(p, 3.0, amplitude=0.01)
+    seg = sim.segments[0]
+    assert seg["p_load"] == pytest.approx(h.p_load, rel=1e-3)
+    assert seg["p_out"] == pytest.approx(h.p_out, rel=1e-3)
+    assert h.p_load < h.p_out * 10 / (10 + 10.16)  # less than the resistive share alone
+
+
+@pytest.mark.parametrize("name", ["quarter", "half"])
+def test_multisine_superposition(name):
+    """A road of three sines: each sample is the sum of the lines' steady responses (the same
+    arithmetic in another order: 1e-12), and over the common period (1 s) each mean power is
+    the sum of the lines' harmonic mean powers."""
+    m = regensus.model(name)
     f = np.array([1.0, 4.0, 11.0])
     Z = np.array([0.01, 0.004, 0.002])
     phase = np.array([0.3, -1.0, 2.0])
-    t = np.linspace(0, 3, 3001)
-    ms = multisine_response(p400, f, Z, phase, t)
-    # line by line equals the sum of single-line steady responses
+    t = np.arange(0, 1.0, 1 / 2000)
+    real = Realisation(frequency=f, amplitude=Z, phase=phase, t=t, seed=None,
+                       random_amplitudes=False, speed=10.0)
+    z_g = (Z * np.sin(2 * np.pi * np.outer(t, f) + phase)).sum(1)
+    sim = regensus.simulate(m, real)
+    h = regensus.harmonic(m, f, amplitude=1.0, speed=10.0)
+    dof = m.comfort_dof
+    i = m.dofs.index(dof)
     total = np.zeros_like(t)
-    for fi, zi, ph in zip(f, Z, phase):
-        h = harmonic_response(p400, fi, 1.0)
-        zs, _ = h.complex_amplitudes()
-        total += (zi * np.exp(1j * ph) / 1j * zs * np.exp(2j * np.pi * fi * t)).real
-    np.testing.assert_allclose(ms["z_s"], total, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(ms["z_g"], (Z * np.sin(2 * np.pi * np.outer(t, f) + phase)).sum(1),
-                               atol=1e-12)
-    # mean power balance over the common period (1 s): in = damper + motor + tire, and each
-    # mean equals the sum of the lines' closed-form mean powers
-    one = t <= 1.0
-
-    def mean(y):
-        return np.trapezoid(y[one], t[one])
-
-    lines = harmonic_response(p400, f, Z)
-    assert mean(ms["p_in"]) == pytest.approx(
-        mean(ms["p_cs"]) + mean(ms["p_out"]) + mean(ms["p_ct"]), rel=1e-9)
-    assert mean(ms["p_ct"]) == pytest.approx(np.sum(lines.p_ct), rel=1e-9)
-    assert mean(ms["p_out"]) == pytest.approx(np.sum(lines.p_out), rel=1e-9)
+    for j, (zi, ph) in enumerate(zip(Z, phase)):
+        x = h.solution.X[j, i]
+        total += (zi * np.exp(1j * ph) / 1j * x * np.exp(2j * np.pi * f[j] * t)).real
+    np.testing.assert_allclose(sim.q[:, i], total, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(sim.u[:, 0], z_g, rtol=0, atol=1e-12)
+    lines = regensus.harmonic(m, f, amplitude=Z, speed=10.0)
+    assert np.mean(sim.p_in) == pytest.approx(
+        sum(np.mean(p) for p in sim.power.values()), rel=1e-9)
+    for e in m.motors():
+        assert np.mean(sim.power[e.name]) == pytest.approx(np.sum(lines.power[e.name]),
+                                                           rel=1e-9)
 
 
-def test_single_line_time_signal_against_ivp(p400):
+def test_single_line_against_an_ode_solver(p400):
+    """The closed form's body amplitude against DOP853 settled (rtol 1e-10): 1e-6."""
     ref = steady_state_ivp(p400, 2.0, 0.01)
-    ms = multisine_response(p400, [2.0], [0.01], [0.0], np.linspace(0, 0.5, 2001))
-    amp = np.max(np.abs(ms["z_s"]))
-    assert amp == pytest.approx(abs(ref.z_s), rel=1e-4)
+    h = regensus.harmonic(p400, 2.0, amplitude=0.01)
+    assert h.displacement("z_s") == pytest.approx(abs(ref.z_s), rel=1e-6)
 
 
 @pytest.mark.parametrize("spec, fragment", [
     ("", "road spec is empty"),
     ("sine:1:0.015", "expected sine:F:Z:T"),
     ("sine:1:-0.015:10", "all > 0"),
-    ("sine:1:0.015:10,bump:0.05:0.5:10:2", "stand alone"),
+    ("sine:1:0.015:10,bump:round:0.05:0.5@10", "stand alone"),
     ("chirp:1:2", "road kind 'chirp'"),
+    ("bump:round:0.05:0.5", "@X"),
+    ("bump:square:0.05:0.5@3", "square"),
 ])
 def test_bad_road_specs(spec, fragment):
     with pytest.raises(RegensusInputError) as exc:
-        parse_road(spec)
+        parse_road(spec, speed=10.0)
     assert fragment in str(exc.value)
 
 
@@ -160,7 +211,9 @@ def test_signal_validation():
     with pytest.raises(RegensusInputError, match="uniform"):
         check_signal(np.r_[t, 1.5], np.zeros(t.size + 1))
     with pytest.raises(RegensusInputError, match="dt = 0.01 s"):
-        simulate_segments(__import__("regensus").preset(), [SineSegment(10, 0.01, 1)], 0.01)
+        regensus.simulate("quarter", [SineSegment(10, 0.01, 1)], dt=0.01)
+    with pytest.raises(RegensusInputError, match="scalar parameters"):
+        regensus.simulate(regensus.preset().replace(c_s=np.array([1.0, 2.0])), "sine:1:0.01:1")
 
 
 def test_road_csv(tmp_path, p400):
@@ -170,7 +223,7 @@ def test_road_csv(tmp_path, p400):
         f"{a},{0.01 * np.sin(2 * np.pi * 2 * a)}" for a in t))
     road = load_road_csv(path)
     assert road.dominant_frequency() == pytest.approx(2.0, abs=0.3)
-    sim = simulate_signal(p400, road, "frequency:2")
+    sim = regensus.simulate(p400, path, ct_at="frequency:2")
     assert sim.segments[0]["body_acc_rms"] > 0
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,z_g_m\n0,0\n0.001,abc\n")
@@ -182,9 +235,39 @@ def test_road_csv(tmp_path, p400):
         load_road_csv(mm)
 
 
-def test_cli_simulate(run_cli, tmp_path):
-    import json
+def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
+    """The same sine, sampled (a cubic spline of it) or as a segment, through the
+    supercapacitor: the figures agree to 1e-5 (two solve_ivp runs at rtol 1e-7 and the
+    spline's error ~(2 pi f dt)^4 / 384 ~ 4e-9); the books close to 1e-6 (the integrator's
+    tolerance)."""
+    t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
+    sampled = check_signal(t, 0.01 * np.sin(2 * np.pi * 2 * t))
+    cap = regensus.Supercap(capacitance=0.5)
+    p = paper.replace(c_s=400.0)
+    a = regensus.simulate(p, sampled, load=cap, ct_at="frequency:2")
+    b = regensus.simulate(p, [SineSegment(2.0, 0.01, 6.0)], load=cap)
+    for key in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms", "p_out"):
+        assert a.segments[0][key] == pytest.approx(b.segments[0][key], rel=1e-5), key
+    e = a.energy
+    assert abs(e["balance_residual"]) < 1e-6 * e["e_in"]
+    assert abs(e["electrical_residual"]) < 1e-6 * e["e_electric"]
+    assert 0 < e["stored_cap"] < e["e_out"]
 
+
+@pytest.mark.parametrize("name", ["quarter", "half"])
+def test_supercap_on_every_motor_of_any_model(name):
+    """A rectifier and supercapacitor behind every motor: the books balance to 1e-6 (the
+    integrator's tolerance), mechanical and electrical, and every capacitor charges."""
+    m = regensus.model(name)
+    sim = regensus.simulate(m, "sweep:1:8:0.01:2", load=regensus.Supercap(), speed=10.0,
+                            ct_at="frequency:10")
+    e = sim.energy
+    assert abs(e["balance_residual"]) < 1e-6 * e["e_in"]
+    assert abs(e["electrical_residual"]) < 1e-6 * e["e_electric"]
+    assert np.all(sim.cap_voltage[-1] > 0) and sim.cap_voltage.shape[1] == len(m.motors())
+
+
+def test_cli_simulate(run_cli, tmp_path):
     status, out, err = run_cli("simulate", "--road", "sine:1:0.015:10,sine:10:0.005:5",
                                "--cs", "400", "--json", "--out", tmp_path)
     assert status == 0, err
@@ -201,6 +284,25 @@ def test_cli_simulate(run_cli, tmp_path):
     assert d["harvested_energy"] > 0
 
 
+def test_cli_simulate_a_vehicle(run_cli, tmp_path):
+    status, out, err = run_cli("simulate", "--model", "half", "--road-class", "C", "--speed",
+                               "20", "--duration", "4", "--seed", "3", "--json", "--out",
+                               tmp_path / "sim")
+    assert status == 0, err
+    d = json.loads(out)
+    assert d["seed"] == 3 and d["model"] == "half"
+    e = d["energy"]
+    assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
+    header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[0]
+    assert "acceleration.theta [rad/s^2]" in header and "road_rear [m]" in header
+    status, out, err = run_cli("simulate", "--model", "half", "--road",
+                               "bump:round:0.05:1@10", "--speed", "10", "--json")
+    assert status == 0, err
+    d = json.loads(out)
+    assert abs(d["energy"]["balance_residual"]) < 1e-9 * d["energy"]["e_in"]
+    assert d["energy"]["motor_rear"] > 0
+
+
 @pytest.mark.parametrize("args, fragment", [
     (["--road", "sine:1:0.015:10", "--load", "battery"], "use short, resistor"),
     (["--road", "sine:1:0.015:10", "--load", "resistor:-3"], "R >= 0"),
@@ -208,44 +310,17 @@ def test_cli_simulate(run_cli, tmp_path):
     (["--road", "sine:1:0.015:10", "--load", "supercap:1,0.05"], "C,ESR,V0"),
     (["--road", "sine:1:0.015:10", "--dt", "0.1"], "dt = 0.1 s"),
     (["--road", "sine:1:0.015:10", "--road-file", "x.csv"], "give one road"),
-    (["--road", "sweep:1:2:0.01:5", "--ct-rule", "frequency:-1"], "ct rule"),
+    (["--road", "sweep:1:2:0.01:5", "--ct-at", "frequency:-1"], "ct"),
+    (["--model", "half", "--road", "sine:1:0.01:1"], "give a speed"),
+    (["--model", "half", "--road-class", "C", "--speed", "20"], "--duration"),
 ])
 def test_cli_simulate_bad_input(run_cli, tmp_path, args, fragment):
-    assert_bad_input(*run_cli("simulate", *args, "--out", tmp_path / "o"), fragment)
+    assert_bad_input(*run_cli("simulate", *args, "--out", tmp_path / "o", cwd=tmp_path),
+                     fragment)
     assert not (tmp_path / "o").exists()
 
 
-def test_load_power_from_the_coil_current_matches_the_closed_form(paper):
-    """With an inductance the load power is i^2 R_L from the simulated current: it agrees with
-    the closed form's p_load = P_out (k_e / k_f) R_L / (R_m + R_L) (the k_e != k_f split)."""
-    p = paper.replace(c_s=400.0, R_L=10.0)
-    sim = simulate_segments(p, [SineSegment(3.0, 0.01, 20.0)], 2.5e-4, inductance=1e-5)
-    h = harmonic_response(p, 3.0, 0.01)
-    seg = sim.segments[0]
-    assert seg["p_load"] == pytest.approx(h.p_load, rel=1e-3)
-    assert seg["p_out"] == pytest.approx(h.p_out, rel=1e-3)
-    assert h.p_load < h.p_out * 10 / (10 + 10.16)  # less than the resistive share alone
-
-
-def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
-    from regensus.response.harvester import Supercap, simulate_supercap_road
-
-    t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
-    sampled = check_signal(t, 0.01 * np.sin(2 * np.pi * 2 * t))
-    cap = Supercap(capacitance=0.5)
-    a = simulate_supercap_road(paper.replace(c_s=400.0), sampled, cap, ct_rule="frequency:2")
-    b = simulate_supercap_road(paper.replace(c_s=400.0), [SineSegment(2.0, 0.01, 6.0)], cap)
-    for key in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms", "p_out"):
-        assert a["segments"][0][key] == pytest.approx(b["segments"][0][key], rel=1e-5), key
-    books = a["energy_books"]
-    assert books["e_in"] == pytest.approx(books["e_cs"] + books["e_ct"] + books["w_motor"]
-                                          + books["stored_mech"], rel=1e-6)
-    assert 0 < a["recovery_efficiency_to_capacitor"] < 1
-
-
 def test_cli_supercap_with_a_road_file(run_cli, tmp_path):
-    import json
-
     t = np.arange(0, 3, 1e-3)
     path = tmp_path / "road.csv"
     path.write_text("time_s,z_g_m\n" + "\n".join(
@@ -257,4 +332,4 @@ def test_cli_supercap_with_a_road_file(run_cli, tmp_path):
     assert d["segments"][0]["frequency"] == pytest.approx(3.0, abs=0.4)
     assert d["harvested_energy"] > 0
     header = (tmp_path / "o" / "time_series.csv").read_text().splitlines()[0]
-    assert "cap_voltage [V]" in header
+    assert "cap_voltage" in header

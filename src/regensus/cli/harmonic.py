@@ -41,7 +41,7 @@ def _cmd_harmonic(args):
     d = r.to_dict()
     lines = [f"harmonic road at f = {args.freq:g} Hz, Z = {args.amplitude:g} m"
              + (f", v = {speed:g} m/s" if speed else "")
-             + f": the {m.name} model ({m.preset}; {r.method})"]
+             + f": the {m.name} model ({m.describe()}; {r.method})"]
     for k in KEYS:
         lines.append(f"  {k:20s} {fmt(d[k], '14.6g'):>14s}  [{OUTPUTS[k][0]}]")
     if len(r.power) > 3:
@@ -160,7 +160,7 @@ def _cmd_sweep(args):
                 "axes": ["frequency"] + list(sweeps)}
         if out.suffix.lower() == ".csv":
             write_csv_chunks(out, names, chunks(), notes=[
-                f"regensus sweep of the {m.name} model ({m.preset}) over "
+                f"regensus sweep of the {m.name} model ({m.describe()}) over "
                 f"{' x '.join(['frequency'] + list(sweeps))}; amplitude {args.amplitude:g} m"
                 + (f", speed {speed:g} m/s" if speed else "")], meta=meta)
         else:

@@ -50,18 +50,33 @@ def _model_of(args):
 def _cmd_show(args):
     m = _model_of(args)
     fields = m.fields()
-    d = {"model": m.name, "title": m.title, "preset": m.preset, "source": m.source,
-         "dofs": list(m.dofs), "inputs": list(m.inputs), "comfort_dof": m.comfort_dof,
+    d = {"model": m.name, "title": m.title, "preset": m.preset, "vehicle": m.vehicle,
+         "source": m.source, "dofs": list(m.dofs), "inputs": list(m.inputs),
+         "comfort_dof": m.comfort_dof,
          "parameters": {k: {"value": v, "unit": fields[k].unit,
                             "description": fields[k].description,
                             "allowed": list(fields[k].bounds),
                             "source": m.sources.get(k, "")} for k, v in m.values.items()},
          "shorthands": {s: m.keys_of(s) for s in _shorthands(m)}}
+    from ..model.motor import electric_share, load_share
+
+    v = m.values
+    d["motors"] = {e.name: {"c_eq": float(m.coefficient(e)[1]),
+                            "electric_share": float(electric_share(v[e.keys["k_e"]],
+                                                                   v[e.keys["k_f"]])),
+                            "load_share": float(load_share(v[e.keys["R_m"]],
+                                                           v[e.keys["R_L"]]))}
+                   for e in m.motors()}
+    d["motors_units"] = {"c_eq": "N·s/m", "electric_share": "1", "load_share": "1"}
     fn, zeta = m.modes()
     d["modes"] = {"frequency": fn.tolist(), "damping_ratio": zeta.tolist(),
                   "units": {"frequency": "Hz", "damping_ratio": "1"}}
     text = [m.table(), m.sketch, "  modes: " + ", ".join(
         f"{a:.3g} Hz (zeta {b:.2f})" for a, b in zip(fn, zeta))]
+    text += [f"  {k}: c_eq = k_e k_f / (R_m + R_L) = {v['c_eq']:.6g} N·s/m; "
+             f"{v['electric_share']:.3g} of its power electric, {v['load_share']:.3g} of that "
+             "to R_L"
+             for k, v in d["motors"].items()]
     if d["shorthands"]:
         text.append("  --set also takes: " + ", ".join(
             f"{s} ({', '.join(k)})" for s, k in d["shorthands"].items()))

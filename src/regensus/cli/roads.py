@@ -131,7 +131,7 @@ def _cmd_route(args):
             write_csv(stage / "route.csv", with_units(rows_to_columns(rows), ROUTE_UNITS))
     t = res["total"]
     width = max(14, *(len(r["name"]) for r in res["segments"]))
-    lines = [f"route of the {m.name} model ({m.preset})",
+    lines = [f"route of the {m.name} model ({m.describe()})",
              f"{'segment':{width}s} {'class':>8s} {'km/h':>6s} {'time [s]':>9s} "
              f"{'p_out [W]':>10s} {'p_load [W]':>10s} {'E [Wh]':>8s} {'a_wk [m/s2]':>11s} "
              f"{'F_rms [N]':>9s}"]

@@ -93,7 +93,7 @@ def _cmd_sensitivity(args):
     out = output_folder(args.out)
     common = dict(amplitude=args.amplitude, speed=speed, solver=args.solver,
                   policy=args.tire_policy)
-    result, text = {}, [f"sensitivity of the {m.name} model ({m.preset})"
+    result, text = {}, [f"sensitivity of the {m.name} model ({m.describe()})"
                         + (f" at {speed:g} m/s" if speed else "")]
     oat = local = sob = None
     if "sobol" in methods:  # the costliest and the most likely refused: checked first

@@ -97,7 +97,7 @@ def _cmd_simulate(args):
         s["road"] = {"class": args.road_class, "seed": args.seed, "duration": args.duration,
                      "lines": int(road.frequency.size)}
     e = sim.energy
-    lines = [f"the {m.name} model ({m.preset}) on {_describe(args)}"
+    lines = [f"the {m.name} model ({m.describe()}) on {_describe(args)}"
              + (f" at {speed:g} m/s" if speed else "") + f"; {sim.method}"]
     for g in sim.segments:
         extra = ""
@@ -130,7 +130,8 @@ def _cmd_simulate(args):
 
         with staged_directory(out) as stage:
             write_csv(stage / "time_series.csv", _series(sim),
-                      notes=[lines[0]], meta={"model": m.name, "load": args.load or "R_L"})
+                      notes=[lines[0]], meta={"model": m.name, "load": args.load or "R_L",
+                                              **({"seed": s["seed"]} if "seed" in s else {})})
             if sim.segments:
                 write_csv(stage / "segments.csv", _segment_columns(sim.segments))
             plots.save(plots.fig5_figure(sim), stage / "fig5_time_domain.png")
@@ -154,6 +155,8 @@ def _series(sim) -> dict:
         cols[f"{w} [m]"] = sim.u[:, j]
     for i, dof in enumerate(m.dofs):
         cols[f"{dof} [{m.dof_units[i]}]"] = sim.q[:, i]
+    for i, dof in enumerate(m.dofs):
+        cols[f"acceleration.{dof} [{m.dof_units[i]}/s^2]"] = sim.acceleration(dof)
     cols["body_acc [m/s^2]"] = sim.body_acc
     for j, t in enumerate(sim.tires):
         cols[f"tire_load.{t} [N]"] = sim.tire_load[:, j]
@@ -238,7 +241,7 @@ def _cmd_bench(args):
     f = res.findings()
     drive = ("every wheel in phase" if speed is None
              else f"driven as a sine road at {speed:g} m/s")
-    text = [f"bench of the {m.name} model ({m.preset}): {len(res.rows)} points "
+    text = [f"bench of the {m.name} model ({m.describe()}): {len(res.rows)} points "
             f"({len(protocol.frequencies)} frequencies x {len(protocol.dampers)} dampers), "
             f"{protocol.duration:g} s each; worst energy-book residual "
             f"{res.energy_balance:.1e}"]

@@ -216,11 +216,11 @@ class Params:
     # --- data handling ------------------------------------------------------------------
     def replace(self, **changes) -> Params:
         """Return a new set with some fields changed (any field may be given an array)."""
-        unknown = sorted(set(changes) - set(NAMES) - {"name", "source"})
-        if unknown:
-            raise RegensusInputError(
-                f"unknown parameter {unknown[0]!r}; valid keys: {', '.join(NAMES)}"
-            )
+        from ..io.limits import unknown
+
+        bad = sorted(set(changes) - set(NAMES) - {"name", "source"})
+        if bad:
+            raise unknown("parameter", bad[0], NAMES, "parameter set")
         return dataclasses.replace(self, **changes)
 
     def values(self) -> dict[str, Any]:

@@ -140,12 +140,23 @@ def _parse(doc, where: str, keys, model_required: bool = True) -> dict:
                     raise RegensusInputError(f"{where}: {k}.source must be text")
                 sources[k] = v["source"]
             v = v["value"]
-        values[k] = toml_number(v, f"{where}: {k}", "SI")
+        values[k] = toml_number(v, f"{where}: {k}", _unit(k))
     out = {"model": model, "source": doc.get("source", ""), "values": values,
            "sources": sources}
     if "name" in doc:
         out["name"] = doc["name"]
     return out
+
+
+def _unit(key: str) -> str:
+    """The SI unit of a parameter, for a message (``SI`` for a key no model has: that key's
+    own error, naming the valid ones, follows)."""
+    from .vehicles import field_of
+
+    try:
+        return field_of(key).unit
+    except (KeyError, RegensusInputError):
+        return "SI"
 
 
 _CORNERS = ("fl", "fr", "rl", "rr", "front", "rear")

@@ -21,29 +21,54 @@ from .solve import HarmonicSolution, general_harmonic
 from .tire import tire_damping
 from .vehicles import VehicleModel
 
-__all__ = ["SOLVERS", "check_solver", "is_quarter", "fast", "harmonic", "evaluate",
-           "kernel_args", "kernel"]
+__all__ = ["SOLVERS", "check_solver", "fast", "harmonic", "evaluate", "kernel_args",
+           "kernel"]
 
 #: ``auto``: the model's fast path where it has one; ``general``: the general solve always
 SOLVERS = ("auto", "general")
 
 
 def check_solver(solver: str) -> str:
-    """``solver`` after checking it is one of :data:`SOLVERS`."""
+    """``solver`` after checking it is one of :data:`SOLVERS`.
+
+    Parameters
+    ----------
+    solver : str
+
+    Returns
+    -------
+    str
+        ``solver``.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6): the closed form ``auto`` chooses.
+    """
     if solver not in SOLVERS:
         raise RegensusInputError(f"solver {solver!r:.40}: use 'auto' (the model's fast path "
                                  "where it has one) or 'general'")
     return solver
 
 
-def is_quarter(model: VehicleModel) -> bool:
-    """True for the paper's 2-DOF quarter car (the built-in model ``quarter``)."""
-    return model.name == "quarter"
-
-
 def fast(model: VehicleModel, solver: str = "auto") -> bool:
-    """True where the closed form serves: the quarter car, unless ``solver="general"``."""
-    return check_solver(solver) == "auto" and is_quarter(model)
+    """True where the closed form serves: the quarter car, unless ``solver="general"``.
+
+    Parameters
+    ----------
+    model : VehicleModel
+    solver : {"auto", "general"}
+
+    Returns
+    -------
+    bool
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6) (the 2-DOF quarter car's closed form).
+    """
+    return check_solver(solver) == "auto" and model.name == "quarter"
 
 
 def kernel_args(values: dict, frequency, amplitude, policy: str = "warn"):
@@ -62,6 +87,11 @@ def kernel_args(values: dict, frequency, amplitude, policy: str = "warn"):
     Returns
     -------
     tuple
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.1) (the tire law) and Table 1 (``c_eq``).
     """
     v = values
     f = np.asarray(frequency)
@@ -74,7 +104,27 @@ def kernel_args(values: dict, frequency, amplitude, policy: str = "warn"):
 def kernel(values: dict, frequency, amplitude, policy: str = "warn") -> dict:
     """The closed form's outputs (:data:`~regensus.model.closed_form.KERNEL_KEYS`) on raw
     parameter values, in NumPy (complex values allowed): for the complex-step derivatives and
-    the spectral integrands."""
+    the spectral integrands.
+
+    Parameters
+    ----------
+    values : dict
+        The quarter car's parameters [SI] (real or complex).
+    frequency, amplitude : numeric
+        [Hz], [m].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
+    Returns
+    -------
+    dict
+        Output name -> array.
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6).
+    """
     with np.errstate(divide="ignore", invalid="ignore"):
         return dict(zip(KERNEL_KEYS, closed_form(*kernel_args(values, frequency, amplitude,
                                                                policy))))
@@ -101,6 +151,11 @@ def harmonic(model: VehicleModel, frequency, amplitude, delays, policy: str = "w
     Returns
     -------
     HarmonicSolution
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.2)-(3.6).
     """
     if not fast(model, solver):
         return general_harmonic(model, frequency, amplitude, delays, policy)

@@ -375,19 +375,24 @@ def wheel_delays(model, speed):
     return model.input_delays(v)
 
 
-def static_wheel_load(model: VehicleModel, tire) -> float:
-    """Static load of a wheel [N]: its own weight and its share of the body's (lever rule).
+def static_wheel_load(model: VehicleModel, tire):
+    """Static load of a wheel on the road [N]: the tire spring's force when the vehicle rests
+    under its own weight, ``K q = -g M 1_translations`` solved for the rest position ``q``.
+
+    For any model, from its own springs and connections: on the quarter car the total weight,
+    on a half car the lever rule, on a full car with left and right alike half of it, with a
+    seat its weight shared by where it sits.
 
     Parameters
     ----------
     model : VehicleModel
-        The vehicle.
+        The vehicle; parameters may be arrays (the result then has their broadcast shape).
     tire : Element or str
         The tire (or its name).
 
     Returns
     -------
-    float
+    float or ndarray
         The wheel's static load [N].
 
     References
@@ -397,18 +402,16 @@ def static_wheel_load(model: VehicleModel, tire) -> float:
     """
     from .params import G
 
-    v = model.values
-    wheel_dof = int(np.argmax(np.abs(model.connection(tire)[0])))
-    m_wheel = float(v[model.masses[wheel_dof]])
-    body = float(v["m_s"])
-    if model.name in ("quarter", "quarter_seat"):
-        share = body + (float(v["m_seat"]) if model.name == "quarter_seat" else 0.0)
-    else:
-        a, b = float(v["a"]), float(v["b"])
-        front = tire.suspension in ("front", "fl", "fr")
-        axle = b / (a + b) if front else a / (a + b)
-        share = body * axle * (0.5 if model.name == "full" else 1.0)
-        if model.name == "half_seat":  # the seat's weight by the lever rule about its place
-            x = float(v["x_seat"])
-            share += float(v["m_seat"]) * ((b + x) if front else (a - x)) / (a + b)
-    return (share + m_wheel) * G
+    if isinstance(tire, str):
+        tire = next(e for e in model.tires() if e.name == tire)
+    rest = model.__dict__.get("_rest")
+    if rest is None:  # the rest position, solved once per model (its values never change)
+        mats = model.matrices(c_t=0.0, policy="clamp")
+        translation = np.array([u == "m" for u in model.dof_units], float)
+        weight = -G * model.mass_vector() * translation  # (..., n_dof) [N]
+        rest = np.linalg.solve(mats["K"], weight[..., None])[..., 0]
+        object.__setattr__(model, "_rest", rest)
+    Gt, _ = model.connection(tire)
+    k_t = np.asarray(model.values[tire.keys["k"]], float)
+    load = -k_t * np.sum(Gt * rest, axis=-1)  # the road at rest: the tire's spring compressed
+    return float(load) if np.ndim(load) == 0 else load

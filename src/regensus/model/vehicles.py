@@ -129,6 +129,7 @@ class VehicleModel:
     preset: str = ""
     source: str = ""
     sources: dict = field(default_factory=dict)
+    vehicle: str = ""  #: the user's name for the vehicle (a vehicle file's ``name``)
 
     # --- parameters ------------------------------------------------------------------------
     @property
@@ -161,6 +162,28 @@ class VehicleModel:
         car: ``c_s_fl``, ``c_s_fr``, ``c_s_rl``, ``c_s_rr``; see :meth:`replace`)."""
         return list(_expand(self.name, tuple(self.values), {name: None},
                             f"model {self.name!r}"))
+
+    def changes(self) -> dict:
+        """The parameters whose values differ from the preset the model starts from (an array
+        of values always differs): what a vehicle file writes and a report names."""
+        from .presets import load_preset, preset_names
+
+        base = self.preset if self.preset in preset_names(self.name) else MODELS[self.name][2]
+        ref = _build(self.name, load_preset(base), base, MODELS[self.name][1]).values
+        return {k: v for k, v in self.values.items()
+                if np.ndim(v) or not np.array_equal(v, ref[k])}
+
+    def describe(self, most: int = 4) -> str:
+        """``"paper"``, or ``"paper, R_L=5, c_s=400"``: the preset and what differs from it
+        (at most ``most`` values, an array as ``c_s=[n values]``)."""
+        parts = ([f"{self.vehicle}, from {self.preset}"] if self.vehicle
+                 else [self.preset or "custom"])
+        items = list(self.changes().items())
+        for k, v in items[:most]:
+            parts.append(f"{k}=[{np.size(v)} values]" if np.ndim(v) else f"{k}={float(v):g}")
+        if len(items) > most:
+            parts.append(f"and {len(items) - most} more")
+        return ", ".join(parts)
 
     def motors(self) -> list:
         return [e for e in self.elements if e.kind == "motor"]
@@ -331,14 +354,19 @@ class VehicleModel:
         rows = [f"model {self.name}: {self.title}"]
         if self.preset:
             rows.append(f"preset: {self.preset}" + (f" ({self.source})" if self.source else ""))
+        if self.vehicle:
+            rows.append(f"vehicle: {self.vehicle}")
         rows.append(f"coordinates: {', '.join(self.dofs)}; road inputs: "
                     f"{', '.join(self.inputs)}; comfort at {self.comfort_dof}")
+        changed = self.changes()
         for k, fld in self.fields().items():
             v = self.values[k]
             shown = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
             src = self.sources.get(k, "")
-            rows.append(f"  {k:14s} = {shown:>12s}  [{fld.unit}]  {fld.description}"
-                        + (f"  ({src})" if src else ""))
+            rows.append(f"{'*' if k in changed else ' '} {k:14s} = {shown:>12s}  [{fld.unit}]  "
+                        f"{fld.description}" + (f"  ({src})" if src else ""))
+        if changed:
+            rows.append(f"  * differs from the preset {self.preset!r}")
         return "\n".join(rows)
 
 
@@ -605,7 +633,7 @@ def load_model(path) -> VehicleModel:
               "sources": {**start.get("sources", {}), **doc["sources"]},
               "source": doc["source"] or start.get("source", "")}
     m = _build(name, merged, base, keys, where=str(path))
-    return dataclasses.replace(m, preset=doc.get("name") or base)
+    return dataclasses.replace(m, vehicle=doc.get("name") or "")
 
 
 _AXLES = {"front": ("front", "fl", "fr"), "rear": ("rear", "rl", "rr")}
@@ -747,21 +775,19 @@ def vehicle_file_text(m: VehicleModel) -> str:
     str
         TOML text.
     """
-    from .presets import load_preset, preset_names
+    from .presets import preset_names
 
     if any(np.ndim(v) for v in m.values.values()):
         raise RegensusInputError("a vehicle file holds scalar parameters")
     base = m.preset if m.preset in preset_names(m.name) else MODELS[m.name][2]
-    ref = _build(m.name, load_preset(base), base, MODELS[m.name][1]).values
     lines = [f"# regensus vehicle file: the {m.name} model ({m.title})",
              f'model = "{m.name}"', f'preset = "{base}"']
     if m.source:
         lines.append("source = " + _toml_string(m.source))
     lines += ["", "# the values that differ from the preset (SI units)", "[parameters]"]
-    for k, v in m.values.items():
-        if v != ref[k]:
-            f = field_of(k)
-            lines.append(f"{k} = {float(v)!r}  # [{f.unit}] {f.description}")
+    for k, v in m.changes().items():
+        f = field_of(k)
+        lines.append(f"{k} = {float(v)!r}  # [{f.unit}] {f.description}")
     return "\n".join(lines) + "\n"
 
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..model.motor import electric_share, load_share
 
-__all__ = ["PowerBooks", "scalar"]
+__all__ = ["PowerBooks"]
 
 
 def scalar(x):

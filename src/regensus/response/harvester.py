@@ -54,7 +54,6 @@ __all__ = [
     "integrate_bridge",
     "bridge_steps",
     "harvest",
-    "window_mean",
 ]
 
 

@@ -48,6 +48,12 @@ def default_local_parameters(model) -> tuple:
     Returns
     -------
     tuple of str
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Sec. 3 (the ten parameters of the local study; see
+       docs/model.md).
     """
     m = as_model(model)
     return tuple(k for k in m.values if k not in ("f_min", "f_max")

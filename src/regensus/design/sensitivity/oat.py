@@ -14,8 +14,7 @@ from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budg
 from ...model.tire import check_frequency
 from ...model.vehicles import VehicleModel, as_model, field_of
 
-__all__ = ["OATResult", "one_at_a_time", "default_parameters", "check_parameters",
-           "default_frequency", "FIG3_PARAMETERS"]
+__all__ = ["OATResult", "one_at_a_time", "default_parameters", "FIG3_PARAMETERS"]
 
 #: the structural parameters of Fig. 3, panels (a)-(e); on a vehicle, each at every corner
 FIG3_PARAMETERS = ("m_s", "m_t", "c_s", "k_s", "k_t")

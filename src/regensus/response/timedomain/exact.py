@@ -40,6 +40,17 @@ def quadratic_forms(model: VehicleModel, A, B, c_t: float, inductance: float) ->
     ``k_e i`` times it, and its coil and load heat as ``(R_m + R_L) i^2``; without one its
     electrical share is ``k_e / k_f`` (:mod:`regensus.model.motor`).
 
+    Parameters
+    ----------
+    model : VehicleModel
+        A one-input model, scalar parameters.
+    A, B : ndarray
+        Its state space (:func:`regensus.model.statespace.statespace_matrices`).
+    c_t : float
+        The tires' damping held [N·s/m].
+    inductance : float
+        Every motor's coil inductance [H] (0: no current states).
+
     Returns
     -------
     dict
@@ -47,6 +58,11 @@ def quadratic_forms(model: VehicleModel, A, B, c_t: float, inductance: float) ->
         ``power:<element>``, ``electric:<motor>``, ``joule:<motor>`` and the squares
         ``body_acc_sq``, ``tire_load_sq:<tire>``, ``stroke_sq:<suspension>``,
         ``stroke_velocity_sq:<suspension>`` [SI].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (2.2) and (3.5) (the powers; see docs/model.md).
     """
     from ...model.motor import electric_share, load_share
 

@@ -260,7 +260,22 @@ def finish_books(energy: dict, model: VehicleModel, coils: dict) -> None:
     totals ``e_cs``, ``e_ct``, ``e_out``, the electrical ``e_electric``, ``e_joule`` and
     ``e_load`` (each motor's Joule heat times its load share ``R_L / (R_m + R_L)``), and the
     residuals ``balance_residual`` (road - dampers - tires - motors - stored) and
-    ``electrical_residual`` ((k_e / k_f) motors - Joule - magnetic)."""
+    ``electrical_residual`` ((k_e / k_f) motors - Joule - magnetic).
+
+    Parameters
+    ----------
+    energy : dict
+        The run's books [J], completed in place.
+    model : VehicleModel
+        The vehicle.
+    coils : dict
+        Motor -> (electrical, Joule) energy [J].
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.5)-(3.6) (the motor's books; docs/model.md).
+    """
     kinds = {e.name: e.kind for e in model.elements}
     for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
         energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)

@@ -118,7 +118,8 @@ def multisine(model, realisation, speed=None, policy: str = "warn",
                      method=f"superposition of {f.size} lines, each with its own c_t "
                             f"({float(ct.min()):.4g} to {float(ct.max()):.4g} N·s/m)",
                      speed=None if speed is None else float(speed),
-                     solver={"period": period, "lines": int(f.size)})
+                     solver={"period": period, "lines": int(f.size), "seed": r.seed,
+                             "random_amplitudes": bool(r.random_amplitudes)})
     # what the lines give exactly, in place of a mechanics held at one c_t
     sim.__dict__.update(_acc=out["acc"], tire_load=(k[0, tires] * out["delta"][:, tires]),
                         tire_force=out["force"][:, tires], _delta=out["delta"],

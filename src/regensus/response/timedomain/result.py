@@ -207,6 +207,8 @@ class Simulation(Labelled):
                                     range(self.tire_load.shape[1])),
                "segments": [{k: v for k, v in s.items() if not isinstance(v, dict)}
                             for s in self.segments]}
+        if self.solver.get("seed") is not None:  # a seeded random road: its seed, recorded
+            out["seed"] = self.solver["seed"]
         if self.load is not None:
             out["supercap"] = self.load.to_dict()
             out["harvested_energy"] = float(self.energy.get("stored_cap", np.nan))

@@ -153,6 +153,17 @@ def check_ct_rule(rule) -> str:
 def ct_rule(model, roads: WheelRoads, rule, policy: str = "warn"):
     """The tires' damping held on a sampled road, by the rule (:func:`check_ct_rule`).
 
+    Parameters
+    ----------
+    model : VehicleModel
+        The vehicle (its wheel-hop mode for ``wheel-hop``).
+    roads : WheelRoads
+        The road under each wheel.
+    rule : str or float
+        ``dominant``, ``wheel-hop``, ``frequency:F``, ``value:C`` or a frequency [Hz].
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
+
     Returns
     -------
     frequency : float
