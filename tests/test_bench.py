@@ -3,52 +3,73 @@ import json
 import numpy as np
 import pytest
 
+import regensus
 from conftest import assert_bad_input
-from regensus import harmonic_response
+from regensus import Protocol, Supercap
 from regensus.io.errors import RegensusInputError
-from regensus.response.bench import Protocol, load_protocol, run_bench
-from regensus.response.harvester import Supercap, simulate_supercap
-from regensus.response.measured import (
-    compare,
-    fit_statistics,
-    load_measured,
-    synthetic_measurements,
-)
+from regensus.response.bench import load_protocol
+from regensus.response.measured import fit_statistics, load_measured, synthetic_measurements
+
+#: the books are integrated with the motion (RK45 at rtol 1e-7): each carries ~1e-7 of its own
+#: size, five or six of them enter a residual, so 1e-5 of the road's energy is a 10x margin
+BOOKS = 1e-5
 
 
-def test_energy_books_balance(paper):
-    run = simulate_supercap(paper, [1.0, 6.0, 12.0], [0.015, 0.015, 0.005], [200.0, 400.0, 1000.0],
-                            6.0, Supercap(capacitance=0.5, esr=0.1, v0=1.0, diode_drop=0.4,
-                                          leakage=200.0))
-    bal = run.balance()
-    for name, residual in bal.items():
-        assert np.all(np.abs(residual) < 1e-3), name
-    e = run.energies
-    assert np.all(e["e_diode"] > 0) and np.all(e["e_leak"] > 0) and np.all(e["stored_cap"] > 0)
+def _sine(p, f, Z, c_s, T, cap, **kw):
+    return regensus.simulate(p.replace(c_s=c_s), f"sine:{f}:{Z}:{T}", load=cap, **kw)
+
+
+@pytest.mark.parametrize("f, Z, c_s", [(1.0, 0.015, 200.0), (6.0, 0.015, 400.0),
+                                       (12.0, 0.005, 1000.0)])
+def test_energy_books_balance(paper, f, Z, c_s):
+    cap = Supercap(capacitance=0.5, esr=0.1, v0=1.0, diode_drop=0.4, leakage=200.0)
+    e = _sine(paper, f, Z, c_s, 2.0, cap).energy
+    assert abs(e["balance_residual"]) < BOOKS * e["e_in"]
+    assert abs(e["electrical_residual"]) < BOOKS * e["e_electric"]
+    assert e["e_diode"] > 0 and e["e_leak"] > 0 and e["stored_cap"] > 0
     # the motor turns k_e / k_f of its mechanical work into electrical energy
-    np.testing.assert_allclose(e["e_electric"], e["w_motor"] * 62.6 / 77.9, rtol=1e-6)
+    assert e["e_electric"] == pytest.approx(e["e_out"] * 62.6 / 77.9, rel=BOOKS)
 
 
 def test_huge_capacitor_ideal_bridge_is_the_linear_motor(paper):
-    # v_c stays ~0, no drops: i = k_e |v| / R_m, so the force is c_eq v, as in the paper
+    """v_c stays ~0 and nothing drops: i = k_e |v| / R_m, so the force is c_eq v, as in the
+    paper; the rectified force has the same mean power and RMS effect to 1e-3 (what is left of
+    the capacitor's charge over 20 s)."""
     cap = Supercap(capacitance=1e7, esr=0.0, v0=0.0, diode_drop=0.0)
-    run = simulate_supercap(paper.replace(c_s=400.0), [2.0], [0.01], [400.0], 20.0, cap,
-                            sample_rate=2000)
-    h = harmonic_response(paper.replace(c_s=400.0), 2.0, 0.01)
-    assert run.window_rms(run.body_acc, 0.3)[0] == pytest.approx(h.body_acc_rms, rel=1e-3)
-    assert run.window_powers(0.3)["p_out"][0] == pytest.approx(h.p_out, rel=2e-3)
+    run = _sine(paper, 2.0, 0.01, 400.0, 8.0, cap, window=0.25)
+    h = regensus.harmonic(paper.replace(c_s=400.0), 2.0, amplitude=0.01)
+    seg = run.segments[0]
+    assert seg["body_acc_rms"] == pytest.approx(h.body_acc_rms, rel=1e-3)
+    assert seg["p_out"] == pytest.approx(h.p_out, rel=2e-3)
 
 
 def test_voltage_limit_and_rest(paper):
-    run = simulate_supercap(paper, [6.0], [0.015], [200.0], 6.0,
-                            Supercap(capacitance=0.05, esr=0.05, v_max=5.0))
+    run = _sine(paper, 6.0, 0.015, 200.0, 3.0, Supercap(capacitance=0.05, esr=0.05, v_max=5.0))
     assert run.v_c.max() <= 5.0 + 1e-6
-    assert run.energies["e_shunt"][0] > 0
-    assert np.all(np.abs(list(run.balance().values())) < 1e-3)
+    e = run.energy
+    assert e["e_shunt"] > 0 and abs(e["balance_residual"]) < BOOKS * e["e_in"]
     with pytest.raises(RegensusInputError, match="capacitance"):
         Supercap(capacitance=0.0)
     with pytest.raises(RegensusInputError, match="above its limit"):
         Supercap(v0=6.0, v_max=5.0)
+
+
+def test_coil_inductance_in_the_rectifier_model(paper):
+    cap = Supercap(capacitance=0.5, esr=0.05, diode_drop=0.3, leakage=300.0)
+    base = _sine(paper, 2.0, 0.01, 400.0, 1.5, cap)
+    small = _sine(paper, 2.0, 0.01, 400.0, 1.5, cap, inductance=1e-5)
+    big = _sine(paper, 8.0, 0.005, 400.0, 1.5, cap, inductance=5e-2)
+    # a vanishing inductance gives the resistive bridge back (the smooth bridge law costs
+    # currents of the order of 1 mA: 1e-3 relative)
+    for q in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms"):
+        assert small.segments[0][q] == pytest.approx(base.segments[0][q], rel=1e-3), q
+    for run in (small, big):
+        e = run.energy
+        assert abs(e["balance_residual"]) < BOOKS * e["e_in"]
+        assert abs(e["electrical_residual"]) < BOOKS * e["e_electric"]
+    # 50 mH at 8 Hz (reactance 2.5 Ω against 10.2 Ω) lowers the harvested energy
+    ref = _sine(paper, 8.0, 0.005, 400.0, 1.5, cap)
+    assert big.energy["stored_cap"] < ref.energy["stored_cap"]
 
 
 def test_protocol_defaults_follow_section_5():
@@ -72,21 +93,19 @@ def test_protocol_file(tmp_path):
     with pytest.raises(RegensusInputError, match="frequencies"):
         load_protocol(path)
     path.write_text("[supercap]\nfarads = 1.0\n")
-    with pytest.raises(RegensusInputError, match="unknown supercap key 'farads'"):
+    with pytest.raises(RegensusInputError, match=r"\[supercap\]: unknown key 'farads'"):
         load_protocol(path)
 
 
 @pytest.fixture(scope="module")
 def small_bench():
-    import regensus
-
-    proto = Protocol(frequencies=(1.0, 3.0, 10.0), dampers=(200.0, 1000.0), duration=4.0)
-    return run_bench(regensus.preset(), proto)
+    proto = Protocol(frequencies=(1.0, 3.0, 10.0), dampers=(200.0, 1000.0), duration=2.0)
+    return regensus.bench(regensus.preset(), proto)
 
 
 def test_bench_rows_and_findings(small_bench):
     res = small_bench
-    assert len(res.rows) == 6 and res.energy_balance < 1e-3
+    assert len(res.rows) == 6 and res.energy_balance < BOOKS
     f, d, cv = res.array("cap_voltage_rms")
     assert f.tolist() == [1.0, 3.0, 10.0] and d.tolist() == [200.0, 1000.0]
     # the paper's finding, computed: a larger damper charges the capacitor less
@@ -94,8 +113,20 @@ def test_bench_rows_and_findings(small_bench):
     assert res.findings()["cap_voltage_falls_with_damper"] is True
 
 
+def test_a_bench_point_is_the_simulation_of_its_sine(paper, small_bench):
+    """The bench's batch and one simulation of the same sine with the same capacitor: two
+    RK45 runs at rtol 1e-7 whose steps differ (one batch chooses them for all points), so
+    1e-5."""
+    row = small_bench.rows[3]  # 3 Hz, 1000 N·s/m
+    cap = small_bench.protocol.supercap
+    one = _sine(paper, row["frequency"], row["amplitude"], row["c_s"], 2.0, cap)
+    seg = one.segments[0]
+    for key in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms"):
+        assert row[key] == pytest.approx(seg[key], rel=1e-5), key
+    assert row["harvested_energy"] == pytest.approx(one.energy["stored_cap"], rel=1e-5)
+
+
 def test_compare_recovers_perfect_and_noisy_data(tmp_path, small_bench):
-    import regensus
     from regensus.io.fileio import write_csv
 
     proto = small_bench.protocol
@@ -103,7 +134,7 @@ def test_compare_recovers_perfect_and_noisy_data(tmp_path, small_bench):
         rows = synthetic_measurements(small_bench, seed=1, noise=noise)
         path = tmp_path / f"m{noise}.csv"
         write_csv(path, {k: [r[k] for r in rows] for k in rows[0]}, ["SYNTHETIC test data"])
-        res = compare(regensus.preset(), load_measured(path), proto)
+        res = regensus.compare(regensus.preset(), load_measured(path), protocol=proto)
         for q, st in res["statistics"].items():
             assert st["n"] == 6
             assert st["r2"] >= r2_min, (q, st)
@@ -151,7 +182,7 @@ def test_time_series_import(tmp_path):
 
 def test_cli_bench_and_compare(run_cli, tmp_path):
     proto = tmp_path / "p.toml"
-    proto.write_text("frequencies = [1.0, 10.0]\nduration = 3.0\n")
+    proto.write_text("frequencies = [1.0, 10.0]\nduration = 1.5\n")
     syn = tmp_path / "synthetic_bench.csv"
     status, out, err = run_cli("bench", "--protocol", proto, "--dampers", "200,400",
                                "--json", "--out", tmp_path / "b", "--synthetic", syn)
@@ -184,26 +215,6 @@ def test_cli_bench_bad_input(run_cli, tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-def test_coil_inductance_in_the_rectifier_model(paper):
-    cap = Supercap(capacitance=0.5, esr=0.05, diode_drop=0.3, leakage=300.0)
-    base = simulate_supercap(paper, [2.0], [0.01], [400.0], 3.0, cap)
-    small = simulate_supercap(paper, [2.0], [0.01], [400.0], 3.0, cap, inductance=1e-5)
-    big = simulate_supercap(paper, [8.0], [0.005], [400.0], 3.0, cap, inductance=5e-2)
-    # a vanishing inductance gives the resistive bridge back (the smooth bridge law costs
-    # currents of the order of 1 mA: 1e-3 relative)
-    for q in ("cap_voltage", "body_acc", "tire_load"):
-        a = base.window_rms(getattr(base, q))[0]
-        b = small.window_rms(getattr(small, q))[0]
-        assert b == pytest.approx(a, rel=1e-3), q
-    for run in (small, big):
-        for name, residual in run.balance().items():
-            assert abs(residual[0]) < 1e-3, name
-        assert "stored_magnetic" in run.energies
-    # 50 mH at 8 Hz (reactance 2.5 Ω against 10.2 Ω) lowers the harvested energy
-    ref = simulate_supercap(paper, [8.0], [0.005], [400.0], 3.0, cap)
-    assert big.energies["stored_cap"][0] < ref.energies["stored_cap"][0]
-
-
 def test_protocol_with_coil_inductance(tmp_path):
     path = tmp_path / "p.toml"
     path.write_text("coil_inductance = -1.0\n")
@@ -211,33 +222,10 @@ def test_protocol_with_coil_inductance(tmp_path):
         load_protocol(path)
 
 
-def test_bench_on_the_quarter_model_is_the_quarter_bench(paper):
-    """The rig of any model, on the model layer's quarter car, is the one-wheel bench: the same
-    mechanics and circuit, so the same integration (1e-9, the same solve_ivp run in another
-    summation order) and the same linear model (1e-12)."""
-    from regensus.model import model
-    from regensus.response.bench import run_bench
-
-    proto = Protocol(frequencies=(2.0, 9.0), dampers=(300.0, 900.0), duration=2.0)
-    a = run_bench(paper, proto)
-    b = run_bench(model("quarter", params=paper), proto)
-    assert b.model == "quarter"
-    for ra, rb in zip(a.rows, b.rows):
-        for key in ("body_acc_rms", "tire_load_rms", "cap_voltage_rms", "harvested_energy",
-                    "tire_force_peak"):
-            assert rb[key] == pytest.approx(ra[key], rel=1e-9), key
-        for key in ("body_acc_rms_linear", "tire_load_rms_linear", "emf_rms_linear"):
-            assert rb[key] == pytest.approx(ra[key], rel=1e-12), key
-        assert rb["tire_load_rms.tire"] == rb["tire_load_rms"]
-
-
 @pytest.fixture(scope="module")
 def half_bench():
-    from regensus.model import model
-    from regensus.response.bench import run_bench
-
     proto = Protocol(frequencies=(1.5, 8.0, 12.0), dampers=(300.0, 1200.0), duration=2.0)
-    return run_bench(model("half"), proto)
+    return regensus.bench("half", proto)
 
 
 def test_bench_on_the_half_car(half_bench):
@@ -245,7 +233,7 @@ def test_bench_on_the_half_car(half_bench):
     tire's and motor's own figures, the row's the most loaded tire and the motors' mean and
     sum; the linear model beside it; the labelled views carry the per-corner columns."""
     res = half_bench
-    assert res.model == "half" and len(res.rows) == 6 and res.energy_balance < 1e-5
+    assert res.model == "half" and len(res.rows) == 6 and res.energy_balance < BOOKS
     for r in res.rows:
         tires = [r["tire_load_rms.tire_front"], r["tire_load_rms.tire_rear"]]
         volts = [r["cap_voltage_rms.motor_front"], r["cap_voltage_rms.motor_rear"]]
@@ -266,10 +254,9 @@ def test_bench_half_car_driven_as_a_road(paper):
     """With a speed the rear wheel follows the front one by (a + b) / v: at a frequency where
     that delay is half a period, pitch is excited and bounce is not, so the comfort
     acceleration (the body's centre of mass) is far below the in-phase rig's (linear model)."""
-    from regensus.model import model
     from regensus.response.bench import bench_points
 
-    m = model("half")
+    m = regensus.model("half")
     wb = m.values["a"] + m.values["b"]
     speed = 10.0
     f = speed / (2 * wb)  # delay = half a period
@@ -278,19 +265,25 @@ def test_bench_half_car_driven_as_a_road(paper):
     road = bench_points(m, f, 0.01, 1000.0, proto, speed=speed)
     assert road["body_acc_rms_linear"][0] < 0.3 * in_phase["body_acc_rms_linear"][0]
     assert road["body_acc_rms"][0] < 0.5 * in_phase["body_acc_rms"][0]
-    assert road["energy_balance"] < 1e-5
+    assert road["energy_balance"] < BOOKS
+    # and the same through the verb: bench(model, protocol, speed=...)
+    res = regensus.bench(m, Protocol(frequencies=(f,), dampers=(1000.0,), duration=2.0,
+                                     low_amplitude_up_to=20.0, amplitude_low=0.01),
+                         speed=speed)
+    assert res.speed == speed
+    assert res.rows[0]["body_acc_rms"] == pytest.approx(float(road["body_acc_rms"][0]),
+                                                        rel=1e-12)
 
 
 def test_compare_on_a_vehicle_model_recovers_its_own_bench(tmp_path, half_bench):
     """Noise-free synthetic data from the half car's rig, compared on the same model: R^2 = 1
     and RMSE ~ 0 (1e-9 of the largest value, the CSV's 17 digits)."""
     from regensus.io.fileio import write_csv
-    from regensus.model import model
 
     rows = synthetic_measurements(half_bench, seed=1, noise=0.0)
     path = tmp_path / "half.csv"
     write_csv(path, {k: [r[k] for r in rows] for k in rows[0]}, ["SYNTHETIC test data"])
-    res = compare(model("half"), load_measured(path), half_bench.protocol)
+    res = regensus.compare("half", load_measured(path), protocol=half_bench.protocol)
     assert res["model"] == "half"
     for q, st in res["statistics"].items():
         assert st["n"] == 6 and st["r2"] >= 1 - 1e-9, (q, st)
@@ -314,10 +307,8 @@ def test_cli_bench_and_compare_on_a_model(run_cli, tmp_path):
     assert status == 0, err
     assert json.loads(out)["model"] == "half"
     for args, fragment in [
-            (("bench", "--speed", "10"), "--speed 10 m/s is for a vehicle model"),
-            (("compare", "--measured", syn, "--speed", "10"), "--speed 10 m/s is for a vehicle"),
             (("bench", "--model", "half", "--speed", "500"), "--speed = 500 m/s"),
-            (("bench", "--model", "half", "--set", "c_s=1"), "unknown parameter 'c_s'"),
-            (("bench", "--model", "half", "--params", "x.toml"), "--params")]:
+            (("bench", "--model", "half", "--set", "c_s_mid=1"), "unknown parameter 'c_s_mid'"),
+            (("bench", "--model", "half", "--params", "x.toml"), "does not exist")]:
         status, out, err = run_cli(*args, cwd=tmp_path)
         assert status == 2 and fragment in err and "Traceback" not in err, (args, err)

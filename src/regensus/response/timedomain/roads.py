@@ -8,6 +8,9 @@ samples (the first-order hold the time domain integrates exactly).
 
 from __future__ import annotations
 
+import bisect
+import math
+
 import numpy as np
 
 from ...io.errors import RegensusInputError
@@ -93,9 +96,36 @@ class WheelRoads:
     def at(self, times):
         """Every wheel's road height and velocity at ``times``, (len(times), n_in)."""
         times = np.asarray(times, float)
+        if times.size == 1 and self.kind == "segments":  # an integrator's step: no arrays
+            return self._at_one(float(times.reshape(-1)[0]), times.shape)
         parts = [self.front(times - d) for d in self.delays]
         return (np.stack([p[0] for p in parts], axis=-1),
                 np.stack([p[1] for p in parts], axis=-1))
+
+    def _at_one(self, time: float, shape):
+        """:meth:`at` for one time, in scalar arithmetic (the same expressions)."""
+        n = len(self.delays)
+        z, zd = np.zeros(shape + (n,)), np.zeros(shape + (n,))
+        flat_z, flat_zd = z.reshape(n), zd.reshape(n)
+        last = len(self.segments) - 1
+        for j, d in enumerate(self.delays):
+            t = time - float(d)
+            if t < 0:
+                continue
+            i = min(max(bisect.bisect_right(self._starts, t) - 1, 0), last)
+            s = self.segments[i]
+            w = 2 * math.pi * s.frequency
+            arg = w * (t - self._starts[i]) + self.phases[i]
+            flat_z[j] = s.amplitude * math.sin(arg)
+            flat_zd[j] = s.amplitude * w * math.cos(arg)
+        return z, zd
+
+    @property
+    def _starts(self) -> list:
+        cached = self.__dict__.get("_starts_list")
+        if cached is None:
+            cached = self.__dict__["_starts_list"] = [float(x) for x in self.starts]
+        return cached
 
     def dominant_frequency(self) -> float:
         """The front road's dominant frequency [Hz] (:meth:`SampledRoad.dominant_frequency`;
