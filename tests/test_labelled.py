@@ -11,12 +11,10 @@ import pytest
 import xarray as xr
 
 import regensus
-from regensus.design import optimize, pareto, sensitivity
-from regensus.design.objective import WEIGHT_PRESETS
-from regensus.model import harmonic_general, model, random_road_general
-from regensus.response import bench, harvester, random_road, timedomain, timedomain_vehicle
-from regensus.response.measured import compare, load_measured
-from regensus.roads import signals as road
+from regensus import Protocol, Supercap
+from regensus.response.measured import load_measured
+from regensus.roads.iso8608 import realise
+from regensus.roads.profiles import realise_profile
 
 P = regensus.preset("paper")
 F = np.array([1.0, 2.0, 5.0, 10.0])
@@ -24,58 +22,49 @@ EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples
 
 
 def _small_protocol():
-    return bench.Protocol(frequencies=(1.0, 5.0), dampers=(200.0, 1000.0), duration=2.0)
+    return Protocol(frequencies=(1.0, 5.0), dampers=(200.0, 1000.0), duration=1.0)
 
 
 def _sampled():
+    from regensus.roads.signals import check_signal
+
     t = np.arange(0, 1.0, 1e-3)
-    z = 0.01 * np.sin(2 * np.pi * 2.0 * t)
-    return t, z
+    return check_signal(t, 0.01 * np.sin(2 * np.pi * 2.0 * t))
 
 
-#: name -> (builder, a (variable, the array it must equal) check)
+#: name -> builder: one result of every kind, on the quarter car and on the vehicles
 BUILDERS = {
-    "harmonic": lambda: regensus.harmonic_response(P, F),
-    "sweep": lambda: __import__("regensus.response.harmonic", fromlist=["sweep"]).sweep(
-        P, F, c_s=[400.0, 1000.0]),
-    "general": lambda: harmonic_general(model("half").replace(
+    "harmonic": lambda: regensus.harmonic(P, F),
+    "sweep": lambda: regensus.sweep(P, F, c_s=[400.0, 1000.0]),
+    "harmonic_half": lambda: regensus.harmonic(regensus.model("half").replace(
         c_s_front=np.array([800.0, 1600.0])[:, None]), F, speed=20.0),
-    "random_road": lambda: random_road.random_road_response(
-        P, "C", speed=np.array([10.0, 20.0]), c_s=np.array([500.0, 1000.0])),
-    "random_road_general": lambda: random_road_general(model("full"), "C", 20.0, lines=2000),
-    "route": lambda: random_road.route_energy(P, random_road.load_route(
-        EXAMPLES / "route.toml")),
-    "route_model": lambda: random_road.route_energy_model(model("half"), random_road.load_route(
+    "random_road": lambda: regensus.random_road(
+        P.replace(c_s=np.array([500.0, 1000.0])), "C", speed=np.array([10.0, 20.0]),
+        lines=2000),
+    "random_road_full": lambda: regensus.random_road("full", "C", speed=20.0, lines=2000),
+    "route": lambda: regensus.route(P, EXAMPLES / "route.toml"),
+    "route_half": lambda: regensus.route("half", regensus.load_route(
         EXAMPLES / "route.toml")[:2]),
-    "oat": lambda: sensitivity.one_at_a_time(P, F),
-    "local": lambda: sensitivity.local_elasticities(P, F),
-    "sobol": lambda: sensitivity.sobol_indices(P, frequency=F[:2], samples=32, seed=3),
-    "optimum": lambda: optimize.optimize(P, 1.0, WEIGHT_PRESETS["1hz"], method="exact"),
-    "schedule": lambda: optimize.damping_schedule(P, F),
-    "pareto": lambda: pareto.pareto_front_1d(P, 1.0, points=201),
-    "simulation": lambda: timedomain.simulate_segments(
-        P, road.parse_road("sine:1:0.015:2,sine:5:0.005:1")),
-    "vehicle_simulation": lambda: timedomain_vehicle.simulate_sampled(
-        model("half"), *_sampled(), speed=10.0),
-    "vehicle_history": lambda: timedomain_vehicle.multisine_history(
-        model("half"), [1.0, 3.0], [0.01, 0.005], [0.0, 1.0], np.linspace(0, 2, 401),
-        speed=15.0),
-    "vehicle_harvest": lambda: timedomain_vehicle.harvest_sampled(
-        model("quarter"), *_sampled()),
-    "harvest": lambda: harvester.simulate_supercap(P, np.array([1.0, 5.0]),
-                                                   np.array([0.015, 0.005]),
-                                                   np.array([400.0, 1000.0]), 1.0),
-    "bench": lambda: bench.run_bench(P, _small_protocol()),
-    "comparison": lambda: compare(P, load_measured(
-        EXAMPLES / "synthetic_bench_measurements.csv"), _small_protocol()),
+    "oat": lambda: regensus.one_at_a_time(P, F),
+    "local": lambda: regensus.elasticities(P, F),
+    "sobol": lambda: regensus.sobol(P, F[:2], samples=32, seed=3),
+    "optimum": lambda: regensus.optimize(P, 1.0, method="exact"),
+    "schedule": lambda: regensus.schedule(P, F),
+    "pareto": lambda: regensus.pareto_front(P, 1.0, points=201),
+    "simulation": lambda: regensus.simulate(P, "sine:1:0.015:2,sine:5:0.005:1"),
+    "simulation_half": lambda: regensus.simulate("half", _sampled(), speed=10.0),
+    "simulation_lines": lambda: regensus.simulate(
+        "half", realise("C", 15.0, 2.0, 400.0, seed=1)),
+    "simulation_supercap": lambda: regensus.simulate(P, _sampled(),
+                                                     load=Supercap(capacitance=0.5)),
+    "bench": lambda: regensus.bench(P, _small_protocol()),
+    "comparison": lambda: regensus.compare(P, load_measured(
+        EXAMPLES / "synthetic_bench_measurements.csv"), protocol=_small_protocol()),
     "tire_fit": lambda: regensus.fit_tire_damping(F, regensus.tire_damping(F)),
-    "profile": lambda: __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile(
-        "C", 100.0, 0.05, seed=1, tracks=2),
-    "classification": lambda: __import__("regensus.roads.classify", fromlist=["x"]).classify(
-        __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile("C", 500.0, 0.1)),
-    "trip": lambda: __import__("regensus.response.trip", fromlist=["x"]).drive(
-        model("half"), __import__("regensus.roads.profiles", fromlist=["x"]).realise_profile(
-            "C", 40.0, 0.05, seed=2), speed=10.0),
+    "profile": lambda: realise_profile("C", 100.0, 0.05, seed=1, tracks=2),
+    "classification": lambda: regensus.classify(realise_profile("C", 500.0, 0.1)),
+    "trip": lambda: regensus.drive("half", realise_profile("C", 40.0, 0.05, seed=2),
+                                   speed=10.0),
 }
 
 
@@ -92,17 +81,14 @@ def _result(results, name):
 
 def _expected(name, r):
     """(variable of the dataset, selection, the array of the result it must equal)."""
-    if name in ("harmonic",):
-        return "eta", {}, r.eta
-    if name == "sweep":
-        return "p_out", {}, r.p_out
-    if name == "general":
-        return "eta", {}, r.eta
-    if name == "random_road":
-        return "p_out", {}, r.p_out
-    if name == "random_road_general":
-        return "tire_load_rms", {}, np.array(list(r.tire_load_rms.values()))
-    if name in ("route", "route_model"):
+    simple = {"harmonic": "eta", "sweep": "p_out", "harmonic_half": "eta",
+              "random_road": "p_out", "pareto": "eta", "tire_fit": "beta", "profile": "z",
+              "classification": "psd"}
+    if name in simple:
+        return simple[name], {}, getattr(r, simple[name])
+    if name == "random_road_full":
+        return "tire_load_rms_by_tire", {"tire": "tire_rl"}, r.tire_load_rms_of("tire_rl")
+    if name in ("route", "route_half"):
         return "energy_motor_wh", {}, [s["energy_motor_wh"] for s in r["segments"]]
     if name == "oat":
         return "eta_vs_c_s", {}, r.eta["c_s"]
@@ -113,29 +99,15 @@ def _expected(name, r):
     if name == "optimum":
         return "x_opt", {}, r.x_opt
     if name == "schedule":
-        return "c_s_opt", {}, r.c_s_opt
-    if name == "pareto":
-        return "eta", {}, r.eta
-    if name == "simulation":
+        return "x_opt", {}, r.x_opt
+    if name in ("simulation", "simulation_half", "simulation_lines"):
         return "body_acc", {}, r.body_acc
-    if name == "vehicle_simulation":
-        return "q_dot", {}, r.q_dot
-    if name == "vehicle_history":
-        return "acceleration", {}, r.acceleration
-    if name == "vehicle_harvest":
-        return "cap_voltage", {}, r.cap_voltage
-    if name == "harvest":
+    if name == "simulation_supercap":
         return "cap_voltage", {}, r.cap_voltage
     if name == "bench":
         return "body_acc_rms", {}, r.array("body_acc_rms")[2]
     if name == "comparison":
         return "body_acc_rms_sim", {}, [row["body_acc_rms_sim"] for row in r["rows"]]
-    if name == "tire_fit":
-        return "beta", {}, r.beta
-    if name == "profile":
-        return "z", {}, r.z
-    if name == "classification":
-        return "psd", {}, r.psd
     if name == "trip":
         return "motor_power", {}, r.motor_power()
     raise KeyError(name)
@@ -179,7 +151,7 @@ def test_sweep_frame_rows_are_the_grid(results):
     frame = r.to_dataframe()
     assert len(frame) == F.size * 2
     row = frame[(frame["frequency"] == 5.0) & (frame["c_s"] == 400.0)].iloc[0]
-    ref = regensus.harmonic_response(P.replace(c_s=400.0), 5.0)
+    ref = regensus.harmonic(P.replace(c_s=400.0), 5.0)
     assert row["eta"] == ref.eta and row["amplitude"] == 0.015
 
 
@@ -189,10 +161,10 @@ def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
         status, _, err = run_cli("sweep", "--freq", "1:10:4", "--cs", "400,1000",
                                  "--vary", "k_s=12000,16000", "--out", out)
         assert status == 0, err
-    ref = regensus.response.harmonic.sweep(P, np.linspace(1, 10, 4), k_s=[12000.0, 16000.0],
-                                  c_s=[400.0, 1000.0])
+    ref = regensus.sweep(P, np.linspace(1, 10, 4), c_s=[400.0, 1000.0],
+                         k_s=[12000.0, 16000.0])
     with xr.open_dataset(nc) as ds:
-        assert ds["eta"].dims == ("frequency", "k_s", "c_s")
+        assert ds["eta"].dims == ("frequency", "c_s", "k_s")
         np.testing.assert_array_equal(ds["eta"].values, ref.eta)
         assert ds["p_out"].attrs["units"] == "W" and ds["c_s"].attrs["units"] == "N·s/m"
         assert ds["lift_off"].dtype == bool
@@ -207,8 +179,8 @@ def test_vehicle_sweep_to_netcdf_and_parquet(tmp_path, run_cli):
         status, _, err = run_cli("sweep", "--model", "half", "--freq", "1:5:3", "--speed", "20",
                                  "--vary", "c_s_front=1000,2000", "--out", out)
         assert status == 0, err
-    ref = harmonic_general(model("half").replace(c_s_front=np.array([1000.0, 2000.0])),
-                           np.linspace(1, 5, 3)[:, None], speed=20.0)
+    ref = regensus.harmonic(regensus.model("half", c_s_front=np.array([1000.0, 2000.0])),
+                            np.linspace(1, 5, 3)[:, None], speed=20.0)
     with xr.open_dataset(nc) as ds:
         assert ds["eta"].dims == ("frequency", "c_s_front")
         np.testing.assert_allclose(ds["eta"].values, ref.eta, rtol=1e-12)
@@ -309,9 +281,9 @@ def test_plot_into_the_users_axes(results):
         _result(results, "simulation").plot(ax=ax)
 
 
-@pytest.mark.parametrize("name", ["harmonic", "general", "oat", "local", "sobol", "schedule",
-                                  "pareto", "simulation", "bench", "profile", "classification",
-                                  "trip"])
+@pytest.mark.parametrize("name", ["harmonic", "harmonic_half", "oat", "local", "sobol",
+                                  "schedule", "pareto", "simulation", "simulation_half",
+                                  "bench", "profile", "classification", "trip"])
 def test_results_plot_themselves(results, name):
     fig = _result(results, name).plot()
     assert isinstance(fig, matplotlib.figure.Figure) and fig.axes

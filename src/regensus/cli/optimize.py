@@ -213,7 +213,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     step = max(1, len(sched.values) // 30)
     for i in range(0, len(sched.values), step):
         x = sched.values[i]
-        text.append(f"{x if isinstance(x, str) else f'{x:8.3g}':>8s} {sched.c_s_opt[i]:13.1f} "
+        text.append(f"{x if isinstance(x, str) else f'{x:8.3g}':>8s} {sched.x_opt[i]:13.1f} "
                     f"{fmt(sched.eta[i], '7.3f'):>7s} {sched.body_acc_rms[i]:8.3f} "
                     f"{sched.tire_load_rms[i]:8.1f} {'yes' if sched.feasible[i] else 'NO'}"
                     f"{' (at bound)' if sched.at_bound[i] else ''}"

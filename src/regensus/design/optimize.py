@@ -443,18 +443,18 @@ class Schedule(Labelled):
 
     frequency: np.ndarray  #: [Hz] (NaN on ISO roads)
     amplitude: np.ndarray  #: [m] (NaN on ISO roads)
-    c_s_opt: np.ndarray  #: [N·s/m]
+    x_opt: np.ndarray  #: the optimal value of ``variable`` [its unit]
     eta: np.ndarray  #: [1]
     body_acc_rms: np.ndarray  #: [m/s^2]
     tire_load_rms: np.ndarray  #: [N]
     feasible: np.ndarray
-    at_bound: np.ndarray  #: True where the optimum sits on a bound of c_s
+    at_bound: np.ndarray  #: True where the optimum sits on a bound of the search
     objective: np.ndarray
     lift_off: np.ndarray  #: True where the optimum's peak tire force reaches the static load
     weights: tuple
     form: str
     bounds: tuple
-    variable: str = "c_s"  #: the design variable of ``c_s_opt`` (a vehicle's, e.g. c_s_front)
+    variable: str = "c_s"  #: the design variable of ``x_opt`` (a vehicle's, e.g. c_s_front)
     over: str = "frequency"  #: what varies along the schedule: frequency, speed or road_class
     values: list = field(default_factory=list)  #: its values (Hz, m/s or class letters)
     model: str = "quarter"
@@ -478,7 +478,7 @@ class Schedule(Labelled):
                                    {"speed": "vehicle speed", "road_class": "ISO 8608 class"}
                                    [self.over])}
         return dataset({
-            "c_s_opt": var(d, self.c_s_opt, unit, f"optimal {self.variable}"),
+            "x_opt": var(d, self.x_opt, unit, f"optimal {self.variable}"),
             "eta": var(d, self.eta, "1", "energy efficiency at the optimum"),
             "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
             "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
@@ -493,7 +493,7 @@ class Schedule(Labelled):
     def headline(self) -> dict:
         unit = {"frequency": "Hz", "speed": "m/s"}.get(self.over, "")
         return {"variable": (self.variable, ""),
-                "c_s_opt": (np.asarray(self.c_s_opt), _unit_of(self.variable)),
+                "x_opt": (np.asarray(self.x_opt), _unit_of(self.variable)),
                 self.over: (np.asarray(self.values) if self.over != "road_class"
                             else "".join(self.values), unit),
                 "feasible": (f"{int(np.sum(self.feasible))} of {self.feasible.size}", "")}
@@ -517,7 +517,7 @@ class Schedule(Labelled):
         head = ({"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude}
                 if self.over == "frequency" else
                 {f"{self.over} [{'m/s' if self.over == 'speed' else ''}]": self.values})
-        return {**head, f"{self.variable}_opt [{_unit_of(self.variable)}]": self.c_s_opt,
+        return {**head, f"{self.variable}_opt [{_unit_of(self.variable)}]": self.x_opt,
                 "eta [1]": self.eta,
                 "body_acc_rms [m/s^2]": self.body_acc_rms,
                 "tire_load_rms [N]": self.tire_load_rms,
@@ -651,7 +651,7 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
                      float(np.ravel(obj.lift_off_ratio(mm))[0]) >= 1.0))
     a = np.array(rows, dtype=float)
     return Schedule(frequency=np.asarray(f, float), amplitude=np.asarray(amp, float),
-                    c_s_opt=a[:, 0], eta=a[:, 1], body_acc_rms=a[:, 2], tire_load_rms=a[:, 3],
+                    x_opt=a[:, 0], eta=a[:, 1], body_acc_rms=a[:, 2], tire_load_rms=a[:, 3],
                     feasible=a[:, 4].astype(bool),
                     at_bound=np.isclose(a[:, 0], lo, rtol=1e-9)
                     | np.isclose(a[:, 0], hi, rtol=1e-9),

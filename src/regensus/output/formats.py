@@ -268,7 +268,7 @@ def read(name: str, path: str | os.PathLike):
 
         return load(path)
     if name == "route":
-        from ..response.random_road import load_route
+        from ..response.route import load_route
 
         return load_route(path)
     if name == "protocol":

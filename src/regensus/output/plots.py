@@ -372,10 +372,10 @@ def schedule_figure(schedule, ax=None):
     fig, axes = _axes(ax, 2, 2, figsize=(10, 6.4), sharex=True)
     f = schedule.frequency
     ax = axes[0, 0]
-    ax.plot(f, schedule.c_s_opt, "k-", lw=2)
+    ax.plot(f, schedule.x_opt, "k-", lw=2)
     bad = ~schedule.feasible
     if np.any(bad):
-        ax.plot(f[bad], schedule.c_s_opt[bad], "rx", label="infeasible (least violation)")
+        ax.plot(f[bad], schedule.x_opt[bad], "rx", label="infeasible (least violation)")
         ax.legend(fontsize=8)
     lo, hi = schedule.bounds
     ax.axhline(lo, color="C3", ls="--", lw=1, label=f"lower bound {lo:g} N·s/m")

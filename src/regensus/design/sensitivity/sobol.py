@@ -56,7 +56,7 @@ class SobolResult(Labelled):
         xarray.Dataset
             The seed, the sample count and the confidence level in the dataset's ``attrs``.
         """
-        from ..io.labelled import dataset, var
+        from ...io.labelled import dataset, var
 
         row = "band" if self.band_average else "frequency"
         labels = [str(x) for x in self.labels] if self.band_average else \
@@ -87,7 +87,7 @@ class SobolResult(Labelled):
         -------
         matplotlib.figure.Figure
         """
-        from ..output.plots import sobol_figure
+        from ...output.plots import sobol_figure
 
         return sobol_figure(self, output=output, ax=ax)
 
