@@ -12,6 +12,7 @@ from ..io.limits import (
     AMPLITUDE,
     FREQUENCY,
     MAX_ITERATIONS,
+    MAX_LINES,
     MAX_OPTIMIZE_EVALUATIONS,
     MAX_OPTIMIZE_FREQUENCIES,
     MAX_PARTICLES,
@@ -121,7 +122,7 @@ def _cmd_optimize(args):
                  "frequencies)", "lower --particles, --iterations or the number of frequencies")
     amplitude = 0.015 if args.amplitude is None else args.amplitude
     common = dict(constraints=limits, bounds=bounds, amplitude=amplitude, speed=speed,
-                  solver=args.solver, policy=args.tire_policy)
+                  lines=args.lines, solver=args.solver, policy=args.tire_policy)
     if args.pareto:
         from ..design.pareto import pareto_front
 
@@ -205,8 +206,8 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     w = _weights(args, None)  # equal weights on the normalised terms unless given
     sched = opt.schedule(m, excite, variable=v, weights=w, form=args.form,
                          efficiency=args.efficiency, constraints=limits,
-                         bounds=None if bounds is None else bounds[v], solver=args.solver,
-                         policy=args.tire_policy, **kw)
+                         bounds=None if bounds is None else bounds[v], lines=args.lines,
+                         solver=args.solver, policy=args.tire_policy, **kw)
     text = [f"the optimal {v} of the {m.name} model, {sched.over} by {sched.over} (weights "
             f"{w}, form {args.form}):",
             f"{over:>8s} {v + '*':>13s} {'eta':>7s} {'a_rms':>8s} {'F_rms':>8s} feasible"]
@@ -251,7 +252,9 @@ def _optimum_figure(m, excite, res, weights, out, common):
     lo, hi = res.bounds[v]
     xs = np.linspace(lo, hi, 400)
     others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
-    obj = Objective(m.replace(**others), excite, weights, res.form, common["amplitude"],
+    e = objm.excitation(excite, amplitude=common["amplitude"], speed=common["speed"],
+                        lines=common["lines"])
+    obj = Objective(m.replace(**others), e, weights, res.form, common["amplitude"],
                     common["constraints"], (v,), speed=common["speed"],
                     solver=common["solver"], policy=common["policy"])
     mm = obj.metrics(xs[:, None], count=False)
@@ -320,6 +323,8 @@ def register(sub):
     sp.add_argument("--schedule-class", metavar="A,B,...",
                     help="the optimum on each ISO 8608 class at --speed")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    sp.add_argument("--lines", type=whole(10, MAX_LINES), default=2000,
+                    help="spectral lines of an ISO road")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
                     help="the model's fast path or the general solve")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")

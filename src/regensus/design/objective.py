@@ -50,17 +50,19 @@ TERMS = ("eta", "body_acc_rms", "tire_load_rms")
 
 
 def check_weights(weights) -> tuple[float, float, float]:
-    """Three finite weights >= 0, not all zero.
+    """Three finite weights >= 0, not all zero, or a preset's (:data:`WEIGHT_PRESETS`).
 
     Parameters
     ----------
-    weights : sequence of float
-        ``(r1, r2, r3)``.
+    weights : sequence of float or str
+        ``(r1, r2, r3)``, or a preset's name (``"1hz"``, ``"10hz"``: Table 2).
 
     Returns
     -------
     tuple of float
     """
+    if isinstance(weights, str):
+        return weights_for(weights)
     try:
         w = tuple(float(x) for x in weights)
     except (TypeError, ValueError):
@@ -399,6 +401,8 @@ class Objective:
             self._reference_model = self.model
         self._fast = (self.excitation.kind == "harmonic"
                       and quarter.fast(self.model, self.solver))
+        #: True where an evaluation is the quarter car's closed form (cheap: dense scans)
+        self.closed_form = self._fast
         if self._fast:  # the closed form with everything that does not vary computed once
             self._args = quarter.kernel_args(self.model.values, self.frequency[None, :],
                                              self.amplitude[None, :], policy)

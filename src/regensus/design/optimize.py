@@ -216,16 +216,25 @@ def on_bound(x, lo, hi, rtol: float = 1e-6):
     return (np.abs(x - lo) <= tol) | (np.abs(x - hi) <= tol)
 
 
-def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: float = 1e-9):
+#: the exact method's scan and refinement: ``(scan points, points per refinement)``, dense
+#: where an evaluation is a closed form (the quarter car on a harmonic road) and coarser where
+#: it is a general solve (a vehicle, or an ISO road's spectral integral); both refine to xtol
+EXACT_SCAN = {"closed form": (2001, 101), "general": (201, 21)}
+
+
+def _exact_1d(obj: Objective, lo: float, hi: float, grid: int | None = None,
+              xtol: float = 1e-9):
     """Global constrained minimum of a one-variable objective on ``[lo, hi]``.
 
-    A dense scan (``grid`` points, geometric when the range spans more than a decade), then
-    bounded refinement: the bracket of two grid steps around the best point is scanned again with
-    101 points, and so on until it is narrower than ``xtol`` relative. Feasible points beat
-    infeasible ones; with no feasible point the least violation is minimised instead. Each level
-    is one vectorised evaluation, and a constrained optimum on a limit converges onto the limit
-    like an interior one.
+    A dense scan (``grid`` points, geometric when the range spans more than a decade; default
+    :data:`EXACT_SCAN`), then bounded refinement: the bracket of two grid steps around the best
+    point is scanned again, and so on until it is narrower than ``xtol`` relative. Feasible
+    points beat infeasible ones; with no feasible point the least violation is minimised
+    instead. Each level is one vectorised evaluation, and a constrained optimum on a limit
+    converges onto the limit like an interior one.
     """
+    scan, refine = _scan(obj)
+    grid = scan if grid is None else grid
     xs = np.geomspace(lo, hi, grid) if hi / lo > 10 else np.linspace(lo, hi, grid)
     best = lo
     while True:
@@ -235,7 +244,11 @@ def _exact_1d(obj: Objective, lo: float, hi: float, grid: int = 2001, xtol: floa
         a, b = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
         if b - a <= xtol * max(abs(best), 1.0):
             return best
-        xs = np.linspace(a, b, 101)
+        xs = np.linspace(a, b, refine)
+
+
+def _scan(obj: Objective) -> tuple:
+    return EXACT_SCAN["closed form" if obj.closed_form else "general"]
 
 
 def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
@@ -263,8 +276,9 @@ def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
     lo, hi = check_bounds(bounds[name], name)
     x = _exact_1d(obj, lo, hi)
     J = float(obj.value(obj.metrics(np.array([[x]]), count=False))[0])
-    return _finish(obj, [x], "exact", None, {"grid": 2001, "refine": 101, "xtol": 1e-9}, bounds,
-                   [x], J)
+    scan, refine = _scan(obj)
+    return _finish(obj, [x], "exact", None, {"grid": scan, "refine": refine, "xtol": 1e-9},
+                   bounds, [x], J)
 
 
 def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int = 100,
@@ -357,9 +371,9 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     variables : sequence of str
         The model's parameters to optimise, or shorthands (``c_s`` sets every suspension
         damper of a vehicle; ``c_s.front`` an axle's).
-    weights : (r1, r2, r3)
-        See :mod:`regensus.design.objective`; Table 2's presets are ``WEIGHT_PRESETS``
-        (default equal weights on the normalised terms).
+    weights : (r1, r2, r3) or str
+        See :mod:`regensus.design.objective`, or a preset of Table 2 by name (``"1hz"``,
+        ``"10hz"``; default equal weights on the normalised terms).
     form : str
         Objective form, one of ``objective.FORMS``.
     efficiency : {"eta", "load"}
@@ -406,7 +420,7 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     Examples
     --------
     >>> import regensus
-    >>> best = regensus.optimize("quarter", 1.0, weights=(6.3e4, 3.4e4, 0.0), method="exact")
+    >>> best = regensus.optimize("quarter", 1.0, weights="1hz", method="exact")
     >>> best.feasible
     True
     """
@@ -644,7 +658,7 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     for e in cases:
         obj = Objective(m, e, weights, form, 0.015, constraints, (variable,), efficiency,
                         e.speed, solver, policy)
-        x = _exact_1d(obj, lo, hi, grid=401)
+        x = _exact_1d(obj, lo, hi, grid=401 if obj.closed_form else None)
         mm = obj.metrics(np.array([[x]]), count=False)
         rows.append((x, mm["eta"][0], mm["body_acc_rms"][0], mm["tire_load_rms"][0],
                      float(obj.constraints.violation(mm)[0]) == 0.0, obj.value(mm)[0],

@@ -224,7 +224,7 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
                                      "for more")
         points = check_count(points, "points", 2, MAX_VALUES // 10)
         lo, hi = b[obj.variables[0]]
-        return _front(obj, np.linspace(lo, hi, points)[:, None], "exact-grid", None, points)
+        return _front(obj, np.linspace(lo, hi, points)[:, None], "grid", None, points)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize

@@ -417,6 +417,13 @@ def _check_coherence(coherence):
         del c
 
 
+def _per_design(x, road_dims: int):
+    """A design grid's array (a static load) with the road's axes appended, to divide the
+    figures of shape grid + road."""
+    x = np.asarray(x, float)
+    return x.reshape(x.shape + (1,) * road_dims) if x.ndim else x
+
+
 def _design_shape(m):
     try:
         return np.broadcast_shapes(*(np.shape(v) for v in m.values.values()))
@@ -432,18 +439,20 @@ def _closed_form(m, v, g0, wav, band, lines, coherence, policy) -> RandomRoadRes
 
     fn, zeta = m.modes(policy="clamp", rtol=1e-6)  # where to refine: 1e-6 is plenty
     f, wts = spectral_grid(band, lines, fn, zeta)
-    spec = quarter.unit_spectra(m.values, f, policy)
-    spec["body_acc_wk_sq"] = (spec.pop("body_acc_amp") * wk_weighting(f)) ** 2 / 2
+    grid = _design_shape(m)
+    designs = int(np.prod(grid)) if grid else 1
+    if designs * f.size <= SPECTRAL_CHUNK:
+        integ = _unit_integrals(m.values, f, wts, wav, policy)
+    else:  # many designs, each refining the grid at its own modes: a few at a time
+        integ = _chunked_integrals(m, grid, designs, fn, zeta, band, lines, wav, policy)
     # G_z(f) = G_d0 n0^w v^(w-1) f^-w: separable into a road factor and a spectral shape
-    shape = f ** (-wav) * wts
     factor = g0 * N0 ** wav * v ** (wav - 1)
-    integ = {k: np.sum(s * shape, axis=-1) for k, s in spec.items()}
 
     def scaled(key, power=1.0):
         return (2 * np.multiply.outer(integ[key], factor)) ** power
 
     tire = m.tires()[0]
-    static = static_wheel_load(m, tire)
+    static = _per_design(static_wheel_load(m, tire), np.ndim(factor))
     force = scaled("tire_force_sq", 0.5)
     load = scaled("tire_load_sq", 0.5)
     tires = {"tire_load_rms": {tire.name: load}, "tire_force_rms": {tire.name: force},
@@ -456,25 +465,74 @@ def _closed_form(m, v, g0, wav, band, lines, coherence, policy) -> RandomRoadRes
         band, lines, coherence, "closed form")
 
 
+#: designs x spectral nodes evaluated at once by the closed form (memory: ~70 bytes each)
+SPECTRAL_CHUNK = 2_000_000
+
+
+def _unit_integrals(values, f, wts, wav, policy) -> dict:
+    """The closed form's spectral integrals at unit ``G_d(n0)`` and speed, on one grid."""
+    spec = quarter.unit_spectra(values, f, policy)
+    spec["body_acc_wk_sq"] = (spec.pop("body_acc_amp") * wk_weighting(f)) ** 2 / 2
+    shape = f ** (-wav) * wts
+    return {k: np.sum(s * shape, axis=-1) for k, s in spec.items()}
+
+
+def _chunked_integrals(m, grid, designs, fn, zeta, band, lines, wav, policy) -> dict:
+    """:func:`_unit_integrals` over a large design grid, a block of designs at a time, each
+    block on the base grid refined at its own designs' modes (so that no block's grid grows
+    with the whole grid's spread of modes)."""
+    flat = {k: (np.broadcast_to(x, grid).ravel() if np.ndim(x) else x)
+            for k, x in m.values.items()}
+    fn = np.broadcast_to(fn, grid + fn.shape[-1:]).reshape(designs, -1)
+    zeta = np.broadcast_to(zeta, grid + zeta.shape[-1:]).reshape(designs, -1)
+    base = spectral_grid(band, lines)[0].size
+    block = max(1, SPECTRAL_CHUNK // (4 * base))
+    parts, start = [], 0
+    while start < designs:
+        stop = min(designs, start + block)
+        f, wts = spectral_grid(band, lines, fn[start:stop], zeta[start:stop])
+        while stop - start > 1 and (stop - start) * f.size > SPECTRAL_CHUNK:
+            stop = start + max(1, (stop - start) // 2)
+            f, wts = spectral_grid(band, lines, fn[start:stop], zeta[start:stop])
+        values = {k: (x[start:stop] if np.ndim(x) else x) for k, x in flat.items()}
+        parts.append(_unit_integrals(values, f, wts, wav, policy))
+        start = stop
+    return {k: np.concatenate([np.broadcast_to(p[k], (np.size(p[k]),)) for p in parts]
+                              ).reshape(grid) for k in parts[0]}
+
+
+def _design_blocks(m, grid, speeds, wav, band, lines, coherence, policy) -> dict:
+    """The spectral integrals of every design of the grid (flattened) at every speed, design
+    by design (each on the base grid refined at its own modes; solving designs together on
+    one grid refined at all their modes is no faster). Returns key -> (designs, speeds)."""
+    designs = int(np.prod(grid))
+    flat = {k: np.broadcast_to(x, grid).ravel() for k, x in m.values.items() if np.ndim(x)}
+    out: dict = {}
+    for i in range(designs):
+        one = m.replace(**{k: float(x[i]) for k, x in flat.items()})
+        for j, s in enumerate(speeds):
+            for key, x in _spectral(one, float(s), wav, band, lines, coherence, policy).items():
+                out.setdefault(key, np.empty((designs, speeds.size)))[i, j] = x
+    return out
+
+
 def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
     """Every design of the grid and every speed through the multi-input spectral solution;
     every output scales with ``G_d(n0)`` (powers as it, RMS values as its root)."""
     from scipy.special import erfc
 
     speeds = np.atleast_1d(np.asarray(v, float)).ravel()
-    arrays = {k: np.broadcast_to(x, grid) for k, x in m.values.items() if np.ndim(x)}
-    per = []  # per design, per speed: the integrals at unit G_d(n0)
-    for idx in np.ndindex(*grid):
-        one = m.replace(**{k: float(x[idx]) for k, x in arrays.items()})
-        per.append([_spectral(one, float(s), wav, band, lines, coherence, policy)
-                    for s in speeds])
+    if not grid:
+        rows = [_spectral(m, float(s), wav, band, lines, coherence, policy) for s in speeds]
+        integ = {key: np.array([r[key] for r in rows], float) for key in rows[0]}
+    else:
+        integ = _design_blocks(m, grid, speeds, wav, band, lines, coherence, policy)
     r = len(road_shape)
     lead = (1,) * len(grid)
     g = np.reshape(np.asarray(g0, float), lead + (1,) * (r - np.ndim(g0)) + np.shape(g0))
 
     def scaled(key, power=1.0):  # grid + broadcast(speed, gd0)
-        x = np.array([[row[j][key] for j in range(speeds.size)] for row in per])
-        x = x.reshape(tuple(grid) + (1,) * (r - np.ndim(v)) + np.shape(v))
+        x = integ[key].reshape(tuple(grid) + (1,) * (r - np.ndim(v)) + np.shape(v))
         return (x * g) ** power
 
     power = {e.name: scaled(f"power:{e.name}") for e in m.elements if e.kind != "spring"}
@@ -482,7 +540,7 @@ def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
     tires = {"tire_load_rms": {}, "tire_force_rms": {}, "tire_load_ratio": {},
              "lift_off_probability": {}}
     for t in m.tires():
-        static = static_wheel_load(m, t)
+        static = _per_design(static_wheel_load(m, t), r)
         load, force = scaled(f"load:{t.name}", 0.5), scaled(f"force:{t.name}", 0.5)
         tires["tire_load_rms"][t.name] = load
         tires["tire_force_rms"][t.name] = force
@@ -495,9 +553,11 @@ def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
 
 
 def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
-    """The spectral integrals of one design at one speed, per unit ``G_d(n0)``: each element's
-    power, each coordinate's mean square acceleration, each tire's and suspension's mean
-    squares, the road's power and the W_k-weighted comfort acceleration."""
+    """The spectral integrals at one speed, per unit ``G_d(n0)``: each element's power, each
+    coordinate's mean square acceleration, each tire's and suspension's mean squares, the
+    road's power and the W_k-weighted comfort acceleration (of one design; a block of designs
+    sharing the geometry, their parameters of shape (designs, 1), gives each integral the
+    designs' shape)."""
     fn, zeta = model.modes(rtol=1e-6)  # only where to refine the grid: 1e-6 is plenty
     f, wts = spectral_grid(band, lines, fn, zeta)
     w = 2 * np.pi * f
@@ -506,6 +566,7 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
     lat = (np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in
                                           model.input_lateral(model.values)]))
            if model.input_lateral is not None else np.zeros(n_in))
+    tau, lat = np.ravel(tau), np.ravel(lat)  # the geometry is shared by a block's designs
     Gz = road_psd(f, v, 1.0, wav)
     # cross-spectral matrix of the inputs (n_f, n_in, n_in)
     sep = np.abs(lat[:, None] - lat[None, :])
@@ -518,44 +579,45 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
     e = np.exp(-1j * w[:, None] * tau)  # each wheel's delay, then every pair's from it
     phase = e[:, :, None] * np.conj(e[:, None, :])
     S = Gz[:, None, None] * coh * phase  # (n_f, n_in, n_in)
-    T = transfer(model, f, policy)  # (n_f, n_dof, n_in)
+    T = transfer(model, f, policy)  # (..., n_f, n_dof, n_in)
+    lead = T.shape[:-2]  # (designs..., n_f)
     G, H = model.stacked()
     k, c = model.coefficients(f, policy)
-    k, c = (np.broadcast_to(x, f.shape + (len(model.elements),)) for x in (k, c))  # (n_f, E)
+    k, c = (np.broadcast_to(x, lead + (len(model.elements),)) for x in (k, c))  # (..., E)
     # the spring, damper and motor of a suspension share one relative coordinate: its
     # spectrum is computed once per distinct (G, H) row
     rows, which = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
     which = np.ravel(which)
     nd = G.shape[1]  # rows T as one 2-D product (a broadcast batched one is slower)
-    Tt = np.ascontiguousarray(np.swapaxes(T, 0, 1)).reshape(nd, -1)
-    Au = np.swapaxes((rows[:, :nd] @ Tt).reshape(rows.shape[0], f.size, n_in), 0, 1) \
-        - rows[:, nd:]  # (n_f, rows, n_in)
+    Tt = np.ascontiguousarray(np.moveaxis(T, -2, 0)).reshape(nd, -1)
+    Au = np.moveaxis((rows[:, :nd] @ Tt).reshape((rows.shape[0],) + lead + (n_in,)), 0, -2) \
+        - rows[:, nd:]  # (..., n_f, rows, n_in)
     ASu = Au @ S
-    S_delta = np.einsum("fri,fri->fr", ASu, np.conj(Au)).real[:, which]  # (n_f, E)
-    AS = ASu[:, which]
-    S_q = np.einsum("fdi,fdi->fd", T @ S, np.conj(T)).real  # each DOF's density (n_f, n_dof)
+    S_delta = np.einsum("...ri,...ri->...r", ASu, np.conj(Au)).real[..., which]  # (..., E)
+    AS = ASu[..., which, :]
+    S_q = np.einsum("...di,...di->...d", T @ S, np.conj(T)).real  # each DOF's density
 
     def integral(x):
-        return float(np.sum(wts * x))
+        return np.sum(wts * x, axis=-1)
 
     out = {"p_in": 0.0}
     for i, el in enumerate(model.elements):
-        Sd = S_delta[:, i]
+        Sd = S_delta[..., i]
         if el.kind != "spring":
-            out[f"power:{el.name}"] = integral(c[:, i] * w ** 2 * Sd)
+            out[f"power:{el.name}"] = integral(c[..., i] * w ** 2 * Sd)
         if el.kind == "tire":
-            kf, cf = k[:, i], c[:, i]
+            kf, cf = k[..., i], c[..., i]
             out[f"load:{el.name}"] = integral(kf ** 2 * Sd)
             out[f"force:{el.name}"] = integral((kf ** 2 + (w * cf) ** 2) * Sd)
             # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
             j = int(np.argmax(H[i]))
-            out["p_in"] += integral(np.real(-(kf + 1j * w * cf) * AS[:, i, j]
-                                            * np.conj(1j * w)))
+            out["p_in"] = out["p_in"] + integral(np.real(-(kf + 1j * w * cf) * AS[..., i, j]
+                                                         * np.conj(1j * w)))
         if el.kind == "spring" and el.suspension != "seat":
             out[f"stroke:{el.suspension}"] = integral(Sd)
     wk = wk_weighting(f)
     for i, dof in enumerate(model.dofs):
-        out[f"acc:{dof}"] = integral(w ** 4 * S_q[:, i])
+        out[f"acc:{dof}"] = integral(w ** 4 * S_q[..., i])
         if dof == model.comfort_dof:
-            out["wk"] = integral((wk * w ** 2) ** 2 * S_q[:, i])
+            out["wk"] = integral((wk * w ** 2) ** 2 * S_q[..., i])
     return out
