@@ -3,10 +3,13 @@ import json
 import numpy as np
 import pytest
 
+import regensus
 from conftest import assert_bad_input
 from regensus.design import sensitivity as sens
+from regensus.design.sensitivity.local import CENTRAL_STEP, default_local_parameters
 from regensus.io.errors import RegensusInputError
-from regensus.response.harmonic import harmonic_response
+
+OUTPUTS = ("eta", "body_acc_rms", "tire_load_rms")
 
 
 def test_oat_levels_and_shapes(paper):
@@ -16,7 +19,7 @@ def test_oat_levels_and_shapes(paper):
     np.testing.assert_allclose(oat.levels["c_s"], [600, 800, 1000, 1200, 1400])
     assert oat.eta["k_t"].shape == (5, 1000)
     # the middle level is the base set itself
-    np.testing.assert_array_equal(oat.eta["m_t"][2], harmonic_response(paper, oat.frequency).eta)
+    np.testing.assert_array_equal(oat.eta["m_t"][2], regensus.harmonic(paper, oat.frequency).eta)
     absolute = sens.one_at_a_time(paper, [1.0, 10.0], parameters=["c_s"],
                                   values={"c_s": [400.0, 500.0]})
     assert absolute.eta["c_s"][0, 0] == pytest.approx(0.527665, abs=1e-6)
@@ -24,14 +27,14 @@ def test_oat_levels_and_shapes(paper):
 
 def test_local_matches_central_differences(paper):
     f = np.linspace(0.5, 15, 40)
-    loc = sens.local_elasticities(paper, f)
+    loc = sens.elasticities(paper, f)
     base = paper.values()
-    for name in sens.LOCAL_PARAMETERS:
+    for name in default_local_parameters(paper):
         h = 1e-5 * abs(base[name])
-        up = sens._evaluate_values({**base, name: base[name] + h}, f, 0.015)
-        dn = sens._evaluate_values({**base, name: base[name] - h}, f, 0.015)
-        for out in sens.OUTPUTS:
-            fd = (up[out] - dn[out]) / (2 * h)
+        up = regensus.harmonic(paper.replace(**{name: base[name] + h}), f)
+        dn = regensus.harmonic(paper.replace(**{name: base[name] - h}), f)
+        for out in OUTPUTS:
+            fd = (getattr(up, out) - getattr(dn, out)) / (2 * h)
             exact = loc.derivative[out][name]
             scale = np.max(np.abs(exact)) + 1e-300
             # central differences carry O(h^2) truncation and rounding ~ eps/h: 1e-6 relative
@@ -40,7 +43,7 @@ def test_local_matches_central_differences(paper):
 
 
 def test_without_tire_damping_only_dampings_matter(paper):
-    loc = sens.local_elasticities(paper.replace(alpha=0.0), np.linspace(0.5, 15, 50))
+    loc = sens.elasticities(paper.replace(alpha=0.0), np.linspace(0.5, 15, 50))
     for name in ("m_s", "m_t", "k_s", "k_t", "alpha", "beta"):
         np.testing.assert_allclose(loc.elasticity["eta"][name], 0.0, atol=1e-13)
     # eta = c_eq / (c_s + c_eq): S_cs = -c_s / (c_s + c_eq) exactly
@@ -74,9 +77,9 @@ def test_sobol_method_on_ishigami():
 
 
 def test_sobol_on_model_is_seeded_and_sensible(paper):
-    a = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=5)
-    b = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=5)
-    c = sens.sobol_indices(paper, frequency=[1.0, 10.0], samples=256, seed=6)
+    a = sens.sobol(paper, [1.0, 10.0], samples=256, seed=5)
+    b = sens.sobol(paper, [1.0, 10.0], samples=256, seed=5)
+    c = sens.sobol(paper, [1.0, 10.0], samples=256, seed=6)
     np.testing.assert_array_equal(a.ST["eta"], b.ST["eta"])
     assert not np.array_equal(a.ST["eta"], c.ST["eta"])
     assert a.to_dict()["seed"] == 5
@@ -84,8 +87,7 @@ def test_sobol_on_model_is_seeded_and_sensible(paper):
     assert a.ST["eta"][0, a.names.index("c_s")] > 0.9
     # m_s has almost no influence anywhere
     assert np.all(a.ST["eta"][:, a.names.index("m_s")] < 0.02)
-    band = sens.sobol_indices(paper, frequency=np.linspace(8, 12, 5), samples=256, seed=5,
-                              band_average=True)
+    band = sens.sobol(paper, np.linspace(8, 12, 5), samples=256, seed=5, band_average=True)
     assert band.S1["eta"].shape == (1, 5)
 
 
@@ -97,13 +99,13 @@ def test_sobol_on_model_is_seeded_and_sensible(paper):
 ])
 def test_bad_ranges(paper, ranges, fragment):
     with pytest.raises(RegensusInputError) as exc:
-        sens.check_ranges(ranges)
+        sens.check_ranges(ranges, paper)
     assert fragment in str(exc.value)
 
 
 def test_claims_are_computed_not_fixed(paper):
     f = np.linspace(0.5, 15, 300)
-    claims = sens.paper_claims(sens.one_at_a_time(paper, f), sens.local_elasticities(paper, f))
+    claims = sens.paper_claims(sens.one_at_a_time(paper, f), sens.elasticities(paper, f))
     assert set(claims["claims"]) == {"m_s_negligible", "m_t_lowers_high_not_low",
                                      "c_s_lowers_more_at_low", "k_s_low_down_mid_high_up",
                                      "k_t_raises_high", "c_s_most_sensitive"}
@@ -111,7 +113,7 @@ def test_claims_are_computed_not_fixed(paper):
     # a suspension with a much heavier body: m_s now matters, and the tool says so
     heavy = paper.replace(m_s=250.0, k_s=16000.0, k_t=40000.0)
     c2 = sens.paper_claims(sens.one_at_a_time(heavy, f, factors=(0.2, 1.0, 3.0)),
-                           sens.local_elasticities(heavy, f))
+                           sens.elasticities(heavy, f))
     assert c2["claims"]["m_s_negligible"]["holds"] is False
 
 
@@ -120,7 +122,7 @@ def test_cli_local_and_sobol_json(run_cli, tmp_path):
     assert status == 0, err
     d = json.loads(out)
     assert d["frequency"] == [1.0, 5.0, 10.0]
-    assert set(d["elasticity"]) == set(sens.LOCAL_PARAMETERS)
+    assert set(d["elasticity"]) == set(default_local_parameters("quarter"))
     assert len(d["elasticity"]["c_s"]) == 3
     ranges = tmp_path / "r.toml"
     ranges.write_text("[ranges]\nc_s = [300.0, 1500.0]\nk_t = [120000.0, 200000.0]\n")
@@ -147,27 +149,51 @@ def test_cli_bad_ranges(run_cli, tmp_path, text, fragment):
     assert not (tmp_path / "o").exists()
 
 
-def test_local_and_oat_on_the_quarter_model_are_the_quarter_cars(paper):
-    """On the model layer's quarter car, the general solver's central differences give the
-    complex step's elasticities (1e-7 of max(|S|, 1e-3): the difference's truncation and
-    rounding, ~1e-10, with margin), and the one-at-a-time curves are the closed form's
-    (1e-12: the two solvers agree to 1e-10 relative)."""
-    from regensus.design import sensitivity as sens
-    from regensus.model import model
-
+def test_the_general_solves_central_differences_are_the_complex_steps(paper):
+    """The quarter car's elasticities by its fast path (the complex step, exact to rounding)
+    and by central differences of the general solve (``solver="general"``). The differences'
+    error: truncation ~ h^2 |S'''| / 6 <= 3e-10 for |S'''| <= 20 at h = 1e-5, plus rounding
+    ~ 4 delta / h, delta the general solve's relative noise, measured here against the closed
+    form; the tolerance is ten times that sum. The one-at-a-time curves of the two paths
+    agree to 1e-12 (both exact; delta below 1e-14 here)."""
     f = np.array([0.8, 1.4, 5.0, 10.0, 14.0])
     names = ("m_s", "m_t", "k_s", "k_t", "c_s", "k_e", "R_m", "alpha", "beta")
-    a = sens.local_elasticities(paper, f, parameters=names)
-    b = sens.local_elasticities_model(model("quarter", params=paper), f, parameters=names)
-    assert b.method.startswith("central differences")
+    a = sens.elasticities(paper, f, parameters=names)
+    b = sens.elasticities(paper, f, parameters=names, solver="general")
+    assert a.method == "complex step" and b.method.startswith("central differences")
+    g = regensus.harmonic(paper, f, solver="general")
+    c = regensus.harmonic(paper, f)
+    delta = max(float(np.max(np.abs(getattr(g, k) / getattr(c, k) - 1))) for k in OUTPUTS)
+    delta = max(delta, np.finfo(float).eps)
+    tol = 10 * (3e-10 + 4 * delta / CENTRAL_STEP)
     for out in a.elasticity:
         for n in names:
             x, y = a.elasticity[out][n], b.elasticity[out][n]
-            assert np.all(np.abs(x - y) <= 1e-7 * np.maximum(np.abs(x), 1e-3)), (out, n)
+            assert np.all(np.abs(x - y) <= tol), (out, n, np.max(np.abs(x - y)), tol)
     o1 = sens.one_at_a_time(paper, f, parameters=("m_s", "c_s"))
-    o2 = sens.one_at_a_time_model(model("quarter", params=paper), f, parameters=("m_s", "c_s"))
+    o2 = sens.one_at_a_time(paper, f, parameters=("m_s", "c_s"), solver="general")
     for k in o1.eta:
         np.testing.assert_allclose(o2.eta[k], o1.eta[k], rtol=1e-12, atol=1e-14)
+
+
+def test_sobol_over_a_model_is_the_quarter_cars_on_the_quarter(paper):
+    """The same samples through the general solve: the quarter car's indices to 1e-10 (the
+    outputs agree to ~1e-14, and an index is a ratio of sums of them); on the full car the
+    motors' power depends on the dampers (and, near wheel hop, the tires), hardly on the
+    springs or the body's mass."""
+    ranges = {"c_s": (600.0, 1400.0), "k_s": (12000.0, 20000.0), "m_s": (200.0, 300.0)}
+    a = sens.sobol(paper, [1.0, 10.0], ranges=ranges, samples=64, seed=2)
+    b = sens.sobol(paper, [1.0, 10.0], ranges=ranges, samples=64, seed=2, solver="general")
+    for k in ("S1", "ST", "ST_conf"):
+        np.testing.assert_allclose(getattr(b, k)["eta"], getattr(a, k)["eta"], atol=1e-10)
+    full = sens.sobol("full", [1.4, 11.0], samples=64, seed=0, speed=20.0, band_average=True,
+                      outputs=("p_out",))
+    st = dict(zip(full.names, full.ST["p_out"][0]))
+    dampers = sum(v for k, v in st.items() if k.startswith("c_s"))
+    springs = sum(v for k, v in st.items() if k.startswith("k_s"))
+    assert dampers > 0.3 and springs < 0.05 * dampers and st["m_s"] < 0.01
+    with pytest.raises(RegensusInputError, match="unknown parameter 'c_s_middle'"):
+        sens.sobol("half", ranges={"c_s_middle": (1.0, 2.0)}, speed=20.0)
 
 
 def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
@@ -176,9 +202,6 @@ def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     step's secant, to 1e-3); bad input refused."""
     import json
 
-    from regensus.design import sensitivity as sens
-    from regensus.model import model
-
     status, out, err = run_cli("sensitivity", "--model", "half", "--speed", "20", "--freq",
                                "1.4,10", "--samples", "64", "--out", tmp_path / "s", "--json")
     assert status == 0, err
@@ -186,16 +209,17 @@ def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     assert d["model"] == "half" and {"oat", "local", "sobol"} <= set(d)
     assert (tmp_path / "s" / "fig3_oat.png").is_file()
     assert (tmp_path / "s" / "elasticity_heatmap.png").is_file()
-    m = model("half")
+    m = regensus.model("half")
     c = m.values["c_s_front"]
-    oat = sens.one_at_a_time_model(m, [1.4, 10.0], parameters=("c_s_front",),
-                                   factors=(0.99, 1.0, 1.01), speed=20.0)
+    oat = sens.one_at_a_time(m, [1.4, 10.0], parameters=("c_s_front",),
+                             factors=(0.99, 1.0, 1.01), speed=20.0)
     secant = (np.log(oat.eta["c_s_front"][2]) - np.log(oat.eta["c_s_front"][0])) / \
         (np.log(1.01 * c) - np.log(0.99 * c))
     np.testing.assert_allclose(d["local"]["elasticity"]["c_s_front"], secant, rtol=1e-3)
     for args, fragment in [
             (("--model", "half", "--method", "local"), "give a speed"),
-            (("--model", "half", "--speed", "20", "--levels", "c_s=1,2"), "no parameter 'c_s'"),
+            (("--model", "half", "--speed", "20", "--levels", "c_s_mid=1,2"),
+             "unknown parameter 'c_s_mid'"),
             (("--model", "half", "--speed", "20", "--method", "oat", "--levels",
               "c_s_front=-5"), "c_s_front")]:
         status, out, err = run_cli("sensitivity", *args, cwd=tmp_path)
