@@ -1,7 +1,7 @@
 """Property-based tests: malformed input of every kind, to the command line and the API.
 
-Each generated command runs in its own process with a time limit (a time-out is a failure). It
-must end in one of two ways:
+Each generated command runs through ``main(argv)`` in this process, under a timer that only
+guards against a hang (a time-out is a failure). It must end in one of two ways:
 
 - bad input: exit status 2, exactly one line on stderr starting ``regensus: error:``, no
   traceback, and nothing written (no output, no temporary file left behind);
@@ -16,9 +16,7 @@ from __future__ import annotations
 import contextlib
 import json
 import math
-import os
-import subprocess
-import sys
+import signal
 import tempfile
 from pathlib import Path
 
@@ -28,10 +26,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import regensus
+from conftest import _in_process
 from regensus.io.errors import RegensusInputError
+from regensus.model.params import NAMES
 
-#: seconds one generated command may take; longer counts as a hang
-TIMEOUT = 30
+#: seconds one generated command may take; longer counts as a hang (the slowest case, a
+#: sensitivity study, takes ~3 s on a loaded 2-core machine)
+TIMEOUT = 60
 SETTINGS = settings(max_examples=25, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
@@ -44,15 +45,24 @@ def _strict(text):
     return json.loads(text, parse_constant=refuse)
 
 
+class _Hang(BaseException):
+    """Raised by the timer: not an Exception, so that nothing in the command catches it."""
+
+
 def run(args, cwd: Path):
-    """Run ``regensus ARGS`` in a new process in ``cwd`` with the time limit."""
+    """Run ``regensus ARGS`` in ``cwd`` through ``main(argv)``, with the hang guard."""
+    def hang(signum, frame):
+        raise _Hang
+
+    previous = signal.signal(signal.SIGALRM, hang)
+    signal.setitimer(signal.ITIMER_REAL, TIMEOUT)
     try:
-        proc = subprocess.run([sys.executable, "-m", "regensus", *args], cwd=cwd,
-                              capture_output=True, text=True, timeout=TIMEOUT,
-                              env={**os.environ, "MPLBACKEND": "Agg"})
-    except subprocess.TimeoutExpired:
+        return _in_process(args, cwd=cwd)
+    except _Hang:
         pytest.fail(f"regensus {' '.join(args)} took longer than {TIMEOUT} s")
-    return proc.returncode, proc.stdout, proc.stderr
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 @contextlib.contextmanager
@@ -115,7 +125,9 @@ ranges = st.one_of(
     st.tuples(numbers, numbers, numbers).map(":".join),
     st.lists(numbers, min_size=1, max_size=4).map(",".join),
 )
-keys = st.sampled_from(list(regensus.model.params.NAMES) + ["nope", "", "c_eq", "m_s "])
+keys = st.sampled_from(list(NAMES) + ["nope", "", "c_eq", "m_s ",
+                                                           "c_s.front", "c_s.middle", "a",
+                                                           "c_s_fl"])
 
 #: (command, option) pairs whose value is a number, a range or a list
 NUMBER_OPTIONS = [
@@ -174,9 +186,10 @@ def test_malformed_ranges_and_lists(tmp_path, case, value):
 
 @SETTINGS
 @given(key=keys, value=numbers, command=st.sampled_from(
-    [["harmonic", "--freq", "1"], ["params", "show"], ["random-road", "--class", "B",
-                                                        "--speed", "10"],
-     ["optimize", "--freq", "1", "--method", "exact"]]))
+    [["harmonic", "--freq", "1"], ["model", "show"], ["random-road", "--class", "B",
+                                                       "--speed", "10"],
+     ["optimize", "--freq", "1", "--method", "exact"],
+     ["harmonic", "--model", "half", "--freq", "1", "--speed", "10"]]))
 def test_malformed_set(tmp_path, key, value, command):
     with fresh(tmp_path) as d:
         check_outcome([*command, "--set", f"{key}={value}", "--json"], d, files(d))
@@ -191,15 +204,15 @@ toml_values = st.recursive(
     max_leaves=6)
 
 TOML_CASES = {
-    "params": (["harmonic", "--freq", "1", "--params"], list(regensus.model.params.NAMES)
-               + ["preset", "name"]),
+    "params": (["harmonic", "--freq", "1", "--params"], list(NAMES)
+               + ["preset", "name", "model", "parameters", "source"]),
     "protocol": (["bench", "--dampers", "400", "--duration", "0.2", "--protocol"],
                  ["frequencies", "dampers", "duration", "window", "supercap", "amplitude_low",
                   "coil_inductance"]),
     "ranges": (["sensitivity", "--method", "sobol", "--freq", "1", "--samples", "8",
                 "--ranges"], ["ranges", "c_s", "m_s", "k_s"]),
     "route": (["route"], ["segment", "name"]),
-    "explore": (["explore", "--workers", "1", "--out", "s.zarr"],
+    "explore": (["explore", "run", "--workers", "1", "--out", "s.zarr"],
                 ["model", "space", "sampling", "analysis", "outputs", "run"]),
 }
 
@@ -294,24 +307,52 @@ api_values = st.one_of(
 
 
 @settings(max_examples=150, deadline=None, derandomize=True)
-@given(key=st.sampled_from(list(regensus.model.params.NAMES)), value=api_values,
+@given(key=st.sampled_from(list(NAMES)), value=api_values,
        frequency=api_values, amplitude=api_values)
 def test_api_harmonic_refuses_or_serves(key, value, frequency, amplitude):
-    """``Params`` and ``harmonic_response``: a RegensusInputError, or finite results."""
+    """``Params`` and ``harmonic``: a RegensusInputError, or finite results."""
     import warnings
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         try:
             p = regensus.preset().replace(**{key: value})
-            r = regensus.harmonic_response(p, frequency, amplitude)
+            r = regensus.harmonic(p, frequency, amplitude=amplitude)
         except RegensusInputError as exc:
             assert "\n" not in str(exc)
             return
-    # one parameter changes at a time, so the damper or the motor always dissipates: every
-    # power and amplitude is finite
+    _finite(r)
+
+
+VEHICLE_KEYS = sorted({k for name in ("half", "full", "quarter_seat")
+                       for k in regensus.model(name).values} | {"c_s", "c_s.front", "k_t.rear"})
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(name=st.sampled_from(["half", "full", "quarter_seat", "half_seat"]),
+       key=st.sampled_from(VEHICLE_KEYS), value=api_values, frequency=api_values,
+       speed=api_values)
+def test_api_vehicles_refuse_or_serve(name, key, value, frequency, speed):
+    """Any model, any parameter (a corner's, a shorthand's, another model's), any frequency
+    and speed: a RegensusInputError of one line, or finite results."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            m = regensus.model(name, **{key: value})
+            r = regensus.harmonic(m, frequency, speed=speed)
+        except RegensusInputError as exc:
+            assert "\n" not in str(exc)
+            return
+    _finite(r)
+
+
+def _finite(r):
+    # one parameter changes at a time, so a damper or a motor always dissipates: every power
+    # and amplitude is finite
     for k in ("p_cs", "p_ct", "p_out", "p_in", "body_acc_peak", "tire_load_peak"):
         assert np.all(np.isfinite(np.asarray(getattr(r, k)))), k
     eta = np.asarray(r.eta, dtype=float)
     assert np.all(np.isfinite(eta) | ~np.asarray(r.eta_defined)), "eta NaN only where undefined"
-    assert math.isfinite(float(np.min(r.static_wheel_load)))
+    assert all(math.isfinite(float(np.min(v))) for v in r.static_wheel_load.values())

@@ -92,6 +92,9 @@ def check_field(field: Field, value: Any) -> Any:
             f"{name} = {shown} [{field.unit}] is not a number; "
             f"{name} must be {_RULE_TEXT[field.rule]}"
         ) from None
+    if arr.size == 0:
+        raise RegensusInputError(f"{name} = [] [{field.unit}]: an empty array; give a value or "
+                                 "an array of values")
     bad = ~np.isfinite(arr)
     if field.rule == "positive":
         bad |= ~(arr > 0)
