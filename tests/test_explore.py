@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+import regensus
 from conftest import assert_bad_input
 from regensus.design.explore import evaluate_points, explore, spec_from_dict, summarise
 from regensus.design.explore.store import read_store
@@ -162,7 +163,7 @@ def test_another_spec_against_the_store_is_refused(cluster, tmp_path, run_cli):
         explore(harmonic_spec(seed=5), store, client=cluster)
     spec_file = tmp_path / "other.toml"
     spec_file.write_text((EXAMPLES / "explore_quarter.toml").read_text())
-    assert_bad_input(*run_cli("explore", spec_file, "--out", store, "--workers", "1"),
+    assert_bad_input(*run_cli("explore", "run", spec_file, "--out", store, "--workers", "1"),
                      "belongs to another spec")
     assert manifest_path(store).read_text() == before
 
@@ -219,13 +220,13 @@ def test_bad_specs(tmp_path, run_cli, change, fragment):
     doc.update(change)
     spec = tmp_path / "spec.toml"
     spec.write_text(tomli_w.dumps(doc))
-    assert_bad_input(*run_cli("explore", spec, "--out", tmp_path / "s.zarr"), fragment)
+    assert_bad_input(*run_cli("explore", "run", spec, "--out", tmp_path / "s.zarr"), fragment)
     assert not (tmp_path / "s.zarr").exists()
 
 
 def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_cli):
     start = time.monotonic()
-    assert_bad_input(*run_cli("explore", EXAMPLES / "explore_quarter.toml", "--out",
+    assert_bad_input(*run_cli("explore", "run", EXAMPLES / "explore_quarter.toml", "--out",
                               tmp_path / "s.zarr", "--scheduler", "tcp://127.0.0.1:9"),
                      "cannot be reached")
     assert time.monotonic() - start < 40
@@ -234,7 +235,7 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_c
 
 def test_cli_explore_and_summarise(tmp_path, run_cli):
     store = tmp_path / "study.zarr"
-    status, out, err = run_cli("explore", EXAMPLES / "explore_quarter.toml", "--out", store,
+    status, out, err = run_cli("explore", "run", EXAMPLES / "explore_quarter.toml", "--out", store,
                                "--workers", "2", "--json")
     assert status == 0, err
     r = json.loads(out)
@@ -282,10 +283,7 @@ def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
 
 def test_bench_on_a_vehicle_model(tmp_path):
     """The bench analysis on the half car's rig, point by point: each point is the bench of
-    that model (rtol 1e-12: the same run), and a stiffer front damper charges less."""
-    from regensus.model import model
-    from regensus.response.bench import Protocol, run_bench
-
+    that model (rtol 1e-12: the same run)."""
     proto = tmp_path / "p.toml"
     proto.write_text("frequencies = [2.0, 9.0]\ndampers = [800.0]\nduration = 1.0\n")
     spec = spec_from_dict({
@@ -295,25 +293,22 @@ def test_bench_on_a_vehicle_model(tmp_path):
         "outputs": {"keep": ["harvested_energy", "cap_voltage_rms_mean"]}})
     out, errors = evaluate_points(spec, spec.points())
     assert not errors
-    ref = run_bench(model("half", k_s_front=15000.0),
-                    Protocol(frequencies=(2.0, 9.0), dampers=(800.0,), duration=1.0), speed=15.0)
+    ref = regensus.bench(regensus.model("half", k_s_front=15000.0),
+                         regensus.Protocol(frequencies=(2.0, 9.0), dampers=(800.0,),
+                                           duration=1.0), speed=15.0)
     assert out["harvested_energy"][0] == pytest.approx(
         sum(r["harvested_energy"] for r in ref.rows), rel=1e-12)
-    with pytest.raises(RegensusInputError, match="speed is for a vehicle"):
-        spec_from_dict({"model": {"name": "quarter"}, "space": {"c_s": [300.0, 900.0]},
+    with pytest.raises(RegensusInputError, match="protocol"):
+        spec_from_dict({"model": {"name": "half"}, "space": {"c_s": [300.0, 900.0]},
                         "sampling": {"method": "grid", "samples": 2},
-                        "analysis": {"kind": "bench", "protocol": str(proto), "speed": 15.0},
+                        "analysis": {"kind": "bench", "speed": 15.0},
                         "outputs": {"keep": ["harvested_energy"]}})
 
 
 def test_timedomain_on_a_vehicle_model():
     """The time-domain analysis on the half car: a point is the direct run's (rtol 1e-12: the
-    same computation), the motors' energy to their loads on R_L, and the supercapacitor on a
-    road file; what the vehicle paths do not take is refused."""
-    from regensus.model import model
-    from regensus.response.timedomain_vehicle import run_summary, simulate_segments_vehicle
-    from regensus.roads.signals import parse_road
-
+    same computation), the motors' energy to their loads on R_L, and the supercapacitor on sine
+    segments or a road file; what it does not take is refused."""
     road = "sine:2:0.01:2,sine:9:0.005:2"
     spec = spec_from_dict({
         "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
@@ -322,24 +317,24 @@ def test_timedomain_on_a_vehicle_model():
         "outputs": {"keep": ["harvested_energy", "body_acc_rms", "tire_load_rms"]}})
     out, errors = evaluate_points(spec, spec.points())
     assert not errors
-    m = model("half", c_s_front=800.0)
-    run = simulate_segments_vehicle(m, parse_road(road), speed=15.0)
-    ref = sum(run.energy[k] * float(v) for k, v in m.load_shares().items())
-    assert out["harvested_energy"][0] == pytest.approx(ref, rel=1e-12)
-    assert out["tire_load_rms"][0] == pytest.approx(run_summary(run)["tire_load_rms"], rel=1e-12)
-    cap = spec_from_dict({
-        "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
-        "sampling": {"method": "grid", "samples": 2},
-        "analysis": {"kind": "timedomain", "load": "supercap", "road": "road.csv",
-                     "speed": 15.0},
-        "outputs": {"keep": ["harvested_energy", "cap_voltage_end"]}}, folder=str(EXAMPLES))
-    out, errors = evaluate_points(cap, cap.points()[:1])
-    assert not errors and out["harvested_energy"][0] > 0 and out["cap_voltage_end"][0] > 0
+    run = regensus.simulate(regensus.model("half", c_s_front=800.0), road, speed=15.0)
+    assert out["harvested_energy"][0] == pytest.approx(run.energy["e_load"], rel=1e-12)
+    assert out["tire_load_rms"][0] == pytest.approx(run.summary()["tire_load_rms"], rel=1e-12)
+    for road_ in ("road.csv", "sine:2:0.01:1"):
+        cap = spec_from_dict({
+            "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
+            "sampling": {"method": "grid", "samples": 2},
+            "analysis": {"kind": "timedomain", "load": "supercap", "road": road_,
+                         "speed": 15.0},
+            "outputs": {"keep": ["harvested_energy", "cap_voltage_end"]}}, folder=str(EXAMPLES))
+        out, errors = evaluate_points(cap, cap.points()[:1])
+        assert not errors and out["harvested_energy"][0] > 0 and out["cap_voltage_end"][0] > 0
     for analysis, fragment in [
-            ({"load": "supercap", "road": road, "speed": 15.0}, "road file"),
-            ({"load": "resistor", "road": road, "speed": 15.0, "inductance": 1e-3},
-             "inductance is for load"),
-            ({"load": "resistor", "road": road}, "give a speed")]:
+            ({"load": "battery", "road": road, "speed": 15.0}, "supercap or resistor"),
+            ({"load": "resistor", "road": "sweep:1:2:0.01:1", "speed": 15.0}, "sampled road"),
+            ({"load": "resistor", "road": road, "inductance": -1.0, "speed": 15.0},
+             "inductance"),
+            ({"load": "resistor", "road": road}, "speed")]:
         with pytest.raises(RegensusInputError, match=fragment):
             spec_from_dict({"model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
                             "sampling": {"method": "grid", "samples": 2},

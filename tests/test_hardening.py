@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import regensus
-from conftest import assert_bad_input
+from conftest import _in_process, assert_bad_input
 from regensus.cli import main
 from regensus.io import limits
 from regensus.io.errors import RegensusInputError
@@ -48,37 +48,42 @@ def test_a1_work_budget_checked_before_work(tmp_path, args, fragment):
 
 
 def test_a1_sweep_streams_in_chunks(tmp_path, monkeypatch, capsys):
-    from regensus.cli import model as cli_model
+    from regensus.cli import harmonic as cli_harmonic
 
-    monkeypatch.setattr(cli_model, "SWEEP_CHUNK", 7)  # many chunks for a small grid
+    monkeypatch.setattr(cli_harmonic, "SWEEP_CHUNK", 7)  # many chunks for a small grid
     out = tmp_path / "g.csv"
     assert main(["sweep", "--freq", "0.5:15:13", "--cs", "100,400,900", "--out", str(out)]) == 0
-    rows = [line.split(",") for line in out.read_text().splitlines()[1:]]
+    lines = out.read_text().splitlines()
+    header = lines[0].split(",")
+    rows = [line.split(",") for line in lines[1:]]
     assert len(rows) == 39
-    f = np.array([float(r[0]) for r in rows])
-    cs = np.array([float(r[1]) for r in rows])
-    eta = np.array([float(r[3]) for r in rows])
-    ref = regensus.harmonic_response(regensus.preset().replace(c_s=cs), f)
+
+    def column(name):
+        return np.array([float(r[header.index(name)]) for r in rows])
+
+    f, cs, eta = column("frequency [Hz]"), column("c_s [N·s/m]"), column("eta [1]")
+    ref = regensus.harmonic(regensus.preset().replace(c_s=cs), f)
     np.testing.assert_array_equal(eta, ref.eta)
 
 
 @pytest.mark.parametrize("args", [["--set", "m_s=1e-3"], ["--set", "m_t=1e-3"],
-                                  ["--dampers", "400", "--duration=1_000"]])
+                                  ["--dampers", "400", "--duration=1000"]])
 def test_a2_long_or_stiff_integration_refused_not_hung(tmp_path, args):
     """A stiff parameter set, or a duration of many minutes of work (1000 s of bench, a valid
     number that the property suite found hanging), is refused before the integration."""
-    status, out, err = _run(["bench", *args, "--duration", "10"] if "--duration=1_000" not in
-                            args else ["bench", *args], tmp_path, timeout=20)
+    status, out, err = _run(["bench", *args, "--duration", "10"] if "--duration=1000" not in
+                            args else ["bench", *args], tmp_path)
     assert_bad_input(status, out, err, "integration steps", "stiff")
 
 
 def test_a2_estimate_matches_a_stiff_run(paper):
-    from regensus.response.harvester import Supercap, estimate_steps, simulate_supercap
+    from regensus.model.loaded import loaded_mechanics
+    from regensus.response.harvester import Supercap, bridge_steps
 
-    q = paper.replace(alpha=3e5)  # c_t ~ 6e5 N·s/m at 0.5 Hz: a fast wheel mode
+    q = regensus.as_model(paper.replace(alpha=3e5))  # c_t ~ 6e5 N·s/m at 0.5 Hz: a fast mode
     cap = Supercap()
-    est = estimate_steps(q, 1000.0, float(q.tire_damping(0.5)), cap, 1.0, 0.25 / 0.5)
-    run = simulate_supercap(q, 0.5, 0.01, 1000.0, 1.0, cap)
+    est = bridge_steps(loaded_mechanics(q, frequency=0.5), cap, 1.0, 0.25 / 0.5, frequency=0.5)
+    run = regensus.simulate(q, "sine:0.5:0.01:1", load=cap)
     steps = run.solver["nfev"] / 6  # RK45: six evaluations a step
     assert 0.5 * steps < est < 2 * steps
 
@@ -97,7 +102,7 @@ def test_a2_estimate_matches_a_stiff_run(paper):
     (["reproduce", "--seed", "-1"], "--seed = -1"),
     (["bench", "--dampers", "400,400"], "400 N·s/m is given more than once"),
     (["random-road", "--gd0", "1e-4", "--class", "C", "--speed", "20"], "not both"),
-    (["simulate", "--road", "sine:1:0.015:1", "--ct-rule", "value:-1"], "ct rule"),
+    (["simulate", "--road", "sine:1:0.015:1", "--ct-at", "value:-1"], "ct rule"),
 ])
 def test_a3_every_option_validated_even_unused(tmp_path, args, fragment):
     assert_bad_input(*_run(args, tmp_path), fragment)
@@ -125,7 +130,7 @@ def test_a4_numbers_that_break_arithmetic(tmp_path, args, fragment):
 def test_a4_huge_integer_in_toml(tmp_path):
     (tmp_path / "big.toml").write_text('preset = "paper"\nk_s = 1' + "0" * 400 + "\n")
     assert_bad_input(*_run(["harmonic", "--freq", "1", "--params", "big.toml"], tmp_path),
-                     "k_s", "not a number")
+                     "k_s", "too large for a number")
 
 
 @pytest.mark.parametrize("points", [100, 70_000])
@@ -136,10 +141,10 @@ def test_a4_undefined_eta_is_nan_on_both_paths(paper, points):
     f = np.linspace(2.0, 5.0, points)  # away from the undamped resonances
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        r = regensus.harmonic_response(p, f)
+        r = regensus.harmonic(p, f)
     assert np.all(np.isnan(r.eta)) and not np.any(r.eta_defined)
     assert np.all(r.p_cs == 0) and np.all(r.p_out == 0)
-    d = strict_json(regensus.io.fileio.to_json(regensus.harmonic_response(p, 3.0).to_dict()))
+    d = strict_json(regensus.io.fileio.to_json(regensus.harmonic(p, 3.0).to_dict()))
     assert d["eta"] is None and "no element dissipates" in d["null_reasons"]["eta"]
 
 
@@ -156,9 +161,9 @@ def test_a5_input_files_that_never_end(tmp_path):
         (["harmonic", "--freq", "1", "--params", "deep.toml"], "nests deeper"),
         (["sensitivity", "--method", "sobol", "--ranges", "ranges.toml"], "ranges must be a"),
         (["bench", "--protocol", "proto.toml"], "supercap must be a table"),
-        (["route", "route.toml"], "a segment is a [[segment]] table"),
+        (["route", "route.toml"], "segment 1: expected a table of keys"),
     ]:
-        assert_bad_input(*_run(args, tmp_path, timeout=30), fragment)
+        assert_bad_input(*_run(args, tmp_path), fragment)
 
 
 def test_a5_oversized_input_refused(tmp_path, monkeypatch):
@@ -184,7 +189,7 @@ def test_b6_output_paths_checked_before_work(tmp_path):
 
 def test_b6_stdout_on_dev_full(tmp_path):
     with open("/dev/full", "w") as full:
-        proc = subprocess.run([sys.executable, "-m", "regensus", "params", "show"], stdout=full,
+        proc = subprocess.run([sys.executable, "-m", "regensus", "model", "show"], stdout=full,
                               stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     assert proc.returncode == 2
     assert proc.stderr.strip().startswith("regensus: error: cannot write the output")
@@ -274,10 +279,8 @@ def test_b9_strict_json(capsys):
 
 
 def test_b10_sobol_seed_zero_repeats(paper):
-    from regensus.design.sensitivity import sobol_indices
-
-    a = sobol_indices(paper, frequency=[1.0, 10.0], samples=64, seed=0)
-    b = sobol_indices(paper, frequency=[1.0, 10.0], samples=64, seed=0)
+    a = regensus.sobol(paper, [1.0, 10.0], samples=64, seed=0)
+    b = regensus.sobol(paper, [1.0, 10.0], samples=64, seed=0)
     for k in ("S1_conf", "ST_conf", "ST"):
         np.testing.assert_array_equal(getattr(a, k)["eta"], getattr(b, k)["eta"])
 
@@ -291,10 +294,10 @@ def test_b11_flags_at_bound_lift_off_and_shorted_coil(capsys):
     assert text.count("AT BOUND") == 2
     assert main(["harmonic", "--freq", "10"]) == 0
     text = capsys.readouterr().out
-    assert "wheel lift-off" in text and "heats the motor's own coil" in text
-    h = regensus.harmonic_response(regensus.preset(), 10.0)
+    assert "LIFT-OFF" in text and "heats the motors' own coils" in text
+    h = regensus.harmonic(regensus.preset(), 10.0)
     assert h.lift_off and h.to_dict()["lift_off"] is True
-    assert not regensus.harmonic_response(regensus.preset(), 1.0).lift_off
+    assert not regensus.harmonic(regensus.preset(), 1.0).lift_off
     assert main(["random-road", "--class", "H", "--speed", "30", "--json"]) == 0
     rr = strict_json(capsys.readouterr().out)
     assert 0 < rr["lift_off_probability"] < 1
@@ -322,17 +325,15 @@ def test_c13_random_road_resolves_light_damping(paper):
     (the refined grid gives ~4e-9; the tolerance leaves room for the reference's own error)."""
     from scipy import integrate
 
-    from regensus.response import random_road as rr
-    from regensus.response.timedomain import modes
+    from regensus.roads.iso8608 import CLASSES, road_psd
 
     p = paper.replace(alpha=0.01, c_s=0.02, k_e=0.005)
-    fn, zeta = modes(p)
+    fn, zeta = regensus.as_model(p).modes()
     assert zeta.max() < 2e-5
-    res = rr.random_road_response(p, "C", 20.0)
+    res = regensus.random_road(p, "C", speed=20.0)
 
     def integrand(f):
-        return 2 * rr.road_psd(f, 20.0, rr.CLASSES["C"]) * \
-            regensus.harmonic_response(p, f, 1.0).p_out
+        return 2 * road_psd(f, 20.0, CLASSES["C"]) * regensus.harmonic(p, f, amplitude=1.0).p_out
 
     edges = [0.5, 15.0]
     for f0, z in zip(fn.ravel(), zeta.ravel()):
@@ -345,43 +346,42 @@ def test_c13_random_road_resolves_light_damping(paper):
 
 
 def test_c14_books_with_inductance_and_joins(paper):
-    from regensus.response.timedomain import simulate_segments
     from regensus.roads.signals import SineSegment, parse_road, segment_phases
 
     p = paper.replace(c_s=400.0, R_L=5.0)
-    sim = simulate_segments(p, [SineSegment(6.0, 0.01, 5.0)], 2.5e-4, inductance=2e-3)
-    e = sim.energy_totals()
+    sim = regensus.simulate(p, [SineSegment(6.0, 0.01, 5.0)], dt=2.5e-4, inductance=2e-3)
+    e = sim.energy
     assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
     assert abs(e["electrical_residual"]) < 1e-9 * e["e_electric"]
     assert e["magnetic_change"] != 0  # the coil's energy is in the electrical book
     # joins: the road's height is continuous where the next amplitude reaches it
     road = parse_road("sine:1.3:0.005:2.1,sine:4:0.015:1.37,sine:10:0.015:1.01")
     assert all(jump == 0 for _, jump in segment_phases(road))
-    sim = simulate_segments(p, road, 1e-4)
+    sim = regensus.simulate(p, road, dt=1e-4)
     k = np.flatnonzero(np.isin(np.round(sim.t, 9), [2.1, 3.47]))
     assert np.all(np.abs(sim.z_g[k + 1] - sim.z_g[k]) < 0.015 * 2 * np.pi * 10 * 1e-4 * 1.01)
-    e = sim.energy_totals()
+    e = sim.energy
     assert abs(e["balance_residual"]) < 1e-9 * e["e_in"] and e["e_in_jumps"] == 0
     # where it cannot be continuous (15 mm -> 5 mm), the run says so and books the jump
     with pytest.warns(UserWarning, match="the road jumps"):
-        sim = simulate_segments(p, parse_road("sine:1.3:0.015:2.1,sine:10:0.005:1"), 1e-4)
-    e = sim.energy_totals()
+        sim = regensus.simulate(p, parse_road("sine:1.3:0.015:2.1,sine:10:0.005:1"), dt=1e-4)
+    e = sim.energy
     assert e["e_in_jumps"] != 0 and abs(e["balance_residual"]) < 1e-9 * e["e_in"]
     # means and RMS over the same whole periods: once settled, each segment's powers balance
     with pytest.warns(UserWarning, match="the road jumps"):
-        sim = simulate_segments(p, parse_road("sine:1.3:0.015:20.1,sine:10:0.005:20"), 2e-3)
+        sim = regensus.simulate(p, parse_road("sine:1.3:0.015:20.1,sine:10:0.005:20"),
+                                dt=2e-3)
     for s in sim.segments:
         assert s["settled"]
         assert s["p_in"] == pytest.approx(s["p_cs"] + s["p_ct"] + s["p_out"], rel=1e-6)
 
 
 def test_c15_reference_uses_the_callers_tire_policy(paper):
-    from regensus.response.timedomain import simulate_segments
     from regensus.roads.signals import SineSegment
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        sim = simulate_segments(paper, [SineSegment(20.0, 0.002, 4.0)], 2e-3, policy="warn")
+        sim = regensus.simulate(paper, [SineSegment(20.0, 0.002, 4.0)], dt=2e-3, policy="warn")
     s = sim.segments[0]
     assert s["harmonic_eta"] == pytest.approx(s["eta"], rel=1e-6)
 
@@ -399,10 +399,8 @@ def test_d16_csv_headers_have_units_and_tire_fit_reads_sweep_names(tmp_path, cap
                  str(tmp_path / "sim")]) == 0
     header = (tmp_path / "sim" / "segments.csv").read_text().splitlines()[0].split(",")
     assert "frequency [Hz]" in header and "p_out [W]" in header and "eta [1]" in header
-    from regensus.design.pareto import pareto_front_nsga2
-
-    front = pareto_front_nsga2(regensus.preset(), 1.0, ("c_s", "k_s"), population=8,
-                               generations=2)
+    front = regensus.pareto_front(regensus.preset(), 1.0, variables=("c_s", "k_s"),
+                                  population=8, generations=2)
     assert list(front.columns())[:2] == ["c_s [N·s/m]", "k_s [N/m]"]
 
 
@@ -429,25 +427,29 @@ def test_d19_version_has_one_home():
 
 # --- E. the Python API ---------------------------------------------------------------------------
 def test_e20_api_refuses_with_one_error(paper):
-    from regensus.design import optimize, pareto
     from regensus.model.tire import fit_tire_damping, tire_damping
-    from regensus.response import random_road
     from regensus.roads import signals as road
 
     cases = [
-        lambda: paper.replace(m_s=np.ones(3), k_s=np.ones(4) * 1e4),
-        lambda: regensus.harmonic_response(paper.replace(c_s=np.ones(3)), np.ones(4)),
+        lambda: regensus.harmonic(paper.replace(m_s=np.ones(3), k_s=np.ones(4) * 1e4), 1.0),
+        lambda: regensus.harmonic(paper.replace(c_s=np.ones(3)), np.ones(4)),
         lambda: fit_tire_damping(["a", "b"], [1, 2]),
-        lambda: random_road.route_energy(paper, []),
-        lambda: optimize.damping_schedule(paper, []),
+        lambda: regensus.route(paper, []),
+        lambda: regensus.schedule(paper, []),
         lambda: road.parse_road(None),
-        lambda: pareto.pareto_front_nsga2(paper, 1.0, population=0),
-        lambda: random_road.random_road_response(paper, "C", 20.0, c_s=np.array([-1.0])),
-        lambda: pareto.pareto_front_1d(paper, 1.0, (2.0, 1.0)),
+        lambda: regensus.pareto_front(paper, 1.0, variables=("c_s", "k_s"), population=0),
+        lambda: regensus.random_road(paper.replace(c_s=np.array([-1.0])), "C", speed=20.0),
+        lambda: regensus.pareto_front(paper, 1.0, bounds=(2.0, 1.0)),
         lambda: tire_damping(1.0, f_min=15.0, f_max=0.5),
         lambda: paper.replace(m_s=np.datetime64("2020-01-01")),
         lambda: paper.replace(m_s=b"250"),
-        lambda: regensus.harmonic_response(paper, np.array(["1"])),
+        lambda: regensus.harmonic(paper, np.array(["1"])),
+        lambda: regensus.harmonic("bus", 1.0),
+        lambda: regensus.harmonic(42, 1.0),
+        lambda: regensus.random_road("full", "C", speed=20.0, coherence=3.0),
+        lambda: regensus.simulate("half", "sine:1:0.01:1"),
+        lambda: regensus.optimize("half", 1.0, speed=20.0, variables=("c_s.middle",)),
+        lambda: regensus.model("full", c_s=np.ones(3), k_s=np.ones(4) * 2e4),
     ]
     for case in cases:
         with pytest.raises(RegensusInputError) as exc:
@@ -455,20 +457,15 @@ def test_e20_api_refuses_with_one_error(paper):
         assert "\n" not in str(exc.value)
 
 
-def _run(args, cwd: Path, timeout: float = 60):
-    proc = subprocess.run([sys.executable, "-m", "regensus", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=timeout,
-                          env={**os.environ, "MPLBACKEND": "Agg"})
-    return proc.returncode, proc.stdout, proc.stderr
+def _run(args, cwd: Path):
+    """``regensus ARGS`` in ``cwd`` through ``main(argv)`` (the process is not the subject)."""
+    return _in_process(args, cwd=cwd)
 
 
 def test_e20_objective_takes_the_documented_ranges(paper):
     """The optimisation API refuses a frequency or amplitude outside the documented ranges,
     as the command line does."""
-    from regensus.design.objective import WEIGHT_PRESETS
-    from regensus.design.optimize import optimize
-
     with pytest.raises(RegensusInputError, match="frequency = 1e-300 Hz is outside"):
-        optimize(paper, 1e-300, WEIGHT_PRESETS["1hz"], method="exact")
+        regensus.optimize(paper, 1e-300, weights="1hz", method="exact")
     with pytest.raises(RegensusInputError, match="amplitude = 1e\\+300 m is outside"):
-        optimize(paper, 1.0, WEIGHT_PRESETS["1hz"], method="exact", amplitude=1e300)
+        regensus.optimize(paper, 1.0, weights="1hz", method="exact", amplitude=1e300)

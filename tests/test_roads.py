@@ -160,15 +160,15 @@ def test_a_sine_profile_at_constant_speed_gives_the_harmonic_response():
     gradient-based power add less; an error in the wheel delay, c_t or the books would be
     far larger."""
     q = model("quarter")
-    trip = drive(q, _sine_profile(), speed=10.0, c_t_at="dominant")
+    trip = drive(q, _sine_profile(), speed=10.0, ct_at="dominant")
     assert trip.c_t_frequency == pytest.approx(2.0, rel=1e-4)
-    ref = regensus.harmonic_response(regensus.preset(), trip.c_t_frequency, 0.01)
+    ref = regensus.harmonic(regensus.preset(), trip.c_t_frequency, amplitude=0.01)
     steady = trip.t >= trip.duration / 2
     assert np.mean(trip.power["motor"][steady]) == pytest.approx(ref.p_out, rel=5e-4)
     assert np.mean(trip.power["damper"][steady]) == pytest.approx(ref.p_cs, rel=5e-4)
     assert np.sqrt(np.mean(trip.tire_load["tire"][steady] ** 2)) == \
         pytest.approx(ref.tire_load_rms, rel=5e-4)
-    assert np.sqrt(np.mean(trip.comfort[steady] ** 2)) == \
+    assert np.sqrt(np.mean(trip.body_acc[steady] ** 2)) == \
         pytest.approx(ref.body_acc_rms, rel=5e-4)
 
 
@@ -177,8 +177,11 @@ def test_bump_energy_books_balance(name):
     prof = realise_profile("B", 60.0, 0.05, seed=2, tracks=2 if name == "full" else 1)
     trip = drive(model(name), prof, speed=8.0, events=[parse_event("round:0.08:0.5@30")])
     e = trip.energy
-    dissipated = sum(v for k, v in e.items() if k not in ("e_in", "stored_change", "residual"))
+    # the books are exact integrals of the held road (Van Loan): rounding only, 1e-10
+    dissipated = sum(e[m.name] for m in trip.model.elements if m.kind != "spring")
     assert e["e_in"] == pytest.approx(dissipated + e["stored_change"], rel=1e-10)
+    assert e["e_cs"] + e["e_ct"] + e["e_out"] == pytest.approx(dissipated, rel=1e-12)
+    assert abs(e["balance_residual"]) < 1e-10 * e["e_in"]
     assert abs(trip.summary()["energy_balance"]) < 1e-10
     assert trip.summary()["peak_motor_power"] > 10 * trip.summary()["mean_motor_power"]
 
@@ -296,11 +299,9 @@ def test_shipped_examples_are_labelled_synthetic():
 
 
 def test_a_route_mixes_spectral_and_measured_segments():
-    from regensus.response.random_road import load_route, route_energy, route_energy_model
-
-    segs = load_route(EXAMPLES / "route_mixed.toml")
+    segs = regensus.load_route(EXAMPLES / "route_mixed.toml")
     assert [s.profile is not None for s in segs] == [False, True, False]
-    r = route_energy(regensus.preset(), segs)
+    r = regensus.route(regensus.preset(), segs)
     measured = r["segments"][1]
     trip = drive(model("quarter"), read_road(EXAMPLES / "synthetic_profile.csv"),
                  speed=10.0)
@@ -309,18 +310,16 @@ def test_a_route_mixes_spectral_and_measured_segments():
     assert measured["duration_s"] == pytest.approx(trip.duration, abs=1e-3)
     assert r["total"]["energy_motor_wh"] == pytest.approx(
         sum(s["energy_motor_wh"] for s in r["segments"]))
-    half = route_energy_model(model("half"), segs)
+    half = regensus.route("half", segs)
     assert half["segments"][1]["energy_load_wh"] > 0  # the half car's motors have a load
 
 
 def test_a_measured_segment_takes_no_road_class(tmp_path):
-    from regensus.response.random_road import load_route
-
     route = tmp_path / "r.toml"
     route.write_text(f'[[segment]]\nprofile = "{EXAMPLES / "synthetic_profile.csv"}"\n'
                      'speed = 10\nclass = "C"\n')
     with pytest.raises(regensus.RegensusInputError, match="does not go with profile"):
-        load_route(route)
+        regensus.load_route(route)
 
 
 def test_events_on_a_long_road_are_refused_before_the_fine_grid_is_made():

@@ -147,7 +147,7 @@ def parse_values(text: str, what: str, unit: str, bounds=None,
         raise RegensusInputError(f"{what} is empty: {form}")
     if ":" in text:
         parts = text.split(":")
-        if len(parts) != 3 or not re.fullmatch(r"\d{1,12}", parts[2].strip()):
+        if len(parts) != 3 or not re.fullmatch(r"\d{1,30}", parts[2].strip()):
             raise RegensusInputError(f"{what} {text[:60]!r}: {form}")
         start = limits.parse_number(parts[0], what, unit)
         stop = limits.parse_number(parts[1], what, unit)

@@ -290,8 +290,8 @@ def _cmd_drive(args):
             cols[f"{w} [m]"] = trip.road[:, j]
         cols["motor_power [W]"] = trip.motor_power()
         cols["load_power [W]"] = trip.harvested_power()
-        cols["body_acc [m/s^2]"] = trip.comfort
-        cols["body_acc_wk [m/s^2]"] = trip.comfort_weighted
+        cols["body_acc [m/s^2]"] = trip.body_acc
+        cols["body_acc_wk [m/s^2]"] = trip.body_acc_wk
         for k, v in trip.power.items():
             cols[f"power.{k} [W]"] = v
         for k, v in trip.tire_force.items():

@@ -121,7 +121,7 @@ def _cmd_simulate(args):
                          "electrical power heats their own coils and nothing is harvested")
     else:
         lines.append(f"  energy: from the road {e['e_in']:.4g} J, motors {e['e_out']:.4g} J, "
-                     f"stored in the capacitors {e['stored_cap']:.4g} J = "
+                     f"harvested into the capacitors {e['stored_cap']:.4g} J = "
                      f"{e['stored_cap'] / 3600:.4g} Wh; final capacitor voltage "
                      f"{float(np.mean(sim.v_c[-1])):.4g} V; residual "
                      f"{e['balance_residual']:.3g} J")

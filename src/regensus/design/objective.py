@@ -278,8 +278,8 @@ def default_bounds(model, variables, bounds=None) -> dict:
         The base design.
     variables : sequence of str
         The design variables (the model's parameters or their shorthands, e.g. ``c_s``).
-    bounds : dict, optional
-        Given bounds, name -> ``(low, high)``.
+    bounds : dict or (low, high), optional
+        Given bounds, name -> ``(low, high)``; or the one variable's ``(low, high)``.
 
     Returns
     -------
@@ -292,6 +292,13 @@ def default_bounds(model, variables, bounds=None) -> dict:
        energy-regenerative suspension, Sec. 4 (the damper's range).
     """
     m = as_model(model)
+    variables = tuple(variables)
+    if bounds is not None and not isinstance(bounds, dict):
+        if len(variables) != 1:
+            raise RegensusInputError(
+                f"bounds {bounds!r:.60}: with several design variables give a mapping, "
+                f"variable -> (low, high), of {', '.join(variables)}")
+        bounds = {variables[0]: bounds}  # (low, high) of the one variable
     given = dict(bounds or {})
     for k in given:
         if k not in variables:

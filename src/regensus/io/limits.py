@@ -132,8 +132,9 @@ def check_range(value, name: str, unit: str, bounds, *, low_open: bool = False):
     if not np.all(ok):
         bad = arr[~ok].ravel()[0] if arr.ndim else float(arr)
         left = "(" if low_open else "["
+        u = "" if unit == "1" else f" {unit}"  # a ratio needs no unit after its numbers
         raise RegensusInputError(
-            f"{name} = {bad:g} {unit} is outside the allowed range {left}{lo:g}, {hi:g}] {unit}")
+            f"{name} = {bad:g}{u} is outside the allowed range {left}{lo:g}, {hi:g}]{u}")
     return arr
 
 

@@ -517,6 +517,14 @@ def model_names() -> tuple:
 
 
 def _check_geometry(name, values):
+    """The checks across parameters: arrays that broadcast together (a grid of designs) and a
+    wheelbase."""
+    try:
+        np.broadcast_shapes(*(np.shape(v) for v in values.values()))
+    except ValueError:
+        shapes = ", ".join(f"{k} {np.shape(v)}" for k, v in values.items() if np.ndim(v))
+        raise RegensusInputError(f"model {name!r}: parameter arrays do not broadcast "
+                                 f"together: {shapes}") from None
     for k in ("a", "b"):
         if k in values and np.any(np.asarray(values[k]) <= 0):
             raise RegensusInputError(f"model {name!r}: {k} must be > 0 m (a + b is the "

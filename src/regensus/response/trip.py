@@ -86,8 +86,8 @@ class Trip(Labelled):
     speed: np.ndarray  #: [m/s]
     road: np.ndarray  #: road height under each wheel (n_t, n_inputs) [m]
     power: dict  #: element -> instantaneous power (n_t,) [W]
-    comfort: np.ndarray  #: acceleration at the comfort DOF (equations of motion) [m/s^2]
-    comfort_weighted: np.ndarray  #: its W_k-weighted value [m/s^2]
+    body_acc: np.ndarray  #: acceleration at the comfort DOF (equations of motion) [m/s^2]
+    body_acc_wk: np.ndarray  #: its W_k-weighted value [m/s^2]
     tire_load: dict  #: tire -> spring load k_t (z_t - z_g) (n_t,) [N]
     tire_force: dict  #: tire -> dynamic force, spring and damping (n_t,) [N]
     stroke: dict  #: suspension -> stroke (n_t,) [m]
@@ -132,7 +132,7 @@ class Trip(Labelled):
         pm = self.motor_power()
         e_motor = sum(self.energy[m.name] for m in self.model.motors())
         e_load = float(sum(self.harvested.values()))
-        cf = crest_factor(self.comfort_weighted)
+        cf = crest_factor(self.body_acc_wk)
         dt = float(self.t[1] - self.t[0])
         tires = {}
         for name, force in self.tire_force.items():
@@ -156,9 +156,9 @@ class Trip(Labelled):
             "peak_motor_power": float(pm.max()),
             "mean_load_power": e_load / self.duration,
             "comfort_dof": self.model.comfort_dof,
-            "body_acc_rms": float(np.sqrt(np.mean(self.comfort ** 2))),
-            "body_acc_wk_rms": float(np.sqrt(np.mean(self.comfort_weighted ** 2))),
-            "vdv": vdv(self.comfort_weighted, fs), "crest_factor": cf,
+            "body_acc_rms": float(np.sqrt(np.mean(self.body_acc ** 2))),
+            "body_acc_wk_rms": float(np.sqrt(np.mean(self.body_acc_wk ** 2))),
+            "vdv": vdv(self.body_acc_wk, fs), "crest_factor": cf,
             "vdv_recommended": bool(np.isfinite(cf) and cf > CREST_FACTOR_VDV),
             "tires": tires,
             "strokes": {k: {"min": float(v.min()), "max": float(v.max())}
@@ -243,9 +243,9 @@ class Trip(Labelled):
             "power": var(d + ("element",), power, "W", "instantaneous power of the element"),
             "motor_power": var(d, self.motor_power(), "W", "power of all motors"),
             "harvested_power": var(d, self.harvested_power(), "W", "power to the loads"),
-            "comfort_acceleration": var(d, self.comfort, "m/s^2",
+            "body_acc": var(d, self.body_acc, "m/s^2",
                                         f"acceleration at {m.comfort_dof}"),
-            "comfort_weighted": var(d, self.comfort_weighted, "m/s^2",
+            "body_acc_wk": var(d, self.body_acc_wk, "m/s^2",
                                     "W_k-weighted acceleration (ISO 2631-1)"),
             "tire_load": var(d + ("tire",), load, "N", "tire spring load"),
             "tire_force": var(d + ("tire",), force, "N", "dynamic tire force"),
@@ -429,8 +429,8 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     acc = mech.acceleration(sim.q[None], sim.q_dot[None], u[None], u_dot[None],
                             (v_m * ceq)[None])[0]
     comfort = acc[:, model.dofs.index(model.comfort_dof)]
-    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, comfort=comfort,
-                comfort_weighted=weighted_acceleration(comfort, 1.0 / dt),
+    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, body_acc=comfort,
+                body_acc_wk=weighted_acceleration(comfort, 1.0 / dt),
                 tire_load=tire_load, tire_force=tire_force, stroke=stroke,
                 energy=sim.energy, harvested=harvested,
                 static_load={tn.name: float(static_wheel_load(model, tn))
