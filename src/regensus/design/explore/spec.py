@@ -129,6 +129,16 @@ def _number(value, where, unit):
     return float(toml_number(value, where, unit))
 
 
+def _space_keys(base, key: str, name: str) -> list:
+    from ...io.limits import unknown
+
+    try:
+        return base.keys_of(key)
+    except RegensusInputError:
+        raise unknown("parameter", key, list(base.values), f"spec [space] ({name} model)"
+                      ) from None
+
+
 def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     """Validate a spec given as a dict (as read from TOML).
 
@@ -180,15 +190,20 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     space = {}
     if not doc["space"]:
         raise RegensusInputError("spec [space]: no design parameter")
+    fixed = {p for k in changes for p in base.keys_of(k)}
+    explored: dict = {}
     for k, v in doc["space"].items():
-        if k not in base.values:
-            from ...io.limits import unknown
-
-            raise unknown("parameter", k, list(base.values), f"spec [space] ({name} model)")
-        if k in changes:
+        # a parameter of the model, or a shorthand for several (c_s: every corner's)
+        keys = base.keys_of(k) if k in base.values else _space_keys(base, k, name)
+        if set(keys) & fixed:
             raise RegensusInputError(f"spec: {k} is both set ([model.set]) and explored "
                                      "([space]); give it in one of them")
-        unit = base.fields()[k].unit
+        for p in keys:
+            if p in explored:
+                raise RegensusInputError(f"spec [space]: {k} and {explored[p]} both explore "
+                                         f"{p}; give one")
+            explored[p] = k
+        unit = field_of(keys[0]).unit
         where = f"spec [space] {k}"
         if isinstance(v, dict):
             if set(v) != {"values"} or not isinstance(v["values"], list):
