@@ -253,12 +253,15 @@ def test_cli_explore_and_summarise(tmp_path, run_cli):
 
 
 @pytest.mark.parametrize("load", ["supercap", "resistor"])
-def test_timedomain_on_a_sampled_road(load):
+def test_timedomain_on_a_sampled_road(load, tmp_path):
+    t = np.arange(0.0, 1.5, 1e-3)
+    (tmp_path / "road.csv").write_text("time_s,z_g_m\n" + "\n".join(
+        f"{float(a)!r},{0.01 * float(np.sin(2 * np.pi * 3 * a))!r}" for a in t) + "\n")
     spec = spec_from_dict({
         "model": {"name": "quarter", "set": {"R_L": 10.0}},
         "space": {"c_s": [300.0, 1500.0]}, "sampling": {"method": "grid", "samples": 2},
         "analysis": {"kind": "timedomain", "load": load, "road": "road.csv"},
-        "outputs": {"keep": ["harvested_energy", "body_acc_rms"]}}, folder=str(EXAMPLES))
+        "outputs": {"keep": ["harvested_energy", "body_acc_rms"]}}, folder=str(tmp_path))
     out, errors = evaluate_points(spec, spec.points())
     assert not errors and np.all(out["harvested_energy"] > 0)
     assert out["harvested_energy"][0] > out["harvested_energy"][1]  # less damper, more energy
@@ -305,7 +308,7 @@ def test_bench_on_a_vehicle_model(tmp_path):
                         "outputs": {"keep": ["harvested_energy"]}})
 
 
-def test_timedomain_on_a_vehicle_model():
+def test_timedomain_on_a_vehicle_model(tmp_path):
     """The time-domain analysis on the half car: a point is the direct run's (rtol 1e-12: the
     same computation), the motors' energy to their loads on R_L, and the supercapacitor on sine
     segments or a road file; what it does not take is refused."""
@@ -320,13 +323,16 @@ def test_timedomain_on_a_vehicle_model():
     run = regensus.simulate(regensus.model("half", c_s_front=800.0), road, speed=15.0)
     assert out["harvested_energy"][0] == pytest.approx(run.energy["e_load"], rel=1e-12)
     assert out["tire_load_rms"][0] == pytest.approx(run.summary()["tire_load_rms"], rel=1e-12)
-    for road_ in ("road.csv", "sine:2:0.01:1"):
+    t = np.arange(0.0, 1.0, 1e-3)
+    (tmp_path / "road.csv").write_text("time_s,z_g_m\n" + "\n".join(
+        f"{float(a)!r},{0.01 * float(np.sin(2 * np.pi * 3 * a))!r}" for a in t) + "\n")
+    for road_ in ("road.csv", "sine:2:0.01:0.5"):
         cap = spec_from_dict({
             "model": {"name": "half"}, "space": {"c_s_front": [800.0, 2500.0]},
             "sampling": {"method": "grid", "samples": 2},
             "analysis": {"kind": "timedomain", "load": "supercap", "road": road_,
                          "speed": 15.0},
-            "outputs": {"keep": ["harvested_energy", "cap_voltage_end"]}}, folder=str(EXAMPLES))
+            "outputs": {"keep": ["harvested_energy", "cap_voltage_end"]}}, folder=str(tmp_path))
         out, errors = evaluate_points(cap, cap.points()[:1])
         assert not errors and out["harvested_energy"][0] > 0 and out["cap_voltage_end"][0] > 0
     for analysis, fragment in [

@@ -86,13 +86,13 @@ def test_summary_matches_the_public_api(run):
     p = regensus.preset()
     assert h["c_eq"]["computed"] == p.c_eq
     assert h["c_t_10hz"]["computed"] == regensus.tire_damping(10.0)
-    assert h["eta_1hz_cs400"]["computed"] == regensus.harmonic_response(
-        p.replace(c_s=400.0), 1.0, 0.015).eta
-    assert h["eta_10hz_cs500"]["computed"] == regensus.harmonic_response(
-        p.replace(c_s=500.0), 10.0, 0.015).eta
-    one = optimize(p, 1.0, WEIGHT_PRESETS["1hz"], method="exact")
+    assert h["eta_1hz_cs400"]["computed"] == regensus.harmonic(
+        p.replace(c_s=400.0), 1.0, amplitude=0.015).eta
+    assert h["eta_10hz_cs500"]["computed"] == regensus.harmonic(
+        p.replace(c_s=500.0), 10.0, amplitude=0.015).eta
+    one = optimize(p, 1.0, weights=WEIGHT_PRESETS["1hz"], method="exact")
     assert h["c_s_opt_1hz"]["computed"] == pytest.approx(one.c_s_opt, rel=1e-9)
-    ten = optimize(p, 10.0, WEIGHT_PRESETS["10hz"], method="exact", amplitude=0.005)
+    ten = optimize(p, 10.0, weights=WEIGHT_PRESETS["10hz"], method="exact", amplitude=0.005)
     assert h["c_s_opt_10hz"]["computed"] == pytest.approx(ten.c_s_opt, rel=1e-9)
     assert h["c_s_opt_1hz"]["paper"] == 400.0 and h["c_s_opt_10hz"]["paper"] == 500.0
     assert disk["seed"] == 3 and disk["parameters"]["m_s"] == 250.0
@@ -146,7 +146,7 @@ def test_failed_run_keeps_previous_results(tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("a step failed")
 
-    monkeypatch.setattr(rep, "_time_domain", boom)
+    monkeypatch.setattr(rep, "_sensitivity", boom)  # the second step: the first has written
     with pytest.raises(RuntimeError):
         rep.reproduce(out, quiet=True)
     assert sorted(p.name for p in out.iterdir()) == ["old.txt", "summary.json"]

@@ -240,12 +240,12 @@ def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
     supercapacitor: the figures agree to 1e-5 (two solve_ivp runs at rtol 1e-7 and the
     spline's error ~(2 pi f dt)^4 / 384 ~ 4e-9); the books close to 1e-6 (the integrator's
     tolerance)."""
-    t = np.arange(0.0, 6.0 + 1e-9, 1e-3)
+    t = np.arange(0.0, 3.0 + 1e-9, 1e-3)
     sampled = check_signal(t, 0.01 * np.sin(2 * np.pi * 2 * t))
     cap = regensus.Supercap(capacitance=0.5)
     p = paper.replace(c_s=400.0)
     a = regensus.simulate(p, sampled, load=cap, ct_at="frequency:2")
-    b = regensus.simulate(p, [SineSegment(2.0, 0.01, 6.0)], load=cap)
+    b = regensus.simulate(p, [SineSegment(2.0, 0.01, 3.0)], load=cap)
     for key in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms", "p_out"):
         assert a.segments[0][key] == pytest.approx(b.segments[0][key], rel=1e-5), key
     e = a.energy
