@@ -52,7 +52,7 @@ def bench_harmonic():
     f = np.linspace(0.5, 15, 1000)[:, None]
     cs = np.linspace(50, 3000, 1000)[None, :]
     grid = p.replace(c_s=cs)
-    med, best = timeit(lambda: regensus.harmonic_response(grid, f), repeat=9)
+    med, best = timeit(lambda: regensus.harmonic(grid, f), repeat=9)
     n = f.size * cs.size
     record("harmonic: points per second (1000 f x 1000 c_s, median)", n / med / 1e6,
            "M/s", 20.0, better="higher", best_rate=n / best / 1e6)
@@ -66,17 +66,15 @@ def bench_harmonic():
 
 # --- issue 3: sensitivity ---------------------------------------------------------------------
 def bench_sensitivity():
-    from regensus.design import sensitivity as sens
-
     p = regensus.preset()
 
     def oat_and_local():
-        sens.one_at_a_time(p)
-        sens.local_elasticities(p)
+        regensus.one_at_a_time(p)
+        regensus.elasticities(p)
 
     med, _ = timeit(oat_and_local, repeat=7)
     record("sensitivity: OAT (5 x 5 x 1000) + 10 elasticities x 1000 f", med, "s", 0.2)
-    med, _ = timeit(lambda: sens.sobol_indices(p, samples=1024, seed=0), repeat=3)
+    med, _ = timeit(lambda: regensus.sobol(p, samples=1024, seed=0), repeat=3)
     record("sensitivity: Sobol N=1024, 5 params, 30 f, 3 outputs, CIs", med, "s", 5.0)
 
 
@@ -99,7 +97,7 @@ def bench_optimize():
     med_exact, _ = timeit(lambda: opt.optimize_exact(obj, bounds), repeat=15)
     record("optimize: exact one-variable optimum", med_exact * 1e3, "ms", 2.0)
     f = np.linspace(0.5, 15, 146)
-    med_s, _ = timeit(lambda: opt.damping_schedule(p, f), repeat=3)
+    med_s, _ = timeit(lambda: regensus.schedule(p, f), repeat=3)
     record("optimize: damping schedule at 146 frequencies", med_s, "s", 0.5)
     _bench_pymoo_pso(p, w, med)
     try:
@@ -169,46 +167,42 @@ def _bench_pymoo_pso(p, w, ours):
 # --- issue 5: time domain and bench ------------------------------------------------------------
 def bench_timedomain():
     from regensus.output.reproduce import FIG5_ROAD
-    from regensus.response.bench import Protocol, run_bench
-    from regensus.response.timedomain import simulate_segments
     from regensus.roads.signals import parse_road
 
     p = regensus.preset().replace(c_s=400.0)
     segs = parse_road(FIG5_ROAD)
-    med, _ = timeit(lambda: simulate_segments(p, segs, 1e-3), repeat=7)
+    med, _ = timeit(lambda: regensus.simulate(p, segs, dt=1e-3), repeat=7)
     record("time domain: 40 s linear simulation at 1 kHz (Fig. 5 road)", med * 1e3, "ms", 50.0)
     t = time.perf_counter()
-    res = run_bench(regensus.preset(), Protocol())
+    res = regensus.bench(regensus.preset(), regensus.Protocol())
     record("bench: 16 frequencies x 3 dampers with the supercapacitor (10 s each)",
            time.perf_counter() - t, "s", 60.0, energy_residual=res.energy_balance)
 
 
 # --- issue 6: random roads ----------------------------------------------------------------------
 def bench_random_road():
-    from regensus.response import random_road as rr
+    from regensus.roads.iso8608 import CLASSES
 
     p = regensus.preset()
-    med, _ = timeit(lambda: rr.random_road_response(p, "C", 20.0, lines=10000), repeat=21)
+    med, _ = timeit(lambda: regensus.random_road(p, "C", speed=20.0, lines=10000), repeat=21)
     record("random road: one spectral evaluation, 10 000 lines", med * 1e3, "ms", 5.0)
-    gd0 = np.array(list(rr.CLASSES.values()))[:, None]
+    gd0 = np.array(list(CLASSES.values()))[:, None]
     v = np.linspace(5, 40, 50)[None, :]
-    cs = np.linspace(100, 3000, 100)
-    med, _ = timeit(lambda: rr.random_road_response(p, None, v, gd0=gd0, c_s=cs), repeat=3)
+    grid = p.replace(c_s=np.linspace(100, 3000, 100))
+    med, _ = timeit(lambda: regensus.random_road(grid, None, speed=v, gd0=gd0), repeat=3)
     record("random road: map of 8 classes x 50 speeds x 100 dampers", med, "s", 2.0)
 
 
 # --- the vehicle model layer ---------------------------------------------------------------------
 def bench_model():
-    from regensus.model import harmonic_general, model, random_road_general
-
-    full = model("full")
+    full = regensus.model("full")
     f = np.geomspace(0.5, 15.0, 1000)[:, None]
     cs = np.linspace(500.0, 3000.0, 200)
     grid = full.replace(c_s_fl=cs, c_s_fr=cs)
-    med, _ = timeit(lambda: harmonic_general(grid, f, 0.01, speed=20.0), repeat=3)
+    med, _ = timeit(lambda: regensus.harmonic(grid, f, amplitude=0.01, speed=20.0), repeat=3)
     record("general solver: 7-DOF full car, 1000 f x 200 c_s (points per second)",
            f.size * cs.size / med / 1e6, "M/s", 1.0, better="higher")
-    med, _ = timeit(lambda: random_road_general(full, "C", 20.0, lines=10000), repeat=5)
+    med, _ = timeit(lambda: regensus.random_road(full, "C", speed=20.0, lines=10000), repeat=5)
     record("full-car random road: 10 000 lines, 4 inputs, isotropic coherence", med * 1e3, "ms",
            50.0)
 
@@ -244,9 +238,8 @@ def bench_import():
     heavy = max(r[1] for r in runs)
     record("import regensus (fresh interpreter; pandas, xarray, matplotlib not imported: "
            f"{'no' if heavy else 'yes'})", statistics.median(r[0] for r in runs), "s", 0.2)
-    from regensus.response.harmonic import sweep
-
-    grid = sweep(regensus.preset(), np.linspace(0.5, 15, 100), c_s=np.linspace(100, 3000, 100))
+    grid = regensus.sweep(regensus.preset(), np.linspace(0.5, 15, 100),
+                          c_s=np.linspace(100, 3000, 100))
     grid.to_xarray()  # first call imports xarray
     med, _ = timeit(lambda: grid.to_xarray())
     record("to_xarray of a 100 x 100 sweep (22 variables)", 1e3 * med, "ms", 50.0)
@@ -257,19 +250,15 @@ def bench_import():
 def bench_roads():
     """Trips over 1 km of profile at 10 mm spacing (quarter and full car, 20 m/s) and the ISO
     8608 classification of a 10 km profile."""
-    from regensus.model import model
-    from regensus.response.trip import drive
-    from regensus.roads.classify import classify
     from regensus.roads.profiles import realise_profile
 
     road1 = realise_profile("C", 1000.0, 0.01, seed=1, tracks=2)
-    q, full = model("quarter"), model("full")
-    med, _ = timeit(lambda: drive(q, road1, speed=20.0), repeat=5)
+    med, _ = timeit(lambda: regensus.drive("quarter", road1, speed=20.0), repeat=5)
     record("drive the quarter car over 1 km at 10 mm spacing (20 m/s)", med, "s", 0.2)
-    med, _ = timeit(lambda: drive(full, road1, speed=20.0), repeat=3)
+    med, _ = timeit(lambda: regensus.drive("full", road1, speed=20.0), repeat=3)
     record("drive the full car over 1 km at 10 mm spacing (20 m/s)", med, "s", 1.0)
     road10 = realise_profile("C", 10000.0, 0.05, seed=2)
-    med, _ = timeit(lambda: classify(road10), repeat=5)
+    med, _ = timeit(lambda: regensus.classify(road10), repeat=5)
     record("classify a 10 km profile (ISO 8608, 0.05 m spacing)", med, "s", 1.0)
 
 

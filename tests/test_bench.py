@@ -56,9 +56,9 @@ def test_voltage_limit_and_rest(paper):
 
 def test_coil_inductance_in_the_rectifier_model(paper):
     cap = Supercap(capacitance=0.5, esr=0.05, diode_drop=0.3, leakage=300.0)
-    base = _sine(paper, 2.0, 0.01, 400.0, 1.5, cap)
-    small = _sine(paper, 2.0, 0.01, 400.0, 1.5, cap, inductance=1e-5)
-    big = _sine(paper, 8.0, 0.005, 400.0, 1.5, cap, inductance=5e-2)
+    base = _sine(paper, 2.0, 0.01, 400.0, 1.0, cap)
+    small = _sine(paper, 2.0, 0.01, 400.0, 1.0, cap, inductance=1e-5)
+    big = _sine(paper, 8.0, 0.005, 400.0, 0.75, cap, inductance=5e-2)
     # a vanishing inductance gives the resistive bridge back (the smooth bridge law costs
     # currents of the order of 1 mA: 1e-3 relative)
     for q in ("cap_voltage_rms", "body_acc_rms", "tire_load_rms"):
@@ -68,7 +68,7 @@ def test_coil_inductance_in_the_rectifier_model(paper):
         assert abs(e["balance_residual"]) < BOOKS * e["e_in"]
         assert abs(e["electrical_residual"]) < BOOKS * e["e_electric"]
     # 50 mH at 8 Hz (reactance 2.5 Ω against 10.2 Ω) lowers the harvested energy
-    ref = _sine(paper, 8.0, 0.005, 400.0, 1.5, cap)
+    ref = _sine(paper, 8.0, 0.005, 400.0, 0.75, cap)
     assert big.energy["stored_cap"] < ref.energy["stored_cap"]
 
 

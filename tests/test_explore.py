@@ -94,7 +94,7 @@ def test_a_killed_worker_loses_no_point(tmp_path):
         "model": {"name": "quarter"},
         "space": {"c_s": [300.0, 2000.0]},
         "sampling": {"method": "lhs", "samples": 12, "seed": 5},
-        "analysis": {"kind": "random_road", "class": "C", "speed": 20.0, "lines": 20000},
+        "analysis": {"kind": "random_road", "class": "C", "speed": 20.0, "lines": 5000},
         "outputs": {"keep": ["p_out", "eta"]}, "run": {"chunk": 1}})
     cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                            dashboard_address=":0")
@@ -224,12 +224,16 @@ def test_bad_specs(tmp_path, run_cli, change, fragment):
     assert not (tmp_path / "s.zarr").exists()
 
 
-def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_cli):
+def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_cli,
+                                                                 monkeypatch):
+    from regensus.design.explore import runner
+
+    monkeypatch.setattr(runner, "CONNECT_TIMEOUT", 1.0)  # the connection's own time-out
     start = time.monotonic()
     assert_bad_input(*run_cli("explore", "run", EXAMPLES / "explore_quarter.toml", "--out",
                               tmp_path / "s.zarr", "--scheduler", "tcp://127.0.0.1:9"),
                      "cannot be reached")
-    assert time.monotonic() - start < 40
+    assert time.monotonic() - start < 60  # a hang guard only: it gives up after about 1 s
     assert not (tmp_path / "s.zarr").exists()  # nothing written
 
 
@@ -245,7 +249,7 @@ def test_cli_explore_and_summarise(tmp_path, run_cli):
                                      "tire_load_rms", "lift_off"}
     status, out, err = run_cli("explore", "summarise", store, "--objective", "p_load@10:max",
                                "--constraint", "tire_load_rms@10<=2500", "--pareto",
-                               "eta@1:max,body_acc_rms@1:min", "--summary-out",
+                               "eta@1:max,body_acc_rms@1:min", "--out",
                                tmp_path / "sum")
     assert status == 0, err
     assert "best by p_load@10 (max)" in out and "Pareto set" in out

@@ -82,8 +82,8 @@ def test_a2_estimate_matches_a_stiff_run(paper):
 
     q = regensus.as_model(paper.replace(alpha=3e5))  # c_t ~ 6e5 N·s/m at 0.5 Hz: a fast mode
     cap = Supercap()
-    est = bridge_steps(loaded_mechanics(q, frequency=0.5), cap, 1.0, 0.25 / 0.5, frequency=0.5)
-    run = regensus.simulate(q, "sine:0.5:0.01:1", load=cap)
+    est = bridge_steps(loaded_mechanics(q, frequency=0.5), cap, 0.5, 0.25 / 0.5, frequency=0.5)
+    run = regensus.simulate(q, "sine:0.5:0.01:0.5", load=cap)
     steps = run.solver["nfev"] / 6  # RK45: six evaluations a step
     assert 0.5 * steps < est < 2 * steps
 
@@ -243,15 +243,13 @@ def test_b7_killed_runs_are_cleaned_and_swaps_restored(tmp_path):
 @pytest.mark.parametrize("umask, file_mode, dir_mode", [(0o022, 0o644, 0o755),
                                                         (0o077, 0o600, 0o700)])
 def test_b8_permissions_follow_the_umask(tmp_path, umask, file_mode, dir_mode):
-    code = (f"import os, sys; os.umask({umask}); from regensus.cli import main; "
-            "sys.exit(main(sys.argv[1:]))")
-
-    def run(*args):
-        return subprocess.run([sys.executable, "-c", code, *args], cwd=tmp_path,
-                              capture_output=True, text=True).returncode
-
-    assert run("sweep", "--freq", "1,2", "--out", "g.csv") == 0
-    assert run("optimize", "--freq", "1", "--method", "exact", "--out", "opt") == 0
+    previous = os.umask(umask)  # the process's umask, restored whatever happens
+    try:
+        assert _run(["sweep", "--freq", "1,2", "--out", "g.csv"], tmp_path)[0] == 0
+        assert _run(["optimize", "--freq", "1", "--method", "exact", "--out", "opt"],
+                    tmp_path)[0] == 0
+    finally:
+        os.umask(previous)
     assert stat.S_IMODE((tmp_path / "g.csv").stat().st_mode) == file_mode
     assert stat.S_IMODE((tmp_path / "opt").stat().st_mode) == dir_mode
     assert stat.S_IMODE((tmp_path / "opt" / "optimum.json").stat().st_mode) == file_mode

@@ -206,8 +206,8 @@ def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
          "2", "--out", tmp_path / "simh"),
         ("route", str(EXAMPLES / "route.toml"), "--out", tmp_path / "route"),
         ("optimize", "--schedule", "1:10:4", "--out", tmp_path / "opt"),
-        ("bench", "--protocol", str(EXAMPLES / "protocol.toml"), "--out", tmp_path / "b",
-         "--synthetic", tmp_path / "syn.csv"),
+        ("bench", "--protocol", str(EXAMPLES / "protocol.toml"), "--dampers", "400",
+         "--duration", "1", "--out", tmp_path / "b", "--synthetic", tmp_path / "syn.csv"),
     ]
     for args in runs:
         status, _, err = run_cli(*args)

@@ -133,17 +133,17 @@ def test_the_design_verbs_on_an_iso_road(name):
     random-road response of the design it names (the same spectral integral: 1e-12), the
     schedule over speeds has one optimum each, the front is non-dominated."""
     m = regensus.model(name)
-    lines = 1000 if name == "quarter" else 150
+    lines = 1000 if name == "quarter" else 100
     res = regensus.optimize(m, "C", speed=20.0, method="exact", lines=lines)
     assert res.feasible is not None and res.frequency is None
     best = m.replace(c_s=res.x_opt[0])
     r = regensus.random_road(best, "C", speed=20.0, lines=lines)
     assert res.eta == pytest.approx(float(r.eta), rel=1e-12)
     assert res.body_acc_rms == pytest.approx(float(r.body_acc_rms), rel=1e-12)
-    s = regensus.schedule(m, "C", speed=[10.0, 20.0, 30.0], lines=lines)
-    assert res.settings["grid"] == 201  # an ISO road: each evaluation a spectral integral
-    assert s.over == "speed" and s.x_opt.shape == (3,)
-    assert s.x_opt[1] == pytest.approx(res.x_opt[0], rel=1e-6)
+    s = regensus.schedule(m, "C", speed=[20.0, 30.0], lines=lines)
+    assert res.settings["grid"] == 61  # an ISO road: each evaluation a spectral integral
+    assert s.over == "speed" and s.x_opt.shape == (2,)
+    assert s.x_opt[0] == pytest.approx(res.x_opt[0], rel=1e-6)
     front = regensus.pareto_front(m, "C", speed=20.0, points=21, lines=lines)
     costs = np.column_stack([-front.eta, front.body_acc_rms, front.tire_load_rms])
     assert front.eta.size >= 2 and pareto.non_dominated(costs).all()

@@ -108,7 +108,7 @@ def register(sub):
     a.add_argument("--pareto", metavar="A:max,B:min[,C:min]",
                    help="the Pareto set of two or three outputs")
     a.add_argument("--top", type=whole(1, 10000), default=10, help="how many best designs")
-    a.add_argument("--summary-out", dest="out_summary", metavar="DIR",
+    a.add_argument("--out", dest="out_summary", metavar="DIR",
                    help="write summary.json and the figures here")
     a.add_argument("--json", action="store_true", help=JSON_HELP)
     a.set_defaults(func=_summarise)

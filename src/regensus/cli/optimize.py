@@ -160,7 +160,8 @@ def _cmd_optimize(args):
                                "violation") + " "
              f"(body_acc_peak {res.body_acc_peak:.3g} m/s^2, tire_load_peak "
              f"{res.tire_load_peak:.4g} N; violation {res.violation:.3g})",
-             f"  evaluations: {res.evaluations}, seed: {res.seed}"]
+             f"  evaluations: {res.evaluations}"
+             + (f", seed: {res.seed}" if res.seed is not None else "")]
     text += [f"  AT BOUND: {note}" for note in res.bound_notes()]
     if res.lift_off:
         text.append(f"  WARNING: wheel lift-off: the peak dynamic tire force "

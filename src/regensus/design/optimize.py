@@ -216,27 +216,28 @@ def on_bound(x, lo, hi, rtol: float = 1e-6):
     return (np.abs(x - lo) <= tol) | (np.abs(x - hi) <= tol)
 
 
-#: the exact method's scan and refinement: ``(scan points, points per refinement)``, dense
-#: where an evaluation is a closed form (the quarter car on a harmonic road) and coarser where
-#: it is a general solve (a vehicle, or an ISO road's spectral integral); both refine to xtol
-EXACT_SCAN = {"closed form": (2001, 101), "general": (201, 21)}
+#: the exact method's scan and refinement: ``(scan points, refinement)``. Where an
+#: evaluation is a closed form (the quarter car on a harmonic road) the scan is dense and each
+#: refinement scans the bracket again with 101 points, vectorised; where it is a general solve
+#: (a vehicle, or an ISO road's spectral integral) a coarser scan is refined by golden-section
+#: search, one evaluation a step. Both refine to ``xtol``.
+EXACT_SCAN = {"closed form": (2001, 101), "general": (61, "golden")}
 
 
 def _exact_1d(obj: Objective, lo: float, hi: float, grid: int | None = None,
               xtol: float = 1e-9):
     """Global constrained minimum of a one-variable objective on ``[lo, hi]``.
 
-    A dense scan (``grid`` points, geometric when the range spans more than a decade; default
-    :data:`EXACT_SCAN`), then bounded refinement: the bracket of two grid steps around the best
-    point is scanned again, and so on until it is narrower than ``xtol`` relative. Feasible
-    points beat infeasible ones; with no feasible point the least violation is minimised
-    instead. Each level is one vectorised evaluation, and a constrained optimum on a limit
-    converges onto the limit like an interior one.
+    A scan (``grid`` points, geometric when the range spans more than a decade; default
+    :data:`EXACT_SCAN`), then bounded refinement of the bracket of two grid steps around the
+    best point until it is narrower than ``xtol`` relative. Feasible points beat infeasible
+    ones; with no feasible point the least violation is minimised instead (the order of
+    ``(violation, J)``), and a constrained optimum on a limit converges onto the limit like an
+    interior one.
     """
     scan, refine = _scan(obj)
     grid = scan if grid is None else grid
     xs = np.geomspace(lo, hi, grid) if hi / lo > 10 else np.linspace(lo, hi, grid)
-    best = lo
     while True:
         J, v = obj(xs[:, None])
         k = int(np.lexsort((J, v))[0])
@@ -244,7 +245,31 @@ def _exact_1d(obj: Objective, lo: float, hi: float, grid: int | None = None,
         a, b = xs[max(k - 1, 0)], xs[min(k + 1, xs.size - 1)]
         if b - a <= xtol * max(abs(best), 1.0):
             return best
+        if refine == "golden":
+            return _golden(obj, float(a), float(b), best, xtol)
         xs = np.linspace(a, b, refine)
+
+
+def _golden(obj: Objective, a: float, b: float, best: float, xtol: float) -> float:
+    """Golden-section search of ``[a, b]`` in the order of ``(violation, J)``: unimodal where
+    ``J`` is on the feasible interval and the violation grows away from it."""
+    def key(x):
+        J, v = obj(np.array([[x]]))
+        return (float(v[0]), float(J[0]))
+
+    r = (np.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - r * (b - a), a + r * (b - a)
+    kc, kd = key(c), key(d)
+    while b - a > xtol * max(abs(best), 1.0):
+        if kc <= kd:
+            b, d, kd = d, c, kc
+            c = b - r * (b - a)
+            kc = key(c)
+        else:
+            a, c, kc = c, d, kd
+            d = a + r * (b - a)
+            kd = key(d)
+    return c if kc <= kd else d
 
 
 def _scan(obj: Objective) -> tuple:

@@ -406,10 +406,14 @@ def static_wheel_load(model: VehicleModel, tire):
         tire = next(e for e in model.tires() if e.name == tire)
     rest = model.__dict__.get("_rest")
     if rest is None:  # the rest position, solved once per model (its values never change)
-        mats = model.matrices(c_t=0.0, policy="clamp")
+        k, _ = model.coefficients(c_t=0.0, policy="clamp")  # only the springs matter at rest
+        Gs, _ = model.stacked()
+        K = np.einsum("...e,...ei,...ej->...ij", k, Gs, Gs)
         translation = np.array([u == "m" for u in model.dof_units], float)
         weight = -G * model.mass_vector() * translation  # (..., n_dof) [N]
-        rest = np.linalg.solve(mats["K"], weight[..., None])[..., 0]
+        lead = np.broadcast_shapes(K.shape[:-2], weight.shape[:-1])
+        rest = np.linalg.solve(np.broadcast_to(K, lead + K.shape[-2:]),
+                               np.broadcast_to(weight, lead + weight.shape[-1:])[..., None])[..., 0]
         object.__setattr__(model, "_rest", rest)
     Gt, _ = model.connection(tire)
     k_t = np.asarray(model.values[tire.keys["k"]], float)

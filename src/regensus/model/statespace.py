@@ -92,6 +92,9 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     """
     from ..io.limits import check_inductance
 
+    from .vehicles import as_model
+
+    model = as_model(model)
     f = float(check_frequency(frequency))
     L = check_inductance(inductance)
     if any(np.ndim(v) for v in model.values.values()):
@@ -217,8 +220,8 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
 
     Parameters
     ----------
-    model : VehicleModel
-        Scalar parameters.
+    model : VehicleModel, str or Params
+        The vehicle (scalar parameters).
     frequency : float
         Frequency at which the tire damping law is held [Hz].
     policy : {"warn", "error", "clamp"}
@@ -237,6 +240,9 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
     except ImportError:  # pragma: no cover - the extra is installed with the dev tools
         raise RegensusInputError("to_statespace needs python-control: pip install "
                                  "'regensus[control]'") from None
+    from .vehicles import as_model
+
+    model = as_model(model)
     m = statespace_matrices(model, frequency, policy)
     return control.ss(m.A, m.B, m.C, m.D, inputs=list(m.inputs), outputs=list(m.outputs),
                       states=list(m.states), name=f"regensus_{model.name}")

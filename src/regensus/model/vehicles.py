@@ -151,11 +151,12 @@ class VehicleModel:
         if not changes:
             return self
         new = dict(self.values)
-        for k, v in _expand(self.name, tuple(self.values), changes, f"model {self.name!r}"
-                            ).items():
+        expanded = _expand(self.name, tuple(self.values), changes, f"model {self.name!r}")
+        for k, v in expanded.items():
             new[k] = check_field(field_of(k), v)
         _check_geometry(self.name, new)
-        return dataclasses.replace(self, values=new)
+        sources = {k: v for k, v in self.sources.items() if k not in expanded}
+        return dataclasses.replace(self, values=new, sources=sources)
 
     def keys_of(self, name: str) -> list:
         """The parameters a name sets: itself, or those of a shorthand (``c_s`` on the full
@@ -637,8 +638,12 @@ def load_model(path) -> VehicleModel:
                                  f"not {name}")
     keys = MODELS[name][1]
     given = _expand(name, keys, doc["values"], str(path))
-    merged = {"values": {**start["values"], **given},
-              "sources": {**start.get("sources", {}), **doc["sources"]},
+    # a preset's source describes the preset's value: a value the file changes has its own
+    # source, or none
+    sources = {k: v for k, v in start.get("sources", {}).items() if k not in given}
+    for key, text in doc["sources"].items():
+        sources.update({k: text for k in _expand(name, keys, {key: None}, str(path))})
+    merged = {"values": {**start["values"], **given}, "sources": sources,
               "source": doc["source"] or start.get("source", "")}
     m = _build(name, merged, base, keys, where=str(path))
     return dataclasses.replace(m, vehicle=doc.get("name") or "")

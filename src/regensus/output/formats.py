@@ -37,20 +37,29 @@ class Format:
 
 FORMATS = {f.name: f for f in (
     Format(
-        name="params", title="a parameter set of the quarter car (TOML)", suffix=".toml",
-        used_by="every command's --params FILE.toml; regensus params save|diff",
+        name="params", title="your vehicle: a vehicle file of any model (TOML)", suffix=".toml",
+        used_by="every command's --params FILE.toml; regensus model show|save|diff",
         description="""
-Top-level keys, each a number in SI units (regensus params show lists them with units and
-allowed ranges): m_s [kg], m_t [kg], k_s [N/m], k_t [N/m], c_s [N·s/m], k_e [V·s/m],
-k_f [N/A], R_m [Ω], R_L [Ω], alpha [N·s/m·Hz^-beta], beta [1], f_min [Hz], f_max [Hz];
-optional name and source (strings). Either every parameter is given, or preset = "paper"
-plus the keys that differ. Unknown keys, strings or booleans where a number belongs, NaN and
-values outside the physical range are errors naming the key.""",
+model = "NAME" (quarter, quarter_seat, half, half_seat, full; default quarter), preset =
+"NAME" (regensus model list; default the model's own, for the quarter car the paper's Table
+1), optional name and source (text), and a [parameters] table of the values that differ from
+the preset, in SI units (regensus model show NAME lists them with units and allowed ranges).
+A value may be a number or {value = ..., source = "..."}, the source then shown by model
+show. On a vehicle a corner parameter's base name sets every corner (c_s = 1500), "c_s.front"
+or "c_s.rear" an axle's. For the quarter car the flat form (every key at the top level, or
+preset = "paper" plus the keys that differ) is read too. Unknown keys, text or booleans where
+a number belongs, NaN and values outside the physical range are errors naming the key and
+its unit. regensus model save NAME FILE.toml writes one.""",
         example="""
-preset = "paper"
-name = "softer damper"
-c_s = 400.0
-""", shipped="regensus params save FILE.toml (every key)"),
+model = "half"
+preset = "half_midsize"
+name = "my hatchback"
+
+[parameters]
+m_s = 1150.0
+c_s = {value = 1800.0, source = "damper data sheet, 0.5 m/s"}
+"k_s.rear" = 21000.0
+""", shipped="regensus model save NAME FILE.toml"),
     Format(
         name="route", title="a route of ISO 8608 random-road segments (TOML)", suffix=".toml",
         used_by="regensus route FILE.toml [--model NAME]",
@@ -264,7 +273,7 @@ def read(name: str, path: str | os.PathLike):
         What the format's reader returns.
     """
     if name == "params":
-        from ..model.params import load
+        from ..model.vehicles import load_model as load
 
         return load(path)
     if name == "route":

@@ -234,6 +234,51 @@ GL_NODES = 4
 REFINE_STEP = 0.5
 #: a mode is refined when its half-power width ``2 zeta f_n`` is below this many base panels
 REFINE_BELOW_PANELS = 64
+_LEGGAUSS = np.polynomial.legendre.leggauss(GL_NODES)
+
+
+def _threshold(band, lines) -> float:
+    """The damping ratio below which :func:`spectral_grid` refines around a mode."""
+    lo, hi = band
+    panels = max(lines // GL_NODES, 2)
+    return 0.5 * REFINE_BELOW_PANELS * ((hi / lo) ** (1.0 / panels) - 1.0)
+
+
+def refinement_modes(model, band, lines: int):
+    """The modes the spectral grid is refined around: none when, with the tires' damping left
+    out, every mode is damped at least twice as much as refinement asks (the common case, one
+    eigenvalue problem; the tires' damping only adds to it), else the model's modes with the
+    tire law at each one's frequency (:meth:`VehicleModel.modes`, to 1e-6: only where the
+    panels go depends on them).
+
+    Parameters
+    ----------
+    model : VehicleModel
+    band : (low, high)
+        The spectral band [Hz].
+    lines : int
+        Nodes of the base grid.
+
+    Returns
+    -------
+    (frequency, damping) : arrays or empty tuples
+        Natural frequencies [Hz] and damping ratios [1].
+    """
+    mats = model.matrices(policy="clamp", c_t=0.0)
+    M, K, C = mats["M"], mats["K"], mats["C"]
+    n = M.shape[-1]
+    Minv = np.linalg.inv(M)
+    lead = np.broadcast_shapes(M.shape[:-2], K.shape[:-2], C.shape[:-2])
+    A = np.zeros(lead + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -Minv @ K
+    A[..., n:, n:] = -Minv @ C
+    lam = np.linalg.eigvals(A)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zeta = np.where(np.abs(lam) > 0, -lam.real / np.abs(lam), 1.0)
+    if np.all(zeta >= 2.0 * _threshold(check_band(band), lines)):
+        return (), ()
+    return model.modes(policy="clamp", rtol=1e-6)
 
 
 def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode_damping=()):
@@ -278,7 +323,7 @@ def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode
         edges.append(np.concatenate([[fn], fn - d, fn + d]))
     e = np.unique(np.clip(np.concatenate(edges), lo, hi))
     e = e[np.concatenate([[True], np.diff(e) > 1e-14 * e[1:]])]
-    x, w = np.polynomial.legendre.leggauss(GL_NODES)
+    x, w = _LEGGAUSS
     mid, half = 0.5 * (e[1:] + e[:-1]), 0.5 * np.diff(e)
     f = (mid[:, None] + half[:, None] * x).ravel()
     weights = (half[:, None] * w).ravel()
@@ -437,7 +482,7 @@ def _closed_form(m, v, g0, wav, band, lines, coherence, policy) -> RandomRoadRes
     spectral grid refined around every design's modes)."""
     from scipy.special import erfc
 
-    fn, zeta = m.modes(policy="clamp", rtol=1e-6)  # where to refine: 1e-6 is plenty
+    fn, zeta = refinement_modes(m, band, lines)
     f, wts = spectral_grid(band, lines, fn, zeta)
     grid = _design_shape(m)
     designs = int(np.prod(grid)) if grid else 1
@@ -558,7 +603,7 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
     road's power and the W_k-weighted comfort acceleration (of one design; a block of designs
     sharing the geometry, their parameters of shape (designs, 1), gives each integral the
     designs' shape)."""
-    fn, zeta = model.modes(rtol=1e-6)  # only where to refine the grid: 1e-6 is plenty
+    fn, zeta = refinement_modes(model, band, lines)
     f, wts = spectral_grid(band, lines, fn, zeta)
     w = 2 * np.pi * f
     n_in = len(model.inputs)

@@ -248,7 +248,8 @@ def exact_segments(model: VehicleModel, segments, dt: float, inductance: float =
         # z_g = Z sin(w t + phase) = Im{Zc e^{j w t}}, Zc = Z e^{j phase}
         Zc = seg.amplitude * np.exp(1j * phase)
         X = np.linalg.solve(1j * w * np.eye(ns) - A, B @ np.array([Zc, 1j * w * Zc]))
-        xp = (X[None, :] * np.exp(1j * w * tau)[:, None]).imag
+        wt = w * tau  # x_p = Im{X e^{j w t}} = Re X sin(w t) + Im X cos(w t)
+        xp = np.outer(np.sin(wt), X.real) + np.outer(np.cos(wt), X.imag)
         lam, V = np.linalg.eig(A)
         c = np.linalg.solve(V, x - xp[0])
         xh = ((np.exp(np.outer(tau, lam)) * c) @ V.T).real  # sum_k V[:, k] e^(lam_k t) c_k

@@ -127,6 +127,21 @@ class Simulation(Labelled):
         """Each tire's dynamic force, spring and damping (n_t, n_tire) [N]."""
         return self._per_sample(lambda m, q, qd, u, ud, F: m.tire_force(q, qd, u, ud))
 
+    def tire_force_at(self, inside) -> np.ndarray:
+        """Each tire's dynamic force at the samples ``inside`` (a mask or a slice) (n, n_tire)
+        [N]: the same as ``tire_force[inside]``, computed for those samples only."""
+        ct = np.broadcast_to(np.asarray(self.c_t, float), self.t.shape)
+        if "tire_force" in self.__dict__ or not np.all(np.isfinite(ct[inside])):
+            return self.tire_force[inside]
+        m = self.model
+        G, H = m.stacked()
+        ti = [i for i, e in enumerate(m.elements) if e.kind == "tire"]
+        Gt, Ht = G[ti], H[ti]
+        k = np.array([m.values[m.elements[i].keys["k"]] for i in ti], float)
+        d = self.q[inside] @ Gt.T - self.u[inside] @ Ht.T
+        r = self.q_dot[inside] @ Gt.T - self.u_dot[inside] @ Ht.T
+        return k * d + ct[inside, None] * r
+
     @cached_property
     def _delta(self):
         return self._per_sample(lambda m, q, qd, u, ud, F: m.delta(q, u))

@@ -66,7 +66,22 @@ class WheelRoads:
             self.t = self.dt * np.arange(self.edges[-1] + 1)
             self.phases = [p for p, _ in segment_phases(segments)]
             self.starts = self.t[self.edges[:-1]]
-        self.u, self.u_dot = self.at(self.t)
+    @property
+    def u(self):
+        """Every wheel's road height at the output samples (n_t, n_in) [m], made on first use
+        (the exact segments make their own)."""
+        return self._samples()[0]
+
+    @property
+    def u_dot(self):
+        """Every wheel's road velocity at the output samples (n_t, n_in) [m/s]."""
+        return self._samples()[1]
+
+    def _samples(self):
+        cached = self.__dict__.get("_u")
+        if cached is None:
+            cached = self.__dict__["_u"] = self.at(self.t)
+        return cached
 
     @property
     def duration(self) -> float:

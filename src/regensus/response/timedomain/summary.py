@@ -107,8 +107,9 @@ def segment_figures(sim, t0: float, t1: float, frequency=None, decay=None, exact
                   for key, kind in (("p_cs", "damper"), ("p_ct", "tire"), ("p_out", "motor"))}
         powers["p_in"] = mean(sim.p_in)
         powers["p_load"] = _load_power(sim, mean)
-    inside = (sim.t >= ta) & (sim.t <= tb)
-    force = np.abs(sim.tire_force[inside])
+    inside = slice(int(np.searchsorted(sim.t, ta, "left")),
+                   int(np.searchsorted(sim.t, tb, "right")))  # the samples in [ta, tb]
+    force = np.abs(sim.tire_force_at(inside))
     peaks = force.max(axis=0) if force.size else np.zeros(len(tires))
     static = [static_wheel_load(m, t) for t in m.tires()]
     total = powers["p_cs"] + powers["p_ct"] + powers["p_out"]

@@ -1,0 +1,92 @@
+"""The README and the guide cannot rot: every command and every Python block in them runs.
+
+Each page's ``console`` and ``python`` blocks run in the page's order in one empty folder
+beside ``examples/`` (a link to the repository's): every ``regensus`` line through ``main(argv)``
+in-process (``> FILE`` writes its output there), every Python block in one namespace per page.
+``regensus reproduce`` is parsed, not run: ``tests/test_reproduce.py`` runs the study through
+the same command.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from conftest import _in_process
+
+ROOT = Path(__file__).resolve().parents[1]
+PAGES = [ROOT / "README.md"] + sorted((ROOT / "docs" / "guide").glob("*.md"))
+FENCE = re.compile(r"^```(\w+)\s*\n(.*?)^```", re.S | re.M)
+
+
+def blocks(path: Path) -> list[tuple[str, str]]:
+    """The page's fenced blocks as (language, text), in order."""
+    return [(m.group(1), m.group(2)) for m in FENCE.finditer(path.read_text("utf-8"))]
+
+
+def commands(text: str) -> list[str]:
+    out = []
+    for line in text.splitlines():
+        line = re.split(r"\s+#\s", line, maxsplit=1)[0].strip()
+        if line.startswith("regensus "):
+            out.append(line)
+    return out
+
+
+def test_the_pages_have_code():
+    found = {p.name: [lang for lang, _ in blocks(p)] for p in PAGES}
+    assert "python" in found["README.md"] and "console" in found["README.md"]
+    total = sum(len(commands(t)) for p in PAGES for lang, t in blocks(p) if lang == "console")
+    assert total > 60, total
+    for p in PAGES:  # a block in another language would go unrun
+        assert set(found[p.name]) <= {"python", "console", "text", "toml"}, (p, found[p.name])
+
+
+@contextlib.contextmanager
+def _inside(folder: Path):
+    here = os.getcwd()
+    os.chdir(folder)
+    try:
+        yield
+    finally:
+        os.chdir(here)
+
+
+def _run(line: str, folder: Path) -> str | None:
+    args = shlex.split(line)[1:]
+    target = None
+    if ">" in args:
+        i = args.index(">")
+        args, target = args[:i], args[i + 1]
+    if args[0] == "reproduce":
+        from regensus.cli import build_parser
+
+        build_parser().parse_args(args)  # the study itself runs in test_reproduce
+        return None
+    status, out, err = _in_process(args, cwd=folder)
+    if status != 0:
+        return f"{line}\n  -> exit {status}: {(err.strip().splitlines() or [''])[-1]}"
+    if target is not None:
+        (folder / target).write_text(out)
+    return None
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_every_block_of_the_page_runs(page, tmp_path):
+    (tmp_path / "examples").symlink_to(ROOT / "examples")
+    namespace: dict = {"__name__": "__docs__"}
+    failures = []
+    for lang, text in blocks(page):
+        if lang == "console":
+            failures += [f for f in (_run(line, tmp_path) for line in commands(text)) if f]
+        elif lang == "python":
+            with _inside(tmp_path):
+                exec(compile(text, f"{page.name}:python", "exec"), namespace)  # noqa: S102
+    assert not failures, f"{page.name}: commands failed:\n" + "\n".join(failures)
+    assert not (ROOT / "examples" / "results").exists()
