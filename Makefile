@@ -20,6 +20,7 @@ reproduce: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/lint-imports
 	MPLBACKEND=Agg $(BIN)/python -m pytest -q -n 2
 	$(MAKE) docs
 
@@ -33,6 +34,7 @@ bench: $(STAMP)
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/lint-imports
 
 clean:
 	rm -rf $(VENV) results build src/*.egg-info docs/_build docs/api docs/_generated docs/auto_examples

@@ -59,7 +59,7 @@ def test_closed_form_matches_complex_solution(paper):
     np.testing.assert_allclose(r.stroke_peak, np.abs(x1), rtol=1e-12)
     np.testing.assert_allclose(r.body_acc_peak, w**2 * np.abs(z[:, 0]), rtol=1e-12)
     np.testing.assert_allclose(r.tire_load_peak, paper.k_t * np.abs(z[:, 1] - 0.015), rtol=1e-12)
-    zs, zt = r.X[..., 0], r.X[..., 1]
+    zs = r.X[..., 0]
     np.testing.assert_allclose(zs, z[:, 0], rtol=1e-12)
 
 

@@ -274,7 +274,7 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--freq", "1", "--vars", "c_s,R_L", "--bounds", "R_L=-1:5"], "need 0 <= LO < HI"),
     (["--freq", "0"], "0 Hz"),
     (["--freq", "1", "--form", "guess"], "--form: invalid choice: 'guess' (choose from 'ratio'"),
-    (["--freq", "1", "--method", "ga"], "--method: invalid choice: 'ga' (choose from 'pso', 'exact')"),
+    (["--freq", "1", "--method", "ga"], "--method: invalid choice: 'ga' (choose"),
     (["--freq", "1", "--weights-preset", "5hz"], "invalid choice: '5hz' (choose from '1hz'"),
     (["--freq", "1", "--weights-preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
     (["--schedule", "0.5:15:0"], "count 0 is outside the allowed range 1.."),

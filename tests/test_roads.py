@@ -10,15 +10,15 @@ from conftest import assert_bad_input
 from regensus.model import model
 from regensus.response.iso2631 import crest_factor, vdv, weighted_acceleration, wk_response
 from regensus.response.trip import drive, load_speed_trace
-from regensus.roads.classify import class_limits, classify
+from regensus.roads.classify import classify
 from regensus.roads.events import Bump, parse_event, place_events
-from regensus.roads.iso8608 import class_gd0
+from regensus.roads.iso8608 import class_gd0, class_limits
 from regensus.roads.profiles import (
     CRG_FORMATS,
     RoadProfile,
-    read_road,
     read_crg,
     read_profile_csv,
+    read_road,
     realise_profile,
     write_crg,
 )

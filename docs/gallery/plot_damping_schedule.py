@@ -10,7 +10,6 @@ along it.
 import numpy as np
 
 import regensus
-from regensus.design.optimize import damping_schedule
 
-schedule = damping_schedule(regensus.preset("paper"), np.linspace(0.5, 15, 60))
+schedule = regensus.schedule("quarter", np.linspace(0.5, 15, 60), weights="1hz")
 fig = schedule.plot()

@@ -9,8 +9,6 @@ across the excitation frequency, for four hydraulic dampers of the paper's quart
 import numpy as np
 
 import regensus
-from regensus.response.harmonic import sweep
 
-grid = sweep(regensus.preset("paper"), np.linspace(0.5, 15, 300),
-             c_s=[200.0, 400.0, 1000.0, 2000.0])
+grid = regensus.sweep("quarter", np.linspace(0.5, 15, 300), c_s=[200.0, 400.0, 1000.0, 2000.0])
 fig = grid.plot()

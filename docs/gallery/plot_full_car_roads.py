@@ -10,14 +10,14 @@ isotropic road.
 import numpy as np
 from matplotlib.figure import Figure
 
-from regensus.model import model, random_road_general
+import regensus
 
-car = model("full")
+car = regensus.model("full")
 speeds = np.linspace(5, 35, 7)
 fig = Figure(figsize=(6.4, 4.2))
 ax = fig.subplots()
 for road_class in "ABCD":
-    power = [random_road_general(car, road_class, speed=v, lines=2000).p_motor for v in speeds]
+    power = regensus.random_road(car, road_class, speed=speeds, lines=2000).p_out
     ax.plot(3.6 * speeds, power, "o-", label=f"class {road_class}")
 ax.set_yscale("log")
 ax.set_xlabel("speed [km/h]")

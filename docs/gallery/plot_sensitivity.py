@@ -9,12 +9,11 @@ Table 1, and the exact elasticities of ``eta`` to all ten parameters.
 import numpy as np
 
 import regensus
-from regensus.design import sensitivity
 
 p = regensus.preset("paper")
 f = np.linspace(0.5, 15, 300)
-fig = sensitivity.one_at_a_time(p, f).plot()
+fig = regensus.one_at_a_time(p, f).plot()
 
 # %%
 # The exact elasticities ``(p / eta) d eta / dp`` by the complex-step derivative:
-fig_local = sensitivity.local_elasticities(p, f).plot()
+fig_local = regensus.elasticities(p, f).plot()

@@ -21,6 +21,7 @@ from .design.optimize import optimize, schedule
 from .design.pareto import pareto_front
 from .design.sensitivity import elasticities, one_at_a_time, sobol
 from .io.errors import ExtrapolationWarning, RegensusInputError
+from .io.version import __version__ as __version__  # pyproject.toml's, installed
 from .model.params import FIELDS, Params, load, preset, preset_names
 from .model.tire import TireFit, fit_tire_damping, tire_damping
 from .model.vehicles import VehicleModel, as_model, load_model, model, model_names
@@ -34,13 +35,6 @@ from .response.timedomain import Simulation, simulate
 from .response.trip import drive
 from .roads.classify import classify
 from .roads.profiles import read_road
-
-try:  # one home for the version: pyproject.toml, read from the installed metadata
-    from importlib.metadata import PackageNotFoundError, version
-
-    __version__ = version("regensus")
-except PackageNotFoundError:  # pragma: no cover - run from a source tree without installing
-    __version__ = "0+unknown"
 
 
 def explore(spec, store, **options):

@@ -77,7 +77,7 @@ EXAMPLES = {
 def build_parser() -> Parser:
     parser = Parser(prog="regensus", description="Analyse and optimise hybrid energy-"
                     "regenerative suspensions (see README.md). SI units throughout.")
-    from .. import __version__
+    from ..io.version import __version__
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -15,6 +15,7 @@ from ..io.limits import (
     TIME_STEP,
     check_budget,
 )
+from ..io.version import __version__
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -235,7 +236,7 @@ def _cmd_bench(args):
 
         syn = synthetic_measurements(res, args.seed, args.noise)
         write_csv(args.synthetic, rows_to_columns(syn), notes=[
-            f"SYNTHETIC data made by regensus {__import__('regensus').__version__}: the "
+            f"SYNTHETIC data made by regensus {__version__}: the "
             f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
             "measurement"], meta={"synthetic": True, "seed": args.seed, "noise": args.noise})
     f = res.findings()

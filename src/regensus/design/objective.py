@@ -33,10 +33,11 @@ from ..io.errors import RegensusInputError
 from ..io.limits import AMPLITUDE, MAX_OPTIMIZE_FREQUENCIES, check_budget, check_range
 from ..model import quarter
 from ..model.closed_form import SQRT2, closed_form
+from ..model.fields import unit_of
 from ..model.motor import c_eq, electric_share, load_share
 from ..model.solve import static_wheel_load
 from ..model.tire import check_frequency
-from ..model.vehicles import as_model, field_of
+from ..model.vehicles import as_model
 
 __all__ = ["Objective", "Constraints", "Excitation", "excitation", "WEIGHT_PRESETS",
            "weights_for", "check_weights", "check_bounds", "default_bounds", "FORMS"]
@@ -226,7 +227,7 @@ def check_bounds(bounds, name="c_s"):
     -------
     low, high : float
     """
-    unit = _unit(name)
+    unit = unit_of(name)
     try:
         lo, hi = (float(b) for b in bounds)
     except (TypeError, ValueError):
@@ -238,17 +239,6 @@ def check_bounds(bounds, name="c_s"):
         need = "0 <= LO < HI" if zero_ok else "0 < LO < HI"
         raise RegensusInputError(f"bounds of {name} {lo:g}:{hi:g} {unit}: need {need}")
     return lo, hi
-
-
-def _unit(name: str) -> str:
-    try:
-        return field_of(name.split(".")[0]).unit
-    except KeyError:
-        base = name.rsplit("_", 1)[0]
-        try:
-            return field_of(base).unit
-        except KeyError:
-            return "SI"
 
 
 def _base_value(model, name) -> float:

@@ -23,7 +23,15 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from .objective import Constraints, Objective, check_bounds, default_bounds, excitation
+from ..model.fields import unit_of
+from .objective import (
+    Constraints,
+    Objective,
+    check_bounds,
+    check_weights,
+    default_bounds,
+    excitation,
+)
 
 __all__ = [
     "optimize",
@@ -104,7 +112,7 @@ class OptimizationResult(Labelled):
 
         vs = list(self.variables)
         coords = {"variable": var(("variable",), vs),
-                  "unit": var(("variable",), [_unit_of(v) for v in vs])}
+                  "unit": var(("variable",), [unit_of(v) for v in vs])}
         exact = self.x_exact if self.x_exact is not None else [np.nan] * len(vs)
         variables = {
             "x_opt": var(("variable",), self.x_opt, "unit column", "optimum found"),
@@ -135,7 +143,7 @@ class OptimizationResult(Labelled):
             "constraints": self.constraints})
 
     def headline(self) -> dict:
-        out = {v: (x, _unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
+        out = {v: (x, unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
         out.update(eta=(self.eta, "1"), body_acc_rms=(self.body_acc_rms, "m/s^2"),
                    tire_load_rms=(self.tire_load_rms, "N"), feasible=(self.feasible, ""),
                    method=(self.method, ""))
@@ -508,7 +516,7 @@ class Schedule(Labelled):
         from ..io.labelled import dataset, var
 
         d = ("frequency",)
-        unit = _unit_of(self.variable)
+        unit = unit_of(self.variable)
         axis = {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
                 "amplitude": var(d, self.amplitude, "m", "road amplitude Z")}
         if self.over != "frequency":
@@ -532,7 +540,7 @@ class Schedule(Labelled):
     def headline(self) -> dict:
         unit = {"frequency": "Hz", "speed": "m/s"}.get(self.over, "")
         return {"variable": (self.variable, ""),
-                "x_opt": (np.asarray(self.x_opt), _unit_of(self.variable)),
+                "x_opt": (np.asarray(self.x_opt), unit_of(self.variable)),
                 self.over: (np.asarray(self.values) if self.over != "road_class"
                             else "".join(self.values), unit),
                 "feasible": (f"{int(np.sum(self.feasible))} of {self.feasible.size}", "")}
@@ -556,19 +564,12 @@ class Schedule(Labelled):
         head = ({"frequency [Hz]": self.frequency, "amplitude [m]": self.amplitude}
                 if self.over == "frequency" else
                 {f"{self.over} [{'m/s' if self.over == 'speed' else ''}]": self.values})
-        return {**head, f"{self.variable}_opt [{_unit_of(self.variable)}]": self.x_opt,
+        return {**head, f"{self.variable}_opt [{unit_of(self.variable)}]": self.x_opt,
                 "eta [1]": self.eta,
                 "body_acc_rms [m/s^2]": self.body_acc_rms,
                 "tire_load_rms [N]": self.tire_load_rms,
                 "feasible": self.feasible.astype(int), "at_bound": self.at_bound.astype(int),
                 "lift_off": self.lift_off.astype(int), "objective [1]": self.objective}
-
-
-def _unit_of(variable: str) -> str:
-    """Unit of a design variable (a parameter's, or its shorthand's)."""
-    from .objective import _unit
-
-    return _unit(variable)
 
 
 def protocol_amplitude(frequency):
@@ -640,10 +641,11 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     """
     from ..io.limits import MAX_SCHEDULE_FREQUENCIES, check_budget
     from ..model.vehicles import as_model
-    from ..roads.iso8608 import class_gd0
+    from ..roads.iso8608 import check_speed, class_gd0
 
     m = as_model(model)
-    speeds = None if speed is None else np.atleast_1d(np.asarray(speed, float)).ravel()
+    weights = check_weights(weights)
+    speeds = None if speed is None else np.atleast_1d(check_speed(speed)).ravel()
     if isinstance(excite, str) or (isinstance(excite, (list, tuple)) and excite
                                    and all(isinstance(c, str) for c in excite)):
         classes = [excite] if isinstance(excite, str) else list(excite)

@@ -54,12 +54,12 @@ class ParetoFront(Labelled):
         xarray.Dataset
         """
         from ..io.labelled import dataset, var
-        from .optimize import _unit_of
+        from ..model.fields import unit_of
 
         d = ("design",)
         coords = {"design": var(d, np.arange(self.eta.size))}
         for i, v in enumerate(self.variables):
-            coords[v] = var(d, self.x[:, i], _unit_of(v), f"design variable {v}")
+            coords[v] = var(d, self.x[:, i], unit_of(v), f"design variable {v}")
         return dataset({
             "eta": var(d, self.eta, "1", "energy efficiency"),
             "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
@@ -92,9 +92,9 @@ class ParetoFront(Labelled):
                 "seed": self.seed, "candidates": self.candidates, "size": int(self.eta.size)}
 
     def columns(self) -> dict:
-        from .optimize import _unit_of
+        from ..model.fields import unit_of
 
-        units = {v: _unit_of(v) for v in self.variables}
+        units = {v: unit_of(v) for v in self.variables}
         cols = {f"{v} [{units[v]}]": self.x[:, i] for i, v in enumerate(self.variables)}
         cols.update({"eta [1]": self.eta, "body_acc_rms [m/s^2]": self.body_acc_rms,
                      "tire_load_rms [N]": self.tire_load_rms})

@@ -262,7 +262,7 @@ def csv_metadata(path: str | os.PathLike, names: Sequence[str], notes: Sequence[
     """The sidecar document of a CSV: its columns, their units (from the ``name [unit]``
     headers), notes, the regensus version and what the caller adds (``meta``: parameters,
     model, seed, ...)."""
-    from .. import __version__
+    from .version import __version__
 
     units = {}
     for n in names:

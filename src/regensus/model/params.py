@@ -20,7 +20,7 @@ import tomli_w
 
 from ..io.errors import RegensusInputError
 from ..io.fileio import write_text
-from ..io.limits import FREQUENCY, as_float_array
+from .fields import FIELD_BY_NAME, FIELDS, NAMES, Field, G, check_field
 
 __all__ = [
     "Params",
@@ -35,86 +35,9 @@ __all__ = [
 
 
 
-@dataclass(frozen=True)
-class Field:
-    """What one parameter means, its unit and which values are allowed."""
-
-    name: str
-    unit: str
-    description: str
-    rule: str  # "positive", "nonnegative" or "finite"
-    #: the documented physical range [unit]; with rule "positive" the low end is excluded
-    bounds: tuple = (0.0, 1e9)
-
-
-#: The glossary of parameters, in the order they are stored and printed.
-FIELDS: tuple[Field, ...] = (
-    Field("m_s", "kg", "Sprung mass", "positive", (1e-3, 1e6)),
-    Field("m_t", "kg", "Unsprung mass (wheel and axle)", "positive", (1e-3, 1e6)),
-    Field("k_s", "N/m", "Suspension spring stiffness", "positive", (1e-3, 1e10)),
-    Field("k_t", "N/m", "Tire stiffness", "positive", (1e-3, 1e10)),
-    Field("c_s", "N·s/m", "Hydraulic damper damping coefficient", "nonnegative", (0.0, 1e7)),
-    Field("k_e", "V·s/m", "Linear motor back-EMF coefficient", "nonnegative", (0.0, 1e4)),
-    Field("k_f", "N/A", "Linear motor thrust coefficient", "nonnegative", (0.0, 1e4)),
-    Field("R_m", "Ω", "Motor coil (internal) resistance", "positive", (1e-6, 1e6)),
-    Field("R_L", "Ω", "External load resistance on the coil (0: coil closed on itself)",
-          "nonnegative", (0.0, 1e15)),
-    Field("alpha", "N·s/m·Hz^-beta", "Tire damping law coefficient, c_t = alpha f^beta",
-          "nonnegative", (0.0, 1e7)),
-    Field("beta", "1", "Tire damping law exponent, c_t = alpha f^beta", "finite", (-3.0, 3.0)),
-    Field("f_min", "Hz", "Lower edge of the band where the tire law was fitted", "positive",
-          FREQUENCY),
-    Field("f_max", "Hz", "Upper edge of the band where the tire law was fitted", "positive",
-          FREQUENCY),
-)
-FIELD_BY_NAME = {f.name: f for f in FIELDS}
-#: standard gravity [m/s^2] (the static wheel load is (m_s + m_t) G)
-G = 9.80665
-NAMES = tuple(f.name for f in FIELDS)
-_RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "finite": "finite"}
-
-
 def _check(name: str, value: Any) -> Any:
     """Validate one parameter value (scalar or array); return it as float or float array."""
     return check_field(FIELD_BY_NAME[name], value)
-
-
-def check_field(field: Field, value: Any) -> Any:
-    """Validate ``value`` (scalar or array) against ``field``'s rule and documented range;
-    return it as a float or a float array."""
-    name = field.name
-    try:
-        arr = as_float_array(value, name, field.unit)
-    except RegensusInputError:
-        shown = repr(value)
-        shown = shown if len(shown) <= 40 else shown[:30] + f"... ({len(shown)} characters)"
-        raise RegensusInputError(
-            f"{name} = {shown} [{field.unit}] is not a number; "
-            f"{name} must be {_RULE_TEXT[field.rule]}"
-        ) from None
-    if arr.size == 0:
-        raise RegensusInputError(f"{name} = [] [{field.unit}]: an empty array; give a value or "
-                                 "an array of values")
-    bad = ~np.isfinite(arr)
-    if field.rule == "positive":
-        bad |= ~(arr > 0)
-    elif field.rule == "nonnegative":
-        bad |= ~(arr >= 0)
-    if np.any(bad):
-        first = arr[bad].ravel()[0] if arr.ndim else float(arr)
-        raise RegensusInputError(
-            f"{name} = {first:g} [{field.unit}] is not allowed: {field.description.lower()} "
-            f"must be {_RULE_TEXT[field.rule]}"
-        )
-    lo, hi = field.bounds
-    out = (arr < lo) | (arr > hi)
-    if np.any(out):
-        first = arr[out].ravel()[0] if arr.ndim else float(arr)
-        raise RegensusInputError(
-            f"{name} = {first:g} [{field.unit}] is outside the allowed range "
-            f"[{lo:g}, {hi:g}] {field.unit} of the {field.description.lower()}"
-        )
-    return float(arr) if arr.ndim == 0 else arr
 
 
 @dataclass(frozen=True)

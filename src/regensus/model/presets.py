@@ -151,7 +151,7 @@ def _parse(doc, where: str, keys, model_required: bool = True) -> dict:
 def _unit(key: str) -> str:
     """The SI unit of a parameter, for a message (``SI`` for a key no model has: that key's
     own error, naming the valid ones, follows)."""
-    from .vehicles import field_of
+    from .fields import field_of
 
     try:
         return field_of(key).unit

@@ -400,7 +400,7 @@ def static_wheel_load(model: VehicleModel, tire):
     .. [1] T. D. Gillespie, Fundamentals of Vehicle Dynamics, SAE (1992), ch. 2 (static
        loads on the axles).
     """
-    from .params import G
+    from .fields import G
 
     if isinstance(tire, str):
         tire = next(e for e in model.tires() if e.name == tire)

@@ -91,7 +91,6 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
        Systems, Pearson: the state space of second-order systems.
     """
     from ..io.limits import check_inductance
-
     from .vehicles import as_model
 
     model = as_model(model)

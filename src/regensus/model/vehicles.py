@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from .params import FIELD_BY_NAME, Field, check_field
+from .fields import check_field, field_of
 from .presets import CORNER_KEYS, TIRE_LAW
 
 __all__ = [
@@ -40,58 +40,8 @@ __all__ = [
     "as_model",
     "load_model",
     "model_names",
-    "field_of",
     "MODELS",
 ]
-
-
-#: parameters of the vehicle models that the quarter car does not have
-EXTRA_FIELDS = {f.name: f for f in (
-    Field("I_pitch", "kg·m^2", "Body pitch moment of inertia", "positive", (1e-3, 1e7)),
-    Field("I_roll", "kg·m^2", "Body roll moment of inertia", "positive", (1e-3, 1e7)),
-    Field("a", "m", "Distance from the centre of mass to the front axle", "positive",
-          (1e-3, 20.0)),
-    Field("b", "m", "Distance from the centre of mass to the rear axle", "positive",
-          (1e-3, 20.0)),
-    Field("track_front", "m", "Front track width", "positive", (1e-2, 10.0)),
-    Field("track_rear", "m", "Rear track width", "positive", (1e-2, 10.0)),
-    Field("m_seat", "kg", "Seat and occupant mass", "positive", (1e-3, 1e4)),
-    Field("k_seat", "N/m", "Seat cushion stiffness", "positive", (1e-3, 1e10)),
-    Field("c_seat", "N·s/m", "Seat cushion damping", "nonnegative", (0.0, 1e7)),
-    Field("x_seat", "m", "Seat position ahead of the centre of mass (behind: negative)",
-          "finite", (-10.0, 10.0)),
-)}
-
-
-def field_of(name: str) -> Field:
-    """The glossary entry of a model parameter: its own, or that of its base name (``c_s`` for
-    ``c_s_front`` or ``c_s_fl``).
-
-    Parameters
-    ----------
-    name : str
-        A parameter of a vehicle model.
-
-    Returns
-    -------
-    regensus.model.params.Field
-        Its unit, description and allowed range.
-    """
-    if name in EXTRA_FIELDS:
-        return EXTRA_FIELDS[name]
-    base = name
-    for suffix in ("_front", "_rear", "_fl", "_fr", "_rl", "_rr"):
-        if name.endswith(suffix):
-            base = name[: -len(suffix)]
-            break
-    f = FIELD_BY_NAME.get(base)
-    if f is None:
-        raise KeyError(name)
-    where = name[len(base) + 1:] if base != name else ""
-    corner = {"front": "front", "rear": "rear", "fl": "front left", "fr": "front right",
-              "rl": "rear left", "rr": "rear right"}.get(where, "")
-    desc = f.description + (f", {corner}" if corner else "")
-    return Field(name, f.unit, desc, f.rule, f.bounds)
 
 
 @dataclass(frozen=True)

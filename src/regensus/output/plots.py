@@ -161,7 +161,7 @@ def oat_figure(oat, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from ..model.vehicles import field_of
+    from ..model.fields import field_of
 
     names = list(oat.levels)
     if ax is not None:
@@ -305,9 +305,9 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
     if variable == "c_s":
         ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
     else:
-        from ..design.optimize import _unit_of
+        from ..model.fields import unit_of
 
-        ax.set_xlabel(f"{variable} [{_unit_of(variable)}]")
+        ax.set_xlabel(f"{variable} [{unit_of(variable)}]")
     ax.set_ylabel(r"energy efficiency $\eta$ [%]", color="C0")
     ax2 = ax.twinx()
     ax2.plot(c_s, metric, color="C1", lw=2, label=metric_label)
@@ -380,7 +380,7 @@ def schedule_figure(schedule, ax=None):
     lo, hi = schedule.bounds
     ax.axhline(lo, color="C3", ls="--", lw=1, label=f"lower bound {lo:g} N·s/m")
     ax.legend(fontsize=8)
-    from ..model.vehicles import field_of
+    from ..model.fields import field_of
 
     ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]" if schedule.variable == "c_s"
                   else f"optimal {schedule.variable} [{field_of(schedule.variable).unit}]")
@@ -761,8 +761,7 @@ def classification_figure(result, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from ..roads.classify import class_limits
-    from ..roads.iso8608 import N0
+    from ..roads.iso8608 import N0, class_limits
 
     fig, axes = _axes(ax, figsize=(7.2, 5.0))
     ax = axes[0, 0]

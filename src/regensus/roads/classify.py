@@ -15,7 +15,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from .iso8608 import CLASSES, N0, class_gd0
+from .iso8608 import N0, class_limits
 
 __all__ = [
     "ISO_BAND",
@@ -24,34 +24,12 @@ __all__ = [
     "spatial_psd",
     "band_average",
     "class_of",
-    "class_limits",
 ]
 
 #: the spatial band of ISO 8608's classification [cycles/m]
 ISO_BAND = (0.011, 2.83)
 #: bands per octave of each smoothing
 SMOOTHING = {"octave": 1, "third-octave": 3, "none": 0}
-
-
-def class_limits() -> dict:
-    """The ``G_d(n0)`` band of each ISO 8608 class [m^3].
-
-    Returns
-    -------
-    dict
-        Class letter -> ``(lower, upper)``: each class spans a factor of 4 around its
-        geometric mean (A from 0, H without an upper limit).
-
-    References
-    ----------
-    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of
-       measured data, Table 1.
-    """
-    out = {}
-    for c in CLASSES:
-        g = class_gd0(c)
-        out[c] = (0.0 if c == "A" else g / 2, np.inf if c == "H" else g * 2)
-    return out
 
 
 def class_of(gd0: float) -> str:

@@ -19,6 +19,7 @@ from ..io.limits import FREQUENCY, SPEED, check_range
 __all__ = [
     "N0",
     "CLASSES",
+    "class_limits",
     "DEFAULT_BAND",
     "class_gd0",
     "check_speed",
@@ -58,6 +59,27 @@ def class_gd0(road_class: str) -> float:
     except KeyError:
         raise RegensusInputError(
             f"road class {road_class!r} is not an ISO 8608 class; use one of A-H") from None
+
+
+def class_limits() -> dict:
+    """The ``G_d(n0)`` band of each ISO 8608 class [m^3].
+
+    Returns
+    -------
+    dict
+        Class letter -> ``(lower, upper)``: each class spans a factor of 4 around its
+        geometric mean (A from 0, H without an upper limit).
+
+    References
+    ----------
+    .. [1] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of
+       measured data, Table 1.
+    """
+    out = {}
+    for c in CLASSES:
+        g = class_gd0(c)
+        out[c] = (0.0 if c == "A" else g / 2, np.inf if c == "H" else g * 2)
+    return out
 
 
 def check_speed(speed) -> np.ndarray:

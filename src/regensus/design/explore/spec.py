@@ -154,7 +154,7 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     """
     from ...io.limits import SEED, check_count
     from ...model import model_names
-    from ...model.vehicles import field_of
+    from ...model.fields import field_of
     from .analyses import ANALYSES, check_settings
 
     if not isinstance(doc, dict):

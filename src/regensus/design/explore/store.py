@@ -72,9 +72,9 @@ def _quiet():
 
 
 def _template(spec, points, chunk):
-    from ... import __version__
     from ...io.labelled import dataset, var
-    from ...model.vehicles import field_of
+    from ...io.version import __version__
+    from ...model.fields import field_of
     from .analyses import ANALYSES
 
     analysis = ANALYSES[spec.analysis]

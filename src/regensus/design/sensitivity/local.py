@@ -18,7 +18,8 @@ from ...io.errors import RegensusInputError
 from ...io.labelled import Labelled
 from ...model import quarter
 from ...model.closed_form import SQRT2
-from ...model.vehicles import VehicleModel, as_model, field_of
+from ...model.fields import field_of
+from ...model.vehicles import VehicleModel, as_model
 from .oat import check_parameters, default_frequency
 
 __all__ = ["LocalSensitivity", "elasticities", "default_local_parameters", "OUTPUTS",

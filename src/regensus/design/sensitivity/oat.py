@@ -11,8 +11,9 @@ import numpy as np
 from ...io.errors import RegensusInputError
 from ...io.labelled import Labelled
 from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budget
+from ...model.fields import field_of
 from ...model.tire import check_frequency
-from ...model.vehicles import VehicleModel, as_model, field_of
+from ...model.vehicles import VehicleModel, as_model
 
 __all__ = ["OATResult", "one_at_a_time", "default_parameters", "FIG3_PARAMETERS"]
 

@@ -18,8 +18,8 @@ from ...io.limits import (
     check_seed,
     toml_numbers,
 )
-from ...model.params import check_field
-from ...model.vehicles import as_model, field_of
+from ...model.fields import check_field, field_of
+from ...model.vehicles import as_model
 from .oat import check_parameters, default_frequency, default_parameters
 
 __all__ = ["SobolResult", "sobol", "default_ranges", "check_ranges", "load_ranges",
