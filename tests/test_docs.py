@@ -1,6 +1,6 @@
 """The README and the guide cannot rot: every command and every Python block in them runs.
 
-Each page's ``console`` and ``python`` blocks run in the page's order in one empty folder
+Each page's ``bash`` and ``python`` blocks run in the page's order in one empty folder
 beside ``examples/`` (a link to the repository's): every ``regensus`` line through ``main(argv)``
 in-process (``> FILE`` writes its output there), every Python block in one namespace per page.
 ``regensus reproduce`` is parsed, not run: ``tests/test_reproduce.py`` runs the study through
@@ -40,11 +40,11 @@ def commands(text: str) -> list[str]:
 
 def test_the_pages_have_code():
     found = {p.name: [lang for lang, _ in blocks(p)] for p in PAGES}
-    assert "python" in found["README.md"] and "console" in found["README.md"]
-    total = sum(len(commands(t)) for p in PAGES for lang, t in blocks(p) if lang == "console")
+    assert "python" in found["README.md"] and "bash" in found["README.md"]
+    total = sum(len(commands(t)) for p in PAGES for lang, t in blocks(p) if lang == "bash")
     assert total > 60, total
     for p in PAGES:  # a block in another language would go unrun
-        assert set(found[p.name]) <= {"python", "console", "text", "toml"}, (p, found[p.name])
+        assert set(found[p.name]) <= {"python", "bash", "text", "toml"}, (p, found[p.name])
 
 
 @contextlib.contextmanager
@@ -83,7 +83,7 @@ def test_every_block_of_the_page_runs(page, tmp_path):
     namespace: dict = {"__name__": "__docs__"}
     failures = []
     for lang, text in blocks(page):
-        if lang == "console":
+        if lang == "bash":
             failures += [f for f in (_run(line, tmp_path) for line in commands(text)) if f]
         elif lang == "python":
             with _inside(tmp_path):

@@ -221,10 +221,10 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
                     f"{' (at bound)' if sched.at_bound[i] else ''}"
                     f"{' LIFT-OFF' if sched.lift_off[i] else ''}")
     if sched.at_bound.any():
-        from ..design.optimize import _unit_of
+        from ..model.fields import unit_of
 
         text.append(f"  at a bound at {int(sched.at_bound.sum())} of {len(sched.values)} "
-                    f"points (bounds {sched.bounds[0]:g}:{sched.bounds[1]:g} {_unit_of(v)}): "
+                    f"points (bounds {sched.bounds[0]:g}:{sched.bounds[1]:g} {unit_of(v)}): "
                     "the optimum may lie beyond it")
     if sched.lift_off.any():
         text.append(f"  WARNING: wheel lift-off at {int(sched.lift_off.sum())} of "
@@ -263,9 +263,9 @@ def _optimum_figure(m, excite, res, weights, out, common):
     key = "tire_load_rms" if road else "body_acc_rms"
     limit = res.constraints["tire_load_peak"] if road else res.constraints["body_acc_peak"]
     label = "RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]"
-    from ..design.optimize import _unit_of
+    from ..model.fields import unit_of
 
-    cols = {f"{v} [{_unit_of(v)}]": xs, "eta [1]": mm["eta"],
+    cols = {f"{v} [{unit_of(v)}]": xs, "eta [1]": mm["eta"],
             f"{key} [{'N' if road else 'm/s^2'}]": mm[key]}
     with staged_directory(out) as stage:
         write_csv(stage / "design_curve.csv", cols)
