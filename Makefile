@@ -4,6 +4,10 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
+# Bytecode caches are written even where the shell asks not to: the test run starts a dozen
+# Python processes, and pytest's rewritten test modules are cached the same way.
+unexport PYTHONDONTWRITEBYTECODE
+
 .PHONY: reproduce test bench lint clean venv docs
 
 venv: $(STAMP)
@@ -27,7 +31,7 @@ test: $(STAMP)
 # the documentation site, warnings as errors (part of make test)
 docs: $(STAMP)
 	rm -rf docs/api  # autosummary's pages, regenerated: none left from a module since moved
-	MPLBACKEND=Agg $(BIN)/sphinx-build -W --keep-going -q -b html docs docs/_build/html
+	MPLBACKEND=Agg $(BIN)/sphinx-build -j 2 -W --keep-going -q -b html docs docs/_build/html
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
