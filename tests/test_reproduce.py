@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import regensus
+from conftest import _in_process
 from regensus.design.objective import WEIGHT_PRESETS
 from regensus.design.optimize import optimize
 from regensus.output import reproduce as rep
@@ -13,9 +14,11 @@ from regensus.output import reproduce as rep
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
+    """The study as a user runs it: ``regensus reproduce`` (in-process), its JSON summary."""
     out = tmp_path_factory.mktemp("repro") / "results"
-    summary = rep.reproduce(out, seed=3, quiet=True)
-    return out, summary
+    status, stdout, err = _in_process(["reproduce", "--out", str(out), "--seed", "3", "--json"])
+    assert status == 0, err
+    return out, json.loads(stdout)
 
 
 def test_every_csv_reads_with_plain_pandas_and_has_a_sidecar(run):
@@ -171,3 +174,21 @@ def test_refuses_to_replace_a_folder_that_is_not_ours(run_cli, tmp_path):
     (mine / "chapter1.tex").write_text("precious")
     assert_bad_input(*run_cli("reproduce", "--out", mine), "not a regensus results folder")
     assert (mine / "chapter1.tex").read_text() == "precious"
+
+
+def test_the_study_page_shows_this_runs_numbers(run):
+    """docs/guide/study.md's headline table: each row's 'paper' and 'ours' are the summary's,
+    to the digits the page shows (half a unit of the last digit)."""
+    import re
+    from pathlib import Path
+
+    _, summary = run
+    page = Path(__file__).resolve().parents[1] / "docs" / "guide" / "study.md"
+    rows = re.findall(r"^\| `(\w+)` \| .* \| ([-\d.]+) \| ([-\d.]+) \|$", page.read_text("utf-8"),
+                      re.M)
+    assert len(rows) >= 7
+    for key, paper, ours in rows:
+        entry = summary["headline"][key]
+        for shown, value in ((paper, entry["paper"]), (ours, entry["computed"])):
+            digits = len(shown.split(".")[1]) if "." in shown else 0
+            assert abs(float(shown) - value) <= 0.5 * 10.0 ** -digits * (1 + 1e-9), (key, shown)
