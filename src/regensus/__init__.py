@@ -16,25 +16,49 @@ the general solve. The package is built in floors, each importing only from thos
 ``io``, ``model`` and ``roads``, ``response``, ``design``, ``output``, ``cli``.
 """
 
-from .design.objective import Constraints
-from .design.optimize import optimize, schedule
-from .design.pareto import pareto_front
-from .design.sensitivity import elasticities, one_at_a_time, sobol
 from .io.errors import ExtrapolationWarning, RegensusInputError
 from .io.version import __version__ as __version__  # pyproject.toml's, installed
-from .model.params import FIELDS, Params, load, preset, preset_names
-from .model.tire import TireFit, fit_tire_damping, tire_damping
+
+# ``regensus.model`` is the function (the subpackage stays ``regensus.model`` to the importer):
+# bound here, after the subpackage has loaded, so that no later import rebinds it
 from .model.vehicles import VehicleModel, as_model, load_model, model, model_names
-from .response.bench import Protocol, bench
-from .response.harmonic import HarmonicResponse, harmonic, sweep
-from .response.harvester import Supercap
-from .response.measured import compare
-from .response.random_road import RandomRoadResponse, random_road
-from .response.route import load_route, route
-from .response.timedomain import Simulation, simulate
-from .response.trip import drive
-from .roads.classify import classify
-from .roads.profiles import read_road
+
+#: the public names and the module each comes from, imported on first use (``import regensus``
+#: stays light: SciPy's integrators and optimisers load with the verb that needs them)
+_HOMES = {
+    ".design.objective": ("Constraints",),
+    ".design.optimize": ("optimize", "schedule"),
+    ".design.pareto": ("pareto_front",),
+    ".design.sensitivity": ("elasticities", "one_at_a_time", "sobol"),
+    ".model.params": ("FIELDS", "Params", "load", "preset", "preset_names"),
+    ".model.tire": ("TireFit", "fit_tire_damping", "tire_damping"),
+    ".response.bench": ("Protocol", "bench"),
+    ".response.harmonic": ("HarmonicResponse", "harmonic", "sweep"),
+    ".response.harvester": ("Supercap",),
+    ".response.measured": ("compare",),
+    ".response.random_road": ("RandomRoadResponse", "random_road"),
+    ".response.route": ("load_route", "route"),
+    ".response.timedomain": ("Simulation", "simulate"),
+    ".response.trip": ("drive",),
+    ".roads.classify": ("classify",),
+    ".roads.profiles": ("read_road",),
+}
+_HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
+
+
+def __getattr__(name: str):
+    module = _HOME_OF.get(name)
+    if module is None:
+        raise AttributeError(f"module 'regensus' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value  # the next lookup is a plain attribute
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_HOME_OF))
 
 
 def explore(spec, store, **options):

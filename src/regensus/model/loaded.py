@@ -30,6 +30,15 @@ from .vehicles import VehicleModel
 __all__ = ["LoadedMechanics", "loaded_mechanics"]
 
 
+def _apply(A, x):
+    """``A x`` per case: ``A`` (cases, m, k) on ``x`` (cases or 1, ..., k), giving
+    (cases, ..., m); a matrix product over the samples (the ``einsum`` it replaces is several
+    times slower on long records)."""
+    lead, k = x.shape[1:-1], x.shape[-1]
+    out = np.matmul(x.reshape(x.shape[0], -1, k), np.swapaxes(A, -1, -2))
+    return out.reshape(out.shape[:1] + lead + out.shape[-1:])
+
+
 @dataclass(frozen=True)
 class LoadedMechanics:
     """The batched equations of motion of a model whose motors are force sources.
@@ -88,7 +97,7 @@ class LoadedMechanics:
 
     def stroke_velocity(self, qd):
         """Each motor's relative velocity ``v = G_m q'`` (cases, ..., n_motor) [m/s]."""
-        return np.einsum("cmn,c...n->c...m", self.G_m, qd)
+        return _apply(self.G_m, qd)
 
     @cached_property
     def _drive(self):
@@ -101,7 +110,7 @@ class LoadedMechanics:
         [m/s^2, rad/s^2], with motor forces ``F`` (cases, ..., n_motor) [N] along the
         strokes."""
         x = np.concatenate((q, qd, u, ud, F), axis=-1)
-        return np.einsum("cij,c...j->c...i", self._drive, x)
+        return _apply(self._drive, x)
 
     @cached_property
     def _kernel(self):
@@ -136,11 +145,11 @@ class LoadedMechanics:
 
     def delta(self, q, u):
         """Every element's relative coordinate ``G q - H u`` (cases, n_el) [m]."""
-        return np.einsum("cen,c...n->c...e", self.G, q) - u @ self.H.T
+        return _apply(self.G, q) - u @ self.H.T
 
     def rate(self, qd, ud):
         """Every element's relative velocity ``G q' - H u'`` (cases, n_el) [m/s]."""
-        return np.einsum("cen,c...n->c...e", self.G, qd) - ud @ self.H.T
+        return _apply(self.G, qd) - ud @ self.H.T
 
     @staticmethod
     def _per_sample(a, like):
@@ -162,7 +171,7 @@ class LoadedMechanics:
     def stored(self, q, qd, u):
         """Kinetic plus elastic energy per case [J]."""
         d = self.delta(q, u)
-        return 0.5 * np.einsum("c...i,cij,c...j->c...", qd, self.M, qd) + \
+        return 0.5 * np.sum(_apply(self.M, qd) * qd, axis=-1) + \
             0.5 * np.sum(self._per_sample(self.k, d) * d * d, axis=-1)
 
     def tire_load(self, q, u):

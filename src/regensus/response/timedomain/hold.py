@@ -185,7 +185,7 @@ def hold(model: VehicleModel, t, u, *, ct_frequency: float = 10.0, c_t=None,
     c = np.broadcast_to(c, (len(model.elements),))
     energy, coils = _books(model, Aa, dt, x, u, s, G, H, k, c, MCu, nx, n, n_in, nm, motors)
     delta = q @ G.T - u @ H.T  # (n_t, E)
-    kinetic = 0.5 * np.einsum("ti,ij,tj->t", q_dot, mats["M"], q_dot)
+    kinetic = 0.5 * np.sum((q_dot @ mats["M"]) * q_dot, axis=1)
     stored = kinetic + 0.5 * np.sum(k * delta ** 2, axis=1)
     energy["stored_change"] = float(stored[-1] - stored[0])
     magnetic = 0.0
