@@ -16,19 +16,23 @@ from numpydoc.docscrape import NumpyDocString
 
 #: the modules of the public API, floor by floor
 MODULES = ("model.params", "model.presets", "model.tire", "model.motor", "model.vehicles",
+           "model.catalogue",
            "model.solve", "model.quarter", "model.closed_form", "model.loaded",
            "model.statespace",
            "roads.iso8608", "roads.signals", "roads.profiles", "roads.classify", "roads.events",
-           "response.books", "response.harmonic", "response.random_road", "response.route",
+           "response.books", "response.harmonic", "response.random_road", "response.spectral",
+           "response.route",
            "response.timedomain", "response.timedomain.exact", "response.timedomain.hold",
            "response.timedomain.multisine", "response.timedomain.result",
            "response.timedomain.roads", "response.timedomain.summary", "response.harvester",
            "response.bench", "response.measured", "response.trip", "response.iso2631",
            "design.sensitivity", "design.sensitivity.oat", "design.sensitivity.local",
-           "design.sensitivity.sobol", "design.objective", "design.optimize", "design.pareto",
+           "design.sensitivity.sobol", "design.objective", "design.optimize", "design.schedule",
+           "design.pareto",
            "design.explore", "design.explore.spec", "design.explore.analyses",
            "design.explore.store", "design.explore.runner", "design.explore.summary",
-           "output.verify", "output.reproduce", "output.plots")
+           "output.verify", "output.reproduce", "output.plots", "output.plots.paper",
+           "output.plots.design", "output.plots.vehicle")
 #: modules that implement the model and the analyses: their functions cite their sources
 #: (the paper's equations, ISO 8608, ISO 2631-1, the methods' papers) under References
 REFERENCED = {"model.tire", "model.motor", "model.solve", "model.quarter", "model.closed_form",
@@ -38,6 +42,7 @@ REFERENCED = {"model.tire", "model.motor", "model.solve", "model.quarter", "mode
               "response.timedomain.multisine", "response.harvester", "response.bench",
               "response.trip", "response.iso2631", "design.sensitivity.oat",
               "design.sensitivity.local", "design.sensitivity.sobol", "design.optimize",
+              "design.schedule",
               "design.pareto", "output.verify"}
 
 

@@ -21,13 +21,15 @@ from .io.version import __version__ as __version__  # pyproject.toml's, installe
 
 # ``regensus.model`` is the function (the subpackage stays ``regensus.model`` to the importer):
 # bound here, after the subpackage has loaded, so that no later import rebinds it
-from .model.vehicles import VehicleModel, as_model, load_model, model, model_names
+from .model.catalogue import as_model, load_model, model, model_names
+from .model.vehicles import VehicleModel
 
 #: the public names and the module each comes from, imported on first use (``import regensus``
 #: stays light: SciPy's integrators and optimisers load with the verb that needs them)
 _HOMES = {
     ".design.objective": ("Constraints",),
-    ".design.optimize": ("optimize", "schedule"),
+    ".design.optimize": ("optimize",),
+    ".design.schedule": ("schedule",),
     ".design.pareto": ("pareto_front",),
     ".design.sensitivity": ("elasticities", "one_at_a_time", "sobol"),
     ".model.params": ("FIELDS", "Params", "load", "preset", "preset_names"),

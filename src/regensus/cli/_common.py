@@ -206,9 +206,9 @@ def load_model(args, **options):
     value)`` (``value`` None when not given): giving one of them and a ``--set`` of the same
     key, or the same key twice, is a contradiction and an error.
     """
+    from ..model.catalogue import load_model as read
+    from ..model.catalogue import model
     from ..model.presets import parse_set
-    from ..model.vehicles import load_model as read
-    from ..model.vehicles import model
 
     name, preset = getattr(args, "model", None), getattr(args, "preset", None)
     if getattr(args, "params", None):

@@ -85,7 +85,7 @@ def _cmd_show(args):
 
 def _cmd_save(args):
     from ..io.fileio import write_text
-    from ..model.vehicles import vehicle_file_text
+    from ..model.catalogue import vehicle_file_text
 
     m = _model_of(args)
     out = output_path(args.file, (".toml",))
@@ -95,7 +95,7 @@ def _cmd_save(args):
 
 
 def _cmd_diff(args):
-    from ..model.vehicles import load_model as read
+    from ..model.catalogue import load_model as read
 
     a, b = read(args.first), read(args.second)
     if a.name != b.name:

@@ -174,7 +174,7 @@ def _cmd_optimize(args):
 
 
 def _schedule(args, m, variables, bounds, limits, out, speed):
-    from ..design import optimize as opt
+    from ..design.schedule import schedule
 
     if args.pareto:
         raise RegensusInputError("--pareto takes --freq or --road-class, not a schedule")
@@ -205,7 +205,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
         kw = {"speed": speed}
         over = "class"
     w = _weights(args, None)  # equal weights on the normalised terms unless given
-    sched = opt.schedule(m, excite, variable=v, weights=w, form=args.form,
+    sched = schedule(m, excite, variable=v, weights=w, form=args.form,
                          efficiency=args.efficiency, constraints=limits,
                          bounds=None if bounds is None else bounds[v], lines=args.lines,
                          solver=args.solver, policy=args.tire_policy, **kw)

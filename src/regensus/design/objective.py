@@ -32,12 +32,12 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.limits import AMPLITUDE, MAX_OPTIMIZE_FREQUENCIES, check_budget, check_range
 from ..model import quarter
+from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2, closed_form
 from ..model.fields import unit_of
 from ..model.motor import c_eq, electric_share, load_share
 from ..model.solve import static_wheel_load
 from ..model.tire import check_frequency
-from ..model.vehicles import as_model
 
 __all__ = ["Objective", "Constraints", "Excitation", "excitation", "WEIGHT_PRESETS",
            "weights_for", "check_weights", "check_bounds", "default_bounds", "FORMS"]

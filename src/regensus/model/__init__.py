@@ -20,6 +20,7 @@
   and MATLAB/NumPy export.
 """
 
-from .vehicles import MODELS, VehicleModel, as_model, load_model, model, model_names
+from .catalogue import MODELS, as_model, load_model, model, model_names
+from .vehicles import VehicleModel
 
 __all__ = ["MODELS", "VehicleModel", "as_model", "load_model", "model", "model_names"]

@@ -14,7 +14,7 @@ explicit path (``--params FILE``), never by name. Both read::
     k_s_fl = { value = 25000.0, source = "front corner rate" }
 
 This module checks the form and the values' types; which names a model has, and their ranges,
-are checked by :func:`regensus.model.vehicles.model`. Table 1 of the paper is the preset
+are checked by :func:`regensus.model.catalogue.model`. Table 1 of the paper is the preset
 ``paper`` (``presets/paper.toml``) and nowhere else.
 """
 

@@ -91,7 +91,7 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
        Systems, Pearson: the state space of second-order systems.
     """
     from ..io.limits import check_inductance
-    from .vehicles import as_model
+    from .catalogue import as_model
 
     model = as_model(model)
     f = float(check_frequency(frequency))
@@ -239,7 +239,7 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
     except ImportError:  # pragma: no cover - the extra is installed with the dev tools
         raise RegensusInputError("to_statespace needs python-control: pip install "
                                  "'regensus[control]'") from None
-    from .vehicles import as_model
+    from .catalogue import as_model
 
     model = as_model(model)
     m = statespace_matrices(model, frequency, policy)

@@ -273,7 +273,7 @@ def read(name: str, path: str | os.PathLike):
         What the format's reader returns.
     """
     if name == "params":
-        from ..model.vehicles import load_model as load
+        from ..model.catalogue import load_model as load
 
         return load(path)
     if name == "route":

@@ -245,6 +245,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
     from ..design import optimize as opt
     from ..design import pareto
     from ..design.objective import WEIGHT_PRESETS, Constraints
+    from ..design.schedule import schedule
 
     cs = np.linspace(50.0, 3000.0, 600)
     panels, results = [], {}
@@ -284,7 +285,7 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
             "Fig. 4: eta and RMS body acceleration (1 Hz) / RMS tire dynamic load (10 Hz) against "
             "c_s at Z = 15 mm, with our exact and swarm optima and the paper's values",
             "optimisation")
-    sched = opt.schedule(p, np.linspace(0.5, 15.0, 146), weights=WEIGHT_PRESETS["1hz"])
+    sched = schedule(p, np.linspace(0.5, 15.0, 146), weights=WEIGHT_PRESETS["1hz"])
     write_csv(out / "damping_schedule.csv", sched.columns())
     _figure(summary, out, plots.schedule_figure(sched), "damping_schedule.png",
             "Damping by frequency: the exact optimal c_s*(f) with Table 2's 1 Hz weights, bench "

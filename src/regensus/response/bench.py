@@ -32,7 +32,7 @@ from ..io.limits import (
     toml_number,
     toml_numbers,
 )
-from ..model.vehicles import as_model
+from ..model.catalogue import as_model
 from .harvester import Supercap
 
 __all__ = [

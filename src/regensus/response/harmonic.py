@@ -18,10 +18,11 @@ from ..io.errors import RegensusInputError
 from ..io.glossary import OUTPUTS
 from ..io.labelled import Labelled
 from ..io.limits import AMPLITUDE, MAX_HARMONIC_POINTS, check_budget, check_range
+from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2
 from ..model.solve import HarmonicSolution, static_wheel_load, wheel_delays
 from ..model.tire import check_frequency
-from ..model.vehicles import VehicleModel, as_model
+from ..model.vehicles import VehicleModel
 from .books import PowerBooks
 from .books import scalar as _scalar
 

@@ -301,7 +301,7 @@ def compare(model, measured, *, protocol=None, speed=None, policy="warn") -> Com
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Sec. 5 and Fig. 8 (test against simulation).
     """
-    from ..model.vehicles import as_model
+    from ..model.catalogue import as_model
     from .bench import Protocol, bench_points, point_figures
 
     m = as_model(model)

@@ -17,9 +17,9 @@ spectrum of the harmonic response. At speed ``v`` the temporal one-sided PSD of 
   (:func:`regensus.model.solve.transfer`).
 
 The integral is a composite Gauss-Legendre rule on a geometric grid, refined around every
-lightly damped mode (:func:`spectral_grid`). The default band is 0.5-15 Hz: where the tire law
-was fitted (outside it ``c_t`` is extrapolated, diverging as ``f -> 0``) and the band of the
-paper's study; a wider band is the user's choice, under the tire-law policy.
+lightly damped mode (:mod:`regensus.response.spectral`). The default band is 0.5-15 Hz: where
+the tire law was fitted (outside it ``c_t`` is extrapolated, diverging as ``f -> 0``) and the
+band of the paper's study; a wider band is the user's choice, under the tire-law policy.
 """
 
 from __future__ import annotations
@@ -31,8 +31,9 @@ from ..io.glossary import OUTPUTS
 from ..io.labelled import Labelled
 from ..io.limits import GD0, MAX_LINES, WAVINESS, check_budget, check_count, check_range
 from ..model import quarter
+from ..model.catalogue import as_model
 from ..model.solve import static_wheel_load, transfer
-from ..model.vehicles import VehicleModel, as_model
+from ..model.vehicles import VehicleModel
 from ..roads.iso8608 import (
     DEFAULT_BAND,
     N0,
@@ -44,8 +45,9 @@ from ..roads.iso8608 import (
 )
 from .books import PowerBooks, scalar
 from .iso2631 import wk_weighting
+from .spectral import refinement_modes, spectral_grid
 
-__all__ = ["random_road", "RandomRoadResponse", "spectral_grid", "zuo_zhang_power", "KEYS"]
+__all__ = ["random_road", "RandomRoadResponse", "zuo_zhang_power", "KEYS"]
 
 #: the totals and worst-case figures of a random-road response, in the order they are reported
 KEYS = ("p_cs", "p_ct", "p_out", "p_electric", "p_load", "p_coil", "p_in", "eta",
@@ -226,108 +228,6 @@ class RandomRoadResponse(PowerBooks, Labelled):
         out["units"] = {k: OUTPUTS[k][0] for k in KEYS + ("speed", "gd0", "waviness", "band",
                                                           "power", "acceleration_rms")}
         return out
-
-
-#: Gauss-Legendre nodes per panel of the spectral grid
-GL_NODES = 4
-#: growth of the refined panels away from a mode, as a power of 2
-REFINE_STEP = 0.5
-#: a mode is refined when its half-power width ``2 zeta f_n`` is below this many base panels
-REFINE_BELOW_PANELS = 64
-_LEGGAUSS = np.polynomial.legendre.leggauss(GL_NODES)
-
-
-def _threshold(band, lines) -> float:
-    """The damping ratio below which :func:`spectral_grid` refines around a mode."""
-    lo, hi = band
-    panels = max(lines // GL_NODES, 2)
-    return 0.5 * REFINE_BELOW_PANELS * ((hi / lo) ** (1.0 / panels) - 1.0)
-
-
-def refinement_modes(model, band, lines: int):
-    """The modes the spectral grid is refined around: none when, with the tires' damping left
-    out, every mode is damped at least twice as much as refinement asks (the common case, one
-    eigenvalue problem; the tires' damping only adds to it), else the model's modes with the
-    tire law at each one's frequency (:meth:`VehicleModel.modes`, to 1e-6: only where the
-    panels go depends on them).
-
-    Parameters
-    ----------
-    model : VehicleModel
-    band : (low, high)
-        The spectral band [Hz].
-    lines : int
-        Nodes of the base grid.
-
-    Returns
-    -------
-    (frequency, damping) : arrays or empty tuples
-        Natural frequencies [Hz] and damping ratios [1].
-    """
-    mats = model.matrices(policy="clamp", c_t=0.0)
-    M, K, C = mats["M"], mats["K"], mats["C"]
-    n = M.shape[-1]
-    Minv = np.linalg.inv(M)
-    lead = np.broadcast_shapes(M.shape[:-2], K.shape[:-2], C.shape[:-2])
-    A = np.zeros(lead + (2 * n, 2 * n))
-    A[..., :n, n:] = np.eye(n)
-    A[..., n:, :n] = -Minv @ K
-    A[..., n:, n:] = -Minv @ C
-    lam = np.linalg.eigvals(A)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        zeta = np.where(np.abs(lam) > 0, -lam.real / np.abs(lam), 1.0)
-    if np.all(zeta >= 2.0 * _threshold(check_band(band), lines)):
-        return (), ()
-    return model.modes(policy="clamp", rtol=1e-6)
-
-
-def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode_damping=()):
-    """Nodes [Hz] and weights [Hz] of the spectral integration over ``band``.
-
-    Composite Gauss-Legendre (:data:`GL_NODES` nodes a panel) on ``lines / GL_NODES`` panels
-    spaced geometrically, plus, around each lightly damped mode (natural frequency ``f_n``,
-    damping ratio ``zeta``), panel edges at ``f_n +- zeta f_n 2^(k/2)`` from a sixteenth of the
-    half-power half-width up to the base spacing: a resonance of any sharpness is resolved by the
-    same number of panels, so the integral keeps its accuracy as ``zeta -> 0``.
-
-    Parameters
-    ----------
-    band : (low, high)
-        Temporal frequency band [Hz].
-    lines : int
-        Nodes of the base grid (rounded to whole panels).
-    mode_frequency, mode_damping : array_like
-        Natural frequencies [Hz] and damping ratios [1] of the modes to resolve.
-
-    Returns
-    -------
-    (f, weights) : arrays
-        ``integral g df ~ sum(weights * g(f))``.
-
-    References
-    ----------
-    .. [1] P. J. Davis and P. Rabinowitz, Methods of Numerical Integration, 2nd ed., Academic
-       Press (1984): composite Gauss-Legendre rules.
-    """
-    lo, hi = check_band(band)
-    lines = check_count(lines, "lines", 10, MAX_LINES)
-    panels = max(lines // GL_NODES, 2)
-    edges = [np.geomspace(lo, hi, panels + 1)]
-    ratio = (hi / lo) ** (1.0 / panels) - 1.0  # base panel width / frequency
-    for fn, z in zip(np.ravel(mode_frequency), np.ravel(mode_damping)):
-        if not (lo < fn < hi) or not np.isfinite(z) or 2 * z >= REFINE_BELOW_PANELS * ratio:
-            continue
-        half = max(z, 1e-15) * fn
-        top = np.log2(max(ratio * fn / half, 1.0)) + 1.0
-        d = half * 2.0 ** np.arange(-4.0, top + REFINE_STEP, REFINE_STEP)
-        edges.append(np.concatenate([[fn], fn - d, fn + d]))
-    e = np.unique(np.clip(np.concatenate(edges), lo, hi))
-    e = e[np.concatenate([[True], np.diff(e) > 1e-14 * e[1:]])]
-    x, w = _LEGGAUSS
-    mid, half = 0.5 * (e[1:] + e[:-1]), 0.5 * np.diff(e)
-    f = (mid[:, None] + half[:, None] * x).ravel()
-    weights = (half[:, None] * w).ravel()
-    return f, weights
 
 
 def zuo_zhang_power(k_t, gd0, speed, n0=N0):

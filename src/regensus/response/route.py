@@ -27,7 +27,7 @@ from ..io.limits import (
     check_range,
     toml_number,
 )
-from ..model.vehicles import as_model
+from ..model.catalogue import as_model
 from ..roads.iso8608 import DEFAULT_BAND, check_band, check_speed, class_gd0
 from .random_road import KEYS as ROAD_KEYS
 from .random_road import random_road

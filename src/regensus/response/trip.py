@@ -341,9 +341,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
        Autom. Control 23 (1978) 395-404.
     """
     from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_range
+    from ..model.catalogue import as_model
     from ..model.loaded import loaded_mechanics
     from ..model.solve import static_wheel_load
-    from ..model.vehicles import as_model
     from ..roads.events import place_events
     from ..roads.profiles import RoadProfile, read_road
     from .iso2631 import weighted_acceleration

@@ -17,9 +17,10 @@ import numpy as np
 from ...io.errors import RegensusInputError
 from ...io.labelled import Labelled
 from ...model import quarter
+from ...model.catalogue import as_model
 from ...model.closed_form import SQRT2
 from ...model.fields import field_of
-from ...model.vehicles import VehicleModel, as_model
+from ...model.vehicles import VehicleModel
 from .oat import check_parameters, default_frequency
 
 __all__ = ["LocalSensitivity", "elasticities", "default_local_parameters", "OUTPUTS",

@@ -11,9 +11,10 @@ import numpy as np
 from ...io.errors import RegensusInputError
 from ...io.labelled import Labelled
 from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budget
+from ...model.catalogue import as_model
 from ...model.fields import field_of
 from ...model.tire import check_frequency
-from ...model.vehicles import VehicleModel, as_model
+from ...model.vehicles import VehicleModel
 
 __all__ = ["OATResult", "one_at_a_time", "default_parameters", "FIG3_PARAMETERS"]
 

@@ -18,8 +18,8 @@ from ...io.limits import (
     check_seed,
     toml_numbers,
 )
+from ...model.catalogue import as_model
 from ...model.fields import check_field, field_of
-from ...model.vehicles import as_model
 from .oat import check_parameters, default_frequency, default_parameters
 
 __all__ = ["SobolResult", "sobol", "default_ranges", "check_ranges", "load_ranges",

@@ -28,7 +28,7 @@ import numpy as np
 
 from ...io.errors import RegensusInputError
 from ...io.limits import check_inductance, check_range
-from ...model.vehicles import as_model
+from ...model.catalogue import as_model
 from ...roads.iso8608 import Realisation
 from ...roads.signals import SampledRoad, SineSegment, load_road_csv, parse_road
 from .result import Simulation
