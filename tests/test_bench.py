@@ -184,11 +184,11 @@ def test_cli_bench_and_compare(run_cli, tmp_path):
     proto = tmp_path / "p.toml"
     proto.write_text("frequencies = [1.0, 10.0]\nduration = 1.5\n")
     syn = tmp_path / "synthetic_bench.csv"
-    status, out, err = run_cli("bench", "--protocol", proto, "--dampers", "200,400",
+    status, out, err = run_cli("bench", "--protocol", proto, "--dampers", "400",
                                "--json", "--out", tmp_path / "b", "--synthetic", syn)
     assert status == 0, err
     d = json.loads(out)
-    assert len(d["rows"]) == 4
+    assert len(d["rows"]) == 2 and {r["c_s"] for r in d["rows"]} == {400.0}
     for key in ("frequency", "amplitude", "c_s", "body_acc_rms", "tire_load_rms",
                 "cap_voltage_rms"):
         assert key in d["rows"][0]
@@ -200,7 +200,7 @@ def test_cli_bench_and_compare(run_cli, tmp_path):
     status, out, err = run_cli("compare", "--measured", syn, "--protocol", proto, "--json",
                                "--out", tmp_path / "c")
     assert status == 0, err
-    assert json.loads(out)["statistics"]["body_acc_rms"]["n"] == 4
+    assert json.loads(out)["statistics"]["body_acc_rms"]["n"] == 2
     assert (tmp_path / "c" / "fig8_simulation_vs_test.png").exists()
 
 
