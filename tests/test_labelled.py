@@ -25,6 +25,14 @@ def _small_protocol():
     return Protocol(frequencies=(1.0, 5.0), dampers=(200.0, 1000.0), duration=1.0)
 
 
+def _some_measurements():
+    """Six rows of the example's measurements (two frequencies, three dampers)."""
+    import dataclasses
+
+    m = load_measured(EXAMPLES / "synthetic_bench_measurements.csv")
+    return dataclasses.replace(m, rows=[r for r in m.rows if r["frequency"] in (1.0, 5.0)])
+
+
 def _sampled():
     from regensus.roads.signals import check_signal
 
@@ -58,8 +66,7 @@ BUILDERS = {
     "simulation_supercap": lambda: regensus.simulate(P, _sampled(),
                                                      load=Supercap(capacitance=0.5)),
     "bench": lambda: regensus.bench(P, _small_protocol()),
-    "comparison": lambda: regensus.compare(P, load_measured(
-        EXAMPLES / "synthetic_bench_measurements.csv"), protocol=_small_protocol()),
+    "comparison": lambda: regensus.compare(P, _some_measurements(), protocol=_small_protocol()),
     "tire_fit": lambda: regensus.fit_tire_damping(F, regensus.tire_damping(F)),
     "profile": lambda: realise_profile("C", 100.0, 0.05, seed=1, tracks=2),
     "classification": lambda: regensus.classify(realise_profile("C", 500.0, 0.1)),
