@@ -199,15 +199,14 @@ def add_model_options(sp, policy: bool = True):
                         help="tire damping law outside its fitted band (default: warn)")
 
 
-def load_model(args, **options):
+def model_from_args(args, **options):
     """The vehicle of ``--params FILE`` / ``--model NAME [--preset P]`` with ``--set`` applied.
 
     ``options`` are the command's own options that set a parameter, as ``key=(option_name,
     value)`` (``value`` None when not given): giving one of them and a ``--set`` of the same
     key, or the same key twice, is a contradiction and an error.
     """
-    from ..model.catalogue import load_model as read
-    from ..model.catalogue import model
+    from ..model.catalogue import load_model, model
     from ..model.presets import parse_set
 
     name, preset = getattr(args, "model", None), getattr(args, "preset", None)
@@ -215,7 +214,7 @@ def load_model(args, **options):
         if preset is not None:
             raise RegensusInputError("give --params FILE or --preset NAME: the file names its "
                                      "own preset")
-        m = read(args.params)
+        m = load_model(args.params)
         if name is not None and name != m.name:
             raise RegensusInputError(f"--model {name}: {args.params} is a {m.name} model")
     else:

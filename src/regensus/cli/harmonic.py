@@ -22,7 +22,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
-    load_model,
+    model_from_args,
     output_path,
     parse_values,
     path_type,
@@ -34,7 +34,7 @@ from ._common import (
 def _cmd_harmonic(args):
     from ..response.harmonic import ETA_UNDEFINED, KEYS, harmonic
 
-    m = load_model(args, c_s=("--cs", args.cs))
+    m = model_from_args(args, c_s=("--cs", args.cs))
     speed = speed_of(args)
     r = harmonic(m, args.freq, amplitude=args.amplitude, speed=speed, solver=args.solver,
                  policy=args.tire_policy)
@@ -111,7 +111,7 @@ def _cmd_sweep(args):
     from ..model import quarter
     from ..response.harmonic import harmonic, sweep
 
-    m = load_model(args)
+    m = model_from_args(args)
     out = output_path(args.out, (".csv", ".npz", ".nc", ".parquet"))
     freq, sweeps = _axes(args, m)
     speed = speed_of(args)

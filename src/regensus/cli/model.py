@@ -8,7 +8,7 @@ from ._common import (
     JSON_HELP,
     add_model_options,
     emit,
-    load_model,
+    model_from_args,
     output_path,
     path_type,
     real,
@@ -44,7 +44,7 @@ def _model_of(args):
         if args.model is not None and args.model != args.name:
             raise RegensusInputError(f"model {args.name} and --model {args.model}: give one")
         args.model = args.name
-    return load_model(args)
+    return model_from_args(args)
 
 
 def _cmd_show(args):
@@ -95,9 +95,9 @@ def _cmd_save(args):
 
 
 def _cmd_diff(args):
-    from ..model.catalogue import load_model as read
+    from ..model.catalogue import load_model
 
-    a, b = read(args.first), read(args.second)
+    a, b = load_model(args.first), load_model(args.second)
     if a.name != b.name:
         raise RegensusInputError(f"{args.first} is a {a.name} model and {args.second} a "
                                  f"{b.name} model: their parameters differ in kind")

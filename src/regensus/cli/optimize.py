@@ -26,7 +26,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
-    load_model,
+    model_from_args,
     output_folder,
     parse_values,
     real,
@@ -96,7 +96,7 @@ def _excitation(args, m):
 def _cmd_optimize(args):
     from ..design import optimize as opt
 
-    m = load_model(args)
+    m = model_from_args(args)
     variables = tuple(v.strip() for v in args.vars.split(","))
     if not args.vars.strip() or any(not v for v in variables):
         raise RegensusInputError(f"--vars {args.vars!r}: give the design variables, e.g. c_s "

@@ -15,7 +15,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
-    load_model,
+    model_from_args,
     output_folder,
     path_type,
     real,
@@ -56,7 +56,7 @@ def _cmd_random_road(args):
     speed = speed_of(args)
     if speed is None:
         raise RegensusInputError("random-road needs the speed: --speed V [m/s] or --speed-kmh")
-    m = load_model(args, c_s=("--cs", args.cs))
+    m = model_from_args(args, c_s=("--cs", args.cs))
     out = output_folder(args.out)
     common = dict(band=_band(args), lines=args.lines, coherence=_coherence(args.coherence),
                   solver=args.solver, policy=args.tire_policy)
@@ -122,7 +122,7 @@ def _cmd_route(args):
 
     out = output_folder(args.out)
     segs = load_route(args.route)
-    m = load_model(args)
+    m = model_from_args(args)
     res = route(m, segs, band=_band(args), coherence=_coherence(args.coherence),
                 solver=args.solver, policy=args.tire_policy)
     if out is not None:
@@ -254,7 +254,7 @@ def _cmd_drive(args):
     if (speed is None) == (args.speed_trace is None):
         raise RegensusInputError("give one of --speed V [m/s] or --speed-trace FILE.csv")
     events = [parse_event(b) for b in args.bump or []]
-    m = load_model(args)
+    m = model_from_args(args)
     prof = _load_road(args.road, m, path_v=args.path_v)
     trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
     trip = drive(m, prof, speed=speed, speed_trace=trace, events=events, ct_at=args.ct_at,

@@ -13,7 +13,7 @@ from ._common import (
     add_model_options,
     add_speed,
     emit,
-    load_model,
+    model_from_args,
     output_folder,
     parse_values,
     path_type,
@@ -75,7 +75,7 @@ def _cmd_sensitivity(args):
     from ..design import sensitivity as sens
     from ..io.fileio import write_csv
 
-    m = load_model(args)
+    m = model_from_args(args)
     speed = speed_of(args)
     if speed is None:
         from ..model.solve import wheel_delays

@@ -22,7 +22,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
-    load_model,
+    model_from_args,
     output_folder,
     output_path,
     parse_values,
@@ -84,7 +84,7 @@ def _cmd_simulate(args):
     from ..response.timedomain import check_ct_rule, simulate
 
     r_l, cap = _parse_load(args.load)
-    m = load_model(args, c_s=("--cs", args.cs), R_L=("--load", r_l))
+    m = model_from_args(args, c_s=("--cs", args.cs), R_L=("--load", r_l))
     check_ct_rule(args.ct_at)
     speed = speed_of(args)
     out = output_folder(args.out)
@@ -215,7 +215,7 @@ def _cmd_bench(args):
     from ..io.fileio import write_csv
     from ..response import bench as bench_mod
 
-    m = load_model(args)
+    m = model_from_args(args)
     speed = speed_of(args)
     protocol = _protocol(args)
     out = output_folder(args.out)
@@ -270,7 +270,7 @@ def _cmd_compare(args):
     from ..response import bench as bench_mod
     from ..response import measured
 
-    m = load_model(args)
+    m = model_from_args(args)
     speed = speed_of(args)
     protocol = _protocol(args)
     out = output_folder(args.out)

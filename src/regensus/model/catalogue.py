@@ -301,11 +301,10 @@ def as_model(model, where: str = "model") -> VehicleModel:
     if isinstance(model, VehicleModel):
         return model
     if isinstance(model, Params):
-        m = dataclasses.replace(_quarter(model.values()), preset=model.name,
-                                source=model.source)
-        return m
+        return dataclasses.replace(_quarter(model.values()), preset=model.name,
+                                   source=model.source)
     if isinstance(model, str):
-        return globals()["model"](model)
+        return globals()["model"](model)  # the function, which the argument's name hides
     raise RegensusInputError(f"{where} = {model!r:.60}: give a VehicleModel (regensus.model), "
                              f"a model's name ({', '.join(MODELS)}) or a Params set")
 
