@@ -22,11 +22,18 @@ $(STAMP): pyproject.toml
 reproduce: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/regensus reproduce --out results
 
+# The documentation builds beside the tests (a test run leaves a core idle at times, and the
+# build is mostly one process): its log is printed if it fails, and either failing fails.
 test: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/lint-imports
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -n 2
-	$(MAKE) docs
+	@mkdir -p docs/_build
+	@($(MAKE) --no-print-directory docs > docs/_build/docs.log 2>&1; \
+	  echo $$? > docs/_build/docs.status) & \
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -n 2; tests=$$?; wait; \
+	docs=$$(cat docs/_build/docs.status); \
+	if [ "$$docs" != 0 ]; then cat docs/_build/docs.log; echo "make docs failed"; fi; \
+	[ "$$tests" = 0 ] && [ "$$docs" = 0 ]
 
 # the documentation site, warnings as errors (part of make test)
 docs: $(STAMP)
