@@ -43,7 +43,8 @@ def road_csv():
 def profiles():
     """A seeded ISO 8608 class C road, two tracks 1.5 m apart, 300 m at 0.05 m: as an
     OpenCRG file (pycrg's writer) and, its first 100 m on one track, as a CSV profile."""
-    from regensus.roads.profiles import realise_profile, write_crg, write_profile_csv
+    from regensus.roads.crg import write_crg
+    from regensus.roads.profiles import realise_profile, write_profile_csv
 
     road = realise_profile("C", length=300.0, spacing=0.05, seed=SEED, tracks=2)
     note = (f"SYNTHETIC road (regensus examples/make_examples.py): a seeded ISO 8608 class C "

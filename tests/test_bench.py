@@ -139,6 +139,9 @@ def test_compare_recovers_perfect_and_noisy_data(tmp_path, small_bench):
             assert st["n"] == 6
             assert st["r2"] >= r2_min, (q, st)
             if noise == 0:
+                # noise-free data through the same model: rounding of the RK45 path only (rtol
+                # 1e-7 runs make both sides alike to ~1e-13 of the largest value); 1e-9 leaves >=
+                # 1e3x
                 assert st["rmse"] < 1e-9 * np.max([r[q] for r in rows]) + 1e-12
 
 
@@ -238,6 +241,8 @@ def test_bench_on_the_half_car(half_bench):
         tires = [r["tire_load_rms.tire_front"], r["tire_load_rms.tire_rear"]]
         volts = [r["cap_voltage_rms.motor_front"], r["cap_voltage_rms.motor_rear"]]
         assert r["tire_load_rms"] == max(tires)
+        # the mean and the sum of the row's own per-motor values: two or three roundings (~1e-16);
+        # 1e-14 leaves >= 10x
         assert r["cap_voltage_rms"] == pytest.approx(np.mean(volts), rel=1e-14)
         assert r["harvested_energy"] == pytest.approx(
             r["harvested_energy.motor_front"] + r["harvested_energy.motor_rear"], rel=1e-14)
@@ -272,6 +277,10 @@ def test_bench_half_car_driven_as_a_road(paper):
                          speed=speed)
     assert res.speed == speed
     assert res.rows[0]["body_acc_rms"] == pytest.approx(float(road["body_acc_rms"][0]),
+                                                        # the verb and the low-level bench run the
+                                                        # same arithmetic on the same protocol:
+                                                        # rounding only, ~1e-15; 1e-12 leaves >=
+                                                        # 1e2x
                                                         rel=1e-12)
 
 

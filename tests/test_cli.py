@@ -96,6 +96,7 @@ def test_model_show_save_round_trip(tmp_path, run_cli):
     status, out, _ = run_cli("model", "show", "--params", path, "--json")
     d = json.loads(out)
     assert status == 0 and d["parameters"]["c_s"]["value"] == 400.0 and d["vehicle"] == "mine"
+    # a product and a quotient of three numbers: rounding of ~3 eps (7e-16); 1e-12 leaves >= 1e3x
     assert d["motors"]["motor"]["c_eq"] == pytest.approx(62.6 * 77.9 / 10.16, rel=1e-12)
     status, out, _ = run_cli("model", "show", "--params", path)
     assert "c_eq = k_e k_f / (R_m + R_L) = 479.974" in out and "Table 1" in out
@@ -124,6 +125,8 @@ def test_tire_fit_cli(run_cli, tmp_path):
     status, out, err = run_cli("tire-fit", data, "--json")
     assert status == 0, err
     d = json.loads(out)
+    # a least-squares fit in log space of points on the law itself: rounding ~1e-14 (condition of
+    # the 6-point fit ~1e2); 1e-9 leaves >= 1e4x
     assert d["alpha"] == pytest.approx(2283, rel=1e-9) and d["beta"] == pytest.approx(-0.9667)
     data.write_text("frequency_hz,c_t\n1,2283\n2,abc\n")
     assert_bad_input(*run_cli("tire-fit", data), ":3: expected numbers")

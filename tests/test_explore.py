@@ -57,6 +57,8 @@ def test_a_small_exploration_equals_the_serial_evaluation(cluster, tmp_path):
         ref, errors = evaluate_points(spec, points[i:i + 1])
         assert not errors
         for k in spec.outputs:
+            # the same functions batched over a chunk or called point by point: rounding in
+            # batched solves of conditioning <= 50, ~1e-14; 1e-12 leaves >= 1e2x
             np.testing.assert_allclose(ds[k].values[i], ref[k][0], rtol=1e-12, atol=0)
     assert manifest["done"] == list(range(8))
     assert ds.attrs["spec_hash"] == spec.digest() and ds.attrs["seed"] == 1
@@ -304,6 +306,8 @@ def test_bench_on_a_vehicle_model(tmp_path):
                          regensus.Protocol(frequencies=(2.0, 9.0), dampers=(800.0,),
                                            duration=1.0), speed=15.0)
     assert out["harvested_energy"][0] == pytest.approx(
+        # a sum of the same rows in another order: rounding of N terms, N eps ~ 1e-15; 1e-12
+        # leaves >= 1e3x
         sum(r["harvested_energy"] for r in ref.rows), rel=1e-12)
     with pytest.raises(RegensusInputError, match="protocol"):
         spec_from_dict({"model": {"name": "half"}, "space": {"c_s": [300.0, 900.0]},
@@ -325,6 +329,8 @@ def test_timedomain_on_a_vehicle_model(tmp_path):
     out, errors = evaluate_points(spec, spec.points())
     assert not errors
     run = regensus.simulate(regensus.model("half", c_s_front=800.0), road, speed=15.0)
+    # the store holds the same run's figures: rounding of one more copy or sum, ~1e-15; 1e-12
+    # leaves >= 1e3x
     assert out["harvested_energy"][0] == pytest.approx(run.energy["e_load"], rel=1e-12)
     assert out["tire_load_rms"][0] == pytest.approx(run.summary()["tire_load_rms"], rel=1e-12)
     t = np.arange(0.0, 1.0, 1e-3)

@@ -349,6 +349,8 @@ def test_c14_books_with_inductance_and_joins(paper):
     p = paper.replace(c_s=400.0, R_L=5.0)
     sim = regensus.simulate(p, [SineSegment(6.0, 0.01, 5.0)], dt=2.5e-4, inductance=2e-3)
     e = sim.energy
+    # the books are exact integrals (Van Loan) of the held road: rounding of n ~ 1e4 step sums, n
+    # eps ~ 2e-12 relative (observed ~1e-13); 1e-9 leaves >= 1e2x
     assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
     assert abs(e["electrical_residual"]) < 1e-9 * e["e_electric"]
     assert e["magnetic_change"] != 0  # the coil's energy is in the electrical book
@@ -359,11 +361,13 @@ def test_c14_books_with_inductance_and_joins(paper):
     k = np.flatnonzero(np.isin(np.round(sim.t, 9), [2.1, 3.47]))
     assert np.all(np.abs(sim.z_g[k + 1] - sim.z_g[k]) < 0.015 * 2 * np.pi * 10 * 1e-4 * 1.01)
     e = sim.energy
+    # as above: rounding of the step sums only, ~2e-12 relative; 1e-9 leaves >= 1e2x
     assert abs(e["balance_residual"]) < 1e-9 * e["e_in"] and e["e_in_jumps"] == 0
     # where it cannot be continuous (15 mm -> 5 mm), the run says so and books the jump
     with pytest.warns(UserWarning, match="the road jumps"):
         sim = regensus.simulate(p, parse_road("sine:1.3:0.015:2.1,sine:10:0.005:1"), dt=1e-4)
     e = sim.energy
+    # as above, the jumps' work included: ~2e-12 relative; 1e-9 leaves >= 1e2x
     assert e["e_in_jumps"] != 0 and abs(e["balance_residual"]) < 1e-9 * e["e_in"]
     # means and RMS over the same whole periods: once settled, each segment's powers balance
     with pytest.warns(UserWarning, match="the road jumps"):

@@ -24,6 +24,8 @@ def test_power_balance_over_grid_and_random_sets():
         r = harmonic(p, f)
         total = r.p_cs + r.p_ct + r.p_out
         # P_in is computed from the tire force and road velocity, not as the sum: 1e-9 relative
+        # the power balance of the closed form: rounding of sums whose terms are of the size of
+        # p_in, amplified at most by the solve's conditioning (< 50): ~1e-14; 1e-9 leaves >= 1e4x
         np.testing.assert_allclose(r.p_in, total, rtol=1e-9)
         assert np.all(r.eta >= 0) and np.all(r.eta <= 1)
 
@@ -32,6 +34,7 @@ def test_no_tire_damping_gives_damper_share_exactly(paper):
     p = paper.replace(alpha=0.0, c_s=np.array([0.0, 250.0, 400.0, 3000.0])[:, None])
     r = harmonic(p, np.linspace(0.5, 15, 50))
     expected = p.c_eq / (p.c_s + p.c_eq)
+    # a ratio of two sums of the same terms: ~4 roundings, 9e-16; 1e-14 leaves >= 10x
     np.testing.assert_allclose(r.eta, np.broadcast_to(expected, r.eta.shape), rtol=1e-14)
 
 
@@ -56,6 +59,8 @@ def test_closed_form_matches_complex_solution(paper):
     b = np.array([np.zeros_like(w), (1j * w * ct + paper.k_t) * 0.015])
     z = np.linalg.solve(np.moveaxis(A, -1, 0), np.moveaxis(b, -1, 0)[..., None])[..., 0]
     x1 = z[:, 0] - z[:, 1]
+    # the 2x2 complex solve has condition <= 31 on this grid (numpy.linalg.cond): rounding <= 31 x
+    # a few eps ~ 2e-14 on both sides; 1e-12 leaves >= 50x
     np.testing.assert_allclose(r.stroke_peak, np.abs(x1), rtol=1e-12)
     np.testing.assert_allclose(r.body_acc_peak, w**2 * np.abs(z[:, 0]), rtol=1e-12)
     np.testing.assert_allclose(r.tire_load_peak, paper.k_t * np.abs(z[:, 1] - 0.015), rtol=1e-12)
@@ -107,6 +112,9 @@ def test_broadcasting_over_two_parameters(paper):
     for i, c in enumerate(cs):
         for j, k in enumerate(kt):
             one = harmonic(paper.replace(c_s=c, k_t=k), f)
+            # each grid point is computed by the same element-wise arithmetic as the single
+            # design: identical operations, rounding <= 1 eps (2.2e-16); 1e-15 leaves 4x of a
+            # bitwise equality that numpy's element-wise kernels give exactly
             np.testing.assert_allclose(r.eta[i, j], one.eta, rtol=1e-15)
             np.testing.assert_allclose(r.tire_load_rms[i, j], one.tire_load_rms, rtol=1e-15)
 
@@ -132,12 +140,16 @@ def test_motor_power_split(paper):
     r = harmonic(p, 3.0)
     assert r.p_conversion == pytest.approx(0.0, abs=1e-15)
     assert r.p_load == pytest.approx(r.p_out * 30.0 / (10.16 + 30.0), rel=1e-14)
+    # a split of one product into two terms: ~2 roundings, 4e-16; 1e-14 leaves >= 20x
     assert r.p_load + r.p_coil == pytest.approx(r.p_out, rel=1e-14)
-    # Table 1's k_e != k_f: of the mechanical power only k_e/k_f becomes electrical
+    # Table 1's k_e != k_f: of the mechanical power only k_e/k_f becomes electrical (products
+    # and quotients of a few numbers: ~3 roundings, 7e-16; 1e-14 leaves >= 10x)
     q = harmonic(paper.replace(R_L=10.16), 3.0)
     assert q.p_electric == pytest.approx(q.p_out * 62.6 / 77.9, rel=1e-14)
     assert q.p_load == pytest.approx(q.p_coil, rel=1e-14)
     # a motor with its coil open (R_L huge) takes no power
+    # R_L = 1e12 ohm: the motor's power is k_e^2 v^2 / R ~ 1e-9 of its R_L = 0 value (a few W) in
+    # W, i.e. ~1e-11 W; the bound 1e-9 W leaves >= 1e2x
     assert harmonic(paper.replace(R_L=1e12), 3.0).p_out < 1e-9
 
 
@@ -150,4 +162,5 @@ def test_motor_split_broadcasts_over_motor_constants(paper):
     r = harmonic(paper.replace(k_f=np.array([0.0, 31.3, 62.6]), R_L=5.0), 2.0)
     assert r.p_electric.shape == (3,)
     assert r.p_electric[0] == 0.0 and r.p_out[0] == 0.0
+    # the same product in another order: ~2 roundings, 4e-16; 1e-14 leaves >= 20x
     assert r.p_electric[2] == pytest.approx(r.p_out[2], rel=1e-14)

@@ -190,6 +190,8 @@ def test_vehicle_sweep_to_netcdf_and_parquet(tmp_path, run_cli):
                             np.linspace(1, 5, 3)[:, None], speed=20.0)
     with xr.open_dataset(nc) as ds:
         assert ds["eta"].dims == ("frequency", "c_s_front")
+        # the file holds the computed float64 values (NetCDF is lossless): rounding 0; the sweep's
+        # chunked evaluation differs from one call by <= a few eps; 1e-12 leaves >= 1e3x
         np.testing.assert_allclose(ds["eta"].values, ref.eta, rtol=1e-12)
         assert ds["power"].sel(element="motor_rear").attrs["units"] == "W"
     frame = pd.read_parquet(pq)

@@ -123,6 +123,8 @@ def test_symmetric_full_car_with_identical_tracks_is_the_half_car():
                     for k in ("m_t", "k_s", "c_s", "k_e", "k_f", "R_m", "R_L", "k_t")})
     hf = regensus.harmonic(full, F, amplitude=0.01, speed=20.0)
     hh = regensus.harmonic(half, F, amplitude=0.01, speed=20.0)
+    # two models of identical equations (the full car's roll decouples): solves of condition <=
+    # 45, rounding ~1e-14; 1e-9 leaves >= 1e4x
     np.testing.assert_allclose(hf.p_out, hh.p_out, rtol=1e-9)
     np.testing.assert_allclose(hf.p_load, hh.p_load, rtol=1e-9)
     np.testing.assert_allclose(hf.acceleration("z"), hh.acceleration("z"), rtol=1e-9)
@@ -130,6 +132,7 @@ def test_symmetric_full_car_with_identical_tracks_is_the_half_car():
     assert np.max(hf.acceleration("phi")) < 1e-9 * np.max(hf.acceleration("theta"))
     rf = regensus.random_road(full, "C", speed=20.0, coherence=1.0, lines=4000)
     rh = regensus.random_road(half, "C", speed=20.0, lines=4000)
+    # as above: ~1e-14 relative; 1e-9 leaves >= 1e4x
     assert rf.p_out == pytest.approx(rh.p_out, rel=1e-9)
     assert rf.acceleration_rms["z"] == pytest.approx(rh.acceleration_rms["z"], rel=1e-9)
 
@@ -197,11 +200,15 @@ def test_half_seat_books_and_static_loads():
 
     m = model("half_seat")
     r = regensus.harmonic(m, np.linspace(0.5, 15, 40), amplitude=0.01, speed=15.0)
+    # the power balance of the general solver: rounding in solves of condition <= 48, ~1e-14; 1e-9
+    # leaves >= 1e4x
     np.testing.assert_allclose(r.p_in, r.p_out + r.p_cs + r.p_ct, rtol=1e-9)
     assert "seat_damper" in r.power and r.power["seat_damper"].max() > 0
     v = m.values
     total = sum(static_wheel_load(m, t) for t in m.tires())
     weight = (v["m_s"] + v["m_seat"] + v["m_t_front"] + v["m_t_rear"]) * G
+    # a sum of the static wheel loads against the weight: ~10 roundings, 2e-15; 1e-12 leaves >=
+    # 1e2x
     assert total == pytest.approx(weight, rel=1e-12)
     road = regensus.random_road(m, "C", speed=20.0, lines=4000)
     assert road.body_acc_wk_rms > 0 and set(road.acceleration_rms) >= {"z_seat", "theta"}
@@ -263,6 +270,8 @@ def test_track_coherence():
     from scipy.special import k1
 
     x = 2 * np.pi * 2.0 / 20.0 * 1.5  # w = 2: x K_1(x), Kamash and Robson (1978)
+    # scipy's k1 against the same closed form: ~1e-15 (scipy.special's accuracy, a few eps); 1e-12
+    # leaves >= 1e2x
     assert track_coherence(2.0, 20.0, 1.5) == pytest.approx(x * k1(x), rel=1e-12)
     np.testing.assert_array_equal(track_coherence(f, 20.0, 1.5, coherence=0.0), 0.0)
 
@@ -340,12 +349,16 @@ def test_python_control_frequency_response_equals_the_harmonic_solver(name):
     i = m.dofs.index(body)
     out = sys_.output_labels.index(f"acc_{body}")
     for j in range(len(m.inputs)):
+        # python-control evaluates C (jwI - A)^-1 B, the solver (-w^2 M + jwC + K)^-1: the same
+        # rational function, each rounding ~ cond x eps (cond <= 1e3 for the first-order form) ~
+        # 2e-13; 1e-9 leaves >= 1e3x
         np.testing.assert_allclose(resp.complex[out, j], -(w ** 2) * T[:, i, j], rtol=1e-9)
     tire = m.tires()[0]
     G, H = m.connection(tire)
     k = m.values[tire.keys["k"]]
     out = sys_.output_labels.index(f"tire_load_{tire.suspension or 'tire'}")
     for j in range(len(m.inputs)):
+        # the same rational function as above, times the tire's rate: ~2e-13; 1e-9 leaves >= 1e3x
         np.testing.assert_allclose(resp.complex[out, j], k * (T[:, :, j] @ G - H[j]), rtol=1e-9)
     assert sys_.input_labels == list(m.inputs)
 
@@ -389,6 +402,8 @@ def test_loaded_mechanics_are_the_model_equations(name):
     mats = m.matrices(4.0)
     want = np.linalg.solve(mats["M"], mats["K_u"] @ u[0] + mats["C_u"] @ ud[0]
                            - mats["K"] @ q[0] - mats["C"] @ qd[0])
+    # the same sums in another order and a solve with M (condition <= 45): ~1e-14; 1e-12 leaves >=
+    # 1e2x
     np.testing.assert_allclose(acc[0], want, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
     fast = mech.dynamics(q, qd, u, ud, ceq * mech.stroke_velocity(qd))  # the integrators' path
     np.testing.assert_allclose(fast[0], acc, rtol=1e-12, atol=1e-12 * np.max(np.abs(want)))
@@ -396,6 +411,7 @@ def test_loaded_mechanics_are_the_model_equations(name):
     G, H = m.stacked()
     delta = G @ q[0] - H @ u[0]
     stored = 0.5 * qd[0] @ mats["M"] @ qd[0] + 0.5 * np.sum(k * delta ** 2)
+    # a quadratic form summed in another order: ~n eps, 3e-15; 1e-12 leaves >= 1e2x
     assert mech.stored(q, qd, u)[0] == pytest.approx(stored, rel=1e-12)
 
 

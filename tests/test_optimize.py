@@ -55,6 +55,8 @@ def test_exact_optimum_at_1hz_and_swarm_gap(paper):
     obj = Objective(paper, 1.0, W1)
     xs = ex.c_s_opt * (1 + np.linspace(-1e-3, 1e-3, 2001))
     J, _ = obj(xs[:, None])
+    # the exact optimum against a grid of the same objective: the grid's minimum can only be
+    # larger, up to rounding of the objective, ~1e-15; 1 + 1e-12 leaves >= 1e2x
     assert ex.objective <= J.min() * (1 + 1e-12)
     assert abs(xs[np.argmin(J)] / ex.c_s_opt - 1) < 2e-6
     sw = regensus.optimize(paper, 1.0, weights=W1, method="pso", seed=3)
@@ -138,6 +140,8 @@ def test_the_design_verbs_on_an_iso_road(name):
     assert res.feasible is not None and res.frequency is None
     best = m.replace(c_s=res.x_opt[0])
     r = regensus.random_road(best, "C", speed=20.0, lines=lines)
+    # the verb returns the figures of the same evaluation at its optimum: rounding of a copy
+    # through one more solve, ~1e-15; 1e-12 leaves >= 1e3x
     assert res.eta == pytest.approx(float(r.eta), rel=1e-12)
     assert res.body_acc_rms == pytest.approx(float(r.body_acc_rms), rel=1e-12)
     s = regensus.schedule(m, "C", speed=[20.0, 30.0], lines=lines)
@@ -174,6 +178,8 @@ def test_nsga2_over_a_vehicles_parameters():
                               generations=15, seed=1, speed=20.0)
     assert f.eta.size >= 5 and f.variables == ("c_s.front", "c_s.rear")
     base = np.array([half.values["c_s_front"], half.values["c_s_rear"]])
+    # the bounds themselves times (1 -/+ 1e-12): a clip at a bound is exact, the products round by
+    # 1 eps; 1e-12 leaves >= 1e3x
     assert np.all(f.x >= 0.05 * base * (1 - 1e-12)) and np.all(f.x <= 3 * base * (1 + 1e-12))
     costs = np.column_stack([-f.eta, f.body_acc_rms, f.tire_load_rms])
     assert pareto.non_dominated(costs).all()
@@ -229,6 +235,8 @@ def test_cli_optimize_a_vehicle(run_cli):
     assert status == 0, err
     d = json.loads(out)
     ref = regensus.optimize("half", "C", speed=22.0, method="exact", lines=300)
+    # the CLI prints repr-exact JSON of the same computation: rounding 0 (up to 1 eps); 1e-12
+    # leaves >= 1e3x
     assert d["x_opt"] == pytest.approx(ref.x_opt, rel=1e-12)
 
 

@@ -18,6 +18,8 @@ def test_paper_preset_is_table_1(paper):
 
 def test_c_eq_with_load_is_derived(paper):
     p = paper.replace(R_L=10.16)
+    # a sum of two equal resistances halves c_eq exactly in binary floating point: 0 or 1 eps;
+    # 1e-15 leaves 4x of one eps, an equality in practice
     assert p.c_eq == pytest.approx(paper.c_eq / 2, rel=1e-15)
     assert p.load_share == pytest.approx(0.5)
     with pytest.raises(TypeError):

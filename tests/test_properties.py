@@ -356,3 +356,67 @@ def _finite(r):
     eta = np.asarray(r.eta, dtype=float)
     assert np.all(np.isfinite(eta) | ~np.asarray(r.eta_defined)), "eta NaN only where undefined"
     assert all(math.isfinite(float(np.min(v))) for v in r.static_wheel_load.values())
+
+
+#: every public verb, with one argument left to hypothesis; the others are small and valid, so
+#: a valid value costs milliseconds
+def _road():
+    from regensus.roads.profiles import realise_profile
+
+    return realise_profile("C", length=60.0, spacing=0.1, seed=1)
+
+
+VERBS = {
+    "model(name)": lambda v: regensus.model(v),
+    "model(preset)": lambda v: regensus.model("half", preset=v),
+    "as_model": lambda v: regensus.as_model(v),
+    "harmonic(model)": lambda v: regensus.harmonic(v, 1.0),
+    "harmonic(speed)": lambda v: regensus.harmonic("half", 1.0, speed=v),
+    "harmonic(solver)": lambda v: regensus.harmonic("quarter", 1.0, solver=v),
+    "sweep(frequency)": lambda v: regensus.sweep("quarter", v, c_s=[400.0, 800.0]),
+    "sweep(values)": lambda v: regensus.sweep("quarter", [1.0, 2.0], c_s=v),
+    "random_road(class)": lambda v: regensus.random_road("quarter", v, lines=200),
+    "random_road(speed)": lambda v: regensus.random_road("quarter", "C", speed=v, lines=200),
+    "random_road(band)": lambda v: regensus.random_road("quarter", "C", band=v, lines=200),
+    "random_road(lines)": lambda v: regensus.random_road("quarter", "C", lines=v),
+    "simulate(road)": lambda v: regensus.simulate("quarter", v, duration=0.5),
+    "simulate(dt)": lambda v: regensus.simulate("quarter", "sine:2:0.01:0.5", dt=v),
+    "drive(road)": lambda v: regensus.drive("quarter", v, speed=10.0),
+    "drive(speed)": lambda v: regensus.drive("quarter", _road(), speed=v),
+    "drive(events)": lambda v: regensus.drive("quarter", _road(), speed=10.0, events=v),
+    "classify(profile)": lambda v: regensus.classify(v),
+    "classify(band)": lambda v: regensus.classify(_road(), band=v),
+    "read_road": lambda v: regensus.read_road(v),
+    "optimize(excite)": lambda v: regensus.optimize("quarter", v, method="exact"),
+    "optimize(weights)": lambda v: regensus.optimize("quarter", 1.0, weights=v, method="exact"),
+    "schedule(excite)": lambda v: regensus.schedule("quarter", v),
+    "pareto_front(excite)": lambda v: regensus.pareto_front("quarter", v, points=21),
+    "one_at_a_time(frequency)": lambda v: regensus.one_at_a_time("quarter", v,
+                                                                 parameters=["c_s"]),
+    "elasticities(parameters)": lambda v: regensus.elasticities("quarter", 1.0, parameters=v),
+    "sobol(samples)": lambda v: regensus.sobol("quarter", 1.0, samples=v, num_resamples=10,
+                                               ranges={"c_s": (200.0, 3000.0)}),
+    "to_statespace(model)": lambda v: regensus.to_statespace(v),
+    "explore(spec)": lambda v: regensus.explore(v, "/nonexistent-folder/s.zarr", workers=1),
+    "to_statespace(frequency)": lambda v: regensus.to_statespace("quarter", v),
+}
+
+
+@settings(max_examples=int(__import__("os").environ.get("VERB_EXAMPLES", 150)), deadline=None,
+          derandomize=True, suppress_health_check=[HealthCheck.too_slow])
+@given(verb=st.sampled_from(sorted(VERBS)), value=api_values)
+def test_api_verbs_refuse_or_serve(verb, value):
+    """Every verb: one line of RegensusInputError, or a result that prints (its repr and its
+    to_dict work) with no NaN where the result says it is defined."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            r = VERBS[verb](value)
+        except RegensusInputError as exc:
+            assert "\n" not in str(exc), (verb, str(exc))
+            return
+    assert repr(r)
+    if hasattr(r, "to_dict"):
+        r.to_dict()

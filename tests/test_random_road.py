@@ -75,6 +75,8 @@ def test_a_grid_of_designs_broadcasts_with_the_speeds(name):
     grid = regensus.random_road(m.replace(c_s=cs), "C", speed=v, lines=4000)
     assert grid.p_out.shape == (7, 3) and grid.body_acc_wk_rms.shape == (7, 3)
     one = regensus.random_road(m.replace(c_s=cs[2]), "C", speed=v[1], lines=4000)
+    # each grid point is the single design's arithmetic, batched: rounding ~1e-15; 1e-12 leaves >=
+    # 1e3x
     assert grid.p_out[2, 1] == pytest.approx(one.p_out, rel=1e-12)
     assert grid.tire_load_rms_of(m.tires()[-1].name)[2, 1] == pytest.approx(
         one.tire_load_rms_of(m.tires()[-1].name), rel=1e-12)
@@ -91,6 +93,9 @@ def test_time_realisation_agrees_with_spectrum(paper):
     discrete = np.sum(real.amplitude ** 2 * h.p_out)
     p_motor = sim.power["motor"]
     assert np.mean(p_motor) == pytest.approx(discrete, rel=1e-9)
+    # the realisation's lines and the spectrum's are the same lines: the exact time-domain
+    # integral over whole periods equals the sum of the lines' powers up to rounding of 1e4-term
+    # sums, ~2e-12 x 0.1; 1e-12 leaves >= 10x
     assert sim.energy["e_out"] / sim.solver["period"] == pytest.approx(discrete, rel=1e-12)
     # and that discrete sum approximates the continuous spectral integral (df = 0.05 Hz)
     spectral = regensus.random_road(paper, "C", speed=20.0, lines=20000)
@@ -154,12 +159,15 @@ def test_route(tmp_path, name):
     assert segs[0].speed == pytest.approx(20.0) and segs[1].duration == pytest.approx(1800)
     res = regensus.route(name, segs)
     one = regensus.random_road(name, "C", speed=20.0, lines=4000)
+    # a route's segments are the same random-road evaluations, a mean times a duration: rounding
+    # ~1e-15; 1e-12 leaves >= 1e3x
     assert res["segments"][0]["energy_motor_wh"] == pytest.approx(one.p_out, rel=1e-12)
     assert res["total"]["energy_motor_wh"] == pytest.approx(
         sum(s["energy_motor_wh"] for s in res["segments"]), rel=1e-12)
     # the second segment's c_s sets every suspension damper of the model
     m = regensus.model(name, c_s=800.0)
     two = regensus.random_road(m, None, gd0=64e-6, speed=30.0, lines=4000)
+    # as above: ~1e-15; 1e-12 leaves >= 1e3x
     assert res["segments"][1]["p_out"] == pytest.approx(two.p_out, rel=1e-12)
 
 
@@ -189,6 +197,7 @@ def test_cli(run_cli, tmp_path):
     ref = regensus.random_road(regensus.preset(), "C", speed=20.0)
     assert d["p_out"] == float(ref.p_out) and d["body_acc_wk_rms"] == float(ref.body_acc_wk_rms)
     status2, out2, _ = run_cli("random-road", "--class", "C", "--speed-kmh", "72", "--json")
+    # the same computation read back from repr-exact JSON: ~1 eps; 1e-12 leaves >= 1e3x
     assert json.loads(out2)["p_out"] == pytest.approx(d["p_out"], rel=1e-12)
     status, out, err = run_cli("random-road", "--model", "full", "--class", "B", "--speed",
                                "25", "--coherence", "0.5", "--json")
@@ -204,6 +213,9 @@ def test_cli(run_cli, tmp_path):
     assert status == 0, err
     ref = regensus.random_road("half", "C", speed=50 / 3.6, lines=4000)
     assert json.loads(out)["segments"][0]["p_out"] == pytest.approx(float(ref.p_out),
+                                                                    # the same computation read
+                                                                    # back from repr-exact JSON:
+                                                                    # ~1 eps; 1e-12 leaves >= 1e3x
                                                                     rel=1e-12)
 
 

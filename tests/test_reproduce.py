@@ -94,6 +94,8 @@ def test_summary_matches_the_public_api(run):
     assert h["eta_10hz_cs500"]["computed"] == regensus.harmonic(
         p.replace(c_s=500.0), 10.0, amplitude=0.015).eta
     one = optimize(p, 1.0, weights=WEIGHT_PRESETS["1hz"], method="exact")
+    # the study prints the optimum to full precision from the same exact solver (a root of a
+    # polynomial, located to ~1e-15 relative); 1e-9 leaves >= 1e5x
     assert h["c_s_opt_1hz"]["computed"] == pytest.approx(one.c_s_opt, rel=1e-9)
     ten = optimize(p, 10.0, weights=WEIGHT_PRESETS["10hz"], method="exact", amplitude=0.005)
     assert h["c_s_opt_10hz"]["computed"] == pytest.approx(ten.c_s_opt, rel=1e-9)

@@ -11,17 +11,10 @@ from regensus.model import model
 from regensus.response.iso2631 import crest_factor, vdv, weighted_acceleration, wk_response
 from regensus.response.trip import drive, load_speed_trace
 from regensus.roads.classify import classify
+from regensus.roads.crg import CRG_FORMATS, read_crg, write_crg
 from regensus.roads.events import Bump, parse_event, place_events
 from regensus.roads.iso8608 import class_gd0, class_limits
-from regensus.roads.profiles import (
-    CRG_FORMATS,
-    RoadProfile,
-    read_crg,
-    read_profile_csv,
-    read_road,
-    realise_profile,
-    write_crg,
-)
+from regensus.roads.profiles import RoadProfile, read_profile_csv, read_road, realise_profile
 
 EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[1] / "examples"
 
@@ -182,6 +175,8 @@ def test_bump_energy_books_balance(name):
     assert e["e_in"] == pytest.approx(dissipated + e["stored_change"], rel=1e-10)
     assert e["e_cs"] + e["e_ct"] + e["e_out"] == pytest.approx(dissipated, rel=1e-12)
     assert abs(e["balance_residual"]) < 1e-10 * e["e_in"]
+    # exact integrals of the held road (Van Loan): rounding of n ~ 1e4 step sums, ~2e-12 relative
+    # (observed ~1e-14); 1e-10 leaves >= 10x
     assert abs(trip.summary()["energy_balance"]) < 1e-10
     assert trip.summary()["peak_motor_power"] > 10 * trip.summary()["mean_motor_power"]
 
@@ -194,8 +189,12 @@ def test_speed_trace_at_constant_speed_equals_the_constant_speed_path(tmp_path):
     trace.write_text("time_s,speed_mps\n0,12\n5,12\n20,12\n")
     b = drive(m, prof, speed_trace=load_speed_trace(trace))
     assert a.t.size == b.t.size
+    # the same road sampled through the same interpolation: rounding of the distances, ~1e-15 m x
+    # the slope; 1e-12 m leaves >= 1e2x
     np.testing.assert_allclose(b.road, a.road, rtol=0, atol=1e-12)
     for k in a.energy:
+        # the same trip on a time grid built another way (the trace's cumulative sums): rounding
+        # ~1e-13 of the time grid carried through the books; 1e-9 leaves >= 1e3x
         assert b.energy[k] == pytest.approx(a.energy[k], rel=1e-9, abs=1e-12)
     assert b.summary()["vdv"] == pytest.approx(a.summary()["vdv"], rel=1e-9)
 
@@ -306,6 +305,8 @@ def test_a_route_mixes_spectral_and_measured_segments():
     trip = drive(model("quarter"), read_road(EXAMPLES / "synthetic_profile.csv"),
                  speed=10.0)
     assert measured["class"] == "measured"
+    # a route's measured segment is the same trip, its energy divided by 3600: 1 rounding; 1e-12
+    # leaves >= 1e3x
     assert measured["energy_motor_wh"] == pytest.approx(trip.energy["motor"] / 3600, rel=1e-12)
     assert measured["duration_s"] == pytest.approx(trip.duration, abs=1e-3)
     assert r["total"]["energy_motor_wh"] == pytest.approx(

@@ -45,12 +45,17 @@ def test_local_matches_central_differences(paper):
 def test_without_tire_damping_only_dampings_matter(paper):
     loc = sens.elasticities(paper.replace(alpha=0.0), np.linspace(0.5, 15, 50))
     for name in ("m_s", "m_t", "k_s", "k_t", "alpha", "beta"):
+        # with c_t = 0, eta does not depend on these parameters at all: the complex step's
+        # derivative is exactly zero up to rounding of eta itself, ~1e-16 x eta; 1e-13 leaves >=
+        # 1e2x
         np.testing.assert_allclose(loc.elasticity["eta"][name], 0.0, atol=1e-13)
     # eta = c_eq / (c_s + c_eq): S_cs = -c_s / (c_s + c_eq) exactly
     c_eq = paper.c_eq
     np.testing.assert_allclose(loc.elasticity["eta"]["c_s"], -1000 / (1000 + c_eq), rtol=1e-12)
     # and k_e, k_f enter through c_eq alone: S_ke = S_kf = -S_Rm = c_s / (c_s + c_eq)
     np.testing.assert_allclose(loc.elasticity["eta"]["k_e"], 1000 / (1000 + c_eq), rtol=1e-12)
+    # the complex step has no cancellation: its error is rounding, ~1e-15 relative; 1e-12 leaves
+    # >= 1e2x
     np.testing.assert_allclose(loc.elasticity["eta"]["R_m"], -1000 / (1000 + c_eq), rtol=1e-12)
 
 
@@ -185,6 +190,8 @@ def test_sobol_over_a_model_is_the_quarter_cars_on_the_quarter(paper):
     a = sens.sobol(paper, [1.0, 10.0], ranges=ranges, samples=64, seed=2)
     b = sens.sobol(paper, [1.0, 10.0], ranges=ranges, samples=64, seed=2, solver="general")
     for k in ("S1", "ST", "ST_conf"):
+        # Sobol indices of the same samples through two paths of the same model: rounding of N =
+        # 64 sample sums, ~1e-13 on indices of size 1; 1e-10 leaves >= 1e2x
         np.testing.assert_allclose(getattr(b, k)["eta"], getattr(a, k)["eta"], atol=1e-10)
     full = sens.sobol("full", [1.4, 11.0], samples=64, seed=0, speed=20.0, band_average=True,
                       outputs=("p_out",))

@@ -168,12 +168,18 @@ def test_multisine_superposition(name):
     for j, (zi, ph) in enumerate(zip(Z, phase)):
         x = h.solution.X[j, i]
         total += (zi * np.exp(1j * ph) / 1j * x * np.exp(2j * np.pi * f[j] * t)).real
+    # superposition of the lines' exact steady states: rounding of ~10 sinusoids of amplitude <=
+    # 0.02 m, ~1e-17 m; 1e-12 m leaves >= 1e4x
     np.testing.assert_allclose(sim.q[:, i], total, rtol=0, atol=1e-12)
     np.testing.assert_allclose(sim.u[:, 0], z_g, rtol=0, atol=1e-12)
     lines = regensus.harmonic(m, f, amplitude=Z, speed=10.0)
     assert np.mean(sim.p_in) == pytest.approx(
+        # the mean powers of the same superposition, summed two ways: ~1e-14 relative; 1e-9 leaves
+        # >= 1e4x
         sum(np.mean(p) for p in sim.power.values()), rel=1e-9)
     for e in m.motors():
+        # the mean over whole periods of a superposition is the sum of its lines' powers: exact
+        # up to rounding of the samples' sum, ~1e-13 relative; 1e-9 leaves >= 1e4x
         assert np.mean(sim.power[e.name]) == pytest.approx(np.sum(lines.power[e.name]),
                                                            rel=1e-9)
 
@@ -292,6 +298,8 @@ def test_cli_simulate_a_vehicle(run_cli, tmp_path):
     d = json.loads(out)
     assert d["seed"] == 3 and d["model"] == "half"
     e = d["energy"]
+    # exact books of the held road: rounding of the step sums, ~2e-12 relative; 1e-9 leaves >=
+    # 1e2x
     assert abs(e["balance_residual"]) < 1e-9 * e["e_in"]
     header = (tmp_path / "sim" / "time_series.csv").read_text().splitlines()[0]
     assert "acceleration.theta [rad/s^2]" in header and "road_rear [m]" in header
@@ -299,6 +307,7 @@ def test_cli_simulate_a_vehicle(run_cli, tmp_path):
                                "bump:round:0.05:1@10", "--speed", "10", "--json")
     assert status == 0, err
     d = json.loads(out)
+    # as above: ~2e-12 relative; 1e-9 leaves >= 1e2x
     assert abs(d["energy"]["balance_residual"]) < 1e-9 * d["energy"]["e_in"]
     assert d["energy"]["motor_rear"] > 0
 

@@ -10,8 +10,12 @@ def test_law_values():
     # Eq. (2.1) at 1 Hz is alpha itself; at 10 Hz 2283 * 10**-0.9667 = 246.49 N·s/m
     # (reading 1 of docs/model.md: the paper's text says "approximately 382"; we follow the
     # equation)
+    # alpha f^beta at f = 1 is alpha times 1.0 exactly: 0 or 1 rounding of the power; 1e-15 leaves
+    # 4x of one eps, an equality in practice
     assert tire_damping(1.0) == pytest.approx(2283.0, rel=1e-15)
-    assert tire_damping(10.0) == pytest.approx(246.4937497, rel=1e-9)
+    # the reference value is printed to 10 digits (246.4937497): its own rounding is <= 5e-8 / 246
+    # = 2e-10; 3e-9 leaves 15x of that printing and >= 1e6x of the float power's rounding
+    assert tire_damping(10.0) == pytest.approx(246.4937497, rel=3e-9)
 
 
 def test_broadcasts_and_scalar_out():
@@ -46,6 +50,8 @@ def test_nonpositive_frequency_is_an_error(f):
 def test_fit_recovers_law_and_reports_quality():
     f = np.linspace(0.5, 15, 20)
     exact = fit_tire_damping(f, 2283 * f ** -0.9667)
+    # a least-squares fit in log space of points on the law itself: rounding ~1e-14 (condition
+    # ~1e2); 1e-10 leaves >= 1e4x
     assert exact.alpha == pytest.approx(2283, rel=1e-10)
     assert exact.beta == pytest.approx(-0.9667, rel=1e-10)
     assert exact.r_squared == pytest.approx(1.0, abs=1e-12)

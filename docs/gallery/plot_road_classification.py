@@ -11,7 +11,8 @@ import tempfile
 from pathlib import Path
 
 from regensus.roads.classify import classify
-from regensus.roads.profiles import read_crg, realise_profile, write_crg
+from regensus.roads.crg import read_crg, write_crg
+from regensus.roads.profiles import realise_profile
 
 road = realise_profile("C", length=1000.0, spacing=0.1, seed=1, tracks=2)
 with tempfile.TemporaryDirectory() as tmp:

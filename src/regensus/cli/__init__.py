@@ -7,7 +7,10 @@ with status 2 (no traceback, no output file). ``--json`` prints one JSON object 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import signal
 import sys
+import threading
 import warnings
 from collections.abc import Sequence
 
@@ -91,10 +94,39 @@ def build_parser() -> Parser:
     return parser
 
 
+class Stopped(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where the process is, so that a run stops as on Ctrl-C:
+    its partial outputs are removed on the way out and nothing half-written is left."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_stopped(signum, frame):
+    raise Stopped(signum)
+
+
+@contextlib.contextmanager
+def _stop_on_signals():
+    """SIGTERM and SIGHUP handled as SIGINT is, while ``main`` runs (in the main thread only:
+    elsewhere Python cannot take signals)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {s: signal.signal(s, _raise_stopped) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status."""
+    """Run the command line; return the exit status (128 + the signal's number when a
+    signal stopped it: 130 for Ctrl-C, 143 for SIGTERM, 129 for SIGHUP)."""
     parser = build_parser()
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings(record=True) as caught, _stop_on_signals():
         warnings.simplefilter("always")
         try:
             args = parser.parse_args(argv)
@@ -104,9 +136,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         except RegensusInputError as exc:
             print(f"regensus: error: {exc}", file=sys.stderr)
             status = EXIT_BAD_INPUT
-        except KeyboardInterrupt:
-            print("regensus: interrupted", file=sys.stderr)
-            status = 130
+        except KeyboardInterrupt as exc:
+            signum = getattr(exc, "signum", signal.SIGINT)
+            note = getattr(exc, "note", "")
+            print(f"regensus: interrupted ({signal.Signals(signum).name})"
+                  + (f"; {note}" if note else ""), file=sys.stderr)
+            status = 128 + int(signum)
         except BrokenPipeError:  # output piped into e.g. head: not an error of ours
             _discard_stdout()
             sys.stderr.close()

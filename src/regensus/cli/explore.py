@@ -18,8 +18,13 @@ def _run(args):
     if out.exists() and not out.is_dir():
         raise RegensusInputError(f"--out {args.out!r} is a file; a store is a folder")
     spec = load_spec(spec_path)
-    r = explore(spec, out, scheduler=args.scheduler, workers=args.workers, chunk=args.chunk,
-                progress=not args.json)
+    try:
+        r = explore(spec, out, scheduler=args.scheduler, workers=args.workers, chunk=args.chunk,
+                    progress=not args.json)
+    except KeyboardInterrupt as exc:
+        if out.exists():
+            exc.note = f"{out} keeps the chunks written so far: rerun the same command to resume"
+        raise
     lines = [f"{spec.analysis} of the {spec.model} model over {', '.join(spec.names)}: "
              f"{r['points']} points in {r['chunks']} chunks of {r['chunk']}"]
     if r["dashboard"]:
@@ -86,7 +91,7 @@ def register(sub):
                    help="an exploration spec (regensus formats explore)")
     a.add_argument("--out", required=True, type=path_type, metavar="STORE.zarr",
                    help="the Zarr store")
-    a.add_argument("--scheduler", type=path_type, metavar="tcp://HOST:8786",
+    a.add_argument("--scheduler", metavar="tcp://HOST:8786",
                    help="an existing dask.distributed scheduler (default "
                    "DASK_SCHEDULER_ADDRESS, else a local cluster)")
     a.add_argument("--workers", type=whole(1, 1024),

@@ -220,7 +220,8 @@ def _cmd_realise(args):
     from pathlib import Path
 
     from ..io.fileio import check_output
-    from ..roads.profiles import realise_profile, write_crg, write_profile_csv
+    from ..roads.crg import write_crg
+    from ..roads.profiles import realise_profile, write_profile_csv
 
     path = Path(args.file)
     suffix = path.suffix.lower()
@@ -347,7 +348,8 @@ def register(sub):
     sp.set_defaults(func=_cmd_route)
 
     from ..roads.classify import SMOOTHING
-    from ..roads.profiles import CRG_FORMATS, SPACING
+    from ..roads.crg import CRG_FORMATS
+    from ..roads.profiles import SPACING
 
     sp = sub.add_parser("road", help="measured roads: ISO 8608 classification, synthetic "
                         "profiles")

@@ -61,14 +61,22 @@ def _oat_levels(args, m):
     return factors, levels
 
 
-def _band_means(local):
+#: the bands over which the local elasticities are averaged in the text [Hz]: the body's and
+#: the wheel's modes
+BANDS = ((0.5, 2.0), (8.0, 12.0))
+
+
+def _band_means(local) -> tuple[str, list]:
+    """The bands the frequencies reach (else all the frequencies) and each parameter's mean
+    elasticity of eta over them."""
     f = local.frequency
-    out = []
-    for name, v in local.elasticity["eta"].items():
-        lo = np.mean(v[(f >= 0.5) & (f <= 2)]) if np.any((f >= 0.5) & (f <= 2)) else np.nan
-        hi = np.mean(v[(f >= 8) & (f <= 12)]) if np.any((f >= 8) & (f <= 12)) else np.nan
-        out.append(f"  {name:14s} {lo:+9.4f} | {hi:+9.4f}")
-    return out
+    bands = [(f"{lo:g}-{hi:g} Hz", (f >= lo) & (f <= hi)) for lo, hi in BANDS
+             if np.any((f >= lo) & (f <= hi))]
+    if not bands:
+        bands = [(f"{f.min():g}-{f.max():g} Hz", np.ones(f.shape, bool))]
+    rows = [f"  {name:14s} " + " | ".join(f"{np.mean(v[sel]):+9.4f}" for _, sel in bands)
+            for name, v in local.elasticity["eta"].items()]
+    return " | ".join(label for label, _ in bands), rows
 
 
 def _cmd_sensitivity(args):
@@ -112,9 +120,9 @@ def _cmd_sensitivity(args):
     if "local" in methods:
         local = sens.elasticities(m, freq, parameters=names, **common)
         result["local"] = local.to_dict()
-        text.append(f"local elasticities of eta ({local.method}; mean over 0.5-2 Hz | "
-                    "8-12 Hz):")
-        text += _band_means(local)
+        bands, rows = _band_means(local)
+        text.append(f"local elasticities of eta ({local.method}; mean over {bands}):")
+        text += rows
     if sob is not None:
         result["sobol"] = sob.to_dict()
         text.append(f"Sobol total indices, N = {sob.samples}, seed {sob.seed}:")

@@ -454,9 +454,11 @@ def check_output(path: str | os.PathLike, kind: str = "file") -> Path:
 def check_input_file(path: str | os.PathLike, what: str) -> Path:
     """``path`` as an input file that exists, is a regular file (not a FIFO or a device) and
     is within the size limit; otherwise a one-line input error naming ``what`` it is."""
-    from .errors import RegensusInputError
+    from .errors import RegensusInputError, short
     from .limits import MAX_INPUT_BYTES
 
+    if not isinstance(path, (str, os.PathLike)) or not str(path):
+        raise RegensusInputError(f"{what} = {short(path)}: give the path of a file")
     path = Path(path)
     try:
         st = path.stat()
@@ -551,7 +553,9 @@ def _bracket_depth(text: str) -> int:
 
 def read_csv_table(path: str | os.PathLike, what: str):
     """A CSV input file as ``(header_line_number, header, rows)``, rows as ``(line_number,
-    cells)``; blank lines and lines starting with ``#`` are skipped."""
+    cells)``; blank lines and lines starting with ``#`` are skipped. A column named twice, a
+    row with more or fewer fields than the header, or a line that is not CSV is an error
+    naming the file and the line."""
     from .errors import RegensusInputError
 
     lines = read_text(path, what).splitlines()
@@ -559,10 +563,32 @@ def read_csv_table(path: str | os.PathLike, what: str):
             if line.strip() and not line.lstrip().startswith("#")]
     if not body:
         raise RegensusInputError(f"{what} {str(path)!r} has no header and no data")
-    header_no, header_line = body[0]
-    header = [h.strip() for h in next(csv.reader([header_line]))]
-    rows = [(no, next(csv.reader([line]))) for no, line in body[1:]]
+    rows = []
+    for no, line in body:
+        try:
+            rows.append((no, next(csv.reader([line]))))
+        except csv.Error as exc:
+            raise RegensusInputError(f"{path}:{no}: not a CSV line ({exc})") from None
+    (header_no, header), rows = rows[0], rows[1:]
+    header = [h.strip() for h in header]
+    twice = sorted({h for h in header if header.count(h) > 1})
+    if twice:
+        raise RegensusInputError(f"{path}:{header_no}: the column {twice[0]!r} is named twice")
+    for no, cells in rows:
+        if len(cells) != len(header):
+            raise RegensusInputError(f"{path}:{no}: {len(cells)} fields, the header has "
+                                     f"{len(header)}")
     return header_no, header, rows
+
+
+def check_columns(path, header_no: int, header, allowed, what: str) -> None:
+    """Refuse a column that is not read: ``allowed`` is the set of names the reader uses."""
+    from .errors import RegensusInputError
+
+    extra = [h for h in header if h not in allowed]
+    if extra:
+        raise RegensusInputError(f"{path}:{header_no}: the column {extra[0]!r} is not read; "
+                                 f"a {what} has the columns {', '.join(sorted(allowed))}")
 
 
 def read_numeric_columns(path: str | os.PathLike, what: str, columns,
@@ -583,6 +609,8 @@ def read_numeric_columns(path: str | os.PathLike, what: str, columns,
                                      f"{', '.join(columns)} (found {', '.join(header)})"
                                      + (f"; also accepted: {also}" if also else ""))
         index.append(header.index(found[0]))
+    check_columns(path, header_no, header,
+                  {h for c in columns for h in (c, *aliases.get(c, ()))}, what)
     out = {c: [] for c in columns}
     for lineno, cells in rows:
         try:

@@ -265,7 +265,8 @@ class Labelled:
                 text = (f"{finite.min():.4g} .. {finite.max():.4g} over {v.shape}"
                         if finite.size else f"undefined over {v.shape}")
             elif isinstance(v, np.ndarray):
-                text = f"{float(v):.6g}"
+                text = f"{v.item():.6g}" if v.size == 1 and v.dtype.kind in "iuf" else \
+                    f"{v.size} values" if v.size != 1 else str(v.item())
             else:
                 text = str(v)
             out.append((k, text + (f" [{unit}]" if unit else "")))

@@ -127,6 +127,8 @@ def check_range(value, name: str, unit: str, bounds, *, low_open: bool = False):
         Naming the first bad value, its unit and the allowed range.
     """
     arr = as_float_array(value, name, unit)
+    if arr.size == 0:
+        raise RegensusInputError(f"{name} [{unit}] is empty: give at least one value")
     lo, hi = bounds
     ok = np.isfinite(arr) & (arr <= hi) & ((arr > lo) if low_open else (arr >= lo))
     if not np.all(ok):
@@ -136,6 +138,15 @@ def check_range(value, name: str, unit: str, bounds, *, low_open: bool = False):
         raise RegensusInputError(
             f"{name} = {bad:g}{u} is outside the allowed range {left}{lo:g}, {hi:g}]{u}")
     return arr
+
+
+def check_scalar(value, name: str, unit: str, bounds) -> float:
+    """One value (not an array) in ``bounds``, as a float (see :func:`check_range`)."""
+    if np.ndim(value) != 0:
+        from .errors import short
+
+        raise RegensusInputError(f"{name} = {short(value)}: one value [{unit}]")
+    return float(check_range(value, name, unit, bounds))
 
 
 def as_float_array(value, name: str, unit: str, *, complex_ok: bool = False) -> np.ndarray:

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from .fields import check_field, field_of
 from .presets import CORNER_KEYS, TIRE_LAW
 from .vehicles import Element, VehicleModel, _check_geometry, _expand
@@ -305,7 +305,7 @@ def as_model(model, where: str = "model") -> VehicleModel:
                                    source=model.source)
     if isinstance(model, str):
         return globals()["model"](model)  # the function, which the argument's name hides
-    raise RegensusInputError(f"{where} = {model!r:.60}: give a VehicleModel (regensus.model), "
+    raise RegensusInputError(f"{where} = {short(model)}: give a VehicleModel (regensus.model), "
                              f"a model's name ({', '.join(MODELS)}) or a Params set")
 
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from .closed_form import KERNEL_KEYS, closed_form, complex_amplitudes
 from .motor import c_eq
 from .solve import HarmonicSolution, general_harmonic
@@ -45,8 +45,8 @@ def check_solver(solver: str) -> str:
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Eq. (3.2)-(3.6): the closed form ``auto`` chooses.
     """
-    if solver not in SOLVERS:
-        raise RegensusInputError(f"solver {solver!r:.40}: use 'auto' (the model's fast path "
+    if not isinstance(solver, str) or solver not in SOLVERS:
+        raise RegensusInputError(f"solver {short(solver, 40)}: use 'auto' (the model's fast path "
                                  "where it has one) or 'general'")
     return solver
 

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from .tire import check_frequency
 from .vehicles import VehicleModel
 
 __all__ = [
@@ -90,11 +89,11 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
        Systems, Pearson: the state space of second-order systems.
     """
-    from ..io.limits import check_inductance
+    from ..io.limits import FREQUENCY, check_inductance, check_scalar
     from .catalogue import as_model
 
     model = as_model(model)
-    f = float(check_frequency(frequency))
+    f = check_scalar(frequency, "frequency", "Hz", FREQUENCY)
     L = check_inductance(inductance)
     if any(np.ndim(v) for v in model.values.values()):
         raise RegensusInputError("a state space takes scalar parameters")

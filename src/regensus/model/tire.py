@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..io.errors import ExtrapolationWarning, RegensusInputError
+from ..io.errors import ExtrapolationWarning, RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, as_float_array, check_range
 
@@ -81,8 +81,9 @@ def tire_damping(frequency, alpha=2283.0, beta=-0.9667, f_min=0.5, f_max=15.0,
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Eq. (2.1) (see docs/model.md, reading 1).
     """
-    if policy not in POLICIES:
-        raise RegensusInputError(f"tire law policy {policy!r} is not one of {', '.join(POLICIES)}")
+    if not isinstance(policy, str) or policy not in POLICIES:
+        raise RegensusInputError(f"tire law policy {short(policy)} is not one of "
+                                 f"{', '.join(POLICIES)}")
     f = check_frequency(frequency)
     lo = check_range(f_min, "f_min", "Hz", FREQUENCY)
     hi = check_range(f_max, "f_max", "Hz", FREQUENCY)

@@ -287,6 +287,9 @@ class VehicleModel:
 
     def input_delays(self, speed):
         """Time each wheel meets the road after the front wheels [s] at ``speed`` [m/s]."""
+        from ..io.limits import SPEED, check_range
+
+        speed = check_range(speed, "speed", "m/s", SPEED)
         if self.input_position is None:
             return np.zeros(len(self.inputs))
         pos = np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in

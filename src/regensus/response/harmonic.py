@@ -17,7 +17,15 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.glossary import OUTPUTS
 from ..io.labelled import Labelled
-from ..io.limits import AMPLITUDE, MAX_HARMONIC_POINTS, check_budget, check_range
+from ..io.limits import (
+    AMPLITUDE,
+    MAX_HARMONIC_POINTS,
+    SPEED,
+    as_float_array,
+    check_budget,
+    check_range,
+    check_scalar,
+)
 from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2
 from ..model.solve import HarmonicSolution, static_wheel_load, wheel_delays
@@ -395,6 +403,8 @@ def harmonic(model, frequency, *, amplitude=0.015, speed=None, delays=None,
     m = as_model(model)
     f = check_frequency(frequency)
     Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
+    if speed is not None:
+        check_scalar(speed, "speed", "m/s", SPEED)
     d = _delays(m, speed, delays)
     quarter.check_solver(solver)
     _check_size(m, f, Z, quarter.fast(m, solver))
@@ -460,7 +470,7 @@ def sweep(model, frequency, *, amplitude=0.015, speed=None, solver: str = "auto"
     m = as_model(model)
     axes = [np.atleast_1d(np.asarray(check_frequency(frequency), float))]
     for k, v in values.items():
-        a = np.atleast_1d(np.asarray(v, float))
+        a = np.atleast_1d(as_float_array(v, f"sweep {k}", "SI unit"))
         if a.ndim != 1 or a.size == 0:
             raise RegensusInputError(f"sweep {k}: give a non-empty list of values")
         axes.append(a)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
 
 __all__ = ["Trip", "drive", "load_speed_trace", "SAMPLES_PER_SPACING", "CT_RULES"]
@@ -56,7 +56,7 @@ def load_speed_trace(path):
 
 
 def _check_trace(time, speed, label):
-    from ..io.limits import SPEED
+    from ..io.limits import DURATION, SPEED
 
     t = np.asarray(time, dtype=float)
     v = np.asarray(speed, dtype=float)
@@ -73,6 +73,9 @@ def _check_trace(time, speed, label):
         raise RegensusInputError(f"{label}: speed {bad:g} m/s is outside 0..{SPEED[1]:g} m/s")
     if np.max(v) <= 0:
         raise RegensusInputError(f"{label}: the vehicle never moves (every speed is 0 m/s)")
+    if t[-1] - t[0] > DURATION[1]:
+        raise RegensusInputError(f"{label}: it lasts {t[-1] - t[0]:g} s; a trip lasts at most "
+                                 f"{DURATION[1]:g} s")
     return t - t[0], v
 
 
@@ -279,6 +282,18 @@ class Trip(Labelled):
 CT_RULES = ("wheel-hop", "dominant")
 
 
+def _check_events(events) -> list:
+    """The events as Bumps: each a Bump or its spec ``SHAPE:H:L[:P]@X``."""
+    from ..roads.events import Bump, parse_event
+
+    if events is None or isinstance(events, (str, Bump)):
+        events = () if events is None else (events,)
+    if not isinstance(events, (list, tuple)):
+        raise RegensusInputError(f"events = {short(events)}: a list of Bumps or of specs "
+                                 "SHAPE:H:L[:P]@X, e.g. ['round:0.08:0.5@120']")
+    return [e if isinstance(e, Bump) else parse_event(e) for e in events]
+
+
 def _ct_frequency(model, rule, t, z_front, policy):
     """The frequency [Hz] at which the tire law is held for a trip."""
     from ..io.limits import FREQUENCY, check_range
@@ -340,42 +355,42 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
        Autom. Control 23 (1978) 395-404.
     """
-    from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_range
+    from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_scalar
     from ..model.catalogue import as_model
     from ..model.loaded import loaded_mechanics
     from ..model.solve import static_wheel_load
     from ..roads.events import place_events
-    from ..roads.profiles import RoadProfile, read_road
+    from ..roads.profiles import as_profile
     from .iso2631 import weighted_acceleration
     from .timedomain.hold import hold
 
     model = as_model(model)
-    if not isinstance(profile, RoadProfile):
-        profile = read_road(profile)
+    profile = as_profile(profile)
     if (speed is None) == (speed_trace is None):
         raise RegensusInputError("drive: give a constant speed or a speed trace, one of them")
     notes = list(profile.notes)
-    events = list(events)
+    events = _check_events(events)
     if events:
-        shortest = min(e.length for e in events)
-        if profile.spacing > shortest / 20:
-            from ..io.limits import check_count
-            from ..roads.profiles import MAX_PROFILE_SAMPLES
+        from ..io.limits import check_count
+        from ..roads.events import event_spacing
+        from ..roads.profiles import MAX_PROFILE_SAMPLES, RoadProfile
 
-            h = shortest / 20
+        h, error = event_spacing(events, profile.spacing,
+                                          MAX_PROFILE_SAMPLES / profile.distance.size)
+        if h < profile.spacing:
             check_count(int(profile.length / h) + 1, "profile samples at the events' "
                         f"resolution ({h:g} m)", 3, MAX_PROFILE_SAMPLES)
             grid = np.arange(0.0, profile.length + 0.5 * h, h)
             z = np.stack([np.interp(grid, profile.distance, profile.z[:, j])
                           for j in range(profile.z.shape[1])], axis=1)
-            from ..roads.profiles import RoadProfile
-
             profile = RoadProfile(grid, z, profile.tracks, profile.lateral, profile.source,
-                                  profile.notes + (f"resampled to {h:g} m for the events",))
+                                  profile.notes + (f"resampled to {h:.4g} m for the events",))
         profile = place_events(profile, events)
-        notes = list(profile.notes)
+        notes = list(profile.notes) + [
+            f"events on a {h:.3g} m grid, each from a node: their slope energy within "
+            f"{error:.1e} of the exact shapes'"]
     if speed is not None:
-        v = float(check_range(speed, "speed", "m/s", SPEED))
+        v = check_scalar(speed, "speed", "m/s", SPEED)
         if v <= 0:
             raise RegensusInputError("speed 0 m/s: the vehicle must move")
         trace_t, trace_v = np.array([0.0, profile.length / v]), np.array([v, v])
@@ -402,7 +417,8 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         np.array([float(np.asarray(p)) for p in model.input_position(vals)])
     lateral = np.zeros(len(model.inputs)) if model.input_lateral is None else \
         np.array([float(np.asarray(p)) for p in model.input_lateral(vals)])
-    u = np.stack([profile.height(x - b, lat) for b, lat in zip(behind, lateral)], axis=1)
+    u = np.stack([profile.height(x - b, lat, beyond="flat") for b, lat in zip(behind, lateral)],
+                 axis=1)
     c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)
     sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
     G, H = model.stacked()

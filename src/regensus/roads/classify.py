@@ -9,12 +9,14 @@ intervals, and the class letter A-H whose band holds ``G_d(n0)``.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
+from ..io.limits import GD0, WAVINESS
 from .iso8608 import N0, class_limits
 
 __all__ = [
@@ -49,8 +51,13 @@ def class_of(gd0: float) -> str:
     ----------
     .. [1] ISO 8608:2016, Table 1.
     """
+    from ..io.limits import as_float_array
+
+    g = float(as_float_array(gd0, "G_d(n0)", "m^3"))
+    if not (np.isfinite(g) and g > 0):
+        raise RegensusInputError(f"G_d(n0) = {g:g} m^3: a class needs a positive, finite value")
     for c, (lo, hi) in class_limits().items():
-        if lo <= gd0 < hi:
+        if lo <= g < hi:
             return c
     return "H"
 
@@ -87,7 +94,14 @@ def spatial_psd(z, spacing: float, segment_length: float | None = None,
     """
     from scipy.signal import welch
 
-    z = np.asarray(z, dtype=float)
+    from ..io.limits import as_float_array, check_range
+    from .profiles import SPACING
+
+    z = as_float_array(z, "profile heights", "m")
+    check_range(spacing, "profile spacing", "m", SPACING)
+    if z.ndim != 1 or z.size < 32 or not np.all(np.isfinite(z)):
+        raise RegensusInputError(f"profile heights: {z.size} values; a PSD needs at least 32 "
+                                 "finite heights [m] in one track")
     if segment_length is None:
         want = 2 ** int(np.ceil(np.log2(max(4.0 / (n_low * spacing), 16))))
         seg = int(min(want, 2 ** int(np.floor(np.log2(max(z.size / 2, 16))))))
@@ -258,8 +272,15 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
     """
     from scipy.stats import t as student
 
+    from ..io.limits import as_float_array
+    from .profiles import as_profile
+
+    profile = as_profile(profile)
     if smoothing not in SMOOTHING:
         raise RegensusInputError(f"smoothing {smoothing!r}: use {', '.join(SMOOTHING)}")
+    band = as_float_array(band, "band", "cycles/m")
+    if band.shape != (2,):
+        raise RegensusInputError(f"band {band.tolist()!r}: give (low, high) [cycles/m]")
     lo, hi = (float(x) for x in band)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise RegensusInputError(f"band {lo:g}:{hi:g} cycles/m: need 0 < low < high")
@@ -281,6 +302,12 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
         psds.append(p)
     psd = np.mean(psds, axis=0)
     bn, bp, count = band_average(n, psd, (lo, hi), SMOOTHING[smoothing])
+    floor = GD0[0] * np.maximum((bn / N0) ** -WAVINESS[0], (bn / N0) ** -WAVINESS[1])
+    if np.all(bp < floor):
+        raise RegensusInputError(f"{profile.source}: the profile has no roughness in the band "
+                                 f"{lo:g}:{hi:g} cycles/m (its PSD is below G_d(n0) = "
+                                 f"{GD0[0]:g} m^3 throughout, thousands of times below class "
+                                 "A): a level, constant or pure-grade road has no ISO 8608 class")
     good = bp > 0
     bn, bp, count = bn[good], bp[good], count[good]
     if bn.size < 3:
@@ -298,6 +325,11 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
     sa, sb = np.sqrt(np.diag(s2 * cov_unscaled))
     q = student.ppf(0.5 * (1 + conf_level), bn.size - 2)
     gd0 = 10.0 ** a
+    if not WAVINESS[0] <= -b <= WAVINESS[1]:
+        warnings.warn(f"{profile.source}: the fitted waviness w = {-b:.2f} is outside the range "
+                      f"of road profiles ({WAVINESS[0]:g} to {WAVINESS[1]:g}; ISO 8608 takes 2): "
+                      f"the band {lo:g}:{hi:g} cycles/m does not follow one ISO spectrum, and the "
+                      "class with w fixed at 2 is the one to quote", UserWarning, stacklevel=2)
     wy = np.sum(wts * (y + 2 * x)) / np.sum(wts)
     return Classification(
         n=n, psd=psd, band_n=bn, band_psd=bp, band=(lo, hi), gd0=float(gd0),

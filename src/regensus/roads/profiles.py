@@ -18,31 +18,23 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.limits import check_count, check_range
 
 __all__ = [
     "RoadProfile",
     "read_road",
-    "read_crg",
+    "as_profile",
     "read_profile_csv",
-    "write_crg",
     "write_profile_csv",
     "realise_profile",
-    "CRG_FORMATS",
     "SPACING",
     "MAX_PROFILE_SAMPLES",
 ]
 
-#: the OpenCRG data formats pycrg reads and writes
-CRG_FORMATS = ("KRBI", "KDBI", "LRFI", "LDFI")
 #: allowed sample spacing of a profile [m]
 SPACING = (1e-4, 10.0)
-#: width of the road written beyond the outer tracks of a profile [m]
-CRG_MARGIN = 0.5
-#: longest comment line of an OpenCRG header (the format's 72 characters)
-CRG_LINE = 72
 #: samples of one track of a profile
 MAX_PROFILE_SAMPLES = 5_000_000
 #: largest height of a profile about its reference [m]
@@ -84,10 +76,39 @@ class RoadProfile(Labelled):
             raise RegensusInputError(f"track {name!r}: the profile has {', '.join(self.tracks)}")
         return self.z[:, self.tracks.index(name)]
 
-    def height(self, x, lateral: float = 0.0) -> np.ndarray:
-        """Heights at distances ``x`` [m] on the track nearest to ``lateral`` [m]; before the
-        start and after the end the road is flat at its first and last height."""
-        j = int(np.argmin(np.abs(np.asarray(self.lateral, float) - lateral)))
+    def height(self, x, lateral: float = 0.0, *, beyond: str = "error") -> np.ndarray:
+        """Heights at distances ``x`` [m] on the track nearest to ``lateral`` [m], linearly
+        interpolated.
+
+        Parameters
+        ----------
+        x : array_like
+            Distances [m].
+        lateral : float
+            Lateral offset [m]; the nearest track is used.
+        beyond : {"error", "flat"}
+            A distance off the profile is an error (the default), or, with ``"flat"``, the
+            road is flat at its first and last height before the start and after the end.
+
+        Returns
+        -------
+        numpy.ndarray
+            Heights [m].
+        """
+        from ..io.limits import as_float_array
+
+        x = as_float_array(x, "distance", "m")
+        lat = float(as_float_array(lateral, "lateral offset", "m"))
+        if not np.all(np.isfinite(x)) or not np.isfinite(lat):
+            raise RegensusInputError("distance and lateral offset [m] must be finite")
+        if beyond not in ("error", "flat"):
+            raise RegensusInputError(f"beyond = {beyond!r}: use 'error' or 'flat'")
+        if beyond == "error" and x.size and (x.min() < self.distance[0]
+                                             or x.max() > self.distance[-1]):
+            bad = float(x.min() if x.min() < self.distance[0] else x.max())
+            raise RegensusInputError(f"distance {bad:g} m is off the profile (0 to "
+                                     f"{self.length:g} m); beyond='flat' holds the end heights")
+        j = int(np.argmin(np.abs(np.asarray(self.lateral, float) - lat)))
         return np.interp(x, self.distance, self.z[:, j])
 
     def with_heights(self, z, note: str) -> RoadProfile:
@@ -174,7 +195,7 @@ def read_profile_csv(path, track_width: float = 1.5) -> RoadProfile:
         Uniformly spaced: distances that are increasing but unevenly spaced are resampled
         linearly onto the median spacing, with a warning and a note.
     """
-    from ..io.fileio import read_csv_table
+    from ..io.fileio import check_columns, read_csv_table
 
     path = Path(path)
     header_no, header, rows = read_csv_table(path, "road profile")
@@ -183,22 +204,27 @@ def read_profile_csv(path, track_width: float = 1.5) -> RoadProfile:
     if not (one or two):
         raise RegensusInputError(f"{path}:{header_no}: a profile has the columns distance_m, "
                                  "z_m or distance_m, z_left_m, z_right_m [m]")
+    if one and two:
+        raise RegensusInputError(f"{path}:{header_no}: the header names both z_m and z_left_m, "
+                                 "z_right_m; a profile has one track (z_m) or two (z_left_m, "
+                                 "z_right_m)")
     names = ["distance_m"] + (["z_left_m", "z_right_m"] if two else ["z_m"])
+    check_columns(path, header_no, header, set(names),
+                  "two-track profile" if two else "one-track profile")
+    check_count(len(rows), "profile rows", 3, MAX_PROFILE_SAMPLES)
     idx = [header.index(n) for n in names]
     data = np.empty((len(rows), len(names)))
     for r, (lineno, cells) in enumerate(rows):
-        if len(cells) != len(header):
-            raise RegensusInputError(f"{path}:{lineno}: {len(cells)} fields, the header has "
-                                     f"{len(header)}")
         for c, i in enumerate(idx):
             try:
                 data[r, c] = float(cells[i])
             except ValueError:
                 raise RegensusInputError(f"{path}:{lineno}: {names[c]} = {cells[i]!r} is not "
                                          "a number [m]") from None
+            if not np.isfinite(data[r, c]):
+                raise RegensusInputError(f"{path}:{lineno}: {names[c]} = {cells[i].strip()} "
+                                         "is not finite [m]")
     d, z = data[:, 0], data[:, 1:]
-    if d.size < 3:
-        raise RegensusInputError(f"road profile {str(path)!r}: needs at least 3 rows")
     step = np.diff(d)
     if np.any(step <= 0):
         i = int(np.argmax(step <= 0))
@@ -206,8 +232,11 @@ def read_profile_csv(path, track_width: float = 1.5) -> RoadProfile:
                                  f"({d[i + 1]:g} m) does not follow {d[i]:g} m")
     notes = []
     h = float(np.median(step))
+    check_range(h, f"{path}: the median step of distance_m", "m", SPACING)
     if np.max(np.abs(step - h)) > UNEVEN * h + 1e-12:
-        grid = d[0] + h * np.arange(int(np.floor((d[-1] - d[0]) / h + 1e-9)) + 1)
+        n = int(np.floor(min((d[-1] - d[0]) / h, 2.0 * MAX_PROFILE_SAMPLES) + 1e-9)) + 1
+        check_count(n, f"{path}: resampled profile samples", 3, MAX_PROFILE_SAMPLES)
+        grid = d[0] + h * np.arange(n)
         z = np.stack([np.interp(grid, d, z[:, j]) for j in range(z.shape[1])], axis=1)
         note = (f"resampled: steps from {step.min():g} to {step.max():g} m, linearly "
                 f"interpolated onto {h:g} m")
@@ -244,121 +273,27 @@ def write_profile_csv(profile: RoadProfile, path, notes=()) -> Path:
                      meta={"source": profile.source, "spacing_m": profile.spacing})
 
 
-# --- OpenCRG -----------------------------------------------------------------------------------
-def _pycrg():
-    import pycrg
-
-    return pycrg
-
-
-def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
-    """Sample an OpenCRG surface along wheel paths.
+def as_profile(road) -> RoadProfile:
+    """``road`` as a :class:`RoadProfile`.
 
     Parameters
     ----------
-    path : str or path-like
-        A ``.crg`` file in any of the four data formats.
-    lateral : sequence of float
-        Lateral offset ``v`` of each wheel path [m], positive to the left.
-    tracks : sequence of str, optional
-        Names of the paths (default ``centre``, or ``left`` and ``right`` for two).
-    spacing : float, optional
-        Sample spacing along ``u`` [m]; default the file's own increment.
+    road : RoadProfile or str or path-like
+        A profile (returned as it is) or the path of a ``.crg`` or ``.csv`` file
+        (:func:`read_road`).
 
     Returns
     -------
     RoadProfile
-        Heights at ``u`` from the start to the end of the reference line, on each path,
-        after the file's modifiers (OpenCRG's defaults where the file gives none).
-
-    References
-    ----------
-    .. [1] ASAM OpenCRG 1.2, https://www.asam.net/standards/detail/opencrg/.
     """
-    from ..io.fileio import check_input_file
+    import os
 
-    path = check_input_file(path, "OpenCRG file")
-    lateral = tuple(float(v) for v in np.atleast_1d(lateral))
-    if tracks is None:
-        tracks = ("centre",) if len(lateral) == 1 else ("left", "right") if len(lateral) == 2 \
-            else tuple(f"v={v:g}" for v in lateral)
-    pycrg = _pycrg()
-    try:
-        rs = pycrg.RoadSurface.open(str(path))
-    except pycrg.OpenCRGError as exc:
-        raise RegensusInputError(f"OpenCRG file {str(path)!r} cannot be read: "
-                                 f"{str(exc).splitlines()[0] if str(exc) else 'invalid'}") from None
-    with rs:
-        u0, u1 = (float(x) for x in rs.u_range())
-        v0, v1 = (float(x) for x in rs.v_range())
-        off = [v for v in lateral if not v0 <= v <= v1]
-        if off:
-            warnings.warn(f"OpenCRG file {path.name}: wheel paths at v = "
-                          f"{', '.join(f'{v:g}' for v in off)} m are off the surface (v = "
-                          f"{v0:g} to {v1:g} m); OpenCRG's border mode gives their heights",
-                          UserWarning, stacklevel=2)
-        h = float(rs.header.road.get("reference_line_increment", 0.0)) if spacing is None \
-            else float(spacing)
-        check_range(h, "profile spacing", "m", SPACING)
-        n = int(np.floor((u1 - u0) / h + 1e-9)) + 1
-        check_count(int(n), "profile samples", 3, MAX_PROFILE_SAMPLES)
-        u = u0 + h * np.arange(n)
-        z = np.stack([np.asarray(rs.uv_to_z_many(u, np.full(n, v)), float) for v in lateral],
-                     axis=1)
-        header = rs.header
-    comment = header.comment or ""
-    notes = (f"OpenCRG {getattr(header, 'data_format', '')}: "
-             f"u {u0:g} to {u1:g} m at {h:g} m, v = {', '.join(f'{v:g}' for v in lateral)} m"
-             + (f"; comment: {comment.splitlines()[0]}" if comment else ""),)
-    return _profile(u, z, tracks, lateral, str(path), notes)
-
-
-def write_crg(profile: RoadProfile, path, fmt: str = "KRBI", comment=()) -> Path:
-    """Write ``profile`` as an OpenCRG file (pycrg's writer), atomically.
-
-    Each track becomes a long section at its lateral offset, on a straight, level reference
-    line; an empty modifiers section keeps the heights where they are when read back.
-
-    Parameters
-    ----------
-    profile : RoadProfile
-    path : str or path-like
-    fmt : {"KRBI", "KDBI", "LRFI", "LDFI"}
-        The data format.
-    comment : str or sequence of str
-        Lines of the file's ``$CT`` comment.
-
-    Returns
-    -------
-    pathlib.Path
-
-    References
-    ----------
-    .. [1] ASAM OpenCRG 1.2, https://www.asam.net/standards/detail/opencrg/.
-    """
-    from ..io.fileio import atomic_path
-
-    if fmt not in CRG_FORMATS:
-        raise RegensusInputError(f"CRG data format {fmt!r}: use one of {', '.join(CRG_FORMATS)}")
-    order = np.argsort(profile.lateral)  # OpenCRG's long sections run right to left
-    v = np.asarray(profile.lateral, float)[order]
-    z = profile.z[:, order]
-    # a margin beyond the outer tracks, at their heights, so that wheels a little wider apart
-    # than the tracks stay on the surface
-    v = np.concatenate([[v[0] - CRG_MARGIN], v, [v[-1] + CRG_MARGIN]])
-    z = np.concatenate([z[:, :1], z, z[:, -1:]], axis=1)
-    import textwrap
-
-    lines = [comment] if isinstance(comment, str) else list(comment)
-    lines += [f"regensus profile: {profile.source}"] + list(profile.notes)
-    wrapped = [w for line in lines for w in (textwrap.wrap(line, CRG_LINE) or [""])]
-    with atomic_path(path) as tmp:
-        try:
-            _pycrg().write(str(tmp), z, profile.spacing, v, fmt=fmt, comment=wrapped, mods={})
-        except ValueError as exc:
-            raise RegensusInputError(f"OpenCRG file {str(path)!r} cannot be written: "
-                                     f"{exc}") from None
-    return Path(path)
+    if isinstance(road, RoadProfile):
+        return road
+    if isinstance(road, (str, os.PathLike)):
+        return read_road(road)
+    raise RegensusInputError(f"road {short(road)}: give a RoadProfile (read_road, realise_profile) "
+                             "or the path of an OpenCRG .crg or CSV profile")
 
 
 def read_road(path, *, lateral=None, track_width: float = 1.5) -> RoadProfile:
@@ -381,8 +316,12 @@ def read_road(path, *, lateral=None, track_width: float = 1.5) -> RoadProfile:
     ----------
     .. [1] ASAM OpenCRG 1.2: Curved Regular Grid road surface description.
     """
-    suffix = Path(path).suffix.lower()
+    from ..io.fileio import check_input_file
+
+    suffix = check_input_file(path, "road file").suffix.lower()
     if suffix == ".crg":
+        from .crg import read_crg
+
         return read_crg(path, (track_width / 2, -track_width / 2) if lateral is None else lateral)
     if suffix == ".csv":
         return read_profile_csv(path, track_width)

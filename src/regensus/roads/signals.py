@@ -36,6 +36,9 @@ __all__ = [
 ]
 
 
+#: a segment that ends within this many periods of its crest (or trough) ends on it [1]:
+#: far above the rounding of ``f T`` (1e-16 relative), far below any duration one means
+CREST = 1e-9
 #: fewest samples per period of the highest frequency in a signal
 MIN_SAMPLES_PER_PERIOD = 20
 #: fewest samples across a bump of a road spec
@@ -68,7 +71,10 @@ def segment_phases(segments) -> list[tuple[float, float]]:
     The first segment starts at phase 0 (at zero height, rising). Each next one starts at the
     height where the previous one ended, going the same way (up or down), when its amplitude
     reaches that height; otherwise it starts at its own crest or trough nearest to that height,
-    and the road jumps by the returned amount (its work on the tire spring is booked).
+    and the road jumps by the returned amount (its work on the tire spring is booked). A
+    segment that ends on its crest (within :data:`CREST` periods) is followed by a falling road
+    and one that ends in its trough by a rising one, as a sine goes on past them, whatever the
+    rounding of the cosine there.
 
     Parameters
     ----------
@@ -83,9 +89,17 @@ def segment_phases(segments) -> list[tuple[float, float]]:
     out = [(0.0, 0.0)]
     for prev, seg in zip(segments[:-1], segments[1:]):
         phase0 = out[-1][0]
-        arg = 2 * np.pi * prev.frequency * prev.duration + phase0
+        # where the previous segment ends, in periods: on a crest (a quarter) or in a trough
+        # (three quarters) to within CREST periods, the road after it falls or rises, as a
+        # sine does past its crest or trough, whatever the rounding of the cosine there says
+        turns = (prev.frequency * prev.duration + phase0 / (2 * np.pi)) % 1.0
+        arg = 2 * np.pi * turns
         z_end = prev.amplitude * np.sin(arg)
         rising = np.cos(arg) >= 0
+        if abs(turns - 0.25) <= CREST:
+            z_end, rising = prev.amplitude, False
+        elif abs(turns - 0.75) <= CREST:
+            z_end, rising = -prev.amplitude, True
         ratio = z_end / seg.amplitude
         if abs(ratio) <= 1.0:
             a = float(np.arcsin(ratio))

@@ -12,16 +12,21 @@ recomputed by Dask; a point whose analysis raises is NaN in the store with its e
 from __future__ import annotations
 
 import os
+import re
 import time
+from pathlib import Path
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
 
-__all__ = ["explore", "run_chunk", "evaluate_points", "default_chunk", "CONNECT_TIMEOUT"]
+__all__ = ["explore", "as_spec", "cores", "run_chunk", "evaluate_points", "default_chunk",
+           "CONNECT_TIMEOUT"]
 
 #: how long to wait for a scheduler [s]
 CONNECT_TIMEOUT = 10.0
+#: the address schemes of dask.distributed's communication layers
+SCHEMES = ("tcp", "tls", "ucx", "ws", "wss", "inproc")
 #: points per task by analysis: about 0.2 s of work or more, so that Dask's per-task cost
 #: (a few ms) stays under 5 % of it
 CHUNK = {"harmonic": 65536, "random_road": 8, "timedomain": 2, "bench": 1, "trip": 1}
@@ -120,15 +125,66 @@ def run_chunk(spec, index: int, points):
     return index, outputs, errors, time.perf_counter() - start
 
 
-def _client(scheduler, workers):
+def as_spec(spec):
+    """``spec`` as a :class:`~regensus.design.explore.spec.Spec`: a Spec, its TOML table as
+    a dict, or the path of its file.
+
+    Parameters
+    ----------
+    spec : Spec, dict, str or path-like
+
+    Returns
+    -------
+    Spec
+    """
+    from .spec import Spec, load_spec, spec_from_dict
+
+    if isinstance(spec, Spec):
+        return spec
+    if isinstance(spec, dict):
+        return spec_from_dict(spec)
+    if isinstance(spec, (str, os.PathLike)):
+        return load_spec(spec)
+    raise RegensusInputError(f"spec = {short(spec)}: an exploration spec (a Spec, its table "
+                             "as a dict, or its TOML file; regensus formats explore)")
+
+
+def cores() -> int:
+    """The CPUs this process may run on (its affinity, where the system tells it).
+
+    Returns
+    -------
+    int
+    """
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _address(scheduler):
+    """The scheduler's address (given, else ``DASK_SCHEDULER_ADDRESS``), checked; None for a
+    local cluster."""
+    given = scheduler is not None
+    address = scheduler if given else os.environ.get("DASK_SCHEDULER_ADDRESS")
+    if address is None:
+        return None
+    name = "scheduler" if given else "DASK_SCHEDULER_ADDRESS"
+    if not isinstance(address, str) or not re.fullmatch(rf"({'|'.join(SCHEMES)})://[^\s/]+",
+                                                        address):
+        raise RegensusInputError(f"{name} = {address!r}: an address "
+                                 f"{'|'.join(SCHEMES)}://HOST:PORT, e.g. tcp://127.0.0.1:8786")
+    return address
+
+
+def _client(address, workers):
     """A ``distributed.Client``: of an existing cluster, or of a new local one."""
     from distributed import Client, LocalCluster
 
-    address = scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS")
     if address:
         try:
             return Client(address, timeout=CONNECT_TIMEOUT), None
-        except (OSError, TimeoutError) as exc:
+        except Exception as exc:  # noqa: BLE001 - OSError, TimeoutError, or a refused address
             raise RegensusInputError(f"scheduler {address!r} cannot be reached within "
                                      f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}); start it, "
                                      "or omit --scheduler for a local cluster") from None
@@ -144,15 +200,16 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
 
     Parameters
     ----------
-    spec : Spec
-        From :func:`regensus.design.explore.load_spec`.
+    spec : Spec, dict, str or path-like
+        From :func:`regensus.design.explore.load_spec`, or what :func:`as_spec` takes.
     store : str or path-like
         The ``.zarr`` folder: created, or resumed if it holds the same spec.
     scheduler : str, optional
         Address of an existing ``dask.distributed`` scheduler (``tcp://HOST:8786``); default
         ``DASK_SCHEDULER_ADDRESS``, else a local cluster.
     workers : int, optional
-        Worker processes of the local cluster (default: the CPUs).
+        Worker processes of the local cluster: 1 to the machine's cores (default: the cores).
+        Not with a scheduler, whose cluster has its own.
     chunk : int, optional
         Points per task (default :func:`default_chunk`; a resumed store keeps its own).
     progress : bool
@@ -178,17 +235,29 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
        https://dask.org; ``distributed.Client.submit`` and ``as_completed``.
     .. [2] Zarr, https://zarr.dev; written through ``xarray.Dataset.to_zarr(region=...)``.
     """
-    from .store import create_store, manifest_path, open_manifest, write_chunk
+    from ...io.limits import check_count
+    from .store import create_store, manifest_path, open_manifest, read_errors, write_chunk
 
+    spec = as_spec(spec)
+    if not isinstance(store, (str, os.PathLike)) or Path(store).suffix != ".zarr":
+        raise RegensusInputError(f"store = {short(store)}: a Zarr store's path, NAME.zarr")
+    address = _address(scheduler) if client is None else None
+    if workers is not None and (address or client is not None):
+        raise RegensusInputError(f"workers = {workers!r}: the number of local worker processes; "
+                                 "with a scheduler the cluster's own workers run the tasks")
+    workers = cores() if workers is None else check_count(
+        workers, "workers", 1, cores(), f"local worker processes: this machine has {cores()} "
+        "cores; a scheduler runs on a bigger cluster")
+    if chunk is not None:
+        chunk = check_count(chunk, "chunk", 1, 1_000_000)
     points = spec.points()
     n = points.shape[0]
-    workers = int(workers or os.cpu_count() or 1)
     if chunk is None and manifest_path(store).exists():  # a resumed store keeps its chunk
         chunk = open_manifest(store).get("chunk")
     chunk = int(chunk or spec.chunk or default_chunk(spec, n, workers))
     own = None
     if client is None:  # reach the cluster first: an unreachable one leaves no store behind
-        client, own = _client(scheduler, workers)
+        client, own = _client(address, workers)
     bar = None
     try:
         done = create_store(store, spec, points, chunk)
@@ -198,13 +267,13 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
                   "skipped": n_chunks - len(todo), "errors": 0, "seconds": 0.0,
                   "task_seconds": 0.0, "dashboard": None}
         if not todo:
-            report["errors"] = len(_errors(store))
+            report["errors"] = len(read_errors(store))
             return report
         from .analyses import ANALYSES
 
         per_frequency = ANALYSES[spec.analysis].per_frequency
         start = time.perf_counter()
-        if scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS"):
+        if address:
             report["dashboard"] = client.dashboard_link
         from distributed import as_completed
 
@@ -239,13 +308,6 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
             client.close()
             own.close()
     report["seconds"] = time.perf_counter() - start
-    report["errors"] = len(_errors(store))
+    report["errors"] = len(read_errors(store))
     return report
 
-
-def _errors(store):
-    import json
-
-    from .store import errors_path
-
-    return json.loads(errors_path(store).read_text())

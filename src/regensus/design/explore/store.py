@@ -15,8 +15,8 @@ import numpy as np
 
 from ...io.errors import RegensusInputError
 
-__all__ = ["create_store", "open_manifest", "write_chunk", "read_store", "manifest_path",
-           "errors_path", "MANIFEST", "ERRORS"]
+__all__ = ["create_store", "open_manifest", "write_chunk", "read_store", "read_errors",
+           "manifest_path", "errors_path", "MANIFEST", "ERRORS"]
 
 MANIFEST = "manifest.json"
 ERRORS = "errors.json"
@@ -129,11 +129,16 @@ def create_store(path, spec, points, chunk: int):
             raise RegensusInputError(f"store {str(path)!r} belongs to another spec (hash "
                                      f"{manifest.get('spec_hash')}, this spec's is "
                                      f"{spec.digest()}); give a new --out or the same spec")
-        if manifest.get("chunk") != chunk or manifest.get("points") != points.shape[0]:
+        if manifest["points"] != points.shape[0]:
+            raise RegensusInputError(f"store {str(path)!r}: its manifest counts "
+                                     f"{manifest['points']} points, the spec "
+                                     f"{points.shape[0]}; the manifest is damaged (delete it "
+                                     "to recompute every chunk)")
+        if manifest["chunk"] != chunk:
             raise RegensusInputError(f"store {str(path)!r} was written in chunks of "
-                                     f"{manifest.get('chunk')} points; rerun with --chunk "
-                                     f"{manifest.get('chunk')}")
-        return set(manifest.get("done", []))
+                                     f"{manifest['chunk']} points; rerun with --chunk "
+                                     f"{manifest['chunk']}")
+        return _check_against_store(path, spec, points, manifest)
     from ...io.fileio import atomic_directory
 
     with atomic_directory(path) as tmp:
@@ -143,6 +148,85 @@ def create_store(path, spec, points, chunk: int):
     _write_json(manifest_path(path), {"spec_hash": spec.digest(), "chunk": chunk,
                                       "points": int(points.shape[0]), "done": []})
     return set()
+
+
+def _check_against_store(path, spec, points, manifest) -> set:
+    """The chunks the manifest calls done that the store really holds.
+
+    The store must open, belong to the spec and hold every output and parameter at the spec's
+    shape, or it is refused; a chunk the manifest calls done whose outputs are all missing
+    (NaN at every point, none of them a recorded failure: its Zarr chunk files are gone) is
+    recomputed, with a warning."""
+    import warnings
+
+    import xarray as xr
+
+    from .analyses import ANALYSES
+
+    try:
+        with _quiet():
+            ds = xr.open_zarr(path, consolidated=False)
+    except Exception as exc:  # noqa: BLE001 - whatever is wrong, it cannot be read
+        raise RegensusInputError(f"store {str(path)!r} cannot be opened as Zarr "
+                                 f"({type(exc).__name__}); its metadata are damaged: move it "
+                                 "away or give a new --out") from None
+    if ds.attrs.get("spec_hash") != manifest["spec_hash"]:
+        raise RegensusInputError(f"store {str(path)!r} and its manifest disagree on the spec "
+                                 f"(hash {ds.attrs.get('spec_hash')} and "
+                                 f"{manifest['spec_hash']}); give a new --out")
+    nf = len(spec.settings["frequency"]) if ANALYSES[spec.analysis].per_frequency else None
+    shape = (points.shape[0], nf) if nf else (points.shape[0],)
+    for k in list(spec.outputs) + list(spec.names):
+        want = shape if k in spec.outputs else shape[:1]
+        if k not in ds.variables or ds[k].shape != want:
+            raise RegensusInputError(f"store {str(path)!r}: "
+                                     + (f"the array {k!r} is missing" if k not in ds.variables
+                                        else f"the array {k!r} has shape {ds[k].shape}, the "
+                                        f"spec's is {want}")
+                                     + "; the store is damaged: move it away or give a new --out")
+    errors = read_errors(path)
+    chunk = manifest["chunk"]
+    failed = np.zeros(points.shape[0], bool)
+    failed[[int(i) for i in errors if 0 <= int(i) < points.shape[0]]] = True
+    present = np.zeros(points.shape[0], bool)
+    with _quiet():
+        for k in spec.outputs:  # chunk by chunk (dask): a big store is never all in memory
+            found = ds[k].notnull()
+            present |= (found.any([d for d in found.dims if d != "point"]) if found.ndim > 1
+                        else found).values
+    done, lost = set(), []
+    for i in manifest["done"]:
+        rows = slice(i * chunk, (i + 1) * chunk)
+        (done.add(i) if (present[rows] | failed[rows]).any() else lost.append(i))
+    if lost:
+        warnings.warn(f"store {path.name}: {len(lost)} chunk(s) its manifest calls done "
+                      f"(first {lost[0]}) hold no results; they are recomputed", UserWarning,
+                      stacklevel=3)
+    return done
+
+
+def read_errors(path) -> dict:
+    """The errors of a store's failed points: point number -> message.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The store.
+
+    Returns
+    -------
+    dict
+    """
+    file = errors_path(path)
+    if not file.exists():
+        return {}
+    try:
+        doc = json.loads(file.read_text())
+    except ValueError as exc:
+        raise RegensusInputError(f"{file}: not valid JSON ({exc})") from None
+    if not isinstance(doc, dict) or not all(str(k).isdigit() for k in doc):
+        raise RegensusInputError(f"{file}: not a table of point number -> error")
+    return doc
 
 
 def _adopt(path, spec, points, chunk):
@@ -182,9 +266,40 @@ def open_manifest(path) -> dict:
         raise RegensusInputError(f"{str(path)!r} is not a regensus exploration store (no "
                                  f"{file.name} beside it)")
     try:
-        return json.loads(file.read_text())
+        doc = json.loads(file.read_text())
     except ValueError as exc:
         raise RegensusInputError(f"{file}: not valid JSON ({exc})") from None
+    return _check_manifest(file, doc)
+
+
+def _check_manifest(file, doc) -> dict:
+    """The manifest's own consistency: its keys, their types and the chunk numbers."""
+    def refuse(what):
+        raise RegensusInputError(f"{file}: {what}; the manifest is damaged (delete it to "
+                                 "recompute every chunk of the store)")
+
+    if not isinstance(doc, dict):
+        refuse(f"{json.dumps(doc)[:40]} is not a manifest (an object of spec_hash, chunk, "
+               "points, done)")
+    missing = [k for k in ("spec_hash", "chunk", "points", "done") if k not in doc]
+    if missing:
+        refuse(f"{missing[0]!r} is missing")
+    if not isinstance(doc["spec_hash"], str):
+        refuse(f"spec_hash = {doc['spec_hash']!r} is not a hash")
+    for key in ("chunk", "points"):
+        if isinstance(doc[key], bool) or not isinstance(doc[key], int) or doc[key] < 1:
+            refuse(f"{key} = {doc[key]!r} is not a whole number >= 1")
+    chunks = -(-doc["points"] // doc["chunk"])
+    done = doc["done"]
+    if not isinstance(done, list) or not all(isinstance(i, int) and not isinstance(i, bool)
+                                             for i in done):
+        refuse(f"done = {json.dumps(done)[:40]} is not a list of chunk numbers")
+    bad = [i for i in done if not 0 <= i < chunks]
+    if bad:
+        refuse(f"done lists chunk {bad[0]}, outside 0 to {chunks - 1}")
+    if len(set(done)) != len(done):
+        refuse("done lists a chunk twice")
+    return doc
 
 
 def _write_json(path, doc):
@@ -225,7 +340,7 @@ def write_chunk(path, index: int, chunk: int, outputs: dict, errors: dict, per_f
     done.add(int(index))
     manifest["done"] = sorted(done)
     if errors:
-        errs = json.loads(errors_path(path).read_text())
+        errs = read_errors(path)
         errs.update({str(k): v for k, v in errors.items()})
         _write_json(errors_path(path), errs)
     _write_json(manifest_path(path), manifest)
@@ -251,5 +366,4 @@ def read_store(path):
     manifest = open_manifest(path)
     with _quiet():
         ds = xr.open_zarr(path, consolidated=False).load()
-    errors = json.loads(errors_path(path).read_text()) if errors_path(path).exists() else {}
-    return ds, manifest, errors
+    return ds, manifest, read_errors(path)

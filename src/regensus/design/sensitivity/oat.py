@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
 from ...io.labelled import Labelled
 from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budget
 from ...model.catalogue import as_model
@@ -59,6 +59,10 @@ def check_parameters(model: VehicleModel, parameters) -> tuple:
     every corner's), refusing the tire law's band and unknown names."""
     if isinstance(parameters, str):
         parameters = (parameters,)
+    if isinstance(parameters, (bytes, dict)) or not hasattr(parameters, "__iter__") or \
+            not all(isinstance(name, str) for name in parameters):
+        raise RegensusInputError(f"parameters = {short(parameters)}: give parameter names, "
+                                 "e.g. ['c_s', 'k_s'] (regensus model show lists them)")
     out = []
     for name in parameters:
         if name in ("f_min", "f_max"):

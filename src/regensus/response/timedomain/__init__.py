@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from ...io.limits import check_inductance, check_range
+from ...io.limits import TIME_STEP, check_inductance, check_range, check_scalar
 from ...model.catalogue import as_model
 from ...roads.iso8608 import Realisation
 from ...roads.signals import SampledRoad, SineSegment, load_road_csv, parse_road
@@ -126,6 +126,7 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     L = check_inductance(inductance)
     check_ct_rule(ct_at)
     check_range(window, "window", "1", (1e-3, 1.0))
+    dt = check_scalar(dt, "dt", "s", TIME_STEP)
     road = _road(road, dt, speed, duration)
     if isinstance(road, Realisation):
         if load is not None or L > 0:
