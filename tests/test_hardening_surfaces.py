@@ -198,10 +198,10 @@ def test_bump_books_follow_the_shape_not_the_grid(name):
     from regensus.roads.profiles import RoadProfile
 
     def road(h):
-        d = np.arange(0.0, 200.0 + h / 2, h)
+        d = np.arange(0.0, 30.0 + h / 2, h)
         return RoadProfile(d, np.zeros((d.size, 1)), ("centre",), (0.0,), "level")
 
-    bump = Bump("round", 0.08, 0.5, 120.0123)
+    bump = Bump("round", 0.08, 0.5, 20.0123)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         fine = regensus.drive(name, road(0.0005), speed=10.0, events=[bump])

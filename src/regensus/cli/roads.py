@@ -286,19 +286,26 @@ def _cmd_drive(args):
         from ..io.fileio import write_csv, write_json
         from ..output import plots
 
-        cols = {"time [s]": trip.t, "position [m]": trip.position, "speed [m/s]": trip.speed}
+        # the histories at a record step of about RECORD_STEP (the summary is of every step)
+        every = max(1, int(RECORD_STEP / float(trip.t[1] - trip.t[0])))
+        pick = slice(None, None, every)
+        cols = {"time [s]": trip.t[pick], "position [m]": trip.position[pick],
+                "speed [m/s]": trip.speed[pick]}
         for j, w in enumerate(m.inputs):
-            cols[f"{w} [m]"] = trip.road[:, j]
-        cols["motor_power [W]"] = trip.motor_power()
-        cols["load_power [W]"] = trip.harvested_power()
-        cols["body_acc [m/s^2]"] = trip.body_acc
-        cols["body_acc_wk [m/s^2]"] = trip.body_acc_wk
+            cols[f"{w} [m]"] = trip.road[pick, j]
+        cols["motor_power [W]"] = trip.motor_power()[pick]
+        cols["load_power [W]"] = trip.harvested_power()[pick]
+        cols["body_acc [m/s^2]"] = trip.body_acc[pick]
+        cols["body_acc_wk [m/s^2]"] = trip.body_acc_wk[pick]
         for k, v in trip.power.items():
-            cols[f"power.{k} [W]"] = v
+            cols[f"power.{k} [W]"] = v[pick]
         for k, v in trip.tire_force.items():
-            cols[f"tire_force.{k} [N]"] = v
+            cols[f"tire_force.{k} [N]"] = v[pick]
+        step = every * float(trip.t[1] - trip.t[0])
+        record = ([f"histories every {every} steps of the trip ({step:.3g}"
+                   " s); its figures are of every step"] if every > 1 else [])
         with staged_directory(out) as stage:
-            write_csv(stage / "trip.csv", cols, notes=[lines[0]],
+            write_csv(stage / "trip.csv", cols, notes=[lines[0]] + record,
                       meta={"model": m.name, "road": str(args.road),
                             "bumps": [e.describe() for e in events]})
             write_json(stage / "summary.json", s)
@@ -306,6 +313,11 @@ def _cmd_drive(args):
             plots.save(trip.plot(), stage / "trip.png")
         lines.append(f"  wrote trip.csv, summary.json, road.png and trip.png to {out}")
     emit(args, s, "\n".join(lines))
+
+
+#: the time step at which ``drive --out`` writes a trip's histories, at least [s]: the W_k
+#: weighting ends at 100 Hz, and a bump's grid may make the trip's own step much finer
+RECORD_STEP = 1e-3
 
 
 def register(sub):
