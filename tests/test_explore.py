@@ -246,9 +246,15 @@ def test_cli_explore_and_summarise(tmp_path, run_cli):
     assert status == 0, err
     r = json.loads(out)
     assert r["points"] == 2000 and r["computed"] == r["chunks"]
-    with xr.open_zarr(store, consolidated=False) as ds:
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # consolidated metadata: xarray opens it without a word
+        ds = xr.open_zarr(store)
+    with ds:
         assert set(ds.data_vars) == {"eta", "p_out", "p_load", "body_acc_rms",
                                      "tire_load_rms", "lift_off"}
+        assert ds["p_load"].attrs["long_name"] == "mean power delivered to the motors' loads R_L"
     status, out, err = run_cli("explore", "summarise", store, "--objective", "p_load@10:max",
                                "--constraint", "tire_load_rms@10<=2500", "--pareto",
                                "eta@1:max,body_acc_rms@1:min", "--out",
@@ -256,6 +262,7 @@ def test_cli_explore_and_summarise(tmp_path, run_cli):
     assert status == 0, err
     assert "best by p_load@10 (max)" in out and "Pareto set" in out
     assert (tmp_path / "sum" / "main_effects.png").is_file()
+    assert (tmp_path / "sum" / "pareto.png").is_file() and "pareto.png" in out
 
 
 @pytest.mark.parametrize("load", ["supercap", "resistor"])

@@ -76,7 +76,10 @@ def _summarise(args):
         with staged_directory(out) as stage:
             write_json(stage / "summary.json", s.to_dict())
             plots.save(s.plot(), stage / "main_effects.png")
-        lines.append(f"  wrote summary.json and main_effects.png to {out}")
+            if s.pareto_outputs:
+                plots.save(s.plot(kind="pareto"), stage / "pareto.png")
+        lines.append("  wrote summary.json, main_effects.png"
+                     + (" and pareto.png" if s.pareto_outputs else "") + f" to {out}")
     emit(args, s.to_dict(), "\n".join(lines))
 
 

@@ -77,6 +77,17 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "harvested_energy": ("J", "energy stored in the supercapacitors"),
     "cap_voltage_rms": ("V", "RMS supercapacitor terminal voltage"),
     "energy_balance": ("1", "worst relative residual of the energy books"),
+    # benches and trips
+    "body_acc_rms_mean": ("m/s^2", "mean over the bench's points of the RMS acceleration at "
+                                   "the comfort coordinate"),
+    "tire_load_rms_mean": ("N", "mean over the bench's points of the worst tire's RMS dynamic "
+                                "load"),
+    "cap_voltage_rms_mean": ("V", "mean over the bench's points of the RMS supercapacitor "
+                                  "voltage"),
+    "energy_motor": ("J", "mechanical energy taken by the motors over the trip"),
+    "energy_load": ("J", "energy delivered to the motors' loads R_L over the trip"),
+    "peak_motor_power": ("W", "largest instantaneous mechanical power of the motors"),
+    "lift_off_time": ("s", "time during which a wheel is off the road"),
     # design
     "objective": ("1", "objective value J"),
     "violation": ("1", "summed relative excess over the constraint limits"),

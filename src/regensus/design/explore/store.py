@@ -1,7 +1,8 @@
 """The exploration's Zarr store: one variable per output on the ``point`` axis (and
 ``frequency`` for the harmonic analysis), the design parameters as coordinates, units in
 ``attrs``; the spec, its hash, the seed and the version in the store's attributes; and, beside
-the store (so that the store itself stays pure Zarr for every reader), a manifest of the
+the store (so that the store itself stays pure Zarr for every reader; its metadata are
+consolidated, so that ``xarray.open_zarr`` reads them at once), a manifest of the
 completed chunks (``NAME.zarr.manifest.json``) and the errors of failed points
 (``NAME.zarr.errors.json``), both written atomically by the process that writes the store.
 """
@@ -72,6 +73,7 @@ def _quiet():
 
 
 def _template(spec, points, chunk):
+    from ...io.glossary import long_name
     from ...io.labelled import dataset, var
     from ...io.version import __version__
     from ...model.fields import field_of
@@ -89,10 +91,11 @@ def _template(spec, points, chunk):
         f = np.asarray(spec.settings["frequency"], float)
         coords["frequency"] = var(("frequency",), f, "Hz", "excitation frequency")
         for k in spec.outputs:
-            variables[k] = var(("point", "frequency"), np.full((n, f.size), np.nan), units[k], k)
+            variables[k] = var(("point", "frequency"), np.full((n, f.size), np.nan), units[k],
+                               long_name(k))
     else:
         for k in spec.outputs:
-            variables[k] = var(("point",), np.full(n, np.nan), units[k], k)
+            variables[k] = var(("point",), np.full(n, np.nan), units[k], long_name(k))
     ds = dataset(variables, coords, {
         "title": f"regensus exploration: {spec.analysis} of the {spec.model} model",
         "spec": spec.raw, "spec_hash": spec.digest(), "seed": spec.seed,
@@ -143,7 +146,7 @@ def create_store(path, spec, points, chunk: int):
 
     with atomic_directory(path) as tmp:
         with _quiet():
-            _template(spec, points, chunk).to_zarr(tmp, mode="w", consolidated=False)
+            _template(spec, points, chunk).to_zarr(tmp, mode="w", consolidated=True)
     _write_json(errors_path(path), {})
     _write_json(manifest_path(path), {"spec_hash": spec.digest(), "chunk": chunk,
                                       "points": int(points.shape[0]), "done": []})
@@ -165,7 +168,7 @@ def _check_against_store(path, spec, points, manifest) -> set:
 
     try:
         with _quiet():
-            ds = xr.open_zarr(path, consolidated=False)
+            ds = xr.open_zarr(path, consolidated=False)  # the arrays as they are, not as listed
     except Exception as exc:  # noqa: BLE001 - whatever is wrong, it cannot be read
         raise RegensusInputError(f"store {str(path)!r} cannot be opened as Zarr "
                                  f"({type(exc).__name__}); its metadata are damaged: move it "
@@ -236,7 +239,7 @@ def _adopt(path, spec, points, chunk):
 
     try:
         with _quiet():
-            attrs = xr.open_zarr(path, consolidated=False).attrs
+            attrs = xr.open_zarr(path, consolidated=None).attrs
     except Exception:  # noqa: BLE001 - whatever is there, it is not our store
         attrs = {}
     if "spec_hash" not in attrs:
@@ -365,5 +368,5 @@ def read_store(path):
     path = Path(path)
     manifest = open_manifest(path)
     with _quiet():
-        ds = xr.open_zarr(path, consolidated=False).load()
+        ds = xr.open_zarr(path, consolidated=None).load()
     return ds, manifest, read_errors(path)

@@ -144,16 +144,23 @@ class Summary(Labelled):
             out["best"] = (", ".join(f"{p}={self.best[0][p]:.4g}" for p in self.names), "")
         return out
 
-    def plot(self, ax=None):
-        """Main effects: each output's mean over bins of each parameter (see
-        :func:`regensus.output.plots.main_effects_figure`).
+    def plot(self, ax=None, kind: str = "effects"):
+        """Main effects (each output's mean over bins of each parameter, see
+        :func:`regensus.output.plots.main_effects_figure`), or with ``kind="pareto"`` the
+        Pareto set (:func:`regensus.output.plots.exploration_pareto_figure`).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
-        from ...output.plots import main_effects_figure
+        from ...output.plots import exploration_pareto_figure, main_effects_figure
 
+        if kind == "pareto":
+            if not self.pareto_outputs:
+                raise RegensusInputError("the summary has no Pareto set: summarise with pareto=")
+            return exploration_pareto_figure(self, ax=ax)
+        if kind != "effects":
+            raise RegensusInputError(f"kind {kind!r}: 'effects' or 'pareto'")
         return main_effects_figure(self, ax=ax)
 
 
@@ -271,6 +278,7 @@ def summarise(store, objective: str | None = None, constraints=(), pareto=None,
                             "ST": float(si["ST"][j]), "ST_conf": float(si["ST_conf"][j])}
                         for j, p in enumerate(names)}
     values = {k: _column(ds, k) for k in outputs}
+    values.update({k: columns[k] for k, _ in pareto_outputs})
     return Summary(names=names, outputs=outputs, points=n, complete=complete,
                    failed=errors, best=best, objective=(obj_name, sense), constraints=cons,
                    pareto=front, pareto_outputs=pareto_outputs, effects=effects, sobol=sobol,

@@ -11,6 +11,7 @@ to. matplotlib is imported here only.
 from ._canvas import save
 from .design import (
                      elasticity_heatmap,
+                     exploration_pareto_figure,
                      main_effects_figure,
                      oat_figure,
                      pareto_figure,
@@ -37,6 +38,7 @@ __all__ = [
     "classification_figure",
     "trip_figure",
     "main_effects_figure",
+    "exploration_pareto_figure",
     "tire_damping_figure",
     "oat_figure",
     "elasticity_heatmap",

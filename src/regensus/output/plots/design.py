@@ -10,7 +10,7 @@ from .paper import mark_amplitude_switch
 
 __all__ = [
     "oat_figure", "elasticity_heatmap", "sobol_figure", "schedule_figure", "pareto_figure",
-    "main_effects_figure",
+    "main_effects_figure", "exploration_pareto_figure",
 ]
 
 
@@ -247,4 +247,47 @@ def main_effects_figure(summary, ax=None, max_outputs: int = 4):
             a.grid(alpha=0.3)
             a.tick_params(labelsize=7)
     fig.suptitle(f"Main effects over {summary.points} design points", fontsize=10)
+    return fig
+
+
+def exploration_pareto_figure(summary, ax=None):
+    """The Pareto set of an exploration: every design that meets the constraints, faint, and
+    the non-dominated ones over them, joined in the order of the first output; a third
+    output colours the set.
+
+    Parameters
+    ----------
+    summary : regensus.design.explore.Summary
+        From ``summarise(..., pareto=[...])``.
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    (a, sa), (b, sb) = summary.pareto_outputs[:2]
+    third = summary.pareto_outputs[2][0] if len(summary.pareto_outputs) > 2 else None
+    fig, axes = _axes(ax, figsize=(6.6, 4.6))
+    ax = axes[0, 0]
+    ax.plot(summary.values[a], summary.values[b], ".", ms=2, color="0.8",
+            label=f"the {summary.points} designs", zorder=1)
+    front = sorted(summary.pareto, key=lambda r: r[a])
+    x, y = [r[a] for r in front], [r[b] for r in front]
+    ax.plot(x, y, "-", color="C0", lw=1, zorder=2)
+    if third is None:
+        ax.plot(x, y, "o", color="C0", ms=4, label=f"Pareto set ({len(front)})", zorder=3)
+    else:
+        sc = ax.scatter(x, y, c=[r[third] for r in front], s=18, cmap="plasma", zorder=3,
+                        label=f"Pareto set ({len(front)})")
+        fig.colorbar(sc, ax=ax, label=f"{third} [{summary.units.get(third.partition('@')[0], '')}]")
+
+    def label(name, sense):
+        base = name.partition("@")[0]
+        return f"{name} [{summary.units.get(base, '')}] ({sense})"
+
+    ax.set_xlabel(label(a, sa))
+    ax.set_ylabel(label(b, sb))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="best")
+    ax.set_title(f"Pareto set of {a} and {b}", fontsize=10)
     return fig
