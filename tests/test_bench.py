@@ -321,3 +321,43 @@ def test_cli_bench_and_compare_on_a_model(run_cli, tmp_path):
             (("bench", "--model", "half", "--params", "x.toml"), "does not exist")]:
         status, out, err = run_cli(*args, cwd=tmp_path)
         assert status == 2 and fragment in err and "Traceback" not in err, (args, err)
+
+
+@pytest.mark.parametrize("name", ["quarter", "half", "full", "half_seat"])
+def test_the_compiled_bridge_is_the_bridge_law_on_the_model_equations(name):
+    """The harvester's compiled right-hand side against the bridge law written with NumPy on
+    the loaded mechanics (``dynamics``), at random states with the voltage limit and leakage
+    on: the same sums in another order, rounding only (~1e-15 of each term's size, the
+    largest row's scale taken as the size; 1e-12 leaves >= 1e2x)."""
+    from regensus.model.loaded import loaded_mechanics
+    from regensus.response.harvester import MOTOR_BOOKS, Supercap, _compiled_rhs
+
+    m = regensus.model(name)
+    mech = loaded_mechanics(m, frequency=4.0)
+    cap = Supercap(capacitance=0.5, esr=0.05, v0=0.0, diode_drop=0.3, leakage=200.0, v_max=2.0)
+    n, nm, nc = mech.n_dof, mech.n_motor, mech.cases
+    ni = mech.H.shape[1]
+    rng = np.random.default_rng(7)
+    u0, ud0 = rng.normal(size=(nc, 1, ni)) * 0.01, rng.normal(size=(nc, 1, ni)) * 0.2
+    rhs = _compiled_rhs(mech, lambda t: (u0, ud0), cap, lambda t: None)
+    nb = len(MOTOR_BOOKS) * nm + 3
+    for trial in range(5):
+        y = np.concatenate([rng.normal(size=n * nc) * 0.01, rng.normal(size=n * nc) * 0.3,
+                            rng.uniform(0.0, 2.5, size=nm * nc), np.zeros(nb * nc)])
+        got = rhs(0.0, y).reshape(-1, nc)
+        Y = y.reshape(-1, nc)
+        q, qd, vc = Y[:n].T, Y[n:2 * n].T, Y[2 * n:2 * n + nm].T
+        u, ud = u0[:, 0], ud0[:, 0]
+        v = mech.stroke_velocity(qd)
+        emf = mech.k_e * np.abs(v)
+        i = np.maximum(0.0, emf - 0.6 - vc) / (mech.R_m + cap.esr)
+        F = mech.k_f * i * np.sign(v)
+        net = i - vc / 200.0
+        clamp = (vc >= 2.0) & (net > 0)
+        acc, p_road, p_damp, p_tire = mech.dynamics(q, qd, u, ud, F)
+        want = np.concatenate([
+            qd.T, acc.T, np.where(clamp, 0.0, net / 0.5).T, (F * v).T, (emf * i).T,
+            (i * i * mech.R_m).T, (i * i * cap.esr).T, (0.6 * i).T, (vc * vc / 200.0).T,
+            np.where(clamp, vc * net, 0.0).T, p_road[None], p_damp[None], p_tire[None]])
+        scale = np.max(np.abs(want), axis=1, keepdims=True) + 1e-300
+        np.testing.assert_allclose(got / scale, want / scale, rtol=0, atol=1e-12)

@@ -240,3 +240,21 @@ def test_cli_bad_route(run_cli, tmp_path):
     route.write_text("[[segment]\n")
     assert_bad_input(*run_cli("route", route, "--out", tmp_path / "o"), "is not valid TOML")
     assert not (tmp_path / "o").exists()
+
+
+def test_what_is_solved_once_per_model_is_never_stale(paper):
+    """The quarter car of a Params set, its refinement modes and the base spectral grid are
+    made once and kept: a second call, another band or another set gives what a fresh model
+    gives, bit for bit."""
+    import regensus
+    from regensus.model.catalogue import _build_from_params
+
+    assert regensus.as_model(paper) is regensus.as_model(paper)
+    for p in (paper, paper.replace(c_s=400.0), paper.replace(c_s=400.0)):
+        for band, lines in (((0.5, 15.0), 10000), ((1.0, 12.0), 400), ((0.5, 15.0), 10000)):
+            got = regensus.random_road(p, "C", speed=20.0, band=band, lines=lines)
+            fresh = regensus.random_road(_build_from_params(p), "C", speed=20.0, band=band,
+                                         lines=lines)
+            assert got.p_out == fresh.p_out and got.body_acc_rms == fresh.body_acc_rms
+    assert regensus.random_road(paper.replace(c_s=400.0), "C", speed=20.0).p_out != \
+        regensus.random_road(paper, "C", speed=20.0).p_out

@@ -9,6 +9,7 @@ rows ``G``, ``H``; :mod:`regensus.model.vehicles` states what a model is.
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections.abc import Callable
 from typing import Any
 
@@ -281,6 +282,15 @@ def load_model(path) -> VehicleModel:
     return dataclasses.replace(m, vehicle=doc.get("name") or "")
 
 
+def _build_from_params(p):
+    return dataclasses.replace(_quarter(p.values()), preset=p.name, source=p.source)
+
+
+#: the quarter car of a (scalar) Params set, built once: both are immutable, and the model keeps
+#: what is solved once per set (its rest position, its modes for the spectral grid)
+_from_params = functools.lru_cache(maxsize=64)(_build_from_params)
+
+
 def as_model(model, where: str = "model") -> VehicleModel:
     """What every analysis takes as its model: a :class:`VehicleModel` as it is, a model's
     name (its default preset), or a quarter car's :class:`~regensus.Params` set.
@@ -301,8 +311,10 @@ def as_model(model, where: str = "model") -> VehicleModel:
     if isinstance(model, VehicleModel):
         return model
     if isinstance(model, Params):
-        return dataclasses.replace(_quarter(model.values()), preset=model.name,
-                                   source=model.source)
+        try:
+            return _from_params(model)
+        except TypeError:  # array parameters: not hashable, built each time
+            return _build_from_params(model)
     if isinstance(model, str):
         return globals()["model"](model)  # the function, which the argument's name hides
     raise RegensusInputError(f"{where} = {short(model)}: give a VehicleModel (regensus.model), "

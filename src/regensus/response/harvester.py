@@ -146,6 +146,34 @@ def _bridge_parts(mech: LoadedMechanics, cap: Supercap):
     return R, 2 * cap.diode_drop, g_leak, vmax
 
 
+def _compiled_rhs(mech: LoadedMechanics, road_at, cap: Supercap, tick):
+    """The right-hand side without an inductance: the bridge law on the loaded mechanics,
+    compiled (:func:`regensus.response.bridge_compiled.bridge_rhs`)."""
+    from .bridge_compiled import bridge_rhs
+
+    R, vd2, g_leak, vmax = _bridge_parts(mech, cap)
+    nc, nm, E = mech.cases, mech.n_motor, mech.G.shape[1]
+    W, damper, tire, _ = mech._kernel
+
+    def per_case(a, shape):
+        return np.ascontiguousarray(np.broadcast_to(np.asarray(a, float), shape))
+
+    args = (np.ascontiguousarray(W), per_case(mech.G_m, (nc, nm, mech.n_dof)),
+            per_case(mech.k, (nc, E)), per_case(mech.c, (nc, E)), per_case(damper, (E,)),
+            per_case(tire, (E,)), per_case(mech.H, mech.H.shape), per_case(mech.k_e, (nc, nm)),
+            per_case(mech.k_f, (nc, nm)), per_case(mech.R_m, (nc, nm)), per_case(R, (nc, nm)),
+            float(cap.esr), float(vd2), float(g_leak), float(vmax), float(cap.capacitance))
+
+    def rhs(t, y):
+        tick(t)
+        u, ud = (np.ascontiguousarray(a[:, 0]) for a in road_at(np.array([t])))
+        out = np.empty_like(y)
+        bridge_rhs(y, u, ud, *args, out)
+        return out
+
+    return rhs
+
+
 def integrate_bridge(mech: LoadedMechanics, road_at, cap: Supercap, t0: float,
                      duration: float, t_eval, initial=None, rtol: float = 1e-7,
                      max_step: float = np.inf, inductance: float = 0.0,
@@ -224,24 +252,7 @@ def integrate_bridge(mech: LoadedMechanics, road_at, cap: Supercap, t0: float,
         cur_raw = Y[ns:ns + nm]  # (nm, cases, samples)
         books_at = ns + nm
     else:
-        def rhs(t, y):
-            tick(t)
-            Yt = y.reshape(ns + nb, nc)
-            q, qd, vc = Yt[:n].T, Yt[n:2 * n].T, Yt[2 * n:ns].T
-            u, ud = (a[:, 0] for a in road_at(np.array([t])))
-            v = mech.stroke_velocity(qd)
-            emf = mech.k_e * np.abs(v)
-            i = np.maximum(0.0, emf - vd2 - vc) / R
-            F = mech.k_f * i * np.sign(v)
-            net = i - g_leak * vc
-            clamp = (vc >= vmax) & (net > 0)
-            acc, p_road, p_damp, p_tire = mech.dynamics(q, qd, u, ud, F)
-            return np.concatenate([
-                qd.T, acc.T,
-                np.where(clamp, 0.0, net / cap.capacitance).T,
-                (F * v).T, (emf * i).T, (i * i * mech.R_m).T, (i * i * cap.esr).T,
-                (vd2 * i).T, (g_leak * vc * vc).T, np.where(clamp, vc * net, 0.0).T,
-                p_road[None], p_damp[None], p_tire[None]]).ravel()
+        rhs = _compiled_rhs(mech, road_at, cap, tick)
 
         scale = np.concatenate([np.full((2 * n, nc), 1e-3), np.full((nm, nc), 1e-2),
                                 np.full((nb, nc), 1e-3)]).ravel()

@@ -5,6 +5,8 @@ than the base panels is still integrated to the rule's accuracy.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..io.limits import MAX_LINES, check_count
@@ -51,6 +53,15 @@ def refinement_modes(model, band, lines: int):
     (frequency, damping) : arrays or empty tuples
         Natural frequencies [Hz] and damping ratios [1].
     """
+    key = ("_refinement", tuple(float(b) for b in check_band(band)), int(lines))
+    cached = model.__dict__.get(key[0], {}).get(key[1:])
+    if cached is None:  # once per model (its values never change), band and lines
+        cached = _refinement_modes(model, band, lines)
+        object.__setattr__(model, key[0], {**model.__dict__.get(key[0], {}), key[1:]: cached})
+    return cached
+
+
+def _refinement_modes(model, band, lines):
     mats = model.matrices(policy="clamp", c_t=0.0)
     M, K, C = mats["M"], mats["K"], mats["C"]
     n = M.shape[-1]
@@ -98,6 +109,20 @@ def spectral_grid(band=DEFAULT_BAND, lines: int = 10000, mode_frequency=(), mode
     """
     lo, hi = check_band(band)
     lines = check_count(lines, "lines", 10, MAX_LINES)
+    if np.size(mode_frequency) == 0:
+        return _base_grid(float(lo), float(hi), lines)
+    return _grid(lo, hi, lines, mode_frequency, mode_damping)
+
+
+@functools.lru_cache(maxsize=32)
+def _base_grid(lo, hi, lines):
+    """The grid without refinement, made once per band and lines (read-only arrays)."""
+    f, w = _grid(lo, hi, lines, (), ())
+    f.flags.writeable = w.flags.writeable = False
+    return f, w
+
+
+def _grid(lo, hi, lines, mode_frequency, mode_damping):
     panels = max(lines // GL_NODES, 2)
     edges = [np.geomspace(lo, hi, panels + 1)]
     ratio = (hi / lo) ** (1.0 / panels) - 1.0  # base panel width / frequency

@@ -93,7 +93,7 @@ def segment_phases(segments) -> list[tuple[float, float]]:
         # (three quarters) to within CREST periods, the road after it falls or rises, as a
         # sine does past its crest or trough, whatever the rounding of the cosine there says
         turns = (prev.frequency * prev.duration + phase0 / (2 * np.pi)) % 1.0
-        arg = 2 * np.pi * turns
+        arg = 2 * np.pi * prev.frequency * prev.duration + phase0
         z_end = prev.amplitude * np.sin(arg)
         rising = np.cos(arg) >= 0
         if abs(turns - 0.25) <= CREST:
