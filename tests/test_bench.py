@@ -341,7 +341,7 @@ def test_the_compiled_bridge_is_the_bridge_law_on_the_model_equations(name):
     u0, ud0 = rng.normal(size=(nc, 1, ni)) * 0.01, rng.normal(size=(nc, 1, ni)) * 0.2
     rhs = _compiled_rhs(mech, lambda t: (u0, ud0), cap, lambda t: None)
     nb = len(MOTOR_BOOKS) * nm + 3
-    for trial in range(5):
+    for _ in range(5):
         y = np.concatenate([rng.normal(size=n * nc) * 0.01, rng.normal(size=n * nc) * 0.3,
                             rng.uniform(0.0, 2.5, size=nm * nc), np.zeros(nb * nc)])
         got = rhs(0.0, y).reshape(-1, nc)
