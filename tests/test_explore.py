@@ -363,3 +363,37 @@ def test_timedomain_on_a_vehicle_model(tmp_path):
                             "sampling": {"method": "grid", "samples": 2},
                             "analysis": {"kind": "timedomain", **analysis},
                             "outputs": {"keep": ["harvested_energy"]}})
+
+
+def test_a_grid_store_has_one_dimension_per_parameter(cluster, tmp_path):
+    """A grid's store is the grid: one dimension per parameter (with its values), chunked in
+    whole slabs of the first; each value equals the serial evaluation of its point, the
+    summary reads it as points in their order, and a stopped run resumes."""
+    import warnings
+
+    spec = spec_from_dict({
+        "model": {"name": "quarter"},
+        "space": {"c_s": [200.0, 3000.0], "R_L": {"values": [0.0, 5.0, 20.0]}},
+        "sampling": {"method": "grid", "samples": 4},
+        "analysis": {"kind": "harmonic", "frequency": [1.0, 10.0]},
+        "outputs": {"keep": ["eta", "p_load"]}, "run": {"chunk": 4}})
+    store = tmp_path / "grid.zarr"
+    first = explore(spec, store, client=cluster, stop_after=2)
+    assert first["chunk"] == 3 and first["computed"] == 2  # 4 rounded to a slab of 3 points
+    assert explore(spec, store, client=cluster)["skipped"] == 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ds = xr.open_zarr(store)
+    assert ds["eta"].dims == ("c_s", "R_L", "frequency")
+    np.testing.assert_array_equal(ds["R_L"].values, [0.0, 5.0, 20.0])
+    np.testing.assert_allclose(ds["c_s"].values, np.linspace(200.0, 3000.0, 4), rtol=0)
+    points = spec.points()
+    ref, errors = evaluate_points(spec, points)
+    assert not errors
+    # the same functions on the same points, batched another way: rounding of solves of
+    # condition <= 50, ~1e-14; 1e-12 leaves >= 1e2x
+    np.testing.assert_allclose(ds["eta"].values.reshape(12, 2), ref["eta"], rtol=1e-12)
+    np.testing.assert_array_equal(ds["point"].values.ravel(), np.arange(12))
+    s = summarise(store, objective="eta@1:max")
+    assert s.points == 12 and s.best[0]["c_s"] == 200.0 and s.best[0]["R_L"] == 0.0
+    np.testing.assert_array_equal(s.design, points)

@@ -193,8 +193,10 @@ ct_frequency [Hz], runs the supercapacitor on a road file only, and gives its fi
 whole run), bench (any model's rig: protocol file; speed [m/s] to drive a
 vehicle's wheels as a sine road), trip (profile file, speed
 [m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
-name is refused with the list); optional [run] chunk (points per task). Paths are relative to
-the spec file.""",
+name is refused with the list); optional [run] chunk (points per task; a grid's chunks are
+whole slabs of its first parameter, so the number is rounded to a multiple of the other
+parameters' points). A grid's store has one dimension per parameter, a sampled design's one
+point dimension. Paths are relative to the spec file.""",
         example="""
 [model]
 name = "quarter"

@@ -236,7 +236,14 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
     .. [2] Zarr, https://zarr.dev; written through ``xarray.Dataset.to_zarr(region=...)``.
     """
     from ...io.limits import check_count
-    from .store import create_store, manifest_path, open_manifest, read_errors, write_chunk
+    from .store import (
+        create_store,
+        grid_chunk,
+        manifest_path,
+        open_manifest,
+        read_errors,
+        write_chunk,
+    )
 
     spec = as_spec(spec)
     if not isinstance(store, (str, os.PathLike)) or Path(store).suffix != ".zarr":
@@ -254,7 +261,7 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
     n = points.shape[0]
     if chunk is None and manifest_path(store).exists():  # a resumed store keeps its chunk
         chunk = open_manifest(store).get("chunk")
-    chunk = int(chunk or spec.chunk or default_chunk(spec, n, workers))
+    chunk = grid_chunk(spec, int(chunk or spec.chunk or default_chunk(spec, n, workers)))
     own = None
     if client is None:  # reach the cluster first: an unreachable one leaves no store behind
         client, own = _client(address, workers)
@@ -269,9 +276,6 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
         if not todo:
             report["errors"] = len(read_errors(store))
             return report
-        from .analyses import ANALYSES
-
-        per_frequency = ANALYSES[spec.analysis].per_frequency
         start = time.perf_counter()
         if address:
             report["dashboard"] = client.dashboard_link
@@ -287,7 +291,7 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
                        disable=None)  # on a terminal only
         for fut in as_completed(futures):
             index, outputs, errors, secs = fut.result()
-            write_chunk(store, index, chunk, outputs, errors, per_frequency)
+            write_chunk(store, spec, index, chunk, outputs, errors)
             report["computed"] += 1
             report["errors"] += len(errors)
             report["task_seconds"] += secs

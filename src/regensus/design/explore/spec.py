@@ -25,7 +25,7 @@ A spec is a TOML file (``regensus formats explore``)::
     keep = ["eta", "p_out", "body_acc_rms"]
 
     [run]
-    chunk = 16                      # points per task (optional)
+    chunk = 16                      # points per task (optional; a grid's: whole slabs)
 """
 
 from __future__ import annotations
@@ -84,6 +84,18 @@ class Spec:
 
         return model(self.model, preset=self.preset, **self.changes)
 
+    def axes(self) -> list | None:
+        """A grid's values of each parameter, in the spec's order (None for a sampled design).
+
+        Returns
+        -------
+        list of numpy.ndarray or None
+        """
+        if self.method != "grid":
+            return None
+        return [np.linspace(s[1], s[2], self.samples) if s[0] == "range"
+                else np.asarray(s[1], float) for s in self.space.values()]
+
     def points(self) -> np.ndarray:
         """The design points, shape (points, parameters) [SI units].
 
@@ -102,9 +114,7 @@ class Spec:
         names = self.names
         ranges = [s for s in self.space.values() if s[0] == "range"]
         if self.method == "grid":
-            axes = [np.linspace(s[1], s[2], self.samples) if s[0] == "range"
-                    else np.asarray(s[1], float) for s in self.space.values()]
-            mesh = np.meshgrid(*axes, indexing="ij")
+            mesh = np.meshgrid(*self.axes(), indexing="ij")
             return np.stack([m.ravel() for m in mesh], axis=1)
         if len(ranges) != len(names):
             raise RegensusInputError(f"sampling {self.method}: every design parameter needs a "

@@ -1,5 +1,6 @@
-"""The exploration's Zarr store: one variable per output on the ``point`` axis (and
-``frequency`` for the harmonic analysis), the design parameters as coordinates, units in
+"""The exploration's Zarr store: one variable per output on the design's axes (a grid's one
+dimension per parameter, with its values; a sampled design's ``point`` axis, the parameters as
+its coordinates) and ``frequency`` for the harmonic analysis, units and long names in
 ``attrs``; the spec, its hash, the seed and the version in the store's attributes; and, beside
 the store (so that the store itself stays pure Zarr for every reader; its metadata are
 consolidated, so that ``xarray.open_zarr`` reads them at once), a manifest of the
@@ -17,6 +18,7 @@ import numpy as np
 from ...io.errors import RegensusInputError
 
 __all__ = ["create_store", "open_manifest", "write_chunk", "read_store", "read_errors",
+           "grid_chunk", "flat_view",
            "manifest_path", "errors_path", "MANIFEST", "ERRORS"]
 
 MANIFEST = "manifest.json"
@@ -72,6 +74,35 @@ def _quiet():
     return ctx()
 
 
+def grid_chunk(spec, chunk: int) -> int:
+    """Points per chunk: for a grid, whole slabs of its first parameter (a multiple of the
+    other axes' points, so that each chunk is one Zarr chunk of the grid); else ``chunk``.
+
+    Parameters
+    ----------
+    spec : Spec
+    chunk : int
+
+    Returns
+    -------
+    int
+    """
+    axes = spec.axes()
+    if axes is None:
+        return int(chunk)
+    inner = int(np.prod([a.size for a in axes[1:]])) if len(axes) > 1 else 1
+    return inner * max(1, int(round(chunk / inner)))
+
+
+def _layout(spec, n):
+    """The store's design dimensions and their sizes: one per parameter for a grid (C order,
+    as the points are numbered), else ``point``."""
+    axes = spec.axes()
+    if axes is None:
+        return ("point",), (n,)
+    return tuple(spec.names), tuple(a.size for a in axes)
+
+
 def _template(spec, points, chunk):
     from ...io.glossary import long_name
     from ...io.labelled import dataset, var
@@ -82,26 +113,32 @@ def _template(spec, points, chunk):
     analysis = ANALYSES[spec.analysis]
     units = analysis.outputs(spec.base_model(), spec.settings)
     n = points.shape[0]
-    coords = {"point": var(("point",), np.arange(n), "1", "design point")}
+    dims, shape = _layout(spec, n)
+    coords = {"point": var(dims, np.arange(n).reshape(shape), "1", "design point")}
+    axes = spec.axes()
     for j, name in enumerate(spec.names):
         f = field_of(name)
-        coords[name] = var(("point",), points[:, j], f.unit, f.description)
+        coords[name] = var((name,), axes[j], f.unit, f.description) if axes is not None else \
+            var(("point",), points[:, j], f.unit, f.description)
     variables = {}
+    extra_dims, extra = (), ()
     if analysis.per_frequency:
         f = np.asarray(spec.settings["frequency"], float)
         coords["frequency"] = var(("frequency",), f, "Hz", "excitation frequency")
-        for k in spec.outputs:
-            variables[k] = var(("point", "frequency"), np.full((n, f.size), np.nan), units[k],
-                               long_name(k))
-    else:
-        for k in spec.outputs:
-            variables[k] = var(("point",), np.full(n, np.nan), units[k], long_name(k))
+        extra_dims, extra = ("frequency",), (f.size,)
+    for k in spec.outputs:
+        variables[k] = var(dims + extra_dims, np.full(shape + extra, np.nan), units[k],
+                           long_name(k))
     ds = dataset(variables, coords, {
         "title": f"regensus exploration: {spec.analysis} of the {spec.model} model",
         "spec": spec.raw, "spec_hash": spec.digest(), "seed": spec.seed,
         "sampling": spec.method, "regensus_version": __version__, "chunk": chunk})
-    for k in list(ds.data_vars) + list(spec.names):
-        ds[k].encoding["chunks"] = (chunk,) + ds[k].shape[1:]
+    rows = chunk // (n // shape[0])  # points per chunk over the points per slab
+    for k in list(ds.data_vars) + ["point"]:
+        ds[k].encoding["chunks"] = (rows,) + ds[k].shape[1:]
+    if axes is None:
+        for name in spec.names:
+            ds[name].encoding["chunks"] = (chunk,)
     return ds
 
 
@@ -178,9 +215,11 @@ def _check_against_store(path, spec, points, manifest) -> set:
                                  f"(hash {ds.attrs.get('spec_hash')} and "
                                  f"{manifest['spec_hash']}); give a new --out")
     nf = len(spec.settings["frequency"]) if ANALYSES[spec.analysis].per_frequency else None
-    shape = (points.shape[0], nf) if nf else (points.shape[0],)
+    dims, design = _layout(spec, points.shape[0])
+    shape = design + ((nf,) if nf else ())
     for k in list(spec.outputs) + list(spec.names):
-        want = shape if k in spec.outputs else shape[:1]
+        want = shape if k in spec.outputs else \
+            design[:1] if dims == ("point",) else (design[dims.index(k)],)
         if k not in ds.variables or ds[k].shape != want:
             raise RegensusInputError(f"store {str(path)!r}: "
                                      + (f"the array {k!r} is missing" if k not in ds.variables
@@ -195,8 +234,9 @@ def _check_against_store(path, spec, points, manifest) -> set:
     with _quiet():
         for k in spec.outputs:  # chunk by chunk (dask): a big store is never all in memory
             found = ds[k].notnull()
-            present |= (found.any([d for d in found.dims if d != "point"]) if found.ndim > 1
-                        else found).values
+            if "frequency" in found.dims:
+                found = found.any("frequency")
+            present |= found.values.ravel()  # C order over a grid: the points' numbering
     done, lost = set(), []
     for i in manifest["done"]:
         rows = slice(i * chunk, (i + 1) * chunk)
@@ -311,33 +351,39 @@ def _write_json(path, doc):
     write_json(path, doc)
 
 
-def write_chunk(path, index: int, chunk: int, outputs: dict, errors: dict, per_frequency):
+def write_chunk(path, spec, index: int, chunk: int, outputs: dict, errors: dict):
     """Write one completed chunk into the store, then record it in the manifest.
 
     Parameters
     ----------
     path : str or path-like
         The store.
+    spec : Spec
+        Its spec (the store's layout: a grid's slabs, or ranges of points).
     index : int
         The chunk's number.
     chunk : int
         Points per chunk.
     outputs : dict
-        Output -> array over the chunk's points.
+        Output -> array over the chunk's points (and the frequencies).
     errors : dict
         Point -> error message of the points that failed.
-    per_frequency : bool
-        The outputs have a frequency axis.
     """
     import xarray as xr
 
+    from .analyses import ANALYSES
+
     path = Path(path)
     n = next(iter(outputs.values())).shape[0]
-    lo = index * chunk
-    dims = ("point", "frequency") if per_frequency else ("point",)
-    ds = xr.Dataset({k: (dims, np.asarray(v, float)) for k, v in outputs.items()})
+    dims, shape = _layout(spec, n)  # the points' count matters only to a grid, known there
+    slab = int(np.prod(shape[1:])) if len(shape) > 1 else 1
+    extra = ("frequency",) if ANALYSES[spec.analysis].per_frequency else ()
+    lo = index * chunk // slab
+    ds = xr.Dataset({k: (dims + extra, np.asarray(v, float).reshape(
+        (n // slab,) + shape[1:] + np.shape(v)[1:])) for k, v in outputs.items()})
     with _quiet():
-        ds.to_zarr(path, region={"point": slice(lo, lo + n)}, mode="r+", consolidated=False)
+        ds.to_zarr(path, region={dims[0]: slice(lo, lo + n // slab)}, mode="r+",
+                   consolidated=False)
     manifest = open_manifest(path)
     done = set(manifest["done"])
     done.add(int(index))
@@ -347,6 +393,25 @@ def write_chunk(path, index: int, chunk: int, outputs: dict, errors: dict, per_f
         errs.update({str(k): v for k, v in errors.items()})
         _write_json(errors_path(path), errs)
     _write_json(manifest_path(path), manifest)
+
+
+def flat_view(ds):
+    """A store's dataset on one ``point`` axis (a grid's dimensions stacked in C order, as the
+    points are numbered), the view the summary works on.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    if "point" in ds.dims:
+        return ds
+    design = [d for d in ds["point"].dims]
+    return ds.drop_vars("point").stack(point=design).reset_index("point").assign_coords(
+        point=np.arange(int(np.prod([ds.sizes[d] for d in design]))))
 
 
 def read_store(path):

@@ -196,9 +196,10 @@ def summarise(store, objective: str | None = None, constraints=(), pareto=None,
     import json
 
     from ..pareto import non_dominated
-    from .store import read_store
+    from .store import flat_view, read_store
 
     ds, manifest, errors = read_store(store)
+    ds = flat_view(ds)
     spec = json.loads(ds.attrs["spec"]) if isinstance(ds.attrs.get("spec"), str) else {}
     names = tuple(spec.get("space", {}))
     keep = spec.get("outputs", {}).get("keep", [])
