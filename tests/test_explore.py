@@ -397,3 +397,58 @@ def test_a_grid_store_has_one_dimension_per_parameter(cluster, tmp_path):
     s = summarise(store, objective="eta@1:max")
     assert s.points == 12 and s.best[0]["c_s"] == 200.0 and s.best[0]["R_L"] == 0.0
     np.testing.assert_array_equal(s.design, points)
+
+
+def test_ctrl_c_of_explore_prints_one_line_and_keeps_what_is_done(cluster, tmp_path):
+    """Ctrl-C at a terminal reaches the whole process group, the Dask workers included: the
+    run stops with exit status 130 and one line, the finished chunks stay, and the same spec
+    resumes. (A process of its own, since a signal and the exit status are the subject.)"""
+    import subprocess
+    import sys
+
+    from regensus.design.explore.store import manifest_path
+
+    spec_file = tmp_path / "s.toml"
+    spec_file.write_text("""
+[model]
+name = "quarter"
+[space]
+c_s = [1500.0, 3000.0]
+R_L = [5.0, 20.0]
+[sampling]
+method = "lhs"
+samples = 240
+seed = 3
+[analysis]
+kind = "random_road"
+class = "C"
+speed = 20.0
+lines = 10000
+[outputs]
+keep = ["p_load", "body_acc_wk_rms"]
+[run]
+chunk = 8
+""")
+    store = tmp_path / "s.zarr"
+    proc = subprocess.Popen([sys.executable, "-m", "regensus", "explore", "run", str(spec_file),
+                             "--out", str(store), "--workers", "2"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 600  # a hang guard only
+    done = []
+    while time.monotonic() < deadline and proc.poll() is None and len(done) < 2:
+        try:
+            done = json.loads(manifest_path(store).read_text())["done"]
+        except (OSError, ValueError, KeyError):
+            pass
+        time.sleep(0.05)
+    assert proc.poll() is None, proc.communicate()[1]
+    os.killpg(proc.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+    out, err = proc.communicate(timeout=600)
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines() == [
+        f"regensus: interrupted (SIGINT); {store} keeps the chunks written so far: rerun the "
+        "same command to resume"]
+    kept = len(json.loads(manifest_path(store).read_text())["done"])
+    assert 2 <= kept < 30
+    r = explore(spec_file, store, client=cluster)
+    assert r["skipped"] == kept and r["computed"] == 30 - kept

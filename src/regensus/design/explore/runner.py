@@ -11,8 +11,12 @@ recomputed by Dask; a point whose analysis raises is NaN in the store with its e
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import os
 import re
+import signal
+import threading
 import time
 from pathlib import Path
 
@@ -188,9 +192,27 @@ def _client(address, workers):
             raise RegensusInputError(f"scheduler {address!r} cannot be reached within "
                                      f"{CONNECT_TIMEOUT:g} s ({type(exc).__name__}); start it, "
                                      "or omit --scheduler for a local cluster") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=":0")
+    with _workers_ignore_sigint():
+        # the cluster's own logs (a task cancelled on the way out, a worker restarted) stay
+        # off the user's terminal: what matters is in the report and errors.json
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
+
+
+@contextlib.contextmanager
+def _workers_ignore_sigint():
+    """Ctrl-C reaches every process of the terminal's group; the worker processes started in
+    this block ignore it (a Python started with SIGINT ignored keeps it so), and this process
+    alone stops the run, closes the cluster and says so in one line."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int | None = None,
