@@ -11,14 +11,55 @@ from regensus.design.objective import WEIGHT_PRESETS
 from regensus.design.optimize import optimize
 from regensus.output import reproduce as rep
 
+#: every figure's layout problems (figure_layout.problems), filled while the study runs
+LAYOUT: dict = {}
+
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """The study as a user runs it: ``regensus reproduce`` (in-process), its JSON summary."""
+    """The study as a user runs it: ``regensus reproduce`` (in-process), its JSON summary;
+    each figure's layout is checked as it is saved."""
+    from figure_layout import problems
+    from regensus.output import plots
+
+    save = plots.save
+
+    def checked(fig, path, **kwargs):
+        LAYOUT[path.name] = problems(fig)
+        return save(fig, path, **kwargs)
+
     out = tmp_path_factory.mktemp("repro") / "results"
-    status, stdout, err = _in_process(["reproduce", "--out", str(out), "--seed", "3", "--json"])
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(plots, "save", checked)
+        status, stdout, err = _in_process(["reproduce", "--out", str(out), "--seed", "3",
+                                           "--json"])
     assert status == 0, err
     return out, json.loads(stdout)
+
+
+def test_no_figure_has_overlapping_text_a_legend_over_data_or_an_empty_panel(run):
+    out, _ = run
+    assert sorted(LAYOUT) == sorted(p.name for p in out.glob("*.png"))
+    bad = {name: found for name, found in LAYOUT.items() if found}
+    assert not bad, bad
+
+
+def test_the_layout_check_sees_each_defect():
+    from matplotlib.figure import Figure
+
+    from figure_layout import problems
+
+    fig = Figure(figsize=(4, 3))
+    ax, empty = fig.subplots(1, 2)
+    x = np.linspace(0, 1, 200)
+    ax.plot(x, x, label="a line under the legend")  # through the upper right corner
+    ax.legend(loc="upper right")
+    ax.set_title("a long title that runs into the next one")
+    empty.set_title("and the next title, which it runs into")
+    found = problems(fig)
+    assert any(f.startswith("legend over data") for f in found), found
+    assert any(f.startswith("empty axes") for f in found), found
+    assert any(f.startswith("overlap: title") for f in found), found
 
 
 def test_every_csv_reads_with_plain_pandas_and_has_a_sidecar(run):

@@ -41,11 +41,15 @@ def oat_figure(oat, ax=None):
         nrow = int(np.ceil(len(names) / ncol))
         fig, axes = _axes(None, nrow, ncol, figsize=(4.2 * ncol, 3.3 * nrow))
     cmap = _cmap("viridis")
+    top = 100 * max(float(np.nanmax(oat.eta[name])) for name in names)
+    bottom = 100 * min(float(np.nanmin(oat.eta[name])) for name in names)
+    pad = 0.04 * (top - bottom)
     for ax, name in zip(axes.ravel(), names):
         lv = oat.levels[name]
         for i, (v, row) in enumerate(zip(lv, oat.eta[name])):
             ax.plot(oat.frequency, 100 * row, color=cmap(i / max(1, len(lv) - 1)),
-                    label=f"{v:.4g} {field_of(name).unit}")
+                    label=f"{_level(v, lv)} {field_of(name).unit}")
+        ax.set_ylim(bottom - pad, top + pad)  # one scale: the parameters compare by eye
         ax.set_title(_PANEL.get(name, name))
         ax.set_xlabel("excitation frequency [Hz]")
         ax.set_ylabel(r"energy efficiency $\eta$ [%]")
@@ -56,6 +60,14 @@ def oat_figure(oat, ax=None):
     fig.suptitle("Fig. 3 - influence of each parameter on the energy efficiency")
     fig.tight_layout()
     return fig
+
+
+def _level(v, levels) -> str:
+    """A parameter's level in one notation for all its levels: whole numbers with thousands
+    separators where every level is one, else three significant digits."""
+    if all(abs(x - round(x)) < 1e-9 * max(1.0, abs(x)) for x in levels):
+        return f"{v:,.0f}"
+    return f"{v:.3g}"
 
 
 def elasticity_heatmap(local, output="eta", ax=None):

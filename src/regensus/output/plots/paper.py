@@ -359,7 +359,7 @@ def random_road_cs_figure(c_s, eta, power, classes, speed_kmh, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _axes(ax, 1, 2, figsize=(11, 4.2))
+    fig, axes = _axes(ax, 1, 2, figsize=(11.8, 4.2))
     axes = axes[0]
     axes[0].plot(c_s, 100 * eta, color="k")
     axes[0].set_ylabel(r"$\eta$ [%] (every class)")
@@ -367,7 +367,7 @@ def random_road_cs_figure(c_s, eta, power, classes, speed_kmh, ax=None):
         axes[1].plot(c_s, power[j], label=f"class {c}")
     axes[1].set_yscale("log")
     axes[1].set_ylabel(r"mean motor power $P_{out}$ [W]")
-    axes[1].legend(fontsize=8)
+    axes[1].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     for ax in axes:
         ax.set_xlabel(r"damper coefficient $c_s$ [N·s/m]")
         ax.grid(True, which="both", alpha=0.3)
