@@ -277,9 +277,10 @@ def _optimisation(p: Params, out: Path, summary: dict, seed: int, meas=None):
                            c_opt=pso.c_s_exact if pso.feasible else None, c_pso=pso.c_s_opt,
                            paper_cs=paper_cs, paper_eta=paper_eta,
                            c_headline=None if f == 1 else ten5_opt,
-                           headline_label=f"headline optimum at 5 mm: {ten5_opt:.1f}",
+                           headline_label=f"the 5 mm optimum, {ten5_opt:.1f} (marked only: "
+                                          "the curves are at 15 mm)",
                            title=f"({'a' if f == 1 else 'b'}) {f:g} Hz, Z = {amp * 1000:g} mm"
-                           + ("" if pso.feasible else " - infeasible")))
+                           + ("" if pso.feasible else ": no damper meets the constraint")))
     results = {k: {name: r.to_dict() for name, r in v.items()} for k, v in results.items()}
     _figure(summary, out, plots.fig4_figure(panels), "fig4_damper.png",
             "Fig. 4: eta and RMS body acceleration (1 Hz) / RMS tire dynamic load (10 Hz) against "

@@ -128,6 +128,13 @@ def sobol_figure(sobol, output="eta", max_panels=12, ax=None):
         nrow = int(np.ceil(pick.size / ncol))
         fig, axes = _axes(None, nrow, ncol, figsize=(3.4 * ncol, 2.8 * nrow))
     x = np.arange(len(sobol.names))
+    # one scale for every panel, tall enough for the whole of every interval
+    top = max(1.05, 0.05 + max(float(np.nanmax(sobol.S1[output][j] + sobol.S1_conf[output][j]))
+                               for j in pick),
+              0.05 + max(float(np.nanmax(sobol.ST[output][j] + sobol.ST_conf[output][j]))
+                         for j in pick))
+    low = min(-0.05, min(float(np.nanmin(sobol.S1[output][j] - sobol.S1_conf[output][j]))
+                         for j in pick) - 0.05)
     for ax, j in zip(axes.ravel(), pick):
         ax.bar(x - 0.2, sobol.S1[output][j], 0.4, yerr=sobol.S1_conf[output][j], label="S1",
                capsize=2)
@@ -136,14 +143,18 @@ def sobol_figure(sobol, output="eta", max_panels=12, ax=None):
         lab = sobol.labels[j]
         ax.set_title(f"{lab:.3g} Hz" if isinstance(lab, float) else f"{lab} Hz", fontsize=9)
         ax.set_xticks(x, sobol.names, fontsize=8)
-        ax.set_ylim(-0.05, 1.05)
+        ax.set_ylim(low, top)
         ax.set_ylabel("Sobol index [1]", fontsize=8)
         ax.grid(axis="y", alpha=0.3)
     axes.ravel()[0].legend(fontsize=8)
     for ax in axes.ravel()[pick.size:]:
         ax.set_visible(False)
+    from ...model.fields import field_of
+
+    ranges = ", ".join(f"{n} {lo:.4g} to {hi:.4g} {field_of(n).unit}"
+                       for n, (lo, hi) in sobol.bounds.items())
     fig.suptitle(f"Sobol indices of {output} (N = {sobol.samples}, seed {sobol.seed}, "
-                 f"{int(100 * sobol.conf_level)} % intervals)")
+                 f"{int(100 * sobol.conf_level)} % intervals)\nover {ranges}", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -169,7 +180,10 @@ def schedule_figure(schedule, ax=None):
         ax.plot(f[bad], schedule.x_opt[bad], "rx", label="infeasible (least violation)")
         ax.legend(fontsize=8)
     lo, hi = schedule.bounds
-    ax.axhline(lo, color="C3", ls="--", lw=1, label=f"lower bound {lo:g} N·s/m")
+    at_low = float(np.mean(np.isclose(schedule.x_opt, lo, rtol=1e-6)))
+    ax.axhline(lo, color="C3", ls="--", lw=1,
+               label=f"lower bound {lo:g}: the optimum there at {100 * at_low:.0f} % of the "
+                     "frequencies")
     ax.legend(fontsize=8)
     from ...model.fields import field_of
 
@@ -187,8 +201,9 @@ def schedule_figure(schedule, ax=None):
     for a in axes[1]:
         a.set_xlabel("excitation frequency [Hz]")
     r1, r2, r3 = schedule.weights
-    fig.suptitle(f"Damping by frequency: weights r1={r1:g}, r2={r2:g}, r3={r3:g}, "
-                 f"form '{schedule.form}', bench-protocol amplitudes")
+    fig.suptitle(f"Optimal damping by frequency at the bench's amplitudes ({schedule.form} "
+                 f"objective: harvested power weighted {r1:g}, comfort {r2:g}, road holding "
+                 f"{r3:g})", fontsize=10)
     fig.tight_layout()
     return fig
 
@@ -216,8 +231,9 @@ def pareto_figure(front, title="", ax=None):
         for cs in (200, 400, 1000, 2000):
             i = int(np.argmin(np.abs(front.x[:, 0] - cs)))
             if abs(front.x[i, 0] - cs) < 0.02 * cs:
-                ax.annotate(f"c_s={cs}", (front.body_acc_rms[i], 100 * front.eta[i]),
-                            fontsize=8, xytext=(5, 5), textcoords="offset points")
+                ax.annotate(f"c_s = {cs}", (front.body_acc_rms[i], 100 * front.eta[i]),
+                            fontsize=8, xytext=(14, -14), textcoords="offset points",
+                            ha="left", va="top", arrowprops={"arrowstyle": "-", "lw": 0.6})
     ax.set_xlabel("RMS body acceleration [m/s²]")
     ax.set_ylabel(r"energy efficiency $\eta$ [%]")
     ax.grid(alpha=0.3)

@@ -114,7 +114,8 @@ def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="
                 label=f"swarm found {c_pso:.1f}" + (" (on the bound)" if edge else ""))
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
-    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="center right")
+    ax.legend(h1 + h2, l1 + l2, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+              ncol=2, frameon=False)  # below the panel: the curves fill it
     ax.grid(alpha=0.3)
     ax.set_title(title)
     return ax
@@ -134,7 +135,7 @@ def fig4_figure(panels, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _axes(ax, 1, len(panels), figsize=(6.2 * len(panels), 4.4))
+    fig, axes = _axes(ax, 1, len(panels), figsize=(6.2 * len(panels), 5.4))
     for ax, kw in zip(axes.ravel(), panels):
         fig4_panel(ax, **kw)
     fig.suptitle("Fig. 4 - damper coefficient against efficiency, comfort and road holding")
@@ -145,42 +146,79 @@ def fig4_figure(panels, ax=None):
 def fig5_figure(sim, ax=None):
     """Fig. 5: (a) road, (b) body acceleration, (c) tire dynamic load against time.
 
+    Where the fastest segment's cycles are too many to see at the whole run's scale, a column
+    beside zooms in on the start of that segment (eight of its periods), so that the waveform
+    and the change of segment can be read.
+
     Parameters
     ----------
     sim : regensus.response.timedomain.Simulation
     ax : sequence of three matplotlib.axes.Axes, optional
+        The three panels (no zoom column is drawn then).
 
     Returns
     -------
     matplotlib.figure.Figure
     """
-    fig, axes = _axes(ax, 3, 1, figsize=(9, 7.2), sharex=True)
-    axes = axes[:, 0]
-    axes[0].plot(sim.t, 1000 * sim.z_g, lw=0.8)
-    axes[0].set_ylabel("road z_g [mm]")
-    axes[1].plot(sim.t, sim.body_acc, lw=0.8, color="C1")
-    axes[1].set_ylabel("body acceleration [m/s²]")
-    for j, tire in enumerate(sim.tires):
-        axes[2].plot(sim.t, sim.tire_load[:, j], lw=0.8, color=f"C{2 + j}",
-                     label=tire if len(sim.tires) > 1 else None)
-    if len(sim.tires) > 1:
-        axes[2].legend(fontsize=7)
-    axes[2].set_ylabel("tire dynamic load [N]")
+    fast = max(sim.segments, key=lambda seg: seg["frequency"]) if sim.segments else None
+    span = float(sim.t[-1] - sim.t[0]) if sim.t.size > 1 else 0.0
+    zoom = ax is None and fast is not None and fast["frequency"] * span > ZOOM_CYCLES
+    if zoom:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(12.5, 7.2))
+        grid = fig.add_gridspec(3, 2, width_ratios=(3.2, 1.0))
+        first = fig.add_subplot(grid[0, 0])
+        axes = [first] + [fig.add_subplot(grid[i, 0], sharex=first) for i in (1, 2)]
+        zooms = [fig.add_subplot(grid[i, 1]) for i in range(3)]
+    else:
+        fig, axes = _axes(ax, 3, 1, figsize=(9, 7.2), sharex=True)
+        axes, zooms = list(axes[:, 0]), []
+    series = [(1000 * sim.z_g[:, None] if sim.z_g.ndim == 1 else 1000 * sim.z_g, "road z_g [mm]",
+               ["C0"], [None]),
+              (sim.body_acc[:, None], "body acceleration [m/s²]", ["C1"], [None]),
+              (sim.tire_load, "tire dynamic load [N]",
+               [f"C{2 + j}" for j in range(len(sim.tires))],
+               list(sim.tires) if len(sim.tires) > 1 else [None])]
+    for panel, (ax, (y, ylabel, colors, labels)) in enumerate(zip(axes, series)):
+        for j in range(y.shape[1]):
+            ax.plot(sim.t, y[:, j], lw=0.8, color=colors[j], label=labels[j])
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.set_title(f"({'abc'[panel]})", loc="left", fontsize=9)
+        if labels[0] is not None:
+            ax.legend(fontsize=7)
     axes[2].set_xlabel("time [s]")
     for seg in sim.segments:
         for ax in axes:
             ax.axvline(seg["t_start"], color="0.6", lw=0.6, ls=":")
-        axes[0].annotate(f"{seg['frequency']:.3g} Hz", (seg["t_start"], 0),
-                         xycoords=("data", "axes fraction"), xytext=(3, 3),
-                         textcoords="offset points", fontsize=8)
-    for ax, lab in zip(axes, "abc"):
-        ax.grid(alpha=0.3)
-        ax.set_title(f"({lab})", loc="left", fontsize=9)
+        # above the panel, over the middle of the segment: never on the signal
+        axes[0].annotate(f"{seg['frequency']:.3g} Hz",
+                         (seg["t_start"] + 0.5 * seg.get("duration", 0.0), 1.0),
+                         xycoords=("data", "axes fraction"), xytext=(0, 3),
+                         textcoords="offset points", fontsize=8, ha="center", va="bottom")
+    if zoom:
+        t0 = fast["t_start"]
+        window = (t0 - 4.0 / fast["frequency"], t0 + 4.0 / fast["frequency"])
+        inside = (sim.t >= window[0]) & (sim.t <= window[1])
+        for z, ax, (y, _, colors, _) in zip(zooms, axes, series):
+            for j in range(y.shape[1]):
+                z.plot(sim.t[inside], y[inside, j], lw=0.9, color=colors[j])
+            z.axvline(t0, color="0.6", lw=0.6, ls=":")
+            z.grid(alpha=0.3)
+            z.set_ylim(ax.get_ylim())
+            ax.axvspan(*window, color="0.85", zorder=0)
+        zooms[0].set_title(f"zoom: {window[0]:.3g} to {window[1]:.3g} s", fontsize=9)
+        zooms[2].set_xlabel("time [s]")
     damper = sim.model.suspension_dampers()[0]
     fig.suptitle(f"Fig. 5 - time-domain simulation of the {sim.model.name} model, "
                  f"{damper.keys['c']} = {sim.model.values[damper.keys['c']]:g} N·s/m")
     fig.tight_layout()
     return fig
+
+
+#: cycles of the fastest segment over the whole run above which Fig. 5 adds a zoom column
+ZOOM_CYCLES = 100
 
 
 def fig7_figure(bench, ax=None):
@@ -245,18 +283,18 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
                          for r in rows)]
     labels = {"body_acc_rms": "RMS body acceleration [m/s²]",
               "tire_load_rms": "RMS tire dynamic load [N]",
-              "cap_voltage_rms": "RMS capacitor voltage [V]"
-                                 + (f"\nline: {voltage_reference}" if voltage_reference else "")}
-    fig, axes = _axes(ax, 1, len(quantities), figsize=(4.6 * len(quantities), 4.2))
+              "cap_voltage_rms": "RMS capacitor voltage [V]"}
+    fig, axes = _axes(ax, 1, len(quantities), figsize=(4.6 * len(quantities), 4.8))
     dampers = sorted({r["c_s"] for r in rows})
     for ax, q, letter in zip(axes.ravel(), quantities, "abc"):
+        # the voltage panel's reference is another quantity (the EMF bounds the capacitor's
+        # voltage): dashed, so that the gap reads as physics, not as a model's error
+        style = "--" if q == "cap_voltage_rms" and voltage_reference else "-"
         for j, c in enumerate(dampers):
             sel = sorted((r for r in rows if r["c_s"] == c), key=lambda r: r["frequency"])
             f = [r["frequency"] for r in sel]
-            ax.plot(f, [r[q + "_ref"] for r in sel], "-", color=f"C{j}",
-                    label=f"{reference_label}, {c:g}")
-            ax.plot(f, [r[q] for r in sel], "o", ms=3, color=f"C{j}",
-                    label=f"{measured_label}, {c:g}")
+            ax.plot(f, [r[q + "_ref"] for r in sel], style, color=f"C{j}")
+            ax.plot(f, [r[q] for r in sel], "o", ms=3, color=f"C{j}")
         if all("amplitude" in r for r in rows):
             order = sorted(rows, key=lambda r: r["frequency"])
             mark_amplitude_switch(ax, [r["amplitude"] for r in order],
@@ -265,9 +303,19 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
         ax.set_ylabel(labels[q])
         ax.set_title(f"({letter})")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+    from matplotlib.lines import Line2D
+
+    handles = [Line2D([], [], color=f"C{j}", lw=6, label=f"c_s = {c:g} N·s/m")
+               for j, c in enumerate(dampers)]
+    handles += [Line2D([], [], color="0.3", ls="-", label=f"{reference_label} (lines)"),
+                Line2D([], [], color="0.3", ls="", marker="o", ms=4,
+                       label=f"{measured_label} (points)")]
+    if "cap_voltage_rms" in quantities and voltage_reference:
+        handles.append(Line2D([], [], color="0.3", ls="--", label=voltage_reference))
+    fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 6), fontsize=8,
+               frameon=False)
     fig.suptitle(f"Fig. 8 - {reference_label} against {measured_label}")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     return fig
 
 
