@@ -179,7 +179,9 @@ def test_html_is_well_formed_and_self_contained(run):
     assert len(chk.images) == len(summary["figures"]) >= 10
     assert all(src.startswith("data:image/png;base64,") for src in chk.images)
     md = (out / "report.md").read_text()
-    assert "| c_s_opt_1hz | 400 |" in md
+    assert "| optimal damper at 1 Hz (`c_s_opt_1hz`) | 400 |" in md
+    # efficiencies in %, as the figures give them: the paper's 53 % at 400 N·s/m
+    assert "| efficiency at 1 Hz, c_s = 400 N·s/m (`eta_1hz_cs400`) | 53.00 |" in md
     assert f"{summary['headline']['c_s_opt_1hz']['computed']:.5g}" in md
 
 

@@ -27,12 +27,29 @@ SECTIONS = (("model", "1. Model"), ("sensitivity", "2. Sensitivity of the effici
             ("bench", "5. Bench test"), ("random road", "6. Random roads (beyond the paper)"))
 
 
+#: the headline's quantities in words (the report's row names; summary.json keeps the keys)
+HEADLINE_NAMES = {
+    "c_eq": "equivalent motor damping",
+    "c_t_10hz": "tire damping at 10 Hz",
+    "eta_1hz_cs400": "efficiency at 1 Hz, c_s = 400 N·s/m",
+    "eta_10hz_cs500": "efficiency at 10 Hz, c_s = 500 N·s/m",
+    "c_s_opt_1hz": "optimal damper at 1 Hz",
+    "c_s_opt_10hz": "optimal damper at 10 Hz",
+    "eta_1hz_opt": "efficiency at the 1 Hz optimum",
+    "eta_10hz_opt": "efficiency at the 10 Hz optimum",
+    "tire_load_penalty_400_vs_500": "rise of the RMS tire load at 10 Hz, 400 rather than 500 "
+                                    "N·s/m",
+}
+
+
 def _fmt(v, unit=""):
     if v is None:
         return "-"
     if isinstance(v, float):
         if unit == "1" and abs(v) < 10:
             return f"{v:.4f}"
+        if unit == "%":
+            return f"{v:.2f}"
         return f"{v:.5g}"
     return str(v)
 
@@ -52,8 +69,15 @@ def blocks(summary: dict) -> list[tuple]:
     b.append(("h", 2, "The paper's numbers beside ours"))
     rows = []
     for key, v in summary["headline"].items():
-        rows.append([key, _fmt(v["paper"], v["unit"]), _fmt(v["computed"], v["unit"]),
-                     _fmt(v["difference"], v["unit"]), v["unit"], v["note"]])
+        ratio = v["unit"] == "1"  # efficiencies and relative changes: in %, as the figures
+        scale, unit = (100.0, "%") if ratio else (1.0, v["unit"])
+
+        def cell(x, scale=scale, unit=unit):
+            return _fmt(None if x is None else scale * x, unit)
+
+        rows.append([f"{HEADLINE_NAMES.get(key, key)} (`{key}`)", cell(v["paper"]),
+                     cell(v["computed"]), cell(v["difference"]),
+                     unit, v["note"]])
     b.append(("table", ["quantity", "paper", "ours", "difference", "unit", "reading"], rows))
     by_section: dict = {}
     for fig in summary["figures"]:
@@ -155,6 +179,13 @@ th{background:#f3f3f3}figure{margin:1.5em 0}img{max-width:100%}figcaption{font-s
 font-size:.9em}pre{background:#f6f6f6;padding:.8em}"""
 
 
+def _code(text: str) -> str:
+    """Markdown's code spans (`key`) as HTML's."""
+    import re
+
+    return re.sub(r"`([^`]+)`", r"<code>\1</code>", text)
+
+
 def to_html(bl, folder: Path) -> str:
     e = html.escape
     out = ["<!DOCTYPE html>", '<html lang="en">', "<head>", '<meta charset="utf-8">',
@@ -170,7 +201,8 @@ def to_html(bl, folder: Path) -> str:
             out.append("<table>")
             out.append("<tr>" + "".join(f"<th>{e(str(h))}</th>" for h in blk[1]) + "</tr>")
             for r in blk[2]:
-                out.append("<tr>" + "".join(f"<td>{e(str(c))}</td>" for c in r) + "</tr>")
+                out.append("<tr>" + "".join(f"<td>{_code(e(str(c)))}</td>" for c in r)
+                           + "</tr>")
             out.append("</table>")
         elif kind == "fig":
             data = base64.b64encode((folder / blk[1]).read_bytes()).decode("ascii")

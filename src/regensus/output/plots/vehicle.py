@@ -147,10 +147,20 @@ def trip_figure(trip, ax=None):
     """
     fig, axes = _axes(ax, 3, 1, figsize=(9, 7.2), sharex=True)
     axes = axes[:, 0]
+    # the wheels follow one another over the same road: each trace below the one before, by
+    # a round step of more than the road's range, so that none hides another
+    z = 1000 * np.asarray(trip.road, float)
+    spread = float(np.nanmax(z) - np.nanmin(z)) if z.size else 0.0
+    step = float(10 ** np.ceil(np.log10(1.2 * spread))) if spread > 0 else 1.0
+    step = next((m * step / 10 for m in (2, 5, 10) if m * step / 10 >= 1.2 * spread), step)
     for j, w in enumerate(trip.model.inputs):
-        axes[0].plot(trip.t, 1000 * trip.road[:, j], lw=0.7, label=w)
+        shift = -j * step if len(trip.model.inputs) > 1 else 0.0
+        axes[0].plot(trip.t, z[:, j] + shift, lw=0.7,
+                     label=w + (f" ({shift:+g} mm)" if shift else ""))
     axes[0].set_ylabel("road under the wheels [mm]")
-    axes[0].legend(fontsize=7, ncol=4)
+    axes[0].legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.04),
+                   frameon=False) if len(trip.model.inputs) > 2 else \
+        axes[0].legend(fontsize=7, ncol=4)
     pm, pl = trip.motor_power(), trip.harvested_power()
     axes[1].plot(trip.t, pm, lw=0.7, label="motors (mechanical)")
     axes[1].plot(trip.t, pl, lw=0.7, label="to the loads R_L")
