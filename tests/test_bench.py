@@ -54,6 +54,7 @@ def test_voltage_limit_and_rest(paper):
         Supercap(v0=6.0, v_max=5.0)
 
 
+@pytest.mark.slow
 def test_coil_inductance_in_the_rectifier_model(paper):
     cap = Supercap(capacitance=0.5, esr=0.05, diode_drop=0.3, leakage=300.0)
     base = _sine(paper, 2.0, 0.01, 400.0, 1.0, cap)
@@ -126,6 +127,7 @@ def test_a_bench_point_is_the_simulation_of_its_sine(paper, small_bench):
     assert row["harvested_energy"] == pytest.approx(one.energy["stored_cap"], rel=1e-5)
 
 
+@pytest.mark.slow
 def test_compare_recovers_perfect_and_noisy_data(tmp_path, small_bench):
     from regensus.io.fileio import write_csv
 
@@ -183,6 +185,7 @@ def test_time_series_import(tmp_path):
     assert np.isnan(m.rows[0]["tire_load_rms"])
 
 
+@pytest.mark.slow
 def test_cli_bench_and_compare(run_cli, tmp_path):
     proto = tmp_path / "p.toml"
     proto.write_text("frequencies = [1.0, 10.0]\nduration = 1.5\n")
@@ -299,6 +302,7 @@ def test_compare_on_a_vehicle_model_recovers_its_own_bench(tmp_path, half_bench)
         assert st["rmse"] < 1e-9 * np.max([r[q] for r in rows]) + 1e-12
 
 
+@pytest.mark.slow
 def test_cli_bench_and_compare_on_a_model(run_cli, tmp_path):
     import json
 

@@ -86,6 +86,7 @@ def test_resume_computes_only_the_missing_chunks(cluster, tmp_path):
     assert third["computed"] == 0 and third["skipped"] == 8
 
 
+@pytest.mark.slow
 def test_a_killed_worker_loses_no_point(tmp_path):
     """A worker process killed (SIGKILL) while the run goes on: Dask recomputes its tasks,
     the nanny restarts it; every point is in the store exactly once and equals the serial
@@ -239,6 +240,7 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_c
     assert not (tmp_path / "s.zarr").exists()  # nothing written
 
 
+@pytest.mark.slow
 def test_cli_explore_and_summarise(tmp_path, run_cli):
     store = tmp_path / "study.zarr"
     status, out, err = run_cli("explore", "run", EXAMPLES / "explore_quarter.toml", "--out", store,
@@ -399,6 +401,7 @@ def test_a_grid_store_has_one_dimension_per_parameter(cluster, tmp_path):
     np.testing.assert_array_equal(s.design, points)
 
 
+@pytest.mark.slow
 def test_ctrl_c_of_explore_prints_one_line_and_keeps_what_is_done(cluster, tmp_path):
     """Ctrl-C at a terminal reaches the whole process group, the Dask workers included: the
     run stops with exit status 130 and one line, the finished chunks stay, and the same spec

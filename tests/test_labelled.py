@@ -204,6 +204,7 @@ def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):
     assert status == 2 and "NetCDF or Parquet" in err and not (tmp_path / "big.nc").exists()
 
 
+@pytest.mark.slow
 def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
     """The outputs of the commands that write CSV (reproduce's: tests/test_reproduce.py)."""
     runs = [

@@ -10,6 +10,8 @@ import pytest
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 NOTEBOOKS = sorted(EXAMPLES.glob("*.ipynb"))
 
+pytestmark = pytest.mark.slow  # tens of seconds each
+
 
 def test_the_three_notebooks_exist():
     assert {p.stem for p in NOTEBOOKS} >= {"getting_started", "paper_walkthrough",

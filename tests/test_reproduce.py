@@ -14,6 +14,8 @@ from regensus.output import reproduce as rep
 #: every figure's layout problems (figure_layout.problems), filled while the study runs
 LAYOUT: dict = {}
 
+pytestmark = pytest.mark.slow  # tens of seconds each
+
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):

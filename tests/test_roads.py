@@ -241,6 +241,7 @@ def test_wk_gain_matches_the_standards_table():
 
 
 # --- command line ------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_cli_realise_classify_and_drive(tmp_path, run_cli):
     crg = tmp_path / "synthetic_c.crg"
     status, _, err = run_cli("road", "realise", crg, "--class", "C", "--length", "200",

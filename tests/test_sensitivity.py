@@ -203,6 +203,7 @@ def test_sobol_over_a_model_is_the_quarter_cars_on_the_quarter(paper):
         sens.sobol("half", ranges={"c_s_middle": (1.0, 2.0)}, speed=20.0)
 
 
+@pytest.mark.slow
 def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     """All three methods on the half car, the figures written; the front damper's local
     elasticity of eta is the derivative of the one-at-a-time curve at the base (a 1 %
