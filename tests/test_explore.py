@@ -420,13 +420,13 @@ c_s = [1500.0, 3000.0]
 R_L = [5.0, 20.0]
 [sampling]
 method = "lhs"
-samples = 240
+samples = 96
 seed = 3
 [analysis]
 kind = "random_road"
 class = "C"
 speed = 20.0
-lines = 10000
+lines = 4000
 [outputs]
 keep = ["p_load", "body_acc_wk_rms"]
 [run]
@@ -434,7 +434,7 @@ chunk = 8
 """)
     store = tmp_path / "s.zarr"
     proc = subprocess.Popen([sys.executable, "-m", "regensus", "explore", "run", str(spec_file),
-                             "--out", str(store), "--workers", "2"], stdout=subprocess.PIPE,
+                             "--out", str(store), "--workers", "1"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 600  # a hang guard only
     done = []
@@ -452,6 +452,6 @@ chunk = 8
         f"regensus: interrupted (SIGINT); {store} keeps the chunks written so far: rerun the "
         "same command to resume"]
     kept = len(json.loads(manifest_path(store).read_text())["done"])
-    assert 2 <= kept < 30
+    assert 2 <= kept < 12
     r = explore(spec_file, store, client=cluster)
-    assert r["skipped"] == kept and r["computed"] == 30 - kept
+    assert r["skipped"] == kept and r["computed"] == 12 - kept

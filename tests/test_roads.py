@@ -252,13 +252,13 @@ def test_cli_realise_classify_and_drive(tmp_path, run_cli):
     d = json.loads(out)
     assert d["class"] == "C" and d["units"]["gd0"] == "m^3"
     assert (tmp_path / "cls" / "psd.png").stat().st_size > 10000
-    status, out, err = run_cli("drive", "--road", crg, "--speed", "15", "--model", "full",
+    status, out, err = run_cli("drive", "--road", crg, "--speed", "15", "--model", "half",
                                "--bump", "round:0.08:0.5@100", "--json", "--out",
-                               tmp_path / "trip")
+                               tmp_path / "trip")  # the full car: the guide's cli_usage page
     assert status == 0, err
     s = json.loads(out)
     assert s["distance"] == pytest.approx(200.0, abs=0.1)
-    assert set(s["tires"]) == {"tire_fl", "tire_fr", "tire_rl", "tire_rr"}
+    assert set(s["tires"]) == {"tire_front", "tire_rear"}
     assert s["vdv"] > 0 and s["units"]["vdv"] == "m/s^1.75"
     for f in ("trip.csv", "trip.csv.json", "summary.json", "road.png", "trip.png"):
         assert (tmp_path / "trip" / f).is_file()

@@ -17,7 +17,7 @@ speeds = np.linspace(5, 35, 7)
 fig = Figure(figsize=(6.4, 4.2))
 ax = fig.subplots()
 for road_class in "ABCD":
-    power = regensus.random_road(car, road_class, speed=speeds, lines=2000).p_out
+    power = regensus.random_road(car, road_class, speed=speeds, lines=1000).p_out
     ax.plot(3.6 * speeds, power, "o-", label=f"class {road_class}")
 ax.set_yscale("log")
 ax.set_xlabel("speed [km/h]")
