@@ -326,7 +326,8 @@ class Objective:
         A frequency or band [Hz], or an ISO 8608 class at ``speed`` (see :func:`excitation`).
     weights : (r1, r2, r3)
         Weights of efficiency, comfort (RMS acceleration at the comfort coordinate) and road
-        holding (RMS dynamic load of the worst tire).
+        holding (RMS dynamic load of the worst tire); default equal, as the design verbs'
+        (Table 2's are in :data:`WEIGHT_PRESETS`).
     form : str
         One of :data:`FORMS`.
     amplitude : float or array
@@ -348,7 +349,7 @@ class Objective:
         Tire-law policy.
     """
 
-    def __init__(self, model, excite, weights=WEIGHT_PRESETS["1hz"], form="ratio",
+    def __init__(self, model, excite, weights=(1.0, 1.0, 1.0), form="ratio",
                  amplitude=0.015, constraints: Constraints | None = None, variables=("c_s",),
                  efficiency="eta", speed=None, solver="auto", policy="warn"):
         self.model = as_model(model)
