@@ -19,6 +19,7 @@ from .design import (
                      sobol_figure,
 )
 from .paper import (
+                     broken_at_switch,
                      fig4_figure,
                      fig4_panel,
                      fig5_figure,
@@ -53,4 +54,5 @@ __all__ = [
     "power_vs_speed_figure",
     "random_road_cs_figure",
     "mark_amplitude_switch",
+    "broken_at_switch",
 ]

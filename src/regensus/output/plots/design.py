@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._canvas import _axes, _cmap
-from .paper import mark_amplitude_switch
+from .paper import broken_at_switch, mark_amplitude_switch
 
 __all__ = [
     "oat_figure", "elasticity_heatmap", "sobol_figure", "schedule_figure", "pareto_figure",
@@ -174,7 +174,12 @@ def schedule_figure(schedule, ax=None):
     fig, axes = _axes(ax, 2, 2, figsize=(10, 6.4), sharex=True)
     f = schedule.frequency
     ax = axes[0, 0]
-    ax.plot(f, schedule.x_opt, "k-", lw=2)
+    amp = schedule.amplitude
+
+    def line(a, y, *args, **kwargs):
+        return a.plot(*broken_at_switch(f, y, amp), *args, **kwargs)
+
+    line(ax, schedule.x_opt, "k-", lw=2)
     bad = ~schedule.feasible
     if np.any(bad):
         ax.plot(f[bad], schedule.x_opt[bad], "rx", label="infeasible (least violation)")
@@ -184,16 +189,16 @@ def schedule_figure(schedule, ax=None):
     ax.axhline(lo, color="C3", ls="--", lw=1,
                label=f"lower bound {lo:g}: the optimum there at {100 * at_low:.0f} % of the "
                      "frequencies")
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper right")
     from ...model.fields import field_of
 
     ax.set_ylabel(r"optimal $c_s^*$ [N·s/m]" if schedule.variable == "c_s"
                   else f"optimal {schedule.variable} [{field_of(schedule.variable).unit}]")
-    axes[0, 1].plot(f, 100 * schedule.eta, color="C0")
+    line(axes[0, 1], 100 * schedule.eta, color="C0")
     axes[0, 1].set_ylabel(r"$\eta$ [%]")
-    axes[1, 0].plot(f, schedule.body_acc_rms, color="C1")
+    line(axes[1, 0], schedule.body_acc_rms, color="C1")
     axes[1, 0].set_ylabel("RMS body acceleration [m/s²]")
-    axes[1, 1].plot(f, schedule.tire_load_rms, color="C2")
+    line(axes[1, 1], schedule.tire_load_rms, color="C2")
     axes[1, 1].set_ylabel("RMS tire dynamic load [N]")
     for a in axes.ravel():
         a.grid(alpha=0.3)

@@ -8,7 +8,8 @@ from ._canvas import _axes
 
 __all__ = [
     "tire_damping_figure", "fig4_panel", "fig4_figure", "fig5_figure", "fig7_figure",
-    "fig8_figure", "power_vs_speed_figure", "mark_amplitude_switch", "random_road_cs_figure",
+    "fig8_figure", "power_vs_speed_figure", "mark_amplitude_switch", "broken_at_switch",
+    "random_road_cs_figure",
 ]
 
 
@@ -241,7 +242,8 @@ def fig7_figure(bench, ax=None):
     for ax, (key, lab), letter in zip(axes, labels, "abc"):
         f, d, y = bench.array(key)
         for j, c in enumerate(d):
-            ax.plot(f, y[:, j], "o-", ms=3, label=f"c_s = {c:g} N·s/m")
+            ax.plot(*broken_at_switch(f, y[:, j], bench.protocol.amplitude(f)), "o-", ms=3,
+                    label=f"c_s = {c:g} N·s/m")
         mark_amplitude_switch(ax, bench.protocol.amplitude(f), f)
         ax.set_xlabel("excitation frequency [Hz]")
         ax.set_ylabel(lab)
@@ -293,7 +295,9 @@ def fig8_figure(rows, reference_label="linear model", measured_label="bench (sup
         for j, c in enumerate(dampers):
             sel = sorted((r for r in rows if r["c_s"] == c), key=lambda r: r["frequency"])
             f = [r["frequency"] for r in sel]
-            ax.plot(f, [r[q + "_ref"] for r in sel], style, color=f"C{j}")
+            amp = [r.get("amplitude", 0.0) for r in sel]
+            ax.plot(*broken_at_switch(f, [r[q + "_ref"] for r in sel], amp), style,
+                    color=f"C{j}")
             ax.plot(f, [r[q] for r in sel], "o", ms=3, color=f"C{j}")
         if all("amplitude" in r for r in rows):
             order = sorted(rows, key=lambda r: r["frequency"])
@@ -379,9 +383,31 @@ def mark_amplitude_switch(ax, amplitude, frequency):
     a, f = a[order], f[order]
     for i in np.flatnonzero(np.diff(a) != 0):
         ax.axvspan(f[i], f[i + 1], color="0.85", zorder=0)
-        ax.annotate(f"{1000 * a[i]:g} → {1000 * a[i + 1]:g} mm", (0.5 * (f[i] + f[i + 1]), 1.0),
-                    xycoords=("data", "axes fraction"), xytext=(0, -10),
-                    textcoords="offset points", ha="center", fontsize=7, color="0.3")
+        # upright in the band, where the curves are broken (:func:`broken_at_switch`)
+        ax.annotate(f"{1000 * a[i]:g} → {1000 * a[i + 1]:g} mm", (0.5 * (f[i] + f[i + 1]), 0.5),
+                    xycoords=("data", "axes fraction"), ha="center", va="center",
+                    rotation=90, fontsize=7, color="0.3")
+
+
+def broken_at_switch(frequency, y, amplitude):
+    """``(frequency, y)`` in frequency order with a gap where the road amplitude changes, so
+    that a line does not join points of two amplitudes as if it were one response.
+
+    Parameters
+    ----------
+    frequency, y, amplitude : array_like
+        Frequencies [Hz], the values, and the road amplitude [m] at each frequency.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+    """
+    f, y = np.asarray(frequency, float), np.asarray(y, float)
+    a = np.broadcast_to(np.asarray(amplitude, float), f.shape)
+    order = np.argsort(f, kind="stable")
+    f, y, a = f[order], y[order], a[order]
+    cut = np.flatnonzero(np.diff(a) != 0) + 1
+    return np.insert(f, cut, np.nan), np.insert(y, cut, np.nan)
 
 
 def random_road_cs_figure(c_s, eta, power, classes, speed_kmh, ax=None):
