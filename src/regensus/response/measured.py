@@ -107,9 +107,8 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
         values (NaN where not measured).
     """
     path = Path(path)
+    # read_csv_table refuses a column named twice and a row of another length
     header_no, header, body = read_csv_table(path, "measured file")
-    if len(set(header)) != len(header):
-        raise RegensusInputError(f"{path}:{header_no}: a column is named twice")
     if "time_s" in header:
         return _load_series(path, header_no, body, header, window)
     unknown = [h for h in header if h not in TABLE_COLUMNS + (SOURCE_COLUMN,)]
@@ -125,9 +124,6 @@ def load_measured(path, default_amplitude=None, window: float = 0.5) -> Measurem
     rows, seen, sources = [], {}, set()
     for lineno, cells in body:
         where = f"{path}:{lineno}"
-        if len(cells) != len(header):
-            raise RegensusInputError(f"{where}: {len(cells)} fields, the header has "
-                                     f"{len(header)}")
         vals = {h: _number(c, h, where) for h, c in zip(header, cells) if h != SOURCE_COLUMN}
         if SOURCE_COLUMN in header:
             sources.add(cells[header.index(SOURCE_COLUMN)].strip())
@@ -173,9 +169,6 @@ def _load_series(path, header_no, body, header, window):
                                  f"time_s, {', '.join(SERIES_COLUMNS)}")
     data = []
     for lineno, cells in body:
-        if len(cells) != len(header):
-            raise RegensusInputError(f"{path}:{lineno}: {len(cells)} fields, the header has "
-                                     f"{len(header)}")
         try:
             data.append([float(c) for c in cells])
         except ValueError:

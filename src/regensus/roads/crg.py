@@ -272,8 +272,8 @@ def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
         except pycrg.OpenCRGError as exc:
             _refuse(path, f"cannot be read: {str(exc).splitlines()[0] if str(exc) else 'invalid'}")
         with rs:
-            grid_shape = rs.dataset.grid().z.shape
-            v_long = rs.dataset.grid().v
+            grid = rs.dataset.grid()  # a copy of every array of the data set: taken once
+            grid_shape, v_long = grid.z.shape, grid.v
             u0, u1 = (float(x) for x in rs.u_range())
             v0, v1 = (float(x) for x in rs.v_range())
             if not said and (grid_shape[0] != sections or not np.all(np.isfinite(v_long))
