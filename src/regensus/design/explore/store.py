@@ -409,7 +409,7 @@ def flat_view(ds):
     """
     if "point" in ds.dims:
         return ds
-    design = [d for d in ds["point"].dims]
+    design = list(ds["point"].dims)
     return ds.drop_vars("point").stack(point=design).reset_index("point").assign_coords(
         point=np.arange(int(np.prod([ds.sizes[d] for d in design]))))
 

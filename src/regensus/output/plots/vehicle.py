@@ -158,9 +158,9 @@ def trip_figure(trip, ax=None):
         axes[0].plot(trip.t, z[:, j] + shift, lw=0.7,
                      label=w + (f" ({shift:+g} mm)" if shift else ""))
     axes[0].set_ylabel("road under the wheels [mm]")
-    axes[0].legend(fontsize=7, ncol=4, loc="upper center", bbox_to_anchor=(0.5, -0.04),
-                   frameon=False) if len(trip.model.inputs) > 2 else \
-        axes[0].legend(fontsize=7, ncol=4)
+    below = len(trip.model.inputs) > 2  # four wheels' legend: under the panel, off the data
+    axes[0].legend(fontsize=7, ncol=4, **({"loc": "upper center", "frameon": False,
+                                           "bbox_to_anchor": (0.5, -0.04)} if below else {}))
     pm, pl = trip.motor_power(), trip.harvested_power()
     axes[1].plot(trip.t, pm, lw=0.7, label="motors (mechanical)")
     axes[1].plot(trip.t, pl, lw=0.7, label="to the loads R_L")
