@@ -360,6 +360,7 @@ def _api_cases():
         "class_of(nan)": (lambda: class_of(float("nan")), "G_d(n0) = nan"),
         "input_delays(0)": (lambda: regensus.model("half").input_delays(0.0), "speed = 0"),
         "height(1e300)": (lambda: road.height(1e300), "off the profile"),
+        "height(lateral=[1, 2])": (lambda: road.height(1.0, lateral=[1.0, 2.0]), "one value"),
         "harmonic(3e8 points)": (lambda: regensus.harmonic(  # 3e4 dampers x 1e4 frequencies
             regensus.preset().replace(c_s=np.full((30_000, 1), 400.0)), np.linspace(1, 10, 10_000)),
             "more than the limit"),

@@ -95,12 +95,13 @@ class RoadProfile(Labelled):
         numpy.ndarray
             Heights [m].
         """
-        from ..io.limits import as_float_array
+        from ..io.limits import as_float_array, check_scalar
+        from .crg import MAX_LATERAL
 
         x = as_float_array(x, "distance", "m")
-        lat = float(as_float_array(lateral, "lateral offset", "m"))
-        if not np.all(np.isfinite(x)) or not np.isfinite(lat):
-            raise RegensusInputError("distance and lateral offset [m] must be finite")
+        lat = check_scalar(lateral, "lateral offset", "m", (-MAX_LATERAL, MAX_LATERAL))
+        if not np.all(np.isfinite(x)):
+            raise RegensusInputError("distance [m] must be finite")
         if beyond not in ("error", "flat"):
             raise RegensusInputError(f"beyond = {beyond!r}: use 'error' or 'flat'")
         if beyond == "error" and x.size and (x.min() < self.distance[0]
