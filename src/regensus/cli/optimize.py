@@ -1,5 +1,5 @@
 """The ``optimize`` command: the optimum (swarm or exact), a schedule, or the Pareto front, of
-any model, on a harmonic road or an ISO 8608 road at a speed."""
+any model, on a harmonic road, an ISO 8608 road or a measured profile at a speed."""
 
 from __future__ import annotations
 
@@ -74,13 +74,30 @@ def _weights(args, f_mean):
     return objm.WEIGHT_PRESETS["1hz" if f_mean < 5.5 else "10hz"]
 
 
+def _roads(args) -> int:
+    """How many of ``--freq``, ``--road-class`` and ``--road`` are given."""
+    return sum(x is not None for x in (args.freq, args.road_class, args.road))
+
+
+def _profile(args):
+    """The measured profile of ``--road``, read once."""
+    from ..roads.profiles import read_road
+
+    return read_road(args.road)
+
+
 def _excitation(args, m):
-    """``(excite, description, f_mean)``: the frequencies of ``--freq``, or the ISO class of
-    ``--road-class`` at ``--speed``."""
+    """``(excite, description, f_mean)``: the frequencies of ``--freq``, the ISO class of
+    ``--road-class`` at ``--speed``, or the measured profile of ``--road`` at ``--speed``."""
     speed = speed_of(args)
-    if (args.freq is None) == (args.road_class is None):
-        raise RegensusInputError("give the road: --freq F (a harmonic road; a list or range: "
-                                 "its band mean) or --road-class A-H with --speed")
+    if _roads(args) != 1:
+        raise RegensusInputError("give the road, one of: --freq F (a harmonic road; a list or "
+                                 "range: its band mean), --road-class A-H with --speed, or "
+                                 "--road FILE.crg|FILE.csv with --speed")
+    if args.road is not None:
+        if speed is None:
+            raise RegensusInputError("--road needs the speed: --speed V [m/s] or --speed-kmh")
+        return _profile(args), f"the measured road {args.road} at {speed:g} m/s", None
     if args.freq is not None:
         f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
                                 max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
@@ -153,7 +170,8 @@ def _cmd_optimize(args):
             "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt))]
     if res.x_exact is not None and res.method == "pso":
         text.append(f"  exact optimum {res.x_exact[0]:.6g}; relative gap in J {res.gap:.2e}")
-    text += [f"  eta = {res.eta:.4f}, body_acc_rms = {res.body_acc_rms:.4g} m/s^2, "
+    text += [f"  eta = {res.eta:.4f}, p_load = {res.p_load:.4g} W, body_acc_rms = "
+             f"{res.body_acc_rms:.4g} m/s^2, "
              f"tire_load_rms = {res.tire_load_rms:.4g} N, J = {res.objective:.6g}",
              "  feasible: " + ("yes" if res.feasible else
                                "NO - no design in the bounds meets the constraints; least "
@@ -177,28 +195,34 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     from ..design.schedule import schedule
 
     if args.pareto:
-        raise RegensusInputError("--pareto takes --freq or --road-class, not a schedule")
+        raise RegensusInputError("--pareto takes --freq, --road-class or --road, not a "
+                                 "schedule")
     if len(variables) != 1:
         raise RegensusInputError("a schedule optimises one design variable (--vars NAME)")
     if args.freq is not None:
         raise RegensusInputError("give --freq F or a schedule, not both")
     v = variables[0]
     if args.schedule:
-        if args.road_class is not None:
+        if args.road_class is not None or args.road is not None:
             raise RegensusInputError("--schedule is over frequencies; on an ISO road use "
-                                     "--schedule-speed or --schedule-class")
+                                     "--schedule-speed or --schedule-class, on a measured "
+                                     "one --schedule-speed")
         excite = unique(parse_values(args.schedule, "--schedule", "Hz", FREQUENCY,
                                      max_values=MAX_SCHEDULE_FREQUENCIES), "--schedule", "Hz")
         kw = {"amplitude": args.amplitude, "speed": speed}
         over = "f [Hz]"
     elif args.schedule_speed:
-        if args.road_class is None:
-            raise RegensusInputError("--schedule-speed needs --road-class A-H")
-        excite = args.road_class
+        if (args.road_class is None) == (args.road is None):
+            raise RegensusInputError("--schedule-speed needs the road: --road-class A-H or "
+                                     "--road FILE.crg|FILE.csv")
+        excite = args.road_class if args.road is None else _profile(args)
         kw = {"speed": unique(parse_values(args.schedule_speed, "--schedule-speed", "m/s",
                                            SPEED, max_values=1000), "--schedule-speed", "m/s")}
         over = "v [m/s]"
     else:
+        if args.road is not None:
+            raise RegensusInputError("--schedule-class is over ISO classes; on a measured "
+                                     "road use --schedule-speed")
         excite = [c.strip() for c in args.schedule_class.split(",")]
         if speed is None:
             raise RegensusInputError("--schedule-class needs the speed: --speed V [m/s]")
@@ -272,10 +296,11 @@ def _optimum_figure(m, excite, res, weights, out, common):
         write_json(stage / "optimum.json", with_units_map(res.to_dict()))
         fig = plots.fig4_figure([dict(
             c_s=xs, eta=mm["eta"], metric=mm[key], metric_label=label,
-            limit_rms=None if limit is None else limit / SQRT2,
+            limit_rms=None if limit is None or obj.excitation.kind == "profile"
+            else limit / SQRT2,  # a measured road's limits bound its own peaks: no RMS line
             limit_label="constraint (peak limit / √2)",
             c_opt=res.x_exact[0] if res.x_exact and res.feasible else None,
-            c_pso=res.x_opt[0], variable=v,
+            c_pso=res.x_opt[0] if res.method == "pso" else None, variable=v,
             title=f"{obj.excitation.describe()}, {res.form} form"
                   + ("" if res.feasible else " - infeasible"))])
         plots.save(fig, stage / "design_curve.png")
@@ -286,6 +311,10 @@ def register(sub):
     sp = sub.add_parser("optimize", help="optimal design: swarm, exact, schedule, Pareto front")
     sp.add_argument("--freq", help="excitation frequency [Hz] (a list or range: band mean)")
     sp.add_argument("--road-class", help="an ISO 8608 class A-H at --speed, instead of --freq")
+    sp.add_argument("--road", metavar="FILE.crg|FILE.csv",
+                    help="a measured road at --speed (OpenCRG or a CSV profile: regensus "
+                    "formats profile), instead of --freq: its periodic steady state, line by "
+                    "line in 0.5-15 Hz; the limits then bound the history's own peaks")
     sp.add_argument("--vars", default="c_s", help="design variables: the model's parameters, "
                     "e.g. c_s (every corner's), c_s.front,c_s.rear, k_s, R_L")
     g = sp.add_mutually_exclusive_group()
@@ -320,7 +349,8 @@ def register(sub):
     sp.add_argument("--schedule", metavar="FREQUENCIES",
                     help="the optimum at each frequency [Hz]: LO:HI:N or a,b,c")
     sp.add_argument("--schedule-speed", metavar="SPEEDS",
-                    help="the optimum at each speed [m/s] on --road-class: LO:HI:N or a,b,c")
+                    help="the optimum at each speed [m/s] on --road-class or --road: "
+                    "LO:HI:N or a,b,c")
     sp.add_argument("--schedule-class", metavar="A,B,...",
                     help="the optimum on each ISO 8608 class at --speed")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")

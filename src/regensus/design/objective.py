@@ -18,13 +18,16 @@ to which its constraints are related) under the same excitation, and reward a hi
 The terms are the glossary's, the same on every model: the efficiency ``eta`` (or ``eta_load``,
 the share reaching the motors' loads), ``body_acc_rms`` at the comfort coordinate and
 ``tire_load_rms`` of the worst tire. The excitation is a harmonic road (a frequency, or a band
-whose terms are averaged) or an ISO 8608 road at a speed (:func:`excitation`). The constraints
-(Eq. 4.2) limit the peaks: of a harmonic, its amplitude; of a random road, sqrt(2) times the
-RMS (the peak of a sine of the same RMS).
+whose terms are averaged), an ISO 8608 road at a speed, or a measured profile at a speed (its
+periodic steady state, line by line: :mod:`regensus.response.periodic`) (:func:`excitation`).
+The constraints (Eq. 4.2) limit the peaks: of a harmonic, its amplitude; of a random road,
+sqrt(2) times the RMS (the peak of a sine of the same RMS); of a measured profile, the largest
+value of the history itself.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,6 +41,7 @@ from ..model.fields import unit_of
 from ..model.motor import c_eq, electric_share, load_share
 from ..model.solve import static_wheel_load
 from ..model.tire import check_frequency
+from ..roads.profiles import RoadProfile
 
 __all__ = ["Objective", "Constraints", "Excitation", "excitation", "WEIGHT_PRESETS",
            "weights_for", "check_weights", "check_bounds", "default_bounds", "FORMS"]
@@ -129,18 +133,22 @@ class Constraints:
 
 @dataclass(frozen=True)
 class Excitation:
-    """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged)
-    or an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``."""
+    """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged),
+    an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``, or a measured ``profile``'s
+    lines at a ``speed``."""
 
-    kind: str  #: "harmonic" or "random road"
+    kind: str  #: "harmonic", "random road" or "profile"
     frequency: np.ndarray | None = None  #: [Hz]
     amplitude: np.ndarray | None = None  #: [m]
     speed: float | None = None  #: [m/s]
     road_class: str | None = None
     gd0: float | None = None  #: [m^3]
     lines: int = 2000
+    profile: object = None  #: the measured road's lines (regensus.response.periodic)
 
     def describe(self) -> str:
+        if self.kind == "profile":
+            return self.profile.describe()
         if self.kind == "harmonic":
             f = self.frequency
             band = f"{f[0]:g} Hz" if f.size == 1 else f"{f.min():g}-{f.max():g} Hz ({f.size})"
@@ -150,23 +158,33 @@ class Excitation:
 
     def to_dict(self) -> dict:
         out = {"kind": self.kind, "speed": self.speed}
-        if self.kind == "harmonic":
+        if self.kind == "profile":
+            out.update(self.profile.to_dict())
+        elif self.kind == "harmonic":
             out.update(frequency=self.frequency.tolist(), amplitude=self.amplitude.tolist())
         else:
             out.update(road_class=self.road_class, gd0=self.gd0, lines=self.lines)
         return out
 
 
+def is_profile(excite) -> bool:
+    """True for a measured road: a ``RoadProfile``, a path, or a file name ending ``.crg`` or
+    ``.csv`` (any other string is an ISO 8608 class)."""
+    return isinstance(excite, (RoadProfile, os.PathLike)) or (
+        isinstance(excite, str) and excite.lower().endswith((".crg", ".csv")))
+
+
 def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 2000
                ) -> Excitation:
     """The excitation of a design verb from its second argument: a frequency or band [Hz]
     (harmonic, at ``amplitude`` [m]), an ISO 8608 class ``"A"``-``"H"`` (or None with
-    ``gd0`` [m^3]) at ``speed`` [m/s], or an :class:`Excitation` as it is.
+    ``gd0`` [m^3]) at ``speed`` [m/s], a measured profile (a ``RoadProfile``, or its OpenCRG
+    or CSV file) at ``speed``, or an :class:`Excitation` as it is.
 
     Parameters
     ----------
-    excite : float, array, str, None or Excitation
-        The road.
+    excite : float, array, str, None, RoadProfile, path or Excitation
+        The road: a string is an ISO class, or a file when it ends ``.crg`` or ``.csv``.
     amplitude : float or array
         Road amplitude of a harmonic road [m], broadcast with the frequencies.
     speed : float, optional
@@ -186,6 +204,13 @@ def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 20
     if isinstance(excite, Excitation):
         return excite
     v = None if speed is None else float(check_range(speed, "speed", "m/s", SPEED))
+    if is_profile(excite):
+        from ..response.periodic import profile_lines
+
+        if v is None:
+            raise RegensusInputError("a design on a measured road needs the speed [m/s] "
+                                     "(--speed)")
+        return Excitation("profile", speed=v, profile=profile_lines(excite, v))
     if isinstance(excite, str) or (excite is None and gd0 is not None):
         from ..roads.iso8608 import class_gd0
 
@@ -322,8 +347,9 @@ class Objective:
     ----------
     model : VehicleModel, str or Params
         The base design (scalar parameters); the terms are normalised by its own.
-    excite : float, array, str or Excitation
-        A frequency or band [Hz], or an ISO 8608 class at ``speed`` (see :func:`excitation`).
+    excite : float, array, str, RoadProfile, Path or Excitation
+        A frequency or band [Hz], an ISO 8608 class at ``speed``, or a measured profile at
+        ``speed`` (see :func:`excitation`).
     weights : (r1, r2, r3)
         Weights of efficiency, comfort (RMS acceleration at the comfort coordinate) and road
         holding (RMS dynamic load of the worst tire); default equal, as the design verbs'
@@ -409,10 +435,10 @@ class Objective:
 
     def metrics(self, x, count: bool = True) -> dict:
         """The terms and peaks for design points ``x`` of shape ``(n, len(variables))``, each
-        of shape ``(n,)``: ``eta`` (or the load's share), ``body_acc_rms``, ``tire_load_rms``
-        (band means on a harmonic road), ``body_acc_peak``, ``tire_load_peak``,
-        ``tire_force_peak`` and ``lift_off_ratio`` (the worst tire's peak force over its
-        static load)."""
+        of shape ``(n,)``: ``eta`` (or the load's share), ``p_load`` (the mean power to the
+        motors' loads [W]), ``body_acc_rms``, ``tire_load_rms`` (band means on a harmonic
+        road), ``body_acc_peak``, ``tire_load_peak``, ``tire_force_peak`` and
+        ``lift_off_ratio`` (the worst tire's peak force over its static load)."""
         x = np.asarray(x, dtype=float).reshape(-1, len(self.variables))
         if count:
             self.evaluations += x.shape[0]
@@ -424,6 +450,9 @@ class Objective:
             return self._closed_form(base, changes)
         if self.excitation.kind == "harmonic":
             return self._harmonic(base.replace(**changes))
+        if self.excitation.kind == "profile":
+            return self._profile(base.replace(**{k: np.reshape(v, (-1, 1))
+                                                 for k, v in changes.items()}))
         return self._random(base.replace(**{k: np.ravel(v) for k, v in changes.items()}))
 
     def _closed_form(self, base, changes) -> dict:
@@ -436,11 +465,15 @@ class Objective:
                     c_eq(v["k_e"], v["k_f"], v["R_m"], v["R_L"]), *self._args[6:])
         with np.errstate(divide="ignore", invalid="ignore"):
             eta, p_cs, p_ct, p_out, _, body, load, force, _ = closed_form(*args)
+        to_load = electric_share(v["k_e"], v["k_f"]) * load_share(v["R_m"], v["R_L"])
         if self.efficiency == "load":
-            eta = eta * electric_share(v["k_e"], v["k_f"]) * load_share(v["R_m"], v["R_L"])
-        eta = np.broadcast_to(eta, np.broadcast_shapes(np.shape(eta), np.shape(body)))
+            eta = eta * to_load
+        shape = np.broadcast_shapes(np.shape(eta), np.shape(body))
+        eta = np.broadcast_to(eta, shape)
         static = self._static["tire"]
-        return {"eta": eta.mean(axis=1), "body_acc_rms": (body / SQRT2).mean(axis=1),
+        return {"eta": eta.mean(axis=1), "p_load": np.broadcast_to(p_out * to_load,
+                                                                   shape).mean(axis=1),
+                "body_acc_rms": (body / SQRT2).mean(axis=1),
                 "tire_load_rms": (load / SQRT2).mean(axis=1),
                 "body_acc_peak": body.max(axis=1), "tire_load_peak": load.max(axis=1),
                 "tire_force_peak": force.max(axis=1),
@@ -460,6 +493,7 @@ class Objective:
         ratio = np.stack([forces[i] / self._static[t.name] for i, t in enumerate(tires)])
         eta = r.eta if self.efficiency == "eta" else r.eta_load
         return {"eta": np.broadcast_to(eta, shape).mean(axis=1),
+                "p_load": np.broadcast_to(r.p_load, shape).mean(axis=1),
                 "body_acc_rms": (comfort / SQRT2).mean(axis=1),
                 "tire_load_rms": (loads / SQRT2).mean(axis=2).max(axis=0),
                 "body_acc_peak": comfort.max(axis=1),
@@ -482,11 +516,36 @@ class Objective:
         force = np.max([per(r.tire_force_rms_of(t.name)) * SQRT2 / self._static[t.name]
                         for t in tires], axis=0)
         eta = r.eta if self.efficiency == "eta" else r.eta_load
-        return {"eta": per(eta), "body_acc_rms": per(r.body_acc_rms),
+        return {"eta": per(eta), "p_load": per(r.p_load), "body_acc_rms": per(r.body_acc_rms),
                 "tire_load_rms": per(r.tire_load_rms),
                 "body_acc_peak": per(r.body_acc_rms) * SQRT2,
                 "tire_load_peak": per(r.tire_load_rms) * SQRT2,
                 "tire_force_peak": per(r.tire_force_rms) * SQRT2, "lift_off_ratio": force}
+
+    def _profile(self, m) -> dict:
+        from ..response.books import PowerBooks
+        from ..response.periodic import periodic_figures
+
+        r = periodic_figures(m, self.excitation.profile, self.policy)
+        books = PowerBooks()
+        books.model, books.power = m, r["power"]
+        n = max(1, max(np.size(x) for x in r["power"].values()))
+
+        def per(x):
+            return np.broadcast_to(np.asarray(x, float).ravel(), (n,))
+
+        def worst(key, over=None):
+            return np.max([per(x) / (1.0 if over is None else per(over[t]))
+                           for t, x in r[key].items()], axis=0)
+
+        return {"eta": per(books.eta if self.efficiency == "eta" else books.eta_load),
+                "p_load": per(books.p_load),
+                "body_acc_rms": per(r["body_acc_rms"]),
+                "tire_load_rms": worst("tire_load_rms"),
+                "body_acc_peak": per(r["body_acc_peak"]),
+                "tire_load_peak": worst("tire_load_peak"),
+                "tire_force_peak": worst("tire_force_peak"),
+                "lift_off_ratio": worst("tire_force_peak", r["static_load"])}
 
     def value(self, m: dict):
         """``J`` of the metrics ``m`` (see the module docstring for the forms)."""

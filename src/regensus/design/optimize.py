@@ -82,6 +82,8 @@ class OptimizationResult(Labelled):
     history: list = field(default_factory=list)  #: best objective per swarm iteration
     model: str = "quarter"
     excitation: dict = field(default_factory=dict)  #: the road the design was judged on
+    #: the mean power to the motors' loads at the optimum [W] (a band's mean)
+    p_load: float = float("nan")
 
     @property
     def c_s_opt(self):
@@ -118,6 +120,7 @@ class OptimizationResult(Labelled):
         }
         for k, unit, long_name in (
                 ("eta", "1", "energy efficiency at the optimum"),
+                ("p_load", "W", "mean power to the motors' loads at the optimum"),
                 ("body_acc_rms", "m/s^2", "RMS body acceleration"),
                 ("tire_load_rms", "N", "RMS tire dynamic load"),
                 ("body_acc_peak", "m/s^2", "peak body acceleration"),
@@ -140,7 +143,8 @@ class OptimizationResult(Labelled):
 
     def headline(self) -> dict:
         out = {v: (x, unit_of(v)) for v, x in zip(self.variables, self.x_opt)}
-        out.update(eta=(self.eta, "1"), body_acc_rms=(self.body_acc_rms, "m/s^2"),
+        out.update(eta=(self.eta, "1"), p_load=(self.p_load, "W"),
+                   body_acc_rms=(self.body_acc_rms, "m/s^2"),
                    tire_load_rms=(self.tire_load_rms, "N"), feasible=(self.feasible, ""),
                    method=(self.method, ""))
         return out
@@ -193,7 +197,8 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
         bounds={k: list(v) for k, v in bounds.items()}, constraints=obj.constraints.to_dict(),
         seed=seed, at_bound=at_bound, lift_off=ratio >= 1.0, tire_force_peak=force,
         static_wheel_load=static, settings=settings, reference=obj.reference,
-        history=list(history), model=obj.model.name, excitation=obj.excitation.to_dict())
+        history=list(history), model=obj.model.name, excitation=obj.excitation.to_dict(),
+        p_load=float(m["p_load"][0]))
 
 
 def on_bound(x, lo, hi, rtol: float = 1e-6):

@@ -1,6 +1,7 @@
 """The optimum excitation by excitation: frequency by frequency over a band (the paper's
-"damping values under different frequency bands"), or speed by speed, or class by class on ISO
-roads, each the exact one-variable optimum of :mod:`regensus.design.optimize`.
+"damping values under different frequency bands"), speed by speed on an ISO road or a
+measured profile, or class by class, each the exact one-variable optimum of
+:mod:`regensus.design.optimize`.
 """
 
 from __future__ import annotations
@@ -12,12 +13,14 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
 from ..model.fields import unit_of
+from ..roads.profiles import as_profile
 from .objective import (
     Constraints,
     Objective,
     check_weights,
     default_bounds,
     excitation,
+    is_profile,
 )
 from .optimize import _exact_1d
 
@@ -148,9 +151,10 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     ----------
     model : VehicleModel, str or Params
         The base design.
-    excite : array_like, str or sequence of str
+    excite : array_like, str, sequence of str, RoadProfile or Path
         Frequencies [Hz] (one optimum each); an ISO 8608 class with an array of speeds (one
-        optimum per speed); or several classes (one optimum each) at one speed.
+        optimum per speed); several classes (one optimum each) at one speed; or a measured
+        profile (or its file) with an array of speeds (one optimum per speed).
     variable : str
         The design variable (default ``c_s``: every suspension damper of a vehicle).
     weights, form, efficiency, constraints
@@ -187,7 +191,16 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     m = as_model(model)
     weights = check_weights(weights)
     speeds = None if speed is None else np.atleast_1d(check_speed(speed)).ravel()
-    if isinstance(excite, str) or (isinstance(excite, (list, tuple)) and excite
+    if is_profile(excite):
+        if speeds is None:
+            raise RegensusInputError("a schedule on a measured road needs the speeds [m/s]")
+        profile = as_profile(excite)
+        over, values = "speed", [float(v) for v in speeds]
+        check_budget(len(values) * 100, MAX_SCHEDULE_FREQUENCIES,
+                     "schedule points (weighted by their cost)")
+        cases = [excitation(profile, speed=v) for v in values]
+        f = amp = np.full(len(cases), np.nan)
+    elif isinstance(excite, str) or (isinstance(excite, (list, tuple)) and excite
                                    and all(isinstance(c, str) for c in excite)):
         classes = [excite] if isinstance(excite, str) else list(excite)
         for c in classes:
