@@ -176,37 +176,35 @@ def tidy_frame(ds, rows: tuple | None = None):
     index = np.unravel_index(np.arange(n), shape) if rows else ()
     cols: dict = {}
     units: dict = {}
+    sizes = ds.sizes
+    variables = ds.variables  # the raw variables: no coordinates attached, no alignment
     for d, idx in zip(rows, index):
         if d in ds.coords:
-            cols[d] = np.asarray(ds[d].values)[idx]
-            units[d] = ds[d].attrs.get("units", "")
+            cols[d] = np.asarray(variables[d].values)[idx]
+            units[d] = variables[d].attrs.get("units", "")
         else:
             cols[d] = idx
             units[d] = ""
     # non-index coordinates on the row dimensions (e.g. the amplitude along frequency), and
     # scalar ones as constant columns
     for c in ds.coords:
-        if c in rows or not set(ds[c].dims) <= set(rows):
+        var = variables[c]
+        if c in rows or not set(var.dims) <= set(rows):
             continue
-        if not ds[c].dims:
-            cols[c] = np.repeat(np.asarray(ds[c].values), n)
-            units[c] = ds[c].attrs.get("units", "")
-            continue
-        cols[c] = np.asarray(ds[c].broadcast_like(_grid(ds, rows)).transpose(*rows)
-                             .values).ravel()
-        units[c] = ds[c].attrs.get("units", "")
+        cols[c] = np.ravel(_ordered(var, rows, sizes)) if var.dims else \
+            np.repeat(np.asarray(var.values), n)
+        units[c] = var.attrs.get("units", "")
     for name in names:
-        v = ds[name]
+        v = variables[name]
         if not set(rows) <= set(v.dims):
             continue
         extra = [d for d in v.dims if d not in rows]
-        v = v.transpose(*rows, *extra)
-        data = np.asarray(v.values).reshape(n, -1)
+        data = _ordered(v, rows + tuple(extra), sizes).reshape(n, -1)
         if not extra:
             cols[name] = data[:, 0]
             units[name] = v.attrs.get("units", "")
             continue
-        labels = [np.asarray(ds[d].values) if d in ds.coords else np.arange(ds.sizes[d])
+        labels = [np.asarray(variables[d].values) if d in ds.coords else np.arange(sizes[d])
                   for d in extra]
         for j, combo in enumerate(np.ndindex(*[len(lab) for lab in labels])):
             key = name + "".join(f"[{_label(lab[i])}]" for lab, i in zip(labels, combo))
@@ -218,10 +216,13 @@ def tidy_frame(ds, rows: tuple | None = None):
     return frame
 
 
-def _grid(ds, rows):
-    """A zero array over the ``rows`` dimensions (to broadcast coordinates onto)."""
-    xr = _xr()
-    return xr.DataArray(np.zeros(tuple(ds.sizes[d] for d in rows)), dims=rows)
+def _ordered(var, dims, sizes):
+    """The values of an ``xarray.Variable`` with its axes in the order of ``dims`` (a superset
+    of its own), broadcast over those it lacks."""
+    data = np.transpose(np.asarray(var.values), [var.dims.index(d) for d in dims
+                                                 if d in var.dims])
+    shape = [sizes[d] if d in var.dims else 1 for d in dims]
+    return np.broadcast_to(data.reshape(shape), tuple(sizes[d] for d in dims))
 
 
 class Labelled:
