@@ -40,7 +40,17 @@ numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
 
-html_theme = "alabaster"
+# the PyData theme, as NumPy, xarray and pvlib use: a wide content column for the CLI's usage
+# lines, code and tables, the guide in the top bar, each page's sections on the right
+html_theme = "pydata_sphinx_theme"
+html_theme_options = {
+    "navigation_with_keys": False,
+    "show_toc_level": 2,
+    "header_links_before_dropdown": 6,
+    "secondary_sidebar_items": ["page-toc"],
+    "footer_start": ["copyright"],
+    "footer_end": ["sphinx-version"],
+}
 html_title = f"regensus {release}"
 html_static_path: list = []
 templates_path = ["_templates"]
