@@ -167,7 +167,7 @@ def test_a5_input_files_that_never_end(tmp_path):
 
 
 def test_a5_oversized_input_refused(tmp_path, monkeypatch):
-    from regensus.io.fileio import read_text
+    from regensus.io.reading import read_text
 
     monkeypatch.setattr(limits, "MAX_INPUT_BYTES", 100)
     (tmp_path / "big.csv").write_text("x" * 101)

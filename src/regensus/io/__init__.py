@@ -2,6 +2,7 @@
 
 - :mod:`~regensus.io.errors`: the one error type of bad input, and the tire-law warning;
 - :mod:`~regensus.io.limits`: each input's allowed range and the work budgets;
-- :mod:`~regensus.io.fileio`: atomic writes, bounded reads, path checks, CSV with sidecars;
+- :mod:`~regensus.io.fileio`: atomic writes, output path checks, CSV with sidecars;
+- :mod:`~regensus.io.reading`: bounded, checked reads of the user's files (text, TOML, CSV);
 - :mod:`~regensus.io.labelled`: the labelled result base (``to_xarray``, ``to_dataframe``).
 """

@@ -25,8 +25,8 @@ import re
 from pathlib import Path
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_toml
 from ..io.limits import check_keys, toml_number, unknown
+from ..io.reading import read_toml
 
 __all__ = ["PRESET_DIR", "preset_names", "load_preset", "read_vehicle_file", "parse_set"]
 

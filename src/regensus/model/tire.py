@@ -231,7 +231,7 @@ def load_tire_data(path):
     ----------
     .. [1] The ``tire`` file format: ``regensus formats tire``.
     """
-    from ..io.fileio import read_numeric_columns
+    from ..io.reading import read_numeric_columns
 
     cols = read_numeric_columns(path, "tire data file", ("frequency_hz", "c_t"),
                                 aliases={"frequency_hz": ("frequency [Hz]",),

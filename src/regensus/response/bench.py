@@ -15,7 +15,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_toml, rows_to_columns, with_units
+from ..io.fileio import rows_to_columns, with_units
 from ..io.labelled import Labelled
 from ..io.limits import (
     AMPLITUDE,
@@ -32,6 +32,7 @@ from ..io.limits import (
     toml_number,
     toml_numbers,
 )
+from ..io.reading import read_toml
 from ..model.catalogue import as_model
 from .harvester import Supercap
 

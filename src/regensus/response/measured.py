@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_csv_table, read_text
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
+from ..io.reading import read_csv_table, read_text
 
 __all__ = [
     "Measurements",

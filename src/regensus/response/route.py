@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_toml
 from ..io.glossary import OUTPUTS
 from ..io.labelled import Labelled
 from ..io.limits import (
@@ -27,6 +26,7 @@ from ..io.limits import (
     check_range,
     toml_number,
 )
+from ..io.reading import read_toml
 from ..model.catalogue import as_model
 from ..roads.iso8608 import DEFAULT_BAND, check_band, check_speed, class_gd0
 from .random_road import KEYS as ROAD_KEYS

@@ -49,7 +49,7 @@ def load_speed_trace(path):
     ----------
     .. [1] The ``speed-trace`` file format: ``regensus formats speed-trace``.
     """
-    from ..io.fileio import read_numeric_columns
+    from ..io.reading import read_numeric_columns
 
     cols = read_numeric_columns(path, "speed trace", ("time_s", "speed_mps"))
     return _check_trace(cols["time_s"], cols["speed_mps"], f"speed trace {Path(path).name}")

@@ -248,8 +248,8 @@ def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
     ----------
     .. [1] ASAM OpenCRG 1.2, https://www.asam.net/standards/detail/opencrg/.
     """
-    from ..io.fileio import check_input_file
     from ..io.limits import as_float_array
+    from ..io.reading import check_input_file
 
     path = check_input_file(path, "OpenCRG file")
     lateral = tuple(float(v) for v in np.atleast_1d(as_float_array(lateral, "wheel path v", "m")))

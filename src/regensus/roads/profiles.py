@@ -196,7 +196,7 @@ def read_profile_csv(path, track_width: float = 1.5) -> RoadProfile:
         Uniformly spaced: distances that are increasing but unevenly spaced are resampled
         linearly onto the median spacing, with a warning and a note.
     """
-    from ..io.fileio import check_columns, read_csv_table
+    from ..io.reading import check_columns, read_csv_table
 
     path = Path(path)
     header_no, header, rows = read_csv_table(path, "road profile")
@@ -317,7 +317,7 @@ def read_road(path, *, lateral=None, track_width: float = 1.5) -> RoadProfile:
     ----------
     .. [1] ASAM OpenCRG 1.2: Curved Regular Grid road surface description.
     """
-    from ..io.fileio import check_input_file
+    from ..io.reading import check_input_file
 
     suffix = check_input_file(path, "road file").suffix.lower()
     if suffix == ".crg":

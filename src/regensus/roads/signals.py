@@ -13,7 +13,6 @@ from pathlib import Path
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.fileio import read_numeric_columns
 from ..io.limits import (
     AMPLITUDE,
     DURATION,
@@ -24,6 +23,7 @@ from ..io.limits import (
     check_budget,
     check_range,
 )
+from ..io.reading import read_numeric_columns
 
 __all__ = [
     "SineSegment",

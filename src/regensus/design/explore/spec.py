@@ -306,7 +306,7 @@ def load_spec(path) -> Spec:
     -------
     Spec
     """
-    from ...io.fileio import read_toml
+    from ...io.reading import read_toml
 
     doc = read_toml(path, "exploration spec")
     return spec_from_dict(doc, str(Path(path).resolve().parent))

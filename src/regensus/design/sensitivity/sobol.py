@@ -8,7 +8,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from ...io.fileio import read_toml
 from ...io.labelled import Labelled
 from ...io.limits import (
     MAX_SOBOL_EVALUATIONS,
@@ -18,6 +17,7 @@ from ...io.limits import (
     check_seed,
     toml_numbers,
 )
+from ...io.reading import read_toml
 from ...model.catalogue import as_model
 from ...model.fields import check_field, field_of
 from .oat import check_parameters, default_frequency, default_parameters
