@@ -45,6 +45,10 @@ numpydoc_xref_param_type = False
 html_theme = "pydata_sphinx_theme"
 html_theme_options = {
     "navigation_with_keys": False,
+    # the sidebar's tree of the current section only: several hundred API pages each rendering
+    # the whole tree would cost a third of the build
+    "collapse_navigation": True,
+    "navigation_depth": 2,
     "show_toc_level": 2,
     "header_links_before_dropdown": 6,
     "secondary_sidebar_items": ["page-toc"],

@@ -9,7 +9,8 @@ import pytest
 
 import regensus
 from conftest import _in_process
-from regensus.design.objective import Objective, excitation
+from regensus.design.excitation import excitation
+from regensus.design.objective import Objective
 
 SETS = {"m_s": 1450.0, "c_s.front": 1900.0, "c_s.rear": 1700.0, "k_s.rear": 26000.0}
 

@@ -9,7 +9,8 @@ import pytest
 
 import regensus
 from conftest import _in_process
-from regensus.design.objective import Objective, excitation
+from regensus.design.excitation import excitation
+from regensus.design.objective import Objective
 from regensus.io.errors import RegensusInputError
 from regensus.response.periodic import periodic_figures, profile_lines
 from regensus.roads.iso8608 import Realisation
@@ -146,16 +147,17 @@ def test_the_limits_bound_the_histories_peaks(road):
     assert violation[0] == pytest.approx(1 / 0.99 - 1, rel=1e-9)
 
 
-def test_the_design_commands_on_a_road_file(tmp_path, road):
+def test_the_design_commands_on_a_road_file(tmp_path):
     """optimize, --schedule-speed and --pareto with --road FILE, through main(argv): the
     command's optimum is the verb's on the same file (the same computation: equal but for the
     JSON's rounding of the decimal, 1e-12)."""
-    path = write_profile_csv(road, tmp_path / "road.csv")
-    status, out, err = _in_process(["optimize", "--model", "half", "--road", path, "--speed",
-                                    "20", "--method", "exact", "--json"])
+    path = write_profile_csv(realise_profile("C", length=80.0, spacing=0.05, seed=8),
+                             tmp_path / "road.csv")
+    status, out, err = _in_process(["optimize", "--road", path, "--speed", "20", "--method",
+                                    "exact", "--json"])
     assert status == 0, err
     best = json.loads(out)
-    direct = regensus.optimize("half", regensus.read_road(path), speed=20.0, method="exact")
+    direct = regensus.optimize("quarter", regensus.read_road(path), speed=20.0, method="exact")
     assert best["x_opt"] == pytest.approx(direct.x_opt, rel=1e-12)
     assert best["excitation"]["kind"] == "profile"
     status, out, err = _in_process(["optimize", "--model", "quarter", "--road", path,

@@ -1,5 +1,5 @@
 """The ``optimize`` command: the optimum (swarm or exact), a schedule, or the Pareto front, of
-any model, on a harmonic road, an ISO 8608 road or a measured profile at a speed."""
+any model, on a harmonic road, an ISO 8608 road or a measured profile at a speed, or a route."""
 
 from __future__ import annotations
 
@@ -75,8 +75,8 @@ def _weights(args, f_mean):
 
 
 def _roads(args) -> int:
-    """How many of ``--freq``, ``--road-class`` and ``--road`` are given."""
-    return sum(x is not None for x in (args.freq, args.road_class, args.road))
+    """How many of ``--freq``, ``--road-class``, ``--road`` and ``--route`` are given."""
+    return sum(x is not None for x in (args.freq, args.road_class, args.road, args.route))
 
 
 def _profile(args):
@@ -92,8 +92,14 @@ def _excitation(args, m):
     speed = speed_of(args)
     if _roads(args) != 1:
         raise RegensusInputError("give the road, one of: --freq F (a harmonic road; a list or "
-                                 "range: its band mean), --road-class A-H with --speed, or "
-                                 "--road FILE.crg|FILE.csv with --speed")
+                                 "range: its band mean), --road-class A-H with --speed, "
+                                 "--road FILE.crg|FILE.csv with --speed, or --route FILE.toml")
+    if args.route is not None:
+        if speed is not None:
+            raise RegensusInputError("--route sets each segment's speed: drop --speed")
+        from ..response.route import load_route
+
+        return load_route(args.route), f"the route {args.route}", None
     if args.road is not None:
         if speed is None:
             raise RegensusInputError("--road needs the speed: --speed V [m/s] or --speed-kmh")
@@ -201,6 +207,9 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
         raise RegensusInputError("a schedule optimises one design variable (--vars NAME)")
     if args.freq is not None:
         raise RegensusInputError("give --freq F or a schedule, not both")
+    if args.route is not None:
+        raise RegensusInputError("--route sets each segment's speed and road: a schedule "
+                                 "runs over --schedule's frequencies or on one road")
     v = variables[0]
     if args.schedule:
         if args.road_class is not None or args.road is not None:
@@ -267,6 +276,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
 def _optimum_figure(m, excite, res, weights, out, common):
     """Fig. 4 for one case: eta and the weighted comfort or road-holding term against the
     first design variable, the others at their optimum."""
+    from ..design.excitation import excitation
     from ..design.objective import Objective
     from ..io.fileio import write_csv, write_json
     from ..model.closed_form import SQRT2
@@ -277,7 +287,7 @@ def _optimum_figure(m, excite, res, weights, out, common):
     lo, hi = res.bounds[v]
     xs = np.linspace(lo, hi, 400)
     others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
-    e = objm.excitation(excite, amplitude=common["amplitude"], speed=common["speed"],
+    e = excitation(excite, amplitude=common["amplitude"], speed=common["speed"],
                         lines=common["lines"])
     obj = Objective(m.replace(**others), e, weights, res.form, common["amplitude"],
                     common["constraints"], (v,), speed=common["speed"],
@@ -296,7 +306,7 @@ def _optimum_figure(m, excite, res, weights, out, common):
         write_json(stage / "optimum.json", with_units_map(res.to_dict()))
         fig = plots.fig4_figure([dict(
             c_s=xs, eta=mm["eta"], metric=mm[key], metric_label=label,
-            limit_rms=None if limit is None or obj.excitation.kind == "profile"
+            limit_rms=None if limit is None or obj.excitation.kind in ("profile", "route")
             else limit / SQRT2,  # a measured road's limits bound its own peaks: no RMS line
             limit_label="constraint (peak limit / √2)",
             c_opt=res.x_exact[0] if res.x_exact and res.feasible else None,
@@ -315,6 +325,9 @@ def register(sub):
                     help="a measured road at --speed (OpenCRG or a CSV profile: regensus "
                     "formats profile), instead of --freq: its periodic steady state, line by "
                     "line in 0.5-15 Hz; the limits then bound the history's own peaks")
+    sp.add_argument("--route", metavar="FILE.toml",
+                    help="a route (regensus formats route): each segment at its speed, "
+                    "weighted by its duration; the design judged over the whole route")
     sp.add_argument("--vars", default="c_s", help="design variables: the model's parameters, "
                     "e.g. c_s (every corner's), c_s.front,c_s.rear, k_s, R_L")
     g = sp.add_mutually_exclusive_group()

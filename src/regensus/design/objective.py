@@ -18,33 +18,33 @@ to which its constraints are related) under the same excitation, and reward a hi
 The terms are the glossary's, the same on every model: the efficiency ``eta`` (or ``eta_load``,
 the share reaching the motors' loads), ``body_acc_rms`` at the comfort coordinate and
 ``tire_load_rms`` of the worst tire. The excitation is a harmonic road (a frequency, or a band
-whose terms are averaged), an ISO 8608 road at a speed, or a measured profile at a speed (its
-periodic steady state, line by line: :mod:`regensus.response.periodic`) (:func:`excitation`).
-The constraints (Eq. 4.2) limit the peaks: of a harmonic, its amplitude; of a random road,
-sqrt(2) times the RMS (the peak of a sine of the same RMS); of a measured profile, the largest
-value of the history itself.
+whose terms are averaged), an ISO 8608 road at a speed, a measured profile at a speed (its
+periodic steady state, line by line: :mod:`regensus.response.periodic`), or a route of such
+roads, each segment weighted by its duration (the efficiency the ratio of the route's energies,
+the RMS values time RMS values) (:mod:`regensus.design.excitation`). The constraints (Eq.
+4.2) limit the peaks: of a harmonic, its amplitude; of a random road, sqrt(2) times the RMS
+(the peak of a sine of the same RMS); of a measured profile, the largest value of the history
+itself; of a route, the largest of its segments'.
 """
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import AMPLITUDE, MAX_OPTIMIZE_FREQUENCIES, check_budget, check_range
+from ..io.limits import check_range
 from ..model import quarter
 from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2, closed_form
 from ..model.fields import unit_of
 from ..model.motor import c_eq, electric_share, load_share
 from ..model.solve import static_wheel_load
-from ..model.tire import check_frequency
-from ..roads.profiles import RoadProfile
+from .excitation import excitation
 
-__all__ = ["Objective", "Constraints", "Excitation", "excitation", "WEIGHT_PRESETS",
-           "weights_for", "check_weights", "check_bounds", "default_bounds", "FORMS"]
+__all__ = ["Objective", "Constraints", "WEIGHT_PRESETS", "weights_for", "check_weights",
+           "check_bounds", "default_bounds", "FORMS"]
 
 
 FORMS = ("ratio", "deficit", "printed")
@@ -129,112 +129,6 @@ class Constraints:
 
     def to_dict(self):
         return {"body_acc_peak": self.body_acc_peak, "tire_load_peak": self.tire_load_peak}
-
-
-@dataclass(frozen=True)
-class Excitation:
-    """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged),
-    an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``, or a measured ``profile``'s
-    lines at a ``speed``."""
-
-    kind: str  #: "harmonic", "random road" or "profile"
-    frequency: np.ndarray | None = None  #: [Hz]
-    amplitude: np.ndarray | None = None  #: [m]
-    speed: float | None = None  #: [m/s]
-    road_class: str | None = None
-    gd0: float | None = None  #: [m^3]
-    lines: int = 2000
-    profile: object = None  #: the measured road's lines (regensus.response.periodic)
-
-    def describe(self) -> str:
-        if self.kind == "profile":
-            return self.profile.describe()
-        if self.kind == "harmonic":
-            f = self.frequency
-            band = f"{f[0]:g} Hz" if f.size == 1 else f"{f.min():g}-{f.max():g} Hz ({f.size})"
-            return f"harmonic road at {band}" + (f", {self.speed:g} m/s" if self.speed else "")
-        road = f"class {self.road_class}" if self.road_class else f"G_d(n0) {self.gd0:g} m^3"
-        return f"ISO 8608 road, {road}, at {self.speed:g} m/s"
-
-    def to_dict(self) -> dict:
-        out = {"kind": self.kind, "speed": self.speed}
-        if self.kind == "profile":
-            out.update(self.profile.to_dict())
-        elif self.kind == "harmonic":
-            out.update(frequency=self.frequency.tolist(), amplitude=self.amplitude.tolist())
-        else:
-            out.update(road_class=self.road_class, gd0=self.gd0, lines=self.lines)
-        return out
-
-
-def is_profile(excite) -> bool:
-    """True for a measured road: a ``RoadProfile``, a path, or a file name ending ``.crg`` or
-    ``.csv`` (any other string is an ISO 8608 class)."""
-    return isinstance(excite, (RoadProfile, os.PathLike)) or (
-        isinstance(excite, str) and excite.lower().endswith((".crg", ".csv")))
-
-
-def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 2000
-               ) -> Excitation:
-    """The excitation of a design verb from its second argument: a frequency or band [Hz]
-    (harmonic, at ``amplitude`` [m]), an ISO 8608 class ``"A"``-``"H"`` (or None with
-    ``gd0`` [m^3]) at ``speed`` [m/s], a measured profile (a ``RoadProfile``, or its OpenCRG
-    or CSV file) at ``speed``, or an :class:`Excitation` as it is.
-
-    Parameters
-    ----------
-    excite : float, array, str, None, RoadProfile, path or Excitation
-        The road: a string is an ISO class, or a file when it ends ``.crg`` or ``.csv``.
-    amplitude : float or array
-        Road amplitude of a harmonic road [m], broadcast with the frequencies.
-    speed : float, optional
-        Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars), the
-        speed on an ISO road (required there).
-    gd0 : float, optional
-        ``G_d(n0)`` [m^3] of an ISO road instead of its class.
-    lines : int
-        Spectral lines of an ISO road.
-
-    Returns
-    -------
-    Excitation
-    """
-    from ..io.limits import SPEED
-
-    if isinstance(excite, Excitation):
-        return excite
-    v = None if speed is None else float(check_range(speed, "speed", "m/s", SPEED))
-    if is_profile(excite):
-        from ..response.periodic import profile_lines
-
-        if v is None:
-            raise RegensusInputError("a design on a measured road needs the speed [m/s] "
-                                     "(--speed)")
-        return Excitation("profile", speed=v, profile=profile_lines(excite, v))
-    if isinstance(excite, str) or (excite is None and gd0 is not None):
-        from ..roads.iso8608 import class_gd0
-
-        if v is None:
-            raise RegensusInputError("a design on an ISO 8608 road needs the speed [m/s] "
-                                     "(--speed)")
-        g = class_gd0(excite) if gd0 is None else float(check_range(gd0, "gd0", "m^3",
-                                                                    (1e-9, 1e2)))
-        return Excitation("random road", speed=v, road_class=None if gd0 is not None
-                          else str(excite).upper(), gd0=g, lines=int(lines))
-    if excite is None:
-        raise RegensusInputError("give the excitation: a frequency [Hz] or band, or an ISO "
-                                 "8608 class (A-H) with a speed")
-    f = np.atleast_1d(check_frequency(excite)).ravel()
-    if f.size == 0:
-        raise RegensusInputError("no frequency given [Hz]")
-    check_budget(f.size, MAX_OPTIMIZE_FREQUENCIES, "frequencies of a design's band")
-    Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
-    try:
-        Z = np.broadcast_to(Z, f.shape).astype(float)
-    except ValueError:
-        raise RegensusInputError(f"amplitude of shape {np.shape(Z)} does not match the "
-                                 f"{f.size} frequencies") from None
-    return Excitation("harmonic", frequency=f, amplitude=Z, speed=v)
 
 
 def check_bounds(bounds, name="c_s"):
@@ -347,9 +241,9 @@ class Objective:
     ----------
     model : VehicleModel, str or Params
         The base design (scalar parameters); the terms are normalised by its own.
-    excite : float, array, str, RoadProfile, Path or Excitation
-        A frequency or band [Hz], an ISO 8608 class at ``speed``, or a measured profile at
-        ``speed`` (see :func:`excitation`).
+    excite : float, array, str, RoadProfile, list of RouteSegment, path or Excitation
+        A frequency or band [Hz], an ISO 8608 class at ``speed``, a measured profile at
+        ``speed``, or a route (see :func:`~regensus.design.excitation.excitation`).
     weights : (r1, r2, r3)
         Weights of efficiency, comfort (RMS acceleration at the comfort coordinate) and road
         holding (RMS dynamic load of the worst tire); default equal, as the design verbs'
@@ -446,14 +340,40 @@ class Objective:
                                            enumerate(self.variables)})
 
     def _evaluate(self, base, changes) -> dict:
+        out = self._under(self.excitation, base, changes)
+        return {k: v for k, v in out.items() if not k.startswith("_")}
+
+    def _under(self, e, base, changes) -> dict:
+        """The metrics under the excitation ``e`` (the objective's, or a route's segment);
+        keys with a leading ``_`` are the powers a route adds up."""
+        if e.kind == "route":
+            return self._route(e, base, changes)
         if self._fast:
             return self._closed_form(base, changes)
-        if self.excitation.kind == "harmonic":
+        if e.kind == "harmonic":
             return self._harmonic(base.replace(**changes))
-        if self.excitation.kind == "profile":
+        if e.kind == "profile":
             return self._profile(base.replace(**{k: np.reshape(v, (-1, 1))
-                                                 for k, v in changes.items()}))
-        return self._random(base.replace(**{k: np.ravel(v) for k, v in changes.items()}))
+                                                 for k, v in changes.items()}), e)
+        return self._random(base.replace(**{k: np.ravel(v) for k, v in changes.items()}), e)
+
+    def _route(self, e, base, changes) -> dict:
+        """A route's metrics: its segments' weighted by their durations, the energies' ratio
+        for the efficiency, time RMS values, the peaks' largest."""
+        parts = [self._under(s, base, changes) for _, _, s in e.segments]
+        w = np.array([d for _, d, _ in e.segments]) / sum(d for _, d, _ in e.segments)
+
+        def mean(key, power=1.0):
+            return sum(wi * p[key] ** power for wi, p in zip(w, parts))
+
+        with np.errstate(divide="ignore", invalid="ignore"):
+            eta = mean("_p_useful") / mean("_p_total")
+        out = {"eta": eta, "p_load": mean("p_load"),
+               "body_acc_rms": np.sqrt(mean("body_acc_rms", 2)),
+               "tire_load_rms": np.sqrt(mean("tire_load_rms", 2))}
+        for key in ("body_acc_peak", "tire_load_peak", "tire_force_peak", "lift_off_ratio"):
+            out[key] = np.max([p[key] for p in parts], axis=0)
+        return out
 
     def _closed_form(self, base, changes) -> dict:
         v = {**base.values, **changes}
@@ -501,12 +421,11 @@ class Objective:
                 "tire_force_peak": forces.max(axis=(0, 2)),
                 "lift_off_ratio": ratio.max(axis=(0, 2))}
 
-    def _random(self, m) -> dict:
+    def _random(self, m, e) -> dict:
         from ..response.random_road import random_road
 
-        e = self.excitation
-        r = random_road(m, None, speed=e.speed, gd0=e.gd0, lines=e.lines, solver=self.solver,
-                        policy=self.policy)
+        r = random_road(m, None, speed=e.speed, gd0=e.gd0, waviness=e.waviness, lines=e.lines,
+                        solver=self.solver, policy=self.policy)
         n = max(1, int(np.prod(np.shape(r.p_out))))
         tires = m.tires()
 
@@ -516,17 +435,19 @@ class Objective:
         force = np.max([per(r.tire_force_rms_of(t.name)) * SQRT2 / self._static[t.name]
                         for t in tires], axis=0)
         eta = r.eta if self.efficiency == "eta" else r.eta_load
+        useful = r.p_out if self.efficiency == "eta" else r.p_load
         return {"eta": per(eta), "p_load": per(r.p_load), "body_acc_rms": per(r.body_acc_rms),
+                "_p_useful": per(useful), "_p_total": per(r.p_cs + r.p_ct + r.p_out),
                 "tire_load_rms": per(r.tire_load_rms),
                 "body_acc_peak": per(r.body_acc_rms) * SQRT2,
                 "tire_load_peak": per(r.tire_load_rms) * SQRT2,
                 "tire_force_peak": per(r.tire_force_rms) * SQRT2, "lift_off_ratio": force}
 
-    def _profile(self, m) -> dict:
+    def _profile(self, m, e) -> dict:
         from ..response.books import PowerBooks
         from ..response.periodic import periodic_figures
 
-        r = periodic_figures(m, self.excitation.profile, self.policy)
+        r = periodic_figures(m, e.profile, self.policy)
         books = PowerBooks()
         books.model, books.power = m, r["power"]
         n = max(1, max(np.size(x) for x in r["power"].values()))
@@ -538,8 +459,10 @@ class Objective:
             return np.max([per(x) / (1.0 if over is None else per(over[t]))
                            for t, x in r[key].items()], axis=0)
 
+        useful = books.p_out if self.efficiency == "eta" else books.p_load
         return {"eta": per(books.eta if self.efficiency == "eta" else books.eta_load),
-                "p_load": per(books.p_load),
+                "p_load": per(books.p_load), "_p_useful": per(useful),
+                "_p_total": per(books.p_cs + books.p_ct + books.p_out),
                 "body_acc_rms": per(r["body_acc_rms"]),
                 "tire_load_rms": worst("tire_load_rms"),
                 "body_acc_peak": per(r["body_acc_peak"]),

@@ -24,12 +24,12 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
 from ..model.fields import unit_of
+from .excitation import excitation
 from .objective import (
     Constraints,
     Objective,
     check_bounds,
     default_bounds,
-    excitation,
 )
 
 __all__ = [
@@ -392,16 +392,18 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
              efficiency="eta", constraints: Constraints | None = None, bounds=None,
              amplitude=0.015, speed=None, gd0=None, lines: int = 2000, method="pso", seed=0,
              solver="auto", policy="warn", **pso_settings) -> OptimizationResult:
-    """Optimise design variables of any model under a harmonic road (a frequency or band) or
-    an ISO 8608 road at a speed.
+    """Optimise design variables of any model under a harmonic road (a frequency or band), an
+    ISO 8608 road or a measured profile at a speed, or a route.
 
     Parameters
     ----------
     model : VehicleModel, str or Params
         The base design (a ``Params`` set is the quarter car).
-    excite : float, array or str
-        A frequency [Hz] or the frequencies of a band (their terms averaged), or an ISO 8608
-        class ``"A"``-``"H"`` driven at ``speed``.
+    excite : float, array, str, RoadProfile, path or list of RouteSegment
+        A frequency [Hz] or the frequencies of a band (their terms averaged), an ISO 8608
+        class ``"A"``-``"H"`` driven at ``speed``, a measured profile (or its ``.crg`` or
+        ``.csv`` file) driven at ``speed``, or a route (or its ``.toml`` file); see
+        :func:`~regensus.design.excitation.excitation`.
     variables : sequence of str
         The model's parameters to optimise, or shorthands (``c_s`` sets every suspension
         damper of a vehicle; ``c_s.front`` an axle's).

@@ -21,7 +21,8 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from .objective import Constraints, Objective, default_bounds, excitation
+from .excitation import excitation
+from .objective import Constraints, Objective, default_bounds
 
 __all__ = ["pareto_front", "ParetoFront", "non_dominated"]
 
@@ -156,8 +157,10 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
     ----------
     model : VehicleModel, str or Params
         The base design.
-    excite : float, array or str
-        A frequency [Hz] or band (band means of each term), or an ISO 8608 class at ``speed``.
+    excite : float, array, str, RoadProfile, path or list of RouteSegment
+        A frequency [Hz] or band (band means of each term), an ISO 8608 class at ``speed``, a
+        measured profile at ``speed``, or a route (see
+        :func:`~regensus.design.excitation.excitation`).
     variables : sequence of str
         The design variables (the model's parameters or their shorthands).
     constraints : Constraints, optional

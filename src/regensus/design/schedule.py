@@ -14,13 +14,12 @@ from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
 from ..model.fields import unit_of
 from ..roads.profiles import as_profile
+from .excitation import excitation, is_profile
 from .objective import (
     Constraints,
     Objective,
     check_weights,
     default_bounds,
-    excitation,
-    is_profile,
 )
 from .optimize import _exact_1d
 
