@@ -30,7 +30,7 @@ test: $(STAMP)
 	@mkdir -p docs/_build
 	@($(MAKE) --no-print-directory docs > docs/_build/docs.log 2>&1; \
 	  echo $$? > docs/_build/docs.status) & \
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -n 2; tests=$$?; wait; \
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -n 2 --dist loadgroup; tests=$$?; wait; \
 	docs=$$(cat docs/_build/docs.status); \
 	if [ "$$docs" != 0 ]; then cat docs/_build/docs.log; echo "make docs failed"; fi; \
 	[ "$$tests" = 0 ] && [ "$$docs" = 0 ]

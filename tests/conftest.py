@@ -12,6 +12,15 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def pytest_collection_modifyitems(config, items):
+    """The long tests first (those marked slow, and the groups that share an expensive module
+    fixture), so that the two xdist workers do not end with one of them alone on a long tail."""
+    def heavy(item):
+        return any(item.iter_markers("slow")) or any(item.iter_markers("xdist_group"))
+
+    items.sort(key=lambda item: not heavy(item))  # stable: the file order otherwise
+
+
 @pytest.fixture
 def paper():
     import regensus

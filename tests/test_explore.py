@@ -29,6 +29,9 @@ def harmonic_spec(seed=1, samples=48, chunk=6):
         "run": {"chunk": chunk}})
 
 
+#: one worker runs this module, so that its Dask cluster (the module's fixture) starts once
+pytestmark = pytest.mark.xdist_group("explore")
+
 @pytest.fixture(scope="module")
 def cluster():
     from distributed import Client, LocalCluster

@@ -14,7 +14,9 @@ from regensus.output import reproduce as rep
 #: every figure's layout problems (figure_layout.problems), filled while the study runs
 LAYOUT: dict = {}
 
-pytestmark = pytest.mark.slow  # tens of seconds each
+#: tens of seconds each; one worker runs them all, so that the study (the module's fixture) runs
+#: once under pytest-xdist's loadgroup distribution
+pytestmark = [pytest.mark.slow, pytest.mark.xdist_group("reproduce")]
 
 
 @pytest.fixture(scope="module")
