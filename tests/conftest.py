@@ -1,8 +1,6 @@
 import contextlib
 import io
 import os
-import subprocess
-import sys
 import warnings
 from pathlib import Path
 
@@ -54,20 +52,6 @@ def run_cli():
 
     def run(*args, cwd=None):
         return _in_process(args, cwd=cwd)
-
-    return run
-
-
-@pytest.fixture
-def run_cli_process():
-    """Run ``regensus ARGS`` in a subprocess, for the tests whose subject is the exit status
-    or the process itself (signals, broken pipes, the console script)."""
-
-    def run(*args, cwd=None, timeout=120):
-        proc = subprocess.run([sys.executable, "-m", "regensus", *map(str, args)],
-                              capture_output=True, text=True, cwd=cwd, timeout=timeout,
-                              env={**os.environ, "PYTHONWARNINGS": "default"})
-        return proc.returncode, proc.stdout, proc.stderr
 
     return run
 

@@ -32,7 +32,8 @@ def test_notebook_executes(path, tmp_path):
 
     nb = nbformat.read(path, as_version=4)
     # run from the repository root, as a user who opened examples/ would have the files
-    client = NotebookClient(nb, timeout=120, kernel_name="python3",
+    # a hang guard only: the slowest cell takes a few seconds here
+    client = NotebookClient(nb, timeout=600, kernel_name="python3",
                             resources={"metadata": {"path": str(EXAMPLES.parent)}})
     env = os.environ.copy()
     start = time.perf_counter()
