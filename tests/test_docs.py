@@ -90,3 +90,28 @@ def test_every_block_of_the_page_runs(page, tmp_path):
                 exec(compile(text, f"{page.name}:python", "exec"), namespace)  # noqa: S102
     assert not failures, f"{page.name}: commands failed:\n" + "\n".join(failures)
     assert not (ROOT / "examples" / "results").exists()
+
+
+def test_the_api_reference_has_every_verb_and_the_model_layer():
+    """``regensus.model`` is also the function ``model()``, so autosummary cannot recurse into
+    the model layer: docs/api.rst lists its modules one by one, and the verbs. A module or a
+    verb added without a line there would be missing from the reference."""
+    import importlib
+    import pkgutil
+
+    import regensus
+
+    layer = importlib.import_module("regensus.model")  # the package, not the function
+
+    text = (ROOT / "docs" / "api.rst").read_text("utf-8")
+    listed = set(re.findall(r"^   (regensus\.[\w.]+)$", text, re.M))
+    compiled = {"closed_form_compiled", "compiled"}  # Numba kernels of documented functions
+    modules = {f"regensus.model.{m.name}" for m in pkgutil.iter_modules(layer.__path__)
+               if not m.name.startswith("_") and m.name not in compiled}
+    assert modules <= listed, sorted(modules - listed)
+    verbs = {"harmonic", "sweep", "random_road", "route", "simulate", "drive", "bench",
+             "compare", "optimize", "schedule", "pareto_front", "one_at_a_time",
+             "elasticities", "sobol", "explore", "read_road", "classify", "to_statespace"}
+    assert verbs <= set(regensus.__all__)
+    assert {f"regensus.{v}" for v in verbs} <= listed, sorted({f"regensus.{v}" for v in verbs}
+                                                              - listed)
