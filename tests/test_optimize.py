@@ -308,3 +308,30 @@ def test_cli_optimize_out_writes_the_curve(run_cli, tmp_path):
     lines = (tmp_path / "design_curve.csv").read_text().splitlines()
     assert lines[0].startswith("c_s [N·s/m],eta [1],body_acc_rms [m/s^2]") and len(lines) == 401
     assert (tmp_path / "design_curve.png").stat().st_size > 10000
+
+
+@pytest.mark.parametrize("excite, kw", [
+    (1.0, {}), ("C", {"speed": 20.0, "lines": 200, "points": 201}), (10.0, {})])
+def test_the_pareto_figure_labels_sit_beside_the_front(excite, kw):
+    """Each ``c_s = ...`` label's box holds none of the front's points (on fronts of other
+    shapes: falling and rising, a knee), the layout check finds nothing, and a front with no
+    feasible design (10 Hz at the default limits) says so instead of an empty panel."""
+    from figure_layout import problems
+    from regensus.output import plots
+
+    front = regensus.pareto_front("quarter", excite, **kw)
+    fig = plots.pareto_figure(front)
+    assert problems(fig) == []
+    ax = fig.axes[0]
+    renderer = fig.canvas.get_renderer()
+    points = ax.transData.transform(np.column_stack([front.body_acc_rms, 100 * front.eta]))
+    texts = [t for t in ax.texts if t.get_text().startswith("c_s = ")]
+    for t in texts:
+        box = t.get_window_extent(renderer)
+        inside = ((points[:, 0] >= box.x0) & (points[:, 0] <= box.x1)
+                  & (points[:, 1] >= box.y0) & (points[:, 1] <= box.y1))
+        assert not inside.any(), t.get_text()
+    if front.eta.size:
+        assert texts
+    else:
+        assert any("no feasible design" in t.get_text() for t in ax.texts)

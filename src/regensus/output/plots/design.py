@@ -213,6 +213,36 @@ def schedule_figure(schedule, ax=None):
     return fig
 
 
+def _off_the_curve(ax, xy, i, distance: float = 24.0):
+    """An offset [points] for a label of the point ``xy[i]`` of a curve of points: across the
+    curve's local direction where it can, to the side where the label, inside the axes, lies
+    farthest from every point, so that it sits beside the curve, not on it."""
+    scale = 72.0 / ax.figure.dpi
+    px = ax.transData.transform(xy) * scale  # display, in points
+    box = ax.get_window_extent().transformed(ax.figure.dpi_scale_trans.inverted())
+    lo, hi = np.array([box.x0, box.y0]) * 72.0 + 4.0, np.array([box.x1, box.y1]) * 72.0 - 4.0
+    near = np.argsort(np.hypot(*(px - px[i]).T))[:9]  # the point's neighbourhood
+    local = px[near] - px[near].mean(axis=0)
+    direction = np.linalg.svd(local, full_matrices=False)[2][0] if len(near) > 1 else \
+        np.array([1.0, 0.0])
+    normal = np.array([-direction[1], direction[0]])
+    angles = np.arctan2(normal[1], normal[0]) + np.pi / 4 * np.array([0, 4, 1, -1, 3, -3, 2, -2])
+    best, offset = -np.inf, (distance, -distance)
+    for a in angles:  # across the curve first, then ever closer to along it
+        side = np.array([np.cos(a), np.sin(a)])
+        anchor = px[i] + distance * side
+        # the label's box: about 50 points of text from its anchor, 10 high
+        width = np.array([50.0 if side[0] >= 0 else -50.0, 0.0])
+        height = np.array([0.0, 10.0 if side[1] >= 0 else -10.0])
+        corners = [anchor, anchor + width, anchor + height, anchor + width + height]
+        inside = all(np.all(c >= lo) and np.all(c <= hi) for c in corners)
+        clearance = min(np.hypot(*(px - c).T).min() for c in corners + [anchor + width / 2])
+        score = clearance if inside else clearance - 1e6
+        if score > best + 1.0:  # a clearly better side; ties keep the earlier, across the curve
+            best, offset = score, tuple(distance * side)
+    return offset
+
+
 def pareto_figure(front, title="", ax=None):
     """The Pareto front: RMS body acceleration against eta, coloured by RMS tire load.
 
@@ -231,14 +261,25 @@ def pareto_figure(front, title="", ax=None):
     ax = axes[0, 0]
     sc = ax.scatter(front.body_acc_rms, 100 * front.eta, c=front.tire_load_rms, s=10,
                     cmap="plasma")
-    fig.colorbar(sc, ax=ax, label="RMS tire dynamic load [N]")
+    if front.eta.size:
+        fig.colorbar(sc, ax=ax, label="RMS tire dynamic load [N]")
     if front.variables == ("c_s",) and front.eta.size:
+        ax.autoscale_view()
+        xy = np.column_stack([front.body_acc_rms, 100 * front.eta])
         for cs in (200, 400, 1000, 2000):
             i = int(np.argmin(np.abs(front.x[:, 0] - cs)))
             if abs(front.x[i, 0] - cs) < 0.02 * cs:
-                ax.annotate(f"c_s = {cs}", (front.body_acc_rms[i], 100 * front.eta[i]),
-                            fontsize=8, xytext=(14, -14), textcoords="offset points",
-                            ha="left", va="top", arrowprops={"arrowstyle": "-", "lw": 0.6})
+                dx, dy = _off_the_curve(ax, xy, i)
+                ax.annotate(f"c_s = {cs}", tuple(xy[i]), fontsize=8, xytext=(dx, dy),
+                            textcoords="offset points", ha="left" if dx >= 0 else "right",
+                            va="bottom" if dy >= 0 else "top",
+                            arrowprops={"arrowstyle": "-", "lw": 0.6})
+    if not front.eta.size:  # say so, rather than an empty panel
+        ax.text(0.5, 0.5, f"no feasible design: each of the {front.candidates} candidates\n"
+                "breaks a constraint (see the limits)", transform=ax.transAxes, ha="center",
+                va="center", fontsize=9)
+        ax.set_xticks([])
+        ax.set_yticks([])
     ax.set_xlabel("RMS body acceleration [m/s²]")
     ax.set_ylabel(r"energy efficiency $\eta$ [%]")
     ax.grid(alpha=0.3)
