@@ -83,14 +83,17 @@ def test_paper_headline_efficiencies(paper):
 
 @pytest.mark.parametrize("f", [1.0, 3.3, 10.0])
 def test_against_time_domain_integration(paper, f):
+    """The closed form against Eq. (2.2) integrated from rest by DOP853 until the transient has
+    decayed by e^-30: at rtol 1e-8 the integration's error, measured against rtol 1e-10, is
+    below 3e-9 at these frequencies, so 1e-6 leaves >= 300x of it."""
     p = paper.replace(c_s=400.0)
-    ref = steady_state_ivp(p, f, 0.015)
+    ref = steady_state_ivp(p, f, 0.015, rtol=1e-8, atol=1e-11)
     r = harmonic(p, f, amplitude=0.015)
     z_s, z_t = r.X[..., 0], r.X[..., 1]
-    assert abs(ref.z_s / z_s - 1) < 1e-4
-    assert abs(ref.z_t / z_t - 1) < 1e-4
-    assert ref.eta == pytest.approx(r.eta, rel=1e-4)
-    assert ref.p_ct == pytest.approx(r.p_ct, rel=1e-4)
+    assert abs(ref.z_s / z_s - 1) < 1e-6
+    assert abs(ref.z_t / z_t - 1) < 1e-6
+    assert ref.eta == pytest.approx(r.eta, rel=1e-6)
+    assert ref.p_ct == pytest.approx(r.p_ct, rel=1e-6)
 
 
 def test_scalar_list_array_inputs(paper):

@@ -15,7 +15,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import expm
-from scipy.signal import lfilter
 
 from ...io.errors import RegensusInputError
 from ...model.motor import electric_share, load_share
@@ -47,6 +46,10 @@ def linear_recursion(Phi, x0, w):
     .. [1] G. F. Franklin, J. D. Powell and M. L. Workman, Digital Control of Dynamic Systems,
        3rd ed., Addison-Wesley (1998), ch. 6; run mode by mode (``scipy.signal.lfilter``).
     """
+    # imported here: scipy.signal takes seconds to import (its docstrings are parsed), and
+    # the exact paths that import this module for its books do not need it
+    from scipy.signal import lfilter
+
     lam, V = np.linalg.eig(Phi)
     if np.linalg.cond(V) > 1e8:  # (nearly) defective: plain loop, still exact
         x = np.empty((w.shape[0] + 1, Phi.shape[0]))
