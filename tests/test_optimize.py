@@ -311,7 +311,7 @@ def test_cli_optimize_out_writes_the_curve(run_cli, tmp_path):
 
 
 @pytest.mark.parametrize("excite, kw", [
-    (1.0, {}), ("C", {"speed": 20.0, "lines": 200, "points": 201}), (10.0, {})])
+    (1.0, {"points": 501}), ("C", {"speed": 20.0, "lines": 100, "points": 101}), (10.0, {})])
 def test_the_pareto_figure_labels_sit_beside_the_front(excite, kw):
     """Each ``c_s = ...`` label's box holds none of the front's points (on fronts of other
     shapes: falling and rising, a knee), the layout check finds nothing, and a front with no
