@@ -107,3 +107,8 @@ def test_a_segment_that_sets_the_dampers_is_refused():
     it, so it is refused by name."""
     with pytest.raises(RegensusInputError, match="'country lane' sets c_s"):
         regensus.optimize("quarter", "examples/route.toml", method="exact")
+
+
+def test_a_schedule_over_a_route_is_refused_in_one_line():
+    with pytest.raises(RegensusInputError, match="a route sets its own"):
+        regensus.schedule("quarter", "examples/route_mixed.toml", speed=[10.0, 20.0])

@@ -21,8 +21,8 @@ __all__ = ["Excitation", "excitation", "is_profile", "is_route"]
 @dataclass(frozen=True)
 class Excitation:
     """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged),
-    an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``, or a measured ``profile``'s
-    lines at a ``speed``."""
+    an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``, a measured ``profile``'s
+    lines at a ``speed``, or a route's ``segments``, each one of those with its duration."""
 
     kind: str  #: "harmonic", "random road", "profile" or "route"
     frequency: np.ndarray | None = None  #: [Hz]
@@ -65,9 +65,11 @@ class Excitation:
 
 
 def is_profile(excite) -> bool:
-    """True for a measured road: a ``RoadProfile``, a path, or a file name ending ``.crg`` or
-    ``.csv`` (any other string is an ISO 8608 class)."""
-    return isinstance(excite, (RoadProfile, os.PathLike)) or (
+    """True for a measured road: a ``RoadProfile``, or a path or file name other than a route's
+    ``.toml`` (a string is a file when it ends ``.crg`` or ``.csv``, else an ISO 8608 class)."""
+    if isinstance(excite, os.PathLike):
+        return not str(excite).lower().endswith(".toml")
+    return isinstance(excite, RoadProfile) or (
         isinstance(excite, str) and excite.lower().endswith((".crg", ".csv")))
 
 

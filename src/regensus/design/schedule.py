@@ -14,7 +14,7 @@ from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
 from ..model.fields import unit_of
 from ..roads.profiles import as_profile
-from .excitation import excitation, is_profile
+from .excitation import excitation, is_profile, is_route
 from .objective import (
     Constraints,
     Objective,
@@ -190,6 +190,9 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     m = as_model(model)
     weights = check_weights(weights)
     speeds = None if speed is None else np.atleast_1d(check_speed(speed)).ravel()
+    if is_route(excite):
+        raise RegensusInputError("a schedule runs over frequencies, speeds or classes; a route "
+                                 "sets its own: give optimize the route instead")
     if is_profile(excite):
         if speeds is None:
             raise RegensusInputError("a schedule on a measured road needs the speeds [m/s]")
