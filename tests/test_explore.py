@@ -32,6 +32,7 @@ def harmonic_spec(seed=1, samples=48, chunk=6):
 #: one worker runs this module, so that its Dask cluster (the module's fixture) starts once
 pytestmark = pytest.mark.xdist_group("explore")
 
+
 @pytest.fixture(scope="module")
 def cluster():
     from distributed import Client, LocalCluster
@@ -243,11 +244,33 @@ def test_an_unreachable_scheduler_is_one_line_within_the_timeout(tmp_path, run_c
     assert not (tmp_path / "s.zarr").exists()  # nothing written
 
 
+def test_a_run_on_a_scheduler_closes_its_client(cluster, tmp_path):
+    """``explore(..., scheduler=ADDRESS)`` opens a client to that scheduler and closes it when
+    done: the scheduler counts the same clients before and after (it used to keep one per run,
+    with its connections, in the caller's process)."""
+    def clients():
+        return cluster.run_on_scheduler(lambda dask_scheduler: len(dask_scheduler.clients))
+
+    spec = spec_from_dict({
+        "model": {"name": "quarter"}, "space": {"c_s": [300.0, 2000.0]},
+        "sampling": {"method": "grid", "samples": 4},
+        "analysis": {"kind": "harmonic", "frequency": [1.0]},
+        "outputs": {"keep": ["eta"]}})
+    before = clients()
+    explore(spec, tmp_path / "s.zarr", scheduler=cluster.scheduler.address)
+    deadline = time.monotonic() + 60  # a hang guard only: the scheduler hears of it at once
+    while clients() != before and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert clients() == before
+
+
 @pytest.mark.slow
-def test_cli_explore_and_summarise(tmp_path, run_cli):
+def test_cli_explore_and_summarise(cluster, tmp_path, run_cli):
+    """The command end to end on the module's cluster (``--scheduler``; a local cluster of its
+    own is what the guide's CLI page and the Ctrl-C test start)."""
     store = tmp_path / "study.zarr"
     status, out, err = run_cli("explore", "run", EXAMPLES / "explore_quarter.toml", "--out", store,
-                               "--workers", "2", "--json")
+                               "--scheduler", cluster.scheduler.address, "--json")
     assert status == 0, err
     r = json.loads(out)
     assert r["points"] == 2000 and r["computed"] == r["chunks"]

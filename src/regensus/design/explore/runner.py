@@ -284,8 +284,8 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
     if chunk is None and manifest_path(store).exists():  # a resumed store keeps its chunk
         chunk = open_manifest(store).get("chunk")
     chunk = grid_chunk(spec, int(chunk or spec.chunk or default_chunk(spec, n, workers)))
-    own = None
-    if client is None:  # reach the cluster first: an unreachable one leaves no store behind
+    own, made = None, client is None
+    if made:  # reach the cluster first: an unreachable one leaves no store behind
         client, own = _client(address, workers)
     bar = None
     try:
@@ -330,8 +330,9 @@ def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int 
     finally:
         if bar is not None:
             bar.close()
-        if own is not None:
+        if made:  # the client this call opened (to a scheduler, or to its own cluster)
             client.close()
+        if own is not None:
             own.close()
     report["seconds"] = time.perf_counter() - start
     report["errors"] = len(read_errors(store))
