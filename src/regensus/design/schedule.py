@@ -198,10 +198,8 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
             raise RegensusInputError("a schedule on a measured road needs the speeds [m/s]")
         profile = as_profile(excite)
         over, values = "speed", [float(v) for v in speeds]
-        check_budget(len(values) * 100, MAX_SCHEDULE_FREQUENCIES,
-                     "schedule points (weighted by their cost)")
-        cases = [excitation(profile, speed=v) for v in values]
-        f = amp = np.full(len(cases), np.nan)
+        specs = [(profile, {"speed": v}) for v in values]
+        f = amp = np.full(len(specs), np.nan)
     elif isinstance(excite, str) or (isinstance(excite, (list, tuple)) and excite
                                    and all(isinstance(c, str) for c in excite)):
         classes = [excite] if isinstance(excite, str) else list(excite)
@@ -214,8 +212,8 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
                                      "speeds on one class")
         over, values = (("road_class", [c.upper() for c in classes]) if len(classes) > 1
                         else ("speed", [float(v) for v in speeds]))
-        cases = [excitation(c, speed=v, lines=lines) for c in classes for v in speeds]
-        f = amp = np.full(len(cases), np.nan)
+        specs = [(c, {"speed": v, "lines": lines}) for c in classes for v in speeds]
+        f = amp = np.full(len(specs), np.nan)
     else:
         from ..model.tire import check_frequency
 
@@ -225,7 +223,7 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
         amp = protocol_amplitude(f) if amplitude is None else amplitude
         amp = excitation(f, amplitude=amp).amplitude
         one = None if speeds is None else float(speeds[0])
-        cases = [excitation(fi, amplitude=ai, speed=one) for fi, ai in zip(f, amp)]
+        specs = [(fi, {"amplitude": ai, "speed": one}) for fi, ai in zip(f, amp)]
         over, values = "frequency", [float(x) for x in f]
     # a point is an exact one-variable optimum (about 1 ms on the quarter car's closed form;
     # a general solve costs about ten times that, an ISO road a hundred)
@@ -233,8 +231,9 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
 
     weight = 1 if (over == "frequency" and quarter.fast(m, solver)) else \
         10 if over == "frequency" else 100
-    check_budget(len(cases) * weight, MAX_SCHEDULE_FREQUENCIES,
+    check_budget(len(specs) * weight, MAX_SCHEDULE_FREQUENCIES,
                  "schedule points (weighted by their cost)")
+    cases = [excitation(x, **kw) for x, kw in specs]  # a measured road's lines: after the check
     lo, hi = default_bounds(m, (variable,), None if bounds is None else
                             {variable: bounds})[variable]
     rows = []
