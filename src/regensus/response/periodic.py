@@ -171,10 +171,10 @@ def periodic_figures(model, lines: ProfileLines, policy: str = "warn") -> dict:
         damping) [N] and ``static_load`` [N].
     """
     f, w = lines.frequency, 2 * np.pi * lines.frequency
-    U = _inputs(model, lines)  # (lines, n_in)
     designs = int(np.prod(np.broadcast_shapes(*(np.shape(x) for x in model.values.values()))))
     if designs * f.size > BLOCK and designs > 1:  # a block of designs at a time
         return _blocks(model, lines, policy, designs)
+    U = _inputs(model, lines)  # (lines, n_in)
     T = transfer(model, f, policy)  # (..., lines, n_dof, n_in)
     X = np.einsum("...fdi,fi->...fd", T, U)
     G, H = model.stacked()
