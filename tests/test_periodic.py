@@ -212,3 +212,22 @@ def test_the_optimum_reports_the_power_to_the_loads(road, excite, speed):
         v = m.values
         share = v["k_e"] / v["k_f"] * v["R_L"] / (v["R_m"] + v["R_L"])
         assert fast.p_load == pytest.approx(float(r["power"]["motor"]) * share, rel=1e-12)
+
+
+def test_a_large_design_grid_in_blocks_equals_the_designs_one_by_one(road, monkeypatch):
+    """Above ``BLOCK`` designs x lines the designs are solved a block at a time: the figures
+    equal those of each design alone (the same arithmetic per design: rounding, 1e-12)."""
+    from regensus.response import periodic
+
+    monkeypatch.setattr(periodic, "BLOCK", 500)  # a few designs per block
+    lines = profile_lines(road, 20.0)
+    m = regensus.model("quarter", R_L=10.0)
+    c = np.linspace(300.0, 3000.0, 7)
+    grid = periodic_figures(m.replace(c_s=c[:, None]), lines)
+    assert grid["body_acc_peak"].shape == (7,)
+    for i, ci in enumerate(c):
+        one = periodic_figures(m.replace(c_s=ci), lines)
+        assert grid["power"]["motor"][i] == pytest.approx(float(one["power"]["motor"]), rel=1e-12)
+        assert grid["body_acc_peak"][i] == pytest.approx(float(one["body_acc_peak"]), rel=1e-12)
+        assert grid["tire_load_rms"]["tire"][i] == pytest.approx(
+            float(one["tire_load_rms"]["tire"]), rel=1e-12)
