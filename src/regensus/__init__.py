@@ -35,6 +35,8 @@ _HOMES = {
     ".model.params": ("FIELDS", "Params", "load", "preset", "preset_names"),
     ".model.tire": ("TireFit", "fit_tire_damping", "tire_damping"),
     ".response.bench": ("Protocol", "bench"),
+    ".response.control": ("Converter",),
+    ".response.control.compare": ("control",),
     ".response.harmonic": ("HarmonicResponse", "harmonic", "sweep"),
     ".response.harvester": ("Supercap",),
     ".response.measured": ("compare",),
@@ -86,7 +88,7 @@ def explore(spec, store, **options):
     return run(spec, store, **options)
 
 
-def to_statespace(model, frequency: float = 10.0, *, policy: str = "warn"):
+def to_statespace(model, frequency: float = 10.0, *, inputs: str = "road", policy: str = "warn"):
     """The vehicle model as a ``control.StateSpace`` with named inputs and outputs (see
     :func:`regensus.model.statespace.to_statespace`; needs ``regensus[control]``).
 
@@ -96,6 +98,9 @@ def to_statespace(model, frequency: float = 10.0, *, policy: str = "warn"):
         The vehicle.
     frequency : float
         Frequency at which the tires' damping law is held [Hz].
+    inputs : {"road", "road+motor"}
+        ``road+motor`` adds each motor's current [A] as an input: the plant to design a
+        controller of the motors on (:func:`regensus.control`).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -105,7 +110,7 @@ def to_statespace(model, frequency: float = 10.0, *, policy: str = "warn"):
     """
     from .model.statespace import to_statespace as convert
 
-    return convert(as_model(model), frequency, policy)
+    return convert(as_model(model), frequency, policy, inputs=inputs)
 
 
 __all__ = [
@@ -125,6 +130,8 @@ __all__ = [
     "bench",
     "classify",
     "compare",
+    "control",
+    "Converter",
     "drive",
     "elasticities",
     "explore",

@@ -15,7 +15,18 @@ import warnings
 from collections.abc import Sequence
 
 from ..io.errors import RegensusInputError
-from . import explore, formats, harmonic, model, optimize, roads, sensitivity, simulate, study
+from . import (
+    control,
+    explore,
+    formats,
+    harmonic,
+    model,
+    optimize,
+    roads,
+    sensitivity,
+    simulate,
+    study,
+)
 from ._common import EXIT_BAD_INPUT, Parser
 
 
@@ -54,7 +65,9 @@ EXAMPLES = {
                  "regensus optimize --route examples/route_mixed.toml --method exact"],
     "simulate": ["regensus simulate --road sine:1:0.015:10,sine:10:0.005:5 --cs 400 --out sim/",
                  "regensus simulate --road sine:2:0.01:20 --load supercap:1,0.05,0",
-                 "regensus simulate --model half --road bump:round:0.05:1@5 --speed 10"],
+                 "regensus simulate --model half --road bump:round:0.05:1@5 --speed 10",
+                 "regensus simulate --model half --road-class C --speed 20 --duration 20 "
+                 "--control skyhook:c_sky=800"],
     "bench": ["regensus bench --out bench/",
               "regensus bench --dampers 200,400,1000 --duration 4 --json"],
     "compare": ["regensus compare --measured examples/synthetic_bench_measurements.csv "
@@ -74,6 +87,11 @@ EXAMPLES = {
                 "--workers 2",
                 "regensus explore summarise study.zarr --objective eta@1:max "
                 "--constraint 'body_acc_rms@1<=2' --pareto eta@10:max,body_acc_rms@10:min"],
+    "control": ["regensus control compare --model half --road-class C --speed 20 "
+                "--laws passive,skyhook,groundhook,lqr --out ctl/",
+                "regensus control compare --laws skyhook --gains 'skyhook=100,500,2000' "
+                "--speed 20 --seeds 2 --json",
+                "regensus control laws"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],
 }
@@ -86,8 +104,8 @@ def build_parser() -> Parser:
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in (model, harmonic, sensitivity, optimize, simulate, roads, study, explore,
-                   formats):
+    for module in (model, harmonic, sensitivity, optimize, simulate, control, roads, study,
+                   explore, formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

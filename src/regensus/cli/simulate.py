@@ -89,8 +89,17 @@ def _cmd_simulate(args):
     speed = speed_of(args)
     out = output_folder(args.out)
     road = _road(args, speed)
+    control = {}
+    if args.control is not None:
+        from .control import converter_from_args
+
+        if args.load is not None or args.inductance:
+            raise RegensusInputError("--control: the converter sets the motors' currents, so "
+                                     "there is no --load or --inductance to give with it")
+        control = {"control": args.control, "control_rate": args.control_rate,
+                   "converter": converter_from_args(args), "unstable": args.unstable}
     sim = simulate(m, road, load=cap, inductance=args.inductance, speed=speed, dt=args.dt,
-                   ct_at=args.ct_at, window=args.window, solver=args.solver,
+                   ct_at=args.ct_at, window=args.window, **control, solver=args.solver,
                    policy=args.tire_policy, progress=not args.json)
     s = sim.summary()
     s["load"] = args.load or "R_L"
@@ -110,9 +119,16 @@ def _cmd_simulate(args):
                      f"{fmt(g['eta'])}{extra}"
                      + ("  LIFT-OFF (peak tire force at the static wheel load)"
                         if g.get("lift_off") else ""))
-    lines.append(f"  over the run: body_acc_rms {s['body_acc_rms']:.4g} m/s^2, worst tire's "
-                 f"tire_load_rms {s['tire_load_rms']:.4g} N")
-    if cap is None:
+    if sim.control is not None:
+        from .control import control_lines
+
+        lines += control_lines(sim)
+    else:
+        lines.append(f"  over the run: body_acc_rms {s['body_acc_rms']:.4g} m/s^2, worst "
+                     f"tire's tire_load_rms {s['tire_load_rms']:.4g} N")
+    if sim.control is not None:
+        pass
+    elif cap is None:
         lines.append(f"  energy: from the road {e['e_in']:.4g} J, dampers {e['e_cs']:.4g} J, "
                      f"tires {e['e_ct']:.4g} J, motors {e['e_out']:.4g} J (to the loads "
                      f"{e['e_load']:.4g} J = {e['e_load'] / 3600:.4g} Wh), stored "
@@ -334,6 +350,12 @@ def register(sub):
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
                     help="auto: exact sine segments on a one-input model; general: the "
                     "first-order hold for every road")
+    sp.add_argument("--control", metavar="LAW[:GAIN=VALUE,...]",
+                    help="control the motors' currents by a law (regensus control laws), e.g. "
+                    "skyhook:c_sky=2500; the run is then sampled at --control-rate")
+    from .control import add_converter_options
+
+    add_converter_options(sp)
     sp.add_argument("--out", metavar="DIR", help="write time series, segments and Fig. 5")
     add_model_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)

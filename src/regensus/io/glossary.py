@@ -88,6 +88,23 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "energy_load": ("J", "energy delivered to the motors' loads R_L over the trip"),
     "peak_motor_power": ("W", "largest instantaneous mechanical power of the motors"),
     "lift_off_time": ("s", "time during which a wheel is off the road"),
+    # controlled motors
+    "e_storage": ("J", "energy the converters put into the storage (negative: drawn from it)"),
+    "p_storage": ("W", "mean power into the storage"),
+    "e_coil": ("J", "Joule heat in the motors' coils R_m"),
+    "e_conversion": ("J", "electromechanical conversion loss, (k_f - k_e) i v integrated"),
+    "e_converter": ("J", "energy lost in the converters"),
+    "books_residual": ("J", "e_in - dampers - tires - coils - conversion - converter - storage "
+                            "- stored_change"),
+    "books_relative": ("1", "books_residual over the energy throughput"),
+    "peak_current": ("A", "largest motor current"),
+    "peak_electric_power": ("W", "largest terminal power of a motor at a sample"),
+    "min_electric_power": ("W", "lowest terminal power of a motor at a sample (>= 0 when "
+                                "semi-active)"),
+    "min_electric_power_step_end": ("W", "lowest terminal power of a motor at a step's end, "
+                                         "under the current held through the step"),
+    "min_step_energy": ("J", "lowest terminal energy of one control step"),
+    "control_rate": ("Hz", "samples per second of the controller"),
     # design
     "objective": ("1", "objective value J"),
     "violation": ("1", "summed relative excess over the constraint limits"),

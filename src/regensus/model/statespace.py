@@ -64,7 +64,7 @@ class StateSpaceMatrices:
 
 def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
                         policy: str = "warn", c_t=None,
-                        inductance: float = 0.0) -> StateSpaceMatrices:
+                        inductance: float = 0.0, inputs: str = "road") -> StateSpaceMatrices:
     """The state space of ``model`` with the tires' damping held at the law at ``frequency``.
 
     Parameters
@@ -79,6 +79,10 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
         The tires' damping [N·s/m] instead of the law at ``frequency``.
     inductance : float
         Every motor's coil inductance [H]; with one each motor's current is a state.
+    inputs : {"road", "road+motor"}
+        ``road+motor``: each motor's current [A] is an input after the road heights (the
+        motors leave the damping matrix and push with ``k_f i`` along their strokes), the
+        plant a controller of the motors is designed on.
 
     Returns
     -------
@@ -89,15 +93,22 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
        Systems, Pearson: the state space of second-order systems.
     """
-    from ..io.limits import FREQUENCY, check_inductance, check_scalar
+    from ..io.limits import FREQUENCY, check_inductance, check_scalar, unknown
     from .catalogue import as_model
 
     model = as_model(model)
     f = check_scalar(frequency, "frequency", "Hz", FREQUENCY)
     L = check_inductance(inductance)
+    if inputs not in ("road", "road+motor"):
+        raise unknown("inputs", inputs, ("road", "road+motor"))
+    driven = inputs == "road+motor"
+    if driven and L > 0:
+        raise RegensusInputError("inputs 'road+motor': the motors' currents are the inputs, so "
+                                 "there is no coil inductance to give (it is the converter's "
+                                 "current loop)")
     if any(np.ndim(v) for v in model.values.values()):
         raise RegensusInputError("a state space takes scalar parameters")
-    mats = model.matrices(f, policy, c_t=c_t, without=("motor",) if L > 0 else ())
+    mats = model.matrices(f, policy, c_t=c_t, without=("motor",) if L > 0 or driven else ())
     M, K, Cm, Ku, Cu = (mats[k] for k in ("M", "K", "C", "K_u", "C_u"))
     n, ni = M.shape[0], Ku.shape[1]
     Minv = np.linalg.inv(M)
@@ -116,6 +127,15 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
                       [np.zeros((nm, n)), ke[:, None] * Gm / L, -np.diag(R) / L]])
         A[n:2 * n, 2 * n:] = -Minv @ Gm.T * kf
         B = np.vstack([B, ke[:, None] * (Gm @ MCu) / L])
+    input_names = tuple(model.inputs)
+    if driven:  # each current pushes k_f i against its stroke
+        v = model.values
+        Gm = np.array([model.connection(e)[0] for e in motors]).reshape(-1, n)
+        kf = np.array([v[e.keys["k_f"]] for e in motors], float)
+        B = np.hstack([B, np.vstack([np.zeros((n, len(motors))), -Minv @ Gm.T * kf])])
+        input_names += tuple(f"i_{e.name}" for e in motors)
+        ni = B.shape[1]
+        MCu = np.hstack([MCu, np.zeros((n, len(motors)))])
     rows, drows, names, units = [], [], [], []
     for i, dof in enumerate(model.dofs):
         if np.allclose(MCu[i], 0.0):
@@ -146,7 +166,7 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
         if e.kind == "tire":
             k = float(model.coefficient(e, f, policy)[0])
             rows.append(np.concatenate([k * G, np.zeros(nx - n)]))
-            drows.append(-k * H)
+            drows.append(-k * np.concatenate([H, np.zeros(ni - H.size)]))
             names.append(f"tire_load_{e.suspension or 'tire'}")
             units.append("N")
     states = tuple(model.dofs) + tuple(f"p_{d}" for d in model.dofs)
@@ -156,7 +176,7 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     ct = float(np.ravel(model.coefficients(f, policy, c_t=c_t)[1])[tires[0]]) if tires \
         else float("nan")
     return StateSpaceMatrices(A=A, B=B, C=np.array(rows), D=np.array(drows), states=states,
-                              inputs=tuple(model.inputs), outputs=tuple(names),
+                              inputs=input_names, outputs=tuple(names),
                               output_units=tuple(units), c_t_frequency=f, c_t=ct,
                               inductance=L)
 
@@ -211,7 +231,8 @@ def velocity_form(model: VehicleModel, c_t: float, inductance: float = 0.0):
     return A, B
 
 
-def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "warn"):
+def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "warn",
+                  inputs: str = "road"):
     """The model as a ``control.StateSpace`` with named inputs, outputs and states.
 
     Needs python-control (``pip install regensus[control]``).
@@ -224,6 +245,9 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
         Frequency at which the tire damping law is held [Hz].
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    inputs : {"road", "road+motor"}
+        ``road+motor``: each motor's current ``i_<motor>`` [A] is an input too (the motors as
+        force sources ``k_f i``), the plant to design a controller of the motors on.
 
     Returns
     -------
@@ -241,7 +265,7 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
     from .catalogue import as_model
 
     model = as_model(model)
-    m = statespace_matrices(model, frequency, policy)
+    m = statespace_matrices(model, frequency, policy, inputs=inputs)
     return control.ss(m.A, m.B, m.C, m.D, inputs=list(m.inputs), outputs=list(m.outputs),
                       states=list(m.states), name=f"regensus_{model.name}")
 

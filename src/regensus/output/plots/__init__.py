@@ -9,6 +9,7 @@ to. matplotlib is imported here only.
 """
 
 from ._canvas import save
+from .control import control_front_figure
 from .design import (
                      elasticity_heatmap,
                      exploration_pareto_figure,
@@ -34,6 +35,7 @@ from .vehicle import classification_figure, harmonic_figure, profile_figure, tri
 
 __all__ = [
     "save",
+    "control_front_figure",
     "harmonic_figure",
     "profile_figure",
     "classification_figure",

@@ -56,8 +56,9 @@ def _road(road, dt, speed, duration):
 
 def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
              duration=None, dt: float = 1e-3, ct_at="dominant", window: float = 0.5,
-             rtol: float = 1e-7, solver: str = "auto", policy: str = "warn",
-             progress: bool = False) -> Simulation:
+             control=None, control_rate: float = 1000.0, converter=None, controller=None,
+             unstable: str = "refuse", rtol: float = 1e-7, solver: str = "auto",
+             policy: str = "warn", progress: bool = False) -> Simulation:
     """A model's time history on a road, with exact energy books.
 
     Parameters
@@ -88,6 +89,19 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     window : float
         With a supercapacitor, the share of each segment's end its figures are taken over
         [1].
+    control : str or Law, optional
+        A control law of the motors' currents, ``LAW[:GAIN=VALUE,...]`` (e.g.
+        ``skyhook:c_sky=2500``; :mod:`regensus.response.control`): the run is then sampled at
+        ``control_rate`` with the currents held between samples, exact between them, and its
+        figures are in ``Simulation.control``.
+    control_rate : float
+        Samples per second of the controller [Hz].
+    converter : Converter, optional
+        The converter's limits under control (default semi-active, lossless, unlimited).
+    controller : (control.StateSpace or TransferFunction, measurement names), optional
+        A controller of your own, added to the law's currents.
+    unstable : {"refuse", "run"}
+        Under control: an unstable linear closed loop is refused unless ``run``.
     rtol : float
         Relative tolerance of the supercapacitor's integration [1].
     solver : {"auto", "general"}
@@ -123,6 +137,17 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     if any(np.ndim(v) for v in m.values.values()):
         raise RegensusInputError("a time-domain simulation takes scalar parameters")
     quarter.check_solver(solver)
+    if control is not None:
+        if load is not None or inductance:
+            raise RegensusInputError("control: the converter sets the motors' currents, so "
+                                     "there is no load or coil inductance to give with it")
+        from ..control import controlled
+
+        return controlled(m, road, control, speed=speed, duration=duration,
+                          control_rate=control_rate, converter=converter, ct_at=ct_at,
+                          controller=controller, unstable=unstable, policy=policy)
+    if converter is not None or controller is not None:
+        raise RegensusInputError("converter and controller go with control=LAW")
     L = check_inductance(inductance)
     check_ct_rule(ct_at)
     check_range(window, "window", "1", (1e-3, 1.0))

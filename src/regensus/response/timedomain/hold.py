@@ -21,7 +21,7 @@ from ...model.motor import electric_share, load_share
 from ...model.statespace import statespace_matrices
 from ...model.vehicles import VehicleModel
 
-__all__ = ["HoldRun", "hold", "linear_recursion", "finish_books"]
+__all__ = ["HoldRun", "hold", "linear_recursion", "finish_books", "block_weight"]
 
 
 def linear_recursion(Phi, x0, w):
@@ -84,15 +84,34 @@ class HoldRun:
     slope: np.ndarray = field(default=None, repr=False)  #: each step's road velocity
 
 
-def _block_integral(Aa, dt, Q, S):
-    """``sum_k int_0^dt y_k^T e^{A^T t} Q e^{A t} y_k dt`` as ``sum(W * S)`` with ``S = sum_k
-    y_k y_k^T``.
+def block_weight(Aa, dt, Q):
+    """``W = int_0^dt e^{A^T t} Q e^{A t} dt``: a quadratic form ``y^T Q y`` of the augmented
+    state integrated over one step from ``y``, as ``y^T W y``.
 
-    ``W = int_0^dt e^{A^T t} Q e^{A t} dt`` comes from Van Loan's block exponential over a
-    step ``h = dt / 2^s`` short enough that every mode has ``|lambda| h <= 1`` (over a whole
-    step a stiff mode, a coil's ``R / L`` say, would make the block's ``e^{-A^T dt}`` grow as
-    ``e^{|lambda| dt}`` and cancel the integral away), then doubled ``s`` times:
-    ``W_2h = W_h + Phi_h^T W_h Phi_h``, ``Phi_2h = Phi_h^2``."""
+    From Van Loan's block exponential over a step ``h = dt / 2^s`` short enough that every mode
+    has ``|lambda| h <= 1`` (over a whole step a stiff mode, a coil's ``R / L`` say, would make
+    the block's ``e^{-A^T dt}`` grow as ``e^{|lambda| dt}`` and cancel the integral away), then
+    doubled ``s`` times: ``W_2h = W_h + Phi_h^T W_h Phi_h``, ``Phi_2h = Phi_h^2``.
+
+    Parameters
+    ----------
+    Aa : numpy.ndarray
+        The augmented system matrix (m, m).
+    dt : float
+        The step [s].
+    Q : numpy.ndarray
+        The form (m, m) (symmetrised here).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``W`` (m, m).
+
+    References
+    ----------
+    .. [1] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
+       Autom. Control 23 (1978) 395-404.
+    """
     m = Aa.shape[0]
     Q = 0.5 * (Q + Q.T)
     fastest = float(np.max(np.abs(np.linalg.eigvals(Aa)))) * dt
@@ -108,7 +127,13 @@ def _block_integral(Aa, dt, Q, S):
     for _ in range(doublings):
         W = W + Phi.T @ W @ Phi
         Phi = Phi @ Phi
-    return float(np.sum(W * S))
+    return W
+
+
+def _block_integral(Aa, dt, Q, S):
+    """``sum_k int_0^dt y_k^T e^{A^T t} Q e^{A t} y_k dt`` as ``sum(W * S)`` with ``S = sum_k
+    y_k y_k^T`` and ``W`` from :func:`block_weight`."""
+    return float(np.sum(block_weight(Aa, dt, Q) * S))
 
 
 def hold(model: VehicleModel, t, u, *, ct_frequency: float = 10.0, c_t=None,

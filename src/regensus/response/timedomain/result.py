@@ -46,6 +46,7 @@ class Simulation(Labelled):
     speed: float | None = None  #: [m/s]
     exact: list = field(default_factory=list)  #: each sine segment's exact solution
     solver: dict = field(default_factory=dict)
+    control: dict | None = None  #: a controlled run's law, converter and exact figures
 
     ROWS = ("time",)
 
@@ -224,6 +225,8 @@ class Simulation(Labelled):
                             for s in self.segments]}
         if self.solver.get("seed") is not None:  # a seeded random road: its seed, recorded
             out["seed"] = self.solver["seed"]
+        if self.control is not None:
+            out["control"] = dict(self.control)
         if self.load is not None:
             out["supercap"] = self.load.to_dict()
             out["harvested_energy"] = float(self.energy.get("stored_cap", np.nan))

@@ -1,0 +1,211 @@
+"""The controlled suspension's commands: ``control compare`` and ``control laws``, and the
+converter's options that ``simulate --control`` shares."""
+
+from __future__ import annotations
+
+import argparse
+
+from ..io.errors import RegensusInputError
+from ..io.limits import DURATION
+from ._common import (
+    JSON_HELP,
+    add_model_options,
+    add_speed,
+    emit,
+    fmt,
+    model_from_args,
+    output_folder,
+    parse_values,
+    real,
+    speed_of,
+    whole,
+)
+
+
+def add_converter_options(sp):
+    """``--control-rate``, ``--mode``, ``--i-max``, ``--r-l-min``, ``--efficiency``,
+    ``--power-max`` and ``--unstable``: the controller's rate and the converter's limits."""
+    sp.add_argument("--control-rate", type=real("Hz", (1.0, 1e6)), default=1000.0,
+                    help="samples per second of the controller; the currents are held between "
+                    "them [Hz]")
+    sp.add_argument("--mode", default="semi-active", choices=("semi-active", "active"),
+                    help="semi-active: the motors only take power (an emulated load R_L >= "
+                    "--r-l-min); active: any current, drawn from the storage too")
+    sp.add_argument("--i-max", type=real("A", (0.0, 1e6), low_open=True),
+                    help="current limit of every motor [A] (default: none)")
+    sp.add_argument("--r-l-min", type=real("Ω", (0.0, 1e6)), default=0.0,
+                    help="smallest load resistance the semi-active converter emulates [Ω]")
+    sp.add_argument("--efficiency", type=real("1", (0.0, 1.0), low_open=True), default=1.0,
+                    help="the converter's efficiency, each way [1]")
+    sp.add_argument("--power-max", type=real("W", (0.0, 1e9), low_open=True),
+                    help="terminal power limit of every motor [W] (default: none)")
+    sp.add_argument("--unstable", default="refuse", choices=("refuse", "run"),
+                    help="an unstable linear closed loop (active mode): refused, or run anyway")
+
+
+def converter_from_args(args):
+    """The :class:`~regensus.response.control.Converter` of the converter's options."""
+    from ..response.control import Converter
+
+    inf = float("inf")
+    return Converter(mode=args.mode, i_max=inf if args.i_max is None else args.i_max,
+                     R_L_min=args.r_l_min, efficiency=args.efficiency,
+                     power_max=inf if args.power_max is None else args.power_max)
+
+
+def control_lines(sim) -> list:
+    """A controlled run's figures as text lines."""
+    c, e = sim.control, sim.energy
+    law = sim.method.split(": ", 1)[1].split(" (")[0]
+    return [
+        f"  control {law} converter, efficiency {c['converter']['efficiency']}",
+        f"  to the storage {c['e_storage']:.4g} J ({c['p_storage']:.4g} W mean); terminal "
+        f"{e['e_electric']:.4g} J, converter loss {e['e_converter']:.4g} J, coils "
+        f"{e['e_coil']:.4g} J, conversion {e['e_conversion']:.4g} J",
+        f"  body_acc_rms {c['body_acc_rms']:.4g} m/s^2, body_acc_wk_rms "
+        f"{c['body_acc_wk_rms']:.4g} m/s^2, worst tire_load_rms {c['tire_load_rms']:.4g} N "
+        f"({100 * c['tire_load_ratio']:.3g} % of its static load), stroke_rms "
+        f"{1000 * c['stroke_rms']:.4g} mm, stroke_peak {1000 * c['stroke_peak']:.4g} mm",
+        f"  peak current {c['peak_current']:.4g} A, peak terminal power "
+        f"{c['peak_electric_power']:.4g} W, lowest terminal power at a sample "
+        f"{c['min_electric_power']:.4g} W"
+        + (f"; a wheel off the road for {c['lift_off_time']:.3g} s" if c["lift_off_time"]
+           else ""),
+        f"  books: road {e['e_in']:.6g} J = dampers + tires + coils + conversion + converter + "
+        f"storage + stored, residual {e['books_residual']:.3g} J",
+    ]
+
+
+def _gains(text, laws):
+    """``--gains``: a count (``10``) or per law ``LAW=a,b,c;LAW=start:stop:count``."""
+    if text is None:
+        return 10, None
+    text = text.strip()
+    if "=" not in text:
+        return whole(1, 1000)(text), None
+    out = {}
+    for part in filter(None, (p.strip() for p in text.split(";"))):
+        name, _, values = part.partition("=")
+        name = name.strip()
+        if name not in laws:
+            from ..io.limits import unknown
+
+            raise unknown("law of --gains", name, laws)
+        out[name] = list(parse_values(values, f"--gains {name}", "the law's gain unit",
+                                      (0.0, 1e9), max_values=1000))
+    return 10, out
+
+
+def _cmd_compare(args):
+    from ..io.fileio import staged_directory, write_csv
+    from ..response.control.compare import FIGURES, control
+
+    m = model_from_args(args)
+    laws = [x.strip() for x in args.laws.split(",") if x.strip()]
+    try:
+        count, gains = _gains(args.gains, laws)
+    except argparse.ArgumentTypeError as exc:
+        raise RegensusInputError(f"--gains: {exc}") from None
+    speed = speed_of(args)
+    if speed is None:
+        raise RegensusInputError("control compare needs --speed [m/s] (or --speed-kmh)")
+    seeds = [int(s) for s in parse_values(args.seeds, "--seeds", "1", (0, 2 ** 32 - 1), 1000)] \
+        if "," in args.seeds else whole(1, 1000)(args.seeds)
+    out = output_folder(args.out)
+    cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
+                  seeds=seeds, duration=args.duration, control_rate=args.control_rate,
+                  converter=converter_from_args(args), policy=args.tire_policy)
+    d = cmp.to_dict()
+    if not args.runs:
+        d.pop("runs")
+    lines = [f"control laws on the {m.name} model ({m.describe()}), ISO class "
+             f"{args.road_class} at {speed:g} m/s, {args.duration:g} s x "
+             f"{len(cmp.road['seeds'])} seed(s), {args.control_rate:g} Hz, "
+             f"{cmp.converter.mode}",
+             f"  {'law':<18} {'gain':<22} {'p_storage W':>12} {'wk_rms m/s^2':>13} "
+             f"{'tire_ratio':>10} {'stroke_rms mm':>13} {'peak A':>8}"]
+    for p in cmp.points:
+        gain = "" if p["gain"] is None else f"{p['gain']}={p['value']:.4g}"
+        lines.append(f"  {p['law']:<18} {gain:<22} {p['p_storage']:>12.4g} "
+                     f"{p['body_acc_wk_rms']:>13.4g} {p['tire_load_ratio']:>10.4g} "
+                     f"{1000 * p['stroke_rms']:>13.4g} {p['peak_current']:>8.4g}")
+    lines.append("  at equal comfort (the passive design's, or the nearest both reach):")
+    for row in cmp.table:
+        if row["body_acc_wk_rms"] is None:
+            lines.append(f"    {row['law']:<18} its comfort range does not meet the passive "
+                         "curve's")
+            continue
+        change = None if row["energy_change"] is None else 100 * row["energy_change"]
+        lines.append(f"    {row['law']:<18} at {row['body_acc_wk_rms']:.4g} m/s^2: "
+                     f"{fmt(row['p_storage'])} W against passive "
+                     f"{fmt(row['p_storage_passive'])} W, {fmt(change, '+.3g')} %")
+    worst = max(p["books_relative"] for p in cmp.points)
+    lines.append(f"  worst relative residual of the books: {worst:.2g}")
+    if out is not None:
+        from ..output import plots
+
+        with staged_directory(out) as stage:
+            cols = {"law": [p["law"] for p in cmp.points],
+                    "gain": [p["gain"] or "" for p in cmp.points],
+                    "value": [p["value"] if p["value"] is not None else "" for p in cmp.points]}
+            from ..io.glossary import OUTPUTS
+
+            for k in FIGURES:
+                unit = OUTPUTS.get(k, ("",))[0]
+                head = f"{k} [{unit}]" if unit else k
+                cols[head] = [p[k] for p in cmp.points]
+                cols[f"{k}_stderr [{unit}]" if unit else f"{k}_stderr"] = \
+                    [p[f"{k}_stderr"] for p in cmp.points]
+            write_csv(stage / "points.csv", cols, meta={"model": m.name,
+                                                        "road_class": args.road_class,
+                                                        "seeds": cmp.road["seeds"]})
+            plots.save(cmp.plot(), stage / "control_front.png")
+        lines.append(f"  wrote points.csv and control_front.png to {out}")
+    emit(args, d, "\n".join(lines))
+
+
+def _cmd_laws(args):
+    from ..response.control.laws import LAWS
+
+    lines = ["control laws (LAW[:GAIN=VALUE,...]):"]
+    for name, gains in LAWS.items():
+        lines.append(f"  {name}")
+        for key, (unit, default, (lo, hi), what) in gains.items():
+            shown = "the model's" if default is None else f"{default:g}"
+            lines.append(f"      {key} [{unit}] {what}; default {shown}, {lo:g} to {hi:g}")
+    emit(args, {name: {k: {"unit": u, "default": d, "range": list(r), "meaning": w}
+                       for k, (u, d, r, w) in g.items()} for name, g in LAWS.items()},
+         "\n".join(lines))
+
+
+def register(sub):
+    """Add ``control`` and its subcommands to the ``regensus`` parser."""
+    sp = sub.add_parser("control", help="controlled motors: compare control laws on one "
+                        "yardstick (compare), list the laws (laws)")
+    ssub = sp.add_subparsers(dest="control_command", required=True)
+    c = ssub.add_parser("compare", help="every law over its gain sweep on the same seeded "
+                        "ISO 8608 roads: energy against comfort, exact books")
+    c.add_argument("--road-class", default="C", choices=tuple("ABCDEFGH"),
+                   help="ISO 8608 class of the road")
+    add_speed(c, "required")
+    c.add_argument("--laws", default="passive,skyhook,groundhook,lqr",
+                   help="comma-separated laws (regensus control laws)")
+    c.add_argument("--gains", help="gains per law: a count (geometric over each law's range, "
+                   "default 10) or LAW=a,b,c;LAW=start:stop:count of its swept gain")
+    c.add_argument("--seeds", default="3", help="road realisations: a count, or seeds a,b,c")
+    c.add_argument("--duration", type=real("s", DURATION), default=60.0,
+                   help="length of each realisation [s]")
+    add_converter_options(c)
+    c.add_argument("--runs", action="store_true", help="--json: every run, not only the "
+                   "seeds' means")
+    c.add_argument("--out", metavar="DIR", help="write points.csv and control_front.png")
+    add_model_options(c)
+    c.add_argument("--json", action="store_true", help=JSON_HELP)
+    c.set_defaults(func=_cmd_compare)
+    c.epilog = ("examples:\n  regensus control compare --model half --road-class C --speed 20 "
+                "--laws passive,skyhook,groundhook,lqr --out ctl/\n  regensus control compare "
+                "--gains 'skyhook=100,500,2000' --laws skyhook --speed 20 --seeds 2 --json")
+    c.formatter_class = argparse.RawDescriptionHelpFormatter
+    laws = ssub.add_parser("laws", help="the control laws and their gains")
+    laws.add_argument("--json", action="store_true", help=JSON_HELP)
+    laws.set_defaults(func=_cmd_laws)

@@ -1,0 +1,258 @@
+"""Controlled regenerative suspensions: the laws, the converter's limits, the exact stepping and
+its books, against independent paths (#20)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import regensus
+from regensus import RegensusInputError
+from regensus.cli import main
+from regensus.response.control import Converter, controlled, law
+from regensus.roads.iso8608 import realise
+
+
+@pytest.fixture(scope="module")
+def road_c():
+    """A short seeded class C road at 20 m/s (lines up to 50 Hz)."""
+    return realise("C", speed=20.0, duration=8.0, sample_rate=1000.0, seed=4)
+
+
+def test_the_plant_with_motor_inputs_pushes_k_f_i_against_the_stroke():
+    """``inputs="road+motor"``: the motor's column of B is ``-M^-1 G_m^T k_f`` (quarter car:
+    -k_f / m_s on the body's rate, +k_f / m_t on the wheel's)."""
+    m = regensus.model("quarter")
+    v = m.values
+    ss = regensus.to_statespace(m, inputs="road+motor")
+    assert list(ss.input_labels) == ["road", "i_motor"]
+    B = np.asarray(ss.B)
+    assert B[2, 1] == pytest.approx(-v["k_f"] / v["m_s"], rel=1e-14)
+    assert B[3, 1] == pytest.approx(v["k_f"] / v["m_t"], rel=1e-14)
+    # the motors left the damping matrix: the body's rate row holds c_s alone
+    assert np.asarray(ss.A)[2, 2] == pytest.approx(-v["c_s"] / v["m_s"], rel=1e-14)
+
+
+def test_the_lqr_gain_equals_python_controls_on_matrices_built_by_hand():
+    """The quarter car's LQR design written out here from the equations of motion (state
+    ``[z_s, z_t, p_s, p_t, u]``, ``p_t = z_t' - c_t u / m_t``), solved by ``control.lqr``: the
+    gain regensus uses equals it to 1e-9 (both solve the same Riccati equation; its condition
+    here is below 1e4, so rounding stays near 1e-12)."""
+    import control
+
+    from regensus.model.statespace import statespace_matrices
+    from regensus.response.control.laws import LQR_ROAD_CORNER, lqr_gain
+
+    m = regensus.model("quarter")
+    v = m.values
+    the_law = law("lqr", comfort=2.0, road=0.5, travel=0.3, power=0.7, current=0.01)
+    ss = statespace_matrices(m, 12.0, inputs="road+motor")
+    ms, mt, ks, kt, cs, kf, ke, Rm = (v[k] for k in ("m_s", "m_t", "k_s", "k_t", "c_s", "k_f",
+                                                     "k_e", "R_m"))
+    ct = ss.c_t
+    r = ct / mt  # z_t' = p_t + r u
+    # rows of p_s' and p_t' over [z_s, z_t, p_s, p_t, u] and the current
+    ps = np.array([-ks, ks, -cs, cs, cs * r]) / ms
+    pt = np.array([ks, -ks - kt, cs, -cs - ct, -cs * r + kt - ct * r]) / mt
+    A = np.zeros((5, 5))
+    A[0, 2] = 1.0
+    A[1, 3], A[1, 4] = 1.0, r
+    A[2], A[3] = ps, pt
+    A[4, 4] = -2 * np.pi * LQR_ROAD_CORNER
+    B = np.array([[0.0], [0.0], [-kf / ms], [kf / mt], [0.0]])
+    g = 9.80665
+    static = (ms + mt) * g
+    rows = [ps, np.array([0, kt, 0, 0, -kt]) / static, np.array([1, -1, 0, 0, 0]) / 0.01]
+    drows = [np.array([-kf / ms]), np.array([0.0]), np.array([0.0])]
+    W = np.diag([2.0, 0.5, 0.3])
+    Cz, Dz = np.array(rows), np.array(drows)
+    vel = np.array([0, 0, 1, -1, -r])  # the stroke velocity z_s' - z_t'
+    Q = Cz.T @ W @ Cz
+    N = Cz.T @ W @ Dz - 0.5 * 0.7 / 100.0 * ke * vel[:, None]
+    R = Dz.T @ W @ Dz + 0.01 + 0.7 / 100.0 * Rm
+    K_ref, _, _ = control.lqr(A, B, Q, R, N)
+    K = lqr_gain(m, ss, the_law)["K"]
+    assert np.allclose(K, K_ref, rtol=1e-9, atol=1e-9 * np.abs(K_ref).max())
+
+
+def test_a_zero_gain_skyhook_is_the_open_coil_damper(road_c):
+    """``skyhook:c_sky=0`` sets no current: the run equals the first-order hold of the model
+    whose motors work into R_L = 1e9 Ω (c_eq 5e-6 N·s/m beside c_s = 1000: a relative change
+    near 5e-9 of the response, so 1e-6 holds with a margin of 200)."""
+    m = regensus.model("quarter")
+    sim = controlled(m, road_c, "skyhook:c_sky=0", speed=20.0, ct_at="frequency:10")
+    assert sim.control["peak_current"] == 0.0
+    ref = regensus.simulate(m.replace(R_L=1e9), _sampled(sim), ct_at="frequency:10",
+                            solver="general")
+    assert np.allclose(sim.q, ref.q, rtol=0, atol=1e-6 * np.abs(ref.q).max())
+    assert sim.energy["e_cs"] == pytest.approx(ref.energy["e_cs"], rel=1e-6)
+
+
+def _sampled(sim):
+    from regensus.roads.signals import SampledRoad
+
+    return SampledRoad(t=sim.t, z_g=sim.u[:, 0])
+
+
+def test_a_fixed_resistor_converges_to_the_passive_run_at_first_order_in_the_rate():
+    """``passive:R_L=R_m`` samples the current and holds it (a delay of half a step on
+    average): its error against the exact passive run is ``a dt + b dt^2 + O(dt^3)``. So each
+    halving of the step halves it (the finest ratio within 0.1 of 2: the dt^2 term is 3 % of
+    it there), and the Richardson combination ``2 e(dt/2) - e(dt)``, of order dt^2, falls by 4
+    per halving (within 0.6: the dt^3 term is a few % of it)."""
+    m = regensus.model("quarter", R_L=10.16)
+    errors = []
+    road = "sine:3:0.01:4"
+    for rate in (2000.0, 4000.0, 8000.0, 16000.0):
+        sim = controlled(m, road, "passive", control_rate=rate, ct_at="frequency:3")
+        ref = regensus.simulate(m, road, dt=1.0 / rate, solver="general")
+        errors.append((sim.energy["e_out"] - ref.energy["e_out"]) / ref.energy["e_out"])
+    e = np.array(errors)
+    assert abs(e[-2] / e[-1] - 2.0) < 0.1, e
+    richardson = 2 * e[1:] - e[:-1]
+    assert np.all(np.abs(richardson[:-1] / richardson[1:] - 4.0) < 0.6), (e, richardson)
+    assert abs(e[-1]) < 1e-4
+
+
+def test_a_sine_road_with_the_passive_resistor_equals_the_harmonic_solution():
+    """The quarter car on a 2 Hz sine with ``passive:R_L=20`` at 20 kHz: the steady RMS body
+    acceleration over the last second equals ``harmonic``'s. The held current lags half a step,
+    a relative error of about w dt / 2 x (the motor's share of the damping) = 1.6e-4 x 0.3;
+    the sampled sine's hold adds (w dt)^2 / 12 < 1e-6; 2e-3 is a margin of 40."""
+    m = regensus.model("quarter", R_L=20.0)
+    sim = controlled(m, "sine:2:0.01:10", "passive", control_rate=20000.0,
+                     ct_at="frequency:2")
+    h = regensus.harmonic(m, 2.0, amplitude=0.01)
+    last = sim.t >= 9.0
+    acc = sim.body_acc[last]
+    assert np.sqrt(np.mean(acc ** 2)) == pytest.approx(float(h.body_acc_rms), rel=2e-3)
+
+
+@pytest.mark.parametrize("model", ["quarter", "half", "full"])
+def test_every_law_balances_its_books_and_a_semi_active_motor_never_supplies_power(road_c,
+                                                                                   model):
+    """Every law, semi-active with a current limit, and the LQR active through a lossy
+    converter with a power limit: the books balance to 1e-9 of the road's energy (they are
+    exact integrals: rounding is near 1e-13); semi-active, the terminal power at every sample
+    is >= 0 (to rounding, 1e-9 of the peak) and every |i| <= i_max."""
+    conv = Converter(i_max=1.5, R_L_min=2.0)
+    for name in ("passive", "load-matching", "skyhook", "skyhook-onoff", "groundhook",
+                 "groundhook-onoff", "hybrid", "lqr"):
+        sim = controlled(model, road_c, name, speed=20.0, converter=conv, duration=4.0)
+        c, e = sim.control, sim.energy
+        assert abs(e["books_residual"]) < 1e-9 * e["e_in"], name
+        assert abs(e["electrical_residual"]) < 1e-9 * e["e_in"], name
+        assert c["min_electric_power"] >= -1e-9 * max(c["peak_electric_power"], 1e-12), name
+        assert c["peak_current"] <= 1.5 * (1 + 1e-12), name
+    active = Converter(mode="active", efficiency=0.9, power_max=200.0)
+    sim = controlled(model, road_c, "lqr:power=2", speed=20.0, converter=active, duration=4.0)
+    e = sim.energy
+    assert abs(e["books_residual"]) < 1e-9 * e["e_in"]
+    assert e["e_converter"] >= 0
+    assert sim.control["peak_electric_power"] <= 200.0 * (1 + 1e-12)
+
+
+def test_a_controller_of_your_own_is_added_to_the_law(road_c):
+    """A static python-control controller from the stroke velocity to the current, with gain
+    ``k_e / (R_m + R_L)``, on the open coils equals the passive law into R_L, to rounding."""
+    import control
+
+    m = regensus.model("quarter")
+    v = m.values
+    RL = 15.0
+    gain = control.ss([], [], [], [[v["k_e"] / (v["R_m"] + RL)]])
+    own = controlled(m, road_c, "open", speed=20.0, controller=(gain, "velocity_suspension"),
+                     duration=3.0)
+    ref = controlled(m, road_c, f"passive:R_L={RL}", speed=20.0, duration=3.0)
+    assert np.allclose(own.current, ref.current, rtol=1e-12, atol=1e-12)
+    assert own.control["measurements"] == ["velocity_suspension"]
+
+
+def test_the_comparison_runs_every_law_on_the_same_roads():
+    """``control``: each law's sweep on the same seeds, the passive sweep added as the
+    reference; the load-matching point lies on the passive sweep's curve at R_L = R_m."""
+    m = regensus.model("quarter", R_L=10.16)
+    Rm = m.values["R_m"]
+    cmp = regensus.control(m, "C", speed=20.0, laws=("load-matching", "skyhook"),
+                           gains={"passive": [Rm], "skyhook": [200.0, 800.0]}, seeds=2,
+                           duration=6.0)
+    assert cmp.laws == ["passive", "load-matching", "skyhook"]
+    assert len(cmp.runs) == (1 + 1 + 2) * 2
+    front = cmp.front("passive")
+    matched = cmp.front("load-matching")
+    assert matched["p_storage"][0] == pytest.approx(front["p_storage"][0], rel=1e-12)
+    assert cmp.road["seeds"] == [0, 1]
+    ds = cmp.to_xarray()
+    assert ds["p_storage"].attrs["units"] == "W"
+    assert list(cmp.to_dataframe()["law"]) == ["passive", "load-matching", "skyhook",
+                                               "skyhook"]
+
+
+def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
+    out = tmp_path / "ctl"
+    assert main(["control", "compare", "--speed", "20", "--laws", "skyhook", "--gains",
+                 "skyhook=100,1000", "--seeds", "1", "--duration", "4", "--out", str(out),
+                 "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert {p["law"] for p in d["points"]} == {"passive", "skyhook"}
+    for p in d["points"]:
+        assert p["books_relative"] < 1e-9
+        assert p["min_electric_power"] >= -1e-9
+    assert d["units"]["p_storage"] == "W"
+    assert (out / "points.csv").is_file() and (out / "control_front.png").is_file()
+    assert main(["simulate", "--model", "half", "--road-class", "C", "--speed", "20",
+                 "--duration", "3", "--control", "groundhook:c_gnd=400", "--i-max", "2",
+                 "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["control"]["law"] == "groundhook"
+    assert s["control"]["peak_current"] <= 2.0 * (1 + 1e-12)
+    assert main(["control", "laws"]) == 0
+    assert "c_sky" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--control", "skyhok"], "unknown control law 'skyhok'; did you mean 'skyhook'?"),
+    (["--control", "skyhook:c_gnd=1"], "unknown gain of the skyhook law 'c_gnd'"),
+    (["--control", "skyhook:c_sky=-5"], "skyhook gain c_sky = -5 N·s/m: allowed 0"),
+    (["--control", "skyhook:c_sky=nan"], "is not a number [N·s/m]"),
+    (["--control", "skyhook", "--control-rate", "15"], "at least twice the highest mode"),
+    (["--control", "skyhook", "--control-rate", "1e6", "--road", "sine:2:0.01:10"],
+     "time samples"),
+    (["--control", "skyhook", "--i-max", "0"], "--i-max = 0 A is outside"),
+    (["--control", "skyhook", "--efficiency", "1.5"], "--efficiency = 1.5 is outside"),
+    (["--control", "skyhook", "--load", "short"], "no --load or --inductance"),
+])
+def test_bad_control_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
+    out = tmp_path / "sim"
+    status = main(["simulate", "--road", "sine:2:0.01:2", "--out", str(out)] + argv)
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists()
+
+
+def test_bad_api_input_raises_one_line():
+    import control
+
+    with pytest.raises(RegensusInputError, match="excludes every current but zero"):
+        Converter(R_L_min=float("inf"))
+    with pytest.raises(RegensusInputError, match="must lie in"):
+        Converter(efficiency=[[0.0, 0.5], [100.0, 1.2]])
+    with pytest.raises(RegensusInputError, match="i_max = -1 A"):
+        Converter(i_max=-1)
+    two = control.ss([], [], [], [[1.0, 2.0]])
+    with pytest.raises(RegensusInputError, match="2 inputs and 1 outputs, but the model has 1"):
+        controlled("quarter", "sine:2:0.01:1", "open",
+                   controller=(two, ["velocity_suspension"]))
+    with pytest.raises(RegensusInputError, match="unknown measurement 'velocity'"):
+        controlled("quarter", "sine:2:0.01:1", "open",
+                   controller=(control.ss([], [], [], [[1.0]]), ["velocity"]))
+    # a negative damper through an active converter: the loop is refused with its eigenvalue
+    push = control.ss([], [], [], [[-200.0]])
+    with pytest.raises(RegensusInputError, match=r"closed loop is unstable: eigenvalue "):
+        controlled("quarter", "sine:2:0.01:1", "open", converter=Converter(mode="active"),
+                   controller=(push, "velocity_suspension"))
+    with pytest.raises(RegensusInputError, match="unknown control law"):
+        regensus.control("quarter", laws=("passive", "sky"))
