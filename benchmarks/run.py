@@ -312,10 +312,32 @@ def bench_explore():
            pts.shape[0] / med, "points/s", 1e5, better="higher")
 
 
+# --- issue 20: controlled suspensions -------------------------------------------------------
+def bench_control():
+    from regensus.response.control import controlled
+    from regensus.response.control.spectral import closed_loop_spectral
+    from regensus.roads.iso8608 import realise
+
+    full = regensus.model("full")
+    road = realise("C", speed=20.0, duration=60.0, sample_rate=1000.0, seed=1)
+    med, best = timeit(lambda: controlled(full, road, "skyhook", speed=20.0), repeat=3)
+    record("control: 60 s full car, skyhook at 1 kHz (median)", med, "s", 0.5, best=best)
+    med, best = timeit(lambda: closed_loop_spectral(full, "C", speed=20.0, control="passive",
+                                                    lines=10_000), repeat=7)
+    record("control: spectral closed loop, full car, 10 000 lines", 1000 * med, "ms", 50.0,
+           best=1000 * best)
+    t = time.perf_counter()
+    regensus.control("half", "C", speed=20.0, laws=("passive", "skyhook", "groundhook", "lqr"),
+                     count=10, seeds=3, duration=60.0)
+    record("control compare: 4 laws x 10 gains x 3 seeds, half car, 60 s (1 process)",
+           time.perf_counter() - t, "s", 60.0)
+
+
 BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
            "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model, "explore": bench_explore,
+           "control": bench_control,
            "reproduce": bench_reproduce}
 
 

@@ -256,3 +256,42 @@ def test_bad_api_input_raises_one_line():
                    controller=(push, "velocity_suspension"))
     with pytest.raises(RegensusInputError, match="unknown control law"):
         regensus.control("quarter", laws=("passive", "sky"))
+
+
+@pytest.mark.parametrize("name", ["passive", "lqr"])
+def test_the_spectral_closed_loop_equals_the_monte_carlo_mean_on_the_half_car(name):
+    """An LTI law (the matched resistor; LQR through an active converter) on the half car: the
+    closed loop's spectral figures equal the mean of six seeded realisations with Rayleigh
+    amplitudes, simulated at 4 kHz, within three standard errors of that mean. (Its other
+    errors are far smaller: the held current's half-step delay, about 3e-4 relative; the start
+    from rest and the realisations' line grid, about 1e-3; the standard error is about 3 %.)"""
+    from regensus.response.control.spectral import closed_loop_spectral
+
+    m = regensus.model("half")
+    conv = Converter(mode="active") if name == "lqr" else None
+    sp = closed_loop_spectral(m, "C", speed=20.0, control=name, converter=conv)
+    assert abs(sp["p_in"] - sp["p_cs"] - sp["p_ct"] - sp["p_out"]) < 1e-9 * sp["p_in"]
+    runs = []
+    for seed in range(6):
+        road = realise("C", speed=20.0, duration=30.0, sample_rate=1000.0, seed=seed,
+                       random_amplitudes=True)
+        c = controlled(m, road, name, speed=20.0, converter=conv, control_rate=4000.0).control
+        runs.append([c[k] for k in ("p_electric", "body_acc_rms", "tire_load_rms",
+                                    "stroke_rms")])
+    runs = np.array(runs)
+    mean = runs.mean(axis=0)
+    stderr = runs.std(axis=0, ddof=1) / np.sqrt(len(runs))
+    spectral = np.array([sp[k] for k in ("p_electric", "body_acc_rms", "tire_load_rms",
+                                         "stroke_rms")])
+    assert np.all(np.abs(spectral - mean) < 3 * stderr), (spectral, mean, stderr)
+
+
+def test_the_spectral_solution_refuses_what_would_clip():
+    from regensus.response.control.spectral import closed_loop_spectral
+
+    with pytest.raises(RegensusInputError, match="not linear"):
+        closed_loop_spectral("half", control="skyhook-onoff")
+    with pytest.raises(RegensusInputError, match="semi-active set clips it"):
+        closed_loop_spectral("half", control="lqr")
+    with pytest.raises(RegensusInputError, match="current or power limit"):
+        closed_loop_spectral("half", control="passive", converter=Converter(i_max=2.0))

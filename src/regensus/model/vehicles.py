@@ -245,6 +245,16 @@ class VehicleModel:
         frequency; each mode's tires damp with the law at the mode's own frequency (a fixed
         point, iterated until it holds to ``rtol``). Parameters may be arrays: the results then
         have their broadcast shape plus a last axis of the modes."""
+        cache = self.__dict__.get("_modes")
+        if cache is None:  # the values never change: solved once per model and policy
+            cache = {}
+            object.__setattr__(self, "_modes", cache)
+        if (policy, rtol) not in cache:
+            cache[(policy, rtol)] = self._modes_solve(policy, rtol)
+        f, zeta = cache[(policy, rtol)]
+        return f.copy(), zeta.copy()
+
+    def _modes_solve(self, policy, rtol):
         from ..io.limits import FREQUENCY
         from .tire import tire_damping
 

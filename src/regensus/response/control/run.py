@@ -19,6 +19,8 @@ the converter passes to the storage (:class:`~regensus.response.control.converte
 
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 from scipy.linalg import expm
 
@@ -67,15 +69,32 @@ class ControlPlant:
         Aa[:d, d + 2 * ni:] = ss.B[:, ni:]
         Aa[d:d + ni, d + ni:d + 2 * ni] = np.eye(ni)
         self.Aa = Aa
-        E = expm(Aa * dt)
-        self.Phi = np.ascontiguousarray(E[:d, :d])
-        self.Gu = np.ascontiguousarray(E[:d, d:d + 2 * ni])
-        self.Gi = np.ascontiguousarray(E[:d, d + 2 * ni:])
         mats = m.matrices(frequency, policy, c_t=c_t, without=("motor",))
         self.M = mats["M"]
         self.MCu = np.linalg.solve(mats["M"], mats["C_u"])
         self.controller = _controller(controller, ss, m, dt, nm)
         self._check_loop(unstable)
+
+    @cached_property
+    def _step(self):
+        """The step's transition ``Phi`` and its road and current inputs ``Gamma_u``,
+        ``Gamma_i``: one matrix exponential of the augmented system."""
+        d, ni = self.d, self.ni
+        E = expm(self.Aa * self.dt)
+        return (np.ascontiguousarray(E[:d, :d]), np.ascontiguousarray(E[:d, d:d + 2 * ni]),
+                np.ascontiguousarray(E[:d, d + 2 * ni:]))
+
+    @property
+    def Phi(self):
+        return self._step[0]
+
+    @property
+    def Gu(self):
+        return self._step[1]
+
+    @property
+    def Gi(self):
+        return self._step[2]
 
     # --- the closed loop's stability (the linear laws in active operation) ----------------
     def _check_loop(self, unstable: str) -> None:
@@ -143,9 +162,6 @@ class ControlPlant:
         v[pi.start + j] = 1.0
         return v
 
-    def weight(self, a, b=None) -> np.ndarray:
-        """``W`` of the form ``(a y)(b y)`` over a step (:func:`block_weight`)."""
-        return block_weight(self.Aa, self.dt, np.outer(a, a if b is None else b))
 
 
 def check_rate(model, rate: float) -> None:
@@ -415,10 +431,17 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
     k = np.broadcast_to(k, (len(m.elements),))
     c = np.broadcast_to(c, (len(m.elements),))
     T = float(t[-1] - t[0])
+    # every book is sum_k int y_k^T e^{A^T t} Q e^{A t} y_k dt = a^T P b for Q = a b^T, with
+    # P = int_0^dt e^{A t} S e^{A^T t} dt (S = sum_k y_k y_k^T): one Van Loan integral for all
+    P = block_weight(p.Aa.T, p.dt, S)
+
+    def total(a, b=None):
+        return float(a @ P @ (a if b is None else b))
+
     energy, e_in = {}, 0.0
     pu, ps, pi = p._positions()
     e_coil = e_conversion = 0.0
-    Welec = np.zeros((Y.shape[1], Y.shape[1]))
+    Qelec = np.zeros((Y.shape[1], Y.shape[1]))
     j = 0
     for i, e in enumerate(m.elements):
         if e.kind == "spring":
@@ -426,27 +449,29 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
         r = p.rate_form(i)
         if e.kind == "motor":
             cur = p.current_form(j)
-            energy[e.name] = float(np.sum(p.weight(p.k_f[j] * cur, r) * S))
-            e_coil += float(np.sum(p.weight(np.sqrt(p.R_m[j]) * cur) * S))
-            e_conversion += float(np.sum(p.weight((p.k_f[j] - p.k_e[j]) * cur, r) * S))
-            Welec += p.weight(p.k_e[j] * cur, r) - p.weight(np.sqrt(p.R_m[j]) * cur)
+            energy[e.name] = p.k_f[j] * total(cur, r)
+            e_coil += p.R_m[j] * total(cur)
+            e_conversion += (p.k_f[j] - p.k_e[j]) * total(cur, r)
+            Qelec += p.k_e[j] * np.outer(cur, r) - p.R_m[j] * np.outer(cur, cur)
             j += 1
             continue
-        energy[e.name] = float(np.sum(p.weight(np.sqrt(c[i]) * r) * S))
+        energy[e.name] = c[i] * total(r)
         if e.kind == "tire":
             road_rate = np.zeros(Y.shape[1])
             road_rate[ps.start + int(np.argmax(H[i]))] = 1.0
             force = k[i] * p.coordinate_form(i) + c[i] * r
-            e_in += float(np.sum(p.weight(-force, road_rate) * S))
+            e_in -= total(force, road_rate)
     kinds = {e.name: e.kind for e in m.elements}
     for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
         energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)
     energy["e_in"] = e_in
     n = p.n
-    delta = X[:, :n] @ G.T - u @ H.T
-    q_dot = X[:, n:2 * n] + u @ p.MCu.T
+    ends = [0, -1]  # the stored energy at the run's ends: masses and springs
+    delta = X[ends, :n] @ G.T - u[ends] @ H.T
+    q_dot = X[ends, n:2 * n] + u[ends] @ p.MCu.T
     stored = 0.5 * np.sum((q_dot @ p.M) * q_dot, axis=1) + 0.5 * np.sum(k * delta ** 2, axis=1)
     energy["stored_change"] = float(stored[-1] - stored[0])
+    Welec = block_weight(p.Aa, p.dt, Qelec)
     step_e = np.sum((Y @ Welec) * Y, axis=1)  # each step's terminal energy [J]
     storage, loss = p.converter.storage(step_e, p.dt)
     energy.update(e_coil=e_coil, e_conversion=e_conversion, e_electric=float(step_e.sum()),
@@ -462,14 +487,14 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
     # figures: exact mean squares from the same forms, peaks at the samples
     acc = p.acceleration_forms()
     ci = m.dofs.index(m.comfort_dof)
-    body_rms = float(np.sqrt(np.sum(p.weight(acc[ci]) * S) / T))
+    body_rms = float(np.sqrt(total(acc[ci]) / T))
     acc_samples = Y @ acc[ci]
     wk = weighted_acceleration(acc_samples, p.rate)
     tires = [i for i, e in enumerate(m.elements) if e.kind == "tire"]
     tire_rms, lift, ratio = [], 0.0, []
     for i in tires:
         form = k[i] * p.coordinate_form(i)
-        rms = float(np.sqrt(np.sum(p.weight(form) * S) / T))
+        rms = float(np.sqrt(total(form) / T))
         tire_rms.append(rms)
         static = float(static_wheel_load(m, m.elements[i]))
         ratio.append(rms / static)
@@ -477,9 +502,8 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
         lift = max(lift, float(np.sum(force >= static)) * p.dt)
     strokes = [i for i, e in enumerate(m.elements) if e.kind == "spring"
                and e.suspension != "seat"]
-    stroke_rms = max(float(np.sqrt(np.sum(p.weight(p.coordinate_form(i)) * S) / T))
-                     for i in strokes)
-    stroke_peak = float(np.max(np.abs(delta[:, strokes])))
+    stroke_rms = max(float(np.sqrt(total(p.coordinate_form(i)) / T)) for i in strokes)
+    stroke_peak = float(np.max(np.abs(X[:, :n] @ G[strokes].T - u @ H[strokes].T)))
     v0 = X[:-1] @ p.forms.V[:, :p.d].T + u[:-1] @ p.forms.V[:, p.d:].T
     v1 = X[1:] @ p.forms.V[:, :p.d].T + u[1:] @ p.forms.V[:, p.d:].T
     pe0 = p.k_e * v0 * current - p.R_m * current ** 2
