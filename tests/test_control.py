@@ -23,7 +23,8 @@ def road_c():
 
 def test_the_plant_with_motor_inputs_pushes_k_f_i_against_the_stroke():
     """``inputs="road+motor"``: the motor's column of B is ``-M^-1 G_m^T k_f`` (quarter car:
-    -k_f / m_s on the body's rate, +k_f / m_t on the wheel's)."""
+    -k_f / m_s on the body's rate, +k_f / m_t on the wheel's): one division and a matrix
+    inverse of a diagonal mass matrix, so rounding of a few ulp, 1e-14 relative."""
     m = regensus.model("quarter")
     v = m.values
     ss = regensus.to_statespace(m, inputs="road+motor")
@@ -172,7 +173,8 @@ def test_a_controller_of_your_own_is_added_to_the_law(road_c):
 
 def test_the_comparison_runs_every_law_on_the_same_roads():
     """``control``: each law's sweep on the same seeds, the passive sweep added as the
-    reference; the load-matching point lies on the passive sweep's curve at R_L = R_m."""
+    reference; the load-matching point lies on the passive sweep's curve at R_L = R_m (the
+    same arithmetic on the same road: equal to rounding, 1e-12 relative)."""
     m = regensus.model("quarter", R_L=10.16)
     Rm = m.values["R_m"]
     cmp = regensus.control(m, "C", speed=20.0, laws=("load-matching", "skyhook"),
@@ -191,6 +193,9 @@ def test_the_comparison_runs_every_law_on_the_same_roads():
 
 
 def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
+    """The commands end to end. The books are exact integrals (rounding near 1e-13 of the
+    throughput, so 1e-9 is a wide margin); the clip bounds the current exactly, and its
+    terminal power at a sample is R_L i^2 >= 0 up to rounding (1e-9 W)."""
     out = tmp_path / "ctl"
     assert main(["control", "compare", "--speed", "20", "--laws", "skyhook", "--gains",
                  "skyhook=100,1000", "--seeds", "1", "--duration", "4", "--out", str(out),
@@ -227,6 +232,26 @@ def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
 def test_bad_control_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
     out = tmp_path / "sim"
     status = main(["simulate", "--road", "sine:2:0.01:2", "--out", str(out)] + argv)
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["--seeds", "0"], "--seeds '0': a count of realisations"),
+    (["--seeds", "1.5,2"], "'1.5' is not a whole number"),
+    (["--seeds", "3,3"], "a seed is given twice"),
+    (["--gains", "skyhook=-1"], "--gains skyhook (c_sky) = -1 N·s/m is outside"),
+    (["--gains", "sky=1"], "unknown law of --gains 'sky'"),
+    (["--laws", "sky"], "unknown control law 'sky'"),
+    ([], "needs --speed"),
+])
+def test_bad_compare_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
+    out = tmp_path / "ctl"
+    speed = [] if needle == "needs --speed" else ["--speed", "20"]
+    status = main(["control", "compare", "--duration", "2", "--laws", "skyhook", "--out",
+                   str(out)] + speed + argv)
     err = capsys.readouterr().err.strip()
     assert status == 2
     assert len(err.splitlines()) == 1 and needle in err, err

@@ -111,7 +111,8 @@ def test_the_api_reference_has_every_verb_and_the_model_layer():
     assert modules <= listed, sorted(modules - listed)
     verbs = {"harmonic", "sweep", "random_road", "route", "simulate", "drive", "bench",
              "compare", "optimize", "schedule", "pareto_front", "one_at_a_time",
-             "elasticities", "sobol", "explore", "read_road", "classify", "to_statespace"}
+             "elasticities", "sobol", "explore", "read_road", "classify", "to_statespace",
+             "control"}
     assert verbs <= set(regensus.__all__)
     assert {f"regensus.{v}" for v in verbs} <= listed, sorted({f"regensus.{v}" for v in verbs}
                                                               - listed)

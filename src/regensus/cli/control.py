@@ -17,6 +17,7 @@ from ._common import (
     output_folder,
     parse_values,
     real,
+    seed_type,
     speed_of,
     whole,
 )
@@ -91,8 +92,15 @@ def _gains(text, laws):
             from ..io.limits import unknown
 
             raise unknown("law of --gains", name, laws)
-        out[name] = list(parse_values(values, f"--gains {name}", "the law's gain unit",
-                                      (0.0, 1e9), max_values=1000))
+        from ..response.control.compare import GAIN_RANGES
+        from ..response.control.laws import LAWS
+
+        gain = GAIN_RANGES[name][0]
+        if gain is None:
+            raise RegensusInputError(f"--gains {name}: the {name} law has no gain to sweep")
+        unit, _, bounds, _ = LAWS[name][gain]
+        out[name] = list(parse_values(values, f"--gains {name} ({gain})", unit, bounds,
+                                      max_values=1000))
     return 10, out
 
 
@@ -109,8 +117,14 @@ def _cmd_compare(args):
     speed = speed_of(args)
     if speed is None:
         raise RegensusInputError("control compare needs --speed [m/s] (or --speed-kmh)")
-    seeds = [int(s) for s in parse_values(args.seeds, "--seeds", "1", (0, 2 ** 32 - 1), 1000)] \
-        if "," in args.seeds else whole(1, 1000)(args.seeds)
+    try:
+        items = args.seeds.split(",")
+        if len(items) > 1000:
+            raise argparse.ArgumentTypeError(f"{len(items)} seeds, more than 1000")
+        seeds = [seed_type(x) for x in items] if len(items) > 1 else whole(1, 1000)(items[0])
+    except argparse.ArgumentTypeError as exc:
+        raise RegensusInputError(f"--seeds {args.seeds!r:.40}: a count of realisations "
+                                 f"(1..1000) or seeds a,b,c ({exc})") from None
     out = output_folder(args.out)
     cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
                   seeds=seeds, duration=args.duration, control_rate=args.control_rate,

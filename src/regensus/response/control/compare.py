@@ -223,6 +223,9 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
         if np.ndim(seeds) == 0 else [check_seed(s) for s in seeds]
     if not seed_list:
         raise RegensusInputError("seeds: at least one road realisation")
+    if len(set(seed_list)) != len(seed_list):
+        raise RegensusInputError(f"seeds {seed_list!r:.60}: a seed is given twice (the same "
+                                 "road twice would understate the standard error)")
     sweeps = {name: _sweep(name, gains, count, m) for name in names}
     n_runs = sum(len(v) for _, v in sweeps.values()) * len(seed_list)
     from ...io.limits import MAX_SAMPLES, check_budget
