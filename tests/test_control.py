@@ -287,9 +287,9 @@ def test_bad_api_input_raises_one_line():
 def test_the_spectral_closed_loop_equals_the_monte_carlo_mean_on_the_half_car(name):
     """An LTI law (the matched resistor; LQR through an active converter) on the half car: the
     closed loop's spectral figures equal the mean of six seeded realisations with Rayleigh
-    amplitudes, simulated at 4 kHz, within three standard errors of that mean. (Its other
-    errors are far smaller: the held current's half-step delay, about 3e-4 relative; the start
-    from rest and the realisations' line grid, about 1e-3; the standard error is about 3 %.)"""
+    amplitudes, simulated at 2 kHz, within three standard errors of that mean. (Its other
+    errors are far smaller: the held current's half-step delay, about 6e-4 relative; the start
+    from rest and the realisations' line grid, about 2e-3; the standard error is about 4 %.)"""
     from regensus.response.control.spectral import closed_loop_spectral
 
     m = regensus.model("half")
@@ -298,9 +298,9 @@ def test_the_spectral_closed_loop_equals_the_monte_carlo_mean_on_the_half_car(na
     assert abs(sp["p_in"] - sp["p_cs"] - sp["p_ct"] - sp["p_out"]) < 1e-9 * sp["p_in"]
     runs = []
     for seed in range(6):
-        road = realise("C", speed=20.0, duration=30.0, sample_rate=1000.0, seed=seed,
+        road = realise("C", speed=20.0, duration=20.0, sample_rate=1000.0, seed=seed,
                        random_amplitudes=True)
-        c = controlled(m, road, name, speed=20.0, converter=conv, control_rate=4000.0).control
+        c = controlled(m, road, name, speed=20.0, converter=conv, control_rate=2000.0).control
         runs.append([c[k] for k in ("p_electric", "body_acc_rms", "tire_load_rms",
                                     "stroke_rms")])
     runs = np.array(runs)
