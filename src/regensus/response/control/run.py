@@ -310,8 +310,8 @@ def controlled(model, road, control, *, speed=None, duration=None,
         A spec, segments, a sampled road, a CSV path or an ISO 8608 realisation.
     control : Law or str
         ``LAW[:GAIN=VALUE,...]`` (:data:`~regensus.response.control.laws.LAWS`), e.g.
-        ``skyhook:c_sky=2500``; with ``controller``, the law it adds to (``passive:R_L=1e9``
-        leaves the motors to the controller alone... any law's currents are summed with it).
+        ``skyhook:c_sky=2500``; with ``controller``, the law whose currents the controller's
+        are added to (``open`` for none).
     speed : float, optional
         Vehicle speed [m/s]: each wheel's delay.
     duration : float, optional
