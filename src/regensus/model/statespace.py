@@ -117,11 +117,9 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     B = np.vstack([MCu, Minv @ (Ku - Cm @ MCu)])
     motors = model.motors()
     if L > 0:  # the coil currents as states: k_f i on the strokes, L i' = k_e v - R i
-        v = model.values
         Gm = np.array([model.connection(e)[0] for e in motors])  # (n_motor, n)
-        kf = np.array([v[e.keys["k_f"]] for e in motors], float)
-        ke = np.array([v[e.keys["k_e"]] for e in motors], float)
-        R = np.array([v[e.keys["R_m"]] + v[e.keys["R_L"]] for e in motors], float)
+        kf, ke = model.motor_values("k_f"), model.motor_values("k_e")
+        R = model.motor_values("R_m") + model.motor_values("R_L")
         nm = len(motors)
         A = np.block([[A, np.zeros((2 * n, nm))],
                       [np.zeros((nm, n)), ke[:, None] * Gm / L, -np.diag(R) / L]])
@@ -129,10 +127,9 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
         B = np.vstack([B, ke[:, None] * (Gm @ MCu) / L])
     input_names = tuple(model.inputs)
     if driven:  # each current pushes k_f i against its stroke
-        v = model.values
         Gm = np.array([model.connection(e)[0] for e in motors]).reshape(-1, n)
-        kf = np.array([v[e.keys["k_f"]] for e in motors], float)
-        B = np.hstack([B, np.vstack([np.zeros((n, len(motors))), -Minv @ Gm.T * kf])])
+        B = np.hstack([B, np.vstack([np.zeros((n, len(motors))),
+                                     -Minv @ Gm.T * model.motor_values("k_f")])])
         input_names += tuple(f"i_{e.name}" for e in motors)
         ni = B.shape[1]
         MCu = np.hstack([MCu, np.zeros((n, len(motors)))])

@@ -132,6 +132,12 @@ class VehicleModel:
     def motors(self) -> list:
         return [e for e in self.elements if e.kind == "motor"]
 
+    def motor_values(self, key: str) -> np.ndarray:
+        """One constant of every motor, in the order of :meth:`motors` (``key`` one of
+        ``k_e``, ``k_f``, ``R_m``, ``R_L``), as an array (n_motor,) of a scalar model's values."""
+        v = self.values
+        return np.array([v[e.keys[key]] for e in self.motors()], float)
+
     def load_shares(self) -> dict:
         """Each motor's share of its mechanical power that reaches its load R_L [1]: the
         electric share ``k_e / k_f`` times the load share ``R_L / (R_m + R_L)``

@@ -44,7 +44,7 @@ from ...io.errors import RegensusInputError
 from ...io.limits import DAMPING, parse_number, unknown
 
 __all__ = ["LAWS", "Law", "law", "parse_law", "LawForms", "law_forms", "lqr_gain",
-           "LQR_ROAD_CORNER"]
+           "LQR_ROAD_CORNER", "output_form", "road_damping_share"]
 
 #: each law's gains: name -> (unit, default, allowed range, what it is); ``None`` as a default
 #: means "the model's own value"
@@ -191,7 +191,19 @@ def _velocities(model, MCu):
     return forms
 
 
-def law_forms(model, the_law: Law, ss, policy: str = "warn") -> LawForms:
+def road_damping_share(model, ss, policy: str = "warn") -> np.ndarray:
+    """``M^-1 C_u`` (n_dof, n_in) of the plant ``ss``'s tire damping: ``q' = p + M^-1 C_u u``."""
+    mats = model.matrices(ss.c_t_frequency, policy, c_t=ss.c_t, without=("motor",))
+    return np.linalg.solve(mats["M"], mats["C_u"])
+
+
+def output_form(ss, name: str, n_in: int):
+    """The plant's output ``name`` as a form on ``z = [x, u]`` and one on the currents."""
+    k = list(ss.outputs).index(name)
+    return np.concatenate([ss.C[k], ss.D[k, :n_in]]), ss.D[k, n_in:]
+
+
+def law_forms(model, the_law: Law, ss, MCu=None, policy: str = "warn") -> LawForms:
     """The law's arrays on the model (see :class:`LawForms`).
 
     Parameters
@@ -201,17 +213,16 @@ def law_forms(model, the_law: Law, ss, policy: str = "warn") -> LawForms:
     the_law : Law
     ss : StateSpaceMatrices
         The plant with the motors' currents as inputs (``inputs="road+motor"``).
+    MCu : numpy.ndarray, optional
+        Its :func:`road_damping_share`, when the caller has it.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
     """
-    mats = model.matrices(ss.c_t_frequency, policy, c_t=ss.c_t, without=("motor",))
-    MCu = np.linalg.solve(mats["M"], mats["C_u"])
+    if MCu is None:
+        MCu = road_damping_share(model, ss, policy)
     f = _velocities(model, MCu)
     motors = model.motors()
-    vals = model.values
-    ke = np.array([vals[e.keys["k_e"]] for e in motors], float)
-    kf = np.array([vals[e.keys["k_f"]] for e in motors], float)
-    Rm = np.array([vals[e.keys["R_m"]] for e in motors], float)
+    ke, kf, Rm = (model.motor_values(k) for k in ("k_e", "k_f", "R_m"))
     g = the_law.gains
     V, body, wheel = f["V"], f["body"], f["wheel"]
     zero = np.zeros_like(V)
@@ -227,7 +238,7 @@ def law_forms(model, the_law: Law, ss, policy: str = "warn") -> LawForms:
         elif "R_L" in g:
             RL = np.full(len(motors), g["R_L"])
         else:
-            RL = np.array([vals[e.keys["R_L"]] for e in motors], float)
+            RL = model.motor_values("R_L")
         K1 = (ke / (Rm + RL))[:, None] * V
     elif name == "skyhook":
         K1 = (g["c_sky"] / kf)[:, None] * body
@@ -241,7 +252,7 @@ def law_forms(model, the_law: Law, ss, policy: str = "warn") -> LawForms:
         gated = np.ones(len(motors), bool)
         a, b = (body, V) if name == "skyhook-onoff" else (-wheel, V)
     elif name == "lqr":
-        design = lqr_gain(model, ss, the_law, policy)
+        design = lqr_gain(model, ss, the_law, policy, V=V)
         K1 = -design["K"]
     else:  # pragma: no cover - law() admits only the names above
         raise unknown("control law", name, tuple(LAWS))
@@ -250,7 +261,7 @@ def law_forms(model, the_law: Law, ss, policy: str = "warn") -> LawForms:
                     V=np.ascontiguousarray(V), body=body, wheel=wheel, lqr=design)
 
 
-def lqr_gain(model, ss, the_law: Law, policy: str = "warn") -> dict:
+def lqr_gain(model, ss, the_law: Law, policy: str = "warn", V=None) -> dict:
     """The LQR gain of the motors' currents on ``z = [q, p, u]`` (python-control's ``lqr``,
     with the cross term).
 
@@ -292,36 +303,26 @@ def lqr_gain(model, ss, the_law: Law, policy: str = "warn") -> dict:
     g = the_law.gains
     rows, drows = [], []  # the normalised outputs, z_c = C z + D i, with their weights
     weights = []
-    names = list(ss.outputs)
-    comfort = names.index(f"acc_{model.comfort_dof}")
-    rows.append(np.concatenate([ss.C[comfort], ss.D[comfort, :ni]]) / _SCALES["comfort"])
-    drows.append(ss.D[comfort, ni:] / _SCALES["comfort"])
-    weights.append(g["comfort"])
-    for e in model.tires():
-        k = names.index(f"tire_load_{e.suspension or 'tire'}")
-        scale = float(static_wheel_load(model, e))
-        rows.append(np.concatenate([ss.C[k], ss.D[k, :ni]]) / scale)
-        drows.append(ss.D[k, ni:] / scale)
-        weights.append(g["road"])
-    for k, name in enumerate(names):
-        if name.startswith("stroke_"):
-            rows.append(np.concatenate([ss.C[k], ss.D[k, :ni]]) / _SCALES["travel"])
-            drows.append(ss.D[k, ni:] / _SCALES["travel"])
-            weights.append(g["travel"])
+    terms = [(f"acc_{model.comfort_dof}", _SCALES["comfort"], g["comfort"])]
+    terms += [(f"tire_load_{e.suspension or 'tire'}", float(static_wheel_load(model, e)),
+               g["road"]) for e in model.tires()]
+    terms += [(name, _SCALES["travel"], g["travel"]) for name in ss.outputs
+              if name.startswith("stroke_")]
+    for name, scale, weight in terms:
+        row, drow = output_form(ss, name, ni)
+        rows.append(row / scale)
+        drows.append(drow / scale)
+        weights.append(weight)
     Cz, Dz, W = np.array(rows), np.array(drows), np.diag(weights)
     Q = Cz.T @ W @ Cz
     N = Cz.T @ W @ Dz
     R = Dz.T @ W @ Dz + g["current"] / _SCALES["current"] ** 2 * np.eye(nm)
     if g["power"]:  # -w p_e / P: p_e = sum_j k_e v_j i_j - R_m i_j^2
-        mats = model.matrices(ss.c_t_frequency, policy, c_t=ss.c_t, without=("motor",))
-        V = _velocities(model, np.linalg.solve(mats["M"], mats["C_u"]))["V"]
-        vals = model.values
-        motors = model.motors()
-        ke = np.array([vals[e.keys["k_e"]] for e in motors], float)
-        Rm = np.array([vals[e.keys["R_m"]] for e in motors], float)
+        if V is None:
+            V = _velocities(model, road_damping_share(model, ss, policy))["V"]
         w = g["power"] / _SCALES["power"]
-        N = N - 0.5 * w * (V.T * ke)
-        R = R + w * np.diag(Rm)
+        N = N - 0.5 * w * (V.T * model.motor_values("k_e"))
+        R = R + w * np.diag(model.motor_values("R_m"))
     Q, R = 0.5 * (Q + Q.T), 0.5 * (R + R.T)
     try:
         K, _, poles = control.lqr(Ad, Bd, Q, R, N)

@@ -29,7 +29,7 @@ from ...io.limits import MAX_SAMPLES, check_budget, check_range
 from ...model.statespace import statespace_matrices
 from ..timedomain.hold import block_weight
 from .converter import Converter
-from .laws import Law, law_forms, parse_law
+from .laws import Law, law_forms, output_form, parse_law, road_damping_share
 
 __all__ = ["controlled", "ControlPlant", "CONTROL_RATE"]
 
@@ -51,17 +51,15 @@ class ControlPlant:
         self.converter = converter
         check_rate(m, rate)
         self.ss = ss = statespace_matrices(m, frequency, policy, c_t=c_t, inputs="road+motor")
-        self.forms = law_forms(m, the_law, ss, policy)
+        self.MCu = road_damping_share(m, ss, policy)
+        self.forms = law_forms(m, the_law, ss, self.MCu, policy)
         self.n, self.ni = len(m.dofs), len(m.inputs)
         ni = self.ni
         motors = m.motors()
         self.nm = nm = len(motors)
         d = ss.A.shape[0]
         self.d = d
-        vals = m.values
-        self.k_e = np.array([vals[e.keys["k_e"]] for e in motors], float)
-        self.k_f = np.array([vals[e.keys["k_f"]] for e in motors], float)
-        self.R_m = np.array([vals[e.keys["R_m"]] for e in motors], float)
+        self.k_e, self.k_f, self.R_m = (m.motor_values(k) for k in ("k_e", "k_f", "R_m"))
         mdim = d + 2 * ni + nm
         Aa = np.zeros((mdim, mdim))
         Aa[:d, :d] = ss.A
@@ -69,9 +67,7 @@ class ControlPlant:
         Aa[:d, d + 2 * ni:] = ss.B[:, ni:]
         Aa[d:d + ni, d + ni:d + 2 * ni] = np.eye(ni)
         self.Aa = Aa
-        mats = m.matrices(frequency, policy, c_t=c_t, without=("motor",))
-        self.M = mats["M"]
-        self.MCu = np.linalg.solve(mats["M"], mats["C_u"])
+        self.M = m.matrices(frequency, policy, c_t=c_t, without=("motor",))["M"]
         self.controller = _controller(controller, ss, m, dt, nm)
         self._check_loop(unstable)
 
@@ -191,17 +187,16 @@ def _controller(controller, ss, model, dt, nm) -> dict:
     import control
 
     names = (names,) if isinstance(names, str) else tuple(names)
-    outputs = list(ss.outputs)
     ni = len(model.inputs)
-    rows, drows = [], []
+    if not names:
+        raise RegensusInputError("controller: name at least one measurement (an output of "
+                                 "to_statespace(model, inputs='road+motor'))")
     for name in names:
-        if name not in outputs:
+        if name not in ss.outputs:
             from ...io.limits import unknown
 
-            raise unknown("measurement", name, outputs)
-        k = outputs.index(name)
-        rows.append(np.concatenate([ss.C[k], ss.D[k, :ni]]))
-        drows.append(ss.D[k, ni:])
+            raise unknown("measurement", name, list(ss.outputs))
+    rows, drows = zip(*(output_form(ss, name, ni) for name in names))
     try:
         sys = control.ss(sys)
     except Exception:
