@@ -235,8 +235,9 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     conv = Converter() if converter is None else converter
     if not isinstance(conv, Converter):
         raise RegensusInputError("converter: a regensus.response.control.Converter")
-    fn, _ = m.modes(policy="clamp")
-    f_hold = float(np.max(fn))  # the tires' damping law held at the wheel-hop mode
+    from ..timedomain.roads import ct_rule
+
+    f_hold, _, _ = ct_rule(m, None, "wheel-hop", policy)  # the tires' law at the wheel hop
     sample_rate = max(20.0 * 50.0, rate)
     roads = []
     for s in seed_list:

@@ -364,15 +364,7 @@ def controlled(model, road, control, *, speed=None, duration=None,
 
         check_range(speed, "speed", "m/s", SPEED)
     t, u, roads = road_samples(m, road, rate, speed, duration)
-    if roads is not None:
-        f, c_t, how = ct_rule(m, roads, ct_at, policy)
-    else:
-        rule = "wheel-hop" if ct_at == "dominant" else ct_at
-        fn, _ = m.modes(policy="clamp")
-        kind, _, val = str(check_ct_rule(rule)).partition(":")
-        f = float(val) if kind == "frequency" else float(np.max(fn))
-        c_t = float(val) if kind == "value" else None
-        how = f"law at {f:.4g} Hz" if c_t is None else f"fixed {c_t:g} N·s/m"
+    f, c_t, how = ct_rule(m, roads, ct_at, policy)
     plant = ControlPlant(m, the_law, rate, conv, f, c_t, policy, controller, unstable)
     return run(plant, t, u, speed=speed, ct_how=how)
 

@@ -76,7 +76,7 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
     from ...model.solve import wheel_delays
     from ...roads.iso8608 import DEFAULT_BAND, check_band, class_gd0, road_psd
     from ..iso2631 import wk_response
-    from ..timedomain.roads import check_ct_rule
+    from ..timedomain.roads import ct_rule
 
     m = as_model(model)
     the_law = parse_law(control)
@@ -101,13 +101,12 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
     lines = check_count(lines, "lines", 1, MAX_LINES, "spectral lines")
     check_budget(float(lines) * (2 * len(m.dofs)) ** 2, 2e8, "lines x states^2 of the "
                  "closed-loop solve")
-    rule = check_ct_rule(ct_at)
+    f_hold, c_t, _ = ct_rule(m, None, ct_at, policy)
     fn, _ = m.modes(policy="clamp")
-    kind, _, val = rule.partition(":")
-    f_hold = float(val) if kind == "frequency" else float(np.max(fn))
-    c_t = float(val) if kind == "value" else None
-    plant = ControlPlant(m, the_law, CONTROL_RATE if 2 * np.max(fn) <= CONTROL_RATE
-                         else 4 * float(np.max(fn)), conv, f_hold, c_t, policy)
+    # the plant's discrete step is not used here (its stability is checked below, in continuous
+    # time); any rate the plant admits will do
+    plant = ControlPlant(m, the_law, max(CONTROL_RATE, 2 * float(np.max(fn))), conv, f_hold,
+                         c_t, policy, unstable="run")
     d, ni = plant.d, plant.ni
     K = plant.forms.K1
     Kx, Ku = K[:, :d], K[:, d:]

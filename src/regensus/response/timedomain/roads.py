@@ -202,8 +202,9 @@ def ct_rule(model, roads: WheelRoads, rule, policy: str = "warn"):
     ----------
     model : VehicleModel
         The vehicle (its wheel-hop mode for ``wheel-hop``).
-    roads : WheelRoads
-        The road under each wheel.
+    roads : WheelRoads or None
+        The road under each wheel; None for a road without one dominant line (a road of
+        sines, a spectrum), where ``dominant`` means ``wheel-hop``.
     rule : str or float
         ``dominant``, ``wheel-hop``, ``frequency:F``, ``value:C`` or a frequency [Hz].
     policy : {"warn", "error", "clamp"}
@@ -219,6 +220,8 @@ def ct_rule(model, roads: WheelRoads, rule, policy: str = "warn"):
         The rule in words.
     """
     rule = check_ct_rule(rule)
+    if rule == "dominant" and roads is None:
+        rule = "wheel-hop"
     if rule == "dominant":
         f = roads.dominant_frequency()
         if f <= 0:
