@@ -27,7 +27,7 @@ from scipy.linalg import expm
 from ...io.errors import RegensusInputError
 from ...io.limits import MAX_SAMPLES, check_budget, check_range
 from ...model.statespace import statespace_matrices
-from ..timedomain.hold import block_weight
+from ..timedomain.hold import block_weight, kind_totals
 from .converter import Converter
 from .laws import Law, law_forms, output_form, parse_law, road_damping_share
 
@@ -237,24 +237,24 @@ def road_samples(model, road, rate, speed=None, duration=None):
 
     dt = 1.0 / rate
     road = _road(road, dt, speed, duration)
-    if isinstance(road, Realisation):
+    sines = isinstance(road, Realisation)
+    roads = None if sines else WheelRoads(model, road, speed, dt)
+    if sines:
         T = (float(road.t.size * (road.t[1] - road.t[0])) if duration is None
              else float(duration))
         steps = int(round(T * rate))
-        check_budget(steps + 1, MAX_SAMPLES, "control samples (duration x control rate)",
-                     "shorten the road or lower the control rate")
-        t = dt * np.arange(steps + 1)
-        tau = wheel_delays(model, road.speed if speed is None else speed)
-        return t, _sines(road, t, tau, rate), None
-    roads = WheelRoads(model, road, speed, dt)
-    T = roads.duration
-    steps = int(np.floor(T * rate + 1e-9))
+    else:
+        T = roads.duration
+        steps = int(np.floor(T * rate + 1e-9))
     check_budget(steps + 1, MAX_SAMPLES, "control samples (duration x control rate)",
                  "shorten the road or lower the control rate")
     if steps < 1:
         raise RegensusInputError(f"the road lasts {T:g} s, less than one control step "
                                  f"({dt:g} s)")
     t = dt * np.arange(steps + 1)
+    if sines:
+        tau = wheel_delays(model, road.speed if speed is None else speed)
+        return t, _sines(road, t, tau, rate), None
     return t, roads.at(t)[0], roads
 
 
@@ -448,9 +448,7 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
             road_rate[ps.start + int(np.argmax(H[i]))] = 1.0
             force = k[i] * p.coordinate_form(i) + c[i] * r
             e_in -= total(force, road_rate)
-    kinds = {e.name: e.kind for e in m.elements}
-    for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
-        energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)
+    kind_totals(energy, m)
     energy["e_in"] = e_in
     n = p.n
     ends = [0, -1]  # the stored energy at the run's ends: masses and springs

@@ -39,6 +39,7 @@ def run_steps(Phi, Gi, w, x0, U, K1, K2, a, b, gated, V, ke, Rm, bound, semi, i_
     z = np.empty(nz)
     xi = np.zeros(nc)
     xi_next = np.zeros(nc)
+    x_next = np.empty(d)
     y = np.zeros(ny)
     i_prev = np.zeros(nm)
     x = x0.copy()
@@ -110,7 +111,7 @@ def run_steps(Phi, Gi, w, x0, U, K1, K2, a, b, gated, V, ke, Rm, bound, semi, i_
                 s += Phi[r, c] * x[c]
             for c in range(nm):
                 s += Gi[r, c] * I[k, c]
-            z[r] = s
+            x_next[r] = s
         for r in range(d):
-            x[r] = z[r]
-            X[k + 1, r] = z[r]
+            x[r] = x_next[r]
+            X[k + 1, r] = x_next[r]

@@ -21,7 +21,8 @@ from ...model.motor import electric_share, load_share
 from ...model.statespace import statespace_matrices
 from ...model.vehicles import VehicleModel
 
-__all__ = ["HoldRun", "hold", "linear_recursion", "finish_books", "block_weight"]
+__all__ = ["HoldRun", "hold", "linear_recursion", "finish_books", "block_weight",
+           "kind_totals"]
 
 
 def linear_recursion(Phi, x0, w):
@@ -282,6 +283,14 @@ def _books(model, Aa, dt, x, u, s, G, H, k, c, MCu, nx, n, n_in, nm, motors):
     return energy, coils
 
 
+def kind_totals(energy: dict, model: VehicleModel) -> None:
+    """Add the kinds' totals to a run's books, in place: ``e_cs`` (the hydraulic dampers),
+    ``e_ct`` (the tires) and ``e_out`` (the motors), from every element's energy."""
+    kinds = {e.name: e.kind for e in model.elements}
+    for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
+        energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)
+
+
 def finish_books(energy: dict, model: VehicleModel, coils: dict) -> None:
     """Complete a run's books from every element's energy, ``e_in``, ``stored_change`` and
     ``magnetic_change`` and each motor's ``(electrical, Joule)`` energy (``coils``): the kinds'
@@ -304,9 +313,7 @@ def finish_books(energy: dict, model: VehicleModel, coils: dict) -> None:
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Eq. (3.5)-(3.6) (the motor's books; docs/model.md).
     """
-    kinds = {e.name: e.kind for e in model.elements}
-    for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
-        energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)
+    kind_totals(energy, model)
     v = model.values
     motors = model.motors()
     energy["e_electric"] = sum(coils[e.name][0] for e in motors)
