@@ -198,10 +198,11 @@ def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
     terminal power at a sample is R_L i^2 >= 0 up to rounding (1e-9 W)."""
     out = tmp_path / "ctl"
     assert main(["control", "compare", "--speed", "20", "--laws", "skyhook", "--gains",
-                 "skyhook=100,1000", "--seeds", "1", "--duration", "4", "--out", str(out),
-                 "--json"]) == 0
+                 "passive=5,50;skyhook=100,1000", "--seeds", "1", "--duration", "4", "--out",
+                 str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
-    assert {p["law"] for p in d["points"]} == {"passive", "skyhook"}
+    assert [(p["law"], p["value"]) for p in d["points"]] == [
+        ("passive", 5.0), ("passive", 50.0), ("skyhook", 100.0), ("skyhook", 1000.0)]
     for p in d["points"]:
         assert p["books_relative"] < 1e-9
         assert p["min_electric_power"] >= -1e-9

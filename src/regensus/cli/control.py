@@ -84,17 +84,17 @@ def _gains(text, laws):
     text = text.strip()
     if "=" not in text:
         return whole(1, 1000)(text), None
+    from ..io.limits import unknown
+    from ..response.control.compare import GAIN_RANGES
+    from ..response.control.laws import LAWS
+
+    swept = list(dict.fromkeys(["passive"] + list(laws)))  # the reference sweep is always run
     out = {}
     for part in filter(None, (p.strip() for p in text.split(";"))):
         name, _, values = part.partition("=")
         name = name.strip()
-        if name not in laws:
-            from ..io.limits import unknown
-
-            raise unknown("law of --gains", name, laws)
-        from ..response.control.compare import GAIN_RANGES
-        from ..response.control.laws import LAWS
-
+        if name not in swept:
+            raise unknown("law of --gains", name, swept)
         gain = GAIN_RANGES[name][0]
         if gain is None:
             raise RegensusInputError(f"--gains {name}: the {name} law has no gain to sweep")
