@@ -16,7 +16,17 @@ import numpy as np
 from ...io.errors import RegensusInputError
 from ...io.glossary import OUTPUTS
 from ...io.labelled import Labelled
-from ...io.limits import check_count, check_range, check_seed, unknown
+from ...io.limits import (
+    DURATION,
+    MAX_SAMPLES,
+    SPEED,
+    check_budget,
+    check_count,
+    check_range,
+    check_seed,
+    unknown,
+)
+from ..timedomain.roads import ct_rule
 from .converter import Converter
 from .laws import LAWS, law
 from .run import CONTROL_RATE, ControlPlant, road_samples, run
@@ -196,9 +206,8 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     .. [2] D. Karnopp, M. J. Crosby and R. A. Harwood, "Vibration control using semi-active
        force generators", J. Eng. Ind. 96 (1974) 619-626.
     """
-    from ...io.limits import DURATION, SPEED
     from ...model.catalogue import as_model
-    from ...roads.iso8608 import realise
+    from ...roads.iso8608 import DEFAULT_BAND, realise
 
     m = as_model(model)
     speed = check_range(speed, "speed", "m/s", SPEED)
@@ -228,20 +237,16 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
                                  "road twice would understate the standard error)")
     sweeps = {name: _sweep(name, gains, count, m) for name in names}
     n_runs = sum(len(v) for _, v in sweeps.values()) * len(seed_list)
-    from ...io.limits import MAX_SAMPLES, check_budget
-
     check_budget(n_runs, MAX_RUNS, "runs (laws x gains x seeds)")
     check_budget(duration * rate, MAX_SAMPLES, "control samples (duration x control rate)")
     conv = Converter() if converter is None else converter
     if not isinstance(conv, Converter):
         raise RegensusInputError("converter: a regensus.response.control.Converter")
-    from ..timedomain.roads import ct_rule
-
     f_hold, _, _ = ct_rule(m, None, "wheel-hop", policy)  # the tires' law at the wheel hop
-    sample_rate = max(20.0 * 50.0, rate)
     roads = []
-    for s in seed_list:
-        r = realise(road, speed=speed, duration=duration, sample_rate=sample_rate, seed=s)
+    for s in seed_list:  # each realisation's lines, sampled on the control grid
+        r = realise(road, speed=speed, duration=duration, seed=s,
+                    sample_rate=20 * DEFAULT_BAND[1])
         t, u, _ = road_samples(m, r, rate, speed)
         roads.append((s, t, u))
     runs, points = [], []
