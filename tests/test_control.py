@@ -4,6 +4,7 @@ its books, against independent paths (#20)."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -321,3 +322,77 @@ def test_the_spectral_solution_refuses_what_would_clip():
         closed_loop_spectral("half", control="lqr")
     with pytest.raises(RegensusInputError, match="current or power limit"):
         closed_loop_spectral("half", control="passive", converter=Converter(i_max=2.0))
+
+
+def _case(tmp_path, text):
+    path = tmp_path / "case.toml"
+    path.write_text(text)
+    return path
+
+
+SMALL_CASE = """
+laws = ["skyhook"]
+count = 2
+seeds = 1
+duration = 3.0
+[converter]
+R_L_min = 2.0
+[[vehicle]]
+model = "quarter"
+[roads]
+classes = ["C"]
+speeds = [20.0]
+[bump]
+height = 0.05
+length = 0.5
+at = 5.0
+speed = 8.0
+"""
+
+
+def test_the_benchmark_case_is_the_comparison_row_by_row(tmp_path, capsys):
+    """``control benchmark``: each road row is its comparison's (the same seeds and settings
+    give the same arithmetic: equal to rounding, 1e-12), each bump row a controlled
+    ``simulate`` over the bump with its books balanced (exact integrals: 1e-9 is a wide
+    margin). The shipped case reads."""
+    from regensus.response.control.benchmark import benchmark, load_case
+
+    shipped = load_case(Path(__file__).resolve().parents[1] / "examples"
+                        / "control_benchmark.toml")
+    assert [m.name for m in shipped["vehicles"]] == ["quarter", "full"]
+    assert shipped["classes"] == ["A", "B", "C", "D"] and shipped["bump"] is not None
+    case = load_case(_case(tmp_path, SMALL_CASE))
+    b = benchmark(case)
+    cmp = regensus.control("quarter", "C", speed=20.0, laws=["skyhook"], count=2, seeds=1,
+                           duration=3.0, converter=Converter(R_L_min=2.0))
+    for row in b.rows:
+        front = cmp.front(row["law"])
+        assert row["p_storage_best"] == pytest.approx(float(np.max(front["p_storage"])),
+                                                      rel=1e-12)
+    assert [r["law"] for r in b.bump] == ["passive", "skyhook"]
+    assert all(r["books_relative"] < 1e-9 for r in b.bump)
+    out = tmp_path / "bench"
+    assert main(["control", "benchmark", str(_case(tmp_path, SMALL_CASE)), "--out", str(out),
+                 "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert len(d["roads"]) == 2 and len(d["bump"]) == 2
+    assert {p.name for p in out.iterdir()} >= {"roads.csv", "bump.csv", "benchmark.json"}
+
+
+@pytest.mark.parametrize("text, needle", [
+    (SMALL_CASE + "\nbogus = 1\n", "unknown key 'bogus'"),
+    (SMALL_CASE.replace('classes = ["C"]', 'classes = ["Z"]'), "'Z' is not an ISO 8608 class"),
+    (SMALL_CASE.replace("speeds = [20.0]", "speeds = [500.0]"), "[roads] speed = 500 m/s"),
+    (SMALL_CASE.replace('model = "quarter"', 'model = "quarter"\nparams = "car.toml"'),
+     "params (a vehicle file) or a model"),
+    (SMALL_CASE.replace("count = 2", "count = 2.5"), "count = 2.5 must be a whole number"),
+    (SMALL_CASE.replace('laws = ["skyhook"]', 'laws = ["skyhok"]'), "unknown control law"),
+])
+def test_a_bad_benchmark_case_gets_one_line_and_nothing_written(tmp_path, capsys, text,
+                                                                 needle):
+    out = tmp_path / "bench"
+    status = main(["control", "benchmark", str(_case(tmp_path, text)), "--out", str(out)])
+    err = capsys.readouterr().err.strip()
+    assert status == 2
+    assert len(err.splitlines()) == 1 and needle in err, err
+    assert not out.exists()

@@ -91,6 +91,7 @@ EXAMPLES = {
                 "--laws passive,skyhook,groundhook,lqr --out ctl/",
                 "regensus control compare --laws skyhook --gains 'skyhook=100,500,2000' "
                 "--speed 20 --seeds 2 --json",
+                "regensus control benchmark examples/control_benchmark.toml --out bench/",
                 "regensus control laws"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],

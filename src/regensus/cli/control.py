@@ -16,6 +16,7 @@ from ._common import (
     model_from_args,
     output_folder,
     parse_values,
+    path_type,
     real,
     seed_type,
     speed_of,
@@ -178,6 +179,59 @@ def _cmd_compare(args):
     emit(args, d, "\n".join(lines))
 
 
+def _cmd_benchmark(args):
+    import sys
+
+    from ..io.fileio import staged_directory, write_csv, write_json
+    from ..response.control.benchmark import benchmark, load_case
+
+    case = load_case(args.case)
+    out = output_folder(args.out)
+    say = None if args.json else (lambda text: print(f"  running {text}", file=sys.stderr,
+                                                     flush=True))
+    b = benchmark(case, progress=say, policy=args.tire_policy)
+    d = b.to_dict()
+    lines = [f"control benchmark {case['name']}: {len(case['vehicles'])} vehicle(s) x "
+             f"{len(case['classes'])} class(es) x {len(case['speeds'])} speed(s), "
+             f"{case['converter'].mode} converter",
+             f"  {'model':<8} {'class':<5} {'speed':>6} {'law':<18} {'best p_storage W':>17} "
+             f"{'vs passive at equal comfort':>28}"]
+    for r in b.rows:
+        change = None if r["energy_change"] is None else 100 * r["energy_change"]
+        lines.append(f"  {r['model']:<8} {r['road_class']:<5} {r['speed']:>6g} {r['law']:<18} "
+                     f"{r['p_storage_best']:>17.4g} {fmt(change, '+.3g'):>26} %")
+    if b.bump:
+        lines.append("  over the bump (each law at its default gains):")
+        for r in b.bump:
+            lines.append(f"  {r['model']:<8} {r['law']:<18} to the storage "
+                         f"{r['e_storage']:.4g} J, peak current {r['peak_current']:.4g} A, "
+                         f"peak power {r['peak_electric_power']:.4g} W, peak body acc "
+                         f"{r['body_acc_peak']:.4g} m/s^2, stroke {1000 * r['stroke_peak']:.4g}"
+                         " mm" + (f", a wheel off the road {r['lift_off_time']:.3g} s"
+                                  if r["lift_off_time"] else ""))
+    if out is not None:
+        with staged_directory(out) as stage:
+            cols = {k: [r[k] if r[k] is not None else "" for r in b.rows]
+                    for k in ("model", "road_class", "speed", "law", "p_storage_best",
+                              "body_acc_wk_rms", "energy_change")}
+            write_csv(stage / "roads.csv", {
+                "model": cols["model"], "road_class": cols["road_class"],
+                "speed [m/s]": cols["speed"], "law": cols["law"],
+                "p_storage_best [W]": cols["p_storage_best"],
+                "body_acc_wk_rms [m/s^2]": cols["body_acc_wk_rms"],
+                "energy_change [1]": cols["energy_change"]})
+            if b.bump:
+                keys = list(b.bump[0])
+                units = d["units"]
+                write_csv(stage / "bump.csv", {
+                    (f"{k} [{units[k]}]" if k in units else k): [r[k] for r in b.bump]
+                    for k in keys})
+            write_json(stage / "benchmark.json", d)
+        lines.append(f"  wrote roads.csv{', bump.csv' if b.bump else ''} and benchmark.json "
+                     f"to {out}")
+    emit(args, d, "\n".join(lines))
+
+
 def _cmd_laws(args):
     from ..response.control.laws import LAWS
 
@@ -220,6 +274,17 @@ def register(sub):
                 "--laws passive,skyhook,groundhook,lqr --out ctl/\n  regensus control compare "
                 "--gains 'skyhook=100,500,2000' --laws skyhook --speed 20 --seeds 2 --json")
     c.formatter_class = argparse.RawDescriptionHelpFormatter
+    bench = ssub.add_parser("benchmark", help="a benchmark case: every law on each vehicle, "
+                            "class and speed of a case file, and over a bump")
+    bench.add_argument("case", metavar="FILE.toml", type=path_type,
+                       help="the case (regensus formats control; examples/"
+                       "control_benchmark.toml)")
+    bench.add_argument("--out", metavar="DIR", help="write roads.csv, bump.csv and "
+                       "benchmark.json")
+    bench.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
+                       help="tire damping law outside its fitted band")
+    bench.add_argument("--json", action="store_true", help=JSON_HELP)
+    bench.set_defaults(func=_cmd_benchmark)
     laws = ssub.add_parser("laws", help="the control laws and their gains")
     laws.add_argument("--json", action="store_true", help=JSON_HELP)
     laws.set_defaults(func=_cmd_laws)

@@ -217,6 +217,37 @@ frequency = [1.0, 10.0]
 keep = ["eta", "body_acc_rms"]
 """, shipped="examples/explore_quarter.toml, examples/explore_supercap.toml"),
     Format(
+        name="control", title="a control benchmark case: laws, converter, vehicles, roads "
+        "and a bump (TOML)", suffix=".toml",
+        used_by="regensus control benchmark FILE.toml",
+        description="""
+laws = a list of control laws (regensus control laws; default passive, skyhook, groundhook,
+lqr); count = gains per law (1-1000, default 6); seeds = road realisations per comparison
+(1-1000, default 2); duration = seconds per realisation (default 30); control_rate [Hz]
+(default 1000); optional name. [converter]: mode ("semi-active" or "active"), i_max [A],
+R_L_min [Ω], efficiency [1, in (0, 1]], power_max [W]. One [[vehicle]] table per vehicle:
+model and preset, or params = a vehicle file (relative to the case file), and an optional
+[vehicle.set] table of parameter = value [SI]. [roads]: classes (ISO 8608, A-H) and speeds
+[m/s]; every vehicle is compared on every class at every speed. An optional [bump]: shape
+(round, default), height [m], length [m], at [m], speed [m/s], each law run over it at its
+default gains. Unknown keys and values outside their ranges are errors naming the key.""",
+        example="""
+laws = ["skyhook"]
+count = 2
+seeds = 1
+duration = 2.0
+
+[converter]
+R_L_min = 2.0
+
+[[vehicle]]
+model = "quarter"
+
+[roads]
+classes = ["C"]
+speeds = [20.0]
+""", shipped="examples/control_benchmark.toml"),
+    Format(
         name="tire", title="measured tire damping against frequency (CSV)", suffix=".csv",
         used_by="regensus tire-fit FILE.csv",
         description="""
@@ -314,4 +345,8 @@ def read(name: str, path: str | os.PathLike):
         from ..design.explore import load_spec
 
         return load_spec(path)
+    if name == "control":
+        from ..response.control.benchmark import load_case
+
+        return load_case(path)
     raise KeyError(name)
