@@ -396,3 +396,46 @@ def test_a_bad_benchmark_case_gets_one_line_and_nothing_written(tmp_path, capsys
     assert status == 2
     assert len(err.splitlines()) == 1 and needle in err, err
     assert not out.exists()
+
+
+def test_a_controlled_trip_is_the_hold_of_its_own_road_to_first_order_in_the_step():
+    """``drive(..., control="passive")`` on the quarter car equals the first-order hold of
+    the same road samples with the motor into R_L: the held current's half-step delay is the
+    only difference, measured about 1e-5 of the motor's energy at 5 kHz on this profile
+    (it falls with the step), so 2e-4 is a margin near 20. Under skyhook the trip's books
+    balance (exact integrals: 1e-9 of the road's energy is a wide margin) and its energy to
+    the storage is its controlled run's."""
+    from regensus.response.timedomain.hold import hold
+
+    road = Path(__file__).resolve().parents[1] / "examples" / "synthetic_class_c.crg"
+    m = regensus.model("quarter", R_L=10.0)
+    trip = regensus.drive(m, road, speed=15.0, control="passive", control_rate=5000.0)
+    ref = hold(m, trip.t, trip.road, ct_frequency=trip.c_t_frequency)
+    assert trip.energy["e_out"] == pytest.approx(ref.energy["e_out"], rel=2e-4)
+    from regensus.roads.events import parse_event
+
+    sky = regensus.drive("half", road, speed=15.0, control="skyhook:c_sky=600",
+                         converter=Converter(R_L_min=2.0),
+                         events=[parse_event("round:0.08:0.5@120")])
+    s = sky.summary()
+    assert abs(sky.energy["books_residual"]) < 1e-9 * sky.energy["e_in"]
+    assert s["energy_load"] == pytest.approx(s["control"]["e_storage"], rel=1e-12)
+    assert s["control"]["min_electric_power"] >= -1e-9
+    # the bump's 3 mm grid is finer than the control grid's 15 mm: the trip says so
+    assert any("sampled at the control rate" in n for n in s["notes"])
+
+
+def test_cli_drive_under_control(tmp_path, capsys):
+    road = str(Path(__file__).resolve().parents[1] / "examples" / "synthetic_class_c.crg")
+    out = tmp_path / "trip"
+    assert main(["drive", "--road", road, "--speed", "15", "--control", "groundhook",
+                 "--i-max", "2", "--out", str(out), "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["control"]["law"] == "groundhook" and d["control"]["peak_current"] <= 2.0
+    assert "storage_power [W]" in (out / "trip.csv").read_text().splitlines()[0].split(",")
+    bad = tmp_path / "bad"
+    assert main(["drive", "--road", road, "--speed", "15", "--control", "skyhook:c_sky=-1",
+                 "--out", str(bad)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "c_sky = -1 N·s/m" in err
+    assert not bad.exists()

@@ -258,14 +258,21 @@ def _cmd_drive(args):
     m = model_from_args(args)
     prof = _load_road(args.road, m, path_v=args.path_v)
     trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
+    control = {}
+    if args.control is not None:
+        from .control import converter_from_args
+
+        control = {"control": args.control, "control_rate": args.control_rate,
+                   "converter": converter_from_args(args), "unstable": args.unstable}
     trip = drive(m, prof, speed=speed, speed_trace=trace, events=events, ct_at=args.ct_at,
-                 policy=args.tire_policy)
+                 **control, policy=args.tire_policy)
     s = trip.summary()
     lines = [f"the {m.name} model on {prof.source}: {s['distance']:.1f} m in "
              f"{s['duration']:.2f} s (mean {s['mean_speed']:.2f} m/s); tires' damping held at "
              f"{s['c_t']:.1f} N·s/m (the law at {s['c_t_frequency']:.3g} Hz)",
              f"  motors: {s['energy_motor']:.4g} J ({s['energy_motor_wh']:.4g} Wh), mean "
-             f"{s['mean_motor_power']:.4g} W, peak {s['peak_motor_power']:.4g} W; to the loads "
+             f"{s['mean_motor_power']:.4g} W, peak {s['peak_motor_power']:.4g} W; to the "
+             f"{'storage' if trip.control is not None else 'loads'} "
              f"{s['energy_load']:.4g} J ({s['energy_load_wh']:.4g} Wh)",
              f"  comfort at {s['comfort_dof']}: RMS {s['body_acc_rms']:.4g} m/s^2, W_k-weighted "
              f"{s['body_acc_wk_rms']:.4g} m/s^2, VDV {s['vdv']:.4g} m/s^1.75, crest factor "
@@ -278,7 +285,14 @@ def _cmd_drive(args):
     for name, st in s["strokes"].items():
         lines.append(f"  stroke {name:8s} {1000 * st['min']:8.2f} to {1000 * st['max']:8.2f} mm")
     lines.append(f"  energy books: residual {s['energy_balance']:.1e} of the road's input")
-    if all(v == 0 for v in s["harvested"].values()):
+    if trip.control is not None:
+        c = trip.control
+        lines.append(f"  control {args.control} at {c['control_rate']:g} Hz, "
+                     f"{c['converter']['mode']}: to the storage {c['e_storage']:.4g} J "
+                     f"({c['p_storage']:.4g} W mean), peak current {c['peak_current']:.4g} A, "
+                     f"lowest terminal power at a sample {c['min_electric_power']:.4g} W; "
+                     f"books residual {c['books_residual']:.3g} J")
+    elif all(v == 0 for v in s["harvested"].values()):
         lines.append("  note: R_L = 0, the coils are closed on themselves: the motors' "
                      "electrical power heats their own coils; set R_L > 0 to harvest")
     lines += [f"  note: {n}" for n in s["notes"]]
@@ -294,7 +308,8 @@ def _cmd_drive(args):
         for j, w in enumerate(m.inputs):
             cols[f"{w} [m]"] = trip.road[pick, j]
         cols["motor_power [W]"] = trip.motor_power()[pick]
-        cols["load_power [W]"] = trip.harvested_power()[pick]
+        stored = "storage_power [W]" if trip.control is not None else "load_power [W]"
+        cols[stored] = trip.harvested_power()[pick]
         cols["body_acc [m/s^2]"] = trip.body_acc[pick]
         cols["body_acc_wk [m/s^2]"] = trip.body_acc_wk[pick]
         for k, v in trip.power.items():
@@ -419,6 +434,12 @@ def register(sub):
                     help="OpenCRG road: the lateral position v of the wheel path a one-track "
                     "model (quarter, half car) follows [m], + left (default 0.75, the left "
                     "wheel path)")
+    sp.add_argument("--control", metavar="LAW[:GAIN=VALUE,...]",
+                    help="control the motors' currents by a law (regensus control laws); the "
+                    "trip is then sampled at --control-rate")
+    from .control import add_converter_options
+
+    add_converter_options(sp)
     sp.add_argument("--out", metavar="DIR", help="write trip.csv, summary.json and figures")
     add_model_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)

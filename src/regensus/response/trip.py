@@ -102,6 +102,9 @@ class Trip(Labelled):
     source: str = ""
     notes: tuple = field(default_factory=tuple)
     profile: object = None  #: the RoadProfile driven, events included
+    control: dict | None = None  #: under control: the law, converter and exact figures
+    #: under control: each motor's power to the storage (n_t, n_motor) [W]
+    storage_power: np.ndarray | None = None
 
     ROWS = ("time",)
 
@@ -116,7 +119,10 @@ class Trip(Labelled):
         return np.sum(parts, axis=0) if parts else np.zeros_like(self.t)
 
     def harvested_power(self) -> np.ndarray:
-        """Instantaneous power to all motors' loads [W]."""
+        """Instantaneous power to all motors' loads [W] (under control: to the storage, each
+        control step's mean)."""
+        if self.storage_power is not None:
+            return self.storage_power.sum(axis=1)
         out = np.zeros_like(self.t)
         for name, share in self.model.load_shares().items():
             out += self.power[name] * float(share)
@@ -147,7 +153,8 @@ class Trip(Labelled):
                            "lift_off_time": float(np.sum(off) * dt),
                            "lift_off": bool(off.any())}
         balance = self.energy["balance_residual"] / max(abs(self.energy["e_in"]), 1e-300)
-        return {
+        extra = {} if self.control is None else {"control": dict(self.control)}
+        return {**extra,
             "model": self.model.name, "source": self.source, "notes": list(self.notes),
             "duration": self.duration, "distance": float(self.position[-1] - self.position[0]),
             "mean_speed": float(np.mean(self.speed)),
@@ -311,7 +318,8 @@ def _ct_frequency(model, rule, t, z_front, policy):
 
 
 def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="wheel-hop",
-          policy: str = "warn") -> Trip:
+          control=None, control_rate: float = 1000.0, converter=None, controller=None,
+          unstable: str = "refuse", policy: str = "warn") -> Trip:
     """Drive a vehicle model along a road profile.
 
     Parameters
@@ -333,6 +341,18 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         frequency (its highest mode, where the tires' relative motion and dissipation
         concentrate on a rough road; the default), at the dominant frequency of the road
         under the front wheels (a sine profile's own frequency), or at a frequency [Hz].
+    control : str or Law, optional
+        A control law of the motors' currents (``LAW[:GAIN=VALUE,...]``,
+        :mod:`regensus.response.control`): the trip is then sampled at ``control_rate``, the
+        currents held between samples and the road linear between them, exact between samples.
+    control_rate : float
+        Samples per second of the controller [Hz].
+    converter : Converter, optional
+        The converter's limits under control (default semi-active, lossless, unlimited).
+    controller : (control.StateSpace or TransferFunction, measurement names), optional
+        A controller of your own, added to the law's currents.
+    unstable : {"refuse", "run"}
+        Under control: an unstable linear closed loop is refused unless ``run``.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -398,6 +418,19 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         trace_t, trace_v = _check_trace(*speed_trace, "speed trace")
     v_max = float(np.max(trace_v))
     dt = min(profile.spacing / (SAMPLES_PER_SPACING * v_max), MAX_STEP)
+    if control is not None:  # the controller's grid: the road sampled at the control rate
+        from .control.laws import parse_law
+        from .control.run import check_rate
+
+        rate = check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
+        the_law = parse_law(control)
+        check_rate(model, rate)
+        if 1.0 / rate > 2 * dt:
+            notes.append(f"the road is sampled at the control rate, every "
+                         f"{v_max / rate:.3g} m at {v_max:g} m/s: waves shorter than "
+                         f"{2 * v_max / rate:.3g} m of the {profile.spacing:g} m profile are "
+                         "not resolved")
+        dt = 1.0 / rate
     # the front wheels' distance along the trace, and when they reach the end of the road
     seg = np.diff(trace_t) * 0.5 * (trace_v[1:] + trace_v[:-1])
     x_trace = np.concatenate([[0.0], np.cumsum(seg)])
@@ -420,6 +453,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     u = np.stack([profile.height(x - b, lat, beyond="flat") for b, lat in zip(behind, lateral)],
                  axis=1)
     c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)
+    if control is not None:
+        return _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter,
+                                controller, unstable, policy, profile, notes)
     sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
     G, H = model.stacked()
     k, c = model.coefficients(c_t_frequency, policy)
@@ -453,3 +489,35 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
                              for tn in model.tires()},
                 c_t=sim.c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
                 notes=tuple(notes), profile=profile)
+
+
+def _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter, controller,
+                     unstable, policy, profile, notes) -> Trip:
+    """A trip under control: the controlled run (:mod:`regensus.response.control.run`) of the
+    road under the wheels on the control grid, as a Trip."""
+    from ..model.solve import static_wheel_load
+    from .control import Converter
+    from .control.run import ControlPlant, run
+    from .iso2631 import weighted_acceleration
+
+    conv = Converter() if converter is None else converter
+    if not isinstance(conv, Converter):
+        raise RegensusInputError("converter: a regensus.response.control.Converter")
+    plant = ControlPlant(model, the_law, rate, conv, c_t_frequency, None, policy, controller,
+                         unstable)
+    sim = run(plant, t, u)
+    tires = sim.tires
+    harvested = {e.name: float(sim.storage_power[:-1, j].sum() / rate)
+                 for j, e in enumerate(model.motors())}
+    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=dict(sim.power),
+                body_acc=sim.body_acc, body_acc_wk=weighted_acceleration(sim.body_acc, rate),
+                tire_load={n: sim.tire_load[:, j] for j, n in enumerate(tires)},
+                tire_force={n: sim.tire_force[:, j] for j, n in enumerate(tires)},
+                stroke={(s or "quarter"): sim.stroke[:, j]
+                        for j, s in enumerate(sim.suspensions)},
+                energy=sim.energy, harvested=harvested,
+                static_load={tn.name: float(static_wheel_load(model, tn))
+                             for tn in model.tires()},
+                c_t=float(plant.ss.c_t), c_t_frequency=float(c_t_frequency),
+                source=profile.source, notes=tuple(notes), profile=profile,
+                control=sim.control, storage_power=sim.storage_power)

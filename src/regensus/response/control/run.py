@@ -393,6 +393,7 @@ def run(plant: ControlPlant, t, u, *, speed=None, ct_how: str = ""):
     Y = np.hstack([X[:-1], u[:-1], s, current])
     S = Y.T @ Y
     energy, figures = _books(p, X, u, s, current, Y, S, t)
+    to_storage = figures.pop("storage_steps") / dt  # each step's mean power [W]
     q = X[:, :n]
     q_dot = X[:, n:2 * n] + u @ p.MCu.T
     held = np.vstack([current, current[-1:]])
@@ -400,7 +401,8 @@ def run(plant: ControlPlant, t, u, *, speed=None, ct_how: str = ""):
                      c_t=np.full(t.size, p.ss.c_t), energy=energy,
                      method=f"controlled: {p.law.label()} at {p.rate:g} Hz, {conv.mode} "
                             f"(exact between samples: currents held, road linear), c_t {ct_how}",
-                     current=held, motor_force=held * p.k_f, speed=speed)
+                     current=held, motor_force=held * p.k_f, speed=speed,
+                     storage_power=np.vstack([to_storage, to_storage[-1:]]))
     sim.control = {"law": p.law.name, "gains": dict(p.law.gains), "control_rate": p.rate,
                    "converter": conv.to_dict(),
                    "measurements": list(c["measurements"]), **figures}
@@ -428,7 +430,7 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
     energy, e_in = {}, 0.0
     pu, ps, pi = p._positions()
     e_coil = e_conversion = 0.0
-    Qelec = np.zeros((Y.shape[1], Y.shape[1]))
+    Qelec = []  # each motor's terminal power as a form
     j = 0
     for i, e in enumerate(m.elements):
         if e.kind == "spring":
@@ -439,7 +441,7 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
             energy[e.name] = p.k_f[j] * total(cur, r)
             e_coil += p.R_m[j] * total(cur)
             e_conversion += (p.k_f[j] - p.k_e[j]) * total(cur, r)
-            Qelec += p.k_e[j] * np.outer(cur, r) - p.R_m[j] * np.outer(cur, cur)
+            Qelec.append(p.k_e[j] * np.outer(cur, r) - p.R_m[j] * np.outer(cur, cur))
             j += 1
             continue
         energy[e.name] = c[i] * total(r)
@@ -456,8 +458,9 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
     q_dot = X[ends, n:2 * n] + u[ends] @ p.MCu.T
     stored = 0.5 * np.sum((q_dot @ p.M) * q_dot, axis=1) + 0.5 * np.sum(k * delta ** 2, axis=1)
     energy["stored_change"] = float(stored[-1] - stored[0])
-    Welec = block_weight(p.Aa, p.dt, Qelec)
-    step_e = np.sum((Y @ Welec) * Y, axis=1)  # each step's terminal energy [J]
+    # each motor's terminal energy in each step [J], through its own converter
+    step_e = np.stack([np.sum((Y @ block_weight(p.Aa, p.dt, Q)) * Y, axis=1) for Q in Qelec],
+                      axis=1)
     storage, loss = p.converter.storage(step_e, p.dt)
     energy.update(e_coil=e_coil, e_conversion=e_conversion, e_electric=float(step_e.sum()),
                   e_converter=float(loss.sum()), e_storage=float(storage.sum()),
@@ -510,4 +513,5 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
             abs(e_in) + abs(energy["e_storage"]), 1e-300),
         "duration": T,
     }
+    figures["storage_steps"] = storage  # each motor's energy to the storage per step [J]
     return energy, figures

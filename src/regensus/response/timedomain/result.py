@@ -47,6 +47,9 @@ class Simulation(Labelled):
     exact: list = field(default_factory=list)  #: each sine segment's exact solution
     solver: dict = field(default_factory=dict)
     control: dict | None = None  #: a controlled run's law, converter and exact figures
+    #: under control, each motor's mean power to the storage over the step from each sample
+    #: (n_t, n_motor) [W]
+    storage_power: np.ndarray | None = None
 
     ROWS = ("time",)
 
