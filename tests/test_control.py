@@ -439,3 +439,22 @@ def test_cli_drive_under_control(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "c_sky = -1 N·s/m" in err
     assert not bad.exists()
+
+
+def test_a_bad_control_exploration_is_refused_in_one_line(tmp_path):
+    from regensus.design.explore import load_spec
+
+    base = (Path(__file__).resolve().parents[1] / "examples" / "explore_control.toml"
+            ).read_text()
+    for old, new, needle in [
+        ("c_sky = [100.0, 3000.0]", "c_sky = [100.0, 3e9]", "c_sky"),
+        ("c_sky = [100.0, 3000.0]", "c_gnd = [100.0, 3000.0]", "unknown parameter 'c_gnd'"),
+        ('law = "skyhook"', 'law = "skyhok"', "unknown control law 'skyhok'"),
+        ("control_rate = 1000.0", "control_rate = 10.0", "at least twice the highest mode"),
+        ("R_L_min = 2.0", "R_L_min = -2.0", "R_L_min = -2"),
+    ]:
+        path = tmp_path / "spec.toml"
+        path.write_text(base.replace(old, new))
+        with pytest.raises(RegensusInputError, match=None) as err:
+            load_spec(path)
+        assert needle in str(err.value) and "\n" not in str(err.value), (new, err.value)

@@ -481,3 +481,32 @@ chunk = 8
     assert 2 <= kept < 12
     r = explore(spec_file, store, client=cluster)
     assert r["skipped"] == kept and r["computed"] == 12 - kept
+
+
+def test_an_exploration_takes_a_control_laws_gain_as_a_design_variable(cluster, tmp_path):
+    """``[analysis] kind = "control"``: the law's gain (``c_sky``) is a design variable beside
+    the model's ``c_s``; each point of the store equals its own controlled run (the same
+    arithmetic: to rounding, 1e-12)."""
+    from regensus.design.explore import load_spec
+    from regensus.response.control import Converter, controlled
+    from regensus.roads.iso8608 import realise
+
+    spec_path = tmp_path / "spec.toml"
+    text = (EXAMPLES / "explore_control.toml"
+            ).read_text().replace("samples = 3", "samples = 2").replace(
+        'name = "half"', 'name = "quarter"').replace("c_s = [1500.0, 4000.0]",
+                                                     "c_s = [600.0, 1200.0]").replace(
+        "duration = 10.0", "duration = 2.0")
+    spec_path.write_text(text)
+    spec = load_spec(spec_path)
+    assert spec.describe("c_sky") == ("N·s/m", "skyhook damping")
+    store = tmp_path / "s.zarr"
+    r = explore(spec, store, client=cluster)
+    assert r["errors"] == 0
+    ds = xr.open_zarr(store)
+    assert ds["c_sky"].attrs["units"] == "N·s/m"
+    road = realise("C", speed=20.0, duration=2.0, seed=0, sample_rate=300.0)
+    sim = controlled(regensus.model("quarter", c_s=1200.0), road, "skyhook:c_sky=3000",
+                     speed=20.0, converter=Converter(R_L_min=2.0))
+    got = float(ds["p_storage"].sel(c_sky=3000.0, c_s=1200.0))
+    assert got == pytest.approx(sim.control["p_storage"], rel=1e-12)

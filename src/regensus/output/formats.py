@@ -192,7 +192,10 @@ z_g_m), supercap table, inductance [H], dt [s]; a vehicle model also takes speed
 ct_frequency [Hz], runs the supercapacitor on a road file only, and gives its figures over the
 whole run), bench (any model's rig: protocol file; speed [m/s] to drive a
 vehicle's wheels as a sine road), trip (profile file, speed
-[m/s]); policy (the tire law's, default clamp) for each; [outputs] keep = [names] (an unknown
+[m/s]), control (law, a [analysis.gains] table of its fixed gains, class, speed [m/s],
+duration [s], seeds list, control_rate [Hz], an [analysis.converter] table; the law's gains,
+e.g. c_sky [N·s/m], may be [space] keys beside the model's parameters); policy (the tire
+law's, default clamp) for each; [outputs] keep = [names] (an unknown
 name is refused with the list); optional [run] chunk (points per task; a grid's chunks are
 whole slabs of its first parameter, so the number is rounded to a multiple of the other
 parameters' points). A grid's store has one dimension per parameter, a sampled design's one
@@ -215,7 +218,8 @@ frequency = [1.0, 10.0]
 
 [outputs]
 keep = ["eta", "body_acc_rms"]
-""", shipped="examples/explore_quarter.toml, examples/explore_supercap.toml"),
+""", shipped="examples/explore_quarter.toml, examples/explore_supercap.toml, "
+                "examples/explore_control.toml"),
     Format(
         name="control", title="a control benchmark case: laws, converter, vehicles, roads "
         "and a bump (TOML)", suffix=".toml",

@@ -270,6 +270,90 @@ def _trip_settings(a, model, folder):
     return {"profile": str(path), "speed": speed, "policy": _policy(a)}
 
 
+# --- control (any model; the law's gains may be design variables) -----------------------------
+def _control(model, values, s):
+    """Each point's model and law gains under control on the seeded realisations: the seeds'
+    means of the controlled run's figures (:func:`regensus.response.control.controlled`)."""
+    from ...response.control import Converter, controlled, law
+    from ...roads.iso8608 import DEFAULT_BAND, realise
+
+    gains = {k: v for k, v in values.items() if k in s["gains"]}
+    params = {k: v for k, v in values.items() if k not in gains}
+    n = _count(values)
+    out = {k: np.full(n, np.nan) for k in CONTROL_OUTPUTS}
+    conv = Converter(**s["converter"])
+    roads = [realise(s["class"], speed=s["speed"], duration=s["duration"], seed=seed,
+                     sample_rate=20 * DEFAULT_BAND[1]) for seed in s["seeds"]]
+    for i in range(n):
+        the_law = law(s["law"], **{**s["fixed"], **{k: float(v[i]) for k, v in gains.items()}})
+        runs = [controlled(_one(model, params, i), r, the_law, speed=s["speed"],
+                           control_rate=s["control_rate"], converter=conv,
+                           policy=s["policy"]).control for r in roads]
+        for k in CONTROL_OUTPUTS:
+            out[k][i] = float(np.mean([c[k] for c in runs]))
+    return out
+
+
+CONTROL_OUTPUTS = ("p_storage", "body_acc_rms", "body_acc_wk_rms", "tire_load_rms",
+                   "tire_load_ratio", "stroke_rms", "peak_current", "min_electric_power",
+                   "lift_off_time")
+
+
+def _control_settings(a, model, folder):
+    from ...io.limits import DURATION, SPEED, check_range, check_seed
+    from ...response.control import LAWS, Converter, law
+    from ...response.control.run import check_rate
+    from ...roads.iso8608 import class_gd0
+
+    check_keys(a, ("law", "gains", "class", "speed", "duration", "seeds", "control_rate",
+                   "converter", "policy"), "spec [analysis] control")
+    name = a.get("law", "skyhook")
+    if not isinstance(name, str) or name not in LAWS:
+        from ...io.limits import unknown
+
+        raise unknown("control law", name, tuple(LAWS), "spec [analysis] control")
+    fixed = a.get("gains", {})
+    if not isinstance(fixed, dict):
+        raise RegensusInputError("spec [analysis] gains: a table of the law's gains")
+    fixed = law(name, **fixed).gains  # checked, with the law's defaults
+    road_class = a.get("class", "C")
+    class_gd0(road_class)
+    seeds = a.get("seeds", [0])
+    if not isinstance(seeds, list) or not seeds or len(set(map(str, seeds))) != len(seeds):
+        raise RegensusInputError("spec [analysis] seeds: a list of different seeds")
+    conv = a.get("converter", {})
+    if not isinstance(conv, dict):
+        raise RegensusInputError("spec [analysis] converter: a table of mode, i_max, R_L_min, "
+                                 "efficiency, power_max")
+    check_keys(conv, ("mode", "i_max", "R_L_min", "efficiency", "power_max"),
+               "spec [analysis] converter")
+    Converter(**conv)
+    rate = float(check_range(_num(a.get("control_rate", 1000.0), "control_rate", "Hz"),
+                             "control rate", "Hz", (1.0, 1e6)))
+    check_rate(model, rate)
+    out = {"law": name, "fixed": fixed, "gains": tuple(LAWS[name]), "class": road_class,
+           "speed": float(check_range(_num(a.get("speed", 20.0), "speed", "m/s"), "speed",
+                                      "m/s", SPEED)),
+           "duration": float(check_range(_num(a.get("duration", 20.0), "duration", "s"),
+                                         "duration", "s", DURATION)),
+           "seeds": [check_seed(x, "spec [analysis] seeds") for x in seeds],
+           "control_rate": rate, "converter": dict(conv), "policy": _policy(a)}
+    from ...io.limits import MAX_SAMPLES, check_budget
+
+    check_budget(out["duration"] * rate, MAX_SAMPLES, "control samples (duration x control "
+                 "rate)")
+    return out
+
+
+def _control_variables(settings) -> dict:
+    """The law's gains, design variables of the control analysis: name -> (unit, meaning,
+    allowed range)."""
+    from ...response.control import LAWS
+
+    return {k: (unit, what, bounds) for k, (unit, _, bounds, what) in
+            LAWS[settings["law"]].items()}
+
+
 # --- the registry ------------------------------------------------------------------------------
 def _num(value, key, unit):
     from ...io.limits import toml_number
@@ -307,6 +391,9 @@ class Analysis:
     evaluate: Callable
     names: tuple  #: its outputs (the glossary's names)
     per_frequency: bool = False  #: outputs on a frequency axis
+    #: settings -> its design variables beside the model's parameters: name -> (unit,
+    #: meaning, allowed range)
+    variables: Callable = lambda settings: {}
 
     @property
     def units(self) -> dict:
@@ -327,6 +414,8 @@ ANALYSES = {
     "timedomain": Analysis(_time_settings, _timedomain, TIME_OUTPUTS["supercap"]),
     "bench": Analysis(_bench_settings, _bench, BENCH_OUTPUTS),
     "trip": Analysis(_trip_settings, _trip, TRIP_OUTPUTS),
+    "control": Analysis(_control_settings, _control, CONTROL_OUTPUTS,
+                        variables=_control_variables),
 }
 
 

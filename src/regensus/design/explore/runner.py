@@ -33,7 +33,8 @@ CONNECT_TIMEOUT = 10.0
 SCHEMES = ("tcp", "tls", "ucx", "ws", "wss", "inproc")
 #: points per task by analysis: about 0.2 s of work or more, so that Dask's per-task cost
 #: (a few ms) stays under 5 % of it
-CHUNK = {"harmonic": 65536, "random_road": 8, "timedomain": 2, "bench": 1, "trip": 1}
+CHUNK = {"harmonic": 65536, "random_road": 8, "timedomain": 2, "bench": 1, "trip": 1,
+         "control": 2}
 
 
 def default_chunk(spec, points: int, workers: int) -> int:

@@ -78,6 +78,18 @@ class Spec:
         return hashlib.sha256(json.dumps(doc, sort_keys=True, default=str).encode()
                               ).hexdigest()[:16]
 
+    def describe(self, name: str) -> tuple:
+        """A design variable's unit and meaning: a model parameter's glossary entry, or the
+        analysis's own variable (a control law's gain)."""
+        from ...model.fields import field_of
+        from .analyses import ANALYSES
+
+        own = ANALYSES[self.analysis].variables(self.settings)
+        if name in own:
+            return own[name][0], own[name][1]
+        f = field_of(name)
+        return f.unit, f.description
+
     def base_model(self):
         """The base vehicle model (``regensus.model.model``) with the spec's changes."""
         from ...model import model
@@ -139,6 +151,30 @@ def _number(value, where, unit):
     return float(toml_number(value, where, unit))
 
 
+def _variable(k, v, unit, what, bounds):
+    """A design variable of the analysis (not of the model): ``[low, high]`` or
+    ``{values = [...]}`` inside its allowed range."""
+    from ...io.limits import check_range
+
+    where = f"spec [space] {k}"
+    if isinstance(v, dict) and set(v) == {"values"} and isinstance(v["values"], list) \
+            and v["values"]:
+        vals = [_number(x, where, unit) for x in v["values"]]
+        if len(set(vals)) != len(vals):
+            raise RegensusInputError(f"{where}: a value is given twice")
+        check_range(np.array(vals), where, unit, bounds)
+        return ("values", vals)
+    if isinstance(v, list) and len(v) == 2:
+        lo, hi = (_number(x, where, unit) for x in v)
+        if not lo < hi:
+            raise RegensusInputError(f"{where}: the range [{lo:g}, {hi:g}] {unit} is empty "
+                                     "(low must be below high)")
+        check_range(np.array([lo, hi]), where, unit, bounds)
+        return ("range", lo, hi)
+    raise RegensusInputError(f"{where}: give [low, high] or {{values = [...]}} [{unit}] "
+                             f"({what})")
+
+
 def _space_keys(base, key: str, name: str) -> list:
     from ...io.limits import unknown
 
@@ -197,12 +233,22 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
         keys = base.keys_of(k)  # a parameter of the model (or a shorthand), or refused
         changes[k] = _number(v, f"spec [model.set] {k}", field_of(keys[0]).unit)
     base = base.replace(**changes)
+    a = dict(doc["analysis"])
+    kind = a.pop("kind", None)
+    if kind not in ANALYSES:
+        raise RegensusInputError(f"spec [analysis] kind = {kind!r}: one of "
+                                 f"{', '.join(ANALYSES)}")
+    settings = check_settings(kind, a, base, folder)
+    variables = ANALYSES[kind].variables(settings)  # the analysis's own design variables
     space = {}
     if not doc["space"]:
         raise RegensusInputError("spec [space]: no design parameter")
     fixed = {p for k in changes for p in base.keys_of(k)}
     explored: dict = {}
     for k, v in doc["space"].items():
+        if k not in base.values and k in variables:  # e.g. a control law's gain
+            space[k] = _variable(k, v, *variables[k])
+            continue
         # a parameter of the model, or a shorthand for several (c_s: every corner's)
         keys = base.keys_of(k) if k in base.values else _space_keys(base, k, name)
         if set(keys) & fixed:
@@ -253,12 +299,6 @@ def spec_from_dict(doc: dict, folder: str = ".") -> Spec:
     if isinstance(seed, bool) or not isinstance(seed, int) or not SEED[0] <= seed <= SEED[1]:
         raise RegensusInputError(f"spec [sampling] seed = {seed!r}: a whole number in "
                                  f"[{SEED[0]}, {SEED[1]}]")
-    a = dict(doc["analysis"])
-    kind = a.pop("kind", None)
-    if kind not in ANALYSES:
-        raise RegensusInputError(f"spec [analysis] kind = {kind!r}: one of "
-                                 f"{', '.join(ANALYSES)}")
-    settings = check_settings(kind, a, base, folder)
     o = doc["outputs"]
     keep = o.get("keep")
     if set(o) != {"keep"} or not isinstance(keep, list) or not keep:

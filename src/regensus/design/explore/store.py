@@ -107,7 +107,6 @@ def _template(spec, points, chunk):
     from ...io.glossary import long_name
     from ...io.labelled import dataset, var
     from ...io.version import __version__
-    from ...model.fields import field_of
     from .analyses import ANALYSES
 
     analysis = ANALYSES[spec.analysis]
@@ -117,9 +116,9 @@ def _template(spec, points, chunk):
     coords = {"point": var(dims, np.arange(n).reshape(shape), "1", "design point")}
     axes = spec.axes()
     for j, name in enumerate(spec.names):
-        f = field_of(name)
-        coords[name] = var((name,), axes[j], f.unit, f.description) if axes is not None else \
-            var(("point",), points[:, j], f.unit, f.description)
+        unit, what = spec.describe(name)
+        coords[name] = var((name,), axes[j], unit, what) if axes is not None else \
+            var(("point",), points[:, j], unit, what)
     variables = {}
     extra_dims, extra = (), ()
     if analysis.per_frequency:
