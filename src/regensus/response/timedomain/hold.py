@@ -285,7 +285,20 @@ def _books(model, Aa, dt, x, u, s, G, H, k, c, MCu, nx, n, n_in, nm, motors):
 
 def kind_totals(energy: dict, model: VehicleModel) -> None:
     """Add the kinds' totals to a run's books, in place: ``e_cs`` (the hydraulic dampers),
-    ``e_ct`` (the tires) and ``e_out`` (the motors), from every element's energy."""
+    ``e_ct`` (the tires) and ``e_out`` (the motors), from every element's energy.
+
+    Parameters
+    ----------
+    energy : dict
+        Element -> energy [J], completed in place.
+    model : VehicleModel
+        The vehicle (its elements' kinds).
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Eq. (3.5)-(3.6) (the books; docs/model.md).
+    """
     kinds = {e.name: e.kind for e in model.elements}
     for key, kind in (("e_cs", "damper"), ("e_ct", "tire"), ("e_out", "motor")):
         energy[key] = sum(v for name, v in energy.items() if kinds.get(name) == kind)
