@@ -263,6 +263,10 @@ def test_bad_compare_input_gets_one_line_and_nothing_written(tmp_path, capsys, a
 def test_bad_api_input_raises_one_line():
     import control
 
+    # an absent limit is written None and read back as none
+    conv = Converter(i_max=3.0, efficiency=0.9)
+    assert conv.to_dict()["power_max"] is None and Converter(**conv.to_dict()) == conv
+
     with pytest.raises(RegensusInputError, match="excludes every current but zero"):
         Converter(R_L_min=float("inf"))
     with pytest.raises(RegensusInputError, match="must lie in"):

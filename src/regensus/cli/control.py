@@ -49,10 +49,8 @@ def converter_from_args(args):
     """The :class:`~regensus.response.control.Converter` of the converter's options."""
     from ..response.control import Converter
 
-    inf = float("inf")
-    return Converter(mode=args.mode, i_max=inf if args.i_max is None else args.i_max,
-                     R_L_min=args.r_l_min, efficiency=args.efficiency,
-                     power_max=inf if args.power_max is None else args.power_max)
+    return Converter(mode=args.mode, i_max=args.i_max, R_L_min=args.r_l_min,
+                     efficiency=args.efficiency, power_max=args.power_max)
 
 
 def control_lines(sim) -> list:

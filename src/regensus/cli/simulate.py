@@ -102,7 +102,7 @@ def _cmd_simulate(args):
                    ct_at=args.ct_at, window=args.window, **control, solver=args.solver,
                    policy=args.tire_policy, progress=not args.json)
     s = sim.summary()
-    s["load"] = args.load or "R_L"
+    s["load"] = "converter" if args.control is not None else (args.load or "R_L")
     if args.road_class is not None:
         s["road"] = {"class": args.road_class, "seed": args.seed, "duration": args.duration,
                      "lines": int(road.frequency.size)}

@@ -34,14 +34,17 @@ class Converter:
     linearly and held at its ends."""
 
     mode: str = "semi-active"
-    i_max: float = float("inf")  #: current limit [A]
+    i_max: float = float("inf")  #: current limit [A] (inf or None: none)
     R_L_min: float = 0.0  #: smallest load resistance of the semi-active set [Ω]
     efficiency: object = 1.0  #: [1], or a curve of [W] -> [1]
-    power_max: float = float("inf")  #: terminal power limit [W]
+    power_max: float = float("inf")  #: terminal power limit [W] (inf or None: none)
 
     def __post_init__(self):
         if self.mode not in MODES:
             raise unknown("converter mode", self.mode, MODES)
+        for key in ("i_max", "power_max"):  # None: no limit (as to_dict writes it)
+            if getattr(self, key) is None:
+                object.__setattr__(self, key, float("inf"))
         i_max = _number(self.i_max, "i_max", "A")
         if not i_max > 0:
             raise RegensusInputError(f"i_max = {i_max:g} A: must be > 0")
@@ -87,9 +90,12 @@ class Converter:
 
     def to_dict(self) -> dict:
         e = self.efficiency
-        return {"mode": self.mode, "i_max": self.i_max, "R_L_min": self.R_L_min,
+        def limit(x):  # an absent limit is None ("none"), not an infinity
+            return None if np.isinf(x) else x
+
+        return {"mode": self.mode, "i_max": limit(self.i_max), "R_L_min": self.R_L_min,
                 "efficiency": float(e) if np.ndim(e) == 0 else np.asarray(e).tolist(),
-                "power_max": self.power_max}
+                "power_max": limit(self.power_max)}
 
     def storage(self, step_energy, dt: float):
         """The storage's share of each step's terminal energy ``E_k`` [J], and the loss."""

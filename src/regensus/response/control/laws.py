@@ -191,6 +191,16 @@ def _velocities(model, MCu):
     return forms
 
 
+def python_control(what: str):
+    """python-control, or one line saying how to install it (it is the ``control`` extra)."""
+    try:
+        import control
+    except ImportError:  # pragma: no cover - the extra is installed with the dev tools
+        raise RegensusInputError(f"{what} needs python-control: pip install "
+                                 "'regensus[control]'") from None
+    return control
+
+
 def road_damping_share(model, ss, policy: str = "warn") -> np.ndarray:
     """``M^-1 C_u`` (n_dof, n_in) of the plant ``ss``'s tire damping: ``q' = p + M^-1 C_u u``."""
     mats = model.matrices(ss.c_t_frequency, policy, c_t=ss.c_t, without=("motor",))
@@ -285,9 +295,9 @@ def lqr_gain(model, ss, the_law: Law, policy: str = "warn", V=None) -> dict:
     .. [2] L. Tesso Woafo et al., an LQR whose cost maximises the harvested electrical power
        under a ride bound, ISA Transactions (2025).
     """
-    import control
-
     from ...model.solve import static_wheel_load
+
+    control = python_control("the lqr law")
 
     ni = len(model.inputs)
     nm = len(model.motors())

@@ -184,8 +184,9 @@ def _controller(controller, ss, model, dt, nm) -> dict:
     except (TypeError, ValueError):
         raise RegensusInputError("controller: a pair (control.StateSpace or TransferFunction, "
                                  "measurement names)") from None
-    import control
+    from .laws import python_control
 
+    control = python_control("a controller of your own")
     names = (names,) if isinstance(names, str) else tuple(names)
     ni = len(model.inputs)
     if not names:

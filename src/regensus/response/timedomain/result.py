@@ -221,9 +221,11 @@ class Simulation(Labelled):
                "duration": float(self.t[-1] - self.t[0]), "samples": int(self.t.size),
                "inductance": self.inductance, "speed": self.speed,
                "energy": {k: float(v) for k, v in self.energy.items()},
-               "body_acc_rms": rms(self.body_acc),
+               "body_acc_rms": rms(self.body_acc) if self.control is None
+               else self.control["body_acc_rms"],  # under control: the run's exact integral
                "tire_load_rms": max(rms(self.tire_load[:, j]) for j in
-                                    range(self.tire_load.shape[1])),
+                                    range(self.tire_load.shape[1])) if self.control is None
+               else self.control["tire_load_rms"],
                "segments": [{k: v for k, v in s.items() if not isinstance(v, dict)}
                             for s in self.segments]}
         if self.solver.get("seed") is not None:  # a seeded random road: its seed, recorded
