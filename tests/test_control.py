@@ -224,6 +224,8 @@ def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
     (["--control", "skyhook:c_gnd=1"], "unknown gain of the skyhook law 'c_gnd'"),
     (["--control", "skyhook:c_sky=-5"], "skyhook gain c_sky = -5 N·s/m: allowed 0"),
     (["--control", "skyhook:c_sky=nan"], "is not a number [N·s/m]"),
+    (["--control", "skyhook:c_sky=1,c_sky=2"], "the gain c_sky is given twice"),
+    (["--control", "lqr:comfort=-1"], "lqr gain comfort = -1: allowed 0 to 1e+09"),
     (["--control", "skyhook", "--control-rate", "15"], "at least twice the highest mode"),
     (["--control", "skyhook", "--control-rate", "1e6", "--road", "sine:2:0.01:10"],
      "time samples"),

@@ -126,8 +126,9 @@ def law(name: str, **gains) -> Law:
             raise RegensusInputError(f"{name} gain {key} = {value!r:.40}: a number [{unit}]") \
                 from None
         if not (np.isfinite(v) and lo <= v <= hi):
-            raise RegensusInputError(f"{name} gain {key} = {v:g} {unit}: allowed {lo:g} to "
-                                     f"{hi:g} {unit}")
+            shown = "" if unit == "1" else f" {unit}"  # a weight needs no unit after it
+            raise RegensusInputError(f"{name} gain {key} = {v:g}{shown}: allowed {lo:g} to "
+                                     f"{hi:g}{shown}")
         out[key] = v
     for key, (_, default, _, _) in spec.items():
         if key not in out and default is not None:
@@ -146,6 +147,9 @@ def parse_law(text) -> Law:
         if not eq:
             raise RegensusInputError(f"control {text!r:.60}: write gains as GAIN=VALUE, e.g. "
                                      "skyhook:c_sky=2500")
+        if key.strip() in gains:
+            raise RegensusInputError(f"control {text!r:.60}: the gain {key.strip()} is given "
+                                     "twice; give it once")
         if name in LAWS and key.strip() in LAWS[name]:
             unit = LAWS[name][key.strip()][0]
             gains[key.strip()] = parse_number(value, f"{name} gain {key.strip()}", unit)
