@@ -438,10 +438,12 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     if x_trace[-1] > profile.length:
         t_end = float(np.interp(profile.length, x_trace, trace_t))
     n = int(np.floor(t_end / dt + 1e-9)) + 1
+    why = (f"the control rate {1.0 / dt:g} Hz); lower the rate or drive a shorter part"
+           if control is not None else
+           f"the road's {profile.spacing:g} m spacing at {v_max:g} m/s); resample the road "
+           "coarser or drive a shorter part")
     check_budget(n, MAX_SAMPLES, "time samples of the trip",
-                 f"at most {MAX_SAMPLES} (time step {dt:.3g} s from the road's "
-                 f"{profile.spacing:g} m spacing at {v_max:g} m/s); resample the road "
-                 "coarser or drive a shorter part")
+                 f"at most {MAX_SAMPLES} (time step {dt:.3g} s from {why}")
     t = dt * np.arange(n)
     v_t = np.interp(t, trace_t, trace_v)
     x = np.interp(t, trace_t, x_trace)
