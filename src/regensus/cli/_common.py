@@ -277,3 +277,38 @@ def fmt(value, spec: str = ".4g") -> str:
     """A number for a text table; ``undefined`` where it has no value."""
     v = number(value)
     return format(v, spec) if math.isfinite(v) else "undefined"
+
+
+def add_tire_contact(sp) -> None:
+    """``--tire-contact linear|unilateral``: the tires' contact law of a time-domain command."""
+    sp.add_argument("--tire-contact", default="linear", choices=("linear", "unilateral"),
+                    help="linear: the tire may pull the road (the paper's model); unilateral: "
+                    "the road only pushes and a wheel may leave it (with the model's stops "
+                    "and dampers' curves, the run is one of switched exact regimes)")
+
+
+def nonlinear_lines(nl: dict, e: dict) -> list:
+    """The report of a run with a unilateral tire or nonlinear elements: the events, each
+    tire's time in the air, the stops, the books and the difference from the linear model."""
+    lines = [f"  switched run: {nl['events']} events in {nl['regimes']} regimes (bracketed to "
+             f"{nl['event_resolution']:.2g} s); outside the linear regime "
+             f"{100 * nl['nonlinear_time_share']:.3g} % of the time"]
+    for name, t in nl["tires"].items():
+        lines.append(f"  {name:10s} in the air {t['time_in_air']:.4g} s in {t['lift_offs']} "
+                     f"lift-offs; contact energy {t['contact_energy']:.4g} J")
+    for name, t in nl["stops"].items():
+        lines.append(f"  {name:10s} engaged {t['time_engaged']:.4g} s ({t['engagements']} "
+                     f"times), dissipated {t['energy']:.4g} J")
+    lines.append(f"  energy: from the road {e['e_in']:.4g} J, dampers {e['e_cs']:.4g} J, tires "
+                 f"{e['e_ct']:.4g} J, contact {e['e_contact']:.4g} J, stops {e['e_stop']:.4g} "
+                 f"J, motors {e['e_out']:.4g} J (to the loads {e['e_load']:.4g} J), stored "
+                 f"{e['stored_change']:.3g} J (the weight's {e['gravity_change']:.3g} J); "
+                 f"residual {e['balance_residual']:.3g} J ({nl['books_relative']:.1e})")
+    lin = nl.get("linear")
+    if lin:
+        lines.append(f"  against the linear model: motors {lin['difference_e_out']:+.4g} J, "
+                     f"body_acc_rms {lin['difference_body_acc_rms']:+.4g} m/s^2, peak tire "
+                     f"force {lin['difference_tire_force_peak']:+.4g} N"
+                     + (f"; the linear tire would have pulled the road with "
+                        f"{-lin['tire_force_min']:.4g} N" if lin["pulls_the_road"] else ""))
+    return lines

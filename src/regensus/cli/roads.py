@@ -265,7 +265,7 @@ def _cmd_drive(args):
         control = {"control": args.control, "control_rate": args.control_rate,
                    "converter": converter_from_args(args), "unstable": args.unstable}
     trip = drive(m, prof, speed=speed, speed_trace=trace, events=events, ct_at=args.ct_at,
-                 **control, policy=args.tire_policy)
+                 tire_contact=args.tire_contact, **control, policy=args.tire_policy)
     s = trip.summary()
     lines = [f"the {m.name} model on {prof.source}: {s['distance']:.1f} m in "
              f"{s['duration']:.2f} s (mean {s['mean_speed']:.2f} m/s); tires' damping held at "
@@ -284,7 +284,12 @@ def _cmd_drive(args):
                      + (f"  LIFT-OFF for {tt['lift_off_time']:.3g} s" if tt["lift_off"] else ""))
     for name, st in s["strokes"].items():
         lines.append(f"  stroke {name:8s} {1000 * st['min']:8.2f} to {1000 * st['max']:8.2f} mm")
-    lines.append(f"  energy books: residual {s['energy_balance']:.1e} of the road's input")
+    if trip.nonlinear is not None:
+        from ._common import nonlinear_lines
+
+        lines += nonlinear_lines(trip.nonlinear, trip.energy)
+    else:
+        lines.append(f"  energy books: residual {s['energy_balance']:.1e} of the road's input")
     if trip.control is not None:
         c = trip.control
         lines.append(f"  control {args.control} at {c['control_rate']:g} Hz, "
@@ -430,6 +435,9 @@ def register(sub):
                     help="hold the tires' damping law c_t = alpha f^beta at: wheel-hop (the "
                     "model's highest mode), dominant (the road's dominant frequency) or a "
                     "frequency F [Hz]")
+    from ._common import add_tire_contact
+
+    add_tire_contact(sp)
     sp.add_argument("--path-v", type=real("m", (-20.0, 20.0)),
                     help="OpenCRG road: the lateral position v of the wheel path a one-track "
                     "model (quarter, half car) follows [m], + left (default 0.75, the left "

@@ -20,9 +20,11 @@ from ._common import (
     JSON_HELP,
     add_model_options,
     add_speed,
+    add_tire_contact,
     emit,
     fmt,
     model_from_args,
+    nonlinear_lines,
     output_folder,
     output_path,
     parse_values,
@@ -99,8 +101,9 @@ def _cmd_simulate(args):
         control = {"control": args.control, "control_rate": args.control_rate,
                    "converter": converter_from_args(args), "unstable": args.unstable}
     sim = simulate(m, road, load=cap, inductance=args.inductance, speed=speed, dt=args.dt,
-                   ct_at=args.ct_at, window=args.window, **control, solver=args.solver,
-                   policy=args.tire_policy, progress=not args.json)
+                   ct_at=args.ct_at, tire_contact=args.tire_contact, window=args.window,
+                   **control, solver=args.solver, policy=args.tire_policy,
+                   progress=not args.json)
     s = sim.summary()
     s["load"] = "converter" if args.control is not None else (args.load or "R_L")
     if args.road_class is not None:
@@ -126,7 +129,9 @@ def _cmd_simulate(args):
     else:
         lines.append(f"  over the run: body_acc_rms {s['body_acc_rms']:.4g} m/s^2, worst "
                      f"tire's tire_load_rms {s['tire_load_rms']:.4g} N")
-    if sim.control is not None:
+    if sim.nonlinear is not None:
+        lines += nonlinear_lines(sim.nonlinear, e)
+    elif sim.control is not None:
         pass
     elif cap is None:
         lines.append(f"  energy: from the road {e['e_in']:.4g} J, dampers {e['e_cs']:.4g} J, "
@@ -344,6 +349,7 @@ def register(sub):
     sp.add_argument("--ct-at", default="dominant",
                     help="the tires' damping on a sampled road: dominant | wheel-hop | "
                     "frequency:F | value:C (sine segments hold the law at each one's own)")
+    add_tire_contact(sp)
     sp.add_argument("--window", type=real("1", (1e-3, 1.0)), default=0.5,
                     help="with a supercapacitor: the share of each segment's end its figures "
                     "are taken over [1]")

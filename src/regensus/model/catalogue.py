@@ -269,16 +269,26 @@ def load_model(path) -> VehicleModel:
     if start["model"] != name:
         raise RegensusInputError(f"{path}: preset {base!r} is for the {start['model']} model, "
                                  f"not {name}")
+    from .nonlinear import nonlinear_keys
+
     keys = MODELS[name][1]
-    given = _expand(name, keys, doc["values"], str(path))
+    optional = nonlinear_keys(MODELS[name][0]({}))  # the stops' and dampers' curves'
+    given = _expand(name, keys + optional, doc["values"], str(path))
+    elements = {k: given.pop(k) for k in list(given) if k in optional}
     # a preset's source describes the preset's value: a value the file changes has its own
     # source, or none
     sources = {k: v for k, v in start.get("sources", {}).items() if k not in given}
     for key, text in doc["sources"].items():
-        sources.update({k: text for k in _expand(name, keys, {key: None}, str(path))})
+        sources.update({k: text for k in _expand(name, keys + optional, {key: None},
+                                                 str(path))})
     merged = {"values": {**start["values"], **given}, "sources": sources,
               "source": doc["source"] or start.get("source", "")}
     m = _build(name, merged, base, keys, where=str(path))
+    if elements:
+        try:
+            m = dataclasses.replace(m.replace(**elements), sources=m.sources)
+        except RegensusInputError as exc:
+            raise RegensusInputError(f"{path}: {exc}") from None
     return dataclasses.replace(m, vehicle=doc.get("name") or "")
 
 

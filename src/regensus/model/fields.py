@@ -13,8 +13,8 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.limits import FREQUENCY, as_float_array
 
-__all__ = ["Field", "FIELDS", "FIELD_BY_NAME", "NAMES", "EXTRA_FIELDS", "G", "check_field",
-           "field_of", "unit_of"]
+__all__ = ["Field", "FIELDS", "FIELD_BY_NAME", "NAMES", "EXTRA_FIELDS", "NONLINEAR_FIELDS", "G",
+           "check_field", "field_of", "unit_of"]
 
 
 @dataclass(frozen=True)
@@ -111,6 +111,24 @@ EXTRA_FIELDS = {f.name: f for f in (
           "finite", (-10.0, 10.0)),
 )}
 
+#: the parameters of the nonlinear elements (per suspension; a corner's is ``NAME_fl`` ...)
+NONLINEAR_FIELDS = {f.name: f for f in (
+    Field("c_s_rebound", "N·s/m", "Damper rebound (extension) coefficient; with it c_s is the "
+          "jounce (compression) coefficient", "nonnegative", (0.0, 1e7)),
+    Field("v_knee", "m/s", "Damper knee velocity, above which its slope is knee_slope times "
+          "the slope below", "positive", (1e-4, 50.0)),
+    Field("knee_slope", "1", "Damper slope above the knee velocity as a share of the slope "
+          "below it (< 1: digressive)", "nonnegative", (0.0, 100.0)),
+    Field("stop_gap", "m", "Free play from the static ride height to the bump stop (jounce)",
+          "positive", (1e-4, 1.0)),
+    Field("stop_gap_rebound", "m", "Free play from the static ride height to the rebound stop",
+          "positive", (1e-4, 1.0)),
+    Field("k_stop", "N/m", "Stiffness of the bump and rebound stops once engaged", "positive",
+          (1.0, 1e10)),
+    Field("c_stop", "N·s/m", "Damping of the bump and rebound stops while engaged",
+          "nonnegative", (0.0, 1e7)),
+)}
+
 
 def field_of(name: str) -> Field:
     """The glossary entry of a model parameter: its own, or that of its base name (``c_s`` for
@@ -128,12 +146,14 @@ def field_of(name: str) -> Field:
     """
     if name in EXTRA_FIELDS:
         return EXTRA_FIELDS[name]
+    if name in NONLINEAR_FIELDS:
+        return NONLINEAR_FIELDS[name]
     base = name
     for suffix in ("_front", "_rear", "_fl", "_fr", "_rl", "_rr"):
         if name.endswith(suffix):
             base = name[: -len(suffix)]
             break
-    f = FIELD_BY_NAME.get(base)
+    f = FIELD_BY_NAME.get(base) or NONLINEAR_FIELDS.get(base)
     if f is None:
         raise KeyError(name)
     where = name[len(base) + 1:] if base != name else ""

@@ -72,6 +72,9 @@ class VehicleModel:
     source: str = ""
     sources: dict = field(default_factory=dict)
     vehicle: str = ""  #: the user's name for the vehicle (a vehicle file's ``name``)
+    #: the nonlinear elements' parameters [SI] (:mod:`regensus.model.nonlinear`): stops and
+    #: dampers' curves; empty for the linear model
+    nonlinear: dict = field(default_factory=dict)
 
     # --- parameters ------------------------------------------------------------------------
     @property
@@ -79,8 +82,9 @@ class VehicleModel:
         return tuple(self.values)
 
     def fields(self) -> dict:
-        """Each parameter's glossary entry (unit, description, allowed range)."""
-        return {k: field_of(k) for k in self.values}
+        """Each parameter's glossary entry (unit, description, allowed range), the nonlinear
+        elements' given ones included."""
+        return {k: field_of(k) for k in (*self.values, *self.nonlinear)}
 
     def replace(self, **changes) -> VehicleModel:
         """A copy with parameters changed, each validated against its documented range (any
@@ -92,19 +96,30 @@ class VehicleModel:
         """
         if not changes:
             return self
-        new = dict(self.values)
-        expanded = _expand(self.name, tuple(self.values), changes, f"model {self.name!r}")
+        from .nonlinear import check_nonlinear, nonlinear_keys
+
+        new, extra = dict(self.values), dict(self.nonlinear)
+        optional = nonlinear_keys(self)
+        expanded = _expand(self.name, tuple(self.values) + optional, changes,
+                           f"model {self.name!r}")
         for k, v in expanded.items():
-            new[k] = check_field(field_of(k), v)
+            (extra if k in optional else new)[k] = check_field(field_of(k), v)
         _check_geometry(self.name, new)
+        check_nonlinear(self, extra)
         sources = {k: v for k, v in self.sources.items() if k not in expanded}
-        return dataclasses.replace(self, values=new, sources=sources)
+        return dataclasses.replace(self, values=new, sources=sources, nonlinear=extra)
+
+    def linearised(self) -> VehicleModel:
+        """The model without its nonlinear elements (the linear model)."""
+        return dataclasses.replace(self, nonlinear={}) if self.nonlinear else self
 
     def keys_of(self, name: str) -> list:
         """The parameters a name sets: itself, or those of a shorthand (``c_s`` on the full
         car: ``c_s_fl``, ``c_s_fr``, ``c_s_rl``, ``c_s_rr``; see :meth:`replace`)."""
-        return list(_expand(self.name, tuple(self.values), {name: None},
-                            f"model {self.name!r}"))
+        from .nonlinear import nonlinear_keys
+
+        return list(_expand(self.name, tuple(self.values) + nonlinear_keys(self),
+                            {name: None}, f"model {self.name!r}"))
 
     def changes(self) -> dict:
         """The parameters whose values differ from the preset the model starts from (an array
@@ -114,8 +129,8 @@ class VehicleModel:
 
         base = self.preset if self.preset in preset_names(self.name) else MODELS[self.name][2]
         ref = _build(self.name, load_preset(base), base, MODELS[self.name][1]).values
-        return {k: v for k, v in self.values.items()
-                if np.ndim(v) or not np.array_equal(v, ref[k])}
+        return {**{k: v for k, v in self.values.items()
+                   if np.ndim(v) or not np.array_equal(v, ref[k])}, **self.nonlinear}
 
     def describe(self, most: int = 4) -> str:
         """``"paper"``, or ``"paper, R_L=5, c_s=400"``: the preset and what differs from it
@@ -323,7 +338,7 @@ class VehicleModel:
                     f"{', '.join(self.inputs)}; comfort at {self.comfort_dof}")
         changed = self.changes()
         for k, fld in self.fields().items():
-            v = self.values[k]
+            v = self.values[k] if k in self.values else self.nonlinear[k]
             shown = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
             src = self.sources.get(k, "")
             rows.append(f"{'*' if k in changed else ' '} {k:14s} = {shown:>12s}  [{fld.unit}]  "

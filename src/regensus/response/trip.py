@@ -105,6 +105,9 @@ class Trip(Labelled):
     control: dict | None = None  #: under control: the law, converter and exact figures
     #: under control: each motor's power to the storage (n_t, n_motor) [W]
     storage_power: np.ndarray | None = None
+    #: with a unilateral tire or nonlinear elements: the events, each tire's time in the air,
+    #: the stops and the linear model's figures (:mod:`regensus.response.nonlinear`)
+    nonlinear: dict | None = None
 
     ROWS = ("time",)
 
@@ -154,6 +157,8 @@ class Trip(Labelled):
                            "lift_off": bool(off.any())}
         balance = self.energy["balance_residual"] / max(abs(self.energy["e_in"]), 1e-300)
         extra = {} if self.control is None else {"control": dict(self.control)}
+        if self.nonlinear is not None:  # the switches' log is in the Trip, not the summary
+            extra["nonlinear"] = {k: v for k, v in self.nonlinear.items() if k != "switches"}
         return {**extra,
             "model": self.model.name, "source": self.source, "notes": list(self.notes),
             "duration": self.duration, "distance": float(self.position[-1] - self.position[0]),
@@ -216,7 +221,8 @@ class Trip(Labelled):
         ld = [x * float(load_share(v[m.keys["R_m"]], v[m.keys["R_L"]]))
               for x, m in zip(el, motors)]
         s = self.summary()
-        total = e["e_cs"] + e["e_ct"] + e["e_out"]
+        total = (e["e_cs"] + e["e_ct"] + e["e_out"] + e.get("e_stop", 0.0)
+                 + e.get("e_contact", 0.0))
         return {"p_cs": e["e_cs"] / T, "p_ct": e["e_ct"] / T, "p_out": e["e_out"] / T,
                 "p_electric": sum(el) / T, "p_load": sum(ld) / T,
                 "p_coil": (sum(el) - sum(ld)) / T, "p_in": e["e_in"] / T,
@@ -318,8 +324,9 @@ def _ct_frequency(model, rule, t, z_front, policy):
 
 
 def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="wheel-hop",
-          control=None, control_rate: float = 1000.0, converter=None, controller=None,
-          unstable: str = "refuse", policy: str = "warn") -> Trip:
+          tire_contact: str = "linear", control=None, control_rate: float = 1000.0,
+          converter=None, controller=None, unstable: str = "refuse",
+          policy: str = "warn") -> Trip:
     """Drive a vehicle model along a road profile.
 
     Parameters
@@ -341,6 +348,12 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         frequency (its highest mode, where the tires' relative motion and dissipation
         concentrate on a rough road; the default), at the dominant frequency of the road
         under the front wheels (a sine profile's own frequency), or at a frequency [Hz].
+    tire_contact : {"linear", "unilateral"}
+        ``unilateral``: the road only pushes and a wheel may leave it. With it, or with the
+        model's nonlinear elements (stops, a damper's curve), the trip is run as switched
+        exact regimes with located events (:mod:`regensus.response.nonlinear`); its figures
+        (each tire's time in the air and lift-offs, the stops, the books, the difference from
+        the linear model) are in ``Trip.nonlinear``.
     control : str or Law, optional
         A control law of the motors' currents (``LAW[:GAIN=VALUE,...]``,
         :mod:`regensus.response.control`): the trip is then sampled at ``control_rate``, the
@@ -382,9 +395,14 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     from ..roads.events import place_events
     from ..roads.profiles import as_profile
     from .iso2631 import weighted_acceleration
+    from .nonlinear import is_nonlinear
     from .timedomain.hold import hold
 
     model = as_model(model)
+    nonlinear = is_nonlinear(model, tire_contact)
+    if nonlinear and control is not None:
+        raise RegensusInputError("control with a unilateral tire or nonlinear elements: not yet "
+                                 "(the switched run takes the motors into their R_L)")
     profile = as_profile(profile)
     if (speed is None) == (speed_trace is None):
         raise RegensusInputError("drive: give a constant speed or a speed trace, one of them")
@@ -458,6 +476,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     if control is not None:
         return _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter,
                                 controller, unstable, policy, profile, notes)
+    if nonlinear:
+        return _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy,
+                              profile, notes)
     sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
     G, H = model.stacked()
     k, c = model.coefficients(c_t_frequency, policy)
@@ -523,3 +544,31 @@ def _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converte
                 c_t=float(plant.ss.c_t), c_t_frequency=float(c_t_frequency),
                 source=profile.source, notes=tuple(notes), profile=profile,
                 control=sim.control, storage_power=sim.storage_power)
+
+
+def _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy, profile,
+                   notes) -> Trip:
+    """A trip with a unilateral tire or nonlinear elements: the switched run
+    (:mod:`regensus.response.nonlinear.run`) of the road under the wheels, as a Trip."""
+    from ..model.solve import static_wheel_load
+    from .iso2631 import weighted_acceleration
+    from .nonlinear import run_switched
+
+    c_t = float(model.coefficient(model.tires()[0], c_t_frequency, policy)[1])
+    sim = run_switched(model, t, u, tire_contact=tire_contact, c_t=c_t,
+                       ct_how=f"law at {c_t_frequency:.4g} Hz")
+    shares = model.load_shares()
+    tires = sim.tires
+    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=dict(sim.power),
+                body_acc=sim.body_acc, body_acc_wk=weighted_acceleration(sim.body_acc,
+                                                                         1.0 / (t[1] - t[0])),
+                tire_load={n: sim.tire_load[:, j] for j, n in enumerate(tires)},
+                tire_force={n: sim.tire_force[:, j] for j, n in enumerate(tires)},
+                stroke={(s or "quarter"): sim.stroke[:, j]
+                        for j, s in enumerate(sim.suspensions)},
+                energy=sim.energy,
+                harvested={k: sim.energy[k] * float(sh) for k, sh in shares.items()},
+                static_load={tn.name: float(static_wheel_load(model, tn))
+                             for tn in model.tires()},
+                c_t=c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
+                notes=tuple(notes) + (sim.method,), profile=profile, nonlinear=sim.nonlinear)

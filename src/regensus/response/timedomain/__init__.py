@@ -55,7 +55,8 @@ def _road(road, dt, speed, duration):
 
 
 def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
-             duration=None, dt: float = 1e-3, ct_at="dominant", window: float = 0.5,
+             duration=None, dt: float = 1e-3, ct_at="dominant", tire_contact: str = "linear",
+             window: float = 0.5,
              control=None, control_rate: float = 1000.0, converter=None, controller=None,
              unstable: str = "refuse", rtol: float = 1e-7, solver: str = "auto",
              policy: str = "warn", progress: bool = False) -> Simulation:
@@ -86,6 +87,13 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
         The tires' damping held on a sampled road: ``dominant`` (the law at the road's
         dominant frequency), ``wheel-hop``, a frequency [Hz] (``frequency:F``) or
         ``value:C`` [N·s/m]. Sine segments hold the law at each one's frequency.
+    tire_contact : {"linear", "unilateral"}
+        ``unilateral``: the road only pushes, ``max(0, F0 + k_t (z_g - z_t) + c_t (z_g' -
+        z_t'))`` with ``F0`` the static load, and a wheel may leave the road. With it, or
+        with the model's nonlinear elements (stops, a damper's curve:
+        :mod:`regensus.model.nonlinear`), the run is one of switched exact regimes with
+        located events (:mod:`regensus.response.nonlinear`), its figures in
+        ``Simulation.nonlinear``.
     window : float
         With a supercapacitor, the share of each segment's end its figures are taken over
         [1].
@@ -132,11 +140,23 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     True
     """
     from ...model import quarter
+    from ..nonlinear import is_nonlinear
 
     m = as_model(model)
     if any(np.ndim(v) for v in m.values.values()):
         raise RegensusInputError("a time-domain simulation takes scalar parameters")
     quarter.check_solver(solver)
+    if is_nonlinear(m, tire_contact):
+        what = ("a unilateral tire" if tire_contact == "unilateral" else
+                "the model's nonlinear elements")
+        if control is not None or load is not None or inductance:
+            raise RegensusInputError(
+                f"{what}: the switched run takes the motors into their R_L; not yet with "
+                "control, a supercapacitor or a coil inductance")
+        from ..nonlinear import switched
+
+        return switched(m, road, speed=speed, duration=duration, dt=dt, ct_at=ct_at,
+                        tire_contact=tire_contact, policy=policy)
     if control is not None:
         if load is not None or inductance:
             raise RegensusInputError("control: the converter sets the motors' currents, so "

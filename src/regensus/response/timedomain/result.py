@@ -50,6 +50,9 @@ class Simulation(Labelled):
     #: under control, each motor's mean power to the storage over the step from each sample
     #: (n_t, n_motor) [W]
     storage_power: np.ndarray | None = None
+    #: a run with nonlinear elements: its events, time in the air, stops, the share of time
+    #: outside the linear regime and the linear model's figures on the same road
+    nonlinear: dict | None = None
 
     ROWS = ("time",)
 
@@ -232,6 +235,8 @@ class Simulation(Labelled):
             out["seed"] = self.solver["seed"]
         if self.control is not None:
             out["control"] = dict(self.control)
+        if self.nonlinear is not None:  # the switches' log is in the result, not the summary
+            out["nonlinear"] = {k: v for k, v in self.nonlinear.items() if k != "switches"}
         if self.load is not None:
             out["supercap"] = self.load.to_dict()
             out["harvested_energy"] = float(self.energy.get("stored_cap", np.nan))
