@@ -333,11 +333,31 @@ def bench_control():
            time.perf_counter() - t, "s", 60.0)
 
 
+def bench_nonlinear():
+    """1 km of class D road with potholes at 15 m/s, full car: with lift-off, stops and
+    asymmetric dampers; and with stops that never engage (no event) beside the linear trip."""
+    from regensus.roads.profiles import realise_profile
+
+    road = realise_profile("D", 1000.0, 0.05, seed=3)
+    holes = [f"flat:-0.08:0.8:0.4@{x}" for x in (150, 400, 700)]
+    car = regensus.model("full", stop_gap=0.06, stop_gap_rebound=0.08, k_stop=1e5, c_stop=500.0,
+                         c_s_rebound=3000.0)
+    med, best = timeit(lambda: regensus.drive(car, road, speed=15.0, events=holes,
+                                              tire_contact="unilateral"), repeat=3)
+    record("nonlinear: 1 km class D, potholes, full car, lift-off and stops (15 m/s)", med,
+           "s", 2.0, best=best)
+    idle = regensus.model("full", stop_gap=0.5, k_stop=1e5)  # switched, but no event
+    lin, _ = timeit(lambda: regensus.drive("full", road, speed=15.0, events=holes), repeat=3)
+    quiet, _ = timeit(lambda: regensus.drive(idle, road, speed=15.0, events=holes), repeat=3)
+    record("nonlinear with no event / the linear drive, same road (full car)", quiet / lin,
+           "x", 2.0, seconds=quiet, linear_seconds=lin)
+
+
 BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
            "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model, "explore": bench_explore,
-           "control": bench_control,
+           "control": bench_control, "nonlinear": bench_nonlinear,
            "reproduce": bench_reproduce}
 
 

@@ -16,7 +16,7 @@ the general solve. The package is built in floors, each importing only from thos
 ``io``, ``model`` and ``roads``, ``response``, ``design``, ``output``, ``cli``.
 """
 
-from .io.errors import ExtrapolationWarning, RegensusInputError
+from .io.errors import ExtrapolationWarning, LinearisedWarning, RegensusInputError
 from .io.version import __version__ as __version__  # pyproject.toml's, installed
 
 # ``regensus.model`` is the function (the subpackage stays ``regensus.model`` to the importer):
@@ -117,6 +117,7 @@ __all__ = [
     "FIELDS",
     "Constraints",
     "ExtrapolationWarning",
+    "LinearisedWarning",
     "HarmonicResponse",
     "Params",
     "Protocol",

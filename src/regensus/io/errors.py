@@ -25,6 +25,11 @@ class ExtrapolationWarning(UserWarning):
     """A model (the tire damping law) was evaluated outside the band in which it was fitted."""
 
 
+class LinearisedWarning(UserWarning):
+    """An analysis that is linear by nature ran on a model with nonlinear elements: it used the
+    linearised model (without its stops and dampers' curves)."""
+
+
 def short(value, width: int = 60) -> str:
     """``repr(value)`` on one line and at most ``width`` characters, for an error message."""
     text = " ".join(repr(value).split())

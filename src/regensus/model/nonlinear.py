@@ -36,7 +36,8 @@ from ..io.errors import RegensusInputError
 from .fields import NONLINEAR_FIELDS
 
 __all__ = ["NONLINEAR_FIELDS", "TIRE_CONTACTS", "Segment", "PiecewiseLaw", "nonlinear_keys",
-           "check_nonlinear", "piecewise_laws", "has_nonlinear", "linearised_note"]
+           "check_nonlinear", "piecewise_laws", "has_nonlinear", "linearised_note",
+           "warn_linearised"]
 
 #: the tire contact laws of the time-domain commands
 TIRE_CONTACTS = ("linear", "unilateral")
@@ -240,6 +241,18 @@ def piecewise_laws(model, tire_contact: str = "linear", c_t: float | None = None
                                 np.asarray(H[i], float), "coordinate", tuple(breaks),
                                 tuple(segs)))
     return out
+
+
+def warn_linearised(model) -> None:
+    """Say, as a :class:`~regensus.io.errors.LinearisedWarning`, that a linear analysis uses
+    the linearised model (nothing for a model without nonlinear elements)."""
+    note = linearised_note(model)
+    if note:
+        import warnings
+
+        from ..io.errors import LinearisedWarning
+
+        warnings.warn(note, LinearisedWarning, stacklevel=3)
 
 
 def linearised_note(model) -> str | None:

@@ -157,6 +157,9 @@ def harmonic(model: VehicleModel, frequency, amplitude, delays, policy: str = "w
     .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
        energy-regenerative suspension, Eq. (3.2)-(3.6).
     """
+    from .nonlinear import warn_linearised
+
+    warn_linearised(model)
     if not fast(model, solver):
         return general_harmonic(model, frequency, amplitude, delays, policy)
     f = np.asarray(frequency, dtype=float)

@@ -168,6 +168,9 @@ def transfer(model: VehicleModel, frequency, policy: str = "warn"):
     .. [1] D. E. Newland, An Introduction to Random Vibrations, Spectral and Wavelet
        Analysis, 3rd ed., Longman (1993), ch. 7 (multi-input systems).
     """
+    from .nonlinear import warn_linearised
+
+    warn_linearised(model)
     f = np.asarray(check_frequency(frequency), dtype=float)
     ni = len(model.inputs)
     if f.size * ni >= COMPILED_MIN_POINTS / 4:  # one right-hand side per wheel's unit road

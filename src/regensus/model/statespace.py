@@ -93,6 +93,9 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     .. [1] G. F. Franklin, J. D. Powell and A. Emami-Naeini, Feedback Control of Dynamic
        Systems, Pearson: the state space of second-order systems.
     """
+    from .nonlinear import warn_linearised
+
+    warn_linearised(model)
     from ..io.limits import FREQUENCY, check_inductance, check_scalar, unknown
     from .catalogue import as_model
 
