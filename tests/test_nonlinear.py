@@ -113,7 +113,9 @@ class QuarterReference:
         return f
 
     def run(self, t, u, x0):
-        """The states at the nodes ``t`` of the held road ``u`` (n_t,) from ``x0``."""
+        """The states at the nodes ``t`` of the held road ``u`` (n_t,) from ``x0``: DOP853 at
+        ``rtol = 1e-12`` on each regime's smooth field (its error estimate about 1e-10
+        relative over a run), each exit located by the solver's root finder to ``4 eps``."""
         x = np.concatenate([x0, np.zeros(5)])
         out = [x.copy()]
         switches = []
@@ -165,6 +167,9 @@ def _compare(m, road, *, speed=10.0, dt=1e-3, unilateral=True, initial=None, dur
 
 
 def _check(sim, X):
+    """The switched run against the reference: the estimate of the module docstring (about
+    1e-7 relative at worst from the event bracket) under the tolerance 1e-6, a margin of 10;
+    the books balance to rounding (about 1e-15 of the throughput), checked at 1e-9."""
     e = sim.energy
     got = np.hstack([sim.q, sim.q_dot])
     scale = np.max(np.abs(X[:, :4]), axis=0)
@@ -247,6 +252,10 @@ def test_a_free_falling_wheels_flight_time_and_landing_speed_are_the_analytic_on
 
 @pytest.mark.parametrize("name", ["quarter", "half", "full"])
 def test_with_nothing_engaged_the_run_equals_the_linear_time_domain(name):
+    """Both runs are exact for the held road, by different matrix exponentials and
+    recursions (the hold's modal lfilter): they differ by rounding, measured about 1e-13
+    relative, so 1e-10 leaves a margin of 1000 (1e-9 for the accelerations, a difference of
+    two evaluations of the equations of motion)."""
     # stops that never engage, symmetric dampers, a tire that never lifts: today's hold
     m = regensus.model(name, stop_gap=0.5, stop_gap_rebound=0.5, k_stop=1e5)
     lin = regensus.model(name)
@@ -277,6 +286,8 @@ def test_with_nothing_engaged_the_run_equals_the_linear_time_domain(name):
 
 @pytest.mark.parametrize("name", ["half", "full"])
 def test_the_books_balance_with_every_element_on_a_crg_road(name):
+    """Every book is an exact integral of the same exact trajectory: the residual is rounding,
+    measured about 1e-15 of the throughput; 1e-9 is the issue's bound."""
     m = regensus.model(name, stop_gap=0.03, stop_gap_rebound=0.04, k_stop=8e4, c_stop=600.0,
                        c_s_rebound=2800.0, v_knee=0.25, knee_slope=0.5)
     trip = regensus.drive(m, "examples/synthetic_class_c.crg", speed=25.0,
@@ -299,6 +310,9 @@ def test_the_books_balance_with_every_element_on_a_crg_road(name):
 
 
 def test_statics_give_the_lever_rule_and_an_asymmetric_full_cars_loads():
+    """Two solves of the same linear statics, by different formulations: they agree to
+    rounding times the condition of the stiffness (about 1e3): 1e-12 on the half car's two
+    loads, 1e-10 on the full car's four."""
     half = regensus.model("half")
     v = half.values
     W = (v["m_s"]) * G
@@ -398,6 +412,7 @@ def test_cli_simulate_and_drive_report_the_events_and_the_books(tmp_path, capsys
     s = json.loads(capsys.readouterr().out)
     nl = s["nonlinear"]
     assert nl["tires"]["tire"]["lift_offs"] >= 1 and nl["stops"]["stop"]["engagements"] >= 1
+    # the books balance to rounding (about 1e-15 of the road's input)
     assert abs(s["energy"]["balance_residual"]) < 1e-9 * s["energy"]["e_in"]
     assert nl["linear"]["pulls_the_road"] is True
     out = tmp_path / "trip"
@@ -410,3 +425,71 @@ def test_cli_simulate_and_drive_report_the_events_and_the_books(tmp_path, capsys
     tires = summary["nonlinear"]["tires"]
     assert set(tires) == {"tire_front", "tire_rear"}
     assert all({"time_in_air", "lift_offs"} <= set(t) for t in tires.values())
+
+
+def test_a_damper_table_of_the_asymmetric_curve_runs_as_the_curve():
+    """The same piecewise-linear law given two ways: the runs are the same arithmetic up to
+    the table's slopes (rounding of a division, 1e-16 relative), so they agree to 1e-12."""
+    from regensus.model.nonlinear import DamperTable
+
+    curve = regensus.model("quarter", c_s_rebound=2600.0)
+    c_j = curve.values["c_s"]
+    table = DamperTable([-2.0, 0.0, 2.0], [-2.0 * c_j, 0.0, 2.0 * 2600.0])
+    tab = regensus.model("quarter", damper_table=table)
+    a = regensus.simulate(curve, "sine:2:0.03:1.5")
+    b = regensus.simulate(tab, "sine:2:0.03:1.5")
+    assert a.nonlinear["events"] == b.nonlinear["events"] > 0
+    assert np.max(np.abs(a.q - b.q)) < 1e-12 * np.max(np.abs(a.q))
+    assert b.energy["damper"] == pytest.approx(a.energy["damper"], rel=1e-12)
+
+
+@pytest.mark.parametrize("rows, message", [
+    ("-1,-100\n0,0\n0.5,300\n1,200", "the force must not fall"),
+    ("0.1,70\n1,600", "must include 0"),
+    ("-1,-100\n0,20\n1,200", "the force at 0 m/s is 20 N"),
+    ("-1,-100\n0.5,0\n0.2,300", "must increase strictly"),
+    ("-1,-100\n0,0\n1,nan", "force_n = nan is not a finite number"),
+])
+def test_a_bad_damper_table_is_refused_in_one_line(rows, message, tmp_path, capsys):
+    path = tmp_path / "damper.csv"
+    path.write_text("velocity_mps,force_n\n" + rows + "\n")
+    out = tmp_path / "o"
+    assert main(["simulate", "--road", "sine:1:0.01:2", "--damper-table", str(path),
+                 "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err
+    assert not out.exists()
+    with pytest.raises(RegensusInputError, match="velocity"):
+        from regensus.model.nonlinear import DamperTable
+
+        DamperTable([0.0, float("nan")], [0.0, 1.0])
+
+
+def test_a_vehicle_file_reads_a_damper_table_beside_it_or_inline(tmp_path):
+    from regensus.model.catalogue import load_model, vehicle_file_text
+
+    (tmp_path / "front.csv").write_text("velocity_mps,force_n\n-1,-1500\n0,0\n1,2600\n")
+    path = tmp_path / "car.toml"
+    path.write_text('model = "half"\n[parameters]\ndamper_table_front = "front.csv"\n'
+                    'damper_table_rear = { velocity = [-1.0, 0.0, 1.0], force = [-900.0, 0.0, '
+                    '1800.0] }\n')
+    car = load_model(path)
+    assert car.nonlinear["damper_table_front"].force == (-1500.0, 0.0, 2600.0)
+    assert car.nonlinear["damper_table_rear"].force == (-900.0, 0.0, 1800.0)
+    again = tmp_path / "again.toml"
+    again.write_text(vehicle_file_text(car))  # the tables written out: the file stands alone
+    assert load_model(again).nonlinear == car.nonlinear
+    path.write_text('model = "half"\n[parameters]\ndamper_table_front = "missing.csv"\n')
+    with pytest.raises(RegensusInputError, match="missing.csv"):
+        load_model(path)
+
+
+def test_a_trip_along_a_speed_trace_with_lift_off(tmp_path):
+    trace = (np.array([0.0, 6.0, 12.0]), np.array([8.0, 22.0, 22.0]))
+    trip = regensus.drive("quarter", "examples/synthetic_class_c.crg", speed_trace=trace,
+                          events=["flat:-0.08:0.8:0.4@90"], tire_contact="unilateral")
+    nl = trip.nonlinear
+    assert nl["tires"]["tire"]["lift_offs"] >= 1
+    # the books balance to rounding (about 1e-15 of the throughput)
+    assert abs(trip.energy["balance_residual"]) < 1e-9 * trip.energy["e_in"]
+    assert trip.summary()["nonlinear"]["tires"]["tire"]["time_in_air"] > 0

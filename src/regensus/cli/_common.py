@@ -280,11 +280,21 @@ def fmt(value, spec: str = ".4g") -> str:
 
 
 def add_tire_contact(sp) -> None:
-    """``--tire-contact linear|unilateral``: the tires' contact law of a time-domain command."""
+    """``--tire-contact linear|unilateral`` and ``--damper-table FILE.csv``: the nonlinear
+    elements a time-domain command takes beside the model's own (stops, dampers' curves)."""
     sp.add_argument("--tire-contact", default="linear", choices=("linear", "unilateral"),
                     help="linear: the tire may pull the road (the paper's model); unilateral: "
                     "the road only pushes and a wheel may leave it (with the model's stops "
                     "and dampers' curves, the run is one of switched exact regimes)")
+    sp.add_argument("--damper-table", type=path_type, metavar="FILE.csv",
+                    help="every suspension damper's force-velocity curve (regensus formats "
+                    "damper), instead of c_s")
+
+
+def with_damper_table(args, m):
+    """The model with ``--damper-table`` set on every suspension's damper."""
+    table = getattr(args, "damper_table", None)
+    return m if table is None else m.replace(damper_table=str(table))
 
 
 def nonlinear_lines(nl: dict, e: dict) -> list:

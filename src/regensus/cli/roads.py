@@ -255,7 +255,9 @@ def _cmd_drive(args):
     if (speed is None) == (args.speed_trace is None):
         raise RegensusInputError("give one of --speed V [m/s] or --speed-trace FILE.csv")
     events = [parse_event(b) for b in args.bump or []]
-    m = model_from_args(args)
+    from ._common import with_damper_table
+
+    m = with_damper_table(args, model_from_args(args))
     prof = _load_road(args.road, m, path_v=args.path_v)
     trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
     control = {}

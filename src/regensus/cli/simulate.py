@@ -33,6 +33,7 @@ from ._common import (
     seed_type,
     speed_of,
     unique,
+    with_damper_table,
     zero_or,
 )
 
@@ -86,7 +87,8 @@ def _cmd_simulate(args):
     from ..response.timedomain import check_ct_rule, simulate
 
     r_l, cap = _parse_load(args.load)
-    m = model_from_args(args, c_s=("--cs", args.cs), R_L=("--load", r_l))
+    m = with_damper_table(args, model_from_args(args, c_s=("--cs", args.cs),
+                                                R_L=("--load", r_l)))
     check_ct_rule(args.ct_at)
     speed = speed_of(args)
     out = output_folder(args.out)

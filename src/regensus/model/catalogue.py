@@ -418,6 +418,10 @@ def vehicle_file_text(m: VehicleModel) -> str:
     lines += ["", "# the values that differ from the preset (SI units)", "[parameters]"]
     for k, v in m.changes().items():
         f = field_of(k)
+        if hasattr(v, "velocity"):  # a damper's table, written out: the file stands alone
+            lines.append(f"{k} = {{ velocity = {list(v.velocity)!r}, force = "
+                         f"{list(v.force)!r} }}  # [m/s, N] {f.description}")
+            continue
         lines.append(f"{k} = {float(v)!r}  # [{f.unit}] {f.description}")
     return "\n".join(lines) + "\n"
 

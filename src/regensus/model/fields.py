@@ -127,6 +127,8 @@ NONLINEAR_FIELDS = {f.name: f for f in (
           (1.0, 1e10)),
     Field("c_stop", "N·s/m", "Damping of the bump and rebound stops while engaged",
           "nonnegative", (0.0, 1e7)),
+    Field("damper_table", "m/s, N", "Damper force-velocity table (replaces c_s; regensus "
+          "formats damper)", "table"),
 )}
 
 

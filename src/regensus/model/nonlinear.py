@@ -19,6 +19,9 @@ segments meet (the stops' damping excepted, which acts while a stop is engaged o
 - **Asymmetric, bilinear and digressive dampers** (``c_s_rebound``, ``v_knee``,
   ``knee_slope``): ``c_s`` in jounce (``delta' < 0``), ``c_s_rebound`` in rebound, and above
   the knee velocity ``|delta'| > v_knee`` the slope times ``knee_slope`` (< 1: digressive).
+- **A tabulated damper** (``damper_table``, :class:`DamperTable`, ``regensus formats
+  damper``): a measured force-velocity curve, linear between its points and beyond its ends
+  (the end segments' slopes); it replaces ``c_s`` and the curve's parameters.
 
 A parameter of these elements is given as any other (``--set stop_gap=0.06``, a vehicle file's
 ``[parameters]``), per corner on the vehicles (``stop_gap_fl``; ``stop_gap`` sets every corner).
@@ -35,9 +38,139 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from .fields import NONLINEAR_FIELDS
 
-__all__ = ["NONLINEAR_FIELDS", "TIRE_CONTACTS", "Segment", "PiecewiseLaw", "nonlinear_keys",
+__all__ = ["NONLINEAR_FIELDS", "TIRE_CONTACTS", "Segment", "PiecewiseLaw", "DamperTable",
+           "read_damper_table", "TABLE", "nonlinear_keys",
            "check_nonlinear", "piecewise_laws", "has_nonlinear", "linearised_note",
            "warn_linearised"]
+
+#: the base name of a damper's force-velocity table (a DamperTable, or a CSV file's path)
+TABLE = "damper_table"
+#: the most points a damper table may have (each is a break of the damper's law)
+MAX_TABLE_POINTS = 200
+
+
+@dataclass(frozen=True, eq=False)
+class DamperTable:
+    """A damper's force-velocity curve: ``force`` [N] at each stroke ``velocity`` [m/s]
+    (extension, i.e. rebound, positive; the force resists the motion, so it has the velocity's
+    sign), linear between the points and beyond the ends. The velocities increase strictly and
+    span 0, where the force is 0; the force never falls as the velocity rises (a passive
+    damper).
+    """
+
+    velocity: tuple
+    force: tuple
+    source: str = ""  #: the file it was read from
+
+    def __post_init__(self):
+        where = f"damper table {self.source}".rstrip()
+        try:
+            v = np.asarray(self.velocity, dtype=float).ravel()
+            f = np.asarray(self.force, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise RegensusInputError(f"{where}: velocity [m/s] and force [N] must be "
+                                     "numbers") from None
+        if v.size != f.size or v.size < 2:
+            raise RegensusInputError(f"{where}: needs at least 2 points of velocity [m/s] and "
+                                     "force [N], as many of each")
+        if v.size > MAX_TABLE_POINTS:
+            raise RegensusInputError(f"{where}: {v.size} points; at most {MAX_TABLE_POINTS} "
+                                     "(each is a switch of the damper's law)")
+        if not (np.all(np.isfinite(v)) and np.all(np.isfinite(f))):
+            raise RegensusInputError(f"{where}: velocity [m/s] and force [N] must be finite "
+                                     "(no NaN or inf)")
+        if np.any(np.diff(v) <= 0):
+            i = int(np.argmax(np.diff(v) <= 0))
+            raise RegensusInputError(f"{where}: the velocities must increase strictly; "
+                                     f"{v[i + 1]:g} m/s follows {v[i]:g} m/s")
+        if not v[0] <= 0.0 <= v[-1]:
+            raise RegensusInputError(f"{where}: the velocities {v[0]:g} to {v[-1]:g} m/s must "
+                                     "include 0 (jounce below, rebound above)")
+        if np.any(np.diff(f) < 0):
+            i = int(np.argmax(np.diff(f) < 0))
+            raise RegensusInputError(f"{where}: the force must not fall as the velocity rises "
+                                     f"(a passive damper): {f[i + 1]:g} N at {v[i + 1]:g} m/s "
+                                     f"after {f[i]:g} N at {v[i]:g} m/s")
+        at_zero = float(np.interp(0.0, v, f))
+        if abs(at_zero) > 1e-9 * max(float(np.max(np.abs(f))), 1.0):
+            raise RegensusInputError(f"{where}: the force at 0 m/s is {at_zero:g} N; a "
+                                     "damper's curve passes through (0, 0)")
+        object.__setattr__(self, "velocity", tuple(float(x) for x in v))
+        object.__setattr__(self, "force", tuple(float(x) for x in f))
+
+    def __eq__(self, other):
+        return (isinstance(other, DamperTable) and self.velocity == other.velocity
+                and self.force == other.force)
+
+    def __hash__(self):
+        return hash((self.velocity, self.force))
+
+    def describe(self) -> str:
+        return (f"table of {len(self.velocity)} points" + (f" ({self.source})" if self.source
+                                                            else ""))
+
+    def segments(self, c_lin: float) -> tuple:
+        """The curve as ``(breaks, segments)`` of the stroke velocity, collinear neighbours
+        merged."""
+        v, f = np.array(self.velocity), np.array(self.force)
+        pieces = []
+        for i in range(v.size - 1):
+            c = (f[i + 1] - f[i]) / (v[i + 1] - v[i])
+            f0 = f[i] - c * v[i]
+            label = "rebound" if v[i] >= 0 else "jounce"
+            pieces.append((v[i], Segment(0.0, float(c), float(f0), f"table {label} "
+                                         f"{v[i]:g} to {v[i + 1]:g} m/s",
+                                         abs(f0) < 1e-12 * max(abs(f).max(), 1.0)
+                                         and c == c_lin)))
+        merged = [pieces[0]]
+        for b, seg in pieces[1:]:
+            last = merged[-1][1]
+            if np.isclose(seg.c, last.c, rtol=1e-12, atol=0) and np.isclose(
+                    seg.f0, last.f0, rtol=0, atol=1e-9 * max(abs(f).max(), 1.0)):
+                continue
+            merged.append((b, seg))
+        return tuple(b for b, _ in merged[1:]), tuple(s for _, s in merged)
+
+
+def read_damper_table(path) -> DamperTable:
+    """A damper's force-velocity table from CSV (``regensus formats damper``).
+
+    Parameters
+    ----------
+    path : str or path-like
+        Columns ``velocity_mps`` [m/s] (extension positive) and ``force_n`` [N].
+
+    Returns
+    -------
+    DamperTable
+
+    References
+    ----------
+    .. [1] MSC Software, Adams/Car: damper property files (a force-velocity curve, rebound
+       positive).
+    """
+    from pathlib import Path
+
+    from ..io.reading import read_numeric_columns
+
+    cols = read_numeric_columns(path, "damper table", ("velocity_mps", "force_n"))
+    return DamperTable(cols["velocity_mps"], cols["force_n"], source=Path(path).name)
+
+
+def as_table(value, where: str = "", folder=None) -> DamperTable:
+    """A DamperTable as it is, or read from a CSV file's path (relative to ``folder``)."""
+    from pathlib import Path
+
+    if isinstance(value, DamperTable):
+        return value
+    if isinstance(value, (str, Path)):
+        path = Path(value)
+        if folder is not None and not path.is_absolute():
+            path = Path(folder) / path
+        return read_damper_table(path)
+    raise RegensusInputError(f"{where or TABLE}: a DamperTable or a CSV file's path "
+                             "(regensus formats damper)")
+
 
 #: the tire contact laws of the time-domain commands
 TIRE_CONTACTS = ("linear", "unilateral")
@@ -113,6 +246,9 @@ def check_nonlinear(model, values: dict) -> None:
     by: dict = {}
     for k, v in values.items():
         base, s = _place(k, model)
+        if isinstance(v, DamperTable):
+            by.setdefault(s, {})[base] = v
+            continue
         if np.ndim(v):
             raise RegensusInputError(f"{k}: the nonlinear elements take one value, not an array")
         by.setdefault(s, {})[base] = v
@@ -210,6 +346,11 @@ def piecewise_laws(model, tire_contact: str = "linear", c_t: float | None = None
                                     (flight, contact), static=F0))
             continue
         k, c = (float(x) for x in model.coefficient(e, None, "clamp"))
+        if e.kind == "damper" and f"{TABLE}{tail}" in nl:
+            breaks, segs = nl[f"{TABLE}{tail}"].segments(c)
+            out.append(PiecewiseLaw(e.name, "damper", s, g, h, "rate" if breaks else "none",
+                                    breaks, segs))
+            continue
         if e.kind == "damper" and e.suspension != "seat" and any(
                 f"{b}{tail}" in nl for b in ("c_s_rebound", "v_knee")):
             c_r = float(nl.get(f"c_s_rebound{tail}", c))

@@ -107,7 +107,7 @@ def read_vehicle_file(path: str | os.PathLike) -> dict:
     if "parameters" not in doc:  # the flat form: every key a parameter (m_s = 250.0, ...)
         meta = {k: doc[k] for k in _FILE_KEYS if k in doc and k != "parameters"}
         doc = {**meta, "parameters": {k: v for k, v in doc.items() if k not in _FILE_KEYS}}
-    out = _parse(doc, where, _FILE_KEYS, model_required=False)
+    out = _parse(doc, where, _FILE_KEYS, model_required=False, folder=Path(path).parent)
     base = doc.get("preset")
     if base is not None and not isinstance(base, str):
         raise RegensusInputError(f"{where}: preset = {base!r:.40} must be a preset's name")
@@ -116,7 +116,7 @@ def read_vehicle_file(path: str | os.PathLike) -> dict:
     return out
 
 
-def _parse(doc, where: str, keys, model_required: bool = True) -> dict:
+def _parse(doc, where: str, keys, model_required: bool = True, folder=None) -> dict:
     check_keys(doc, keys, where)
     model = doc.get("model")
     if model is None and model_required:
@@ -131,6 +131,9 @@ def _parse(doc, where: str, keys, model_required: bool = True) -> dict:
         raise RegensusInputError(f"{where}: [parameters] must be a table of name = value")
     values, sources = {}, {}
     for k, v in table.items():
+        if _is_table(k):  # a damper's curve: a CSV file's path, or velocity and force lists
+            values[k] = _damper_table(v, f"{where}: {k}", folder)
+            continue
         if isinstance(v, dict):
             check_keys(v, ("value", "source"), f"{where}: {k}")
             if "value" not in v:
@@ -146,6 +149,37 @@ def _parse(doc, where: str, keys, model_required: bool = True) -> dict:
     if "name" in doc:
         out["name"] = doc["name"]
     return out
+
+
+def _is_table(key: str) -> bool:
+    from .nonlinear import TABLE
+
+    return key == TABLE or any(key == f"{TABLE}_{c}" for c in _CORNERS)
+
+
+def _damper_table(value, where: str, folder):
+    """A vehicle file's damper table: ``"front.csv"`` (beside the file) or
+    ``{ velocity = [...], force = [...] }`` [m/s, N]."""
+    from .nonlinear import DamperTable, as_table
+
+    if folder is None:
+        raise RegensusInputError(f"{where}: a damper table belongs in a vehicle file")
+    if isinstance(value, dict):
+        check_keys(value, ("velocity", "force"), where)
+        if not {"velocity", "force"} <= set(value):
+            raise RegensusInputError(f"{where}: give velocity = [...] (m/s) and force = [...] "
+                                     "(N)")
+        try:
+            return DamperTable(value["velocity"], value["force"], source=where)
+        except RegensusInputError as exc:
+            raise RegensusInputError(str(exc)) from None
+    if isinstance(value, str):
+        try:
+            return as_table(value, where, folder)
+        except RegensusInputError as exc:
+            raise RegensusInputError(f"{where}: {exc}") from None
+    raise RegensusInputError(f"{where}: a damper table is a CSV file's name (regensus formats "
+                             "damper) or {{ velocity = [...], force = [...] }}")
 
 
 def _unit(key: str) -> str:

@@ -96,13 +96,18 @@ class VehicleModel:
         """
         if not changes:
             return self
-        from .nonlinear import check_nonlinear, nonlinear_keys
+        from .nonlinear import TABLE, as_table, check_nonlinear, nonlinear_keys
 
         new, extra = dict(self.values), dict(self.nonlinear)
         optional = nonlinear_keys(self)
         expanded = _expand(self.name, tuple(self.values) + optional, changes,
                            f"model {self.name!r}")
+        tables = {}  # a table named by its file is read once for every corner it sets
         for k, v in expanded.items():
+            if k.startswith(TABLE):
+                key = v if isinstance(v, str) else id(v)
+                extra[k] = tables[key] = tables.get(key) or as_table(v, k)
+                continue
             (extra if k in optional else new)[k] = check_field(field_of(k), v)
         _check_geometry(self.name, new)
         check_nonlinear(self, extra)
@@ -139,6 +144,9 @@ class VehicleModel:
                  else [self.preset or "custom"])
         items = list(self.changes().items())
         for k, v in items[:most]:
+            if hasattr(v, "describe"):  # a damper's table
+                parts.append(f"{k}={v.describe()}")
+                continue
             parts.append(f"{k}=[{np.size(v)} values]" if np.ndim(v) else f"{k}={float(v):g}")
         if len(items) > most:
             parts.append(f"and {len(items) - most} more")
@@ -339,7 +347,8 @@ class VehicleModel:
         changed = self.changes()
         for k, fld in self.fields().items():
             v = self.values[k] if k in self.values else self.nonlinear[k]
-            shown = f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}"
+            shown = (v.describe() if hasattr(v, "describe") else
+                     f"{v:.6g}" if np.ndim(v) == 0 else f"array{np.shape(v)}")
             src = self.sources.get(k, "")
             rows.append(f"{'*' if k in changed else ' '} {k:14s} = {shown:>12s}  [{fld.unit}]  "
                         f"{fld.description}" + (f"  ({src})" if src else ""))

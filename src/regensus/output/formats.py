@@ -176,6 +176,26 @@ time_s,speed_mps
 20.0,15.0
 """, shipped="examples/speed_trace.csv"),
     Format(
+        name="damper", title="a damper's force-velocity table (CSV)", suffix=".csv",
+        used_by="regensus simulate|drive --damper-table FILE.csv; a vehicle file's "
+                "damper_table = \"FILE.csv\" (per corner: damper_table_fl, ...)",
+        description="""
+One header row with the columns velocity_mps [m/s] and force_n [N], then the points: the stroke
+velocity with extension (rebound) positive, and the damper's force resisting it (so of the
+velocity's sign). Velocities increase strictly and include 0, where the force is 0; the force
+never falls as the velocity rises (a passive damper); at most 200 points. The curve is linear
+between the points and beyond the ends (the end segments' slopes), and replaces c_s (and
+c_s_rebound, v_knee, knee_slope) in the time domain; the linear analyses keep c_s. Lines
+starting with # are ignored.""",
+        example="""
+velocity_mps,force_n
+-1.0,-1500
+-0.1,-300
+0.0,0
+0.1,700
+1.0,2600
+"""),
+    Format(
         name="explore", title="a design-space exploration spec (TOML)", suffix=".toml",
         used_by="regensus explore SPEC.toml --out STORE.zarr",
         description="""
@@ -345,6 +365,10 @@ def read(name: str, path: str | os.PathLike):
         from ..response.trip import load_speed_trace
 
         return load_speed_trace(path)
+    if name == "damper":
+        from ..model.nonlinear import read_damper_table
+
+        return read_damper_table(path)
     if name == "explore":
         from ..design.explore import load_spec
 

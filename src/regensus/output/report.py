@@ -115,6 +115,23 @@ def blocks(summary: dict) -> list[tuple]:
                            "motor's electrical power heats the coil and nothing reaches a load; "
                            "P_out below is the mechanical power the motor takes, not harvested "
                            "power."))
+        pulls = summary.get("time_domain", {}).get("pulls_the_road") or []
+        if key == "time domain" and pulls and not any(x["time"] > 0 for x in pulls):
+            peak = max(x["most"] for x in pulls)
+            b.append(("p", "The study keeps the paper's linear tire, which may pull the road. "
+                           "In the Fig. 5 run it never does (its dynamic force stays below the "
+                           "static wheel load in every segment" + (f", by {-peak:.4g} N"
+                                                                    if peak < 0 else "")
+                           + "), so a unilateral tire (--tire-contact unilateral) gives the "
+                             "same run."))
+        elif key == "time domain" and pulls:
+            b.append(("p", "The study keeps the paper's linear tire, which may pull the road. "
+                           "In the Fig. 5 run it does so " + "; ".join(
+                               f"at {x['frequency']:g} Hz, {1000 * x['amplitude']:g} mm for "
+                               f"{x['time']:.3g} s (up to {x['most']:.4g} N)"
+                               for x in pulls if x["time"] > 0)
+                           + ": there a real wheel leaves the road (regensus simulate "
+                             "--tire-contact unilateral runs it so)."))
         if key == "bench" and summary.get("bench"):
             f = summary["bench"]["findings"]
             b.append(("p", "Capacitor voltage falls as the damper grows: "

@@ -366,7 +366,26 @@ def _time_domain(p: Params, out: Path, summary: dict, seed: int, meas=None):
                                         "tire_load_rms", "eta", "harmonic_body_acc_rms",
                                         "harmonic_tire_load_rms", "harmonic_eta", "settled")}
                      for s in sim.segments],
-        "energy": e, "energy_balance_relative": e["balance_residual"] / e["e_in"]}
+        "energy": e, "energy_balance_relative": e["balance_residual"] / e["e_in"],
+        "pulls_the_road": _pulls(sim)}
+
+
+def _pulls(sim) -> list:
+    """Where the paper's linear tire pulls the road in the Fig. 5 run: per segment, the time its
+    dynamic force exceeds the static wheel load (the contact force would be negative: a real
+    tire leaves the road, ``--tire-contact unilateral``) and the largest excess of the force
+    over that load (negative: the margin left) [s, N]."""
+    from ..model.solve import static_wheel_load
+
+    static = float(static_wheel_load(sim.model, sim.model.tires()[0]))
+    dt = float(sim.t[1] - sim.t[0])
+    out = []
+    for s in sim.segments:
+        inside = (sim.t >= s["t_start"]) & (sim.t < s["t_end"])
+        pull = sim.tire_force[inside, 0] - static  # > 0: the tire in tension
+        out.append({"frequency": s["frequency"], "amplitude": s["amplitude"],
+                    "time": float(np.sum(pull > 0) * dt), "most": float(pull.max())})
+    return out
 
 
 def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
