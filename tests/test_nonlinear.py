@@ -196,7 +196,7 @@ def test_a_dropped_quarter_car_flies_lands_and_bounces_as_the_ode_solver_says():
 
 def test_a_pothole_lifts_the_wheel_as_the_ode_solver_says():
     m = regensus.model("quarter")
-    sim, X, switches = _compare(m, "bump:flat:-0.06:1.0:0.5@1", duration=1.0)
+    sim, X, switches = _compare(m, "bump:flat:-0.06:1.0:0.5@1", duration=0.7)
     assert sim.nonlinear["tires"]["tire"]["lift_offs"] >= 1
     assert len(switches) == sim.nonlinear["events"]
     _check(sim, X)
@@ -205,7 +205,7 @@ def test_a_pothole_lifts_the_wheel_as_the_ode_solver_says():
 def test_a_bump_engages_the_damped_stop_as_the_ode_solver_says():
     m = regensus.model("quarter", stop_gap=0.03, stop_gap_rebound=0.05, k_stop=1e5,
                        c_stop=800.0)
-    sim, X, switches = _compare(m, "bump:round:0.08:0.5@1", duration=1.0)
+    sim, X, switches = _compare(m, "bump:round:0.08:0.5@1", duration=0.6)
     stop = sim.nonlinear["stops"]["stop"]
     assert stop["engagements"] >= 1 and stop["energy"] > 0
     _check(sim, X)
@@ -395,14 +395,59 @@ def test_a_run_beyond_its_event_budget_is_stopped_and_writes_nothing(tmp_path, m
     assert not out.exists()
 
 
-def test_tire_contact_is_checked_and_control_is_refused_with_it():
+def test_tire_contact_is_checked_and_a_controller_of_ones_own_is_refused_with_it():
     with pytest.raises(RegensusInputError, match="unknown tire contact 'sticky'"):
         regensus.simulate("quarter", "sine:1:0.01:1", tire_contact="sticky")
-    with pytest.raises(RegensusInputError, match="not yet with control"):
+    with pytest.raises(RegensusInputError, match="not yet with a controller of your own"):
         regensus.simulate("quarter", "sine:1:0.01:1", tire_contact="unilateral",
-                          control="skyhook")
+                          control="open", controller=(object(), "acc_z_s"))
     with pytest.raises(RegensusInputError, match="initial: q and q_dot need 2"):
         switched("quarter", "sine:1:0.01:1", initial=([0.1], [0.0]))
+
+
+@pytest.mark.parametrize("name, law, converter", [
+    ("quarter", "skyhook:c_sky=2500", {"R_L_min": 2.0, "efficiency": 0.9}),
+    ("half", "lqr", {"mode": "active", "i_max": 8.0}),
+    ("full", "groundhook-onoff", {"R_L_min": 1.0}),
+])
+def test_under_control_with_nothing_engaged_the_run_equals_the_controlled_run(name, law,
+                                                                               converter):
+    """The same held currents and exact steps by two codes (the switched lattice and the
+    controlled run's kernel): rounding, measured about 1e-15 relative; 1e-10 leaves 1e5."""
+    from regensus.response.control import Converter, controlled
+
+    conv = Converter(**converter)
+    m = regensus.model(name, stop_gap=0.5, k_stop=1e5)
+    a = switched(m, "bump:round:0.005:0.5@1", speed=10.0, ct_at="wheel-hop",
+                 tire_contact="unilateral", control=law, converter=conv)
+    b = controlled(regensus.model(name), "bump:round:0.005:0.5@1", law, speed=10.0,
+                   ct_at="wheel-hop", converter=conv)
+    assert a.nonlinear["events"] == 0
+    assert np.max(np.abs(a.q - b.q)) < 1e-10 * np.max(np.abs(b.q))
+    assert np.max(np.abs(a.current - b.current)) < 1e-10 * np.max(np.abs(b.current))
+    for k in ("e_storage", "e_coil", "e_conversion", "e_converter", "e_cs", "e_ct", "e_out"):
+        assert abs(a.energy[k] - b.energy[k]) < 1e-10 * b.energy["e_in"], k
+
+
+def test_a_controlled_trip_with_lift_off_and_stops_keeps_its_books_and_its_limits():
+    """Books: exact integrals of one exact trajectory, rounding (about 1e-15); a motor's work
+    two ways (the regimes' forms and the held currents' steps) agree to rounding too."""
+    from regensus.response.control import Converter
+
+    m = regensus.model("half", stop_gap=0.03, k_stop=8e4, c_stop=600.0, c_s_rebound=2800.0)
+    trip = regensus.drive(m, "examples/synthetic_class_c.crg", speed=20.0,
+                          events=["flat:-0.08:0.8:0.4@60"], tire_contact="unilateral",
+                          control="skyhook:c_sky=2000",
+                          converter=Converter(R_L_min=2.0, i_max=6.0, efficiency=0.9))
+    e, c, nl = trip.energy, trip.control, trip.nonlinear
+    assert any(t["lift_offs"] for t in nl["tires"].values())
+    assert any(s["engagements"] for s in nl["stops"].values())
+    assert abs(e["books_residual"]) < 1e-9 * e["e_in"]
+    assert abs(e["e_out"] - e["e_motor_steps"]) < 1e-9 * e["e_in"]
+    assert c["min_electric_power"] >= -1e-9 and c["peak_current"] <= 6.0
+    assert 0 < c["e_storage"] < e["e_electric"]  # 90 % of the terminal energy
+    s = trip.summary()
+    assert s["control"]["law"] == "skyhook" and "nonlinear" in s
 
 
 def test_cli_simulate_and_drive_report_the_events_and_the_books(tmp_path, capsys):

@@ -309,9 +309,11 @@ def nonlinear_lines(nl: dict, e: dict) -> list:
     for name, t in nl["stops"].items():
         lines.append(f"  {name:10s} engaged {t['time_engaged']:.4g} s ({t['engagements']} "
                      f"times), dissipated {t['energy']:.4g} J")
+    to = (f"to the storage {e['e_storage']:.4g} J" if "e_storage" in e else
+          f"to the loads {e['e_load']:.4g} J")
     lines.append(f"  energy: from the road {e['e_in']:.4g} J, dampers {e['e_cs']:.4g} J, tires "
                  f"{e['e_ct']:.4g} J, contact {e['e_contact']:.4g} J, stops {e['e_stop']:.4g} "
-                 f"J, motors {e['e_out']:.4g} J (to the loads {e['e_load']:.4g} J), stored "
+                 f"J, motors {e['e_out']:.4g} J ({to}), stored "
                  f"{e['stored_change']:.3g} J (the weight's {e['gravity_change']:.3g} J); "
                  f"residual {e['balance_residual']:.3g} J ({nl['books_relative']:.1e})")
     lin = nl.get("linear")

@@ -400,9 +400,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
 
     model = as_model(model)
     nonlinear = is_nonlinear(model, tire_contact)
-    if nonlinear and control is not None:
-        raise RegensusInputError("control with a unilateral tire or nonlinear elements: not yet "
-                                 "(the switched run takes the motors into their R_L)")
+    if nonlinear and controller is not None:
+        raise RegensusInputError("a controller of your own with a unilateral tire or nonlinear "
+                                 "elements: not yet (a control law is taken)")
     profile = as_profile(profile)
     if (speed is None) == (speed_trace is None):
         raise RegensusInputError("drive: give a constant speed or a speed trace, one of them")
@@ -473,12 +473,19 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     u = np.stack([profile.height(x - b, lat, beyond="flat") for b, lat in zip(behind, lateral)],
                  axis=1)
     c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)
+    if nonlinear:
+        law = None
+        if control is not None:
+            from .nonlinear.run import control_of
+
+            c_t = float(model.coefficient(model.tires()[0], c_t_frequency, policy)[1])
+            law = control_of(model, the_law, rate, converter, c_t_frequency, c_t, unstable,
+                             policy)
+        return _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy,
+                              profile, notes, law)
     if control is not None:
         return _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter,
                                 controller, unstable, policy, profile, notes)
-    if nonlinear:
-        return _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy,
-                              profile, notes)
     sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
     G, H = model.stacked()
     k, c = model.coefficients(c_t_frequency, policy)
@@ -547,7 +554,7 @@ def _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converte
 
 
 def _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy, profile,
-                   notes) -> Trip:
+                   notes, control=None) -> Trip:
     """A trip with a unilateral tire or nonlinear elements: the switched run
     (:mod:`regensus.response.nonlinear.run`) of the road under the wheels, as a Trip."""
     from ..model.solve import static_wheel_load
@@ -556,9 +563,14 @@ def _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy, pro
 
     c_t = float(model.coefficient(model.tires()[0], c_t_frequency, policy)[1])
     sim = run_switched(model, t, u, tire_contact=tire_contact, c_t=c_t,
-                       ct_how=f"law at {c_t_frequency:.4g} Hz")
-    shares = model.load_shares()
+                       ct_how=f"law at {c_t_frequency:.4g} Hz", control=control)
     tires = sim.tires
+    if control is None:
+        shares = model.load_shares()
+        harvested = {k: sim.energy[k] * float(sh) for k, sh in shares.items()}
+    else:  # to the storage, through each motor's converter
+        harvested = {e.name: float(sim.storage_power[:-1, j].sum() * (t[1] - t[0]))
+                     for j, e in enumerate(model.motors())}
     return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=dict(sim.power),
                 body_acc=sim.body_acc, body_acc_wk=weighted_acceleration(sim.body_acc,
                                                                          1.0 / (t[1] - t[0])),
@@ -566,9 +578,9 @@ def _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy, pro
                 tire_force={n: sim.tire_force[:, j] for j, n in enumerate(tires)},
                 stroke={(s or "quarter"): sim.stroke[:, j]
                         for j, s in enumerate(sim.suspensions)},
-                energy=sim.energy,
-                harvested={k: sim.energy[k] * float(sh) for k, sh in shares.items()},
+                energy=sim.energy, harvested=harvested,
                 static_load={tn.name: float(static_wheel_load(model, tn))
                              for tn in model.tires()},
                 c_t=c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
-                notes=tuple(notes) + (sim.method,), profile=profile, nonlinear=sim.nonlinear)
+                notes=tuple(notes) + (sim.method,), profile=profile, nonlinear=sim.nonlinear,
+                control=sim.control, storage_power=sim.storage_power)

@@ -1,8 +1,10 @@
 """A model with piecewise-linear elements as switched linear regimes, each exact over a step.
 
-The augmented state is ``y = [q, q', u, s, 1]``: the coordinates and their rates, the road
-height under each wheel, its slope over the current step (the first-order hold) and the
-constant 1 that carries the regimes' offsets (a flying wheel's static load, a stop's preload).
+The augmented state is ``y = [q, q', u, s, i, 1]``: the coordinates and their rates, the road
+height under each wheel, its slope over the current step (the first-order hold), under control
+each motor's current (held over the step), and the constant 1 that carries the regimes'
+offsets (a flying wheel's static load, a stop's preload). Without control a motor is its
+``c_eq``; under control it pushes ``k_f i`` against its stroke.
 Within a regime every element's force ``psi`` is a row over ``y``
 (:class:`regensus.model.nonlinear.PiecewiseLaw`), so ``y' = A_r y`` and a step of any length
 ``tau`` is ``y(tau) = e^{A_r tau} y(0)``, with no integration error.
@@ -73,12 +75,17 @@ class Regime:
 class SwitchedPlant:
     """A model's regimes at one step ``dt`` (see the module docstring)."""
 
-    def __init__(self, model, dt: float, tire_contact: str = "linear", c_t: float = 0.0):
+    def __init__(self, model, dt: float, tire_contact: str = "linear", c_t: float = 0.0,
+                 currents: bool = False):
         self.model = model
         self.dt = float(dt)
         self.laws = piecewise_laws(model, tire_contact, c_t)
         self.n, self.ni = n, ni = len(model.dofs), len(model.inputs)
-        self.m = m = 2 * n + 2 * ni + 1
+        self.nm = len(model.motors()) if currents else 0
+        self.currents = currents
+        self.base = 2 * n  # where the road's heights start in y
+        self.ci = 2 * n + 2 * ni  # where the currents start
+        self.m = m = 2 * n + 2 * ni + self.nm + 1
         self.G = np.array([law.G for law in self.laws])  # (laws, n)
         M = np.diag(model.mass_vector())
         self.M = M
@@ -99,7 +106,13 @@ class SwitchedPlant:
         self.index: dict = {}
 
     def psi_row(self, i: int, segment: int) -> np.ndarray:
-        """Law ``i``'s force on ``segment`` as a row over ``y``."""
+        """Law ``i``'s force on ``segment`` as a row over ``y`` (under control a motor's is
+        ``k_f i``)."""
+        if self.currents and self.laws[i].kind == "motor":
+            j = [law.name for law in self.laws if law.kind == "motor"].index(self.laws[i].name)
+            row = np.zeros(self.m)
+            row[self.ci + j] = self.model.motor_values("k_f")[j]
+            return row
         seg = self.laws[i].segments[segment]
         row = seg.k * self.delta[i] + seg.c * self.rate[i]
         row[-1] += seg.f0

@@ -64,7 +64,9 @@ def _samples(model, road, dt, speed, duration):
 
 
 def switched(model, road, *, speed=None, duration=None, dt: float = 1e-3, ct_at="dominant",
-             tire_contact: str = "linear", initial=None, policy: str = "warn"):
+             tire_contact: str = "linear", initial=None, control=None,
+             control_rate: float = 1000.0, converter=None, unstable: str = "refuse",
+             policy: str = "warn"):
     """A model's run with its nonlinear elements (and the tires' contact law) on a road.
 
     Parameters
@@ -82,6 +84,11 @@ def switched(model, road, *, speed=None, duration=None, dt: float = 1e-3, ct_at=
     initial : (q, q_dot), optional
         The state at the start [m or rad, per second] (default: at rest), e.g. the car held
         above the road and let go.
+    control, control_rate, converter, unstable :
+        A control law of the motors' currents (:mod:`regensus.response.control`): the road is
+        then sampled at ``control_rate``, the law and the converter set the currents at each
+        sample (designed on the linear model, applied to the nonlinear one) and hold them over
+        the step; the run's figures are then in ``Simulation.control`` too.
 
     Returns
     -------
@@ -101,16 +108,55 @@ def switched(model, road, *, speed=None, duration=None, dt: float = 1e-3, ct_at=
     from ...io.limits import TIME_STEP, check_scalar
 
     dt = check_scalar(dt, "dt", "s", TIME_STEP)
-    t, u, roads = _samples(m, road, dt, speed, duration)
+    if control is not None:  # the road on the controller's grid
+        from ...io.limits import check_range
+        from ..control.run import check_rate, road_samples
+
+        rate = check_range(control_rate, "control rate", "Hz", (1.0, 1e6))
+        check_rate(m, rate)
+        t, u, roads = road_samples(m, road, rate, speed, duration)
+        dt = 1.0 / rate
+    else:
+        t, u, roads = _samples(m, road, dt, speed, duration)
     f, c_t, how = ct_rule(m, roads, ct_at, policy)
     if c_t is None:
         c_t = float(m.coefficient(m.tires()[0], f, policy)[1])
+    law = None if control is None else control_of(m, control, 1.0 / dt, converter, f, c_t,
+                                                  unstable, policy)
     return run_switched(m, t, u, tire_contact=tire_contact, c_t=c_t, speed=speed,
-                        ct_how=how, initial=initial)
+                        ct_how=how, initial=initial, control=law)
+
+
+def control_of(model, control, rate, converter, frequency, c_t, unstable="refuse",
+               policy="warn"):
+    """A control law's plant on the linear model (its forms, the converter, the checks of the
+    rate and the loop's stability), for a switched run."""
+    from ..control import Converter
+    from ..control.laws import parse_law
+    from ..control.run import ControlPlant
+
+    conv = Converter() if converter is None else converter
+    if not isinstance(conv, Converter):
+        raise RegensusInputError("converter: a regensus.response.control.Converter")
+    return ControlPlant(model.linearised(), parse_law(control), rate, conv, frequency, c_t,
+                        policy, None, unstable)
+
+
+def _law_rows(plant: SwitchedPlant, ctl) -> dict:
+    """The law's forms over ``z = [q, p, u]`` (``p = q' - M^-1 C_u u``, the linear plant's
+    coordinates) as rows over the switched run's ``y``."""
+    n, ni, m = plant.n, plant.ni, plant.m
+    T = np.zeros((2 * n + ni, m))
+    T[:n, :n] = np.eye(n)
+    T[n:2 * n, n:2 * n] = np.eye(n)
+    T[n:2 * n, plant.base:plant.base + ni] = -ctl.MCu
+    T[2 * n:, plant.base:plant.base + ni] = np.eye(ni)
+    fo = ctl.forms
+    return {k: np.ascontiguousarray(getattr(fo, k) @ T) for k in ("K1", "K2", "a", "b", "V")}
 
 
 def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed=None,
-                 ct_how: str = "", initial=None, compare: bool = True):
+                 ct_how: str = "", initial=None, control=None, compare: bool = True):
     """The switched run of ``model`` over road samples ``u`` (n_t, n_in) on the uniform grid
     ``t``, as a Simulation (see :func:`switched`); ``compare`` adds the linear model's run."""
     from ..timedomain.result import Simulation
@@ -119,7 +165,10 @@ def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed
     u = np.ascontiguousarray(u, dtype=float)
     check_budget(t.size, MAX_SAMPLES, "time samples of the run")
     dt = float(t[1] - t[0])
-    plant = SwitchedPlant(model, dt, tire_contact, c_t)
+    plant = SwitchedPlant(model, dt, tire_contact, c_t, currents=control is not None)
+    if control is not None and abs(control.dt - dt) > 1e-12 * dt:
+        raise RegensusInputError(f"the road's step {dt:g} s is not the control step "
+                                 f"{control.dt:g} s")
     y0 = np.zeros(2 * plant.n)
     if initial is not None:
         from ...io.limits import as_float_array
@@ -134,7 +183,7 @@ def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed
         if y0.size != 2 * plant.n or not np.all(np.isfinite(y0)):
             raise RegensusInputError(f"initial: q and q_dot need {plant.n} finite values each "
                                      f"({', '.join(model.dofs)})")
-    X, R, events, keys = _step(plant, t, u, y0)
+    X, R, events, keys, currents = _step(plant, t, u, y0, control)
     energy, figures = _books(plant, t, u, X, R, events, keys)
     n = plant.n
     s = np.diff(u, axis=0) / dt
@@ -143,18 +192,24 @@ def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed
                      c_t=np.full(t.size, c_t), energy=energy,
                      method=f"switched exact regimes ({tire_contact} tire contact, events "
                             f"bracketed to {dt / 2 ** LEVELS:.2g} s)"
+                            + ("" if control is None else
+                               f", controlled: {control.law.label()} at {control.rate:g} Hz, "
+                               f"{control.converter.mode}")
                             + (f", c_t {ct_how}" if ct_how else ""),
                      speed=speed)
     _histories(sim, plant, X, R)
+    if control is not None:
+        _controlled_books(sim, plant, control, X, R, currents, energy, figures)
     if compare:
-        figures["linear"] = _against_linear(sim, model, t, u, c_t, figures)
+        figures["linear"] = _against_linear(sim, model, t, u, c_t, figures, control)
     sim.nonlinear = figures
     return sim
 
 
-def _step(plant: SwitchedPlant, t, u, y0):
+def _step(plant: SwitchedPlant, t, u, y0, control=None):
     """Every step of the run: the samples ``X`` (n_t, m), each sample's regime ``R``, the
-    events ``(time, law, from, to, y)`` and the regimes' keys at the start and the end."""
+    events ``(time, law, from, to, y)``, the regimes' keys at the start and the end, and under
+    control each step's currents (steps, n_motor)."""
     from .stepping import advance
 
     dt = plant.dt
@@ -175,10 +230,26 @@ def _step(plant: SwitchedPlant, t, u, y0):
     events = []
     k = units = 0
     here, count = -1, 0
+    nm = plant.nm
+    currents = np.zeros((max(t.size - 1, 1), nm))
+    if control is None:
+        rows = {key: np.zeros((nm, m)) for key in ("K1", "K2", "a", "b", "V")}
+        law = (rows, np.zeros(nm, bool), np.zeros(nm), np.zeros(nm), np.zeros(nm), False,
+               np.inf, np.inf)
+    else:
+        conv = control.converter
+        rows = _law_rows(plant, control)
+        law = (rows, np.ascontiguousarray(control.forms.gated), control.k_e, control.R_m,
+               control.k_e / (control.R_m + conv.R_L_min), conv.mode == "semi-active",
+               float(conv.i_max), float(conv.power_max))
+    rows, gated, ke, Rm, bound, semi, i_max, p_max = law
     while True:
         reg = plant.regimes[r]
         status, k2, units2 = advance(reg.Phi, plant.variables, reg.lo, reg.hi, u, s, y, reg.S,
-                                     X, k, units, LEVELS)
+                                     X, k, units, LEVELS, plant.base, control is not None,
+                                     rows["K1"], rows["K2"], rows["a"], rows["b"], gated,
+                                     rows["V"], ke, Rm, bound, semi, i_max, p_max, plant.ci,
+                                     currents)
         R[k + 1:k2 + 1] = r
         k, units = k2, units2
         if status == 0:
@@ -209,7 +280,10 @@ def _step(plant: SwitchedPlant, t, u, y0):
         r = plant.regime(key)
         if units == 0:
             R[k] = r
-    return X, R, events, (start_key, key)
+    if not np.all(np.isfinite(X)):
+        raise RegensusInputError("the controlled run diverged (the closed loop is unstable): "
+                                 "lower the gains or use semi-active operation")
+    return X, R, events, (start_key, key), currents
 
 
 def _books(plant: SwitchedPlant, t, u, X, R, events, keys):
@@ -388,17 +462,20 @@ def _histories(sim, plant: SwitchedPlant, X, R) -> None:
                                   if law.kind == "stop"}
 
 
-def _against_linear(sim, model, t, u, c_t, figures) -> dict:
-    """The linear model's run on the same road (no stops, symmetric dampers, linear tires)
-    and the differences of the energy harvested, the comfort and the peak tire load."""
+def _against_linear(sim, model, t, u, c_t, figures, control=None) -> dict:
+    """The linear model's run on the same road (no stops, symmetric dampers, linear tires;
+    under the same control) and the differences of the energy harvested, the comfort and the
+    peak tire load."""
     lin = run_switched(model.linearised(), t, u, tire_contact="linear", c_t=c_t,
-                       speed=sim.speed, initial=(sim.q[0], sim.q_dot[0]), compare=False)
+                       speed=sim.speed, initial=(sim.q[0], sim.q_dot[0]), control=control,
+                       compare=False)
 
     def figs(s):
         from ..iso2631 import weighted_acceleration
 
         force = s.__dict__["contact_force"]
-        return {"e_load": float(s.energy["e_load"]), "e_out": float(s.energy["e_out"]),
+        harvested = s.energy["e_storage"] if control is not None else s.energy["e_load"]
+        return {"e_load": float(harvested), "e_out": float(s.energy["e_out"]),
                 "body_acc_rms": float(np.sqrt(np.mean(s.body_acc ** 2))),
                 "body_acc_wk_rms": float(np.sqrt(np.mean(weighted_acceleration(
                     s.body_acc, 1.0 / float(t[1] - t[0])) ** 2))),
@@ -410,3 +487,73 @@ def _against_linear(sim, model, t, u, c_t, figures) -> dict:
     return {**{k: v for k, v in b.items()},
             **{f"difference_{k}": a[k] - b[k] for k in a},
             "pulls_the_road": bool(b["tire_force_min"] < 0)}
+
+
+def _controlled_books(sim, plant: SwitchedPlant, ctl, X, R, currents, energy, figures) -> None:
+    """A controlled switched run's electrical books and its control figures, as the
+    controlled run keeps them (:mod:`regensus.response.control.run`). With each current held
+    over a step, a motor's energies over the step are exact from its stroke's change
+    ``d_delta``: mechanical ``k_f i d_delta``, terminal ``k_e i d_delta - R_m i^2 dt``, coil
+    ``R_m i^2 dt``, conversion ``(k_f - k_e) i d_delta``."""
+    from ..iso2631 import weighted_acceleration
+
+    dt = plant.dt
+    laws = plant.laws
+    motors = [i for i, law in enumerate(laws) if law.kind == "motor"]
+    stroke = X @ plant.delta[motors].T  # each motor's stroke at the samples
+    d_delta = np.diff(stroke, axis=0)
+    i = currents
+    k_e, k_f, R_m = ctl.k_e, ctl.k_f, ctl.R_m
+    step_e = k_e * i * d_delta - R_m * i * i * dt  # each step's terminal energy [J]
+    storage, loss = ctl.converter.storage(step_e, dt)
+    e_coil = float(np.sum(R_m * i * i) * dt)
+    e_conversion = float(np.sum((k_f - k_e) * i * d_delta))
+    mechanical = float(np.sum(k_f * i * d_delta))
+    for key in ("e_joule", "e_load"):
+        energy.pop(key, None)
+    energy.update(e_coil=e_coil, e_conversion=e_conversion, e_electric=float(step_e.sum()),
+                  e_converter=float(loss.sum()), e_storage=float(storage.sum()),
+                  magnetic_change=0.0, e_motor_steps=mechanical)
+    energy["electrical_residual"] = energy["e_out"] - e_coil - e_conversion - energy[
+        "e_electric"]
+    energy["books_residual"] = (energy["e_in"] - energy["e_cs"] - energy["e_ct"]
+                                - energy["e_stop"] - energy["e_contact"] - e_coil
+                                - e_conversion - energy["e_converter"] - energy["e_storage"]
+                                - energy["stored_change"])
+    T = float(sim.t[-1] - sim.t[0])
+    v = (X @ plant.rate[motors].T)  # stroke velocities at the samples
+    pe0 = k_e * v[:-1] * i - R_m * i * i
+    pe1 = k_e * v[1:] * i - R_m * i * i
+    wk = weighted_acceleration(sim.body_acc, 1.0 / dt)
+    held = np.vstack([i, i[-1:]])
+    sim.current = held
+    sim.motor_force = held * k_f
+    to_storage = storage / dt
+    sim.storage_power = np.vstack([to_storage, to_storage[-1:]])
+    strokes = [j for j, law in enumerate(laws) if law.kind == "spring"
+               and law.suspension != "seat"]
+    stroke_all = X @ plant.delta[strokes].T
+    sim.control = {
+        "law": ctl.law.name, "gains": dict(ctl.law.gains), "control_rate": ctl.rate,
+        "converter": ctl.converter.to_dict(), "measurements": [],
+        "e_storage": energy["e_storage"], "p_storage": energy["e_storage"] / T,
+        "p_electric": energy["e_electric"] / T, "p_out": energy["e_out"] / T,
+        "body_acc_rms": float(np.sqrt(np.mean(sim.body_acc ** 2))),
+        "body_acc_wk_rms": float(np.sqrt(np.mean(wk ** 2))),
+        "tire_load_rms": float(np.max(np.sqrt(np.mean(sim.tire_load ** 2, axis=0)))),
+        "tire_load_ratio": float(np.max(np.sqrt(np.mean(sim.tire_load ** 2, axis=0))
+                                        / plant.static[[j for j, law in enumerate(laws)
+                                                        if law.kind == "tire"]])),
+        "lift_off_time": max((t["time_in_air"] for t in figures["tires"].values()),
+                             default=0.0),
+        "stroke_rms": float(np.max(np.sqrt(np.mean(stroke_all ** 2, axis=0)))),
+        "stroke_peak": float(np.max(np.abs(stroke_all))),
+        "peak_current": float(np.max(np.abs(i))),
+        "peak_electric_power": float(max(np.max(np.abs(pe0)), np.max(np.abs(pe1)))),
+        "min_electric_power": float(np.min(pe0)),
+        "min_electric_power_step_end": float(np.min(pe1)),
+        "min_step_energy": float(step_e.min()),
+        "books_residual": energy["books_residual"],
+        "books_relative": abs(energy["books_residual"]) / max(
+            abs(energy["e_in"]) + abs(energy["e_storage"]), 1e-300),
+        "duration": T}

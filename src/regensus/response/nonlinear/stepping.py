@@ -29,14 +29,59 @@ def _inside(V, lo, hi, y):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True)
-def advance(Phi, V, lo, hi, U, Sl, y, S, X, k, units, levels):  # pragma: no cover - compiled
+def _currents(y, K1, K2, a, b, gated, Vr, ke, Rm, bound, semi, i_max, p_max, ci, I, k):
+    """The law's currents at a node, clipped by the converter (as the controlled run's
+    :func:`regensus.response.control.stepping.run_steps` does), into ``y`` and ``I[k]``."""
+    m = y.size
+    for j in range(K1.shape[0]):
+        use1 = True
+        if gated[j]:
+            sa = 0.0
+            sb = 0.0
+            for c in range(m):
+                sa += a[j, c] * y[c]
+                sb += b[j, c] * y[c]
+            use1 = sa * sb > 0.0
+        cur = 0.0
+        v = 0.0
+        for c in range(m):
+            cur += (K1[j, c] if use1 else K2[j, c]) * y[c]
+            v += Vr[j, c] * y[c]
+        if semi:
+            lim = bound[j] * v
+            cur = min(max(cur, min(0.0, lim)), max(0.0, lim))
+        cur = min(max(cur, -i_max), i_max)
+        aa = ke[j] * v * cur
+        bb = Rm[j] * cur * cur
+        p = aa - bb
+        if p > p_max:  # generating too much: the smaller root of bb s^2 - aa s + P = 0
+            disc = aa * aa - 4.0 * bb * p_max
+            if bb > 0.0 and disc >= 0.0:
+                cur *= (aa - np.sqrt(disc)) / (2.0 * bb)
+            else:
+                cur *= p_max / aa
+        elif p < -p_max:  # driving too hard: the root of bb s^2 - aa s - P = 0 in (0, 1)
+            if bb > 0.0:
+                cur *= (aa + np.sqrt(aa * aa + 4.0 * bb * p_max)) / (2.0 * bb)
+            else:
+                cur *= -p_max / aa
+        I[k, j] = cur
+    for j in range(K1.shape[0]):  # every current from the same sampled state
+        y[ci + j] = I[k, j]
+
+
+@numba.njit(cache=True)
+def advance(Phi, V, lo, hi, U, Sl, y, S, X, k, units, levels, base, control, K1, K2, a, b,
+            gated, Vr, ke, Rm, bound, semi, i_max, p_max, ci, I):  # pragma: no cover - compiled
     """Step from step ``k`` (``units`` of it done) in one regime.
 
     ``Phi`` (levels + 1, m, m): the regime's transitions; ``V`` (n_var, m): the switching
     variables' rows, which must stay in ``[lo, hi)``; ``U`` (n_t, n_in), ``Sl`` (n_t - 1, n_in):
-    the road's heights and each step's slope; ``y`` (m,): the state, updated in place; ``S``
-    (levels + 1, m, m): the regime's accumulators; ``X`` (n_t, m): the samples, written at each
-    step's end.
+    the road's heights and each step's slope, set into ``y`` from ``base``; ``y`` (m,): the
+    state, updated in place; ``S`` (levels + 1, m, m): the regime's accumulators; ``X`` (n_t,
+    m): the samples, written at each step's end. Under ``control`` each node sets the motors'
+    currents (from ``ci`` in ``y``, and ``I[k]``) by the law's rows over ``y`` (``K1``, ``K2``,
+    the gate's ``a``, ``b``, the stroke velocities ``Vr``) and the converter's clip.
 
     Returns ``(status, k, units)``: status 0 at the end of the road, 1 at a switch within a
     step (``y`` is the state one lattice unit after the crossing at most), 2 at a switch at a
@@ -45,7 +90,6 @@ def advance(Phi, V, lo, hi, U, Sl, y, S, X, k, units, levels):  # pragma: no cov
     full = 1 << levels
     m = y.size
     ni = U.shape[1]
-    base = m - 2 * ni - 1
     n_t = U.shape[0]
     z = np.empty(m)
     limit = full
@@ -55,6 +99,9 @@ def advance(Phi, V, lo, hi, U, Sl, y, S, X, k, units, levels):  # pragma: no cov
             for j in range(ni):
                 y[base + j] = U[k, j]
                 y[base + ni + j] = Sl[k, j]
+            if control:
+                _currents(y, K1, K2, a, b, gated, Vr, ke, Rm, bound, semi, i_max, p_max, ci,
+                          I, k)
             if not _inside(V, lo, hi, y):
                 return 2, k, units
             limit = full

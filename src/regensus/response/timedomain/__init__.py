@@ -149,14 +149,16 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     if is_nonlinear(m, tire_contact):
         what = ("a unilateral tire" if tire_contact == "unilateral" else
                 "the model's nonlinear elements")
-        if control is not None or load is not None or inductance:
+        if controller is not None or load is not None or inductance:
             raise RegensusInputError(
-                f"{what}: the switched run takes the motors into their R_L; not yet with "
-                "control, a supercapacitor or a coil inductance")
+                f"{what}: the switched run takes the motors into their R_L or under a "
+                "control law; not yet with a controller of your own, a supercapacitor or a "
+                "coil inductance")
         from ..nonlinear import switched
 
         return switched(m, road, speed=speed, duration=duration, dt=dt, ct_at=ct_at,
-                        tire_contact=tire_contact, policy=policy)
+                        tire_contact=tire_contact, control=control, control_rate=control_rate,
+                        converter=converter, unstable=unstable, policy=policy)
     if control is not None:
         if load is not None or inductance:
             raise RegensusInputError("control: the converter sets the motors' currents, so "
