@@ -157,20 +157,27 @@ class SwitchedPlant:
         v = y[n:2 * n]
         out = {"kinetic": 0.5 * float(v @ self.M @ v)}
         for i, law in enumerate(self.laws):
-            d = float(self.delta[i] @ y)
-            if law.kind in ("spring",):
-                out[law.name] = 0.5 * law.segments[0].k * d * d
-            elif law.kind == "stop":
-                seg = law.segments[key[i]]
-                out[law.name] = (0.5 * seg.f0 ** 2 / seg.k + seg.f0 * d + 0.5 * seg.k * d * d
-                                 if seg.k > 0 else 0.0)
-            elif law.kind == "tire":
-                seg = law.segments[key[i]]
-                F0 = self.static[i]
-                s = F0 / seg.k - d if seg.k > 0 else 0.0  # the compression
-                out[law.name] = 0.5 * seg.k * s * s if seg.k > 0 else 0.0
-                out[f"gravity_{law.name}"] = F0 * float(law.G @ y[:n])
+            if law.kind in ("spring", "stop", "tire"):
+                out[law.name] = self.elastic(i, y, key[i])
+            if law.kind == "tire":
+                out[f"gravity_{law.name}"] = self.static[i] * float(law.G @ y[:n])
         return out
+
+    def elastic(self, i: int, y, segment: int) -> float:
+        """Law ``i``'s elastic energy at ``y`` on ``segment`` [J]: a spring's ``k delta^2 / 2``,
+        a stop's from its engagement, a tire's ``k_t s^2 / 2`` of its compression ``s`` while
+        in contact (none in the air)."""
+        law = self.laws[i]
+        seg = law.segments[segment]
+        d = float(self.delta[i] @ y)
+        if seg.k <= 0:
+            return 0.0
+        if law.kind == "stop":
+            return 0.5 * seg.f0 ** 2 / seg.k + seg.f0 * d + 0.5 * seg.k * d * d
+        if law.kind == "tire":
+            s = self.static[i] / seg.k - d  # the compression
+            return 0.5 * seg.k * s * s
+        return 0.5 * seg.k * d * d
 
     @property
     def static(self) -> np.ndarray:

@@ -30,6 +30,8 @@ __all__ = ["switched", "run_switched", "MAX_EVENTS", "MAX_SWITCHES_PER_STEP"]
 
 #: the switches a run may make (its work budget)
 MAX_EVENTS = 200_000
+#: samples times augmented states a run keeps (400 MB of float64)
+MAX_STATE_VALUES = 50_000_000
 #: the switches one step may hold before the run is called chattering
 MAX_SWITCHES_PER_STEP = 64
 
@@ -166,6 +168,8 @@ def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed
     check_budget(t.size, MAX_SAMPLES, "time samples of the run")
     dt = float(t[1] - t[0])
     plant = SwitchedPlant(model, dt, tire_contact, c_t, currents=control is not None)
+    check_budget(float(t.size) * plant.m, MAX_STATE_VALUES, "samples x augmented states of "
+                 "the switched run", "shorten the road or drive it in parts")
     if control is not None and abs(control.dt - dt) > 1e-12 * dt:
         raise RegensusInputError(f"the road's step {dt:g} s is not the control step "
                                  f"{control.dt:g} s")
@@ -208,8 +212,8 @@ def run_switched(model, t, u, *, tire_contact: str = "linear", c_t: float, speed
 
 def _step(plant: SwitchedPlant, t, u, y0, control=None):
     """Every step of the run: the samples ``X`` (n_t, m), each sample's regime ``R``, the
-    events ``(time, law, from, to, y)``, the regimes' keys at the start and the end, and under
-    control each step's currents (steps, n_motor)."""
+    events ``(time, law, from, to, y, key before)``, the regimes' keys at the start and the
+    end, and under control each step's currents (steps, n_motor)."""
     from .stepping import advance
 
     dt = plant.dt
@@ -233,7 +237,7 @@ def _step(plant: SwitchedPlant, t, u, y0, control=None):
     nm = plant.nm
     currents = np.zeros((max(t.size - 1, 1), nm))
     if control is None:
-        rows = {key: np.zeros((nm, m)) for key in ("K1", "K2", "a", "b", "V")}
+        rows = {name: np.zeros((nm, m)) for name in ("K1", "K2", "a", "b", "V")}
         law = (rows, np.zeros(nm, bool), np.zeros(nm), np.zeros(nm), np.zeros(nm), False,
                np.inf, np.inf)
     else:
@@ -316,11 +320,10 @@ def _books(plant: SwitchedPlant, t, u, X, R, events, keys):
     # the stored energies' jumps at the switches: a tire's spring let go at lift-off (less what
     # it takes up at landing) and a stop's energy at the lattice's overshoot
     released, taken = np.zeros(len(laws)), np.zeros(len(laws))
-    for _, i, _, b, y, key in events:
+    for _, i, a, b, y, _ in events:
         if laws[i].kind not in ("tire", "stop"):  # a damper's curve stores nothing
             continue
-        before = plant.stored(y, key)[laws[i].name]
-        after = plant.stored(y, key[:i] + (b,) + key[i + 1:])[laws[i].name]
+        before, after = plant.elastic(i, y, a), plant.elastic(i, y, b)
         released[i] += max(before - after, 0.0)
         taken[i] += max(after - before, 0.0)
     for i, law in enumerate(laws):
