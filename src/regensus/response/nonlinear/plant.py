@@ -19,6 +19,8 @@ folded into the finest by ``P_2h(S) = P_h(S + Phi_h S Phi_h^T)``.
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 from scipy.linalg import expm
 
@@ -102,6 +104,7 @@ class SwitchedPlant:
         self.variables = np.ascontiguousarray(np.array(
             [self.laws[i].variable_row(self.delta[i], self.rate[i])
              for i in self.switching_index]).reshape(-1, m))
+        self._breaks = [list(law.breaks) for law in self.switching]
         self.regimes: list = []
         self.index: dict = {}
 
@@ -125,8 +128,8 @@ class SwitchedPlant:
         key = [0] * len(self.laws)
         w = np.empty(len(self.switching_index))
         variables(self.variables, np.ascontiguousarray(y, dtype=float), w)
-        for j, i in enumerate(self.switching_index):
-            key[i] = self.laws[i].segment_of(float(w[j]))
+        for j, (i, breaks) in enumerate(zip(self.switching_index, self._breaks)):
+            key[i] = bisect.bisect_right(breaks, float(w[j]))  # as PiecewiseLaw.segment_of
         return tuple(key)
 
     def regime(self, key: tuple) -> int:
