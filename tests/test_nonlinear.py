@@ -538,3 +538,18 @@ def test_a_trip_along_a_speed_trace_with_lift_off(tmp_path):
     # the books balance to rounding (about 1e-15 of the throughput)
     assert abs(trip.energy["balance_residual"]) < 1e-9 * trip.energy["e_in"]
     assert trip.summary()["nonlinear"]["tires"]["tire"]["time_in_air"] > 0
+
+
+def test_a_table_and_a_curve_on_one_damper_contradict_and_model_show_lists_the_keys(capsys):
+    from regensus.model.nonlinear import DamperTable
+
+    table = DamperTable([-1.0, 0.0, 1.0], [-900.0, 0.0, 1800.0])
+    with pytest.raises(RegensusInputError, match="the table replaces the damper's c_s"):
+        regensus.model("quarter", damper_table=table, c_s_rebound=100.0)
+    assert main(["model", "show", "--model", "half", "--set", "stop_gap=0.05", "--set",
+                 "k_stop=1e5", "--json"]) == 0
+    shown = json.loads(capsys.readouterr().out)["nonlinear"]
+    assert shown["stop_gap"]["keys"] == ["stop_gap_front", "stop_gap_rear"]
+    assert shown["stop_gap"]["given"] == {"stop_gap_front": 0.05, "stop_gap_rear": 0.05}
+    assert set(shown) == {"c_s_rebound", "v_knee", "knee_slope", "stop_gap",
+                          "stop_gap_rebound", "k_stop", "c_stop", "damper_table"}

@@ -80,7 +80,30 @@ def _cmd_show(args):
     if d["shorthands"]:
         text.append("  --set also takes: " + ", ".join(
             f"{s} ({', '.join(k)})" for s, k in d["shorthands"].items()))
+    d["nonlinear"] = _nonlinear_keys(m)
+    text.append("  nonlinear elements (the time-domain commands; --set per suspension, or by "
+                "the base name for all): " + ", ".join(
+                    f"{b} [{e['unit']}]" for b, e in d["nonlinear"].items()))
     emit(args, d, "\n".join(text))
+
+
+def _nonlinear_keys(m) -> dict:
+    """The nonlinear elements' parameters the model takes: each base name's unit, meaning,
+    allowed range, its keys and the values given (:mod:`regensus.model.nonlinear`)."""
+    from ..model.fields import NONLINEAR_FIELDS
+    from ..model.nonlinear import nonlinear_keys
+
+    keys = nonlinear_keys(m)
+    out = {}
+    for base, f in NONLINEAR_FIELDS.items():
+        mine = [k for k in keys if k == base or k[len(base) + 1:] in
+                {e.suspension for e in m.suspension_dampers()} and k.startswith(base + "_")]
+        given = {k: (v.describe() if hasattr(v, "describe") else v)
+                 for k, v in m.nonlinear.items() if k in mine}
+        out[base] = {"unit": f.unit, "description": f.description,
+                     "allowed": list(f.bounds) if f.rule != "table" else "a CSV table",
+                     "keys": mine, "given": given}
+    return out
 
 
 def _cmd_save(args):

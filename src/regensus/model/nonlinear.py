@@ -262,6 +262,10 @@ def check_nonlinear(model, values: dict) -> None:
             which = "k_stop" if "k_stop" in p else "c_stop"
             raise RegensusInputError(f"{which}{tail}: give the stop's free play, stop_gap{tail} "
                                      f"or stop_gap_rebound{tail} [m] (> 0)")
+        curve = [b for b in ("c_s_rebound", "v_knee", "knee_slope") if b in p]
+        if TABLE in p and curve:
+            raise RegensusInputError(f"{TABLE}{tail} and {curve[0]}{tail}: the table replaces "
+                                     "the damper's c_s and its curve's parameters; give one")
         if ("v_knee" in p) != ("knee_slope" in p):
             given, need = ("v_knee", "knee_slope") if "v_knee" in p else ("knee_slope",
                                                                           "v_knee")
