@@ -189,6 +189,11 @@ def _series(sim) -> dict:
     for k, v in sim.power.items():
         cols[f"power.{k} [W]"] = v
     cols["p_in [W]"] = sim.p_in
+    if sim.nonlinear is not None:  # the road's push on each tire, and each stop's force
+        for j, t in enumerate(sim.tires):
+            cols[f"contact_force.{t} [N]"] = sim.contact_force[:, j]
+        for name, force in sim.stop_force.items():
+            cols[f"stop_force.{name} [N]"] = force
     for j, e in enumerate(m.motors()):
         if sim.current is not None:
             cols[f"current.{e.name} [A]"] = sim.current[:, j]

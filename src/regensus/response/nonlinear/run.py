@@ -460,9 +460,9 @@ def _histories(sim, plant: SwitchedPlant, X, R) -> None:
     p_in = np.sum((static[tires] - psi[:, tires]) * slope[:, wheel], axis=1)
     sim.__dict__.update(_acc=acc, tire_force=psi[:, tires], tire_load=load, power=power,
                         p_in=p_in)
-    sim.__dict__["contact_force"] = static[tires] - psi[:, tires]
-    sim.__dict__["stop_force"] = {laws[i].name: psi[:, i] for i, law in enumerate(laws)
-                                  if law.kind == "stop"}
+    sim.contact_force = static[tires] - psi[:, tires]
+    sim.stop_force = {laws[i].name: psi[:, i] for i, law in enumerate(laws)
+                      if law.kind == "stop"}
 
 
 def _against_linear(sim, model, t, u, c_t, figures, control=None) -> dict:
@@ -476,7 +476,7 @@ def _against_linear(sim, model, t, u, c_t, figures, control=None) -> dict:
     def figs(s):
         from ..iso2631 import weighted_acceleration
 
-        force = s.__dict__["contact_force"]
+        force = s.contact_force
         harvested = s.energy["e_storage"] if control is not None else s.energy["e_load"]
         return {"e_load": float(harvested), "e_out": float(s.energy["e_out"]),
                 "body_acc_rms": float(np.sqrt(np.mean(s.body_acc ** 2))),

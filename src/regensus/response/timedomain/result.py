@@ -53,6 +53,10 @@ class Simulation(Labelled):
     #: a run with nonlinear elements: its events, time in the air, stops, the share of time
     #: outside the linear regime and the linear model's figures on the same road
     nonlinear: dict | None = None
+    #: a switched run: the road's push on each tire ``max(0, F0 - k_t delta - c_t delta')``
+    #: (n_t, n_tire) [N], and each stop's force along its stroke (n_t,) [N]
+    contact_force: np.ndarray | None = None
+    stop_force: dict | None = None
 
     ROWS = ("time",)
 
@@ -297,4 +301,5 @@ class Simulation(Labelled):
             "model": m.name, "preset": m.preset, "method": self.method,
             "inductance_H": float(self.inductance),
             "segments": [{k: v for k, v in s.items() if not isinstance(v, dict)}
-                         for s in self.segments]})
+                         for s in self.segments],
+            **({} if self.nonlinear is None else {"nonlinear": self.summary()["nonlinear"]})})
