@@ -353,11 +353,26 @@ def bench_nonlinear():
            "x", 2.0, seconds=quiet, linear_seconds=lin)
 
 
+def bench_identify():
+    """A quarter-car fit of 4 parameters to the 48 synthetic bench points, with its intervals
+    (4 starts), and with the profile likelihoods too."""
+    data = HERE.parent / "examples" / "synthetic_identification.csv"
+    fit = ("k_e", "k_f", "R_m", "k_t")
+    med, best = timeit(lambda: regensus.identify("quarter", data, fit=fit, noise="1%",
+                                                 profile=False), repeat=5)
+    record("identify: 4 parameters, 48 points, intervals (4 starts)", med, "s", 2.0,
+           best=best)
+    med, best = timeit(lambda: regensus.identify("quarter", data, fit=fit, noise="1%"),
+                       repeat=3)
+    record("identify: the same with the profile likelihoods", med, "s", 10.0, best=best)
+
+
 BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
            "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model, "explore": bench_explore,
            "control": bench_control, "nonlinear": bench_nonlinear,
+           "identify": bench_identify,
            "reproduce": bench_reproduce}
 
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 import regensus
-from regensus.response.random_road import realise
+from regensus.roads.iso8608 import realise
 
 HERE = Path(__file__).parent
 SEED = 1
@@ -66,7 +66,32 @@ def speed_trace():
     (HERE / "speed_trace.csv").write_text("\n".join(lines) + "\n")
 
 
+def identification_csv():
+    """48 harmonic bench points of the paper's quarter car (16 frequencies x 3 settings of
+    c_s and R_L), the body acceleration, tire load and coil current each times 1 % normal
+    noise: a data set for ``regensus identify`` whose truth is Table 1."""
+    from regensus.design.identify import BenchPoints, predict
+
+    f = np.repeat(np.geomspace(0.8, 12.0, 16), 3)
+    Z = np.where(f < 5.0, 0.015, 0.005)
+    cs = np.tile([200.0, 400.0, 1000.0], 16)
+    RL = np.tile([2.0, 5.0, 20.0], 16)
+    chans = ("body_acc_rms", "tire_load_rms", "current_rms")
+    pts = BenchPoints(f, Z, cs, RL, {c: np.zeros(f.size) for c in chans})
+    pred = predict(regensus.model("quarter"), pts, chans)
+    rng = np.random.default_rng(SEED)
+    note = ("SYNTHETIC (the paper's Table 1 quarter car, harmonic, x (1 + N(0, 0.01)), seed "
+            f"{SEED}; not a measurement)")
+    lines = [f"# {note}", "frequency_hz,amplitude_m,c_s,R_L," + ",".join(chans) + ",source"]
+    noisy = {c: pred[c] * (1 + 0.01 * rng.standard_normal(f.size)) for c in chans}
+    for i in range(f.size):
+        lines.append(f"{f[i]:.6g},{Z[i]:g},{cs[i]:g},{RL[i]:g},"
+                     + ",".join(f"{noisy[c][i]:.8g}" for c in chans) + ",synthetic")
+    (HERE / "synthetic_identification.csv").write_text("\n".join(lines) + "\n")
+
+
 if __name__ == "__main__":
+    identification_csv()
     tire_csv()
     road_csv()
     profiles()

@@ -29,6 +29,7 @@ from .model.vehicles import VehicleModel
 _HOMES = {
     ".design.objective": ("Constraints",),
     ".design.optimize": ("optimize",),
+    ".design.identify": ("identify",),
     ".design.schedule": ("schedule",),
     ".design.pareto": ("pareto_front",),
     ".design.sensitivity": ("elasticities", "one_at_a_time", "sobol"),
@@ -138,6 +139,7 @@ __all__ = [
     "explore",
     "fit_tire_damping",
     "harmonic",
+    "identify",
     "load",
     "load_model",
     "load_route",

@@ -20,6 +20,7 @@ from . import (
     explore,
     formats,
     harmonic,
+    identify,
     model,
     optimize,
     roads,
@@ -72,6 +73,10 @@ EXAMPLES = {
               "regensus bench --dampers 200,400,1000 --duration 4 --json"],
     "compare": ["regensus compare --measured examples/synthetic_bench_measurements.csv "
                 "--out cmp/"],
+    "identify": ["regensus identify --measured examples/synthetic_identification.csv "
+                 "--fit k_e,k_f,R_m,k_t --noise 1% --out id/",
+                 "regensus identify --measured examples/synthetic_identification.csv "
+                 "--fit k_e,R_m --fix k_f=77.9 --noise 1% --json"],
     "random-road": ["regensus random-road --class C --speed 20",
                     "regensus random-road --class D --speed-kmh 50 --json",
                     "regensus random-road --model full --class C --speed 20"],
@@ -82,7 +87,10 @@ EXAMPLES = {
     "drive": ["regensus drive --road examples/synthetic_class_c.crg --speed 15 --model full "
               "--out trip/",
               "regensus drive --road examples/synthetic_profile.csv --speed-trace "
-              "examples/speed_trace.csv --bump round:0.08:0.5@60"],
+              "examples/speed_trace.csv --bump round:0.08:0.5@60",
+              "regensus drive --road examples/synthetic_class_c.crg --speed 20 --model half "
+              "--bump flat:-0.08:0.8:0.4@60 --tire-contact unilateral --set stop_gap=0.05 "
+              "--set k_stop=8e4"],
     "explore": ["regensus explore run examples/explore_quarter.toml --out study.zarr "
                 "--workers 2",
                 "regensus explore summarise study.zarr --objective eta@1:max "
@@ -105,8 +113,8 @@ def build_parser() -> Parser:
 
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in (model, harmonic, sensitivity, optimize, simulate, control, roads, study,
-                   explore, formats):
+    for module in (model, harmonic, sensitivity, optimize, identify, simulate, control, roads,
+                   study, explore, formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

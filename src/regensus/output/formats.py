@@ -121,12 +121,20 @@ tire_load_rms [N] and cap_voltage_rms [V] are optional (at least one of the thre
 time series of one point: columns time_s [s] and any of body_acc, tire_load, cap_voltage, with
 comment lines # frequency_hz = F, # amplitude_m = Z and # c_s = C; RMS values are taken over
 the last half. An optional text column source says where each row comes from (regensus
-writes SYNTHETIC there for the synthetic data of bench --synthetic).""",
+writes SYNTHETIC there for the synthetic data of bench --synthetic).
+
+regensus identify reads the results table with more columns, as harmonic steady-state values
+at each point: frequency_hz and amplitude_m required, c_s [N·s/m] and R_L [Ω] per row
+optional (else the model's), and any of body_acc_rms [m/s^2], tire_load_rms [N], stroke_rms
+[m], current_rms [A], voltage_rms [V] across the load and power_mean [W] to it (not
+cap_voltage_rms, which the harmonic model cannot predict). Repeated points are allowed: they
+estimate each channel's noise.""",
         example="""
 frequency_hz,amplitude_m,c_s,body_acc_rms,tire_load_rms,cap_voltage_rms
 1.0,0.015,400.0,0.98,263.0,2.1
 2.0,0.015,400.0,1.42,350.0,3.0
-""", shipped="examples/synthetic_bench_measurements.csv (synthetic)"),
+""", shipped="examples/synthetic_bench_measurements.csv and, for identify, "
+               "examples/synthetic_identification.csv (synthetic)"),
     Format(
         name="road", title="a sampled road profile in time (CSV)", suffix=".csv",
         used_by="regensus simulate --road-file FILE.csv [--model NAME --speed V]",

@@ -1,0 +1,112 @@
+"""``regensus identify``: a model's named parameters fitted to bench measurements."""
+
+from __future__ import annotations
+
+from ..io.errors import RegensusInputError
+from ._common import (
+    JSON_HELP,
+    add_model_options,
+    emit,
+    model_from_args,
+    output_folder,
+    path_type,
+    seed_type,
+    whole,
+)
+
+
+def _pairs(text, what):
+    """``A=1,B=2`` as a dict (values as text: a noise may be a share such as 5%)."""
+    out = {}
+    for part in filter(None, (p.strip() for p in (text or "").split(","))):
+        key, sep, value = part.partition("=")
+        if not sep or not key.strip() or not value.strip():
+            raise RegensusInputError(f"{what} {part!r}: expected NAME=VALUE, e.g. "
+                                     + ("body_acc_rms=0.01" if what == "--noise" else
+                                        "k_t=160000"))
+        if key.strip() in out:
+            raise RegensusInputError(f"{what} {key.strip()} is given twice; give it once")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _cmd_identify(args):
+    from ..design.identify import identify, load_bench_points
+    from ..io.fileio import staged_directory, write_json, write_text
+    from ..io.limits import parse_number
+
+    out = output_folder(args.out)
+    m = model_from_args(args)
+    points = load_bench_points(args.measured)
+    fix = {k: parse_number(v, f"--fix {k}", "SI") for k, v in _pairs(args.fix, "--fix").items()}
+    noise = None
+    if args.noise is not None:
+        pairs = _pairs(args.noise, "--noise") if "=" in args.noise else args.noise
+        noise = pairs
+    fit = tuple(x.strip() for x in args.fit.split(",") if x.strip())
+    r = identify(m, points, fit=fit, fix=fix, noise=noise, starts=args.starts, seed=args.seed,
+                 profile=not args.no_profile)
+    d = r.to_dict()
+    lines = [f"identified {', '.join(r.fitted)} of the {m.name} model from {points.source} "
+             f"({points.size} points; channels {', '.join(points.channels())}; noise "
+             f"{'from repeated points' if r.noise_from == 'repeats' else 'given'})",
+             f"  chi2 {r.chi2:.4g} for {r.dof} degrees of freedom"
+             + (f" (reduced {r.chi2 / r.dof:.3g})" if r.dof > 0 else "")]
+    for k, e in r.estimates.items():
+        if not e["identified"]:
+            lines.append(f"  {k:8s} {e['value']:12.6g} {e['unit']:7s} NOT IDENTIFIED by these "
+                         "data")
+            continue
+        prof = e.get("profile95")
+        shown = ("" if prof is None else "  profile [" + ", ".join(
+            "open" if v is None else f"{v:.6g}" for v in prof) + "]")
+        lines.append(f"  {k:8s} {e['value']:12.6g} {e['unit']:7s} stderr {e['stderr']:.3g}, "
+                     f"95 % [{e['ci95'][0]:.6g}, {e['ci95'][1]:.6g}]{shown}")
+    idf = r.identifiability
+    lines.append(f"  identifiability: rank {idf['rank']} of {idf['parameters']}"
+                 + (f", condition {idf['condition']:.3g}" if idf["condition"] else ""))
+    for c in idf["determined"]:
+        lines.append(f"  only {c['formula']} = {c['value']:.6g} {c['unit']} ({c['combination']})"
+                     " is determined of " + ", ".join(idf["free"]))
+    for text in idf["would_separate"]:
+        lines.append(f"  would separate them: {text}")
+    lines.append(f"  starts: {len(r.starts)}, " + ("they agree" if r.agree else
+                                                   "they do not all agree"))
+    lines += [f"  note: {n}" for n in r.notes]
+    if out is not None:
+        with staged_directory(out) as stage:
+            write_text(stage / "identified.toml", r.vehicle_file())
+            write_json(stage / "identification.json", d)
+            write_text(stage / "report.txt", "\n".join(lines) + "\n")
+        lines.append(f"  wrote identified.toml (--params), identification.json and report.txt "
+                     f"to {out}")
+    emit(args, d, "\n".join(lines))
+
+
+def register(sub):
+    """Add ``identify`` to the ``regensus`` parser."""
+    sp = sub.add_parser("identify", help="fit a model's parameters to bench measurements, "
+                        "with intervals and an identifiability report",
+                        description="Fit named parameters of the quarter car (or with a "
+                        "seat) to harmonic bench points (regensus formats measured).")
+    sp.add_argument("--measured", required=True, type=path_type, metavar="FILE.csv",
+                    help="the bench points: frequency_hz, amplitude_m, c_s and R_L per row "
+                    "(optional), and any of body_acc_rms, tire_load_rms, stroke_rms, "
+                    "current_rms, voltage_rms, power_mean")
+    sp.add_argument("--fit", required=True, metavar="NAME,...",
+                    help="the parameters to fit, e.g. k_e,k_f,R_m,c_s")
+    sp.add_argument("--fix", metavar="NAME=VALUE,...",
+                    help="parameters held at given values during the fit [SI]")
+    sp.add_argument("--noise", metavar="SIGMA|SHARE%|CHANNEL=SIGMA,...",
+                    help="each channel's noise [its unit] or a share of each value (5%%); "
+                    "default: estimated from repeated points")
+    sp.add_argument("--starts", type=whole(1, 50), default=4,
+                    help="starts of the fit: the model's values and seeded draws about them")
+    sp.add_argument("--seed", type=seed_type, default=0, help="seed of the starts")
+    sp.add_argument("--no-profile", action="store_true",
+                    help="skip the profile likelihood's intervals")
+    sp.add_argument("--out", metavar="DIR",
+                    help="write identified.toml, identification.json and report.txt")
+    add_model_options(sp, policy=False)
+    sp.add_argument("--json", action="store_true", help=JSON_HELP)
+    sp.set_defaults(func=_cmd_identify)
