@@ -112,6 +112,7 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
     assert main(["identify", "--measured", EXAMPLE, "--fit", "k_e,k_f,R_m,k_t", "--noise", "1%",
                  "--out", str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
+    assert (out / "identification.png").is_file() and (out / "report.txt").is_file()
     for k in ("k_e", "k_f", "R_m", "k_t"):
         e = d["estimates"][k]
         assert set(e) >= {"value", "stderr", "ci95", "profile95"}
@@ -143,6 +144,8 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
     (["--fit", "c_s", "--noise", "1%"], "c_s: fitted, but the measured file sets it"),
     (["--fit", "k_e", "--noise", "body_acc_rms=1%"], "give tire_load_rms's noise"),
     (["--fit", "k_e"], "no repeated points to estimate its noise"),
+    (["--fit", "k_e", "--noise", "1%", "--propagate", "C"], "expected CLASS@SPEED"),
+    (["--fit", "k_e", "--noise", "1%", "--propagate", "C@500"], "speed"),
 ])
 def test_bad_identification_input_is_refused_in_one_line(args, message, tmp_path, capsys):
     out = tmp_path / "o"
@@ -173,3 +176,36 @@ def test_bad_measured_files_are_refused_in_one_line(text, message, tmp_path, cap
 def test_only_one_wheel_rigs_for_now():
     with pytest.raises(RegensusInputError, match="the half model is not identified yet"):
         identify("half", EXAMPLE, fit=("k_e_front",), noise="1%")
+
+
+def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
+    """Repeats: the pooled standard deviation of 4 x 24 draws of sigma has a relative error
+    of about 1 / sqrt(2 x 72) = 8 %, checked within 30 % (3.5 of those). Propagation: the
+    linearised and the sampled intervals of the same nearly linear prediction agree to the
+    sampling error of 200 draws' percentiles (about 10 % of the width), checked at 30 %."""
+    from figure_layout import problems
+
+    truth = regensus.model("quarter", R_L=5.0)
+    pts, pred = _points(n_freq=8, channels=("body_acc_rms", "current_rms"), truth=truth)
+    sigma = {c: 0.01 * float(np.mean(v)) for c, v in pred.items()}
+    rng = np.random.default_rng(4)
+    rep = 4
+    noisy = BenchPoints(np.tile(pts.frequency, rep), np.tile(pts.amplitude, rep),
+                        np.tile(pts.c_s, rep), np.tile(pts.R_L, rep),
+                        {c: np.tile(v, rep) + sigma[c] * rng.standard_normal(v.size * rep)
+                         for c, v in pred.items()})
+    r = identify(truth, noisy, fit=("k_e", "R_m"), starts=1)
+    assert r.noise_from == "repeats"
+    for c in sigma:
+        assert abs(r.sigma[c] / sigma[c] - 1) < 0.3, c
+    p = r.propagate("C", speed=20.0, output="p_load", samples=200, seed=1)
+    lin, smp = p["linearised"]["ci95"], p["sampled"]["ci95"]
+    assert lin[0] < p["value"] < lin[1] and smp[0] < p["value"] < smp[1]
+    width = lin[1] - lin[0]
+    assert abs(smp[0] - lin[0]) < 0.3 * width and abs(smp[1] - lin[1]) < 0.3 * width
+    assert not problems(r.plot())
+    base = regensus.model("quarter", R_L=5.0)
+    mech, _ = _points(channels=("body_acc_rms",), loads=None, truth=base)
+    free = identify(base, mech, fit=("k_e", "k_f"), noise="1%", profile=False)
+    with pytest.raises(RegensusInputError, match="not identified"):
+        free.propagate("C")

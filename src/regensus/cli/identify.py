@@ -30,8 +30,23 @@ def _pairs(text, what):
     return out
 
 
+def _road_at(text):
+    """``CLASS@SPEED`` of --propagate, e.g. ``C@20`` (m/s)."""
+    if text is None:
+        return None
+    cls, sep, speed = text.partition("@")
+    from ..io.limits import SPEED, check_range, parse_number
+
+    if not sep or not cls.strip():
+        raise RegensusInputError(f"--propagate {text!r}: expected CLASS@SPEED, e.g. C@20 "
+                                 "(an ISO 8608 class at a speed in m/s)")
+    v = check_range(parse_number(speed, "--propagate speed", "m/s"), "--propagate speed",
+                    "m/s", SPEED)
+    return cls.strip(), v
+
+
 def _cmd_identify(args):
-    from ..design.identify import identify, load_bench_points
+    from ..design.identify import CHANNELS, identify, load_bench_points
     from ..io.fileio import staged_directory, write_json, write_text
     from ..io.limits import parse_number
 
@@ -44,9 +59,14 @@ def _cmd_identify(args):
         pairs = _pairs(args.noise, "--noise") if "=" in args.noise else args.noise
         noise = pairs
     fit = tuple(x.strip() for x in args.fit.split(",") if x.strip())
+    road = _road_at(args.propagate)
     r = identify(m, points, fit=fit, fix=fix, noise=noise, starts=args.starts, seed=args.seed,
                  profile=not args.no_profile)
     d = r.to_dict()
+    prop = None
+    if road is not None:
+        prop = d["propagation"] = r.propagate(road[0], speed=road[1], output=args.output,
+                                              seed=args.seed)
     lines = [f"identified {', '.join(r.fitted)} of the {m.name} model from {points.source} "
              f"({points.size} points; channels {', '.join(points.channels())}; noise "
              f"{'from repeated points' if r.noise_from == 'repeats' else 'given'})",
@@ -72,14 +92,26 @@ def _cmd_identify(args):
         lines.append(f"  would separate them: {text}")
     lines.append(f"  starts: {len(r.starts)}, " + ("they agree" if r.agree else
                                                    "they do not all agree"))
+    lines.append("  residuals' RMS: " + ", ".join(f"{c} {v:.3g} {CHANNELS[c]}" for c, v in
+                                                   d["residual_rms"].items()))
+    if prop is not None:
+        lin, smp = prop["linearised"], prop["sampled"]
+        lines.append(f"  propagated: {prop['output']} on class {prop['road_class']} at "
+                     f"{prop['speed']:g} m/s = {prop['value']:.5g} {prop['unit']}, 95 % "
+                     f"[{lin['ci95'][0]:.5g}, {lin['ci95'][1]:.5g}] linearised, "
+                     f"[{smp['ci95'][0]:.5g}, {smp['ci95'][1]:.5g}] from {smp['samples']} "
+                     f"draws (seed {smp['seed']})")
     lines += [f"  note: {n}" for n in r.notes]
     if out is not None:
+        from ..output import plots
+
         with staged_directory(out) as stage:
             write_text(stage / "identified.toml", r.vehicle_file())
             write_json(stage / "identification.json", d)
             write_text(stage / "report.txt", "\n".join(lines) + "\n")
-        lines.append(f"  wrote identified.toml (--params), identification.json and report.txt "
-                     f"to {out}")
+            plots.save(r.plot(), stage / "identification.png")
+        lines.append(f"  wrote identified.toml (--params), identification.json, report.txt and "
+                     f"identification.png to {out}")
     emit(args, d, "\n".join(lines))
 
 
@@ -105,8 +137,14 @@ def register(sub):
     sp.add_argument("--seed", type=seed_type, default=0, help="seed of the starts")
     sp.add_argument("--no-profile", action="store_true",
                     help="skip the profile likelihood's intervals")
+    sp.add_argument("--propagate", metavar="CLASS@SPEED",
+                    help="carry the fitted uncertainty into a random-road prediction, e.g. "
+                    "C@20 (ISO 8608 class at a speed [m/s])")
+    sp.add_argument("--output", default="p_load",
+                    help="the random road's figure --propagate predicts (the glossary's name)")
     sp.add_argument("--out", metavar="DIR",
-                    help="write identified.toml, identification.json and report.txt")
+                    help="write identified.toml, identification.json, report.txt and "
+                    "identification.png")
     add_model_options(sp, policy=False)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_identify)

@@ -190,6 +190,7 @@ class Identification(Labelled):
     starts: list  #: each start's chi2 and estimates
     agree: bool  #: whether the starts reached the same optimum
     notes: list = field(default_factory=list)
+    sigma_values: dict = field(default_factory=dict)  #: channel -> the noise at each point
 
     ROWS = ("parameter",)
 
@@ -207,6 +208,83 @@ class Identification(Labelled):
 
     def headline(self) -> dict:
         return {k: (v["value"], v["unit"]) for k, v in self.estimates.items()}
+
+    def plot(self, ax=None):
+        """Measured against fitted and the residuals (see
+        :func:`regensus.output.plots.identify.identification_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots.identify import identification_figure
+
+        return identification_figure(self, ax=ax)
+
+    def propagate(self, road_class: str = "C", *, speed: float = 20.0, output: str = "p_load",
+                  samples: int = 200, seed: int = 0) -> dict:
+        """The fitted uncertainty carried into a random-road prediction of the identified
+        model: linearised (``g^T cov g``, ``g`` central differences of the prediction) and by
+        sampling the fitted normal distribution (seeded) through the random road at once.
+
+        Parameters
+        ----------
+        road_class : str
+            ISO 8608 class.
+        speed : float
+            [m/s]
+        output : str
+            A random road's figure, e.g. ``p_load`` [W], ``body_acc_wk_rms`` [m/s^2].
+        samples : int
+            Draws of the parameters.
+        seed : int
+
+        Returns
+        -------
+        dict
+            ``value``, ``unit``, ``linearised`` (stderr, ci95) and ``sampled`` (mean, ci95,
+            samples, seed).
+        """
+        from ..io.glossary import OUTPUTS
+        from ..io.limits import check_count, unknown
+        from ..response.random_road import random_road
+
+        free = [k for k, e in self.estimates.items() if not e["identified"]]
+        if free:
+            raise RegensusInputError(f"propagate: {', '.join(free)} not identified; fix them "
+                                     "or give data that separate them first")
+        if output not in OUTPUTS:
+            raise unknown("output", output, sorted(OUTPUTS))
+        samples = check_count(samples, "samples", 2, 100_000)
+        names = list(self.fitted)
+        est = np.array([self.estimates[k]["value"] for k in names])
+
+        def at(values):  # values (B, p) -> the output (B,)
+            m = self.model.replace(**{k: values[:, j] for j, k in enumerate(names)})
+            return np.asarray(getattr(random_road(m, road_class, speed=speed), output), float)
+
+        value = float(at(est[None])[0])
+        h = 1e-6 * est
+        X = np.repeat(est[None], 2 * len(names), axis=0)
+        for j in range(len(names)):
+            X[2 * j, j] += h[j]
+            X[2 * j + 1, j] -= h[j]
+        P = at(X)
+        g = (P[0::2] - P[1::2]) / (2 * h)
+        sd = float(np.sqrt(max(g @ self.covariance @ g, 0.0)))
+        rng = np.random.default_rng(seed)
+        draws = rng.multivariate_normal(est, self.covariance, size=samples)
+        draws = np.maximum(draws, 1e-12 * est)  # the parameters stay > 0
+        ys = at(draws)
+        unit = OUTPUTS[output][0]
+        z = 1.959963984540054
+        return {"output": output, "unit": unit, "road_class": road_class, "speed": speed,
+                "value": value,
+                "linearised": {"stderr": sd, "ci95": [value - z * sd, value + z * sd]},
+                "sampled": {"mean": float(ys.mean()), "stderr": float(ys.std(ddof=1)),
+                            "ci95": [float(np.percentile(ys, 2.5)),
+                                     float(np.percentile(ys, 97.5))],
+                            "samples": samples, "seed": seed}}
 
     def to_xarray(self):
         """The estimates along ``parameter``, with their errors and intervals.
@@ -471,7 +549,8 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
                                                         len(chans)))},
         identifiability=ident, starts=[{"chi2": 2 * float(r.cost),
                                         "estimates": dict(zip(names, np.exp(r.x).tolist()))}
-                                       for r in runs], agree=agree, notes=notes)
+                                       for r in runs], agree=agree, notes=notes,
+        sigma_values={c: np.broadcast_to(sigma[c], (pts.size,)).astype(float) for c in chans})
     if profile and rank == len(names):
         _profiles(result, residual, best.x, lo, hi, chi2, scale, names, jac)
     return result
