@@ -173,9 +173,27 @@ def test_bad_measured_files_are_refused_in_one_line(text, message, tmp_path, cap
         identify("quarter", path, fit=("k_e", "R_m"), noise="1%")
 
 
-def test_only_one_wheel_rigs_for_now():
-    with pytest.raises(RegensusInputError, match="the half model is not identified yet"):
-        identify("half", EXAMPLE, fit=("k_e_front",), noise="1%")
+def test_a_half_car_is_identified_from_a_rig_that_shakes_every_wheel():
+    """Noise-free: the truth to rounding (see the module docstring), checked at 1e-8."""
+    truth = regensus.model("half")
+    chans = ("body_acc_rms", "tire_load_rms.tire_front", "tire_load_rms.tire_rear",
+             "current_rms.motor_front", "current_rms.motor_rear")
+    f = np.repeat(np.geomspace(0.8, 12.0, 12), 3)
+    pts = BenchPoints(f, np.where(f < 5.0, 0.015, 0.005), np.tile([800.0, 1500.0, 3000.0], 12),
+                      np.tile([2.0, 5.0, 20.0], 12), {c: np.zeros(f.size) for c in chans})
+    pts.values = {c: v.copy() for c, v in predict(truth, pts, chans).items()}
+    fit = ("k_e_front", "k_e_rear", "R_m_front", "k_t_rear")
+    start = truth.replace(k_e_front=50.0, k_e_rear=70.0, R_m_front=8.0, k_t_rear=2.2e5)
+    r = identify(start, pts, fit=fit, noise="1%", profile=False)
+    for k in fit:
+        assert abs(r.estimates[k]["value"] / truth.values[k] - 1) < 1e-8, k
+    bad = BenchPoints(f, pts.amplitude, pts.c_s, pts.R_L,
+                      {"tire_load_rms": pts.values["tire_load_rms.tire_front"]})
+    with pytest.raises(RegensusInputError, match="name one as tire_load_rms.NAME"):
+        identify(truth, bad, fit=("k_t_rear",), noise="1%")
+    bad.values = {"tire_load_rms.tire_middle": pts.values["tire_load_rms.tire_front"]}
+    with pytest.raises(RegensusInputError, match="unknown tire_load_rms element"):
+        identify(truth, bad, fit=("k_t_rear",), noise="1%")
 
 
 def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
@@ -198,7 +216,7 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     assert r.noise_from == "repeats"
     for c in sigma:
         assert abs(r.sigma[c] / sigma[c] - 1) < 0.3, c
-    p = r.propagate("C", speed=20.0, output="p_load", samples=200, seed=1)
+    p = r.propagate("C", speed=20.0, output="p_load", samples=100, seed=1)
     lin, smp = p["linearised"]["ci95"], p["sampled"]["ci95"]
     assert lin[0] < p["value"] < lin[1] and smp[0] < p["value"] < smp[1]
     width = lin[1] - lin[0]

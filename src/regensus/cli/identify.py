@@ -46,7 +46,7 @@ def _road_at(text):
 
 
 def _cmd_identify(args):
-    from ..design.identify import CHANNELS, identify, load_bench_points
+    from ..design.identify import identify, load_bench_points, unit_of
     from ..io.fileio import staged_directory, write_json, write_text
     from ..io.limits import parse_number
 
@@ -92,7 +92,7 @@ def _cmd_identify(args):
         lines.append(f"  would separate them: {text}")
     lines.append(f"  starts: {len(r.starts)}, " + ("they agree" if r.agree else
                                                    "they do not all agree"))
-    lines.append("  residuals' RMS: " + ", ".join(f"{c} {v:.3g} {CHANNELS[c]}" for c, v in
+    lines.append("  residuals' RMS: " + ", ".join(f"{c} {v:.3g} {unit_of(c)}" for c, v in
                                                    d["residual_rms"].items()))
     if prop is not None:
         lin, smp = prop["linearised"], prop["sampled"]

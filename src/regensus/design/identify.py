@@ -41,8 +41,7 @@ CHANNELS = {"body_acc_rms": "m/s^2", "tire_load_rms": "N", "stroke_rms": "m",
 ELECTRICAL = ("current_rms", "voltage_rms", "power_mean")
 #: a row's settings
 SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "R_L": "Ω"}
-#: the models identify takes (one wheel, one motor)
-MODELS = ("quarter", "quarter_seat")
+SQRT2 = math.sqrt(2.0)
 #: relative singular value below which a direction of the parameters is not identified
 RANK_TOLERANCE = 1e-6
 #: the chi-square quantile of one degree of freedom at 95 %
@@ -89,6 +88,8 @@ def load_bench_points(path) -> BenchPoints:
     header_no, header, body = read_csv_table(path, "measured file")
     known = tuple(SETTINGS) + tuple(CHANNELS) + (SOURCE_COLUMN,)
     for h in header:
+        if _base(h) in CHANNELS and h not in known:  # a channel at one element (vehicles)
+            continue
         if h == "cap_voltage_rms":
             raise RegensusInputError(f"{path}:{header_no}: cap_voltage_rms: the harmonic model "
                                      "cannot predict a capacitor's voltage; identify fits "
@@ -99,7 +100,7 @@ def load_bench_points(path) -> BenchPoints:
     for req in ("frequency_hz", "amplitude_m"):
         if req not in header:
             raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
-    if not any(c in header for c in CHANNELS):
+    if not any(_base(c) in CHANNELS for c in header):
         raise RegensusInputError(f"{path}:{header_no}: no measured channel; give any of "
                                  f"{', '.join(CHANNELS)}")
     if len(body) > MAX_MEASURED_ROWS:
@@ -113,9 +114,10 @@ def load_bench_points(path) -> BenchPoints:
             if h == SOURCE_COLUMN:
                 continue
             v = _number(c, h, where)
-            if h in CHANNELS and np.isfinite(v) and (v < 0 or (v == 0 and h != "power_mean")):
-                raise RegensusInputError(f"{where}: {h} = {v:g} {CHANNELS[h]}: an RMS value is "
-                                         "> 0")
+            if _base(h) in CHANNELS and np.isfinite(v) and (
+                    v < 0 or (v == 0 and _base(h) != "power_mean")):
+                raise RegensusInputError(f"{where}: {h} = {v:g} {CHANNELS[_base(h)]}: an RMS "
+                                         "value is > 0")
             row[h] = v
         for req in ("frequency_hz", "amplitude_m") + tuple(k for k in ("c_s", "R_L")
                                                           if k in header):
@@ -124,7 +126,7 @@ def load_bench_points(path) -> BenchPoints:
                 raise RegensusInputError(f"{where}: {req} must be given, > 0 "
                                          f"[{SETTINGS[req]}]" if req != "R_L" else
                                          f"{where}: R_L must be given, >= 0 [Ω]")
-        if not any(np.isfinite(row.get(c, np.nan)) for c in CHANNELS):
+        if not any(np.isfinite(v) for c, v in row.items() if _base(c) in CHANNELS):
             raise RegensusInputError(f"{where}: no channel measured on this row")
         for h in cols:
             cols[h].append(row[h])
@@ -133,7 +135,41 @@ def load_bench_points(path) -> BenchPoints:
     arr = {h: np.array(v, float) for h, v in cols.items()}
     return BenchPoints(frequency=arr["frequency_hz"], amplitude=arr["amplitude_m"],
                        c_s=arr.get("c_s"), R_L=arr.get("R_L"),
-                       values={c: arr[c] for c in CHANNELS if c in arr}, source=path.name)
+                       values={c: a for c, a in arr.items() if _base(c) in CHANNELS},
+                       source=path.name)
+
+
+def _base(channel: str) -> str:
+    """A channel's quantity: ``tire_load_rms`` of ``tire_load_rms.tire_front``."""
+    return channel.split(".", 1)[0]
+
+
+def unit_of(channel: str) -> str:
+    return CHANNELS[_base(channel)]
+
+
+def check_channels(model, channels) -> None:
+    """Each channel names a quantity the model predicts, at one of its elements where it has
+    several (``tire_load_rms.tire_front``, ``stroke_rms.front``, ``current_rms.motor_rear``)."""
+    from ..io.limits import unknown
+
+    places = {"tire_load_rms": [e.name for e in model.tires()],
+              "stroke_rms": [e.suspension for e in model.suspension_dampers()],
+              **{c: [e.name for e in model.motors()] for c in ELECTRICAL}}
+    for c in channels:
+        base, _, where = c.partition(".")
+        if base == "body_acc_rms":
+            if where:
+                raise RegensusInputError(f"{c}: the body's acceleration is at the model's "
+                                         f"comfort coordinate ({model.comfort_dof}); name the "
+                                         "column body_acc_rms")
+            continue
+        choices = places[base]
+        if not where and len(choices) > 1:
+            raise RegensusInputError(f"{c}: the {model.name} model has several; name one as "
+                                     f"{base}.NAME ({', '.join(choices)})")
+        if where and where not in choices:
+            raise unknown(f"{base} element", where, choices, c)
 
 
 def predict(model, points: BenchPoints, channels, values: dict | None = None) -> dict:
@@ -154,19 +190,30 @@ def predict(model, points: BenchPoints, channels, values: dict | None = None) ->
     if points.R_L is not None:
         changes["R_L"] = points.R_L
     m = model.replace(**changes) if changes else model
-    h = harmonic(m, points.frequency, amplitude=points.amplitude, policy="clamp")
+    one = len(m.inputs) == 1  # a rig drives every wheel in phase
+    h = harmonic(m, points.frequency, amplitude=points.amplitude, policy="clamp",
+                 delays=None if one else np.zeros(len(m.inputs)))
+    s = h.solution
     shape = np.broadcast_shapes(np.shape(h.body_acc_rms), (points.size,))
     v = m.values
     out = {}
     for c in channels:
-        if c in ("body_acc_rms", "tire_load_rms", "stroke_rms"):
-            out[c] = np.broadcast_to(np.asarray(getattr(h, c), float), shape)
-            continue
-        i_rms = np.asarray(v["k_e"]) * np.asarray(h.stroke_velocity_rms) / (
-            np.asarray(v["R_m"]) + np.asarray(v["R_L"]))
-        out[c] = np.broadcast_to({"current_rms": i_rms, "voltage_rms": np.asarray(v["R_L"])
-                                  * i_rms, "power_mean": np.asarray(v["R_L"]) * i_rms ** 2}[c],
-                                 shape)
+        base, _, where = c.partition(".")
+        if base == "body_acc_rms":
+            val = h.body_acc_rms
+        elif base == "tire_load_rms":
+            val = s.tire_load(where or m.tires()[0].name) / SQRT2
+        elif base == "stroke_rms":
+            val = s.stroke(where or m.suspension_dampers()[0].suspension) / SQRT2
+        else:
+            e = next(x for x in m.motors() if x.name == (where or m.motors()[0].name))
+            k = e.keys
+            i_rms = (np.asarray(v[k["k_e"]]) * h.omega * s.stroke(e.suspension) / SQRT2
+                     / (np.asarray(v[k["R_m"]]) + np.asarray(v[k["R_L"]])))
+            RL = np.asarray(v[k["R_L"]])
+            val = {"current_rms": i_rms, "voltage_rms": RL * i_rms,
+                   "power_mean": RL * i_rms ** 2}[base]
+        out[c] = np.broadcast_to(np.asarray(val, float), shape)
     return out
 
 
@@ -342,7 +389,7 @@ def _noise(points: BenchPoints, noise) -> tuple:
         sig = {}
         for c in chans:
             if c not in noise:
-                raise RegensusInputError(f"noise: give {c}'s noise [{CHANNELS[c]}] too (a "
+                raise RegensusInputError(f"noise: give {c}'s noise [{unit_of(c)}] too (a "
                                          "number, or a share such as 5%)")
             sig[c] = _one_noise(noise[c], c, points.values[c])
         for c in noise:
@@ -384,7 +431,7 @@ def _one_noise(value, channel, y):
         return v
     except ValueError:
         raise RegensusInputError(f"noise of {channel} = {text!r}: a positive number "
-                                 f"[{CHANNELS[channel]}] or a share such as 5% (all-zero noise "
+                                 f"[{unit_of(channel)}] or a share such as 5% (all-zero noise "
                                  "would weigh the point infinitely)") from None
 
 
@@ -433,9 +480,6 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
     from ..model.fields import field_of
 
     m = as_model(model)
-    if m.name not in MODELS:
-        raise RegensusInputError(f"identify: the {m.name} model is not identified yet; "
-                                 f"{', '.join(MODELS)} (one wheel on the rig, one motor)")
     pts = measured if isinstance(measured, BenchPoints) else load_bench_points(measured)
     names = tuple(fit) if not isinstance(fit, str) else tuple(x for x in fit.split(",") if x)
     if not names:
@@ -457,8 +501,9 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
     starts = check_count(starts, "starts", 1, 50)
     m = m.replace(**fix) if fix else m
     chans = pts.channels()
-    if any(c in ELECTRICAL for c in chans) and pts.R_L is None and m.values["R_L"] == 0 and \
-            any(c != "current_rms" for c in chans if c in ELECTRICAL):
+    check_channels(m, chans)
+    if pts.R_L is None and np.any(m.motor_values("R_L") == 0) and any(
+            _base(c) in ("voltage_rms", "power_mean") for c in chans):
         raise RegensusInputError("voltage_rms and power_mean are across the load: with R_L = 0 "
                                  "there is none; give R_L per row or in the model")
     sigma, how = _noise(pts, noise)
@@ -556,24 +601,39 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
     return result
 
 
-def _combinations(values: dict) -> list:
-    """The physical combinations a bench sees, each ``(name, formula, gradient)``: the
-    gradient of its logarithm in the parameters' logarithms (a dict) and its value."""
-    ke, kf, Rm, RL, cs = (float(values[k]) for k in ("k_e", "k_f", "R_m", "R_L", "c_s"))
-    ceq = ke * kf / (Rm + RL)
-    share = Rm / (Rm + RL)
-    total = cs + ceq
-    return [
-        ("c_eq", "k_e k_f / (R_m + R_L)", {"k_e": 1.0, "k_f": 1.0, "R_m": -share}, ceq,
-         "N·s/m"),
-        ("the total damping", "c_s + k_e k_f / (R_m + R_L)",
-         {"c_s": cs / total, "k_e": ceq / total, "k_f": ceq / total,
-          "R_m": -share * ceq / total}, total, "N·s/m"),
-        ("the current per stroke velocity", "k_e / (R_m + R_L)", {"k_e": 1.0, "R_m": -share},
-         ke / (Rm + RL), "A·s/m"),
-        ("the motor's constants' product", "k_e k_f", {"k_e": 1.0, "k_f": 1.0}, ke * kf,
-         "V·N·s/(m·A)"),
-    ]
+def _combinations(model, values: dict) -> list:
+    """The physical combinations a bench sees at each motor, each ``(name, formula, gradient
+    of its logarithm in the parameters' logarithms, value, unit)``."""
+    out = []
+    several = len(model.motors()) > 1
+    dampers = {e.suspension: e for e in model.suspension_dampers()}
+    for e in model.motors():
+        k = e.keys
+        ke, kf, Rm, RL = (float(values[k[x]]) for x in ("k_e", "k_f", "R_m", "R_L"))
+        c_key = dampers[e.suspension].keys["c"] if e.suspension in dampers else None
+        cs = float(values[c_key]) if c_key else 0.0
+        ceq = ke * kf / (Rm + RL)
+        share = Rm / (Rm + RL)
+        total = cs + ceq
+        at = f" ({e.name})" if several else ""
+
+        def f(text, e=e, c_key=c_key):
+            return text.replace("k_e", e.keys["k_e"]).replace("k_f", e.keys["k_f"]).replace(
+                "R_m", e.keys["R_m"]).replace("R_L", e.keys["R_L"]).replace(
+                "c_s", c_key or "c_s") if several else text
+
+        out += [
+            (f"c_eq{at}", f("k_e k_f / (R_m + R_L)"),
+             {k["k_e"]: 1.0, k["k_f"]: 1.0, k["R_m"]: -share}, ceq, "N·s/m"),
+            (f"the total damping{at}", f("c_s + k_e k_f / (R_m + R_L)"),
+             {**({c_key: cs / total} if c_key else {}), k["k_e"]: ceq / total,
+              k["k_f"]: ceq / total, k["R_m"]: -share * ceq / total}, total, "N·s/m"),
+            (f"the current per stroke velocity{at}", f("k_e / (R_m + R_L)"),
+             {k["k_e"]: 1.0, k["R_m"]: -share}, ke / (Rm + RL), "A·s/m"),
+            (f"the motor's constants' product{at}", f("k_e k_f"), {k["k_e"]: 1.0, k["k_f"]: 1.0},
+             ke * kf, "V·N·s/(m·A)"),
+        ]
+    return out
 
 
 def _log_jacobian(m, pts, chans, names, logx, rel=0.01):
@@ -610,25 +670,31 @@ def _identifiability(m, pts, chans, names, J, s, rank, logx, sigma, model_at) ->
                                    if abs(v[j]) > 1e-3})
     values = dict(m.values)
     values.update({k: float(np.exp(logx[j])) for j, k in enumerate(names)})
-    for label, formula, grad, value, unit in _combinations(values):
+    for label, formula, grad, value, unit in _combinations(m, values):
         involved = [k for k in grad if k in names]
         if not any(k in free for k in involved):
             continue
+        if any(k not in names for k, w in grad.items() if w != 0):
+            continue  # a combination of the fitted parameters only
         g = np.array([grad.get(k, 0.0) for k in names])
-        if all(k in names or k not in ("k_e", "k_f", "R_m", "c_s") or grad[k] == 0
-               for k in grad) and np.all(np.abs(null @ g) < 1e-6 * np.linalg.norm(g)):
+        if np.all(np.abs(null @ g) < 1e-6 * np.linalg.norm(g)):
             out["determined"].append({"combination": label, "formula": formula,
                                       "value": value, "unit": unit})
     # what would separate them: each channel not measured, and the points at another load
     extra = []
+    places = {"tire_load_rms": [e.name for e in m.tires()],
+              "stroke_rms": [e.suspension for e in m.suspension_dampers()],
+              **{c: [e.name for e in m.motors()] for c in ELECTRICAL}, "body_acc_rms": [""]}
+    no_load = pts.R_L is None and np.any(m.motor_values("R_L") == 0)
     for c in ("current_rms", "voltage_rms", "power_mean", "stroke_rms", "body_acc_rms",
               "tire_load_rms"):
-        if c in chans or (c in ("voltage_rms", "power_mean") and pts.R_L is None
-                          and values["R_L"] == 0):
+        where = [c if len(places[c]) == 1 else f"{c}.{p}" for p in places[c]]
+        if any(w in chans for w in where) or (c in ("voltage_rms", "power_mean") and no_load):
             continue
-        extra.append((f"measure {c} [{CHANNELS[c]}]", pts, [c]))
-    RL = pts.R_L if pts.R_L is not None else np.full(pts.size, values["R_L"])
-    other = np.where(RL > 0, 2 * RL, values["R_m"])
+        extra.append((f"measure {c} [{CHANNELS[c]}]" + ("" if len(where) == 1 else
+                                                         " at every element"), pts, where))
+    RL = pts.R_L if pts.R_L is not None else np.full(pts.size, float(m.motor_values("R_L")[0]))
+    other = np.where(RL > 0, 2 * RL, float(m.motor_values("R_m")[0]))
     import dataclasses
 
     extra.append(("repeat the points at a second load R_L (e.g. twice it)",

@@ -26,7 +26,7 @@ def identification_figure(result, ax=None):
     """
     from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
 
-    from ...design.identify import CHANNELS
+    from ...design.identify import unit_of
 
     pts = result.points
     chans = list(result.residuals)
@@ -40,8 +40,8 @@ def identification_figure(result, ax=None):
         top.loglog(fit[ok], y[ok], "o", markersize=3)
         lo, hi = np.nanmin(np.r_[fit[ok], y[ok]]), np.nanmax(np.r_[fit[ok], y[ok]])
         top.plot([lo, hi], [lo, hi], color="0.4", linewidth=0.8, label="measured = fitted")
-        top.set_xlabel(f"fitted {c} [{CHANNELS[c]}]", fontsize=8)
-        top.set_ylabel(f"measured [{CHANNELS[c]}]", fontsize=8)
+        top.set_xlabel(f"fitted {c} [{unit_of(c)}]", fontsize=8)
+        top.set_ylabel(f"measured [{unit_of(c)}]", fontsize=8)
         top.legend(fontsize=7, loc="upper left")  # the data run along the diagonal
         top.grid(alpha=0.3, which="both")
         for axis in (top.xaxis, top.yaxis):  # 1, 2, 5 per decade, no minor labels
