@@ -200,7 +200,7 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     """Repeats: the pooled standard deviation of 4 x 24 draws of sigma has a relative error
     of about 1 / sqrt(2 x 72) = 8 %, checked within 30 % (3.5 of those). Propagation: the
     linearised and the sampled intervals of the same nearly linear prediction agree to the
-    sampling error of 200 draws' percentiles (about 10 % of the width), checked at 30 %."""
+    sampling error of 100 draws' percentiles (about 14 % of the width), checked at 45 %."""
     from figure_layout import problems
 
     truth = regensus.model("quarter", R_L=5.0)
@@ -220,7 +220,7 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     lin, smp = p["linearised"]["ci95"], p["sampled"]["ci95"]
     assert lin[0] < p["value"] < lin[1] and smp[0] < p["value"] < smp[1]
     width = lin[1] - lin[0]
-    assert abs(smp[0] - lin[0]) < 0.3 * width and abs(smp[1] - lin[1]) < 0.3 * width
+    assert abs(smp[0] - lin[0]) < 0.45 * width and abs(smp[1] - lin[1]) < 0.45 * width
     assert not problems(r.plot())
     base = regensus.model("quarter", R_L=5.0)
     mech, _ = _points(channels=("body_acc_rms",), loads=None, truth=base)
