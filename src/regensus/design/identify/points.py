@@ -1,0 +1,193 @@
+"""Harmonic bench points, read and predicted: the data of an identification."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ...io.errors import RegensusInputError
+from ...io.labelled import Labelled
+
+__all__ = ["BenchPoints", "load_bench_points", "predict", "check_channels", "unit_of",
+           "CHANNELS", "ELECTRICAL", "SETTINGS"]
+
+#: the channels the harmonic model predicts, and their units
+CHANNELS = {"body_acc_rms": "m/s^2", "tire_load_rms": "N", "stroke_rms": "m",
+            "current_rms": "A", "voltage_rms": "V", "power_mean": "W"}
+#: the channels that need the motor's circuit
+ELECTRICAL = ("current_rms", "voltage_rms", "power_mean")
+#: a row's settings
+SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "R_L": "Ω"}
+SQRT2 = math.sqrt(2.0)
+
+
+@dataclass
+class BenchPoints(Labelled):
+    """Harmonic bench points: each row's settings and measured channels (NaN: not measured)."""
+
+    frequency: np.ndarray  #: [Hz]
+    amplitude: np.ndarray  #: [m]
+    c_s: np.ndarray | None  #: the damper at each point [N·s/m], or None (the model's)
+    R_L: np.ndarray | None  #: the motor's load at each point [Ω], or None (the model's)
+    values: dict  #: channel -> (n,) measured RMS values (NaN where not measured)
+    source: str = ""
+
+    @property
+    def size(self) -> int:
+        return int(self.frequency.size)
+
+    def channels(self) -> list:
+        return [c for c, v in self.values.items() if np.any(np.isfinite(v))]
+
+
+def load_bench_points(path) -> BenchPoints:
+    """Read harmonic bench points for :func:`identify` (``regensus formats measured``).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A results table: ``frequency_hz``, ``amplitude_m`` and any of ``c_s``, ``R_L`` and the
+        channels of :data:`CHANNELS`; repeated points are allowed (they estimate the noise).
+
+    Returns
+    -------
+    BenchPoints
+    """
+    from ...io.limits import MAX_MEASURED_ROWS
+    from ...io.reading import read_csv_table
+    from ...response.measured import SOURCE_COLUMN, _number
+
+    path = Path(path)
+    header_no, header, body = read_csv_table(path, "measured file")
+    known = tuple(SETTINGS) + tuple(CHANNELS) + (SOURCE_COLUMN,)
+    for h in header:
+        if _base(h) in CHANNELS and h not in known:  # a channel at one element (vehicles)
+            continue
+        if h == "cap_voltage_rms":
+            raise RegensusInputError(f"{path}:{header_no}: cap_voltage_rms: the harmonic model "
+                                     "cannot predict a capacitor's voltage; identify fits "
+                                     f"{', '.join(CHANNELS)} (compare takes it)")
+        if h not in known:
+            raise RegensusInputError(f"{path}:{header_no}: unknown column {h!r}; columns: "
+                                     f"{', '.join(known[:-1])}")
+    for req in ("frequency_hz", "amplitude_m"):
+        if req not in header:
+            raise RegensusInputError(f"{path}:{header_no}: the column {req} is required")
+    if not any(_base(c) in CHANNELS for c in header):
+        raise RegensusInputError(f"{path}:{header_no}: no measured channel; give any of "
+                                 f"{', '.join(CHANNELS)}")
+    if len(body) > MAX_MEASURED_ROWS:
+        raise RegensusInputError(f"measured file {str(path)!r} has {len(body)} rows, more than "
+                                 f"the limit of {MAX_MEASURED_ROWS}")
+    cols: dict = {h: [] for h in header if h != SOURCE_COLUMN}
+    for lineno, cells in body:
+        where = f"{path}:{lineno}"
+        row = {}
+        for h, c in zip(header, cells):
+            if h == SOURCE_COLUMN:
+                continue
+            v = _number(c, h, where)
+            if _base(h) in CHANNELS and np.isfinite(v) and (
+                    v < 0 or (v == 0 and _base(h) != "power_mean")):
+                raise RegensusInputError(f"{where}: {h} = {v:g} {CHANNELS[_base(h)]}: an RMS "
+                                         "value is > 0")
+            row[h] = v
+        for req in ("frequency_hz", "amplitude_m") + tuple(k for k in ("c_s", "R_L")
+                                                          if k in header):
+            if not np.isfinite(row[req]) or row[req] < 0 or (row[req] == 0 and req in (
+                    "frequency_hz", "amplitude_m")):
+                raise RegensusInputError(f"{where}: {req} must be given, > 0 "
+                                         f"[{SETTINGS[req]}]" if req != "R_L" else
+                                         f"{where}: R_L must be given, >= 0 [Ω]")
+        if not any(np.isfinite(v) for c, v in row.items() if _base(c) in CHANNELS):
+            raise RegensusInputError(f"{where}: no channel measured on this row")
+        for h in cols:
+            cols[h].append(row[h])
+    if not body:
+        raise RegensusInputError(f"measured file {str(path)!r} has a header but no rows")
+    arr = {h: np.array(v, float) for h, v in cols.items()}
+    return BenchPoints(frequency=arr["frequency_hz"], amplitude=arr["amplitude_m"],
+                       c_s=arr.get("c_s"), R_L=arr.get("R_L"),
+                       values={c: a for c, a in arr.items() if _base(c) in CHANNELS},
+                       source=path.name)
+
+
+def _base(channel: str) -> str:
+    """A channel's quantity: ``tire_load_rms`` of ``tire_load_rms.tire_front``."""
+    return channel.split(".", 1)[0]
+
+
+def unit_of(channel: str) -> str:
+    return CHANNELS[_base(channel)]
+
+
+def check_channels(model, channels) -> None:
+    """Each channel names a quantity the model predicts, at one of its elements where it has
+    several (``tire_load_rms.tire_front``, ``stroke_rms.front``, ``current_rms.motor_rear``)."""
+    from ...io.limits import unknown
+
+    places = {"tire_load_rms": [e.name for e in model.tires()],
+              "stroke_rms": [e.suspension for e in model.suspension_dampers()],
+              **{c: [e.name for e in model.motors()] for c in ELECTRICAL}}
+    for c in channels:
+        base, _, where = c.partition(".")
+        if base == "body_acc_rms":
+            if where:
+                raise RegensusInputError(f"{c}: the body's acceleration is at the model's "
+                                         f"comfort coordinate ({model.comfort_dof}); name the "
+                                         "column body_acc_rms")
+            continue
+        choices = places[base]
+        if not where and len(choices) > 1:
+            raise RegensusInputError(f"{c}: the {model.name} model has several; name one as "
+                                     f"{base}.NAME ({', '.join(choices)})")
+        if where and where not in choices:
+            raise unknown(f"{base} element", where, choices, c)
+
+
+def predict(model, points: BenchPoints, channels, values: dict | None = None) -> dict:
+    """Each channel's prediction at every point: the harmonic response of ``model`` with
+    ``values`` changed (scalars, or arrays of shape (B, 1) for B parameter sets at once) and
+    each row's ``c_s`` and ``R_L``.
+
+    Returns
+    -------
+    dict
+        channel -> array (n_points,) or (B, n_points).
+    """
+    from ...response.harmonic import harmonic
+
+    changes = dict(values or {})
+    if points.c_s is not None:
+        changes["c_s"] = points.c_s
+    if points.R_L is not None:
+        changes["R_L"] = points.R_L
+    m = model.replace(**changes) if changes else model
+    one = len(m.inputs) == 1  # a rig drives every wheel in phase
+    h = harmonic(m, points.frequency, amplitude=points.amplitude, policy="clamp",
+                 delays=None if one else np.zeros(len(m.inputs)))
+    s = h.solution
+    shape = np.broadcast_shapes(np.shape(h.body_acc_rms), (points.size,))
+    v = m.values
+    out = {}
+    for c in channels:
+        base, _, where = c.partition(".")
+        if base == "body_acc_rms":
+            val = h.body_acc_rms
+        elif base == "tire_load_rms":
+            val = s.tire_load(where or m.tires()[0].name) / SQRT2
+        elif base == "stroke_rms":
+            val = s.stroke(where or m.suspension_dampers()[0].suspension) / SQRT2
+        else:
+            e = next(x for x in m.motors() if x.name == (where or m.motors()[0].name))
+            k = e.keys
+            i_rms = (np.asarray(v[k["k_e"]]) * h.omega * s.stroke(e.suspension) / SQRT2
+                     / (np.asarray(v[k["R_m"]]) + np.asarray(v[k["R_L"]])))
+            RL = np.asarray(v[k["R_L"]])
+            val = {"current_rms": i_rms, "voltage_rms": RL * i_rms,
+                   "power_mean": RL * i_rms ** 2}[base]
+        out[c] = np.broadcast_to(np.asarray(val, float), shape)
+    return out

@@ -1,0 +1,173 @@
+"""The result of an identification: estimates, uncertainty, identifiability, propagation."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...io.errors import RegensusInputError
+from ...io.labelled import Labelled
+from .points import BenchPoints
+
+__all__ = ["Identification"]
+
+
+@dataclass(repr=False)
+class Identification(Labelled):
+    """A fit of a model's parameters to bench points: the estimates with their uncertainty,
+    the identifiability of the fitted set and the starts' agreement."""
+
+    model: object  #: the identified VehicleModel (the estimates in its values)
+    points: BenchPoints
+    fitted: tuple  #: the fitted parameters' names
+    estimates: dict  #: name -> {value, stderr, ci95, profile95, unit}
+    covariance: np.ndarray  #: of the fitted parameters [their units squared]
+    correlation: np.ndarray  #: [1]
+    sigma: dict  #: channel -> the noise used [its unit], and how it was had
+    noise_from: str  #: "given" or "repeats"
+    chi2: float  #: the weighted residuals' sum of squares at the optimum [1]
+    dof: int  #: points' channel values less fitted parameters
+    residuals: dict  #: channel -> (prediction - measurement) at each point [its unit]
+    identifiability: dict  #: rank, condition, the unseparated combinations, what would help
+    starts: list  #: each start's chi2 and estimates
+    agree: bool  #: whether the starts reached the same optimum
+    notes: list = field(default_factory=list)
+    sigma_values: dict = field(default_factory=dict)  #: channel -> the noise at each point
+
+    ROWS = ("parameter",)
+
+    def to_dict(self) -> dict:
+        return {"fitted": list(self.fitted), "estimates": self.estimates,
+                "correlation": self.correlation.tolist(), "chi2": self.chi2, "dof": self.dof,
+                "reduced_chi2": self.chi2 / self.dof if self.dof > 0 else None,
+                "noise": self.sigma, "noise_from": self.noise_from,
+                "identifiability": self.identifiability,
+                "starts": self.starts, "starts_agree": self.agree,
+                "residual_rms": {c: float(np.sqrt(np.nanmean(r ** 2)))
+                                 for c, r in self.residuals.items()},
+                "points": self.points.size, "source": self.points.source,
+                "notes": list(self.notes)}
+
+    def headline(self) -> dict:
+        return {k: (v["value"], v["unit"]) for k, v in self.estimates.items()}
+
+    def plot(self, ax=None):
+        """Measured against fitted and the residuals (see
+        :func:`regensus.output.plots.identify.identification_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ...output.plots.identify import identification_figure
+
+        return identification_figure(self, ax=ax)
+
+    def propagate(self, road_class: str = "C", *, speed: float = 20.0, output: str = "p_load",
+                  samples: int = 200, seed: int = 0) -> dict:
+        """The fitted uncertainty carried into a random-road prediction of the identified
+        model: linearised (``g^T cov g``, ``g`` central differences of the prediction) and by
+        sampling the fitted normal distribution (seeded) through the random road at once.
+
+        Parameters
+        ----------
+        road_class : str
+            ISO 8608 class.
+        speed : float
+            [m/s]
+        output : str
+            A random road's figure, e.g. ``p_load`` [W], ``body_acc_wk_rms`` [m/s^2].
+        samples : int
+            Draws of the parameters.
+        seed : int
+
+        Returns
+        -------
+        dict
+            ``value``, ``unit``, ``linearised`` (stderr, ci95) and ``sampled`` (mean, ci95,
+            samples, seed).
+        """
+        from ...io.glossary import OUTPUTS
+        from ...io.limits import check_count, unknown
+        from ...response.random_road import random_road
+
+        free = [k for k, e in self.estimates.items() if not e["identified"]]
+        if free:
+            raise RegensusInputError(f"propagate: {', '.join(free)} not identified; fix them "
+                                     "or give data that separate them first")
+        if output not in OUTPUTS:
+            raise unknown("output", output, sorted(OUTPUTS))
+        samples = check_count(samples, "samples", 2, 100_000)
+        names = list(self.fitted)
+        est = np.array([self.estimates[k]["value"] for k in names])
+
+        def at(values):  # values (B, p) -> the output (B,)
+            m = self.model.replace(**{k: values[:, j] for j, k in enumerate(names)})
+            return np.asarray(getattr(random_road(m, road_class, speed=speed), output), float)
+
+        value = float(at(est[None])[0])
+        h = 1e-6 * est
+        X = np.repeat(est[None], 2 * len(names), axis=0)
+        for j in range(len(names)):
+            X[2 * j, j] += h[j]
+            X[2 * j + 1, j] -= h[j]
+        P = at(X)
+        g = (P[0::2] - P[1::2]) / (2 * h)
+        sd = float(np.sqrt(max(g @ self.covariance @ g, 0.0)))
+        rng = np.random.default_rng(seed)
+        draws = rng.multivariate_normal(est, self.covariance, size=samples)
+        draws = np.maximum(draws, 1e-12 * est)  # the parameters stay > 0
+        ys = at(draws)
+        unit = OUTPUTS[output][0]
+        z = 1.959963984540054
+        return {"output": output, "unit": unit, "road_class": road_class, "speed": speed,
+                "value": value,
+                "linearised": {"stderr": sd, "ci95": [value - z * sd, value + z * sd]},
+                "sampled": {"mean": float(ys.mean()), "stderr": float(ys.std(ddof=1)),
+                            "ci95": [float(np.percentile(ys, 2.5)),
+                                     float(np.percentile(ys, 97.5))],
+                            "samples": samples, "seed": seed}}
+
+    def to_xarray(self):
+        """The estimates along ``parameter``, with their errors and intervals.
+
+        Returns
+        -------
+        xarray.Dataset
+        """
+        from ...io.labelled import dataset, var
+
+        names = list(self.fitted)
+        e = self.estimates
+        d = ("parameter",)
+        return dataset({
+            "value": var(d, [e[k]["value"] for k in names], "SI", "estimate"),
+            "stderr": var(d, [e[k]["stderr"] for k in names], "SI", "standard error"),
+            "ci95_low": var(d, [e[k]["ci95"][0] for k in names], "SI", "95 % interval, low"),
+            "ci95_high": var(d, [e[k]["ci95"][1] for k in names], "SI",
+                             "95 % interval, high"),
+            "correlation": var(d + ("parameter_2",), self.correlation, "1", "correlation")},
+            {"parameter": var(d, names), "parameter_2": var(("parameter_2",), names)},
+            {"title": "regensus identification", "source": self.points.source})
+
+    def vehicle_file(self) -> str:
+        """The identified model as a vehicle file (``--params``), each fitted value's source
+        ``identified from FILE``."""
+        import dataclasses
+
+        from ...model.catalogue import vehicle_file_text
+
+        src = f"identified from {self.points.source}"
+        m = dataclasses.replace(self.model, sources={**self.model.sources,
+                                                     **{k: src for k in self.fitted}})
+        text = vehicle_file_text(m)
+        lines = []
+        for line in text.splitlines():
+            key = line.split(" = ", 1)[0]
+            if key in self.fitted:
+                e = self.estimates[key]
+                line = (f"{key} = {{ value = {e['value']!r}, source = \"{src} (stderr "
+                        f"{e['stderr']:.3g} {e['unit']})\" }}")
+            lines.append(line)
+        return "\n".join(lines) + "\n"
