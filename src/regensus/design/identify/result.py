@@ -54,13 +54,13 @@ class Identification(Labelled):
 
     def plot(self, ax=None):
         """Measured against fitted and the residuals (see
-        :func:`regensus.output.plots.identify.identification_figure`).
+        :func:`regensus.output.plots.identification_figure`).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
-        from ...output.plots.identify import identification_figure
+        from ...output.plots import identification_figure
 
         return identification_figure(self, ax=ax)
 

@@ -19,6 +19,7 @@ from .design import (
                      schedule_figure,
                      sobol_figure,
 )
+from .identify import identification_figure
 from .paper import (
                      broken_at_switch,
                      fig4_figure,
@@ -36,6 +37,7 @@ from .vehicle import classification_figure, harmonic_figure, profile_figure, tri
 __all__ = [
     "save",
     "control_front_figure",
+    "identification_figure",
     "harmonic_figure",
     "profile_figure",
     "classification_figure",
