@@ -113,6 +113,7 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
                  "--out", str(out), "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert (out / "identification.png").is_file() and (out / "report.txt").is_file()
+    assert (out / "profiles.png").is_file()
     for k in ("k_e", "k_f", "R_m", "k_t"):
         e = d["estimates"][k]
         assert set(e) >= {"value", "stderr", "ci95", "profile95"}
@@ -194,6 +195,21 @@ def test_a_half_car_is_identified_from_a_rig_that_shakes_every_wheel():
     bad.values = {"tire_load_rms.tire_middle": pts.values["tire_load_rms.tire_front"]}
     with pytest.raises(RegensusInputError, match="unknown tire_load_rms element"):
         identify(truth, bad, fit=("k_t_rear",), noise="1%")
+
+
+def test_a_profile_is_the_covariance_parabola_where_the_fit_is_nearly_linear():
+    """With 1 % noise the predictions are linear in the parameters to about 1 % over an
+    interval, so the profile's chi-square rise is the parabola ``((p - p_hat) / stderr)^2``
+    to a few % of 3.84; checked within 0.2 at every point of the profile."""
+    from figure_layout import problems
+
+    r = identify("quarter", EXAMPLE, fit=("k_e", "k_f", "R_m", "k_t"), noise="1%")
+    for k, prof in r.profiles.items():
+        e = r.estimates[k]
+        v, d = np.array(prof["value"]), np.array(prof["delta_chi2"])
+        assert v.size >= 8 and np.min(d) == 0.0
+        assert np.max(np.abs(d - ((v - e["value"]) / e["stderr"]) ** 2)) < 0.2, k
+    assert not problems(r.plot_profiles())
 
 
 def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):

@@ -110,8 +110,12 @@ def _cmd_identify(args):
             write_json(stage / "identification.json", d)
             write_text(stage / "report.txt", "\n".join(lines) + "\n")
             plots.save(r.plot(), stage / "identification.png")
-        lines.append(f"  wrote identified.toml (--params), identification.json, report.txt and "
-                     f"identification.png to {out}")
+            shown = "identification.png"
+            if r.profiles:
+                plots.save(r.plot_profiles(), stage / "profiles.png")
+                shown += " and profiles.png"
+        lines.append(f"  wrote identified.toml (--params), identification.json, report.txt, "
+                     f"{shown} to {out}")
     emit(args, d, "\n".join(lines))
 
 

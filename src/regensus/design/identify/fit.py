@@ -261,8 +261,14 @@ def _profiles(result, residual, x, lo, hi, chi2, scale, names, jac) -> None:
     for j, k in enumerate(names):
         other = [i for i in range(p) if i != j]
         state = {"z": x[other].copy()}
+        seen = [(float(x[j]), chi2)]  # the profile's points, (log value, chi-square)
 
-        def prof(t, j=j, other=other, state=state):
+        def prof(t, j=j, other=other, state=state, seen=seen):
+            value = _prof(t, j, other, state)
+            seen.append((float(t), value))
+            return value
+
+        def _prof(t, j, other, state):
             if not other:
                 full = x.copy()
                 full[j] = t
@@ -307,6 +313,15 @@ def _profiles(result, residual, x, lo, hi, chi2, scale, names, jac) -> None:
             ends.append(float(np.exp(root)))
         e = result.estimates[k]
         e["profile95"] = ends
+        span = [np.log(v) if v is not None else x[j] + side * 3 * sd_log[j]
+                for v, side in zip(ends, (-1.0, 1.0))]
+        for far in span:  # its shape inside, from the optimum out
+            state["z"] = x[other].copy()
+            for share in (0.25, 0.5, 0.75):
+                prof(x[j] + share * (far - x[j]))
+        pts = sorted(seen)
+        result.profiles[k] = {"value": [float(np.exp(a)) for a, _ in pts],
+                              "delta_chi2": [float((b - chi2) / scale) for _, b in pts]}
         ci = e["ci95"]
         if ci is not None and all(v is not None for v in ends):
             half = (ci[1] - ci[0]) / 2

@@ -34,6 +34,8 @@ class Identification(Labelled):
     agree: bool  #: whether the starts reached the same optimum
     notes: list = field(default_factory=list)
     sigma_values: dict = field(default_factory=dict)  #: channel -> the noise at each point
+    #: parameter -> the profile likelihood's points: ``value`` and ``delta_chi2`` [1]
+    profiles: dict = field(default_factory=dict)
 
     ROWS = ("parameter",)
 
@@ -63,6 +65,18 @@ class Identification(Labelled):
         from ...output.plots import identification_figure
 
         return identification_figure(self, ax=ax)
+
+    def plot_profiles(self, ax=None):
+        """The profile likelihoods (see
+        :func:`regensus.output.plots.identification_profiles_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ...output.plots import identification_profiles_figure
+
+        return identification_profiles_figure(self, ax=ax)
 
     def propagate(self, road_class: str = "C", *, speed: float = 20.0, output: str = "p_load",
                   samples: int = 200, seed: int = 0) -> dict:

@@ -19,7 +19,7 @@ from .design import (
                      schedule_figure,
                      sobol_figure,
 )
-from .identify import identification_figure
+from .identify import identification_figure, identification_profiles_figure
 from .paper import (
                      broken_at_switch,
                      fig4_figure,
@@ -38,6 +38,7 @@ __all__ = [
     "save",
     "control_front_figure",
     "identification_figure",
+    "identification_profiles_figure",
     "harmonic_figure",
     "profile_figure",
     "classification_figure",

@@ -7,7 +7,7 @@ import numpy as np
 
 from ._canvas import _axes
 
-__all__ = ["identification_figure"]
+__all__ = ["identification_figure", "identification_profiles_figure"]
 
 
 def identification_figure(result, ax=None):
@@ -59,5 +59,47 @@ def identification_figure(result, ax=None):
     fig.suptitle(f"identified {', '.join(result.fitted)} from {pts.source}: chi2 "
                  f"{result.chi2:.3g} for {result.dof} degrees of freedom (shaded: within 2 "
                  "sigma)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def identification_profiles_figure(result, ax=None):
+    """Each fitted parameter's profile likelihood: the rise of the chi-square, re-minimised
+    over the others, against the parameter, with the covariance's parabola and the 95 %
+    level (3.84) marking both intervals.
+
+    Parameters
+    ----------
+    result : regensus.design.identify.Identification
+        With its profiles (``identify(..., profile=True)``).
+    ax : sequence of n_parameters matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from ...design.identify.fit import CHI2_95
+    from ...io.errors import RegensusInputError
+
+    names = [k for k in result.fitted if k in result.profiles]
+    if not names:
+        raise RegensusInputError("no profile likelihoods: identify with profile=True (and "
+                                 "every parameter identified)")
+    fig, axes = _axes(ax, 1, len(names), figsize=(3.1 * len(names) + 0.6, 3.4))
+    for a, k in zip(axes[0], names):
+        prof, e = result.profiles[k], result.estimates[k]
+        v, d = np.array(prof["value"]), np.array(prof["delta_chi2"])
+        a.plot(v, d, "o-", markersize=3, label="profile")
+        grid = np.linspace(v.min(), v.max(), 200)
+        a.plot(grid, ((grid - e["value"]) / e["stderr"]) ** 2, "--", color="0.4",
+               linewidth=0.9, label="covariance")
+        a.axhline(CHI2_95, color="0.6", linewidth=0.8)
+        a.set_ylim(0, max(2 * CHI2_95, float(np.max(d)) * 1.05))
+        a.set_xlabel(f"{k} [{e['unit']}]", fontsize=8)
+        a.set_ylabel("chi-square rise [1]", fontsize=8)
+        a.tick_params(labelsize=7)
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, loc="upper center")
+    fig.suptitle("profile likelihoods (the 95 % level at 3.84)", fontsize=9)
     fig.tight_layout()
     return fig
