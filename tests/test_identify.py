@@ -243,3 +243,37 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     free = identify(base, mech, fit=("k_e", "k_f"), noise="1%", profile=False)
     with pytest.raises(RegensusInputError, match="not identified"):
         free.propagate("C")
+
+
+def test_raw_time_series_of_the_points_identify_as_their_table(tmp_path, capsys):
+    """Each series is a sine with the truth's RMS over whole periods of the window, where the
+    trapezoid rule integrates it exactly (to rounding), so the fit recovers the truth as from
+    the table: 1e-8."""
+    truth = regensus.model("quarter")
+    files = []
+    for f in (1.0, 2.0, 5.0):
+        for RL in (2.0, 10.0):
+            pts = BenchPoints(np.array([f]), np.array([0.01]), None, np.array([RL]),
+                              {"body_acc_rms": np.zeros(1), "current_rms": np.zeros(1)})
+            pred = predict(truth, pts, pts.values)
+            t = np.arange(0.0, 2.0 + 1e-9, 1.0 / 400)  # its last half: whole periods
+            path = tmp_path / f"point_{f:g}_{RL:g}.csv"
+            rows = [f"# frequency_hz = {f}", "# amplitude_m = 0.01", f"# R_L = {RL}",
+                    "time_s,body_acc,current"]
+            acc = np.sqrt(2) * pred["body_acc_rms"][0] * np.sin(2 * np.pi * f * t)
+            cur = np.sqrt(2) * pred["current_rms"][0] * np.cos(2 * np.pi * f * t)
+            rows += [f"{a:.6f},{float(b)!r},{float(c)!r}" for a, b, c in zip(t, acc, cur)]
+            path.write_text("\n".join(rows) + "\n")
+            files.append(str(path))
+    points = load_bench_points(files)
+    assert points.size == 6 and set(points.values) == {"body_acc_rms", "current_rms"}
+    start = truth.replace(k_e=50.0, R_m=8.0)
+    r = identify(start, points, fit=("k_e", "R_m"), noise="1%", profile=False)
+    for k in ("k_e", "R_m"):
+        assert abs(r.estimates[k]["value"] / truth.values[k] - 1) < 1e-8, k
+    assert main(["identify", "--measured", *files[:2], "--fit", "k_e", "--noise", "1%"]) == 0
+    assert "from point_1_2.csv, point_1_10.csv" in capsys.readouterr().out
+    bad = tmp_path / "bad.csv"
+    bad.write_text("# frequency_hz = 1\ntime_s,body_acc\n0,0\n0.1,1\n0.2,0\n")
+    with pytest.raises(RegensusInputError, match="'# amplitude_m = VALUE'"):
+        load_bench_points(bad)

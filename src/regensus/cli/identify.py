@@ -123,12 +123,15 @@ def register(sub):
     """Add ``identify`` to the ``regensus`` parser."""
     sp = sub.add_parser("identify", help="fit a model's parameters to bench measurements, "
                         "with intervals and an identifiability report",
-                        description="Fit named parameters of the quarter car (or with a "
-                        "seat) to harmonic bench points (regensus formats measured).")
+                        description="Fit named parameters of any model to harmonic bench "
+                        "points, the rig shaking every wheel in phase (regensus formats "
+                        "measured).")
     sp.add_argument("--measured", required=True, type=path_type, metavar="FILE.csv",
-                    help="the bench points: frequency_hz, amplitude_m, c_s and R_L per row "
-                    "(optional), and any of body_acc_rms, tire_load_rms, stroke_rms, "
-                    "current_rms, voltage_rms, power_mean")
+                    nargs="+",
+                    help="the bench points: a results table (frequency_hz, amplitude_m, c_s "
+                    "and R_L per row, optional, and any of body_acc_rms, tire_load_rms, "
+                    "stroke_rms, current_rms, voltage_rms, power_mean), or raw time series of "
+                    "one point each (regensus formats measured); several files are one set")
     sp.add_argument("--fit", required=True, metavar="NAME,...",
                     help="the parameters to fit, e.g. k_e,k_f,R_m,c_s")
     sp.add_argument("--fix", metavar="NAME=VALUE,...",

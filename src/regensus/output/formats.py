@@ -128,7 +128,10 @@ at each point: frequency_hz and amplitude_m required, c_s [N·s/m] and R_L [Ω] 
 optional (else the model's), and any of body_acc_rms [m/s^2], tire_load_rms [N], stroke_rms
 [m], current_rms [A], voltage_rms [V] across the load and power_mean [W] to it (not
 cap_voltage_rms, which the harmonic model cannot predict). Repeated points are allowed: they
-estimate each channel's noise.""",
+estimate each channel's noise. It also reads raw time series of one point each: time_s and
+any of body_acc, tire_load, stroke, current, voltage, power (a vehicle's at an element:
+tire_load.tire_front), with # frequency_hz, # amplitude_m (and # c_s, # R_L) comment lines;
+the RMS values (the power's mean) are taken over the last half. Several files are one set.""",
         example="""
 frequency_hz,amplitude_m,c_s,body_acc_rms,tire_load_rms,cap_voltage_rms
 1.0,0.015,400.0,0.98,263.0,2.1

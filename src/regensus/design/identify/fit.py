@@ -90,8 +90,9 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
     Parameters
     ----------
     model : VehicleModel, str or Params
-        The rig's model (quarter or quarter_seat) and the start of the fit.
-    measured : BenchPoints or path
+        The rig's model (any; a vehicle's rig shakes every wheel in phase) and the start of
+        the fit.
+    measured : BenchPoints, path or a sequence of paths
         The points (:func:`load_bench_points`).
     fit : sequence of str
         The parameters to fit (the model's, e.g. ``k_e``, ``k_f``, ``R_m``, ``c_s``, ``k_t``).

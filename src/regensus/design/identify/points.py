@@ -43,25 +43,43 @@ class BenchPoints(Labelled):
         return [c for c, v in self.values.items() if np.any(np.isfinite(v))]
 
 
+#: a time series' columns and the channel each gives (its RMS; ``power``: its mean)
+SERIES = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms", "stroke": "stroke_rms",
+          "current": "current_rms", "voltage": "voltage_rms", "power": "power_mean"}
+#: the share of a time series' end its values are taken over
+SERIES_WINDOW = 0.5
+
+
 def load_bench_points(path) -> BenchPoints:
     """Read harmonic bench points for :func:`identify` (``regensus formats measured``).
 
     Parameters
     ----------
-    path : str or path-like
+    path : str, path-like or a sequence of them
         A results table: ``frequency_hz``, ``amplitude_m`` and any of ``c_s``, ``R_L`` and the
         channels of :data:`CHANNELS`; repeated points are allowed (they estimate the noise).
+        Or a raw time series of one point: ``time_s`` and any of ``body_acc``, ``tire_load``,
+        ``stroke``, ``current``, ``voltage``, ``power`` (a vehicle's at an element:
+        ``tire_load.tire_front``), the point in comment lines ``# frequency_hz = F``,
+        ``# amplitude_m = Z`` (and ``# c_s = C``, ``# R_L = R``); its RMS values (the power's
+        mean) are taken over the last half. Several files are one set of points.
 
     Returns
     -------
     BenchPoints
     """
+    if isinstance(path, (list, tuple)):
+        if not path:
+            raise RegensusInputError("measured: give at least one file")
+        return _joined([load_bench_points(p) for p in path])
     from ...io.limits import MAX_MEASURED_ROWS
     from ...io.reading import read_csv_table
     from ...response.measured import SOURCE_COLUMN, _number
 
     path = Path(path)
     header_no, header, body = read_csv_table(path, "measured file")
+    if "time_s" in header:
+        return _series_point(path, header_no, header, body)
     known = tuple(SETTINGS) + tuple(CHANNELS) + (SOURCE_COLUMN,)
     for h in header:
         if _base(h) in CHANNELS and h not in known:  # a channel at one element (vehicles)
@@ -113,6 +131,80 @@ def load_bench_points(path) -> BenchPoints:
                        c_s=arr.get("c_s"), R_L=arr.get("R_L"),
                        values={c: a for c, a in arr.items() if _base(c) in CHANNELS},
                        source=path.name)
+
+
+def _series_point(path, header_no, header, body) -> BenchPoints:
+    """One bench point from its raw time series (see :func:`load_bench_points`)."""
+    from ...io.reading import read_text
+    from ...response.measured import _number
+
+    meta = {}
+    for i, line in enumerate(read_text(path, "measured file").splitlines()):
+        s = line.strip()
+        if s.startswith("#") and "=" in s:
+            k, _, v = s[1:].partition("=")
+            if k.strip() in SETTINGS:
+                meta[k.strip()] = _number(v, k.strip(), f"{path}:{i + 1}")
+    for req in ("frequency_hz", "amplitude_m"):
+        if not np.isfinite(meta.get(req, np.nan)) or meta[req] <= 0:
+            raise RegensusInputError(f"{path}: a time series needs a comment line "
+                                     f"'# {req} = VALUE' [{SETTINGS[req]}] (> 0)")
+    cols = [h for h in header if h != "time_s"]
+    for h in cols:
+        if h.split(".", 1)[0] not in SERIES:
+            raise RegensusInputError(f"{path}:{header_no}: unknown column {h!r}; a time series "
+                                     f"has time_s and any of {', '.join(SERIES)} [SI]")
+    if not cols:
+        raise RegensusInputError(f"{path}:{header_no}: no measured column beside time_s")
+    data = []
+    for lineno, cells in body:
+        try:
+            data.append([float(c) for c in cells])
+        except ValueError:
+            raise RegensusInputError(f"{path}:{lineno}: not a number in "
+                                     f"{','.join(cells)!r}") from None
+    a = np.array(data)
+    if a.shape[0] < 3 or not np.all(np.isfinite(a)):
+        raise RegensusInputError(f"{path}: a time series needs at least 3 rows, every value "
+                                 "finite")
+    t = a[:, header.index("time_s")]
+    if np.any(np.diff(t) <= 0):
+        raise RegensusInputError(f"{path}: time_s must increase strictly")
+    k = int(np.floor((1 - SERIES_WINDOW) * t.size))
+    tw, span = t[k:], t[-1] - t[k]
+    values = {}
+    for h in cols:
+        base, _, where = h.partition(".")
+        y = a[k:, header.index(h)]
+        mean = float(np.trapezoid(y, tw) / span)
+        name = SERIES[base] + (f".{where}" if where else "")
+        values[name] = np.array([mean if base == "power" else
+                                 float(np.sqrt(np.trapezoid((y - mean) ** 2, tw) / span))])
+    one = {k: np.array([meta[k]]) for k in ("c_s", "R_L") if k in meta}
+    return BenchPoints(np.array([meta["frequency_hz"]]), np.array([meta["amplitude_m"]]),
+                       one.get("c_s"), one.get("R_L"), values, source=path.name)
+
+
+def _joined(parts) -> BenchPoints:
+    """Several files' points as one set (a channel a file lacks is not measured there)."""
+    for key in ("c_s", "R_L"):
+        given = [getattr(p, key) is not None for p in parts]
+        if any(given) and not all(given):
+            raise RegensusInputError(f"measured: {key} is given for some points and not for "
+                                     "others; give it for every point or none")
+    chans = list(dict.fromkeys(c for p in parts for c in p.values))  # as the files give them
+    n = [p.size for p in parts]
+
+    def cat(key):
+        return None if getattr(parts[0], key) is None else np.concatenate(
+            [getattr(p, key) for p in parts])
+
+    return BenchPoints(np.concatenate([p.frequency for p in parts]),
+                       np.concatenate([p.amplitude for p in parts]), cat("c_s"), cat("R_L"),
+                       {c: np.concatenate([p.values.get(c, np.full(k, np.nan))
+                                           for p, k in zip(parts, n)]) for c in chans},
+                       source=", ".join(p.source for p in parts[:3])
+                       + (f" and {len(parts) - 3} more" if len(parts) > 3 else ""))
 
 
 def _base(channel: str) -> str:
