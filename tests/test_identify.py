@@ -142,7 +142,7 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
     (["--fit", "k_x"], "unknown parameter 'k_x'"),
     (["--fit", "k_e,k_f", "--fix", "k_e=60"], "k_e: fitted and fixed at once"),
     (["--fit", "k_e", "--noise", "0"], "all-zero noise"),
-    (["--fit", "c_s", "--noise", "1%"], "c_s: fitted, but the measured file sets it"),
+    (["--fit", "c_s", "--noise", "1%"], "c_s: fitted, but the measured file sets c_s"),
     (["--fit", "k_e", "--noise", "body_acc_rms=1%"], "give tire_load_rms's noise"),
     (["--fit", "k_e"], "no repeated points to estimate its noise"),
     (["--fit", "k_e", "--noise", "1%", "--propagate", "C"], "expected CLASS@SPEED"),
@@ -195,6 +195,10 @@ def test_a_half_car_is_identified_from_a_rig_that_shakes_every_wheel():
     bad.values = {"tire_load_rms.tire_middle": pts.values["tire_load_rms.tire_front"]}
     with pytest.raises(RegensusInputError, match="unknown tire_load_rms element"):
         identify(truth, bad, fit=("k_t_rear",), noise="1%")
+    with pytest.raises(RegensusInputError, match="c_s_front: fitted, but the measured file"):
+        identify(truth, pts, fit=("c_s_front",), noise="1%")
+    with pytest.raises(RegensusInputError, match="seed"):
+        identify(truth, pts, fit=("k_t_rear",), noise="1%", seed=-1)
 
 
 def test_a_profile_is_the_covariance_parabola_where_the_fit_is_nearly_linear():

@@ -144,10 +144,14 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
         raise RegensusInputError(f"{both[0]}: fitted and fixed at once; give it to one of "
                                  "--fit and --fix")
     for k, col in (("c_s", pts.c_s), ("R_L", pts.R_L)):
-        if k in names and col is not None:
-            raise RegensusInputError(f"{k}: fitted, but the measured file sets it on every "
-                                     "row; drop the column or do not fit it")
+        hit = [x for x in names if x in m.keys_of(k)] if col is not None else []
+        if hit:
+            raise RegensusInputError(f"{hit[0]}: fitted, but the measured file sets {k} on "
+                                     "every row; drop the column or do not fit it")
     starts = check_count(starts, "starts", 1, 50)
+    from ...io.limits import SEED
+
+    seed = check_count(seed, "seed", *SEED)
     m = m.replace(**fix) if fix else m
     chans = pts.channels()
     check_channels(m, chans)
