@@ -40,7 +40,7 @@ from .fields import NONLINEAR_FIELDS
 
 __all__ = ["NONLINEAR_FIELDS", "TIRE_CONTACTS", "Segment", "PiecewiseLaw", "DamperTable",
            "read_damper_table", "TABLE", "nonlinear_keys",
-           "check_nonlinear", "piecewise_laws", "has_nonlinear", "linearised_note",
+           "check_nonlinear", "piecewise_laws", "linearised_note",
            "warn_linearised"]
 
 #: the base name of a damper's force-velocity table (a DamperTable, or a CSV file's path)
@@ -201,10 +201,6 @@ class PiecewiseLaw:
     segments: tuple  #: ``len(breaks) + 1`` Segments
     static: float = 0.0  #: a tire's static load F0 [N]
 
-    def segment_of(self, w: float) -> int:
-        """The segment that holds the variable's value ``w``."""
-        return int(np.searchsorted(np.asarray(self.breaks), w, side="right"))
-
     def variable_row(self, delta_row, rate_row) -> np.ndarray:
         """The switching variable as a row over a state ``y`` given the rows of ``delta`` and
         ``delta'`` (and the constant 1 as the last entry of ``y``)."""
@@ -223,11 +219,6 @@ def nonlinear_keys(model) -> tuple:
     suspensions (the seat's cushion has none)."""
     places = [e.suspension for e in model.suspension_dampers()]
     return tuple(f"{base}{'_' + p if p else ''}" for p in places for base in NONLINEAR_FIELDS)
-
-
-def has_nonlinear(model) -> bool:
-    """Whether the model has a nonlinear element (a stop or a damper's curve)."""
-    return bool(model.nonlinear)
 
 
 def _place(key: str, model) -> tuple:

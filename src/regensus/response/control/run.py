@@ -410,6 +410,20 @@ def run(plant: ControlPlant, t, u, *, speed=None, ct_how: str = ""):
     return sim
 
 
+def electric_figures(current, pe0, pe1, step_e, energy, T) -> dict:
+    """A controlled run's figures of its currents, terminal powers (``pe0``, ``pe1`` at each
+    step's start and end, held current) and books: peaks, lows and the books' residual."""
+    return {"peak_current": float(np.max(np.abs(current))),
+            "peak_electric_power": float(max(np.max(np.abs(pe0)), np.max(np.abs(pe1)))),
+            "min_electric_power": float(np.min(pe0)),
+            "min_electric_power_step_end": float(np.min(pe1)),
+            "min_step_energy": float(step_e.min()),
+            "books_residual": energy["books_residual"],
+            "books_relative": abs(energy["books_residual"]) / max(
+                abs(energy["e_in"]) + abs(energy["e_storage"]), 1e-300),
+            "duration": T}
+
+
 def _books(p: ControlPlant, X, u, s, current, Y, S, t):
     """The run's exact books and figures."""
     from ...model.solve import static_wheel_load
@@ -504,15 +518,7 @@ def _books(p: ControlPlant, X, u, s, current, Y, S, t):
         "body_acc_wk_rms": float(np.sqrt(np.mean(wk ** 2))),
         "tire_load_rms": max(tire_rms), "tire_load_ratio": max(ratio),
         "lift_off_time": lift, "stroke_rms": stroke_rms, "stroke_peak": stroke_peak,
-        "peak_current": float(np.max(np.abs(current))),
-        "peak_electric_power": float(max(np.max(np.abs(pe0)), np.max(np.abs(pe1)))),
-        "min_electric_power": float(np.min(pe0)),
-        "min_electric_power_step_end": float(np.min(pe1)),
-        "min_step_energy": float(step_e.min()),
-        "books_residual": energy["books_residual"],
-        "books_relative": abs(energy["books_residual"]) / max(
-            abs(e_in) + abs(energy["e_storage"]), 1e-300),
-        "duration": T,
+        **electric_figures(current, pe0, pe1, step_e, energy, T),
     }
     figures["storage_steps"] = storage  # each motor's energy to the storage per step [J]
     return energy, figures

@@ -13,7 +13,33 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["run_steps"]
+__all__ = ["run_steps", "clip_current"]
+
+
+@numba.njit(cache=True)
+def clip_current(cur, v, bound, semi, i_max, p_max, ke, Rm):  # pragma: no cover - compiled
+    """The converter's clip of one motor's desired current ``cur`` [A] at its stroke velocity
+    ``v``: in semi-active operation between 0 and ``bound v``; ``|i| <= i_max``; and the
+    terminal power ``|k_e v i - R_m i^2| <= p_max``, the current scaled down to the root."""
+    if semi:
+        lim = bound * v
+        cur = min(max(cur, min(0.0, lim)), max(0.0, lim))
+    cur = min(max(cur, -i_max), i_max)
+    aa = ke * v * cur
+    bb = Rm * cur * cur
+    p = aa - bb
+    if p > p_max:  # generating too much: the smaller root of bb s^2 - aa s + P = 0
+        disc = aa * aa - 4.0 * bb * p_max
+        if bb > 0.0 and disc >= 0.0:
+            cur *= (aa - np.sqrt(disc)) / (2.0 * bb)
+        else:
+            cur *= p_max / aa
+    elif p < -p_max:  # driving too hard: the root of bb s^2 - aa s - P = 0 in (0, 1)
+        if bb > 0.0:
+            cur *= (aa + np.sqrt(aa * aa + 4.0 * bb * p_max)) / (2.0 * bb)
+        else:
+            cur *= -p_max / aa
+    return cur
 
 
 @numba.njit(cache=True)
@@ -74,26 +100,7 @@ def run_steps(Phi, Gi, w, x0, U, K1, K2, a, b, gated, V, ke, Rm, bound, semi, i_
                 cur += Cc[j, c] * xi[c]
             for c in range(ny):
                 cur += Dc[j, c] * y[c]
-            if semi:
-                lim = bound[j] * v
-                lo = min(0.0, lim)
-                hi = max(0.0, lim)
-                cur = min(max(cur, lo), hi)
-            cur = min(max(cur, -i_max), i_max)
-            aa = ke[j] * v * cur
-            bb = Rm[j] * cur * cur
-            p = aa - bb
-            if p > p_max:  # generating too much: the smaller root of bb s^2 - aa s + P = 0
-                disc = aa * aa - 4.0 * bb * p_max
-                if bb > 0.0 and disc >= 0.0:
-                    cur *= (aa - np.sqrt(disc)) / (2.0 * bb)
-                else:
-                    cur *= p_max / aa
-            elif p < -p_max:  # driving too hard: the root of bb s^2 - aa s - P = 0 in (0, 1)
-                if bb > 0.0:
-                    cur *= (aa + np.sqrt(aa * aa + 4.0 * bb * p_max)) / (2.0 * bb)
-                else:
-                    cur *= -p_max / aa
+            cur = clip_current(cur, v, bound[j], semi, i_max, p_max, ke[j], Rm[j])
             I[k, j] = cur
             i_prev[j] = cur
         for r in range(nc):

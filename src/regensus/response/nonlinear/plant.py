@@ -129,7 +129,7 @@ class SwitchedPlant:
         w = np.empty(len(self.switching_index))
         variables(self.variables, np.ascontiguousarray(y, dtype=float), w)
         for j, (i, breaks) in enumerate(zip(self.switching_index, self._breaks)):
-            key[i] = bisect.bisect_right(breaks, float(w[j]))  # as PiecewiseLaw.segment_of
+            key[i] = bisect.bisect_right(breaks, float(w[j]))  # the segment holding w
         return tuple(key)
 
     def regime(self, key: tuple) -> int:
@@ -195,7 +195,3 @@ class SwitchedPlant:
             self.__dict__["_static"] = cached
         return cached
 
-
-def check_scalar_model(model) -> None:
-    if any(np.ndim(v) for v in model.values.values()):
-        raise RegensusInputError("a nonlinear run takes scalar parameters")

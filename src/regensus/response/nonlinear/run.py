@@ -498,6 +498,7 @@ def _controlled_books(sim, plant: SwitchedPlant, ctl, X, R, currents, energy, fi
     over a step, a motor's energies over the step are exact from its stroke's change
     ``d_delta``: mechanical ``k_f i d_delta``, terminal ``k_e i d_delta - R_m i^2 dt``, coil
     ``R_m i^2 dt``, conversion ``(k_f - k_e) i d_delta``."""
+    from ..control.run import electric_figures
     from ..iso2631 import weighted_acceleration
 
     dt = plant.dt
@@ -551,12 +552,4 @@ def _controlled_books(sim, plant: SwitchedPlant, ctl, X, R, currents, energy, fi
                              default=0.0),
         "stroke_rms": float(np.max(np.sqrt(np.mean(stroke_all ** 2, axis=0)))),
         "stroke_peak": float(np.max(np.abs(stroke_all))),
-        "peak_current": float(np.max(np.abs(i))),
-        "peak_electric_power": float(max(np.max(np.abs(pe0)), np.max(np.abs(pe1)))),
-        "min_electric_power": float(np.min(pe0)),
-        "min_electric_power_step_end": float(np.min(pe1)),
-        "min_step_energy": float(step_e.min()),
-        "books_residual": energy["books_residual"],
-        "books_relative": abs(energy["books_residual"]) / max(
-            abs(energy["e_in"]) + abs(energy["e_storage"]), 1e-300),
-        "duration": T}
+        **electric_figures(i, pe0, pe1, step_e, energy, T)}

@@ -14,6 +14,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from ..control.stepping import clip_current
+
 __all__ = ["advance", "variables"]
 
 
@@ -30,8 +32,8 @@ def _inside(V, lo, hi, y):  # pragma: no cover - compiled
 
 @numba.njit(cache=True)
 def _currents(y, K1, K2, a, b, gated, Vr, ke, Rm, bound, semi, i_max, p_max, ci, I, k):
-    """The law's currents at a node, clipped by the converter (as the controlled run's
-    :func:`regensus.response.control.stepping.run_steps` does), into ``y`` and ``I[k]``."""
+    """The law's currents at a node, clipped by the converter
+    (:func:`regensus.response.control.stepping.clip_current`), into ``y`` and ``I[k]``."""
     m = y.size
     for j in range(K1.shape[0]):
         use1 = True
@@ -47,25 +49,7 @@ def _currents(y, K1, K2, a, b, gated, Vr, ke, Rm, bound, semi, i_max, p_max, ci,
         for c in range(m):
             cur += (K1[j, c] if use1 else K2[j, c]) * y[c]
             v += Vr[j, c] * y[c]
-        if semi:
-            lim = bound[j] * v
-            cur = min(max(cur, min(0.0, lim)), max(0.0, lim))
-        cur = min(max(cur, -i_max), i_max)
-        aa = ke[j] * v * cur
-        bb = Rm[j] * cur * cur
-        p = aa - bb
-        if p > p_max:  # generating too much: the smaller root of bb s^2 - aa s + P = 0
-            disc = aa * aa - 4.0 * bb * p_max
-            if bb > 0.0 and disc >= 0.0:
-                cur *= (aa - np.sqrt(disc)) / (2.0 * bb)
-            else:
-                cur *= p_max / aa
-        elif p < -p_max:  # driving too hard: the root of bb s^2 - aa s - P = 0 in (0, 1)
-            if bb > 0.0:
-                cur *= (aa + np.sqrt(aa * aa + 4.0 * bb * p_max)) / (2.0 * bb)
-            else:
-                cur *= -p_max / aa
-        I[k, j] = cur
+        I[k, j] = clip_current(cur, v, bound[j], semi, i_max, p_max, ke[j], Rm[j])
     for j in range(K1.shape[0]):  # every current from the same sampled state
         y[ci + j] = I[k, j]
 
