@@ -78,7 +78,7 @@ def test_the_intervals_cover_the_truth_95_times_in_100():
         assert 0.85 < np.std(z[k]) < 1.15, k
 
 
-def test_one_load_and_no_electrical_channel_cannot_separate_the_motor():
+def test_one_load_and_no_electrical_channel_cannot_separate_the_motor(tmp_path, capsys):
     base = regensus.model("quarter", R_L=5.0)
     pts, _ = _points(channels=("body_acc_rms", "tire_load_rms"), loads=None, truth=base)
     r = identify(base, pts, fit=("k_e", "k_f", "R_m"), noise="1%", profile=False)
@@ -89,6 +89,25 @@ def test_one_load_and_no_electrical_channel_cannot_separate_the_motor():
     assert "measure current_rms [A]" in idf["would_separate"]
     assert any("second load" in t for t in idf["would_separate"])
     assert all(e["stderr"] is None for e in r.estimates.values())
+    # the CLI writes it all, strict JSON (no NaN) and a vehicle file that says so
+    path = tmp_path / "mech.csv"
+    rows = ["frequency_hz,amplitude_m,c_s,body_acc_rms,tire_load_rms"] + [
+        ",".join(repr(float(x)) for x in row) for row in zip(
+            pts.frequency, pts.amplitude, pts.c_s, pts.values["body_acc_rms"],
+            pts.values["tire_load_rms"])]
+    path.write_text("\n".join(rows) + "\n")
+    out = tmp_path / "id"
+    assert main(["identify", "--measured", str(path), "--fit", "k_e,k_f,R_m", "--noise", "1%",
+                 "--set", "R_L=5", "--out", str(out), "--json"]) == 0
+    text = capsys.readouterr().out
+
+    def no_nan(c):
+        raise AssertionError(f"{c} in the JSON")
+
+    d = json.loads(text, parse_constant=no_nan)
+    assert d["estimates"]["k_e"]["identified"] is False
+    json.loads((out / "identification.json").read_text(), parse_constant=no_nan)
+    assert "not separated by these data" in (out / "identified.toml").read_text()
     # the points at several loads, the same channels: c_eq(R_L) = k_e k_f / (R_m + R_L) at
     # three loads separates R_m from the product k_e k_f, not k_e from k_f (force and motion
     # see only their product); the coil current separates those too

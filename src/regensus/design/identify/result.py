@@ -41,7 +41,9 @@ class Identification(Labelled):
 
     def to_dict(self) -> dict:
         return {"fitted": list(self.fitted), "estimates": self.estimates,
-                "correlation": self.correlation.tolist(), "chi2": self.chi2, "dof": self.dof,
+                "correlation": [[float(c) if np.isfinite(c) else None for c in row]
+                                for row in self.correlation],  # None: not identified
+                "chi2": self.chi2, "dof": self.dof,
                 "reduced_chi2": self.chi2 / self.dof if self.dof > 0 else None,
                 "noise": self.sigma, "noise_from": self.noise_from,
                 "identifiability": self.identifiability,
@@ -181,7 +183,8 @@ class Identification(Labelled):
             key = line.split(" = ", 1)[0]
             if key in self.fitted:
                 e = self.estimates[key]
-                line = (f"{key} = {{ value = {e['value']!r}, source = \"{src} (stderr "
-                        f"{e['stderr']:.3g} {e['unit']})\" }}")
+                how = (f"stderr {e['stderr']:.3g} {e['unit']}" if e["identified"] else
+                       "not separated by these data")
+                line = f"{key} = {{ value = {e['value']!r}, source = \"{src} ({how})\" }}"
             lines.append(line)
         return "\n".join(lines) + "\n"
