@@ -351,6 +351,19 @@ def bench_nonlinear():
     quiet, _ = timeit(lambda: regensus.drive(idle, road, speed=15.0, events=holes), repeat=3)
     record("nonlinear with no event / the linear drive, same road (full car)", quiet / lin,
            "x", 2.0, seconds=quiet, linear_seconds=lin)
+    # the bench (RK45 on the laws): the paper's 48 points with a lifting tire, stops and an
+    # asymmetric damper, beside the linear bench (our target: within 2x)
+    rig = regensus.model("quarter", R_L=1.0, stop_gap=0.012, k_stop=2e5, c_stop=800.0,
+                         c_s_rebound=1600.0)
+    t = time.perf_counter()
+    res = regensus.bench(rig, regensus.Protocol(), tire_contact="unilateral")
+    nl = time.perf_counter() - t
+    t = time.perf_counter()
+    regensus.bench(rig.linearised(), regensus.Protocol())
+    lin = time.perf_counter() - t
+    record("nonlinear bench / the linear bench: 48 points, quarter car, lift-off, stops",
+           nl / lin, "x", 2.0, seconds=nl, linear_seconds=lin,
+           energy_residual=res.energy_balance)
 
 
 def bench_identify():

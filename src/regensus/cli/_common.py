@@ -279,13 +279,16 @@ def fmt(value, spec: str = ".4g") -> str:
     return format(v, spec) if math.isfinite(v) else "undefined"
 
 
-def add_tire_contact(sp) -> None:
-    """``--tire-contact linear|unilateral`` and ``--damper-table FILE.csv``: the nonlinear
-    elements a time-domain command takes beside the model's own (stops, dampers' curves)."""
+def add_tire_contact(sp, table: bool = True) -> None:
+    """``--tire-contact linear|unilateral`` and (with ``table``) ``--damper-table FILE.csv``:
+    the nonlinear elements a time-domain command takes beside the model's own (stops, dampers'
+    curves)."""
     sp.add_argument("--tire-contact", default="linear", choices=("linear", "unilateral"),
                     help="linear: the tire may pull the road (the paper's model); unilateral: "
                     "the road only pushes and a wheel may leave it (with the model's stops "
                     "and dampers' curves, the run is one of switched exact regimes)")
+    if not table:  # the bench sweeps the damper
+        return
     sp.add_argument("--damper-table", type=path_type, metavar="FILE.csv",
                     help="every suspension damper's force-velocity curve (regensus formats "
                     "damper), instead of c_s")

@@ -249,9 +249,10 @@ def _cmd_bench(args):
     out = output_folder(args.out)
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
-    bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.tire_policy)
-    res = bench_mod.bench(m, protocol, speed=speed, policy=args.tire_policy,
-                          progress=not args.json)
+    bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.tire_policy,
+                          tire_contact=args.tire_contact)
+    res = bench_mod.bench(m, protocol, speed=speed, tire_contact=args.tire_contact,
+                          policy=args.tire_policy, progress=not args.json)
     if out is not None:
         from ..output import plots
 
@@ -283,7 +284,14 @@ def _cmd_bench(args):
     for r in res.rows:
         text.append(f"{r['frequency']:7.3g} {r['c_s']:12.0f} {r['body_acc_rms']:21.4g} "
                     f"{r['tire_load_rms']:18.4g} {r['cap_voltage_rms']:21.4g}"
-                    + ("  LIFT-OFF" if r["lift_off"] else ""))
+                    + ("  LIFT-OFF" if r["lift_off"] else "")
+                    + (f"  in the air {r['air_time']:.3g} s" if r.get("air_time") else ""))
+    if "nonlinear_share" in res.rows[0]:
+        worst = max(res.rows, key=lambda r: r["nonlinear_share"])
+        text.append(f"nonlinear elements ({args.tire_contact} tire contact): outside the linear "
+                    f"regime at most {100 * worst['nonlinear_share']:.3g} % of the window "
+                    f"({worst['frequency']:g} Hz, {worst['c_s']:g} N·s/m); the *_linear columns "
+                    "are the linearised model")
     text.append(f"capacitor voltage falls as the damper grows: "
                 f"{'yes' if f['cap_voltage_falls_with_damper'] else 'no'} "
                 f"({100 * f['cap_voltage_falls_share']:.0f} % of frequencies)")
@@ -304,8 +312,10 @@ def _cmd_compare(args):
     out = output_folder(args.out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
     bench_mod.check_bench(m, [r["frequency"] for r in meas.rows],
-                          [r["c_s"] for r in meas.rows], protocol, policy=args.tire_policy)
-    res = measured.compare(m, meas, protocol=protocol, speed=speed, policy=args.tire_policy)
+                          [r["c_s"] for r in meas.rows], protocol, policy=args.tire_policy,
+                          tire_contact=args.tire_contact)
+    res = measured.compare(m, meas, protocol=protocol, speed=speed,
+                           tire_contact=args.tire_contact, policy=args.tire_policy)
     if out is not None:
         from ..output import plots
 
@@ -382,6 +392,7 @@ def register(sub):
     sp.add_argument("--duration", type=real("s", DURATION),
                     help="simulated time per point [s] (default: the protocol's, 10 s)")
     add_speed(sp, "a multi-wheel rig driven as a sine road; default every wheel in phase")
+    add_tire_contact(sp, table=False)
     sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
     sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
                     help="also write a SYNTHETIC measured table (bench times noise)")
@@ -398,6 +409,7 @@ def register(sub):
     sp.add_argument("--protocol", metavar="FILE.toml", type=path_type,
                     help="protocol (supercap, duration)")
     add_speed(sp, "a multi-wheel rig driven as a sine road; default every wheel in phase")
+    add_tire_contact(sp, table=False)
     sp.add_argument("--out", metavar="DIR", help="write comparison.csv and Fig. 8")
     add_model_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)

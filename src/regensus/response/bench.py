@@ -185,7 +185,8 @@ class BenchResult(Labelled):
     UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
              "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
              "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
-             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool"}
+             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool",
+             "air_time": "s", "nonlinear_share": "1"}
 
     ROWS = ("frequency", "c_s")
 
@@ -298,7 +299,8 @@ def grid(protocol: Protocol):
             np.tile(np.asarray(protocol.dampers, float), fr.size))
 
 
-def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn"):
+def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn",
+                tire_contact: str = "linear"):
     """Refuse, before any work, a vehicle bench run over the work budgets (output samples and
     integration steps, from the stiffest point).
 
@@ -312,6 +314,9 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn")
         The duration, window and supercapacitor.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    tire_contact : {"linear", "unilateral"}
+        The tires' contact with the road (with the model's nonlinear elements, the stiffest
+        segments bound the step).
 
     Returns
     -------
@@ -325,6 +330,7 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn")
     """
     from ..model.loaded import loaded_mechanics
     from .harvester import bridge_steps
+    from .nonlinear.run import is_nonlinear
 
     f, cs = (np.atleast_1d(np.asarray(x, float)) for x in np.broadcast_arrays(frequency, c_s))
     check_budget(f.size * max(len(model.motors()), 1)
@@ -338,8 +344,27 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn")
         raise RegensusInputError(f"model {model.name!r} has no motor to harvest with")
     points = model.replace(**{e.keys["c"]: cs for e in dampers})
     mech = loaded_mechanics(points, frequency=f, cases=f.size, policy=policy)
+    fastest = None
+    if is_nonlinear(model, tire_contact):
+        from ..model.nonlinear import TABLE
+
+        table = sorted(k for k in model.nonlinear if k.startswith(TABLE))
+        if table:
+            raise RegensusInputError(
+                f"{table[0]}: the bench sets every suspension damper to each of the protocol's "
+                "dampers [N·s/m], and a damper table fixes the damper; run the table with "
+                "simulate or drive, or give the bench a damper curve (c_s_rebound, v_knee)")
+        if protocol.coil_inductance > 0:
+            raise RegensusInputError(
+                f"protocol coil_inductance = {protocol.coil_inductance:g} H: the bench with "
+                "nonlinear elements or a unilateral tire has no coil inductance yet; give 0")
+        from .harvester import _bridge_parts
+
+        R = _bridge_parts(mech, protocol.supercap)[0]
+        fastest = bench_laws(model, f, cs, mech, tire_contact).fastest_rate(
+            mech.k_e * mech.k_f / R)
     steps = bridge_steps(mech, protocol.supercap, protocol.duration, 0.25 / f.max(),
-                         protocol.coil_inductance, frequency=float(f.max()))
+                         protocol.coil_inductance, frequency=float(f.max()), fastest=fastest)
     check_budget(steps, MAX_ODE_STEPS, "integration steps (estimated from the stiffest point)",
                  "shorten the duration, or check the parameters")
     return mech
@@ -347,7 +372,7 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn")
 
 def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol(),
                  policy: str = "warn", rtol: float = 1e-7, progress: bool = False,
-                 speed=None) -> dict:
+                 speed=None, tire_contact: str = "linear") -> dict:
     """Bench points on any vehicle model: a rig that shakes every wheel, each motor charging
     its own supercapacitor through a rectifier; one batch.
 
@@ -373,6 +398,10 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
         Show a progress bar.
     speed : float, optional
         Drive the wheels as a sine road at this speed [m/s] (default: in phase).
+    tire_contact : {"linear", "unilateral"}
+        The tires' contact with the road. With ``unilateral``, or with the model's nonlinear
+        elements (stops, dampers' curves), the mechanics are their piecewise-linear laws
+        (:mod:`regensus.response.nonlinear.bridge`).
 
     Returns
     -------
@@ -383,7 +412,8 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
         model's ``body_acc_rms_linear``, ``tire_load_rms_linear`` (per tire) and
         ``emf_rms_linear`` (per motor), with every motor on its ``R_L``; ``tires`` and
         ``motors`` (names); ``energy_balance``, the worst relative residual of the books [1];
-        ``solver``.
+        ``solver``. With nonlinear elements also ``air_time`` per tire [s] and
+        ``nonlinear_share`` [1], both over the window and read from the output samples.
 
     References
     ----------
@@ -396,11 +426,13 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     from ..model.solve import static_wheel_load, wheel_delays
     from .harmonic import harmonic
     from .harvester import integrate_bridge, window_mean
+    from .nonlinear.run import is_nonlinear
 
     f, Z, cs = (np.atleast_1d(np.asarray(x, float))
                 for x in np.broadcast_arrays(frequency, amplitude, c_s))
     check_range(Z, "bench amplitude", "m", AMPLITUDE)
-    mech = check_bench(model, f, cs, protocol, policy)
+    switched = is_nonlinear(model, tire_contact)
+    mech = check_bench(model, f, cs, protocol, policy, tire_contact)
     w = 2 * np.pi * f
     ni = len(model.inputs)
     delays = np.zeros(ni) if speed is None else np.asarray(wheel_delays(model, speed), float)
@@ -419,53 +451,125 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
                    leave=False, disable=None,
                    bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
     try:
-        sol = integrate_bridge(mech, road_at, protocol.supercap, 0.0, T, t_eval, rtol=rtol,
-                               max_step=0.25 / f.max(), inductance=protocol.coil_inductance,
-                               bar=bar)
+        if switched:
+            out = _switched_points(model, f, cs, mech, (Z, w, delays), protocol, t_eval, rtol,
+                                   tire_contact, bar)
+        else:
+            sol = integrate_bridge(mech, road_at, protocol.supercap, 0.0, T, t_eval, rtol=rtol,
+                                   max_step=0.25 / f.max(),
+                                   inductance=protocol.coil_inductance, bar=bar)
     finally:
         if bar is not None:
             bar.close()
-    window = protocol.window
-
-    def rms(y):
-        return np.sqrt(window_mean(sol.t, y ** 2, window))
-
-    comfort = model.dofs.index(model.comfort_dof)
-    acc = mech.acceleration(sol.q, sol.qd, sol.u, sol.ud, sol.force)[..., comfort]
     tires, motors = model.tires(), model.motors()
-    start = int(np.floor((1 - window) * (sol.t.size - 1)))
-    force_peak = np.max(np.abs(mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[:, start:]),
-                        axis=1)
-    static = np.array([static_wheel_load(model, e) for e in tires])
+    if not switched:
+        window = protocol.window
+        start = int(np.floor((1 - window) * (sol.t.size - 1)))
+
+        def rms(y):
+            return np.sqrt(window_mean(sol.t, y ** 2, window))
+
+        comfort = model.dofs.index(model.comfort_dof)
+        acc = mech.acceleration(sol.q, sol.qd, sol.u, sol.ud, sol.force)[..., comfort]
+        force_peak = np.max(np.abs(mech.tire_force(sol.q, sol.qd, sol.u, sol.ud)[:, start:]),
+                            axis=1)
+        static = np.array([static_wheel_load(model, e) for e in tires])
+        b, res = sol.books, sol.residuals
+        out = {"body_acc_rms": rms(acc), "tire_load_rms": rms(mech.tire_load(sol.q, sol.u)),
+               "cap_voltage_rms": rms(sol.v_c + protocol.supercap.esr * sol.current),
+               "harvested_energy": b["stored"], "tire_force_peak": force_peak,
+               "lift_off": force_peak >= static, "books": b, "residuals": res,
+               "solver": sol.solver}
     points = model.replace(**{e.keys["c"]: cs for e in model.suspension_dampers()})
-    lin = harmonic(points, f, amplitude=Z, delays=delays, policy=policy)
+    lin = harmonic(points.linearised(), f, amplitude=Z, delays=delays, policy=policy)
     ke = np.array([model.values[e.keys["k_e"]] for e in motors])
-    b, res = sol.books, sol.residuals
+    b, res = out.pop("books"), out.pop("residuals")
     # the books relative to what they book: the road's energy, each motor's electrical
     el = np.maximum(b["electrical"], 1e-300)
     worst = max(np.max(np.abs(res["mechanical"] / np.maximum(b["e_in"], 1e-300))),
                 np.max(np.abs(res["electrical"] / el)), np.max(np.abs(res["conversion"] / el)))
     return {
         "frequency": f, "amplitude": Z, "c_s": cs,
-        "tires": [e.name for e in tires], "motors": [e.name for e in motors],
-        "body_acc_rms": rms(acc), "tire_load_rms": rms(mech.tire_load(sol.q, sol.u)),
-        "cap_voltage_rms": rms(sol.v_c + protocol.supercap.esr * sol.current),
-        "harvested_energy": b["stored"], "tire_force_peak": force_peak,
-        "lift_off": force_peak >= static,
+        "tires": [e.name for e in tires], "motors": [e.name for e in motors], **out,
         "body_acc_rms_linear": lin.body_acc_rms,
         "tire_load_rms_linear": np.stack([lin.tire_load(e.name) for e in tires], -1) / SQRT2,
         "emf_rms_linear": np.stack([ke[j] * lin.omega * np.abs(lin.delta(e.name))
                                     for j, e in enumerate(motors)], axis=-1) / SQRT2,
-        "energy_balance": float(worst), "solver": sol.solver}
+        "energy_balance": float(worst)}
+
+
+def _switched_points(model, f, cs, mech, road, protocol: Protocol, t_eval, rtol: float,
+                     tire_contact: str, bar) -> dict:
+    """The bench's figures on the model's piecewise-linear laws
+    (:func:`regensus.response.nonlinear.bridge.integrate_bridge_laws`): as the linear bench's,
+    a tire's load ``k_t delta`` in contact and its static load in the air; and each tire's time
+    in the air and the share of time outside the linear regime, over the window."""
+    from .harvester import window_mean
+    from .nonlinear.bridge import integrate_bridge_laws
+
+    laws = bench_laws(model, f, cs, mech, tire_contact)
+    shown = [0.0]
+
+    def tick(share):  # the bar counts simulated seconds, as the linear bench's
+        if bar is not None:
+            done = round(share * protocol.duration, 3)
+            bar.update(done - shown[0])
+            shown[0] = done
+
+    sol = integrate_bridge_laws(laws, mech, road, protocol.supercap, protocol.duration,
+                                t_eval, rtol=rtol, max_step=0.25 / f.max(), tick=tick)
+    t, psi, seg, window = sol["t"], sol["psi"], sol["segment"], protocol.window
+
+    def mean(y):
+        return window_mean(t, y, window)
+
+    comfort = model.dofs.index(model.comfort_dof)
+    acc = -np.einsum("l,ctl->ct", laws.G[:, comfort], psi) * laws.minv[:, None, comfort]
+    tl = [i for i, k in enumerate(laws.kinds) if k == "tire"]
+    y = laws.augmented(sol["q"], sol["qd"], sol["u"], sol["ud"])
+    air = (seg[..., tl] == 0) & laws.unilateral[tl]
+    k_t = np.array([float(model.values[e.keys["k"]]) for e in model.tires()])
+    delta = np.einsum("lm,ctm->ctl", laws.delta[tl, :], y)
+    load = np.where(air, laws.static[tl], k_t * delta)
+    start = int(np.floor((1 - window) * (t.size - 1)))
+    force_peak = np.max(np.abs(psi[:, start:, tl]), axis=1)
+    outside = ~np.take_along_axis(laws.linear[:, None], seg[..., None], axis=-1)[..., 0]
+    air_time = mean(air.astype(float)) * window * protocol.duration
+    if tire_contact == "unilateral":
+        lift = air_time > 0
+    else:
+        from ..model.solve import static_wheel_load
+
+        lift = force_peak >= np.array([static_wheel_load(model, e) for e in model.tires()])
+    return {"body_acc_rms": np.sqrt(mean(acc ** 2)), "tire_load_rms": np.sqrt(mean(load ** 2)),
+            "cap_voltage_rms": np.sqrt(mean((sol["v_c"] + protocol.supercap.esr
+                                             * sol["current"]) ** 2)),
+            "harvested_energy": sol["books"]["stored"], "tire_force_peak": force_peak,
+            "lift_off": lift, "air_time": air_time,
+            "nonlinear_share": mean(np.any(outside, axis=-1).astype(float)),
+            "books": sol["books"], "residuals": sol["residuals"], "solver": sol["solver"]}
+
+
+def bench_laws(model, f, cs, mech, tire_contact: str):
+    """Every bench point's piecewise-linear laws: the model with its dampers at the point's
+    ``c_s`` and its tires damped as the linear bench holds them at the point's frequency."""
+    from .nonlinear.bridge import BridgeLaws
+
+    tire = mech.indices("tire")[0]
+    c_t = np.broadcast_to(mech.c, (f.size, mech.c.shape[-1]))[:, tire]
+    keys = [e.keys["c"] for e in model.suspension_dampers()]
+    points = [model.replace(**{k: float(c) for k in keys}) for c in cs]
+    return BridgeLaws(points, tire_contact, c_t)
 
 
 def point_figures(points: dict, i: int) -> dict:
     """Point ``i`` of :func:`bench_points` as one row of the bench's figures:
     ``tire_load_rms``, ``tire_load_rms_linear`` and ``tire_force_peak`` of the most loaded tire,
     ``cap_voltage_rms`` and ``emf_rms_linear`` the mean over the motors, ``harvested_energy``
-    the sum, ``lift_off`` if any tire lifts; then, where there are several, each tire's and
-    motor's own, as ``tire_load_rms.<tire>``, ``cap_voltage_rms.<motor>`` and
-    ``harvested_energy.<motor>``.
+    the sum, ``lift_off`` if any tire lifts; with nonlinear elements the longest ``air_time``
+    and the ``nonlinear_share``; then, where there are several, each tire's and motor's own, as
+    ``tire_load_rms.<tire>``, ``cap_voltage_rms.<motor>``, ``harvested_energy.<motor>`` and
+    ``air_time.<tire>``.
 
     Parameters
     ----------
@@ -494,16 +598,21 @@ def point_figures(points: dict, i: int) -> dict:
            "emf_rms_linear": float(p["emf_rms_linear"][i].mean()),
            "tire_force_peak": float(p["tire_force_peak"][i].max()),
            "lift_off": bool(np.any(p["lift_off"][i]))}
-    for key, names in (("tire_load_rms", "tires"), ("cap_voltage_rms", "motors"),
-                       ("harvested_energy", "motors")):
+    keys = [("tire_load_rms", "tires"), ("cap_voltage_rms", "motors"),
+            ("harvested_energy", "motors")]
+    if "air_time" in p:  # the nonlinear bench
+        row.update(air_time=float(p["air_time"][i].max()),
+                   nonlinear_share=float(p["nonlinear_share"][i]))
+        keys.append(("air_time", "tires"))
+    for key, names in keys:
         if len(p[names]) > 1:
             row.update({f"{key}.{name}": float(p[key][i, j])
                         for j, name in enumerate(p[names])})
     return row
 
 
-def bench(model, protocol: Protocol | None = None, *, speed=None, rtol: float = 1e-7,
-          policy: str = "warn", progress: bool = False) -> BenchResult:
+def bench(model, protocol: Protocol | None = None, *, speed=None, tire_contact: str = "linear",
+          rtol: float = 1e-7, policy: str = "warn", progress: bool = False) -> BenchResult:
     """The bench protocol on any model's rig: every point of the protocol, each motor charging
     its own supercapacitor through a rectifier, in one batch.
 
@@ -517,6 +626,11 @@ def bench(model, protocol: Protocol | None = None, *, speed=None, rtol: float = 
     speed : float, optional
         Drive the wheels as a sine road at this speed [m/s] (default: in phase, a multi-poster
         rig).
+    tire_contact : {"linear", "unilateral"}
+        The tires' contact with the road: ``unilateral`` lets a wheel leave the rig's platen.
+        With it, or with the model's nonlinear elements (stops, a damper's jounce-rebound
+        curve), the mechanics are their piecewise-linear laws, and each row has the tires'
+        time in the air and the share of time outside the linear regime.
     rtol : float
         Relative tolerance of the integration [1].
     policy : {"warn", "error", "clamp"}
@@ -542,7 +656,7 @@ def bench(model, protocol: Protocol | None = None, *, speed=None, rtol: float = 
         raise RegensusInputError("protocol: a regensus.Protocol (or load_protocol(FILE))")
     f, cs = grid(protocol)
     pts = bench_points(m, f, protocol.amplitude(f), cs, protocol, policy=policy, rtol=rtol,
-                       progress=progress, speed=speed)
+                       progress=progress, speed=speed, tire_contact=tire_contact)
     return BenchResult(rows=[point_figures(pts, i) for i in range(f.size)],
                        protocol=protocol, energy_balance=pts["energy_balance"],
                        solver=pts["solver"], model=m.name,

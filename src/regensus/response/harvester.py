@@ -366,7 +366,8 @@ STEPS_PER_PERIOD = 8.0
 
 
 def bridge_steps(mech: LoadedMechanics, supercap: Supercap, duration: float, max_step: float,
-                 inductance: float = 0.0, frequency: float = 0.0, rtol: float = 1e-7) -> float:
+                 inductance: float = 0.0, frequency: float = 0.0, rtol: float = 1e-7,
+                 fastest: float | None = None) -> float:
     """Estimated integration steps of :func:`integrate_bridge`: the larger of the accuracy
     steps (``duration`` times the larger of ``1 / max_step`` and ``8 rtol^(-1/5)`` steps per
     period of the highest ``frequency``) and, for the explicit RK45, the stability steps
@@ -390,6 +391,9 @@ def bridge_steps(mech: LoadedMechanics, supercap: Supercap, duration: float, max
         The highest frequency of the road [Hz].
     rtol : float
         The solver's relative tolerance [1].
+    fastest : float, optional
+        The mechanics' fastest ``|lambda|`` [1/s] where it is not the linear mechanics' (a
+        model with nonlinear elements: their stiffest segments).
 
     Returns
     -------
@@ -406,7 +410,7 @@ def bridge_steps(mech: LoadedMechanics, supercap: Supercap, duration: float, max
     if inductance > 0:
         return accuracy
     R, _, g_leak, _ = _bridge_parts(mech, supercap)
-    lam_mech = mech.fastest_rate(R)
+    lam_mech = mech.fastest_rate(R) if fastest is None else fastest
     lam_el = float(np.max((1.0 / R + g_leak) / supercap.capacitance))
     return max(accuracy, duration * max(lam_mech, lam_el) / RK45_STABILITY)
 

@@ -263,7 +263,8 @@ class Comparison(Labelled, dict):
                 "source": (str(self["source"]), "")}
 
 
-def compare(model, measured, *, protocol=None, speed=None, policy="warn") -> Comparison:
+def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "linear",
+            policy="warn") -> Comparison:
     """Simulate every measured point on the model's bench rig (supercapacitor load) and compare,
     per quantity.
 
@@ -280,6 +281,8 @@ def compare(model, measured, *, protocol=None, speed=None, policy="warn") -> Com
     speed : float, optional
         The rig driven as a sine road at this speed [m/s] (a multi-wheel model's wheels
         otherwise move in phase).
+    tire_contact : {"linear", "unilateral"}
+        The tires' contact with the rig (see :func:`regensus.bench`).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -305,7 +308,8 @@ def compare(model, measured, *, protocol=None, speed=None, policy="warn") -> Com
     f = np.array([r["frequency"] for r in rows])
     Z = np.array([r["amplitude"] for r in rows])
     cs = np.array([r["c_s"] for r in rows])
-    pts = bench_points(m, f, Z, cs, protocol, policy=policy, speed=speed)
+    pts = bench_points(m, f, Z, cs, protocol, policy=policy, speed=speed,
+                       tire_contact=tire_contact)
     figs = [point_figures(pts, i) for i in range(f.size)]
     out_rows = [{**r, **{f"{q}_sim": fig[q] for q in QUANTITIES},
                  "body_acc_rms_linear": fig["body_acc_rms_linear"],
