@@ -155,6 +155,20 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
     capsys.readouterr()
     fitted = predict(back, pts, pts.channels())
     assert set(fitted) == {"body_acc_rms", "tire_load_rms", "current_rms"}
+    # compare takes the rig's table: identified.toml reproduces the fit's residuals (the file
+    # carries every digit: the same predictions, equal to rounding, 1e-9 is a margin of 1e6)
+    cmp_dir = tmp_path / "cmp"
+    assert main(["compare", "--measured", EXAMPLE, "--params", str(out / "identified.toml"),
+                 "--json", "--out", str(cmp_dir)]) == 0
+    c = json.loads(capsys.readouterr().out)
+    assert c["kind"] == "resistive rig (harmonic)" and (cmp_dir / "comparison.csv").is_file()
+    for ch, rms in d["residual_rms"].items():
+        assert abs(c["statistics"][ch]["rmse"] / rms - 1) < 1e-9, ch
+        sim = np.array([r[f"{ch}_sim"] for r in c["rows"]])
+        assert np.max(np.abs(sim / fitted[ch] - 1)) < 1e-9, ch
+    # the supercapacitor bench's options do not apply to it, and are refused in one line
+    assert main(["compare", "--measured", EXAMPLE, "--tire-contact", "unilateral"]) == 2
+    assert "resistive rig's table" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("args, message", [
@@ -239,7 +253,11 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     """Repeats: the pooled standard deviation of 4 x 24 draws of sigma has a relative error
     of about 1 / sqrt(2 x 72) = 8 %, checked within 30 % (3.5 of those). Propagation: the
     linearised and the sampled intervals of the same nearly linear prediction agree to the
-    sampling error of 100 draws' percentiles (about 14 % of the width), checked at 45 %."""
+    sampling error of 100 draws' percentiles (about 14 % of the width), checked at 45 % (the
+    draws are now Sobol' points, 192 of them, whose error is smaller still). The variance
+    shares are Saltelli's estimates from 32 base points, good to about 0.15: the gap of 0.5
+    asked between the two parameters' first-order shares is their linearised split
+    (R_m's about 0.85) with that error 3 times over."""
     from figure_layout import problems
 
     truth = regensus.model("quarter", R_L=5.0)
@@ -260,6 +278,15 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     assert lin[0] < p["value"] < lin[1] and smp[0] < p["value"] < smp[1]
     width = lin[1] - lin[0]
     assert abs(smp[0] - lin[0]) < 0.45 * width and abs(smp[1] - lin[1]) < 0.45 * width
+    assert "Sobol" in p["sampled"]["method"] and p["sampled"]["samples"] >= 100
+    # k_e and R_m are correlated here (0.98): no variance shares, and the note says why
+    assert abs(r.correlation[0, 1]) > 0.9 and p["sampled"]["variance_shares"] is None
+    assert "correlated" in p["sampled"]["variance_shares_note"]
+    # R_m and k_t from the example's points are nearly uncorrelated (0.08): their shares
+    two = identify(truth, EXAMPLE, fit=("R_m", "k_t"), noise="1%", profile=False)
+    assert abs(two.correlation[0, 1]) < 0.3
+    shares = two.propagate("C", speed=20.0, samples=100, seed=0)["sampled"]["variance_shares"]
+    assert shares["R_m"]["S1"] - shares["k_t"]["S1"] > 0.5
     assert not problems(r.plot())
     base = regensus.model("quarter", R_L=5.0)
     mech, _ = _points(channels=("body_acc_rms",), loads=None, truth=base)

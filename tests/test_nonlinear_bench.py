@@ -44,6 +44,7 @@ def test_with_nothing_engaged_the_bench_is_the_linear_bench(name):
     proto = Protocol(frequencies=(1.5, 9.0), dampers=(500.0,), duration=1.5)
     f, cs = grid(proto)
     m = regensus.model(name)
+    # both at rtol 1e-10, where they differ by their integration error, 5e-9 (module docstring)
     linear = bench_points(m, f, proto.amplitude(f), cs, proto, rtol=1e-10)
     # a stop far beyond the stroke and a rebound coefficient equal to c_s: every law linear
     laws = bench_points(m.replace(stop_gap=0.5, k_stop=1e5, c_s_rebound=500.0), f,
@@ -117,6 +118,7 @@ def _written_out(m, f: float, Z: float, c_j: float, c_r: float, gap: float, k_st
 
     T = proto.duration
     t = np.linspace(0, T, int(round(T * max(400, 20 * f))) + 1)
+    # the reference's error, about 1e-10 relative, is far below the bench's (module docstring)
     sol = solve_ivp(rhs, (0, T), np.zeros(5), method="DOP853", rtol=1e-12, atol=1e-14,
                     t_eval=t, max_step=1e-3)
     acc = np.array([-parts(tk, y)[0] / ms for tk, y in zip(t, sol.y.T)])
@@ -135,6 +137,7 @@ def test_lift_off_a_damped_stop_and_an_asymmetric_damper_as_the_written_out_quar
     m = regensus.model("quarter", R_L=1.0, stop_gap=gap, k_stop=k_stop, c_stop=c_stop,
                        c_s_rebound=c_r)
     proto = Protocol(frequencies=(f,), dampers=(c_j,), duration=1.5)
+    # at rtol 1e-9 the bench's error is about 1e-7 (module docstring), the tolerance's 1/100
     b = bench_points(m, f, Z, c_j, proto, rtol=1e-9, tire_contact="unilateral")
     # the case exercises every element: the wheel leaves the rig within the window
     assert b["air_time"][0, 0] > 0 and b["lift_off"][0, 0] and b["nonlinear_share"][0] > 0.1

@@ -258,3 +258,18 @@ def test_what_is_solved_once_per_model_is_never_stale(paper):
             assert got.p_out == fresh.p_out and got.body_acc_rms == fresh.body_acc_rms
     assert regensus.random_road(paper.replace(c_s=400.0), "C", speed=20.0).p_out != \
         regensus.random_road(paper, "C", speed=20.0).p_out
+
+
+def test_many_designs_without_refinement_are_each_their_own_small_batch():
+    """Past the spectral chunk the designs are integrated a block at a time; where no mode
+    needs refinement (the common case) every block is on the base grid. Each design is then
+    the same arithmetic as in a small batch: equal to rounding (measured 0), checked at 1e-12."""
+    import regensus
+
+    m = regensus.model("quarter", R_L=5.0)
+    k_t = np.linspace(150000.0, 170000.0, 384)
+    many = regensus.random_road(m.replace(k_t=k_t), "C", speed=20.0)
+    few = regensus.random_road(m.replace(k_t=k_t[::37]), "C", speed=20.0)
+    for key in ("p_load", "body_acc_wk_rms", "tire_load_rms"):
+        a, b = np.asarray(getattr(many, key))[::37], np.asarray(getattr(few, key))
+        assert np.max(np.abs(a / b - 1)) < 1e-12, key

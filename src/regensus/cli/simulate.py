@@ -305,11 +305,14 @@ def _cmd_compare(args):
     from ..io.fileio import write_csv
     from ..response import bench as bench_mod
     from ..response import measured
+    from ..response.rig import is_rig_table
 
     m = model_from_args(args)
     speed = speed_of(args)
     protocol = _protocol(args)
     out = output_folder(args.out)
+    if is_rig_table(args.measured):
+        return _compare_rig(args, m, out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
     bench_mod.check_bench(m, [r["frequency"] for r in meas.rows],
                           [r["c_s"] for r in meas.rows], protocol, policy=args.tire_policy,
@@ -336,6 +339,38 @@ def _cmd_compare(args):
             r2 = "-" if st["r2"] is None else f"{st['r2']:.3f}"
             text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g}  mean rel. error "
                         f"{mre}  R² {r2}")
+    emit(args, res, "\n".join(text))
+
+
+def _compare_rig(args, m, out):
+    """``compare`` on a resistive rig's table: every channel against the harmonic model."""
+    from ..io.fileio import write_csv
+    from ..response import measured
+
+    for flag, given in (("--speed", speed_of(args) is not None),
+                        ("--tire-contact", args.tire_contact != "linear"),
+                        ("--protocol", args.protocol is not None)):
+        if given:
+            raise RegensusInputError(f"{flag}: {args.measured} is a resistive rig's table "
+                                     "(R_L or the rig's channels), compared with the harmonic "
+                                     "model; the option is for the supercapacitor bench")
+    res = measured.compare(m, args.measured)
+    rows = res["rows"]
+    if out is not None:
+        with staged_directory(out) as stage:
+            units = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "R_L": "Ω",
+                     **res["units"], **{f"{c}_sim": u for c, u in res["units"].items()}}
+            write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), units))
+    text = [f"{len(rows)} measured points from {res['source']} ({res['kind']}) against the "
+            f"{m.name} model on a rig with every motor on its R_L"]
+    for q, st in res["statistics"].items():
+        if st["n"]:
+            mre = "-" if st["mean_relative_error"] is None else f"{st['mean_relative_error']:+.3g}"
+            r2 = "-" if st["r2"] is None else f"{st['r2']:.6f}"
+            text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g} {res['units'][q]}  "
+                        f"mean rel. error {mre}  R² {r2}")
+    if out is not None:
+        text.append(f"wrote comparison.csv to {out}")
     emit(args, res, "\n".join(text))
 
 

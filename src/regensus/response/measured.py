@@ -223,8 +223,9 @@ class Comparison(Labelled, dict):
     of every result."""
 
     ROWS = ("point",)
-    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
-             "tire_load_rms": "N", "cap_voltage_rms": "V"}
+    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "R_L": "Ω",
+             "body_acc_rms": "m/s^2", "tire_load_rms": "N", "cap_voltage_rms": "V",
+             "stroke_rms": "m", "current_rms": "A", "voltage_rms": "V", "power_mean": "W"}
 
     def to_dict(self) -> dict:
         """The plain dict (JSON-ready)."""
@@ -249,8 +250,9 @@ class Comparison(Labelled, dict):
         rows = self["rows"]
         d = ("point",)
         coords = {"point": var(d, np.arange(len(rows)))}
-        for k in ("frequency", "amplitude", "c_s"):
-            coords[k] = var(d, [r[k] for r in rows], self.UNITS[k])
+        for k in ("frequency", "amplitude", "c_s", "R_L"):
+            if k in rows[0]:
+                coords[k] = var(d, [r[k] for r in rows], self.UNITS[k])
         variables = {k: var(d, np.array([np.nan if r.get(k) is None else r[k] for r in rows],
                                         float), self._unit(k), k.replace("_", " "))
                      for k in rows[0] if k not in coords and not isinstance(rows[0][k], str)}
@@ -274,8 +276,13 @@ def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "
         The vehicle on the rig (a ``Params`` set: the paper's one-wheel bench); its figures are
         the comfort coordinate's acceleration, the worst tire and the mean over the motors
         (:func:`regensus.response.bench.point_figures`).
-    measured : Measurements or path
-        From :func:`load_measured`, or its file.
+    measured : Measurements, BenchPoints or path
+        From :func:`load_measured`, or its file: a supercapacitor bench's results or time
+        series. Or a resistive rig's table (``R_L`` per row, or the channels ``stroke_rms``,
+        ``current_rms``, ``voltage_rms``, ``power_mean``; :func:`regensus.response.rig.
+        load_bench_points`, the data of :func:`regensus.identify`): then every channel is
+        compared with the harmonic model's prediction at each row's ``c_s`` and ``R_L``, and
+        the protocol, speed and tire contact do not apply.
     protocol : Protocol, optional
         The bench's duration, window and supercapacitor (default: the paper's).
     speed : float, optional
@@ -299,8 +306,11 @@ def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "
     """
     from ..model.catalogue import as_model
     from .bench import Protocol, bench_points, point_figures
+    from .rig import is_rig_table
 
     m = as_model(model)
+    if not isinstance(measured, Measurements) and is_rig_table(measured):
+        return _compare_rig(m, measured)
     protocol = protocol or Protocol()
     if not isinstance(measured, Measurements):
         measured = load_measured(measured, protocol.amplitude)
@@ -320,6 +330,35 @@ def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "
     return Comparison({"rows": out_rows, "statistics": stats, "source": measured.source,
                        "kind": measured.kind, "protocol": protocol.to_dict(),
                        "model": m.name, "speed": speed})
+
+
+def _compare_rig(m, measured) -> Comparison:
+    """A resistive rig's table against the harmonic model: every measured channel at every
+    point, with each row's ``c_s`` and ``R_L`` (:func:`regensus.response.rig.predict`)."""
+    from .rig import CHANNELS, BenchPoints, check_channels, load_bench_points, predict, unit_of
+
+    pts = measured if isinstance(measured, BenchPoints) else load_bench_points(measured)
+    channels = pts.channels()
+    check_channels(m, channels)
+    sim = predict(m, pts, channels)
+    rows = []
+    for i in range(pts.size):
+        row = {"frequency": float(pts.frequency[i]), "amplitude": float(pts.amplitude[i])}
+        if pts.c_s is not None:
+            row["c_s"] = float(pts.c_s[i])
+        if pts.R_L is not None:
+            row["R_L"] = float(pts.R_L[i])
+        for c in channels:
+            v = float(pts.values[c][i])
+            row[c] = v if np.isfinite(v) else None
+            row[f"{c}_sim"] = float(sim[c][i])
+        rows.append(row)
+    stats = {c: fit_statistics(pts.values[c], sim[c]) for c in channels}
+    return Comparison({"rows": rows, "statistics": stats, "source": pts.source,
+                       "kind": "resistive rig (harmonic)", "model": m.name,
+                       "units": {c: unit_of(c) for c in channels},
+                       "channels": [c for c in CHANNELS if c in channels]
+                       + [c for c in channels if c not in CHANNELS]})
 
 
 def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:

@@ -428,17 +428,23 @@ def _chunked_integrals(m, grid, designs, fn, zeta, band, lines, wav, policy) -> 
     with the whole grid's spread of modes)."""
     flat = {k: (np.broadcast_to(x, grid).ravel() if np.ndim(x) else x)
             for k, x in m.values.items()}
-    fn = np.broadcast_to(fn, grid + fn.shape[-1:]).reshape(designs, -1)
-    zeta = np.broadcast_to(zeta, grid + zeta.shape[-1:]).reshape(designs, -1)
+    refined = np.size(fn) > 0  # no modes: every design on the base grid (refinement_modes)
+    if refined:
+        fn = np.broadcast_to(fn, grid + fn.shape[-1:]).reshape(designs, -1)
+        zeta = np.broadcast_to(zeta, grid + zeta.shape[-1:]).reshape(designs, -1)
+
+    def at(a, b):
+        return (fn[a:b], zeta[a:b]) if refined else ((), ())
+
     base = spectral_grid(band, lines)[0].size
     block = max(1, SPECTRAL_CHUNK // (4 * base))
     parts, start = [], 0
     while start < designs:
         stop = min(designs, start + block)
-        f, wts = spectral_grid(band, lines, fn[start:stop], zeta[start:stop])
+        f, wts = spectral_grid(band, lines, *at(start, stop))
         while stop - start > 1 and (stop - start) * f.size > SPECTRAL_CHUNK:
             stop = start + max(1, (stop - start) // 2)
-            f, wts = spectral_grid(band, lines, fn[start:stop], zeta[start:stop])
+            f, wts = spectral_grid(band, lines, *at(start, stop))
         values = {k: (x[start:stop] if np.ndim(x) else x) for k, x in flat.items()}
         parts.append(_unit_integrals(values, f, wts, wav, policy))
         start = stop

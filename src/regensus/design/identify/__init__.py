@@ -20,8 +20,8 @@ of parameters the data cannot see, named where the physics names it (``k_e k_f /
 R_L)``), and the candidate measurements that would raise the rank are tried and listed.
 """
 
+from ...response.rig import CHANNELS, BenchPoints, load_bench_points, predict, unit_of
 from .fit import identify
-from .points import CHANNELS, BenchPoints, load_bench_points, predict, unit_of
 from .result import Identification
 
 __all__ = ["BenchPoints", "load_bench_points", "identify", "Identification", "CHANNELS",

@@ -8,8 +8,7 @@ import math
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from .identifiability import RANK_TOLERANCE, identifiability
-from .points import (
+from ...response.rig import (
     BenchPoints,
     _base,
     check_channels,
@@ -17,6 +16,7 @@ from .points import (
     predict,
     unit_of,
 )
+from .identifiability import RANK_TOLERANCE, identifiability
 from .result import Identification
 
 __all__ = ["identify", "CHI2_95"]

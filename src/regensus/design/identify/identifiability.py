@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 
-from .points import CHANNELS, ELECTRICAL, predict
+from ...response.rig import CHANNELS, ELECTRICAL, predict
 
 __all__ = ["RANK_TOLERANCE", "identifiability"]
 

@@ -8,9 +8,14 @@ import numpy as np
 
 from ...io.errors import RegensusInputError
 from ...io.labelled import Labelled
-from .points import BenchPoints
+from ...response.rig import BenchPoints
 
 __all__ = ["Identification"]
+
+
+#: the largest correlation between fitted parameters at which the shares of a propagated
+#: prediction's variance (Sobol indices, which need independent inputs) are given
+SHARE_CORRELATION = 0.3
 
 
 @dataclass(repr=False)
@@ -84,7 +89,11 @@ class Identification(Labelled):
                   samples: int = 200, seed: int = 0) -> dict:
         """The fitted uncertainty carried into a random-road prediction of the identified
         model: linearised (``g^T cov g``, ``g`` central differences of the prediction) and by
-        sampling the fitted normal distribution (seeded) through the random road at once.
+        sampling the fitted normal distribution through the random road at once. The draws
+        are the Sobol machinery's (:func:`regensus.design.sensitivity.sobol.sobol_sample`,
+        a scrambled Sobol' sequence, seeded); where the fitted parameters are nearly
+        uncorrelated the shares of the prediction's variance (first-order and total Sobol
+        indices) are given too.
 
         Parameters
         ----------
@@ -95,14 +104,17 @@ class Identification(Labelled):
         output : str
             A random road's figure, e.g. ``p_load`` [W], ``body_acc_wk_rms`` [m/s^2].
         samples : int
-            Draws of the parameters.
+            Draws of the parameters, at least (rounded up to Saltelli's ``N (p + 2)`` with
+            ``N`` a power of two).
         seed : int
 
         Returns
         -------
         dict
-            ``value``, ``unit``, ``linearised`` (stderr, ci95) and ``sampled`` (mean, ci95,
-            samples, seed).
+            ``value``, ``unit``, ``linearised`` (stderr, ci95) and ``sampled`` (mean, stderr,
+            ci95, samples, seed, method, and ``variance_shares``: per parameter ``S1`` and
+            ``ST``, or None with ``variance_shares_note`` where the parameters are
+            correlated).
         """
         from ...io.glossary import OUTPUTS
         from ...io.limits import check_count, unknown
@@ -131,19 +143,47 @@ class Identification(Labelled):
         P = at(X)
         g = (P[0::2] - P[1::2]) / (2 * h)
         sd = float(np.sqrt(max(g @ self.covariance @ g, 0.0)))
-        rng = np.random.default_rng(seed)
-        draws = rng.multivariate_normal(est, self.covariance, size=samples)
-        draws = np.maximum(draws, 1e-12 * est)  # the parameters stay > 0
+        # the sampled interval: the fitted normal drawn by the Sobol machinery (SALib's
+        # scrambled Sobol' sequence in Saltelli's scheme, standard normal marginals), made
+        # correlated by the covariance's square root
+        from ..sensitivity.sobol import sobol_analyze, sobol_sample
+
+        p = len(names)
+        base = 1 << max(2, int(np.ceil(np.log2(samples / (p + 2)))))
+        problem = {"num_vars": p, "names": names, "bounds": [[0.0, 1.0]] * p,
+                   "dists": ["norm"] * p}
+        z = sobol_sample(problem, base, seed)
+        w, V = np.linalg.eigh(self.covariance)
+        root = V * np.sqrt(np.maximum(w, 0.0))  # root @ root.T = covariance
+        draws = np.maximum(est + z @ root.T, 1e-12 * est)  # the parameters stay > 0
         ys = at(draws)
         unit = OUTPUTS[output][0]
-        z = 1.959963984540054
+        z95 = 1.959963984540054
+        corr = self.covariance / np.sqrt(np.outer(np.diag(self.covariance),
+                                                   np.diag(self.covariance)))
+        worst = float(np.max(np.abs(corr - np.eye(p)))) if p > 1 else 0.0
+        sampled = {"mean": float(ys.mean()), "stderr": float(ys.std(ddof=1)),
+                   "ci95": [float(np.percentile(ys, 2.5)), float(np.percentile(ys, 97.5))],
+                   "samples": int(ys.size), "seed": seed,
+                   "method": "scrambled Sobol' sequence (SALib, Saltelli's scheme) of the "
+                             "fitted normal"}
+        if worst <= SHARE_CORRELATION:
+            # the shares of the prediction's variance, on independent inputs: with the
+            # covariance's eigenvectors nearly the parameters, each z is one parameter's
+            base_draws = est + z * np.sqrt(np.diag(self.covariance))
+            S1, _, ST, _ = sobol_analyze(problem, at(np.maximum(base_draws, 1e-12 * est)),
+                                         seed)
+            sampled["variance_shares"] = {k: {"S1": float(S1[0, j]), "ST": float(ST[0, j])}
+                                          for j, k in enumerate(names)}
+        else:
+            sampled["variance_shares"] = None
+            sampled["variance_shares_note"] = (
+                f"not given: the fitted parameters are correlated (|rho| up to {worst:.2f} > "
+                f"{SHARE_CORRELATION:g}), and Sobol indices need independent inputs")
         return {"output": output, "unit": unit, "road_class": road_class, "speed": speed,
                 "value": value,
-                "linearised": {"stderr": sd, "ci95": [value - z * sd, value + z * sd]},
-                "sampled": {"mean": float(ys.mean()), "stderr": float(ys.std(ddof=1)),
-                            "ci95": [float(np.percentile(ys, 2.5)),
-                                     float(np.percentile(ys, 97.5))],
-                            "samples": samples, "seed": seed}}
+                "linearised": {"stderr": sd, "ci95": [value - z95 * sd, value + z95 * sd]},
+                "sampled": sampled}
 
     def to_xarray(self):
         """The estimates along ``parameter``, with their errors and intervals.

@@ -1,4 +1,6 @@
-"""Harmonic bench points, read and predicted: the data of an identification."""
+"""Harmonic rig points, read and predicted: each row a sine on every wheel with the motors on a
+resistance `R_L`, its steady-state RMS channels. The data of an identification, and of
+`compare` on a resistive rig."""
 
 from __future__ import annotations
 
@@ -8,10 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
-from ...io.labelled import Labelled
+from ..io.errors import RegensusInputError
+from ..io.labelled import Labelled
 
-__all__ = ["BenchPoints", "load_bench_points", "predict", "check_channels", "unit_of",
+__all__ = ["BenchPoints", "load_bench_points", "is_rig_table", "predict", "check_channels",
+           "unit_of",
            "CHANNELS", "ELECTRICAL", "SETTINGS"]
 
 #: the channels the harmonic model predicts, and their units
@@ -50,6 +53,27 @@ SERIES = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms", "stroke": "s
 SERIES_WINDOW = 0.5
 
 
+#: the columns that only a resistive rig's table has (a supercapacitor bench's has none)
+RIG_ONLY = ("R_L", "stroke_rms", "current_rms", "voltage_rms", "power_mean")
+
+
+def is_rig_table(path) -> bool:
+    """Whether a measured results table is a resistive rig's (:func:`load_bench_points`): it
+    has ``R_L`` or a channel only the rig measures (``stroke_rms``, ``current_rms``,
+    ``voltage_rms``, ``power_mean``, or a channel at one element of a vehicle) and no
+    capacitor voltage."""
+    if isinstance(path, BenchPoints):
+        return True
+    if isinstance(path, (list, tuple)):
+        return bool(path) and all(is_rig_table(p) for p in path)
+    from ..io.reading import read_csv_table
+
+    _, header, _ = read_csv_table(Path(path), "measured file")
+    if "time_s" in header or "cap_voltage_rms" in header:
+        return False
+    return any(h in RIG_ONLY or "." in h and _base(h) in CHANNELS for h in header)
+
+
 def load_bench_points(path) -> BenchPoints:
     """Read harmonic bench points for :func:`identify` (``regensus formats measured``).
 
@@ -72,9 +96,9 @@ def load_bench_points(path) -> BenchPoints:
         if not path:
             raise RegensusInputError("measured: give at least one file")
         return _joined([load_bench_points(p) for p in path])
-    from ...io.limits import MAX_MEASURED_ROWS
-    from ...io.reading import read_csv_table
-    from ...response.measured import SOURCE_COLUMN, _number
+    from ..io.limits import MAX_MEASURED_ROWS
+    from ..io.reading import read_csv_table
+    from .measured import SOURCE_COLUMN, _number
 
     path = Path(path)
     header_no, header, body = read_csv_table(path, "measured file")
@@ -135,8 +159,8 @@ def load_bench_points(path) -> BenchPoints:
 
 def _series_point(path, header_no, header, body) -> BenchPoints:
     """One bench point from its raw time series (see :func:`load_bench_points`)."""
-    from ...io.reading import read_text
-    from ...response.measured import _number
+    from ..io.reading import read_text
+    from .measured import _number
 
     meta = {}
     for i, line in enumerate(read_text(path, "measured file").splitlines()):
@@ -219,7 +243,7 @@ def unit_of(channel: str) -> str:
 def check_channels(model, channels) -> None:
     """Each channel names a quantity the model predicts, at one of its elements where it has
     several (``tire_load_rms.tire_front``, ``stroke_rms.front``, ``current_rms.motor_rear``)."""
-    from ...io.limits import unknown
+    from ..io.limits import unknown
 
     places = {"tire_load_rms": [e.name for e in model.tires()],
               "stroke_rms": [e.suspension for e in model.suspension_dampers()],
@@ -250,7 +274,7 @@ def predict(model, points: BenchPoints, channels, values: dict | None = None) ->
     dict
         channel -> array (n_points,) or (B, n_points).
     """
-    from ...response.harmonic import harmonic
+    from .harmonic import harmonic
 
     changes = dict(values or {})
     if points.c_s is not None:
