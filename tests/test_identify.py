@@ -162,7 +162,7 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
                  "--json", "--out", str(cmp_dir)]) == 0
     c = json.loads(capsys.readouterr().out)
     assert c["kind"] == "resistive rig (harmonic)" and (cmp_dir / "comparison.csv").is_file()
-    for ch, rms in d["residual_rms"].items():
+    for ch, rms in d["residual_rms"].items():  # the same arithmetic: equal to rounding
         assert abs(c["statistics"][ch]["rmse"] / rms - 1) < 1e-9, ch
         sim = np.array([r[f"{ch}_sim"] for r in c["rows"]])
         assert np.max(np.abs(sim / fitted[ch] - 1)) < 1e-9, ch
