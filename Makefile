@@ -8,7 +8,11 @@ STAMP := $(VENV)/.installed
 # Python processes, and pytest's rewritten test modules are cached the same way.
 unexport PYTHONDONTWRITEBYTECODE
 
-.PHONY: reproduce test bench lint clean venv docs
+.PHONY: reproduce test bench lint clean venv docs browser
+
+# The browser tests (tests/test_app.py) drive the system's Chromium: Playwright's own browser
+# download is not reachable from these machines. Installed from Debian's packages if missing.
+SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 venv: $(STAMP)
 
@@ -19,12 +23,19 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
+browser:
+	@command -v chromium > /dev/null || command -v chromium-browser > /dev/null || { \
+	  echo "installing Chromium (Debian's chromium) for the browser tests"; \
+	  $(SUDO) apt-get install -y -q chromium > /dev/null 2>&1 || { \
+	    $(SUDO) apt-get update -q > /dev/null && \
+	    $(SUDO) apt-get install -y -q chromium > /dev/null; }; }
+
 reproduce: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/regensus reproduce --out results
 
 # The documentation builds beside the tests (a test run leaves a core idle at times, and the
 # build is mostly one process): its log is printed if it fails, and either failing fails.
-test: $(STAMP)
+test: $(STAMP) browser
 	$(BIN)/ruff check src tests benchmarks
 	$(BIN)/lint-imports
 	@mkdir -p docs/_build
@@ -40,7 +51,7 @@ docs: $(STAMP)
 	rm -rf docs/api  # autosummary's pages, regenerated: none left from a module since moved
 	MPLBACKEND=Agg $(BIN)/sphinx-build -j 2 -W --keep-going -q -b html docs docs/_build/html
 
-bench: $(STAMP)
+bench: $(STAMP) browser
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
 
 lint: $(STAMP)

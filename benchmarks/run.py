@@ -6,7 +6,10 @@ timings vary from run to run); the figures are never asserted in the test suite.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import platform
+import shutil
 import statistics
 import sys
 import time
@@ -380,12 +383,88 @@ def bench_identify():
     record("identify: the same with the profile likelihoods", med, "s", 10.0, best=best)
 
 
+# --- issue 23: the app in the browser ------------------------------------------------------
+def _browser(pw):
+    import shutil
+
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    return pw.chromium.launch(executable_path=exe, args=[
+        "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+        "--disable-component-update", "--disable-sync", "--no-first-run"])
+
+
+def _latency(page, name, value):
+    """Seconds from sending a slider's typed value to the page showing the new power."""
+    before = page.inner_text(".p-load")
+    box = page.locator(f".slider-{name} input.bk-input").first
+    box.fill(str(value))
+    t = time.perf_counter()
+    box.press("Enter")
+    while page.inner_text(".p-load") == before:
+        page.wait_for_timeout(2)
+    return time.perf_counter() - t
+
+
+def bench_app():
+    """A slider's change to the updated page in headless Chromium (the quarter car's harmonic
+    response and random road; the full car's), and a store of 100 000 points opened in the
+    store view, through the same browser driver as the tests."""
+    import tempfile
+
+    from playwright.sync_api import sync_playwright
+
+    from regensus.app import free_port, serve, url
+    from regensus.cli import main as cli
+
+    folder = Path(tempfile.mkdtemp(prefix="regensus-bench-app-"))
+    spec = folder / "big.toml"
+    spec.write_text((HERE.parent / "examples" / "explore_quarter.toml").read_text()
+                    .replace("samples = 2000", "samples = 100000"))
+    with contextlib.redirect_stdout(io.StringIO()):
+        cli(["explore", "run", str(spec), "--out", str(folder / "big.zarr"), "--workers", "2"])
+    port = free_port()
+    server = serve([], port=port, threaded=True)
+    big_port = free_port()
+    big = serve([folder / "big.zarr"], port=big_port, threaded=True)
+    time.sleep(2)
+    try:
+        with sync_playwright() as pw:
+            browser = _browser(pw)
+            page = browser.new_page()
+            page.goto(url("127.0.0.1", port))
+            page.wait_for_selector(".p-load", timeout=120_000)
+            _latency(page, "R_L", 5)  # the first: compiled kernels and caches warm
+            quarter = [_latency(page, "c_s", 800 + 10 * k) for k in range(9)]
+            record("app: slider to updated page, quarter car (median of 9)",
+                   1e3 * statistics.median(quarter), "ms", 200.0,
+                   best=1e3 * min(quarter))
+            page.locator(".bk-input-group select").first.select_option("full")
+            page.wait_for_timeout(3000)
+            _latency(page, "R_L", 5)
+            full = [_latency(page, "c_s", 800 + 10 * k) for k in range(9)]
+            record("app: slider to updated page, full car's random road (median of 9)",
+                   1e3 * statistics.median(full), "ms", 500.0, best=1e3 * min(full))
+            t = time.perf_counter()
+            page2 = browser.new_page()
+            page2.goto(url("127.0.0.1", big_port))
+            page2.wait_for_selector(".p-load", timeout=120_000)
+            page2.locator(".bk-tab", has_text="big.zarr").click()
+            page2.locator(".bk-Canvas >> visible=true").first.wait_for(timeout=120_000)
+            record("app: a store of 100 000 points opened in the store view",
+                   time.perf_counter() - t, "s", 3.0)
+            browser.close()
+    finally:
+        server.stop()
+        big.stop()
+        shutil.rmtree(folder, ignore_errors=True)
+
+
 BENCHES = {"import": bench_import, "roads": bench_roads, "harmonic": bench_harmonic,
            "sensitivity": bench_sensitivity,
            "optimize": bench_optimize, "timedomain": bench_timedomain,
            "random_road": bench_random_road, "model": bench_model, "explore": bench_explore,
            "control": bench_control, "nonlinear": bench_nonlinear,
-           "identify": bench_identify,
+           "identify": bench_identify, "app": bench_app,
            "reproduce": bench_reproduce}
 
 

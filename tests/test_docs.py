@@ -77,18 +77,18 @@ def _run(line: str, folder: Path) -> str | None:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
-def test_every_block_of_the_page_runs(page, tmp_path):
+@pytest.mark.parametrize("doc", PAGES, ids=lambda p: p.name)
+def test_every_block_of_the_page_runs(doc, tmp_path):
     (tmp_path / "examples").symlink_to(ROOT / "examples")
     namespace: dict = {"__name__": "__docs__"}
     failures = []
-    for lang, text in blocks(page):
+    for lang, text in blocks(doc):
         if lang == "bash":
             failures += [f for f in (_run(line, tmp_path) for line in commands(text)) if f]
         elif lang == "python":
             with _inside(tmp_path):
-                exec(compile(text, f"{page.name}:python", "exec"), namespace)  # noqa: S102
-    assert not failures, f"{page.name}: commands failed:\n" + "\n".join(failures)
+                exec(compile(text, f"{doc.name}:python", "exec"), namespace)  # noqa: S102
+    assert not failures, f"{doc.name}: commands failed:\n" + "\n".join(failures)
     assert not (ROOT / "examples" / "results").exists()
 
 

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 from ..io.errors import RegensusInputError
 from . import (
+    app,
     control,
     explore,
     formats,
@@ -101,6 +102,8 @@ EXAMPLES = {
                 "--speed 20 --seeds 2 --json",
                 "regensus control benchmark examples/control_benchmark.toml --out bench/",
                 "regensus control laws"],
+    "app": ["regensus app", "regensus app study.zarr --port 5007",
+            "regensus app study.zarr --port 0 --no-show"],
     "formats": ["regensus formats", "regensus formats protocol",
                 "regensus formats route --example > my_route.toml"],
 }
@@ -114,7 +117,7 @@ def build_parser() -> Parser:
     parser.add_argument("--version", action="version", version=f"regensus {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for module in (model, harmonic, sensitivity, optimize, identify, simulate, control, roads,
-                   study, explore, formats):
+                   study, explore, app, formats):
         module.register(sub)
     for name, sp in sub.choices.items():
         sp.formatter_class = HelpFormatter

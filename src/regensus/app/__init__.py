@@ -1,0 +1,93 @@
+"""The design explorer in the browser (Panel): a live model view, and a view of each
+exploration store.
+
+``explorer(...)`` returns the app as a Panel object (for a notebook, or ``.servable()``);
+``serve(...)`` runs it on a local server, the way ``regensus app`` does.
+"""
+
+from __future__ import annotations
+
+__all__ = ["explorer", "serve", "url", "free_port"]
+
+
+def explorer(stores=(), *, model="quarter", road_class: str = "C", speed: float = 20.0):
+    """The app: a live model view, then a tab for each exploration store.
+
+    Parameters
+    ----------
+    stores : sequence of path-like
+        Exploration stores made by :func:`regensus.explore` (Zarr folders).
+    model : VehicleModel, str or Params
+        The live view's first model.
+    road_class : str
+        ISO 8608 class of the live view's random road.
+    speed : float
+        The live view's speed [m/s].
+
+    Returns
+    -------
+    panel.Tabs
+    """
+    import panel as pn
+
+    from .live import LiveModel
+    from .store import StoreView
+
+    pn.extension(notifications=False)
+    tabs = [("live model", LiveModel(model, road_class, speed).panel)]
+    for s in stores:
+        view = StoreView(s, road_class=road_class, speed=speed)
+        tabs.append((view.title, view.panel))
+    return pn.Tabs(*tabs, dynamic=False)
+
+
+def serve(stores=(), *, port: int = 5006, address: str = "127.0.0.1", show: bool = False,
+          threaded: bool = False, model="quarter"):
+    """Serve the app on ``address:port`` (each browser session gets its own app).
+
+    Parameters
+    ----------
+    stores : sequence of path-like
+    port : int
+        0 picks a free port (:func:`free_port`).
+    address : str
+        The address to listen on (127.0.0.1: this machine only).
+    show : bool
+        Open a browser.
+    threaded : bool
+        Run the server in a thread and return it (``.stop()`` ends it).
+    model : VehicleModel, str or Params
+
+    Returns
+    -------
+    The server (a ``StoppableThread`` when ``threaded``).
+    """
+    import panel as pn
+
+    from .store import check_store
+
+    stores = [check_store(s) for s in stores]  # refused before the server starts
+    port = port or free_port(address)
+
+    def app():
+        return explorer(stores, model=model)
+
+    server = pn.serve({"regensus": app}, port=port, address=address, show=show,
+                      threaded=threaded, websocket_origin=[f"{address}:{port}",
+                                                           f"localhost:{port}"],
+                      title="regensus", verbose=False)
+    return server
+
+
+def url(address: str, port: int) -> str:
+    """The app's address in a browser."""
+    return f"http://{address}:{port}/regensus"
+
+
+def free_port(address: str = "127.0.0.1") -> int:
+    """A port free on ``address`` now (the operating system's pick)."""
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((address, 0))
+        return int(s.getsockname()[1])

@@ -1,0 +1,218 @@
+"""The live model view: a model, its parameters on sliders, and what they give, recomputed as
+they move: the harmonic response across frequency (harvested power, ``eta``, comfort, tire
+load), the numbers on a random road of a chosen class and speed, and the per-element power
+split.
+
+The numbers come from :func:`live_figures`, the library's own verbs (``harmonic``,
+``random_road``); the view only shows them. A value the model refuses is shown as the CLI's
+one-line message, and the last good figures stay.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+from ..io.errors import RegensusInputError
+
+__all__ = ["SLIDERS", "live_figures", "slider_range", "LiveModel"]
+
+#: the parameters on sliders (every model takes each, a shorthand on the vehicles)
+SLIDERS = ("c_s", "R_L", "k_s", "k_t", "k_e", "k_f", "R_m")
+#: the harmonic response's frequencies [Hz]
+FREQUENCY = np.linspace(0.5, 15.0, 146)
+#: the ISO 8608 classes offered
+CLASSES = ("A", "B", "C", "D", "E", "F", "G", "H")
+#: the road speed's slider [m/s]
+SPEED_RANGE = (2.0, 40.0)
+
+
+def slider_range(model, name: str) -> tuple:
+    """A parameter's slider: ``(start, end, value, unit, description)``; the range is the
+    base value's 0.2 to 5 times (0 to 5 times for one that may be 0), inside the glossary's
+    bounds."""
+    from ..model.fields import field_of
+
+    f = field_of(name)
+    value = float(model.values[model.keys_of(name)[0]])
+    lo, hi = f.bounds
+    if value <= 0:
+        start, end = lo, max(10.0, lo)
+    else:
+        start = 0.0 if f.rule == "nonnegative" else 0.2 * value
+        end = 5.0 * value
+    return max(start, lo), min(end, hi), value, f.unit, f.description
+
+
+def live_figures(model, road_class: str = "C", *, speed: float = 20.0,
+                 frequency=FREQUENCY) -> dict:
+    """What the live view shows for ``model``: the harmonic response across ``frequency``
+    and the random road's numbers.
+
+    Parameters
+    ----------
+    model : VehicleModel, str or Params
+    road_class : str
+        ISO 8608 class of the random road.
+    speed : float
+        [m/s]: the random road's, and the wheels' delays of the harmonic response.
+    frequency : array_like
+        [Hz].
+
+    Returns
+    -------
+    dict
+        ``frequency`` [Hz], ``p_load`` [W], ``eta`` [1], ``body_acc_rms`` [m/s^2],
+        ``tire_load_rms`` [N] (arrays); ``road``: the random road's ``p_load`` [W], ``eta``,
+        ``body_acc_wk_rms`` [m/s^2], ``tire_load_rms`` [N] (floats) and ``power``, each
+        element's mean power [W].
+    """
+    from ..model.catalogue import as_model
+    from ..response.harmonic import harmonic
+    from ..response.random_road import random_road
+
+    m = as_model(model)
+    h = harmonic(m, frequency, speed=speed)
+    r = random_road(m, road_class, speed=speed)
+    return {"frequency": np.asarray(frequency, float),
+            **{k: np.asarray(getattr(h, k), float)
+               for k in ("p_load", "eta", "body_acc_rms", "tire_load_rms")},
+            "road": {**{k: float(np.asarray(getattr(r, k)))
+                        for k in ("p_load", "eta", "body_acc_wk_rms", "tire_load_rms")},
+                     "power": {k: float(v) for k, v in r.power.items()}}}
+
+
+#: the four panels of the harmonic response: key, title, unit
+PANELS = (("p_load", "harvested power", "W"), ("eta", "eta", "1"),
+          ("body_acc_rms", "comfort (RMS body acceleration)", "m/s^2"),
+          ("tire_load_rms", "tire load RMS", "N"))
+
+
+class LiveModel:
+    """The live model view (a Panel layout as ``.panel``): a model, sliders for
+    :data:`SLIDERS`, the road class and speed; the harmonic response, the road's numbers, the
+    power split, the last error, and the exports (the design as a vehicle TOML, the figure
+    as PNG or SVG)."""
+
+    def __init__(self, model="quarter", road_class: str = "C", speed: float = 20.0):
+        import panel as pn
+        from bokeh.models import ColumnDataSource
+        from bokeh.plotting import figure
+
+        from ..model.catalogue import as_model, model_names
+
+        self.pn = pn
+        self.base = as_model(model)
+        self.model = self.base
+        self.choice = pn.widgets.Select(label="model", options=list(model_names()),
+                                        value=self.base.name, width=160)
+        self.road = pn.widgets.Select(label="ISO 8608 class", options=list(CLASSES),
+                                      value=road_class, width=90)
+        self.speed = pn.widgets.EditableFloatSlider(label="speed [m/s]", start=SPEED_RANGE[0],
+                                                    end=SPEED_RANGE[1], step=0.5, value=speed,
+                                                    width=260, css_classes=["slider-speed"])
+        self.sliders: dict = {}
+        self.slider_box = pn.Column()
+        self.error = pn.pane.Alert("", alert_type="danger", visible=False,
+                                   css_classes=["live-error"])
+        self.numbers = pn.pane.Markdown("", css_classes=["regensus-numbers"])
+        self.source = ColumnDataSource({"f": [], **{k: [] for k, _, _ in PANELS}})
+        self.figures = []
+        for key, title, unit in PANELS:
+            p = figure(height=220, width=340, title=title, x_axis_label="frequency [Hz]",
+                       y_axis_label=f"{key} [{unit}]", tools="pan,wheel_zoom,reset,save")
+            p.line("f", key, source=self.source, line_width=2)
+            self.figures.append(p)
+        self.split = ColumnDataSource({"element": [], "power": []})
+        bars = figure(height=220, width=340, title="power per element on the road [W]",
+                      x_range=[], tools="save")
+        bars.vbar(x="element", top="power", source=self.split, width=0.8)
+        bars.xaxis.major_label_orientation = 0.8
+        self.bars = bars
+        self.last = None
+        self.toml = pn.widgets.FileDownload(callback=self._toml, filename="design.toml",
+                                            label="design (TOML)",
+                                            width=120)
+        self.png = pn.widgets.FileDownload(callback=lambda: self._figure("png"),
+                                           filename="harmonic.png", label="PNG",
+                                           width=110)
+        self.svg = pn.widgets.FileDownload(callback=lambda: self._figure("svg"),
+                                           filename="harmonic.svg", label="SVG",
+                                           width=110)
+        self.choice.param.watch(self._new_model, "value")
+        self.road.param.watch(lambda e: self.update(), "value")
+        self.speed.param.watch(lambda e: self.update(), "value")
+        self._make_sliders()
+        grid = pn.GridBox(*[pn.pane.Bokeh(p) for p in self.figures], ncols=2)
+        self.panel = pn.Row(
+            pn.Column("## regensus: live model", pn.Row(self.choice, self.road),
+                      self.speed, self.slider_box, pn.Row(self.toml, self.png, self.svg),
+                      self.error, width=380),
+            pn.Column(grid, pn.Row(pn.pane.Bokeh(bars), self.numbers)))
+        self.update()
+
+    # --- the controls --------------------------------------------------------------------
+    def _make_sliders(self):
+        pn = self.pn
+        self.sliders = {}
+        for name in SLIDERS:
+            start, end, value, unit, _ = slider_range(self.base, name)
+            w = pn.widgets.EditableFloatSlider(label=f"{name} [{unit}]", start=start, end=end,
+                                               value=value, step=(end - start) / 200,
+                                               format="0[.]000000", width=340,
+                                               css_classes=[f"slider-{name}"])
+            w.param.watch(lambda e: self.update(), "value")
+            self.sliders[name] = w
+        self.slider_box.objects = list(self.sliders.values())
+
+    def _new_model(self, event):
+        from ..model.catalogue import as_model
+
+        self.base = as_model(event.new)
+        self._make_sliders()
+        self.update()
+
+    def values(self) -> dict:
+        """The sliders' values by parameter."""
+        return {k: float(w.value) for k, w in self.sliders.items()}
+
+    # --- the figures -----------------------------------------------------------------------
+    def update(self):
+        """Recompute and redraw; a refused value shows its message and keeps the last
+        figures."""
+        try:
+            self.model = self.base.replace(**self.values())
+            out = live_figures(self.model, self.road.value, speed=float(self.speed.value))
+        except RegensusInputError as exc:
+            self.error.object = str(exc)
+            self.error.visible = True
+            return
+        self.error.visible = False
+        self.last = out
+        self.source.data = {"f": out["frequency"], **{k: out[k] for k, _, _ in PANELS}}
+        names = list(out["road"]["power"])
+        self.bars.x_range.factors = names
+        self.split.data = {"element": names, "power": [out["road"]["power"][k] for k in names]}
+        r = out["road"]
+        self.numbers.object = (
+            f"**{self.road.value} road at {float(self.speed.value):g} m/s**\n\n"
+            f"harvested power p_load = <span class='p-load'>{r['p_load']:.12g}</span> W\n\n"
+            f"eta = {r['eta']:.6g}\n\n"
+            f"comfort body_acc_wk_rms = {r['body_acc_wk_rms']:.6g} m/s^2\n\n"
+            f"tire load RMS = {r['tire_load_rms']:.6g} N")
+
+    # --- the exports -------------------------------------------------------------------------
+    def _toml(self):
+        from ..model.catalogue import vehicle_file_text
+
+        return io.BytesIO(vehicle_file_text(self.model).encode("utf-8"))
+
+    def _figure(self, fmt: str):
+        from ..response.harmonic import harmonic
+
+        fig = harmonic(self.model, FREQUENCY, speed=float(self.speed.value)).plot()
+        buf = io.BytesIO()
+        fig.savefig(buf, format=fmt, dpi=110)
+        buf.seek(0)
+        return buf
