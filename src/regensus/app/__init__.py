@@ -38,7 +38,7 @@ def explorer(stores=(), *, model="quarter", road_class: str = "C", speed: float 
     for s in stores:
         view = StoreView(s, road_class=road_class, speed=speed)
         tabs.append((view.title, view.panel))
-    return pn.Tabs(*tabs, dynamic=False)
+    return pn.Tabs(*tabs, dynamic=True)  # a tab is drawn in the browser once opened
 
 
 def serve(stores=(), *, port: int = 5006, address: str = "127.0.0.1", show: bool = False,
@@ -64,9 +64,9 @@ def serve(stores=(), *, port: int = 5006, address: str = "127.0.0.1", show: bool
     """
     import panel as pn
 
-    from .store import check_store
+    from .store import load_store
 
-    stores = [check_store(s) for s in stores]  # refused before the server starts
+    stores = [check_store_loaded(s, load_store) for s in stores]  # read before it listens
     port = port or free_port(address)
 
     def app():
@@ -77,6 +77,16 @@ def serve(stores=(), *, port: int = 5006, address: str = "127.0.0.1", show: bool
                                                            f"localhost:{port}"],
                       title="regensus", verbose=False)
     return server
+
+
+def check_store_loaded(path, load):
+    """A store's path, refused in one line if it is not a store, and read into the view's
+    cache (so that the first page opens it as fast as the next)."""
+    from .store import check_store
+
+    p = check_store(path)
+    load(p)
+    return p
 
 
 def url(address: str, port: int) -> str:

@@ -209,10 +209,8 @@ class LiveModel:
         return io.BytesIO(vehicle_file_text(self.model).encode("utf-8"))
 
     def _figure(self, fmt: str):
+        from ..output.plots import save_bytes
         from ..response.harmonic import harmonic
 
         fig = harmonic(self.model, FREQUENCY, speed=float(self.speed.value)).plot()
-        buf = io.BytesIO()
-        fig.savefig(buf, format=fmt, dpi=110)
-        buf.seek(0)
-        return buf
+        return io.BytesIO(save_bytes(fig, fmt=fmt))

@@ -13,7 +13,12 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 
-__all__ = ["check_store", "StoreView", "store_table", "more_is_better"]
+__all__ = ["check_store", "StoreView", "store_table", "load_store", "more_is_better",
+           "DRAWN"]
+
+#: the most points the scatter draws (an even subsample of those inside the filters; every
+#: point counts in the filters and the Pareto set, and any can be picked by its number)
+DRAWN = 5000
 
 
 def check_store(path) -> Path:
@@ -76,6 +81,30 @@ def spec_model(spec: dict):
     return spec_from_dict(spec).base_model()
 
 
+#: each store's table, summary and main-effects figure, read once per version of the store
+_LOADED: dict = {}
+
+
+def load_store(path) -> dict:
+    """A store read for the view, once per version (its manifest's modification time) and
+    shared by every browser session: ``table``, ``spec``, ``units``, ``summary`` and
+    ``effects`` (the main effects as PNG bytes)."""
+    from ..design.explore.summary import summarise
+    from ..output.plots import save_bytes
+
+    p = check_store(path).resolve()
+    stamp = max((f.stat().st_mtime_ns for f in p.glob("*.json")), default=0)
+    hit = _LOADED.get(p)
+    if hit is not None and hit["stamp"] == stamp:
+        return hit
+    table, spec, units = store_table(p)
+    summary = summarise(p)
+    data = {"stamp": stamp, "table": table, "spec": spec, "units": units, "summary": summary,
+            "effects": save_bytes(summary.plot(kind="effects"), dpi=80)}
+    _LOADED[p] = data
+    return data
+
+
 class StoreView:
     """One store's view (a Panel layout as ``.panel``)."""
 
@@ -84,12 +113,11 @@ class StoreView:
         from bokeh.models import ColumnDataSource
         from bokeh.plotting import figure
 
-        from ..design.explore.summary import summarise
-
         self.pn = pn
         self.path = check_store(path)
         self.title = self.path.name
-        self.table, self.spec, self.units = store_table(self.path)
+        data = load_store(self.path)
+        self.table, self.spec, self.units = data["table"], data["spec"], data["units"]
         self.road_class, self.speed = road_class, speed
         self.names = list(self.spec.get("space", {}))
         figures = [c for c in self.table.columns if c not in self.names and c != "point"]
@@ -114,7 +142,7 @@ class StoreView:
         self.source = ColumnDataSource({"x": [], "y": [], "c": [], "point": []})
         self.front = ColumnDataSource({"x": [], "y": []})
         p = figure(height=420, width=560, tools="tap,pan,wheel_zoom,box_zoom,reset,save",
-                   title=f"{self.title}: {len(self.table)} points")
+                   title=f"{self.title}: {len(self.table)} points", output_backend="webgl")
         from bokeh.models import LinearColorMapper
 
         self.mapper = LinearColorMapper(palette="Viridis256")
@@ -137,9 +165,8 @@ class StoreView:
         bars.vbar(x="element", top="power", source=self.books, width=0.8)
         bars.xaxis.major_label_orientation = 0.8
         self.bars = bars
-        summary = summarise(self.path)
-        extras = [pn.pane.Matplotlib(summary.plot(kind="effects"), tight=True, dpi=80,
-                                     width=560)]
+        summary = data["summary"]
+        extras = [pn.pane.PNG(data["effects"], width=560)]
         if summary.sobol:
             rows = [{"output": o, "parameter": k, "S1": v["S1"], "ST": v["ST"]}
                     for o, per in summary.sobol.items() for k, v in per.items()]
@@ -183,8 +210,12 @@ class StoreView:
         t = self.table[self.shown()]
         x, y = t[self.x.value].to_numpy(), t[self.y.value].to_numpy()
         c = t[self.c.value].to_numpy()
+        step = max(1, -(-len(t) // DRAWN))
         self.source.selected.indices = []
-        self.source.data = {"x": x, "y": y, "c": c, "point": t["point"].to_numpy()}
+        self.source.data = {"x": x[::step], "y": y[::step], "c": c[::step],
+                            "point": t["point"].to_numpy()[::step]}
+        self.scatter.title.text = (f"{self.title}: {len(t)} of {len(self.table)} points"
+                                   + (f" (every {step}th drawn)" if step > 1 else ""))
         if c.size:
             self.mapper.low, self.mapper.high = float(np.nanmin(c)), float(np.nanmax(c))
         cost = np.stack([x * (-1 if more_is_better(self.x.value) else 1),

@@ -8,7 +8,7 @@ many ``Axes`` as the figure has panels; the figure returned is then the one thos
 to. matplotlib is imported here only.
 """
 
-from ._canvas import save
+from ._canvas import save, save_bytes
 from .control import control_front_figure
 from .design import (
                      elasticity_heatmap,
@@ -36,6 +36,7 @@ from .vehicle import classification_figure, harmonic_figure, profile_figure, tri
 
 __all__ = [
     "save",
+    "save_bytes",
     "control_front_figure",
     "identification_figure",
     "identification_profiles_figure",

@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-__all__ = ["save"]
+__all__ = ["save", "save_bytes"]
 
 
 def _axes(ax=None, nrows: int = 1, ncols: int = 1, figsize=(6.4, 4.4), **subplot_kw):
@@ -68,8 +68,27 @@ def save(fig, path: str | os.PathLike, dpi: int = 110):
     """
     from ...io.fileio import write_bytes
 
+    return write_bytes(path, save_bytes(fig, dpi))
+
+
+def save_bytes(fig, dpi: int = 110, fmt: str = "png") -> bytes:
+    """``fig`` as the bytes of a PNG (or ``fmt``: ``svg``, ``pdf``) file, laid out as
+    :func:`save` lays it out.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    dpi : int
+        Resolution [dots per inch].
+    fmt : str
+        A format matplotlib writes.
+
+    Returns
+    -------
+    bytes
+    """
     buf = io.BytesIO()
     if fig.get_layout_engine() is None:
         fig.set_layout_engine("tight")
-    fig.savefig(buf, format="png", dpi=dpi)
-    return write_bytes(path, buf.getvalue())
+    fig.savefig(buf, format=fmt, dpi=dpi)
+    return buf.getvalue()
