@@ -155,9 +155,12 @@ class LiveModel:
     # --- the controls --------------------------------------------------------------------
     def _make_sliders(self):
         pn = self.pn
-        self.sliders = {}
+        self.sliders, self.initial = {}, {}
         for name in SLIDERS:
             start, end, value, unit, _ = slider_range(self.base, name)
+            self.initial[name] = value
+            if len(self.base.keys_of(name)) > 1:
+                unit += ", every corner"
             w = pn.widgets.EditableFloatSlider(label=f"{name} [{unit}]", start=start, end=end,
                                                value=value, step=(end - start) / 200,
                                                format="0[.]000000", width=340,
@@ -174,8 +177,10 @@ class LiveModel:
         self.update()
 
     def values(self) -> dict:
-        """The sliders' values by parameter."""
-        return {k: float(w.value) for k, w in self.sliders.items()}
+        """The values of the sliders moved from the model's own (a shorthand sets every
+        corner: one left alone keeps the model's corners as they are)."""
+        return {k: float(w.value) for k, w in self.sliders.items()
+                if float(w.value) != self.initial[k]}
 
     # --- the figures -----------------------------------------------------------------------
     def update(self):
@@ -186,6 +191,10 @@ class LiveModel:
             out = live_figures(self.model, self.road.value, speed=float(self.speed.value))
         except RegensusInputError as exc:
             self.error.object = str(exc)
+            self.error.visible = True
+            return
+        except Exception as exc:  # a bug of ours: one line in the page, the server goes on
+            self.error.object = f"unexpected error ({type(exc).__name__}): {exc}"
             self.error.visible = True
             return
         self.error.visible = False

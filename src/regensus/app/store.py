@@ -259,6 +259,10 @@ class StoreView:
         except RegensusInputError as exc:
             self.error.object, self.error.visible = str(exc), True
             return
+        except Exception as exc:  # a bug of ours: one line in the page, the server goes on
+            self.error.object = f"unexpected error ({type(exc).__name__}): {exc}"
+            self.error.visible = True
+            return
         self.error.visible = False
         lines += ["", "re-run live:"]
         lines += [f"- p_load@{fk:g} = <span class='live-p_load-at-{fk:g}'>{pv:.12g}</span> W"

@@ -333,13 +333,23 @@ def _cmd_compare(args):
                        stage / "fig8_simulation_vs_test.png")
     text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']}) against "
             f"the {m.name} model's rig"]
-    for q, st in res["statistics"].items():
-        if st["n"]:
-            mre = "-" if st["mean_relative_error"] is None else f"{st['mean_relative_error']:+.3f}"
-            r2 = "-" if st["r2"] is None else f"{st['r2']:.3f}"
-            text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g}  mean rel. error "
-                        f"{mre}  R² {r2}")
+    text += _statistics_lines(res["statistics"])
     emit(args, res, "\n".join(text))
+
+
+def _statistics_lines(stats: dict, units: dict | None = None, mre: str = "+.3f",
+                      r2: str = ".3f") -> list:
+    """A comparison's fit statistics, a line per quantity measured."""
+    out = []
+    for q, st in stats.items():
+        if st["n"]:
+            m = "-" if st["mean_relative_error"] is None else format(st["mean_relative_error"],
+                                                                     mre)
+            r = "-" if st["r2"] is None else format(st["r2"], r2)
+            unit = f" {units[q]}" if units else ""
+            out.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g}{unit}  mean rel. "
+                       f"error {m}  R² {r}")
+    return out
 
 
 def _compare_rig(args, m, out):
@@ -363,12 +373,7 @@ def _compare_rig(args, m, out):
             write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), units))
     text = [f"{len(rows)} measured points from {res['source']} ({res['kind']}) against the "
             f"{m.name} model on a rig with every motor on its R_L"]
-    for q, st in res["statistics"].items():
-        if st["n"]:
-            mre = "-" if st["mean_relative_error"] is None else f"{st['mean_relative_error']:+.3g}"
-            r2 = "-" if st["r2"] is None else f"{st['r2']:.6f}"
-            text.append(f"  {q:16s} n={st['n']:3d}  RMSE {st['rmse']:.4g} {res['units'][q]}  "
-                        f"mean rel. error {mre}  R² {r2}")
+    text += _statistics_lines(res["statistics"], res["units"], mre="+.3g", r2=".6f")
     if out is not None:
         text.append(f"wrote comparison.csv to {out}")
     emit(args, res, "\n".join(text))
