@@ -60,9 +60,14 @@ def test_with_nothing_engaged_the_bench_is_the_linear_bench(name):
 def test_the_compiled_integrator_is_scipys_rk45_step_for_step():
     """On a point whose capacitor starts above every EMF (so the bridge never conducts and the
     right-hand side is smooth) the compiled RK45 and ``solve_ivp``'s take the same steps."""
-    from regensus.response.bench import bench_laws, check_bench
+    from regensus.response.bench import check_bench
     from regensus.response.harvester import Supercap
-    from regensus.response.nonlinear.bridge import _rhs, integrate_bridge_laws, point_system
+    from regensus.response.nonlinear.bridge import (
+        _rhs,
+        bench_laws,
+        integrate_bridge_laws,
+        point_system,
+    )
 
     m = regensus.model("quarter", R_L=1.0, stop_gap=0.5, k_stop=2e5)
     proto = Protocol(frequencies=(11.0,), dampers=(600.0,), duration=1.5,

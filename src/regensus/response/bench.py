@@ -359,6 +359,7 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn",
                 f"protocol coil_inductance = {protocol.coil_inductance:g} H: the bench with "
                 "nonlinear elements or a unilateral tire has no coil inductance yet; give 0")
         from .harvester import _bridge_parts
+        from .nonlinear.bridge import bench_laws
 
         R = _bridge_parts(mech, protocol.supercap)[0]
         fastest = bench_laws(model, f, cs, mech, tire_contact).fastest_rate(
@@ -426,6 +427,7 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     from ..model.solve import static_wheel_load, wheel_delays
     from .harmonic import harmonic
     from .harvester import integrate_bridge, window_mean
+    from .nonlinear.bridge import switched_points
     from .nonlinear.run import is_nonlinear
 
     f, Z, cs = (np.atleast_1d(np.asarray(x, float))
@@ -452,8 +454,8 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
                    bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total} s")
     try:
         if switched:
-            out = _switched_points(model, f, cs, mech, (Z, w, delays), protocol, t_eval, rtol,
-                                   tire_contact, bar)
+            out = switched_points(model, f, cs, mech, (Z, w, delays), protocol, t_eval, rtol,
+                                  tire_contact, bar)
         else:
             sol = integrate_bridge(mech, road_at, protocol.supercap, 0.0, T, t_eval, rtol=rtol,
                                    max_step=0.25 / f.max(),
@@ -496,70 +498,6 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
         "emf_rms_linear": np.stack([ke[j] * lin.omega * np.abs(lin.delta(e.name))
                                     for j, e in enumerate(motors)], axis=-1) / SQRT2,
         "energy_balance": float(worst)}
-
-
-def _switched_points(model, f, cs, mech, road, protocol: Protocol, t_eval, rtol: float,
-                     tire_contact: str, bar) -> dict:
-    """The bench's figures on the model's piecewise-linear laws
-    (:func:`regensus.response.nonlinear.bridge.integrate_bridge_laws`): as the linear bench's,
-    a tire's load ``k_t delta`` in contact and its static load in the air; and each tire's time
-    in the air and the share of time outside the linear regime, over the window."""
-    from .harvester import window_mean
-    from .nonlinear.bridge import integrate_bridge_laws
-
-    laws = bench_laws(model, f, cs, mech, tire_contact)
-    shown = [0.0]
-
-    def tick(share):  # the bar counts simulated seconds, as the linear bench's
-        if bar is not None:
-            done = round(share * protocol.duration, 3)
-            bar.update(done - shown[0])
-            shown[0] = done
-
-    sol = integrate_bridge_laws(laws, mech, road, protocol.supercap, protocol.duration,
-                                t_eval, rtol=rtol, max_step=0.25 / f.max(), tick=tick)
-    t, psi, seg, window = sol["t"], sol["psi"], sol["segment"], protocol.window
-
-    def mean(y):
-        return window_mean(t, y, window)
-
-    comfort = model.dofs.index(model.comfort_dof)
-    acc = -np.einsum("l,ctl->ct", laws.G[:, comfort], psi) * laws.minv[:, None, comfort]
-    tl = [i for i, k in enumerate(laws.kinds) if k == "tire"]
-    y = laws.augmented(sol["q"], sol["qd"], sol["u"], sol["ud"])
-    air = (seg[..., tl] == 0) & laws.unilateral[tl]
-    k_t = np.array([float(model.values[e.keys["k"]]) for e in model.tires()])
-    delta = np.einsum("lm,ctm->ctl", laws.delta[tl, :], y)
-    load = np.where(air, laws.static[tl], k_t * delta)
-    start = int(np.floor((1 - window) * (t.size - 1)))
-    force_peak = np.max(np.abs(psi[:, start:, tl]), axis=1)
-    outside = ~np.take_along_axis(laws.linear[:, None], seg[..., None], axis=-1)[..., 0]
-    air_time = mean(air.astype(float)) * window * protocol.duration
-    if tire_contact == "unilateral":
-        lift = air_time > 0
-    else:
-        from ..model.solve import static_wheel_load
-
-        lift = force_peak >= np.array([static_wheel_load(model, e) for e in model.tires()])
-    return {"body_acc_rms": np.sqrt(mean(acc ** 2)), "tire_load_rms": np.sqrt(mean(load ** 2)),
-            "cap_voltage_rms": np.sqrt(mean((sol["v_c"] + protocol.supercap.esr
-                                             * sol["current"]) ** 2)),
-            "harvested_energy": sol["books"]["stored"], "tire_force_peak": force_peak,
-            "lift_off": lift, "air_time": air_time,
-            "nonlinear_share": mean(np.any(outside, axis=-1).astype(float)),
-            "books": sol["books"], "residuals": sol["residuals"], "solver": sol["solver"]}
-
-
-def bench_laws(model, f, cs, mech, tire_contact: str):
-    """Every bench point's piecewise-linear laws: the model with its dampers at the point's
-    ``c_s`` and its tires damped as the linear bench holds them at the point's frequency."""
-    from .nonlinear.bridge import BridgeLaws
-
-    tire = mech.indices("tire")[0]
-    c_t = np.broadcast_to(mech.c, (f.size, mech.c.shape[-1]))[:, tire]
-    keys = [e.keys["c"] for e in model.suspension_dampers()]
-    points = [model.replace(**{k: float(c) for k in keys}) for c in cs]
-    return BridgeLaws(points, tire_contact, c_t)
 
 
 def point_figures(points: dict, i: int) -> dict:

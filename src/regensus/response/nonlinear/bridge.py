@@ -22,7 +22,7 @@ import numpy as np
 
 from ...model.nonlinear import piecewise_laws
 
-__all__ = ["BridgeLaws", "integrate_bridge_laws"]
+__all__ = ["BridgeLaws", "integrate_bridge_laws", "bench_laws", "switched_points"]
 
 
 class BridgeLaws:
@@ -420,3 +420,64 @@ def integrate_bridge_laws(laws: BridgeLaws, mech, road, cap, duration: float, t_
             "psi": psi, "segment": seg, "books": books, "residuals": residuals,
             "solver": {"method": "RK45 (compiled, point by point), piecewise-linear laws",
                        "rtol": rtol, "nfev": int(nfev), "steps": int(t.size)}}
+
+
+def switched_points(model, f, cs, mech, road, protocol, t_eval, rtol: float,
+                     tire_contact: str, bar) -> dict:
+    """The bench's figures on the model's piecewise-linear laws (:func:`integrate_bridge_laws`)
+    for :func:`regensus.response.bench.bench_points`: as the linear bench's,
+    a tire's load ``k_t delta`` in contact and its static load in the air; and each tire's time
+    in the air and the share of time outside the linear regime, over the window."""
+    from ..harvester import window_mean
+
+    laws = bench_laws(model, f, cs, mech, tire_contact)
+    shown = [0.0]
+
+    def tick(share):  # the bar counts simulated seconds, as the linear bench's
+        if bar is not None:
+            done = round(share * protocol.duration, 3)
+            bar.update(done - shown[0])
+            shown[0] = done
+
+    sol = integrate_bridge_laws(laws, mech, road, protocol.supercap, protocol.duration,
+                                t_eval, rtol=rtol, max_step=0.25 / f.max(), tick=tick)
+    t, psi, seg, window = sol["t"], sol["psi"], sol["segment"], protocol.window
+
+    def mean(y):
+        return window_mean(t, y, window)
+
+    comfort = model.dofs.index(model.comfort_dof)
+    acc = -np.einsum("l,ctl->ct", laws.G[:, comfort], psi) * laws.minv[:, None, comfort]
+    tl = [i for i, k in enumerate(laws.kinds) if k == "tire"]
+    y = laws.augmented(sol["q"], sol["qd"], sol["u"], sol["ud"])
+    air = (seg[..., tl] == 0) & laws.unilateral[tl]
+    k_t = np.array([float(model.values[e.keys["k"]]) for e in model.tires()])
+    delta = np.einsum("lm,ctm->ctl", laws.delta[tl, :], y)
+    load = np.where(air, laws.static[tl], k_t * delta)
+    start = int(np.floor((1 - window) * (t.size - 1)))
+    force_peak = np.max(np.abs(psi[:, start:, tl]), axis=1)
+    outside = ~np.take_along_axis(laws.linear[:, None], seg[..., None], axis=-1)[..., 0]
+    air_time = mean(air.astype(float)) * window * protocol.duration
+    if tire_contact == "unilateral":
+        lift = air_time > 0
+    else:
+        from ...model.solve import static_wheel_load
+
+        lift = force_peak >= np.array([static_wheel_load(model, e) for e in model.tires()])
+    return {"body_acc_rms": np.sqrt(mean(acc ** 2)), "tire_load_rms": np.sqrt(mean(load ** 2)),
+            "cap_voltage_rms": np.sqrt(mean((sol["v_c"] + protocol.supercap.esr
+                                             * sol["current"]) ** 2)),
+            "harvested_energy": sol["books"]["stored"], "tire_force_peak": force_peak,
+            "lift_off": lift, "air_time": air_time,
+            "nonlinear_share": mean(np.any(outside, axis=-1).astype(float)),
+            "books": sol["books"], "residuals": sol["residuals"], "solver": sol["solver"]}
+
+
+def bench_laws(model, f, cs, mech, tire_contact: str):
+    """Every bench point's piecewise-linear laws: the model with its dampers at the point's
+    ``c_s`` and its tires damped as the linear bench holds them at the point's frequency."""
+    tire = mech.indices("tire")[0]
+    c_t = np.broadcast_to(mech.c, (f.size, mech.c.shape[-1]))[:, tire]
+    keys = [e.keys["c"] for e in model.suspension_dampers()]
+    points = [model.replace(**{k: float(c) for k in keys}) for c in cs]
+    return BridgeLaws(points, tire_contact, c_t)
