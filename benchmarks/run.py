@@ -446,9 +446,8 @@ def bench_app():
                    1e3 * statistics.median(full), "ms", 500.0, best=1e3 * min(full))
             t = time.perf_counter()
             page2 = browser.new_page()
-            page2.goto(url("127.0.0.1", big_port))
-            page2.wait_for_selector(".p-load", timeout=120_000)
-            page2.locator(".bk-tab", has_text="big.zarr").click()
+            page2.goto(url("127.0.0.1", big_port))  # a store given, the app opens on it
+            page2.locator(".regensus-pick").wait_for(timeout=120_000)
             page2.locator(".bk-Canvas >> visible=true").first.wait_for(timeout=120_000)
             record("app: a store of 100 000 points opened in the store view",
                    time.perf_counter() - t, "s", 3.0)

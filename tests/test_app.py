@@ -119,6 +119,12 @@ def page(app, browser):
     context = browser.new_context(accept_downloads=True)
     pg = context.new_page()
     pg.goto(app)
+    # a store given, the app opens on its tab: its scatter is drawn before the live model is
+    # built (a tab is built when first opened)
+    pg.locator(".regensus-pick").wait_for(timeout=60_000)
+    pg.locator(".bk-Canvas >> visible=true").first.wait_for(timeout=60_000)
+    assert pg.locator(".p-load").count() == 0
+    pg.locator(".bk-tab", has_text="live model").click()
     pg.wait_for_selector(".p-load", timeout=60_000)
     yield pg
     context.close()
@@ -176,6 +182,25 @@ def test_a_slider_gives_the_power_the_api_computes_and_the_export_reads_back(app
     assert abs(np.ravel(back["p_load"])[0] / float(np.ravel(h.p_load)[0]) - 1) < 1e-12
 
 
+def test_moves_sent_faster_than_they_compute_end_on_the_last_ones_numbers(app, page):
+    """Moves that arrive while a computation runs are coalesced: the page ends on the
+    numbers of the last values sent, and the spinner is off once it is done."""
+    _open(page, app)
+    before = _p_load(page)
+    for value in (6.1, 6.2, 6.3, 6.4):  # sent back to back, none waited for
+        _set(page, "R_L", value)
+    want = live_figures(regensus.model("quarter", R_L=6.4, c_s=float(
+        page.locator(".slider-c_s input.bk-input").first.input_value())), "C", speed=20.0)
+    # the page's 12 digits round by at most 5e-12: 1e-9 is a margin of 200
+    close = lambda: abs(_p_load(page) / want["road"]["p_load"] - 1) < 1e-9  # noqa: E731
+    end = time.monotonic() + 30.0  # a guard against a hang only
+    while time.monotonic() < end and not close():
+        page.wait_for_timeout(50)
+    assert _p_load(page) != before and close()
+    page.locator(".live-busy .loader").wait_for(timeout=30_000)
+    page.locator(".live-busy .loader.spin").wait_for(state="detached", timeout=30_000)
+
+
 def test_a_bad_value_shows_the_clis_message_and_the_page_lives_on(app, page):
     _open(page, app)
     _set(page, "c_s", -100)
@@ -207,11 +232,22 @@ def test_every_panel_has_something_drawn(app, page, tmp_path):
         assert blue > 50, f"panel {i} is empty"
 
 
-def test_the_store_view_shows_a_points_figures_and_its_design_re_run(app, page, store):
+def test_the_store_view_shows_a_points_figures_and_its_design_re_run(app, page, store,
+                                                                    tmp_path):
+    from PIL import Image
+
     from regensus.app.store import store_table
 
     _open(page, app)
     page.locator(".bk-tab", has_text="study.zarr").click()
+    scatter = page.locator(".bk-Canvas >> visible=true").first
+    scatter.wait_for(timeout=30_000)
+    scatter.screenshot(path=str(tmp_path / "scatter.png"))
+    img = np.asarray(Image.open(tmp_path / "scatter.png").convert("RGB"), int)[:, :-50]
+    # the points (Viridis) and the Pareto set (red) are coloured; the background, the grid
+    # and the labels are grey (the toolbar, with its coloured logo, is the 50 px cut off at
+    # the right): an empty scatter has no coloured pixels
+    assert np.sum(img.max(axis=2) - img.min(axis=2) > 60) > 200, "the scatter is empty"
     pick = page.locator(".regensus-pick input")
     pick.fill("7")
     pick.press("Enter")

@@ -11,7 +11,8 @@ __all__ = ["explorer", "serve", "url", "free_port"]
 
 
 def explorer(stores=(), *, model="quarter", road_class: str = "C", speed: float = 20.0):
-    """The app: a live model view, then a tab for each exploration store.
+    """The app: a tab for each exploration store, then the live model view (each tab built
+    when first opened).
 
     Parameters
     ----------
@@ -30,15 +31,28 @@ def explorer(stores=(), *, model="quarter", road_class: str = "C", speed: float 
     """
     import panel as pn
 
+    from ..io.errors import RegensusInputError
     from .live import LiveModel
-    from .store import StoreView
+    from .store import StoreView, check_store
 
     pn.extension(notifications=False)
-    tabs = [("live model", LiveModel(model, road_class, speed).panel)]
-    for s in stores:
-        view = StoreView(s, road_class=road_class, speed=speed)
-        tabs.append((view.title, view.panel))
-    return pn.Tabs(*tabs, dynamic=True)  # a tab is drawn in the browser once opened
+
+    def lazy(make):  # a tab is built, and drawn in the browser, once opened
+        def build():
+            try:
+                return make()
+            except RegensusInputError as exc:
+                return pn.pane.Alert(str(exc), alert_type="danger")
+            except Exception as exc:  # a bug of ours: one line in the page, the server goes on
+                return pn.pane.Alert(f"unexpected error ({type(exc).__name__}): {exc}",
+                                     alert_type="danger")
+        return pn.param.ParamFunction(build, lazy=True)
+
+    tabs = [(check_store(s).name,
+             lazy(lambda s=s: StoreView(s, road_class=road_class, speed=speed).panel))
+            for s in stores]
+    tabs.append(("live model", lazy(lambda: LiveModel(model, road_class, speed).panel)))
+    return pn.Tabs(*tabs, dynamic=True)
 
 
 def serve(stores=(), *, port: int = 5006, address: str = "127.0.0.1", show: bool = False,

@@ -11,6 +11,7 @@ one-line message, and the last good figures stay.
 from __future__ import annotations
 
 import io
+import time
 
 import numpy as np
 
@@ -26,6 +27,11 @@ FREQUENCY = np.linspace(0.5, 15.0, 146)
 CLASSES = ("A", "B", "C", "D", "E", "F", "G", "H")
 #: the road speed's slider [m/s]
 SPEED_RANGE = (2.0, 40.0)
+#: the pause after a move before the figures are recomputed [s]: the moves within it, or
+#: during the computation, are taken together
+SETTLE = 0.01
+#: a computation this long [s] shows the spinner while the next runs
+SLOW = 0.1
 
 
 def slider_range(model, name: str) -> tuple:
@@ -140,16 +146,19 @@ class LiveModel:
         self.svg = pn.widgets.FileDownload(callback=lambda: self._figure("svg"),
                                            filename="harmonic.svg", label="SVG",
                                            width=110)
+        self.busy = pn.indicators.LoadingSpinner(value=False, size=22, label="computing")
+        self._scheduled, self._took = False, 0.0  # the last computation's time [s]
         self.choice.param.watch(self._new_model, "value")
-        self.road.param.watch(lambda e: self.update(), "value")
-        self.speed.param.watch(lambda e: self.update(), "value")
+        self.road.param.watch(lambda e: self.request(), "value")
+        self.speed.param.watch(lambda e: self.request(), "value")
         self._make_sliders()
         grid = pn.GridBox(*[pn.pane.Bokeh(p) for p in self.figures], ncols=2)
         self.panel = pn.Row(
             pn.Column("## regensus: live model", pn.Row(self.choice, self.road),
                       self.speed, self.slider_box, pn.Row(self.toml, self.png, self.svg),
                       self.error, width=380),
-            pn.Column(grid, pn.Row(pn.pane.Bokeh(bars), self.numbers)))
+            pn.Column(grid, pn.Row(pn.pane.Bokeh(bars), pn.Column(
+                pn.Row(self.busy, css_classes=["live-busy"]), self.numbers))))
         self.update()
 
     # --- the controls --------------------------------------------------------------------
@@ -165,7 +174,7 @@ class LiveModel:
                                                value=value, step=(end - start) / 200,
                                                format="0[.]000000", width=340,
                                                css_classes=[f"slider-{name}"])
-            w.param.watch(lambda e: self.update(), "value")
+            w.param.watch(lambda e: self.request(), "value")
             self.sliders[name] = w
         self.slider_box.objects = list(self.sliders.values())
 
@@ -174,7 +183,7 @@ class LiveModel:
 
         self.base = as_model(event.new)
         self._make_sliders()
-        self.update()
+        self.request()
 
     def values(self) -> dict:
         """The values of the sliders moved from the model's own (a shorthand sets every
@@ -183,20 +192,57 @@ class LiveModel:
                 if float(w.value) != self.initial[k]}
 
     # --- the figures -----------------------------------------------------------------------
-    def update(self):
-        """Recompute and redraw; a refused value shows its message and keeps the last
-        figures."""
+    def request(self):
+        """A control moved. In a served page the figures are recomputed on the page's event
+        loop a moment later (:data:`SETTLE` s), with the spinner on: the moves that arrive
+        meanwhile, or while a computation runs, are coalesced into one computation with the
+        controls' latest values (a full car's 0.3 s never queues up behind a dragged
+        slider); the spinner shows where the last computation took more than :data:`SLOW`
+        s (the vehicles; the quarter car's figures come faster than a spinner would show).
+        Elsewhere (a notebook) it is :meth:`update`, at once."""
+        doc = self.pn.state.curdoc
+        if doc is None or doc.session_context is None:
+            self.update()
+            return
+        if self._scheduled:
+            return
+        self._scheduled = True
+        if self._took > SLOW:
+            self.busy.value = True
+        doc.add_timeout_callback(self._tick, int(1e3 * SETTLE))
+
+    def _tick(self):
+        self._scheduled = False
+        start = time.perf_counter()
+        self.update()
+        self._took = time.perf_counter() - start
+        self.busy.value = False
+
+    def _inputs(self) -> tuple:
+        return self.base, self.values(), self.road.value, float(self.speed.value)
+
+    @staticmethod
+    def _compute(base, values, road, speed) -> tuple:
+        """``(model, figures, None)``, or ``(None, None, message)`` for a refused value."""
         try:
-            self.model = self.base.replace(**self.values())
-            out = live_figures(self.model, self.road.value, speed=float(self.speed.value))
+            model = base.replace(**values)
+            return model, {**live_figures(model, road, speed=speed), "at": (road, speed)}, None
         except RegensusInputError as exc:
-            self.error.object = str(exc)
-            self.error.visible = True
-            return
+            return None, None, str(exc)
         except Exception as exc:  # a bug of ours: one line in the page, the server goes on
-            self.error.object = f"unexpected error ({type(exc).__name__}): {exc}"
+            return None, None, f"unexpected error ({type(exc).__name__}): {exc}"
+
+    def update(self):
+        """Recompute and redraw now; a refused value shows its message and keeps the last
+        figures."""
+        self._show(*self._compute(*self._inputs()))
+
+    def _show(self, model, out, message):
+        if message is not None:
+            self.error.object = message
             self.error.visible = True
             return
+        self.model = model
         self.error.visible = False
         self.last = out
         self.source.data = {"f": out["frequency"], **{k: out[k] for k, _, _ in PANELS}}
@@ -205,7 +251,7 @@ class LiveModel:
         self.split.data = {"element": names, "power": [out["road"]["power"][k] for k in names]}
         r = out["road"]
         self.numbers.object = (
-            f"**{self.road.value} road at {float(self.speed.value):g} m/s**\n\n"
+            f"**{out['at'][0]} road at {out['at'][1]:g} m/s**\n\n"
             f"harvested power p_load = <span class='p-load'>{r['p_load']:.12g}</span> W\n\n"
             f"eta = {r['eta']:.6g}\n\n"
             f"comfort body_acc_wk_rms = {r['body_acc_wk_rms']:.6g} m/s^2\n\n"

@@ -142,7 +142,7 @@ class StoreView:
         self.source = ColumnDataSource({"x": [], "y": [], "c": [], "point": []})
         self.front = ColumnDataSource({"x": [], "y": []})
         p = figure(height=420, width=560, tools="tap,pan,wheel_zoom,box_zoom,reset,save",
-                   title=f"{self.title}: {len(self.table)} points", output_backend="webgl")
+                   title=f"{self.title}: {len(self.table)} points", output_backend="canvas")
         from bokeh.models import LinearColorMapper
 
         self.mapper = LinearColorMapper(palette="Viridis256")

@@ -23,6 +23,9 @@ __all__ = ["identify", "CHI2_95"]
 
 #: the chi-square quantile of one degree of freedom at 95 %
 CHI2_95 = 3.841458820694124
+#: a profile's chi-square below the fit's by at most this share of it is the same minimum
+#: (the residuals' sums and the solvers' ftol of 1e-14 round at about 1e-14; 1e4 times that)
+ROUNDING_CHI2 = 1e-10
 
 
 def _noise(points: BenchPoints, noise) -> tuple:
@@ -325,8 +328,18 @@ def _profiles(result, residual, x, lo, hi, chi2, scale, names, jac) -> None:
             for share in (0.25, 0.5, 0.75):
                 prof(x[j] + share * (far - x[j]))
         pts = sorted(seen)
-        result.profiles[k] = {"value": [float(np.exp(a)) for a, _ in pts],
-                              "delta_chi2": [float((b - chi2) / scale) for _, b in pts]}
+        # The fit's chi-square is the minimum: a re-minimised point below it by rounding (the
+        # sums' and the solver's tolerance, about 1e-14 of chi2) is the minimum too; one below
+        # it by more says the fit stopped short, and is kept and said.
+        floor = ROUNDING_CHI2 * max(chi2, 1.0)
+        lowest = min(b for _, b in pts)
+        if lowest < chi2 - floor:
+            result.notes.append(f"{k}: the profile found a chi-square {chi2 - lowest:.3g} "
+                                "below the fit's: the fit stopped short of the minimum; "
+                                "refit from the profile's best point")
+        rise = [0.0 if chi2 - floor <= b <= chi2 else float((b - chi2) / scale)
+                for _, b in pts]
+        result.profiles[k] = {"value": [float(np.exp(a)) for a, _ in pts], "delta_chi2": rise}
         ci = e["ci95"]
         if ci is not None and all(v is not None for v in ends):
             half = (ci[1] - ci[0]) / 2
