@@ -36,7 +36,7 @@ reproduce: $(STAMP)
 # The documentation builds beside the tests (a test run leaves a core idle at times, and the
 # build is mostly one process): its log is printed if it fails, and either failing fails.
 test: $(STAMP) browser
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks tools
 	$(BIN)/lint-imports
 	@mkdir -p docs/_build
 	@($(MAKE) --no-print-directory docs > docs/_build/docs.log 2>&1; \
@@ -55,7 +55,7 @@ bench: $(STAMP) browser
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
 
 lint: $(STAMP)
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks tools
 	$(BIN)/lint-imports
 
 clean:

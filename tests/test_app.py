@@ -197,7 +197,7 @@ def test_moves_sent_faster_than_they_compute_end_on_the_last_ones_numbers(app, p
     while time.monotonic() < end and not close():
         page.wait_for_timeout(50)
     assert _p_load(page) != before and close()
-    page.locator(".live-busy .loader").wait_for(timeout=30_000)
+    page.locator(".live-busy .loader").wait_for(state="attached", timeout=30_000)
     page.locator(".live-busy .loader.spin").wait_for(state="detached", timeout=30_000)
 
 
@@ -290,3 +290,74 @@ def test_bad_app_input_is_refused_in_one_line(tmp_path, capsys):
         assert main(args) == 2
         err = capsys.readouterr().err.strip()
         assert fragment in err and len(err.splitlines()) == 1, err
+
+
+def test_the_live_models_presets_and_the_stores_ringed_point(store):
+    """Off the browser: a preset chosen gives that preset's numbers (the same arithmetic as
+    the API, so equal), a model chosen offers its own presets, and the store's selected
+    point is ringed where it lies on the current axes."""
+    from regensus.app.live import LiveModel
+    from regensus.app.store import StoreView, store_table
+
+    live = LiveModel("full")
+    assert live.preset.options == ["full_midsize", "paper_vehicle"]
+    live.preset.value = "paper_vehicle"
+    want = live_figures(regensus.model("full", preset="paper_vehicle"), "C", speed=20.0)
+    assert live.base.preset == "paper_vehicle"
+    assert live.last["road"]["power"] == want["road"]["power"]
+    live.choice.value = "half"
+    assert live.preset.options == ["half_midsize"] and live.base.name == "half"
+    assert live.sliders["c_s"].value == regensus.model("half").values["c_s_front"]
+
+    view = StoreView(store)
+    table, _, _ = store_table(store)
+    row = table[table["point"] == 7].iloc[0]
+    view.select(7)
+    assert view.picked.data == {"x": [row[view.x.value]], "y": [row[view.y.value]]}
+    view.x.value = "p_load@10"
+    assert view.picked.data["x"] == [row["p_load@10"]]
+
+
+RANDOM_SPEC = """
+[model]
+name = "half"
+[space]
+c_s = [800.0, 2500.0]
+[sampling]
+method = "lhs"
+samples = 4
+seed = 2
+[analysis]
+kind = "random_road"
+class = "C"
+speed = 15.0
+lines = 300
+[outputs]
+keep = ["p_load", "eta", "body_acc_wk_rms"]
+"""
+
+
+def test_a_random_road_stores_point_re_runs_on_the_stores_road(tmp_path):
+    """A vehicle's random-road store: a point's re-run is on the store's own road and speed
+    (its numbers again, the same arithmetic: equal to the page's 12 digits), its bars are
+    the road's power per element, and its curve is the design's harmonic response."""
+    from regensus.app.live import FREQUENCY
+    from regensus.app.store import StoreView, store_table
+
+    spec = tmp_path / "rr.toml"
+    spec.write_text(RANDOM_SPEC)
+    out = tmp_path / "rr.zarr"
+    assert main(["explore", "run", str(spec), "--out", str(out), "--workers", "1"]) == 0
+    view = StoreView(out)
+    view.select(2)
+    assert not view.error.visible, view.error.object
+    table, _, _ = store_table(out)
+    row = table[table["point"] == 2].iloc[0]
+    shown = float(re.search(r"live-p_load-road'>([^<]+)<", view.detail.object).group(1))
+    # shown with 12 digits (a rounding of 5e-12 at most): 1e-9 is a margin of 200
+    assert abs(shown / row["p_load"] - 1) < 1e-9
+    design = regensus.model("half", c_s=float(row["c_s"]))
+    road = regensus.random_road(design, "C", speed=15.0, lines=300)
+    assert view.books.data["element"] == list(road.power)
+    h = regensus.harmonic(design, FREQUENCY, speed=15.0)
+    assert np.array_equal(view.curve.data["p_load"], np.ravel(h.p_load))

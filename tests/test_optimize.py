@@ -287,7 +287,7 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--freq", "1", "--weights-preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
     (["--schedule", "0.5:15:0"], "count 0 is outside the allowed range 1.."),
     ([], "--freq"),
-    (["--freq", "1", "--vars", ""], "--vars '': give the design variables"),
+    (["--freq", "1", "--vars", ""], "an empty value after --vars"),
     (["--freq", "1", "--vars", "c_s,c_s"], "more than once"),
     (["--model", "half", "--freq", "1.4", "--speed", "20", "--vars", "c_s_mid"],
      "unknown parameter 'c_s_mid'"),

@@ -113,6 +113,8 @@ class LiveModel:
         self.model = self.base
         self.choice = pn.widgets.Select(label="model", options=list(model_names()),
                                         value=self.base.name, width=160)
+        self.preset = pn.widgets.Select(label="preset", options=self._presets(self.base),
+                                        value=self._presets(self.base)[0], width=160)
         self.road = pn.widgets.Select(label="ISO 8608 class", options=list(CLASSES),
                                       value=road_class, width=90)
         self.speed = pn.widgets.EditableFloatSlider(label="speed [m/s]", start=SPEED_RANGE[0],
@@ -146,19 +148,23 @@ class LiveModel:
         self.svg = pn.widgets.FileDownload(callback=lambda: self._figure("svg"),
                                            filename="harmonic.svg", label="SVG",
                                            width=110)
-        self.busy = pn.indicators.LoadingSpinner(value=False, size=22, label="computing")
+        # the spinner turns while a slow model computes; only its value changes (a change of
+        # its visibility or its label would lay the whole page out again: 0.1 to 0.4 s)
+        self.busy = pn.indicators.LoadingSpinner(value=False, size=22)
         self._scheduled, self._took = False, 0.0  # the last computation's time [s]
         self.choice.param.watch(self._new_model, "value")
+        self.preset.param.watch(self._new_preset, "value")
         self.road.param.watch(lambda e: self.request(), "value")
         self.speed.param.watch(lambda e: self.request(), "value")
         self._make_sliders()
         grid = pn.GridBox(*[pn.pane.Bokeh(p) for p in self.figures], ncols=2)
         self.panel = pn.Row(
-            pn.Column("## regensus: live model", pn.Row(self.choice, self.road),
+            pn.Column("## regensus: live model", pn.Row(self.choice, self.preset),
+                      self.road,
                       self.speed, self.slider_box, pn.Row(self.toml, self.png, self.svg),
                       self.error, width=380),
             pn.Column(grid, pn.Row(pn.pane.Bokeh(bars), pn.Column(
-                pn.Row(self.busy, css_classes=["live-busy"]), self.numbers))))
+                pn.Row(self.busy, css_classes=["live-busy"], height=30), self.numbers))))
         self.update()
 
     # --- the controls --------------------------------------------------------------------
@@ -178,10 +184,31 @@ class LiveModel:
             self.sliders[name] = w
         self.slider_box.objects = list(self.sliders.values())
 
-    def _new_model(self, event):
-        from ..model.catalogue import as_model
+    @staticmethod
+    def _presets(m) -> list:
+        """The presets of ``m``'s model, its own first (a model of the user's own: its
+        source)."""
+        from ..model.presets import preset_names
 
-        self.base = as_model(event.new)
+        own = m.preset or "(this model)"
+        return [own] + [p for p in preset_names(m.name) if p != own]
+
+    def _new_model(self, event):
+        from ..model.catalogue import model
+
+        self._rebase(model(event.new))
+
+    def _new_preset(self, event):
+        from ..model.catalogue import model
+        from ..model.presets import preset_names
+
+        if event.new in preset_names(self.base.name) and event.new != self.base.preset:
+            self._rebase(model(self.base.name, preset=event.new))
+
+    def _rebase(self, m):
+        """A new base model: its sliders from its values, its presets offered."""
+        self.base = m
+        self.preset.param.update(options=self._presets(m), value=self._presets(m)[0])
         self._make_sliders()
         self.request()
 

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..io.errors import RegensusInputError
+from .live import FREQUENCY
 
 __all__ = ["check_store", "StoreView", "store_table", "load_store", "more_is_better",
            "DRAWN"]
@@ -151,6 +152,9 @@ class StoreView:
         p.line("x", "y", source=self.front, color="red", line_width=2,
                legend_label="Pareto set")
         p.scatter("x", "y", source=self.front, color="red", size=8)
+        self.picked = ColumnDataSource({"x": [], "y": []})  # the selected point, ringed
+        p.scatter("x", "y", source=self.picked, size=18, fill_alpha=0.0, line_color="black",
+                  line_width=3, legend_label="selected")
         p.legend.location = "top_left"
         self.scatter = p
         self.source.selected.on_change("indices", self._selected)
@@ -165,6 +169,15 @@ class StoreView:
         bars.vbar(x="element", top="power", source=self.books, width=0.8)
         bars.xaxis.major_label_orientation = 0.8
         self.bars = bars
+        # the selected design's harmonic response across the live view's frequencies
+        self.curve = ColumnDataSource({"f": [], "p_load": [], "eta": []})
+        self.curves = []
+        for key, title, unit in (("p_load", "the selected design's harvested power", "W"),
+                                 ("eta", "its eta", "1")):
+            c = figure(height=200, width=420, title=title, x_axis_label="frequency [Hz]",
+                       y_axis_label=f"{key} [{unit}]", tools="pan,wheel_zoom,reset,save")
+            c.line("f", key, source=self.curve, line_width=2)
+            self.curves.append(c)
         summary = data["summary"]
         extras = [pn.pane.PNG(data["effects"], width=560)]
         if summary.sobol:
@@ -191,7 +204,11 @@ class StoreView:
             pn.Column(pn.Row(self.x, self.y, self.c), pn.pane.Bokeh(p),
                       pn.Row(self.csv, self.parquet), *extras),
             pn.Column(pn.Row(self.pick, self.toml), self.error, self.detail,
-                      pn.pane.Bokeh(bars),
+                      # a tab is drawn once opened: the page's first render stays light
+                      pn.Tabs(("per element", pn.pane.Bokeh(bars)),
+                              ("across frequency",
+                               pn.Column(*[pn.pane.Bokeh(c) for c in self.curves])),
+                              dynamic=True),
                       pn.Card(*self.filters.values(), title="filters", collapsed=False)))
         self.redraw()
 
@@ -225,8 +242,16 @@ class StoreView:
         mask = non_dominated(cost[idx]) if idx.size else np.zeros(0, bool)
         order = idx[mask][np.argsort(x[idx[mask]])]
         self.front.data = {"x": x[order], "y": y[order]}
+        self._ring()
         self.scatter.xaxis.axis_label = f"{self.x.value} [{self.units[self.x.value]}]"
         self.scatter.yaxis.axis_label = f"{self.y.value} [{self.units[self.y.value]}]"
+
+    def _ring(self):
+        """Ring the selected point at the current axes (whether drawn or filtered out)."""
+        rows = self.table[self.table["point"] == self.selected_point]
+        self.picked.data = ({"x": [], "y": []} if rows.empty else
+                            {"x": [float(rows.iloc[0][self.x.value])],
+                             "y": [float(rows.iloc[0][self.y.value])]})
 
     def _selected(self, attr, old, new):
         if new:
@@ -234,6 +259,7 @@ class StoreView:
 
     def select(self, point: int):
         """Show a point: its parameters and the store's figures, and its design re-run."""
+        from ..design.explore.spec import spec_from_dict
         from ..response.harmonic import harmonic
         from ..response.random_road import random_road
 
@@ -245,6 +271,7 @@ class StoreView:
             return
         row = rows.iloc[0]
         self.selected_point = point
+        self._ring()
         params = {k: float(row[k]) for k in self.names}
         lines = [f"**point {point}**", ""]
         lines += [f"- {k} = {v:.12g} {self.units[k]}" for k, v in params.items()]
@@ -252,10 +279,23 @@ class StoreView:
                   f"</span> {self.units[k]}" for k in self.figures_names]
         try:
             m = self.design(params)
-            an = self.spec.get("analysis", {})
-            f = np.atleast_1d(np.asarray(an.get("frequency", [1.0]), float))
-            h = harmonic(m, f, amplitude=float(an.get("amplitude", 0.015)))
-            r = random_road(m, self.road_class, speed=self.speed)
+            spec = spec_from_dict(self.spec)
+            s = spec.settings
+            speed = float(s.get("speed") or self.speed)
+            amplitude = float(s.get("amplitude", 0.015))
+            # a harmonic store's frequencies again; else the one the live view starts at
+            f = np.atleast_1d(np.asarray(s["frequency"], float)).ravel() \
+                if spec.analysis == "harmonic" else np.zeros(0)
+            policy = {"policy": s["policy"]} if "policy" in s else {}
+            h = harmonic(m, f, amplitude=amplitude, speed=speed, **policy) if f.size else None
+            across = harmonic(m, FREQUENCY, amplitude=amplitude, speed=speed, **policy)
+            if spec.analysis == "random_road":  # the store's own road: its numbers again
+                r = random_road(m, s.get("class"), speed=speed, gd0=s.get("gd0"),
+                                lines=s["lines"], coherence=s["coherence"], **policy)
+                road = f"the store's road at {speed:g} m/s"
+            else:
+                r = random_road(m, self.road_class, speed=speed)
+                road = f"a class {self.road_class} road at {speed:g} m/s"
         except RegensusInputError as exc:
             self.error.object, self.error.visible = str(exc), True
             return
@@ -265,16 +305,25 @@ class StoreView:
             return
         self.error.visible = False
         lines += ["", "re-run live:"]
-        lines += [f"- p_load@{fk:g} = <span class='live-p_load-at-{fk:g}'>{pv:.12g}</span> W"
-                  for fk, pv in zip(f, np.ravel(h.p_load))]
-        lines += [f"- on a class {self.road_class} road at {self.speed:g} m/s: p_load "
-                  f"{float(r.p_load):.6g} W, comfort {float(r.body_acc_wk_rms):.4g} m/s^2"]
+        if h is not None:
+            lines += [f"- p_load@{fk:g} = <span class='live-p_load-at-{fk:g}'>{pv:.12g}"
+                      f"</span> W" for fk, pv in zip(f, np.ravel(h.p_load))]
+        lines += [f"- on {road}: p_load <span class='live-p_load-road'>{float(r.p_load):.12g}"
+                  f"</span> W, comfort {float(r.body_acc_wk_rms):.4g} m/s^2"]
         self.detail.object = "\n".join(lines)
-        names = list(h.power)
-        self.bars.x_range.factors = [f"{k}@{fk:g}" for fk in f for k in names]
-        self.books.data = {"element": [f"{k}@{fk:g}" for fk in f for k in names],
-                           "power": [float(np.ravel(h.power[k])[j]) for j in range(f.size)
-                                     for k in names]}
+        self.curve.data = {"f": FREQUENCY, "p_load": np.ravel(across.p_load),
+                           "eta": np.ravel(across.eta)}
+        if h is not None:  # each element's power at the store's frequencies
+            keys = [(k, j) for j in range(f.size) for k in h.power]
+            labels = [f"{k}@{f[j]:g}" for k, j in keys]
+            power = [float(np.ravel(h.power[k])[j]) for k, j in keys]
+            self.bars.title.text = "the selected design's power per element [W]"
+        else:  # on the road
+            labels = list(r.power)
+            power = [float(r.power[k]) for k in labels]
+            self.bars.title.text = f"the selected design's power per element on {road} [W]"
+        self.bars.x_range.factors = labels
+        self.books.data = {"element": labels, "power": power}
 
     def design(self, params: dict):
         """The store's model (its spec's, with the spec's changes) with a point's

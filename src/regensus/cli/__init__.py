@@ -161,7 +161,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     with warnings.catch_warnings(record=True) as caught, _stop_on_signals():
         warnings.simplefilter("always")
         try:
-            args = parser.parse_args(argv)
+            words = list(sys.argv[1:] if argv is None else argv)
+            _refuse_empty(words)
+            args = parser.parse_args(words)
             args.func(args)
             sys.stdout.flush()
             status = 0
@@ -191,6 +193,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             seen.add(msg)
             print(f"regensus: warning: {msg}", file=sys.stderr)
     return status
+
+
+def _refuse_empty(words) -> None:
+    """An empty argument (``--band ''``, ``--band=``) is refused: argparse would take it as
+    the option not given, or as a value that means nothing."""
+    for i, w in enumerate(words):
+        w = str(w)
+        if not w.strip() or (w.startswith("--") and w.endswith("=")):
+            where = (f"after {words[i - 1]}" if i else "as the command") if not w.strip() \
+                else f"in {w!r}"
+            raise RegensusInputError(f"an empty value {where}: give a value, or leave the "
+                                     "option out")
 
 
 def _discard_stdout() -> None:

@@ -133,6 +133,18 @@ def speed_of(args):
     return getattr(args, "speed", None)
 
 
+def only_with(args, condition: bool, when: str, **given) -> None:
+    """Refuse, in one line, an option given where it means nothing: ``given`` maps each
+    option's name (``outputs`` for ``--outputs``) to its value, None when not given, and
+    ``condition`` says whether they apply (``when`` says when they do)."""
+    if condition:
+        return
+    for name, value in given.items():
+        if value is not None:
+            raise RegensusInputError(f"--{name.replace('_', '-')} applies {when} only; leave "
+                                     "it out")
+
+
 # --- shared option parsing -------------------------------------------------------------------
 def parse_values(text: str, what: str, unit: str, bounds=None,
                  max_values: int = limits.MAX_VALUES) -> np.ndarray:

@@ -8,6 +8,7 @@ from ._common import (
     add_model_options,
     emit,
     model_from_args,
+    only_with,
     output_folder,
     path_type,
     seed_type,
@@ -60,13 +61,15 @@ def _cmd_identify(args):
         noise = pairs
     fit = tuple(x.strip() for x in args.fit.split(",") if x.strip())
     road = _road_at(args.propagate)
+    only_with(args, road is not None, "with --propagate", output=args.output)
     r = identify(m, points, fit=fit, fix=fix, noise=noise, starts=args.starts, seed=args.seed,
                  profile=not args.no_profile)
     d = r.to_dict()
     prop = None
     if road is not None:
-        prop = d["propagation"] = r.propagate(road[0], speed=road[1], output=args.output,
-                                              seed=args.seed)
+        prop = d["propagation"] = r.propagate(road[0], speed=road[1], seed=args.seed,
+                                              **({"output": args.output} if args.output
+                                                 else {}))
     lines = [f"identified {', '.join(r.fitted)} of the {m.name} model from {points.source} "
              f"({points.size} points; channels {', '.join(points.channels())}; noise "
              f"{'from repeated points' if r.noise_from == 'repeats' else 'given'})",
@@ -147,8 +150,9 @@ def register(sub):
     sp.add_argument("--propagate", metavar="CLASS@SPEED",
                     help="carry the fitted uncertainty into a random-road prediction, e.g. "
                     "C@20 (ISO 8608 class at a speed [m/s])")
-    sp.add_argument("--output", default="p_load",
-                    help="the random road's figure --propagate predicts (the glossary's name)")
+    sp.add_argument("--output",
+                    help="the random road's figure --propagate predicts (the glossary's "
+                    "name; default p_load)")
     sp.add_argument("--out", metavar="DIR",
                     help="write identified.toml, identification.json, report.txt and "
                     "identification.png")

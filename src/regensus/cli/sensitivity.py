@@ -14,6 +14,7 @@ from ._common import (
     add_speed,
     emit,
     model_from_args,
+    only_with,
     output_folder,
     parse_values,
     path_type,
@@ -90,6 +91,11 @@ def _cmd_sensitivity(args):
 
         wheel_delays(m, None)  # a multi-wheel model needs a speed: refused in one line
     methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
+    only_with(args, "sobol" in methods, "to --method sobol (or all)", outputs=args.outputs,
+              samples=args.samples, seed=args.seed, ranges=args.ranges,
+              band_average=args.band_average or None)
+    only_with(args, "oat" in methods, "to --method oat (or all)", factors=args.factors,
+              levels=args.levels)
     freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
                          max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
     if freq is not None:
@@ -105,8 +111,9 @@ def _cmd_sensitivity(args):
                         + (f" at {speed:g} m/s" if speed else "")]
     oat = local = sob = None
     if "sobol" in methods:  # the costliest and the most likely refused: checked first
-        sob = sens.sobol(m, freq, ranges=ranges, samples=args.samples, seed=args.seed,
-                         band_average=args.band_average,
+        sob = sens.sobol(m, freq, ranges=ranges, band_average=args.band_average,
+                         **{k: v for k, v in (("samples", args.samples), ("seed", args.seed))
+                            if v is not None},
                          **({"outputs": outputs} if outputs else {}), **common)
     if "oat" in methods:
         studied = None if names is None and not levels else \
@@ -182,9 +189,9 @@ def register(sub):
     sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
                     help="OAT levels of one parameter as absolute values [its SI unit], "
                     "e.g. c_s=200,400,1000 (repeatable)")
-    sp.add_argument("--samples", type=whole(8, MAX_SOBOL_SAMPLES), default=1024,
-                    help="Sobol base samples N, a power of two")
-    sp.add_argument("--seed", type=seed_type, default=0, help="Sobol seed")
+    sp.add_argument("--samples", type=whole(8, MAX_SOBOL_SAMPLES),
+                    help="Sobol base samples N, a power of two (default 1024)")
+    sp.add_argument("--seed", type=seed_type, help="Sobol seed (default 0)")
     sp.add_argument("--outputs", metavar="A,B,...",
                     help="Sobol outputs (default eta,body_acc_rms,tire_load_rms; also p_out, "
                     "p_load)")

@@ -26,6 +26,9 @@ CHI2_95 = 3.841458820694124
 #: a profile's chi-square below the fit's by at most this share of it is the same minimum
 #: (the residuals' sums and the solvers' ftol of 1e-14 round at about 1e-14; 1e4 times that)
 ROUNDING_CHI2 = 1e-10
+#: the finest noise a channel may be given, as a share of its typical value: below it the
+#: chi-square's rise of 3.84 is lost in the rounding of residuals of 1e-16 of the values
+NOISE_FLOOR = 1e-8
 
 
 def _noise(points: BenchPoints, noise) -> tuple:
@@ -69,21 +72,28 @@ def _noise(points: BenchPoints, noise) -> tuple:
 
 
 def _one_noise(value, channel, y):
+    from ...io.limits import parse_number
+
     text = str(value).strip()
+    share = text.endswith("%")
     try:
-        if text.endswith("%"):
-            share = float(text[:-1]) / 100
-            if not (math.isfinite(share) and share > 0):
-                raise ValueError
-            return share * np.abs(y)
-        v = float(text)
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError
-        return v
-    except ValueError:
+        v = parse_number(text[:-1] if share else text, "noise", "")
+        if not v > 0:
+            raise RegensusInputError("not positive")
+    except RegensusInputError:
         raise RegensusInputError(f"noise of {channel} = {text!r}: a positive number "
                                  f"[{unit_of(channel)}] or a share such as 5% (all-zero noise "
                                  "would weigh the point infinitely)") from None
+    sigma = v / 100 * np.abs(y) if share else v
+    seen = np.abs(y[np.isfinite(y) & (y != 0)])
+    typical = float(np.median(seen)) if seen.size else 0.0
+    if (v / 100 < NOISE_FLOOR) if share else (typical > 0 and v < NOISE_FLOOR * typical):
+        raise RegensusInputError(
+            f"noise of {channel} = {text!r}: below {NOISE_FLOOR:g} of its typical value "
+            f"({typical:.4g} {unit_of(channel)}), finer than any measurement and than the "
+            "fit's own rounding; give the measurement's noise [the channel's unit] or a "
+            "share such as 1%")
+    return sigma
 
 
 def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noise=None,
