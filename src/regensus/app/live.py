@@ -243,7 +243,8 @@ class LiveModel:
         start = time.perf_counter()
         self.update()
         self._took = time.perf_counter() - start
-        self.busy.value = False
+        if not self._scheduled:  # no move came in during the computation
+            self.busy.value = False
 
     def _inputs(self) -> tuple:
         return self.base, self.values(), self.road.value, float(self.speed.value)

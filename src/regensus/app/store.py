@@ -283,7 +283,7 @@ class StoreView:
             s = spec.settings
             speed = float(s.get("speed") or self.speed)
             amplitude = float(s.get("amplitude", 0.015))
-            # a harmonic store's frequencies again; else the one the live view starts at
+            # a harmonic store's frequencies again (none for the other analyses)
             f = np.atleast_1d(np.asarray(s["frequency"], float)).ravel() \
                 if spec.analysis == "harmonic" else np.zeros(0)
             policy = {"policy": s["policy"]} if "policy" in s else {}
