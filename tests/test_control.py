@@ -231,6 +231,11 @@ def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
      "time samples"),
     (["--control", "skyhook", "--i-max", "0"], "--i-max = 0 A is outside"),
     (["--control", "skyhook", "--efficiency", "1.5"], "--efficiency = 1.5 is outside"),
+    (["--control", "skyhook", "--efficiency", "50:0.8,20:0.9"], "powers [W] must be >= 0 and "
+     "increasing"),
+    (["--control", "skyhook", "--efficiency", "50:1.2"], "--efficiency = 1.2 is outside"),
+    (["--control", "skyhook", "--efficiency", "50:0.8:1"], "expected POWER:EFFICIENCY"),
+    (["--control", "skyhook", "--efficiency", "1_0:0.9"], "'1_0' is not a number [W]"),
     (["--control", "skyhook", "--load", "short"], "no --load or --inductance"),
 ])
 def test_bad_control_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
@@ -260,6 +265,25 @@ def test_bad_compare_input_gets_one_line_and_nothing_written(tmp_path, capsys, a
     assert status == 2
     assert len(err.splitlines()) == 1 and needle in err, err
     assert not out.exists()
+
+
+def test_the_command_lines_efficiency_curve_is_the_apis(capsys):
+    """``--efficiency P:ETA,...`` is the API's curve: the same run, the same arithmetic, so
+    the storage's energy is equal to the digits printed (``--json``: every digit)."""
+    import json
+
+    curve = [(0.0, 0.6), (2.0, 0.95)]  # over the run's terminal powers, 0 to a few W
+    assert main(["simulate", "--road", "sine:2:0.01:2", "--control", "skyhook",
+                 "--efficiency", "0:0.6,2:0.95", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    run = regensus.simulate("quarter", "sine:2:0.01:2", control="skyhook",
+                            converter=Converter(efficiency=curve))
+    assert got["control"]["e_storage"] == run.control["e_storage"]
+    assert got["control"]["converter"]["efficiency"] == [list(p) for p in curve]
+    low, high = (regensus.simulate("quarter", "sine:2:0.01:2", control="skyhook",
+                                   converter=Converter(efficiency=e)).control["e_storage"]
+                 for e in (0.6, 0.95))
+    assert low < run.control["e_storage"] < high  # the curve is used, between its ends
 
 
 def test_bad_api_input_raises_one_line():

@@ -200,16 +200,19 @@ class StoreView:
                               "value")
         self.toml = pn.widgets.FileDownload(callback=self._toml, filename="design.toml",
                                             label="design (TOML)", width=130)
+        def later(*objects):  # drawn once the page has loaded: the scatter comes first
+            return pn.panel(lambda: pn.Column(*objects), defer_load=True)
+
         self.panel = pn.Row(
             pn.Column(pn.Row(self.x, self.y, self.c), pn.pane.Bokeh(p),
-                      pn.Row(self.csv, self.parquet), *extras),
+                      pn.Row(self.csv, self.parquet), later(*extras)),
             pn.Column(pn.Row(self.pick, self.toml), self.error, self.detail,
-                      # a tab is drawn once opened: the page's first render stays light
-                      pn.Tabs(("per element", pn.pane.Bokeh(bars)),
-                              ("across frequency",
-                               pn.Column(*[pn.pane.Bokeh(c) for c in self.curves])),
-                              dynamic=True),
-                      pn.Card(*self.filters.values(), title="filters", collapsed=False)))
+                      later(pn.Tabs(("per element", pn.pane.Bokeh(bars)),
+                                    ("across frequency",
+                                     pn.Column(*[pn.pane.Bokeh(c) for c in self.curves])),
+                                    dynamic=True),  # a tab is drawn once opened
+                            pn.Card(*self.filters.values(), title="filters",
+                                    collapsed=False))))
         self.redraw()
 
     def shown(self):

@@ -23,6 +23,36 @@ from ._common import (
     whole,
 )
 
+#: the most (power, efficiency) pairs an efficiency curve may have
+MAX_EFFICIENCY_PAIRS = 100
+
+
+def efficiency_type(text: str):
+    """An argparse type: the converter's efficiency, a number in (0, 1], or a curve of
+    ``POWER:EFFICIENCY`` pairs [W]:[1], ``50:0.8,200:0.9,1000:0.94`` (interpolated linearly
+    over each step's mean absolute terminal power, held at its ends)."""
+    from ..response.control import Converter
+
+    ratio = real("1", (0.0, 1.0), low_open=True)
+    if ":" not in text:
+        return ratio(text)
+    items = text.split(",")
+    if len(items) > MAX_EFFICIENCY_PAIRS:
+        raise argparse.ArgumentTypeError(f"{len(items)} pairs, more than the limit of "
+                                         f"{MAX_EFFICIENCY_PAIRS}")
+    pairs = []
+    for item in items:
+        parts = item.split(":")
+        if len(parts) != 2:
+            raise argparse.ArgumentTypeError(f"{item.strip()[:40]!r}: expected POWER:EFFICIENCY "
+                                             "pairs [W]:[1], e.g. 50:0.8,200:0.9")
+        pairs.append((real("W", (0.0, 1e9))(parts[0]), ratio(parts[1])))
+    try:
+        Converter(efficiency=pairs)  # the curve's own checks: powers increasing
+    except RegensusInputError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+    return pairs
+
 
 def add_converter_options(sp):
     """``--control-rate``, ``--mode``, ``--i-max``, ``--r-l-min``, ``--efficiency``,
@@ -37,8 +67,11 @@ def add_converter_options(sp):
                     help="current limit of every motor [A] (default: none)")
     sp.add_argument("--r-l-min", type=real("Ω", (0.0, 1e6)), default=0.0,
                     help="smallest load resistance the semi-active converter emulates [Ω]")
-    sp.add_argument("--efficiency", type=real("1", (0.0, 1.0), low_open=True), default=1.0,
-                    help="the converter's efficiency, each way [1]")
+    sp.add_argument("--efficiency", type=efficiency_type, default=1.0,
+                    metavar="ETA or P:ETA,...",
+                    help="the converter's efficiency, each way: a number in (0, 1], or a "
+                    "curve of terminal power [W] : efficiency [1] pairs, e.g. "
+                    "50:0.8,200:0.9,1000:0.94 (linear between them, held beyond)")
     sp.add_argument("--power-max", type=real("W", (0.0, 1e9), low_open=True),
                     help="terminal power limit of every motor [W] (default: none)")
     sp.add_argument("--unstable", default="refuse", choices=("refuse", "run"),
