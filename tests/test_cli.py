@@ -132,6 +132,11 @@ def test_tire_fit_cli(run_cli, tmp_path):
     assert_bad_input(*run_cli("tire-fit", data), ":3: expected numbers")
     data.write_text("f,c\n1,2\n")
     assert_bad_input(*run_cli("tire-fit", data), "must name the columns frequency_hz, c_t")
+    # a damping no tire has, and points that do not follow the law: refused, not fitted
+    data.write_text("frequency_hz,c_t\n0.5,4508\n1,1e300\n2,1200\n")
+    assert_bad_input(*run_cli("tire-fit", data), "c_t = 1e+300 N·s/m is outside")
+    data.write_text("frequency_hz,c_t\n1,4508\n2,2339\n3,1e6\n")
+    assert_bad_input(*run_cli("tire-fit", data), "the fitted beta = 4.286 is outside")
 
 
 def test_model_diff(run_cli, tmp_path):

@@ -198,6 +198,8 @@ def test_bad_identification_input_is_refused_in_one_line(args, message, tmp_path
     ("frequency_hz,amplitude_m,body_acc_rms\n1,0.01,0.3\n", "1 measured values for 2"),
     ("frequency_hz,amplitude_m,body_acc_rms\n1,0.01,-0.3\n", "is outside 0-200 m/s^2"),
     ("frequency_hz,amplitude_m,speed\n1,0.01,3\n", "unknown column 'speed'"),
+    ("frequency_hz,amplitude_m,body_acc_rms\n1,0.01,0.3\n2,0.01,1e-300\n3,0.01,0.5\n",
+     "would weigh that point more than 1e16 times"),
 ])
 def test_bad_measured_files_are_refused_in_one_line(text, message, tmp_path, capsys):
     path = tmp_path / "m.csv"

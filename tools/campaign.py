@@ -1,7 +1,10 @@
 """A bad-input campaign over the command line, in-process: every value-taking option of a
 fast base command of each subcommand, given each of ``BAD``.
 
-    .venv/bin/python tools/campaign.py [SUBCOMMAND ...]
+    .venv/bin/python tools/campaign.py [files | SUBCOMMAND ...]
+
+and every input file format (``FILES``), each copy mutated: truncated, a line dropped or
+doubled, a number replaced by each of ``TOKENS``, bytes appended, emptied.
 
 Each case is classified: ``refused`` (exit 2, one line on stderr, nothing written),
 ``traceback``, ``multi-line``, ``wrote`` (a refusal that left a file), ``hang`` (over the
@@ -138,6 +141,86 @@ def cases(store):
                 yield name, argv
 
 
+# --- files: each input format, mutated ------------------------------------------------------
+#: a command reading each file, ``FILE`` standing for the mutated copy
+FILES = {
+    "road.csv": ["simulate", "--road-file", "FILE"],
+    "synthetic_profile.csv": ["drive", "--road", "FILE", "--speed", "15"],
+    "synthetic_class_c.crg": ["road", "classify", "FILE"],
+    "speed_trace.csv": ["drive", "--road", str(EX / "synthetic_profile.csv"),
+                        "--speed-trace", "FILE"],
+    "tire.csv": ["tire-fit", "FILE"],
+    "synthetic_identification.csv": ["identify", "--measured", "FILE", "--fit", "k_e,R_m",
+                                     "--noise", "1%", "--starts", "1", "--no-profile"],
+    "synthetic_bench_measurements.csv": ["compare", "--measured", "FILE", "--protocol",
+                                         "PROTOCOL"],
+    "route.toml": ["route", "FILE"],
+    "ranges.toml": ["sensitivity", "--method", "sobol", "--ranges", "FILE", "--freq", "1",
+                    "--samples", "8"],
+    "protocol.toml": ["bench", "--protocol", "FILE", "--dampers", "1500", "--duration", "0.5"],
+    "explore_quarter.toml": ["explore", "run", "FILE", "--out", "x.zarr", "--workers", "1"],
+    "vehicle.toml": ["harmonic", "--freq", "2", "--params", "FILE"],
+}
+#: what replaces a number of the file
+TOKENS = ["nan", "inf", "-1", "0", "1e300", "-1e300", "", "abc", "1_0", "1e-300"]
+
+
+def mutations(text: str, rng):
+    """Mutated copies of a text file: truncated, lines dropped or doubled, each of
+    ``TOKENS`` in place of some number, bytes appended, emptied, header only."""
+    import re
+
+    lines = text.splitlines(keepends=True)
+    yield "empty", ""
+    yield "first line only", "".join(lines[:1])
+    for share in (0.3, 0.7, 0.97):
+        yield f"truncated at {share:.0%}", text[: int(len(text) * share)]
+    for k in rng.choice(len(lines), size=min(4, len(lines)), replace=False):
+        yield f"line {k} dropped", "".join(lines[:k] + lines[k + 1:])
+        yield f"line {k} doubled", "".join(lines[:k + 1] + lines[k:])
+    numbers = list(re.finditer(r"(?<![\w.])[-+]?\d+\.?\d*(?:[eE][-+]?\d+)?", text))
+    for tok in TOKENS:
+        for m in rng.choice(numbers, size=min(3, len(numbers)), replace=False):
+            yield (f"number at {m.start()} -> {tok!r}",
+                   text[: m.start()] + tok + text[m.end():])
+    yield "bytes appended", text + "\x00\xff garbage"
+    yield "a line of 200 000 characters", text + "9" * 200_000 + "\n"
+
+
+def file_cases(cwd: Path):
+    """``(name, argv, mutated text)`` for every file of :data:`FILES`."""
+    import numpy as np
+
+    rng = np.random.default_rng(1)
+    with contextlib.redirect_stdout(io.StringIO()):
+        main(["model", "save", "full", str(cwd / "vehicle.toml"), "--set", "c_s=1500"])
+    shutil.copy(EX / "protocol.toml", cwd / "protocol.toml")
+    for name, template in FILES.items():
+        source = cwd / name if name == "vehicle.toml" else EX / name
+        text = source.read_text(encoding="utf-8", errors="surrogateescape")
+        for what, mutated in mutations(text, rng):
+            argv = [str(cwd / ("m_" + name)) if w == "FILE" else
+                    str(cwd / "protocol.toml") if w == "PROTOCOL" else w for w in template]
+            yield f"{name}: {what}", argv, mutated
+
+
+def run_files(cwd: Path) -> list:
+    results = []
+    for label, argv, text in file_cases(cwd):
+        target = Path(argv[argv.index(next(w for w in argv if "/m_" in w))])
+        target.write_text(text, encoding="utf-8", errors="surrogateescape")
+        r = run(argv, cwd)
+        target.unlink()
+        r["wrote"] = [w for w in r["wrote"] if w != target.name]
+        if r["kind"] == "wrote" and not r["wrote"]:
+            r["kind"] = "refused"
+        r["case"] = label
+        results.append(r)
+        if r["kind"] not in ("refused", "accepted"):
+            print(r["kind"], label, "|", (r["exc"] or r["err"])[:200], flush=True)
+    return results
+
+
 if __name__ == "__main__":
     only = sys.argv[1:] or None
     cwd = Path(tempfile.mkdtemp(prefix="regensus-campaign-"))
@@ -145,7 +228,7 @@ if __name__ == "__main__":
     with contextlib.redirect_stdout(io.StringIO()):
         main(["explore", "run", str(EX / "explore_quarter.toml"), "--out", "study.zarr",
               "--workers", "1"])
-    results = []
+    results = [] if only and only != ["files"] else run_files(cwd)
     for name, argv in cases(str(cwd / "study.zarr")):
         if only and name not in only:
             continue

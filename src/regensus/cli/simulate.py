@@ -298,6 +298,11 @@ def _cmd_bench(args):
     scores = ", ".join(f"{float(d):g} N·s/m: {v:.3f}" for d, v in f["balance_score"].items())
     text.append(f"damper balancing the three across the band: {f['balanced_damper']:g} N·s/m "
                 f"(balance scores, lower is better: {scores})")
+    if f["uncharged_frequencies"]:
+        text.append("the capacitor stays at 0 V at "
+                    f"{', '.join(f'{x:g}' for x in f['uncharged_frequencies'])} Hz for a damper "
+                    "(the diodes' drop is above the coil's EMF): the scores leave the voltage "
+                    "out there")
     emit(args, res.to_dict(), "\n".join(text))
 
 

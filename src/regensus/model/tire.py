@@ -192,10 +192,22 @@ def fit_tire_damping(frequency, c_t) -> TireFit:
         )
     if np.any(~np.isfinite(c) | (c <= 0)):
         raise RegensusInputError("c_t values [N·s/m] to fit must be finite and > 0")
+    from ..io.limits import DAMPING, check_range
+
+    check_range(c, "c_t", "N·s/m", DAMPING)
     if np.unique(f).size < 2:
         raise RegensusInputError("fit needs at least two distinct frequencies [Hz]")
     res = stats.linregress(np.log(f), np.log(c))
     alpha = float(np.exp(res.intercept))
+    from .fields import field_of
+
+    for name, value in (("alpha", alpha), ("beta", float(res.slope))):
+        lo, hi = field_of(name).bounds
+        if not lo <= value <= hi:
+            raise RegensusInputError(
+                f"the fitted {name} = {value:.4g} is outside the tire law's range "
+                f"[{lo:g}, {hi:g}] {field_of(name).unit}: these data do not follow "
+                "c_t = alpha f^beta (check each point and the columns' units)")
     resid = np.log(c) - (res.intercept + res.slope * np.log(f))
     fit = alpha * f ** res.slope
     return TireFit(

@@ -248,9 +248,14 @@ class BenchResult(Labelled):
         _, _, ba = self.array("body_acc_rms")
         _, _, tl = self.array("tire_load_rms")
         falls = np.all(np.diff(cv, axis=1) < 0, axis=1)
-        # balance: each quantity against the best damper at that frequency, averaged
+        # balance: each quantity against the best damper at that frequency, averaged; where a
+        # damper leaves the capacitor at 0 V (a diode drop above the coil's EMF) the voltage's
+        # ratio has no value, and that frequency's score is the other two's
+        charged = np.all(cv > 0, axis=1, keepdims=True)
+        volt = np.where(charged, cv.max(axis=1, keepdims=True) / np.where(cv > 0, cv, 1.0),
+                        0.0)
         score = (ba / ba.min(axis=1, keepdims=True) + tl / tl.min(axis=1, keepdims=True)
-                 + cv.max(axis=1, keepdims=True) / cv) / 3 - 1
+                 + volt) / np.where(charged, 3.0, 2.0) - 1
         mean_score = score.mean(axis=0)
         best = int(np.argmin(mean_score))
         return {
@@ -260,7 +265,10 @@ class BenchResult(Labelled):
             "balance_score": {f"{c:g}": float(s) for c, s in zip(d, mean_score)},
             "balanced_damper": float(d[best]),
             "score_definition": "mean over frequencies of the mean of a/a_best, F/F_best and "
-                                "V_best/V, minus 1 (0: best in all three everywhere)",
+                                "V_best/V, minus 1 (0: best in all three everywhere; at a "
+                                "frequency where a damper leaves the capacitor at 0 V, of the "
+                                "first two)",
+            "uncharged_frequencies": [float(x) for x in f[~charged[:, 0]]],
         }
 
     def fig8_rows(self) -> list:

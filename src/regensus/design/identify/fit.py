@@ -87,6 +87,13 @@ def _one_noise(value, channel, y):
     sigma = v / 100 * np.abs(y) if share else v
     seen = np.abs(y[np.isfinite(y) & (y != 0)])
     typical = float(np.median(seen)) if seen.size else 0.0
+    if share and typical > 0 and np.any(np.abs(y) < NOISE_FLOOR * typical):
+        tiny = float(np.min(np.abs(y[np.isfinite(y)])))
+        raise RegensusInputError(
+            f"noise of {channel} = {text!r}: a share of a value of {tiny:.3g} "
+            f"{unit_of(channel)}, below {NOISE_FLOOR:g} of the channel's typical "
+            f"({typical:.4g}), would weigh that point more than 1e16 times the others; give "
+            "the channel's noise in its unit")
     if (v / 100 < NOISE_FLOOR) if share else (typical > 0 and v < NOISE_FLOOR * typical):
         raise RegensusInputError(
             f"noise of {channel} = {text!r}: below {NOISE_FLOOR:g} of its typical value "
