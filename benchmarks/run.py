@@ -292,7 +292,7 @@ def bench_explore():
             client.run(run_chunk, spec, 0, spec.points()[:1])  # warm: imports, first calls
             with tempfile.TemporaryDirectory() as tmp:
                 t = time.perf_counter()
-                r = explore(spec, Path(tmp) / "s.zarr", client=client, workers=2)
+                r = explore(spec, Path(tmp) / "s.zarr", client=client)
                 runs[workers] = (time.perf_counter() - t, r)
         finally:
             client.close()
@@ -350,8 +350,18 @@ def bench_nonlinear():
     record("nonlinear: 1 km class D, potholes, full car, lift-off and stops (15 m/s)", med,
            "s", 2.0, best=best)
     idle = regensus.model("full", stop_gap=0.5, k_stop=1e5)  # switched, but no event
-    lin, _ = timeit(lambda: regensus.drive("full", road, speed=15.0, events=holes), repeat=3)
-    quiet, _ = timeit(lambda: regensus.drive(idle, road, speed=15.0, events=holes), repeat=3)
+    # a ratio of two timings: each the median of 9, interleaved, so that a busy spell of the
+    # machine does not fall on one side only (one linear trip took 0.07 to 0.32 s in a row
+    # here; medians of 3 run one after the other gave ratios of 0.8x to 2.3x in one hour)
+    lin, quiet = [], []
+    regensus.drive("full", road, speed=15.0, events=holes)  # warm
+    regensus.drive(idle, road, speed=15.0, events=holes)
+    for _ in range(9):
+        lin.append(timeit(lambda: regensus.drive("full", road, speed=15.0, events=holes),
+                          repeat=1, warmup=0)[0])
+        quiet.append(timeit(lambda: regensus.drive(idle, road, speed=15.0, events=holes),
+                            repeat=1, warmup=0)[0])
+    lin, quiet = statistics.median(lin), statistics.median(quiet)
     record("nonlinear with no event / the linear drive, same road (full car)", quiet / lin,
            "x", 2.0, seconds=quiet, linear_seconds=lin)
     # the bench (RK45 on the laws): the paper's 48 points with a lifting tire, stops and an
