@@ -75,13 +75,6 @@ def store_table(path):
     return pd.DataFrame(cols), spec, units
 
 
-def spec_model(spec: dict):
-    """A store's base model: its spec's model with the spec's changes."""
-    from ..design.explore.spec import spec_from_dict
-
-    return spec_from_dict(spec).base_model()
-
-
 #: each store's table, summary and main-effects figure, read once per version of the store
 _LOADED: dict = {}
 
@@ -114,11 +107,15 @@ class StoreView:
         from bokeh.models import ColumnDataSource
         from bokeh.plotting import figure
 
+        from ..design.explore.spec import spec_from_dict
+
         self.pn = pn
         self.path = check_store(path)
         self.title = self.path.name
         data = load_store(self.path)
         self.table, self.spec, self.units = data["table"], data["spec"], data["units"]
+        self.parsed = spec_from_dict(self.spec)  # its analysis and settings, read once
+        self.base = self.parsed.base_model()  # its model with the spec's changes
         self.road_class, self.speed = road_class, speed
         self.names = list(self.spec.get("space", {}))
         figures = [c for c in self.table.columns if c not in self.names and c != "point"]
@@ -262,7 +259,6 @@ class StoreView:
 
     def select(self, point: int):
         """Show a point: its parameters and the store's figures, and its design re-run."""
-        from ..design.explore.spec import spec_from_dict
         from ..response.harmonic import harmonic
         from ..response.random_road import random_road
 
@@ -282,7 +278,7 @@ class StoreView:
                   f"</span> {self.units[k]}" for k in self.figures_names]
         try:
             m = self.design(params)
-            spec = spec_from_dict(self.spec)
+            spec = self.parsed
             s = spec.settings
             speed = float(s.get("speed") or self.speed)
             amplitude = float(s.get("amplitude", 0.015))
@@ -331,13 +327,13 @@ class StoreView:
     def design(self, params: dict):
         """The store's model (its spec's, with the spec's changes) with a point's
         parameters."""
-        return spec_model(self.spec).replace(**params)
+        return self.base.replace(**params)
 
     def _toml(self):
         from ..model.catalogue import vehicle_file_text
 
         if self.selected_point is None:
-            m = spec_model(self.spec)
+            m = self.base
         else:
             row = self.table[self.table["point"] == self.selected_point].iloc[0]
             m = self.design({k: float(row[k]) for k in self.names})
