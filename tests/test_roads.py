@@ -9,7 +9,8 @@ import regensus
 from conftest import assert_bad_input
 from regensus.model import model
 from regensus.response.iso2631 import crest_factor, vdv, weighted_acceleration, wk_response
-from regensus.response.trip import drive, load_speed_trace
+from regensus.response.trip import drive
+from regensus.response.trip_road import load_speed_trace
 from regensus.roads.classify import classify
 from regensus.roads.crg import CRG_FORMATS, read_crg, write_crg
 from regensus.roads.events import Bump, parse_event, place_events

@@ -45,6 +45,7 @@ _HOMES = {
     ".response.route": ("load_route", "route"),
     ".response.timedomain": ("Simulation", "simulate"),
     ".response.trip": ("drive",),
+    ".response.trip_road": ("load_speed_trace",),
     ".roads.classify": ("classify",),
     ".roads.profiles": ("read_road",),
 }
@@ -143,6 +144,7 @@ __all__ = [
     "load",
     "load_model",
     "load_route",
+    "load_speed_trace",
     "model",
     "model_names",
     "one_at_a_time",

@@ -1,5 +1,6 @@
 """The ``optimize`` command: the optimum (swarm or exact), a schedule, or the Pareto front, of
-any model, on a harmonic road, an ISO 8608 road or a measured profile at a speed, or a route."""
+any model, on a harmonic road, an ISO 8608 road or a measured profile at a speed, a trip (a
+profile along a speed trace), or a route."""
 
 from __future__ import annotations
 
@@ -27,8 +28,10 @@ from ._common import (
     emit,
     fmt,
     model_from_args,
+    only_with,
     output_folder,
     parse_values,
+    path_type,
     real,
     seed_type,
     speed_of,
@@ -101,8 +104,14 @@ def _excitation(args, m):
 
         return load_route(args.route), f"the route {args.route}", None
     if args.road is not None:
+        if args.speed_trace is not None:
+            if speed is not None:
+                raise RegensusInputError("give --speed or --speed-trace, not both")
+            return (_profile(args), f"the trip on {args.road} along {args.speed_trace}",
+                    None)
         if speed is None:
-            raise RegensusInputError("--road needs the speed: --speed V [m/s] or --speed-kmh")
+            raise RegensusInputError("--road needs the speed: --speed V [m/s], --speed-kmh or "
+                                     "--speed-trace FILE.csv")
         return _profile(args), f"the measured road {args.road} at {speed:g} m/s", None
     if args.freq is not None:
         f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
@@ -135,6 +144,9 @@ def _cmd_optimize(args):
     schedules = [x for x in (args.schedule, args.schedule_speed, args.schedule_class) if x]
     if len(schedules) > 1:
         raise RegensusInputError("give one of --schedule, --schedule-speed, --schedule-class")
+    only_with(args, args.road is not None and not schedules,
+              "with --road (a trip along the trace; not with a schedule)",
+              speed_trace=args.speed_trace)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
@@ -144,6 +156,13 @@ def _cmd_optimize(args):
                  MAX_OPTIMIZE_EVALUATIONS, "model evaluations (particles x iterations x "
                  "frequencies)", "lower --particles, --iterations or the number of frequencies")
     amplitude = 0.015 if args.amplitude is None else args.amplitude
+    from ..design.excitation import excitation
+    from ..response.trip_road import load_speed_trace
+
+    trace = None if args.speed_trace is None else load_speed_trace(args.speed_trace)
+    # the road read once, and its lines (a measured road's, a trip's) taken once
+    excite = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=trace,
+                        lines=args.lines)
     common = dict(constraints=limits, bounds=bounds, amplitude=amplitude, speed=speed,
                   lines=args.lines, solver=args.solver, policy=args.tire_policy)
     if args.pareto:
@@ -273,10 +292,10 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     emit(args, sched.to_dict(), "\n".join(text))
 
 
-def _optimum_figure(m, excite, res, weights, out, common):
+def _optimum_figure(m, e, res, weights, out, common):
     """Fig. 4 for one case: eta and the weighted comfort or road-holding term against the
-    first design variable, the others at their optimum."""
-    from ..design.excitation import excitation
+    first design variable, the others at their optimum, under the optimum's excitation
+    ``e``."""
     from ..design.objective import Objective
     from ..io.fileio import write_csv, write_json
     from ..model.closed_form import SQRT2
@@ -287,8 +306,6 @@ def _optimum_figure(m, excite, res, weights, out, common):
     lo, hi = res.bounds[v]
     xs = np.linspace(lo, hi, 400)
     others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
-    e = excitation(excite, amplitude=common["amplitude"], speed=common["speed"],
-                        lines=common["lines"])
     obj = Objective(m.replace(**others), e, weights, res.form, common["amplitude"],
                     common["constraints"], (v,), speed=common["speed"],
                     solver=common["solver"], policy=common["policy"])
@@ -349,6 +366,10 @@ def register(sub):
                     help="road amplitude of a harmonic road [m] (default 0.015; with "
                     "--schedule the bench protocol's 15 mm / 5 mm)")
     add_speed(sp, "half and full cars: the wheels' delays; an ISO road's speed")
+    sp.add_argument("--speed-trace", type=path_type, metavar="FILE.csv",
+                    help="drive --road along this speed trace (columns time_s, speed_mps: "
+                    "regensus formats speed-trace) instead of at --speed: the design judged on "
+                    "the trip's periodic steady state")
     sp.add_argument("--particles", type=whole(1, MAX_PARTICLES),
                     help="swarm size, or NSGA-II population (default 100)")
     sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),

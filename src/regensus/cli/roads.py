@@ -247,7 +247,8 @@ def _cmd_realise(args):
 
 
 def _cmd_drive(args):
-    from ..response.trip import drive, load_speed_trace
+    from ..response.trip import drive
+    from ..response.trip_road import load_speed_trace
     from ..roads.events import parse_event
 
     out = output_folder(args.out)

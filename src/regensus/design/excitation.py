@@ -1,7 +1,8 @@
 """What a design is judged under: a harmonic road (a frequency, or a band whose terms are
-averaged), an ISO 8608 road at a speed, a measured profile at a speed (its periodic steady
-state, line by line: :mod:`regensus.response.periodic`), or a route of such roads, each segment
-weighted by its duration. :func:`excitation` reads it from a design verb's second argument."""
+averaged), an ISO 8608 road at a speed, a measured profile at a speed or along a speed trace (a
+trip; its periodic steady state, line by line: :mod:`regensus.response.periodic`), or a route
+of such roads, each segment weighted by its duration. :func:`excitation` reads it from a design
+verb's second argument."""
 
 from __future__ import annotations
 
@@ -22,7 +23,8 @@ __all__ = ["Excitation", "excitation", "is_profile", "is_route"]
 class Excitation:
     """What a design is judged under: a harmonic road (``frequency``, a band's terms averaged),
     an ISO 8608 road (``road_class`` or ``gd0``) at a ``speed``, a measured ``profile``'s
-    lines at a ``speed``, or a route's ``segments``, each one of those with its duration."""
+    lines at a ``speed`` or along a speed trace (a trip: ``speed`` None), or a route's
+    ``segments``, each one of those with its duration."""
 
     kind: str  #: "harmonic", "random road", "profile" or "route"
     frequency: np.ndarray | None = None  #: [Hz]
@@ -31,7 +33,8 @@ class Excitation:
     road_class: str | None = None
     gd0: float | None = None  #: [m^3]
     lines: int = 2000
-    profile: object = None  #: the measured road's lines (regensus.response.periodic)
+    #: the measured road's or trip's lines (regensus.response.periodic)
+    profile: object = None
     waviness: float = 2.0  #: ISO 8608 exponent of a random road [1]
     #: a route's segments: (name, duration [s], Excitation) each
     segments: tuple = ()
@@ -101,8 +104,8 @@ def _route(excite, lines: int) -> Excitation:
     return Excitation("route", segments=tuple(parts), lines=int(lines))
 
 
-def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 2000
-               ) -> Excitation:
+def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=None,
+               lines: int = 2000) -> Excitation:
     """The excitation of a design verb from its second argument: a frequency or band [Hz]
     (harmonic, at ``amplitude`` [m]), an ISO 8608 class ``"A"``-``"H"`` (or None with
     ``gd0`` [m^3]) at ``speed`` [m/s], a measured profile (a ``RoadProfile``, or its OpenCRG
@@ -118,7 +121,12 @@ def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 20
         Road amplitude of a harmonic road [m], broadcast with the frequencies.
     speed : float, optional
         Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars), the
-        speed on an ISO road (required there).
+        speed on an ISO road or a measured profile (one of it and ``speed_trace`` required
+        there).
+    speed_trace : (time, speed), optional
+        A measured profile driven along this trace of times [s] and speeds [m/s]
+        (:func:`regensus.response.trip_road.load_speed_trace`) instead of at one speed: a trip,
+        judged by its periodic steady state in time (:func:`regensus.response.periodic.trip_lines`).
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class.
     lines : int
@@ -132,6 +140,15 @@ def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 20
 
     if isinstance(excite, Excitation):
         return excite
+    if speed_trace is not None:
+        if not is_profile(excite):
+            raise RegensusInputError("a speed trace drives a measured profile (a RoadProfile, "
+                                     "or its .crg or .csv file): give the profile")
+        if speed is not None:
+            raise RegensusInputError("give a speed [m/s] or a speed trace, not both")
+        from ..response.periodic import trip_lines
+
+        return Excitation("profile", profile=trip_lines(excite, speed_trace))
     if is_route(excite):
         if speed is not None:
             raise RegensusInputError("a route sets each segment's speed: give no speed")
@@ -142,7 +159,7 @@ def excitation(excite, *, amplitude=0.015, speed=None, gd0=None, lines: int = 20
 
         if v is None:
             raise RegensusInputError("a design on a measured road needs the speed [m/s] "
-                                     "(--speed)")
+                                     "(--speed) or a speed trace (--speed-trace)")
         return Excitation("profile", speed=v, profile=profile_lines(excite, v))
     if isinstance(excite, str) or (excite is None and gd0 is not None):
         from ..roads.iso8608 import class_gd0

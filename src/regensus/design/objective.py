@@ -160,6 +160,19 @@ def check_bounds(bounds, name="c_s"):
     return lo, hi
 
 
+#: the quarter car's motor parameters: the load's share is recomputed where one varies
+_MOTOR_KEYS = frozenset(("k_e", "k_f", "R_m", "R_L"))
+
+
+def _band(a, shape, reduce):
+    """``reduce`` (``np.mean`` or ``np.max``) of ``a`` over the band (axis 1 of ``shape``);
+    a one-frequency band is its column, bit for bit, without the reduction's cost."""
+    a = np.asarray(a)
+    if a.shape != shape:
+        a = np.broadcast_to(a, shape)
+    return a[:, 0].copy() if shape[1] == 1 else reduce(a, axis=1)
+
+
 def _base_value(model, name) -> float:
     """A design variable's base value: its parameter's, or, for a shorthand that sets several
     (``c_s`` on a vehicle), the largest of theirs."""
@@ -322,8 +335,11 @@ class Objective:
         #: True where an evaluation is the quarter car's closed form (cheap: dense scans)
         self.closed_form = self._fast
         if self._fast:  # the closed form with everything that does not vary computed once
-            self._args = quarter.kernel_args(self.model.values, self.frequency[None, :],
+            v = self.model.values
+            self._args = quarter.kernel_args(v, self.frequency[None, :],
                                              self.amplitude[None, :], policy)
+            self._to_load = (electric_share(v["k_e"], v["k_f"])
+                             * load_share(v["R_m"], v["R_L"]))
         ref = self._evaluate(self._reference_model, {})
         self.reference = {k: float(np.asarray(v).ravel()[0]) for k, v in ref.items()}
 
@@ -340,6 +356,8 @@ class Objective:
                                            enumerate(self.variables)})
 
     def _evaluate(self, base, changes) -> dict:
+        if self._fast:  # no route: nothing to strip
+            return self._closed_form(base, changes)
         out = self._under(self.excitation, base, changes)
         return {k: v for k, v in out.items() if not k.startswith("_")}
 
@@ -385,19 +403,22 @@ class Objective:
                     c_eq(v["k_e"], v["k_f"], v["R_m"], v["R_L"]), *self._args[6:])
         with np.errstate(divide="ignore", invalid="ignore"):
             eta, p_cs, p_ct, p_out, _, body, load, force, _ = closed_form(*args)
-        to_load = electric_share(v["k_e"], v["k_f"]) * load_share(v["R_m"], v["R_L"])
+        if base is self.model and not any(k in _MOTOR_KEYS for k in changes):
+            to_load = self._to_load  # the motor's shares of the base design, computed once
+        else:
+            to_load = electric_share(v["k_e"], v["k_f"]) * load_share(v["R_m"], v["R_L"])
         if self.efficiency == "load":
             eta = eta * to_load
         shape = np.broadcast_shapes(np.shape(eta), np.shape(body))
-        eta = np.broadcast_to(eta, shape)
-        static = self._static["tire"]
-        return {"eta": eta.mean(axis=1), "p_load": np.broadcast_to(p_out * to_load,
-                                                                   shape).mean(axis=1),
-                "body_acc_rms": (body / SQRT2).mean(axis=1),
-                "tire_load_rms": (load / SQRT2).mean(axis=1),
-                "body_acc_peak": body.max(axis=1), "tire_load_peak": load.max(axis=1),
-                "tire_force_peak": force.max(axis=1),
-                "lift_off_ratio": force.max(axis=1) / static}
+        force_peak = _band(force, shape, np.max)
+        return {"eta": _band(eta, shape, np.mean),
+                "p_load": _band(p_out * to_load, shape, np.mean),
+                "body_acc_rms": _band(body / SQRT2, shape, np.mean),
+                "tire_load_rms": _band(load / SQRT2, shape, np.mean),
+                "body_acc_peak": _band(body, shape, np.max),
+                "tire_load_peak": _band(load, shape, np.max),
+                "tire_force_peak": force_peak,
+                "lift_off_ratio": force_peak / self._static["tire"]}
 
     def _harmonic(self, m) -> dict:
         from ..response.harmonic import harmonic
@@ -448,8 +469,7 @@ class Objective:
         from ..response.periodic import periodic_figures
 
         r = periodic_figures(m, e.profile, self.policy)
-        books = PowerBooks()
-        books.model, books.power = m, r["power"]
+        books = PowerBooks(m, r["power"])
         n = max(1, max(np.size(x) for x in r["power"].values()))
 
         def per(x):

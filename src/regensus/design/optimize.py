@@ -390,10 +390,11 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
 
 def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form="ratio",
              efficiency="eta", constraints: Constraints | None = None, bounds=None,
-             amplitude=0.015, speed=None, gd0=None, lines: int = 2000, method="pso", seed=0,
-             solver="auto", policy="warn", **pso_settings) -> OptimizationResult:
+             amplitude=0.015, speed=None, speed_trace=None, gd0=None, lines: int = 2000,
+             method="pso", seed=0, solver="auto", policy="warn",
+             **pso_settings) -> OptimizationResult:
     """Optimise design variables of any model under a harmonic road (a frequency or band), an
-    ISO 8608 road or a measured profile at a speed, or a route.
+    ISO 8608 road, a measured profile at a speed or along a speed trace (a trip), or a route.
 
     Parameters
     ----------
@@ -424,6 +425,10 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     speed : float, optional
         Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars); the
         speed on an ISO road.
+    speed_trace : (time, speed), optional
+        A measured profile driven along these times [s] and speeds [m/s] instead of at one
+        speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`): judged by the trip's
+        periodic steady state in time.
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class (``excite`` None).
     lines : int
@@ -468,7 +473,8 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
 
         raise unknown("swarm setting", unknown_settings[0],
                       list(PSO_DEFAULTS) + ["velocity_clamp"])
-    e = excitation(excite, amplitude=amplitude, speed=speed, gd0=gd0, lines=lines)
+    e = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=speed_trace,
+                   gd0=gd0, lines=lines)
     obj = Objective(model, e, weights, form, amplitude, constraints, variables, efficiency,
                     speed, solver, policy)
     bounds = default_bounds(obj.model, obj.variables, bounds)

@@ -146,8 +146,8 @@ def _front(obj: Objective, x: np.ndarray, method, seed, candidates) -> ParetoFro
 
 
 def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints | None = None,
-                 bounds=None, amplitude=0.015, speed=None, gd0=None, lines: int = 2000,
-                 method: str = "auto", points: int = 2001, population: int = 100,
+                 bounds=None, amplitude=0.015, speed=None, speed_trace=None, gd0=None,
+                 lines: int = 2000, method: str = "auto", points: int = 2001, population: int = 100,
                  generations: int = 100, seed: int = 0, solver="auto",
                  policy="warn") -> ParetoFront:
     """The designs no other design beats in all of (``eta`` high, RMS comfort acceleration
@@ -171,6 +171,10 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         Road amplitude of a harmonic road [m].
     speed : float, optional
         Vehicle speed [m/s] (half and full cars; an ISO road).
+    speed_trace : (time, speed), optional
+        A measured profile driven along these times [s] and speeds [m/s] instead of at one
+        speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`): judged by the trip's
+        periodic steady state in time.
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class.
     lines : int
@@ -215,7 +219,8 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
 
     if method not in ("auto", "grid", "nsga2"):
         raise RegensusInputError(f"method {method!r:.40}: use 'auto', 'grid' or 'nsga2'")
-    e = excitation(excite, amplitude=amplitude, speed=speed, gd0=gd0, lines=lines)
+    e = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=speed_trace,
+                   gd0=gd0, lines=lines)
     obj = Objective(model, e, (1.0, 1.0, 1.0), "ratio", amplitude, constraints, variables,
                     "eta", speed, solver, policy)
     b = default_bounds(obj.model, obj.variables, bounds)

@@ -174,7 +174,8 @@ distance_m,z_m
 """, shipped="examples/synthetic_profile.csv and examples/synthetic_class_c.crg (synthetic)"),
     Format(
         name="speed-trace", title="a speed trace of a drive (CSV)", suffix=".csv",
-        used_by="regensus drive --speed-trace FILE.csv",
+        used_by="regensus drive --speed-trace FILE.csv, regensus optimize --road FILE "
+                "--speed-trace FILE.csv",
         description="""
 One header row with the columns time_s [s] and speed_mps [m/s], then the samples: times
 strictly increasing, speeds >= 0 (not all 0); lines starting with # are ignored. The vehicle
@@ -373,7 +374,7 @@ def read(name: str, path: str | os.PathLike):
 
         return read_road(path)
     if name == "speed-trace":
-        from ..response.trip import load_speed_trace
+        from ..response.trip_road import load_speed_trace
 
         return load_speed_trace(path)
     if name == "damper":

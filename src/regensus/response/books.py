@@ -23,7 +23,13 @@ def scalar(x):
 
 
 class PowerBooks:
-    """Totals of ``self.power`` (dissipative element -> mean power [W]) on ``self.model``."""
+    """Totals of ``self.power`` (dissipative element -> mean power [W]) on ``self.model``.
+
+    The results mix it in and set both themselves; ``PowerBooks(model, power)`` keeps the books
+    of a power dict on its own (a design's figures on a measured road, say)."""
+
+    def __init__(self, model, power: dict):
+        self.model, self.power = model, power
 
     def _total(self, kind):
         kinds = {e.name: e.kind for e in self.model.elements}

@@ -18,14 +18,19 @@ taken off, so that the profile repeats without a step (a grade, one wave the len
 profile, does not move a suspension). Only the lines within the band are kept (by default the
 random road's, 0.5-15 Hz, where the tire law was fitted).
 
-This is how the design verbs judge a design on a measured road (:mod:`regensus.design.objective`):
+A trip, the profile driven along a speed trace (:func:`trip_lines`), is a Fourier series in
+time the same way: each wheel's road as it meets it, ``u_i(t) = z(x(t) - b_i)``, over the trip's
+duration, the trip driven over and over.
+
+This is how the design verbs judge a design on a measured road or trip
+(:mod:`regensus.design.objective`):
 a fraction of a millisecond per design, where a trip (:func:`regensus.response.trip.drive`)
 integrates the time domain, with its start-up transient and one tire damping held throughout.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,7 +41,8 @@ from ..roads.iso8608 import DEFAULT_BAND, check_band
 from ..roads.profiles import as_profile
 from .iso2631 import wk_weighting
 
-__all__ = ["ProfileLines", "profile_lines", "periodic_figures", "PEAK_SAMPLES"]
+__all__ = ["ProfileLines", "TripLines", "profile_lines", "trip_lines", "periodic_figures",
+           "PEAK_SAMPLES"]
 
 #: samples of the periodic history per period of its top line, for the peaks
 PEAK_SAMPLES = 40
@@ -72,6 +78,17 @@ class ProfileLines:
                 "band": list(self.band), "lines": int(self.frequency.size),
                 "period_s": self.period}
 
+    def inputs(self, model) -> np.ndarray:
+        """Each of the model's wheels' complex road amplitude per line, shape (lines, n_in):
+        its track's, delayed by its distance behind the front wheels at the speed."""
+        n_in = len(model.inputs)
+        lateral = (np.zeros(n_in) if model.input_lateral is None else
+                   np.array([float(np.ravel(x)[0]) for x in model.input_lateral(model.values)]))
+        track = [int(np.argmin(np.abs(np.asarray(self.lateral) - s))) for s in lateral]
+        tau = np.ravel(wheel_delays(model, self.speed))
+        w = 2 * np.pi * self.frequency
+        return self.amplitude[:, track] * np.exp(-1j * np.outer(w, tau))
+
 
 def profile_lines(profile, speed: float, band=DEFAULT_BAND) -> ProfileLines:
     """The Fourier lines of a profile's tracks met at ``speed``, within ``band``.
@@ -97,44 +114,142 @@ def profile_lines(profile, speed: float, band=DEFAULT_BAND) -> ProfileLines:
         raise RegensusInputError("speed 0 m/s: the vehicle must move over the profile")
     lo, hi = check_band(band)
     z = np.asarray(p.z, float)
-    n = z.shape[0]  # the series' period: n spacings, the last sample followed by the first
-    z = z - z[:1] - np.outer(np.arange(n) / (n - 1), z[-1] - z[0])  # the grade, through the ends
-    period = n * p.spacing / v
-    df = 1.0 / period
-    k = np.arange(int(np.ceil(lo / df - 1e-9)), int(np.floor(hi / df + 1e-9)) + 1)
-    k = k[(k >= 1) & (2 * k < n)]  # below the series' Nyquist order
-    if k.size == 0:
-        raise RegensusInputError(
-            f"profile of {p.length:g} m at {v:g} m/s: no wave of it falls in {lo:g}-{hi:g} Hz "
-            f"(lines every {df:.3g} Hz up to {(n - 1) // 2 * df:.3g} Hz); drive faster or "
-            "give a longer profile")
-    check_budget(k.size, MAX_LINES, "lines of the profile in the band",
-                 "a narrower band or a shorter profile")
-    amplitude = (2.0 / n) * np.fft.rfft(z, axis=0)[k]
+    period = z.shape[0] * p.spacing / v  # n spacings, the last sample followed by the first
+    k, samples = _orders(z.shape[0], period, (lo, hi),
+                         f"profile of {p.length:g} m at {v:g} m/s", "drive faster or give a "
+                         "longer profile")
+    return ProfileLines(frequency=k * (1.0 / period), index=k, amplitude=_series(z, k),
+                        lateral=tuple(float(s) for s in p.lateral), speed=float(v),
+                        period=float(period), samples=samples, band=(lo, hi), source=p.source,
+                        length=p.length)
+
+
+def _orders(n: int, period: float, band, what: str, hint: str):
+    """The orders ``k`` of a series of ``n`` samples over ``period`` [s] whose lines
+    ``k / period`` lie in ``band`` (below the series' Nyquist order), and the samples of one
+    period of its synthesised history (``PEAK_SAMPLES`` a period of the top line)."""
     from scipy.fft import next_fast_len
 
-    samples = PEAK_SAMPLES * int(k.max())  # PEAK_SAMPLES a period of the top line
+    lo, hi = band
+    df = 1.0 / period
+    k = np.arange(int(np.ceil(lo / df - 1e-9)), int(np.floor(hi / df + 1e-9)) + 1)
+    k = k[(k >= 1) & (2 * k < n)]
+    if k.size == 0:
+        raise RegensusInputError(
+            f"{what}: no wave of it falls in {lo:g}-{hi:g} Hz (lines every {df:.3g} Hz up to "
+            f"{(n - 1) // 2 * df:.3g} Hz); {hint}")
+    check_budget(k.size, MAX_LINES, "lines of the road in the band",
+                 "a narrower band or a shorter road")
+    samples = PEAK_SAMPLES * int(k.max())
     check_budget(samples, MAX_SAMPLES, "samples of the periodic history (for its peaks)",
-                 "a shorter profile, a higher speed or a lower band top")
-
-    return ProfileLines(frequency=k * df, index=k, amplitude=amplitude,
-                        lateral=tuple(float(s) for s in p.lateral), speed=float(v),
-                        period=float(period), samples=int(next_fast_len(samples, real=True)),
-                        band=(lo, hi), source=p.source, length=p.length)
+                 "a shorter road, a higher speed or a lower band top")
+    return k, int(next_fast_len(samples, real=True))
 
 
-def _inputs(model, lines: ProfileLines) -> np.ndarray:
-    """Each wheel's complex road amplitude per line, shape (lines, n_in): its track's, delayed."""
-    n_in = len(model.inputs)
-    lateral = (np.zeros(n_in) if model.input_lateral is None else
-               np.array([float(np.ravel(x)[0]) for x in model.input_lateral(model.values)]))
-    track = [int(np.argmin(np.abs(np.asarray(lines.lateral) - s))) for s in lateral]
-    tau = np.ravel(wheel_delays(model, lines.speed))
-    w = 2 * np.pi * lines.frequency
-    return lines.amplitude[:, track] * np.exp(-1j * np.outer(w, tau))
+def _series(z, k) -> np.ndarray:
+    """The complex amplitudes of orders ``k`` of the series of samples ``z`` (n, columns),
+    after each column's grade (the line through its first and last values) is taken off."""
+    n = z.shape[0]
+    z = z - z[:1] - np.outer(np.arange(n) / (n - 1), z[-1] - z[0])
+    return (2.0 / n) * np.fft.rfft(z, axis=0)[k]
 
 
-def _peaks(lines: ProfileLines, Y) -> np.ndarray:
+@dataclass(frozen=True)
+class TripLines:
+    """A trip's lines: a profile driven along a speed trace, each wheel's road met in time
+    ``u_i(t) = z(x(t) - b_i)``, as a Fourier series of the trip's duration (the trip driven
+    over and over). The lines are the trip's own; each wheel's amplitudes are taken when a
+    model asks for them (:meth:`inputs`), from its wheels' positions."""
+
+    frequency: np.ndarray  #: the lines in the band [Hz]
+    index: np.ndarray  #: each line's order k in the series
+    profile: object  #: the RoadProfile
+    position: np.ndarray  #: the front wheels' distance at each time sample [m]
+    speed_mean: float  #: [m/s]
+    speed_max: float  #: [m/s]
+    period: float  #: the trip's duration, the series' period [s]
+    samples: int  #: samples of one period of the synthesised histories
+    band: tuple  #: [Hz]
+    source: str
+    length: float  #: the distance driven [m]
+    #: each wheel geometry's amplitudes, computed once: (behind, lateral) -> (lines, n_in)
+    _amplitudes: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def speed(self) -> float:
+        """The trip's mean speed [m/s]."""
+        return self.speed_mean
+
+    def describe(self) -> str:
+        import os
+
+        name = os.path.basename(self.source) if os.path.exists(self.source) else self.source
+        return (f"trip on {name or 'a profile'} ({self.length:.4g} m in {self.period:.4g} s, "
+                f"{self.speed_mean:.3g} m/s mean)")
+
+    def to_dict(self) -> dict:
+        return {"source": self.source, "length_m": self.length, "duration_s": self.period,
+                "speed_mean": self.speed_mean, "speed_max": self.speed_max,
+                "band": list(self.band), "lines": int(self.frequency.size),
+                "period_s": self.period}
+
+    def inputs(self, model) -> np.ndarray:
+        """Each of the model's wheels' complex road amplitude per line, shape (lines, n_in):
+        the series of the road it meets in time, behind the front wheels on its own track
+        (the road flat at its first height before the start)."""
+        from .trip_road import wheel_geometry, wheel_roads
+
+        key = tuple(tuple(g) for g in wheel_geometry(model))
+        if key not in self._amplitudes:
+            self._amplitudes[key] = _series(wheel_roads(model, self.profile, self.position),
+                                            self.index)
+        return self._amplitudes[key]
+
+
+def trip_lines(profile, speed_trace, band=DEFAULT_BAND) -> TripLines:
+    """The lines of a trip: ``profile`` driven along ``speed_trace``, within ``band``.
+
+    The road under each wheel is sampled in time at one sample per profile spacing at the
+    trip's top speed, as :func:`regensus.response.trip.drive` samples it: a wave of the
+    profile is then never shorter than two samples, so no wave of it folds into the band.
+
+    Parameters
+    ----------
+    profile : RoadProfile or path
+        The road (or its OpenCRG or CSV file).
+    speed_trace : (time, speed)
+        Times [s] and speeds [m/s] (:func:`regensus.response.trip_road.load_speed_trace`); the
+        trip ends when the trace ends or the front wheels reach the end of the road.
+    band : (low, high)
+        Temporal band of the lines kept [Hz].
+
+    Returns
+    -------
+    TripLines
+    """
+    from .trip_road import check_trace, timeline
+
+    p = as_profile(profile)
+    lo, hi = check_band(band)
+    try:
+        trace_t, trace_v = speed_trace
+    except (TypeError, ValueError):
+        raise RegensusInputError("speed trace: a pair (times [s], speeds [m/s])") from None
+    trace_t, trace_v = check_trace(trace_t, trace_v, "speed trace")
+    v_max = float(np.max(trace_v))
+    dt = p.spacing / v_max
+    t, v_t, x = timeline(p, trace_t, trace_v, dt, f"the road's {p.spacing:g} m spacing at "
+                         f"{v_max:g} m/s); resample the road coarser or drive a shorter part")
+    period = t.size * dt  # the last sample followed by the first
+    k, samples = _orders(t.size, period, (lo, hi), f"trip of {x[-1]:g} m in {period:g} s",
+                         "drive a longer trip")
+    return TripLines(frequency=k * (1.0 / period), index=k, profile=p, position=x,
+                     speed_mean=float(x[-1] / t[-1]) if t[-1] > 0 else v_max,
+                     speed_max=v_max, period=float(period), samples=samples, band=(lo, hi),
+                     source=p.source, length=float(x[-1]))
+
+
+def _peaks(lines, Y) -> np.ndarray:
     """The largest magnitude of the periodic histories whose lines are ``Y`` (..., lines)."""
     lead = Y.shape[:-1]
     Y = Y.reshape(-1, Y.shape[-1])
@@ -148,15 +263,15 @@ def _peaks(lines: ProfileLines, Y) -> np.ndarray:
     return out.reshape(lead)
 
 
-def periodic_figures(model, lines: ProfileLines, policy: str = "warn") -> dict:
+def periodic_figures(model, lines, policy: str = "warn") -> dict:
     """Mean powers, RMS values and peaks of the periodic steady response to a profile.
 
     Parameters
     ----------
     model : VehicleModel
         The vehicle; parameters of shape ``(designs, 1)`` give every figure the designs' axis.
-    lines : ProfileLines
-        The road (:func:`profile_lines`).
+    lines : ProfileLines or TripLines
+        The road (:func:`profile_lines`) or the trip (:func:`trip_lines`).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -174,7 +289,7 @@ def periodic_figures(model, lines: ProfileLines, policy: str = "warn") -> dict:
     designs = int(np.prod(np.broadcast_shapes(*(np.shape(x) for x in model.values.values()))))
     if designs * f.size > BLOCK and designs > 1:  # a block of designs at a time
         return _blocks(model, lines, policy, designs)
-    U = _inputs(model, lines)  # (lines, n_in)
+    U = lines.inputs(model)  # (lines, n_in)
     T = transfer(model, f, policy)  # (..., lines, n_dof, n_in)
     X = np.einsum("...fdi,fi->...fd", T, U)
     G, H = model.stacked()

@@ -46,7 +46,9 @@ class RouteSegment:
     speed: float  #: [m/s]
     duration: float  #: [s]
     c_s: float | None  #: every suspension damper [N·s/m]; None: the model's own
-    profile: str | None = None  #: a measured road (.crg or .csv) driven in the time domain
+    #: a measured road driven in the time domain: its RoadProfile (as :func:`load_route` reads
+    #: it, once) or its .crg or .csv file
+    profile: object = None
 
 
 _SEGMENT_KEYS = ("class", "gd0", "waviness", "speed", "speed_kmh", "duration_s", "duration_h",
@@ -115,7 +117,7 @@ def _segment(s, where, folder, i) -> RouteSegment:
         file = file if file.is_absolute() else folder / file
         prof = read_road(file)  # read once here: a bad file is refused before any work
         return RouteSegment(name, float("nan"), None, float("nan"), v, prof.length / v, cs,
-                            str(file))
+                            prof)
     if ("class" in s) == ("gd0" in s):
         raise RegensusInputError(f"{where}: give one of class (A-H) or gd0 [m^3]")
     gd0 = class_gd0(s["class"]) if "class" in s else \
@@ -265,8 +267,7 @@ def route(model, segments, *, band=DEFAULT_BAND, lines: int = 4000, coherence="i
 
 def _measured(model, s: RouteSegment, policy) -> dict:
     """A measured segment's row: the trip's energies as mean powers over its duration."""
-    from ..roads.profiles import read_road
     from .trip import drive
 
-    means = drive(model, read_road(s.profile), speed=s.speed, policy=policy).means()
+    means = drive(model, s.profile, speed=s.speed, policy=policy).means()
     return {k: means[k] for k in ROAD_KEYS + ("vdv",)}

@@ -12,14 +12,14 @@ tire-load extremes and the time the wheels are off the road, stroke extremes.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
+from .trip_road import check_trace, timeline, wheel_roads
 
-__all__ = ["Trip", "drive", "load_speed_trace", "SAMPLES_PER_SPACING", "CT_RULES"]
+__all__ = ["Trip", "drive", "SAMPLES_PER_SPACING", "CT_RULES"]
 
 #: time samples per profile sample at the highest speed: at a constant speed the front
 #: wheels' road is then linear between the samples, as the profile is, and the first-order
@@ -28,55 +28,6 @@ __all__ = ["Trip", "drive", "load_speed_trace", "SAMPLES_PER_SPACING", "CT_RULES
 SAMPLES_PER_SPACING = 1
 #: the longest time step [s]: the W_k weighting reaches 100 Hz
 MAX_STEP = 1.0 / 400
-
-
-def load_speed_trace(path):
-    """Read a speed trace: CSV columns ``time_s`` [s] and ``speed_mps`` [m/s].
-
-    Parameters
-    ----------
-    path : str or path-like
-        A speed-trace file (``regensus formats speed-trace``).
-
-    Returns
-    -------
-    time : numpy.ndarray
-        Strictly increasing times [s], from 0.
-    speed : numpy.ndarray
-        Speeds [m/s], >= 0.
-
-    References
-    ----------
-    .. [1] The ``speed-trace`` file format: ``regensus formats speed-trace``.
-    """
-    from ..io.reading import read_numeric_columns
-
-    cols = read_numeric_columns(path, "speed trace", ("time_s", "speed_mps"))
-    return _check_trace(cols["time_s"], cols["speed_mps"], f"speed trace {Path(path).name}")
-
-
-def _check_trace(time, speed, label):
-    from ..io.limits import DURATION, SPEED
-
-    t = np.asarray(time, dtype=float)
-    v = np.asarray(speed, dtype=float)
-    if t.ndim != 1 or t.shape != v.shape or t.size < 2:
-        raise RegensusInputError(f"{label}: needs at least 2 samples of time [s] and speed [m/s]")
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
-        raise RegensusInputError(f"{label}: times [s] and speeds [m/s] must be finite")
-    if np.any(np.diff(t) <= 0):
-        i = int(np.argmax(np.diff(t) <= 0))
-        raise RegensusInputError(f"{label}: time must increase strictly; sample {i + 2} "
-                                 f"(t = {t[i + 1]:g} s) does not follow {t[i]:g} s")
-    if np.any(v < 0) or np.any(v > SPEED[1]):
-        bad = float(v[(v < 0) | (v > SPEED[1])][0])
-        raise RegensusInputError(f"{label}: speed {bad:g} m/s is outside 0..{SPEED[1]:g} m/s")
-    if np.max(v) <= 0:
-        raise RegensusInputError(f"{label}: the vehicle never moves (every speed is 0 m/s)")
-    if t[-1] - t[0] > DURATION[1]:
-        raise RegensusInputError(f"{label}: it lasts {t[-1] - t[0]:g} s; a trip lasts at most "
-                                 f"{DURATION[1]:g} s")
-    return t - t[0], v
 
 
 @dataclass(repr=False)
@@ -339,8 +290,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     speed : float, optional
         Constant speed [m/s].
     speed_trace : (time, speed), optional
-        Times [s] and speeds [m/s] (:func:`load_speed_trace`), instead of ``speed``; the
-        trip ends when the trace ends or the front wheels reach the end of the road.
+        Times [s] and speeds [m/s] (:func:`regensus.response.trip_road.load_speed_trace`),
+        instead of ``speed``; the trip ends when the trace ends or the front wheels reach the
+        end of the road.
     events : sequence of Bump
         Bumps and potholes placed on the road (:mod:`regensus.roads.events`).
     ct_at : "wheel-hop", "dominant" or float
@@ -388,7 +340,7 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     .. [2] C. F. Van Loan, "Computing integrals involving the matrix exponential", IEEE Trans.
        Autom. Control 23 (1978) 395-404.
     """
-    from ..io.limits import MAX_SAMPLES, SPEED, check_budget, check_scalar
+    from ..io.limits import SPEED, check_scalar
     from ..model.catalogue import as_model
     from ..model.loaded import loaded_mechanics
     from ..model.solve import static_wheel_load
@@ -433,7 +385,7 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
             raise RegensusInputError("speed 0 m/s: the vehicle must move")
         trace_t, trace_v = np.array([0.0, profile.length / v]), np.array([v, v])
     else:
-        trace_t, trace_v = _check_trace(*speed_trace, "speed trace")
+        trace_t, trace_v = check_trace(*speed_trace, "speed trace")
     v_max = float(np.max(trace_v))
     dt = min(profile.spacing / (SAMPLES_PER_SPACING * v_max), MAX_STEP)
     if control is not None:  # the controller's grid: the road sampled at the control rate
@@ -449,29 +401,12 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
                          f"{2 * v_max / rate:.3g} m of the {profile.spacing:g} m profile are "
                          "not resolved")
         dt = 1.0 / rate
-    # the front wheels' distance along the trace, and when they reach the end of the road
-    seg = np.diff(trace_t) * 0.5 * (trace_v[1:] + trace_v[:-1])
-    x_trace = np.concatenate([[0.0], np.cumsum(seg)])
-    t_end = float(trace_t[-1])
-    if x_trace[-1] > profile.length:
-        t_end = float(np.interp(profile.length, x_trace, trace_t))
-    n = int(np.floor(t_end / dt + 1e-9)) + 1
     why = (f"the control rate {1.0 / dt:g} Hz); lower the rate or drive a shorter part"
            if control is not None else
            f"the road's {profile.spacing:g} m spacing at {v_max:g} m/s); resample the road "
            "coarser or drive a shorter part")
-    check_budget(n, MAX_SAMPLES, "time samples of the trip",
-                 f"at most {MAX_SAMPLES} (time step {dt:.3g} s from {why}")
-    t = dt * np.arange(n)
-    v_t = np.interp(t, trace_t, trace_v)
-    x = np.interp(t, trace_t, x_trace)
-    vals = model.values
-    behind = np.zeros(len(model.inputs)) if model.input_position is None else \
-        np.array([float(np.asarray(p)) for p in model.input_position(vals)])
-    lateral = np.zeros(len(model.inputs)) if model.input_lateral is None else \
-        np.array([float(np.asarray(p)) for p in model.input_lateral(vals)])
-    u = np.stack([profile.height(x - b, lat, beyond="flat") for b, lat in zip(behind, lateral)],
-                 axis=1)
+    t, v_t, x = timeline(profile, trace_t, trace_v, dt, why)
+    u = wheel_roads(model, profile, x)
     c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)
     if nonlinear:
         law = None
