@@ -12,7 +12,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import AMPLITUDE, MAX_OPTIMIZE_FREQUENCIES, check_budget, check_range
+from ..io.limits import (
+    AMPLITUDE,
+    MAX_OPTIMIZE_FREQUENCIES,
+    check_budget,
+    check_range,
+    check_scalar,
+)
 from ..model.tire import check_frequency
 from ..roads.profiles import RoadProfile
 
@@ -140,6 +146,14 @@ def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=Non
 
     if isinstance(excite, Excitation):
         return excite
+    from ..io.limits import MAX_LINES, check_count
+
+    lines = check_count(lines, "lines", 10, MAX_LINES)
+    check_budget(np.size(amplitude), MAX_OPTIMIZE_FREQUENCIES, "amplitudes of a design's band")
+    Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)  # checked whatever the road
+    if gd0 is not None and excite is not None:
+        raise RegensusInputError("gd0 [m^3] is an ISO road's level: give it with no "
+                                 "excitation (None) instead of a road or frequency")
     if speed_trace is not None:
         if not is_profile(excite):
             raise RegensusInputError("a speed trace drives a measured profile (a RoadProfile, "
@@ -153,7 +167,7 @@ def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=Non
         if speed is not None:
             raise RegensusInputError("a route sets each segment's speed: give no speed")
         return _route(excite, lines)
-    v = None if speed is None else float(check_range(speed, "speed", "m/s", SPEED))
+    v = None if speed is None else check_scalar(speed, "speed", "m/s", SPEED)
     if is_profile(excite):
         from ..response.periodic import profile_lines
 
@@ -178,7 +192,6 @@ def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=Non
     if f.size == 0:
         raise RegensusInputError("no frequency given [Hz]")
     check_budget(f.size, MAX_OPTIMIZE_FREQUENCIES, "frequencies of a design's band")
-    Z = check_range(amplitude, "amplitude", "m", AMPLITUDE)
     try:
         Z = np.broadcast_to(Z, f.shape).astype(float)
     except ValueError:

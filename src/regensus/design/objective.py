@@ -68,6 +68,9 @@ def check_weights(weights) -> tuple[float, float, float]:
     """
     if isinstance(weights, str):
         return weights_for(weights)
+    if hasattr(weights, "__len__") and len(weights) != 3:  # before reading a long one
+        raise RegensusInputError(f"weights of {len(weights)} values: expected three numbers "
+                                 "r1,r2,r3")
     try:
         w = tuple(float(x) for x in weights)
     except (TypeError, ValueError):
@@ -96,7 +99,7 @@ def weights_for(preset: str) -> tuple[float, float, float]:
     """
     from ..io.limits import unknown
 
-    if preset not in WEIGHT_PRESETS:
+    if not isinstance(preset, str) or preset not in WEIGHT_PRESETS:
         raise unknown("weight preset", preset, WEIGHT_PRESETS)
     return WEIGHT_PRESETS[preset]
 
@@ -173,6 +176,29 @@ def _band(a, shape, reduce):
     return a[:, 0].copy() if shape[1] == 1 else reduce(a, axis=1)
 
 
+def check_variables(variables) -> tuple:
+    """The design variables as a tuple of names: a name, or a sequence of names.
+
+    Parameters
+    ----------
+    variables : str or sequence of str
+        The model's parameters (or shorthands), e.g. ``("c_s",)``.
+
+    Returns
+    -------
+    tuple of str
+    """
+    if isinstance(variables, str):
+        return (variables,)
+    if not isinstance(variables, (tuple, list)) or not all(isinstance(v, str)
+                                                            for v in variables):
+        from ..io.errors import short
+
+        raise RegensusInputError(f"design variables {short(variables, 40)}: names of the "
+                                 "model's parameters, e.g. ('c_s',) or ('c_s', 'k_s')")
+    return tuple(variables)
+
+
 def _base_value(model, name) -> float:
     """A design variable's base value: its parameter's, or, for a shorthand that sets several
     (``c_s`` on a vehicle), the largest of theirs."""
@@ -214,7 +240,7 @@ def default_bounds(model, variables, bounds=None) -> dict:
        energy-regenerative suspension, Sec. 4 (the damper's range).
     """
     m = as_model(model)
-    variables = tuple(variables)
+    variables = check_variables(variables)
     if bounds is not None and not isinstance(bounds, dict):
         if len(variables) != 1:
             raise RegensusInputError(
@@ -288,12 +314,12 @@ class Objective:
         self.model = as_model(model)
         if any(np.ndim(v) for v in self.model.values.values()):
             raise RegensusInputError("the base design of an objective has scalar parameters")
-        if form not in FORMS:
+        if not isinstance(form, str) or form not in FORMS:
             raise RegensusInputError(f"objective form {form!r:.40}; available: "
                                      f"{', '.join(FORMS)}")
-        if efficiency not in ("eta", "load"):
+        if not isinstance(efficiency, str) or efficiency not in ("eta", "load"):
             raise RegensusInputError(f"efficiency {efficiency!r:.40}: use 'eta' or 'load'")
-        variables = tuple(variables)
+        variables = check_variables(variables)
         if not variables:
             raise RegensusInputError(f"no design variable given; the {self.model.name} "
                                      f"model's parameters: {', '.join(self.model.values)}")

@@ -465,7 +465,7 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     >>> best.feasible
     True
     """
-    if method not in ("pso", "exact"):
+    if not isinstance(method, str) or method not in ("pso", "exact"):
         raise RegensusInputError(f"method {method!r:.40}: use 'pso' or 'exact'")
     unknown_settings = sorted(set(pso_settings) - set(PSO_DEFAULTS) - {"velocity_clamp"})
     if unknown_settings:
@@ -473,6 +473,9 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
 
         raise unknown("swarm setting", unknown_settings[0],
                       list(PSO_DEFAULTS) + ["velocity_clamp"])
+    from ..io.limits import check_seed
+
+    seed = check_seed(seed)  # whichever method reads it
     e = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=speed_trace,
                    gd0=gd0, lines=lines)
     obj = Objective(model, e, weights, form, amplitude, constraints, variables, efficiency,

@@ -217,8 +217,13 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         check_seed,
     )
 
-    if method not in ("auto", "grid", "nsga2"):
+    if not isinstance(method, str) or method not in ("auto", "grid", "nsga2"):
         raise RegensusInputError(f"method {method!r:.40}: use 'auto', 'grid' or 'nsga2'")
+    # every setting checked, whichever method reads it
+    points = check_count(points, "points", 2, MAX_VALUES // 10)
+    population = check_count(population, "population", 4, MAX_PARTICLES)
+    generations = check_count(generations, "generations", 1, MAX_ITERATIONS)
+    seed = check_seed(seed)
     e = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=speed_trace,
                    gd0=gd0, lines=lines)
     obj = Objective(model, e, (1.0, 1.0, 1.0), "ratio", amplitude, constraints, variables,
@@ -230,16 +235,12 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         if len(obj.variables) != 1:
             raise RegensusInputError("the grid front takes one design variable; use nsga2 "
                                      "for more")
-        points = check_count(points, "points", 2, MAX_VALUES // 10)
         lo, hi = b[obj.variables[0]]
         return _front(obj, np.linspace(lo, hi, points)[:, None], "grid", None, points)
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.core.problem import Problem
     from pymoo.optimize import minimize
 
-    population = check_count(population, "population", 4, MAX_PARTICLES)
-    generations = check_count(generations, "generations", 1, MAX_ITERATIONS)
-    seed = check_seed(seed)
     check_budget(float(population) * generations, MAX_OPTIMIZE_EVALUATIONS,
                  "NSGA-II evaluations (population x generations)")
     xl = np.array([b[v][0] for v in obj.variables])

@@ -188,7 +188,16 @@ def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), f
     from ..roads.iso8608 import check_speed, class_gd0
 
     m = as_model(model)
+    if not isinstance(variable, str):
+        from ..io.errors import short
+
+        raise RegensusInputError(f"variable {short(variable, 40)}: one design variable, a "
+                                 "parameter's name (e.g. 'c_s')")
     weights = check_weights(weights)
+    check_budget(np.size(speed), MAX_SCHEDULE_FREQUENCIES, "speeds of a schedule")
+    from ..io.limits import MAX_LINES, check_count
+
+    lines = check_count(lines, "lines", 10, MAX_LINES)  # whichever road reads it
     speeds = None if speed is None else np.atleast_1d(check_speed(speed)).ravel()
     if is_route(excite):
         raise RegensusInputError("a schedule runs over frequencies, speeds or classes; a route "

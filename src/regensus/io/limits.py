@@ -216,6 +216,10 @@ def toml_numbers(value, where: str, unit: str) -> tuple[float, ...]:
 
 def check_inductance(value, name: str = "inductance") -> float:
     """A coil inductance [H]: 0 (none) or inside :data:`INDUCTANCE`."""
+    if np.ndim(value) != 0:
+        from .errors import short
+
+        raise RegensusInputError(f"{name} {short(value, 40)}: one value [H]")
     v = float(as_float_array(value, name, "H"))
     if v != 0:
         check_range(v, name, "H", INDUCTANCE)
@@ -239,9 +243,12 @@ def did_you_mean(name: str, choices) -> str:
 def unknown(what: str, name, choices, where: str = "") -> RegensusInputError:
     """The one error of an unknown name: ``[where: ]unknown WHAT 'name'[; did you mean ...]; the
     CHOICES: a, b, c`` (to raise)."""
-    shown = repr(name) if isinstance(name, str) else f"{name!r}"
+    from .errors import short
+
+    shown = short(name)
+    close = did_you_mean(name, choices) if isinstance(name, str) else ""
     head = f"{where}: " if where else ""
-    return RegensusInputError(f"{head}unknown {what} {shown[:60]}{did_you_mean(name, choices)}; "
+    return RegensusInputError(f"{head}unknown {what} {shown}{close}; "
                               f"valid: {', '.join(str(c) for c in choices)}")
 
 

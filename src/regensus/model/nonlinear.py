@@ -316,7 +316,7 @@ def piecewise_laws(model, tire_contact: str = "linear", c_t: float | None = None
     from ..io.limits import unknown
     from .solve import static_wheel_load
 
-    if tire_contact not in TIRE_CONTACTS:
+    if not isinstance(tire_contact, str) or tire_contact not in TIRE_CONTACTS:
         raise unknown("tire contact", tire_contact, TIRE_CONTACTS)
     v = model.values
     nl = model.nonlinear

@@ -102,7 +102,7 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     model = as_model(model)
     f = check_scalar(frequency, "frequency", "Hz", FREQUENCY)
     L = check_inductance(inductance)
-    if inputs not in ("road", "road+motor"):
+    if not isinstance(inputs, str) or inputs not in ("road", "road+motor"):
         raise unknown("inputs", inputs, ("road", "road+motor"))
     driven = inputs == "road+motor"
     if driven and L > 0:
@@ -303,7 +303,7 @@ def export(model: VehicleModel, path, fmt: str | None = None, frequency: float =
     from ..io.fileio import write_bytes
 
     fmt = (fmt or Path(path).suffix.lstrip(".")).lower()
-    if fmt not in ("npz", "mat"):
+    if not isinstance(fmt, str) or fmt not in ("npz", "mat"):
         raise RegensusInputError(f"export format {fmt!r}: use npz or mat")
     m = statespace_matrices(model, frequency, policy)
     data = {"A": m.A, "B": m.B, "C": m.C, "D": m.D, "states": np.array(m.states),

@@ -227,15 +227,11 @@ def trip_lines(profile, speed_trace, band=DEFAULT_BAND) -> TripLines:
     -------
     TripLines
     """
-    from .trip_road import check_trace, timeline
+    from .trip_road import as_trace, timeline
 
     p = as_profile(profile)
     lo, hi = check_band(band)
-    try:
-        trace_t, trace_v = speed_trace
-    except (TypeError, ValueError):
-        raise RegensusInputError("speed trace: a pair (times [s], speeds [m/s])") from None
-    trace_t, trace_v = check_trace(trace_t, trace_v, "speed trace")
+    trace_t, trace_v = as_trace(speed_trace)
     v_max = float(np.max(trace_v))
     dt = p.spacing / v_max
     t, v_t, x = timeline(p, trace_t, trace_v, dt, f"the road's {p.spacing:g} m spacing at "

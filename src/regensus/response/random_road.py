@@ -29,7 +29,16 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.glossary import OUTPUTS
 from ..io.labelled import Labelled
-from ..io.limits import GD0, MAX_LINES, WAVINESS, check_budget, check_count, check_range
+from ..io.limits import (
+    GD0,
+    MAX_LINES,
+    MAX_VALUES,
+    WAVINESS,
+    check_budget,
+    check_count,
+    check_range,
+    check_scalar,
+)
 from ..model import quarter
 from ..model.catalogue import as_model
 from ..model.solve import static_wheel_load, transfer
@@ -260,6 +269,10 @@ def zuo_zhang_power(k_t, gd0, speed, n0=N0):
     return np.pi ** 2 * k_t * gd0 * n0 ** 2 * speed
 
 
+#: speeds, or gd0 values, of one random-road call at the most
+MAX_ROAD_POINTS = 1_000_000
+
+
 def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
                 band=DEFAULT_BAND, lines: int = 10000, coherence="isotropic",
                 solver: str = "auto", policy: str = "warn") -> RandomRoadResponse:
@@ -321,7 +334,9 @@ def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
     """
     m = as_model(model)
     quarter.check_solver(solver)
-    wav = float(check_range(waviness, "waviness w", "1", WAVINESS))
+    wav = check_scalar(waviness, "waviness w", "1", WAVINESS)
+    for name, x in (("speeds", speed), ("gd0 values", gd0)):  # before any copy
+        check_budget(np.size(x), MAX_ROAD_POINTS, f"{name} of a random road")
     if gd0 is None:
         if road_class is None:
             raise RegensusInputError("random road: give a road class (A-H) or gd0 [m^3]")
@@ -339,6 +354,8 @@ def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
     _check_coherence(coherence)
     grid = _design_shape(m)
     designs = float(np.prod(grid)) if grid else 1.0
+    check_budget(designs * float(np.prod(road_shape)), MAX_VALUES,
+                 "designs x roads (speeds and gd0 values) of a random road")
     if quarter.fast(m, solver):
         check_budget(designs * lines, 2e8, "spectral lines x designs of a random road",
                      "fewer lines or designs")
@@ -352,11 +369,11 @@ def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
 
 def _check_coherence(coherence):
     if isinstance(coherence, str):
-        if coherence not in ("isotropic", "independent"):
+        if not isinstance(coherence, str) or coherence not in ("isotropic", "independent"):
             raise RegensusInputError(f"coherence {coherence!r:.40}: use 'isotropic', "
                                      "'independent' or a number in [0, 1]")
     else:
-        c = float(check_range(coherence, "coherence", "1", (0.0, 1.0)))
+        c = check_scalar(coherence, "coherence", "1", (0.0, 1.0))
         if np.ndim(coherence):
             raise RegensusInputError("coherence: one number in [0, 1]")
         del c

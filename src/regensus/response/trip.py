@@ -17,7 +17,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
-from .trip_road import check_trace, timeline, wheel_roads
+from .trip_road import as_trace, timeline, wheel_roads
 
 __all__ = ["Trip", "drive", "SAMPLES_PER_SPACING", "CT_RULES"]
 
@@ -260,18 +260,20 @@ def _check_events(events) -> list:
 
 def _ct_frequency(model, rule, t, z_front, policy):
     """The frequency [Hz] at which the tire law is held for a trip."""
-    from ..io.limits import FREQUENCY, check_range
+    from ..io.limits import FREQUENCY
     from ..roads.signals import SampledRoad
 
+    if not isinstance(rule, str):
+        from ..io.limits import check_scalar
+
+        return check_scalar(rule, "c_t frequency", "Hz", FREQUENCY)
     if rule == "wheel-hop":
         f, _ = model.modes(policy="clamp")
         return float(np.max(f))
     if rule == "dominant":
         return SampledRoad(t, z_front, "road").dominant_frequency() or 1.0
-    if isinstance(rule, str):
-        raise RegensusInputError(f"c_t at {rule!r}: use {', '.join(CT_RULES)} or a frequency "
-                                 "[Hz]")
-    return float(check_range(rule, "c_t frequency", "Hz", FREQUENCY))
+    raise RegensusInputError(f"c_t at {rule!r:.40}: use {', '.join(CT_RULES)} or a frequency "
+                             "[Hz]")
 
 
 def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="wheel-hop",
@@ -346,11 +348,13 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     from ..model.solve import static_wheel_load
     from ..roads.events import place_events
     from ..roads.profiles import as_profile
+    from .control.run import check_run_options
     from .iso2631 import weighted_acceleration
     from .nonlinear import is_nonlinear
     from .timedomain.hold import hold
 
     model = as_model(model)
+    check_run_options(control_rate, unstable, converter)
     nonlinear = is_nonlinear(model, tire_contact)
     if nonlinear and controller is not None:
         raise RegensusInputError("a controller of your own with a unilateral tire or nonlinear "
@@ -385,7 +389,7 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
             raise RegensusInputError("speed 0 m/s: the vehicle must move")
         trace_t, trace_v = np.array([0.0, profile.length / v]), np.array([v, v])
     else:
-        trace_t, trace_v = check_trace(*speed_trace, "speed trace")
+        trace_t, trace_v = as_trace(speed_trace)
     v_max = float(np.max(trace_v))
     dt = min(profile.spacing / (SAMPLES_PER_SPACING * v_max), MAX_STEP)
     if control is not None:  # the controller's grid: the road sampled at the control rate

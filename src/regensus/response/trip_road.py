@@ -14,7 +14,8 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 
-__all__ = ["load_speed_trace", "check_trace", "timeline", "wheel_geometry", "wheel_roads"]
+__all__ = ["load_speed_trace", "check_trace", "as_trace", "timeline", "wheel_geometry",
+           "wheel_roads"]
 
 
 def load_speed_trace(path):
@@ -58,10 +59,12 @@ def check_trace(time, speed, label: str):
     time, speed : numpy.ndarray
         Times from 0 [s] and the speeds [m/s].
     """
-    from ..io.limits import DURATION, SPEED
+    from ..io.limits import DURATION, MAX_SAMPLES, SPEED, as_float_array, check_budget
 
-    t = np.asarray(time, dtype=float)
-    v = np.asarray(speed, dtype=float)
+    for x in (time, speed):  # before any copy
+        check_budget(np.size(x), MAX_SAMPLES, f"samples of the {label}")
+    t = as_float_array(time, f"{label}: time", "s")
+    v = as_float_array(speed, f"{label}: speed", "m/s")
     if t.ndim != 1 or t.shape != v.shape or t.size < 2:
         raise RegensusInputError(f"{label}: needs at least 2 samples of time [s] and speed [m/s]")
     if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))):
@@ -79,6 +82,26 @@ def check_trace(time, speed, label: str):
         raise RegensusInputError(f"{label}: it lasts {t[-1] - t[0]:g} s; a trip lasts at most "
                                  f"{DURATION[1]:g} s")
     return t - t[0], v
+
+
+def as_trace(speed_trace):
+    """A speed trace given as a pair ``(times, speeds)``, checked (:func:`check_trace`).
+
+    Parameters
+    ----------
+    speed_trace : (array_like, array_like)
+        Times [s] and speeds [m/s], as :func:`load_speed_trace` gives them.
+
+    Returns
+    -------
+    time, speed : numpy.ndarray
+        Times from 0 [s] and the speeds [m/s].
+    """
+    if isinstance(speed_trace, (str, bytes, dict)) or not hasattr(speed_trace, "__len__") \
+            or len(speed_trace) != 2:
+        raise RegensusInputError("speed trace: a pair (times [s], speeds [m/s]), as "
+                                 "load_speed_trace gives it")
+    return check_trace(*speed_trace, "speed trace")
 
 
 def timeline(profile, trace_t, trace_v, dt: float, why: str):

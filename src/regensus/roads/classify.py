@@ -276,7 +276,7 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
     from .profiles import as_profile
 
     profile = as_profile(profile)
-    if smoothing not in SMOOTHING:
+    if not isinstance(smoothing, str) or smoothing not in SMOOTHING:
         raise RegensusInputError(f"smoothing {smoothing!r}: use {', '.join(SMOOTHING)}")
     band = as_float_array(band, "band", "cycles/m")
     if band.shape != (2,):

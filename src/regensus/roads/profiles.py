@@ -102,7 +102,7 @@ class RoadProfile(Labelled):
         lat = check_scalar(lateral, "lateral offset", "m", (-MAX_LATERAL, MAX_LATERAL))
         if not np.all(np.isfinite(x)):
             raise RegensusInputError("distance [m] must be finite")
-        if beyond not in ("error", "flat"):
+        if not isinstance(beyond, str) or beyond not in ("error", "flat"):
             raise RegensusInputError(f"beyond = {beyond!r}: use 'error' or 'flat'")
         if beyond == "error" and x.size and (x.min() < self.distance[0]
                                              or x.max() > self.distance[-1]):

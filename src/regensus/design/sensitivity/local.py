@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
 from ...io.labelled import Labelled
 from ...model import quarter
 from ...model.catalogue import as_model
@@ -189,6 +189,17 @@ def elasticities(model, frequency=None, *, parameters=None, amplitude=0.015, spe
     f = default_frequency(frequency)
     names = default_local_parameters(m) if parameters is None else \
         check_parameters(m, parameters)
+    from ...io.limits import AMPLITUDE, as_float_array, check_scalar
+
+    amplitude = check_scalar(amplitude, "amplitude", "m", AMPLITUDE)
+    if speed is not None:
+        from ...io.limits import SPEED
+
+        speed = check_scalar(speed, "speed", "m/s", SPEED)
+    if step is not None:
+        if np.ndim(step) != 0:
+            raise RegensusInputError(f"step {short(step, 40)}: one relative step [1]")
+        step = float(as_float_array(step, "step", "1"))
     if quarter.fast(m, solver):
         return _complex_step(m, f, names, amplitude, policy,
                              COMPLEX_STEP if step is None else step)

@@ -198,10 +198,17 @@ def one_at_a_time(model, frequency=None, *, parameters=None,
     m = as_model(model)
     f = default_frequency(frequency)
     names = default_parameters(m) if parameters is None else check_parameters(m, parameters)
-    factors = np.asarray(factors, dtype=float)
+    from ...io.limits import as_float_array
+
+    if np.size(factors) > MAX_OAT_LEVELS:
+        raise RegensusInputError(f"OAT factors: need 1 to {MAX_OAT_LEVELS} values")
+    factors = as_float_array(factors, "OAT factors", "1")
     if factors.ndim != 1 or factors.size == 0 or np.any(~np.isfinite(factors) | (factors <= 0)):
         raise RegensusInputError("OAT factors must be finite and > 0 (multiples of the base "
                                  "value)")
+    if values is not None and not isinstance(values, dict):
+        raise RegensusInputError(f"OAT values {values!r:.40}: a mapping, parameter -> its "
+                                 "levels [its SI unit]")
     given = {} if values is None else dict(values)
     for k in given:
         if k not in names:
@@ -209,8 +216,10 @@ def one_at_a_time(model, frequency=None, *, parameters=None,
                                      f"({', '.join(names)})")
     levels, eta = {}, {}
     for name in names:
-        lv = np.asarray(given[name], float) if name in given else \
-            factors * float(m.values[name])
+        if name in given and np.size(given[name]) > MAX_OAT_LEVELS:
+            raise RegensusInputError(f"OAT levels of {name}: need 1 to {MAX_OAT_LEVELS} values")
+        lv = as_float_array(given[name], f"OAT levels of {name}", field_of(name).unit) \
+            if name in given else factors * float(m.values[name])
         if lv.ndim != 1 or lv.size == 0 or lv.size > MAX_OAT_LEVELS:
             raise RegensusInputError(f"OAT levels of {name}: need 1 to {MAX_OAT_LEVELS} values")
         r = harmonic(m.replace(**{name: lv[:, None]}), f[None, :], amplitude=amplitude,

@@ -160,6 +160,37 @@ class ControlPlant:
 
 
 
+def check_run_options(control_rate, unstable, converter, rtol=None) -> None:
+    """Check a time-domain run's control options (and its tolerance) whether or not the run is
+    under control, so that a bad one is refused rather than left unread.
+
+    Parameters
+    ----------
+    control_rate : float
+        Samples per second of a controller [Hz].
+    unstable : {"refuse", "run"}
+        What an unstable closed loop gets.
+    converter : Converter or None
+        The converter's limits.
+    rtol : float, optional
+        The integrators' relative tolerance [1].
+
+    Returns
+    -------
+    None
+    """
+    from ...io.limits import check_scalar
+    from .converter import Converter
+
+    check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
+    if not isinstance(unstable, str) or unstable not in ("refuse", "run"):
+        raise RegensusInputError(f"unstable {unstable!r:.40}: use 'refuse' or 'run'")
+    if converter is not None and not isinstance(converter, Converter):
+        raise RegensusInputError(f"converter {converter!r:.40}: a regensus.Converter")
+    if rtol is not None:
+        check_scalar(rtol, "rtol", "1", (1e-13, 1e-2))
+
+
 def check_rate(model, rate: float) -> None:
     """A control rate at least twice the model's highest natural frequency [Hz]."""
     fn, _ = model.modes(policy="clamp")
@@ -352,7 +383,7 @@ def controlled(model, road, control, *, speed=None, duration=None,
     conv = Converter() if converter is None else converter
     if not isinstance(conv, Converter):
         raise RegensusInputError("converter: a regensus.response.control.Converter")
-    if unstable not in ("refuse", "run"):
+    if not isinstance(unstable, str) or unstable not in ("refuse", "run"):
         from ...io.limits import unknown
 
         raise unknown("unstable", unstable, ("refuse", "run"))

@@ -39,7 +39,7 @@ MAX_SWITCHES_PER_STEP = 64
 def check_tire_contact(tire_contact) -> str:
     from ...io.limits import unknown
 
-    if tire_contact not in TIRE_CONTACTS:
+    if not isinstance(tire_contact, str) or tire_contact not in TIRE_CONTACTS:
         raise unknown("tire contact", tire_contact, TIRE_CONTACTS)
     return tire_contact
 

@@ -146,6 +146,14 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
     if any(np.ndim(v) for v in m.values.values()):
         raise RegensusInputError("a time-domain simulation takes scalar parameters")
     quarter.check_solver(solver)
+    inductance = check_inductance(inductance)
+    from ...io.limits import DURATION
+    from ..control.run import check_run_options
+
+    check_run_options(control_rate, unstable, converter, rtol)
+    check_scalar(window, "window", "1", (1e-3, 1.0))
+    if duration is not None:
+        check_scalar(duration, "duration", "s", DURATION)
     if is_nonlinear(m, tire_contact):
         what = ("a unilateral tire" if tire_contact == "unilateral" else
                 "the model's nonlinear elements")

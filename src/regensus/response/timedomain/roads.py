@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
 from ...io.limits import FREQUENCY, MAX_SAMPLES, TIME_STEP, check_budget, check_range
 from ...model.solve import wheel_delays
 from ...roads.signals import MIN_SAMPLES_PER_PERIOD, SampledRoad, SineSegment, segment_phases
@@ -30,7 +30,10 @@ class WheelRoads:
     (len(times), n_in) [m, m/s]; ``t`` the output samples and ``u`` the heights there."""
 
     def __init__(self, model, road, speed=None, dt: float = 1e-3):
+        from ...io.limits import SPEED, check_scalar
+
         self.model = model
+        speed = None if speed is None else check_scalar(speed, "speed", "m/s", SPEED)
         self.delays = np.asarray(wheel_delays(model, speed), float)
         self.speed = speed
         if isinstance(road, SampledRoad):
@@ -180,6 +183,9 @@ def check_ct_rule(rule) -> str:
 
     if isinstance(rule, (int, float)) and not isinstance(rule, bool):
         rule = f"frequency:{float(rule)!r}"
+    if not isinstance(rule, str):
+        raise RegensusInputError(f"ct rule {short(rule, 40)}: use dominant, wheel-hop, "
+                                 "frequency:F [Hz] or value:C [N·s/m]")
     if rule in CT_RULES:
         return rule
     kind, _, val = str(rule).partition(":")

@@ -1,0 +1,169 @@
+"""Bad input through the Python API, one regression test per class that tools/campaign_api.py
+found: each is refused with RegensusInputError in one line, before any large copy."""
+
+import sys
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import regensus
+from regensus.io.errors import RegensusInputError
+
+EX = Path(__file__).resolve().parents[1] / "examples"
+ROAD = str(EX / "synthetic_profile.csv")
+#: a 1e8-point view: 800 MB if anything copies it
+HUGE = np.broadcast_to(1.0, (10 ** 8,))
+
+
+def refused(call, match=None):
+    with pytest.raises(RegensusInputError, match=match) as info:
+        call()
+    assert len(str(info.value).strip().splitlines()) == 1, str(info.value)
+    return str(info.value)
+
+
+@pytest.mark.parametrize("verb, args, key", [
+    ("optimize", ("quarter", 1.0), "method"),
+    ("optimize", ("quarter", 1.0), "form"),
+    ("optimize", ("quarter", 1.0), "efficiency"),
+    ("pareto_front", ("quarter", 1.0), "method"),
+    ("schedule", ("quarter", [1.0, 2.0]), "form"),
+    ("simulate", ("quarter", "sine:2:0.01:1"), "ct_at"),
+    ("simulate", ("quarter", "sine:2:0.01:1"), "tire_contact"),
+    ("drive", ("quarter", ROAD), "ct_at"),
+    ("drive", ("quarter", ROAD), "tire_contact"),
+    ("random_road", ("half", "C"), "coherence"),
+    ("to_statespace", ("half",), "inputs"),
+])
+@pytest.mark.parametrize("bad", [np.array([]), np.ones((2, 2, 2))])
+def test_a_choice_given_an_array_is_refused(verb, args, key, bad):
+    """A choice (a method, a form, a rule) given an array had raised numpy's 'truth value of
+    an array is ambiguous'."""
+    kw = {"speed": 15.0} if verb == "drive" else {}
+    refused(lambda: getattr(regensus, verb)(*args, **kw, **{key: bad}))
+
+
+def test_unknown_names_an_array_on_one_line():
+    text = refused(lambda: regensus.model("half", preset=np.ones((2, 2, 2))))
+    assert "\n" not in text
+
+
+@pytest.mark.parametrize("trace", [5.0, "abc", [], [np.nan], {"x": 1}, HUGE])
+def test_a_speed_trace_that_is_not_a_pair_is_refused(trace):
+    refused(lambda: regensus.drive("quarter", ROAD, speed_trace=trace), "speed trace")
+    refused(lambda: regensus.optimize("quarter", ROAD, speed_trace=trace, method="exact"),
+            "speed trace")
+
+
+def test_a_speed_trace_of_1e8_samples_is_refused_before_it_is_copied():
+    refused(lambda: regensus.drive("quarter", ROAD, speed_trace=5.0))  # the imports, first
+    tracemalloc.start()
+    try:
+        refused(lambda: regensus.drive("quarter", ROAD, speed_trace=(HUGE, HUGE)), "limit")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 100e6  # the trace is 800 MB: nothing of its size was allocated
+
+
+@pytest.mark.parametrize("variables", [None, 1.5, [np.nan], np.ones((2, 2)), object()])
+def test_design_variables_that_are_not_names_are_refused(variables):
+    refused(lambda: regensus.optimize("quarter", 1.0, variables=variables), "design variables")
+    refused(lambda: regensus.pareto_front("quarter", 1.0, variables=variables),
+            "design variables")
+    refused(lambda: regensus.schedule("quarter", [1.0, 2.0], variable=variables), "variable")
+
+
+def test_one_design_variable_may_be_a_name():
+    a = regensus.optimize("quarter", 1.0, variables="c_s", method="exact")
+    b = regensus.optimize("quarter", 1.0, variables=("c_s",), method="exact")
+    assert a.x_opt == b.x_opt
+
+
+@pytest.mark.parametrize("key, bad", [
+    ("conf_level", ""), ("conf_level", 1.5), ("num_resamples", ""), ("num_resamples", 0.5),
+    ("band_average", np.nan), ("band_average", [np.nan]), ("outputs", 1 + 1j),
+    ("outputs", [3]),
+])
+def test_sobol_options_are_checked(key, bad):
+    refused(lambda: regensus.sobol("quarter", [1.0, 2.0], samples=32, **{key: bad}))
+
+
+@pytest.mark.parametrize("kw", [{"values": "C"}, {"values": 1.0}, {"values": {"c_s": "x"}},
+                                {"factors": ""}, {"factors": HUGE}])
+def test_oat_levels_are_checked(kw):
+    refused(lambda: regensus.one_at_a_time("quarter", [1.0, 2.0], **kw))
+
+
+@pytest.mark.parametrize("kw", [{"amplitude": None}, {"amplitude": "abc"}, {"amplitude": 0},
+                                {"amplitude": np.nan}, {"amplitude": -0.0},
+                                {"amplitude": np.ones(3)}, {"step": "abc"},
+                                {"step": np.ones(3)}, {"step": 1 + 1j}])
+def test_elasticity_options_are_checked(kw):
+    """A zero or NaN amplitude had given NaN elasticities, a text or an array a raw error."""
+    refused(lambda: regensus.elasticities("quarter", [1.0, 2.0], **kw))
+
+
+@pytest.mark.parametrize("kw", [{"inductance": []}, {"inductance": np.ones(3)},
+                                {"speed": np.nan}, {"speed": np.inf}, {"speed": [np.nan]}])
+def test_simulate_options_are_checked(kw):
+    """A NaN speed had been recorded as the run's speed (NaN in to_dict)."""
+    refused(lambda: regensus.simulate("quarter", "sine:2:0.01:1", **kw))
+
+
+@pytest.mark.parametrize("kw", [{"waviness": np.ones(3)}, {"coherence": np.ones(3)},
+                                {"gd0": HUGE}, {"speed": HUGE}])
+def test_random_road_options_are_checked(kw):
+    refused(lambda: regensus.random_road("half", "C", **{"speed": 20.0, "lines": 100, **kw}))
+
+
+@pytest.mark.parametrize("speed", [np.ones(3), np.ones((2, 2, 2))])
+def test_a_design_speed_is_one_value(speed):
+    refused(lambda: regensus.optimize("half", 1.0, speed=speed))
+    refused(lambda: regensus.pareto_front("half", 1.0, speed=speed))
+
+
+@pytest.mark.slow
+def test_the_api_campaign_finds_nothing_on_its_fast_verbs(tmp_path, monkeypatch, capsys):
+    """tools/campaign_api.py itself, on three fast verbs: every case refused in one line or
+    accepted (and it writes its report where it was started)."""
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+    try:
+        import campaign_api
+    finally:
+        sys.path.pop(0)
+    monkeypatch.chdir(tmp_path)
+    assert campaign_api.main(["model", "tire_damping", "harmonic"]) == 0
+    out = capsys.readouterr().out
+    assert "raw" not in out and "nan " not in out and "hang" not in out, out
+    assert (tmp_path / "campaign_api.json").exists()
+
+
+def test_weights_of_1e8_values_are_refused_at_once():
+    """A 1e8-value weights array had been read value by value (over 30 s)."""
+    refused(lambda: regensus.optimize("quarter", 1.0, weights=HUGE), "three numbers")
+
+
+@pytest.mark.parametrize("verb, args, kw", [
+    ("simulate", ("quarter", "sine:2:0.01:1"), {"control_rate": "abc"}),
+    ("simulate", ("quarter", "sine:2:0.01:1"), {"unstable": 0}),
+    ("simulate", ("quarter", "sine:2:0.01:1"), {"rtol": -1}),
+    ("simulate", ("quarter", "sine:2:0.01:1"), {"duration": "abc"}),
+    ("simulate", ("quarter", "sine:2:0.01:1"), {"converter": "abc"}),
+    ("drive", ("quarter", ROAD), {"speed": 15.0, "control_rate": 0}),
+    ("optimize", ("quarter", 1.0), {"lines": "abc"}),
+    ("optimize", ("quarter", 1.0), {"gd0": 1e-6}),
+    ("optimize", ("quarter", "C"), {"speed": 20.0, "amplitude": "abc"}),
+    ("optimize", ("quarter", 1.0), {"method": "exact", "seed": "abc"}),
+    ("pareto_front", ("quarter", 1.0), {"population": "abc"}),
+    ("pareto_front", ("quarter", 1.0), {"generations": 0}),
+    ("schedule", ("quarter", [1.0, 2.0]), {"lines": "abc"}),
+    ("schedule", ("quarter", [1.0, 2.0]), {"speed": HUGE}),
+    ("elasticities", ("quarter", [1.0, 2.0]), {"speed": "abc"}),
+])
+def test_an_option_the_run_does_not_read_is_still_checked(verb, args, kw):
+    """An option that the run did not read (a control rate without control, the lines of a
+    harmonic road, NSGA-II's settings on a grid front) had been accepted whatever it was."""
+    refused(lambda: getattr(regensus, verb)(*args, **kw))
