@@ -167,3 +167,10 @@ def test_an_option_the_run_does_not_read_is_still_checked(verb, args, kw):
     """An option that the run did not read (a control rate without control, the lines of a
     harmonic road, NSGA-II's settings on a grid front) had been accepted whatever it was."""
     refused(lambda: getattr(regensus, verb)(*args, **kw))
+
+
+@pytest.mark.parametrize("kw", [{"track_width": "abc"}, {"track_width": -1.0},
+                                {"track_width": HUGE}, {"lateral": [0.5, -0.5]}])
+def test_read_road_checks_its_options_on_a_csv(kw):
+    """On a one-track CSV the options had not been read, so anything passed."""
+    refused(lambda: regensus.read_road(ROAD, **kw))

@@ -317,9 +317,15 @@ def read_road(path, *, lateral=None, track_width: float = 1.5) -> RoadProfile:
     ----------
     .. [1] ASAM OpenCRG 1.2: Curved Regular Grid road surface description.
     """
+    from ..io.limits import check_scalar
     from ..io.reading import check_input_file
+    from .crg import MAX_LATERAL
 
+    track_width = check_scalar(track_width, "track width", "m", (1e-3, 2 * MAX_LATERAL))
     suffix = check_input_file(path, "road file").suffix.lower()
+    if lateral is not None and suffix != ".crg":
+        raise RegensusInputError("lateral: the wheel paths across an OpenCRG surface; a CSV "
+                                 "profile's tracks are at ±track_width/2")
     if suffix == ".crg":
         from .crg import read_crg
 
