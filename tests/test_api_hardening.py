@@ -144,6 +144,7 @@ def test_the_api_campaign_finds_nothing_on_its_fast_verbs(tmp_path, monkeypatch,
 def test_weights_of_1e8_values_are_refused_at_once():
     """A 1e8-value weights array had been read value by value (over 30 s)."""
     refused(lambda: regensus.optimize("quarter", 1.0, weights=HUGE), "three numbers")
+    refused(lambda: regensus.optimize("quarter", 1.0, weights=np.array(5.0)), "three numbers")
 
 
 @pytest.mark.parametrize("verb, args, kw", [

@@ -68,9 +68,12 @@ def check_weights(weights) -> tuple[float, float, float]:
     """
     if isinstance(weights, str):
         return weights_for(weights)
-    if hasattr(weights, "__len__") and len(weights) != 3:  # before reading a long one
-        raise RegensusInputError(f"weights of {len(weights)} values: expected three numbers "
-                                 "r1,r2,r3")
+    try:
+        count = len(weights)  # before reading a long one
+    except TypeError:
+        count = 3  # no length (a number, a 0-d array): refused below
+    if count != 3:
+        raise RegensusInputError(f"weights of {count} values: expected three numbers r1,r2,r3")
     try:
         w = tuple(float(x) for x in weights)
     except (TypeError, ValueError):
