@@ -172,3 +172,13 @@ def test_the_api_refuses_a_bad_trip(road):
         Objective("half", excitation(road, speed_trace=([0, 10], [10, 10])),
                   variables=("a",)).metrics(np.array([[1.1], [1.3]]))
     assert profile_lines(road, 10.0).frequency.size > 0
+
+
+@pytest.mark.parametrize("variable", ["track_front", "a"])
+def test_a_wheel_position_as_a_design_variable_on_a_measured_road_is_refused(road, variable):
+    """The wheels' positions on a measured road (at a speed or along a trace) are one value
+    each; as design variables they had raised NumPy's shape errors from the solve."""
+    for kw in ({"speed": 20.0}, {"speed_trace": ([0.0, 5.0], [10.0, 10.0])}):
+        with pytest.raises(RegensusInputError, match="one value each") as info:
+            regensus.optimize("full", road, variables=(variable,), method="exact", **kw)
+        assert len(str(info.value).splitlines()) == 1

@@ -40,6 +40,7 @@ from ..model.solve import static_wheel_load, transfer, wheel_delays
 from ..roads.iso8608 import DEFAULT_BAND, check_band
 from ..roads.profiles import as_profile
 from .iso2631 import wk_weighting
+from .trip_road import as_trace, timeline, wheel_geometry, wheel_roads
 
 __all__ = ["ProfileLines", "TripLines", "profile_lines", "trip_lines", "periodic_figures",
            "PEAK_SAMPLES"]
@@ -50,6 +51,13 @@ PEAK_SAMPLES = 40
 BLOCK = 100_000
 #: samples x designs of the periodic histories synthesised at once, for the peaks
 PEAK_BLOCK = 4_000_000
+
+
+def _named(source: str) -> str:
+    """A road's source as a reader names it: a file's name, or the source as it is."""
+    import os
+
+    return os.path.basename(source) if os.path.exists(source) else source
 
 
 @dataclass(frozen=True)
@@ -68,10 +76,8 @@ class ProfileLines:
     length: float  #: [m]
 
     def describe(self) -> str:
-        import os
-
-        name = os.path.basename(self.source) if os.path.exists(self.source) else self.source
-        return f"measured road {name or 'profile'} ({self.length:.4g} m) at {self.speed:g} m/s"
+        return (f"measured road {_named(self.source) or 'profile'} ({self.length:.4g} m) at "
+                f"{self.speed:g} m/s")
 
     def to_dict(self) -> dict:
         return {"source": self.source, "length_m": self.length, "speed": self.speed,
@@ -81,9 +87,7 @@ class ProfileLines:
     def inputs(self, model) -> np.ndarray:
         """Each of the model's wheels' complex road amplitude per line, shape (lines, n_in):
         its track's, delayed by its distance behind the front wheels at the speed."""
-        n_in = len(model.inputs)
-        lateral = (np.zeros(n_in) if model.input_lateral is None else
-                   np.array([float(np.ravel(x)[0]) for x in model.input_lateral(model.values)]))
+        _, lateral = wheel_geometry(model)
         track = [int(np.argmin(np.abs(np.asarray(self.lateral) - s))) for s in lateral]
         tau = np.ravel(wheel_delays(model, self.speed))
         w = 2 * np.pi * self.frequency
@@ -175,17 +179,9 @@ class TripLines:
     #: each wheel geometry's amplitudes, computed once: (behind, lateral) -> (lines, n_in)
     _amplitudes: dict = field(default_factory=dict, compare=False, repr=False)
 
-    @property
-    def speed(self) -> float:
-        """The trip's mean speed [m/s]."""
-        return self.speed_mean
-
     def describe(self) -> str:
-        import os
-
-        name = os.path.basename(self.source) if os.path.exists(self.source) else self.source
-        return (f"trip on {name or 'a profile'} ({self.length:.4g} m in {self.period:.4g} s, "
-                f"{self.speed_mean:.3g} m/s mean)")
+        return (f"trip on {_named(self.source) or 'a profile'} ({self.length:.4g} m in "
+                f"{self.period:.4g} s, {self.speed_mean:.3g} m/s mean)")
 
     def to_dict(self) -> dict:
         return {"source": self.source, "length_m": self.length, "duration_s": self.period,
@@ -197,8 +193,6 @@ class TripLines:
         """Each of the model's wheels' complex road amplitude per line, shape (lines, n_in):
         the series of the road it meets in time, behind the front wheels on its own track
         (the road flat at its first height before the start)."""
-        from .trip_road import wheel_geometry, wheel_roads
-
         key = tuple(tuple(g) for g in wheel_geometry(model))
         if key not in self._amplitudes:
             self._amplitudes[key] = _series(wheel_roads(model, self.profile, self.position),
@@ -227,15 +221,12 @@ def trip_lines(profile, speed_trace, band=DEFAULT_BAND) -> TripLines:
     -------
     TripLines
     """
-    from .trip_road import as_trace, timeline
-
     p = as_profile(profile)
     lo, hi = check_band(band)
     trace_t, trace_v = as_trace(speed_trace)
     v_max = float(np.max(trace_v))
     dt = p.spacing / v_max
-    t, v_t, x = timeline(p, trace_t, trace_v, dt, f"the road's {p.spacing:g} m spacing at "
-                         f"{v_max:g} m/s); resample the road coarser or drive a shorter part")
+    t, v_t, x = timeline(p, trace_t, trace_v, dt)
     period = t.size * dt  # the last sample followed by the first
     k, samples = _orders(t.size, period, (lo, hi), f"trip of {x[-1]:g} m in {period:g} s",
                          "drive a longer trip")

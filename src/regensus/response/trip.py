@@ -260,12 +260,10 @@ def _check_events(events) -> list:
 
 def _ct_frequency(model, rule, t, z_front, policy):
     """The frequency [Hz] at which the tire law is held for a trip."""
-    from ..io.limits import FREQUENCY
+    from ..io.limits import FREQUENCY, check_scalar
     from ..roads.signals import SampledRoad
 
     if not isinstance(rule, str):
-        from ..io.limits import check_scalar
-
         return check_scalar(rule, "c_t frequency", "Hz", FREQUENCY)
     if rule == "wheel-hop":
         f, _ = model.modes(policy="clamp")
@@ -406,9 +404,7 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
                          "not resolved")
         dt = 1.0 / rate
     why = (f"the control rate {1.0 / dt:g} Hz); lower the rate or drive a shorter part"
-           if control is not None else
-           f"the road's {profile.spacing:g} m spacing at {v_max:g} m/s); resample the road "
-           "coarser or drive a shorter part")
+           if control is not None else None)  # None: the road's spacing at the top speed
     t, v_t, x = timeline(profile, trace_t, trace_v, dt, why)
     u = wheel_roads(model, profile, x)
     c_t_frequency = _ct_frequency(model, ct_at, t, u[:, 0], policy)

@@ -104,7 +104,7 @@ def as_trace(speed_trace):
     return check_trace(*speed_trace, "speed trace")
 
 
-def timeline(profile, trace_t, trace_v, dt: float, why: str):
+def timeline(profile, trace_t, trace_v, dt: float, why: str | None = None):
     """The trip's time samples: from 0, ``dt`` apart, until the trace ends or the front
     wheels reach the end of the road.
 
@@ -116,8 +116,9 @@ def timeline(profile, trace_t, trace_v, dt: float, why: str):
         The checked speed trace: times [s] from 0 and speeds [m/s].
     dt : float
         Time step [s].
-    why : str
-        What set the step, to end the message of a trip with too many samples.
+    why : str, optional
+        What set the step, to end the message of a trip with too many samples (default: the
+        road's spacing at the trace's top speed).
 
     Returns
     -------
@@ -131,6 +132,9 @@ def timeline(profile, trace_t, trace_v, dt: float, why: str):
     """
     from ..io.limits import MAX_SAMPLES, check_budget
 
+    if why is None:
+        why = (f"the road's {profile.spacing:g} m spacing at {float(np.max(trace_v)):g} m/s); "
+               "resample the road coarser or drive a shorter part")
     seg = np.diff(trace_t) * 0.5 * (trace_v[1:] + trace_v[:-1])
     x_trace = np.concatenate([[0.0], np.cumsum(seg)])
     t_end = float(trace_t[-1])
