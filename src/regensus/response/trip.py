@@ -352,7 +352,7 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     from .timedomain.hold import hold
 
     model = as_model(model)
-    check_run_options(control_rate, unstable, converter)
+    rate, converter = check_run_options(control_rate, unstable, converter)
     nonlinear = is_nonlinear(model, tire_contact)
     if nonlinear and controller is not None:
         raise RegensusInputError("a controller of your own with a unilateral tire or nonlinear "
@@ -394,7 +394,6 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         from .control.laws import parse_law
         from .control.run import check_rate
 
-        rate = check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
         the_law = parse_law(control)
         check_rate(model, rate)
         if 1.0 / rate > 2 * dt:
@@ -461,15 +460,11 @@ def _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converte
     """A trip under control: the controlled run (:mod:`regensus.response.control.run`) of the
     road under the wheels on the control grid, as a Trip."""
     from ..model.solve import static_wheel_load
-    from .control import Converter
     from .control.run import ControlPlant, run
     from .iso2631 import weighted_acceleration
 
-    conv = Converter() if converter is None else converter
-    if not isinstance(conv, Converter):
-        raise RegensusInputError("converter: a regensus.response.control.Converter")
-    plant = ControlPlant(model, the_law, rate, conv, c_t_frequency, None, policy, controller,
-                         unstable)
+    plant = ControlPlant(model, the_law, rate, converter, c_t_frequency, None, policy,
+                         controller, unstable)
     sim = run(plant, t, u)
     tires = sim.tires
     harvested = {e.name: float(sim.storage_power[:-1, j].sum() / rate)

@@ -29,7 +29,7 @@ from ...io.limits import (
 from ..timedomain.roads import ct_rule
 from .converter import Converter
 from .laws import LAWS, law
-from .run import CONTROL_RATE, ControlPlant, road_samples, run
+from .run import CONTROL_RATE, ControlPlant, check_run_options, road_samples, run
 
 __all__ = ["control", "ControlComparison", "GAIN_RANGES", "FIGURES"]
 
@@ -212,7 +212,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     m = as_model(model)
     speed = check_range(speed, "speed", "m/s", SPEED)
     duration = check_range(duration, "duration", "s", DURATION)
-    rate = check_range(control_rate, "control rate", "Hz", (1.0, 1e6))
+    rate, conv = check_run_options(control_rate, "refuse", converter)
     count = check_count(count, "count", 1, 1000, "gains per law")
     names = [laws] if isinstance(laws, str) else list(laws)
     for name in names:
@@ -239,9 +239,6 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     n_runs = sum(len(v) for _, v in sweeps.values()) * len(seed_list)
     check_budget(n_runs, MAX_RUNS, "runs (laws x gains x seeds)")
     check_budget(duration * rate, MAX_SAMPLES, "control samples (duration x control rate)")
-    conv = Converter() if converter is None else converter
-    if not isinstance(conv, Converter):
-        raise RegensusInputError("converter: a regensus.response.control.Converter")
     f_hold, _, _ = ct_rule(m, None, "wheel-hop", policy)  # the tires' law at the wheel hop
     roads = []
     for s in seed_list:  # each realisation's lines, sampled on the control grid

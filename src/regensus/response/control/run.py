@@ -160,9 +160,10 @@ class ControlPlant:
 
 
 
-def check_run_options(control_rate, unstable, converter, rtol=None) -> None:
+def check_run_options(control_rate, unstable, converter, rtol=None):
     """Check a time-domain run's control options (and its tolerance) whether or not the run is
-    under control, so that a bad one is refused rather than left unread.
+    under control, so that a bad one is refused rather than left unread: the one check of
+    them for every run that takes them.
 
     Parameters
     ----------
@@ -177,18 +178,22 @@ def check_run_options(control_rate, unstable, converter, rtol=None) -> None:
 
     Returns
     -------
-    None
+    rate : float
+        The control rate [Hz].
+    converter : Converter
+        The converter (the default, semi-active and lossless, for None).
     """
-    from ...io.limits import check_scalar
-    from .converter import Converter
+    from ...io.limits import check_scalar, unknown
 
-    check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
+    rate = check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
     if not isinstance(unstable, str) or unstable not in ("refuse", "run"):
-        raise RegensusInputError(f"unstable {unstable!r:.40}: use 'refuse' or 'run'")
-    if converter is not None and not isinstance(converter, Converter):
-        raise RegensusInputError(f"converter {converter!r:.40}: a regensus.Converter")
+        raise unknown("unstable", unstable, ("refuse", "run"))
+    conv = Converter() if converter is None else converter
+    if not isinstance(conv, Converter):
+        raise RegensusInputError("converter: a regensus.response.control.Converter")
     if rtol is not None:
         check_scalar(rtol, "rtol", "1", (1e-13, 1e-2))
+    return rate, conv
 
 
 def check_rate(model, rate: float) -> None:
@@ -379,14 +384,7 @@ def controlled(model, road, control, *, speed=None, duration=None,
     if any(np.ndim(v) for v in m.values.values()):
         raise RegensusInputError("a controlled run takes scalar parameters")
     the_law = parse_law(control)
-    rate = check_range(control_rate, "control rate", "Hz", (1.0, 1e6))
-    conv = Converter() if converter is None else converter
-    if not isinstance(conv, Converter):
-        raise RegensusInputError("converter: a regensus.response.control.Converter")
-    if not isinstance(unstable, str) or unstable not in ("refuse", "run"):
-        from ...io.limits import unknown
-
-        raise unknown("unstable", unstable, ("refuse", "run"))
+    rate, conv = check_run_options(control_rate, unstable, converter)
     from ..timedomain.roads import check_ct_rule, ct_rule
 
     check_ct_rule(ct_at)

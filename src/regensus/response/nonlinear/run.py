@@ -111,10 +111,9 @@ def switched(model, road, *, speed=None, duration=None, dt: float = 1e-3, ct_at=
 
     dt = check_scalar(dt, "dt", "s", TIME_STEP)
     if control is not None:  # the road on the controller's grid
-        from ...io.limits import check_range
-        from ..control.run import check_rate, road_samples
+        from ..control.run import check_rate, check_run_options, road_samples
 
-        rate = check_range(control_rate, "control rate", "Hz", (1.0, 1e6))
+        rate, _ = check_run_options(control_rate, unstable, converter)
         check_rate(m, rate)
         t, u, roads = road_samples(m, road, rate, speed, duration)
         dt = 1.0 / rate
@@ -133,13 +132,10 @@ def control_of(model, control, rate, converter, frequency, c_t, unstable="refuse
                policy="warn"):
     """A control law's plant on the linear model (its forms, the converter, the checks of the
     rate and the loop's stability), for a switched run."""
-    from ..control import Converter
     from ..control.laws import parse_law
-    from ..control.run import ControlPlant
+    from ..control.run import ControlPlant, check_run_options
 
-    conv = Converter() if converter is None else converter
-    if not isinstance(conv, Converter):
-        raise RegensusInputError("converter: a regensus.response.control.Converter")
+    _, conv = check_run_options(rate, unstable, converter)
     return ControlPlant(model.linearised(), parse_law(control), rate, conv, frequency, c_t,
                         policy, None, unstable)
 
