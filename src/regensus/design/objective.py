@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import check_range
+from ..io.limits import check_choice, check_range
 from ..model import quarter
 from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2, closed_form
@@ -100,11 +100,7 @@ def weights_for(preset: str) -> tuple[float, float, float]:
     -------
     tuple of float
     """
-    from ..io.limits import unknown
-
-    if not isinstance(preset, str) or preset not in WEIGHT_PRESETS:
-        raise unknown("weight preset", preset, WEIGHT_PRESETS)
-    return WEIGHT_PRESETS[preset]
+    return WEIGHT_PRESETS[check_choice(preset, "weight preset", WEIGHT_PRESETS)]
 
 
 @dataclass(frozen=True)
@@ -317,11 +313,8 @@ class Objective:
         self.model = as_model(model)
         if any(np.ndim(v) for v in self.model.values.values()):
             raise RegensusInputError("the base design of an objective has scalar parameters")
-        if not isinstance(form, str) or form not in FORMS:
-            raise RegensusInputError(f"objective form {form!r:.40}; available: "
-                                     f"{', '.join(FORMS)}")
-        if not isinstance(efficiency, str) or efficiency not in ("eta", "load"):
-            raise RegensusInputError(f"efficiency {efficiency!r:.40}: use 'eta' or 'load'")
+        check_choice(form, "objective form", FORMS)
+        check_choice(efficiency, "efficiency", ("eta", "load"))
         variables = check_variables(variables)
         if not variables:
             raise RegensusInputError(f"no design variable given; the {self.model.name} "

@@ -465,8 +465,9 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     >>> best.feasible
     True
     """
-    if not isinstance(method, str) or method not in ("pso", "exact"):
-        raise RegensusInputError(f"method {method!r:.40}: use 'pso' or 'exact'")
+    from ..io.limits import check_choice
+
+    check_choice(method, "method", ("pso", "exact"))
     unknown_settings = sorted(set(pso_settings) - set(PSO_DEFAULTS) - {"velocity_clamp"})
     if unknown_settings:
         from ..io.limits import unknown

@@ -213,12 +213,12 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         MAX_PARTICLES,
         MAX_VALUES,
         check_budget,
+        check_choice,
         check_count,
         check_seed,
     )
 
-    if not isinstance(method, str) or method not in ("auto", "grid", "nsga2"):
-        raise RegensusInputError(f"method {method!r:.40}: use 'auto', 'grid' or 'nsga2'")
+    check_choice(method, "method", ("auto", "grid", "nsga2"))
     # every setting checked, whichever method reads it
     points = check_count(points, "points", 2, MAX_VALUES // 10)
     population = check_count(population, "population", 4, MAX_PARTICLES)

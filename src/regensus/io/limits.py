@@ -252,6 +252,31 @@ def unknown(what: str, name, choices, where: str = "") -> RegensusInputError:
                               f"valid: {', '.join(str(c) for c in choices)}")
 
 
+def check_choice(value, what: str, choices, where: str = ""):
+    """``value`` if it is one of ``choices`` (text); else :func:`unknown`'s one line, for a
+    value that is not text (an array, a number, None) as for a mistyped name.
+
+    Parameters
+    ----------
+    value : object
+        What was given.
+    what : str
+        What it names, for the message (``"method"``).
+    choices : sequence of str
+        The names allowed.
+    where : str
+        Where it was given, for the message.
+
+    Returns
+    -------
+    str
+        ``value``.
+    """
+    if not isinstance(value, str) or value not in choices:
+        raise unknown(what, value, choices, where)
+    return value
+
+
 def check_keys(table, allowed, where: str, what: str = "key") -> dict:
     """``table`` after checking that it is a table whose every key is ``allowed`` (the one
     unknown-key check of every input file and API mapping).

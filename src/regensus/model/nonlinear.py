@@ -313,11 +313,10 @@ def piecewise_laws(model, tire_contact: str = "linear", c_t: float | None = None
     .. [2] MSC Software, Adams/Car: bump-stop and damper property files (free play, then a
        force-deflection curve; a force-velocity curve per direction).
     """
-    from ..io.limits import unknown
+    from ..io.limits import check_choice
     from .solve import static_wheel_load
 
-    if not isinstance(tire_contact, str) or tire_contact not in TIRE_CONTACTS:
-        raise unknown("tire contact", tire_contact, TIRE_CONTACTS)
+    check_choice(tire_contact, "tire contact", TIRE_CONTACTS)
     v = model.values
     nl = model.nonlinear
     if c_t is None:

@@ -96,14 +96,13 @@ def statespace_matrices(model: VehicleModel, frequency: float = 10.0,
     from .nonlinear import warn_linearised
 
     warn_linearised(model)
-    from ..io.limits import FREQUENCY, check_inductance, check_scalar, unknown
+    from ..io.limits import FREQUENCY, check_choice, check_inductance, check_scalar
     from .catalogue import as_model
 
     model = as_model(model)
     f = check_scalar(frequency, "frequency", "Hz", FREQUENCY)
     L = check_inductance(inductance)
-    if not isinstance(inputs, str) or inputs not in ("road", "road+motor"):
-        raise unknown("inputs", inputs, ("road", "road+motor"))
+    check_choice(inputs, "inputs", ("road", "road+motor"))
     driven = inputs == "road+motor"
     if driven and L > 0:
         raise RegensusInputError("inputs 'road+motor': the motors' currents are the inputs, so "

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from ..io.limits import GD0, WAVINESS
+from ..io.limits import GD0, WAVINESS, check_choice
 from .iso8608 import N0, class_limits
 
 __all__ = [
@@ -276,8 +276,7 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
     from .profiles import as_profile
 
     profile = as_profile(profile)
-    if not isinstance(smoothing, str) or smoothing not in SMOOTHING:
-        raise RegensusInputError(f"smoothing {smoothing!r}: use {', '.join(SMOOTHING)}")
+    check_choice(smoothing, "smoothing", SMOOTHING)
     band = as_float_array(band, "band", "cycles/m")
     if band.shape != (2,):
         raise RegensusInputError(f"band {band.tolist()!r}: give (low, high) [cycles/m]")

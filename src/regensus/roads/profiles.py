@@ -20,7 +20,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
-from ..io.limits import check_count, check_range
+from ..io.limits import check_choice, check_count, check_range
 
 __all__ = [
     "RoadProfile",
@@ -102,8 +102,7 @@ class RoadProfile(Labelled):
         lat = check_scalar(lateral, "lateral offset", "m", (-MAX_LATERAL, MAX_LATERAL))
         if not np.all(np.isfinite(x)):
             raise RegensusInputError("distance [m] must be finite")
-        if not isinstance(beyond, str) or beyond not in ("error", "flat"):
-            raise RegensusInputError(f"beyond = {beyond!r}: use 'error' or 'flat'")
+        check_choice(beyond, "beyond", ("error", "flat"))
         if beyond == "error" and x.size and (x.min() < self.distance[0]
                                              or x.max() > self.distance[-1]):
             bad = float(x.min() if x.min() < self.distance[0] else x.max())

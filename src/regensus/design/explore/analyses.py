@@ -308,10 +308,9 @@ def _control_settings(a, model, folder):
     check_keys(a, ("law", "gains", "class", "speed", "duration", "seeds", "control_rate",
                    "converter", "policy"), "spec [analysis] control")
     name = a.get("law", "skyhook")
-    if not isinstance(name, str) or name not in LAWS:
-        from ...io.limits import unknown
+    from ...io.limits import check_choice
 
-        raise unknown("control law", name, tuple(LAWS), "spec [analysis] control")
+    check_choice(name, "control law", tuple(LAWS), "spec [analysis] control")
     fixed = a.get("gains", {})
     if not isinstance(fixed, dict):
         raise RegensusInputError("spec [analysis] gains: a table of the law's gains")

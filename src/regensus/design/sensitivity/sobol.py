@@ -383,11 +383,10 @@ def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1
     outputs = tuple(outputs)
     if not outputs:
         raise RegensusInputError("sobol: no output to analyse")
-    for o in outputs:
-        if not isinstance(o, str) or o not in OUTPUTS:
-            from ...io.limits import unknown
+    from ...io.limits import check_choice
 
-            raise unknown("output", o, OUTPUTS, "sobol")
+    for o in outputs:
+        check_choice(o, "output", OUTPUTS, "sobol")
     f = default_frequency(frequency, 30)
     names = tuple(ranges)
     check_budget(float(samples) * (len(names) + 2) * f.size * (len(m.dofs) / 2) ** 2,

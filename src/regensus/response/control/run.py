@@ -183,11 +183,10 @@ def check_run_options(control_rate, unstable, converter, rtol=None):
     converter : Converter
         The converter (the default, semi-active and lossless, for None).
     """
-    from ...io.limits import check_scalar, unknown
+    from ...io.limits import check_choice, check_scalar
 
     rate = check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
-    if not isinstance(unstable, str) or unstable not in ("refuse", "run"):
-        raise unknown("unstable", unstable, ("refuse", "run"))
+    check_choice(unstable, "unstable", ("refuse", "run"))
     conv = Converter() if converter is None else converter
     if not isinstance(conv, Converter):
         raise RegensusInputError("converter: a regensus.response.control.Converter")

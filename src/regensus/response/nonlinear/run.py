@@ -37,11 +37,9 @@ MAX_SWITCHES_PER_STEP = 64
 
 
 def check_tire_contact(tire_contact) -> str:
-    from ...io.limits import unknown
+    from ...io.limits import check_choice
 
-    if not isinstance(tire_contact, str) or tire_contact not in TIRE_CONTACTS:
-        raise unknown("tire contact", tire_contact, TIRE_CONTACTS)
-    return tire_contact
+    return check_choice(tire_contact, "tire contact", TIRE_CONTACTS)
 
 
 def is_nonlinear(model, tire_contact: str) -> bool:
