@@ -378,7 +378,7 @@ class Objective:
                                            enumerate(self.variables)})
 
     def _evaluate(self, base, changes) -> dict:
-        if self._fast:  # no route: nothing to strip
+        if self._fast:  # the quarter car's closed form (a harmonic road: no route to strip)
             return self._closed_form(base, changes)
         out = self._under(self.excitation, base, changes)
         return {k: v for k, v in out.items() if not k.startswith("_")}
@@ -388,8 +388,6 @@ class Objective:
         keys with a leading ``_`` are the powers a route adds up."""
         if e.kind == "route":
             return self._route(e, base, changes)
-        if self._fast:
-            return self._closed_form(base, changes)
         if e.kind == "harmonic":
             return self._harmonic(base.replace(**changes))
         if e.kind == "profile":
