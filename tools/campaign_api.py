@@ -11,7 +11,6 @@ judge: ``0`` is a valid amplitude of nothing, ``-0.0`` a zero). Every case but t
 accepted ones is printed; all of them are written to ``campaign_api.json`` in the folder it is
 started from (the verbs run in a temporary one)."""
 import json
-import math
 import os
 import signal
 import sys
@@ -167,7 +166,7 @@ def main(argv):
         os.chdir(report.parent)
     report.write_text(json.dumps(rows, indent=1, default=str))
     print(f"{len(rows)} cases: " + ", ".join(f"{k} {v}" for k, v in sorted(counts.items())))
-    slow = [r for r in rows if r["seconds"] > 5 and math.isfinite(r["seconds"])]
+    slow = [r for r in rows if r["seconds"] > 5]
     if slow:
         print(f"{len(slow)} cases took over 5 s")
     return 0
