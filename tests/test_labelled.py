@@ -135,6 +135,29 @@ def test_to_xarray_values_and_units(results, name):
         assert isinstance(v, (str, int, float, np.integer, np.floating)), (name, k)
 
 
+def test_a_dataset_does_not_write_into_its_result(results):
+    """A result's own arrays go into its dataset as read-only views: writing into the dataset
+    raises, and the result keeps its numbers."""
+    r = _result(results, "sweep")
+    ds = r.to_xarray()
+    before = np.array(r.eta, copy=True)
+    with pytest.raises(ValueError, match="read-only"):
+        ds["eta"].values[0, 0] = -1.0
+    np.testing.assert_array_equal(r.eta, before)
+
+
+def test_text_axes_are_indexes_and_equal_across_results(results):
+    """The text axes (element, DOF, tire, ...) are built once per set of labels and shared:
+    each dataset can still select by label, and two results of one model give equal axes."""
+    r = _result(results, "sweep")
+    a, b = r.to_xarray(), r.to_xarray()
+    for axis in ("element", "dof", "tire", "suspension", "wheel"):
+        assert axis in a.indexes and a.indexes[axis].equals(b.indexes[axis])
+        assert a[axis].dtype == b[axis].dtype and a[axis].dtype.kind == "U"
+    motor = a["power"].sel(element="motor").values
+    np.testing.assert_array_equal(motor, np.broadcast_to(r.power["motor"], motor.shape))
+
+
 @pytest.mark.parametrize("name", list(BUILDERS))
 def test_to_dataframe_is_tidy_with_units(results, name):
     r = _result(results, name)

@@ -235,6 +235,28 @@ def test_vdv_and_crest_factor_of_a_sine():
     assert crest_factor(aw[t > 5]) == pytest.approx(np.sqrt(2), rel=1e-3)
 
 
+def test_wk_response_is_the_product_of_the_standards_four_filters():
+    """The weighting, written once as one rational function, against its four filters of
+    ISO 2631-1 Annex A evaluated one by one here, from 1 mHz to 100 kHz; and its magnitude
+    against the real-arithmetic one the spectral analyses use. Each side takes some 30
+    roundings of 1.1e-16, so they agree to ~1e-14; asserted at 1e-12."""
+    from regensus.response.iso2631 import wk_weighting
+
+    f = np.logspace(-3, 5, 2001)
+    s = 2j * np.pi * f
+    w1, w2, w3, w4, w5, w6 = (2 * np.pi * x for x in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
+    high_pass = s ** 2 / (s ** 2 + w1 / q1 * s + w1 ** 2)
+    low_pass = w2 ** 2 / (s ** 2 + w2 / q1 * s + w2 ** 2)
+    transition = (1 + s / w3) / (1 + s / (q4 * w4) + (s / w4) ** 2)
+    step = (s ** 2 + w5 / q5 * s + w5 ** 2) / (s ** 2 + w6 / q6 * s + w6 ** 2)
+    expected = high_pass * low_pass * transition * step
+    got = wk_response(f)
+    np.testing.assert_allclose(got, expected, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(wk_weighting(f), np.abs(expected), rtol=1e-12, atol=0)
+    assert wk_response(0.0) == 0
+
+
 def test_wk_gain_matches_the_standards_table():
     # ISO 2631-1:1997 Table 3, W_k x 1000: 1 Hz 482, 4 Hz 967, 8 Hz 1036, 16 Hz 768
     for f, w in ((1.0, 0.482), (4.0, 0.967), (8.0, 1.036), (16.0, 0.768)):

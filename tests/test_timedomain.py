@@ -101,6 +101,35 @@ def test_first_order_hold_converges_at_second_order(p400):
     np.testing.assert_allclose(rates, 2.0, atol=0.1)
 
 
+def test_the_modal_recursion_equals_a_plain_loop():
+    """x[k+1] = Phi x[k] + w[k], run mode by mode with each conjugate pair once, against the
+    plain loop, on a real Phi with two complex pairs and two real modes (a coil's, say) over
+    5000 steps. The roundings of the slowest mode (|lambda| = 1 - 5e-4) are remembered for
+    some 2000 steps, so the two differ by up to cond(V) (14) * 2000 * 1.1e-16 ~ 3e-12 of the
+    state's size (1.4e-12 measured); asserted at 1e-10."""
+    from scipy.linalg import expm
+
+    from regensus.response.timedomain.hold import linear_recursion
+
+    rng = np.random.default_rng(7)
+    A = np.zeros((6, 6))
+    A[0:2, 0:2] = [[-0.5, 8.0], [-8.0, -0.5]]
+    A[2:4, 2:4] = [[-2.0, 60.0], [-60.0, -2.0]]
+    A[4, 4], A[5, 5] = -40.0, -900.0
+    P = rng.normal(size=(6, 6))
+    Phi = expm(P @ A @ np.linalg.inv(P) * 1e-3)
+    assert np.sum(np.linalg.eigvals(Phi).imag == 0) == 2
+    w = rng.normal(size=(5000, 6))
+    x0 = rng.normal(size=6)
+    plain = np.empty((5001, 6))
+    plain[0] = x0
+    for k in range(5000):
+        plain[k + 1] = Phi @ plain[k] + w[k]
+    got = linear_recursion(Phi, x0, w)
+    assert got.dtype == float
+    np.testing.assert_allclose(got, plain, rtol=0, atol=1e-10 * np.abs(plain).max())
+
+
 @pytest.mark.parametrize("kind", ["exact", "hold", "inductance", "general"])
 def test_energy_books_balance(p400, kind):
     """The books are exact integrals of the road as solved (Van Loan for the hold, the closed

@@ -188,6 +188,8 @@ def strict(obj, nulls: dict | None = None, where: str = "", reason: str = UNDEFI
         return {k: strict(v, nulls, f"{where}.{k}" if where else str(k), given.get(k, reason))
                 for k, v in obj.items()}
     if isinstance(obj, np.ndarray):
+        if obj.dtype.kind in "biu" or (obj.dtype.kind == "f" and np.isfinite(obj).all()):
+            return obj.tolist()  # nothing to replace: the plain values as they are
         obj = obj.tolist()
     if isinstance(obj, (list, tuple)):
         inner: dict = {}

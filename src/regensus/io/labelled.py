@@ -8,6 +8,7 @@ CF conventions). pandas and xarray are imported here, inside the functions, so t
 
 from __future__ import annotations
 
+import functools
 import html
 
 import numpy as np
@@ -73,7 +74,26 @@ def dataset(variables: dict, coords: dict | None = None, attrs: dict | None = No
             clean[k] = v
         else:
             clean[k] = json.dumps(strict(v), default=str)
-    return _xr().Dataset(variables, coords=coords or {}, attrs=clean)
+    xr = _xr()
+    coords = {k: xr.Variable(*v) for k, v in (coords or {}).items()}
+    indexes = {}
+    for name, v in coords.items():
+        if v.dims == (name,):
+            indexes[name] = (_label_index(name, tuple(v.values.tolist()), v.dtype.str)
+                             if v.dtype.kind == "U" else
+                             xr.indexes.PandasIndex.from_variables({name: v}, options={}))
+    return xr.Dataset({k: xr.Variable(*v) for k, v in variables.items()},
+                      coords=xr.Coordinates(coords, indexes=indexes), attrs=clean)
+
+
+@functools.lru_cache(maxsize=256)
+def _label_index(name: str, labels: tuple, dtype: str):
+    """The index of a text axis (element, DOF, tire, ...): the same few labels on every result
+    of a model, so it is built once (building pandas indexes of text is most of the cost of a
+    small dataset)."""
+    xr = _xr()
+    return xr.indexes.PandasIndex.from_variables(
+        {name: xr.Variable((name,), np.array(labels, dtype=dtype))}, options={})
 
 
 def broadcast_axes(shape: tuple, inputs: dict):
@@ -136,8 +156,28 @@ def stack(per_label: dict, shape: tuple):
     labels = list(per_label)
     if not labels:
         return labels, np.zeros(tuple(shape) + (0,))
-    return labels, np.stack([np.broadcast_to(np.asarray(per_label[k]), shape) for k in labels],
-                            axis=-1)
+    return labels, np.stack([spread(per_label[k], shape) for k in labels], axis=-1)
+
+
+def spread(values, shape: tuple):
+    """``values`` broadcast to ``shape``: a read-only view, as ``numpy.broadcast_to`` gives,
+    without its cost where the array has that shape already.
+
+    Parameters
+    ----------
+    values : array_like
+    shape : tuple of int
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    a = np.asarray(values)
+    if a.shape != tuple(shape):
+        return np.broadcast_to(a, shape)
+    view = a.view()
+    view.flags.writeable = False  # a dataset of it must not write into the result's arrays
+    return view
 
 
 def _label(value) -> str:

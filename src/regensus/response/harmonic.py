@@ -301,7 +301,7 @@ class HarmonicResponse(PowerBooks, Labelled):
             Units and long names in each variable's ``attrs``; the model, its preset and
             parameters in the dataset's ``attrs``.
         """
-        from ..io.labelled import broadcast_axes, dataset, stack, var
+        from ..io.labelled import broadcast_axes, dataset, spread, stack, var
 
         m = self.model
         shape = self._shape()
@@ -312,9 +312,9 @@ class HarmonicResponse(PowerBooks, Labelled):
             if np.ndim(v):
                 inputs[k] = (v, fields[k].unit, fields[k].description)
         dims, coords = broadcast_axes(shape, inputs)
-        variables = {k: var(dims, np.broadcast_to(getattr(self, k), shape), *OUTPUTS[k])
+        variables = {k: var(dims, spread(getattr(self, k), shape), *OUTPUTS[k])
                      for k in KEYS}
-        variables["lift_off"] = var(dims, np.broadcast_to(self.lift_off, shape),
+        variables["lift_off"] = var(dims, spread(self.lift_off, shape),
                                     *OUTPUTS["lift_off"])
         groups = {
             "power": ("element", self.power),

@@ -22,6 +22,11 @@ __all__ = [
 #: above this crest factor ISO 2631-1 (sec. 6.3) asks for the VDV besides the weighted RMS
 CREST_FACTOR_VDV = 9.0
 
+#: the W_k filters' corner frequencies f1..f6 as angular frequencies [rad/s], and their quality
+#: factors Q1 (band limiting, both corners), Q4, Q5, Q6 (ISO 2631-1:1997, Table A.2)
+_OMEGAS = tuple(2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
+_QS = (1 / np.sqrt(2), 0.63, 0.91, 0.91)
+
 
 def wk_response(frequency):
     """Complex frequency response of the ISO 2631-1 ``W_k`` weighting (vertical, seated).
@@ -49,13 +54,15 @@ def wk_response(frequency):
     .. [2] ISO 8041:2005, Human response to vibration - Measuring instrumentation.
     """
     s = 2j * np.pi * np.asarray(frequency, dtype=float)
-    w1, w2, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
-    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
-    hh = s ** 2 / (s ** 2 + w1 / q1 * s + w1 ** 2)
-    hl = w2 ** 2 / (s ** 2 + w2 / q1 * s + w2 ** 2)
-    ht = (1 + s / w3) / (1 + s / (q4 * w4) + (s / w4) ** 2)
-    hs = (s ** 2 + w5 / q5 * s + w5 ** 2) / (s ** 2 + w6 / q6 * s + w6 ** 2)
-    return hh * hl * ht * hs
+    w1, w2, w3, w4, w5, w6 = _OMEGAS
+    q1, q4, q5, q6 = _QS
+    s2 = s * s
+    # the four factors' numerators over their denominators, in that order; one complex division,
+    # written as num conj(den) / |den|^2 (NumPy's complex division is some 20x a product)
+    num = s2 * w2 ** 2 * (1 + s / w3) * (s2 + w5 / q5 * s + w5 ** 2)
+    den = ((s2 + w1 / q1 * s + w1 ** 2) * (s2 + w2 / q1 * s + w2 ** 2)
+           * (1 + s / (q4 * w4) + s2 / w4 ** 2) * (s2 + w6 / q6 * s + w6 ** 2))
+    return num * den.conj() / (den.real ** 2 + den.imag ** 2)
 
 
 def weighted_acceleration(acceleration, sample_rate: float):
@@ -169,8 +176,8 @@ def wk_weighting(frequency):
     # take it on every line): |a + j b|^2 = a^2 + b^2 at s = j w
     w = 2 * np.pi * np.asarray(frequency, dtype=float)
     w2 = w * w
-    w1, w2_, w3, w4, w5, w6 = (2 * np.pi * f for f in (0.4, 100.0, 12.5, 12.5, 2.37, 3.35))
-    q1, q4, q5, q6 = 1 / np.sqrt(2), 0.63, 0.91, 0.91
+    w1, w2_, w3, w4, w5, w6 = _OMEGAS
+    q1, q4, q5, q6 = _QS
 
     def quad(wn, q):  # |s^2 + (wn / q) s + wn^2|^2
         return (wn * wn - w2) ** 2 + (wn / q) ** 2 * w2

@@ -171,7 +171,7 @@ class RandomRoadResponse(PowerBooks, Labelled):
             Units and long names in each variable's ``attrs``; waviness, band, spectral
             lines and coherence in the dataset's ``attrs``.
         """
-        from ..io.labelled import broadcast_axes, dataset, stack, var
+        from ..io.labelled import broadcast_axes, dataset, spread, stack, var
 
         m = self.model
         shape = self._shape()
@@ -186,7 +186,7 @@ class RandomRoadResponse(PowerBooks, Labelled):
         inputs["speed"] = (self.speed, "m/s", OUTPUTS["speed"][1])
         inputs["gd0"] = (self.gd0, "m^3", OUTPUTS["gd0"][1])
         dims, coords = broadcast_axes(shape, inputs)
-        variables = {k: var(dims, np.broadcast_to(getattr(self, k), shape), *OUTPUTS[k])
+        variables = {k: var(dims, spread(getattr(self, k), shape), *OUTPUTS[k])
                      for k in KEYS}
         groups = {
             "power": ("element", self.power, "power"),
@@ -553,17 +553,22 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
     k, c = model.coefficients(f, policy)
     k, c = (np.broadcast_to(x, lead + (len(model.elements),)) for x in (k, c))  # (..., E)
     # the spring, damper and motor of a suspension share one relative coordinate: its
-    # spectrum is computed once per distinct (G, H) row
+    # spectrum is computed once per distinct (G, H) row. Each row's response to the inputs,
+    # Au = row_G T - row_H, is kept with the rows last, (..., n_f, n_in, rows), so that the
+    # rows' product is one 2-D product and S^T Au one batched product of the inputs
     rows, which = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
     which = np.ravel(which)
-    nd = G.shape[1]  # rows T as one 2-D product (a broadcast batched one is slower)
-    Tt = np.ascontiguousarray(np.moveaxis(T, -2, 0)).reshape(nd, -1)
-    Au = np.moveaxis((rows[:, :nd] @ Tt).reshape((rows.shape[0],) + lead + (n_in,)), 0, -2) \
-        - rows[:, nd:]  # (..., n_f, rows, n_in)
-    ASu = Au @ S
-    S_delta = np.einsum("...ri,...ri->...r", ASu, np.conj(Au)).real[..., which]  # (..., E)
-    AS = ASu[..., which, :]
-    S_q = np.einsum("...di,...di->...d", T @ S, np.conj(T)).real  # each DOF's density
+    nd = G.shape[1]
+    Tsw = np.swapaxes(T, -1, -2)  # (..., n_f, n_in, n_dof)
+    Au = (Tsw.reshape(-1, nd) @ rows[:, :nd].T).reshape(Tsw.shape[:-1] + (-1,)) \
+        - rows[:, nd:].T
+    SAu = np.swapaxes(S, -1, -2) @ Au  # (S^T Au)[j, r] = sum_i S_ij Au_ir
+
+    def re_inner(spec, a, b):  # Re(sum a conj(b)) over an axis, in real arithmetic
+        return np.einsum(spec, a.real, b.real) + np.einsum(spec, a.imag, b.imag)
+
+    S_delta = re_inner("...jr,...jr->...r", SAu, Au)[..., which]  # Re(Au^H S Au), (..., E)
+    S_q = re_inner("...di,...di->...d", T @ S, T)  # each DOF's density
 
     def integral(x):
         return np.sum(wts * x, axis=-1)
@@ -579,7 +584,8 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
             out[f"force:{el.name}"] = integral((kf ** 2 + (w * cf) ** 2) * Sd)
             # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
             j = int(np.argmax(H[i]))
-            out["p_in"] = out["p_in"] + integral(np.real(-(kf + 1j * w * cf) * AS[..., i, j]
+            out["p_in"] = out["p_in"] + integral(np.real(-(kf + 1j * w * cf)
+                                                         * SAu[..., j, which[i]]
                                                          * np.conj(1j * w)))
         if el.kind == "spring" and el.suspension != "seat":
             out[f"stroke:{el.suspension}"] = integral(Sd)

@@ -59,8 +59,13 @@ def linear_recursion(Phi, x0, w):
             x[k + 1] = Phi @ x[k] + w[k]
         return x
     Vinv = np.linalg.inv(V)
+    # Phi is real: its complex modes come in conjugate pairs (eigenvectors and modal inputs
+    # conjugate too), so each pair is run once, for lambda with Im > 0, and counted twice in
+    # x = Re(sum V q); the real modes once
+    keep = lam.imag >= 0
+    lam, V, Vinv = lam[keep], V[:, keep] * np.where(lam.imag > 0, 2.0, 1.0)[keep], Vinv[keep]
     q0 = Vinv @ x0
-    g = w @ Vinv.T  # modal inputs, (n, d)
+    g = w @ Vinv.T  # modal inputs, (n, modes)
     q = np.empty((w.shape[0] + 1, lam.size), dtype=complex)
     q[0] = q0
     for i, lam_i in enumerate(lam):
@@ -213,8 +218,9 @@ def hold(model: VehicleModel, t, u, *, ct_frequency: float = 10.0, c_t=None,
     k = np.broadcast_to(k, (len(model.elements),))
     c = np.broadcast_to(c, (len(model.elements),))
     energy, coils = _books(model, Aa, dt, x, u, s, G, H, k, c, MCu, nx, n, n_in, nm, motors)
-    delta = q @ G.T - u @ H.T  # (n_t, E)
-    kinetic = 0.5 * np.sum((q_dot @ mats["M"]) * q_dot, axis=1)
+    ends = [0, -1]  # the stored energy is wanted at the first and the last sample only
+    delta = q[ends] @ G.T - u[ends] @ H.T  # (2, E)
+    kinetic = 0.5 * np.sum((q_dot[ends] @ mats["M"]) * q_dot[ends], axis=1)
     stored = kinetic + 0.5 * np.sum(k * delta ** 2, axis=1)
     energy["stored_change"] = float(stored[-1] - stored[0])
     magnetic = 0.0
