@@ -560,8 +560,8 @@ def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
     which = np.ravel(which)
     nd = G.shape[1]
     Tsw = np.swapaxes(T, -1, -2)  # (..., n_f, n_in, n_dof)
-    Au = (Tsw.reshape(-1, nd) @ rows[:, :nd].T).reshape(Tsw.shape[:-1] + (-1,)) \
-        - rows[:, nd:].T
+    Au = (Tsw.reshape(-1, nd) @ rows[:, :nd].T).reshape(Tsw.shape[:-1] + (-1,))
+    Au -= rows[:, nd:].T  # in place: a new array of this size costs more than the product
     SAu = np.swapaxes(S, -1, -2) @ Au  # (S^T Au)[j, r] = sum_i S_ij Au_ir
 
     def re_inner(spec, a, b):  # Re(sum a conj(b)) over an axis, in real arithmetic
