@@ -68,6 +68,29 @@ def test_exact_optimum_at_1hz_and_swarm_gap(paper):
     assert again.x_opt == sw.x_opt
 
 
+def test_the_swarms_progress_bar_shows_on_a_terminal_and_changes_nothing(monkeypatch):
+    """The swarm's progress bar is drawn on a terminal's stderr (and nowhere else), and the
+    optimum and its history are those of the run without it, bit for bit."""
+    import io
+    import sys
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    quiet = regensus.optimize("half", 1.5, speed=20.0, particles=8, iterations=4)
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    shown = regensus.optimize("half", 1.5, speed=20.0, particles=8, iterations=4,
+                              progress=True)
+    assert "swarm" in terminal.getvalue() and "/4 " in terminal.getvalue()  # of 4 iterations
+    assert shown.x_opt == quiet.x_opt and shown.history == quiet.history
+    not_a_terminal = io.StringIO()
+    monkeypatch.setattr(sys, "stderr", not_a_terminal)
+    regensus.optimize("half", 1.5, speed=20.0, particles=8, iterations=4, progress=True)
+    assert not_a_terminal.getvalue() == ""
+
+
 def test_exact_optimum_on_an_active_constraint(paper):
     res = regensus.optimize(paper, 1.0, weights=W1, method="exact",
                             constraints=Constraints(1.2, None))

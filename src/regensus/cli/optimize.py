@@ -188,7 +188,7 @@ def _cmd_optimize(args):
                                   ("iterations", args.iterations)) if v is not None}
     res = opt.optimize(m, excite, variables=variables, weights=w, form=args.form,
                        efficiency=args.efficiency, method=args.method, seed=args.seed,
-                       **common, **settings)
+                       progress=not args.json, **common, **settings)
     text = [f"{res.method} optimum of the {m.name} model on {where}"
             + (f", Z = {amplitude:g} m" if f_mean is not None else ""),
             f"  objective: {res.objective_text}",

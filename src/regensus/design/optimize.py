@@ -317,7 +317,7 @@ def optimize_exact(obj: Objective, bounds: dict) -> OptimizationResult:
 
 def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int = 100,
                    iterations: int = 100, c1: float = 2.0, c2: float = 2.0,
-                   inertia: float = 0.8, velocity_clamp: float = 0.5):
+                   inertia: float = 0.8, velocity_clamp: float = 0.5, progress: bool = False):
     """Global-best particle swarm over the design variables, vectorised over the swarm.
 
     Parameters
@@ -336,6 +336,10 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     velocity_clamp : float
         Largest step per iteration as a fraction of each variable's range: with w = 0.8 and
         c1 + c2 = 4 the unclamped swarm does not converge (Clerc-Kennedy), so it is clamped.
+    progress : bool
+        A progress bar of the iterations on stderr, on a terminal only (a design of a vehicle
+        on a random road or a measured one costs milliseconds, and the swarm evaluates
+        ``particles x (iterations + 1)`` of them).
 
     Returns
     -------
@@ -371,6 +375,12 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     g = np.lexsort((pJ, pv))[0]
     history = [float(pJ[g]) if pv[g] == 0 else float("nan")]
     vmax = velocity_clamp * span
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=int(iterations), unit="iteration", desc="swarm", leave=False,
+                   disable=None)  # on a terminal only
     for _ in range(int(iterations)):
         r1 = rng.random((particles, d))
         r2 = rng.random((particles, d))
@@ -385,13 +395,17 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
         pbest[better], pJ[better], pv[better] = x[better], J[better], viol[better]
         g = np.lexsort((pJ, pv))[0]
         history.append(float(pJ[g]) if pv[g] == 0 else float("nan"))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
     return pbest[g].copy(), history
 
 
 def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form="ratio",
              efficiency="eta", constraints: Constraints | None = None, bounds=None,
              amplitude=0.015, speed=None, speed_trace=None, gd0=None, lines: int = 2000,
-             method="pso", seed=0, solver="auto", policy="warn",
+             method="pso", seed=0, solver="auto", policy="warn", progress=False,
              **pso_settings) -> OptimizationResult:
     """Optimise design variables of any model under a harmonic road (a frequency or band), an
     ISO 8608 road, a measured profile at a speed or along a speed trace (a trip), or a route.
@@ -442,6 +456,8 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
         The model's fast path, or the general solve.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    progress : bool
+        A progress bar of the swarm's iterations on stderr, on a terminal only.
     **pso_settings
         ``particles``, ``iterations``, ``c1``, ``c2``, ``inertia``, ``velocity_clamp``.
 
@@ -485,7 +501,7 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     if method == "exact":
         return optimize_exact(obj, bounds)
     settings = {**PSO_DEFAULTS, **pso_settings}
-    x, history = particle_swarm(obj, bounds, seed=seed, **settings)
+    x, history = particle_swarm(obj, bounds, seed=seed, progress=bool(progress), **settings)
     x_exact = J_exact = None
     if len(obj.variables) == 1:
         evaluations = obj.evaluations

@@ -16,7 +16,7 @@ import numba
 import numpy as np
 
 #: points per block of the parallel loop (each block has its own work arrays)
-BLOCK = 2048
+BLOCK = 256
 
 
 @numba.njit(cache=True, parallel=True)
