@@ -91,6 +91,24 @@ def test_the_swarms_progress_bar_shows_on_a_terminal_and_changes_nothing(monkeyp
     assert not_a_terminal.getvalue() == ""
 
 
+def test_nsga2_progress_bar_shows_on_a_terminal_and_changes_nothing(monkeypatch):
+    """NSGA-II's progress bar likewise: on a terminal's stderr, and the same front."""
+    import io
+    import sys
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    kwargs = dict(variables=("c_s", "k_s"), method="nsga2", population=8, generations=3)
+    quiet = regensus.pareto_front("quarter", 1.0, **kwargs)
+    terminal = Terminal()
+    monkeypatch.setattr(sys, "stderr", terminal)
+    shown = regensus.pareto_front("quarter", 1.0, progress=True, **kwargs)
+    assert "NSGA-II" in terminal.getvalue() and "/3 " in terminal.getvalue()
+    np.testing.assert_array_equal(shown.x, quiet.x)
+
+
 def test_exact_optimum_on_an_active_constraint(paper):
     res = regensus.optimize(paper, 1.0, weights=W1, method="exact",
                             constraints=Constraints(1.2, None))

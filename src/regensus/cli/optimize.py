@@ -170,7 +170,8 @@ def _cmd_optimize(args):
 
         front = pareto_front(m, excite, variables=variables, seed=args.seed,
                              generations=args.iterations or 100,
-                             population=args.particles or 100, **common)
+                             population=args.particles or 100, progress=not args.json,
+                             **common)
         if out is not None:
             from ..io.fileio import write_csv
             from ..output import plots

@@ -149,7 +149,7 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
                  bounds=None, amplitude=0.015, speed=None, speed_trace=None, gd0=None,
                  lines: int = 2000, method: str = "auto", points: int = 2001, population: int = 100,
                  generations: int = 100, seed: int = 0, solver="auto",
-                 policy="warn") -> ParetoFront:
+                 policy="warn", progress=False) -> ParetoFront:
     """The designs no other design beats in all of (``eta`` high, RMS comfort acceleration
     low, RMS load of the worst tire low), on any model and excitation.
 
@@ -193,6 +193,8 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         The model's fast path, or the general solve.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
+    progress : bool
+        A progress bar of NSGA-II's generations on stderr, on a terminal only.
 
     Returns
     -------
@@ -255,7 +257,27 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
             out["F"] = np.column_stack([-m["eta"], m["body_acc_rms"], m["tire_load_rms"]])
             out["G"] = obj.constraints.violation(m)[:, None]
 
-    res = minimize(_Problem(), NSGA2(pop_size=int(population)), ("n_gen", int(generations)),
-                   seed=int(seed), verbose=False)
+    callback = None
+    if progress:
+        from pymoo.core.callback import Callback
+        from tqdm import tqdm
+
+        class _Bar(Callback):  # one step a generation
+            def __init__(self):
+                super().__init__()
+                self.bar = tqdm(total=int(generations), unit="generation", desc="NSGA-II",
+                                leave=False, disable=None)  # on a terminal only
+
+            def notify(self, algorithm):
+                self.bar.update(1)
+
+        callback = _Bar()
+    try:
+        res = minimize(_Problem(), NSGA2(pop_size=int(population)), ("n_gen", int(generations)),
+                       seed=int(seed), verbose=False,
+                       **({} if callback is None else {"callback": callback}))
+    finally:
+        if callback is not None:
+            callback.bar.close()
     X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(xl)))
     return _front(obj, X, "nsga2", seed, obj.evaluations)

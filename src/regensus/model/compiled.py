@@ -15,7 +15,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-#: points per block of the parallel loop (each block has its own work arrays)
+#: points per block of the parallel loop (each block has its own work arrays): small enough
+#: that one design's few thousand spectral lines are shared among the threads
 BLOCK = 256
 
 
