@@ -22,6 +22,7 @@ MODULES = ("model.params", "model.presets", "model.tire", "model.motor", "model.
            "roads.iso8608", "roads.signals", "roads.profiles", "roads.crg", "roads.classify",
            "roads.events",
            "response.books", "response.harmonic", "response.random_road", "response.spectral",
+           "response.multi_input",
            "response.route",
            "response.timedomain", "response.timedomain.exact", "response.timedomain.hold",
            "response.timedomain.multisine", "response.timedomain.result",
@@ -39,7 +40,8 @@ MODULES = ("model.params", "model.presets", "model.tire", "model.motor", "model.
 #: (the paper's equations, ISO 8608, ISO 2631-1, the methods' papers) under References
 REFERENCED = {"model.tire", "model.motor", "model.solve", "model.quarter", "model.closed_form",
               "model.loaded", "model.statespace", "roads.iso8608", "roads.classify",
-              "response.harmonic", "response.random_road", "response.timedomain",
+              "response.harmonic", "response.random_road", "response.multi_input",
+              "response.timedomain",
               "response.timedomain.exact", "response.timedomain.hold",
               "response.timedomain.multisine", "response.harvester", "response.bench",
               "response.trip", "response.iso2631", "design.sensitivity.oat",

@@ -273,3 +273,31 @@ def test_many_designs_without_refinement_are_each_their_own_small_batch():
     for key in ("p_load", "body_acc_wk_rms", "tire_load_rms"):
         a, b = np.asarray(getattr(many, key))[::37], np.asarray(getattr(few, key))
         assert np.max(np.abs(a / b - 1)) < 1e-12, key
+
+
+def test_a_vehicles_designs_in_blocks_equal_each_design_alone():
+    """A full car's designs whose modes refine nothing are solved together on the base grid,
+    the others one by one on their own refined grids: each design's figures equal its own
+    solve at two speeds. Both kinds are in the grid (checked). The same arithmetic batched,
+    only the products' order within BLAS may differ: rounding ~1e-15; checked at 1e-12."""
+    from regensus.response.spectral import refinement_modes, refines
+
+    m = regensus.model("full")
+    corners = [k for k in m.values if k.startswith("c_s_")]
+    cs = np.array([300.0, 800.0, 1800.0, 2400.0, 3000.0])
+    alone = [m.replace(**dict.fromkeys(corners, c)) for c in cs]
+    kinds = [refines((0.5, 15.0), 2000, *refinement_modes(one, (0.5, 15.0), 2000))
+             for one in alone]
+    assert any(kinds) and not all(kinds), kinds
+    v = [15.0, 25.0]
+    grid = regensus.random_road(m.replace(**{k: cs[:, None] for k in corners}), "C", speed=v,
+                                lines=2000)
+    for i, one in enumerate(alone):
+        r = regensus.random_road(one, "C", speed=v, lines=2000)
+        for key in ("p_out", "p_cs", "p_in", "body_acc_wk_rms", "tire_load_rms", "stroke_rms"):
+            got = np.asarray(getattr(grid, key)).reshape(len(cs), len(v))[i]
+            np.testing.assert_allclose(got, np.ravel(getattr(r, key)), rtol=1e-12, atol=0,
+                                       err_msg=key)
+        for e, p in r.power.items():
+            np.testing.assert_allclose(np.asarray(grid.power[e]).reshape(len(cs), len(v))[i],
+                                       np.ravel(p), rtol=1e-12, atol=0, err_msg=e)

@@ -14,7 +14,7 @@ spectrum of the harmonic response. At speed ``v`` the temporal one-sided PSD of 
   ``S_jk = G_z(f) gamma_jk e^{-j w (tau_j - tau_k)}``, each wheel's delay behind the front ones
   and the left-right coherence ``gamma`` of the isotropic road; a linear functional ``y = t X -
   h U`` has the density ``(tT - h) S (tT - h)^H`` with ``T`` the model's transfer
-  (:func:`regensus.model.solve.transfer`).
+  (:func:`regensus.model.solve.transfer`), in :mod:`regensus.response.multi_input`.
 
 The integral is a composite Gauss-Legendre rule on a geometric grid, refined around every
 lightly damped mode (:mod:`regensus.response.spectral`). The default band is 0.5-15 Hz: where
@@ -41,7 +41,7 @@ from ..io.limits import (
 )
 from ..model import quarter
 from ..model.catalogue import as_model
-from ..model.solve import static_wheel_load, transfer
+from ..model.solve import static_wheel_load
 from ..model.vehicles import VehicleModel
 from ..roads.iso8608 import (
     DEFAULT_BAND,
@@ -49,11 +49,10 @@ from ..roads.iso8608 import (
     check_band,
     check_speed,
     class_gd0,
-    road_psd,
-    track_coherence,
 )
 from .books import PowerBooks, scalar
 from .iso2631 import wk_weighting
+from .multi_input import design_integrals, spectral_integrals
 from .spectral import refinement_modes, spectral_grid
 
 __all__ = ["random_road", "RandomRoadResponse", "zuo_zhang_power", "KEYS"]
@@ -469,21 +468,6 @@ def _chunked_integrals(m, grid, designs, fn, zeta, band, lines, wav, policy) -> 
                               ).reshape(grid) for k in parts[0]}
 
 
-def _design_blocks(m, grid, speeds, wav, band, lines, coherence, policy) -> dict:
-    """The spectral integrals of every design of the grid (flattened) at every speed, design
-    by design (each on the base grid refined at its own modes; solving designs together on
-    one grid refined at all their modes is no faster). Returns key -> (designs, speeds)."""
-    designs = int(np.prod(grid))
-    flat = {k: np.broadcast_to(x, grid).ravel() for k, x in m.values.items() if np.ndim(x)}
-    out: dict = {}
-    for i in range(designs):
-        one = m.replace(**{k: float(x[i]) for k, x in flat.items()})
-        for j, s in enumerate(speeds):
-            for key, x in _spectral(one, float(s), wav, band, lines, coherence, policy).items():
-                out.setdefault(key, np.empty((designs, speeds.size)))[i, j] = x
-    return out
-
-
 def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
     """Every design of the grid and every speed through the multi-input spectral solution;
     every output scales with ``G_d(n0)`` (powers as it, RMS values as its root)."""
@@ -491,10 +475,11 @@ def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
 
     speeds = np.atleast_1d(np.asarray(v, float)).ravel()
     if not grid:
-        rows = [_spectral(m, float(s), wav, band, lines, coherence, policy) for s in speeds]
+        rows = [spectral_integrals(m, float(s), wav, band, lines, coherence, policy)
+                for s in speeds]
         integ = {key: np.array([r[key] for r in rows], float) for key in rows[0]}
     else:
-        integ = _design_blocks(m, grid, speeds, wav, band, lines, coherence, policy)
+        integ = design_integrals(m, grid, speeds, wav, band, lines, coherence, policy)
     r = len(road_shape)
     lead = (1,) * len(grid)
     g = np.reshape(np.asarray(g0, float), lead + (1,) * (r - np.ndim(g0)) + np.shape(g0))
@@ -518,80 +503,3 @@ def _general(m, v, g0, wav, band, lines, coherence, policy, grid, road_shape):
                if e.kind == "spring" and e.suspension != "seat"}
     return RandomRoadResponse(m, power, scaled("p_in"), acc, scaled("wk", 0.5), tires, strokes,
                               v, g0, wav, band, lines, coherence, "general")
-
-
-def _spectral(model, v, wav, band, lines, coherence, policy) -> dict:
-    """The spectral integrals at one speed, per unit ``G_d(n0)``: each element's power, each
-    coordinate's mean square acceleration, each tire's and suspension's mean squares, the
-    road's power and the W_k-weighted comfort acceleration (of one design; a block of designs
-    sharing the geometry, their parameters of shape (designs, 1), gives each integral the
-    designs' shape)."""
-    fn, zeta = refinement_modes(model, band, lines)
-    f, wts = spectral_grid(band, lines, fn, zeta)
-    w = 2 * np.pi * f
-    n_in = len(model.inputs)
-    tau = model.input_delays(v) if n_in > 1 else np.zeros(1)
-    lat = (np.stack(np.broadcast_arrays(*[np.asarray(x, float) for x in
-                                          model.input_lateral(model.values)]))
-           if model.input_lateral is not None else np.zeros(n_in))
-    tau, lat = np.ravel(tau), np.ravel(lat)  # the geometry is shared by a block's designs
-    Gz = road_psd(f, v, 1.0, wav)
-    # cross-spectral matrix of the inputs (n_f, n_in, n_in)
-    sep = np.abs(lat[:, None] - lat[None, :])
-    track = 0.0 if coherence == "independent" else coherence
-    coh = np.ones(f.shape + sep.shape)
-    for s_ in np.unique(sep[sep > 0]):  # one coherence per distinct track spacing
-        coh[:, sep == s_] = track_coherence(f, v, s_, wav, track)[:, None]
-    if isinstance(coherence, str) and coherence == "independent":
-        coh = np.broadcast_to(np.eye(n_in), coh.shape)  # a check of theory, not a road
-    e = np.exp(-1j * w[:, None] * tau)  # each wheel's delay, then every pair's from it
-    phase = e[:, :, None] * np.conj(e[:, None, :])
-    S = Gz[:, None, None] * coh * phase  # (n_f, n_in, n_in)
-    T = transfer(model, f, policy)  # (..., n_f, n_dof, n_in)
-    lead = T.shape[:-2]  # (designs..., n_f)
-    G, H = model.stacked()
-    k, c = model.coefficients(f, policy)
-    k, c = (np.broadcast_to(x, lead + (len(model.elements),)) for x in (k, c))  # (..., E)
-    # the spring, damper and motor of a suspension share one relative coordinate: its
-    # spectrum is computed once per distinct (G, H) row. Each row's response to the inputs,
-    # Au = row_G T - row_H, is kept with the rows last, (..., n_f, n_in, rows), so that the
-    # rows' product is one 2-D product and S^T Au one batched product of the inputs
-    rows, which = np.unique(np.hstack([G, H]), axis=0, return_inverse=True)
-    which = np.ravel(which)
-    nd = G.shape[1]
-    Tsw = np.swapaxes(T, -1, -2)  # (..., n_f, n_in, n_dof)
-    Au = (Tsw.reshape(-1, nd) @ rows[:, :nd].T).reshape(Tsw.shape[:-1] + (-1,))
-    Au -= rows[:, nd:].T  # in place: a new array of this size costs more than the product
-    SAu = np.swapaxes(S, -1, -2) @ Au  # (S^T Au)[j, r] = sum_i S_ij Au_ir
-
-    def re_inner(spec, a, b):  # Re(sum a conj(b)) over an axis, in real arithmetic
-        return np.einsum(spec, a.real, b.real) + np.einsum(spec, a.imag, b.imag)
-
-    S_delta = re_inner("...jr,...jr->...r", SAu, Au)[..., which]  # Re(Au^H S Au), (..., E)
-    S_q = re_inner("...di,...di->...d", T @ S, T)  # each DOF's density
-
-    def integral(x):
-        return np.sum(wts * x, axis=-1)
-
-    out = {"p_in": 0.0}
-    for i, el in enumerate(model.elements):
-        Sd = S_delta[..., i]
-        if el.kind != "spring":
-            out[f"power:{el.name}"] = integral(c[..., i] * w ** 2 * Sd)
-        if el.kind == "tire":
-            kf, cf = k[..., i], c[..., i]
-            out[f"load:{el.name}"] = integral(kf ** 2 * Sd)
-            out[f"force:{el.name}"] = integral((kf ** 2 + (w * cf) ** 2) * Sd)
-            # road power at this wheel: E[F_road u'] with F_road = -(k + j w c) delta
-            j = int(np.argmax(H[i]))
-            out["p_in"] = out["p_in"] + integral(np.real(-(kf + 1j * w * cf)
-                                                         * SAu[..., j, which[i]]
-                                                         * np.conj(1j * w)))
-        if el.kind == "spring" and el.suspension != "seat":
-            out[f"stroke:{el.suspension}"] = integral(Sd)
-    wk = wk_weighting(f)
-    for i, dof in enumerate(model.dofs):
-        out[f"acc:{dof}"] = integral(w ** 4 * S_q[..., i])
-        if dof == model.comfort_dof:
-            out["wk"] = integral((wk * w ** 2) ** 2 * S_q[..., i])
-    return out

@@ -12,7 +12,7 @@ import numpy as np
 from ..io.limits import MAX_LINES, check_count
 from ..roads.iso8608 import DEFAULT_BAND, check_band
 
-__all__ = ["spectral_grid", "refinement_modes"]
+__all__ = ["spectral_grid", "refinement_modes", "refines"]
 
 #: Gauss-Legendre nodes per panel of the spectral grid
 GL_NODES = 4
@@ -29,8 +29,7 @@ _LEGGAUSS = np.polynomial.legendre.leggauss(GL_NODES)
 def _threshold(band, lines) -> float:
     """The damping ratio below which :func:`spectral_grid` refines around a mode."""
     lo, hi = band
-    panels = max(lines // GL_NODES, 2)
-    return 0.5 * REFINE_BELOW_PANELS * ((hi / lo) ** (1.0 / panels) - 1.0)
+    return 0.5 * REFINE_BELOW_PANELS * _panel_ratio(lo, hi, lines)
 
 
 def refinement_modes(model, band, lines: int):
@@ -122,12 +121,45 @@ def _base_grid(lo, hi, lines):
     return f, w
 
 
+def refines(band, lines: int, mode_frequency=(), mode_damping=()) -> bool:
+    """Whether :func:`spectral_grid` refines around any of these modes (else it is the base
+    grid).
+
+    Parameters
+    ----------
+    band : (low, high)
+        Temporal frequency band [Hz].
+    lines : int
+        Nodes of the base grid.
+    mode_frequency, mode_damping : array_like
+        Natural frequencies [Hz] and damping ratios [1].
+
+    Returns
+    -------
+    bool
+    """
+    lo, hi = (float(b) for b in check_band(band))
+    ratio = _panel_ratio(lo, hi, check_count(lines, "lines", 10, MAX_LINES))
+    return any(_refined(fn, z, lo, hi, ratio)
+               for fn, z in zip(np.ravel(mode_frequency), np.ravel(mode_damping)))
+
+
+def _panel_ratio(lo, hi, lines):
+    """A base panel's width over its frequency."""
+    return (hi / lo) ** (1.0 / max(lines // GL_NODES, 2)) - 1.0
+
+
+def _refined(fn, z, lo, hi, ratio) -> bool:
+    """A mode inside the band, damped less than the base panels resolve."""
+    return bool(lo < fn < hi and np.isfinite(z) and 2 * z < REFINE_BELOW_PANELS * ratio)
+
+
 def _grid(lo, hi, lines, mode_frequency, mode_damping):
     panels = max(lines // GL_NODES, 2)
     edges = [np.geomspace(lo, hi, panels + 1)]
-    ratio = (hi / lo) ** (1.0 / panels) - 1.0  # base panel width / frequency
+    ratio = _panel_ratio(lo, hi, lines)
     for fn, z in zip(np.ravel(mode_frequency), np.ravel(mode_damping)):
-        if not (lo < fn < hi) or not np.isfinite(z) or 2 * z >= REFINE_BELOW_PANELS * ratio:
+        if not _refined(fn, z, lo, hi, ratio):
             continue
         half = max(z, 1e-15) * fn
         top = np.log2(max(ratio * fn / half, 1.0)) + 1.0
