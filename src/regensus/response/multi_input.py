@@ -20,7 +20,8 @@ from .spectral import refinement_modes, refines, spectral_grid
 
 __all__ = ["spectral_integrals", "design_integrals", "DESIGN_BLOCK"]
 
-#: designs x spectral nodes of the multi-input solution solved at once (memory: ~1 kB each)
+#: designs x spectral nodes of the multi-input solution solved at once (memory: ~2.5 kB each
+#: for the full car, so some 80 MB)
 DESIGN_BLOCK = 32_000
 
 
@@ -65,7 +66,8 @@ def design_integrals(m, grid, speeds, wav, band, lines, coherence, policy) -> di
         one = m.replace(**{k: float(x[i]) for k, x in flat.items()})
         if not refines(band, lines, *refinement_modes(one, band, lines)):
             lateral = () if one.input_lateral is None else one.input_lateral(one.values)
-            key = tuple(np.ravel([one.input_delays(s) for s in speeds])) + tuple(lateral)
+            key = (tuple(np.ravel([one.input_delays(s) for s in speeds]))
+                   + tuple(np.ravel(np.asarray(lateral, float))))
             plain.setdefault(key, []).append(i)
             continue
         for j, s in enumerate(speeds):
