@@ -16,7 +16,7 @@ import numpy as np
 from ..model.solve import transfer
 from ..roads.iso8608 import road_psd, track_coherence
 from .iso2631 import wk_weighting
-from .spectral import refinement_modes, refines, spectral_grid
+from .spectral import refinement_modes, spectral_grid
 
 __all__ = ["spectral_integrals", "design_integrals", "DESIGN_BLOCK"]
 
@@ -28,10 +28,11 @@ DESIGN_BLOCK = 32_000
 def design_integrals(m, grid, speeds, wav, band, lines, coherence, policy) -> dict:
     """:func:`spectral_integrals` of every design of a grid at every speed.
 
-    Each design is on the base grid refined at its own modes. A design whose modes refine
-    nothing is on the base grid itself: those sharing a geometry are solved together, in blocks
-    of :data:`DESIGN_BLOCK` nodes, each design's integrals as it would have alone; the others
-    one by one (one grid refined at all their modes would be no faster).
+    Each design is on the base grid refined at its own modes, as alone. The designs that share
+    a geometry and whose grids have as many nodes (all those that need no refinement, and
+    designs close to one another) are solved together, in blocks of :data:`DESIGN_BLOCK`
+    nodes, each on its own grid: each design's integrals are what it gives alone (one grid
+    refined at all their modes would be larger, and would change them).
 
     Parameters
     ----------
@@ -55,32 +56,27 @@ def design_integrals(m, grid, speeds, wav, band, lines, coherence, policy) -> di
     """
     designs = int(np.prod(grid))
     flat = {k: np.broadcast_to(x, grid).ravel() for k, x in m.values.items() if np.ndim(x)}
-    out: dict = {}
-
-    def put(rows, j, result):
-        for key, x in result.items():
-            out.setdefault(key, np.empty((designs, speeds.size)))[rows, j] = np.ravel(x)
-
-    plain: dict = {}  # geometry -> the designs on the base grid
+    groups: dict = {}  # (geometry, nodes) -> the designs and their own grids
     for i in range(designs):
         one = m.replace(**{k: float(x[i]) for k, x in flat.items()})
-        if not refines(band, lines, *refinement_modes(one, band, lines)):
-            lateral = () if one.input_lateral is None else one.input_lateral(one.values)
-            key = (tuple(np.ravel([one.input_delays(s) for s in speeds]))
-                   + tuple(np.ravel(np.asarray(lateral, float))))
-            plain.setdefault(key, []).append(i)
-            continue
-        for j, s in enumerate(speeds):
-            put([i], j, spectral_integrals(one, float(s), wav, band, lines, coherence, policy))
-    base = spectral_grid(band, lines)
-    step = max(1, DESIGN_BLOCK // base[0].size)
-    for rows in plain.values():
-        for start in range(0, len(rows), step):
-            idx = np.array(rows[start:start + step])
+        f, w = spectral_grid(band, lines, *refinement_modes(one, band, lines))
+        lateral = () if one.input_lateral is None else one.input_lateral(one.values)
+        key = (tuple(np.ravel([one.input_delays(s) for s in speeds]))
+               + tuple(np.ravel(np.asarray(lateral, float))), f.size)
+        groups.setdefault(key, []).append((i, f, w))
+    out: dict = {}
+    for (_, nodes), members in groups.items():
+        step = max(1, DESIGN_BLOCK // nodes)
+        for start in range(0, len(members), step):
+            part = members[start:start + step]
+            idx = np.array([i for i, _, _ in part])
             block = m.replace(**{k: x[idx][:, None] for k, x in flat.items()})
+            nodes_of = (np.stack([f for _, f, _ in part]), np.stack([w for _, _, w in part]))
             for j, s in enumerate(speeds):
-                put(idx, j, spectral_integrals(block, float(s), wav, band, lines, coherence,
-                                               policy, grid=base))
+                res = spectral_integrals(block, float(s), wav, band, lines, coherence, policy,
+                                         grid=nodes_of)
+                for key, x in res.items():
+                    out.setdefault(key, np.empty((designs, speeds.size)))[idx, j] = np.ravel(x)
     return out
 
 
@@ -111,7 +107,8 @@ def spectral_integrals(model, v, wav, band, lines, coherence, policy, grid=None)
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
     grid : (nodes, weights), optional
-        The spectral grid [Hz, Hz]; default the model's own, refined at its modes.
+        The spectral grid [Hz, Hz], or one per design of a block (shape (designs, nodes));
+        default the model's own, refined at its modes.
 
     Returns
     -------
@@ -135,17 +132,17 @@ def spectral_integrals(model, v, wav, band, lines, coherence, policy, grid=None)
            if model.input_lateral is not None else np.zeros(n_in))
     tau, lat = np.ravel(tau), np.ravel(lat)  # the geometry is shared by a block's designs
     Gz = road_psd(f, v, 1.0, wav)
-    # cross-spectral matrix of the inputs (n_f, n_in, n_in)
+    # cross-spectral matrix of the inputs (..., n_f, n_in, n_in)
     sep = np.abs(lat[:, None] - lat[None, :])
     track = 0.0 if coherence == "independent" else coherence
     coh = np.ones(f.shape + sep.shape)
     for s_ in np.unique(sep[sep > 0]):  # one coherence per distinct track spacing
-        coh[:, sep == s_] = track_coherence(f, v, s_, wav, track)[:, None]
+        coh[..., sep == s_] = track_coherence(f, v, s_, wav, track)[..., None]
     if isinstance(coherence, str) and coherence == "independent":
         coh = np.broadcast_to(np.eye(n_in), coh.shape)  # a check of theory, not a road
-    e = np.exp(-1j * w[:, None] * tau)  # each wheel's delay, then every pair's from it
-    phase = e[:, :, None] * np.conj(e[:, None, :])
-    S = Gz[:, None, None] * coh * phase  # (n_f, n_in, n_in)
+    e = np.exp(-1j * w[..., None] * tau)  # each wheel's delay, then every pair's from it
+    phase = e[..., :, None] * np.conj(e[..., None, :])
+    S = Gz[..., None, None] * coh * phase
     T = transfer(model, f, policy)  # (..., n_f, n_dof, n_in)
     lead = T.shape[:-2]  # (designs..., n_f)
     G, H = model.stacked()
