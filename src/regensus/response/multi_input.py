@@ -56,22 +56,24 @@ def design_integrals(m, grid, speeds, wav, band, lines, coherence, policy) -> di
     """
     designs = int(np.prod(grid))
     flat = {k: np.broadcast_to(x, grid).ravel() for k, x in m.values.items() if np.ndim(x)}
-    groups: dict = {}  # (geometry, nodes) -> the designs and their own grids
-    for i in range(designs):
+    groups: dict = {}  # (geometry, nodes) -> the designs and their modes (not their grids:
+    for i in range(designs):  # those are made again a block at a time, to bound the memory)
         one = m.replace(**{k: float(x[i]) for k, x in flat.items()})
-        f, w = spectral_grid(band, lines, *refinement_modes(one, band, lines))
+        modes = refinement_modes(one, band, lines)
         lateral = () if one.input_lateral is None else one.input_lateral(one.values)
         key = (tuple(np.ravel([one.input_delays(s) for s in speeds]))
-               + tuple(np.ravel(np.asarray(lateral, float))), f.size)
-        groups.setdefault(key, []).append((i, f, w))
+               + tuple(np.ravel(np.asarray(lateral, float))),
+               spectral_grid(band, lines, *modes)[0].size)
+        groups.setdefault(key, []).append((i, modes))
     out: dict = {}
     for (_, nodes), members in groups.items():
         step = max(1, DESIGN_BLOCK // nodes)
         for start in range(0, len(members), step):
             part = members[start:start + step]
-            idx = np.array([i for i, _, _ in part])
+            idx = np.array([i for i, _ in part])
             block = m.replace(**{k: x[idx][:, None] for k, x in flat.items()})
-            nodes_of = (np.stack([f for _, f, _ in part]), np.stack([w for _, _, w in part]))
+            own = [spectral_grid(band, lines, *modes) for _, modes in part]
+            nodes_of = (np.stack([f for f, _ in own]), np.stack([w for _, w in own]))
             for j, s in enumerate(speeds):
                 res = spectral_integrals(block, float(s), wav, band, lines, coherence, policy,
                                          grid=nodes_of)
