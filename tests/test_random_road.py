@@ -281,18 +281,16 @@ def test_a_vehicles_designs_in_blocks_equal_each_design_alone():
     figures equal its own solve at two speeds. Both kinds are in the grid (checked). The same
     arithmetic batched, only the products' order within BLAS may differ: rounding ~1e-15
     (measured 5e-16); checked at 1e-12."""
-    from regensus.response.spectral import refinement_modes, refines, spectral_grid
+    from regensus.response.spectral import refinement_modes, spectral_grid
 
     m = regensus.model("full")
     corners = [k for k in m.values if k.startswith("c_s_")]
     cs = np.array([300.0, 305.0, 800.0, 1800.0, 2400.0, 3000.0])  # 300, 305: one refined block
     alone = [m.replace(**dict.fromkeys(corners, c)) for c in cs]
-    kinds = [refines((0.5, 15.0), 2000, *refinement_modes(one, (0.5, 15.0), 2000))
-             for one in alone]
-    assert any(kinds) and not all(kinds), kinds
     sizes = [spectral_grid((0.5, 15.0), 2000, *refinement_modes(one, (0.5, 15.0), 2000))[0].size
              for one in alone]
-    assert sizes[0] == sizes[1] > sizes[2] > sizes[3], sizes
+    base = spectral_grid((0.5, 15.0), 2000)[0].size  # a refined grid has more nodes
+    assert sizes[0] == sizes[1] > sizes[2] > sizes[3] == sizes[4] == sizes[5] == base, sizes
     v = [15.0, 25.0]
     grid = regensus.random_road(m.replace(**{k: cs[:, None] for k in corners}), "C", speed=v,
                                 lines=2000)

@@ -12,7 +12,7 @@ import numpy as np
 from ..io.limits import MAX_LINES, check_count
 from ..roads.iso8608 import DEFAULT_BAND, check_band
 
-__all__ = ["spectral_grid", "refinement_modes", "refines"]
+__all__ = ["spectral_grid", "refinement_modes"]
 
 #: Gauss-Legendre nodes per panel of the spectral grid
 GL_NODES = 4
@@ -119,29 +119,6 @@ def _base_grid(lo, hi, lines):
     f, w = _grid(lo, hi, lines, (), ())
     f.flags.writeable = w.flags.writeable = False
     return f, w
-
-
-def refines(band, lines: int, mode_frequency=(), mode_damping=()) -> bool:
-    """Whether :func:`spectral_grid` refines around any of these modes (else it is the base
-    grid).
-
-    Parameters
-    ----------
-    band : (low, high)
-        Temporal frequency band [Hz].
-    lines : int
-        Nodes of the base grid.
-    mode_frequency, mode_damping : array_like
-        Natural frequencies [Hz] and damping ratios [1].
-
-    Returns
-    -------
-    bool
-    """
-    lo, hi = (float(b) for b in check_band(band))
-    ratio = _panel_ratio(lo, hi, check_count(lines, "lines", 10, MAX_LINES))
-    return any(_refined(fn, z, lo, hi, ratio)
-               for fn, z in zip(np.ravel(mode_frequency), np.ravel(mode_damping)))
 
 
 def _panel_ratio(lo, hi, lines):
