@@ -243,9 +243,10 @@ def bench_import():
            f"{'no' if heavy else 'yes'})", statistics.median(r[0] for r in runs), "s", 0.2)
     grid = regensus.sweep(regensus.preset(), np.linspace(0.5, 15, 100),
                           c_s=np.linspace(100, 3000, 100))
-    grid.to_xarray()  # first call imports xarray
+    ds = grid.to_xarray()  # first call imports xarray
     med, _ = timeit(lambda: grid.to_xarray())
-    record("to_xarray of a 100 x 100 sweep (22 variables)", 1e3 * med, "ms", 50.0)
+    record(f"to_xarray of a 100 x 100 sweep ({len(ds.data_vars)} variables)", 1e3 * med, "ms",
+           50.0)
     med, _ = timeit(lambda: grid.to_dataframe())
     record("to_dataframe of a 100 x 100 sweep", 1e3 * med, "ms", 100.0)
 

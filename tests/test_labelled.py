@@ -135,6 +135,31 @@ def test_to_xarray_values_and_units(results, name):
         assert isinstance(v, (str, int, float, np.integer, np.floating)), (name, k)
 
 
+@pytest.mark.parametrize("name", list(BUILDERS))
+def test_datasets_equal_the_public_constructors(results, name, monkeypatch):
+    """``io.labelled.dataset`` builds through xarray's internal ``_construct_direct``: every
+    result's dataset is identical to the one ``xarray.Dataset(...)`` builds, with the same
+    order of variables, the same indexes and a working selection and arithmetic."""
+    from regensus.io import labelled
+
+    r = _result(results, name)
+    direct = r.to_xarray()
+    monkeypatch.setattr(labelled, "_DIRECT", False)
+    public = r.to_xarray()
+    assert direct.identical(public)
+    assert list(direct.variables) == list(public.variables)
+    assert list(direct.data_vars) == list(public.data_vars)
+    assert dict(direct.sizes) == dict(public.sizes)
+    assert set(direct.xindexes) == set(public.xindexes)
+    for k in public.xindexes:
+        assert direct.xindexes[k].equals(public.xindexes[k])
+    xr.testing.assert_identical(direct.copy(deep=True), public)
+    v = next(iter(public.data_vars))
+    xr.testing.assert_identical(direct[v] * 2, public[v] * 2)
+    xr.testing.assert_identical(direct.isel({d: 0 for d in public.dims}),
+                                public.isel({d: 0 for d in public.dims}))
+
+
 def test_a_dataset_does_not_write_into_its_result(results):
     """A result's own arrays go into its dataset as read-only views: writing into the dataset
     raises, and the result keeps its numbers."""

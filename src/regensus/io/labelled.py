@@ -82,8 +82,22 @@ def dataset(variables: dict, coords: dict | None = None, attrs: dict | None = No
             indexes[name] = (_label_index(name, tuple(v.values.tolist()), v.dtype.str)
                              if v.dtype.kind == "U" else
                              xr.indexes.PandasIndex.from_variables({name: v}, options={}))
-    return xr.Dataset({k: xr.Variable(*v) for k, v in variables.items()},
-                      coords=xr.Coordinates(coords, indexes=indexes), attrs=clean)
+    data = {k: xr.Variable(*v) for k, v in variables.items()}
+    if not (_DIRECT and hasattr(xr.Dataset, "_construct_direct")):
+        return xr.Dataset(data, coords=xr.Coordinates(coords, indexes=indexes), attrs=clean)
+    # The public constructor merges and aligns what is built aligned here, copying every
+    # variable several times (two thirds of the cost of a result's dataset). xarray's own
+    # operations build their results with ``_construct_direct``; so does this, with the
+    # index coordinates its indexes make and the constructor's order of variables (data,
+    # then coordinates). ``tests/test_labelled.py`` checks that the two are identical.
+    for name, index in indexes.items():
+        coords[name] = index.create_variables({name: coords[name]})[name]
+    return xr.Dataset._construct_direct({**data, **coords}, set(coords), attrs=clean,
+                                        indexes=indexes)
+
+
+# False builds every dataset through ``xarray.Dataset(...)``, as the tests do to compare.
+_DIRECT = True
 
 
 @functools.lru_cache(maxsize=256)
