@@ -101,6 +101,38 @@ def test_first_order_hold_converges_at_second_order(p400):
     np.testing.assert_allclose(rates, 2.0, atol=0.1)
 
 
+def test_the_free_response_in_blocks_equals_the_matrix_exponential():
+    """``free_response`` (each conjugate pair once, each exponential a block's times a
+    step's) against ``expm(A t) x0`` and the direct ``exp(lambda t)``, on a real A with two
+    complex pairs and two real modes, 5000 steps of 1 ms. The error estimate: the phases
+    ``lambda t`` are rounded to eps |lambda| t (up to 1.1e-16 * 60 * 5 s ~ 3e-14 rad), times
+    cond(V) (about 14): ~5e-13 of the state's size; asserted at 1e-11."""
+    from scipy.linalg import expm
+
+    from regensus.response.timedomain.exact import free_response
+
+    rng = np.random.default_rng(11)
+    A = np.zeros((6, 6))
+    A[0:2, 0:2] = [[-0.5, 8.0], [-8.0, -0.5]]
+    A[2:4, 2:4] = [[-2.0, 60.0], [-60.0, -2.0]]
+    A[4, 4], A[5, 5] = -40.0, -900.0
+    P = rng.normal(size=(6, 6))
+    A = P @ A @ np.linalg.inv(P)
+    lam, V = np.linalg.eig(A)
+    assert np.sum(lam.imag == 0) == 2
+    x0 = rng.normal(size=6)
+    c = np.linalg.solve(V, x0)
+    dt, steps = 1e-3, 5000
+    got = free_response(lam, V, c, dt, steps)
+    assert got.shape == (steps + 1, 6) and got.dtype == float
+    tau = np.arange(steps + 1) * dt
+    direct = ((np.exp(np.outer(tau, lam)) * c) @ V.T).real
+    scale = np.abs(direct).max()
+    np.testing.assert_allclose(got, direct, rtol=0, atol=1e-11 * scale)
+    for j in (0, 1, 63, 64, 65, 1234, steps):
+        np.testing.assert_allclose(got[j], expm(A * tau[j]) @ x0, rtol=0, atol=1e-11 * scale)
+
+
 def test_the_modal_recursion_equals_a_plain_loop():
     """x[k+1] = Phi x[k] + w[k], run mode by mode with each conjugate pair once, against the
     plain loop, on a real Phi with two complex pairs and two real modes (a coil's, say) over

@@ -14,7 +14,7 @@ road's power per wheel is computed independently from the tire force, and the ba
 A harmonic road wave of amplitude ``Z`` reaches wheel ``j`` after the delay ``tau_j`` (its
 distance behind the front axle over the speed): ``U_j = Z e^{-j w tau_j}``. The transfer
 :func:`transfer` is what the random-road response of any model
-(:mod:`regensus.response.random_road_vehicle`) integrates against the road's spectrum.
+(:mod:`regensus.response.multi_input`) integrates against the road's spectrum.
 """
 
 from __future__ import annotations

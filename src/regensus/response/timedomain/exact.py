@@ -22,7 +22,7 @@ from ...io.errors import RegensusInputError
 from ...model.statespace import velocity_form
 from ...model.vehicles import VehicleModel
 
-__all__ = ["ExactSegment", "exact_segments", "quadratic_forms"]
+__all__ = ["ExactSegment", "exact_segments", "free_response", "quadratic_forms"]
 
 
 def _sym(a, b):
@@ -180,6 +180,54 @@ def _exp_integral(z, a, b):
     return np.exp(z * a) * np.where(small, h * (1 + x / 2), em1 / safe)
 
 
+#: steps of a block of the free response (:func:`free_response`)
+_BLOCK = 64
+
+
+def free_response(lam, V, c, dt: float, steps: int):
+    """The free response ``x_h(t) = Re sum_k V[:, k] c_k e^(lam_k t)`` at ``t = j dt``,
+    ``j = 0, ..., steps``, of a real system's modes ``lam``, ``V``.
+
+    A real system's complex modes come in conjugate pairs (``c`` too, for a real initial
+    state), so each pair is taken once, for ``Im lam > 0``, twice its real part. Each
+    exponential is the product of a block's and a step's, ``e^(lam (B b + i) dt) = e^(lam B b
+    dt) e^(lam i dt)`` (``B`` = 64), both evaluated directly: a complex product for each sample
+    instead of a complex exponential, within two roundings of the direct value (a running
+    product ``e^(lam dt)^j`` would gather one rounding per step).
+
+    Parameters
+    ----------
+    lam : numpy.ndarray
+        Eigenvalues of the system matrix (modes,) [1/s].
+    V : numpy.ndarray
+        Its eigenvectors (d, modes).
+    c : numpy.ndarray
+        The modal coordinates of the initial state (modes,).
+    dt : float
+        Sample step [s].
+    steps : int
+        Number of steps.
+
+    Returns
+    -------
+    numpy.ndarray
+        The states, shape (steps + 1, d).
+
+    References
+    ----------
+    .. [1] C. Moler and C. Van Loan, "Nineteen dubious ways to compute the exponential of a
+       matrix, twenty-five years later", SIAM Review 45 (2003) 3-49, method 14 (the
+       exponential from the eigenvectors).
+    """
+    keep = lam.imag >= 0
+    weights = np.where(lam.imag > 0, 2.0, 1.0)[keep]
+    lam, Vc = lam[keep], V[:, keep] * (c[keep] * weights)
+    blocks = steps // _BLOCK + 1
+    E = (np.exp(np.outer(np.arange(blocks) * (_BLOCK * dt), lam))[:, None, :]
+         * np.exp(np.outer(np.arange(_BLOCK) * dt, lam))[None, :, :])
+    return (E.reshape(blocks * _BLOCK, lam.size)[:steps + 1] @ Vc.T).real
+
+
 def exact_segments(model: VehicleModel, segments, dt: float, inductance: float = 0.0,
                    policy: str = "warn", x0=None):
     """The exact response of a one-input model to consecutive sine segments.
@@ -248,14 +296,16 @@ def exact_segments(model: VehicleModel, segments, dt: float, inductance: float =
         # z_g = Z sin(w t + phase) = Im{Zc e^{j w t}}, Zc = Z e^{j phase}
         Zc = seg.amplitude * np.exp(1j * phase)
         X = np.linalg.solve(1j * w * np.eye(ns) - A, B @ np.array([Zc, 1j * w * Zc]))
-        wt = w * tau  # x_p = Im{X e^{j w t}} = Re X sin(w t) + Im X cos(w t)
-        xp = np.outer(np.sin(wt), X.real) + np.outer(np.cos(wt), X.imag)
+        # x_p = Im{X e^{j w t}} = Im{Xr e^{j (w t + phase)}}, Xr = X e^{-j phase}: the road's
+        # own sine and cosine give the steady state too
+        sin, cos = np.sin(w * tau + phase), np.cos(w * tau + phase)
+        Xr = X * np.exp(-1j * phase)
+        xp = np.stack([sin, cos], axis=1) @ np.array([Xr.real, Xr.imag])
         lam, V = np.linalg.eig(A)
         c = np.linalg.solve(V, x - xp[0])
-        xh = ((np.exp(np.outer(tau, lam)) * c) @ V.T).real  # sum_k V[:, k] e^(lam_k t) c_k
-        xs = xp + xh
-        zg = seg.amplitude * np.sin(w * tau + phase)
-        vg = seg.amplitude * w * np.cos(w * tau + phase)
+        xs = xp + free_response(lam, V, c, dt, steps)
+        zg = seg.amplitude * sin
+        vg = seg.amplitude * w * cos
         jump_work = 0.0
         if jump:  # the tire spring's energy changes at the jump, the wheel not yet moved
             mech = loaded_mechanics(model, c_t=c_t)
