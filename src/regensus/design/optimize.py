@@ -23,6 +23,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
+from ..io.threads import one_blas_thread
 from ..model.fields import unit_of
 from .excitation import excitation
 from .objective import (
@@ -402,6 +403,7 @@ def particle_swarm(obj: Objective, bounds: dict, seed: int = 0, particles: int =
     return pbest[g].copy(), history
 
 
+@one_blas_thread
 def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form="ratio",
              efficiency="eta", constraints: Constraints | None = None, bounds=None,
              amplitude=0.015, speed=None, speed_trace=None, gd0=None, lines: int = 2000,

@@ -21,6 +21,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
+from ..io.threads import one_blas_thread
 from .excitation import excitation
 from .objective import Constraints, Objective, default_bounds
 
@@ -145,6 +146,7 @@ def _front(obj: Objective, x: np.ndarray, method, seed, candidates) -> ParetoFro
                        model=obj.model.name, excitation=obj.excitation.to_dict())
 
 
+@one_blas_thread
 def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints | None = None,
                  bounds=None, amplitude=0.015, speed=None, speed_trace=None, gd0=None,
                  lines: int = 2000, method: str = "auto", points: int = 2001, population: int = 100,

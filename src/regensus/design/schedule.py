@@ -12,6 +12,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
+from ..io.threads import one_blas_thread
 from ..model.fields import unit_of
 from ..roads.profiles import as_profile
 from .excitation import excitation, is_profile, is_route
@@ -139,6 +140,7 @@ def protocol_amplitude(frequency):
     return np.where(f <= 7.0, 0.015, 0.005)
 
 
+@one_blas_thread
 def schedule(model, excite, *, variable: str = "c_s", weights=(1.0, 1.0, 1.0), form="ratio",
              efficiency="eta", constraints: Constraints | None = None, bounds=None,
              amplitude=None, speed=None, lines: int = 2000, solver="auto",

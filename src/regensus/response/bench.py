@@ -33,6 +33,7 @@ from ..io.limits import (
     toml_numbers,
 )
 from ..io.reading import read_toml
+from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
 from .harvester import Supercap
 
@@ -557,6 +558,7 @@ def point_figures(points: dict, i: int) -> dict:
     return row
 
 
+@one_blas_thread
 def bench(model, protocol: Protocol | None = None, *, speed=None, tire_contact: str = "linear",
           rtol: float = 1e-7, policy: str = "warn", progress: bool = False) -> BenchResult:
     """The bench protocol on any model's rig: every point of the protocol, each motor charging

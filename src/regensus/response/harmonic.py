@@ -26,6 +26,7 @@ from ..io.limits import (
     check_range,
     check_scalar,
 )
+from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2
 from ..model.solve import HarmonicSolution, static_wheel_load, wheel_delays
@@ -348,6 +349,7 @@ def _delays(model, speed, delays):
     return d
 
 
+@one_blas_thread
 def harmonic(model, frequency, *, amplitude=0.015, speed=None, delays=None,
              solver: str = "auto", policy: str = "warn") -> HarmonicResponse:
     """Steady response of a model to a harmonic road.
@@ -429,6 +431,7 @@ def _check_size(m, f, Z, fast):
                  "split the grid (regensus sweep writes large grids in chunks)")
 
 
+@one_blas_thread
 def sweep(model, frequency, *, amplitude=0.015, speed=None, solver: str = "auto",
           policy: str = "warn", **values) -> HarmonicResponse:
     """The response over the full grid of ``frequency`` and each of ``values``.

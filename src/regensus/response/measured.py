@@ -25,6 +25,7 @@ from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
 from ..io.reading import read_csv_table, read_text
+from ..io.threads import one_blas_thread
 
 __all__ = [
     "Measurements",
@@ -265,6 +266,7 @@ class Comparison(Labelled, dict):
                 "source": (str(self["source"]), "")}
 
 
+@one_blas_thread
 def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "linear",
             policy="warn") -> Comparison:
     """Simulate every measured point on the model's bench rig (supercapacitor load) and compare,

@@ -39,6 +39,7 @@ from ..io.limits import (
     check_range,
     check_scalar,
 )
+from ..io.threads import one_blas_thread
 from ..model import quarter
 from ..model.catalogue import as_model
 from ..model.solve import static_wheel_load
@@ -272,6 +273,7 @@ def zuo_zhang_power(k_t, gd0, speed, n0=N0):
 MAX_ROAD_POINTS = 1_000_000
 
 
+@one_blas_thread
 def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
                 band=DEFAULT_BAND, lines: int = 10000, coherence="isotropic",
                 solver: str = "auto", policy: str = "warn") -> RandomRoadResponse:

@@ -27,6 +27,7 @@ from ..io.limits import (
     toml_number,
 )
 from ..io.reading import read_toml
+from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
 from ..roads.iso8608 import DEFAULT_BAND, check_band, check_speed, class_gd0
 from .random_road import KEYS as ROAD_KEYS
@@ -187,6 +188,7 @@ class Route(Labelled, dict):
                 "energy_load": (float(t["energy_load_wh"]), "Wh")}
 
 
+@one_blas_thread
 def route(model, segments, *, band=DEFAULT_BAND, lines: int = 4000, coherence="isotropic",
           solver: str = "auto", policy: str = "warn") -> Route:
     """Harvested energy, mean power and comfort and road holding per segment and in total.

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
+from ..io.threads import one_blas_thread
 from .trip_road import as_trace, timeline, wheel_roads
 
 __all__ = ["Trip", "drive", "SAMPLES_PER_SPACING", "CT_RULES"]
@@ -274,6 +275,7 @@ def _ct_frequency(model, rule, t, z_front, policy):
                              "[Hz]")
 
 
+@one_blas_thread
 def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="wheel-hop",
           tire_contact: str = "linear", control=None, control_rate: float = 1000.0,
           converter=None, controller=None, unstable: str = "refuse",

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ...io.errors import RegensusInputError, short
+from ...io.threads import one_blas_thread
 
 __all__ = ["explore", "as_spec", "cores", "run_chunk", "evaluate_points", "default_chunk",
            "CONNECT_TIMEOUT"]
@@ -54,6 +55,7 @@ def default_chunk(spec, points: int, workers: int) -> int:
     return int(max(1, min(CHUNK[spec.analysis], -(-points // (2 * max(1, workers))))))
 
 
+@one_blas_thread
 def evaluate_points(spec, points, offset: int = 0):
     """The spec's analysis at ``points``, point by point where a vectorised call fails.
 

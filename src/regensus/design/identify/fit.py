@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from ...io.errors import RegensusInputError
+from ...io.threads import one_blas_thread
 from ...response.rig import (
     BenchPoints,
     _base,
@@ -103,6 +104,7 @@ def _one_noise(value, channel, y):
     return sigma
 
 
+@one_blas_thread
 def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noise=None,
              starts: int = 4, seed: int = 0, profile: bool = True) -> Identification:
     """Fit a model's named parameters to harmonic bench points.

@@ -16,6 +16,7 @@ import numpy as np
 
 from ...io.errors import RegensusInputError, short
 from ...io.labelled import Labelled
+from ...io.threads import one_blas_thread
 from ...model import quarter
 from ...model.catalogue import as_model
 from ...model.closed_form import SQRT2
@@ -137,6 +138,7 @@ class LocalSensitivity(Labelled):
         return cols
 
 
+@one_blas_thread
 def elasticities(model, frequency=None, *, parameters=None, amplitude=0.015, speed=None,
                  step: float | None = None, solver: str = "auto",
                  policy: str = "warn") -> LocalSensitivity:

@@ -11,6 +11,7 @@ import numpy as np
 from ...io.errors import RegensusInputError, short
 from ...io.labelled import Labelled
 from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budget
+from ...io.threads import one_blas_thread
 from ...model.catalogue import as_model
 from ...model.fields import field_of
 from ...model.tire import check_frequency
@@ -154,6 +155,7 @@ class OATResult(Labelled):
         return cols
 
 
+@one_blas_thread
 def one_at_a_time(model, frequency=None, *, parameters=None,
                   factors=(0.6, 0.8, 1.0, 1.2, 1.4), values: dict | None = None,
                   amplitude=0.015, speed=None, solver: str = "auto",

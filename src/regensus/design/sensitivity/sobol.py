@@ -18,6 +18,7 @@ from ...io.limits import (
     toml_numbers,
 )
 from ...io.reading import read_toml
+from ...io.threads import one_blas_thread
 from ...model.catalogue import as_model
 from ...model.fields import check_field, field_of
 from .oat import check_parameters, default_frequency, default_parameters
@@ -301,6 +302,7 @@ def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0
     return tuple(np.array([r[k] for r in rows]) for k in ("S1", "S1_conf", "ST", "ST_conf"))
 
 
+@one_blas_thread
 def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1024,
           seed: int = 0, outputs=OUTPUTS[:3], band_average: bool = False, amplitude=0.015,
           speed=None, conf_level: float = 0.95, num_resamples: int = 100,

@@ -26,6 +26,7 @@ from ...io.limits import (
     toml_numbers,
     unknown,
 )
+from ...io.threads import one_blas_thread
 from .compare import control
 from .converter import Converter
 from .laws import LAWS
@@ -189,6 +190,7 @@ class ControlBenchmark(Labelled):
                                                     f"{self.case['name']}"})
 
 
+@one_blas_thread
 def benchmark(case, *, progress=None, policy: str = "warn") -> ControlBenchmark:
     """Run a benchmark case (a file name or what :func:`load_case` returns).
 

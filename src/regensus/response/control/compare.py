@@ -26,6 +26,7 @@ from ...io.limits import (
     check_seed,
     unknown,
 )
+from ...io.threads import one_blas_thread
 from ..timedomain.roads import ct_rule
 from .converter import Converter
 from .laws import LAWS, law
@@ -158,6 +159,7 @@ def _sweep(name, gains, count, model):
     return gain, values
 
 
+@one_blas_thread
 def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook", "groundhook",
                                                           "lqr"),
             gains=None, count: int = 10, seeds=3, duration: float = 60.0,

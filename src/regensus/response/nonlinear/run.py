@@ -423,18 +423,26 @@ def _histories(sim, plant: SwitchedPlant, X, R) -> None:
     tire's contact force and load, every dissipative element's power and the road's."""
     n = plant.n
     laws = plant.laws
-    acc = np.empty((X.shape[0], n))
-    psi = np.empty((X.shape[0], len(laws)))
-    for r in np.unique(R):
+    nl = len(laws)
+    # each sample's accelerations, laws' forces, rates and deflections: one product per regime
+    # over its samples (the whole run when it stays in one, as a run with no event does)
+    out = np.empty((X.shape[0], n + 3 * nl))
+    regimes = np.unique(R)
+    for r in regimes:
         reg = plant.regimes[r]
-        idx = np.flatnonzero(R == r)
-        Y = X[idx]
-        acc[idx] = Y @ reg.A[n:2 * n].T
-        psi[idx] = Y @ reg.psi.T
-    rates = X @ plant.rate.T
+        W = np.vstack([reg.A[n:2 * n], reg.psi, plant.rate, plant.delta]).T
+        if regimes.size == 1:
+            np.matmul(X, W, out=out)
+        else:
+            idx = np.flatnonzero(R == r)
+            out[idx] = X[idx] @ W
+    acc = out[:, :n].copy()  # the histories kept hold copies, not views of the whole product
+    psi, rates, deltas = (out[:, n + j * nl:n + (j + 1) * nl] for j in range(3))
     tires = [i for i, law in enumerate(laws) if law.kind == "tire"]
+    # the laws' damping and stiffness in each sample's regime (one row for a single regime)
+    rows = R if regimes.size > 1 else regimes[:1]
     damping = np.array([[law.segments[reg.key[i]].c for i, law in enumerate(laws)]
-                        for reg in plant.regimes])[R]
+                        for reg in plant.regimes])[rows]
     power = {}
     for i, law in enumerate(laws):
         if law.kind == "spring":
@@ -444,8 +452,7 @@ def _histories(sim, plant: SwitchedPlant, X, R) -> None:
         else:
             power[law.name] = damping[:, i] * rates[:, i] ** 2
     elastic = np.array([[law.segments[reg.key[i]].k for i, law in enumerate(laws)]
-                        for reg in plant.regimes])[R]
-    deltas = X @ plant.delta.T
+                        for reg in plant.regimes])[rows]
     static = plant.static
     flying = elastic[:, tires] == 0
     load = np.where(flying, static[tires], elastic[:, tires] * deltas[:, tires])
@@ -455,7 +462,7 @@ def _histories(sim, plant: SwitchedPlant, X, R) -> None:
     sim.__dict__.update(_acc=acc, tire_force=psi[:, tires], tire_load=load, power=power,
                         p_in=p_in)
     sim.contact_force = static[tires] - psi[:, tires]
-    sim.stop_force = {laws[i].name: psi[:, i] for i, law in enumerate(laws)
+    sim.stop_force = {laws[i].name: psi[:, i].copy() for i, law in enumerate(laws)
                       if law.kind == "stop"}
 
 

@@ -28,6 +28,7 @@ import numpy as np
 
 from ...io.errors import RegensusInputError
 from ...io.limits import TIME_STEP, check_inductance, check_range, check_scalar
+from ...io.threads import one_blas_thread
 from ...model.catalogue import as_model
 from ...roads.iso8608 import Realisation
 from ...roads.signals import SampledRoad, SineSegment, load_road_csv, parse_road
@@ -54,6 +55,7 @@ def _road(road, dt, speed, duration):
                              "of SineSegment, a SampledRoad, a Realisation or a CSV Path")
 
 
+@one_blas_thread
 def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
              duration=None, dt: float = 1e-3, ct_at="dominant", tire_contact: str = "linear",
              window: float = 0.5,
