@@ -22,8 +22,11 @@ def _blas_threads():
 
 
 def test_every_analysis_is_limited():
-    for name in ANALYSES:
-        verb = getattr(regensus, name)
+    from regensus.response.control import controlled
+    from regensus.response.control.spectral import closed_loop_spectral
+
+    for name, verb in [(n, getattr(regensus, n)) for n in ANALYSES] + [
+            ("controlled", controlled), ("closed_loop_spectral", closed_loop_spectral)]:
         assert hasattr(verb, "__wrapped__"), name
         assert verb.__name__ == name and verb.__doc__ == verb.__wrapped__.__doc__
 

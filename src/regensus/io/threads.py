@@ -5,14 +5,14 @@ ones (samples by states), between compiled loops of their own. A multi-threaded 
 nothing on such products, and its idle threads spin on the cores that those loops and the other
 BLAS need: NumPy's and SciPy's wheels each carry an OpenBLAS with a thread per core, so a
 2-core machine runs four BLAS threads beside the interpreter. Measured on one 2-core machine,
-the full car's 1 km drive took 52 to 187 ms (median 80) with them, and 36 to 39 ms with one
-(see ``make bench``). So every analysis called from the main thread runs with one BLAS thread
-(threadpoolctl_, the library scikit-learn uses for the same) and gives the caller's counts back
-when it returns; an analysis nested in another leaves the limit to the outer one. OpenBLAS
-takes a thread count from the main thread only (threadpoolctl's documented scope), so an
-analysis run in another thread, a server's or a Dask worker's (whose nanny starts it with one
-BLAS thread already), leaves the counts as they are. Numba's own threads (the general harmonic
-solve) are not BLAS and are left alone.
+the full car's drive over 1 km of class D road at 5 cm spacing took 52 to 187 ms (median 80)
+with them, and 36 to 39 ms with one (see ``make bench``). So every analysis called from the
+main thread runs with one BLAS thread (threadpoolctl_, the library scikit-learn uses for the
+same) and gives the caller's counts back when it returns; an analysis nested in another leaves
+the limit to the outer one. OpenBLAS takes a thread count from the main thread only
+(threadpoolctl's documented scope), so an analysis run in another thread, a server's or a Dask
+worker's (whose nanny starts it with one BLAS thread already), leaves the counts as they are.
+Numba's own threads (the general harmonic solve) are not BLAS and are left alone.
 
 .. _threadpoolctl: https://github.com/joblib/threadpoolctl
 """

@@ -26,6 +26,7 @@ from scipy.linalg import expm
 
 from ...io.errors import RegensusInputError
 from ...io.limits import MAX_SAMPLES, check_budget, check_range
+from ...io.threads import one_blas_thread
 from ...model.statespace import statespace_matrices
 from ..timedomain.hold import block_weight, kind_totals
 from .converter import Converter
@@ -328,6 +329,7 @@ def _sines(road, t, tau, rate) -> np.ndarray:
     return u
 
 
+@one_blas_thread
 def controlled(model, road, control, *, speed=None, duration=None,
                control_rate: float = CONTROL_RATE, converter=None, ct_at="wheel-hop",
                controller=None, unstable: str = "refuse", policy: str = "warn"):

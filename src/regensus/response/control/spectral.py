@@ -21,6 +21,7 @@ import numpy as np
 
 from ...io.errors import RegensusInputError
 from ...io.limits import MAX_LINES, check_budget, check_count, check_range
+from ...io.threads import one_blas_thread
 from .converter import Converter
 from .laws import parse_law
 from .run import CONTROL_RATE, ControlPlant
@@ -31,6 +32,7 @@ __all__ = ["closed_loop_spectral", "LTI_LAWS"]
 LTI_LAWS = ("open", "passive", "load-matching", "skyhook", "groundhook", "hybrid", "lqr")
 
 
+@one_blas_thread
 def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passive",
                          converter=None, band=None, lines: int = 10_000,
                          ct_at="wheel-hop", policy: str = "warn") -> dict:
