@@ -99,3 +99,25 @@ def test_preset_key_fills_the_rest(tmp_path):
 
 def paper_values():
     return regensus.preset().values()
+
+
+def test_a_preset_is_read_once_per_version_of_its_file(tmp_path, monkeypatch):
+    """``load_preset`` keeps a preset's parsed file by its time and size: a changed file is
+    read again, and a caller that changes the dict it got does not change the next one's."""
+    from regensus.model import presets
+
+    folder = tmp_path / "presets"
+    folder.mkdir()
+    text = (presets.PRESET_DIR / "paper.toml").read_text(encoding="utf-8")
+    (folder / "mine.toml").write_text(text, encoding="utf-8")
+    monkeypatch.setattr(presets, "PRESET_DIR", folder)
+    first = presets.load_preset("mine")
+    assert first["values"]["c_s"] == 1000.0
+    first["values"]["c_s"] = -1.0
+    first["sources"]["c_s"] = "changed by the caller"
+    again = presets.load_preset("mine")
+    assert again["values"]["c_s"] == 1000.0 and "c_s" not in again["sources"]
+    (folder / "mine.toml").write_text(text.replace("c_s = 1000.0", "c_s = 1234.5"),
+                                      encoding="utf-8")
+    assert presets.load_preset("mine")["values"]["c_s"] == 1234.5
+    assert regensus.model("quarter", preset="mine").values["c_s"] == 1234.5

@@ -20,6 +20,7 @@ are checked by :func:`regensus.model.catalogue.model`. Table 1 of the paper is t
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 from pathlib import Path
@@ -76,9 +77,22 @@ def load_preset(name: str, _seen: tuple = ()) -> dict:
             f"preset {name!r:.60}: a preset is named by one of the package's ({_names()}); "
             "give your own file with --params FILE.toml")
     path = PRESET_DIR / f"{name}.toml"
-    if not path.is_file():
+    try:
+        stat = path.stat()
+    except OSError:
+        stat = None
+    if stat is None or not path.is_file():
         raise unknown("preset", name, [p.stem for p in sorted(PRESET_DIR.glob("*.toml"))])
-    doc = read_toml(path, "model preset")
+    out = _read_preset(str(path), stat.st_mtime_ns, stat.st_size, name, _seen)
+    # a copy of the tables: the caller may change its dict, not the next caller's
+    return {**out, "values": dict(out["values"]), "sources": dict(out["sources"])}
+
+
+@functools.lru_cache(maxsize=64)
+def _read_preset(path: str, mtime_ns: int, size: int, name: str, _seen: tuple) -> dict:
+    """A preset file read and checked once per version of it (its time and size): a model by
+    name, ``regensus.harmonic("quarter", f)``, would read and parse its TOML at every call."""
+    doc = read_toml(Path(path), "model preset")
     out = _parse(doc, f"preset {name!r}", _TOP_KEYS)
     if "from" in doc:  # corners made of a quarter-car preset (e.g. four Table 1 corners)
         out["values"] = {**_corners(doc["from"], name, out["model"], _seen + (name,)),
