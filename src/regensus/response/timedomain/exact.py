@@ -192,7 +192,7 @@ def free_response(lam, V, c, dt: float, steps: int):
     state), so each pair is taken once, for ``Im lam > 0``, twice its real part. Each
     exponential is the product of a block's and a step's, ``e^(lam (B b + i) dt) = e^(lam B b
     dt) e^(lam i dt)`` (``B`` = 64), both evaluated directly: a complex product for each sample
-    instead of a complex exponential, within two roundings of the direct value (a running
+    instead of a complex exponential, each exponential correct to a few roundings (a running
     product ``e^(lam dt)^j`` would gather one rounding per step).
 
     Parameters
