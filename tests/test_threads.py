@@ -1,5 +1,6 @@
-"""One BLAS thread while an analysis runs (``regensus.io.threads``): set when the first
-analysis starts, the caller's counts given back when the last ends, in any thread."""
+"""One BLAS thread while an analysis runs (``regensus.io.threads``): set when the outermost
+analysis of the main thread starts, the caller's counts given back when it ends; an analysis
+in another thread leaves them alone."""
 
 import threading
 
@@ -17,6 +18,10 @@ ANALYSES = ("harmonic", "sweep", "random_road", "route", "simulate", "drive", "b
             "sobol", "identify")
 
 
+#: the code of every function one_blas_thread returns
+LIMITED = one_blas_thread(lambda: None).__code__
+
+
 def _blas_threads():
     return [i["num_threads"] for i in threadpool_info() if i["user_api"] == "blas"]
 
@@ -27,7 +32,7 @@ def test_every_analysis_is_limited():
 
     for name, verb in [(n, getattr(regensus, n)) for n in ANALYSES] + [
             ("controlled", controlled), ("closed_loop_spectral", closed_loop_spectral)]:
-        assert hasattr(verb, "__wrapped__"), name
+        assert verb.__code__ is LIMITED, name  # one_blas_thread's wrapper, not another's
         assert verb.__name__ == name and verb.__doc__ == verb.__wrapped__.__doc__
 
 
