@@ -121,3 +121,17 @@ def test_a_preset_is_read_once_per_version_of_its_file(tmp_path, monkeypatch):
                                       encoding="utf-8")
     assert presets.load_preset("mine")["values"]["c_s"] == 1234.5
     assert regensus.model("quarter", preset="mine").values["c_s"] == 1234.5
+
+
+def test_models_by_name_are_each_the_callers_own():
+    """``model(name)`` builds a preset's model once per version of its file; each caller gets
+    its own tables, so a change to one model's values leaves the next one alone."""
+    a = regensus.model("quarter")
+    a.values["c_s"] = -1.0
+    a.sources["c_s"] = "changed by the caller"
+    b = regensus.model("quarter")
+    assert b.values["c_s"] == 1000.0 and b is not a and b.values is not a.values
+    assert "c_s" not in b.sources or b.sources["c_s"] != "changed by the caller"
+    full = regensus.model("full", c_s=1234.0)
+    assert full.values["c_s_fl"] == 1234.0
+    assert regensus.model("full").values["c_s_fl"] != 1234.0

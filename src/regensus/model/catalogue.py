@@ -204,17 +204,29 @@ def model(name: str = "quarter", preset: str | None = None, **values) -> Vehicle
     >>> car.values["c_s_rl"]
     1800.0
     """
-    from .presets import load_preset
+    from .presets import preset_version
 
     name = _check_name(name)
-    builder, keys, default = MODELS[name]
-    chosen = default if preset is None else preset
+    chosen = MODELS[name][2] if preset is None else preset
+    base = _preset_model(name, chosen, preset_version(chosen))
+    # the caller's own tables: a change to its values leaves the next caller's model alone
+    own = dataclasses.replace(base, values=dict(base.values), sources=dict(base.sources),
+                              nonlinear=dict(base.nonlinear))
+    return own.replace(**values)
+
+
+@functools.lru_cache(maxsize=64)
+def _preset_model(name: str, chosen: str, version: tuple) -> VehicleModel:
+    """The model ``name`` with a preset's values, built and checked once per version of the
+    preset's file (a verb given a model's name builds it at every call)."""
+    from .presets import load_preset
+
     doc = load_preset(chosen)
     if doc["model"] != name:
         raise RegensusInputError(f"preset {chosen!r} is for the model {doc['model']!r}, not "
                                  f"{name!r}; presets of {name}: "
                                  f"{', '.join(_presets_of(name))}")
-    return _build(name, doc, chosen, keys).replace(**values)
+    return _build(name, doc, chosen, MODELS[name][1])
 
 
 def _presets_of(name):

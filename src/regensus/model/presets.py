@@ -29,7 +29,8 @@ from ..io.errors import RegensusInputError
 from ..io.limits import check_keys, toml_number, unknown
 from ..io.reading import read_toml
 
-__all__ = ["PRESET_DIR", "preset_names", "load_preset", "read_vehicle_file", "parse_set"]
+__all__ = ["PRESET_DIR", "preset_names", "load_preset", "preset_version", "read_vehicle_file",
+           "parse_set"]
 
 PRESET_DIR = Path(__file__).with_name("presets")
 #: a preset's name: a file stem of the package's presets (no path, no extension)
@@ -72,6 +73,24 @@ def load_preset(name: str, _seen: tuple = ()) -> dict:
         ``model``, ``name``, ``source``, ``values`` (parameter -> SI value) and ``sources``
         (parameter -> where its value comes from).
     """
+    out = _read_preset(*preset_version(name), name, _seen)
+    # a copy of the tables: the caller may change its dict, not the next caller's
+    return {**out, "values": dict(out["values"]), "sources": dict(out["sources"])}
+
+
+def preset_version(name: str) -> tuple:
+    """A package preset's file and its version, ``(path, mtime_ns, size)``: what the presets
+    read from it are kept by.
+
+    Parameters
+    ----------
+    name : str
+        A preset's name (:func:`preset_names`).
+
+    Returns
+    -------
+    tuple
+    """
     if not isinstance(name, str) or not _NAME.fullmatch(name):
         raise RegensusInputError(
             f"preset {name!r:.60}: a preset is named by one of the package's ({_names()}); "
@@ -83,9 +102,7 @@ def load_preset(name: str, _seen: tuple = ()) -> dict:
         stat = None
     if stat is None or not path.is_file():
         raise unknown("preset", name, [p.stem for p in sorted(PRESET_DIR.glob("*.toml"))])
-    out = _read_preset(str(path), stat.st_mtime_ns, stat.st_size, name, _seen)
-    # a copy of the tables: the caller may change its dict, not the next caller's
-    return {**out, "values": dict(out["values"]), "sources": dict(out["sources"])}
+    return str(path), stat.st_mtime_ns, stat.st_size
 
 
 @functools.lru_cache(maxsize=64)
