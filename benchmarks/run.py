@@ -270,6 +270,7 @@ def bench_explore():
     """The supercapacitor-harvester exploration (examples/explore_supercap.toml's analysis,
     24 points at the default chunk) on a local cluster of 1 and of 2 worker processes; the
     clusters are started before the clock."""
+    import logging
     import tempfile
 
     from distributed import Client, LocalCluster
@@ -285,7 +286,7 @@ def bench_explore():
     runs = {}
     for workers in (1, 2):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=":0")
+                               dashboard_address=":0", silence_logs=logging.CRITICAL)
         client = Client(cluster)
         try:
             from regensus.design.explore import run_chunk
