@@ -101,23 +101,29 @@ def test_first_order_hold_converges_at_second_order(p400):
     np.testing.assert_allclose(rates, 2.0, atol=0.1)
 
 
-def test_the_free_response_in_blocks_equals_the_matrix_exponential():
-    """``free_response`` (each conjugate pair once, each exponential a block's times a
-    step's) against ``expm(A t) x0`` and the direct ``exp(lambda t)``, on a real A with two
-    complex pairs and two real modes, 5000 steps of 1 ms. The error estimate: the phases
-    ``lambda t`` are rounded to eps |lambda| t (up to 1.1e-16 * 60 * 5 s ~ 3e-14 rad), times
-    cond(V) (about 14): ~5e-13 of the state's size; asserted at 1e-11."""
-    from scipy.linalg import expm
-
-    from regensus.response.timedomain.exact import free_response
-
-    rng = np.random.default_rng(11)
+def _two_pairs_two_real(rng):
+    """A real 6 x 6 system matrix with two complex pairs (-0.5 +- 8j, -2 +- 60j) and two real
+    modes (-40, -900, a coil's say), in coordinates mixed by a random matrix."""
     A = np.zeros((6, 6))
     A[0:2, 0:2] = [[-0.5, 8.0], [-8.0, -0.5]]
     A[2:4, 2:4] = [[-2.0, 60.0], [-60.0, -2.0]]
     A[4, 4], A[5, 5] = -40.0, -900.0
     P = rng.normal(size=(6, 6))
-    A = P @ A @ np.linalg.inv(P)
+    return P @ A @ np.linalg.inv(P)
+
+
+def test_the_free_response_in_blocks_equals_the_matrix_exponential():
+    """``free_response`` (each conjugate pair once, each exponential a block's times a
+    step's) against ``expm(A t) x0`` and the direct ``exp(lambda t)``, on a real A with two
+    complex pairs and two real modes, 5000 steps of 1 ms. The error estimate: the phases
+    ``lambda t`` are rounded to eps |lambda| t (up to 1.1e-16 * 60 * 5 s ~ 3e-14 rad), times
+    cond(V) (19): ~6e-13 of the state's size (1.4e-15 measured); asserted at 1e-11."""
+    from scipy.linalg import expm
+
+    from regensus.response.timedomain.exact import free_response
+
+    rng = np.random.default_rng(11)
+    A = _two_pairs_two_real(rng)
     lam, V = np.linalg.eig(A)
     assert np.sum(lam.imag == 0) == 2
     x0 = rng.normal(size=6)
@@ -144,12 +150,7 @@ def test_the_modal_recursion_equals_a_plain_loop():
     from regensus.response.timedomain.hold import linear_recursion
 
     rng = np.random.default_rng(7)
-    A = np.zeros((6, 6))
-    A[0:2, 0:2] = [[-0.5, 8.0], [-8.0, -0.5]]
-    A[2:4, 2:4] = [[-2.0, 60.0], [-60.0, -2.0]]
-    A[4, 4], A[5, 5] = -40.0, -900.0
-    P = rng.normal(size=(6, 6))
-    Phi = expm(P @ A @ np.linalg.inv(P) * 1e-3)
+    Phi = expm(_two_pairs_two_real(rng) * 1e-3)
     assert np.sum(np.linalg.eigvals(Phi).imag == 0) == 2
     w = rng.normal(size=(5000, 6))
     x0 = rng.normal(size=6)
