@@ -129,11 +129,11 @@ class VehicleModel:
     def changes(self) -> dict:
         """The parameters whose values differ from the preset the model starts from (an array
         of values always differs): what a vehicle file writes and a report names."""
-        from .catalogue import MODELS, _build
-        from .presets import load_preset, preset_names
+        from .catalogue import MODELS, _preset_model
+        from .presets import preset_names, preset_version
 
         base = self.preset if self.preset in preset_names(self.name) else MODELS[self.name][2]
-        ref = _build(self.name, load_preset(base), base, MODELS[self.name][1]).values
+        ref = _preset_model(self.name, base, preset_version(base)).values  # read, not changed
         return {**{k: v for k, v in self.values.items()
                    if np.ndim(v) or not np.array_equal(v, ref[k])}, **self.nonlinear}
 
