@@ -284,6 +284,32 @@ def test_signal_validation():
         regensus.simulate(regensus.preset().replace(c_s=np.array([1.0, 2.0])), "sine:1:0.01:1")
 
 
+@pytest.mark.parametrize("road, solver", [("sine:1:0.015:2,sine:6:0.01:2", "general"),
+                                          ("bump:round:0.05:1@5", "auto")])
+def test_histories_are_each_elements_law_at_every_sample(road, solver):
+    """A run's histories, with the tires' damping held per segment (two values) or throughout
+    (one): every element's ``k delta + c delta'`` at each sample from the coordinates, and its
+    power ``c delta'^2``. The same products in another order: a few roundings, about 1e-15 of
+    each history's largest value; 1e-12 is the margin."""
+    m = regensus.model("half")
+    sim = regensus.simulate(m, road, speed=10.0, solver=solver, ct_at="wheel-hop")
+    G, H = m.stacked()
+    delta, rate = sim.q @ G.T - sim.u @ H.T, sim.q_dot @ G.T - sim.u_dot @ H.T
+    ct = np.broadcast_to(sim.c_t, sim.t.shape)
+    assert np.unique(ct).size == (2 if "," in road else 1)
+    tires = [i for i, e in enumerate(m.elements) if e.kind == "tire"]
+    k_t = np.array([m.values[m.elements[i].keys["k"]] for i in tires])
+    force = k_t * delta[:, tires] + ct[:, None] * rate[:, tires]
+    np.testing.assert_allclose(sim.tire_force, force, rtol=0, atol=1e-12 * np.abs(force).max())
+    load = k_t * delta[:, tires]
+    np.testing.assert_allclose(sim.tire_load, load, rtol=0, atol=1e-12 * np.abs(load).max())
+    for i, e in enumerate(m.elements):
+        if e.kind in ("damper", "tire"):
+            c = m.values[e.keys["c"]] if e.kind == "damper" else ct
+            p = c * rate[:, i] ** 2
+            np.testing.assert_allclose(sim.power[e.name], p, rtol=0, atol=1e-12 * p.max())
+
+
 def test_road_csv(tmp_path, p400):
     t = np.arange(0, 4, 1e-3)
     path = tmp_path / "road.csv"
@@ -293,6 +319,10 @@ def test_road_csv(tmp_path, p400):
     assert road.dominant_frequency() == pytest.approx(2.0, abs=0.3)
     sim = regensus.simulate(p400, path, ct_at="frequency:2")
     assert sim.segments[0]["body_acc_rms"] > 0
+    by_name = regensus.simulate(p400, str(path), ct_at="frequency:2")  # a file's name
+    assert np.array_equal(by_name.q, sim.q)
+    with pytest.raises(RegensusInputError, match="road file 'nope.csv' does not exist"):
+        regensus.simulate(p400, "nope.csv")
     bad = tmp_path / "bad.csv"
     bad.write_text("time_s,z_g_m\n0,0\n0.001,abc\n")
     with pytest.raises(RegensusInputError, match=":3: expected numbers in time_s, z_g_m"):

@@ -291,10 +291,10 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         wheel is on the track nearest its lateral position.
     speed : float, optional
         Constant speed [m/s].
-    speed_trace : (time, speed), optional
-        Times [s] and speeds [m/s] (:func:`regensus.response.trip_road.load_speed_trace`),
-        instead of ``speed``; the trip ends when the trace ends or the front wheels reach the
-        end of the road.
+    speed_trace : str, path-like or (time, speed), optional
+        Times [s] and speeds [m/s], or their file
+        (:func:`regensus.response.trip_road.load_speed_trace`), instead of ``speed``; the trip
+        ends when the trace ends or the front wheels reach the end of the road.
     events : sequence of Bump
         Bumps and potholes placed on the road (:mod:`regensus.roads.events`).
     ct_at : "wheel-hop", "dominant" or float
@@ -345,11 +345,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
     from ..io.limits import SPEED, check_scalar
     from ..model.catalogue import as_model
     from ..model.loaded import loaded_mechanics
-    from ..model.solve import static_wheel_load
     from ..roads.events import place_events
     from ..roads.profiles import as_profile
     from .control.run import check_run_options
-    from .iso2631 import weighted_acceleration
     from .nonlinear import is_nonlinear
     from .timedomain.hold import hold
 
@@ -423,6 +421,9 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
         return _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter,
                                 controller, unstable, policy, profile, notes)
     sim = hold(model, t, u, ct_frequency=c_t_frequency, policy=policy)
+    # the histories from the hold's samples directly: a Simulation's cached properties give
+    # the same numbers to rounding, but made glibc trim the heap and fault it in again on
+    # every call (the quarter car's 1 km drive 39 ms instead of 30 ms, measured)
     G, H = model.stacked()
     k, c = model.coefficients(c_t_frequency, policy)
     k = np.broadcast_to(k, (len(model.elements),))
@@ -439,80 +440,72 @@ def drive(model, profile, *, speed=None, speed_trace=None, events=(), ct_at="whe
             tire_force[e.name] = k[i] * delta[:, i] + c[i] * rate[:, i]
         if e.kind == "spring" and e.suspension != "seat":
             stroke[e.suspension or "quarter"] = delta[:, i]
-    harvested = {k: sim.energy[k] * float(share) for k, share in model.load_shares().items()}
     # the comfort acceleration from the equations of motion, the motors as their c_eq
     mech = loaded_mechanics(model, frequency=c_t_frequency, policy=policy)
     v_m = np.einsum("mn,tn->tm", mech.G_m[0], sim.q_dot)
     ceq = np.array([model.coefficient(e)[1] for e in model.motors()], float)
     acc = mech.acceleration(sim.q[None], sim.q_dot[None], u[None], u_dot[None],
                             (v_m * ceq)[None])[0]
-    comfort = acc[:, model.dofs.index(model.comfort_dof)]
-    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power, body_acc=comfort,
-                body_acc_wk=weighted_acceleration(comfort, 1.0 / dt),
-                tire_load=tire_load, tire_force=tire_force, stroke=stroke,
-                energy=sim.energy, harvested=harvested,
-                static_load={tn.name: float(static_wheel_load(model, tn))
-                             for tn in model.tires()},
-                c_t=sim.c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
-                notes=tuple(notes), profile=profile)
+    return _trip(sim, x, v_t, u, power, acc[:, model.dofs.index(model.comfort_dof)],
+                 tire_load, tire_force, stroke, sim.c_t, c_t_frequency, profile, notes)
+
+
+def _trip(sim, x, v_t, u, power, body_acc, tire_load, tire_force, stroke, c_t, c_t_frequency,
+          profile, notes) -> Trip:
+    """A run of the road under the wheels as a Trip: to the motors' loads their shares of the
+    motors' energy, or under control what each converter put into its storage."""
+    from ..model.solve import static_wheel_load
+    from .iso2631 import weighted_acceleration
+
+    model, t = sim.model, sim.t
+    dt = float(t[1] - t[0])
+    storage = getattr(sim, "storage_power", None)
+    if storage is None:
+        harvested = {k: sim.energy[k] * float(share) for k, share in model.load_shares().items()}
+    else:  # to the storage, through each motor's converter
+        harvested = {e.name: float(storage[:-1, j].sum() * dt)
+                     for j, e in enumerate(model.motors())}
+    nonlinear = getattr(sim, "nonlinear", None)
+    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=power,
+                body_acc=body_acc, body_acc_wk=weighted_acceleration(body_acc, 1.0 / dt),
+                tire_load=tire_load, tire_force=tire_force, stroke=stroke, energy=sim.energy,
+                harvested=harvested, static_load={tn.name: float(static_wheel_load(model, tn))
+                                                  for tn in model.tires()},
+                c_t=float(c_t), c_t_frequency=float(c_t_frequency), source=profile.source,
+                notes=tuple(notes) + ((sim.method,) if nonlinear is not None else ()),
+                profile=profile, nonlinear=nonlinear, control=getattr(sim, "control", None),
+                storage_power=storage)
+
+
+def _simulation_trip(sim, x, v_t, c_t, c_t_frequency, profile, notes) -> Trip:
+    """A controlled or switched run (a :class:`~regensus.response.timedomain.Simulation`) as a
+    Trip."""
+    return _trip(sim, x, v_t, sim.u, dict(sim.power), sim.body_acc,
+                 {n: sim.tire_load[:, j] for j, n in enumerate(sim.tires)},
+                 {n: sim.tire_force[:, j] for j, n in enumerate(sim.tires)},
+                 {(s or "quarter"): sim.stroke[:, j] for j, s in enumerate(sim.suspensions)},
+                 c_t, c_t_frequency, profile, notes)
 
 
 def _controlled_trip(model, t, x, v_t, u, c_t_frequency, the_law, rate, converter, controller,
                      unstable, policy, profile, notes) -> Trip:
     """A trip under control: the controlled run (:mod:`regensus.response.control.run`) of the
     road under the wheels on the control grid, as a Trip."""
-    from ..model.solve import static_wheel_load
     from .control.run import ControlPlant, run
-    from .iso2631 import weighted_acceleration
 
     plant = ControlPlant(model, the_law, rate, converter, c_t_frequency, None, policy,
                          controller, unstable)
-    sim = run(plant, t, u)
-    tires = sim.tires
-    harvested = {e.name: float(sim.storage_power[:-1, j].sum() / rate)
-                 for j, e in enumerate(model.motors())}
-    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=dict(sim.power),
-                body_acc=sim.body_acc, body_acc_wk=weighted_acceleration(sim.body_acc, rate),
-                tire_load={n: sim.tire_load[:, j] for j, n in enumerate(tires)},
-                tire_force={n: sim.tire_force[:, j] for j, n in enumerate(tires)},
-                stroke={(s or "quarter"): sim.stroke[:, j]
-                        for j, s in enumerate(sim.suspensions)},
-                energy=sim.energy, harvested=harvested,
-                static_load={tn.name: float(static_wheel_load(model, tn))
-                             for tn in model.tires()},
-                c_t=float(plant.ss.c_t), c_t_frequency=float(c_t_frequency),
-                source=profile.source, notes=tuple(notes), profile=profile,
-                control=sim.control, storage_power=sim.storage_power)
+    return _simulation_trip(run(plant, t, u), x, v_t, plant.ss.c_t, c_t_frequency,
+                            profile, notes)
 
 
 def _switched_trip(model, t, x, v_t, u, c_t_frequency, tire_contact, policy, profile,
                    notes, control=None) -> Trip:
     """A trip with a unilateral tire or nonlinear elements: the switched run
     (:mod:`regensus.response.nonlinear.run`) of the road under the wheels, as a Trip."""
-    from ..model.solve import static_wheel_load
-    from .iso2631 import weighted_acceleration
     from .nonlinear import run_switched
 
     c_t = float(model.coefficient(model.tires()[0], c_t_frequency, policy)[1])
     sim = run_switched(model, t, u, tire_contact=tire_contact, c_t=c_t,
                        ct_how=f"law at {c_t_frequency:.4g} Hz", control=control)
-    tires = sim.tires
-    if control is None:
-        shares = model.load_shares()
-        harvested = {k: sim.energy[k] * float(sh) for k, sh in shares.items()}
-    else:  # to the storage, through each motor's converter
-        harvested = {e.name: float(sim.storage_power[:-1, j].sum() * (t[1] - t[0]))
-                     for j, e in enumerate(model.motors())}
-    return Trip(model=model, t=t, position=x, speed=v_t, road=u, power=dict(sim.power),
-                body_acc=sim.body_acc, body_acc_wk=weighted_acceleration(sim.body_acc,
-                                                                         1.0 / (t[1] - t[0])),
-                tire_load={n: sim.tire_load[:, j] for j, n in enumerate(tires)},
-                tire_force={n: sim.tire_force[:, j] for j, n in enumerate(tires)},
-                stroke={(s or "quarter"): sim.stroke[:, j]
-                        for j, s in enumerate(sim.suspensions)},
-                energy=sim.energy, harvested=harvested,
-                static_load={tn.name: float(static_wheel_load(model, tn))
-                             for tn in model.tires()},
-                c_t=c_t, c_t_frequency=float(c_t_frequency), source=profile.source,
-                notes=tuple(notes) + (sim.method,), profile=profile, nonlinear=sim.nonlinear,
-                control=sim.control, storage_power=sim.storage_power)
+    return _simulation_trip(sim, x, v_t, c_t, c_t_frequency, profile, notes)

@@ -255,7 +255,8 @@ def parse_road(spec: str, dt: float = 1e-3, speed=None, duration=None):
         _check_samples(T, step, "bump")
         t = np.arange(0.0, T + 0.5 * step, step)
         return SampledRoad(t, event.height_at(v * t), f"{event.describe()} at {v:g} m/s")
-    raise RegensusInputError(f"road kind {kind!r}: use sine, sweep or bump (or --road-file)")
+    raise RegensusInputError(f"road kind {kind[:40]!r}: use sine, sweep or bump, or a CSV file "
+                             "(--road-file)")
 
 
 def _numbers(text, n, form):

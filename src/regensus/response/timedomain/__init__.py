@@ -42,8 +42,9 @@ __all__ = ["simulate", "Simulation", "check_ct_rule"]
 def _road(road, dt, speed, duration):
     if isinstance(road, (SampledRoad, Realisation)):
         return road
-    if isinstance(road, Path):
-        return load_road_csv(road)
+    if isinstance(road, Path) or (isinstance(road, str)
+                                  and road.strip().lower().endswith(".csv")):
+        return load_road_csv(Path(road))
     if isinstance(road, str):
         return parse_road(road, dt, speed=speed, duration=duration)
     if isinstance(road, SineSegment):
@@ -52,7 +53,7 @@ def _road(road, dt, speed, duration):
                                                          for s in road):
         return list(road)
     raise RegensusInputError(f"road {road!r:.60}: give a road spec (sine:F:Z:T,...), a list "
-                             "of SineSegment, a SampledRoad, a Realisation or a CSV Path")
+                             "of SineSegment, a SampledRoad, a Realisation or a CSV file")
 
 
 @one_blas_thread

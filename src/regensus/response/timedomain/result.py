@@ -67,18 +67,23 @@ class Simulation(Labelled):
 
         cache = self.__dict__.setdefault("_mech", {})
         ct = np.broadcast_to(np.asarray(self.c_t, float), self.t.shape)
+        single = ct.size and ct.min() == ct.max()  # one damping: every sample, as views
         out = []
-        for value in np.unique(ct):
+        for value in ct[:1] if single else np.unique(ct):
             if value not in cache:
                 cache[value] = loaded_mechanics(self.model, c_t=float(value))
-            out.append((cache[value], np.flatnonzero(ct == value)))
+            out.append((cache[value], slice(None) if single else np.flatnonzero(ct == value)))
         return out
 
     def _per_sample(self, fn):
         """``fn(mechanics, q, q', u, u', F)`` at every sample, each group of samples with its
         own tire damping, put back in sample order."""
+        groups = self._groups()
+        if len(groups) == 1 and isinstance(groups[0][1], slice):
+            return fn(groups[0][0], self.q[None], self.q_dot[None], self.u[None],
+                      self.u_dot[None], self.forces[None])[0]
         out = None
-        for mech, idx in self._groups():
+        for mech, idx in groups:
             res = fn(mech, self.q[None, idx], self.q_dot[None, idx], self.u[None, idx],
                      self.u_dot[None, idx], self.forces[None, idx])[0]
             if out is None:
@@ -129,14 +134,32 @@ class Simulation(Labelled):
                 if e.kind == "spring" and e.suspension != "seat"]
 
     @cached_property
+    def _coefficients(self):
+        """Every element's stiffness and damping at each sample, ``(k, c)``: each (1, n_el)
+        under one tire damping, else (n_t, n_el)."""
+        groups = self._groups()
+        if len(groups) == 1:
+            return groups[0][0].k[:1], groups[0][0].c[:1]
+        k, c = (np.empty((self.t.size, len(self.model.elements))) for _ in range(2))
+        for mech, idx in groups:
+            k[idx], c[idx] = mech.k[0], mech.c[0]
+        return k, c
+
+    def _tire_indices(self):
+        return [i for i, e in enumerate(self.model.elements) if e.kind == "tire"]
+
+    @cached_property
     def tire_load(self):
         """Each tire's dynamic load ``k_t delta`` (n_t, n_tire) [N]."""
-        return self._per_sample(lambda m, q, qd, u, ud, F: m.tire_load(q, u))
+        i = self._tire_indices()
+        return self._coefficients[0][:, i] * self._delta[:, i]
 
     @cached_property
     def tire_force(self):
         """Each tire's dynamic force, spring and damping (n_t, n_tire) [N]."""
-        return self._per_sample(lambda m, q, qd, u, ud, F: m.tire_force(q, qd, u, ud))
+        i = self._tire_indices()
+        k, c = self._coefficients
+        return k[:, i] * self._delta[:, i] + c[:, i] * self._rate[:, i]
 
     def tire_force_at(self, inside) -> np.ndarray:
         """Each tire's dynamic force at the samples ``inside`` (a mask or a slice) (n, n_tire)
@@ -146,7 +169,7 @@ class Simulation(Labelled):
             return self.tire_force[inside]
         m = self.model
         G, H = m.stacked()
-        ti = [i for i, e in enumerate(m.elements) if e.kind == "tire"]
+        ti = self._tire_indices()
         Gt, Ht = G[ti], H[ti]
         k = np.array([m.values[m.elements[i].keys["k"]] for i in ti], float)
         d = self.q[inside] @ Gt.T - self.u[inside] @ Ht.T
@@ -181,16 +204,13 @@ class Simulation(Labelled):
         times its rate squared, a motor's force times its stroke velocity."""
         out = {}
         motors = [e.name for e in self.model.motors()]
-        c = {}
-        for mech, idx in self._groups():
-            for i, e in enumerate(self.model.elements):
-                c.setdefault(e.name, np.zeros(self.t.size))[idx] = mech.c[0, i]
+        c = self._coefficients[1]
         for i, e in enumerate(self.model.elements):
             if e.kind == "spring":
                 continue
             r = self._rate[:, i]
             out[e.name] = (self.forces[:, motors.index(e.name)] * r if e.kind == "motor"
-                           else c[e.name] * r * r)
+                           else (c[0, i] if c.shape[0] == 1 else c[:, i]) * r * r)
         return out
 
     @cached_property
