@@ -127,15 +127,17 @@ def test_a_design_speed_is_one_value(speed):
 
 @pytest.mark.slow
 def test_the_api_campaign_finds_nothing_on_its_fast_verbs(tmp_path, monkeypatch, capsys):
-    """tools/campaign_api.py itself, on three fast verbs: every case refused in one line or
-    accepted (and it writes its report where it was started)."""
+    """tools/campaign_api.py itself, on three fast verbs and the rig's and the control laws'
+    four: every case refused in one line or accepted (and it writes its report where it was
+    started)."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
     try:
         import campaign_api
     finally:
         sys.path.pop(0)
     monkeypatch.chdir(tmp_path)
-    assert campaign_api.main(["model", "tire_damping", "harmonic"]) == 0
+    assert campaign_api.main(["model", "tire_damping", "harmonic", "bench", "compare",
+                              "control", "identify"]) == 0
     out = capsys.readouterr().out
     assert "raw" not in out and "nan " not in out and "hang" not in out, out
     assert (tmp_path / "campaign_api.json").exists()
@@ -175,3 +177,46 @@ def test_an_option_the_run_does_not_read_is_still_checked(verb, args, kw):
 def test_read_road_checks_its_options_on_a_csv(kw):
     """On a one-track CSV the options had not been read, so anything passed."""
     refused(lambda: regensus.read_road(ROAD, **kw))
+
+
+FAST = regensus.Protocol(frequencies=(2.0,), dampers=(300.0,), duration=0.5)
+MEASURED = str(EX / "synthetic_bench_measurements.csv")
+RIG = str(EX / "synthetic_identification.csv")
+
+
+@pytest.mark.parametrize("call, words", [
+    # raw TypeErrors, NaN answers and hangs that the campaign found on these four verbs
+    (lambda: regensus.bench("quarter", FAST, rtol=0.0), "rtol = 0 is outside"),
+    (lambda: regensus.bench("quarter", FAST, rtol="abc"), "rtol = 'abc'"),
+    (lambda: regensus.bench("quarter", FAST, rtol=np.ones(3)), "rtol = array"),
+    (lambda: regensus.bench("quarter", FAST, speed=np.nan), "speed = nan m/s"),
+    (lambda: regensus.bench("quarter", FAST, speed="C"), "speed = 'C'"),
+    (lambda: regensus.compare("quarter", None, protocol=FAST), "measured = None: a measured"),
+    (lambda: regensus.compare("quarter", MEASURED, protocol=FAST, speed=np.inf), "speed = inf"),
+    (lambda: regensus.compare("quarter", MEASURED, protocol=7), "protocol = 7"),
+    (lambda: regensus.control("quarter", "C", laws=None), "laws = None: names"),
+    (lambda: regensus.control("quarter", "C", laws=np.ones(2)), "laws = array"),
+    (lambda: regensus.control("quarter", "C", gains=np.nan), "gains = nan: a dict"),
+    (lambda: regensus.control("quarter", "C", fixed=np.ones(2)), "fixed = array"),
+    (lambda: regensus.control("quarter", "C", seeds=HUGE), "the number of seeds = 100000000"),
+    (lambda: regensus.control("quarter", "C", speed=np.ones(3)), "speed = array"),
+    (lambda: regensus.control("quarter", "C", count=True), "count = True"),
+    (lambda: regensus.identify("quarter", 5), "measured = 5: a rig table"),
+    (lambda: regensus.identify("quarter", RIG, fit=None), "fit = None: names"),
+    (lambda: regensus.identify("quarter", RIG, fix="abc"), "fix = 'abc': a dict"),
+    (lambda: regensus.identify("quarter", RIG, profile=np.ones(2)), "profile = array"),
+    (lambda: regensus.identify("quarter", RIG, fit="k_e", starts=True), "starts = True"),
+])
+def test_the_rig_and_control_verbs_check_their_options(call, words):
+    refused(call, match=words.replace("(", r"\(").replace(")", r"\)"))
+
+
+def test_one_seed_of_a_control_comparison_has_no_standard_error():
+    """With one road realisation the standard error over the seeds is undefined: None in the
+    dict (as in the JSON), never NaN."""
+    import json
+
+    cmp = regensus.control("quarter", "C", laws="skyhook", count=2, seeds=1, duration=2.0)
+    d = cmp.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert all(p["body_acc_rms_stderr"] is None for p in d["points"])

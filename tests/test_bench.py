@@ -7,8 +7,8 @@ import regensus
 from conftest import assert_bad_input
 from regensus import Protocol, Supercap
 from regensus.io.errors import RegensusInputError
-from regensus.response.bench import load_protocol
 from regensus.response.measured import fit_statistics, load_measured, synthetic_measurements
+from regensus.response.protocol import load_protocol
 
 #: the books are integrated with the motion (RK45 at rtol 1e-7): each carries ~1e-7 of its own
 #: size, five or six of them enter a residual, so 1e-5 of the road's energy is a 10x margin
@@ -96,6 +96,25 @@ def test_protocol_file(tmp_path):
     path.write_text("[supercap]\nfarads = 1.0\n")
     with pytest.raises(RegensusInputError, match=r"\[supercap\]: unknown key 'farads'"):
         load_protocol(path)
+
+
+def test_the_verbs_take_the_protocol_file(tmp_path):
+    """``bench`` and ``compare`` take the file ``--protocol`` takes; anything else is refused in
+    one line (``compare`` had raised an AttributeError)."""
+    path = tmp_path / "p.toml"
+    path.write_text("frequencies = [2.0]\ndampers = [300.0]\nduration = 0.5\n")
+    by_name = regensus.bench("quarter", str(path))
+    assert by_name.rows == regensus.bench("quarter", load_protocol(path)).rows
+    measured = tmp_path / "m.csv"
+    measured.write_text("frequency_hz,amplitude_m,c_s,body_acc_rms\n2.0,0.015,300,1.0\n")
+    assert regensus.compare("quarter", measured, protocol=path)["protocol"]["duration"] == 0.5
+    for verb in (lambda p: regensus.bench("quarter", p),
+                 lambda p: regensus.compare("quarter", measured, protocol=p)):
+        with pytest.raises(RegensusInputError, match=r"^protocol = 5: a regensus.Protocol or a "
+                           r"protocol file \(regensus formats protocol\)$"):
+            verb(5)
+        with pytest.raises(RegensusInputError, match="protocol file 'nope.toml' does not exist"):
+            verb("nope.toml")
 
 
 @pytest.fixture(scope="module")

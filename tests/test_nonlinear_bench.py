@@ -30,8 +30,9 @@ from regensus import RegensusInputError
 from regensus.cli import main
 from regensus.model.solve import static_wheel_load
 from regensus.model.tire import tire_damping
-from regensus.response.bench import Protocol, bench_points, grid
+from regensus.response.bench import bench_points, grid
 from regensus.response.harvester import window_mean
+from regensus.response.protocol import Protocol
 
 pytestmark = pytest.mark.filterwarnings("ignore::regensus.model.tire.ExtrapolationWarning")
 

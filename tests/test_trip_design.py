@@ -139,6 +139,12 @@ def test_optimize_on_a_trip_through_the_command(tmp_path, road, trace):
     assert best["x_opt"] == pytest.approx(direct.x_opt, rel=1e-12)
     assert best["excitation"]["speed_mean"] == pytest.approx(direct.excitation["speed_mean"])
     assert (tmp_path / "o" / "design_curve.png").exists()
+    # the Python names take what the options take: the files' names
+    by_name = regensus.optimize("half", path, method="exact", speed_trace=speeds)
+    assert np.array_equal(by_name.x_opt, direct.x_opt)
+    trip = regensus.drive("half", path, speed_trace=speeds)
+    pair = regensus.drive("half", path, speed_trace=regensus.load_speed_trace(speeds))
+    assert trip.energy == pair.energy
 
 
 @pytest.mark.parametrize("args, words", [

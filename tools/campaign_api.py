@@ -31,6 +31,8 @@ BAD = [None, "abc", "", float("nan"), float("inf"), -1, 0, 1e300, -1e300, 1e-300
        1 + 1j, [], [float("nan")], np.array([]), np.ones((2, 2, 2)), object(), {"x": 1},
        -0.0, "C", np.broadcast_to(1.0, (10 ** 8,))]
 TRACE = (np.array([0.0, 5.0]), np.array([10.0, 10.0]))
+#: a bench protocol of one short point
+FAST = regensus.Protocol(frequencies=(2.0,), dampers=(300.0,), duration=0.5)
 #: verb -> (positional arguments of a fast base call, its keywords)
 BASE = {
     "model": (("half",), {"preset": None}),
@@ -56,6 +58,13 @@ BASE = {
     "drive (trace)": (("quarter", str(EX / "synthetic_profile.csv")), {"speed_trace": TRACE}),
     "optimize (trip)": (("quarter", str(EX / "synthetic_profile.csv")),
                         {"speed_trace": TRACE, "method": "exact"}),
+    "bench": (("quarter",), {"protocol": FAST}),
+    "compare": (("quarter", str(EX / "synthetic_bench_measurements.csv")), {"protocol": FAST}),
+    "control": (("quarter", "C"), {"laws": ("passive", "skyhook"), "count": 2, "seeds": 1,
+                                   "duration": 2.0}),
+    "identify": (("quarter", str(EX / "synthetic_identification.csv")),
+                 {"fit": ("k_e", "k_f", "R_m"), "noise": "1%", "starts": 1,
+                  "profile": False}),
 }
 #: keywords left out: progress bars, and a keyword that takes any Python callable
 SKIP = {"progress", "controller"}

@@ -227,9 +227,9 @@ def _segment_columns(segs):
 def _protocol(args):
     from dataclasses import replace
 
-    from ..response import bench as bench_mod
+    from ..response.protocol import as_protocol
 
-    protocol = bench_mod.load_protocol(args.protocol) if args.protocol else bench_mod.Protocol()
+    protocol = as_protocol(args.protocol)
     if getattr(args, "dampers", None) is not None:
         d = unique(parse_values(args.dampers, "--dampers", "N·s/m", DAMPING,
                                 max_values=MAX_BENCH_POINTS), "--dampers", "N·s/m")

@@ -129,10 +129,11 @@ def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=Non
         Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars), the
         speed on an ISO road or a measured profile (one of it and ``speed_trace`` required
         there).
-    speed_trace : (time, speed), optional
-        A measured profile driven along this trace of times [s] and speeds [m/s]
-        (:func:`regensus.response.trip_road.load_speed_trace`) instead of at one speed: a trip,
-        judged by its periodic steady state in time (:func:`regensus.response.periodic.trip_lines`).
+    speed_trace : str, path-like or (time, speed), optional
+        A measured profile driven along this trace of times [s] and speeds [m/s], or its
+        file (:func:`regensus.response.trip_road.load_speed_trace`), instead of at one speed:
+        a trip, judged by its periodic steady state in time
+        (:func:`regensus.response.periodic.trip_lines`).
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class.
     lines : int

@@ -441,10 +441,10 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     speed : float, optional
         Vehicle speed [m/s]: the wheels' delays on a harmonic road (half and full cars); the
         speed on an ISO road.
-    speed_trace : (time, speed), optional
-        A measured profile driven along these times [s] and speeds [m/s] instead of at one
-        speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`): judged by the trip's
-        periodic steady state in time.
+    speed_trace : str, path-like or (time, speed), optional
+        A measured profile driven along these times [s] and speeds [m/s], or their file,
+        instead of at one speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`):
+        judged by the trip's periodic steady state in time.
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class (``excite`` None).
     lines : int

@@ -173,10 +173,10 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         Road amplitude of a harmonic road [m].
     speed : float, optional
         Vehicle speed [m/s] (half and full cars; an ISO road).
-    speed_trace : (time, speed), optional
-        A measured profile driven along these times [s] and speeds [m/s] instead of at one
-        speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`): judged by the trip's
-        periodic steady state in time.
+    speed_trace : str, path-like or (time, speed), optional
+        A measured profile driven along these times [s] and speeds [m/s], or their file,
+        instead of at one speed (a trip, :func:`regensus.response.trip_road.load_speed_trace`):
+        judged by the trip's periodic steady state in time.
     gd0 : float, optional
         ``G_d(n0)`` [m^3] of an ISO road instead of its class.
     lines : int

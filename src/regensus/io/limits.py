@@ -47,6 +47,9 @@ VOLTAGE = (0.0, 1e4)
 DAMPING = (0.0, 1e7)
 #: seeds of the random methods: what NumPy's generators accept
 SEED = (0, 2 ** 32 - 1)
+#: the relative tolerance of an integration [1]: finer than rounding is not reached, coarser
+#: than 1 % is not an answer
+RTOL = (1e-13, 1e-2)
 
 # --- work budgets ------------------------------------------------------------------------------
 #: values of one start:stop:count range or list
@@ -169,10 +172,11 @@ def as_float_array(value, name: str, unit: str, *, complex_ok: bool = False) -> 
 
 
 def check_count(value, name: str, low: int, high: int, what: str = "") -> int:
-    """A whole number in ``[low, high]``; ``what`` says what the limit protects."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    """A whole number in ``[low, high]``; ``what`` says what the limit protects (True and
+    False are switches, not counts)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         try:
-            ok = float(value).is_integer()
+            ok = not isinstance(value, (bool, np.bool_)) and float(value).is_integer()
         except (TypeError, ValueError, OverflowError):
             ok = False
         if not ok:
@@ -224,6 +228,38 @@ def check_inductance(value, name: str = "inductance") -> float:
     if v != 0:
         check_range(v, name, "H", INDUCTANCE)
     return v
+
+
+def check_flag(value, name: str) -> bool:
+    """A switch: True or False (a number, a text or an array is refused)."""
+    if not isinstance(value, (bool, np.bool_)):
+        from .errors import short
+
+        raise RegensusInputError(f"{name} = {short(value, 40)}: True or False")
+    return bool(value)
+
+
+def check_names(value, name: str, example: str) -> tuple:
+    """Names given as one text (comma-separated) or a list or tuple of texts; ``example`` is
+    shown when it is neither (``"('passive', 'skyhook')"``)."""
+    if isinstance(value, str):
+        return tuple(x.strip() for x in value.split(",") if x.strip())
+    if not isinstance(value, (list, tuple)) or not all(isinstance(x, str) for x in value):
+        from .errors import short
+
+        raise RegensusInputError(f"{name} = {short(value, 40)}: names, e.g. {example}")
+    return tuple(value)
+
+
+def check_mapping(value, name: str, example: str) -> dict:
+    """An optional table of options: None (none) or a dict; ``example`` shows its form."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        from .errors import short
+
+        raise RegensusInputError(f"{name} = {short(value, 40)}: a dict, e.g. {example}")
+    return value
 
 
 def check_seed(seed, name: str = "seed") -> int:

@@ -350,7 +350,7 @@ def read(name: str, path: str | os.PathLike):
 
         return load_route(path)
     if name == "protocol":
-        from ..response.bench import load_protocol
+        from ..response.protocol import load_protocol
 
         return load_protocol(path)
     if name == "ranges":

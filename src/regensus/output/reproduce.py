@@ -124,8 +124,8 @@ def reproduce(out_dir: str | Path = "results", params: Params | None = None, see
     p = params if params is not None else preset("paper")
     meas = None
     if measured is not None:
-        from ..response.bench import Protocol
         from ..response.measured import load_measured
+        from ..response.protocol import Protocol
 
         meas = load_measured(measured, Protocol().amplitude)  # validated before any work
     steps = [_model, _sensitivity, _optimisation, _time_domain, _bench, _random_road]
@@ -392,7 +392,8 @@ def _bench(p: Params, out: Path, summary: dict, seed: int, meas=None):
     """Bench: Fig. 7 with the supercapacitor, Fig. 8 linear model against the bench."""
     from dataclasses import replace
 
-    from ..response.bench import Protocol, bench
+    from ..response.bench import bench
+    from ..response.protocol import Protocol
 
     proto = replace(Protocol(), duration=REPRODUCE_BENCH_DURATION)
     res = bench(p, proto)

@@ -12,9 +12,9 @@
   roads, on any model;
 - :mod:`~regensus.response.harvester` (and its compiled right-hand side
   :mod:`~regensus.response.bridge_compiled`): the rectifier and supercapacitor on every motor;
-- :mod:`~regensus.response.bench`, :mod:`~regensus.response.measured`,
-  :mod:`~regensus.response.rig`: the bench protocol on any model's rig, measured data against
-  it, and harmonic rig points;
+- :mod:`~regensus.response.protocol`, :mod:`~regensus.response.bench`,
+  :mod:`~regensus.response.measured`, :mod:`~regensus.response.rig`: the bench protocol as data,
+  run on any model's rig, measured data against it, and harmonic rig points;
 - :mod:`~regensus.response.trip`, :mod:`~regensus.response.trip_road`: a vehicle driving a road
   profile, and the road it meets;
 - :mod:`~regensus.response.iso2631`: the ISO 2631-1 weighting, VDV and crest factor;

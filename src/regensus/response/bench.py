@@ -1,16 +1,15 @@
-"""The bench test of Sec. 5 as data, simulated with the supercapacitor load (Fig. 7), and the
-linear model beside it (Fig. 8).
+"""The bench test of Sec. 5 on any model's rig, simulated with the supercapacitor load
+(Fig. 7), and the linear model beside it (Fig. 8).
 
-The paper's Table 3 is lost; the protocol here follows its text: sine road at 0.5, 1, 2, ..., 15
-Hz, 15 mm amplitude up to 7 Hz and 5 mm from 8 Hz, dampers 200, 400 and 1000 N·s/m, RMS body
-acceleration, RMS tire dynamic load and RMS supercapacitor terminal voltage per point. Each point
-starts from rest with the capacitor at ``V0`` and runs ``duration`` seconds; the RMS values are
-taken over the last ``window`` fraction of it (the measurement window).
+Each point of the protocol (:mod:`regensus.response.protocol`) shakes the rig with a sine from
+rest; its figures are the RMS comfort acceleration, the RMS dynamic load of the most loaded tire
+and the RMS supercapacitor terminal voltage over the measurement window at its end, and the
+energy each capacitor stored.
 """
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,27 +18,19 @@ from ..io.fileio import rows_to_columns, with_units
 from ..io.labelled import Labelled
 from ..io.limits import (
     AMPLITUDE,
-    DAMPING,
-    DURATION,
-    FREQUENCY,
-    MAX_BENCH_POINTS,
     MAX_HARVEST_SAMPLES,
     MAX_ODE_STEPS,
-    as_float_array,
+    RTOL,
+    SPEED,
     check_budget,
-    check_inductance,
     check_range,
-    toml_number,
-    toml_numbers,
+    check_scalar,
 )
-from ..io.reading import read_toml
 from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
-from .harvester import Supercap
+from .protocol import Protocol, as_protocol
 
 __all__ = [
-    "Protocol",
-    "load_protocol",
     "bench",
     "bench_points",
     "point_figures",
@@ -47,118 +38,6 @@ __all__ = [
     "check_bench",
     "BenchResult",
 ]
-
-
-PAPER_FREQUENCIES = (0.5,) + tuple(float(f) for f in range(1, 16))
-PAPER_DAMPERS = (200.0, 400.0, 1000.0)
-
-
-@dataclass(frozen=True)
-class Protocol:
-    """A sine bench-test protocol."""
-
-    frequencies: tuple = PAPER_FREQUENCIES  #: [Hz]
-    dampers: tuple = PAPER_DAMPERS  #: [N·s/m]
-    low_amplitude_up_to: float = 7.0  #: highest frequency with the large amplitude [Hz]
-    amplitude_low: float = 0.015  #: amplitude up to that frequency [m]
-    amplitude_high: float = 0.005  #: amplitude above it [m]
-    duration: float = 10.0  #: simulated time per point [s]
-    window: float = 0.5  #: measured share at the end of each point [1]
-    supercap: Supercap = field(default_factory=Supercap)
-    coil_inductance: float = 0.0  #: motor coil inductance [H] (0: none)
-
-    def __post_init__(self):
-        f = as_float_array(self.frequencies, "protocol frequencies", "Hz")
-        d = as_float_array(self.dampers, "protocol dampers", "N·s/m")
-        if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):
-            raise RegensusInputError("protocol frequencies [Hz] must be a non-empty list, > 0")
-        check_range(f, "protocol frequency", "Hz", FREQUENCY)
-        if np.unique(f).size != f.size:
-            raise RegensusInputError("protocol frequencies [Hz] must not repeat")
-        if d.size == 0 or np.any(~np.isfinite(d) | (d < 0)):
-            raise RegensusInputError("protocol dampers [N·s/m] must be a non-empty list, >= 0")
-        check_range(d, "protocol damper", "N·s/m", DAMPING)
-        if np.unique(d).size != d.size:
-            raise RegensusInputError("protocol dampers [N·s/m] must not repeat")
-        check_budget(f.size * d.size, MAX_BENCH_POINTS, "bench points (frequencies x dampers)")
-        check_range(self.duration, "protocol duration", "s", DURATION)
-        check_range(self.amplitude_low, "protocol amplitude_low", "m", AMPLITUDE)
-        check_range(self.amplitude_high, "protocol amplitude_high", "m", AMPLITUDE)
-        check_inductance(self.coil_inductance, "protocol coil_inductance")
-        for name, unit in (("amplitude_low", "m"), ("amplitude_high", "m"),
-                           ("duration", "s"), ("low_amplitude_up_to", "Hz")):
-            v = getattr(self, name)
-            if not (np.isfinite(v) and v > 0):
-                raise RegensusInputError(f"protocol {name} = {v:g} {unit} must be > 0")
-        if not (np.isfinite(self.coil_inductance) and self.coil_inductance >= 0):
-            raise RegensusInputError(
-                f"protocol coil_inductance = {self.coil_inductance:g} H must be >= 0")
-        if not 0 < self.window <= 1:
-            raise RegensusInputError(f"protocol window = {self.window:g} must be in (0, 1]")
-
-    def amplitude(self, frequency):
-        """Road amplitude at a frequency [m]."""
-        f = np.asarray(frequency, dtype=float)
-        return np.where(f <= self.low_amplitude_up_to, self.amplitude_low, self.amplitude_high)
-
-    def with_dampers(self, dampers) -> Protocol:
-        from dataclasses import replace
-
-        return replace(self, dampers=tuple(float(d) for d in dampers))
-
-    def to_dict(self):
-        d = asdict(self)
-        d["supercap"] = self.supercap.to_dict()
-        return d
-
-
-_PROTOCOL_KEYS = {"frequencies", "dampers", "low_amplitude_up_to", "amplitude_low",
-                  "amplitude_high", "duration", "window", "supercap", "coil_inductance"}
-_SUPERCAP_KEYS = {"capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"}
-
-
-def load_protocol(path) -> Protocol:
-    """Read a protocol from TOML (keys of :class:`Protocol`; ``[supercap]`` table).
-
-    Parameters
-    ----------
-    path : str or path-like
-        A protocol file (``regensus formats protocol``).
-
-    Returns
-    -------
-    Protocol
-        The validated protocol.
-
-    References
-    ----------
-    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
-       energy-regenerative suspension, Sec. 5 (the bench protocol; docs/model.md, reading 8).
-    """
-    from ..io.limits import check_keys
-
-    doc = read_toml(path, "protocol file")
-    check_keys(doc, sorted(_PROTOCOL_KEYS), str(path))
-    sc = doc.pop("supercap", {})
-    if not isinstance(sc, dict):
-        raise RegensusInputError(f"{path}: supercap must be a table ([supercap]), got "
-                                 f"{sc!r:.40}")
-    check_keys(sc, sorted(_SUPERCAP_KEYS), f"{path}: [supercap]")
-    units = {"frequencies": "Hz", "dampers": "N·s/m", "low_amplitude_up_to": "Hz",
-             "amplitude_low": "m", "amplitude_high": "m", "duration": "s", "window": "1",
-             "coil_inductance": "H", "capacitance": "F", "esr": "Ω", "v0": "V",
-             "diode_drop": "V", "leakage": "Ω", "v_max": "V"}
-    for k in list(doc):
-        if k in ("frequencies", "dampers"):
-            doc[k] = toml_numbers(doc[k], f"{path}: {k}", units[k])
-        else:
-            doc[k] = toml_number(doc[k], f"{path}: {k}", units[k])
-    for k in list(sc):
-        sc[k] = toml_number(sc[k], f"{path}: supercap.{k}", units[k])
-    try:
-        return Protocol(**doc, supercap=Supercap(**sc))
-    except (TypeError, ValueError) as exc:  # includes RegensusInputError from the checks
-        raise RegensusInputError(f"{path}: {exc}") from None
 
 
 @dataclass(repr=False)
@@ -380,7 +259,7 @@ def check_bench(model, frequency, c_s, protocol: Protocol, policy: str = "warn",
     return mech
 
 
-def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol(),
+def bench_points(model, frequency, amplitude, c_s, protocol: Protocol | None = None,
                  policy: str = "warn", rtol: float = 1e-7, progress: bool = False,
                  speed=None, tire_contact: str = "linear") -> dict:
     """Bench points on any vehicle model: a rig that shakes every wheel, each motor charging
@@ -398,8 +277,8 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
         bridge) but used by the linear model.
     frequency, amplitude, c_s : array_like
         Each point's frequency [Hz], amplitude [m] and suspension damper [N·s/m].
-    protocol : Protocol
-        The duration, window, supercapacitor and coil inductance.
+    protocol : Protocol, optional
+        The duration, window, supercapacitor and coil inductance (default: the paper's).
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
     rtol : float
@@ -439,6 +318,10 @@ def bench_points(model, frequency, amplitude, c_s, protocol: Protocol = Protocol
     from .nonlinear.bridge import switched_points
     from .nonlinear.run import is_nonlinear
 
+    protocol = as_protocol(protocol)
+    rtol = check_scalar(rtol, "rtol", "1", RTOL)
+    if speed is not None:
+        speed = check_scalar(speed, "speed", "m/s", SPEED)
     f, Z, cs = (np.atleast_1d(np.asarray(x, float))
                 for x in np.broadcast_arrays(frequency, amplitude, c_s))
     check_range(Z, "bench amplitude", "m", AMPLITUDE)
@@ -568,9 +451,9 @@ def bench(model, protocol: Protocol | None = None, *, speed=None, tire_contact: 
     ----------
     model : VehicleModel, str or Params
         The vehicle (scalar parameters; a ``Params`` set is the paper's one-wheel bench).
-    protocol : Protocol, optional
-        Frequencies, dampers, amplitudes, duration and the supercapacitor (default: the
-        paper's, :class:`Protocol`).
+    protocol : Protocol, str or path-like, optional
+        Frequencies, dampers, amplitudes, duration and the supercapacitor, or a protocol file
+        (default: the paper's, :class:`~regensus.response.protocol.Protocol`).
     speed : float, optional
         Drive the wheels as a sine road at this speed [m/s] (default: in phase, a multi-poster
         rig).
@@ -599,9 +482,7 @@ def bench(model, protocol: Protocol | None = None, *, speed=None, tire_contact: 
        energy-regenerative suspension, Sec. 5 and Fig. 7-8.
     """
     m = as_model(model)
-    protocol = Protocol() if protocol is None else protocol
-    if not isinstance(protocol, Protocol):
-        raise RegensusInputError("protocol: a regensus.Protocol (or load_protocol(FILE))")
+    protocol = as_protocol(protocol)
     f, cs = grid(protocol)
     pts = bench_points(m, f, protocol.amplitude(f), cs, protocol, policy=policy, rtol=rtol,
                        progress=progress, speed=speed, tire_contact=tire_contact)

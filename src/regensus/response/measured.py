@@ -16,12 +16,13 @@ Lines starting with ``#`` are comments. Every error names the file and the line.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
 from ..io.reading import read_csv_table, read_text
@@ -285,8 +286,8 @@ def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "
         load_bench_points`, the data of :func:`regensus.identify`): then every channel is
         compared with the harmonic model's prediction at each row's ``c_s`` and ``R_L``, and
         the protocol, speed and tire contact do not apply.
-    protocol : Protocol, optional
-        The bench's duration, window and supercapacitor (default: the paper's).
+    protocol : Protocol, str or path-like, optional
+        The bench's duration, window and supercapacitor, or its file (default: the paper's).
     speed : float, optional
         The rig driven as a sine road at this speed [m/s] (a multi-wheel model's wheels
         otherwise move in phase).
@@ -307,13 +308,17 @@ def compare(model, measured, *, protocol=None, speed=None, tire_contact: str = "
        energy-regenerative suspension, Sec. 5 and Fig. 8 (test against simulation).
     """
     from ..model.catalogue import as_model
-    from .bench import Protocol, bench_points, point_figures
+    from .bench import bench_points, point_figures
+    from .protocol import as_protocol
     from .rig import is_rig_table
 
     m = as_model(model)
+    protocol = as_protocol(protocol)
+    if not isinstance(measured, (Measurements, str, os.PathLike)):
+        raise RegensusInputError(f"measured = {short(measured)}: a measured file (regensus "
+                                 "formats measured) or its Measurements")
     if not isinstance(measured, Measurements) and is_rig_table(measured):
         return _compare_rig(m, measured)
-    protocol = protocol or Protocol()
     if not isinstance(measured, Measurements):
         measured = load_measured(measured, protocol.amplitude)
     rows = measured.rows

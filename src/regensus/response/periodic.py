@@ -211,9 +211,10 @@ def trip_lines(profile, speed_trace, band=DEFAULT_BAND) -> TripLines:
     ----------
     profile : RoadProfile or path
         The road (or its OpenCRG or CSV file).
-    speed_trace : (time, speed)
-        Times [s] and speeds [m/s] (:func:`regensus.response.trip_road.load_speed_trace`); the
-        trip ends when the trace ends or the front wheels reach the end of the road.
+    speed_trace : str, path-like or (time, speed)
+        Times [s] and speeds [m/s], or their file
+        (:func:`regensus.response.trip_road.load_speed_trace`); the trip ends when the trace
+        ends or the front wheels reach the end of the road.
     band : (low, high)
         Temporal band of the lines kept [Hz].
 

@@ -8,6 +8,7 @@ for the design verbs.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -85,22 +86,25 @@ def check_trace(time, speed, label: str):
 
 
 def as_trace(speed_trace):
-    """A speed trace given as a pair ``(times, speeds)``, checked (:func:`check_trace`).
+    """A speed trace given as its file or as a pair ``(times, speeds)``, checked
+    (:func:`check_trace`).
 
     Parameters
     ----------
-    speed_trace : (array_like, array_like)
-        Times [s] and speeds [m/s], as :func:`load_speed_trace` gives them.
+    speed_trace : str, path-like or (array_like, array_like)
+        A speed-trace file (:func:`load_speed_trace`), or times [s] and speeds [m/s].
 
     Returns
     -------
     time, speed : numpy.ndarray
         Times from 0 [s] and the speeds [m/s].
     """
-    if isinstance(speed_trace, (str, bytes, dict)) or not hasattr(speed_trace, "__len__") \
+    if isinstance(speed_trace, (str, os.PathLike)):
+        return load_speed_trace(speed_trace)
+    if isinstance(speed_trace, (bytes, dict)) or not hasattr(speed_trace, "__len__") \
             or len(speed_trace) != 2:
-        raise RegensusInputError("speed trace: a pair (times [s], speeds [m/s]), as "
-                                 "load_speed_trace gives it")
+        raise RegensusInputError("speed trace: its file (regensus formats speed-trace) or a "
+                                 "pair (times [s], speeds [m/s]), as load_speed_trace gives it")
     return check_trace(*speed_trace, "speed trace")
 
 

@@ -203,7 +203,8 @@ def _time_settings(a, model, folder):
 
 # --- bench (any model's rig) -------------------------------------------------------------------
 def _bench(model, values, s):
-    from ...response.bench import bench, load_protocol
+    from ...response.bench import bench
+    from ...response.protocol import load_protocol
 
     protocol = load_protocol(s["protocol"])
     n = _count(values)
@@ -222,7 +223,7 @@ BENCH_OUTPUTS = ("body_acc_rms_mean", "tire_load_rms_mean", "cap_voltage_rms_mea
 
 
 def _bench_settings(a, model, folder):
-    from ...response.bench import load_protocol
+    from ...response.protocol import load_protocol
 
     check_keys(a, ("protocol", "policy", "speed"), "spec [analysis] bench")
     if "protocol" not in a or not isinstance(a["protocol"], str):

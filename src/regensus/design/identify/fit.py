@@ -4,10 +4,12 @@ profile likelihoods."""
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
+from ...io.limits import check_flag, check_mapping, check_names
 from ...io.threads import one_blas_thread
 from ...response.rig import (
     BenchPoints,
@@ -151,8 +153,13 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
     from ...model.fields import field_of
 
     m = as_model(model)
+    if not isinstance(measured, (BenchPoints, str, os.PathLike)):
+        raise RegensusInputError(f"measured = {short(measured)}: a rig table (regensus formats "
+                                 "measured) or its BenchPoints")
+    profile = check_flag(profile, "profile")
+    names = check_names(fit, "fit", "('k_e', 'k_f', 'R_m')")
+    fix = check_mapping(fix, "fix", "{'m_s': 320.0}")
     pts = measured if isinstance(measured, BenchPoints) else load_bench_points(measured)
-    names = tuple(fit) if not isinstance(fit, str) else tuple(x for x in fit.split(",") if x)
     if not names:
         raise RegensusInputError("fit: name at least one parameter, e.g. k_e,k_f,R_m,c_s")
     for k in names:
@@ -160,7 +167,7 @@ def identify(model, measured, *, fit=("k_e", "k_f", "R_m", "c_s"), fix=None, noi
             raise unknown("parameter", k, list(m.values), f"fit ({m.name} model)")
     if len(set(names)) != len(names):
         raise RegensusInputError("fit: a parameter is named twice")
-    fix = dict(fix or {})
+    fix = dict(fix)
     both = [k for k in names if k in fix]
     if both:
         raise RegensusInputError(f"{both[0]}: fitted and fixed at once; give it to one of "

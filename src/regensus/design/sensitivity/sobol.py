@@ -371,12 +371,11 @@ def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1
                                  f"(e.g. {1 << (samples.bit_length() - 1)} or "
                                  f"{1 << samples.bit_length()})")
     seed = check_seed(seed)
-    from ...io.limits import check_scalar
+    from ...io.limits import check_flag, check_scalar
 
     conf_level = check_scalar(conf_level, "conf_level", "1", (1e-6, 1 - 1e-6))
     num_resamples = check_count(num_resamples, "num_resamples", 2, 100_000)
-    if not isinstance(band_average, (bool, np.bool_)):
-        raise RegensusInputError(f"band_average = {band_average!r:.40}: True or False")
+    band_average = check_flag(band_average, "band_average")
     if isinstance(outputs, str):
         outputs = (outputs,)
     if not isinstance(outputs, (tuple, list)):

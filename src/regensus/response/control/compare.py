@@ -22,7 +22,9 @@ from ...io.limits import (
     SPEED,
     check_budget,
     check_count,
-    check_range,
+    check_mapping,
+    check_names,
+    check_scalar,
     check_seed,
     unknown,
 )
@@ -97,7 +99,10 @@ class ControlComparison(Labelled):
         units = {k: OUTPUTS[k][0] for k in FIGURES if k in OUTPUTS}
         return {"model": self.model.name, "road": dict(self.road),
                 "converter": self.converter.to_dict(), "control_rate": self.control_rate,
-                "points": [dict(p) for p in self.points], "table": [dict(r) for r in self.table],
+                # a standard error of one seed is undefined: None, as in the JSON
+                "points": [{k: None if isinstance(v, float) and v != v else v
+                            for k, v in p.items()} for p in self.points],
+                "table": [dict(r) for r in self.table],
                 "runs": [dict(r) for r in self.runs], "units": units}
 
     def to_xarray(self):
@@ -212,11 +217,13 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     from ...roads.iso8608 import DEFAULT_BAND, realise
 
     m = as_model(model)
-    speed = check_range(speed, "speed", "m/s", SPEED)
-    duration = check_range(duration, "duration", "s", DURATION)
+    speed = check_scalar(speed, "speed", "m/s", SPEED)
+    duration = check_scalar(duration, "duration", "s", DURATION)
     rate, conv = check_run_options(control_rate, "refuse", converter)
     count = check_count(count, "count", 1, 1000, "gains per law")
-    names = [laws] if isinstance(laws, str) else list(laws)
+    names = list(check_names(laws, "laws", "('passive', 'skyhook')"))
+    gains = check_mapping(gains, "gains", "{'skyhook': [1000, 3000]}")
+    fixed = check_mapping(fixed, "fixed", "{'hybrid': {'c_gnd': 300}}")
     for name in names:
         if name not in LAWS:
             raise unknown("control law", name, tuple(LAWS))
@@ -224,14 +231,16 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
         raise RegensusInputError("laws: name at least one control law")
     if "passive" not in names:
         names = ["passive"] + names
-    for name in (gains or {}):
+    for name in gains:
         if name not in names:
             raise unknown("law of the gains", name, names)
-    for name in (fixed or {}):
+    for name in fixed:
         if name not in names:
             raise unknown("law of the fixed gains", name, names)
+    if np.ndim(seeds) != 0:  # the seeds themselves: counted before they are read
+        check_count(np.size(seeds), "seeds: the number of seeds", 1, 1000, "road realisations")
     seed_list = list(range(check_count(seeds, "seeds", 1, 1000, "road realisations"))) \
-        if np.ndim(seeds) == 0 else [check_seed(s) for s in seeds]
+        if np.ndim(seeds) == 0 else [check_seed(s) for s in np.ravel(seeds)]
     if not seed_list:
         raise RegensusInputError("seeds: at least one road realisation")
     if len(set(seed_list)) != len(seed_list):

@@ -184,7 +184,7 @@ def check_run_options(control_rate, unstable, converter, rtol=None):
     converter : Converter
         The converter (the default, semi-active and lossless, for None).
     """
-    from ...io.limits import check_choice, check_scalar
+    from ...io.limits import RTOL, check_choice, check_scalar
 
     rate = check_scalar(control_rate, "control rate", "Hz", (1.0, 1e6))
     check_choice(unstable, "unstable", ("refuse", "run"))
@@ -192,7 +192,7 @@ def check_run_options(control_rate, unstable, converter, rtol=None):
     if not isinstance(conv, Converter):
         raise RegensusInputError("converter: a regensus.response.control.Converter")
     if rtol is not None:
-        check_scalar(rtol, "rtol", "1", (1e-13, 1e-2))
+        check_scalar(rtol, "rtol", "1", RTOL)
     return rate, conv
 
 
