@@ -333,6 +333,26 @@ def test_road_csv(tmp_path, p400):
         load_road_csv(mm)
 
 
+def test_the_load_as_the_command_line_writes_it():
+    """``load`` takes ``--load``'s text: a resistor is every motor's R_L, ``short`` R_L = 0,
+    a supercapacitor its Supercap (the same runs, to the bit); a resistor with a control law
+    is refused as ``--load`` is."""
+    road = "sine:2:0.01:1"
+    for text, r_l in (("resistor:5", 5.0), ("short", 0.0)):
+        by_text = regensus.simulate("quarter", road, load=text)
+        assert by_text.energy == regensus.simulate(regensus.model("quarter", R_L=r_l),
+                                                   road).energy
+    cap = regensus.simulate("half", road, speed=10.0, load="supercap:0.5,0.05,0")
+    same = regensus.simulate("half", road, speed=10.0, load=regensus.Supercap(0.5, 0.05, 0.0))
+    assert np.array_equal(cap.v_c, same.v_c)
+    with pytest.raises(RegensusInputError, match="^load 'resist:5': use short, resistor:R"):
+        regensus.simulate("quarter", road, load="resist:5")
+    with pytest.raises(RegensusInputError, match="^load = 5: a Supercap"):
+        regensus.simulate("quarter", road, load=5)
+    with pytest.raises(RegensusInputError, match="no load or coil inductance"):
+        regensus.simulate("quarter", road, load="resistor:5", control="skyhook:c_sky=2000")
+
+
 def test_supercap_on_a_sampled_road_matches_the_sine_case(paper):
     """The same sine, sampled (a cubic spline of it) or as a segment, through the
     supercapacitor: the figures agree to 1e-5 (two solve_ivp runs at rtol 1e-7 and the

@@ -38,29 +38,6 @@ from ._common import (
 )
 
 
-def _parse_load(text):
-    """``None`` (every motor into the model's own R_L), ``short`` (R_L = 0, the coil closed on
-    itself), ``resistor:R`` [Ω] (every motor's R_L) or ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]``:
-    ``(R_L or None, Supercap or None)``."""
-    from ..io.limits import parse_number
-    from ..response.harvester import Supercap
-
-    if text is None:
-        return None, None
-    kind, _, rest = text.partition(":")
-    if kind == "short" and not rest:
-        return 0.0, None
-    if kind == "resistor":
-        r = parse_number(rest, "--load resistor", "Ω")
-        if r < 0:
-            raise RegensusInputError(f"--load {text!r}: expected resistor:R with R >= 0 Ω")
-        return r, None
-    if kind == "supercap":
-        return None, Supercap.parse(rest)
-    raise RegensusInputError(f"--load {text!r}: use short, resistor:R or "
-                             "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
-
-
 def _road(args, speed):
     """The road of ``--road``, ``--road-file`` or ``--road-class`` (a seeded realisation)."""
     from ..roads.iso8608 import realise
@@ -84,9 +61,9 @@ def _road(args, speed):
 
 def _cmd_simulate(args):
     from ..io.fileio import write_csv
-    from ..response.timedomain import check_ct_rule, simulate
+    from ..response.timedomain import check_ct_rule, parse_load, simulate
 
-    r_l, cap = _parse_load(args.load)
+    r_l, cap = (None, None) if args.load is None else parse_load(args.load, "--load")
     m = with_damper_table(args, model_from_args(args, c_s=("--cs", args.cs),
                                                 R_L=("--load", r_l)))
     check_ct_rule(args.ct_at)

@@ -26,7 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...io.errors import RegensusInputError
+from ...io.errors import RegensusInputError, short
 from ...io.limits import TIME_STEP, check_inductance, check_range, check_scalar
 from ...io.threads import one_blas_thread
 from ...model.catalogue import as_model
@@ -36,7 +36,7 @@ from .result import Simulation
 from .roads import WheelRoads, check_ct_rule, ct_rule
 from .summary import segment_figures
 
-__all__ = ["simulate", "Simulation", "check_ct_rule"]
+__all__ = ["simulate", "Simulation", "check_ct_rule", "parse_load"]
 
 
 def _road(road, dt, speed, duration):
@@ -54,6 +54,47 @@ def _road(road, dt, speed, duration):
         return list(road)
     raise RegensusInputError(f"road {road!r:.60}: give a road spec (sine:F:Z:T,...), a list "
                              "of SineSegment, a SampledRoad, a Realisation or a CSV file")
+
+
+def parse_load(text: str, name: str = "load"):
+    """The motors' load as the command line writes it: ``short`` (``R_L = 0``, the coil closed
+    on itself), ``resistor:R`` [Ω] (every motor's ``R_L``) or
+    ``supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]`` (F, Ω, V, V, Ω, V).
+
+    Parameters
+    ----------
+    text : str
+        The load.
+    name : str
+        How the error names it (``"--load"``).
+
+    Returns
+    -------
+    R_L : float or None
+        Every motor's load resistance [Ω], or None for a supercapacitor.
+    supercap : Supercap or None
+
+    References
+    ----------
+    .. [1] Parameter sensitivity analysis and optimization of vibration energy of a hybrid
+       energy-regenerative suspension, Appendix (the motor on its load ``R_L``) and Sec. 5
+       (the supercapacitor behind a rectifier).
+    """
+    from ...io.limits import parse_number
+    from ..harvester import Supercap
+
+    kind, _, rest = text.partition(":")
+    if kind == "short" and not rest:
+        return 0.0, None
+    if kind == "resistor":
+        r = parse_number(rest, f"{name} resistor", "Ω")
+        if r < 0:
+            raise RegensusInputError(f"{name} {text!r}: expected resistor:R with R >= 0 Ω")
+        return r, None
+    if kind == "supercap":
+        return None, Supercap.parse(rest)
+    raise RegensusInputError(f"{name} {text[:60]!r}: use short, resistor:R or "
+                             "supercap:C,ESR,V0[,VD[,LEAK[,VMAX]]]")
 
 
 @one_blas_thread
@@ -74,9 +115,10 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
         ``bump:SHAPE:H:L[:P]@X``; :func:`regensus.roads.signals.parse_road`), segments, a
         sampled road, an ISO 8608 realisation (:func:`regensus.roads.iso8608.realise`) or a
         CSV file (``regensus formats road``).
-    load : Supercap, optional
+    load : Supercap or str, optional
         A rectifier and supercapacitor behind every motor (default: the motors work into their
-        ``R_L``).
+        ``R_L``), or the load as ``--load`` writes it (:func:`parse_load`: ``short``,
+        ``resistor:R``, ``supercap:C,ESR,V0[,...]``).
     inductance : float
         Every motor's coil inductance [H] (0: the motor as its ``c_eq``).
     speed : float, optional
@@ -155,6 +197,10 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
 
     check_run_options(control_rate, unstable, converter, rtol)
     check_scalar(window, "window", "1", (1e-3, 1.0))
+    given_load = load is not None  # a resistor too: a control law sets the currents
+    if isinstance(load, str):
+        r_l, load = parse_load(load)
+        m = m if r_l is None else m.replace(R_L=r_l)
     if duration is not None:
         check_scalar(duration, "duration", "s", DURATION)
     if is_nonlinear(m, tire_contact):
@@ -171,7 +217,7 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
                         tire_contact=tire_contact, control=control, control_rate=control_rate,
                         converter=converter, unstable=unstable, policy=policy)
     if control is not None:
-        if load is not None or inductance:
+        if given_load or inductance:
             raise RegensusInputError("control: the converter sets the motors' currents, so "
                                      "there is no load or coil inductance to give with it")
         from ..control import controlled
@@ -199,7 +245,9 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
         from ..harvester import Supercap, harvest
 
         if not isinstance(load, Supercap):
-            raise RegensusInputError("load: a Supercap (or None: the motors' R_L)")
+            raise RegensusInputError(f"load = {short(load)}: a Supercap, or short, resistor:R or "
+                                     "supercap:C,ESR,V0 as --load takes it (None: the "
+                                     "motors' R_L)")
         return harvest(m, roads, load, inductance=L, ct_at=ct_at, window=window, rtol=rtol,
                        policy=policy, progress=progress)
     if roads.kind == "segments" and len(m.inputs) == 1 and solver == "auto":
