@@ -201,6 +201,8 @@ RIG = str(EX / "synthetic_identification.csv")
     (lambda: regensus.control("quarter", "C", seeds=HUGE), "the number of seeds = 100000000"),
     (lambda: regensus.control("quarter", "C", speed=np.ones(3)), "speed = array"),
     (lambda: regensus.control("quarter", "C", count=True), "count = True"),
+    # --unstable had been taken by the command and dropped: the verb had no such option
+    (lambda: regensus.control("quarter", "C", unstable="maybe"), "unknown unstable 'maybe'"),
     (lambda: regensus.identify("quarter", 5), "measured = 5: a rig table"),
     (lambda: regensus.identify("quarter", RIG, fit=None), "fit = None: names"),
     (lambda: regensus.identify("quarter", RIG, fix="abc"), "fix = 'abc': a dict"),

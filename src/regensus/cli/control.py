@@ -160,7 +160,8 @@ def _cmd_compare(args):
     out = output_folder(args.out)
     cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
                   seeds=seeds, duration=args.duration, control_rate=args.control_rate,
-                  converter=converter_from_args(args), policy=args.tire_policy)
+                  converter=converter_from_args(args), unstable=args.unstable,
+                  policy=args.tire_policy)
     d = cmp.to_dict()
     if not args.runs:
         d.pop("runs")

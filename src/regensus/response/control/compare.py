@@ -169,7 +169,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
                                                           "lqr"),
             gains=None, count: int = 10, seeds=3, duration: float = 60.0,
             control_rate: float = CONTROL_RATE, converter=None, fixed=None,
-            policy: str = "warn") -> ControlComparison:
+            unstable: str = "refuse", policy: str = "warn") -> ControlComparison:
     """Control laws side by side on the same seeded road realisations (``regensus control
     compare``).
 
@@ -199,6 +199,9 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
         The converter of every law (default semi-active, lossless, no limits).
     fixed : dict, optional
         Law -> its other gains, held over the sweep (e.g. ``{"hybrid": {"c_gnd": 300}}``).
+    unstable : {"refuse", "run"}
+        A gain whose linear closed loop is unstable (an active converter's) is refused unless
+        ``run``.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -219,7 +222,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     m = as_model(model)
     speed = check_scalar(speed, "speed", "m/s", SPEED)
     duration = check_scalar(duration, "duration", "s", DURATION)
-    rate, conv = check_run_options(control_rate, "refuse", converter)
+    rate, conv = check_run_options(control_rate, unstable, converter)
     count = check_count(count, "count", 1, 1000, "gains per law")
     names = list(check_names(laws, "laws", "('passive', 'skyhook')"))
     gains = check_mapping(gains, "gains", "{'skyhook': [1000, 3000]}")
@@ -265,7 +268,8 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
             if gain is not None:
                 gains_here[gain] = value
             the_law = law(name, **gains_here)
-            plant = ControlPlant(m, the_law, rate, conv, f_hold, None, policy)
+            plant = ControlPlant(m, the_law, rate, conv, f_hold, None, policy,
+                                 unstable=unstable)
             per_seed = []
             for s, t, u in roads:
                 sim = run(plant, t, u, speed=speed)
