@@ -217,6 +217,12 @@ def test_cli(run_cli, tmp_path):
                                                                     # back from repr-exact JSON:
                                                                     # ~1 eps; 1e-12 leaves >= 1e3x
                                                                     rel=1e-12)
+    # --lines reaches every segment's grid (it had no option on the command line)
+    status, out, err = run_cli("route", route, "--model", "half", "--lines", "300", "--json")
+    assert status == 0, err
+    ref = regensus.random_road("half", "C", speed=50 / 3.6, lines=300)
+    assert json.loads(out)["lines"] == 300
+    assert json.loads(out)["segments"][0]["p_out"] == pytest.approx(float(ref.p_out), rel=1e-12)
 
 
 @pytest.mark.parametrize("args, fragment", [

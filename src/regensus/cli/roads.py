@@ -123,8 +123,9 @@ def _cmd_route(args):
     out = output_folder(args.out)
     segs = load_route(args.route)
     m = model_from_args(args)
-    res = route(m, segs, band=_band(args), coherence=_coherence(args.coherence),
-                solver=args.solver, policy=args.tire_policy)
+    res = route(m, segs, band=_band(args), lines=args.lines,
+                coherence=_coherence(args.coherence), solver=args.solver,
+                policy=args.tire_policy)
     if out is not None:
         with staged_directory(out) as stage:
             rows = res["segments"]
@@ -373,6 +374,9 @@ def register(sub):
     sp.add_argument("route", metavar="FILE.toml", type=path_type,
                     help="the route (regensus formats route)")
     sp.add_argument("--band", help="frequency band LO:HI [Hz] (default 0.5:15)")
+    sp.add_argument("--lines", type=whole(10, MAX_LINES), default=4000,
+                    help="spectral lines of each ISO segment's base grid (lines are added "
+                    "around each lightly damped mode)")
     sp.add_argument("--coherence", default="isotropic",
                     help="left-right coherence of the tracks: isotropic or [0, 1]")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
