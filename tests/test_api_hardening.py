@@ -222,3 +222,18 @@ def test_one_seed_of_a_control_comparison_has_no_standard_error():
     d = cmp.to_dict()
     json.dumps(d, allow_nan=False)
     assert all(p["body_acc_rms_stderr"] is None for p in d["points"])
+
+
+@pytest.mark.parametrize("make, words", [
+    # the objects the verbs take, given what the campaign gives the verbs: each had raised a
+    # raw TypeError or ValueError, or (a protocol's supercap) failed only when printed
+    (lambda bad: regensus.Protocol(window=bad), "protocol window"),
+    (lambda bad: regensus.Protocol(duration=bad), "protocol duration"),
+    (lambda bad: regensus.Protocol(low_amplitude_up_to=bad), "protocol low_amplitude_up_to"),
+    (lambda bad: regensus.Protocol(supercap=bad), "protocol supercap"),
+    (lambda bad: regensus.Converter(mode=bad), "converter mode"),
+    (lambda bad: regensus.Constraints(body_acc_peak=bad), "constraint body_acc_peak"),
+])
+@pytest.mark.parametrize("bad", ["abc", np.ones((2, 2, 2)), [np.nan], HUGE])
+def test_the_options_objects_check_their_fields(make, words, bad):
+    refused(lambda: make(bad), words)

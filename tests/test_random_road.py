@@ -222,6 +222,7 @@ def test_cli(run_cli, tmp_path):
     assert status == 0, err
     ref = regensus.random_road("half", "C", speed=50 / 3.6, lines=300)
     assert json.loads(out)["lines"] == 300
+    # the same computation read back from repr-exact JSON: ~1 eps; 1e-12 leaves >= 1e3x
     assert json.loads(out)["segments"][0]["p_out"] == pytest.approx(float(ref.p_out), rel=1e-12)
 
 

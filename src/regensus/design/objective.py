@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import check_choice, check_range
+from ..io.limits import check_choice, check_scalar
 from ..model import quarter
 from ..model.catalogue import as_model
 from ..model.closed_form import SQRT2, closed_form
@@ -116,8 +116,8 @@ class Constraints:
     def __post_init__(self):
         for name, unit in (("body_acc_peak", "m/s^2"), ("tire_load_peak", "N")):
             v = getattr(self, name)
-            if v is not None:
-                check_range(v, f"constraint {name}", unit, self.BOUNDS[name])
+            if v is not None:  # one limit: a design grid's limits are one too
+                check_scalar(v, f"constraint {name}", unit, self.BOUNDS[name])
 
     def violation(self, metrics: dict):
         """Summed relative excess over the limits [1], shaped like the metrics; 0 where every

@@ -54,6 +54,16 @@ class Protocol:
     coil_inductance: float = 0.0  #: motor coil inductance [H] (0: none)
 
     def __post_init__(self):
+        for name, unit in (("duration", "s"), ("amplitude_low", "m"), ("amplitude_high", "m"),
+                           ("low_amplitude_up_to", "Hz"), ("window", "1"),
+                           ("coil_inductance", "H")):
+            v = getattr(self, name)
+            if np.ndim(v) != 0:
+                raise RegensusInputError(f"protocol {name} = {short(v)}: one value [{unit}]")
+            as_float_array(v, f"protocol {name}", unit)  # a number, not a text or a switch
+        if not isinstance(self.supercap, Supercap):
+            raise RegensusInputError(f"protocol supercap = {short(self.supercap)}: a "
+                                     "regensus.Supercap")
         f = as_float_array(self.frequencies, "protocol frequencies", "Hz")
         d = as_float_array(self.dampers, "protocol dampers", "N·s/m")
         if f.size == 0 or np.any(~np.isfinite(f) | (f <= 0)):

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from ...io.limits import unknown
+from ...io.limits import check_choice
 
 __all__ = ["Converter", "MODES"]
 
@@ -40,8 +40,7 @@ class Converter:
     power_max: float = float("inf")  #: terminal power limit [W] (inf or None: none)
 
     def __post_init__(self):
-        if self.mode not in MODES:
-            raise unknown("converter mode", self.mode, MODES)
+        check_choice(self.mode, "converter mode", MODES)
         for key in ("i_max", "power_max"):  # None: no limit (as to_dict writes it)
             if getattr(self, key) is None:
                 object.__setattr__(self, key, float("inf"))
