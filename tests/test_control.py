@@ -237,6 +237,10 @@ def test_cli_control_compare_and_simulate_control(tmp_path, capsys):
     (["--control", "skyhook", "--efficiency", "50:0.8:1"], "expected POWER:EFFICIENCY"),
     (["--control", "skyhook", "--efficiency", "1_0:0.9"], "'1_0' is not a number [W]"),
     (["--control", "skyhook", "--load", "short"], "no --load or --inductance"),
+    # a converter's option without a law had been accepted and dropped
+    (["--mode", "active"], "--mode applies with --control LAW only"),
+    (["--control-rate", "2000"], "--control-rate applies with --control LAW only"),
+    (["--unstable", "run"], "--unstable applies with --control LAW only"),
 ])
 def test_bad_control_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
     out = tmp_path / "sim"
@@ -468,6 +472,10 @@ def test_cli_drive_under_control(tmp_path, capsys):
                  "--out", str(bad)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "c_sky = -1 N·s/m" in err
+    assert not bad.exists()
+    assert main(["drive", "--road", road, "--speed", "15", "--i-max", "2", "--out",
+                 str(bad)]) == 2  # a converter's option without a law: it would mean nothing
+    assert "--i-max applies with --control LAW only" in capsys.readouterr().err
     assert not bad.exists()
 
 

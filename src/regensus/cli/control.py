@@ -14,6 +14,7 @@ from ._common import (
     emit,
     fmt,
     model_from_args,
+    only_with,
     output_folder,
     parse_values,
     path_type,
@@ -54,36 +55,62 @@ def efficiency_type(text: str):
     return pairs
 
 
+#: the converter's options' defaults: None on the parser, so that an option given is told from
+#: one left out (``simulate`` and ``drive`` refuse them without ``--control``)
+CONVERTER_DEFAULTS = {"control_rate": 1000.0, "mode": "semi-active", "i_max": None,
+                      "r_l_min": 0.0, "efficiency": 1.0, "power_max": None, "unstable": "refuse"}
+
+
 def add_converter_options(sp):
     """``--control-rate``, ``--mode``, ``--i-max``, ``--r-l-min``, ``--efficiency``,
     ``--power-max`` and ``--unstable``: the controller's rate and the converter's limits."""
-    sp.add_argument("--control-rate", type=real("Hz", (1.0, 1e6)), default=1000.0,
+    sp.add_argument("--control-rate", type=real("Hz", (1.0, 1e6)),
                     help="samples per second of the controller; the currents are held between "
-                    "them [Hz]")
-    sp.add_argument("--mode", default="semi-active", choices=("semi-active", "active"),
-                    help="semi-active: the motors only take power (an emulated load R_L >= "
-                    "--r-l-min); active: any current, drawn from the storage too")
+                    "them [Hz] (default 1000)")
+    sp.add_argument("--mode", choices=("semi-active", "active"),
+                    help="semi-active (the default): the motors only take power (an emulated "
+                    "load R_L >= --r-l-min); active: any current, drawn from the storage too")
     sp.add_argument("--i-max", type=real("A", (0.0, 1e6), low_open=True),
                     help="current limit of every motor [A] (default: none)")
-    sp.add_argument("--r-l-min", type=real("Ω", (0.0, 1e6)), default=0.0,
-                    help="smallest load resistance the semi-active converter emulates [Ω]")
-    sp.add_argument("--efficiency", type=efficiency_type, default=1.0,
-                    metavar="ETA or P:ETA,...",
-                    help="the converter's efficiency, each way: a number in (0, 1], or a "
-                    "curve of terminal power [W] : efficiency [1] pairs, e.g. "
+    sp.add_argument("--r-l-min", type=real("Ω", (0.0, 1e6)),
+                    help="smallest load resistance the semi-active converter emulates [Ω] "
+                    "(default 0)")
+    sp.add_argument("--efficiency", type=efficiency_type, metavar="ETA or P:ETA,...",
+                    help="the converter's efficiency, each way: a number in (0, 1] (default "
+                    "1), or a curve of terminal power [W] : efficiency [1] pairs, e.g. "
                     "50:0.8,200:0.9,1000:0.94 (linear between them, held beyond)")
     sp.add_argument("--power-max", type=real("W", (0.0, 1e9), low_open=True),
                     help="terminal power limit of every motor [W] (default: none)")
-    sp.add_argument("--unstable", default="refuse", choices=("refuse", "run"),
-                    help="an unstable linear closed loop (active mode): refused, or run anyway")
+    sp.add_argument("--unstable", choices=("refuse", "run"),
+                    help="an unstable linear closed loop (active mode): refused (the default), "
+                    "or run anyway")
+
+
+def converter_option(args, name: str):
+    """A converter option's value, or its default (:data:`CONVERTER_DEFAULTS`)."""
+    value = getattr(args, name)
+    return CONVERTER_DEFAULTS[name] if value is None else value
 
 
 def converter_from_args(args):
     """The :class:`~regensus.response.control.Converter` of the converter's options."""
     from ..response.control import Converter
 
-    return Converter(mode=args.mode, i_max=args.i_max, R_L_min=args.r_l_min,
-                     efficiency=args.efficiency, power_max=args.power_max)
+    return Converter(mode=converter_option(args, "mode"), i_max=args.i_max,
+                     R_L_min=converter_option(args, "r_l_min"),
+                     efficiency=converter_option(args, "efficiency"), power_max=args.power_max)
+
+
+def control_options(args) -> dict:
+    """``simulate``'s and ``drive``'s keywords of ``--control`` and the converter's options;
+    without ``--control`` a converter option is refused, as it would mean nothing."""
+    if args.control is None:
+        only_with(args, False, "with --control LAW", **{k: getattr(args, k)
+                                                        for k in CONVERTER_DEFAULTS})
+        return {}
+    return {"control": args.control, "control_rate": converter_option(args, "control_rate"),
+            "converter": converter_from_args(args),
+            "unstable": converter_option(args, "unstable")}
 
 
 def control_lines(sim) -> list:
@@ -159,15 +186,17 @@ def _cmd_compare(args):
                                  f"(1..1000) or seeds a,b,c ({exc})") from None
     out = output_folder(args.out)
     cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
-                  seeds=seeds, duration=args.duration, control_rate=args.control_rate,
-                  converter=converter_from_args(args), unstable=args.unstable,
+                  seeds=seeds, duration=args.duration,
+                  control_rate=converter_option(args, "control_rate"),
+                  converter=converter_from_args(args),
+                  unstable=converter_option(args, "unstable"),
                   policy=args.tire_policy)
     d = cmp.to_dict()
     if not args.runs:
         d.pop("runs")
     lines = [f"control laws on the {m.name} model ({m.describe()}), ISO class "
              f"{args.road_class} at {speed:g} m/s, {args.duration:g} s x "
-             f"{len(cmp.road['seeds'])} seed(s), {args.control_rate:g} Hz, "
+             f"{len(cmp.road['seeds'])} seed(s), {cmp.control_rate:g} Hz, "
              f"{cmp.converter.mode}",
              f"  {'law':<18} {'gain':<22} {'p_storage W':>12} {'wk_rms m/s^2':>13} "
              f"{'tire_ratio':>10} {'stroke_rms mm':>13} {'peak A':>8}"]

@@ -262,12 +262,9 @@ def _cmd_drive(args):
     m = with_damper_table(args, model_from_args(args))
     prof = _load_road(args.road, m, path_v=args.path_v)
     trace = load_speed_trace(args.speed_trace) if args.speed_trace else None
-    control = {}
-    if args.control is not None:
-        from .control import converter_from_args
+    from .control import control_options
 
-        control = {"control": args.control, "control_rate": args.control_rate,
-                   "converter": converter_from_args(args), "unstable": args.unstable}
+    control = control_options(args)
     trip = drive(m, prof, speed=speed, speed_trace=trace, events=events, ct_at=args.ct_at,
                  tire_contact=args.tire_contact, **control, policy=args.tire_policy)
     s = trip.summary()

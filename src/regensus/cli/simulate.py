@@ -70,15 +70,12 @@ def _cmd_simulate(args):
     speed = speed_of(args)
     out = output_folder(args.out)
     road = _road(args, speed)
-    control = {}
-    if args.control is not None:
-        from .control import converter_from_args
+    from .control import control_options
 
-        if args.load is not None or args.inductance:
-            raise RegensusInputError("--control: the converter sets the motors' currents, so "
-                                     "there is no --load or --inductance to give with it")
-        control = {"control": args.control, "control_rate": args.control_rate,
-                   "converter": converter_from_args(args), "unstable": args.unstable}
+    control = control_options(args)
+    if control and (args.load is not None or args.inductance):
+        raise RegensusInputError("--control: the converter sets the motors' currents, so "
+                                 "there is no --load or --inductance to give with it")
     sim = simulate(m, road, load=cap, inductance=args.inductance, speed=speed, dt=args.dt,
                    ct_at=args.ct_at, tire_contact=args.tire_contact, window=args.window,
                    **control, solver=args.solver, policy=args.tire_policy,
