@@ -233,6 +233,10 @@ def test_cli_bench_bad_input(run_cli, tmp_path):
     assert_bad_input(*run_cli("bench", "--dampers", "200,x", "--out", tmp_path / "o"),
                      "--dampers")
     assert_bad_input(*run_cli("bench", "--protocol", tmp_path / "none.toml"), "does not exist")
+    # the synthetic table's noise and seed without the table: they had been dropped
+    assert_bad_input(*run_cli("bench", "--noise", "0.1", "--out", tmp_path / "o"),
+                     "--noise applies with --synthetic FILE.csv only")
+    assert_bad_input(*run_cli("bench", "--seed", "2"), "--seed applies with --synthetic")
     bad = tmp_path / "m.csv"
     bad.write_text("frequency_hz,c_s\n1,-4\n")
     assert_bad_input(*run_cli("compare", "--measured", bad, "--out", tmp_path / "o"),

@@ -434,6 +434,10 @@ def test_cli_simulate_a_vehicle(run_cli, tmp_path):
     (["--road", "sweep:1:2:0.01:5", "--ct-at", "frequency:-1"], "ct"),
     (["--model", "half", "--road", "sine:1:0.01:1"], "give a speed"),
     (["--model", "half", "--road-class", "C", "--speed", "20"], "--duration"),
+    # options that had been accepted where they mean nothing, and dropped
+    (["--road", "sine:1:0.015:10", "--seed", "3"], "--seed applies with --road-class only"),
+    (["--road", "sine:1:0.015:10", "--duration", "5"], "--duration applies with a bump road"),
+    (["--road", "sine:1:0.015:10", "--window", "0.3"], "--window applies with --load supercap"),
 ])
 def test_cli_simulate_bad_input(run_cli, tmp_path, args, fragment):
     assert_bad_input(*run_cli("simulate", *args, "--out", tmp_path / "o", cwd=tmp_path),

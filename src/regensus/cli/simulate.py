@@ -25,6 +25,7 @@ from ._common import (
     fmt,
     model_from_args,
     nonlinear_lines,
+    only_with,
     output_folder,
     output_path,
     parse_values,
@@ -64,6 +65,13 @@ def _cmd_simulate(args):
     from ..response.timedomain import check_ct_rule, parse_load, simulate
 
     r_l, cap = (None, None) if args.load is None else parse_load(args.load, "--load")
+    bump = args.road is not None and args.road.strip().startswith("bump")
+    only_with(args, args.road_class is not None, "with --road-class", seed=args.seed)
+    only_with(args, args.road_class is not None or bump, "with a bump road or --road-class",
+              duration=args.duration)
+    only_with(args, cap is not None, "with --load supercap:...", window=args.window)
+    args.seed = 0 if args.seed is None else args.seed
+    args.window = 0.5 if args.window is None else args.window
     m = with_damper_table(args, model_from_args(args, c_s=("--cs", args.cs),
                                                 R_L=("--load", r_l)))
     check_ct_rule(args.ct_at)
@@ -221,6 +229,10 @@ def _cmd_bench(args):
     speed = speed_of(args)
     protocol = _protocol(args)
     out = output_folder(args.out)
+    only_with(args, args.synthetic is not None, "with --synthetic FILE.csv", noise=args.noise,
+              seed=args.seed)
+    noise = 0.05 if args.noise is None else args.noise
+    seed = 0 if args.seed is None else args.seed
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
     bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.tire_policy,
@@ -237,11 +249,11 @@ def _cmd_bench(args):
     if args.synthetic:
         from ..response.measured import synthetic_measurements
 
-        syn = synthetic_measurements(res, args.seed, args.noise)
+        syn = synthetic_measurements(res, seed, noise)
         write_csv(args.synthetic, rows_to_columns(syn), notes=[
             f"SYNTHETIC data made by regensus {__version__}: the "
-            f"simulated bench times exp(N(0, {args.noise:g})), seed {args.seed}; not a "
-            "measurement"], meta={"synthetic": True, "seed": args.seed, "noise": args.noise})
+            f"simulated bench times exp(N(0, {noise:g})), seed {seed}; not a "
+            "measurement"], meta={"synthetic": True, "seed": seed, "noise": noise})
     f = res.findings()
     drive = ("every wheel in phase" if speed is None
              else f"driven as a sine road at {speed:g} m/s")
@@ -379,16 +391,17 @@ def register(sub):
     add_speed(sp, "the wheels' delays, a bump's speed, a realisation's")
     sp.add_argument("--duration", type=real("s", DURATION),
                     help="how long a bump road or a realisation lasts [s]")
-    sp.add_argument("--seed", type=seed_type, default=0, help="seed of a realisation")
+    sp.add_argument("--seed", type=seed_type,
+                    help="with --road-class: the seed of the realisation (default 0)")
     sp.add_argument("--dt", type=real("s", TIME_STEP), default=1e-3,
                     help="sample step of sine segments, sweeps and bumps [s]")
     sp.add_argument("--ct-at", default="dominant",
                     help="the tires' damping on a sampled road: dominant | wheel-hop | "
                     "frequency:F | value:C (sine segments hold the law at each one's own)")
     add_tire_contact(sp)
-    sp.add_argument("--window", type=real("1", (1e-3, 1.0)), default=0.5,
+    sp.add_argument("--window", type=real("1", (1e-3, 1.0)),
                     help="with a supercapacitor: the share of each segment's end its figures "
-                    "are taken over [1]")
+                    "are taken over [1] (default 0.5)")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
                     help="auto: exact sine segments on a one-input model; general: the "
                     "first-order hold for every road")
@@ -415,9 +428,11 @@ def register(sub):
     sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
     sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
                     help="also write a SYNTHETIC measured table (bench times noise)")
-    sp.add_argument("--noise", type=real("1", (0.0, 1.0)), default=0.05,
-                    help="synthetic noise, the log-normal's sigma [1]")
-    sp.add_argument("--seed", type=seed_type, default=0, help="seed of the synthetic noise")
+    sp.add_argument("--noise", type=real("1", (0.0, 1.0)),
+                    help="with --synthetic: the noise, the log-normal's sigma [1] (default "
+                    "0.05)")
+    sp.add_argument("--seed", type=seed_type,
+                    help="with --synthetic: the seed of the noise (default 0)")
     add_model_options(sp)
     sp.add_argument("--json", action="store_true", help=JSON_HELP)
     sp.set_defaults(func=_cmd_bench)
