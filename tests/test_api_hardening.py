@@ -237,3 +237,17 @@ def test_one_seed_of_a_control_comparison_has_no_standard_error():
 @pytest.mark.parametrize("bad", ["abc", np.ones((2, 2, 2)), [np.nan], HUGE])
 def test_the_options_objects_check_their_fields(make, words, bad):
     refused(lambda: make(bad), words)
+
+
+@pytest.mark.parametrize("lateral", [np.ones((2, 2, 2)), HUGE])
+def test_wheel_paths_are_counted_before_they_are_read(lateral):
+    """``read_road(crg, lateral=...)`` given a 3-D array had raised a TypeError, and 1e8
+    values were copied (800 MB) before they were checked."""
+    crg = str(EX / "synthetic_class_c.crg")
+    tracemalloc.start()
+    try:
+        refused(lambda: regensus.read_road(crg, lateral=lateral), "wheel path v = array")
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 100e6

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.errors import RegensusInputError
+from ..io.errors import RegensusInputError, short
 from ..io.limits import check_count, check_range
 from .profiles import MAX_PROFILE_SAMPLES, SPACING, RoadProfile, _profile
 
@@ -32,6 +32,8 @@ CRG_FORMATS = ("KRBI", "KDBI", "LRFI", "LDFI")
 CRG_MARGIN = 0.5
 #: longest comment line of an OpenCRG header (the format's 72 characters)
 CRG_LINE = 72
+#: the most wheel paths read from one surface (a vehicle has two tracks; a survey a few more)
+MAX_WHEEL_PATHS = 64
 #: largest lateral offset of a long section [m]: a surface 200 m wide is no longer a road
 MAX_LATERAL = 100.0
 #: longest reference line [m]: a thousand kilometres
@@ -251,6 +253,9 @@ def read_crg(path, lateral=(0.0,), tracks=None, spacing=None) -> RoadProfile:
     from ..io.limits import as_float_array
     from ..io.reading import check_input_file
 
+    if np.ndim(lateral) > 1 or np.size(lateral) > MAX_WHEEL_PATHS:  # before any copy
+        raise RegensusInputError(f"wheel path v = {short(lateral)}: a value or a list of at "
+                                 f"most {MAX_WHEEL_PATHS} [m]")
     path = check_input_file(path, "OpenCRG file")
     lateral = tuple(float(v) for v in np.atleast_1d(as_float_array(lateral, "wheel path v", "m")))
     check_range(lateral, "wheel path v", "m", (-MAX_LATERAL, MAX_LATERAL))
