@@ -49,6 +49,7 @@ BASE = {
     "elasticities": (("quarter", [1.0, 2.0]), {}),
     "sobol": (("quarter", [1.0, 2.0]), {"samples": 32, "num_resamples": 10}),
     "read_road": ((str(EX / "synthetic_profile.csv"),), {}),
+    "read_road (crg)": ((str(EX / "synthetic_class_c.crg"),), {}),
     "classify": ((str(EX / "synthetic_class_c.crg"),), {}),
     "to_statespace": (("half",), {}),
     "tire_damping": (([1.0, 2.0],), {}),
