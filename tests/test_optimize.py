@@ -335,6 +335,10 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--model", "half", "--freq", "1.4", "--speed", "20", "--vars", "c_s_front,c_s_rear",
       "--schedule", "1:2:3"], "a schedule optimises one design variable"),
     (["--road-class", "C"], "speed"),
+    # options that had been accepted where they mean nothing, and dropped
+    (["--freq", "1", "--lines", "300"], "--lines applies with an ISO road"),
+    (["--road-class", "C", "--speed", "20", "--amplitude", "0.01"],
+     "--amplitude applies with --freq or --schedule"),
 ])
 def test_cli_optimize_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("optimize", *args), fragment)

@@ -145,7 +145,7 @@ NUMBER_OPTIONS = [
     (["simulate", "--road", "sine:1:0.01:1"], "--inductance"),
     (["simulate", "--road", "sine:1:0.01:1"], "--cs"),
     (["bench", "--duration", "0.2"], "--dampers"), (["bench", "--dampers", "400"], "--duration"),
-    (["bench", "--dampers", "400", "--duration", "0.2"], "--noise"),
+    (["bench", "--dampers", "400", "--duration", "0.2", "--synthetic", "s.csv"], "--noise"),
     (["sensitivity", "--method", "local"], "--freq"),
     (["sensitivity", "--method", "oat"], "--factors"),
     (["sensitivity", "--method", "sobol", "--freq", "1"], "--samples"),

@@ -147,6 +147,12 @@ def _cmd_optimize(args):
     only_with(args, args.road is not None and not schedules,
               "with --road (a trip along the trace; not with a schedule)",
               speed_trace=args.speed_trace)
+    only_with(args, args.freq is not None or args.schedule is not None,
+              "with --freq or --schedule (a harmonic road)", amplitude=args.amplitude)
+    only_with(args, any(x is not None for x in (args.road_class, args.route,
+                                                args.schedule_class)),
+              "with an ISO road (--road-class, --schedule-class or --route)", lines=args.lines)
+    args.lines = 2000 if args.lines is None else args.lines
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
@@ -389,8 +395,8 @@ def register(sub):
     sp.add_argument("--schedule-class", metavar="A,B,...",
                     help="the optimum on each ISO 8608 class at --speed")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
-    sp.add_argument("--lines", type=whole(10, MAX_LINES), default=2000,
-                    help="spectral lines of an ISO road")
+    sp.add_argument("--lines", type=whole(10, MAX_LINES),
+                    help="spectral lines of an ISO road (default 2000)")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
                     help="the model's fast path or the general solve")
     sp.add_argument("--out", metavar="DIR", help="write CSV and figures here")
