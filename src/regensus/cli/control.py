@@ -55,10 +55,14 @@ def efficiency_type(text: str):
     return pairs
 
 
-#: the converter's options' defaults: None on the parser, so that an option given is told from
-#: one left out (``simulate`` and ``drive`` refuse them without ``--control``)
-CONVERTER_DEFAULTS = {"control_rate": 1000.0, "mode": "semi-active", "i_max": None,
-                      "r_l_min": 0.0, "efficiency": 1.0, "power_max": None, "unstable": "refuse"}
+#: the converter's options, each None on the parser when not given, so that ``simulate`` and
+#: ``drive`` can refuse one without ``--control``; their defaults are the verbs' and
+#: :class:`~regensus.response.control.Converter`'s own
+CONVERTER_OPTIONS = ("control_rate", "mode", "i_max", "r_l_min", "efficiency", "power_max",
+                     "unstable")
+#: the :class:`~regensus.response.control.Converter` field of each converter option
+_FIELDS = {"mode": "mode", "i_max": "i_max", "r_l_min": "R_L_min", "efficiency": "efficiency",
+           "power_max": "power_max"}
 
 
 def add_converter_options(sp):
@@ -86,19 +90,21 @@ def add_converter_options(sp):
                     "or run anyway")
 
 
-def converter_option(args, name: str):
-    """A converter option's value, or its default (:data:`CONVERTER_DEFAULTS`)."""
-    value = getattr(args, name)
-    return CONVERTER_DEFAULTS[name] if value is None else value
-
-
 def converter_from_args(args):
-    """The :class:`~regensus.response.control.Converter` of the converter's options."""
+    """The :class:`~regensus.response.control.Converter` of the converter's options given (its
+    own defaults for the others)."""
     from ..response.control import Converter
 
-    return Converter(mode=converter_option(args, "mode"), i_max=args.i_max,
-                     R_L_min=converter_option(args, "r_l_min"),
-                     efficiency=converter_option(args, "efficiency"), power_max=args.power_max)
+    return Converter(**{field: getattr(args, key) for key, field in _FIELDS.items()
+                        if getattr(args, key) is not None})
+
+
+def converter_keywords(args) -> dict:
+    """The converter and the control rate and ``unstable`` rule given, as keywords of a verb
+    (its own defaults for the others)."""
+    return {"converter": converter_from_args(args),
+            **{k: getattr(args, k) for k in ("control_rate", "unstable")
+               if getattr(args, k) is not None}}
 
 
 def control_options(args) -> dict:
@@ -106,11 +112,9 @@ def control_options(args) -> dict:
     without ``--control`` a converter option is refused, as it would mean nothing."""
     if args.control is None:
         only_with(args, False, "with --control LAW", **{k: getattr(args, k)
-                                                        for k in CONVERTER_DEFAULTS})
+                                                        for k in CONVERTER_OPTIONS})
         return {}
-    return {"control": args.control, "control_rate": converter_option(args, "control_rate"),
-            "converter": converter_from_args(args),
-            "unstable": converter_option(args, "unstable")}
+    return {"control": args.control, **converter_keywords(args)}
 
 
 def control_lines(sim) -> list:
@@ -186,10 +190,7 @@ def _cmd_compare(args):
                                  f"(1..1000) or seeds a,b,c ({exc})") from None
     out = output_folder(args.out)
     cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
-                  seeds=seeds, duration=args.duration,
-                  control_rate=converter_option(args, "control_rate"),
-                  converter=converter_from_args(args),
-                  unstable=converter_option(args, "unstable"),
+                  seeds=seeds, duration=args.duration, **converter_keywords(args),
                   policy=args.tire_policy)
     d = cmp.to_dict()
     if not args.runs:
