@@ -333,7 +333,7 @@ def bench_control():
            best=1000 * best)
     t = time.perf_counter()
     regensus.control("half", "C", speed=20.0, laws=("passive", "skyhook", "groundhook", "lqr"),
-                     count=10, seeds=3, duration=60.0)
+                     gains=10, seeds=3, duration=60.0)
     record("control compare: 4 laws x 10 gains x 3 seeds, half car, 60 s (1 process)",
            time.perf_counter() - t, "s", 60.0)
 

@@ -196,11 +196,12 @@ RIG = str(EX / "synthetic_identification.csv")
     (lambda: regensus.compare("quarter", MEASURED, protocol=7), "protocol = 7"),
     (lambda: regensus.control("quarter", "C", laws=None), "laws = None: names"),
     (lambda: regensus.control("quarter", "C", laws=np.ones(2)), "laws = array"),
-    (lambda: regensus.control("quarter", "C", gains=np.nan), "gains = nan: a dict"),
+    (lambda: regensus.control("quarter", "C", gains=np.nan),
+     "gains = nan must be a whole number; or law -> values"),
     (lambda: regensus.control("quarter", "C", fixed=np.ones(2)), "fixed = array"),
     (lambda: regensus.control("quarter", "C", seeds=HUGE), "the number of seeds = 100000000"),
     (lambda: regensus.control("quarter", "C", speed=np.ones(3)), "speed = array"),
-    (lambda: regensus.control("quarter", "C", count=True), "count = True"),
+    (lambda: regensus.control("quarter", "C", gains=True), "gains = True"),
     # --unstable had been taken by the command and dropped: the verb had no such option
     (lambda: regensus.control("quarter", "C", unstable="maybe"), "unknown unstable 'maybe'"),
     (lambda: regensus.identify("quarter", 5), "measured = 5: a rig table"),
@@ -218,7 +219,7 @@ def test_one_seed_of_a_control_comparison_has_no_standard_error():
     dict (as in the JSON), never NaN."""
     import json
 
-    cmp = regensus.control("quarter", "C", laws="skyhook", count=2, seeds=1, duration=2.0)
+    cmp = regensus.control("quarter", "C", laws="skyhook", gains=2, seeds=1, duration=2.0)
     d = cmp.to_dict()
     json.dumps(d, allow_nan=False)
     assert all(p["body_acc_rms_stderr"] is None for p in d["points"])

@@ -173,7 +173,7 @@ def test_a_slider_gives_the_power_the_api_computes_and_the_export_reads_back(app
         page.get_by_role("button", name="design (TOML)").click()
     path = tmp_path / "design.toml"
     got.value.save_as(path)
-    assert main(["harmonic", "--params", str(path), "--freq", "2", "--json"]) == 0
+    assert main(["harmonic", "--params", str(path), "--frequency", "2", "--json"]) == 0
     import json
 
     back = json.loads(capsys.readouterr().out)

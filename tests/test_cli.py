@@ -9,7 +9,7 @@ from regensus.cli import main
 
 
 def test_harmonic_json_keys(run_cli):
-    status, out, err = run_cli("harmonic", "--freq", 1, "--cs", 400, "--json")
+    status, out, err = run_cli("harmonic", "--frequency", 1, "--cs", 400, "--json")
     assert status == 0, err
     d = json.loads(out)
     for key in ("eta", "p_cs", "p_ct", "p_out", "p_load", "p_in", "c_t", "c_eq", "body_acc_peak",
@@ -21,28 +21,28 @@ def test_harmonic_json_keys(run_cli):
 
 
 def test_harmonic_table_and_set(capsys):
-    assert main(["harmonic", "--freq", "10", "--set", "R_L=5", "--amplitude", "0.005"]) == 0
+    assert main(["harmonic", "--frequency", "10", "--set", "R_L=5", "--amplitude", "0.005"]) == 0
     out = capsys.readouterr().out
     assert "p_load" in out and "[W]" in out and "(paper, R_L=5; closed form)" in out
 
 
 def test_extrapolation_warns_on_one_line(run_cli):
-    status, out, err = run_cli("harmonic", "--freq", 0.2)
+    status, out, err = run_cli("harmonic", "--frequency", 0.2)
     assert status == 0
     assert err.strip().startswith("regensus: warning: tire damping law extrapolated to 0.2 Hz")
 
 
 @pytest.mark.parametrize("args, fragments", [
-    (["harmonic", "--freq", "-1"], ["--freq = -1 Hz", "allowed range"]),
-    (["harmonic", "--freq", "abc"], ["--freq", "abc"]),
-    (["harmonic", "--freq", "1", "--cs", "-5"], ["--cs = -5 N·s/m"]),
-    (["harmonic", "--freq", "1", "--amplitude", "0"], ["amplitude = 0 m"]),
-    (["harmonic", "--freq", "1", "--set", "ms=3"],
+    (["harmonic", "--frequency", "-1"], ["--frequency = -1 Hz", "allowed range"]),
+    (["harmonic", "--frequency", "abc"], ["--frequency", "abc"]),
+    (["harmonic", "--frequency", "1", "--cs", "-5"], ["--cs = -5 N·s/m"]),
+    (["harmonic", "--frequency", "1", "--amplitude", "0"], ["amplitude = 0 m"]),
+    (["harmonic", "--frequency", "1", "--set", "ms=3"],
      ["unknown parameter 'ms'", "did you mean 'm_s'", "valid: m_s"]),
-    (["harmonic", "--freq", "1", "--set", "k_t=soft"], ["k_t", "not a number"]),
-    (["harmonic", "--freq", "0.2", "--tire-policy", "error"], ["outside the tire law"]),
-    (["harmonic", "--fre", "1"], ["required: --freq"]),
-    (["harmonic", "--freq", "1", "--params", "missing.toml"], ["does not exist"]),
+    (["harmonic", "--frequency", "1", "--set", "k_t=soft"], ["k_t", "not a number"]),
+    (["harmonic", "--frequency", "0.2", "--policy", "error"], ["outside the tire law"]),
+    (["harmonic", "--fre", "1"], ["required: --frequency"]),
+    (["harmonic", "--frequency", "1", "--params", "missing.toml"], ["does not exist"]),
     (["nosuch"], ["invalid choice"]),
 ])
 def test_bad_input_one_line_exit_2(run_cli, args, fragments):
@@ -51,7 +51,7 @@ def test_bad_input_one_line_exit_2(run_cli, args, fragments):
 
 def test_sweep_csv_and_npz(tmp_path, run_cli):
     out = tmp_path / "grid.csv"
-    status, _, err = run_cli("sweep", "--freq", "0.5:15:30", "--cs", "200,400,1000",
+    status, _, err = run_cli("sweep", "--frequency", "0.5:15:30", "--cs", "200,400,1000",
                              "--vary", "k_s=10000:20000:3", "--out", out)
     assert status == 0, err
     lines = out.read_text().splitlines()
@@ -67,17 +67,17 @@ def test_sweep_csv_and_npz(tmp_path, run_cli):
     ref = regensus.harmonic(p, float(row["frequency [Hz]"]))
     assert float(row["eta [1]"]) == ref.eta
     npz = tmp_path / "grid.npz"
-    assert run_cli("sweep", "--freq", "1,2", "--cs", "100:200:4", "--out", npz)[0] == 0
+    assert run_cli("sweep", "--frequency", "1,2", "--cs", "100:200:4", "--out", npz)[0] == 0
     data = np.load(npz)
     assert data["eta"].shape == (2, 4)
 
 
 @pytest.mark.parametrize("args, fragments", [
-    (["--freq", "1:2"], ["start:stop:count"]),
-    (["--freq", "1:2:0"], ["count 0 is outside the allowed range 1.."]),
-    (["--freq", "0:2:3"], ["--freq = 0 Hz"]),
-    (["--freq", "1", "--vary", "nope=1,2"], ["unknown parameter 'nope'"]),
-    (["--freq", "1", "--vary", "m_s=-1,2"], ["m_s = -1 [kg]"]),
+    (["--frequency", "1:2"], ["start:stop:count"]),
+    (["--frequency", "1:2:0"], ["count 0 is outside the allowed range 1.."]),
+    (["--frequency", "0:2:3"], ["--frequency = 0 Hz"]),
+    (["--frequency", "1", "--vary", "nope=1,2"], ["unknown parameter 'nope'"]),
+    (["--frequency", "1", "--vary", "m_s=-1,2"], ["m_s = -1 [kg]"]),
 ])
 def test_sweep_bad_input_writes_nothing(tmp_path, run_cli, args, fragments):
     out = tmp_path / "grid.csv"
@@ -86,7 +86,7 @@ def test_sweep_bad_input_writes_nothing(tmp_path, run_cli, args, fragments):
 
 
 def test_sweep_bad_extension(tmp_path, run_cli):
-    assert_bad_input(*run_cli("sweep", "--freq", "1", "--out", tmp_path / "x.txt"),
+    assert_bad_input(*run_cli("sweep", "--frequency", "1", "--out", tmp_path / "x.txt"),
                      "a file name ending in .csv, .npz, .nc, .parquet")
 
 
@@ -110,7 +110,7 @@ def test_output_folder_keeps_other_files(run_cli, tmp_path):
     out = tmp_path / "o"
     out.mkdir()
     (out / "notes.txt").write_text("mine")
-    status, _, err = run_cli("sensitivity", "--method", "local", "--freq", "1,2", "--out", out)
+    status, _, err = run_cli("sensitivity", "--method", "local", "--frequency", "1,2", "--out", out)
     assert status == 0, err
     assert (out / "notes.txt").read_text() == "mine"
     assert (out / "sensitivity_local.csv").exists()

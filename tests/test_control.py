@@ -366,7 +366,7 @@ def _case(tmp_path, text):
 
 SMALL_CASE = """
 laws = ["skyhook"]
-count = 2
+gains = 2
 seeds = 1
 duration = 3.0
 [converter]
@@ -397,7 +397,7 @@ def test_the_benchmark_case_is_the_comparison_row_by_row(tmp_path, capsys):
     assert shipped["classes"] == ["A", "B", "C", "D"] and shipped["bump"] is not None
     case = load_case(_case(tmp_path, SMALL_CASE))
     b = benchmark(case)
-    cmp = regensus.control("quarter", "C", speed=20.0, laws=["skyhook"], count=2, seeds=1,
+    cmp = regensus.control("quarter", "C", speed=20.0, laws=["skyhook"], gains=2, seeds=1,
                            duration=3.0, converter=Converter(R_L_min=2.0))
     for row in b.rows:
         front = cmp.front(row["law"])
@@ -419,7 +419,7 @@ def test_the_benchmark_case_is_the_comparison_row_by_row(tmp_path, capsys):
     (SMALL_CASE.replace("speeds = [20.0]", "speeds = [500.0]"), "[roads] speed = 500 m/s"),
     (SMALL_CASE.replace('model = "quarter"', 'model = "quarter"\nparams = "car.toml"'),
      "params (a vehicle file) or a model"),
-    (SMALL_CASE.replace("count = 2", "count = 2.5"), "count = 2.5 must be a whole number"),
+    (SMALL_CASE.replace("gains = 2", "gains = 2.5"), "gains = 2.5 must be a whole number"),
     (SMALL_CASE.replace('laws = ["skyhook"]', 'laws = ["skyhok"]'), "unknown control law"),
 ])
 def test_a_bad_benchmark_case_gets_one_line_and_nothing_written(tmp_path, capsys, text,

@@ -29,16 +29,16 @@ def strict_json(text):
 
 # --- A. the whole request is validated and bounded before any work -----------------------------
 @pytest.mark.parametrize("args, fragment", [
-    (["sweep", "--freq", "0.5:15:1000000000000", "--out", "a.csv"], "count 1000000000000"),
-    (["sweep", "--freq", "0.5:15:10000", "--cs", "1:2:10000", "--out", "a.csv"],
+    (["sweep", "--frequency", "0.5:15:1000000000000", "--out", "a.csv"], "count 1000000000000"),
+    (["sweep", "--frequency", "0.5:15:10000", "--cs", "1:2:10000", "--out", "a.csv"],
      "GB of CSV"),
     (["optimize", "--schedule", "0.5:15:1000000"], "count 1000000"),
     (["simulate", "--road", "sine:1:0.015:1e9"], "duration = 1e+09 s"),
     (["simulate", "--road", "sine:1:0.015:4000", "--dt", "1e-4"], "time samples"),
-    (["optimize", "--freq", "1", "--particles", "10000", "--iterations", "10000"],
+    (["optimize", "--frequency", "1", "--particles", "10000", "--iterations", "10000"],
      "model evaluations"),
     (["random-road", "--class", "C", "--speed", "20", "--lines", "100000000"], "--lines"),
-    (["sensitivity", "--method", "sobol", "--samples", "1048576", "--freq", "0.5:15:1000"],
+    (["sensitivity", "--method", "sobol", "--samples", "1048576", "--frequency", "0.5:15:1000"],
      "model evaluations"),
 ])
 def test_a1_work_budget_checked_before_work(tmp_path, args, fragment):
@@ -52,7 +52,8 @@ def test_a1_sweep_streams_in_chunks(tmp_path, monkeypatch, capsys):
 
     monkeypatch.setattr(cli_harmonic, "SWEEP_CHUNK", 7)  # many chunks for a small grid
     out = tmp_path / "g.csv"
-    assert main(["sweep", "--freq", "0.5:15:13", "--cs", "100,400,900", "--out", str(out)]) == 0
+    assert main(["sweep", "--frequency", "0.5:15:13", "--cs", "100,400,900",
+                 "--out", str(out)]) == 0
     lines = out.read_text().splitlines()
     header = lines[0].split(",")
     rows = [line.split(",") for line in lines[1:]]
@@ -89,30 +90,30 @@ def test_a2_estimate_matches_a_stiff_run(paper):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["optimize", "--freq", "1", "--pareto", "--form", "bogus"], "--form"),
-    (["optimize", "--freq", "1", "--method", "bogus"], "--method"),
-    (["optimize", "--freq", "1", "--particles", "0"], "--particles = 0"),
-    (["optimize", "--freq", "1", "--weights", ""], "--weights"),
-    (["harmonic", "--freq", "1", "--params", ""], "an empty value after --params"),
+    (["optimize", "--frequency", "1", "--pareto", "--form", "bogus"], "--form"),
+    (["optimize", "--frequency", "1", "--method", "bogus"], "--method"),
+    (["optimize", "--frequency", "1", "--particles", "0"], "--particles = 0"),
+    (["optimize", "--frequency", "1", "--weights", ""], "--weights"),
+    (["harmonic", "--frequency", "1", "--params", ""], "an empty value after --params"),
     (["bench", "--dampers", ""], "an empty value after --dampers"),
     # an empty value is refused wherever it is, not taken as the option left out
     (["random-road", "--class", "C", "--speed", "20", "--band", ""], "after --band"),
-    (["optimize", "--freq", "1", "--schedule="], "an empty value in '--schedule='"),
+    (["optimize", "--frequency", "1", "--schedule="], "an empty value in '--schedule='"),
     (["explore", "summarise", "s.zarr", "--pareto", " "], "an empty value after --pareto"),
     # an option where it means nothing is refused, not ignored
-    (["sensitivity", "--method", "local", "--freq", "1", "--outputs", "eta"],
+    (["sensitivity", "--method", "local", "--frequency", "1", "--outputs", "eta"],
      "--outputs applies to --method sobol"),
-    (["sensitivity", "--method", "local", "--freq", "1", "--seed", "3"],
+    (["sensitivity", "--method", "local", "--frequency", "1", "--seed", "3"],
      "--seed applies to --method sobol"),
-    (["sensitivity", "--method", "sobol", "--freq", "1", "--factors", "1,2"],
+    (["sensitivity", "--method", "sobol", "--frequency", "1", "--factors", "1,2"],
      "--factors applies to --method oat"),
     (["identify", "--measured", str(Path(__file__).parents[1] / "examples"
                                     / "synthetic_identification.csv"),
       "--fit", "k_e", "--noise", "1%", "--output", "p_load"],
      "--output applies with --propagate"),
-    (["sweep", "--freq", "1,,2", "--out", "a.csv"], "item of the list is empty"),
+    (["sweep", "--frequency", "1,,2", "--out", "a.csv"], "item of the list is empty"),
     (["sensitivity", "--seed", "-1"], "--seed = -1"),
-    (["optimize", "--freq", "1", "--seed", "-1"], "--seed = -1"),
+    (["optimize", "--frequency", "1", "--seed", "-1"], "--seed = -1"),
     (["bench", "--seed", "-1"], "--seed = -1"),
     (["reproduce", "--seed", "-1"], "--seed = -1"),
     (["bench", "--dampers", "400,400"], "400 N·s/m is given more than once"),
@@ -127,13 +128,13 @@ def test_a3_toml_boolean_is_not_a_number(tmp_path):
     (tmp_path / "p.toml").write_text("duration = true\n")
     (tmp_path / "s.toml").write_text('preset = "paper"\nm_s = true\n')
     assert_bad_input(*_run(["bench", "--protocol", "p.toml"], tmp_path), "True", "not a number")
-    assert_bad_input(*_run(["harmonic", "--freq", "1", "--params", "s.toml"], tmp_path),
+    assert_bad_input(*_run(["harmonic", "--frequency", "1", "--params", "s.toml"], tmp_path),
                      "not a number")
 
 
 @pytest.mark.parametrize("args, fragment", [
     (["simulate", "--road", "sine:1:1e300:10"], "amplitude = 1e+300 m"),
-    (["harmonic", "--freq", "1", "--amplitude", "1e300"], "--amplitude = 1e300 m"),
+    (["harmonic", "--frequency", "1", "--amplitude", "1e300"], "--amplitude = 1e300 m"),
     (["simulate", "--road", "sine:1:0.01:1", "--set", "m_s=1e308"], "m_s = 1e+308"),
     (["simulate", "--road", "sine:1:0.01:1", "--set", "c_s=1e30"], "c_s = 1e+30"),
     (["simulate", "--road", "sine:1:0.01:1", "--dt", "1e-320"], "--dt = 1e-320 s"),
@@ -144,7 +145,7 @@ def test_a4_numbers_that_break_arithmetic(tmp_path, args, fragment):
 
 def test_a4_huge_integer_in_toml(tmp_path):
     (tmp_path / "big.toml").write_text('preset = "paper"\nk_s = 1' + "0" * 400 + "\n")
-    assert_bad_input(*_run(["harmonic", "--freq", "1", "--params", "big.toml"], tmp_path),
+    assert_bad_input(*_run(["harmonic", "--frequency", "1", "--params", "big.toml"], tmp_path),
                      "k_s", "too large for a number")
 
 
@@ -171,9 +172,9 @@ def test_a5_input_files_that_never_end(tmp_path):
     (tmp_path / "proto.toml").write_text('supercap = [1, "a"]\n')
     (tmp_path / "route.toml").write_text("segment = [1, 2]\n")
     for args, fragment in [
-        (["harmonic", "--freq", "1", "--params", "zero.toml"], "not a regular file"),
-        (["harmonic", "--freq", "1", "--params", "fifo.toml"], "not a regular file"),
-        (["harmonic", "--freq", "1", "--params", "deep.toml"], "nests deeper"),
+        (["harmonic", "--frequency", "1", "--params", "zero.toml"], "not a regular file"),
+        (["harmonic", "--frequency", "1", "--params", "fifo.toml"], "not a regular file"),
+        (["harmonic", "--frequency", "1", "--params", "deep.toml"], "nests deeper"),
         (["sensitivity", "--method", "sobol", "--ranges", "ranges.toml"], "ranges must be a"),
         (["bench", "--protocol", "proto.toml"], "supercap must be a table"),
         (["route", "route.toml"], "segment 1: expected a table of keys"),
@@ -194,10 +195,10 @@ def test_a5_oversized_input_refused(tmp_path, monkeypatch):
 def test_b6_output_paths_checked_before_work(tmp_path):
     (tmp_path / "afile").write_text("x")
     for args, fragment in [
-        (["sweep", "--freq", "1", "--out", "/proc/x.csv"], "cannot write in"),
-        (["sweep", "--freq", "1", "--out", "afile/a.csv"], "is not a folder"),
-        (["sweep", "--freq", "1", "--out", "x" * 230 + ".csv"], "bytes long"),
-        (["optimize", "--freq", "1", "--method", "exact", "--out", "afile"], "not a folder"),
+        (["sweep", "--frequency", "1", "--out", "/proc/x.csv"], "cannot write in"),
+        (["sweep", "--frequency", "1", "--out", "afile/a.csv"], "is not a folder"),
+        (["sweep", "--frequency", "1", "--out", "x" * 230 + ".csv"], "bytes long"),
+        (["optimize", "--frequency", "1", "--method", "exact", "--out", "afile"], "not a folder"),
     ]:
         assert_bad_input(*_run(args, tmp_path), fragment)
 
@@ -216,7 +217,7 @@ def test_b7_no_partial_output(tmp_path):
                            tmp_path), "--noise")
     assert not (tmp_path / "b").exists() and not (tmp_path / "s.csv").exists()
     (tmp_path / "D" / "optimum.json").mkdir(parents=True)
-    assert_bad_input(*_run(["optimize", "--method", "exact", "--freq", "1", "--out", "D"],
+    assert_bad_input(*_run(["optimize", "--method", "exact", "--frequency", "1", "--out", "D"],
                            tmp_path), "is a folder")
     assert sorted(p.name for p in (tmp_path / "D").iterdir()) == ["optimum.json"]
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
@@ -260,8 +261,8 @@ def test_b7_killed_runs_are_cleaned_and_swaps_restored(tmp_path):
 def test_b8_permissions_follow_the_umask(tmp_path, umask, file_mode, dir_mode):
     previous = os.umask(umask)  # the process's umask, restored whatever happens
     try:
-        assert _run(["sweep", "--freq", "1,2", "--out", "g.csv"], tmp_path)[0] == 0
-        assert _run(["optimize", "--freq", "1", "--method", "exact", "--out", "opt"],
+        assert _run(["sweep", "--frequency", "1,2", "--out", "g.csv"], tmp_path)[0] == 0
+        assert _run(["optimize", "--frequency", "1", "--method", "exact", "--out", "opt"],
                     tmp_path)[0] == 0
     finally:
         os.umask(previous)
@@ -274,18 +275,18 @@ def test_b8_overwrite_keeps_mode_and_symlink(tmp_path, capsys):
     out = tmp_path / "g.csv"
     out.write_text("old")
     out.chmod(0o640)
-    assert main(["sweep", "--freq", "1", "--out", str(out)]) == 0
+    assert main(["sweep", "--frequency", "1", "--out", str(out)]) == 0
     assert stat.S_IMODE(out.stat().st_mode) == 0o640
     target = tmp_path / "real.csv"
     target.write_text("old")
     link = tmp_path / "link.csv"
     link.symlink_to(target)
-    assert main(["sweep", "--freq", "1", "--out", str(link)]) == 0
+    assert main(["sweep", "--frequency", "1", "--out", str(link)]) == 0
     assert link.is_symlink() and "frequency [Hz]" in target.read_text()
 
 
 def test_b9_strict_json(capsys):
-    assert main(["optimize", "--freq", "10", "--json"]) == 0
+    assert main(["optimize", "--frequency", "10", "--json"]) == 0
     d = strict_json(capsys.readouterr().out)
     assert d["feasible"] is False and d["history"][0] is None
     assert "no particle" in d["null_reasons"]["history[]"]
@@ -299,13 +300,13 @@ def test_b10_sobol_seed_zero_repeats(paper):
 
 
 def test_b11_flags_at_bound_lift_off_and_shorted_coil(capsys):
-    assert main(["optimize", "--freq", "1", "--vars", "c_s,k_s", "--json"]) == 0
+    assert main(["optimize", "--frequency", "1", "--variables", "c_s,k_s", "--json"]) == 0
     d = strict_json(capsys.readouterr().out)
     assert d["at_bound"] == {"c_s": True, "k_s": True}
-    assert main(["optimize", "--freq", "1", "--vars", "c_s,k_s"]) == 0
+    assert main(["optimize", "--frequency", "1", "--variables", "c_s,k_s"]) == 0
     text = capsys.readouterr().out
     assert text.count("AT BOUND") == 2
-    assert main(["harmonic", "--freq", "10"]) == 0
+    assert main(["harmonic", "--frequency", "10"]) == 0
     text = capsys.readouterr().out
     assert "LIFT-OFF" in text and "heats the motors' own coils" in text
     h = regensus.harmonic(regensus.preset(), 10.0)
@@ -320,13 +321,13 @@ def test_b11_flags_at_bound_lift_off_and_shorted_coil(capsys):
 
 
 def test_b12_contradictions_are_errors(tmp_path):
-    for args in (["harmonic", "--freq", "1", "--cs", "400", "--set", "c_s=500"],
-                 ["harmonic", "--freq", "1", "--set", "c_s=400", "--set", "c_s=500"],
+    for args in (["harmonic", "--frequency", "1", "--cs", "400", "--set", "c_s=500"],
+                 ["harmonic", "--frequency", "1", "--set", "c_s=400", "--set", "c_s=500"],
                  ["random-road", "--class", "C", "--speed", "20", "--cs", "1",
                   "--set", "c_s=2"],
                  ["simulate", "--road", "sine:1:0.01:1", "--load", "resistor:5",
                   "--set", "R_L=6"],
-                 ["sweep", "--freq", "1", "--cs", "1,2", "--set", "c_s=3", "--out", "g.csv"]):
+                 ["sweep", "--frequency", "1", "--cs", "1,2", "--set", "c_s=3", "--out", "g.csv"]):
         status, out, err = _run(args, tmp_path)
         assert_bad_input(status, out, err)
         assert "give one" in err or "give it once" in err or "contradict" in err

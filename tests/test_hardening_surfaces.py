@@ -332,7 +332,7 @@ def test_sigterm_and_sighup_stop_a_run_like_ctrl_c(tmp_path, monkeypatch, signum
     before = signal.getsignal(signum)
     monkeypatch.setattr(cli_harmonic, "SWEEP_CHUNK", 7)
     monkeypatch.setattr(response_harmonic, "harmonic", harmonic_then_signal)
-    status, out, err = _in_process(["sweep", "--freq", "0.5:15:13", "--cs", "100,400,900",
+    status, out, err = _in_process(["sweep", "--frequency", "0.5:15:13", "--cs", "100,400,900",
                                     "--out", tmp_path / "g.csv"])
     assert status == 128 + signum
     assert err.strip() == f"regensus: interrupted ({signal.Signals(signum).name})"
@@ -352,6 +352,16 @@ def _api_cases():
         "model(params=5)": (lambda: regensus.model("quarter", params=5), "unknown parameter"),
         "spatial_psd(spacing=0)": (lambda: spatial_psd(np.zeros(100), 0), "profile spacing = 0"),
         "classify(None)": (lambda: regensus.classify(None), "road None"),
+        "classify(conf_level='x')": (lambda: regensus.classify(road, band=(0.05, 2.0),
+                                                                conf_level="x"), "conf_level"),
+        "classify(conf_level=[1, 1])": (lambda: regensus.classify(
+            road, band=(0.05, 2.0), conf_level=np.ones(2)), "conf_level = array"),
+        "classify(conf_level=1)": (lambda: regensus.classify(road, band=(0.05, 2.0),
+                                                              conf_level=1.0), "conf_level = 1"),
+        "classify(segment_length=nan)": (lambda: regensus.classify(
+            road, band=(0.05, 2.0), segment_length=np.nan), "segment_length = nan"),
+        "classify(segment_length='x')": (lambda: regensus.classify(
+            road, band=(0.05, 2.0), segment_length="x"), "segment_length"),
         "drive(q, None)": (lambda: regensus.drive("quarter", None, speed=10.0), "road None"),
         "parse_event(5)": (lambda: parse_event(5), "bump 5"),
         "Bump(height='0.08')": (lambda: Bump("round", "0.08", 0.5, 10.0), "bump height"),
@@ -385,6 +395,6 @@ def test_the_api_refuses_with_one_line(case, monkeypatch):
 
 
 def test_local_elasticities_average_only_the_bands_the_frequencies_reach():
-    status, out, err = _in_process(["sensitivity", "--method", "local", "--freq", "9:11:3"])
+    status, out, err = _in_process(["sensitivity", "--method", "local", "--frequency", "9:11:3"])
     assert status == 0, err
     assert "nan" not in out and "mean over 8-12 Hz)" in out

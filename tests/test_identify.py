@@ -151,7 +151,7 @@ def test_the_profile_intervals_and_the_cli_round_trip(tmp_path, capsys):
     for k in ("k_e", "k_f", "R_m", "k_t"):
         assert back.values[k] == d["estimates"][k]["value"]
         assert "identified from" in back.sources[k]
-    assert main(["harmonic", "--params", str(out / "identified.toml"), "--freq", "2"]) == 0
+    assert main(["harmonic", "--params", str(out / "identified.toml"), "--frequency", "2"]) == 0
     capsys.readouterr()
     fitted = predict(back, pts, pts.channels())
     assert set(fitted) == {"body_acc_rms", "tire_load_rms", "current_rms"}

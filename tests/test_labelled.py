@@ -213,7 +213,7 @@ def test_sweep_frame_rows_are_the_grid(results):
 def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
     nc, pq = tmp_path / "g.nc", tmp_path / "g.parquet"
     for out in (nc, pq):
-        status, _, err = run_cli("sweep", "--freq", "1:10:4", "--cs", "400,1000",
+        status, _, err = run_cli("sweep", "--frequency", "1:10:4", "--cs", "400,1000",
                                  "--vary", "k_s=12000,16000", "--out", out)
         assert status == 0, err
     ref = regensus.sweep(P, np.linspace(1, 10, 4), c_s=[400.0, 1000.0],
@@ -231,8 +231,8 @@ def test_netcdf_and_parquet_round_trips(tmp_path, run_cli):
 def test_vehicle_sweep_to_netcdf_and_parquet(tmp_path, run_cli):
     nc, pq = tmp_path / "h.nc", tmp_path / "h.parquet"
     for out in (nc, pq):
-        status, _, err = run_cli("sweep", "--model", "half", "--freq", "1:5:3", "--speed", "20",
-                                 "--vary", "c_s_front=1000,2000", "--out", out)
+        status, _, err = run_cli("sweep", "--model", "half", "--frequency", "1:5:3",
+                                 "--speed", "20", "--vary", "c_s_front=1000,2000", "--out", out)
         assert status == 0, err
     ref = regensus.harmonic(regensus.model("half", c_s_front=np.array([1000.0, 2000.0])),
                             np.linspace(1, 5, 3)[:, None], speed=20.0)
@@ -247,7 +247,7 @@ def test_vehicle_sweep_to_netcdf_and_parquet(tmp_path, run_cli):
 
 
 def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):
-    status, _, err = run_cli("sweep", "--freq", "1:10:2000", "--cs", "100:3000:1000",
+    status, _, err = run_cli("sweep", "--frequency", "1:10:2000", "--cs", "100:3000:1000",
                              "--out", tmp_path / "big.nc")
     assert status == 2 and "NetCDF or Parquet" in err and not (tmp_path / "big.nc").exists()
 
@@ -256,8 +256,8 @@ def test_labelled_sweep_has_its_own_budget(run_cli, tmp_path):
 def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
     """The outputs of the commands that write CSV (reproduce's: tests/test_reproduce.py)."""
     runs = [
-        ("sweep", "--freq", "1:10:3", "--cs", "400,1000", "--out", tmp_path / "s.csv"),
-        ("sweep", "--model", "half", "--freq", "1,2", "--speed", "20", "--out",
+        ("sweep", "--frequency", "1:10:3", "--cs", "400,1000", "--out", tmp_path / "s.csv"),
+        ("sweep", "--model", "half", "--frequency", "1,2", "--speed", "20", "--out",
          tmp_path / "h.csv"),
         ("simulate", "--road", "sine:1:0.01:2", "--out", tmp_path / "sim"),
         ("simulate", "--model", "half", "--road-class", "C", "--speed", "20", "--duration",
@@ -283,7 +283,7 @@ def test_every_csv_regensus_writes_reads_with_plain_pandas(tmp_path, run_cli):
 
 
 def test_json_output_has_a_units_map(run_cli):
-    status, out, _ = run_cli("harmonic", "--freq", "2", "--json")
+    status, out, _ = run_cli("harmonic", "--frequency", "2", "--json")
     assert status == 0
     doc = json.loads(out)
     assert doc["units"]["p_out"] == "W" and doc["units"]["eta"] == "1"

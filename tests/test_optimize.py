@@ -249,7 +249,7 @@ def test_optimize_bad_input_on_a_vehicle(kwargs, fragment):
 
 
 def test_cli_optimize_json(run_cli):
-    status, out, err = run_cli("optimize", "--freq", "1", "--weights-preset", "1hz", "--json")
+    status, out, err = run_cli("optimize", "--frequency", "1", "--weights-preset", "1hz", "--json")
     assert status == 0, err
     d = json.loads(out)
     for key in ("c_s_opt", "c_s_exact", "eta", "body_acc_rms", "tire_load_rms", "objective",
@@ -257,15 +257,15 @@ def test_cli_optimize_json(run_cli):
         assert key in d
     assert d["method"] == "pso" and d["form"] == "ratio" and d["feasible"] is True
     assert d["c_s_opt"] == pytest.approx(392.15, abs=0.05)
-    status, out, _ = run_cli("optimize", "--freq", "10", "--weights-preset", "10hz",
+    status, out, _ = run_cli("optimize", "--frequency", "10", "--weights-preset", "10hz",
                              "--method", "exact", "--json")
     d = json.loads(out)
     assert status == 0 and d["feasible"] is False
 
 
 def test_cli_optimize_a_vehicle(run_cli):
-    status, out, err = run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed", "20",
-                               "--vars", "c_s.front,c_s.rear", "--particles", "12",
+    status, out, err = run_cli("optimize", "--model", "half", "--frequency", "1.4", "--speed", "20",
+                               "--variables", "c_s.front,c_s.rear", "--particles", "12",
                                "--iterations", "8", "--json")
     assert status == 0, err
     d = json.loads(out)
@@ -282,7 +282,7 @@ def test_cli_optimize_a_vehicle(run_cli):
 
 
 def test_cli_bounds_of_several_variables(run_cli):
-    status, out, err = run_cli("optimize", "--freq", "1", "--vars", "c_s,k_s",
+    status, out, err = run_cli("optimize", "--frequency", "1", "--variables", "c_s,k_s",
                                "--bounds", "c_s=300:500", "--bounds", "k_s=15000:17000",
                                "--iterations", "30", "--json")
     assert status == 0, err
@@ -295,16 +295,16 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     status, out, err = run_cli("optimize", "--schedule", "0.5:15:12", "--out", tmp_path)
     assert status == 0, err
     assert (tmp_path / "schedule.png").exists()
-    status, out, err = run_cli("optimize", "--freq", "1", "--pareto", "--json")
+    status, out, err = run_cli("optimize", "--frequency", "1", "--pareto", "--json")
     assert status == 0 and json.loads(out)["size"] > 10
-    status, out, err = run_cli("optimize", "--model", "half", "--vars", "c_s_rear",
+    status, out, err = run_cli("optimize", "--model", "half", "--variables", "c_s_rear",
                                "--schedule", "1:12:4", "--speed", "20", "--json",
                                "--out", tmp_path / "s")
     assert status == 0, err
     assert json.loads(out)["variable"] == "c_s_rear"
     assert (tmp_path / "s" / "schedule.png").exists()
-    status, out, err = run_cli("optimize", "--model", "half", "--freq", "1.4", "--speed", "20",
-                               "--pareto", "--vars", "c_s_front,c_s_rear", "--particles", "20",
+    status, out, err = run_cli("optimize", "--model", "half", "--frequency", "1.4", "--speed", "20",
+                               "--pareto", "--variables", "c_s_front,c_s_rear", "--particles", "20",
                                "--iterations", "10", "--json", "--out", tmp_path / "p")
     assert status == 0, err
     d = json.loads(out)
@@ -313,40 +313,41 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["--freq", "1", "--weights", "0,0,0"], "at least one of r1, r2, r3"),
-    (["--freq", "1", "--weights=-1,2,3"], "must be finite and >= 0"),
-    (["--freq", "1", "--weights", "1,2"], "expected r1,r2,r3 (three numbers >= 0)"),
-    (["--freq", "1", "--bounds", "3000:50"], "need 0 < LO < HI"),
-    (["--freq", "1", "--bounds", "0:50"], "need 0 < LO < HI"),
-    (["--freq", "1", "--bounds", "m_s=1:2"], "m_s"),
-    (["--freq", "1", "--vars", "c_s,k_s", "--bounds", "300:500"], "expected NAME=LO:HI"),
-    (["--freq", "1", "--vars", "c_s,R_L", "--bounds", "R_L=-1:5"], "need 0 <= LO < HI"),
-    (["--freq", "0"], "0 Hz"),
-    (["--freq", "1", "--form", "guess"], "--form: invalid choice: 'guess' (choose from 'ratio'"),
-    (["--freq", "1", "--method", "ga"], "--method: invalid choice: 'ga' (choose"),
-    (["--freq", "1", "--weights-preset", "5hz"], "invalid choice: '5hz' (choose from '1hz'"),
-    (["--freq", "1", "--weights-preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
+    (["--frequency", "1", "--weights", "0,0,0"], "at least one of r1, r2, r3"),
+    (["--frequency", "1", "--weights=-1,2,3"], "must be finite and >= 0"),
+    (["--frequency", "1", "--weights", "1,2"], "expected r1,r2,r3 (three numbers >= 0)"),
+    (["--frequency", "1", "--bounds", "3000:50"], "need 0 < LO < HI"),
+    (["--frequency", "1", "--bounds", "0:50"], "need 0 < LO < HI"),
+    (["--frequency", "1", "--bounds", "m_s=1:2"], "m_s"),
+    (["--frequency", "1", "--variables", "c_s,k_s", "--bounds", "300:500"], "expected NAME=LO:HI"),
+    (["--frequency", "1", "--variables", "c_s,R_L", "--bounds", "R_L=-1:5"], "need 0 <= LO < HI"),
+    (["--frequency", "0"], "0 Hz"),
+    (["--frequency", "1", "--form", "guess"],
+     "--form: invalid choice: 'guess' (choose from 'ratio'"),
+    (["--frequency", "1", "--method", "ga"], "--method: invalid choice: 'ga' (choose"),
+    (["--frequency", "1", "--weights-preset", "5hz"], "invalid choice: '5hz' (choose from '1hz'"),
+    (["--frequency", "1", "--weights-preset", "1hz", "--weights", "1,1,1"], "not allowed with"),
     (["--schedule", "0.5:15:0"], "count 0 is outside the allowed range 1.."),
-    ([], "--freq"),
-    (["--freq", "1", "--vars", ""], "an empty value after --vars"),
-    (["--freq", "1", "--vars", "c_s,c_s"], "more than once"),
-    (["--model", "half", "--freq", "1.4", "--speed", "20", "--vars", "c_s_mid"],
+    ([], "--frequency"),
+    (["--frequency", "1", "--variables", ""], "an empty value after --variables"),
+    (["--frequency", "1", "--variables", "c_s,c_s"], "more than once"),
+    (["--model", "half", "--frequency", "1.4", "--speed", "20", "--variables", "c_s_mid"],
      "unknown parameter 'c_s_mid'"),
-    (["--model", "half", "--freq", "1.4", "--speed", "20", "--vars", "c_s_front,c_s_rear",
+    (["--model", "half", "--frequency", "1.4", "--speed", "20", "--variables", "c_s_front,c_s_rear",
       "--schedule", "1:2:3"], "a schedule optimises one design variable"),
     (["--road-class", "C"], "speed"),
     # options that had been accepted where they mean nothing, and dropped
-    (["--freq", "1", "--lines", "300"], "--lines applies with an ISO road"),
+    (["--frequency", "1", "--lines", "300"], "--lines applies with an ISO road"),
     (["--road-class", "C", "--speed", "20", "--amplitude", "0.01"],
-     "--amplitude applies with --freq or --schedule"),
+     "--amplitude applies with --frequency or --schedule"),
 ])
 def test_cli_optimize_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("optimize", *args), fragment)
 
 
 def test_cli_optimize_out_writes_the_curve(run_cli, tmp_path):
-    status, out, err = run_cli("optimize", "--freq", "1", "--weights-preset", "1hz", "--method",
-                               "exact", "--out", tmp_path)
+    status, out, err = run_cli("optimize", "--frequency", "1", "--weights-preset", "1hz",
+                               "--method", "exact", "--out", tmp_path)
     assert status == 0, err
     saved = json.loads((tmp_path / "optimum.json").read_text())
     assert saved["c_s_opt"] == pytest.approx(392.15, abs=0.01)

@@ -172,7 +172,7 @@ def test_the_design_commands_on_a_road_file(tmp_path):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["--speed", "20", "--freq", "2"], "one of"),
+    (["--speed", "20", "--frequency", "2"], "one of"),
     ([], "--road needs the speed"),
     (["--schedule-class", "A,B", "--speed", "20"], "--schedule-speed"),
 ])

@@ -131,36 +131,43 @@ keys = st.sampled_from(list(NAMES) + ["nope", "", "c_eq", "m_s ",
 
 #: (command, option) pairs whose value is a number, a range or a list
 NUMBER_OPTIONS = [
-    (["harmonic"], "--freq"), (["harmonic", "--freq", "1"], "--cs"),
-    (["harmonic", "--freq", "1"], "--amplitude"),
+    (["harmonic"], "--frequency"), (["harmonic", "--frequency", "1"], "--cs"),
+    (["harmonic", "--frequency", "1"], "--amplitude"),
     (["random-road", "--class", "C"], "--speed"), (["random-road", "--class", "C",
                                                     "--speed", "20"], "--lines"),
     (["random-road", "--speed", "20"], "--gd0"),
     (["random-road", "--class", "C", "--speed", "20"], "--waviness"),
-    (["optimize", "--method", "exact"], "--freq"),
-    (["optimize", "--freq", "1", "--method", "exact"], "--amplitude"),
-    (["optimize", "--freq", "1", "--method", "exact"], "--max-body-acc"),
-    (["optimize", "--freq", "1"], "--particles"), (["optimize", "--freq", "1"], "--seed"),
+    (["optimize", "--method", "exact"], "--frequency"),
+    (["optimize", "--frequency", "1", "--method", "exact"], "--amplitude"),
+    (["optimize", "--frequency", "1", "--method", "exact"], "--body-acc-peak"),
+    (["optimize", "--frequency", "1"], "--particles"), (["optimize", "--frequency", "1"], "--seed"),
     (["simulate", "--road", "sine:1:0.01:1"], "--dt"),
     (["simulate", "--road", "sine:1:0.01:1"], "--inductance"),
     (["simulate", "--road", "sine:1:0.01:1"], "--cs"),
     (["bench", "--duration", "0.2"], "--dampers"), (["bench", "--dampers", "400"], "--duration"),
     (["bench", "--dampers", "400", "--duration", "0.2", "--synthetic", "s.csv"], "--noise"),
-    (["sensitivity", "--method", "local"], "--freq"),
+    (["sensitivity", "--method", "local"], "--frequency"),
     (["sensitivity", "--method", "oat"], "--factors"),
-    (["sensitivity", "--method", "sobol", "--freq", "1"], "--samples"),
+    (["sensitivity", "--method", "sobol", "--frequency", "1"], "--samples"),
     (["reproduce"], "--seed"),
     (["drive", "--road", str(PROFILE)], "--speed"),
     (["drive", "--road", str(PROFILE), "--speed", "10"], "--ct-at"),
     (["road", "realise", "synthetic_x.csv"], "--length"),
     (["road", "realise", "synthetic_x.csv"], "--spacing"),
     (["road", "classify", str(PROFILE)], "--band"),
+    (["road", "classify", str(PROFILE)], "--conf-level"),
+    (["road", "classify", str(PROFILE)], "--segment-length"),
+    (["sensitivity", "--method", "local", "--frequency", "1"], "--step"),
+    (["sensitivity", "--method", "sobol", "--frequency", "1", "--samples", "8"],
+     "--num-resamples"),
+    (["bench", "--dampers", "400", "--duration", "0.2"], "--rtol"),
 ]
 RANGE_OPTIONS = [
-    (["sweep", "--out", "g.csv"], "--freq"), (["sweep", "--freq", "1", "--out", "g.csv"], "--cs"),
+    (["sweep", "--out", "g.csv"], "--frequency"),
+    (["sweep", "--frequency", "1", "--out", "g.csv"], "--cs"),
     (["optimize", "--method", "exact"], "--schedule"),
-    (["optimize", "--freq", "1", "--method", "exact"], "--weights"),
-    (["optimize", "--freq", "1", "--method", "exact"], "--bounds"),
+    (["optimize", "--frequency", "1", "--method", "exact"], "--weights"),
+    (["optimize", "--frequency", "1", "--method", "exact"], "--bounds"),
     (["random-road", "--class", "C", "--speed", "20"], "--band"),
 ]
 
@@ -186,10 +193,10 @@ def test_malformed_ranges_and_lists(tmp_path, case, value):
 
 @SETTINGS
 @given(key=keys, value=numbers, command=st.sampled_from(
-    [["harmonic", "--freq", "1"], ["model", "show"], ["random-road", "--class", "B",
+    [["harmonic", "--frequency", "1"], ["model", "show"], ["random-road", "--class", "B",
                                                        "--speed", "10"],
-     ["optimize", "--freq", "1", "--method", "exact"],
-     ["harmonic", "--model", "half", "--freq", "1", "--speed", "10"]]))
+     ["optimize", "--frequency", "1", "--method", "exact"],
+     ["harmonic", "--model", "half", "--frequency", "1", "--speed", "10"]]))
 def test_malformed_set(tmp_path, key, value, command):
     with fresh(tmp_path) as d:
         check_outcome([*command, "--set", f"{key}={value}", "--json"], d, files(d))
@@ -204,12 +211,12 @@ toml_values = st.recursive(
     max_leaves=6)
 
 TOML_CASES = {
-    "params": (["harmonic", "--freq", "1", "--params"], list(NAMES)
+    "params": (["harmonic", "--frequency", "1", "--params"], list(NAMES)
                + ["preset", "name", "model", "parameters", "source"]),
     "protocol": (["bench", "--dampers", "400", "--duration", "0.2", "--protocol"],
                  ["frequencies", "dampers", "duration", "window", "supercap", "amplitude_low",
                   "coil_inductance"]),
-    "ranges": (["sensitivity", "--method", "sobol", "--freq", "1", "--samples", "8",
+    "ranges": (["sensitivity", "--method", "sobol", "--frequency", "1", "--samples", "8",
                 "--ranges"], ["ranges", "c_s", "m_s", "k_s"]),
     "route": (["route"], ["segment", "name"]),
     "explore": (["explore", "run", "--workers", "1", "--out", "s.zarr"],
@@ -285,9 +292,10 @@ def _output_case(d: Path, kind: str, command: str):
               "long": "x" * 240, "empty": " ", "dev": "/dev/null/x",
               "ok-nested": "new/deeper/out"}[kind]
     if command == "sweep":
-        args = ["sweep", "--freq", "1,2", "--out", target + ("" if kind == "empty" else ".csv")]
+        args = ["sweep", "--frequency", "1,2", "--out",
+                target + ("" if kind == "empty" else ".csv")]
     elif command == "optimize":
-        args = ["optimize", "--freq", "1", "--method", "exact", "--out", target]
+        args = ["optimize", "--frequency", "1", "--method", "exact", "--out", target]
     else:
         args = ["random-road", "--class", "C", "--speed", "20", "--out", target]
     status = check_outcome(args, d, files(d))
@@ -398,7 +406,7 @@ VERBS = {
                                                ranges={"c_s": (200.0, 3000.0)}),
     "to_statespace(model)": lambda v: regensus.to_statespace(v),
     "explore(spec)": lambda v: regensus.explore(v, "/nonexistent-folder/s.zarr", workers=1),
-    "to_statespace(frequency)": lambda v: regensus.to_statespace("quarter", v),
+    "to_statespace(frequency)": lambda v: regensus.to_statespace("quarter", frequency=v),
 }
 
 

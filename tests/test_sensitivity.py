@@ -123,7 +123,8 @@ def test_claims_are_computed_not_fixed(paper):
 
 
 def test_cli_local_and_sobol_json(run_cli, tmp_path):
-    status, out, err = run_cli("sensitivity", "--method", "local", "--freq", "1,5,10", "--json")
+    status, out, err = run_cli("sensitivity", "--method", "local", "--frequency", "1,5,10",
+                               "--json")
     assert status == 0, err
     d = json.loads(out)
     assert d["frequency"] == [1.0, 5.0, 10.0]
@@ -131,7 +132,7 @@ def test_cli_local_and_sobol_json(run_cli, tmp_path):
     assert len(d["elasticity"]["c_s"]) == 3
     ranges = tmp_path / "r.toml"
     ranges.write_text("[ranges]\nc_s = [300.0, 1500.0]\nk_t = [120000.0, 200000.0]\n")
-    status, out, err = run_cli("sensitivity", "--method", "sobol", "--freq", "1,10",
+    status, out, err = run_cli("sensitivity", "--method", "sobol", "--frequency", "1,10",
                                "--samples", "128", "--seed", "2", "--ranges", ranges, "--json",
                                "--out", tmp_path / "o")
     assert status == 0, err
@@ -210,7 +211,7 @@ def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     step's secant, to 1e-3); bad input refused."""
     import json
 
-    status, out, err = run_cli("sensitivity", "--model", "half", "--speed", "20", "--freq",
+    status, out, err = run_cli("sensitivity", "--model", "half", "--speed", "20", "--frequency",
                                "1.4,10", "--samples", "64", "--out", tmp_path / "s", "--json")
     assert status == 0, err
     d = json.loads(out)
@@ -226,9 +227,9 @@ def test_sensitivity_of_the_half_car_through_the_cli(run_cli, tmp_path):
     np.testing.assert_allclose(d["local"]["elasticity"]["c_s_front"], secant, rtol=1e-3)
     for args, fragment in [
             (("--model", "half", "--method", "local"), "give a speed"),
-            (("--model", "half", "--speed", "20", "--levels", "c_s_mid=1,2"),
+            (("--model", "half", "--speed", "20", "--values", "c_s_mid=1,2"),
              "unknown parameter 'c_s_mid'"),
-            (("--model", "half", "--speed", "20", "--method", "oat", "--levels",
+            (("--model", "half", "--speed", "20", "--method", "oat", "--values",
               "c_s_front=-5"), "c_s_front")]:
         status, out, err = run_cli("sensitivity", *args, cwd=tmp_path)
         assert status == 2 and fragment in err and "Traceback" not in err, (args, err)

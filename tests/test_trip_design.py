@@ -148,7 +148,7 @@ def test_optimize_on_a_trip_through_the_command(tmp_path, road, trace):
 
 
 @pytest.mark.parametrize("args, words", [
-    (["--freq", "2"], "--speed-trace applies with --road"),
+    (["--frequency", "2"], "--speed-trace applies with --road"),
     (["--road", "ROAD", "--speed", "10"], "not both"),
     (["--road", "ROAD", "--schedule-speed", "5,10"], "not with a schedule"),
 ])

@@ -33,10 +33,10 @@ BAD = ["nan", "inf", "-inf", "-1", "0", "1e300", "-1e300", "1e-300", "abc", "", 
        "0x10", "[1]", "1,2,", ":", "1:2:3:4:5", "é", "1e400", " 5", "5 ", "true", "None",
        "-0", "1e-9", "999999999999"]
 BASE = {
-    "harmonic": ["harmonic", "--freq", "2"],
-    "sweep": ["sweep", "--freq", "1,10", "--cs", "500,1000", "--out", "g.csv"],
-    "sensitivity": ["sensitivity", "--method", "local", "--freq", "1"],
-    "optimize": ["optimize", "--freq", "1", "--particles", "8", "--iterations", "3"],
+    "harmonic": ["harmonic", "--frequency", "2"],
+    "sweep": ["sweep", "--frequency", "1,10", "--cs", "500,1000", "--out", "g.csv"],
+    "sensitivity": ["sensitivity", "--method", "local", "--frequency", "1"],
+    "optimize": ["optimize", "--frequency", "1", "--particles", "8", "--iterations", "3"],
     "identify": ["identify", "--measured", str(EX / "synthetic_identification.csv"),
                  "--fit", "k_e,R_m", "--noise", "1%", "--set", "R_L=5", "--starts", "1"],
     "simulate": ["simulate", "--road", "sine:2:0.01:1"],
@@ -155,11 +155,11 @@ FILES = {
     "synthetic_bench_measurements.csv": ["compare", "--measured", "FILE", "--protocol",
                                          "PROTOCOL"],
     "route.toml": ["route", "FILE"],
-    "ranges.toml": ["sensitivity", "--method", "sobol", "--ranges", "FILE", "--freq", "1",
+    "ranges.toml": ["sensitivity", "--method", "sobol", "--ranges", "FILE", "--frequency", "1",
                     "--samples", "8"],
     "protocol.toml": ["bench", "--protocol", "FILE", "--dampers", "1500", "--duration", "0.5"],
     "explore_quarter.toml": ["explore", "run", "FILE", "--out", "x.zarr", "--workers", "1"],
-    "vehicle.toml": ["harmonic", "--freq", "2", "--params", "FILE"],
+    "vehicle.toml": ["harmonic", "--frequency", "2", "--params", "FILE"],
 }
 #: what replaces a number of the file
 TOKENS = ["nan", "inf", "-1", "0", "1e300", "-1e300", "", "abc", "1_0", "1e-300"]

@@ -61,7 +61,7 @@ BASE = {
                         {"speed_trace": TRACE, "method": "exact"}),
     "bench": (("quarter",), {"protocol": FAST}),
     "compare": (("quarter", str(EX / "synthetic_bench_measurements.csv")), {"protocol": FAST}),
-    "control": (("quarter", "C"), {"laws": ("passive", "skyhook"), "count": 2, "seeds": 1,
+    "control": (("quarter", "C"), {"laws": ("passive", "skyhook"), "gains": 2, "seeds": 1,
                                    "duration": 2.0}),
     "identify": (("quarter", str(EX / "synthetic_identification.csv")),
                  {"fit": ("k_e", "k_f", "R_m"), "noise": "1%", "starts": 1,

@@ -34,6 +34,7 @@ _HOMES = {
     ".design.pareto": ("pareto_front",),
     ".design.sensitivity": ("elasticities", "one_at_a_time", "sobol"),
     ".model.params": ("FIELDS", "Params", "load", "preset", "preset_names"),
+    ".model.statespace": ("to_statespace",),
     ".model.tire": ("TireFit", "fit_tire_damping", "tire_damping"),
     ".response.bench": ("bench",),
     ".response.protocol": ("Protocol",),
@@ -89,31 +90,6 @@ def explore(spec, store, **options):
     from .design.explore import explore as run
 
     return run(spec, store, **options)
-
-
-def to_statespace(model, frequency: float = 10.0, *, inputs: str = "road", policy: str = "warn"):
-    """The vehicle model as a ``control.StateSpace`` with named inputs and outputs (see
-    :func:`regensus.model.statespace.to_statespace`; needs ``regensus[control]``).
-
-    Parameters
-    ----------
-    model : VehicleModel, str or Params
-        The vehicle.
-    frequency : float
-        Frequency at which the tires' damping law is held [Hz].
-    inputs : {"road", "road+motor"}
-        ``road+motor`` adds each motor's current [A] as an input: the plant to design a
-        controller of the motors on (:func:`regensus.control`).
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
-
-    Returns
-    -------
-    control.StateSpace
-    """
-    from .model.statespace import to_statespace as convert
-
-    return convert(as_model(model), frequency, policy, inputs=inputs)
 
 
 __all__ = [

@@ -46,23 +46,24 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
 #: two or three examples of each subcommand, shown under its --help (each pastes into bash)
 EXAMPLES = {
-    "harmonic": ["regensus harmonic --freq 1 --cs 400",
-                 "regensus harmonic --freq 10 --cs 500 --json",
-                 "regensus harmonic --model half --freq 1.4 --speed 20 --set c_s.front=2000"],
-    "sweep": ["regensus sweep --freq 0.5:15:1000 --cs 200:2000:10 --out grid.csv",
-              "regensus sweep --model full --freq 1,10 --vary k_s=10000:20000:5 --speed 20 "
+    "harmonic": ["regensus harmonic --frequency 1 --cs 400",
+                 "regensus harmonic --frequency 10 --cs 500 --json",
+                 "regensus harmonic --model half --frequency 1.4 --speed 20 --set c_s.front=2000"],
+    "sweep": ["regensus sweep --frequency 0.5:15:1000 --cs 200:2000:10 --out grid.csv",
+              "regensus sweep --model full --frequency 1,10 --vary k_s=10000:20000:5 --speed 20 "
               "--out grid.nc"],
     "model": ["regensus model list", "regensus model show half",
               "regensus model save full mycar.toml --set c_s=1800",
               "regensus model export full --out full.mat"],
     "tire-fit": ["regensus tire-fit tire.csv   # columns frequency_hz, c_t"],
     "sensitivity": ["regensus sensitivity --out sens/",
-                    "regensus sensitivity --method local --freq 1,10 --json",
+                    "regensus sensitivity --method local --frequency 1,10 --json",
                     "regensus sensitivity --model full --method sobol --speed 20"],
-    "optimize": ["regensus optimize --freq 1 --weights-preset 1hz",
-                 "regensus optimize --freq 10 --method exact --amplitude 0.005 --json",
+    "optimize": ["regensus optimize --frequency 1 --weights-preset 1hz",
+                 "regensus optimize --frequency 10 --method exact --amplitude 0.005 --json",
                  "regensus optimize --model full --road-class C --speed 22 --method exact",
-                 "regensus optimize --model half --freq 1.4 --speed 20 --vars c_s.front,c_s.rear",
+                 "regensus optimize --model half --frequency 1.4 --speed 20 "
+                 "--variables c_s.front,c_s.rear",
                  "regensus optimize --model full --road examples/synthetic_class_c.crg --speed 20",
                  "regensus optimize --route examples/route_mixed.toml --method exact"],
     "simulate": ["regensus simulate --road sine:1:0.015:10,sine:10:0.005:5 --cs 400 --out sim/",

@@ -30,7 +30,8 @@ class Parser(argparse.ArgumentParser):
         super().__init__(*args, **kwargs)
 
     def error(self, message):  # argparse API
-        # the option types say "= VALUE UNIT ...": name the option in front, "--freq = -1 Hz ..."
+        # the option types say "= VALUE UNIT ...": name the option in front,
+        # "--frequency = -1 Hz ..."
         message = re.sub(r"^argument ([^:]+): = ", r"\1 = ", message)
         message = re.sub(r"^argument ([^:]+): ", r"\1: ", message)
         raise RegensusInputError(f"{self.prog.removeprefix('regensus ')}: {message}"
@@ -190,9 +191,15 @@ def unique(values: np.ndarray, what: str, unit: str) -> np.ndarray:
     return values
 
 
+def given(args, *names) -> dict:
+    """The options of ``names`` that were given (not None), as a verb's keywords: the others
+    keep the verb's own defaults."""
+    return {k: getattr(args, k) for k in names if getattr(args, k) is not None}
+
+
 def add_model_options(sp, policy: bool = True):
     """``--model``, ``--preset``, ``--params FILE`` and ``--set KEY=VALUE``: which vehicle, for
-    every command (``--tire-policy`` too, unless ``policy`` is False)."""
+    every command (``--policy`` too, unless ``policy`` is False)."""
     from ..model import model_names
 
     sp.add_argument("--model", choices=model_names(),
@@ -207,7 +214,7 @@ def add_model_options(sp, policy: bool = True):
                     help="change one parameter [its SI unit] (repeatable; regensus model show "
                     "lists the keys; c_s sets every corner's, c_s.front an axle's)")
     if policy:
-        sp.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
+        sp.add_argument("--policy", default="warn", choices=("warn", "error", "clamp"),
                         help="tire damping law outside its fitted band (default: warn)")
 
 

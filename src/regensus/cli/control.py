@@ -13,6 +13,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
+    given,
     model_from_args,
     only_with,
     output_folder,
@@ -60,9 +61,6 @@ def efficiency_type(text: str):
 #: :class:`~regensus.response.control.Converter`'s own
 CONVERTER_OPTIONS = ("control_rate", "mode", "i_max", "r_l_min", "efficiency", "power_max",
                      "unstable")
-#: the :class:`~regensus.response.control.Converter` field of each converter option
-_FIELDS = {"mode": "mode", "i_max": "i_max", "r_l_min": "R_L_min", "efficiency": "efficiency",
-           "power_max": "power_max"}
 
 
 def add_converter_options(sp):
@@ -93,18 +91,16 @@ def add_converter_options(sp):
 def converter_from_args(args):
     """The :class:`~regensus.response.control.Converter` of the converter's options given (its
     own defaults for the others)."""
-    from ..response.control import Converter
+    from ..response.control.converter import CONVERTER_FIELDS, Converter
 
-    return Converter(**{field: getattr(args, key) for key, field in _FIELDS.items()
-                        if getattr(args, key) is not None})
+    fields = {f: getattr(args, f.lower()) for f in CONVERTER_FIELDS}  # --r-l-min: R_L_min
+    return Converter(**{f: v for f, v in fields.items() if v is not None})
 
 
 def converter_keywords(args) -> dict:
     """The converter and the control rate and ``unstable`` rule given, as keywords of a verb
     (its own defaults for the others)."""
-    return {"converter": converter_from_args(args),
-            **{k: getattr(args, k) for k in ("control_rate", "unstable")
-               if getattr(args, k) is not None}}
+    return {"converter": converter_from_args(args), **given(args, "control_rate", "unstable")}
 
 
 def control_options(args) -> dict:
@@ -141,12 +137,13 @@ def control_lines(sim) -> list:
 
 
 def _gains(text, laws):
-    """``--gains``: a count (``10``) or per law ``LAW=a,b,c;LAW=start:stop:count``."""
+    """``--gains``: a count or per law ``LAW=a,b,c;LAW=start:stop:count``, as
+    :func:`~regensus.response.control.compare.control` takes them (None: not given)."""
     if text is None:
-        return 10, None
+        return {}
     text = text.strip()
     if "=" not in text:
-        return whole(1, 1000)(text), None
+        return {"gains": whole(1, 1000)(text)}
     from ..io.limits import unknown
     from ..response.control.compare import GAIN_RANGES
     from ..response.control.laws import LAWS
@@ -164,7 +161,7 @@ def _gains(text, laws):
         unit, _, bounds, _ = LAWS[name][gain]
         out[name] = list(parse_values(values, f"--gains {name} ({gain})", unit, bounds,
                                       max_values=1000))
-    return 10, out
+    return {"gains": out}
 
 
 def _cmd_compare(args):
@@ -174,7 +171,7 @@ def _cmd_compare(args):
     m = model_from_args(args)
     laws = [x.strip() for x in args.laws.split(",") if x.strip()]
     try:
-        count, gains = _gains(args.gains, laws)
+        gains = _gains(args.gains, laws)
     except argparse.ArgumentTypeError as exc:
         raise RegensusInputError(f"--gains: {exc}") from None
     speed = speed_of(args)
@@ -189,9 +186,9 @@ def _cmd_compare(args):
         raise RegensusInputError(f"--seeds {args.seeds!r:.40}: a count of realisations "
                                  f"(1..1000) or seeds a,b,c ({exc})") from None
     out = output_folder(args.out)
-    cmp = control(m, args.road_class, speed=speed, laws=laws, gains=gains, count=count,
+    cmp = control(m, args.road_class, speed=speed, laws=laws, **gains,
                   seeds=seeds, duration=args.duration, **converter_keywords(args),
-                  policy=args.tire_policy)
+                  policy=args.policy)
     d = cmp.to_dict()
     if not args.runs:
         d.pop("runs")
@@ -251,7 +248,7 @@ def _cmd_benchmark(args):
     out = output_folder(args.out)
     say = None if args.json else (lambda text: print(f"  running {text}", file=sys.stderr,
                                                      flush=True))
-    b = benchmark(case, progress=say, policy=args.tire_policy)
+    b = benchmark(case, progress=say, policy=args.policy)
     d = b.to_dict()
     lines = [f"control benchmark {case['name']}: {len(case['vehicles'])} vehicle(s) x "
              f"{len(case['classes'])} class(es) x {len(case['speeds'])} speed(s), "
@@ -321,7 +318,8 @@ def register(sub):
     c.add_argument("--laws", default="passive,skyhook,groundhook,lqr",
                    help="comma-separated laws (regensus control laws)")
     c.add_argument("--gains", help="gains per law: a count (geometric over each law's range, "
-                   "default 10) or LAW=a,b,c;LAW=start:stop:count of its swept gain")
+                   "default 10) or LAW=a,b,c;LAW=start:stop:count of its swept gain (the other "
+                   "laws: 10 each)")
     c.add_argument("--seeds", default="3", help="road realisations: a count, or seeds a,b,c")
     c.add_argument("--duration", type=real("s", DURATION), default=60.0,
                    help="length of each realisation [s]")
@@ -343,7 +341,7 @@ def register(sub):
                        "control_benchmark.toml)")
     bench.add_argument("--out", metavar="DIR", help="write roads.csv, bump.csv and "
                        "benchmark.json")
-    bench.add_argument("--tire-policy", default="warn", choices=("warn", "error", "clamp"),
+    bench.add_argument("--policy", default="warn", choices=("warn", "error", "clamp"),
                        help="tire damping law outside its fitted band")
     bench.add_argument("--json", action="store_true", help=JSON_HELP)
     bench.set_defaults(func=_cmd_benchmark)

@@ -36,10 +36,10 @@ def _cmd_harmonic(args):
 
     m = model_from_args(args, c_s=("--cs", args.cs))
     speed = speed_of(args)
-    r = harmonic(m, args.freq, amplitude=args.amplitude, speed=speed, solver=args.solver,
-                 policy=args.tire_policy)
+    r = harmonic(m, args.frequency, amplitude=args.amplitude, speed=speed, solver=args.solver,
+                 policy=args.policy)
     d = r.to_dict()
-    lines = [f"harmonic road at f = {args.freq:g} Hz, Z = {args.amplitude:g} m"
+    lines = [f"harmonic road at f = {args.frequency:g} Hz, Z = {args.amplitude:g} m"
              + (f", v = {speed:g} m/s" if speed else "")
              + f": the {m.name} model ({m.describe()}; {r.method})"]
     for k in KEYS:
@@ -62,9 +62,9 @@ def _cmd_harmonic(args):
 
 
 def _axes(args, m):
-    """The sweep's axes: ``--freq`` first, then ``--cs`` and each ``--vary``, each checked
+    """The sweep's axes: ``--frequency`` first, then ``--cs`` and each ``--vary``, each checked
     against the model before any work."""
-    freq = parse_values(args.freq, "--freq", "Hz", FREQUENCY)
+    freq = parse_values(args.frequency, "--frequency", "Hz", FREQUENCY)
     sweeps: dict = {}
     specs = [("c_s", args.cs, "--cs")] if args.cs is not None else []
     for spec in args.vary or []:
@@ -124,7 +124,7 @@ def _cmd_sweep(args):
                      "Parquet (the labelled grid is held in memory); use .csv, which is written "
                      "in chunks")
         r = sweep(m, freq, amplitude=args.amplitude, speed=speed, solver=args.solver,
-                  policy=args.tire_policy, **sweeps)
+                  policy=args.policy, **sweeps)
         from ..io.fileio import write_netcdf, write_parquet
 
         if out.suffix.lower() == ".nc":
@@ -152,7 +152,7 @@ def _cmd_sweep(args):
                 vals = [a[i] for a, i in zip(axes, idx)]
                 q = m.replace(**dict(zip(sweeps, vals[1:])))
                 r = harmonic(q, vals[0], amplitude=args.amplitude, speed=speed,
-                             solver=args.solver, policy=args.tire_policy)
+                             solver=args.solver, policy=args.policy)
                 yield list(vals) + [_values(r, k, vals[0].shape) for k, _ in cols]
 
         meta = {"model": m.name, "preset": m.preset, "parameters": dict(m.values),
@@ -181,7 +181,7 @@ def _cmd_sweep(args):
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("harmonic", help="steady-state response to a sine road")
-    sp.add_argument("--freq", type=real("Hz", FREQUENCY), required=True,
+    sp.add_argument("--frequency", type=real("Hz", FREQUENCY), required=True,
                     help="excitation frequency [Hz]")
     sp.add_argument("--cs", type=real("N·s/m", DAMPING),
                     help="damper coefficient c_s [N·s/m] (of every suspension)")
@@ -196,7 +196,8 @@ def register(sub):
     sp.set_defaults(func=_cmd_harmonic)
 
     sp = sub.add_parser("sweep", help="the harmonic response over a grid, written to a file")
-    sp.add_argument("--freq", required=True, help="frequencies [Hz]: start:stop:count or a,b,c")
+    sp.add_argument("--frequency", required=True,
+                    help="frequencies [Hz]: start:stop:count or a,b,c")
     sp.add_argument("--cs", help="dampers [N·s/m] (every suspension's): start:stop:count or "
                     "a,b,c")
     sp.add_argument("--vary", action="append", metavar="KEY=VALUES",

@@ -141,9 +141,10 @@ def _cmd_export(args):
     if args.format is not None and out.suffix.lower() != f".{args.format}":
         raise RegensusInputError(f"--out {args.out!r} with --format {args.format}: give the "
                                  f"file the extension .{args.format}")
-    export(m, out, args.format, frequency=args.ct_frequency, policy=args.tire_policy)
+    export(m, out, args.format, frequency=args.frequency, inputs=args.inputs,
+           policy=args.policy)
     emit(args, {"file": str(out), "model": m.name},
-         f"wrote the state space of {m.name} ({m.preset}; c_t held at {args.ct_frequency:g} Hz) "
+         f"wrote the state space of {m.name} ({m.preset}; c_t held at {args.frequency:g} Hz) "
          f"to {out}")
 
 
@@ -187,9 +188,12 @@ def register(sub):
                            help="the file to write")
             a.add_argument("--format", choices=("npz", "mat"),
                            help="export format (default: the file's extension)")
-            a.add_argument("--ct-frequency", type=real("Hz", FREQUENCY), default=10.0,
+            a.add_argument("--frequency", type=real("Hz", FREQUENCY), default=10.0,
                            help="frequency at which the tire law is held in the state space "
                            "[Hz]")
+            a.add_argument("--inputs", choices=("road", "road+motor"), default="road",
+                           help="road+motor: each motor's current [A] an input too, the "
+                           "plant to design a controller of the motors on")
         add_model_options(a)
         a.add_argument("--json", action="store_true", help=JSON_HELP)
         a.set_defaults(func=func)

@@ -27,6 +27,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
+    given,
     model_from_args,
     only_with,
     output_folder,
@@ -78,8 +79,8 @@ def _weights(args, f_mean):
 
 
 def _roads(args) -> int:
-    """How many of ``--freq``, ``--road-class``, ``--road`` and ``--route`` are given."""
-    return sum(x is not None for x in (args.freq, args.road_class, args.road, args.route))
+    """How many of ``--frequency``, ``--road-class``, ``--road`` and ``--route`` are given."""
+    return sum(x is not None for x in (args.frequency, args.road_class, args.road, args.route))
 
 
 def _profile(args):
@@ -90,11 +91,11 @@ def _profile(args):
 
 
 def _excitation(args, m):
-    """``(excite, description, f_mean)``: the frequencies of ``--freq``, the ISO class of
+    """``(excite, description, f_mean)``: the frequencies of ``--frequency``, the ISO class of
     ``--road-class`` at ``--speed``, or the measured profile of ``--road`` at ``--speed``."""
     speed = speed_of(args)
     if _roads(args) != 1:
-        raise RegensusInputError("give the road, one of: --freq F (a harmonic road; a list or "
+        raise RegensusInputError("give the road, one of: --frequency F (a harmonic road; a list or "
                                  "range: its band mean), --road-class A-H with --speed, "
                                  "--road FILE.crg|FILE.csv with --speed, or --route FILE.toml")
     if args.route is not None:
@@ -113,10 +114,10 @@ def _excitation(args, m):
             raise RegensusInputError("--road needs the speed: --speed V [m/s], --speed-kmh or "
                                      "--speed-trace FILE.csv")
         return _profile(args), f"the measured road {args.road} at {speed:g} m/s", None
-    if args.freq is not None:
-        f = unique(parse_values(args.freq, "--freq", "Hz", FREQUENCY,
-                                max_values=MAX_OPTIMIZE_FREQUENCIES), "--freq", "Hz")
-        return (f if f.size > 1 else float(f[0])), f"{args.freq} Hz", float(f.mean())
+    if args.frequency is not None:
+        f = unique(parse_values(args.frequency, "--frequency", "Hz", FREQUENCY,
+                                max_values=MAX_OPTIMIZE_FREQUENCIES), "--frequency", "Hz")
+        return (f if f.size > 1 else float(f[0])), f"{args.frequency} Hz", float(f.mean())
     from ..roads.iso8608 import class_gd0
 
     class_gd0(args.road_class)
@@ -129,16 +130,16 @@ def _cmd_optimize(args):
     from ..design import optimize as opt
 
     m = model_from_args(args)
-    variables = tuple(v.strip() for v in args.vars.split(","))
-    if not args.vars.strip() or any(not v for v in variables):
-        raise RegensusInputError(f"--vars {args.vars!r}: give the design variables, e.g. c_s "
-                                 "or c_s,k_s (the model's parameters; c_s sets every corner's)")
+    variables = tuple(v.strip() for v in args.variables.split(","))
+    if not args.variables.strip() or any(not v for v in variables):
+        raise RegensusInputError(f"--variables {args.variables!r}: give the design variables, "
+                                 "e.g. c_s or c_s,k_s (the model's parameters; c_s sets every "
+                                 "corner's)")
     for v in variables:
         m.keys_of(v)
     bounds = _parse_bounds(args.bounds, variables) or None
-    limits = objm.Constraints(
-        body_acc_peak=None if args.max_body_acc == 0 else args.max_body_acc,
-        tire_load_peak=None if args.max_tire_load == 0 else args.max_tire_load)
+    limits = objm.Constraints(**{k: None if v == 0 else v for k, v in  # 0: the limit off
+                                 given(args, "body_acc_peak", "tire_load_peak").items()})
     out = output_folder(args.out)
     speed = speed_of(args)
     schedules = [x for x in (args.schedule, args.schedule_speed, args.schedule_class) if x]
@@ -147,8 +148,8 @@ def _cmd_optimize(args):
     only_with(args, args.road is not None and not schedules,
               "with --road (a trip along the trace; not with a schedule)",
               speed_trace=args.speed_trace)
-    only_with(args, args.freq is not None or args.schedule is not None,
-              "with --freq or --schedule (a harmonic road)", amplitude=args.amplitude)
+    only_with(args, args.frequency is not None or args.schedule is not None,
+              "with --frequency or --schedule (a harmonic road)", amplitude=args.amplitude)
     only_with(args, any(x is not None for x in (args.road_class, args.route,
                                                 args.schedule_class)),
               "with an ISO road (--road-class, --schedule-class or --route)", lines=args.lines)
@@ -170,7 +171,7 @@ def _cmd_optimize(args):
     excite = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=trace,
                         lines=args.lines)
     common = dict(constraints=limits, bounds=bounds, amplitude=amplitude, speed=speed,
-                  lines=args.lines, solver=args.solver, policy=args.tire_policy)
+                  lines=args.lines, solver=args.solver, policy=args.policy)
     if args.pareto:
         from ..design.pareto import pareto_front
 
@@ -191,8 +192,7 @@ def _cmd_optimize(args):
              + (f"; eta {front.eta.min():.3f}-{front.eta.max():.3f}" if front.eta.size
                 else "; no feasible design"))
         return
-    settings = {k: v for k, v in (("particles", args.particles),
-                                  ("iterations", args.iterations)) if v is not None}
+    settings = given(args, "particles", "iterations")
     res = opt.optimize(m, excite, variables=variables, weights=w, form=args.form,
                        efficiency=args.efficiency, method=args.method, seed=args.seed,
                        progress=not args.json, **common, **settings)
@@ -227,12 +227,12 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     from ..design.schedule import schedule
 
     if args.pareto:
-        raise RegensusInputError("--pareto takes --freq, --road-class or --road, not a "
+        raise RegensusInputError("--pareto takes --frequency, --road-class or --road, not a "
                                  "schedule")
     if len(variables) != 1:
-        raise RegensusInputError("a schedule optimises one design variable (--vars NAME)")
-    if args.freq is not None:
-        raise RegensusInputError("give --freq F or a schedule, not both")
+        raise RegensusInputError("a schedule optimises one design variable (--variables NAME)")
+    if args.frequency is not None:
+        raise RegensusInputError("give --frequency F or a schedule, not both")
     if args.route is not None:
         raise RegensusInputError("--route sets each segment's speed and road: a schedule "
                                  "runs over --schedule's frequencies or on one road")
@@ -267,7 +267,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     sched = schedule(m, excite, variable=v, weights=w, form=args.form,
                          efficiency=args.efficiency, constraints=limits,
                          bounds=None if bounds is None else bounds[v], lines=args.lines,
-                         solver=args.solver, policy=args.tire_policy, **kw)
+                         solver=args.solver, policy=args.policy, **kw)
     text = [f"the optimal {v} of the {m.name} model, {sched.over} by {sched.over} (weights "
             f"{w}, form {args.form}):",
             f"{over:>8s} {v + '*':>13s} {'eta':>7s} {'a_rms':>8s} {'F_rms':>8s} feasible"]
@@ -343,21 +343,21 @@ def _optimum_figure(m, e, res, weights, out, common):
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("optimize", help="optimal design: swarm, exact, schedule, Pareto front")
-    sp.add_argument("--freq", help="excitation frequency [Hz] (a list or range: band mean)")
-    sp.add_argument("--road-class", help="an ISO 8608 class A-H at --speed, instead of --freq")
+    sp.add_argument("--frequency", help="excitation frequency [Hz] (a list or range: band mean)")
+    sp.add_argument("--road-class", help="an ISO 8608 class A-H at --speed, instead of --frequency")
     sp.add_argument("--road", metavar="FILE.crg|FILE.csv",
                     help="a measured road at --speed (OpenCRG or a CSV profile: regensus "
-                    "formats profile), instead of --freq: its periodic steady state, line by "
+                    "formats profile), instead of --frequency: its periodic steady state, line by "
                     "line in 0.5-15 Hz; the limits then bound the history's own peaks")
     sp.add_argument("--route", metavar="FILE.toml",
                     help="a route (regensus formats route): each segment at its speed, "
                     "weighted by its duration; the design judged over the whole route")
-    sp.add_argument("--vars", default="c_s", help="design variables: the model's parameters, "
+    sp.add_argument("--variables", default="c_s", help="design variables: the model's parameters, "
                     "e.g. c_s (every corner's), c_s.front,c_s.rear, k_s, R_L")
     g = sp.add_mutually_exclusive_group()
     g.add_argument("--weights", help="r1,r2,r3 (efficiency, comfort, road holding)")
     g.add_argument("--weights-preset", choices=tuple(objm.WEIGHT_PRESETS),
-                   help="Table 2's weights (default: the nearest to --freq; equal weights on "
+                   help="Table 2's weights (default: the nearest to --frequency; equal weights on "
                    "an ISO road)")
     sp.add_argument("--form", default="ratio", choices=objm.FORMS,
                     help="objective form: ratio, deficit, printed")
@@ -381,12 +381,14 @@ def register(sub):
                     help="swarm size, or NSGA-II population (default 100)")
     sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),
                     help="swarm iterations, or NSGA-II generations (default 100)")
-    sp.add_argument("--max-body-acc", type=zero_or("m/s^2", objm.Constraints.BOUNDS[
-                    "body_acc_peak"]), default=4.0,
-                    help="comfort acceleration peak limit [m/s^2] (0: off)")
-    sp.add_argument("--max-tire-load", type=zero_or("N", objm.Constraints.BOUNDS[
-                    "tire_load_peak"]), default=3000.0,
-                    help="worst tire's dynamic load peak limit [N] (0: off)")
+    sp.add_argument("--body-acc-peak", type=zero_or("m/s^2", objm.Constraints.BOUNDS[
+                    "body_acc_peak"]),
+                    help="the limit of the comfort acceleration's peak [m/s^2] (0: off; "
+                    "default 4)")
+    sp.add_argument("--tire-load-peak", type=zero_or("N", objm.Constraints.BOUNDS[
+                    "tire_load_peak"]),
+                    help="the limit of the worst tire's dynamic load peak [N] (0: off; "
+                    "default 3000)")
     sp.add_argument("--schedule", metavar="FREQUENCIES",
                     help="the optimum at each frequency [Hz]: LO:HI:N or a,b,c")
     sp.add_argument("--schedule-speed", metavar="SPEEDS",

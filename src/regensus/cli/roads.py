@@ -15,6 +15,7 @@ from ._common import (
     add_speed,
     emit,
     fmt,
+    given,
     model_from_args,
     output_folder,
     path_type,
@@ -59,7 +60,7 @@ def _cmd_random_road(args):
     m = model_from_args(args, c_s=("--cs", args.cs))
     out = output_folder(args.out)
     common = dict(band=_band(args), lines=args.lines, coherence=_coherence(args.coherence),
-                  solver=args.solver, policy=args.tire_policy)
+                  solver=args.solver, policy=args.policy)
     r = random_road(m, args.road_class, speed=speed, gd0=args.gd0, waviness=args.waviness,
                     **common)
     d = r.to_dict()
@@ -125,7 +126,7 @@ def _cmd_route(args):
     m = model_from_args(args)
     res = route(m, segs, band=_band(args), lines=args.lines,
                 coherence=_coherence(args.coherence), solver=args.solver,
-                policy=args.tire_policy)
+                policy=args.policy)
     if out is not None:
         with staged_directory(out) as stage:
             rows = res["segments"]
@@ -191,7 +192,8 @@ def _cmd_classify(args):
     out = output_folder(args.out)
     band = _pair(args.band, "--band", "cycles/m") if args.band else ISO_BAND
     prof = _load_road(args.file, track_width=args.track_width)
-    res = classify(prof, band=band, smoothing=args.smoothing, track=args.track)
+    res = classify(prof, band=band, smoothing=args.smoothing, track=args.track,
+                   **given(args, "conf_level", "segment_length"))
     d = res.to_dict()
     lo, hi = res.gd0_ci
     lines = [f"{prof.source}: {prof.length:g} m at {prof.spacing:g} m, "
@@ -266,7 +268,7 @@ def _cmd_drive(args):
 
     control = control_options(args)
     trip = drive(m, prof, speed=speed, speed_trace=trace, events=events, ct_at=args.ct_at,
-                 tire_contact=args.tire_contact, **control, policy=args.tire_policy)
+                 tire_contact=args.tire_contact, **control, policy=args.policy)
     s = trip.summary()
     lines = [f"the {m.name} model on {prof.source}: {s['distance']:.1f} m in "
              f"{s['duration']:.2f} s (mean {s['mean_speed']:.2f} m/s); tires' damping held at "
@@ -400,6 +402,12 @@ def register(sub):
                    "their PSDs averaged")
     a.add_argument("--track-width", type=real("m", (0.1, 5.0)), default=1.5,
                    help="distance of the two tracks [m]: CRG wheel paths at ±half of it")
+    a.add_argument("--conf-level", type=real("1", (0.5, 1.0)),
+                   help="confidence level of the intervals of G_d(n0) and the waviness [1], "
+                   "in [0.5, 1) (default 0.95)")
+    a.add_argument("--segment-length", type=real("m", (0.0, 1e6), low_open=True),
+                   help="Welch segment length [m] (default: four of the band's longest "
+                   "wavelengths, at most half the profile)")
     a.add_argument("--out", metavar="DIR", help="write the fit, the PSD and its figure here")
     a.add_argument("--json", action="store_true", help=JSON_HELP)
     a.set_defaults(func=_cmd_classify)

@@ -13,11 +13,13 @@ from ._common import (
     add_model_options,
     add_speed,
     emit,
+    given,
     model_from_args,
     only_with,
     output_folder,
     parse_values,
     path_type,
+    real,
     seed_type,
     speed_of,
     unique,
@@ -37,27 +39,27 @@ def _names(text, m):
 
 
 def _oat_levels(args, m):
-    """``--factors`` (multiples of the base) and ``--levels NAME=v1,v2,...`` (SI values), each
-    level checked against the model before any work."""
-    factors = (0.6, 0.8, 1.0, 1.2, 1.4)
+    """``--factors`` (multiples of the base; None: the verb's) and ``--values NAME=v1,v2,...``
+    (SI values), each level checked against the model before any work."""
+    factors = None
     if args.factors is not None:
         factors = tuple(unique(parse_values(args.factors, "--factors", "1", (1e-6, 1e6),
                                             max_values=MAX_OAT_LEVELS), "--factors", "x"))
     levels = {}
-    for spec in args.levels or []:
+    for spec in args.values or []:
         name, sep, vals = spec.partition("=")
         name = name.strip()
         if not sep:
-            raise RegensusInputError(f"--levels {spec!r}: expected NAME=v1,v2,... (SI units)")
+            raise RegensusInputError(f"--values {spec!r}: expected NAME=v1,v2,... (SI units)")
         if name not in m.values:
             from ..io.limits import unknown
 
-            raise unknown("parameter", name, list(m.values), "--levels")
+            raise unknown("parameter", name, list(m.values), "--values")
         if name in levels:
-            raise RegensusInputError(f"--levels {name} is given twice; give it once")
+            raise RegensusInputError(f"--values {name} is given twice; give it once")
         unit = m.fields()[name].unit
-        levels[name] = unique(parse_values(vals, f"--levels {name}", unit,
-                                           max_values=MAX_OAT_LEVELS), f"--levels {name}", unit)
+        levels[name] = unique(parse_values(vals, f"--values {name}", unit,
+                                           max_values=MAX_OAT_LEVELS), f"--values {name}", unit)
         m.replace(**{name: levels[name]})  # each level validated before the work
     return factors, levels
 
@@ -93,39 +95,40 @@ def _cmd_sensitivity(args):
     methods = ("oat", "local", "sobol") if args.method == "all" else (args.method,)
     only_with(args, "sobol" in methods, "to --method sobol (or all)", outputs=args.outputs,
               samples=args.samples, seed=args.seed, ranges=args.ranges,
-              band_average=args.band_average or None)
+              band_average=args.band_average or None, conf_level=args.conf_level,
+              num_resamples=args.num_resamples)
     only_with(args, "oat" in methods, "to --method oat (or all)", factors=args.factors,
-              levels=args.levels)
-    freq = (parse_values(args.freq, "--freq", "Hz", FREQUENCY,
-                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.freq else None)
+              values=args.values)
+    only_with(args, "local" in methods, "to --method local (or all)", step=args.step)
+    freq = (parse_values(args.frequency, "--frequency", "Hz", FREQUENCY,
+                         max_values=MAX_SENSITIVITY_FREQUENCIES) if args.frequency else None)
     if freq is not None:
-        unique(freq, "--freq", "Hz")
+        unique(freq, "--frequency", "Hz")
     ranges = sens.load_ranges(args.ranges, m) if args.ranges else None
     names = _names(args.parameters, m)
     factors, levels = _oat_levels(args, m)
     outputs = tuple(o.strip() for o in args.outputs.split(",")) if args.outputs else None
     out = output_folder(args.out)
     common = dict(amplitude=args.amplitude, speed=speed, solver=args.solver,
-                  policy=args.tire_policy)
+                  policy=args.policy)
     result, text = {}, [f"sensitivity of the {m.name} model ({m.describe()})"
                         + (f" at {speed:g} m/s" if speed else "")]
     oat = local = sob = None
     if "sobol" in methods:  # the costliest and the most likely refused: checked first
         sob = sens.sobol(m, freq, ranges=ranges, band_average=args.band_average,
-                         **{k: v for k, v in (("samples", args.samples), ("seed", args.seed))
-                            if v is not None},
+                         **given(args, "samples", "seed", "conf_level", "num_resamples"),
                          **({"outputs": outputs} if outputs else {}), **common)
     if "oat" in methods:
         studied = None if names is None and not levels else \
             tuple(dict.fromkeys((names or sens.default_parameters(m)) + tuple(levels)))
-        oat = sens.one_at_a_time(m, freq, parameters=studied, factors=factors, values=levels,
-                                 **common)
+        oat = sens.one_at_a_time(m, freq, parameters=studied, values=levels,
+                                 **({} if factors is None else {"factors": factors}), **common)
         result["oat"] = oat.to_dict()
         text.append(f"one-at-a-time: {', '.join(oat.levels)} at "
                     f"{', '.join(str(len(v)) for v in oat.levels.values())} levels, "
                     f"{oat.frequency.size} frequencies")
     if "local" in methods:
-        local = sens.elasticities(m, freq, parameters=names, **common)
+        local = sens.elasticities(m, freq, parameters=names, **given(args, "step"), **common)
         result["local"] = local.to_dict()
         bands, rows = _band_means(local)
         text.append(f"local elasticities of eta ({local.method}; mean over {bands}):")
@@ -176,7 +179,7 @@ def register(sub):
     sp.add_argument("--method", default="all", choices=("oat", "local", "sobol", "all"),
                     help="one-at-a-time (Fig. 3), local elasticities (exact on the quarter car), "
                     "Sobol indices, or all three")
-    sp.add_argument("--freq", help="frequencies [Hz]: start:stop:count or a,b,c "
+    sp.add_argument("--frequency", help="frequencies [Hz]: start:stop:count or a,b,c "
                     "(default 0.5:15:1000, Sobol 0.5:15:30)")
     sp.add_argument("--parameters", metavar="A,B,...",
                     help="the parameters of the one-at-a-time and local studies (default: "
@@ -186,7 +189,7 @@ def register(sub):
                     help="Sobol ranges: name = [low, high] (default ±20 %% of Fig. 3's)")
     sp.add_argument("--factors", help="OAT levels as multiples of the base value "
                     "(default 0.6,0.8,1,1.2,1.4)")
-    sp.add_argument("--levels", action="append", metavar="NAME=v1,v2,...",
+    sp.add_argument("--values", action="append", metavar="NAME=v1,v2,...",
                     help="OAT levels of one parameter as absolute values [its SI unit], "
                     "e.g. c_s=200,400,1000 (repeatable)")
     sp.add_argument("--samples", type=whole(8, MAX_SOBOL_SAMPLES),
@@ -197,8 +200,15 @@ def register(sub):
                     "p_load)")
     sp.add_argument("--band-average", action="store_true",
                     help="Sobol indices of the band mean instead of each frequency")
+    sp.add_argument("--conf-level", type=real("1", (1e-6, 1 - 1e-6)),
+                    help="Sobol: confidence level of the bootstrap intervals [1] (default 0.95)")
+    sp.add_argument("--num-resamples", type=whole(2, 100_000),
+                    help="Sobol: bootstrap resamples (default 100)")
+    sp.add_argument("--step", type=real("1", (0.0, 1e-2), low_open=True),
+                    help="local: the relative step h/|p| [1] of the complex step (default "
+                    "1e-30, at most 1e-10) or, with --solver general, of the central "
+                    "differences (default 1e-5, in [1e-8, 1e-2])")
     from ..io.limits import AMPLITUDE
-    from ._common import real
 
     sp.add_argument("--amplitude", type=real("m", AMPLITUDE), default=0.015,
                     help="road amplitude [m]")

@@ -12,6 +12,7 @@ from ..io.limits import (
     INDUCTANCE,
     MAX_BENCH_POINTS,
     MAX_SAMPLES,
+    RTOL,
     TIME_STEP,
     check_budget,
 )
@@ -23,6 +24,7 @@ from ._common import (
     add_tire_contact,
     emit,
     fmt,
+    given,
     model_from_args,
     nonlinear_lines,
     only_with,
@@ -69,9 +71,9 @@ def _cmd_simulate(args):
     only_with(args, args.road_class is not None, "with --road-class", seed=args.seed)
     only_with(args, args.road_class is not None or bump, "with a bump road or --road-class",
               duration=args.duration)
-    only_with(args, cap is not None, "with --load supercap:...", window=args.window)
+    only_with(args, cap is not None, "with --load supercap:...", window=args.window,
+              rtol=args.rtol)
     args.seed = 0 if args.seed is None else args.seed
-    args.window = 0.5 if args.window is None else args.window
     m = with_damper_table(args, model_from_args(args, c_s=("--cs", args.cs),
                                                 R_L=("--load", r_l)))
     check_ct_rule(args.ct_at)
@@ -85,8 +87,9 @@ def _cmd_simulate(args):
         raise RegensusInputError("--control: the converter sets the motors' currents, so "
                                  "there is no --load or --inductance to give with it")
     sim = simulate(m, road, load=cap, inductance=args.inductance, speed=speed, dt=args.dt,
-                   ct_at=args.ct_at, tire_contact=args.tire_contact, window=args.window,
-                   **control, solver=args.solver, policy=args.tire_policy,
+                   ct_at=args.ct_at, tire_contact=args.tire_contact,
+                   **given(args, "window", "rtol"), **control, solver=args.solver,
+                   policy=args.policy,
                    progress=not args.json)
     s = sim.summary()
     s["load"] = "converter" if args.control is not None else (args.load or "R_L")
@@ -235,10 +238,10 @@ def _cmd_bench(args):
     seed = 0 if args.seed is None else args.seed
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
-    bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.tire_policy,
+    bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.policy,
                           tire_contact=args.tire_contact)
     res = bench_mod.bench(m, protocol, speed=speed, tire_contact=args.tire_contact,
-                          policy=args.tire_policy, progress=not args.json)
+                          **given(args, "rtol"), policy=args.policy, progress=not args.json)
     if out is not None:
         from ..output import plots
 
@@ -306,10 +309,10 @@ def _cmd_compare(args):
         return _compare_rig(args, m, out)
     meas = measured.load_measured(args.measured, protocol.amplitude, protocol.window)
     bench_mod.check_bench(m, [r["frequency"] for r in meas.rows],
-                          [r["c_s"] for r in meas.rows], protocol, policy=args.tire_policy,
+                          [r["c_s"] for r in meas.rows], protocol, policy=args.policy,
                           tire_contact=args.tire_contact)
     res = measured.compare(m, meas, protocol=protocol, speed=speed,
-                           tire_contact=args.tire_contact, policy=args.tire_policy)
+                           tire_contact=args.tire_contact, policy=args.policy)
     if out is not None:
         from ..output import plots
 
@@ -348,10 +351,10 @@ def _compare_rig(args, m, out):
     from ..io.fileio import write_csv
     from ..response import measured
 
-    for flag, given in (("--speed", speed_of(args) is not None),
-                        ("--tire-contact", args.tire_contact != "linear"),
-                        ("--protocol", args.protocol is not None)):
-        if given:
+    for flag, is_given in (("--speed", speed_of(args) is not None),
+                           ("--tire-contact", args.tire_contact != "linear"),
+                           ("--protocol", args.protocol is not None)):
+        if is_given:
             raise RegensusInputError(f"{flag}: {args.measured} is a resistive rig's table "
                                      "(R_L or the rig's channels), compared with the harmonic "
                                      "model; the option is for the supercapacitor bench")
@@ -402,6 +405,9 @@ def register(sub):
     sp.add_argument("--window", type=real("1", (1e-3, 1.0)),
                     help="with a supercapacitor: the share of each segment's end its figures "
                     "are taken over [1] (default 0.5)")
+    sp.add_argument("--rtol", type=real("1", RTOL),
+                    help="with a supercapacitor: the relative tolerance of its integration "
+                    "[1] (default 1e-7)")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
                     help="auto: exact sine segments on a one-input model; general: the "
                     "first-order hold for every road")
@@ -425,6 +431,8 @@ def register(sub):
                     help="simulated time per point [s] (default: the protocol's, 10 s)")
     add_speed(sp, "a multi-wheel rig driven as a sine road; default every wheel in phase")
     add_tire_contact(sp, table=False)
+    sp.add_argument("--rtol", type=real("1", RTOL),
+                    help="relative tolerance of the integration [1] (default 1e-7)")
     sp.add_argument("--out", metavar="DIR", help="write bench.csv, Fig. 7 and Fig. 8")
     sp.add_argument("--synthetic", metavar="FILE.csv", type=path_type,
                     help="also write a SYNTHETIC measured table (bench times noise)")

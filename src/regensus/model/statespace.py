@@ -230,9 +230,10 @@ def velocity_form(model: VehicleModel, c_t: float, inductance: float = 0.0):
     return A, B
 
 
-def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "warn",
-                  inputs: str = "road"):
-    """The model as a ``control.StateSpace`` with named inputs, outputs and states.
+def to_statespace(model, *, frequency: float = 10.0, inputs: str = "road",
+                  policy: str = "warn"):
+    """The vehicle model as a ``control.StateSpace`` with named inputs, outputs and states
+    (``regensus model export`` writes its matrices).
 
     Needs python-control (``pip install regensus[control]``).
 
@@ -242,11 +243,12 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
         The vehicle (scalar parameters).
     frequency : float
         Frequency at which the tire damping law is held [Hz].
-    policy : {"warn", "error", "clamp"}
-        Tire-law policy.
     inputs : {"road", "road+motor"}
         ``road+motor``: each motor's current ``i_<motor>`` [A] is an input too (the motors as
-        force sources ``k_f i``), the plant to design a controller of the motors on.
+        force sources ``k_f i``), the plant to design a controller of the motors on
+        (:func:`regensus.control`).
+    policy : {"warn", "error", "clamp"}
+        Tire-law policy.
 
     Returns
     -------
@@ -269,8 +271,8 @@ def to_statespace(model: VehicleModel, frequency: float = 10.0, policy: str = "w
                       states=list(m.states), name=f"regensus_{model.name}")
 
 
-def export(model: VehicleModel, path, fmt: str | None = None, frequency: float = 10.0,
-           policy: str = "warn"):
+def export(model: VehicleModel, path, fmt: str | None = None, *, frequency: float = 10.0,
+           inputs: str = "road", policy: str = "warn"):
     """Write A, B, C, D and the names to ``path`` as ``.npz`` (NumPy) or ``.mat`` (MATLAB),
     atomically; ``fmt`` defaults to the file's extension.
 
@@ -284,6 +286,8 @@ def export(model: VehicleModel, path, fmt: str | None = None, frequency: float =
         The format; by default the extension's.
     frequency : float
         Frequency at which the tire damping law is held [Hz].
+    inputs : {"road", "road+motor"}
+        As :func:`to_statespace`'s.
     policy : {"warn", "error", "clamp"}
         Tire-law policy.
 
@@ -304,7 +308,7 @@ def export(model: VehicleModel, path, fmt: str | None = None, frequency: float =
     fmt = (fmt or Path(path).suffix.lstrip(".")).lower()
     if not isinstance(fmt, str) or fmt not in ("npz", "mat"):
         raise RegensusInputError(f"export format {fmt!r}: use npz or mat")
-    m = statespace_matrices(model, frequency, policy)
+    m = statespace_matrices(model, frequency, policy, inputs=inputs)
     data = {"A": m.A, "B": m.B, "C": m.C, "D": m.D, "states": np.array(m.states),
             "inputs": np.array(m.inputs), "outputs": np.array(m.outputs),
             "output_units": np.array(m.output_units), "c_t_frequency": m.c_t_frequency,

@@ -258,7 +258,7 @@ keep = ["eta", "body_acc_rms"]
         used_by="regensus control benchmark FILE.toml",
         description="""
 laws = a list of control laws (regensus control laws; default passive, skyhook, groundhook,
-lqr); count = gains per law (1-1000, default 6); seeds = road realisations per comparison
+lqr); gains = gains per law (1-1000, default 6); seeds = road realisations per comparison
 (1-1000, default 2); duration = seconds per realisation (default 30); control_rate [Hz]
 (default 1000); optional name. [converter]: mode ("semi-active" or "active"), i_max [A],
 R_L_min [Ω], efficiency [1, in (0, 1]], power_max [W]. One [[vehicle]] table per vehicle:
@@ -269,7 +269,7 @@ model and preset, or params = a vehicle file (relative to the case file), and an
 default gains. Unknown keys and values outside their ranges are errors naming the key.""",
         example="""
 laws = ["skyhook"]
-count = 2
+gains = 2
 seeds = 1
 duration = 2.0
 

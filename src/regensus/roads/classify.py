@@ -16,7 +16,7 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from ..io.limits import GD0, WAVINESS, check_choice
+from ..io.limits import GD0, WAVINESS, check_choice, check_scalar
 from .iso8608 import N0, class_limits
 
 __all__ = [
@@ -106,6 +106,7 @@ def spatial_psd(z, spacing: float, segment_length: float | None = None,
         want = 2 ** int(np.ceil(np.log2(max(4.0 / (n_low * spacing), 16))))
         seg = int(min(want, 2 ** int(np.floor(np.log2(max(z.size / 2, 16))))))
     else:
+        segment_length = check_scalar(segment_length, "segment_length", "m", (0.0, np.inf))
         seg = int(round(segment_length / spacing))
         if not 16 <= seg <= z.size:
             raise RegensusInputError(f"segment length {segment_length:g} m: between "
@@ -236,7 +237,7 @@ class Classification(Labelled):
         return classification_figure(self, ax=ax)
 
 
-def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None,
+def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=None,
              conf_level: float = 0.95, segment_length: float | None = None) -> Classification:
     """Classify a road profile by ISO 8608.
 
@@ -283,8 +284,10 @@ def classify(profile, band=ISO_BAND, smoothing: str = "third-octave", track=None
     lo, hi = (float(x) for x in band)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise RegensusInputError(f"band {lo:g}:{hi:g} cycles/m: need 0 < low < high")
-    if not 0.5 <= conf_level < 1:
-        raise RegensusInputError(f"confidence level {conf_level:g}: between 0.5 and 1")
+    conf_level = check_scalar(conf_level, "conf_level", "1", (0.5, 1.0))
+    if conf_level == 1.0:
+        raise RegensusInputError("conf_level = 1 [1]: an interval of every value; give a "
+                                 "level in [0.5, 1)")
     nyquist = 0.5 / profile.spacing
     if hi > nyquist:
         raise RegensusInputError(f"band up to {hi:g} cycles/m: the profile's spacing "

@@ -303,6 +303,7 @@ CONTROL_OUTPUTS = ("p_storage", "body_acc_rms", "body_acc_wk_rms", "tire_load_rm
 def _control_settings(a, model, folder):
     from ...io.limits import DURATION, SPEED, check_range, check_seed
     from ...response.control import LAWS, Converter, law
+    from ...response.control.converter import CONVERTER_FIELDS
     from ...response.control.run import check_rate
     from ...roads.iso8608 import class_gd0
 
@@ -323,10 +324,9 @@ def _control_settings(a, model, folder):
         raise RegensusInputError("spec [analysis] seeds: a list of different seeds")
     conv = a.get("converter", {})
     if not isinstance(conv, dict):
-        raise RegensusInputError("spec [analysis] converter: a table of mode, i_max, R_L_min, "
-                                 "efficiency, power_max")
-    check_keys(conv, ("mode", "i_max", "R_L_min", "efficiency", "power_max"),
-               "spec [analysis] converter")
+        raise RegensusInputError("spec [analysis] converter: a table of "
+                                 + ", ".join(CONVERTER_FIELDS))
+    check_keys(conv, CONVERTER_FIELDS, "spec [analysis] converter")
     Converter(**conv)
     rate = float(check_range(_num(a.get("control_rate", 1000.0), "control_rate", "Hz"),
                              "control rate", "Hz", (1.0, 1e6)))

@@ -303,9 +303,9 @@ def sobol_analyze(problem: dict, Y: np.ndarray, seed: int, conf_level: float = 0
 
 
 @one_blas_thread
-def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1024,
-          seed: int = 0, outputs=OUTPUTS[:3], band_average: bool = False, amplitude=0.015,
-          speed=None, conf_level: float = 0.95, num_resamples: int = 100,
+def sobol(model, frequency=None, *, ranges: dict | None = None, outputs=OUTPUTS[:3],
+          band_average: bool = False, amplitude=0.015, speed=None, samples: int = 1024,
+          seed: int = 0, conf_level: float = 0.95, num_resamples: int = 100,
           solver: str = "auto", policy: str = "warn") -> SobolResult:
     """Sobol first-order and total indices of ``eta`` (and the RMS comfort acceleration, the
     RMS load of the worst tire, the motors' power) on any model.
@@ -319,11 +319,6 @@ def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1
     ranges : dict, optional
         ``{name: (low, high)}`` in SI units; default ±20 % on Fig. 3's parameters
         (:func:`default_ranges`).
-    samples : int
-        Base sample count ``N``, a power of two (Sobol' sequences); the model runs
-        ``N (D + 2)`` times per frequency.
-    seed : int
-        Seed of the scrambled Sobol' sequence and of the bootstrap.
     outputs : sequence of str
         Of :data:`OUTPUTS`.
     band_average : bool
@@ -332,6 +327,11 @@ def sobol(model, frequency=None, *, ranges: dict | None = None, samples: int = 1
         Road amplitude [m].
     speed : float, optional
         Vehicle speed [m/s] (half and full cars).
+    samples : int
+        Base sample count ``N``, a power of two (Sobol' sequences); the model runs
+        ``N (D + 2)`` times per frequency.
+    seed : int
+        Seed of the scrambled Sobol' sequence and of the bootstrap.
     conf_level : float
         Confidence level of the bootstrap intervals [1].
     num_resamples : int

@@ -28,18 +28,17 @@ from ...io.limits import (
 )
 from ...io.threads import one_blas_thread
 from .compare import control
-from .converter import Converter
+from .converter import CONVERTER_FIELDS, Converter
 from .laws import LAWS
 
 __all__ = ["ControlBenchmark", "load_case", "benchmark", "CASE_KEYS"]
 
 #: the keys of a case file and of its tables
-CASE_KEYS = ("name", "laws", "count", "seeds", "duration", "control_rate", "converter",
+CASE_KEYS = ("name", "laws", "gains", "seeds", "duration", "control_rate", "converter",
              "vehicle", "roads", "bump")
 _VEHICLE_KEYS = ("model", "preset", "set", "params")
 _ROAD_KEYS = ("classes", "speeds")
 _BUMP_KEYS = ("shape", "height", "length", "at", "speed", "duration")
-_CONVERTER_KEYS = ("mode", "i_max", "R_L_min", "efficiency", "power_max")
 #: at most this many comparisons (vehicles x classes x speeds) in one case
 MAX_CASES = 200
 
@@ -50,7 +49,7 @@ def load_case(path) -> dict:
     Returns
     -------
     dict
-        ``name``, ``laws``, ``count``, ``seeds``, ``duration``, ``control_rate``, ``converter``
+        ``name``, ``laws``, ``gains``, ``seeds``, ``duration``, ``control_rate``, ``converter``
         (a :class:`Converter`), ``vehicles`` (models), ``classes``, ``speeds`` and ``bump``
         (a dict, or None).
     """
@@ -71,9 +70,9 @@ def load_case(path) -> dict:
         if name not in LAWS:
             raise unknown("control law", name, tuple(LAWS), where)
     number = {k: toml_number(doc[k], f"{where}: {k}", u) for k, u in
-              (("count", "1"), ("seeds", "1"), ("duration", "s"), ("control_rate", "Hz"))
+              (("gains", "1"), ("seeds", "1"), ("duration", "s"), ("control_rate", "Hz"))
               if k in doc}
-    for k in ("count", "seeds"):
+    for k in ("gains", "seeds"):
         if k in number and number[k] != int(number[k]):
             raise RegensusInputError(f"{where}: {k} = {number[k]:g} must be a whole number")
         if k in number:
@@ -83,7 +82,7 @@ def load_case(path) -> dict:
     if "control_rate" in number:
         check_range(number["control_rate"], f"{where}: control_rate", "Hz", (1.0, 1e6))
     conv = doc.get("converter", {})
-    check_keys(conv, _CONVERTER_KEYS, f"{where}: [converter]")
+    check_keys(conv, CONVERTER_FIELDS, f"{where}: [converter]")
     converter = Converter(**conv)
     vehicles = doc.get("vehicle")
     if not isinstance(vehicles, list) or not vehicles:
@@ -131,7 +130,7 @@ def load_case(path) -> dict:
         if missing:
             raise RegensusInputError(f"{where}: [bump] needs {', '.join(missing)}")
     return {"name": str(doc.get("name", where)), "laws": laws,
-            "count": int(number.get("count", 6)), "seeds": int(number.get("seeds", 2)),
+            "gains": int(number.get("gains", 6)), "seeds": int(number.get("seeds", 2)),
             "duration": number.get("duration", 30.0),
             "control_rate": number.get("control_rate", 1000.0), "converter": converter,
             "vehicles": models, "classes": [str(c) for c in classes], "speeds": speeds,
@@ -215,7 +214,7 @@ def benchmark(case, *, progress=None, policy: str = "warn") -> ControlBenchmark:
             for speed in c["speeds"]:
                 if progress is not None:
                     progress(f"{m.name}, class {road_class}, {speed:g} m/s")
-                cmp = control(m, road_class, speed=speed, laws=c["laws"], count=c["count"],
+                cmp = control(m, road_class, speed=speed, laws=c["laws"], gains=c["gains"],
                               seeds=c["seeds"], duration=c["duration"],
                               control_rate=c["control_rate"], converter=c["converter"],
                               policy=policy)

@@ -34,7 +34,7 @@ from .converter import Converter
 from .laws import LAWS, law
 from .run import CONTROL_RATE, ControlPlant, check_run_options, road_samples, run
 
-__all__ = ["control", "ControlComparison", "GAIN_RANGES", "FIGURES"]
+__all__ = ["control", "ControlComparison", "GAIN_RANGES", "GAIN_COUNT", "FIGURES"]
 
 #: each law's swept gain and its default range (geometric); a passive load resistance is given
 #: in multiples of each motor's coil resistance R_m
@@ -49,6 +49,8 @@ GAIN_RANGES = {
     "load-matching": (None, None),
     "open": (None, None),
 }
+#: the values of each law's swept gain unless they are given
+GAIN_COUNT = 10
 
 #: the figures of each run, averaged over the seeds (units from the glossary)
 FIGURES = ("e_storage", "p_storage", "body_acc_rms", "body_acc_wk_rms", "tire_load_rms",
@@ -167,7 +169,7 @@ def _sweep(name, gains, count, model):
 @one_blas_thread
 def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook", "groundhook",
                                                           "lqr"),
-            gains=None, count: int = 10, seeds=3, duration: float = 60.0,
+            gains=GAIN_COUNT, seeds=3, duration: float = 60.0,
             control_rate: float = CONTROL_RATE, converter=None, fixed=None,
             unstable: str = "refuse", policy: str = "warn") -> ControlComparison:
     """Control laws side by side on the same seeded road realisations (``regensus control
@@ -184,11 +186,10 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     laws : sequence of str
         The laws (:data:`~regensus.response.control.laws.LAWS`); the passive damper's sweep is
         added as the reference when it is not among them.
-    gains : dict, optional
-        Law -> the values of its swept gain (:data:`GAIN_RANGES`); by default ``count`` values
-        geometric across the law's range.
-    count : int
-        Gains per law [1].
+    gains : int or dict
+        The swept gains, as ``--gains`` takes them: a count per law [1], geometric across each
+        law's range (:data:`GAIN_RANGES`), or law -> the values of its swept gain (the laws not
+        named: :data:`GAIN_COUNT` each).
     seeds : int or sequence of int
         The road realisations: a count (seeds 0, 1, ...) or the seeds themselves.
     duration : float
@@ -223,9 +224,15 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     speed = check_scalar(speed, "speed", "m/s", SPEED)
     duration = check_scalar(duration, "duration", "s", DURATION)
     rate, conv = check_run_options(control_rate, unstable, converter)
-    count = check_count(count, "count", 1, 1000, "gains per law")
+    if isinstance(gains, dict):
+        count = GAIN_COUNT
+    else:
+        try:
+            count, gains = check_count(gains, "gains", 1, 1000, "gains per law"), {}
+        except RegensusInputError as exc:
+            raise RegensusInputError(f"{exc}; or law -> values, e.g. "
+                                     "{'skyhook': [1000, 3000]}") from None
     names = list(check_names(laws, "laws", "('passive', 'skyhook')"))
-    gains = check_mapping(gains, "gains", "{'skyhook': [1000, 3000]}")
     fixed = check_mapping(fixed, "fixed", "{'hybrid': {'c_gnd': 300}}")
     for name in names:
         if name not in LAWS:

@@ -15,14 +15,14 @@ never negative.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 
 from ...io.errors import RegensusInputError
 from ...io.limits import check_choice
 
-__all__ = ["Converter", "MODES"]
+__all__ = ["Converter", "MODES", "CONVERTER_FIELDS"]
 
 MODES = ("semi-active", "active")
 
@@ -112,3 +112,7 @@ def _number(value, name, unit) -> float:
     if np.isnan(v):
         raise RegensusInputError(f"{name} = nan {unit}: a number")
     return v
+
+
+#: the converter's fields, the keys of a ``[converter]`` table in a case or exploration file
+CONVERTER_FIELDS = tuple(f.name for f in fields(Converter))
