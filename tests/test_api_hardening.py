@@ -187,6 +187,9 @@ RIG = str(EX / "synthetic_identification.csv")
 @pytest.mark.parametrize("call, words", [
     # raw TypeErrors, NaN answers and hangs that the campaign found on these four verbs
     (lambda: regensus.bench("quarter", FAST, rtol=0.0), "rtol = 0 is outside"),
+    # a swarm of 1e8 evaluations per frequency ran for hours; the verb counts it first
+    (lambda: regensus.optimize("full", 1.0, speed=20.0, particles=10_000, iterations=10_000),
+     "model evaluations (particles x iterations x frequencies)"),
     (lambda: regensus.bench("quarter", FAST, rtol="abc"), "rtol = 'abc'"),
     (lambda: regensus.bench("quarter", FAST, rtol=np.ones(3)), "rtol = array"),
     (lambda: regensus.bench("quarter", FAST, speed=np.nan), "speed = nan m/s"),

@@ -14,12 +14,10 @@ from ..io.limits import (
     FREQUENCY,
     MAX_ITERATIONS,
     MAX_LINES,
-    MAX_OPTIMIZE_EVALUATIONS,
     MAX_OPTIMIZE_FREQUENCIES,
     MAX_PARTICLES,
     MAX_SCHEDULE_FREQUENCIES,
     SPEED,
-    check_budget,
 )
 from ._common import (
     JSON_HELP,
@@ -153,31 +151,26 @@ def _cmd_optimize(args):
     only_with(args, any(x is not None for x in (args.road_class, args.route,
                                                 args.schedule_class)),
               "with an ISO road (--road-class, --schedule-class or --route)", lines=args.lines)
-    args.lines = 2000 if args.lines is None else args.lines
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
     w = _weights(args, f_mean)
-    n_f = np.size(excite) if f_mean is not None else 1
-    check_budget(float(args.particles or 100) * (args.iterations or 100) * n_f,
-                 MAX_OPTIMIZE_EVALUATIONS, "model evaluations (particles x iterations x "
-                 "frequencies)", "lower --particles, --iterations or the number of frequencies")
-    amplitude = 0.015 if args.amplitude is None else args.amplitude
     from ..design.excitation import excitation
     from ..response.trip_road import load_speed_trace
 
     trace = None if args.speed_trace is None else load_speed_trace(args.speed_trace)
     # the road read once, and its lines (a measured road's, a trip's) taken once
-    excite = excitation(excite, amplitude=amplitude, speed=speed, speed_trace=trace,
-                        lines=args.lines)
-    common = dict(constraints=limits, bounds=bounds, amplitude=amplitude, speed=speed,
-                  lines=args.lines, solver=args.solver, policy=args.policy)
+    excite = excitation(excite, speed=speed, speed_trace=trace,
+                        **given(args, "amplitude", "lines"))  # else the verb's own
+    common = dict(constraints=limits, bounds=bounds, speed=speed, solver=args.solver,
+                  policy=args.policy)
     if args.pareto:
         from ..design.pareto import pareto_front
 
         front = pareto_front(m, excite, variables=variables, seed=args.seed,
-                             generations=args.iterations or 100,
-                             population=args.particles or 100, progress=not args.json,
+                             **{k: v for k, v in (("generations", args.iterations),
+                                                  ("population", args.particles))
+                                if v is not None}, progress=not args.json,
                              **common)
         if out is not None:
             from ..io.fileio import write_csv
@@ -197,7 +190,8 @@ def _cmd_optimize(args):
                        efficiency=args.efficiency, method=args.method, seed=args.seed,
                        progress=not args.json, **common, **settings)
     text = [f"{res.method} optimum of the {m.name} model on {where}"
-            + (f", Z = {amplitude:g} m" if f_mean is not None else ""),
+            + (f", Z = {float(np.ravel(excite.amplitude)[0]):g} m" if f_mean is not None
+               else ""),
             f"  objective: {res.objective_text}",
             "  " + ", ".join(f"{v} = {x:.6g}" for v, x in zip(res.variables, res.x_opt))]
     if res.x_exact is not None and res.method == "pso":
@@ -266,7 +260,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     w = _weights(args, None)  # equal weights on the normalised terms unless given
     sched = schedule(m, excite, variable=v, weights=w, form=args.form,
                          efficiency=args.efficiency, constraints=limits,
-                         bounds=None if bounds is None else bounds[v], lines=args.lines,
+                         bounds=None if bounds is None else bounds[v], **given(args, "lines"),
                          solver=args.solver, policy=args.policy, **kw)
     text = [f"the optimal {v} of the {m.name} model, {sched.over} by {sched.over} (weights "
             f"{w}, form {args.form}):",
@@ -313,8 +307,8 @@ def _optimum_figure(m, e, res, weights, out, common):
     lo, hi = res.bounds[v]
     xs = np.linspace(lo, hi, 400)
     others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
-    obj = Objective(m.replace(**others), e, weights, res.form, common["amplitude"],
-                    common["constraints"], (v,), speed=common["speed"],
+    obj = Objective(m.replace(**others), e, weights, res.form,
+                    constraints=common["constraints"], variables=(v,), speed=common["speed"],
                     solver=common["solver"], policy=common["policy"])
     mm = obj.metrics(xs[:, None], count=False)
     road = weights[2] > weights[1]

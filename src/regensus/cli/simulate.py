@@ -43,11 +43,10 @@ from ._common import (
 
 def _road(args, speed):
     """The road of ``--road``, ``--road-file`` or ``--road-class`` (a seeded realisation)."""
-    from ..roads.iso8608 import realise
+    from ..roads.iso8608 import DEFAULT_BAND, realise
     from ..roads.signals import load_road_csv, parse_road
 
-    given = [x for x in (args.road, args.road_file, args.road_class) if x is not None]
-    if len(given) != 1:
+    if sum(x is not None for x in (args.road, args.road_file, args.road_class)) != 1:
         raise RegensusInputError("give one road: --road SPEC, --road-file FILE.csv or "
                                  "--road-class A-H (a seeded ISO 8608 realisation)")
     if args.road is not None:
@@ -58,8 +57,8 @@ def _road(args, speed):
         raise RegensusInputError("--road-class needs --speed [m/s] and --duration [s]")
     rate = 1.0 / args.dt
     check_budget(args.duration * rate + 1, MAX_SAMPLES, "time samples (duration / dt)")
-    return realise(args.road_class, speed, args.duration, max(rate, 20 * 15.0),
-                   seed=args.seed, random_amplitudes=True)
+    return realise(args.road_class, speed, args.duration, max(rate, 20 * DEFAULT_BAND[1]),
+                   **given(args, "seed"), random_amplitudes=True)
 
 
 def _cmd_simulate(args):
@@ -73,7 +72,6 @@ def _cmd_simulate(args):
               duration=args.duration)
     only_with(args, cap is not None, "with --load supercap:...", window=args.window,
               rtol=args.rtol)
-    args.seed = 0 if args.seed is None else args.seed
     m = with_damper_table(args, model_from_args(args, c_s=("--cs", args.cs),
                                                 R_L=("--load", r_l)))
     check_ct_rule(args.ct_at)
@@ -94,10 +92,10 @@ def _cmd_simulate(args):
     s = sim.summary()
     s["load"] = "converter" if args.control is not None else (args.load or "R_L")
     if args.road_class is not None:
-        s["road"] = {"class": args.road_class, "seed": args.seed, "duration": args.duration,
+        s["road"] = {"class": args.road_class, "seed": road.seed, "duration": args.duration,
                      "lines": int(road.frequency.size)}
     e = sim.energy
-    lines = [f"the {m.name} model ({m.describe()}) on {_describe(args)}"
+    lines = [f"the {m.name} model ({m.describe()}) on {_describe(args, road)}"
              + (f" at {speed:g} m/s" if speed else "") + f"; {sim.method}"]
     for g in sim.segments:
         extra = ""
@@ -148,12 +146,12 @@ def _cmd_simulate(args):
     emit(args, s, "\n".join(lines))
 
 
-def _describe(args):
+def _describe(args, road):
     if args.road is not None:
         return args.road
     if args.road_file is not None:
         return str(args.road_file)
-    return f"an ISO 8608 class {args.road_class} realisation (seed {args.seed})"
+    return f"an ISO 8608 class {args.road_class} realisation (seed {road.seed})"
 
 
 def _series(sim) -> dict:

@@ -503,6 +503,19 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     if method == "exact":
         return optimize_exact(obj, bounds)
     settings = {**PSO_DEFAULTS, **pso_settings}
+    from ..io.limits import (
+        MAX_ITERATIONS,
+        MAX_OPTIMIZE_EVALUATIONS,
+        MAX_PARTICLES,
+        check_budget,
+        check_count,
+    )
+
+    n_f = np.size(e.frequency) if e.kind == "harmonic" else 1
+    check_budget(float(check_count(settings["particles"], "particles", 1, MAX_PARTICLES))
+                 * check_count(settings["iterations"], "iterations", 1, MAX_ITERATIONS) * n_f,
+                 MAX_OPTIMIZE_EVALUATIONS, "model evaluations (particles x iterations x "
+                 "frequencies)", "lower the particles, the iterations or the frequencies")
     x, history = particle_swarm(obj, bounds, seed=seed, progress=bool(progress), **settings)
     x_exact = J_exact = None
     if len(obj.variables) == 1:
