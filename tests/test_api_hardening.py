@@ -255,3 +255,15 @@ def test_wheel_paths_are_counted_before_they_are_read(lateral):
     finally:
         tracemalloc.stop()
     assert peak < 100e6
+
+
+def test_a_message_quotes_a_long_value_by_its_head():
+    """A value of millions of items is quoted by its head, and no message passes
+    ``MAX_MESSAGE`` characters: the line keeps what is allowed at its end."""
+    from regensus.io.errors import MAX_MESSAGE
+
+    with pytest.raises(regensus.RegensusInputError) as err:
+        regensus.control("quarter", "C", gains=[1] * 1_000_000)
+    assert len(str(err.value)) < 200 and str(err.value).startswith("gains = [1, 1, 1")
+    long = regensus.RegensusInputError("x" * 10 * MAX_MESSAGE + " allowed: 1..3")
+    assert len(str(long)) <= MAX_MESSAGE and str(long).endswith("allowed: 1..3")

@@ -360,6 +360,12 @@ def _api_cases():
                                                               conf_level=1.0), "conf_level = 1"),
         "classify(segment_length=nan)": (lambda: regensus.classify(
             road, band=(0.05, 2.0), segment_length=np.nan), "segment_length = nan"),
+        # a 1e8-value band had been written out whole in its message (800 MB of text)
+        "classify(band=1e8 values)": (lambda: regensus.classify(road, band=np.ones(10**8)),
+                                      "band = array([1., 1., 1."),
+        "classify(track=array)": (lambda: regensus.classify(road, band=(0.05, 2.0),
+                                                            track=np.ones(3)),
+                                  "one track's name"),
         "classify(segment_length='x')": (lambda: regensus.classify(
             road, band=(0.05, 2.0), segment_length="x"), "segment_length"),
         "drive(q, None)": (lambda: regensus.drive("quarter", None, speed=10.0), "road None"),

@@ -33,6 +33,7 @@ COMMANDS = {
     "road classify": ("classify",),
     "drive": ("drive",),
     "model export": ("to_statespace",),
+    "explore run": ("explore",),
 }
 
 #: every verb: its leading positional arguments (the model, then the excitation)
@@ -46,6 +47,7 @@ VERBS = {
     "pareto_front": ("model", "excite"), "one_at_a_time": ("model", "frequency"),
     "elasticities": ("model", "frequency"), "sobol": ("model", "frequency"),
     "read_road": ("path",), "classify": ("profile",), "to_statespace": ("model",),
+    "explore": ("spec", "store"),
 }
 
 #: on every command that builds a model, and the output switches
@@ -83,6 +85,7 @@ CLI_ONLY = {
               "dampers", "path_v": "read_road's lateral",
               **{f.lower(): "Converter" for f in CONVERTER_FIELDS}},
     "model export": {"name": "the model", "format": "the file's"},
+    "explore run": {},
 }
 
 #: a verb's keywords that no option of its command gives, and why
@@ -102,6 +105,8 @@ PYTHON_ONLY = {
     "drive": {"converter": "its options", "controller": "a Python callable",
               "events": "--bump"},
     "identify": {"profile": "--no-profile"},
+    "explore": {"progress": "the command's own", "stop_after": "tests' resuming",
+                "client": "a dask client", "on_chunk": "a Python callable"},
 }
 
 #: the converter's and the constraints' options are their fields' names, lower case

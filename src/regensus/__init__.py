@@ -29,6 +29,7 @@ from .model.vehicles import VehicleModel
 _HOMES = {
     ".design.objective": ("Constraints",),
     ".design.optimize": ("optimize",),
+    ".design.explore": ("explore",),
     ".design.identify": ("identify",),
     ".design.schedule": ("schedule",),
     ".design.pareto": ("pareto_front",),
@@ -67,29 +68,6 @@ def __getattr__(name: str):
 
 def __dir__():
     return sorted(set(globals()) | set(_HOME_OF))
-
-
-def explore(spec, store, **options):
-    """Explore a design space on Dask into a Zarr store (``regensus explore``): see
-    :func:`regensus.design.explore.explore`.
-
-    Parameters
-    ----------
-    spec : Spec, dict or path
-        The study (``regensus formats explore``).
-    store : path
-        The Zarr store, created or resumed.
-    **options
-        ``scheduler``, ``workers``, ``chunk``, ``progress`` (keyword-only).
-
-    Returns
-    -------
-    dict
-        What was computed and where.
-    """
-    from .design.explore import explore as run
-
-    return run(spec, store, **options)
 
 
 __all__ = [

@@ -14,11 +14,20 @@ class RegensusInputError(ValueError):
     """Bad input: a parameter, frequency, file or option outside what is allowed.
 
     Its message is one line whatever it quotes: a value whose ``repr`` spans lines (an
-    array, say) is joined onto it."""
+    array, say) is joined onto it, and a quoted value of thousands of characters is cut in
+    its middle (:data:`MAX_MESSAGE`), so that the line keeps what is allowed."""
 
     def __init__(self, message="", *args):
         text = str(message)
-        super().__init__(re.sub(r"\s*\n\s*", " ", text) if "\n" in text else message, *args)
+        if "\n" in text:
+            text = re.sub(r"\s*\n\s*", " ", text)
+        if len(text) > MAX_MESSAGE:
+            text = f"{text[:MAX_MESSAGE // 2]} ... {text[-MAX_MESSAGE // 4:]}"
+        super().__init__(text if text != str(message) else message, *args)
+
+
+#: the longest message of a :class:`RegensusInputError` [characters]
+MAX_MESSAGE = 1000
 
 
 class ExtrapolationWarning(UserWarning):
@@ -31,6 +40,11 @@ class LinearisedWarning(UserWarning):
 
 
 def short(value, width: int = 60) -> str:
-    """``repr(value)`` on one line and at most ``width`` characters, for an error message."""
+    """``repr(value)`` on one line and at most ``width`` characters, for an error message (of
+    a long text or list, its head only is written out)."""
+    if isinstance(value, (str, bytes, list, tuple)) and len(value) > width:
+        head = value[:width]
+        text = " ".join(repr(head).split()) + "..."
+        return text[:width - 3] + "..." if len(text) > width else text
     text = " ".join(repr(value).split())
     return text if len(text) <= width else text[:width - 3] + "..."

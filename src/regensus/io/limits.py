@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from .errors import RegensusInputError
+from .errors import RegensusInputError, short
 
 # --- physical ranges [SI] ------------------------------------------------------------------------
 #: excitation frequency [Hz]: far below a body mode to far above a wheel mode (and the wide
@@ -146,8 +146,6 @@ def check_range(value, name: str, unit: str, bounds, *, low_open: bool = False):
 def check_scalar(value, name: str, unit: str, bounds) -> float:
     """One value (not an array) in ``bounds``, as a float (see :func:`check_range`)."""
     if np.ndim(value) != 0:
-        from .errors import short
-
         raise RegensusInputError(f"{name} = {short(value)}: one value [{unit}]")
     return float(check_range(value, name, unit, bounds))
 
@@ -158,7 +156,7 @@ def as_float_array(value, name: str, unit: str, *, complex_ok: bool = False) -> 
     With ``complex_ok`` a complex array is returned as it is (the complex-step derivatives of
     the sensitivity module pass through the model so)."""
     if isinstance(value, (bool, str, bytes, np.bool_)):
-        raise RegensusInputError(f"{name} = {value!r} [{unit}] is not a number")
+        raise RegensusInputError(f"{name} = {short(value)} [{unit}] is not a number")
     try:
         arr = np.asarray(value)
     except (TypeError, ValueError, OverflowError):
@@ -180,7 +178,7 @@ def check_count(value, name: str, low: int, high: int, what: str = "") -> int:
         except (TypeError, ValueError, OverflowError):
             ok = False
         if not ok:
-            raise RegensusInputError(f"{name} = {value!r} must be a whole number")
+            raise RegensusInputError(f"{name} = {short(value)} must be a whole number")
     v = int(value)
     if not low <= v <= high:
         extra = f" ({what})" if what else ""
@@ -200,7 +198,7 @@ def toml_number(value, where: str, unit: str) -> float:
     """A number read from a TOML file: an int or float, finite; a boolean, a string, a list or a
     table, or an integer too large for a float, is refused naming ``where``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise RegensusInputError(f"{where} = {value!r} [{unit}] is not a number")
+        raise RegensusInputError(f"{where} = {short(value)} [{unit}] is not a number")
     try:
         v = float(value)
     except OverflowError:
@@ -221,8 +219,6 @@ def toml_numbers(value, where: str, unit: str) -> tuple[float, ...]:
 def check_inductance(value, name: str = "inductance") -> float:
     """A coil inductance [H]: 0 (none) or inside :data:`INDUCTANCE`."""
     if np.ndim(value) != 0:
-        from .errors import short
-
         raise RegensusInputError(f"{name} {short(value, 40)}: one value [H]")
     v = float(as_float_array(value, name, "H"))
     if v != 0:
@@ -233,8 +229,6 @@ def check_inductance(value, name: str = "inductance") -> float:
 def check_flag(value, name: str) -> bool:
     """A switch: True or False (a number, a text or an array is refused)."""
     if not isinstance(value, (bool, np.bool_)):
-        from .errors import short
-
         raise RegensusInputError(f"{name} = {short(value, 40)}: True or False")
     return bool(value)
 
@@ -245,8 +239,6 @@ def check_names(value, name: str, example: str) -> tuple:
     if isinstance(value, str):
         return tuple(x.strip() for x in value.split(",") if x.strip())
     if not isinstance(value, (list, tuple)) or not all(isinstance(x, str) for x in value):
-        from .errors import short
-
         raise RegensusInputError(f"{name} = {short(value, 40)}: names, e.g. {example}")
     return tuple(value)
 
@@ -256,8 +248,6 @@ def check_mapping(value, name: str, example: str) -> dict:
     if value is None:
         return {}
     if not isinstance(value, dict):
-        from .errors import short
-
         raise RegensusInputError(f"{name} = {short(value, 40)}: a dict, e.g. {example}")
     return value
 
@@ -279,8 +269,6 @@ def did_you_mean(name: str, choices) -> str:
 def unknown(what: str, name, choices, where: str = "") -> RegensusInputError:
     """The one error of an unknown name: ``[where: ]unknown WHAT 'name'[; did you mean ...]; the
     CHOICES: a, b, c`` (to raise)."""
-    from .errors import short
-
     shown = short(name)
     close = did_you_mean(name, choices) if isinstance(name, str) else ""
     head = f"{where}: " if where else ""

@@ -278,9 +278,11 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
 
     profile = as_profile(profile)
     check_choice(smoothing, "smoothing", SMOOTHING)
+    if np.shape(band) != (2,):  # counted before it is read
+        from ..io.errors import short
+
+        raise RegensusInputError(f"band = {short(band, 40)}: give (low, high) [cycles/m]")
     band = as_float_array(band, "band", "cycles/m")
-    if band.shape != (2,):
-        raise RegensusInputError(f"band {band.tolist()!r}: give (low, high) [cycles/m]")
     lo, hi = (float(x) for x in band)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise RegensusInputError(f"band {lo:g}:{hi:g} cycles/m: need 0 < low < high")
@@ -297,6 +299,11 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
         raise RegensusInputError(f"band from {lo:g} cycles/m: the {profile.length:g} m profile "
                                  f"resolves from {2.0 / profile.length:.3g} cycles/m; raise "
                                  "the band or give a longer profile")
+    if track is not None and not isinstance(track, str):
+        from ..io.errors import short
+
+        raise RegensusInputError(f"track = {short(track, 40)}: one track's name (the profile "
+                                 f"has {', '.join(profile.tracks)})")
     names = profile.tracks if track is None else (track,)
     psds = []
     for name in names:

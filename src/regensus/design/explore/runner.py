@@ -218,9 +218,9 @@ def _workers_ignore_sigint():
         signal.signal(signal.SIGINT, previous)
 
 
-def explore(spec, store, scheduler=None, workers: int | None = None, chunk: int | None = None,
-            progress: bool = False, stop_after: int | None = None, client=None,
-            on_chunk=None) -> dict:
+def explore(spec, store, *, scheduler=None, workers: int | None = None,
+            chunk: int | None = None, progress: bool = False, stop_after: int | None = None,
+            client=None, on_chunk=None) -> dict:
     """Run an exploration into a Zarr store, resuming where an earlier run stopped.
 
     Parameters
