@@ -167,9 +167,9 @@ def _sweep(name, gains, count, model):
 
 
 @one_blas_thread
-def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook", "groundhook",
-                                                          "lqr"),
-            gains=GAIN_COUNT, seeds=3, duration: float = 60.0,
+def control(model, road_class="C", *, speed: float = 20.0,
+            laws=("passive", "skyhook", "groundhook", "lqr"), gains=GAIN_COUNT, seeds=3,
+            duration: float = 60.0,
             control_rate: float = CONTROL_RATE, converter=None, fixed=None,
             unstable: str = "refuse", policy: str = "warn") -> ControlComparison:
     """Control laws side by side on the same seeded road realisations (``regensus control
@@ -179,7 +179,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     ----------
     model : VehicleModel, str or Params
         The vehicle.
-    road : str
+    road_class : str
         ISO 8608 class (A to H).
     speed : float
         Vehicle speed [m/s].
@@ -263,7 +263,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
     f_hold, _, _ = ct_rule(m, None, "wheel-hop", policy)  # the tires' law at the wheel hop
     roads = []
     for s in seed_list:  # each realisation's lines, sampled on the control grid
-        r = realise(road, speed=speed, duration=duration, seed=s,
+        r = realise(road_class, speed=speed, duration=duration, seed=s,
                     sample_rate=20 * DEFAULT_BAND[1])
         t, u, _ = road_samples(m, r, rate, speed)
         roads.append((s, t, u))
@@ -291,7 +291,7 @@ def control(model, road="C", *, speed: float = 20.0, laws=("passive", "skyhook",
                 point[f"{k}_stderr"] = float(x.std(ddof=1) / np.sqrt(x.size)) if x.size > 1 \
                     else float("nan")
             points.append(point)
-    out = ControlComparison(model=m, road={"road_class": road, "speed": speed,
+    out = ControlComparison(model=m, road={"road_class": road_class, "speed": speed,
                                            "duration": duration, "seeds": seed_list},
                             converter=conv, control_rate=rate, runs=runs, points=points)
     out.table = _equal_comfort(out, m, conv, rate, f_hold, roads, speed, policy)
