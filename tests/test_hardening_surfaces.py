@@ -179,7 +179,7 @@ def test_a_waviness_outside_any_road_is_said():
 
     road = realise_profile("C", length=400.0, spacing=0.05, seed=3, n_min=0.5)
     with pytest.warns(UserWarning, match="fitted waviness w = .* is outside the range"):
-        c = classify(road, band=(0.011, 2.0))
+        c = classify(road, spatial_band=(0.011, 2.0))
     assert not 0.5 <= c.waviness <= 4.0
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -347,27 +347,25 @@ def _api_cases():
     from regensus.roads.events import Bump, parse_event
 
     road = realise_profile("C", length=60.0, spacing=0.1, seed=1)
+
+    def fit(**options):  # a band the 60 m road resolves, unless the case gives its own
+        return regensus.classify(road, **{"spatial_band": (0.05, 2.0), **options})
+
     return {
         "model(['half'])": (lambda: regensus.model(["half"]), "give a model's name"),
         "model(params=5)": (lambda: regensus.model("quarter", params=5), "unknown parameter"),
         "spatial_psd(spacing=0)": (lambda: spatial_psd(np.zeros(100), 0), "profile spacing = 0"),
         "classify(None)": (lambda: regensus.classify(None), "road None"),
-        "classify(conf_level='x')": (lambda: regensus.classify(road, band=(0.05, 2.0),
-                                                                conf_level="x"), "conf_level"),
-        "classify(conf_level=[1, 1])": (lambda: regensus.classify(
-            road, band=(0.05, 2.0), conf_level=np.ones(2)), "conf_level = array"),
-        "classify(conf_level=1)": (lambda: regensus.classify(road, band=(0.05, 2.0),
-                                                              conf_level=1.0), "conf_level = 1"),
-        "classify(segment_length=nan)": (lambda: regensus.classify(
-            road, band=(0.05, 2.0), segment_length=np.nan), "segment_length = nan"),
+        "classify(conf_level='x')": (lambda: fit(conf_level="x"), "conf_level"),
+        "classify(conf_level=[1, 1])": (lambda: fit(conf_level=np.ones(2)), "conf_level = array"),
+        "classify(conf_level=1)": (lambda: fit(conf_level=1.0), "conf_level = 1"),
+        "classify(segment_length=nan)": (lambda: fit(segment_length=np.nan),
+                                         "segment_length = nan"),
+        "classify(segment_length='x')": (lambda: fit(segment_length="x"), "segment_length"),
         # a 1e8-value band had been written out whole in its message (800 MB of text)
-        "classify(band=1e8 values)": (lambda: regensus.classify(road, band=np.ones(10**8)),
-                                      "band = array([1., 1., 1."),
-        "classify(track=array)": (lambda: regensus.classify(road, band=(0.05, 2.0),
-                                                            track=np.ones(3)),
-                                  "one track's name"),
-        "classify(segment_length='x')": (lambda: regensus.classify(
-            road, band=(0.05, 2.0), segment_length="x"), "segment_length"),
+        "classify(spatial_band=1e8)": (lambda: fit(spatial_band=np.ones(10**8)),
+                                       "spatial_band = array([1., 1., 1."),
+        "classify(track=array)": (lambda: fit(track=np.ones(3)), "one track's name"),
         "drive(q, None)": (lambda: regensus.drive("quarter", None, speed=10.0), "road None"),
         "parse_event(5)": (lambda: parse_event(5), "bump 5"),
         "Bump(height='0.08')": (lambda: Bump("round", "0.08", 0.5, 10.0), "bump height"),

@@ -201,6 +201,34 @@ def test_repr_is_short_and_html_exists(results, name):
     assert "<table>" in r._repr_html_()
 
 
+@pytest.mark.parametrize("name", sorted(BUILDERS))
+def test_every_output_name_has_the_glossarys_unit(results, name):
+    """One glossary: a name of :data:`regensus.io.glossary.OUTPUTS` carries its unit in every
+    result's ``to_dict`` units map and dataset, whatever the analysis."""
+    from regensus.io.glossary import OUTPUTS
+
+    r = _result(results, name)
+    fixed = {k: u for k, (u, _) in OUTPUTS.items() if "(" not in u}  # not per coordinate
+    found = []
+
+    def walk(d):
+        if isinstance(d, dict):
+            units = d.get("units")
+            if isinstance(units, dict):
+                found.extend((k, u) for k, u in units.items() if k in fixed)
+            for v in d.values():
+                walk(v)
+        elif isinstance(d, list) and d:
+            walk(d[0])
+
+    if hasattr(r, "to_dict"):
+        walk(r.to_dict())
+    ds = r.to_xarray()
+    found += [(k, v.attrs["units"]) for k, v in {**ds.data_vars, **ds.coords}.items()
+              if k in fixed and "units" in v.attrs]
+    assert [(k, u) for k, u in found if u != fixed[k]] == []
+
+
 def test_sweep_frame_rows_are_the_grid(results):
     r = _result(results, "sweep")
     frame = r.to_dataframe()

@@ -186,7 +186,6 @@ DEFAULTS_DIFFER = {
     "amplitude": "schedule's None: Table 2's amplitude at each frequency",
     "speed": "random_road's and control's 20 m/s; the others none, which a one-wheel model "
              "does without",
-    "band": "classify's is of spatial frequency [cycles/m], a random road's of time [Hz]",
     "lines": "each analysis's accuracy against its time (10000, 4000, 2000)",
     "duration": "simulate's None: the road's own length",
     "ct_at": "simulate's dominant line of the road, drive's wheel hop",
@@ -243,7 +242,7 @@ REACHES = [
     (["sensitivity", "--method", "local", "--frequency", "1", "--step", "1e-20"],
      "regensus.design.sensitivity", "elasticities", "step", 1e-20),
     (["road", "classify", str(EXAMPLES / "synthetic_profile.csv"), "--conf-level", "0.9",
-      "--band", "0.05:2", "--segment-length", "40"],
+      "--spatial-band", "0.05:2", "--segment-length", "40"],
      "regensus.roads.classify", "classify", "segment_length", 40.0),
     (["simulate", "--road", "sine:2:0.01:1", "--load", "supercap:0.5,0.05,0", "--rtol",
       "1e-6"], "regensus.response.timedomain", "simulate", "rtol", 1e-6),

@@ -187,12 +187,13 @@ def _ct_at(text):
 
 
 def _cmd_classify(args):
-    from ..roads.classify import ISO_BAND, classify
+    from ..roads.classify import classify
 
     out = output_folder(args.out)
-    band = _pair(args.band, "--band", "cycles/m") if args.band else ISO_BAND
+    band = {} if args.spatial_band is None else {
+        "spatial_band": _pair(args.spatial_band, "--spatial-band", "cycles/m")}
     prof = _load_road(args.file, track_width=args.track_width)
-    res = classify(prof, band=band, smoothing=args.smoothing, track=args.track,
+    res = classify(prof, **band, smoothing=args.smoothing, track=args.track,
                    **given(args, "conf_level", "segment_length"))
     d = res.to_dict()
     lo, hi = res.gd0_ci
@@ -203,7 +204,8 @@ def _cmd_classify(args):
              f"waviness w = {res.waviness:.3f} ({res.waviness_ci[0]:.3f} to "
              f"{res.waviness_ci[1]:.3f})",
              f"  with w fixed at 2: G_d(n0) = {res.gd0_w2:.4g} m^3, class {d['class_w2']}",
-             f"  fit over {band[0]:g}-{band[1]:g} cycles/m, {res.band_n.size} "
+             f"  fit over {res.spatial_band[0]:g}-{res.spatial_band[1]:g} cycles/m, "
+             f"{res.band_n.size} "
              f"{res.smoothing} bands, Welch segments of {res.segment} samples"]
     lines += [f"  note: {n}" for n in prof.notes]
     if out is not None:
@@ -395,7 +397,9 @@ def register(sub):
     a = actions.add_parser("classify", help="the ISO 8608 class of a road profile")
     a.add_argument("file", type=path_type, metavar="FILE.crg|FILE.csv",
                    help="the road (regensus formats profile)")
-    a.add_argument("--band", help="fit band LO:HI [cycles/m] (default 0.011:2.83, ISO 8608)")
+    a.add_argument("--spatial-band", metavar="LO:HI",
+                   help="the fit's band of spatial frequency [cycles/m] (default 0.011:2.83, "
+                   "ISO 8608's)")
     a.add_argument("--smoothing", default="third-octave", choices=tuple(SMOOTHING),
                    help="band averaging of the PSD before the fit")
     a.add_argument("--track", help="classify one track (left, right, centre); default all, "

@@ -22,6 +22,7 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "gd0": ("m^3", "road roughness G_d(n0) (ISO 8608)"),
     "waviness": ("1", "ISO 8608 waviness w"),
     "band": ("Hz", "frequency band of the spectral integration"),
+    "spatial_band": ("cycles/m", "band of spatial frequency of the ISO 8608 fit"),
     # powers: totals of every element of a kind
     "p_cs": ("W", "mean power of the hydraulic dampers"),
     "p_ct": ("W", "mean power of the tires' damping"),

@@ -168,7 +168,7 @@ class Classification(Labelled):
     psd: np.ndarray  #: spatial PSD [m^3]
     band_n: np.ndarray  #: band centres of the fit [cycles/m]
     band_psd: np.ndarray  #: band-averaged PSD [m^3]
-    band: tuple  #: the fitted band [cycles/m]
+    spatial_band: tuple  #: the fitted band of spatial frequency [cycles/m]
     gd0: float  #: fitted G_d(n0) [m^3]
     gd0_ci: tuple  #: its confidence interval [m^3]
     waviness: float  #: fitted w [1]
@@ -192,14 +192,14 @@ class Classification(Labelled):
         return {"class": self.road_class, "gd0": self.gd0, "gd0_ci": list(self.gd0_ci),
                 "waviness": self.waviness, "waviness_ci": list(self.waviness_ci),
                 "gd0_w2": self.gd0_w2, "class_w2": class_of(self.gd0_w2),
-                "band": list(self.band), "smoothing": self.smoothing,
+                "spatial_band": list(self.spatial_band), "smoothing": self.smoothing,
                 "conf_level": self.conf_level, "segment_samples": self.segment,
                 "bands": int(self.band_n.size), "source": self.source,
                 "tracks": list(self.tracks),
                 "class_limits": {c: [lo, None if np.isinf(hi) else hi]
                                  for c, (lo, hi) in class_limits().items()},
                 "units": {"gd0": "m^3", "gd0_ci": "m^3", "gd0_w2": "m^3", "waviness": "1",
-                          "band": "cycles/m", "class_limits": "m^3"}}
+                          "spatial_band": "cycles/m", "class_limits": "m^3"}}
 
     def to_xarray(self):
         """The PSD (on ``n``) and the band averages (on ``band_n``) as an ``xarray.Dataset``.
@@ -237,7 +237,7 @@ class Classification(Labelled):
         return classification_figure(self, ax=ax)
 
 
-def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=None,
+def classify(profile, *, spatial_band=ISO_BAND, smoothing: str = "third-octave", track=None,
              conf_level: float = 0.95, segment_length: float | None = None) -> Classification:
     """Classify a road profile by ISO 8608.
 
@@ -245,8 +245,8 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
     ----------
     profile : RoadProfile
         The measured (or synthetic) profile.
-    band : (low, high)
-        Spatial band of the fit [cycles/m]; ISO 8608's by default.
+    spatial_band : (low, high)
+        Band of spatial frequency of the fit [cycles/m]; ISO 8608's by default.
     smoothing : {"third-octave", "octave", "none"}
         Band averaging of the PSD before the fit.
     track : str, optional
@@ -278,12 +278,12 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
 
     profile = as_profile(profile)
     check_choice(smoothing, "smoothing", SMOOTHING)
-    if np.shape(band) != (2,):  # counted before it is read
+    if np.shape(spatial_band) != (2,):  # counted before it is read
         from ..io.errors import short
 
-        raise RegensusInputError(f"band = {short(band, 40)}: give (low, high) [cycles/m]")
-    band = as_float_array(band, "band", "cycles/m")
-    lo, hi = (float(x) for x in band)
+        raise RegensusInputError(f"spatial_band = {short(spatial_band, 40)}: give (low, high) "
+                                 "[cycles/m]")
+    lo, hi = (float(x) for x in as_float_array(spatial_band, "spatial_band", "cycles/m"))
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise RegensusInputError(f"band {lo:g}:{hi:g} cycles/m: need 0 < low < high")
     conf_level = check_scalar(conf_level, "conf_level", "1", (0.5, 1.0))
@@ -294,7 +294,7 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
     if hi > nyquist:
         raise RegensusInputError(f"band up to {hi:g} cycles/m: the profile's spacing "
                                  f"{profile.spacing:g} m resolves up to {nyquist:g} cycles/m; "
-                                 "lower the band (--band)")
+                                 "lower the band (--spatial-band)")
     if lo < 2.0 / profile.length:
         raise RegensusInputError(f"band from {lo:g} cycles/m: the {profile.length:g} m profile "
                                  f"resolves from {2.0 / profile.length:.3g} cycles/m; raise "
@@ -341,7 +341,7 @@ def classify(profile, *, band=ISO_BAND, smoothing: str = "third-octave", track=N
                       "class with w fixed at 2 is the one to quote", UserWarning, stacklevel=2)
     wy = np.sum(wts * (y + 2 * x)) / np.sum(wts)
     return Classification(
-        n=n, psd=psd, band_n=bn, band_psd=bp, band=(lo, hi), gd0=float(gd0),
+        n=n, psd=psd, band_n=bn, band_psd=bp, spatial_band=(lo, hi), gd0=float(gd0),
         gd0_ci=(float(10.0 ** (a - q * sa)), float(10.0 ** (a + q * sa))),
         waviness=float(-b), waviness_ci=(float(-b - q * sb), float(-b + q * sb)),
         gd0_w2=float(10.0 ** wy), road_class=class_of(gd0),

@@ -111,7 +111,7 @@ def classification_figure(result, ax=None):
     ax.loglog(result.n[keep], result.psd[keep], color="0.75", lw=0.6, label="PSD (Welch)")
     ax.loglog(result.band_n, result.band_psd, "o", ms=4, color="C0",
               label=f"{result.smoothing} band means")
-    n = np.geomspace(*result.band, 50)
+    n = np.geomspace(*result.spatial_band, 50)
     ax.loglog(n, result.line(n), "C3-", lw=2,
               label=f"fit: G_d(n0) = {result.gd0:.3g} m³, w = {result.waviness:.2f}")
     lim = class_limits()
@@ -122,7 +122,7 @@ def classification_figure(result, ax=None):
         mid = (lo * hi) ** 0.5 if np.isfinite(hi) and lo > 0 else (hi / 2 if lo == 0 else 2 * lo)
         ax.annotate(c, (span[-1], mid * (span[-1] / N0) ** -2.0), fontsize=8, color="0.3",
                     xytext=(2, 0), textcoords="offset points")
-    ax.axvspan(*result.band, color="C0", alpha=0.06, zorder=0, label="fitted band")
+    ax.axvspan(*result.spatial_band, color="C0", alpha=0.06, zorder=0, label="fitted band")
     ax.set_ylim(result.psd[keep].min() / 10, result.psd[keep].max() * 10)
     ax.set_xlabel("spatial frequency n [cycles/m]")
     ax.set_ylabel("displacement PSD G_d(n) [m³]")
