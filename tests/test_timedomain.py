@@ -458,3 +458,26 @@ def test_cli_supercap_with_a_road_file(run_cli, tmp_path):
     assert d["harvested_energy"] > 0
     header = (tmp_path / "o" / "time_series.csv").read_text().splitlines()[0]
     assert "cap_voltage" in header
+
+
+def test_a_bump_holds_the_tires_law_at_the_wheel_hop_by_default(tmp_path):
+    """A bump has no dominant spectral line: its largest lies near one over the run's length
+    (0.3 Hz here), below the law's band, where ``c_t`` would be forty times the wheel hop's.
+    ``dominant`` holds the law at the wheel hop there, as on a road of sines; a sampled record
+    keeps its dominant line."""
+    import warnings
+
+    m = regensus.model("half")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no extrapolation of the tire law
+        sim = regensus.simulate(m, "bump:round:0.05:1@5", speed=10.0)
+    hop = regensus.simulate(m, "bump:round:0.05:1@5", speed=10.0, ct_at="wheel-hop")
+    assert "wheel-hop" in sim.method
+    np.testing.assert_array_equal(sim.c_t, hop.c_t)
+    assert sim.energy["e_ct"] == hop.energy["e_ct"]
+    t = np.arange(0, 4, 1e-3)
+    path = tmp_path / "road.csv"
+    path.write_text("time_s,z_g_m\n" + "\n".join(
+        f"{a},{0.01 * np.sin(2 * np.pi * 3 * a)}" for a in t))
+    rec = regensus.simulate("quarter", str(path))
+    assert "dominant frequency 3" in rec.method

@@ -232,7 +232,9 @@ def _cmd_bench(args):
     out = output_folder(args.out)
     only_with(args, args.synthetic is not None, "with --synthetic FILE.csv", noise=args.noise,
               seed=args.seed)
-    noise = 0.05 if args.noise is None else args.noise
+    from ..response.measured import SYNTHETIC_NOISE, synthetic_measurements
+
+    noise = SYNTHETIC_NOISE if args.noise is None else args.noise
     seed = 0 if args.seed is None else args.seed
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
@@ -248,8 +250,6 @@ def _cmd_bench(args):
             plots.save(plots.fig7_figure(res), stage / "fig7_bench.png")
             plots.save(plots.fig8_figure(res.fig8_rows()), stage / "fig8_linear_vs_bench.png")
     if args.synthetic:
-        from ..response.measured import synthetic_measurements
-
         syn = synthetic_measurements(res, seed, noise)
         write_csv(args.synthetic, rows_to_columns(syn), notes=[
             f"SYNTHETIC data made by regensus {__version__}: the "
@@ -398,7 +398,8 @@ def register(sub):
                     help="sample step of sine segments, sweeps and bumps [s]")
     sp.add_argument("--ct-at", default="dominant",
                     help="the tires' damping on a sampled road: dominant | wheel-hop | "
-                    "frequency:F | value:C (sine segments hold the law at each one's own)")
+                    "frequency:F | value:C (sine segments hold the law at each one's own; a "
+                    "bump, which has no dominant line, at the wheel hop)")
     add_tire_contact(sp)
     sp.add_argument("--window", type=real("1", (1e-3, 1.0)),
                     help="with a supercapacitor: the share of each segment's end its figures "

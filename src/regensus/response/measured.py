@@ -368,7 +368,11 @@ def _compare_rig(m, measured) -> Comparison:
                        + [c for c in channels if c not in CHANNELS]})
 
 
-def synthetic_measurements(bench_result, seed: int, noise: float = 0.05) -> list:
+#: the log-normal noise of a synthetic table unless one is given [1]
+SYNTHETIC_NOISE = 0.05
+
+
+def synthetic_measurements(bench_result, seed: int, noise: float = SYNTHETIC_NOISE) -> list:
     """Rows of a *synthetic* results table: the simulated bench times ``exp(N(0, noise))``.
 
     For documentation and tests only; any file written from it says so in its name and header.

@@ -112,11 +112,13 @@ def segment_phases(segments) -> list[tuple[float, float]]:
 
 @dataclass(frozen=True)
 class SampledRoad:
-    """A sampled road: times [s] (uniform) and heights [m]."""
+    """A sampled road: times [s] (uniform) and heights [m]; ``transient`` for an event (a
+    bump), which has no dominant spectral line."""
 
     t: np.ndarray
     z_g: np.ndarray
     label: str = "signal"
+    transient: bool = False
 
     @property
     def dt(self) -> float:
@@ -254,7 +256,8 @@ def parse_road(spec: str, dt: float = 1e-3, speed=None, duration=None):
         step = min(dt, event.length / (BUMP_SAMPLES * v))
         _check_samples(T, step, "bump")
         t = np.arange(0.0, T + 0.5 * step, step)
-        return SampledRoad(t, event.height_at(v * t), f"{event.describe()} at {v:g} m/s")
+        return SampledRoad(t, event.height_at(v * t), f"{event.describe()} at {v:g} m/s",
+                           transient=True)
     raise RegensusInputError(f"road kind {kind[:40]!r}: use sine, sweep or bump, or a CSV file "
                              "(--road-file)")
 

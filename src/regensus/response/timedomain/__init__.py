@@ -130,8 +130,9 @@ def simulate(model, road, *, load=None, inductance: float = 0.0, speed=None,
         Sample step of sine segments, sweeps and bumps [s].
     ct_at : str or float
         The tires' damping held on a sampled road: ``dominant`` (the law at the road's
-        dominant frequency), ``wheel-hop``, a frequency [Hz] (``frequency:F``) or
-        ``value:C`` [N·s/m]. Sine segments hold the law at each one's frequency.
+        dominant frequency; on a bump, which has none, at the wheel hop), ``wheel-hop``, a
+        frequency [Hz] (``frequency:F``) or ``value:C`` [N·s/m]. Sine segments hold the law
+        at each one's frequency.
     tire_contact : {"linear", "unilateral"}
         ``unilateral``: the road only pushes, ``max(0, F0 + k_t (z_g - z_t) + c_t (z_g' -
         z_t'))`` with ``F0`` the static load, and a wheel may leave the road. With it, or

@@ -145,6 +145,11 @@ class WheelRoads:
             cached = self.__dict__["_starts_list"] = [float(x) for x in self.starts]
         return cached
 
+    @property
+    def transient(self) -> bool:
+        """An event (a bump): no dominant spectral line."""
+        return self.kind == "sampled" and self.road.transient
+
     def dominant_frequency(self) -> float:
         """The front road's dominant frequency [Hz] (:meth:`SampledRoad.dominant_frequency`;
         of sine segments, the first one's)."""
@@ -210,7 +215,8 @@ def ct_rule(model, roads: WheelRoads, rule, policy: str = "warn"):
         The vehicle (its wheel-hop mode for ``wheel-hop``).
     roads : WheelRoads or None
         The road under each wheel; None for a road without one dominant line (a road of
-        sines, a spectrum), where ``dominant`` means ``wheel-hop``.
+        sines, a spectrum). There, and on a bump, ``dominant`` means ``wheel-hop``: a bump's
+        largest spectral line lies near one over the run's length, below the law's band.
     rule : str or float
         ``dominant``, ``wheel-hop``, ``frequency:F``, ``value:C`` or a frequency [Hz].
     policy : {"warn", "error", "clamp"}
@@ -226,7 +232,7 @@ def ct_rule(model, roads: WheelRoads, rule, policy: str = "warn"):
         The rule in words.
     """
     rule = check_ct_rule(rule)
-    if rule == "dominant" and roads is None:
+    if rule == "dominant" and (roads is None or roads.transient):
         rule = "wheel-hop"
     if rule == "dominant":
         f = roads.dominant_frequency()
