@@ -221,8 +221,9 @@ def test_every_output_name_has_the_glossarys_unit(results, name):
         elif isinstance(d, list) and d:
             walk(d[0])
 
-    if hasattr(r, "to_dict"):
-        walk(r.to_dict())
+    d = r.to_dict()  # every result has one
+    assert json.loads(json.dumps(d, allow_nan=True)) is not None
+    walk(d)
     ds = r.to_xarray()
     found += [(k, v.attrs["units"]) for k, v in {**ds.data_vars, **ds.coords}.items()
               if k in fixed and "units" in v.attrs]
@@ -368,11 +369,28 @@ def test_plot_into_the_users_axes(results):
 
 
 @pytest.mark.parametrize("name", ["harmonic", "harmonic_half", "oat", "local", "sobol",
-                                  "schedule", "pareto", "simulation", "simulation_half",
-                                  "bench", "profile", "classification", "trip"])
+                                  "optimum", "schedule", "pareto", "simulation",
+                                  "simulation_half", "bench", "comparison", "profile",
+                                  "classification", "trip"])
 def test_results_plot_themselves(results, name):
     fig = _result(results, name).plot()
     assert isinstance(fig, matplotlib.figure.Figure) and fig.axes
+
+
+def test_an_optimums_design_curve_holds_it(results):
+    """Fig. 4's curve is the objective's metrics along the variable: at the exact optimum the
+    curve's eta is the optimum's own (the same closed form at the same c_s; the curve's
+    points straddle it, so linear interpolation errs by about the curve's curvature times
+    the step squared, 1e-5 here; 1e-3 is the margin)."""
+    r = _result(results, "optimum")
+    curve = r.design_curve(points=2001)
+    assert curve["variable"] == "c_s" and curve["metric"] == "body_acc_rms"
+    x = curve["c_s"]
+    assert (x[0], x[-1]) == tuple(r.bounds["c_s"])
+    np.testing.assert_allclose(np.interp(r.x_exact[0], x, curve["eta"]), r.eta, rtol=1e-3)
+    hand = __import__("dataclasses").replace(r)  # a copy without the objective
+    with pytest.raises(regensus.RegensusInputError, match="holds no objective"):
+        hand.design_curve()
 
 
 # --- formats -----------------------------------------------------------------------------------

@@ -212,7 +212,7 @@ def _cmd_optimize(args):
                     f"{res.tire_force_peak:.4g} N reaches the static wheel load "
                     f"{res.static_wheel_load:.4g} N; the linear model no longer holds")
     if out is not None:
-        _optimum_figure(m, excite, res, w, out, common)
+        _optimum_figure(res, out)
         text.append(f"  wrote optimum.json, design_curve.csv and design_curve.png to {out}")
     emit(args, res.to_dict(), "\n".join(text))
 
@@ -293,45 +293,21 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
     emit(args, sched.to_dict(), "\n".join(text))
 
 
-def _optimum_figure(m, e, res, weights, out, common):
-    """Fig. 4 for one case: eta and the weighted comfort or road-holding term against the
-    first design variable, the others at their optimum, under the optimum's excitation
-    ``e``."""
-    from ..design.objective import Objective
+def _optimum_figure(res, out):
+    """Fig. 4 of the optimum (its design curve) and the optimum, written to ``out``."""
     from ..io.fileio import write_csv, write_json
-    from ..model.closed_form import SQRT2
+    from ..model.fields import unit_of
     from ..output import plots
     from ..output.units import with_units_map
 
-    v = res.variables[0]
-    lo, hi = res.bounds[v]
-    xs = np.linspace(lo, hi, 400)
-    others = {k: x for k, x in zip(res.variables, res.x_opt) if k != v}
-    obj = Objective(m.replace(**others), e, weights, res.form,
-                    constraints=common["constraints"], variables=(v,), speed=common["speed"],
-                    solver=common["solver"], policy=common["policy"])
-    mm = obj.metrics(xs[:, None], count=False)
-    road = weights[2] > weights[1]
-    key = "tire_load_rms" if road else "body_acc_rms"
-    limit = res.constraints["tire_load_peak"] if road else res.constraints["body_acc_peak"]
-    label = "RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]"
-    from ..model.fields import unit_of
-
-    cols = {f"{v} [{unit_of(v)}]": xs, "eta [1]": mm["eta"],
-            f"{key} [{'N' if road else 'm/s^2'}]": mm[key]}
+    curve = res.design_curve()
+    v, key = curve["variable"], curve["metric"]
+    cols = {f"{v} [{unit_of(v)}]": curve[v], "eta [1]": curve["eta"],
+            f"{key} [{'N' if key == 'tire_load_rms' else 'm/s^2'}]": curve[key]}
     with staged_directory(out) as stage:
         write_csv(stage / "design_curve.csv", cols)
         write_json(stage / "optimum.json", with_units_map(res.to_dict()))
-        fig = plots.fig4_figure([dict(
-            c_s=xs, eta=mm["eta"], metric=mm[key], metric_label=label,
-            limit_rms=None if limit is None or obj.excitation.kind in ("profile", "route")
-            else limit / SQRT2,  # a measured road's limits bound its own peaks: no RMS line
-            limit_label="constraint (peak limit / √2)",
-            c_opt=res.x_exact[0] if res.x_exact and res.feasible else None,
-            c_pso=res.x_opt[0] if res.method == "pso" else None, variable=v,
-            title=f"{obj.excitation.describe()}, {res.form} form"
-                  + ("" if res.feasible else " - infeasible"))])
-        plots.save(fig, stage / "design_curve.png")
+        plots.save(res.plot(), stage / "design_curve.png")
 
 
 def register(sub):

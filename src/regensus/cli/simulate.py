@@ -318,11 +318,7 @@ def _cmd_compare(args):
             rows = res["rows"]
             write_csv(stage / "comparison.csv",
                       with_units(rows_to_columns(rows), measured.COMPARISON_UNITS))
-            plot_rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in measured.QUANTITIES}}
-                         for r in rows]
-            plots.save(plots.fig8_figure(plot_rows, "simulation", "measured",
-                                         voltage_reference=None),
-                       stage / "fig8_simulation_vs_test.png")
+            plots.save(res.plot(), stage / "fig8_simulation_vs_test.png")
     text = [f"{len(res['rows'])} measured points from {res['source']} ({res['kind']}) against "
             f"the {m.name} model's rig"]
     text += _statistics_lines(res["statistics"])

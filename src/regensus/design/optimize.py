@@ -160,6 +160,54 @@ class OptimizationResult(Labelled):
                                             "was feasible yet"}
         return d
 
+    def design_curve(self, points: int = 400) -> dict:
+        """Fig. 4's data: ``eta`` and the weighted metric (the comfort acceleration's RMS, or
+        the worst tire's load's where road holding weighs more) against the first design
+        variable over its bounds, the others at their optimum, on the optimum's road.
+
+        Parameters
+        ----------
+        points : int
+            Values of the variable [1].
+
+        Returns
+        -------
+        dict
+            ``variable`` (its name), the values under that name, ``eta``, ``metric`` (the
+            metric's glossary name) and the metric's values under that name, and the road:
+            ``road`` (in words) and ``kind`` (``harmonic``, ``random road``, ``profile`` or
+            ``route``).
+        """
+        from ..io.limits import check_count
+
+        obj = getattr(self, "_objective", None)
+        if obj is None:
+            raise RegensusInputError("this optimum was not computed here (it holds no "
+                                     "objective): run regensus.optimize for its design curve")
+        points = check_count(points, "points", 2, 100_000)
+        v = self.variables[0]
+        x = np.linspace(*self.bounds[v], points)
+        others = {k: xv for k, xv in zip(self.variables, self.x_opt) if k != v}
+        curve = Objective(obj.model.replace(**others), obj.excitation, obj.weights, obj.form,
+                          constraints=obj.constraints, variables=(v,), speed=obj.speed,
+                          solver=obj.solver, policy=obj.policy)
+        values = curve.metrics(x[:, None], count=False)
+        key = "tire_load_rms" if self.weights[2] > self.weights[1] else "body_acc_rms"
+        return {"variable": v, v: x, "eta": values["eta"], "metric": key, key: values[key],
+                "road": obj.excitation.describe(), "kind": obj.excitation.kind}
+
+    def plot(self, ax=None):
+        """Fig. 4 of the optimum: its design curve, the optimum and the limit (see
+        :func:`regensus.output.plots.optimum_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import optimum_figure
+
+        return optimum_figure(self, ax=ax)
+
     def bound_notes(self) -> list[str]:
         """One line per design variable whose optimum sits on a bound."""
         out = []
@@ -185,7 +233,7 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
     force = float(m["tire_force_peak"][0])
     ratio = float(np.ravel(obj.lift_off_ratio(m))[0])
     static = force / ratio if ratio > 0 else float("nan")
-    return OptimizationResult(
+    result = OptimizationResult(
         variables=obj.variables, x_opt=[float(v) for v in np.ravel(x)],
         x_exact=None if x_exact is None else [float(v) for v in np.ravel(x_exact)], gap=gap,
         eta=float(m["eta"][0]), body_acc_rms=float(m["body_acc_rms"][0]),
@@ -200,6 +248,8 @@ def _finish(obj: Objective, x, method, seed, settings, bounds, x_exact=None, J_e
         static_wheel_load=static, settings=settings, reference=obj.reference,
         history=list(history), model=obj.model.name, excitation=obj.excitation.to_dict(),
         p_load=float(m["p_load"][0]))
+    result._objective = obj  # for the design curve; not a field (to_dict leaves it out)
+    return result
 
 
 def on_bound(x, lo, hi, rtol: float = 1e-6):

@@ -233,6 +233,23 @@ class Comparison(Labelled, dict):
         """The plain dict (JSON-ready)."""
         return dict(self)
 
+    def plot(self, ax=None):
+        """Fig. 8 of a bench comparison: each quantity measured (points) against the
+        simulation (lines), per damper (see :func:`regensus.output.plots.fig8_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        if "channels" in self:
+            raise RegensusInputError("a resistive rig's comparison has no Fig. 8: its rows "
+                                     "hold each channel measured and simulated "
+                                     "(to_dataframe())")
+        from ..output.plots import fig8_figure
+
+        rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in QUANTITIES}} for r in self["rows"]]
+        return fig8_figure(rows, "simulation", "measured", voltage_reference=None, ax=ax)
+
     def _unit(self, key: str) -> str:
         for base, unit in self.UNITS.items():
             if key == base or key.startswith(base + "_"):

@@ -133,6 +133,15 @@ class RoadProfile(Labelled):
                        {"title": "regensus road profile", "source": self.source,
                         "notes": list(self.notes)})
 
+    def to_dict(self) -> dict:
+        """The profile as a JSON-ready dict: where it comes from, its spacing, and each track's
+        lateral offset and heights."""
+        return {"source": self.source, "length": self.length, "spacing": self.spacing,
+                "samples": int(self.distance.size), "notes": list(self.notes),
+                "tracks": {name: {"lateral": float(y), "z": self.z[:, i].tolist()}
+                           for i, (name, y) in enumerate(zip(self.tracks, self.lateral))},
+                "units": {"length": "m", "spacing": "m", "lateral": "m", "z": "m"}}
+
     def headline(self) -> dict:
         return {"length": (self.length, "m"), "spacing": (self.spacing, "m"),
                 "tracks": (", ".join(self.tracks), ""),

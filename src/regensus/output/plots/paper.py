@@ -144,6 +144,40 @@ def fig4_figure(panels, ax=None):
     return fig
 
 
+def optimum_figure(result, ax=None):
+    """Fig. 4 of one optimum: ``eta`` and the weighted metric against the first design
+    variable (:meth:`~regensus.design.optimize.OptimizationResult.design_curve`), the exact
+    and the swarm's optima marked, and the limit as an RMS line (peak / sqrt 2) on a harmonic
+    or ISO road (a measured road's limits bound its own peaks: no line).
+
+    Parameters
+    ----------
+    result : regensus.design.optimize.OptimizationResult
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from ...model.closed_form import SQRT2
+
+    curve = result.design_curve()
+    v, key = curve["variable"], curve["metric"]
+    road = key == "tire_load_rms"
+    limit = result.constraints["tire_load_peak" if road else "body_acc_peak"]
+    on_own_peaks = curve["kind"] in ("profile", "route")
+    return fig4_figure([dict(
+        c_s=curve[v], eta=curve["eta"], metric=curve[key],
+        metric_label="RMS tire dynamic load [N]" if road else "RMS body acceleration [m/s²]",
+        limit_rms=None if limit is None or on_own_peaks else limit / SQRT2,
+        limit_label="constraint (peak limit / √2)",
+        c_opt=result.x_exact[0] if result.x_exact and result.feasible else None,
+        c_pso=result.x_opt[0] if result.method == "pso" else None, variable=v,
+        title=f"{curve['road']}, {result.form} form"
+              + ("" if result.feasible else " - infeasible"))],
+        ax=None if ax is None else [ax])
+
+
 def fig5_figure(sim, ax=None):
     """Fig. 5: (a) road, (b) body acceleration, (c) tire dynamic load against time.
 
