@@ -150,6 +150,21 @@ def test_model_diff(run_cli, tmp_path):
     assert doc == {"c_s": {"this": 1000.0, "other": 400.0, "unit": "N·s/m"}}
 
 
+def test_every_help_example_parses():
+    """Each example that ``--help`` shows is a command the parser takes (a renamed option
+    fails here); a shell comment or redirection ends the command."""
+    import shlex
+
+    from regensus.cli import EXAMPLES, build_parser
+
+    parser = build_parser()
+    for name, examples in EXAMPLES.items():
+        for example in examples:
+            words = shlex.split(example, comments=True)[1:]
+            words = words[:words.index(">")] if ">" in words else words
+            parser.parse_args(words)  # SystemExit (a failure) on an unknown option
+
+
 def test_every_subcommand_help_teaches(capsys):
     """Each subcommand's --help shows its examples and its options' defaults (once)."""
     import pytest
