@@ -158,7 +158,7 @@ def test_every_help_example_parses():
     from regensus.cli import EXAMPLES, build_parser
 
     parser = build_parser()
-    for name, examples in EXAMPLES.items():
+    for examples in EXAMPLES.values():
         for example in examples:
             words = shlex.split(example, comments=True)[1:]
             words = words[:words.index(">")] if ">" in words else words
