@@ -362,7 +362,7 @@ def _api_cases():
         "classify(segment_length=nan)": (lambda: fit(segment_length=np.nan),
                                          "segment_length = nan"),
         "classify(segment_length='x')": (lambda: fit(segment_length="x"), "segment_length"),
-        # a 1e8-value band had been written out whole in its message (800 MB of text)
+        # a 1e8-value band had been written out whole in its message (500 MB of text)
         "classify(spatial_band=1e8)": (lambda: fit(spatial_band=np.ones(10**8)),
                                        "spatial_band = array([1., 1., 1."),
         "classify(track=array)": (lambda: fit(track=np.ones(3)), "one track's name"),
