@@ -340,9 +340,27 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--frequency", "1", "--lines", "300"], "--lines applies with an ISO road"),
     (["--road-class", "C", "--speed", "20", "--amplitude", "0.01"],
      "--amplitude applies with --frequency or --schedule"),
+    (["--gd0", "2.56e-4"], "--gd0 needs the speed"),
+    (["--gd0", "2.56e-4", "--road-class", "C", "--speed", "20"], "give the road, one of"),
+    (["--gd0", "1000", "--speed", "20"], "--gd0 = 1000 m^3"),
+    (["--gd0", "2.56e-4", "--schedule-class", "C,D", "--speed", "20"],
+     "--gd0 applies without a schedule"),
 ])
 def test_cli_optimize_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("optimize", *args), fragment)
+
+
+def test_cli_optimize_on_a_road_by_its_level(run_cli):
+    """``--gd0 G`` is the ISO road of that level: class C's G_d(n0) gives class C's optimum
+    (the same spectral lines, bit for bit), as ``optimize(..., gd0=)`` does in Python."""
+    by_class = json.loads(run_cli("optimize", "--road-class", "C", "--speed", "20", "--method",
+                                  "exact", "--lines", "300", "--json")[1])
+    by_level = json.loads(run_cli("optimize", "--gd0", "2.56e-4", "--speed", "20", "--method",
+                                  "exact", "--lines", "300", "--json")[1])
+    assert by_level["x_opt"] == by_class["x_opt"] and by_level["eta"] == by_class["eta"]
+    assert by_level["excitation"]["gd0"] == 2.56e-4
+    py = regensus.optimize("quarter", None, gd0=2.56e-4, speed=20.0, method="exact", lines=300)
+    assert py.x_opt == by_level["x_opt"]
 
 
 def test_cli_optimize_out_writes_the_curve(run_cli, tmp_path):

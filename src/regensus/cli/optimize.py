@@ -12,6 +12,7 @@ from ..io.fileio import staged_directory
 from ..io.limits import (
     AMPLITUDE,
     FREQUENCY,
+    GD0,
     MAX_ITERATIONS,
     MAX_LINES,
     MAX_OPTIMIZE_FREQUENCIES,
@@ -77,8 +78,10 @@ def _weights(args, f_mean):
 
 
 def _roads(args) -> int:
-    """How many of ``--frequency``, ``--road-class``, ``--road`` and ``--route`` are given."""
-    return sum(x is not None for x in (args.frequency, args.road_class, args.road, args.route))
+    """How many of ``--frequency``, ``--road-class``, ``--gd0``, ``--road`` and ``--route`` are
+    given."""
+    return sum(x is not None for x in (args.frequency, args.road_class, args.gd0, args.road,
+                                       args.route))
 
 
 def _profile(args):
@@ -94,7 +97,7 @@ def _excitation(args, m):
     speed = speed_of(args)
     if _roads(args) != 1:
         raise RegensusInputError("give the road, one of: --frequency F (a harmonic road; a list or "
-                                 "range: its band mean), --road-class A-H with --speed, "
+                                 "range: its band mean), --road-class A-H or --gd0 G with --speed, "
                                  "--road FILE.crg|FILE.csv with --speed, or --route FILE.toml")
     if args.route is not None:
         if speed is not None:
@@ -116,6 +119,10 @@ def _excitation(args, m):
         f = unique(parse_values(args.frequency, "--frequency", "Hz", FREQUENCY,
                                 max_values=MAX_OPTIMIZE_FREQUENCIES), "--frequency", "Hz")
         return (f if f.size > 1 else float(f[0])), f"{args.frequency} Hz", float(f.mean())
+    if args.gd0 is not None:
+        if speed is None:
+            raise RegensusInputError("--gd0 needs the speed: --speed V [m/s] or --speed-kmh")
+        return None, f"an ISO 8608 road of G_d(n0) = {args.gd0:g} m^3 at {speed:g} m/s", None
     from ..roads.iso8608 import class_gd0
 
     class_gd0(args.road_class)
@@ -148,9 +155,12 @@ def _cmd_optimize(args):
               speed_trace=args.speed_trace)
     only_with(args, args.frequency is not None or args.schedule is not None,
               "with --frequency or --schedule (a harmonic road)", amplitude=args.amplitude)
-    only_with(args, any(x is not None for x in (args.road_class, args.route,
+    only_with(args, any(x is not None for x in (args.road_class, args.gd0, args.route,
                                                 args.schedule_class)),
-              "with an ISO road (--road-class, --schedule-class or --route)", lines=args.lines)
+              "with an ISO road (--road-class, --gd0, --schedule-class or --route)",
+              lines=args.lines)
+    only_with(args, not schedules, "without a schedule (a schedule's ISO road is "
+              "--road-class or --schedule-class)", gd0=args.gd0)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
@@ -161,7 +171,7 @@ def _cmd_optimize(args):
     trace = None if args.speed_trace is None else load_speed_trace(args.speed_trace)
     # the road read once, and its lines (a measured road's, a trip's) taken once
     excite = excitation(excite, speed=speed, speed_trace=trace,
-                        **given(args, "amplitude", "lines"))  # else the verb's own
+                        **given(args, "amplitude", "lines", "gd0"))  # else the verb's own
     common = dict(constraints=limits, bounds=bounds, speed=speed, solver=args.solver,
                   policy=args.policy)
     if args.pareto:
@@ -315,6 +325,8 @@ def register(sub):
     sp = sub.add_parser("optimize", help="optimal design: swarm, exact, schedule, Pareto front")
     sp.add_argument("--frequency", help="excitation frequency [Hz] (a list or range: band mean)")
     sp.add_argument("--road-class", help="an ISO 8608 class A-H at --speed, instead of --frequency")
+    sp.add_argument("--gd0", type=real("m^3", GD0),
+                    help="an ISO 8608 road by its G_d(n0) [m^3] at --speed, instead of a class")
     sp.add_argument("--road", metavar="FILE.crg|FILE.csv",
                     help="a measured road at --speed (OpenCRG or a CSV profile: regensus "
                     "formats profile), instead of --frequency: its periodic steady state, line by "

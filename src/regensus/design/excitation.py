@@ -14,6 +14,7 @@ import numpy as np
 from ..io.errors import RegensusInputError
 from ..io.limits import (
     AMPLITUDE,
+    GD0,
     MAX_OPTIMIZE_FREQUENCIES,
     check_budget,
     check_range,
@@ -182,8 +183,7 @@ def excitation(excite, *, amplitude=0.015, speed=None, speed_trace=None, gd0=Non
         if v is None:
             raise RegensusInputError("a design on an ISO 8608 road needs the speed [m/s] "
                                      "(--speed)")
-        g = class_gd0(excite) if gd0 is None else float(check_range(gd0, "gd0", "m^3",
-                                                                    (1e-9, 1e2)))
+        g = class_gd0(excite) if gd0 is None else check_scalar(gd0, "gd0", "m^3", GD0)
         return Excitation("random road", speed=v, road_class=None if gd0 is not None
                           else str(excite).upper(), gd0=g, lines=int(lines))
     if excite is None:
