@@ -259,6 +259,10 @@ def test_bad_control_input_gets_one_line_and_nothing_written(tmp_path, capsys, a
     (["--gains", "sky=1"], "unknown law of --gains 'sky'"),
     (["--laws", "sky"], "unknown control law 'sky'"),
     ([], "needs --speed"),
+    (["--fixed", "skyhook"], "--fixed 'skyhook': give the gains held"),
+    (["--fixed", "skyhook:c_gnd=3"], "unknown gain of the skyhook law 'c_gnd'"),
+    (["--fixed", "skyhook:c_sky=abc"], "c_sky = 'abc' is not a number [N·s/m]"),
+    (["--fixed", "hybrid:c_gnd=300"], "unknown law of the fixed gains 'hybrid'"),
 ])
 def test_bad_compare_input_gets_one_line_and_nothing_written(tmp_path, capsys, argv, needle):
     out = tmp_path / "ctl"

@@ -340,6 +340,7 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--frequency", "1", "--lines", "300"], "--lines applies with an ISO road"),
     (["--road-class", "C", "--speed", "20", "--amplitude", "0.01"],
      "--amplitude applies with --frequency or --schedule"),
+    (["--frequency", "1", "--points", "51"], "--points applies with --pareto"),
     (["--gd0", "2.56e-4"], "--gd0 needs the speed"),
     (["--gd0", "2.56e-4", "--road-class", "C", "--speed", "20"], "give the road, one of"),
     (["--gd0", "1000", "--speed", "20"], "--gd0 = 1000 m^3"),

@@ -164,6 +164,25 @@ def _gains(text, laws):
     return {"gains": out}
 
 
+def _fixed(text) -> dict:
+    """``--fixed LAW:GAIN=VALUE[,...][;LAW:...]``: each law's other gains, held over its sweep
+    (``--control``'s form of a law, each gain checked by it)."""
+    from ..response.control.laws import parse_law
+
+    out = {}
+    for part in filter(None, (p.strip() for p in (text or "").split(";"))):
+        the_law = parse_law(part)
+        keys = [g.partition("=")[0].strip() for g in part.partition(":")[2].split(",")
+                if g.strip()]
+        if not keys:
+            raise RegensusInputError(f"--fixed {part!r:.60}: give the gains held, e.g. "
+                                     "hybrid:c_gnd=300")
+        if the_law.name in out:
+            raise RegensusInputError(f"--fixed: the {the_law.name} law is given twice")
+        out[the_law.name] = {k: the_law.gains[k] for k in keys}
+    return out
+
+
 def _cmd_compare(args):
     from ..io.fileio import staged_directory, write_csv
     from ..response.control.compare import FIGURES, control
@@ -188,6 +207,7 @@ def _cmd_compare(args):
     out = output_folder(args.out)
     cmp = control(m, args.road_class, speed=speed, laws=laws, **gains,
                   seeds=seeds, duration=args.duration, **converter_keywords(args),
+                  **({"fixed": _fixed(args.fixed)} if args.fixed is not None else {}),
                   policy=args.policy)
     d = cmp.to_dict()
     if not args.runs:
@@ -320,6 +340,9 @@ def register(sub):
     c.add_argument("--gains", help="gains per law: a count (geometric over each law's range, "
                    "default 10) or LAW=a,b,c;LAW=start:stop:count of its swept gain (the other "
                    "laws: 10 each)")
+    c.add_argument("--fixed", metavar="LAW:GAIN=VALUE,...[;LAW:...]",
+                   help="a law's other gains, held over the sweep of its swept one, e.g. "
+                   "hybrid:c_gnd=300 (regensus control laws lists them)")
     c.add_argument("--seeds", default="3", help="road realisations: a count, or seeds a,b,c")
     c.add_argument("--duration", type=real("s", DURATION), default=60.0,
                    help="length of each realisation [s]")

@@ -161,6 +161,7 @@ def _cmd_optimize(args):
               lines=args.lines)
     only_with(args, not schedules, "without a schedule (a schedule's ISO road is "
               "--road-class or --schedule-class)", gd0=args.gd0)
+    only_with(args, args.pareto, "with --pareto", points=args.points)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
@@ -180,7 +181,8 @@ def _cmd_optimize(args):
         front = pareto_front(m, excite, variables=variables, seed=args.seed,
                              **{k: v for k, v in (("generations", args.iterations),
                                                   ("population", args.particles))
-                                if v is not None}, progress=not args.json,
+                                if v is not None}, **given(args, "points"),
+                             progress=not args.json,
                              **common)
         if out is not None:
             from ..io.fileio import write_csv
@@ -379,6 +381,9 @@ def register(sub):
     sp.add_argument("--schedule-class", metavar="A,B,...",
                     help="the optimum on each ISO 8608 class at --speed")
     sp.add_argument("--pareto", action="store_true", help="the Pareto front instead")
+    sp.add_argument("--points", type=whole(2, 10_000_000),
+                    help="with --pareto and one design variable: the candidates of its grid "
+                    "(default 2001)")
     sp.add_argument("--lines", type=whole(10, MAX_LINES),
                     help="spectral lines of an ISO road (default 2000)")
     sp.add_argument("--solver", default="auto", choices=("auto", "general"),
