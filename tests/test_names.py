@@ -219,8 +219,6 @@ def test_an_options_default_is_its_verbs(command):
             p = _keywords(verb).get(dest)
             if p is None or action.default is None or p.default is inspect.Parameter.empty:
                 continue
-            if (command, verb, dest) == ("optimize", "pareto_front", "method"):
-                continue  # pso or exact; the front's own methods are Python's (grid, nsga2)
             got, want = _parsed(action), p.default
             if isinstance(want, tuple) and isinstance(got, str):
                 got = tuple(x.strip() for x in got.split(","))
@@ -255,6 +253,8 @@ REACHES = [
      "regensus.response.control.compare", "control", "fixed", {"hybrid": {"c_gnd": 300.0}}),
     (["optimize", "--frequency", "1", "--pareto", "--points", "51"],
      "regensus.design.pareto", "pareto_front", "points", 51),
+    (["optimize", "--frequency", "1", "--pareto", "--method", "grid", "--points", "51"],
+     "regensus.design.pareto", "pareto_front", "method", "grid"),
     (["optimize", "--frequency", "1", "--method", "exact", "--body-acc-peak", "0"],
      "regensus.design.optimize", "optimize", "constraints",
      Constraints(body_acc_peak=None)),

@@ -165,7 +165,7 @@ NUMBER_OPTIONS = [
 RANGE_OPTIONS = [
     (["sweep", "--out", "g.csv"], "--frequency"),
     (["sweep", "--frequency", "1", "--out", "g.csv"], "--cs"),
-    (["optimize", "--method", "exact"], "--schedule"),
+    (["optimize"], "--schedule"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--weights"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--bounds"),
     (["random-road", "--class", "C", "--speed", "20"], "--band"),

@@ -77,6 +77,22 @@ def _weights(args, f_mean):
     return objm.WEIGHT_PRESETS["1hz" if f_mean < 5.5 else "10hz"]
 
 
+def _check_method(args) -> None:
+    """``--method``: the optimum's (pso, exact) or, with ``--pareto``, the front's."""
+    from ..design.optimize import METHODS
+    from ..design.pareto import METHODS as FRONT_METHODS
+
+    if args.method is None:
+        return
+    if args.pareto and args.method not in FRONT_METHODS:
+        raise RegensusInputError(f"--method {args.method} with --pareto: a front's method is "
+                                 f"one of {', '.join(FRONT_METHODS)}")
+    if not args.pareto and args.method not in METHODS:
+        raise RegensusInputError(f"--method {args.method}: an optimum's method is one of "
+                                 f"{', '.join(METHODS)} ({', '.join(FRONT_METHODS)} are "
+                                 "--pareto's)")
+
+
 def _roads(args) -> int:
     """How many of ``--frequency``, ``--road-class``, ``--gd0``, ``--road`` and ``--route`` are
     given."""
@@ -162,6 +178,8 @@ def _cmd_optimize(args):
     only_with(args, not schedules, "without a schedule (a schedule's ISO road is "
               "--road-class or --schedule-class)", gd0=args.gd0)
     only_with(args, args.pareto, "with --pareto", points=args.points)
+    only_with(args, not schedules, "without a schedule", method=args.method)
+    _check_method(args)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
     excite, where, f_mean = _excitation(args, m)
@@ -179,6 +197,7 @@ def _cmd_optimize(args):
         from ..design.pareto import pareto_front
 
         front = pareto_front(m, excite, variables=variables, seed=args.seed,
+                             **given(args, "method"),
                              **{k: v for k, v in (("generations", args.iterations),
                                                   ("population", args.particles))
                                 if v is not None}, **given(args, "points"),
@@ -199,7 +218,7 @@ def _cmd_optimize(args):
         return
     settings = given(args, "particles", "iterations")
     res = opt.optimize(m, excite, variables=variables, weights=w, form=args.form,
-                       efficiency=args.efficiency, method=args.method, seed=args.seed,
+                       efficiency=args.efficiency, **given(args, "method"), seed=args.seed,
                        progress=not args.json, **common, **settings)
     text = [f"{res.method} optimum of the {m.name} model on {where}"
             + (f", Z = {float(np.ravel(excite.amplitude)[0]):g} m" if f_mean is not None
@@ -348,7 +367,12 @@ def register(sub):
     sp.add_argument("--efficiency", default="eta", choices=("eta", "load"),
                     help="eta (the paper's, all of the motors' power) or load (the share "
                     "reaching R_L)")
-    sp.add_argument("--method", default="pso", choices=("pso", "exact"), help="pso or exact")
+    from ..design.optimize import METHODS
+    from ..design.pareto import METHODS as FRONT_METHODS
+
+    sp.add_argument("--method", choices=METHODS + FRONT_METHODS,
+                    help="the optimum's: pso (the default, the paper's swarm) or exact; with "
+                    "--pareto, the front's: auto (the default), grid or nsga2")
     sp.add_argument("--bounds", action="append", metavar="[NAME=]LO:HI",
                     help="bounds of a design variable [SI] (default: a damper 0.05-3x its base, "
                     "the paper's 50:3000 N·s/m; a spring ±50 %%; R_L 0:100 Ω) (repeatable)")

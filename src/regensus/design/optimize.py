@@ -39,11 +39,14 @@ __all__ = [
     "particle_swarm",
     "OptimizationResult",
     "on_bound",
+    "METHODS",
 ]
 
 
 #: the paper's swarm settings (Sec. 4)
 PSO_DEFAULTS = dict(particles=100, iterations=100, c1=2.0, c2=2.0, inertia=0.8)
+#: the methods of an optimum: the particle swarm (the paper's) or the exact scan
+METHODS = ("pso", "exact")
 
 
 @dataclass(repr=False)
@@ -535,7 +538,7 @@ def optimize(model, excite, *, variables=("c_s",), weights=(1.0, 1.0, 1.0), form
     """
     from ..io.limits import check_choice
 
-    check_choice(method, "method", ("pso", "exact"))
+    check_choice(method, "method", METHODS)
     unknown_settings = sorted(set(pso_settings) - set(PSO_DEFAULTS) - {"velocity_clamp"})
     if unknown_settings:
         from ..io.limits import unknown

@@ -25,7 +25,11 @@ from ..io.threads import one_blas_thread
 from .excitation import excitation
 from .objective import Constraints, Objective, default_bounds
 
-__all__ = ["pareto_front", "ParetoFront", "non_dominated"]
+__all__ = ["pareto_front", "ParetoFront", "non_dominated", "METHODS"]
+
+#: the methods of a front: ``grid`` for one design variable, ``nsga2`` for more, ``auto``
+#: choosing so
+METHODS = ("auto", "grid", "nsga2")
 
 
 OBJECTIVES = ("eta", "body_acc_rms", "tire_load_rms")
@@ -222,7 +226,7 @@ def pareto_front(model, excite, *, variables=("c_s",), constraints: Constraints 
         check_seed,
     )
 
-    check_choice(method, "method", ("auto", "grid", "nsga2"))
+    check_choice(method, "method", METHODS)
     # every setting checked, whichever method reads it
     points = check_count(points, "points", 2, MAX_VALUES // 10)
     population = check_count(population, "population", 4, MAX_PARTICLES)
