@@ -187,6 +187,9 @@ RIG = str(EX / "synthetic_identification.csv")
 @pytest.mark.parametrize("call, words", [
     # raw TypeErrors, NaN answers and hangs that the campaign found on these four verbs
     (lambda: regensus.bench("quarter", FAST, rtol=0.0), "rtol = 0 is outside"),
+    # an ISO road is a spectrum over distance: no speed, no road in time (as the command says)
+    (lambda: regensus.random_road("quarter", "C"), "random_road needs the speed"),
+    (lambda: regensus.control("quarter", "C"), "control needs the speed"),
     # a swarm of 1e8 evaluations per frequency ran for hours; the verb counts it first
     (lambda: regensus.optimize("full", 1.0, speed=20.0, particles=10_000, iterations=10_000),
      "model evaluations (particles x iterations x frequencies)"),
@@ -197,16 +200,18 @@ RIG = str(EX / "synthetic_identification.csv")
     (lambda: regensus.compare("quarter", None, protocol=FAST), "measured = None: a measured"),
     (lambda: regensus.compare("quarter", MEASURED, protocol=FAST, speed=np.inf), "speed = inf"),
     (lambda: regensus.compare("quarter", MEASURED, protocol=7), "protocol = 7"),
-    (lambda: regensus.control("quarter", "C", laws=None), "laws = None: names"),
-    (lambda: regensus.control("quarter", "C", laws=np.ones(2)), "laws = array"),
-    (lambda: regensus.control("quarter", "C", gains=np.nan),
+    (lambda: regensus.control("quarter", "C", speed=20.0, laws=None), "laws = None: names"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, laws=np.ones(2)), "laws = array"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, gains=np.nan),
      "gains = nan must be a whole number; or law -> values"),
-    (lambda: regensus.control("quarter", "C", fixed=np.ones(2)), "fixed = array"),
-    (lambda: regensus.control("quarter", "C", seeds=HUGE), "the number of seeds = 100000000"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, fixed=np.ones(2)), "fixed = array"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, seeds=HUGE),
+     "the number of seeds = 100000000"),
     (lambda: regensus.control("quarter", "C", speed=np.ones(3)), "speed = array"),
-    (lambda: regensus.control("quarter", "C", gains=True), "gains = True"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, gains=True), "gains = True"),
     # --unstable had been taken by the command and dropped: the verb had no such option
-    (lambda: regensus.control("quarter", "C", unstable="maybe"), "unknown unstable 'maybe'"),
+    (lambda: regensus.control("quarter", "C", speed=20.0, unstable="maybe"),
+     "unknown unstable 'maybe'"),
     (lambda: regensus.identify("quarter", 5), "measured = 5: a rig table"),
     (lambda: regensus.identify("quarter", RIG, fit=None), "fit = None: names"),
     (lambda: regensus.identify("quarter", RIG, fix="abc"), "fix = 'abc': a dict"),
@@ -222,7 +227,8 @@ def test_one_seed_of_a_control_comparison_has_no_standard_error():
     dict (as in the JSON), never NaN."""
     import json
 
-    cmp = regensus.control("quarter", "C", laws="skyhook", gains=2, seeds=1, duration=2.0)
+    cmp = regensus.control("quarter", "C", speed=20.0, laws="skyhook", gains=2, seeds=1,
+                           duration=2.0)
     d = cmp.to_dict()
     json.dumps(d, allow_nan=False)
     assert all(p["body_acc_rms_stderr"] is None for p in d["points"])
@@ -263,7 +269,7 @@ def test_a_message_quotes_a_long_value_by_its_head():
     from regensus.io.errors import MAX_MESSAGE
 
     with pytest.raises(regensus.RegensusInputError) as err:
-        regensus.control("quarter", "C", gains=[1] * 1_000_000)
+        regensus.control("quarter", "C", speed=20.0, gains=[1] * 1_000_000)
     assert len(str(err.value)) < 200 and str(err.value).startswith("gains = [1, 1, 1")
     long = regensus.RegensusInputError("x" * 10 * MAX_MESSAGE + " allowed: 1..3")
     assert len(str(long)) <= MAX_MESSAGE and str(long).endswith("allowed: 1..3")

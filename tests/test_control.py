@@ -320,7 +320,7 @@ def test_bad_api_input_raises_one_line():
         controlled("quarter", "sine:2:0.01:1", "open", converter=Converter(mode="active"),
                    controller=(push, "velocity_suspension"))
     with pytest.raises(RegensusInputError, match="unknown control law"):
-        regensus.control("quarter", laws=("passive", "sky"))
+        regensus.control("quarter", speed=20.0, laws=("passive", "sky"))
 
 
 @pytest.mark.parametrize("name", ["passive", "lqr"])

@@ -184,8 +184,6 @@ def test_the_converters_and_constraints_options_are_their_fields():
 #: options whose default differs between the verbs that share them, and why
 DEFAULTS_DIFFER = {
     "amplitude": "schedule's None: Table 2's amplitude at each frequency",
-    "speed": "random_road's and control's 20 m/s; the others none, which a one-wheel model "
-             "does without",
     "lines": "each analysis's accuracy against its time (10000, 4000, 2000)",
     "duration": "simulate's None: the road's own length",
     "ct_at": "simulate's dominant line of the road, drive's wheel hop",

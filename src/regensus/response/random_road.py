@@ -274,7 +274,7 @@ MAX_ROAD_POINTS = 1_000_000
 
 
 @one_blas_thread
-def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
+def random_road(model, road_class="C", *, speed=None, gd0=None, waviness=2.0,
                 band=DEFAULT_BAND, lines: int = 10000, coherence="isotropic",
                 solver: str = "auto", policy: str = "warn") -> RandomRoadResponse:
     """Mean powers, ``eta`` and RMS comfort and road-holding figures on an ISO 8608 road.
@@ -287,7 +287,8 @@ def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
     road_class : str or None
         ISO 8608 class A-H (None, or ignored, when ``gd0`` is given).
     speed : numeric
-        Vehicle speed [m/s]; an array broadcasts with ``gd0``.
+        Vehicle speed [m/s], required (the road is a spectrum over distance); an array
+        broadcasts with ``gd0``.
     gd0 : numeric, optional
         ``G_d(n0)`` [m^3] instead of a class; an array broadcasts with ``speed``.
     waviness : float
@@ -336,6 +337,9 @@ def random_road(model, road_class="C", *, speed=20.0, gd0=None, waviness=2.0,
     m = as_model(model)
     quarter.check_solver(solver)
     wav = check_scalar(waviness, "waviness w", "1", WAVINESS)
+    if speed is None:
+        raise RegensusInputError("random_road needs the speed [m/s] (speed=V, --speed): an "
+                                 "ISO 8608 road is a spectrum over distance")
     for name, x in (("speeds", speed), ("gd0 values", gd0)):  # before any copy
         check_budget(np.size(x), MAX_ROAD_POINTS, f"{name} of a random road")
     if gd0 is None:

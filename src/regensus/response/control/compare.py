@@ -167,7 +167,7 @@ def _sweep(name, gains, count, model):
 
 
 @one_blas_thread
-def control(model, road_class="C", *, speed: float = 20.0,
+def control(model, road_class="C", *, speed=None,
             laws=("passive", "skyhook", "groundhook", "lqr"), gains=GAIN_COUNT, seeds=3,
             duration: float = 60.0,
             control_rate: float = CONTROL_RATE, converter=None, fixed=None,
@@ -182,7 +182,7 @@ def control(model, road_class="C", *, speed: float = 20.0,
     road_class : str
         ISO 8608 class (A to H).
     speed : float
-        Vehicle speed [m/s].
+        Vehicle speed [m/s], required (the road is a spectrum over distance).
     laws : sequence of str
         The laws (:data:`~regensus.response.control.laws.LAWS`); the passive damper's sweep is
         added as the reference when it is not among them.
@@ -221,6 +221,9 @@ def control(model, road_class="C", *, speed: float = 20.0,
     from ...roads.iso8608 import DEFAULT_BAND, realise
 
     m = as_model(model)
+    if speed is None:
+        raise RegensusInputError("control needs the speed [m/s] (speed=V, --speed): an ISO "
+                                 "8608 road is a spectrum over distance")
     speed = check_scalar(speed, "speed", "m/s", SPEED)
     duration = check_scalar(duration, "duration", "s", DURATION)
     rate, conv = check_run_options(control_rate, unstable, converter)
