@@ -377,6 +377,23 @@ def test_results_plot_themselves(results, name):
     assert isinstance(fig, matplotlib.figure.Figure) and fig.axes
 
 
+def test_a_rig_comparison_plots_each_channel_against_the_model(tmp_path, run_cli):
+    """A resistive rig's comparison draws one panel per channel measured, each point at its
+    measured and modelled value; ``compare --out`` writes it beside the table."""
+    c = regensus.compare("quarter", EXAMPLES / "synthetic_identification.csv")
+    fig = c.plot()
+    assert [a.get_title() for a in fig.axes] == c["channels"]
+    line = fig.axes[0].lines[0]
+    x, y = line.get_data()
+    rows = [r for r in c["rows"] if r[c["channels"][0]] is not None]
+    np.testing.assert_array_equal(y, [r[c["channels"][0]] for r in rows])
+    np.testing.assert_array_equal(x, [r[c["channels"][0] + "_sim"] for r in rows])
+    status, _, err = run_cli("compare", "--measured", EXAMPLES / "synthetic_identification.csv",
+                             "--out", tmp_path / "c")
+    assert status == 0, err
+    assert (tmp_path / "c" / "comparison.png").is_file()
+
+
 def test_an_optimums_design_curve_holds_it(results):
     """Fig. 4's curve is the objective's metrics along the variable: at the exact optimum the
     curve's eta is the optimum's own (the same closed form at the same c_s; the curve's

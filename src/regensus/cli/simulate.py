@@ -359,11 +359,14 @@ def _compare_rig(args, m, out):
             units = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "R_L": "Ω",
                      **res["units"], **{f"{c}_sim": u for c, u in res["units"].items()}}
             write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), units))
+            from ..output import plots
+
+            plots.save(res.plot(), stage / "comparison.png")
     text = [f"{len(rows)} measured points from {res['source']} ({res['kind']}) against the "
             f"{m.name} model on a rig with every motor on its R_L"]
     text += _statistics_lines(res["statistics"], res["units"], mre="+.3g", r2=".6f")
     if out is not None:
-        text.append(f"wrote comparison.csv to {out}")
+        text.append(f"wrote comparison.csv and comparison.png to {out}")
     emit(args, res, "\n".join(text))
 
 

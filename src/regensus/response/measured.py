@@ -235,16 +235,18 @@ class Comparison(Labelled, dict):
 
     def plot(self, ax=None):
         """Fig. 8 of a bench comparison: each quantity measured (points) against the
-        simulation (lines), per damper (see :func:`regensus.output.plots.fig8_figure`).
+        simulation (lines), per damper (see :func:`regensus.output.plots.fig8_figure`); of a
+        resistive rig's table, each channel measured against the model
+        (:func:`regensus.output.plots.rig_comparison_figure`).
 
         Returns
         -------
         matplotlib.figure.Figure
         """
         if "channels" in self:
-            raise RegensusInputError("a resistive rig's comparison has no Fig. 8: its rows "
-                                     "hold each channel measured and simulated "
-                                     "(to_dataframe())")
+            from ..output.plots import rig_comparison_figure
+
+            return rig_comparison_figure(self, ax=ax)
         from ..output.plots import fig8_figure
 
         rows = [{**r, **{f"{q}_ref": r[f"{q}_sim"] for q in QUANTITIES}} for r in self["rows"]]

@@ -19,7 +19,11 @@ from .design import (
                      schedule_figure,
                      sobol_figure,
 )
-from .identify import identification_figure, identification_profiles_figure
+from .identify import (
+                       identification_figure,
+                       identification_profiles_figure,
+                       rig_comparison_figure,
+)
 from .paper import (
                      broken_at_switch,
                      fig4_figure,
@@ -41,6 +45,7 @@ __all__ = [
     "control_front_figure",
     "identification_figure",
     "identification_profiles_figure",
+    "rig_comparison_figure",
     "harmonic_figure",
     "profile_figure",
     "classification_figure",

@@ -7,7 +7,26 @@ import numpy as np
 
 from ._canvas import _axes
 
-__all__ = ["identification_figure", "identification_profiles_figure"]
+__all__ = ["identification_figure", "identification_profiles_figure", "rig_comparison_figure"]
+
+
+def _parity(ax, model, measured, name, unit, what):
+    """Measured against the model's values on log axes, the diagonal a perfect match."""
+    from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
+
+    ax.loglog(model, measured, "o", markersize=3)
+    both = np.r_[model, measured]
+    lo, hi = np.nanmin(both), np.nanmax(both)
+    ax.plot([lo, hi], [lo, hi], color="0.4", linewidth=0.8, label=f"measured = {what}")
+    ax.set_xlabel(f"{what} {name} [{unit}]", fontsize=8)
+    ax.set_ylabel(f"measured [{unit}]", fontsize=8)
+    ax.legend(fontsize=7, loc="upper left")  # the data run along the diagonal
+    ax.grid(alpha=0.3, which="both")
+    for axis in (ax.xaxis, ax.yaxis):  # 1, 2, 5 per decade, no minor labels
+        axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FormatStrFormatter("%g"))
+        axis.set_minor_formatter(NullFormatter())
+    ax.set_title(name, fontsize=9)
 
 
 def identification_figure(result, ax=None):
@@ -24,8 +43,6 @@ def identification_figure(result, ax=None):
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
-
     from ...design.identify import unit_of
 
     pts = result.points
@@ -37,18 +54,7 @@ def identification_figure(result, ax=None):
         fit = y + result.residuals[c]
         ok = np.isfinite(y)
         top, bottom = axes[0, j], axes[1, j]
-        top.loglog(fit[ok], y[ok], "o", markersize=3)
-        lo, hi = np.nanmin(np.r_[fit[ok], y[ok]]), np.nanmax(np.r_[fit[ok], y[ok]])
-        top.plot([lo, hi], [lo, hi], color="0.4", linewidth=0.8, label="measured = fitted")
-        top.set_xlabel(f"fitted {c} [{unit_of(c)}]", fontsize=8)
-        top.set_ylabel(f"measured [{unit_of(c)}]", fontsize=8)
-        top.legend(fontsize=7, loc="upper left")  # the data run along the diagonal
-        top.grid(alpha=0.3, which="both")
-        for axis in (top.xaxis, top.yaxis):  # 1, 2, 5 per decade, no minor labels
-            axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
-            axis.set_major_formatter(FormatStrFormatter("%g"))
-            axis.set_minor_formatter(NullFormatter())
-        top.set_title(c, fontsize=9)
+        _parity(top, fit[ok], y[ok], c, unit_of(c), "fitted")
         sigma = result.sigma_values[c]
         bottom.semilogx(pts.frequency[ok], (result.residuals[c] / sigma)[ok], "o", markersize=3)
         bottom.axhspan(-2, 2, color="0.9", zorder=0)
@@ -101,5 +107,30 @@ def identification_profiles_figure(result, ax=None):
         a.grid(alpha=0.3)
         a.legend(fontsize=7, loc="upper center")
     fig.suptitle("profile likelihoods (the 95 % level at 3.84)", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def rig_comparison_figure(comparison, ax=None):
+    """A resistive rig's table against the model: each channel measured against the
+    harmonic model's value at every point (the diagonal is a perfect match).
+
+    Parameters
+    ----------
+    comparison : regensus.response.measured.Comparison
+        Of a rig table (``regensus.compare(model, "rig.csv")``).
+    ax : sequence of n_channels matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    chans, rows, units = comparison["channels"], comparison["rows"], comparison["units"]
+    fig, axes = _axes(ax, 1, len(chans), figsize=(3.2 * len(chans) + 0.6, 3.4))
+    for a, c in zip(axes[0], chans):
+        pairs = np.array([(r[f"{c}_sim"], r[c]) for r in rows if r.get(c) is not None], float)
+        _parity(a, pairs[:, 0], pairs[:, 1], c, units[c], "model")
+    fig.suptitle(f"{comparison['source']} against the {comparison['model']} model "
+                 f"({comparison['kind']})", fontsize=9)
     fig.tight_layout()
     return fig
