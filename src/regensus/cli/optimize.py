@@ -176,9 +176,8 @@ def _cmd_optimize(args):
               "with an ISO road (--road-class, --gd0, --schedule-class or --route)",
               lines=args.lines)
     only_with(args, not schedules, "without a schedule (a schedule's ISO road is "
-              "--road-class or --schedule-class)", gd0=args.gd0)
+              "--road-class or --schedule-class)", gd0=args.gd0, method=args.method)
     only_with(args, args.pareto, "with --pareto", points=args.points)
-    only_with(args, not schedules, "without a schedule", method=args.method)
     _check_method(args)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
