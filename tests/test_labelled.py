@@ -370,8 +370,8 @@ def test_plot_into_the_users_axes(results):
 
 @pytest.mark.parametrize("name", ["harmonic", "harmonic_half", "oat", "local", "sobol",
                                   "optimum", "schedule", "pareto", "simulation",
-                                  "simulation_half", "bench", "comparison", "profile",
-                                  "classification", "trip"])
+                                  "simulation_half", "bench", "comparison", "tire_fit",
+                                  "profile", "classification", "trip"])
 def test_results_plot_themselves(results, name):
     fig = _result(results, name).plot()
     assert isinstance(fig, matplotlib.figure.Figure) and fig.axes

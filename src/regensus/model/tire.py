@@ -129,8 +129,22 @@ class TireFit(Labelled):
     n: int  #: number of points
     f_min: float  #: lowest fitted frequency [Hz]
     f_max: float  #: highest fitted frequency [Hz]
+    frequency: tuple = ()  #: the data's frequencies [Hz]
+    c_t: tuple = ()  #: the data's tire damping [N·s/m]
 
     ROWS = ()
+
+    def plot(self, ax=None):
+        """The data and the fitted law on log axes (see
+        :func:`regensus.output.plots.tire_fit_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import tire_fit_figure
+
+        return tire_fit_figure(self, ax=ax)
 
     def to_xarray(self):
         """The fit as an ``xarray.Dataset`` of scalars.
@@ -153,7 +167,9 @@ class TireFit(Labelled):
                 "r_squared": (self.r_squared, "1"), "n": (self.n, "")}
 
     def to_dict(self) -> dict:
-        return dict(self.__dict__)
+        return {**{k: (list(v) if isinstance(v, tuple) else v) for k, v in self.__dict__.items()},
+                "units": {"alpha": "N·s/m·Hz^-beta", "f_min": "Hz", "f_max": "Hz",
+                          "frequency": "Hz", "c_t": "N·s/m"}}
 
 
 def fit_tire_damping(frequency, c_t) -> TireFit:
@@ -221,6 +237,8 @@ def fit_tire_damping(frequency, c_t) -> TireFit:
         n=int(f.size),
         f_min=float(f.min()),
         f_max=float(f.max()),
+        frequency=tuple(float(x) for x in f),
+        c_t=tuple(float(x) for x in c),
     )
 
 

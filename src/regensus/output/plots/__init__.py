@@ -36,6 +36,7 @@ from .paper import (
                      power_vs_speed_figure,
                      random_road_cs_figure,
                      tire_damping_figure,
+                     tire_fit_figure,
 )
 from .vehicle import classification_figure, harmonic_figure, profile_figure, trip_figure
 
@@ -53,6 +54,7 @@ __all__ = [
     "main_effects_figure",
     "exploration_pareto_figure",
     "tire_damping_figure",
+    "tire_fit_figure",
     "oat_figure",
     "elasticity_heatmap",
     "sobol_figure",

@@ -52,6 +52,33 @@ def tire_damping_figure(frequency, c_t, f_mark=10.0, c_paper=382.0, c_law=None, 
     return fig
 
 
+def tire_fit_figure(fit, ax=None):
+    """A fit of the tire law: the data points and ``c_t = alpha f^beta`` over their band, on
+    log axes.
+
+    Parameters
+    ----------
+    fit : regensus.model.tire.TireFit
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, axes = _axes(ax, figsize=(6.4, 4.2))
+    ax = axes[0, 0]
+    ax.loglog(fit.frequency, fit.c_t, "o", ms=4, label=f"data ({fit.n} points)")
+    f = np.geomspace(fit.f_min, fit.f_max, 200)
+    ax.loglog(f, fit.alpha * f ** fit.beta, lw=2,
+              label=rf"$c_t = {fit.alpha:.4g}\,f^{{{fit.beta:.4g}}}$ (R² {fit.r_squared:.4f})")
+    ax.set_xlabel("frequency f [Hz]")
+    ax.set_ylabel("tire damping c_t [N·s/m]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
 def fig4_panel(ax, c_s, eta, metric, metric_label, limit_rms=None, limit_label="",
                c_opt=None, c_pso=None, paper_cs=None, paper_eta=None, title="",
                c_headline=None, headline_label="", variable="c_s"):
