@@ -368,8 +368,8 @@ def test_plot_into_the_users_axes(results):
         _result(results, "simulation").plot(ax=ax)
 
 
-@pytest.mark.parametrize("name", ["harmonic", "harmonic_half", "oat", "local", "sobol",
-                                  "optimum", "schedule", "pareto", "simulation",
+@pytest.mark.parametrize("name", ["harmonic", "harmonic_half", "route", "route_half", "oat",
+                                  "local", "sobol", "optimum", "schedule", "pareto", "simulation",
                                   "simulation_half", "bench", "comparison", "tire_fit",
                                   "profile", "classification", "trip"])
 def test_results_plot_themselves(results, name):

@@ -155,6 +155,18 @@ class Route(Labelled, dict):
         """The plain dict (JSON-ready)."""
         return dict(self)
 
+    def plot(self, ax=None):
+        """Segment by segment: the energy to the motors and the loads, the comfort and the
+        road holding (see :func:`regensus.output.plots.route_figure`).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        from ..output.plots import route_figure
+
+        return route_figure(self, ax=ax)
+
     def to_xarray(self):
         """The route as an ``xarray.Dataset`` along a ``segment`` axis.
 

@@ -38,7 +38,13 @@ from .paper import (
                      tire_damping_figure,
                      tire_fit_figure,
 )
-from .vehicle import classification_figure, harmonic_figure, profile_figure, trip_figure
+from .vehicle import (
+                      classification_figure,
+                      harmonic_figure,
+                      profile_figure,
+                      route_figure,
+                      trip_figure,
+)
 
 __all__ = [
     "save",
@@ -51,6 +57,7 @@ __all__ = [
     "profile_figure",
     "classification_figure",
     "trip_figure",
+    "route_figure",
     "main_effects_figure",
     "exploration_pareto_figure",
     "tire_damping_figure",

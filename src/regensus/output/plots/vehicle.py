@@ -179,3 +179,44 @@ def trip_figure(trip, ax=None):
                  f"{s['energy_load']:.3g} J to the loads, VDV {s['vdv']:.3g} m/s^1.75",
                  fontsize=10)
     return fig
+
+
+def route_figure(route, ax=None):
+    """A route, segment by segment: (a) the energy the motors take and the loads receive
+    [Wh], (b) the W_k-weighted RMS comfort acceleration and the worst tire's RMS dynamic
+    load over its static load.
+
+    Parameters
+    ----------
+    route : regensus.response.route.Route
+    ax : sequence of 2 matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    rows = route["segments"]
+    names = [r["name"] for r in rows]
+    x = np.arange(len(rows))
+    fig, axes = _axes(ax, 1, 2, figsize=(max(7.0, 1.3 * len(rows) + 4.0), 3.8))
+    energy, comfort = axes[0, 0], axes[0, 1]
+    energy.bar(x - 0.2, [r["energy_motor_wh"] for r in rows], 0.4, label="to the motors")
+    energy.bar(x + 0.2, [r["energy_load_wh"] for r in rows], 0.4, label="to the loads")
+    energy.set_ylabel("energy [Wh]")
+    energy.set_title("(a) energy per segment", fontsize=9)
+    energy.legend(fontsize=8)
+    comfort.bar(x - 0.2, [r["body_acc_wk_rms"] for r in rows], 0.4, color="C2")
+    comfort.set_ylabel("W_k-weighted RMS acceleration [m/s²]", color="C2")
+    load = comfort.twinx()
+    load.bar(x + 0.2, [100 * r["tire_load_ratio"] for r in rows], 0.4, color="C3")
+    load.set_ylabel("worst tire's RMS load / static [%]", color="C3")
+    comfort.set_title("(b) comfort and road holding", fontsize=9)
+    for a in (energy, comfort):
+        a.set_xticks(x, names, rotation=20, ha="right", fontsize=8)
+        a.grid(alpha=0.3, axis="y")
+    t = route["total"]
+    fig.suptitle(f"the {route['model']} model over {t['distance_km']:g} km: "
+                 f"{t['energy_motor_wh']:.3g} Wh to the motors, {t['energy_load_wh']:.3g} Wh "
+                 "to the loads", fontsize=9)
+    fig.tight_layout()
+    return fig
