@@ -362,6 +362,8 @@ def _api_cases():
         "classify(segment_length=nan)": (lambda: fit(segment_length=np.nan),
                                          "segment_length = nan"),
         "classify(segment_length='x')": (lambda: fit(segment_length="x"), "segment_length"),
+        "classify(segment_length=1e308)": (lambda: fit(segment_length=1e308),
+                                           "segment length 1e+308 m: between"),
         # a 1e8-value band had been written out whole in its message (500 MB of text)
         "classify(spatial_band=1e8)": (lambda: fit(spatial_band=np.ones(10**8)),
                                        "spatial_band = array([1., 1., 1."),

@@ -107,7 +107,8 @@ def spatial_psd(z, spacing: float, segment_length: float | None = None,
         seg = int(min(want, 2 ** int(np.floor(np.log2(max(z.size / 2, 16))))))
     else:
         segment_length = check_scalar(segment_length, "segment_length", "m", (0.0, np.inf))
-        seg = int(round(segment_length / spacing))
+        samples = segment_length / spacing  # compared before it is rounded (1e308 m: inf)
+        seg = int(round(samples)) if samples <= z.size + 1 else z.size + 1
         if not 16 <= seg <= z.size:
             raise RegensusInputError(f"segment length {segment_length:g} m: between "
                                      f"{16 * spacing:g} m and the profile's "
