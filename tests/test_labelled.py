@@ -397,14 +397,14 @@ def test_a_rig_comparison_plots_each_channel_against_the_model(tmp_path, run_cli
 def test_an_optimums_design_curve_holds_it(results):
     """Fig. 4's curve is the objective's metrics along the variable: at the exact optimum the
     curve's eta is the optimum's own (the same closed form at the same c_s; the curve's
-    points straddle it, so linear interpolation errs by about the curve's curvature times
-    the step squared, 1e-5 here; 1e-3 is the margin)."""
+    points straddle it, so linear interpolation errs by at most h^2 |eta''| / 8, 2.5e-7 of
+    eta here with h = 1.5 N·s/m; 1e-5 leaves a margin of 40)."""
     r = _result(results, "optimum")
     curve = r.design_curve(points=2001)
     assert curve["variable"] == "c_s" and curve["metric"] == "body_acc_rms"
     x = curve["c_s"]
     assert (x[0], x[-1]) == tuple(r.bounds["c_s"])
-    np.testing.assert_allclose(np.interp(r.x_exact[0], x, curve["eta"]), r.eta, rtol=1e-3)
+    np.testing.assert_allclose(np.interp(r.x_exact[0], x, curve["eta"]), r.eta, rtol=1e-5)
     hand = __import__("dataclasses").replace(r)  # a copy without the objective
     with pytest.raises(regensus.RegensusInputError, match="holds no objective"):
         hand.design_curve()

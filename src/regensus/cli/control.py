@@ -167,19 +167,18 @@ def _gains(text, laws):
 def _fixed(text) -> dict:
     """``--fixed LAW:GAIN=VALUE[,...][;LAW:...]``: each law's other gains, held over its sweep
     (``--control``'s form of a law, each gain checked by it)."""
-    from ..response.control.laws import parse_law
+    from ..response.control.laws import law, parse_gains
 
     out = {}
     for part in filter(None, (p.strip() for p in (text or "").split(";"))):
-        the_law = parse_law(part)
-        keys = [g.partition("=")[0].strip() for g in part.partition(":")[2].split(",")
-                if g.strip()]
-        if not keys:
+        name, gains = parse_gains(part)
+        the_law = law(name, **gains)  # the name and each gain checked
+        if not gains:
             raise RegensusInputError(f"--fixed {part!r:.60}: give the gains held, e.g. "
                                      "hybrid:c_gnd=300")
         if the_law.name in out:
             raise RegensusInputError(f"--fixed: the {the_law.name} law is given twice")
-        out[the_law.name] = {k: the_law.gains[k] for k in keys}
+        out[the_law.name] = {k: the_law.gains[k] for k in gains}
     return out
 
 

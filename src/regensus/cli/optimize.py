@@ -326,6 +326,7 @@ def _schedule(args, m, variables, bounds, limits, out, speed):
 def _optimum_figure(res, out):
     """Fig. 4 of the optimum (its design curve) and the optimum, written to ``out``."""
     from ..io.fileio import write_csv, write_json
+    from ..io.glossary import unit
     from ..model.fields import unit_of
     from ..output import plots
     from ..output.units import with_units_map
@@ -333,7 +334,7 @@ def _optimum_figure(res, out):
     curve = res.design_curve()
     v, key = curve["variable"], curve["metric"]
     cols = {f"{v} [{unit_of(v)}]": curve[v], "eta [1]": curve["eta"],
-            f"{key} [{'N' if key == 'tire_load_rms' else 'm/s^2'}]": curve[key]}
+            f"{key} [{unit(key)}]": curve[key]}
     with staged_directory(out) as stage:
         write_csv(stage / "design_curve.csv", cols)
         write_json(stage / "optimum.json", with_units_map(res.to_dict()))

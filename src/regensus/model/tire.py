@@ -133,6 +133,10 @@ class TireFit(Labelled):
     c_t: tuple = ()  #: the data's tire damping [N·s/m]
 
     ROWS = ()
+    #: the unit of each figure and of the data
+    UNITS = {"alpha": "N·s/m·Hz^-beta", "beta": "1", "r_squared": "1", "rms_log_error": "1",
+             "max_rel_error": "1", "alpha_stderr": "N·s/m·Hz^-beta", "beta_stderr": "1",
+             "n": "1", "f_min": "Hz", "f_max": "Hz", "frequency": "Hz", "c_t": "N·s/m"}
 
     def plot(self, ax=None):
         """The data and the fitted law on log axes (see
@@ -155,11 +159,8 @@ class TireFit(Labelled):
         """
         from ..io.labelled import dataset, var
 
-        units = {"alpha": "N·s/m·Hz^-beta", "beta": "1", "r_squared": "1",
-                 "rms_log_error": "1", "max_rel_error": "1", "alpha_stderr": "N·s/m·Hz^-beta",
-                 "beta_stderr": "1", "n": "1", "f_min": "Hz", "f_max": "Hz"}
         return dataset({k: var((), getattr(self, k), u, k.replace("_", " "))
-                        for k, u in units.items()}, {},
+                        for k, u in self.UNITS.items() if k not in ("frequency", "c_t")}, {},
                        {"title": "regensus fit of the tire law c_t = alpha f^beta"})
 
     def headline(self) -> dict:
@@ -168,8 +169,7 @@ class TireFit(Labelled):
 
     def to_dict(self) -> dict:
         return {**{k: (list(v) if isinstance(v, tuple) else v) for k, v in self.__dict__.items()},
-                "units": {"alpha": "N·s/m·Hz^-beta", "f_min": "Hz", "f_max": "Hz",
-                          "frequency": "Hz", "c_t": "N·s/m"}}
+                "units": dict(self.UNITS)}
 
 
 def fit_tire_damping(frequency, c_t) -> TireFit:

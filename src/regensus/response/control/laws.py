@@ -43,7 +43,7 @@ import numpy as np
 from ...io.errors import RegensusInputError
 from ...io.limits import DAMPING, parse_number, unknown
 
-__all__ = ["LAWS", "Law", "law", "parse_law", "LawForms", "law_forms", "lqr_gain",
+__all__ = ["LAWS", "Law", "law", "parse_law", "parse_gains", "LawForms", "law_forms", "lqr_gain",
            "LQR_ROAD_CORNER", "output_form", "road_damping_share"]
 
 #: each law's gains: name -> (unit, default, allowed range, what it is); ``None`` as a default
@@ -140,6 +140,25 @@ def parse_law(text) -> Law:
     """A law from its command-line form ``LAW[:GAIN=VALUE,...]``, e.g. ``skyhook:c_sky=2500``."""
     if isinstance(text, Law):
         return text
+    name, gains = parse_gains(text)
+    return law(name, **gains)
+
+
+def parse_gains(text) -> tuple[str, dict]:
+    """The law's name and the gains written in ``LAW[:GAIN=VALUE,...]``.
+
+    Parameters
+    ----------
+    text : str
+        ``--control``'s form of a law, e.g. ``hybrid:c_gnd=300``.
+
+    Returns
+    -------
+    name : str
+        The law's name (checked by :func:`law`, not here).
+    gains : dict
+        The gains written, each number read in its unit; the law's others are not filled in.
+    """
     name, _, rest = str(text).strip().partition(":")
     gains = {}
     for part in filter(None, (p.strip() for p in rest.split(","))):
@@ -155,7 +174,7 @@ def parse_law(text) -> Law:
             gains[key.strip()] = parse_number(value, f"{name} gain {key.strip()}", unit)
         else:
             gains[key.strip()] = value
-    return law(name, **gains)
+    return name, gains
 
 
 @dataclass(frozen=True)
