@@ -329,7 +329,7 @@ samples = 4
 seed = 2
 [analysis]
 kind = "random_road"
-class = "C"
+road_class = "C"
 speed = 15.0
 lines = 300
 [outputs]

@@ -494,6 +494,11 @@ def test_a_bad_control_exploration_is_refused_in_one_line(tmp_path):
         ('law = "skyhook"', 'law = "skyhok"', "unknown control law 'skyhok'"),
         ("control_rate = 1000.0", "control_rate = 10.0", "at least twice the highest mode"),
         ("R_L_min = 2.0", "R_L_min = -2.0", "R_L_min = -2"),
+        ("speed = 20.0 ", "", "control needs the speed [m/s]"),
+        ("seeds = [0]", "seeds = [1, 1]", "a seed is given twice"),
+        ("seeds = [0]", "seeds = 0", "seeds = 0"),
+        ("[analysis.converter]", "[analysis.fixed]\nc_sky = -1.0\n[analysis.converter]",
+         "c_sky = -1"),
     ]:
         path = tmp_path / "spec.toml"
         path.write_text(base.replace(old, new))

@@ -1,6 +1,7 @@
 """Design-space exploration on Dask: equal to the serial evaluation, resumable, fault
 tolerant, failures recorded, mismatched specs and bad input refused."""
 
+import dataclasses
 import json
 import os
 import signal
@@ -101,7 +102,7 @@ def test_a_killed_worker_loses_no_point(tmp_path):
         "model": {"name": "quarter"},
         "space": {"c_s": [300.0, 2000.0]},
         "sampling": {"method": "lhs", "samples": 12, "seed": 5},
-        "analysis": {"kind": "random_road", "class": "C", "speed": 20.0, "lines": 5000},
+        "analysis": {"kind": "random_road", "road_class": "C", "speed": 20.0, "lines": 5000},
         "outputs": {"keep": ["p_out", "eta"]}, "run": {"chunk": 1}})
     cluster = LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
                            dashboard_address=":0")
@@ -142,7 +143,7 @@ def test_a_failing_point_is_recorded_not_fatal(tmp_path, monkeypatch):
         return real.evaluate(model, values, settings)
 
     monkeypatch.setitem(analyses.ANALYSES, "harmonic",
-                        analyses.Analysis(real.settings, flaky, real.units, True))
+                        dataclasses.replace(real, evaluate=flaky))
     spec = harmonic_spec(seed=3, samples=24, chunk=6)
     cluster = LocalCluster(n_workers=1, processes=False, dashboard_address=":0")
     client = Client(cluster)
@@ -450,7 +451,7 @@ samples = 96
 seed = 3
 [analysis]
 kind = "random_road"
-class = "C"
+road_class = "C"
 speed = 20.0
 lines = 4000
 [outputs]

@@ -292,3 +292,74 @@ def test_model_export_takes_the_plants_inputs(tmp_path):
     inputs = list(np.load(tmp_path / "p.npz")["inputs"])
     assert inputs == list(regensus.to_statespace("quarter", inputs="road+motor").input_labels)
     assert len(inputs) == 2
+
+
+# --- the exploration spec: a third surface of the same names ----------------------------------
+#: an analysis's settings that are not keywords of its verb, and why
+SPEC_ONLY = {
+    "timedomain": {"supercap": "the fields of simulate's load=Supercap(...), as a table"},
+    "control": {"law": "one law, whose gains may be design variables (control compares laws)"},
+}
+#: a spec default that differs from its verb's, and why
+SPEC_DEFAULTS = {"policy": "clamp: a design space reaches past the tire law's band, and a "
+                           "warning at every point would bury the run"}
+#: the smallest valid [analysis] of each kind (its required settings)
+SPEC_REQUIRED = {
+    "harmonic": {"frequency": [1.0]}, "random_road": {"road_class": "C", "speed": 20.0},
+    "timedomain": {"road": "sine:2:0.01:1"}, "bench": {"protocol": "protocol.toml"},
+    "trip": {"profile": "synthetic_profile.csv", "speed": 15.0},
+    "control": {"speed": 20.0},
+}
+
+
+def _verb_of(analysis):
+    import importlib
+
+    module, name = analysis.verb.split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+@pytest.mark.parametrize("kind", sorted(SPEC_REQUIRED))
+def test_an_explorations_settings_are_its_verbs_options_with_its_defaults(kind):
+    """Each spec key is its verb's keyword (or listed with its reason), and each setting not
+    given takes the verb's own default: a spec, a command and a Python call of the same study
+    give the same numbers."""
+    from pathlib import Path
+
+    from regensus.design.explore.analyses import ANALYSES, check_settings
+    from regensus.io.limits import check_seeds
+
+    analysis = ANALYSES[kind]
+    verb = _verb_of(analysis)
+    params = inspect.signature(verb).parameters
+    alone = set(analysis.keys) - set(params) - {"policy"}
+    assert alone == set(SPEC_ONLY.get(kind, {})), (kind, alone)
+    examples = Path(__file__).resolve().parents[1] / "examples"
+    settings = check_settings(kind, dict(SPEC_REQUIRED[kind]), regensus.model("quarter"),
+                              examples)
+    for key in set(analysis.keys) - set(SPEC_REQUIRED[kind]) - set(SPEC_ONLY.get(kind, {})):
+        default = params[key].default
+        if key in SPEC_DEFAULTS or key not in settings or default in (None,
+                                                                     inspect.Parameter.empty):
+            continue  # a reason stated, a setting left to the verb, or none to take
+        expected = check_seeds(default) if key == "seeds" else default
+        assert settings[key] == expected, (kind, key, settings[key], default)
+    assert settings["policy"] == "clamp"
+
+
+@pytest.mark.parametrize("kind, missing", [
+    ("harmonic", "frequency"), ("random_road", "speed"), ("timedomain", "road"),
+    ("trip", "speed"), ("control", "speed")])
+def test_an_explorations_required_setting_is_named_when_missing(kind, missing):
+    """What the verb needs (the speed on a road over distance, the road, the frequencies) has
+    no default in the spec either: its absence is one line naming it."""
+    from pathlib import Path
+
+    from regensus.design.explore.analyses import check_settings
+    from regensus.io.errors import RegensusInputError
+
+    given = {k: v for k, v in SPEC_REQUIRED[kind].items() if k != missing}
+    with pytest.raises(RegensusInputError) as err:
+        check_settings(kind, given, regensus.model("quarter"),
+                       Path(__file__).resolve().parents[1] / "examples")
+    assert missing in str(err.value) and "\n" not in str(err.value)

@@ -289,7 +289,7 @@ class StoreView:
             h = harmonic(m, f, amplitude=amplitude, speed=speed, **policy) if f.size else None
             across = harmonic(m, FREQUENCY, amplitude=amplitude, speed=speed, **policy)
             if spec.analysis == "random_road":  # the store's own road: its numbers again
-                r = random_road(m, s.get("class"), speed=speed, gd0=s.get("gd0"),
+                r = random_road(m, s.get("road_class"), speed=speed, gd0=s.get("gd0"),
                                 lines=s["lines"], coherence=s["coherence"], **policy)
                 road = f"the store's road at {speed:g} m/s"
             else:

@@ -257,6 +257,20 @@ def check_seed(seed, name: str = "seed") -> int:
     return check_count(seed, name, SEED[0], SEED[1])
 
 
+def check_seeds(seeds, most: int = 1000) -> list[int]:
+    """The seeds of repeated realisations: a count ``n`` (seeds 0 to n - 1) or the seeds
+    themselves, each once (the same realisation twice would understate a standard error)."""
+    if np.ndim(seeds) != 0:  # the seeds themselves: counted before they are read
+        check_count(np.size(seeds), "seeds: the number of seeds", 1, most, "road realisations")
+        out = [check_seed(s) for s in np.ravel(np.asarray(seeds, dtype=object))]
+    else:
+        out = list(range(check_count(seeds, "seeds", 1, most, "road realisations")))
+    if len(set(out)) != len(out):
+        raise RegensusInputError(f"seeds {out!r:.60}: a seed is given twice (the same road "
+                                 "twice would understate the standard error)")
+    return out
+
+
 def did_you_mean(name: str, choices) -> str:
     """``"; did you mean 'x'?"`` for the closest of ``choices`` to a mistyped ``name`` (by
     :func:`difflib.get_close_matches`), or ``""`` when none is close."""

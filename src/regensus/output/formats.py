@@ -217,17 +217,19 @@ list {values = [...]} in the parameter's SI unit; [sampling] method (grid: every
 samples levels, times every list; lhs: samples points of a seeded Latin hypercube; sobol: N =
 samples, a power of two, gives N (D + 2) points of Saltelli's scheme on a seeded Sobol
 sequence, so that explore summarise gives Sobol indices), seed; [analysis] kind and its
-settings: harmonic (frequency [Hz] list, amplitude [m], speed [m/s] for half and full cars),
-random_road (class or gd0 [m^3], speed [m/s], lines, coherence), timedomain (load supercap
-or resistor, road as sine segments "sine:F:Z:T,..." or a road file FILE.csv (time_s,
-z_g_m), supercap table, inductance [H], dt [s]; a vehicle model also takes speed [m/s] and
-ct_frequency [Hz], runs the supercapacitor on a road file only, and gives its figures over the
-whole run), bench (any model's rig: protocol file; speed [m/s] to drive a
-vehicle's wheels as a sine road), trip (profile file, speed
-[m/s]), control (law, a [analysis.gains] table of its fixed gains, class, speed [m/s],
-duration [s], seeds list, control_rate [Hz], an [analysis.converter] table; the law's gains,
+settings, named as the verb's options and with the verb's defaults: harmonic (frequency [Hz]
+list, required; amplitude [m]; speed [m/s] for half and full cars), random_road (road_class or
+gd0 [m^3]; speed [m/s], required; lines; coherence), timedomain (road, required: sine segments
+"sine:F:Z:T,..." or a road file FILE.csv (time_s, z_g_m); load resistor (each motor on its
+R_L, the default) or supercap, with a supercap table; inductance [H]; dt [s]; ct_at; speed
+[m/s] for half and full cars; the supercapacitor on a road file only for them; the figures
+over the whole run), bench (any model's rig: protocol file; speed [m/s] to drive a vehicle's
+wheels as a sine road), trip (profile file; speed [m/s], required), control (law, an
+[analysis.fixed] table of its held gains, road_class, speed [m/s] (required), duration [s],
+seeds (a count or a list), control_rate [Hz], an [analysis.converter] table; the law's gains,
 e.g. c_sky [N·s/m], may be [space] keys beside the model's parameters); policy (the tire
-law's, default clamp) for each; [outputs] keep = [names] (an unknown
+law's; default clamp, not the verbs' warn: a design space reaches past the law's band, and a
+warning at every point would bury the run) for each; [outputs] keep = [names] (an unknown
 name is refused with the list); optional [run] chunk (points per task; a grid's chunks are
 whole slabs of its first parameter, so the number is rounded to a multiple of the other
 parameters' points). A grid's store has one dimension per parameter, a sampled design's one

@@ -62,17 +62,21 @@ def _speed(a, model, required: bool):
 
 def _harmonic_settings(a, model, folder):
     from ...io.limits import AMPLITUDE, FREQUENCY, check_range
+    from ...response.harmonic import harmonic
 
-    check_keys(a, ("frequency", "amplitude", "speed", "policy"), "spec [analysis] harmonic")
-    f = a.get("frequency", [1.0, 10.0])
+    if "frequency" not in a:
+        raise RegensusInputError("spec [analysis] harmonic: frequency = [F, ...] [Hz] is "
+                                 "required")
+    f = a["frequency"]
     f = [f] if isinstance(f, (int, float)) and not isinstance(f, bool) else f
     if not isinstance(f, list) or not f:
         raise RegensusInputError("spec [analysis] frequency: a list of frequencies [Hz]")
     f = [float(check_range(_num(x, "frequency", "Hz"), "frequency", "Hz", FREQUENCY))
          for x in f]
     out = {"frequency": f, "policy": _policy(a),
-           "amplitude": float(check_range(_num(a.get("amplitude", 0.015), "amplitude", "m"),
-                                          "amplitude", "m", AMPLITUDE))}
+           "amplitude": float(check_range(_num(a.get("amplitude", _default(harmonic,
+                                                                          "amplitude")),
+                                               "amplitude", "m"), "amplitude", "m", AMPLITUDE))}
     out.update(_speed(a, model, required=True))
     return out
 
@@ -84,7 +88,7 @@ def _random_road(model, values, s):
     n = _count(values)
     out = {k: np.full(n, np.nan) for k in RANDOM_OUTPUTS}
     for i in range(n):  # point by point: each one's spectral grid refined at its own modes
-        r = random_road(_one(model, values, i), s.get("class"), speed=s["speed"],
+        r = random_road(_one(model, values, i), s.get("road_class"), speed=s["speed"],
                         gd0=s.get("gd0"), lines=s["lines"], coherence=s["coherence"],
                         policy=s["policy"])
         for k in RANDOM_OUTPUTS:
@@ -97,23 +101,22 @@ RANDOM_OUTPUTS = ("p_out", "p_load", "eta", "body_acc_wk_rms", "tire_load_rms",
 
 
 def _random_settings(a, model, folder):
-    from ...io.limits import GD0, MAX_LINES, SPEED, check_range
+    from ...io.limits import GD0, MAX_LINES, check_range
+    from ...response.random_road import random_road
     from ...roads.iso8608 import class_gd0
 
-    check_keys(a, ("class", "gd0", "speed", "lines", "coherence", "policy"),
-               "spec [analysis] random_road")
-    out = {"policy": _policy(a), "coherence": a.get("coherence", "isotropic")}
-    if ("class" in a) == ("gd0" in a):
-        raise RegensusInputError("spec [analysis] random_road: give one of class or gd0")
-    if "class" in a:
-        class_gd0(a["class"])
-        out["class"] = a["class"]
+    out = {"policy": _policy(a),
+           "coherence": a.get("coherence", _default(random_road, "coherence"))}
+    if ("road_class" in a) == ("gd0" in a):
+        raise RegensusInputError("spec [analysis] random_road: give one of road_class or gd0")
+    if "road_class" in a:
+        class_gd0(a["road_class"])
+        out["road_class"] = a["road_class"]
     else:
-        out["class"] = None
+        out["road_class"] = None
         out["gd0"] = float(check_range(_num(a["gd0"], "gd0", "m^3"), "gd0", "m^3", GD0))
-    out["speed"] = float(check_range(_num(a.get("speed", 20.0), "speed", "m/s"), "speed", "m/s",
-                                     SPEED))
-    lines = a.get("lines", 4000)
+    out["speed"] = _road_speed(a, "random_road")
+    lines = a.get("lines", _default(random_road, "lines"))
     if isinstance(lines, bool) or not isinstance(lines, int) or not 10 <= lines <= MAX_LINES:
         raise RegensusInputError(f"spec [analysis] lines = {lines!r}: 10..{MAX_LINES}")
     out["lines"] = lines
@@ -163,19 +166,22 @@ TIME_OUTPUTS = {
 def _time_settings(a, model, folder):
     from ...io.limits import TIME_STEP, check_inductance, check_range
     from ...response.harvester import Supercap
+    from ...response.timedomain import simulate
     from ...response.timedomain.roads import check_ct_rule
     from ...roads.signals import parse_road
 
-    check_keys(a, ("load", "road", "supercap", "inductance", "dt", "speed", "ct_at", "policy"),
-               "spec [analysis] timedomain")
-    load = a.get("load", "supercap")
+    load = a.get("load", "resistor")  # simulate's own default: each motor on its R_L
     if load not in TIME_OUTPUTS:
         raise RegensusInputError(f"spec [analysis] load = {load!r:.40}: supercap or resistor")
-    road = a.get("road", "sine:2:0.01:5")
+    if "road" not in a:
+        raise RegensusInputError("spec [analysis] timedomain: road = \"sine:F:Z:T,...\" or "
+                                 "\"FILE.csv\" is required")
+    road = a["road"]
     if not isinstance(road, str):
         raise RegensusInputError("spec [analysis] road: sine segments, e.g. "
                                  "\"sine:1:0.015:5,sine:10:0.005:3\", or a road file FILE.csv")
-    dt = float(check_range(_num(a.get("dt", 1e-3), "dt", "s"), "dt", "s", TIME_STEP))
+    dt = float(check_range(_num(a.get("dt", _default(simulate, "dt")), "dt", "s"), "dt", "s",
+                           TIME_STEP))
     if road.lower().endswith(".csv"):
         from ...roads.signals import load_road_csv
 
@@ -193,7 +199,7 @@ def _time_settings(a, model, folder):
     Supercap(**cap)
     inductance = check_inductance(_num(a.get("inductance", 0.0), "inductance", "H"),
                                   "spec [analysis] inductance")
-    ct = a.get("ct_at", "dominant")
+    ct = a.get("ct_at", _default(simulate, "ct_at"))
     ct = check_ct_rule(_num(ct, "ct_at", "Hz") if not isinstance(ct, str) else ct)
     out = {"load": load, "road": road, "supercap": dict(cap), "inductance": float(inductance),
            "dt": dt, "ct_at": ct, "policy": _policy(a)}
@@ -225,7 +231,6 @@ BENCH_OUTPUTS = ("body_acc_rms_mean", "tire_load_rms_mean", "cap_voltage_rms_mea
 def _bench_settings(a, model, folder):
     from ...response.protocol import load_protocol
 
-    check_keys(a, ("protocol", "policy", "speed"), "spec [analysis] bench")
     if "protocol" not in a or not isinstance(a["protocol"], str):
         raise RegensusInputError("spec [analysis] bench: protocol = \"FILE.toml\"")
     path = _path(a["protocol"], folder)
@@ -258,17 +263,13 @@ TRIP_OUTPUTS = ("energy_load", "energy_motor", "peak_motor_power", "body_acc_wk_
 
 
 def _trip_settings(a, model, folder):
-    from ...io.limits import SPEED, check_range
     from ...roads.profiles import read_road
 
-    check_keys(a, ("profile", "speed", "policy"), "spec [analysis] trip")
     if "profile" not in a or not isinstance(a["profile"], str):
         raise RegensusInputError("spec [analysis] trip: profile = \"FILE.csv|FILE.crg\"")
     path = _path(a["profile"], folder)
     read_road(path)
-    speed = float(check_range(_num(a.get("speed", 15.0), "speed", "m/s"), "speed", "m/s",
-                              SPEED))
-    return {"profile": str(path), "speed": speed, "policy": _policy(a)}
+    return {"profile": str(path), "speed": _road_speed(a, "trip"), "policy": _policy(a)}
 
 
 # --- control (any model; the law's gains may be design variables) -----------------------------
@@ -283,7 +284,7 @@ def _control(model, values, s):
     n = _count(values)
     out = {k: np.full(n, np.nan) for k in CONTROL_OUTPUTS}
     conv = Converter(**s["converter"])
-    roads = [realise(s["class"], speed=s["speed"], duration=s["duration"], seed=seed,
+    roads = [realise(s["road_class"], speed=s["speed"], duration=s["duration"], seed=seed,
                      sample_rate=20 * DEFAULT_BAND[1]) for seed in s["seeds"]]
     for i in range(n):
         the_law = law(s["law"], **{**s["fixed"], **{k: float(v[i]) for k, v in gains.items()}})
@@ -301,48 +302,47 @@ CONTROL_OUTPUTS = ("p_storage", "body_acc_rms", "body_acc_wk_rms", "tire_load_rm
 
 
 def _control_settings(a, model, folder):
-    from ...io.limits import DURATION, SPEED, check_range, check_seed
+    from ...io.limits import (
+        DURATION,
+        MAX_SAMPLES,
+        check_budget,
+        check_choice,
+        check_range,
+        check_seeds,
+    )
     from ...response.control import LAWS, Converter, law
+    from ...response.control.compare import control
     from ...response.control.converter import CONVERTER_FIELDS
     from ...response.control.run import check_rate
     from ...roads.iso8608 import class_gd0
 
-    check_keys(a, ("law", "gains", "class", "speed", "duration", "seeds", "control_rate",
-                   "converter", "policy"), "spec [analysis] control")
     name = a.get("law", "skyhook")
-    from ...io.limits import check_choice
-
     check_choice(name, "control law", tuple(LAWS), "spec [analysis] control")
-    fixed = a.get("gains", {})
+    fixed = a.get("fixed", {})
     if not isinstance(fixed, dict):
-        raise RegensusInputError("spec [analysis] gains: a table of the law's gains")
+        raise RegensusInputError("spec [analysis] fixed: a table of the law's held gains")
     fixed = law(name, **fixed).gains  # checked, with the law's defaults
-    road_class = a.get("class", "C")
+    road_class = a.get("road_class", _default(control, "road_class"))
     class_gd0(road_class)
-    seeds = a.get("seeds", [0])
-    if not isinstance(seeds, list) or not seeds or len(set(map(str, seeds))) != len(seeds):
-        raise RegensusInputError("spec [analysis] seeds: a list of different seeds")
+    try:
+        seeds = check_seeds(a.get("seeds", _default(control, "seeds")))
+    except RegensusInputError as exc:
+        raise RegensusInputError(f"spec [analysis] {exc}") from None
     conv = a.get("converter", {})
     if not isinstance(conv, dict):
         raise RegensusInputError("spec [analysis] converter: a table of "
                                  + ", ".join(CONVERTER_FIELDS))
     check_keys(conv, CONVERTER_FIELDS, "spec [analysis] converter")
     Converter(**conv)
-    rate = float(check_range(_num(a.get("control_rate", 1000.0), "control_rate", "Hz"),
-                             "control rate", "Hz", (1.0, 1e6)))
+    rate = float(check_range(_num(a.get("control_rate", _default(control, "control_rate")),
+                                  "control_rate", "Hz"), "control rate", "Hz", (1.0, 1e6)))
     check_rate(model, rate)
-    out = {"law": name, "fixed": fixed, "gains": tuple(LAWS[name]), "class": road_class,
-           "speed": float(check_range(_num(a.get("speed", 20.0), "speed", "m/s"), "speed",
-                                      "m/s", SPEED)),
-           "duration": float(check_range(_num(a.get("duration", 20.0), "duration", "s"),
-                                         "duration", "s", DURATION)),
-           "seeds": [check_seed(x, "spec [analysis] seeds") for x in seeds],
-           "control_rate": rate, "converter": dict(conv), "policy": _policy(a)}
-    from ...io.limits import MAX_SAMPLES, check_budget
-
-    check_budget(out["duration"] * rate, MAX_SAMPLES, "control samples (duration x control "
-                 "rate)")
-    return out
+    duration = float(check_range(_num(a.get("duration", _default(control, "duration")),
+                                      "duration", "s"), "duration", "s", DURATION))
+    check_budget(duration * rate, MAX_SAMPLES, "control samples (duration x control rate)")
+    return {"law": name, "fixed": fixed, "gains": tuple(LAWS[name]), "road_class": road_class,
+            "speed": _road_speed(a, "control"), "duration": duration, "seeds": seeds,
+            "control_rate": rate, "converter": dict(conv), "policy": _policy(a)}
 
 
 def _control_variables(settings) -> dict:
@@ -368,6 +368,23 @@ def _policy(a):
     return p
 
 
+def _default(verb, key):
+    """The verb's own default of its option ``key``: a spec's default is the library's."""
+    import inspect
+
+    return inspect.signature(verb).parameters[key].default
+
+
+def _road_speed(a, kind):
+    """The speed [m/s] an ISO or measured road needs, as the verb needs it: no default."""
+    from ...io.limits import SPEED, check_range
+
+    if "speed" not in a:
+        raise RegensusInputError(f"spec [analysis] {kind} needs the speed [m/s] (speed = V): "
+                                 "the road is a profile over distance")
+    return float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s", SPEED))
+
+
 def _path(text, folder):
     p = Path(text)
     return p if p.is_absolute() else Path(folder) / p
@@ -390,6 +407,8 @@ class Analysis:
     settings: Callable
     evaluate: Callable
     names: tuple  #: its outputs (the glossary's names)
+    verb: str  #: the library's verb it runs at each point, ``module:name``
+    keys: tuple  #: its settings: the verb's option names, and a few of its own
     per_frequency: bool = False  #: outputs on a frequency axis
     #: settings -> its design variables beside the model's parameters: name -> (unit,
     #: meaning, allowed range)
@@ -409,13 +428,24 @@ class Analysis:
 
 
 ANALYSES = {
-    "harmonic": Analysis(_harmonic_settings, _harmonic, HARMONIC_OUTPUTS, per_frequency=True),
-    "random_road": Analysis(_random_settings, _random_road, RANDOM_OUTPUTS),
-    "timedomain": Analysis(_time_settings, _timedomain, TIME_OUTPUTS["supercap"]),
-    "bench": Analysis(_bench_settings, _bench, BENCH_OUTPUTS),
-    "trip": Analysis(_trip_settings, _trip, TRIP_OUTPUTS),
+    "harmonic": Analysis(_harmonic_settings, _harmonic, HARMONIC_OUTPUTS,
+                         "regensus.response.harmonic:harmonic",
+                         ("frequency", "amplitude", "speed", "policy"), per_frequency=True),
+    "random_road": Analysis(_random_settings, _random_road, RANDOM_OUTPUTS,
+                            "regensus.response.random_road:random_road",
+                            ("road_class", "gd0", "speed", "lines", "coherence", "policy")),
+    "timedomain": Analysis(_time_settings, _timedomain, TIME_OUTPUTS["supercap"],
+                           "regensus.response.timedomain:simulate",
+                           ("load", "road", "supercap", "inductance", "dt", "speed", "ct_at",
+                            "policy")),
+    "bench": Analysis(_bench_settings, _bench, BENCH_OUTPUTS, "regensus.response.bench:bench",
+                      ("protocol", "speed", "policy")),
+    "trip": Analysis(_trip_settings, _trip, TRIP_OUTPUTS, "regensus.response.trip:drive",
+                     ("profile", "speed", "policy")),
     "control": Analysis(_control_settings, _control, CONTROL_OUTPUTS,
-                        variables=_control_variables),
+                        "regensus.response.control.compare:control",
+                        ("law", "fixed", "road_class", "speed", "duration", "seeds",
+                         "control_rate", "converter", "policy"), variables=_control_variables),
 }
 
 
@@ -438,4 +468,6 @@ def check_settings(kind: str, settings: dict, model, folder) -> dict:
     dict
         The settings, checked and completed with their defaults.
     """
-    return ANALYSES[kind].settings(settings, model, folder)
+    analysis = ANALYSES[kind]
+    check_keys(settings, analysis.keys, f"spec [analysis] {kind}")
+    return analysis.settings(settings, model, folder)

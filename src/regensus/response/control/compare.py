@@ -25,7 +25,7 @@ from ...io.limits import (
     check_mapping,
     check_names,
     check_scalar,
-    check_seed,
+    check_seeds,
     unknown,
 )
 from ...io.threads import one_blas_thread
@@ -250,15 +250,7 @@ def control(model, road_class="C", *, speed=None,
     for name in fixed:
         if name not in names:
             raise unknown("law of the fixed gains", name, names)
-    if np.ndim(seeds) != 0:  # the seeds themselves: counted before they are read
-        check_count(np.size(seeds), "seeds: the number of seeds", 1, 1000, "road realisations")
-    seed_list = list(range(check_count(seeds, "seeds", 1, 1000, "road realisations"))) \
-        if np.ndim(seeds) == 0 else [check_seed(s) for s in np.ravel(seeds)]
-    if not seed_list:
-        raise RegensusInputError("seeds: at least one road realisation")
-    if len(set(seed_list)) != len(seed_list):
-        raise RegensusInputError(f"seeds {seed_list!r:.60}: a seed is given twice (the same "
-                                 "road twice would understate the standard error)")
+    seed_list = check_seeds(seeds)
     sweeps = {name: _sweep(name, gains, count, m) for name in names}
     n_runs = sum(len(v) for _, v in sweeps.values()) * len(seed_list)
     check_budget(n_runs, MAX_RUNS, "runs (laws x gains x seeds)")
