@@ -190,6 +190,13 @@ RIG = str(EX / "synthetic_identification.csv")
     # an ISO road is a spectrum over distance: no speed, no road in time (as the command says)
     (lambda: regensus.random_road("quarter", "C"), "random_road needs the speed"),
     (lambda: regensus.control("quarter", "C"), "control needs the speed"),
+    # the road helpers below the verbs assume no speed either (they had assumed 20 m/s)
+    (lambda: __import__("regensus.roads.iso8608", fromlist=["realise"]).realise("C"),
+     "realise needs the speed"),
+    (lambda: __import__("regensus.response.control.spectral", fromlist=["x"]
+                        ).closed_loop_spectral("quarter", "C"), "closed_loop_spectral needs"),
+    (lambda: __import__("regensus.roads.iso8608", fromlist=["realise"]).realise(
+        "C", speed=[10.0, 20.0]), "one value"),
     # a swarm of 1e8 evaluations per frequency ran for hours; the verb counts it first
     (lambda: regensus.optimize("full", 1.0, speed=20.0, particles=10_000, iterations=10_000),
      "model evaluations (particles x iterations x frequencies)"),

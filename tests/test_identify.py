@@ -297,7 +297,7 @@ def test_the_noise_from_repeated_points_and_the_propagation_to_a_road(tmp_path):
     mech, _ = _points(channels=("body_acc_rms",), loads=None, truth=base)
     free = identify(base, mech, fit=("k_e", "k_f"), noise="1%", profile=False)
     with pytest.raises(RegensusInputError, match="not identified"):
-        free.propagate("C")
+        free.propagate("C", speed=20.0)
 
 
 def test_raw_time_series_of_the_points_identify_as_their_table(tmp_path, capsys):

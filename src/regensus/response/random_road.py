@@ -50,6 +50,7 @@ from ..roads.iso8608 import (
     check_band,
     check_speed,
     class_gd0,
+    need_speed,
 )
 from .books import PowerBooks, scalar
 from .iso2631 import wk_weighting
@@ -337,9 +338,7 @@ def random_road(model, road_class="C", *, speed=None, gd0=None, waviness=2.0,
     m = as_model(model)
     quarter.check_solver(solver)
     wav = check_scalar(waviness, "waviness w", "1", WAVINESS)
-    if speed is None:
-        raise RegensusInputError("random_road needs the speed [m/s] (speed=V, --speed): an "
-                                 "ISO 8608 road is a spectrum over distance")
+    need_speed(speed, "random_road")
     for name, x in (("speeds", speed), ("gd0 values", gd0)):  # before any copy
         check_budget(np.size(x), MAX_ROAD_POINTS, f"{name} of a random road")
     if gd0 is None:

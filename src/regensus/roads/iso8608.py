@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..io.errors import RegensusInputError
-from ..io.limits import FREQUENCY, SPEED, check_range
+from ..io.limits import FREQUENCY, SPEED, check_range, check_scalar
 
 __all__ = [
     "N0",
@@ -82,13 +82,38 @@ def class_limits() -> dict:
     return out
 
 
-def check_speed(speed) -> np.ndarray:
-    """Vehicle speed [m/s] as an array, finite and inside ``limits.SPEED``.
+def need_speed(speed, who: str):
+    """``speed`` itself; ``None`` is refused in one line naming ``who`` needs it: an ISO road
+    has no temporal spectrum without a speed, and none is assumed anywhere.
 
     Parameters
     ----------
-    speed : numeric
+    speed : numeric or None
         Vehicle speed [m/s].
+    who : str
+        What needs it, for the message (a verb's name).
+
+    Returns
+    -------
+    numeric
+        ``speed``, unchecked otherwise.
+    """
+    if speed is None:
+        raise RegensusInputError(f"{who} needs the speed [m/s] (speed=V, --speed): an ISO 8608 "
+                                 "road is a spectrum over distance")
+    return speed
+
+
+def check_speed(speed, who: str = "an ISO 8608 road") -> np.ndarray:
+    """Vehicle speed [m/s] as an array, finite and inside ``limits.SPEED``; none given is
+    refused by :func:`need_speed`.
+
+    Parameters
+    ----------
+    speed : numeric or None
+        Vehicle speed [m/s].
+    who : str
+        What needs it, for the message (a verb's name).
 
     Returns
     -------
@@ -100,7 +125,7 @@ def check_speed(speed) -> np.ndarray:
     .. [1] ISO 8608:2016, sec. 5: the temporal spectrum of a road needs the speed at which it
        is driven.
     """
-    return check_range(speed, "speed", "m/s", SPEED)
+    return check_range(need_speed(speed, who), "speed", "m/s", SPEED)
 
 
 def check_band(band) -> tuple[float, float]:
@@ -220,7 +245,7 @@ class Realisation:
     speed: float | None = None  #: the speed it was realised at [m/s]
 
 
-def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=DEFAULT_BAND,
+def realise(road_class="C", speed=None, duration=20.0, sample_rate=400.0, band=DEFAULT_BAND,
             seed=0, gd0=None, waviness=2.0, random_amplitudes=False) -> Realisation:
     """A seeded road realisation by harmonic superposition.
 
@@ -233,7 +258,7 @@ def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=D
     road_class : str
         ISO 8608 class (ignored when ``gd0`` is given).
     speed : float
-        Vehicle speed [m/s].
+        Vehicle speed [m/s], required.
     duration : float
         Length of the realisation [s].
     sample_rate : float
@@ -261,6 +286,7 @@ def realise(road_class="C", speed=20.0, duration=20.0, sample_rate=400.0, band=D
     .. [2] ISO 8608:2016, Mechanical vibration - Road surface profiles - Reporting of measured
        data.
     """
+    speed = check_scalar(need_speed(speed, "realise"), "speed", "m/s", SPEED)
     lo, hi = check_band(band)
     if not (np.isfinite(duration) and duration > 0):
         raise RegensusInputError(f"duration = {duration:g} s must be > 0")

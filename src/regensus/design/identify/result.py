@@ -85,7 +85,7 @@ class Identification(Labelled):
 
         return identification_profiles_figure(self, ax=ax)
 
-    def propagate(self, road_class: str = "C", *, speed: float = 20.0, output: str = "p_load",
+    def propagate(self, road_class: str = "C", *, speed=None, output: str = "p_load",
                   samples: int = 200, seed: int = 0) -> dict:
         """The fitted uncertainty carried into a random-road prediction of the identified
         model: linearised (``g^T cov g``, ``g`` central differences of the prediction) and by
@@ -100,7 +100,7 @@ class Identification(Labelled):
         road_class : str
             ISO 8608 class.
         speed : float
-            [m/s]
+            Vehicle speed [m/s], required.
         output : str
             A random road's figure, e.g. ``p_load`` [W], ``body_acc_wk_rms`` [m/s^2].
         samples : int
@@ -117,9 +117,11 @@ class Identification(Labelled):
             correlated).
         """
         from ...io.glossary import OUTPUTS
-        from ...io.limits import check_count, unknown
+        from ...io.limits import SPEED, check_count, check_scalar, unknown
         from ...response.random_road import random_road
+        from ...roads.iso8608 import need_speed
 
+        speed = check_scalar(need_speed(speed, "propagate"), "speed", "m/s", SPEED)
         free = [k for k, e in self.estimates.items() if not e["identified"]]
         if free:
             raise RegensusInputError(f"propagate: {', '.join(free)} not identified; fix them "

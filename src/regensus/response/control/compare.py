@@ -218,13 +218,10 @@ def control(model, road_class="C", *, speed=None,
        force generators", J. Eng. Ind. 96 (1974) 619-626.
     """
     from ...model.catalogue import as_model
-    from ...roads.iso8608 import DEFAULT_BAND, realise
+    from ...roads.iso8608 import DEFAULT_BAND, need_speed, realise
 
     m = as_model(model)
-    if speed is None:
-        raise RegensusInputError("control needs the speed [m/s] (speed=V, --speed): an ISO "
-                                 "8608 road is a spectrum over distance")
-    speed = check_scalar(speed, "speed", "m/s", SPEED)
+    speed = check_scalar(need_speed(speed, "control"), "speed", "m/s", SPEED)
     duration = check_scalar(duration, "duration", "s", DURATION)
     rate, conv = check_run_options(control_rate, unstable, converter)
     if isinstance(gains, dict):

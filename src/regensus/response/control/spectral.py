@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from ...io.limits import MAX_LINES, check_budget, check_count, check_range
+from ...io.limits import MAX_LINES, SPEED, check_budget, check_count, check_scalar
 from ...io.threads import one_blas_thread
 from .converter import Converter
 from .laws import parse_law
@@ -33,7 +33,7 @@ LTI_LAWS = ("open", "passive", "load-matching", "skyhook", "groundhook", "hybrid
 
 
 @one_blas_thread
-def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passive",
+def closed_loop_spectral(model, road_class="C", *, speed=None, control="passive",
                          converter=None, band=None, lines: int = 10_000,
                          ct_at="wheel-hop", policy: str = "warn") -> dict:
     """The mean figures of an LTI control law on an ISO 8608 road, exactly, by spectral lines.
@@ -41,10 +41,10 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
     Parameters
     ----------
     model : VehicleModel, str or Params
-    road : str
+    road_class : str
         ISO 8608 class.
     speed : float
-        Vehicle speed [m/s].
+        Vehicle speed [m/s], required.
     control : str or Law
         A law of :data:`LTI_LAWS`. A passive law (``open``, ``passive``, ``load-matching``)
         stays inside the semi-active set; the others need ``Converter(mode="active")``.
@@ -76,7 +76,7 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
     """
     from ...model.catalogue import as_model
     from ...model.solve import wheel_delays
-    from ...roads.iso8608 import DEFAULT_BAND, check_band, class_gd0, road_psd
+    from ...roads.iso8608 import DEFAULT_BAND, check_band, class_gd0, need_speed, road_psd
     from ..iso2631 import wk_response
     from ..timedomain.roads import ct_rule
 
@@ -98,7 +98,7 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
             and the_law.gains["R_L"] < conv.R_L_min:
         raise RegensusInputError(f"passive R_L = {the_law.gains['R_L']:g} Ω is below the "
                                  f"converter's R_L_min = {conv.R_L_min:g} Ω (it would clip)")
-    speed = check_range(speed, "speed", "m/s", (1e-2, 100.0))
+    speed = check_scalar(need_speed(speed, "closed_loop_spectral"), "speed", "m/s", SPEED)
     lo, hi = check_band(DEFAULT_BAND if band is None else band)
     lines = check_count(lines, "lines", 1, MAX_LINES, "spectral lines")
     check_budget(float(lines) * (2 * len(m.dofs)) ** 2, 2e8, "lines x states^2 of the "
@@ -123,7 +123,7 @@ def closed_loop_spectral(model, road="C", *, speed: float = 20.0, control="passi
     df = (hi - lo) / lines
     f = lo + df * (np.arange(lines) + 0.5)
     w = 2 * np.pi * f
-    Z = np.sqrt(2 * road_psd(f, speed, class_gd0(road)) * df)  # line amplitudes [m]
+    Z = np.sqrt(2 * road_psd(f, speed, class_gd0(road_class)) * df)  # line amplitudes [m]
     tau = wheel_delays(m, speed)
     U = Z[:, None] * np.exp(-1j * w[:, None] * tau[None, :])  # (lines, n_in)
     rhs = U @ (Bu + Bi @ Ku).T  # (lines, d)
