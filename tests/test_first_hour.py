@@ -23,7 +23,7 @@ def test_my_own_full_car_from_a_file_is_the_car_given_by_set(tmp_path):
     from_file = regensus.load_model(path)
     by_set = regensus.model("full", **SETS)
     assert from_file.values == by_set.values
-    common = ["random-road", "--class", "C", "--speed-kmh", "80", "--json"]
+    common = ["random-road", "--road-class", "C", "--speed-kmh", "80", "--json"]
     a = json.loads(_in_process([*common, "--params", path])[1])
     b = json.loads(_in_process([*common, "--model", "full", *args])[1])
     for key in ("p_load", "p_out", "body_acc_wk_rms", "tire_load_rms"):
@@ -45,7 +45,7 @@ def test_the_harvested_power_is_every_motors_load_share(name):
             v[k["R_m"]] + v[k["R_L"]])
     assert float(r.p_load) > 0
     assert float(r.p_load) == pytest.approx(share, rel=1e-12)
-    status, out, err = _in_process(["random-road", "--model", name, "--class", "C", "--speed",
+    status, out, err = _in_process(["random-road", "--model", name, "--road-class", "C", "--speed",
                                     "20", "--lines", "2000", "--json"]
                                    + (["--set", "R_L=10"] if name == "quarter" else []))
     assert status == 0, err

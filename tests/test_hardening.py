@@ -37,7 +37,7 @@ def strict_json(text):
     (["simulate", "--road", "sine:1:0.015:4000", "--dt", "1e-4"], "time samples"),
     (["optimize", "--frequency", "1", "--particles", "10000", "--iterations", "10000"],
      "model evaluations"),
-    (["random-road", "--class", "C", "--speed", "20", "--lines", "100000000"], "--lines"),
+    (["random-road", "--road-class", "C", "--speed", "20", "--lines", "100000000"], "--lines"),
     (["sensitivity", "--method", "sobol", "--samples", "1048576", "--frequency", "0.5:15:1000"],
      "model evaluations"),
 ])
@@ -97,7 +97,7 @@ def test_a2_estimate_matches_a_stiff_run(paper):
     (["harmonic", "--frequency", "1", "--params", ""], "an empty value after --params"),
     (["bench", "--dampers", ""], "an empty value after --dampers"),
     # an empty value is refused wherever it is, not taken as the option left out
-    (["random-road", "--class", "C", "--speed", "20", "--band", ""], "after --band"),
+    (["random-road", "--road-class", "C", "--speed", "20", "--band", ""], "after --band"),
     (["optimize", "--frequency", "1", "--schedule="], "an empty value in '--schedule='"),
     (["explore", "summarise", "s.zarr", "--pareto", " "], "an empty value after --pareto"),
     # an option where it means nothing is refused, not ignored
@@ -117,7 +117,7 @@ def test_a2_estimate_matches_a_stiff_run(paper):
     (["bench", "--seed", "-1"], "--seed = -1"),
     (["reproduce", "--seed", "-1"], "--seed = -1"),
     (["bench", "--dampers", "400,400"], "400 N·s/m is given more than once"),
-    (["random-road", "--gd0", "1e-4", "--class", "C", "--speed", "20"], "not both"),
+    (["random-road", "--gd0", "1e-4", "--road-class", "C", "--speed", "20"], "not both"),
     (["simulate", "--road", "sine:1:0.015:1", "--ct-at", "value:-1"], "ct rule"),
 ])
 def test_a3_every_option_validated_even_unused(tmp_path, args, fragment):
@@ -312,7 +312,7 @@ def test_b11_flags_at_bound_lift_off_and_shorted_coil(capsys):
     h = regensus.harmonic(regensus.preset(), 10.0)
     assert h.lift_off and h.to_dict()["lift_off"] is True
     assert not regensus.harmonic(regensus.preset(), 1.0).lift_off
-    assert main(["random-road", "--class", "H", "--speed", "30", "--json"]) == 0
+    assert main(["random-road", "--road-class", "H", "--speed", "30", "--json"]) == 0
     rr = strict_json(capsys.readouterr().out)
     assert 0 < rr["lift_off_probability"] < 1
     assert main(["optimize", "--schedule", "0.5:15:30", "--amplitude", "0.015", "--json"]) == 0
@@ -323,7 +323,7 @@ def test_b11_flags_at_bound_lift_off_and_shorted_coil(capsys):
 def test_b12_contradictions_are_errors(tmp_path):
     for args in (["harmonic", "--frequency", "1", "--cs", "400", "--set", "c_s=500"],
                  ["harmonic", "--frequency", "1", "--set", "c_s=400", "--set", "c_s=500"],
-                 ["random-road", "--class", "C", "--speed", "20", "--cs", "1",
+                 ["random-road", "--road-class", "C", "--speed", "20", "--cs", "1",
                   "--set", "c_s=2"],
                  ["simulate", "--road", "sine:1:0.01:1", "--load", "resistor:5",
                   "--set", "R_L=6"],

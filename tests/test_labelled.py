@@ -316,7 +316,7 @@ def test_json_output_has_a_units_map(run_cli):
     assert status == 0
     doc = json.loads(out)
     assert doc["units"]["p_out"] == "W" and doc["units"]["eta"] == "1"
-    status, out, _ = run_cli("random-road", "--class", "C", "--speed", "20", "--json")
+    status, out, _ = run_cli("random-road", "--road-class", "C", "--speed", "20", "--json")
     assert json.loads(out)["units"]["body_acc_wk_rms"] == "m/s^2"
 
 

@@ -173,6 +173,22 @@ def test_the_python_names_are_the_command_lines(command):
     assert python_only == listed, "a keyword that no option gives"
 
 
+#: an option whose flag is not its name, and why
+FLAG_IS_NOT_NAME = {("explore summarise", "out_summary"): "--out, a folder of its own files"}
+
+
+@pytest.mark.parametrize("command", sorted(CLI))
+def test_an_options_flag_is_its_name(command):
+    """``--road-class`` is ``road_class``: the flag a user types is the keyword's name with
+    dashes (``random-road --class`` had stood beside ``--road-class`` elsewhere)."""
+    for dest, action in CLI[command].items():
+        flags = [o for o in action.option_strings if o.startswith("--")]
+        if flags and ("--" + dest.replace("_", "-")) not in flags:
+            assert (command, dest) in FLAG_IS_NOT_NAME or \
+                (command.replace("summarize", "summarise"), dest) in FLAG_IS_NOT_NAME, \
+                (command, dest, flags)
+
+
 def test_the_converters_and_constraints_options_are_their_fields():
     for command, names in CLI_ONLY.items():
         for name, why in names.items():

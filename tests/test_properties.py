@@ -133,10 +133,10 @@ keys = st.sampled_from(list(NAMES) + ["nope", "", "c_eq", "m_s ",
 NUMBER_OPTIONS = [
     (["harmonic"], "--frequency"), (["harmonic", "--frequency", "1"], "--cs"),
     (["harmonic", "--frequency", "1"], "--amplitude"),
-    (["random-road", "--class", "C"], "--speed"), (["random-road", "--class", "C",
+    (["random-road", "--road-class", "C"], "--speed"), (["random-road", "--road-class", "C",
                                                     "--speed", "20"], "--lines"),
     (["random-road", "--speed", "20"], "--gd0"),
-    (["random-road", "--class", "C", "--speed", "20"], "--waviness"),
+    (["random-road", "--road-class", "C", "--speed", "20"], "--waviness"),
     (["optimize", "--method", "exact"], "--frequency"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--amplitude"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--body-acc-peak"),
@@ -168,7 +168,7 @@ RANGE_OPTIONS = [
     (["optimize"], "--schedule"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--weights"),
     (["optimize", "--frequency", "1", "--method", "exact"], "--bounds"),
-    (["random-road", "--class", "C", "--speed", "20"], "--band"),
+    (["random-road", "--road-class", "C", "--speed", "20"], "--band"),
 ]
 
 
@@ -193,7 +193,7 @@ def test_malformed_ranges_and_lists(tmp_path, case, value):
 
 @SETTINGS
 @given(key=keys, value=numbers, command=st.sampled_from(
-    [["harmonic", "--frequency", "1"], ["model", "show"], ["random-road", "--class", "B",
+    [["harmonic", "--frequency", "1"], ["model", "show"], ["random-road", "--road-class", "B",
                                                        "--speed", "10"],
      ["optimize", "--frequency", "1", "--method", "exact"],
      ["harmonic", "--model", "half", "--frequency", "1", "--speed", "10"]]))
@@ -297,7 +297,7 @@ def _output_case(d: Path, kind: str, command: str):
     elif command == "optimize":
         args = ["optimize", "--frequency", "1", "--method", "exact", "--out", target]
     else:
-        args = ["random-road", "--class", "C", "--speed", "20", "--out", target]
+        args = ["random-road", "--road-class", "C", "--speed", "20", "--out", target]
     status = check_outcome(args, d, files(d))
     assert status == (0 if kind == "ok-nested" else 2), (args, status)
 

@@ -188,7 +188,7 @@ def test_bad_routes(tmp_path, text, fragment):
 
 
 def test_cli(run_cli, tmp_path):
-    status, out, err = run_cli("random-road", "--class", "C", "--speed", "20", "--json")
+    status, out, err = run_cli("random-road", "--road-class", "C", "--speed", "20", "--json")
     assert status == 0, err
     d = json.loads(out)
     for k in ("p_cs", "p_ct", "p_out", "p_in", "p_load", "eta", "body_acc_rms",
@@ -196,10 +196,10 @@ def test_cli(run_cli, tmp_path):
         assert k in d
     ref = regensus.random_road(regensus.preset(), "C", speed=20.0)
     assert d["p_out"] == float(ref.p_out) and d["body_acc_wk_rms"] == float(ref.body_acc_wk_rms)
-    status2, out2, _ = run_cli("random-road", "--class", "C", "--speed-kmh", "72", "--json")
+    status2, out2, _ = run_cli("random-road", "--road-class", "C", "--speed-kmh", "72", "--json")
     # the same computation read back from repr-exact JSON: ~1 eps; 1e-12 leaves >= 1e3x
     assert json.loads(out2)["p_out"] == pytest.approx(d["p_out"], rel=1e-12)
-    status, out, err = run_cli("random-road", "--model", "full", "--class", "B", "--speed",
+    status, out, err = run_cli("random-road", "--model", "full", "--road-class", "B", "--speed",
                                "25", "--coherence", "0.5", "--json")
     assert status == 0, err
     assert json.loads(out)["coherence"] == 0.5
@@ -227,16 +227,16 @@ def test_cli(run_cli, tmp_path):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (["--class", "Q", "--speed", "20"], "use one of A-H"),
-    (["--class", "C", "--speed", "0"], "speed = 0 m/s"),
-    (["--class", "C", "--speed", "-5"], "speed = -5 m/s"),
-    (["--class", "C", "--speed", "20", "--band", "15:0.5"], "empty or inverted"),
-    (["--class", "C", "--speed", "20", "--band", "2:2"], "empty or inverted"),
-    (["--class", "C", "--speed", "20", "--band", "a:b"], "--band = 'a' is not a number [Hz]"),
-    (["--class", "C", "--speed", "20", "--band", "2"], "expected LO:HI"),
-    (["--class", "C"], "--speed"),
-    (["--speed", "20"], "--class A-H"),
-    (["--model", "full", "--class", "C", "--speed", "9", "--coherence", "2"], "--coherence"),
+    (["--road-class", "Q", "--speed", "20"], "use one of A-H"),
+    (["--road-class", "C", "--speed", "0"], "speed = 0 m/s"),
+    (["--road-class", "C", "--speed", "-5"], "speed = -5 m/s"),
+    (["--road-class", "C", "--speed", "20", "--band", "15:0.5"], "empty or inverted"),
+    (["--road-class", "C", "--speed", "20", "--band", "2:2"], "empty or inverted"),
+    (["--road-class", "C", "--speed", "20", "--band", "a:b"], "--band = 'a' is not a number [Hz]"),
+    (["--road-class", "C", "--speed", "20", "--band", "2"], "expected LO:HI"),
+    (["--road-class", "C"], "--speed"),
+    (["--speed", "20"], "--road-class A-H"),
+    (["--model", "full", "--road-class", "C", "--speed", "9", "--coherence", "2"], "--coherence"),
 ])
 def test_cli_bad_input(run_cli, args, fragment):
     assert_bad_input(*run_cli("random-road", *args), fragment)

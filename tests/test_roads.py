@@ -267,7 +267,7 @@ def test_wk_gain_matches_the_standards_table():
 @pytest.mark.slow
 def test_cli_realise_classify_and_drive(tmp_path, run_cli):
     crg = tmp_path / "synthetic_c.crg"
-    status, _, err = run_cli("road", "realise", crg, "--class", "C", "--length", "200",
+    status, _, err = run_cli("road", "realise", crg, "--road-class", "C", "--length", "200",
                              "--tracks", "2", "--seed", "3")
     assert status == 0, err
     status, out, err = run_cli("road", "classify", crg, "--json", "--out", tmp_path / "cls")

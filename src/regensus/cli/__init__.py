@@ -79,13 +79,14 @@ EXAMPLES = {
                  "--fit k_e,k_f,R_m,k_t --noise 1% --out id/",
                  "regensus identify --measured examples/synthetic_identification.csv "
                  "--fit k_e,R_m --fix k_f=77.9 --noise 1% --json"],
-    "random-road": ["regensus random-road --class C --speed 20",
-                    "regensus random-road --class D --speed-kmh 50 --json",
-                    "regensus random-road --model full --class C --speed 20"],
+    "random-road": ["regensus random-road --road-class C --speed 20",
+                    "regensus random-road --road-class D --speed-kmh 50 --json",
+                    "regensus random-road --model full --road-class C --speed 20"],
     "route": ["regensus route examples/route.toml --out route/"],
     "reproduce": ["regensus reproduce --out results --seed 0"],
     "road": ["regensus road classify examples/synthetic_class_c.crg --out cls/",
-             "regensus road realise synthetic_d.crg --class D --length 500 --tracks 2 --seed 3"],
+             "regensus road realise synthetic_d.crg --road-class D --length 500 --tracks 2 "
+             "--seed 3"],
     "drive": ["regensus drive --road examples/synthetic_class_c.crg --speed 15 --model full "
               "--out trip/",
               "regensus drive --road examples/synthetic_profile.csv --speed-trace "

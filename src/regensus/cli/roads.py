@@ -53,7 +53,7 @@ def _cmd_random_road(args):
     from ..response.random_road import KEYS, random_road
 
     if (args.gd0 is None) == (args.road_class is None):
-        raise RegensusInputError("give one of --class A-H or --gd0 G [m^3], not both")
+        raise RegensusInputError("give one of --road-class A-H or --gd0 G [m^3], not both")
     speed = speed_of(args)
     if speed is None:
         raise RegensusInputError("random-road needs the speed: --speed V [m/s] or --speed-kmh")
@@ -348,7 +348,7 @@ RECORD_STEP = 1e-3
 def register(sub):
     """Add this module's subcommands to the ``regensus`` parser."""
     sp = sub.add_parser("random-road", help="stationary response to an ISO 8608 random road")
-    sp.add_argument("--class", dest="road_class", help="ISO 8608 class A-H")
+    sp.add_argument("--road-class", help="ISO 8608 class A-H")
     sp.add_argument("--gd0", type=real("m^3", GD0), help="G_d(n0) [m^3] instead of a class")
     sp.add_argument("--waviness", type=real("1", WAVINESS), default=2.0,
                     help="ISO 8608 exponent w [1]")
@@ -418,7 +418,7 @@ def register(sub):
     a = actions.add_parser("realise", help="a seeded synthetic ISO 8608 road profile")
     a.add_argument("file", type=path_type, metavar="synthetic_NAME.crg|.csv",
                    help="the file to write (its name says it is synthetic)")
-    a.add_argument("--class", dest="road_class", default="C", help="ISO 8608 class A-H")
+    a.add_argument("--road-class", default="C", help="ISO 8608 class A-H")
     a.add_argument("--gd0", type=real("m^3", GD0), help="G_d(n0) [m^3] instead of a class")
     a.add_argument("--waviness", type=real("1", WAVINESS), default=2.0,
                    help="ISO 8608 exponent w [1]")
