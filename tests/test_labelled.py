@@ -230,6 +230,20 @@ def test_every_output_name_has_the_glossarys_unit(results, name):
     assert [(k, u) for k, u in found if u != fixed[k]] == []
 
 
+def test_a_table_of_units_takes_the_glossarys_and_the_parameters():
+    """``units(*names, **own)``: a result's table of units names the glossary's outputs and
+    the parameters and writes only the units of its own columns, so that a quantity's unit
+    has one home; writing a known name's unit again is refused where the table is built."""
+    from regensus.model.fields import units
+
+    assert units("eta", "c_s", "f_min", index="") == {"eta": "1", "c_s": "N·s/m",
+                                                      "f_min": "Hz", "index": ""}
+    for bad in (lambda: units(eta="1"), lambda: units(R_L="Ω"),
+                lambda: units("not_a_quantity")):
+        with pytest.raises(ValueError, match="units:"):
+            bad()
+
+
 def test_sweep_frame_rows_are_the_grid(results):
     r = _result(results, "sweep")
     frame = r.to_dataframe()

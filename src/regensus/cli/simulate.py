@@ -17,6 +17,7 @@ from ..io.limits import (
     check_budget,
 )
 from ..io.version import __version__
+from ..model.fields import units
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -186,15 +187,13 @@ def _series(sim) -> dict:
 
 
 #: units of the per-segment summaries (CSV headers carry them)
-SEGMENT_UNITS = {"index": "", "frequency": "Hz", "amplitude": "m", "duration": "s",
-                 "t_start": "s", "t_end": "s", "phase": "rad", "height_jump": "m", "c_t": "N·s/m",
-                 "inductance": "H", "settled": "bool", "body_acc_rms": "m/s^2",
-                 "tire_load_rms": "N", "stroke_rms": "m", "stroke_velocity_rms": "m/s",
-                 "p_cs": "W", "p_ct": "W", "p_out": "W", "p_in": "W", "p_load": "W",
-                 "p_cap": "W", "load_recovery": "1", "eta": "1",
-                 "harmonic_body_acc_rms": "m/s^2", "harmonic_tire_load_rms": "N",
-                 "harmonic_eta": "1", "cap_voltage_rms": "V", "cap_voltage_end": "V",
-                 "ct_rule": "", "tire_force_peak": "N", "lift_off": "bool"}
+SEGMENT_UNITS = units("frequency", "amplitude", "c_t", "body_acc_rms", "tire_load_rms",
+                      "stroke_rms", "stroke_velocity_rms", "p_cs", "p_ct", "p_out", "p_in",
+                      "p_load", "load_recovery", "eta", "cap_voltage_rms", "cap_voltage_end",
+                      "tire_force_peak", "lift_off", index="", duration="s", t_start="s",
+                      t_end="s", phase="rad", height_jump="m", inductance="H", settled="1",
+                      p_cap="W", harmonic_body_acc_rms="m/s^2", harmonic_tire_load_rms="N",
+                      harmonic_eta="1", ct_rule="")
 
 
 def _segment_columns(segs):
@@ -356,9 +355,9 @@ def _compare_rig(args, m, out):
     rows = res["rows"]
     if out is not None:
         with staged_directory(out) as stage:
-            units = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "R_L": "Ω",
-                     **res["units"], **{f"{c}_sim": u for c, u in res["units"].items()}}
-            write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), units))
+            header = {**units("frequency", "amplitude", "c_s", "R_L"), **res["units"],
+                      **{f"{c}_sim": u for c, u in res["units"].items()}}
+            write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), header))
             from ..output import plots
 
             plots.save(res.plot(), stage / "comparison.png")

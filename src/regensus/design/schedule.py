@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..io.errors import RegensusInputError
+from ..io.glossary import unit as glossary_unit
 from ..io.labelled import Labelled
 from ..io.threads import one_blas_thread
 from ..model.fields import unit_of
@@ -82,7 +83,7 @@ class Schedule(Labelled):
                   "bounds": list(self.bounds)})
 
     def headline(self) -> dict:
-        unit = {"frequency": "Hz", "speed": "m/s"}.get(self.over, "")
+        unit = glossary_unit(self.over)  # "" for a road class
         return {"variable": (self.variable, ""),
                 "x_opt": (np.asarray(self.x_opt), unit_of(self.variable)),
                 self.over: (np.asarray(self.values) if self.over != "road_class"

@@ -75,10 +75,24 @@ OUTPUTS: dict[str, tuple[str, str]] = {
     "magnetic_change": ("J", "change of the coils' magnetic energy"),
     "balance_residual": ("J", "e_in - e_cs - e_ct - e_out - stored_change"),
     "electrical_residual": ("J", "(k_e / k_f) e_out - e_joule - magnetic_change"),
-    "harvested_energy": ("J", "energy stored in the supercapacitors"),
+    "harvested_energy": ("J", "energy harvested: stored in the supercapacitors, or delivered "
+                              "to the loads R_L when the motors work into resistors"),
+    "load_recovery": ("1", "share of the road's energy reaching the loads or the "
+                           "supercapacitors, p_load / p_in"),
     "cap_voltage_rms": ("V", "RMS supercapacitor terminal voltage"),
+    "cap_voltage_end": ("V", "supercapacitor voltage at the end of the run (mean of the "
+                             "motors')"),
     "energy_balance": ("1", "worst relative residual of the energy books"),
     # benches and trips
+    "current_rms": ("A", "RMS motor current"),
+    "voltage_rms": ("V", "RMS voltage across the motor's load R_L"),
+    "power_mean": ("W", "mean power into the motor's load R_L"),
+    "body_acc_rms_linear": ("m/s^2", "the linear model's RMS acceleration at the comfort "
+                                     "coordinate at a bench point (no rectifier)"),
+    "tire_load_rms_linear": ("N", "the linear model's RMS dynamic load of the worst tire at a "
+                                  "bench point"),
+    "emf_rms_linear": ("V", "the linear model's RMS motor EMF at a bench point, k_e times the "
+                            "RMS stroke velocity (mean of the motors')"),
     "body_acc_rms_mean": ("m/s^2", "mean over the bench's points of the RMS acceleration at "
                                    "the comfort coordinate"),
     "tire_load_rms_mean": ("N", "mean over the bench's points of the worst tire's RMS dynamic "

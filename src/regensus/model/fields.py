@@ -14,7 +14,7 @@ from ..io.errors import RegensusInputError
 from ..io.limits import FREQUENCY, as_float_array
 
 __all__ = ["Field", "FIELDS", "FIELD_BY_NAME", "NAMES", "EXTRA_FIELDS", "NONLINEAR_FIELDS", "G",
-           "check_field", "field_of", "unit_of"]
+           "check_field", "field_of", "unit_of", "units"]
 
 
 @dataclass(frozen=True)
@@ -184,3 +184,41 @@ def unit_of(name: str) -> str:
             continue
     return "SI"
 
+
+
+def units(*names: str, **own: str) -> dict:
+    """Name -> unit for a table of results: each of ``names`` takes the output glossary's unit
+    (:mod:`regensus.io.glossary`) or its parameter's (``c_s``, ``R_L``); ``own`` gives the
+    names that neither knows. A name that one of them knows is refused in ``own``, so that a
+    quantity has one unit, written once.
+
+    Parameters
+    ----------
+    *names : str
+        Output or parameter names.
+    **own : str
+        Other names and their units (a table's own columns, e.g. ``index=""``).
+
+    Returns
+    -------
+    dict
+        Name -> unit, in the order given.
+    """
+    from ..io.glossary import OUTPUTS
+
+    def known(name):
+        if name in OUTPUTS:
+            return OUTPUTS[name][0]
+        try:
+            return field_of(name).unit
+        except KeyError:
+            return None
+
+    twice = [k for k in own if known(k) is not None]
+    if twice:
+        raise ValueError(f"units: {twice} have a unit already; pass them by name")
+    missing = [k for k in names if known(k) is None]
+    if missing:
+        raise ValueError(f"units: {missing} are neither outputs nor parameters; give them "
+                         "with their units")
+    return {**{k: known(k) for k in names}, **own}

@@ -18,6 +18,7 @@ import numpy as np
 from ..io.errors import ExtrapolationWarning, RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, as_float_array, check_range
+from .fields import units
 
 __all__ = [
     "tire_damping",
@@ -134,9 +135,9 @@ class TireFit(Labelled):
 
     ROWS = ()
     #: the unit of each figure and of the data
-    UNITS = {"alpha": "N·s/m·Hz^-beta", "beta": "1", "r_squared": "1", "rms_log_error": "1",
-             "max_rel_error": "1", "alpha_stderr": "N·s/m·Hz^-beta", "beta_stderr": "1",
-             "n": "1", "f_min": "Hz", "f_max": "Hz", "frequency": "Hz", "c_t": "N·s/m"}
+    UNITS = units("alpha", "beta", "f_min", "f_max", "frequency", "c_t", r_squared="1",
+                  rms_log_error="1", max_rel_error="1", alpha_stderr="N·s/m·Hz^-beta",
+                  beta_stderr="1", n="1")
 
     def plot(self, ax=None):
         """The data and the fitted law on log axes (see

@@ -28,6 +28,7 @@ from ..io.limits import (
 )
 from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
+from ..model.fields import units
 from .protocol import Protocol, as_protocol
 
 __all__ = [
@@ -62,11 +63,10 @@ class BenchResult(Labelled):
         return np.array(f), np.array(d), out
 
     #: units of the bench rows (CSV headers carry them)
-    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
-             "tire_load_rms": "N", "cap_voltage_rms": "V", "harvested_energy": "J",
-             "body_acc_rms_linear": "m/s^2", "tire_load_rms_linear": "N",
-             "emf_rms_linear": "V", "tire_force_peak": "N", "lift_off": "bool",
-             "air_time": "s", "nonlinear_share": "1"}
+    UNITS = units("frequency", "amplitude", "c_s", "body_acc_rms", "tire_load_rms",
+                  "cap_voltage_rms", "harvested_energy", "body_acc_rms_linear",
+                  "tire_load_rms_linear", "emf_rms_linear", "tire_force_peak", "lift_off",
+                  air_time="s", nonlinear_share="1")
 
     ROWS = ("frequency", "c_s")
 

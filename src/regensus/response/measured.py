@@ -27,6 +27,7 @@ from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
 from ..io.reading import read_csv_table, read_text
 from ..io.threads import one_blas_thread
+from ..model.fields import units
 
 __all__ = [
     "Measurements",
@@ -39,14 +40,13 @@ __all__ = [
 
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
-UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "body_acc_rms": "m/s^2",
-         "tire_load_rms": "N", "cap_voltage_rms": "V"}
+UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", **units("c_s", *QUANTITIES)}
 TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
 #: an optional text column of a results table: where each row comes from (``synthetic ...``)
 SOURCE_COLUMN = "source"
 #: units of a comparison row (CSV headers carry them)
-COMPARISON_UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m",
-                    **{q + s: UNITS[q] for q in QUANTITIES for s in ("", "_sim")}}
+COMPARISON_UNITS = {**units("frequency", "amplitude", "c_s"),
+                    **{k: UNITS[q] for q in QUANTITIES for k in (q, q + "_sim")}}
 SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
                   "cap_voltage": "cap_voltage_rms"}
 #: plausibility limits that catch values written in the wrong unit
@@ -225,9 +225,8 @@ class Comparison(Labelled, dict):
     of every result."""
 
     ROWS = ("point",)
-    UNITS = {"frequency": "Hz", "amplitude": "m", "c_s": "N·s/m", "R_L": "Ω",
-             "body_acc_rms": "m/s^2", "tire_load_rms": "N", "cap_voltage_rms": "V",
-             "stroke_rms": "m", "current_rms": "A", "voltage_rms": "V", "power_mean": "W"}
+    UNITS = units("frequency", "amplitude", "c_s", "R_L", "body_acc_rms", "tire_load_rms",
+                  "cap_voltage_rms", "stroke_rms", "current_rms", "voltage_rms", "power_mean")
 
     def to_dict(self) -> dict:
         """The plain dict (JSON-ready)."""

@@ -12,18 +12,19 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
+from ..model.fields import units
 
 __all__ = ["BenchPoints", "load_bench_points", "is_rig_table", "predict", "check_channels",
            "unit_of",
            "CHANNELS", "ELECTRICAL", "SETTINGS"]
 
 #: the channels the harmonic model predicts, and their units
-CHANNELS = {"body_acc_rms": "m/s^2", "tire_load_rms": "N", "stroke_rms": "m",
-            "current_rms": "A", "voltage_rms": "V", "power_mean": "W"}
+CHANNELS = units("body_acc_rms", "tire_load_rms", "stroke_rms", "current_rms", "voltage_rms",
+                 "power_mean")
 #: the channels that need the motor's circuit
 ELECTRICAL = ("current_rms", "voltage_rms", "power_mean")
 #: a row's settings
-SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", "c_s": "N·s/m", "R_L": "Ω"}
+SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", **units("c_s", "R_L")}
 SQRT2 = math.sqrt(2.0)
 
 

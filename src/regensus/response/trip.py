@@ -18,6 +18,7 @@ import numpy as np
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.threads import one_blas_thread
+from ..model.fields import units
 from .trip_road import as_trace, timeline, wheel_roads
 
 __all__ = ["Trip", "drive", "SAMPLES_PER_SPACING", "CT_RULES"]
@@ -132,15 +133,13 @@ class Trip(Labelled):
                         for k, v in self.stroke.items()},
             "c_t": self.c_t, "c_t_frequency": self.c_t_frequency,
             "energy_balance": float(balance),
-            "units": {"duration": "s", "distance": "m", "mean_speed": "m/s", "energy": "J",
-                      "energy_motor": "J", "energy_motor_wh": "Wh", "harvested": "J",
-                      "energy_load": "J", "energy_load_wh": "Wh", "mean_motor_power": "W",
-                      "peak_motor_power": "W", "mean_load_power": "W",
-                      "body_acc_rms": "m/s^2", "body_acc_wk_rms": "m/s^2", "vdv": "m/s^1.75",
-                      "crest_factor": "1", "load_min": "N", "load_max": "N",
-                      "force_max": "N", "static_load": "N", "lift_off_time": "s",
-                      "strokes": "m", "c_t": "N·s/m", "c_t_frequency": "Hz",
-                      "energy_balance": "1"},
+            "units": units("energy_motor", "energy_load", "peak_motor_power", "body_acc_rms",
+                           "body_acc_wk_rms", "vdv", "crest_factor", "lift_off_time", "c_t",
+                           "energy_balance", duration="s", distance="m", mean_speed="m/s",
+                           energy="J", energy_motor_wh="Wh", harvested="J",
+                           energy_load_wh="Wh", mean_motor_power="W", mean_load_power="W",
+                           load_min="N", load_max="N", force_max="N", static_load="N",
+                           strokes="m", c_t_frequency="Hz"),
         }
 
     def to_dict(self) -> dict:

@@ -147,7 +147,7 @@ def _timedomain(model, values, s):
         e = sim.energy
         harvested = e["stored_cap"] if load is not None else e["e_load"]
         out["harvested_energy"][i] = harvested
-        out["recovery_efficiency"][i] = harvested / e["e_in"] if e["e_in"] > 0 else np.nan
+        out["load_recovery"][i] = harvested / e["e_in"] if e["e_in"] > 0 else np.nan
         if load is not None:
             out["cap_voltage_end"][i] = float(np.mean(sim.v_c[-1]))
         run = sim.summary()
@@ -157,9 +157,9 @@ def _timedomain(model, values, s):
 
 
 TIME_OUTPUTS = {
-    "supercap": ("harvested_energy", "recovery_efficiency", "cap_voltage_end", "body_acc_rms",
+    "supercap": ("harvested_energy", "load_recovery", "cap_voltage_end", "body_acc_rms",
                  "tire_load_rms"),
-    "resistor": ("harvested_energy", "recovery_efficiency", "body_acc_rms", "tire_load_rms"),
+    "resistor": ("harvested_energy", "load_recovery", "body_acc_rms", "tire_load_rms"),
 }
 
 
@@ -390,14 +390,8 @@ def _path(text, folder):
     return p if p.is_absolute() else Path(folder) / p
 
 
-#: units of the outputs the glossary does not know
-_EXTRA_UNITS = {"recovery_efficiency": "1", "cap_voltage_end": "V", "body_acc_rms_mean": "m/s^2",
-                "tire_load_rms_mean": "N", "cap_voltage_rms_mean": "V", "energy_load": "J",
-                "energy_motor": "J", "peak_motor_power": "W", "lift_off_time": "s"}
-
-
 def _units(names) -> dict:
-    return {k: OUTPUTS[k][0] if k in OUTPUTS else _EXTRA_UNITS[k] for k in names}
+    return {k: OUTPUTS[k][0] for k in names}
 
 
 @dataclass(frozen=True)
