@@ -190,6 +190,9 @@ RIG = str(EX / "synthetic_identification.csv")
     # an ISO road is a spectrum over distance: no speed, no road in time (as the command says)
     (lambda: regensus.random_road("quarter", "C"), "random_road needs the speed"),
     (lambda: regensus.control("quarter", "C"), "control needs the speed"),
+    # a ragged list of seeds had raised numpy's ValueError (inhomogeneous shape)
+    (lambda: regensus.control("quarter", "C", speed=20.0, seeds=[[1, 2], [3]]),
+     "must be a whole number"),
     # the road helpers below the verbs assume no speed either (they had assumed 20 m/s)
     (lambda: __import__("regensus.roads.iso8608", fromlist=["realise"]).realise("C"),
      "realise needs the speed"),

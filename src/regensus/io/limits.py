@@ -260,9 +260,17 @@ def check_seed(seed, name: str = "seed") -> int:
 def check_seeds(seeds, most: int = 1000) -> list[int]:
     """The seeds of repeated realisations: a count ``n`` (seeds 0 to n - 1) or the seeds
     themselves, each once (the same realisation twice would understate a standard error)."""
-    if np.ndim(seeds) != 0:  # the seeds themselves: counted before they are read
-        check_count(np.size(seeds), "seeds: the number of seeds", 1, most, "road realisations")
-        out = [check_seed(s) for s in np.ravel(np.asarray(seeds, dtype=object))]
+    from collections.abc import Sequence
+
+    if isinstance(seeds, np.ndarray) and seeds.ndim == 0:
+        seeds = seeds.item()
+    many = isinstance(seeds, np.ndarray) or (isinstance(seeds, Sequence)
+                                             and not isinstance(seeds, (str, bytes)))
+    if many:  # the seeds themselves: counted before they are read
+        check_count(np.size(seeds) if isinstance(seeds, np.ndarray) else len(seeds),
+                    "seeds: the number of seeds", 1, most, "road realisations")
+        out = [check_seed(s) for s in (seeds.ravel() if isinstance(seeds, np.ndarray)
+                                       else seeds)]
     else:
         out = list(range(check_count(seeds, "seeds", 1, most, "road realisations")))
     if len(set(out)) != len(out):

@@ -197,8 +197,8 @@ def _time_settings(a, model, folder):
     check_keys(cap, ("capacitance", "esr", "v0", "diode_drop", "leakage", "v_max"),
                "spec [analysis] supercap")
     Supercap(**cap)
-    inductance = check_inductance(_num(a.get("inductance", 0.0), "inductance", "H"),
-                                  "spec [analysis] inductance")
+    inductance = check_inductance(_num(a.get("inductance", _default(simulate, "inductance")),
+                                       "inductance", "H"), "spec [analysis] inductance")
     ct = a.get("ct_at", _default(simulate, "ct_at"))
     ct = check_ct_rule(_num(ct, "ct_at", "Hz") if not isinstance(ct, str) else ct)
     out = {"load": load, "road": road, "supercap": dict(cap), "inductance": float(inductance),
