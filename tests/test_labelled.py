@@ -228,6 +228,18 @@ def test_every_output_name_has_the_glossarys_unit(results, name):
     found += [(k, v.attrs["units"]) for k, v in {**ds.data_vars, **ds.coords}.items()
               if k in fixed and "units" in v.attrs]
     assert [(k, u) for k, u in found if u != fixed[k]] == []
+    # and the glossary's words, but where a result says more of its own, with the reason
+    words = {k: v.attrs["long_name"] for k, v in {**ds.data_vars, **ds.coords}.items()
+             if k in OUTPUTS and "long_name" in v.attrs}
+    assert {k: w for k, w in words.items() if w != OUTPUTS[k][1]
+            and (k, w) not in OWN_WORDS} == {}
+
+
+#: a glossary name whose variable says what its glossary words do not, and why
+OWN_WORDS = {
+    ("power", "instantaneous power of the element"): "a history: the glossary's is the mean",
+    ("frequency", "excitation frequency (or band)"): "Sobol's axis has the band's row too",
+}
 
 
 def test_a_table_of_units_takes_the_glossarys_and_the_parameters():

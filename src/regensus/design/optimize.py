@@ -110,7 +110,7 @@ class OptimizationResult(Labelled):
         xarray.Dataset
             Method, form, weights, seed and bounds in the dataset's ``attrs``.
         """
-        from ..io.labelled import dataset, var
+        from ..io.labelled import dataset, output, var
 
         vs = list(self.variables)
         coords = {"variable": var(("variable",), vs),
@@ -119,25 +119,14 @@ class OptimizationResult(Labelled):
         variables = {
             "x_opt": var(("variable",), self.x_opt, "unit column", "optimum found"),
             "x_exact": var(("variable",), exact, "unit column", "exact optimum (one variable)"),
-            "at_bound": var(("variable",), [bool(self.at_bound.get(v, False)) for v in vs], "1",
-                            "the optimum sits on a bound"),
+            "at_bound": output(("variable",), [bool(self.at_bound.get(v, False)) for v in vs],
+                               "at_bound"),
         }
-        for k, unit, long_name in (
-                ("eta", "1", "energy efficiency at the optimum"),
-                ("p_load", "W", "mean power to the motors' loads at the optimum"),
-                ("body_acc_rms", "m/s^2", "RMS body acceleration"),
-                ("tire_load_rms", "N", "RMS tire dynamic load"),
-                ("body_acc_peak", "m/s^2", "peak body acceleration"),
-                ("tire_load_peak", "N", "peak tire dynamic load"),
-                ("tire_force_peak", "N", "peak dynamic tire force"),
-                ("static_wheel_load", "N", "static wheel load"),
-                ("objective", "1", "objective value"),
-                ("violation", "1", "summed relative excess over the constraint limits")):
-            variables[k] = var((), getattr(self, k), unit, long_name)
-        variables["feasible"] = var((), self.feasible, "1", "the constraints hold")
-        variables["lift_off"] = var((), self.lift_off, "1", "the wheel leaves the road")
-        variables["gap"] = var((), np.nan if self.gap is None else self.gap, "1",
-                               "relative gap of the objective to the exact optimum's")
+        for k in ("eta", "p_load", "body_acc_rms", "tire_load_rms", "body_acc_peak",
+                  "tire_load_peak", "tire_force_peak", "static_wheel_load", "objective",
+                  "violation", "feasible", "lift_off"):  # at the optimum
+            variables[k] = output((), getattr(self, k), k)
+        variables["gap"] = output((), np.nan if self.gap is None else self.gap, "gap")
         return dataset(variables, coords, {
             "title": "regensus damper optimisation", "method": self.method, "form": self.form,
             "objective": self.objective_text, "weights": list(self.weights),

@@ -59,7 +59,7 @@ class ParetoFront(Labelled):
         -------
         xarray.Dataset
         """
-        from ..io.labelled import dataset, var
+        from ..io.labelled import dataset, output, var
         from ..model.fields import unit_of
 
         d = ("design",)
@@ -67,9 +67,8 @@ class ParetoFront(Labelled):
         for i, v in enumerate(self.variables):
             coords[v] = var(d, self.x[:, i], unit_of(v), f"design variable {v}")
         return dataset({
-            "eta": var(d, self.eta, "1", "energy efficiency"),
-            "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
-            "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
+            **{k: output(d, getattr(self, k), k) for k in ("eta", "body_acc_rms",
+                                                            "tire_load_rms")},
         }, coords, {"title": "regensus Pareto front", "method": self.method, "seed": self.seed,
                     "candidates": self.candidates, "model": self.model,
                     "excitation": self.excitation})

@@ -58,26 +58,21 @@ class Schedule(Labelled):
         -------
         xarray.Dataset
         """
-        from ..io.labelled import dataset, var
+        from ..io.labelled import dataset, output, var
 
         d = ("frequency",)
         unit = unit_of(self.variable)
-        axis = {"frequency": var(d, self.frequency, "Hz", "excitation frequency"),
-                "amplitude": var(d, self.amplitude, "m", "road amplitude Z")}
+        axis = {"frequency": output(d, self.frequency, "frequency"),
+                "amplitude": output(d, self.amplitude, "amplitude")}
         if self.over != "frequency":
             d = (self.over,)
-            axis = {self.over: var(d, self.values, {"speed": "m/s"}.get(self.over, ""),
-                                   {"speed": "vehicle speed", "road_class": "ISO 8608 class"}
-                                   [self.over])}
+            axis = {self.over: output(d, self.values, "speed") if self.over == "speed"
+                    else var(d, self.values, "", "ISO 8608 class")}
         return dataset({
             "x_opt": var(d, self.x_opt, unit, f"optimal {self.variable}"),
-            "eta": var(d, self.eta, "1", "energy efficiency at the optimum"),
-            "body_acc_rms": var(d, self.body_acc_rms, "m/s^2", "RMS body acceleration"),
-            "tire_load_rms": var(d, self.tire_load_rms, "N", "RMS tire dynamic load"),
-            "objective": var(d, self.objective, "1", "objective value"),
-            "feasible": var(d, self.feasible, "1", "the constraints hold"),
-            "at_bound": var(d, self.at_bound, "1", "the optimum sits on a bound"),
-            "lift_off": var(d, self.lift_off, "1", "the wheel leaves the road"),
+            **{k: output(d, getattr(self, k), k) for k in
+               ("eta", "body_acc_rms", "tire_load_rms", "objective", "feasible", "at_bound",
+                "lift_off")},
         }, axis, {"title": "regensus schedule", "variable": self.variable, "over": self.over,
                   "model": self.model, "weights": list(self.weights), "form": self.form,
                   "bounds": list(self.bounds)})

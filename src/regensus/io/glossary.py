@@ -135,5 +135,9 @@ def unit(name: str) -> str:
 
 
 def long_name(name: str) -> str:
-    """What an output is, in words (the name itself when the glossary does not know it)."""
-    return OUTPUTS.get(name, ("", name))[1]
+    """What an output is, in words: the glossary's; for a name it does not know, the name's
+    words (``air_time`` -> ``air time``); for one element's (``tire_load_rms.tire_front``),
+    the figure's words and the element."""
+    base, _, where = name.partition(".")
+    words = OUTPUTS[base][1] if base in OUTPUTS else base.replace("_", " ")
+    return f"{words} ({where})" if where else words

@@ -45,6 +45,33 @@ def var(dims, values, units: str = "", long_name: str = ""):
     return (tuple(dims), np.asarray(values), attrs)
 
 
+def output(dims, values, name: str, long_name: str = ""):
+    """:func:`var` of an output of the glossary (:mod:`regensus.io.glossary`): its unit, and
+    its long name unless one is given (e.g. the history of a quantity the glossary gives as a
+    mean, such as each element's instantaneous ``power``).
+
+    Parameters
+    ----------
+    dims : tuple of str
+        Dimension names of ``values``.
+    values : array_like
+        The data.
+    name : str
+        Its name in the glossary.
+    long_name : str, optional
+        What the data is, in words, where the glossary's words do not fit.
+
+    Returns
+    -------
+    tuple
+        ``(dims, values, attrs)``.
+    """
+    from .glossary import OUTPUTS
+
+    unit, words = OUTPUTS[name]
+    return var(dims, values, unit, long_name or words)
+
+
 def dataset(variables: dict, coords: dict | None = None, attrs: dict | None = None):
     """An ``xarray.Dataset`` of :func:`var` entries, with plain-typed ``attrs``.
 

@@ -78,7 +78,8 @@ class BenchResult(Labelled):
         -------
         xarray.Dataset
         """
-        from ..io.labelled import dataset, var
+        from ..io.glossary import long_name
+        from ..io.labelled import dataset, output, var
 
         d = ("frequency", "c_s")
         variables = {}
@@ -86,13 +87,13 @@ class BenchResult(Labelled):
             if key in ("frequency", "amplitude", "c_s"):
                 continue
             f, cs, values = self.array(key)
-            variables[key] = var(d, values.astype(bool) if unit == "bool" else values,
-                                 "1" if unit == "bool" else unit, key.replace("_", " "))
+            flag = isinstance(self.rows[0][key], (bool, np.bool_))  # lift_off
+            variables[key] = var(d, values.astype(bool) if flag else values, unit,
+                                 long_name(key))
         return dataset(variables, {
-            "frequency": var(("frequency",), f, "Hz", "excitation frequency"),
+            "frequency": output(("frequency",), f, "frequency"),
             "c_s": var(("c_s",), cs, "N·s/m", "hydraulic damper coefficient"),
-            "amplitude": var(("frequency",), self.protocol.amplitude(f), "m",
-                             "road amplitude Z")},
+            "amplitude": output(("frequency",), self.protocol.amplitude(f), "amplitude")},
             {"title": "regensus simulated bench (supercapacitor load)", "model": self.model,
              "protocol": self.protocol.to_dict(), "energy_balance": self.energy_balance,
              **({} if self.speed is None else {"speed": self.speed})})

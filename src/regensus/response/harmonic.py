@@ -302,7 +302,7 @@ class HarmonicResponse(PowerBooks, Labelled):
             Units and long names in each variable's ``attrs``; the model, its preset and
             parameters in the dataset's ``attrs``.
         """
-        from ..io.labelled import broadcast_axes, dataset, spread, stack, var
+        from ..io.labelled import broadcast_axes, dataset, output, spread, stack, var
 
         m = self.model
         shape = self._shape()
@@ -313,7 +313,7 @@ class HarmonicResponse(PowerBooks, Labelled):
             if np.ndim(v):
                 inputs[k] = (v, fields[k].unit, fields[k].description)
         dims, coords = broadcast_axes(shape, inputs)
-        variables = {k: var(dims, spread(getattr(self, k), shape), *OUTPUTS[k])
+        variables = {k: output(dims, spread(getattr(self, k), shape), k)
                      for k in KEYS}
         variables["lift_off"] = var(dims, spread(self.lift_off, shape),
                                     *OUTPUTS["lift_off"])

@@ -265,6 +265,7 @@ class Comparison(Labelled, dict):
         -------
         xarray.Dataset
         """
+        from ..io.glossary import long_name
         from ..io.labelled import dataset, var
 
         rows = self["rows"]
@@ -274,7 +275,7 @@ class Comparison(Labelled, dict):
             if k in rows[0]:
                 coords[k] = var(d, [r[k] for r in rows], self.UNITS[k])
         variables = {k: var(d, np.array([np.nan if r.get(k) is None else r[k] for r in rows],
-                                        float), self._unit(k), k.replace("_", " "))
+                                        float), self._unit(k), long_name(k))
                      for k in rows[0] if k not in coords and not isinstance(rows[0][k], str)}
         return dataset(variables, coords, {
             "title": "regensus measured against simulated bench", "source": self["source"],

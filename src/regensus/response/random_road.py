@@ -172,7 +172,7 @@ class RandomRoadResponse(PowerBooks, Labelled):
             Units and long names in each variable's ``attrs``; waviness, band, spectral
             lines and coherence in the dataset's ``attrs``.
         """
-        from ..io.labelled import broadcast_axes, dataset, spread, stack, var
+        from ..io.labelled import broadcast_axes, dataset, output, spread, stack, var
 
         m = self.model
         shape = self._shape()
@@ -187,7 +187,7 @@ class RandomRoadResponse(PowerBooks, Labelled):
         inputs["speed"] = (self.speed, "m/s", OUTPUTS["speed"][1])
         inputs["gd0"] = (self.gd0, "m^3", OUTPUTS["gd0"][1])
         dims, coords = broadcast_axes(shape, inputs)
-        variables = {k: var(dims, spread(getattr(self, k), shape), *OUTPUTS[k])
+        variables = {k: output(dims, spread(getattr(self, k), shape), k)
                      for k in KEYS}
         groups = {
             "power": ("element", self.power, "power"),

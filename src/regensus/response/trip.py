@@ -194,7 +194,7 @@ class Trip(Labelled):
         xarray.Dataset
             The figures of :meth:`summary` in the dataset's ``attrs``.
         """
-        from ..io.labelled import dataset, stack, var
+        from ..io.labelled import dataset, output, stack, var
 
         m = self.model
         d = ("time",)
@@ -205,18 +205,19 @@ class Trip(Labelled):
         s = self.summary()
         return dataset({
             "position": var(d, self.position, "m", "distance of the front wheels"),
-            "speed": var(d, self.speed, "m/s", "vehicle speed"),
+            "speed": output(d, self.speed, "speed"),
             "road": var(d + ("wheel",), self.road, "m", "road height under the wheel"),
-            "power": var(d + ("element",), power, "W", "instantaneous power of the element"),
+            "power": output(d + ("element",), power, "power", "instantaneous power of the "
+                            "element"),
             "motor_power": var(d, self.motor_power(), "W", "power of all motors"),
             "harvested_power": var(d, self.harvested_power(), "W", "power to the loads"),
             "body_acc": var(d, self.body_acc, "m/s^2",
                                         f"acceleration at {m.comfort_dof}"),
             "body_acc_wk": var(d, self.body_acc_wk, "m/s^2",
                                     "W_k-weighted acceleration (ISO 2631-1)"),
-            "tire_load": var(d + ("tire",), load, "N", "tire spring load"),
-            "tire_force": var(d + ("tire",), force, "N", "dynamic tire force"),
-            "stroke": var(d + ("suspension",), stroke, "m", "suspension stroke"),
+            "tire_load": output(d + ("tire",), load, "tire_load"),
+            "tire_force": output(d + ("tire",), force, "tire_force"),
+            "stroke": output(d + ("suspension",), stroke, "stroke"),
         }, {"time": var(d, self.t, "s", "time"), "wheel": var(("wheel",), list(m.inputs)),
             "element": var(("element",), elems), "tire": var(("tire",), tires),
             "suspension": var(("suspension",), susp)},

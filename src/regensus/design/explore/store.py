@@ -105,7 +105,7 @@ def _layout(spec, n):
 
 def _template(spec, points, chunk):
     from ...io.glossary import long_name
-    from ...io.labelled import dataset, var
+    from ...io.labelled import dataset, output, var
     from ...io.version import __version__
     from .analyses import ANALYSES
 
@@ -123,7 +123,7 @@ def _template(spec, points, chunk):
     extra_dims, extra = (), ()
     if analysis.per_frequency:
         f = np.asarray(spec.settings["frequency"], float)
-        coords["frequency"] = var(("frequency",), f, "Hz", "excitation frequency")
+        coords["frequency"] = output(("frequency",), f, "frequency")
         extra_dims, extra = ("frequency",), (f.size,)
     for k in spec.outputs:
         variables[k] = var(dims + extra_dims, np.full(shape + extra, np.nan), units[k],

@@ -86,10 +86,10 @@ class LocalSensitivity(Labelled):
             The unit of ``derivative_y`` is that of ``y`` over the parameter's
             (``parameter_unit``).
         """
-        from ...io.labelled import dataset, var
+        from ...io.labelled import dataset, output, var
 
         params = list(self.parameters)
-        coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency"),
+        coords = {"frequency": output(("frequency",), self.frequency, "frequency"),
                   "parameter": var(("parameter",), params),
                   "parameter_unit": var(("parameter",), [field_of(p).unit for p in params])}
         variables = {}
@@ -101,7 +101,7 @@ class LocalSensitivity(Labelled):
             variables[f"derivative_{out}"] = var(
                 ("parameter", "frequency"), [self.derivative[out][p] for p in params],
                 f"{unit} per parameter_unit", f"derivative d{out}/dp")
-            variables[out] = var(("frequency",), self.value[out], unit, out)
+            variables[out] = output(("frequency",), self.value[out], out)
         return dataset(variables, coords, {"title": f"regensus local sensitivity ({self.method})",
                                            "model": self.base.name, "preset": self.base.preset})
 

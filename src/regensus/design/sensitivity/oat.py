@@ -99,9 +99,9 @@ class OATResult(Labelled):
         -------
         xarray.Dataset
         """
-        from ...io.labelled import dataset, var
+        from ...io.labelled import dataset, output, var
 
-        coords = {"frequency": var(("frequency",), self.frequency, "Hz", "excitation frequency")}
+        coords = {"frequency": output(("frequency",), self.frequency, "frequency")}
         variables = {}
         for k, lv in self.levels.items():
             coords[k] = var((k,), lv, field_of(k).unit, field_of(k).description)

@@ -282,7 +282,7 @@ class Simulation(Labelled):
         -------
         xarray.Dataset
         """
-        from ...io.labelled import dataset, stack, var
+        from ...io.labelled import dataset, output, stack, var
 
         m = self.model
         d = ("time",)
@@ -290,15 +290,16 @@ class Simulation(Labelled):
         variables = {
             "q": var(d + ("dof",), self.q, "m or rad (dof_unit)", "coordinates"),
             "q_dot": var(d + ("dof",), self.q_dot, "m/s or rad/s (dof_unit)", "their rates"),
-            "acceleration": var(d + ("dof",), self._acc, *OUTPUTS["acceleration"]),
+            "acceleration": output(d + ("dof",), self._acc, "acceleration"),
             "road": var(d + ("wheel",), self.u, "m", "road height under the wheel"),
             "body_acc": var(d, self.body_acc, "m/s^2",
                             f"acceleration at the comfort coordinate {m.comfort_dof}"),
-            "tire_load": var(d + ("tire",), self.tire_load, "N", OUTPUTS["tire_load"][1]),
-            "tire_force": var(d + ("tire",), self.tire_force, "N", OUTPUTS["tire_force"][1]),
-            "stroke": var(d + ("suspension",), self.stroke, "m", OUTPUTS["stroke"][1]),
-            "power": var(d + ("element",), power, "W", "instantaneous power of the element"),
-            "c_t": var(d, np.broadcast_to(self.c_t, self.t.shape), "N·s/m", "tire damping"),
+            "tire_load": output(d + ("tire",), self.tire_load, "tire_load"),
+            "tire_force": output(d + ("tire",), self.tire_force, "tire_force"),
+            "stroke": output(d + ("suspension",), self.stroke, "stroke"),
+            "power": output(d + ("element",), power, "power", "instantaneous power of the "
+                            "element"),
+            "c_t": output(d, np.broadcast_to(self.c_t, self.t.shape), "c_t"),
         }
         if self.current is not None:
             variables["current"] = var(d + ("motor",), self.current, "A", "coil current")
