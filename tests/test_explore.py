@@ -54,7 +54,7 @@ def _values(store):
 def test_a_small_exploration_equals_the_serial_evaluation(cluster, tmp_path):
     spec = harmonic_spec()
     r = explore(spec, tmp_path / "s.zarr", client=cluster)
-    assert r["computed"] == 8 and r["skipped"] == 0 and r["errors"] == 0
+    assert r.computed == 8 and r.skipped == 0 and r.errors == 0
     ds, manifest, _ = _values(tmp_path / "s.zarr")
     points = spec.points()
     np.testing.assert_array_equal(ds["c_s"].values, points[:, 0])
@@ -69,6 +69,15 @@ def test_a_small_exploration_equals_the_serial_evaluation(cluster, tmp_path):
     assert ds.attrs["spec_hash"] == spec.digest() and ds.attrs["seed"] == 1
     assert ds["eta"].attrs["units"] == "1" and ds["c_s"].attrs["units"] == "N·s/m"
     assert ds["eta"].dims == ("point", "frequency")
+    # the run is a result like the others: its report, the store's outputs and their summary
+    d = r.to_dict()
+    assert d["store"] == str(tmp_path / "s.zarr") and d["spec_hash"] == spec.digest()
+    assert json.loads(json.dumps(d))["points"] == points.shape[0]
+    np.testing.assert_array_equal(r.to_xarray()["eta"].values, ds["eta"].values)
+    frame = r.to_dataframe()
+    assert len(frame) == ds["eta"].size and frame.attrs["units"]["eta"] == "1"
+    assert r.summarise(objective="eta@1:max").points == points.shape[0]
+    assert repr(r).startswith("<ExplorationRun points=")
 
 
 def test_resume_computes_only_the_missing_chunks(cluster, tmp_path):
@@ -77,18 +86,18 @@ def test_resume_computes_only_the_missing_chunks(cluster, tmp_path):
     explore(spec, whole, client=cluster)
     part = tmp_path / "part.zarr"
     first = explore(spec, part, client=cluster, stop_after=3)
-    assert first["computed"] == 3
+    assert first.computed == 3
     _, manifest, _ = _values(part)
     assert len(manifest["done"]) == 3
     second = explore(spec, part, client=cluster)
-    assert second["skipped"] == 3 and second["computed"] == 5
+    assert second.skipped == 3 and second.computed == 5
     a, _, _ = _values(whole)
     b, m, _ = _values(part)
     assert sorted(m["done"]) == list(range(8))
     for k in spec.outputs:
         np.testing.assert_array_equal(a[k].values, b[k].values)
     third = explore(spec, part, client=cluster)
-    assert third["computed"] == 0 and third["skipped"] == 8
+    assert third.computed == 0 and third.skipped == 8
 
 
 @pytest.mark.slow
@@ -120,7 +129,7 @@ def test_a_killed_worker_loses_no_point(tmp_path):
     finally:
         client.close()
         cluster.close()
-    assert killed and r["errors"] == 0
+    assert killed and r.errors == 0
     ds, manifest, errors = _values(tmp_path / "k.zarr")
     assert manifest["done"] == list(range(12)) and not errors
     assert np.array_equal(ds["point"].values, np.arange(12))
@@ -155,7 +164,7 @@ def test_a_failing_point_is_recorded_not_fatal(tmp_path, monkeypatch):
     ds, manifest, errors = _values(tmp_path / "f.zarr")
     bad = ds["c_s"].values > 2500.0
     assert bad.any() and (~bad).any()
-    assert r["errors"] == int(bad.sum()) == len(errors)
+    assert r.errors == int(bad.sum()) == len(errors)
     assert np.all(np.isnan(ds["eta"].values[bad])) and np.all(np.isfinite(ds["eta"].values[~bad]))
     assert all("refused by the test" in e for e in errors.values())
     assert manifest["done"] == list(range(4))
@@ -319,7 +328,7 @@ def test_a_store_whose_manifest_was_lost_is_recomputed(cluster, tmp_path):
     explore(spec, store, client=cluster)
     manifest_path(store).unlink()
     again = explore(spec, store, client=cluster)
-    assert again["computed"] == again["chunks"] == 8
+    assert again.computed == again.chunks == 8
     other = tmp_path / "other.zarr"
     other.mkdir()
     with pytest.raises(RegensusInputError, match="not a regensus exploration store"):
@@ -408,8 +417,8 @@ def test_a_grid_store_has_one_dimension_per_parameter(cluster, tmp_path):
         "outputs": {"keep": ["eta", "p_load"]}, "run": {"chunk": 4}})
     store = tmp_path / "grid.zarr"
     first = explore(spec, store, client=cluster, stop_after=2)
-    assert first["chunk"] == 3 and first["computed"] == 2  # 4 rounded to a slab of 3 points
-    assert explore(spec, store, client=cluster)["skipped"] == 2
+    assert first.chunk == 3 and first.computed == 2  # 4 rounded to a slab of 3 points
+    assert explore(spec, store, client=cluster).skipped == 2
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         ds = xr.open_zarr(store)
@@ -481,7 +490,7 @@ chunk = 8
     kept = len(json.loads(manifest_path(store).read_text())["done"])
     assert 2 <= kept < 12
     r = explore(spec_file, store, client=cluster)
-    assert r["skipped"] == kept and r["computed"] == 12 - kept
+    assert r.skipped == kept and r.computed == 12 - kept
 
 
 def test_an_exploration_takes_a_control_laws_gain_as_a_design_variable(cluster, tmp_path):
@@ -503,7 +512,7 @@ def test_an_exploration_takes_a_control_laws_gain_as_a_design_variable(cluster, 
     assert spec.describe("c_sky") == ("N·s/m", "skyhook damping")
     store = tmp_path / "s.zarr"
     r = explore(spec, store, client=cluster)
-    assert r["errors"] == 0
+    assert r.errors == 0
     ds = xr.open_zarr(store)
     assert ds["c_sky"].attrs["units"] == "N·s/m"
     road = realise("C", speed=20.0, duration=2.0, seed=0, sample_rate=300.0)

@@ -250,7 +250,7 @@ def store(threads, tmp_path):
     from regensus.design.explore import explore
 
     path = tmp_path / "s.zarr"
-    assert explore(_small_spec(), path, client=threads)["computed"] == 4
+    assert explore(_small_spec(), path, client=threads).computed == 4
     return path
 
 
@@ -285,7 +285,7 @@ def test_a_store_that_lost_its_results_is_recomputed_or_refused(threads, store, 
         shutil.rmtree(store / name / "c" / "2")
     with pytest.warns(UserWarning, match="1 chunk.* hold no results; they are recomputed"):
         report = explore(_small_spec(), store, client=threads)
-    assert report["computed"] == 1 and report["skipped"] == 3
+    assert report.computed == 1 and report.skipped == 3
     again = xr.open_zarr(store, consolidated=False).load()
     np.testing.assert_array_equal(again["eta"].values, whole["eta"].values)
     shutil.rmtree(store / "eta")

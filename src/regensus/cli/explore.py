@@ -20,7 +20,7 @@ def _run(args):
     spec = load_spec(spec_path)
     try:
         r = explore(spec, out, scheduler=args.scheduler, workers=args.workers, chunk=args.chunk,
-                    progress=not args.json)
+                    progress=not args.json).to_dict()
     except KeyboardInterrupt as exc:
         if out.exists():
             exc.note = f"{out} keeps the chunks written so far: rerun the same command to resume"
@@ -41,7 +41,7 @@ def _run(args):
         lines.append(f"  {r['errors']} points failed: NaN in the store, their errors in "
                      f"{errors_path(out)}")
     lines.append(f"  store: {out} (regensus explore summarise {out})")
-    emit(args, {**r, "store": str(out), "spec_hash": spec.digest()}, "\n".join(lines))
+    emit(args, r, "\n".join(lines))
 
 
 def _summarise(args):

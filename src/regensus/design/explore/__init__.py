@@ -8,9 +8,9 @@ the best designs under constraints, the Pareto set, main effects and, for Sobol 
 Sobol indices (SALib).
 """
 
-from .runner import evaluate_points, explore, run_chunk
+from .runner import ExplorationRun, evaluate_points, explore, run_chunk
 from .spec import Spec, load_spec, spec_from_dict
 from .summary import Summary, summarise
 
-__all__ = ["Spec", "Summary", "evaluate_points", "explore", "load_spec", "run_chunk",
-           "spec_from_dict", "summarise"]
+__all__ = ["ExplorationRun", "Spec", "Summary", "evaluate_points", "explore", "load_spec",
+           "run_chunk", "spec_from_dict", "summarise"]

@@ -18,15 +18,60 @@ import re
 import signal
 import threading
 import time
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ...io.errors import RegensusInputError, short
+from ...io.labelled import Labelled
 from ...io.threads import one_blas_thread
 
-__all__ = ["explore", "as_spec", "cores", "run_chunk", "evaluate_points", "default_chunk",
-           "CONNECT_TIMEOUT"]
+__all__ = ["explore", "ExplorationRun", "as_spec", "cores", "run_chunk", "evaluate_points",
+           "default_chunk", "CONNECT_TIMEOUT"]
+
+
+@dataclass(frozen=True, repr=False)
+class ExplorationRun(Labelled):
+    """What one call of :func:`explore` did, and its store: the design points' outputs are
+    in the store (:meth:`to_xarray`, :meth:`to_dataframe`), their summary in
+    :meth:`summarise`."""
+
+    store: str  #: the Zarr store's path
+    spec_hash: str  #: the digest of the spec the store holds
+    points: int  #: design points of the spec
+    chunks: int  #: tasks of ``chunk`` points each
+    chunk: int
+    computed: int  #: chunks computed by this call
+    skipped: int  #: chunks the store already held
+    errors: int  #: points whose analysis failed so far (NaN in the store)
+    seconds: float  #: this call's wall time [s]
+    task_seconds: float  #: the tasks' summed work [s]
+    dashboard: str | None = None  #: a distributed scheduler's dashboard
+
+    ROWS = None
+
+    def to_dict(self) -> dict:
+        """The run's report (JSON-ready)."""
+        return {**asdict(self), "units": {"seconds": "s", "task_seconds": "s"}}
+
+    def to_xarray(self):
+        """The store as a lazy ``xarray.Dataset``: every output over the design points, with
+        units (:func:`xarray.open_zarr`)."""
+        import xarray as xr
+
+        return xr.open_zarr(self.store)
+
+    def summarise(self, **options):
+        """:func:`regensus.design.explore.summarise` of the store; ``options`` are its."""
+        from .summary import summarise
+
+        return summarise(self.store, **options)
+
+    def headline(self) -> dict:
+        return {"points": (self.points, ""), "computed": (f"{self.computed} of {self.chunks}",
+                                                          "chunks"),
+                "errors": (self.errors, ""), "seconds": (self.seconds, "s")}
 
 #: how long to wait for a scheduler [s]
 CONNECT_TIMEOUT = 10.0
@@ -249,10 +294,11 @@ def explore(spec, store, *, scheduler=None, workers: int | None = None,
 
     Returns
     -------
-    dict
+    ExplorationRun
         ``points``, ``chunks``, ``computed`` (chunks run now), ``skipped`` (already done),
         ``errors`` (failed points so far), ``seconds``, ``task_seconds`` (summed work of the
-        tasks) and the ``dashboard`` address of a distributed scheduler.
+        tasks) and the ``dashboard`` address of a distributed scheduler; the store's outputs
+        (``to_xarray``, ``to_dataframe``) and their summary (``summarise``).
 
     References
     ----------
@@ -300,7 +346,7 @@ def explore(spec, store, *, scheduler=None, workers: int | None = None,
                   "task_seconds": 0.0, "dashboard": None}
         if not todo:
             report["errors"] = len(read_errors(store))
-            return report
+            return ExplorationRun(str(store), spec.digest(), **report)
         start = time.perf_counter()
         if address:
             report["dashboard"] = client.dashboard_link
@@ -339,5 +385,5 @@ def explore(spec, store, *, scheduler=None, workers: int | None = None,
             own.close()
     report["seconds"] = time.perf_counter() - start
     report["errors"] = len(read_errors(store))
-    return report
+    return ExplorationRun(str(store), spec.digest(), **report)
 
