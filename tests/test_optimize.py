@@ -304,8 +304,8 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     assert json.loads(out)["variable"] == "c_s_rear"
     assert (tmp_path / "s" / "schedule.png").exists()
     status, out, err = run_cli("optimize", "--model", "half", "--frequency", "1.4", "--speed", "20",
-                               "--pareto", "--variables", "c_s_front,c_s_rear", "--particles", "20",
-                               "--iterations", "10", "--json", "--out", tmp_path / "p")
+                               "--pareto", "--variables", "c_s_front,c_s_rear", "--population",
+                               "20", "--generations", "10", "--json", "--out", tmp_path / "p")
     assert status == 0, err
     d = json.loads(out)
     assert d["method"] == "nsga2" and set(d["x"]) == {"c_s_front", "c_s_rear"}
@@ -341,6 +341,10 @@ def test_cli_schedule_and_pareto(run_cli, tmp_path):
     (["--road-class", "C", "--speed", "20", "--amplitude", "0.01"],
      "--amplitude applies with --frequency or --schedule"),
     (["--frequency", "1", "--points", "51"], "--points applies with --pareto"),
+    (["--frequency", "1", "--population", "20"], "--population applies with --pareto"),
+    (["--frequency", "1", "--pareto", "--particles", "20"], "--particles applies to the swarm"),
+    (["--schedule", "1:2:3", "--iterations", "20"], "--iterations applies to the swarm"),
+    (["--frequency", "1", "--pareto", "--population", "3"], "--population = 3 is outside"),
     (["--frequency", "1", "--method", "grid"], "--method grid: an optimum's method is one of"),
     (["--frequency", "1", "--pareto", "--method", "pso"], "a front's method is one of auto"),
     (["--schedule", "1:2:3", "--method", "exact"], "--method applies without a schedule"),

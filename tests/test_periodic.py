@@ -165,7 +165,7 @@ def test_the_design_commands_on_a_road_file(tmp_path):
     assert status == 0, err
     assert (tmp_path / "s" / "schedule.png").exists()
     status, _, err = _in_process(["optimize", "--road", path, "--speed", "20", "--pareto",
-                                  "--particles", "12", "--iterations", "4", "--out",
+                                  "--population", "12", "--generations", "4", "--out",
                                   tmp_path / "p"])
     assert status == 0, err
     assert (tmp_path / "p" / "pareto_front.csv").exists()

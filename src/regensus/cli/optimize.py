@@ -177,7 +177,11 @@ def _cmd_optimize(args):
               lines=args.lines)
     only_with(args, not schedules, "without a schedule (a schedule's ISO road is "
               "--road-class or --schedule-class)", gd0=args.gd0, method=args.method)
-    only_with(args, args.pareto, "with --pareto", points=args.points)
+    only_with(args, args.pareto, "with --pareto", points=args.points,
+              population=args.population, generations=args.generations)
+    only_with(args, not args.pareto and not schedules, "to the swarm (a --pareto front "
+              "takes --population and --generations)", particles=args.particles,
+              iterations=args.iterations)
     _check_method(args)
     if schedules:
         return _schedule(args, m, variables, bounds, limits, out, speed)
@@ -196,10 +200,7 @@ def _cmd_optimize(args):
         from ..design.pareto import pareto_front
 
         front = pareto_front(m, excite, variables=variables, seed=args.seed,
-                             **given(args, "method"),
-                             **{k: v for k, v in (("generations", args.iterations),
-                                                  ("population", args.particles))
-                                if v is not None}, **given(args, "points"),
+                             **given(args, "method", "points", "population", "generations"),
                              progress=not args.json,
                              **common)
         if out is not None:
@@ -386,9 +387,13 @@ def register(sub):
                     "regensus formats speed-trace) instead of at --speed: the design judged on "
                     "the trip's periodic steady state")
     sp.add_argument("--particles", type=whole(1, MAX_PARTICLES),
-                    help="swarm size, or NSGA-II population (default 100)")
+                    help="swarm size (default 100)")
     sp.add_argument("--iterations", type=whole(1, MAX_ITERATIONS),
-                    help="swarm iterations, or NSGA-II generations (default 100)")
+                    help="swarm iterations (default 100)")
+    sp.add_argument("--population", type=whole(4, MAX_PARTICLES),
+                    help="NSGA-II population of --pareto (default 100)")
+    sp.add_argument("--generations", type=whole(1, MAX_ITERATIONS),
+                    help="NSGA-II generations of --pareto (default 100)")
     sp.add_argument("--body-acc-peak", type=zero_or("m/s^2", objm.Constraints.BOUNDS[
                     "body_acc_peak"]),
                     help="the limit of the comfort acceleration's peak [m/s^2] (0: off; "
