@@ -231,10 +231,10 @@ def _cmd_bench(args):
     out = output_folder(args.out)
     only_with(args, args.synthetic is not None, "with --synthetic FILE.csv", noise=args.noise,
               seed=args.seed)
-    from ..response.measured import SYNTHETIC_NOISE, synthetic_measurements
+    from ..response.measured import SYNTHETIC_NOISE, SYNTHETIC_SEED, synthetic_measurements
 
     noise = SYNTHETIC_NOISE if args.noise is None else args.noise
-    seed = 0 if args.seed is None else args.seed
+    seed = SYNTHETIC_SEED if args.seed is None else args.seed
     if args.synthetic:
         output_path(args.synthetic, (".csv",))
     bench_mod.check_bench(m, *bench_mod.grid(protocol), protocol, policy=args.policy,

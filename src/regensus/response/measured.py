@@ -389,9 +389,12 @@ def _compare_rig(m, measured) -> Comparison:
 
 #: the log-normal noise of a synthetic table unless one is given [1]
 SYNTHETIC_NOISE = 0.05
+#: the seed of a synthetic table's noise when none is given
+SYNTHETIC_SEED = 0
 
 
-def synthetic_measurements(bench_result, seed: int, noise: float = SYNTHETIC_NOISE) -> list:
+def synthetic_measurements(bench_result, seed: int = SYNTHETIC_SEED,
+                           noise: float = SYNTHETIC_NOISE) -> list:
     """Rows of a *synthetic* results table: the simulated bench times ``exp(N(0, noise))``.
 
     For documentation and tests only; any file written from it says so in its name and header.
