@@ -243,16 +243,16 @@ OWN_WORDS = {
 
 
 def test_a_table_of_units_takes_the_glossarys_and_the_parameters():
-    """``units(*names, **own)``: a result's table of units names the glossary's outputs and
+    """``unit_table(*names, **own)``: a result's table of units names the glossary's outputs and
     the parameters and writes only the units of its own columns, so that a quantity's unit
     has one home; writing a known name's unit again is refused where the table is built."""
-    from regensus.model.fields import units
+    from regensus.model.fields import unit_table
 
-    assert units("eta", "c_s", "f_min", index="") == {"eta": "1", "c_s": "N·s/m",
+    assert unit_table("eta", "c_s", "f_min", index="") == {"eta": "1", "c_s": "N·s/m",
                                                       "f_min": "Hz", "index": ""}
-    for bad in (lambda: units(eta="1"), lambda: units(R_L="Ω"),
-                lambda: units("not_a_quantity")):
-        with pytest.raises(ValueError, match="units:"):
+    for bad in (lambda: unit_table(eta="1"), lambda: unit_table(R_L="Ω"),
+                lambda: unit_table("not_a_quantity")):
+        with pytest.raises(ValueError, match="unit_table:"):
             bad()
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..io.errors import RegensusInputError
 from ..io.limits import FREQUENCY
-from ..model.fields import units
+from ..model.fields import unit_table
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -68,10 +68,10 @@ def _cmd_show(args):
                             "load_share": float(load_share(v[e.keys["R_m"]],
                                                            v[e.keys["R_L"]]))}
                    for e in m.motors()}
-    d["motors_units"] = units("c_eq", electric_share="1", load_share="1")
+    d["motors_units"] = unit_table("c_eq", electric_share="1", load_share="1")
     fn, zeta = m.modes()
     d["modes"] = {"frequency": fn.tolist(), "damping_ratio": zeta.tolist(),
-                  "units": units("frequency", damping_ratio="1")}
+                  "units": unit_table("frequency", damping_ratio="1")}
     text = [m.table(), m.sketch, "  modes: " + ", ".join(
         f"{a:.3g} Hz (zeta {b:.2f})" for a, b in zip(fn, zeta))]
     text += [f"  {k}: c_eq = k_e k_f / (R_m + R_L) = {v['c_eq']:.6g} N·s/m; "

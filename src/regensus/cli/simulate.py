@@ -17,7 +17,7 @@ from ..io.limits import (
     check_budget,
 )
 from ..io.version import __version__
-from ..model.fields import units
+from ..model.fields import unit_table
 from ._common import (
     JSON_HELP,
     add_model_options,
@@ -187,7 +187,7 @@ def _series(sim) -> dict:
 
 
 #: units of the per-segment summaries (CSV headers carry them)
-SEGMENT_UNITS = units("frequency", "amplitude", "c_t", "body_acc_rms", "tire_load_rms",
+SEGMENT_UNITS = unit_table("frequency", "amplitude", "c_t", "body_acc_rms", "tire_load_rms",
                       "stroke_rms", "stroke_velocity_rms", "p_cs", "p_ct", "p_out", "p_in",
                       "p_load", "load_recovery", "eta", "cap_voltage_rms", "cap_voltage_end",
                       "tire_force_peak", "lift_off", index="", duration="s", t_start="s",
@@ -355,7 +355,7 @@ def _compare_rig(args, m, out):
     rows = res["rows"]
     if out is not None:
         with staged_directory(out) as stage:
-            header = {**units("frequency", "amplitude", "c_s", "R_L"), **res["units"],
+            header = {**unit_table("frequency", "amplitude", "c_s", "R_L"), **res["units"],
                       **{f"{c}_sim": u for c, u in res["units"].items()}}
             write_csv(stage / "comparison.csv", with_units(rows_to_columns(rows), header))
             from ..output import plots

@@ -14,7 +14,7 @@ from ..io.errors import RegensusInputError
 from ..io.limits import FREQUENCY, as_float_array
 
 __all__ = ["Field", "FIELDS", "FIELD_BY_NAME", "NAMES", "EXTRA_FIELDS", "NONLINEAR_FIELDS", "G",
-           "check_field", "field_of", "unit_of", "units"]
+           "check_field", "field_of", "unit_of", "unit_table"]
 
 
 @dataclass(frozen=True)
@@ -186,7 +186,7 @@ def unit_of(name: str) -> str:
 
 
 
-def units(*names: str, **own: str) -> dict:
+def unit_table(*names: str, **own: str) -> dict:
     """Name -> unit for a table of results: each of ``names`` takes the output glossary's unit
     (:mod:`regensus.io.glossary`) or its parameter's (``c_s``, ``R_L``); ``own`` gives the
     names that neither knows. A name that one of them knows is refused in ``own``, so that a
@@ -216,9 +216,9 @@ def units(*names: str, **own: str) -> dict:
 
     twice = [k for k in own if known(k) is not None]
     if twice:
-        raise ValueError(f"units: {twice} have a unit already; pass them by name")
+        raise ValueError(f"unit_table: {twice} have a unit already; pass them by name")
     missing = [k for k in names if known(k) is None]
     if missing:
-        raise ValueError(f"units: {missing} are neither outputs nor parameters; give them "
+        raise ValueError(f"unit_table: {missing} are neither outputs nor parameters; give them "
                          "with their units")
     return {**{k: known(k) for k in names}, **own}

@@ -18,7 +18,7 @@ import numpy as np
 from ..io.errors import ExtrapolationWarning, RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, as_float_array, check_range
-from .fields import units
+from .fields import unit_table
 
 __all__ = [
     "tire_damping",
@@ -135,7 +135,7 @@ class TireFit(Labelled):
 
     ROWS = ()
     #: the unit of each figure and of the data
-    UNITS = units("alpha", "beta", "f_min", "f_max", "frequency", "c_t", r_squared="1",
+    UNITS = unit_table("alpha", "beta", "f_min", "f_max", "frequency", "c_t", r_squared="1",
                   rms_log_error="1", max_rel_error="1", alpha_stderr="N·s/m·Hz^-beta",
                   beta_stderr="1", n="1")
 

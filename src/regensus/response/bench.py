@@ -28,7 +28,7 @@ from ..io.limits import (
 )
 from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
-from ..model.fields import units
+from ..model.fields import unit_table
 from .protocol import Protocol, as_protocol
 
 __all__ = [
@@ -63,7 +63,7 @@ class BenchResult(Labelled):
         return np.array(f), np.array(d), out
 
     #: units of the bench rows (CSV headers carry them)
-    UNITS = units("frequency", "amplitude", "c_s", "body_acc_rms", "tire_load_rms",
+    UNITS = unit_table("frequency", "amplitude", "c_s", "body_acc_rms", "tire_load_rms",
                   "cap_voltage_rms", "harvested_energy", "body_acc_rms_linear",
                   "tire_load_rms_linear", "emf_rms_linear", "tire_force_peak", "lift_off",
                   air_time="s", nonlinear_share="1")

@@ -27,7 +27,7 @@ from ..io.labelled import Labelled
 from ..io.limits import FREQUENCY, MAX_MEASURED_ROWS
 from ..io.reading import read_csv_table, read_text
 from ..io.threads import one_blas_thread
-from ..model.fields import units
+from ..model.fields import unit_table
 
 __all__ = [
     "Measurements",
@@ -40,12 +40,12 @@ __all__ = [
 
 
 QUANTITIES = ("body_acc_rms", "tire_load_rms", "cap_voltage_rms")
-UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", **units("c_s", *QUANTITIES)}
+UNITS = {"frequency_hz": "Hz", "amplitude_m": "m", **unit_table("c_s", *QUANTITIES)}
 TABLE_COLUMNS = ("frequency_hz", "amplitude_m", "c_s") + QUANTITIES
 #: an optional text column of a results table: where each row comes from (``synthetic ...``)
 SOURCE_COLUMN = "source"
 #: units of a comparison row (CSV headers carry them)
-COMPARISON_UNITS = {**units("frequency", "amplitude", "c_s"),
+COMPARISON_UNITS = {**unit_table("frequency", "amplitude", "c_s"),
                     **{k: UNITS[q] for q in QUANTITIES for k in (q, q + "_sim")}}
 SERIES_COLUMNS = {"body_acc": "body_acc_rms", "tire_load": "tire_load_rms",
                   "cap_voltage": "cap_voltage_rms"}
@@ -225,7 +225,7 @@ class Comparison(Labelled, dict):
     of every result."""
 
     ROWS = ("point",)
-    UNITS = units("frequency", "amplitude", "c_s", "R_L", "body_acc_rms", "tire_load_rms",
+    UNITS = unit_table("frequency", "amplitude", "c_s", "R_L", "body_acc_rms", "tire_load_rms",
                   "cap_voltage_rms", "stroke_rms", "current_rms", "voltage_rms", "power_mean")
 
     def to_dict(self) -> dict:

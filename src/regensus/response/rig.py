@@ -12,19 +12,19 @@ import numpy as np
 
 from ..io.errors import RegensusInputError
 from ..io.labelled import Labelled
-from ..model.fields import units
+from ..model.fields import unit_table
 
 __all__ = ["BenchPoints", "load_bench_points", "is_rig_table", "predict", "check_channels",
            "unit_of",
            "CHANNELS", "ELECTRICAL", "SETTINGS"]
 
 #: the channels the harmonic model predicts, and their units
-CHANNELS = units("body_acc_rms", "tire_load_rms", "stroke_rms", "current_rms", "voltage_rms",
+CHANNELS = unit_table("body_acc_rms", "tire_load_rms", "stroke_rms", "current_rms", "voltage_rms",
                  "power_mean")
 #: the channels that need the motor's circuit
 ELECTRICAL = ("current_rms", "voltage_rms", "power_mean")
 #: a row's settings
-SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", **units("c_s", "R_L")}
+SETTINGS = {"frequency_hz": "Hz", "amplitude_m": "m", **unit_table("c_s", "R_L")}
 SQRT2 = math.sqrt(2.0)
 
 

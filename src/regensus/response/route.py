@@ -29,7 +29,7 @@ from ..io.limits import (
 from ..io.reading import read_toml
 from ..io.threads import one_blas_thread
 from ..model.catalogue import as_model
-from ..model.fields import units
+from ..model.fields import unit_table
 from ..roads.iso8608 import DEFAULT_BAND, check_band, check_speed, class_gd0
 from .random_road import KEYS as ROAD_KEYS
 from .random_road import random_road
@@ -55,7 +55,7 @@ class RouteSegment:
 
 _SEGMENT_KEYS = ("class", "gd0", "waviness", "speed", "speed_kmh", "duration_s", "duration_h",
                  "distance_m", "distance_km", "c_s", "name", "profile")
-_UNITS = units("gd0", "waviness", "speed", "c_s", speed_kmh="km/h", duration_s="s",
+_UNITS = unit_table("gd0", "waviness", "speed", "c_s", speed_kmh="km/h", duration_s="s",
               duration_h="h", distance_m="m", distance_km="km")
 
 
@@ -137,7 +137,7 @@ def _segment(s, where, folder, i) -> RouteSegment:
 
 
 #: units of a route's rows and totals (CSV headers carry them)
-ROUTE_UNITS = {**units(*ROAD_KEYS, "gd0", "speed", "c_s", "vdv"), "name": "", "class": "",
+ROUTE_UNITS = {**unit_table(*ROAD_KEYS, "gd0", "speed", "c_s", "vdv"), "name": "", "class": "",
                "speed_kmh": "km/h", "duration_s": "s", "distance_km": "km",
                "energy_motor_wh": "Wh", "energy_load_wh": "Wh", "mean_p_out": "W",
                "mean_p_load": "W"}

@@ -18,7 +18,7 @@ import numpy as np
 from ..io.errors import RegensusInputError, short
 from ..io.labelled import Labelled
 from ..io.threads import one_blas_thread
-from ..model.fields import units
+from ..model.fields import unit_table
 from .trip_road import as_trace, timeline, wheel_roads
 
 __all__ = ["Trip", "drive", "SAMPLES_PER_SPACING", "CT_RULES"]
@@ -133,7 +133,7 @@ class Trip(Labelled):
                         for k, v in self.stroke.items()},
             "c_t": self.c_t, "c_t_frequency": self.c_t_frequency,
             "energy_balance": float(balance),
-            "units": units("energy_motor", "energy_load", "peak_motor_power", "body_acc_rms",
+            "units": unit_table("energy_motor", "energy_load", "peak_motor_power", "body_acc_rms",
                            "body_acc_wk_rms", "vdv", "crest_factor", "lift_off_time", "c_t",
                            "energy_balance", duration="s", distance="m", mean_speed="m/s",
                            energy="J", energy_motor_wh="Wh", harvested="J",

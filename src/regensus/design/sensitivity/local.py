@@ -20,7 +20,7 @@ from ...io.threads import one_blas_thread
 from ...model import quarter
 from ...model.catalogue import as_model
 from ...model.closed_form import SQRT2
-from ...model.fields import field_of, units
+from ...model.fields import field_of, unit_table
 from ...model.vehicles import VehicleModel
 from .oat import check_parameters, default_frequency
 
@@ -30,7 +30,7 @@ __all__ = ["LocalSensitivity", "elasticities", "default_local_parameters", "OUTP
 #: the outputs of a local study (the glossary's names)
 OUTPUTS = ("eta", "body_acc_rms", "tire_load_rms")
 #: their units
-OUTPUT_UNITS = units("eta", "body_acc_rms", "tire_load_rms", "p_out", "p_load")
+OUTPUT_UNITS = unit_table("eta", "body_acc_rms", "tire_load_rms", "p_out", "p_load")
 #: relative step of the central differences [1]: truncation ~ h^2, rounding ~ eps / h, both
 #: about 1e-10 of the derivative here
 CENTRAL_STEP = 1e-5

@@ -13,7 +13,7 @@ from ...io.labelled import Labelled
 from ...io.limits import MAX_OAT_LEVELS, MAX_SENSITIVITY_FREQUENCIES, check_budget
 from ...io.threads import one_blas_thread
 from ...model.catalogue import as_model
-from ...model.fields import field_of, units
+from ...model.fields import field_of, unit_table
 from ...model.tire import check_frequency
 from ...model.vehicles import VehicleModel
 
@@ -128,7 +128,7 @@ class OATResult(Labelled):
                                        "unit": field_of(k).unit, "frequency": F.ravel(),
                                        "eta": np.asarray(self.eta[k]).ravel()}))
         frame = pd.concat(parts, ignore_index=True)
-        frame.attrs["units"] = units("frequency", "eta", level="unit column")
+        frame.attrs["units"] = unit_table("frequency", "eta", level="unit column")
         return frame
 
     def headline(self) -> dict:
