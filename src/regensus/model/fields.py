@@ -185,7 +185,6 @@ def unit_of(name: str) -> str:
     return "SI"
 
 
-
 def unit_table(*names: str, **own: str) -> dict:
     """Name -> unit for a table of results: each of ``names`` takes the output glossary's unit
     (:mod:`regensus.io.glossary`) or its parameter's (``c_s``, ``R_L``); ``own`` gives the
