@@ -16,7 +16,6 @@ from pathlib import Path
 import numpy as np
 
 from ...io.errors import RegensusInputError
-from ...io.glossary import OUTPUTS
 from ...io.limits import check_keys
 
 __all__ = ["ANALYSES", "Analysis", "check_settings"]
@@ -48,11 +47,10 @@ HARMONIC_OUTPUTS = ("eta", "p_out", "p_load", "body_acc_rms", "tire_load_rms", "
 
 
 def _speed(a, model, required: bool):
-    from ...io.limits import SPEED, check_range
     from ...model.solve import wheel_delays
 
     if "speed" in a:
-        v = float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s", SPEED))
+        v = _speed_value(a)
         wheel_delays(model, v)
         return {"speed": v}
     if required:
@@ -375,14 +373,19 @@ def _default(verb, key):
     return inspect.signature(verb).parameters[key].default
 
 
-def _road_speed(a, kind):
-    """The speed [m/s] an ISO or measured road needs, as the verb needs it: no default."""
+def _speed_value(a):
+    """The spec's ``speed`` [m/s], inside ``io.limits.SPEED``."""
     from ...io.limits import SPEED, check_range
 
+    return float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s", SPEED))
+
+
+def _road_speed(a, kind):
+    """The speed [m/s] an ISO or measured road needs, as the verb needs it: no default."""
     if "speed" not in a:
         raise RegensusInputError(f"spec [analysis] {kind} needs the speed [m/s] (speed = V): "
                                  "the road is a profile over distance")
-    return float(check_range(_num(a["speed"], "speed", "m/s"), "speed", "m/s", SPEED))
+    return _speed_value(a)
 
 
 def _path(text, folder):
@@ -391,7 +394,9 @@ def _path(text, folder):
 
 
 def _units(names) -> dict:
-    return {k: OUTPUTS[k][0] for k in names}
+    from ...model.fields import unit_table
+
+    return unit_table(*names)
 
 
 @dataclass(frozen=True)
